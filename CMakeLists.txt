@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(ptp
+  VERSION 0.1.0
+  DESCRIPTION "Header-only C++20 precision motion-control blocks for microcontroller firmware"
+  LANGUAGES CXX)
+
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_CXX_EXTENSIONS OFF)  # -std=c++20, not gnu++20
+endif()
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# --- the library: headers only -------------------------------------------------------------
+add_library(ptp INTERFACE)
+add_library(ptp::ptp ALIAS ptp)
+target_include_directories(ptp INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(ptp INTERFACE cxx_std_20)
+
+option(PTP_BUILD_TESTS    "Build the ptp tests"          ${PROJECT_IS_TOP_LEVEL})
+option(PTP_BUILD_EXAMPLES "Build the ptp examples/demos" ${PROJECT_IS_TOP_LEVEL})
+option(PTP_BUILD_BENCH    "Build the ptp benchmarks"     ${PROJECT_IS_TOP_LEVEL})
+
+# Strict warnings for every target of this project (never exported to consumers).
+add_library(ptp_strict INTERFACE)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(ptp_strict INTERFACE
+    -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror)
+endif()
+
+# --- install + export ------------------------------------------------------------------------
+set(PTP_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/ptp)   # header-only: architecture independent
+install(TARGETS ptp EXPORT ptpTargets)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT ptpTargets NAMESPACE ptp:: DESTINATION ${PTP_CMAKE_DIR})
+configure_package_config_file(cmake/ptpConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ptpConfig.cmake INSTALL_DESTINATION ${PTP_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ptpConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ptpConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/ptpConfigVersion.cmake
+        DESTINATION ${PTP_CMAKE_DIR})
+
+# --- project parts ---------------------------------------------------------------------------
+if(PTP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PTP_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(PTP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

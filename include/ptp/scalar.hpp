@@ -1,0 +1,131 @@
+// ptp/scalar.hpp — one algorithm, written once, for float, double and ptp::fixed.
+//
+// Blocks never touch a scalar's representation; they go through ptp::scalar_traits<T> and the
+// free helpers below (from_double, to_double, abs, clamp, is_finite, Accumulator<T>, ...).
+// Floating-point and fixed-point differ only here:
+//   - saturation: fixed saturates in every operation; float/double clamp where a block asks;
+//   - accumulation: Accumulator<T> is T for float/double and a wide exact register for fixed;
+//   - finiteness: fixed values are always finite, floats are checked.
+#pragma once
+
+#include <concepts>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
+#include "fixed.hpp"
+
+namespace ptp {
+
+template <class T>
+struct scalar_traits;  // specialised below; an unsupported T fails the Scalar concept
+
+template <class T>
+  requires std::is_floating_point_v<T>
+struct scalar_traits<T> {
+  static constexpr bool is_fixed = false;
+  struct accumulator {
+    T sum{0};
+    constexpr void mac(T a, T b) noexcept { sum += a * b; }
+    constexpr void add(T a) noexcept { sum += a; }
+    [[nodiscard]] constexpr T value() const noexcept { return sum; }
+  };
+  /// Values beyond the type's finite range saturate to it; NaN stays NaN (blocks reject it).
+  [[nodiscard]] static constexpr T from_double(double v) noexcept {
+    if (v > static_cast<double>(std::numeric_limits<T>::max())) return std::numeric_limits<T>::max();
+    if (v < static_cast<double>(std::numeric_limits<T>::lowest())) return std::numeric_limits<T>::lowest();
+    return static_cast<T>(v);
+  }
+  [[nodiscard]] static constexpr double to_double(T v) noexcept { return static_cast<double>(v); }
+  [[nodiscard]] static constexpr T max() noexcept { return std::numeric_limits<T>::max(); }
+  [[nodiscard]] static constexpr T lowest() noexcept { return std::numeric_limits<T>::lowest(); }
+  [[nodiscard]] static constexpr bool is_finite(T v) noexcept {
+    return v == v && v <= std::numeric_limits<T>::max() && v >= std::numeric_limits<T>::lowest();
+  }
+};
+
+template <class S, int F>
+struct scalar_traits<fixed<S, F>> {
+  using T = fixed<S, F>;
+  static constexpr bool is_fixed = true;
+  using accumulator = fixed_accumulator<S, F>;
+  [[nodiscard]] static constexpr T from_double(double v) noexcept { return T(v); }
+  [[nodiscard]] static constexpr double to_double(T v) noexcept { return v.to_double(); }
+  [[nodiscard]] static constexpr T max() noexcept { return T::max(); }
+  [[nodiscard]] static constexpr T lowest() noexcept { return T::min(); }
+  [[nodiscard]] static constexpr bool is_finite(T) noexcept { return true; }
+};
+
+/// What every ptp block needs from its scalar type.
+template <class T>
+concept Scalar = std::is_default_constructible_v<T> && std::is_trivially_copyable_v<T> &&
+                 requires(T a, T b, double d, typename scalar_traits<T>::accumulator acc) {
+                   { scalar_traits<T>::from_double(d) } -> std::same_as<T>;
+                   { scalar_traits<T>::to_double(a) } -> std::same_as<double>;
+                   { scalar_traits<T>::is_finite(a) } -> std::same_as<bool>;
+                   { a + b } -> std::same_as<T>;
+                   { a - b } -> std::same_as<T>;
+                   { a * b } -> std::same_as<T>;
+                   { a / b } -> std::same_as<T>;
+                   { -a } -> std::same_as<T>;
+                   { a < b } -> std::convertible_to<bool>;
+                   acc.mac(a, b);
+                   { acc.value() } -> std::same_as<T>;
+                 };
+
+template <Scalar T>
+using Accumulator = typename scalar_traits<T>::accumulator;
+
+// --- helpers -----------------------------------------------------------------------------------
+template <Scalar T>
+[[nodiscard]] constexpr T from_double(double v) noexcept {
+  return scalar_traits<T>::from_double(v);
+}
+template <Scalar T>
+[[nodiscard]] constexpr double to_double(T v) noexcept {
+  return scalar_traits<T>::to_double(v);
+}
+template <Scalar T>
+[[nodiscard]] constexpr T zero() noexcept {
+  return T{};
+}
+/// 1, or the largest value below it for pure-fraction formats (Q15, Q31).
+template <Scalar T>
+[[nodiscard]] constexpr T one() noexcept {
+  return from_double<T>(1.0);
+}
+template <Scalar T>
+[[nodiscard]] constexpr bool is_finite(T v) noexcept {
+  return scalar_traits<T>::is_finite(v);
+}
+template <Scalar T>
+[[nodiscard]] constexpr T abs(T v) noexcept {
+  return v < T{} ? -v : v;  // fixed: -min() saturates to max()
+}
+template <Scalar T>
+[[nodiscard]] constexpr T min(T a, T b) noexcept {
+  return b < a ? b : a;
+}
+template <Scalar T>
+[[nodiscard]] constexpr T max(T a, T b) noexcept {
+  return a < b ? b : a;
+}
+/// Clamp into [lo, hi] (expects lo <= hi). NaN maps to lo so it cannot pass a limit.
+template <Scalar T>
+[[nodiscard]] constexpr T clamp(T v, T lo, T hi) noexcept {
+  if (!(v >= lo)) return lo;
+  if (v > hi) return hi;
+  return v;
+}
+/// Saturate symmetrically to [-limit, limit] (limit >= 0).
+template <Scalar T>
+[[nodiscard]] constexpr T saturate(T v, T limit) noexcept {
+  return clamp(v, -limit, limit);
+}
+/// sat(x) of eq. 18: sign(x) * min(|x|, 1), for x = p / delta computed as p * (1/delta).
+template <Scalar T>
+[[nodiscard]] constexpr T sat_unit(T v) noexcept {
+  return clamp(v, -one<T>(), one<T>());
+}
+
+}  // namespace ptp

@@ -1,0 +1,86 @@
+// ptp/status.hpp — the result every parameter validation and fallible step returns.
+//
+// ptp never throws. Fallible calls return a Status; the caller decides what an error means
+// (ETL-style): check it, or install an error hook that every `report()` forwards errors to
+// (log, trip a safe state, breakpoint). No hook installed: errors are only returned.
+#pragma once
+
+#include <cstdint>
+
+namespace ptp {
+
+enum class Status : std::uint8_t {
+  ok = 0,
+
+  // Warnings: the call succeeded and the values are used, but something deserves a look.
+  warn_convergence_bound,  ///< ILC gain beyond the model-free eq. 10 bound (may still converge)
+  warn_saturated,          ///< an output or an intermediate hit its limit
+  warn_clamped,            ///< a request was clamped into the valid range
+
+  // Errors: nothing was changed (parameters) or a defined safe value was used (steps).
+  invalid_parameter,  ///< a parameter is outside its valid range (sign, zero, NaN, ...)
+  inconsistent,       ///< parameters are valid alone but not together (e.g. n2*T < tau)
+  not_finite,         ///< an input was NaN or infinite
+  out_of_range,       ///< an index or a value beyond what the block can represent
+  ill_conditioned,    ///< a linear system was singular or too badly conditioned to solve
+  not_ready,          ///< the block has no valid parameters / not enough data yet
+  sensor_fault,       ///< a measured value was rejected (NaN, Inf or an absurd jump)
+  diverging,          ///< a learning loop's error grew; learning was frozen
+  buffer_full,        ///< a push into a full buffer was refused
+  buffer_empty,       ///< a read from an empty buffer
+};
+
+[[nodiscard]] constexpr bool is_ok(Status s) noexcept { return s == Status::ok; }
+[[nodiscard]] constexpr bool is_warning(Status s) noexcept {
+  return s >= Status::warn_convergence_bound && s <= Status::warn_clamped;
+}
+/// true for ok and for warnings: the values were accepted.
+[[nodiscard]] constexpr bool is_usable(Status s) noexcept { return is_ok(s) || is_warning(s); }
+[[nodiscard]] constexpr bool is_error(Status s) noexcept { return !is_usable(s); }
+
+/// The more severe of two statuses (errors over warnings over ok; first error wins).
+[[nodiscard]] constexpr Status worst(Status a, Status b) noexcept {
+  if (is_error(a)) return a;
+  if (is_error(b)) return b;
+  if (is_warning(a)) return a;
+  return b;
+}
+
+[[nodiscard]] constexpr const char* to_string(Status s) noexcept {
+  switch (s) {
+    case Status::ok: return "ok";
+    case Status::warn_convergence_bound: return "warn_convergence_bound";
+    case Status::warn_saturated: return "warn_saturated";
+    case Status::warn_clamped: return "warn_clamped";
+    case Status::invalid_parameter: return "invalid_parameter";
+    case Status::inconsistent: return "inconsistent";
+    case Status::not_finite: return "not_finite";
+    case Status::out_of_range: return "out_of_range";
+    case Status::ill_conditioned: return "ill_conditioned";
+    case Status::not_ready: return "not_ready";
+    case Status::sensor_fault: return "sensor_fault";
+    case Status::diverging: return "diverging";
+    case Status::buffer_full: return "buffer_full";
+    case Status::buffer_empty: return "buffer_empty";
+  }
+  return "unknown";
+}
+
+/// Optional error hook: a plain function pointer (no std::function, no heap).
+using ErrorHook = void (*)(Status, const char* where) noexcept;
+
+namespace detail {
+inline ErrorHook g_error_hook = nullptr;
+}
+
+/// Install (or, with nullptr, remove) the hook that `report()` calls for errors.
+inline void set_error_hook(ErrorHook hook) noexcept { detail::g_error_hook = hook; }
+
+/// Forward an error to the hook (if any) and hand the status back, so that
+/// `return report(Status::invalid_parameter, "Fir::set_params");` reads naturally.
+inline Status report(Status s, const char* where) noexcept {
+  if (is_error(s) && detail::g_error_hook != nullptr) detail::g_error_hook(s, where);
+  return s;
+}
+
+}  // namespace ptp

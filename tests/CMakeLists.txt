@@ -1,0 +1,44 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(ptp_test_support STATIC support/alloc_guard.cpp)
+target_include_directories(ptp_test_support PUBLIC support)
+target_link_libraries(ptp_test_support PUBLIC ptp::ptp PRIVATE ptp_strict)
+
+# ptp_add_test(<name> <sources...>): one gtest binary, each TEST a ctest entry.
+function(ptp_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ptp::ptp ptp_strict ptp_test_support GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 30)
+endfunction()
+
+ptp_add_test(test_fixed      test_fixed.cpp)
+ptp_add_test(test_scalar     test_scalar.cpp)
+ptp_add_test(test_ring_buffer test_ring_buffer.cpp)
+ptp_add_test(test_alloc_guard test_alloc_guard.cpp)
+ptp_add_test(test_status     test_status.cpp)
+
+# --- every public header compiles on its own (included twice) with the strict embedded flags ---
+# Generated from the header list: a new header is covered at the next configure (CONFIGURE_DEPENDS).
+file(GLOB_RECURSE PTP_PUBLIC_HEADERS CONFIGURE_DEPENDS
+     RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/ptp/*.hpp)
+set(PTP_EMBEDDED_FLAGS -std=c++20 -fsyntax-only -fno-exceptions -fno-rtti
+    -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror)
+foreach(h IN LISTS PTP_PUBLIC_HEADERS)
+  string(MAKE_C_IDENTIFIER ${h} id)
+  set(src ${CMAKE_CURRENT_BINARY_DIR}/headers/${id}.cpp)
+  file(WRITE ${src}.in "#include <${h}>\n#include <${h}>\n")
+  configure_file(${src}.in ${src} COPYONLY)
+  add_test(NAME header_selfcontained.${h}
+           COMMAND ${CMAKE_CXX_COMPILER} ${PTP_EMBEDDED_FLAGS} -I${PROJECT_SOURCE_DIR}/include ${src})
+endforeach()
+
+# --- consumers: find_package from an install prefix, and add_subdirectory ---------------------
+foreach(mode package subdir)
+  add_test(NAME consumer.${mode}
+           COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DPTP_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-${mode}
+                   -DCXX=${CMAKE_CXX_COMPILER} -DGENERATOR=${CMAKE_GENERATOR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+  set_tests_properties(consumer.${mode} PROPERTIES TIMEOUT 300)
+endforeach()

@@ -1,0 +1,270 @@
+// ptp::fixed against an independent wide-integer reference (__int128 on the host).
+//
+// The reference implements each documented rule from its mathematical definition
+// (floor division of exact rationals), not by re-running the implementation's shifts.
+#include <ptp/fixed.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace {
+
+__extension__ typedef __int128 i128;
+
+i128 floor_div(i128 n, i128 d) {  // d != 0
+  i128 q = n / d;
+  if ((n % d != 0) && ((n < 0) != (d < 0))) --q;
+  return q;
+}
+// nearest, ties toward +inf: floor(n/d + 1/2) = floor((2n + d) / 2d) for d > 0
+i128 round_half_up(i128 n, i128 d) {
+  if (d < 0) {
+    n = -n;
+    d = -d;
+  }
+  return floor_div(2 * n + d, 2 * d);
+}
+// nearest, ties away from zero
+i128 round_half_away(i128 n, i128 d) {
+  const bool neg = (n < 0) != (d < 0);
+  const i128 an = n < 0 ? -n : n;
+  const i128 ad = d < 0 ? -d : d;
+  const i128 r = floor_div(2 * an + ad, 2 * ad);
+  return neg ? -r : r;
+}
+
+template <class Fx>
+struct Ref {
+  using S = typename Fx::storage_type;
+  static constexpr int F = Fx::frac_bits;
+  static constexpr i128 lo = std::numeric_limits<S>::min();
+  static constexpr i128 hi = std::numeric_limits<S>::max();
+  static i128 sat(i128 v) { return v < lo ? lo : (v > hi ? hi : v); }
+  static i128 add(i128 a, i128 b) { return sat(a + b); }
+  static i128 sub(i128 a, i128 b) { return sat(a - b); }
+  static i128 mul(i128 a, i128 b) { return sat(round_half_up(a * b, i128{1} << F)); }
+  static i128 div(i128 a, i128 b) {
+    if (b == 0) return a > 0 ? hi : (a < 0 ? lo : 0);
+    return sat(round_half_away(a * (i128{1} << F), b));
+  }
+  static i128 from_double(double x) {
+    if (std::isnan(x)) return 0;
+    const long double s = std::ldexp(static_cast<long double>(x), F);
+    if (s >= static_cast<long double>(hi)) return hi;
+    if (s <= static_cast<long double>(lo)) return lo;
+    return static_cast<i128>(std::roundl(s));  // roundl: ties away from zero
+  }
+};
+
+// Dense sweep of the second operand: every 257th value plus all the corners.
+std::vector<std::int32_t> q15_sweep() {
+  std::vector<std::int32_t> v;
+  for (std::int32_t b = -32768; b <= 32767; b += 257) v.push_back(b);
+  for (std::int32_t b : {-32768, -32767, -16384, -2, -1, 0, 1, 2, 16384, 32766, 32767}) v.push_back(b);
+  return v;
+}
+
+using ptp::q15;
+
+template <class Op, class RefOp>
+void exhaustive_q15(Op op, RefOp ref, const char* name) {
+  std::size_t bad = 0;
+  for (std::int32_t a = -32768; a <= 32767; ++a) {
+    for (std::int32_t b : q15_sweep()) {
+      const auto got = op(q15::from_raw(static_cast<std::int16_t>(a)), q15::from_raw(static_cast<std::int16_t>(b))).raw();
+      const auto want = ref(a, b);
+      if (i128{got} != want && ++bad <= 5) {
+        ADD_FAILURE() << name << " a=" << a << " b=" << b << " got " << got << " want " << static_cast<long long>(want);
+      }
+    }
+  }
+  EXPECT_EQ(bad, 0u) << name;
+}
+
+TEST(FixedQ15, AddExhaustive) {
+  exhaustive_q15([](q15 a, q15 b) { return a + b; }, [](i128 a, i128 b) { return Ref<q15>::add(a, b); }, "add");
+}
+TEST(FixedQ15, SubExhaustive) {
+  exhaustive_q15([](q15 a, q15 b) { return a - b; }, [](i128 a, i128 b) { return Ref<q15>::sub(a, b); }, "sub");
+}
+TEST(FixedQ15, MulExhaustive) {
+  exhaustive_q15([](q15 a, q15 b) { return a * b; }, [](i128 a, i128 b) { return Ref<q15>::mul(a, b); }, "mul");
+}
+TEST(FixedQ15, DivExhaustive) {
+  exhaustive_q15([](q15 a, q15 b) { return a / b; }, [](i128 a, i128 b) { return Ref<q15>::div(a, b); }, "div");
+}
+
+TEST(FixedQ15, ConvertExhaustive) {
+  for (std::int32_t r = -32768; r <= 32767; ++r) {
+    const double x = static_cast<double>(r) / 32768.0;
+    // Every representable value round-trips exactly.
+    ASSERT_EQ(q15(x).raw(), r);
+    ASSERT_EQ(q15::from_raw(static_cast<std::int16_t>(r)).to_double(), x);
+    // Midpoints (exact ties) round away from zero; just inside a tie rounds to the nearer side.
+    const double mid = (static_cast<double>(r) + 0.5) / 32768.0;
+    ASSERT_EQ(i128{q15(mid).raw()}, Ref<q15>::from_double(mid)) << r;
+    ASSERT_EQ(i128{q15(std::nextafter(mid, -10.0)).raw()}, Ref<q15>::from_double(std::nextafter(mid, -10.0))) << r;
+    ASSERT_EQ(i128{q15(-mid).raw()}, Ref<q15>::from_double(-mid)) << r;
+  }
+  EXPECT_EQ(q15(0.5 / 32768.0).raw(), 1);    // tie away from zero
+  EXPECT_EQ(q15(-0.5 / 32768.0).raw(), -1);  // tie away from zero
+  EXPECT_EQ(q15(1.0).raw(), 32767);          // 1.0 is not representable: saturates
+  EXPECT_EQ(q15(-1.0).raw(), -32768);
+  EXPECT_EQ(q15(1e300).raw(), 32767);
+  EXPECT_EQ(q15(-1e300).raw(), -32768);
+  EXPECT_EQ(q15(std::numeric_limits<double>::infinity()).raw(), 32767);
+  EXPECT_EQ(q15(-std::numeric_limits<double>::infinity()).raw(), -32768);
+  EXPECT_EQ(q15(std::numeric_limits<double>::quiet_NaN()).raw(), 0);
+  EXPECT_EQ(q15(0.25f).raw(), 8192);
+}
+
+TEST(FixedQ15, NegateAndCorners) {
+  EXPECT_EQ((-q15::min()).raw(), 32767);  // -(-1) saturates
+  EXPECT_EQ((q15::min() * q15::min()).raw(), 32767);
+  EXPECT_EQ((q15::max() + q15::epsilon()).raw(), 32767);
+  EXPECT_EQ((q15::min() - q15::epsilon()).raw(), -32768);
+  EXPECT_EQ((q15::min() / q15::min()).raw(), 32767);  // min / -1 = +1 saturates
+  EXPECT_EQ((q15(0.5) / q15()).raw(), 32767);
+  EXPECT_EQ((q15(-0.5) / q15()).raw(), -32768);
+  EXPECT_EQ((q15() / q15()).raw(), 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 32-bit (and other) formats: seeded random against the same reference, biased to the limits.
+template <class Fx>
+class FixedRandom : public ::testing::Test {};
+using Formats = ::testing::Types<ptp::q31, ptp::fixed<std::int32_t, 16>, ptp::fixed<std::int32_t, 0>,
+                                 ptp::fixed<std::int16_t, 8>, ptp::fixed<std::int32_t, 24>>;
+TYPED_TEST_SUITE(FixedRandom, Formats);
+
+template <class Fx>
+typename Fx::storage_type draw(std::mt19937_64& g) {
+  using S = typename Fx::storage_type;
+  constexpr auto lo = std::numeric_limits<S>::min();
+  constexpr auto hi = std::numeric_limits<S>::max();
+  std::uniform_int_distribution<int> pick(0, 9);
+  std::uniform_int_distribution<long long> any(lo, hi);
+  std::uniform_int_distribution<long long> small(-1000, 1000);
+  switch (pick(g)) {
+    case 0: return lo;
+    case 1: return hi;
+    case 2: return static_cast<S>(lo + std::uniform_int_distribution<int>(0, 3)(g));
+    case 3: return static_cast<S>(hi - std::uniform_int_distribution<int>(0, 3)(g));
+    case 4: return static_cast<S>(small(g));
+    default: return static_cast<S>(any(g));
+  }
+}
+
+TYPED_TEST(FixedRandom, ArithmeticMatchesReference) {
+  using Fx = TypeParam;
+  using S = typename Fx::storage_type;
+  std::mt19937_64 g(12345);
+  std::size_t bad = 0;
+  for (int i = 0; i < 400000; ++i) {
+    const S a = draw<Fx>(g);
+    const S b = draw<Fx>(g);
+    const Fx fa = Fx::from_raw(a), fb = Fx::from_raw(b);
+    const i128 ra = a, rb = b;
+    bad += i128{(fa + fb).raw()} != Ref<Fx>::add(ra, rb);
+    bad += i128{(fa - fb).raw()} != Ref<Fx>::sub(ra, rb);
+    bad += i128{(fa * fb).raw()} != Ref<Fx>::mul(ra, rb);
+    bad += i128{(fa / fb).raw()} != Ref<Fx>::div(ra, rb);
+    if (bad != 0) {
+      FAIL() << "mismatch at a=" << static_cast<long long>(a) << " b=" << static_cast<long long>(b);
+    }
+  }
+}
+
+TYPED_TEST(FixedRandom, ConversionMatchesReference) {
+  using Fx = TypeParam;
+  std::mt19937_64 g(777);
+  const double range = std::ldexp(1.0, Fx::int_bits);
+  std::uniform_real_distribution<double> d(-1.5 * range, 1.5 * range);
+  for (int i = 0; i < 200000; ++i) {
+    const double x = d(g);
+    ASSERT_EQ(i128{Fx(x).raw()}, Ref<Fx>::from_double(x)) << x;
+  }
+}
+
+TYPED_TEST(FixedRandom, SaturationCorners) {
+  using Fx = TypeParam;
+  EXPECT_EQ(Fx::max() + Fx::epsilon(), Fx::max());
+  EXPECT_EQ(Fx::min() - Fx::epsilon(), Fx::min());
+  EXPECT_EQ(-Fx::min(), Fx::max());
+  EXPECT_EQ(Fx::max() / Fx(), Fx::max());
+  EXPECT_EQ(Fx::min() / Fx(), Fx::min());
+  EXPECT_EQ(Fx() / Fx(), Fx());
+  // min * min is +2^(2*int_bits) in value: beyond range for every format with int_bits <= digits/2
+  EXPECT_EQ(i128{(Fx::min() * Fx::min()).raw()}, Ref<Fx>::mul(i128{Fx::min().raw()}, i128{Fx::min().raw()}));
+  // min / -1 (where -1 is representable): +2^int_bits saturates to max
+  if constexpr (Fx::int_bits >= 0) {
+    const Fx minus_one(-1.0);
+    if (minus_one.to_double() == -1.0) {
+      EXPECT_EQ(Fx::min() / minus_one, Fx::max());
+    }
+  }
+}
+
+TEST(FixedQ31, Corners) {
+  using ptp::q31;
+  EXPECT_EQ((q31::min() * q31::min()).raw(), std::numeric_limits<std::int32_t>::max());
+  EXPECT_EQ((q31::min() / q31(-1.0)).raw(), std::numeric_limits<std::int32_t>::max());
+  EXPECT_EQ((q31(0.5) * q31(0.5)).raw(), 1 << 29);
+  EXPECT_EQ((q31(0.25) / q31(0.5)).raw(), 1 << 30);
+  EXPECT_EQ(q31(-1.0).raw(), std::numeric_limits<std::int32_t>::min());
+}
+
+TEST(FixedConstexpr, UsableAtCompileTime) {
+  using Q16 = ptp::fixed<std::int32_t, 16>;
+  constexpr Q16 a(1.5), b(-2.25);
+  static_assert((a * b).raw() == static_cast<std::int32_t>(-3.375 * 65536));
+  static_assert((a + b).to_double() == -0.75);
+  static_assert((b / a).to_double() == -1.5);
+  static_assert(a > b);
+  SUCCEED();
+}
+
+// ---------------------------------------------------------------------------------------------
+TEST(FixedAccumulator, ExactSumThenOneRounding) {
+  using Q16 = ptp::fixed<std::int32_t, 16>;
+  std::mt19937_64 g(99);
+  std::uniform_int_distribution<std::int32_t> d(-(1 << 20), 1 << 20);
+  for (int trial = 0; trial < 2000; ++trial) {
+    ptp::fixed_accumulator<std::int32_t, 16> acc;
+    i128 exact = 0;
+    for (int k = 0; k < 16; ++k) {
+      const auto a = d(g), b = d(g);
+      acc.mac(Q16::from_raw(a), Q16::from_raw(b));
+      exact += i128{a} * b;
+    }
+    ASSERT_EQ(i128{acc.value().raw()}, Ref<Q16>::sat(round_half_up(exact, i128{1} << 16)));
+  }
+}
+
+TEST(FixedAccumulator, Q15SumOfFullScaleProductsIsExact) {
+  ptp::fixed_accumulator<std::int16_t, 15> acc;
+  for (int k = 0; k < 1000; ++k) acc.mac(q15::min(), q15::min());  // 1000 * (+1.0)
+  EXPECT_EQ(acc.value(), q15::max());                               // saturates once, at the end
+  for (int k = 0; k < 1000; ++k) acc.mac(q15::min(), q15::max());  // back to ~ +0.03
+  EXPECT_EQ(i128{acc.value().raw()}, round_half_up(i128{1000} * 32768 * 32768 - i128{1000} * 32768 * 32767, 32768));
+}
+
+TEST(FixedAccumulator, SaturatesInsteadOfWrapping) {
+  ptp::fixed_accumulator<std::int32_t, 31> acc;
+  for (int k = 0; k < 10; ++k) acc.mac(ptp::q31::min(), ptp::q31::min());  // each +2^62
+  EXPECT_EQ(acc.raw, std::numeric_limits<std::int64_t>::max());
+  EXPECT_EQ(acc.value(), ptp::q31::max());
+  ptp::fixed_accumulator<std::int32_t, 31> neg;
+  for (int k = 0; k < 10; ++k) neg.mac(ptp::q31::min(), ptp::q31::max());
+  EXPECT_EQ(neg.raw, std::numeric_limits<std::int64_t>::min());
+  EXPECT_EQ(neg.value(), ptp::q31::min());
+  neg.add(ptp::q31::min());  // still saturated, no wrap
+  EXPECT_EQ(neg.raw, std::numeric_limits<std::int64_t>::min());
+}
+
+}  // namespace

@@ -1,0 +1,99 @@
+#include <ptp/ring_buffer.hpp>
+
+#include <gtest/gtest.h>
+
+#include "alloc_guard.hpp"
+
+namespace {
+
+TEST(RingBuffer, EmptyAndFull) {
+  ptp::RingBuffer<int, 3> rb;
+  EXPECT_TRUE(rb.empty());
+  EXPECT_FALSE(rb.full());
+  EXPECT_EQ(rb.capacity(), 3u);
+  EXPECT_EQ(rb.newest(), 0);  // empty reads give T{}
+  EXPECT_EQ(rb.from_oldest(5), 0);
+  int out = -1;
+  EXPECT_FALSE(rb.pop(out));
+  EXPECT_EQ(out, -1);
+  EXPECT_TRUE(rb.push(1));
+  EXPECT_TRUE(rb.push(2));
+  EXPECT_TRUE(rb.push(3));
+  EXPECT_TRUE(rb.full());
+  EXPECT_FALSE(rb.push(4));  // refused, unchanged
+  EXPECT_EQ(rb.newest(), 3);
+  EXPECT_EQ(rb.oldest(), 1);
+}
+
+TEST(RingBuffer, WrapAroundKeepsOrder) {
+  ptp::RingBuffer<int, 4> rb;
+  for (int i = 0; i < 11; ++i) rb.push_overwrite(i);  // wraps twice and a bit
+  ASSERT_EQ(rb.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(rb.from_oldest(i), 7 + static_cast<int>(i));
+    EXPECT_EQ(rb.from_newest(i), 10 - static_cast<int>(i));
+  }
+  int out = 0;
+  ASSERT_TRUE(rb.pop(out));
+  EXPECT_EQ(out, 7);
+  ASSERT_TRUE(rb.push(11));  // room again, appended after 10
+  EXPECT_EQ(rb.newest(), 11);
+  EXPECT_EQ(rb.oldest(), 8);
+  // FIFO through many wraps
+  ptp::RingBuffer<int, 3> q;
+  int next_in = 0, next_out = 0;
+  for (int step = 0; step < 100; ++step) {
+    while (q.push(next_in)) ++next_in;
+    int v = 0;
+    ASSERT_TRUE(q.pop(v));
+    EXPECT_EQ(v, next_out++);
+  }
+}
+
+TEST(RingBuffer, OutOfRangeIndexClampsAndIsReported) {
+  ptp::RingBuffer<int, 5> rb;
+  rb.push(10);
+  rb.push(20);
+  rb.push(30);
+  EXPECT_TRUE(rb.valid_index(2));
+  EXPECT_FALSE(rb.valid_index(3));
+  EXPECT_EQ(rb.from_oldest(99), 30);  // holds the last valid element
+  EXPECT_EQ(rb.from_newest(99), 10);
+  rb.ref_from_oldest(1) = 21;
+  EXPECT_EQ(rb.from_oldest(1), 21);
+  rb.clear();
+  rb.ref_from_oldest(0) = 5;  // scratch: not part of the contents
+  EXPECT_TRUE(rb.empty());
+  EXPECT_EQ(rb.newest(), 0);
+}
+
+TEST(RingBuffer, FillMakesDelayLineAtRest) {
+  ptp::RingBuffer<double, 7> rb;
+  rb.fill(2.5);
+  EXPECT_TRUE(rb.full());
+  for (std::size_t i = 0; i < 7; ++i) EXPECT_EQ(rb.from_newest(i), 2.5);
+  rb.push_overwrite(1.0);
+  EXPECT_EQ(rb.newest(), 1.0);
+  EXPECT_EQ(rb.from_newest(6), 2.5);
+}
+
+TEST(RingBuffer, NoAllocation) {
+  ptp::RingBuffer<float, 64> rb;
+  const auto n = ptp::test::count_allocations([&] {
+    for (int i = 0; i < 1000; ++i) rb.push_overwrite(static_cast<float>(i));
+    float v = 0;
+    while (rb.pop(v)) {
+    }
+  });
+  EXPECT_EQ(n, 0u);
+}
+
+static_assert([] {
+  ptp::RingBuffer<int, 2> rb;
+  rb.push_overwrite(1);
+  rb.push_overwrite(2);
+  rb.push_overwrite(3);
+  return rb.oldest() == 2 && rb.newest() == 3;
+}(), "RingBuffer is usable in constant expressions");
+
+}  // namespace
