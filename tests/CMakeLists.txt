@@ -17,6 +17,9 @@ ptp_add_test(test_scalar     test_scalar.cpp)
 ptp_add_test(test_ring_buffer test_ring_buffer.cpp)
 ptp_add_test(test_alloc_guard test_alloc_guard.cpp)
 ptp_add_test(test_status     test_status.cpp)
+ptp_add_test(test_sim_plants test_sim_plants.cpp)
+ptp_add_test(test_reference  test_reference.cpp)
+ptp_add_test(test_sim_metrics test_sim_metrics.cpp)
 
 # --- every public header compiles on its own (included twice) with the strict embedded flags ---
 # Generated from the header list: a new header is covered at the next configure (CONFIGURE_DEPENDS).

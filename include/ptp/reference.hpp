@@ -1,0 +1,157 @@
+// ptp/reference.hpp — reference trajectories, evaluated at any sample k (so they can be read
+// ahead of the current sample, as the look-ahead FIR needs).
+//
+//   Poly5Move       eq. 20 of paper 1: x = x0 + 6s[(t/Tf)^5 - 2.5(t/Tf)^4 + (5/3)(t/Tf)^3]
+//   MoveSequence<N> up to N eq. 20 moves, each starting at its own time (paper 1 cases 2, 3)
+//   Sine            x = A sin(2 pi f t + phi) + offset (paper 2 circles: X sine, Y cosine)
+//   Triangle        symmetric triangle of amplitude A and period P (paper 2 squares)
+//
+// Each returns a RefSample {x, v, a} at time t or sample k (t = k T). Before a move starts the
+// reference holds its start value, after it ends the final value. double throughout: the
+// trajectory is planned once per move, not a per-sample cost on the critical path.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "status.hpp"
+
+namespace ptp {
+
+struct RefSample {
+  double x{0.0};  ///< position
+  double v{0.0};  ///< velocity
+  double a{0.0};  ///< acceleration
+};
+
+/// One point-to-point move of eq. 20 (fifth-order polynomial, zero v and a at both ends).
+struct Poly5Move {
+  double start_time{0.0};  ///< [s]
+  double distance{0.0};    ///< s, signed [m]
+  double duration{0.015};  ///< T_f > 0 [s]
+
+  [[nodiscard]] Status validate() const noexcept {
+    if (!std::isfinite(start_time) || !std::isfinite(distance)) return Status::invalid_parameter;
+    if (!(duration > 0.0) || !std::isfinite(duration)) return Status::invalid_parameter;
+    return Status::ok;
+  }
+  /// Contribution of this move at time t (0 before, distance after).
+  [[nodiscard]] RefSample at(double t) const noexcept {
+    const double u = (t - start_time) / duration;
+    if (u <= 0.0) return {};
+    if (u >= 1.0) return {distance, 0.0, 0.0};
+    const double u2 = u * u, u3 = u2 * u;
+    const double s6 = 6.0 * distance;
+    return {s6 * (u3 * u2 - 2.5 * u2 * u2 + (5.0 / 3.0) * u3),                    // eq. 20
+            s6 * (5.0 * u2 * u2 - 10.0 * u3 + 5.0 * u2) / duration,             // d/dt
+            s6 * (20.0 * u3 - 30.0 * u2 + 10.0 * u) / (duration * duration)};  // d2/dt2
+  }
+  [[nodiscard]] double end_time() const noexcept { return start_time + duration; }
+  [[nodiscard]] double peak_velocity() const noexcept { return 1.875 * distance / duration; }
+  [[nodiscard]] double peak_acceleration() const noexcept {
+    return 5.773502691896258 * distance / (duration * duration);  // 10/sqrt(3)
+  }
+};
+
+/// A chain of eq. 20 moves from a start position; moves may overlap (they superpose).
+template <std::size_t N>
+class MoveSequence {
+  static_assert(N > 0, "ptp::MoveSequence: capacity N must be at least 1");
+
+ public:
+  constexpr explicit MoveSequence(double x0 = 0.0) noexcept : x0_(x0) {}
+  /// Append a move; buffer_full when N moves are stored, invalid_parameter for a bad move.
+  Status add(const Poly5Move& m) noexcept {
+    if (const Status s = m.validate(); is_error(s)) return s;
+    if (count_ == N) return Status::buffer_full;
+    moves_[count_++] = m;
+    return Status::ok;
+  }
+  /// Append a move to absolute target `to`, starting at `start_time`.
+  Status add_to(double to, double start_time, double duration) noexcept {
+    return add({start_time, to - final_position(), duration});
+  }
+  void clear() noexcept { count_ = 0; }
+  [[nodiscard]] std::size_t size() const noexcept { return count_; }
+  [[nodiscard]] const Poly5Move& move(std::size_t i) const noexcept { return moves_[i < count_ ? i : 0]; }
+  [[nodiscard]] double start_position() const noexcept { return x0_; }
+  [[nodiscard]] double final_position() const noexcept {
+    double x = x0_;
+    for (std::size_t i = 0; i < count_; ++i) x += moves_[i].distance;
+    return x;
+  }
+  [[nodiscard]] double end_time() const noexcept {
+    double t = 0.0;
+    for (std::size_t i = 0; i < count_; ++i) t = moves_[i].end_time() > t ? moves_[i].end_time() : t;
+    return t;
+  }
+  [[nodiscard]] RefSample at(double t) const noexcept {
+    RefSample r{x0_, 0.0, 0.0};
+    for (std::size_t i = 0; i < count_; ++i) {
+      const RefSample m = moves_[i].at(t);
+      r.x += m.x;
+      r.v += m.v;
+      r.a += m.a;
+    }
+    return r;
+  }
+  [[nodiscard]] RefSample at_sample(std::int64_t k, double period) const noexcept {
+    return at(static_cast<double>(k) * period);
+  }
+
+ private:
+  std::array<Poly5Move, N> moves_{};
+  std::size_t count_{0};
+  double x0_{0.0};
+};
+
+/// x = amplitude sin(2 pi f t + phase) + offset.
+struct Sine {
+  double amplitude{0.0};
+  double frequency{1.0};  ///< [Hz] > 0
+  double phase{0.0};      ///< [rad]; pi/2 makes a cosine
+  double offset{0.0};
+
+  [[nodiscard]] Status validate() const noexcept {
+    if (!std::isfinite(amplitude) || !std::isfinite(phase) || !std::isfinite(offset)) return Status::invalid_parameter;
+    if (!(frequency > 0.0) || !std::isfinite(frequency)) return Status::invalid_parameter;
+    return Status::ok;
+  }
+  [[nodiscard]] RefSample at(double t) const noexcept {
+    const double w = 6.283185307179586 * frequency;
+    const double th = w * t + phase;
+    return {offset + amplitude * std::sin(th), amplitude * w * std::cos(th), -amplitude * w * w * std::sin(th)};
+  }
+  [[nodiscard]] RefSample at_sample(std::int64_t k, double period) const noexcept {
+    return at(static_cast<double>(k) * period);
+  }
+};
+
+/// Symmetric triangle wave: starts at offset - amplitude (phase 0), reaches offset + amplitude
+/// at half period. phase in [0, 1) periods shifts it (0.25: starts at the offset, rising).
+struct Triangle {
+  double amplitude{0.0};
+  double period{1.0};  ///< [s] > 0
+  double phase{0.0};   ///< fraction of a period
+  double offset{0.0};
+
+  [[nodiscard]] Status validate() const noexcept {
+    if (!std::isfinite(amplitude) || !std::isfinite(phase) || !std::isfinite(offset)) return Status::invalid_parameter;
+    if (!(period > 0.0) || !std::isfinite(period)) return Status::invalid_parameter;
+    return Status::ok;
+  }
+  [[nodiscard]] RefSample at(double t) const noexcept {
+    double u = t / period + phase;
+    u -= std::floor(u);  // [0, 1)
+    const double slope = 4.0 * amplitude / period;
+    if (u < 0.5) return {offset - amplitude + slope * u * period, slope, 0.0};
+    return {offset + amplitude - slope * (u - 0.5) * period, -slope, 0.0};
+  }
+  [[nodiscard]] RefSample at_sample(std::int64_t k, double period_s) const noexcept {
+    return at(static_cast<double>(k) * period_s);
+  }
+};
+
+}  // namespace ptp
