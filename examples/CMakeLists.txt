@@ -1,1 +1,10 @@
-# examples added below
+# Host demos. Examples may use the full standard library (include/ptp may not).
+add_executable(ptp_paper1 paper1/ptp_paper1.cpp)
+target_link_libraries(ptp_paper1 PRIVATE ptp::ptp ptp_strict)
+
+# `cmake --workflow --preset demo` builds this target: it runs the main demo.
+add_custom_target(run_demo
+  COMMAND ptp_paper1
+  DEPENDS ptp_paper1
+  USES_TERMINAL
+  COMMENT "ptp_paper1: paper 1 reproduced on the simulated stage")

@@ -33,7 +33,7 @@ struct LinearStageParams {
   double mass{7.9};            ///< m [kg]
   double damping{87.0};        ///< b [N s/m]
   double kv{4000.0};           ///< drive velocity gain kvp*kf [N s/m]
-  double kvi{40.0};            ///< drive integral corner [rad/s] (0: P-only drive)
+  double kvi{50.0};            ///< drive integral corner [rad/s] (0: P-only drive)
   double lowpass_hz{80.0};     ///< velocity feedback filter H(s) cut-off [Hz] (0: none)
   double force_limit{1200.0};  ///< peak force [N]
   FrictionParams friction{FrictionModel::coulomb, 8.0, 10.0, 0.0, 0.0, 0.0, 0.0};

@@ -1,0 +1,170 @@
+// Host-only helpers for the ptp demos: key = value parameter files and --set flags, CSV traces
+// and a small JSON writer. (Examples may use the full standard library; include/ptp may not.)
+#pragma once
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace host {
+
+/// Parameters as key -> value, from files ("key = value", '#' comments) and --set key=value.
+class ParamSet {
+ public:
+  /// Parse one "key = value" line; false with a message naming `where` on a malformed line.
+  bool parse_line(const std::string& line, const std::string& where, std::string& err) {
+    std::string s = line.substr(0, line.find('#'));
+    const auto trim = [](std::string t) {
+      const auto b = t.find_first_not_of(" \t\r\n");
+      if (b == std::string::npos) return std::string{};
+      return t.substr(b, t.find_last_not_of(" \t\r\n") - b + 1);
+    };
+    s = trim(s);
+    if (s.empty()) return true;
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) {
+      err = where + ": expected 'key = value', got '" + s + "'";
+      return false;
+    }
+    const std::string k = trim(s.substr(0, eq)), v = trim(s.substr(eq + 1));
+    if (k.empty() || v.empty()) {
+      err = where + ": empty key or value in '" + s + "'";
+      return false;
+    }
+    values_[k] = {v, where};
+    return true;
+  }
+  bool load_file(const std::string& path, std::string& err) {
+    std::ifstream in(path);
+    if (!in) {
+      err = path + ": cannot open";
+      return false;
+    }
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n)
+      if (!parse_line(line, path + ":" + std::to_string(n), err)) return false;
+    return true;
+  }
+  /// Read a number into `out` if the key is present; false (with err) if it is not a number.
+  bool get(const std::string& key, double& out, std::string& err) {
+    const auto it = values_.find(key);
+    if (it == values_.end()) return true;
+    used_[key] = true;
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(it->second.first.c_str(), &end);
+    if (end == it->second.first.c_str() || *end != '\0' || errno != 0 || !std::isfinite(v)) {
+      err = it->second.second + ": '" + key + "' needs a finite number, got '" + it->second.first + "'";
+      return false;
+    }
+    out = v;
+    return true;
+  }
+  template <class Int>
+  bool get_int(const std::string& key, Int& out, std::string& err) {
+    double d = static_cast<double>(out);
+    if (!get(key, d, err)) return false;
+    if (d != std::floor(d) || d < 0 || d > 1e9) {
+      err = key + ": needs a non-negative whole number";
+      return false;
+    }
+    out = static_cast<Int>(d);
+    return true;
+  }
+  /// Keys given but never read: most likely typos.
+  [[nodiscard]] std::vector<std::string> unused() const {
+    std::vector<std::string> u;
+    for (const auto& [k, v] : values_)
+      if (!used_.count(k)) u.push_back(k + " (" + v.second + ")");
+    return u;
+  }
+
+ private:
+  std::map<std::string, std::pair<std::string, std::string>> values_;
+  std::map<std::string, bool> used_;
+};
+
+/// Columns of equal length written as one CSV file.
+class Csv {
+ public:
+  Csv& col(std::string name, const std::vector<double>& v) {
+    cols_.emplace_back(std::move(name), &v);
+    return *this;
+  }
+  bool write(const std::filesystem::path& file) const {
+    std::ofstream out(file);
+    if (!out) return false;
+    for (std::size_t i = 0; i < cols_.size(); ++i) out << (i ? "," : "") << cols_[i].first;
+    out << '\n';
+    std::size_t n = 0;
+    for (const auto& c : cols_) n = std::max(n, c.second->size());
+    char buf[64];
+    for (std::size_t r = 0; r < n; ++r) {
+      for (std::size_t i = 0; i < cols_.size(); ++i) {
+        const auto& v = *cols_[i].second;
+        std::snprintf(buf, sizeof buf, "%.9g", r < v.size() ? v[r] : NAN);
+        out << (i ? "," : "") << buf;
+      }
+      out << '\n';
+    }
+    return static_cast<bool>(out);
+  }
+
+ private:
+  std::vector<std::pair<std::string, const std::vector<double>*>> cols_;
+};
+
+/// A minimal JSON writer: objects and arrays by hand, numbers with enough digits.
+class Json {
+ public:
+  Json& begin_object(const char* key = nullptr) { return open(key, '{'); }
+  Json& end_object() { return close('}'); }
+  Json& begin_array(const char* key = nullptr) { return open(key, '['); }
+  Json& end_array() { return close(']'); }
+  Json& num(const char* key, double v) {
+    sep(key);
+    char buf[48];
+    if (std::isfinite(v)) std::snprintf(buf, sizeof buf, "%.6g", v);
+    else std::snprintf(buf, sizeof buf, "null");
+    s_ << buf;
+    return *this;
+  }
+  Json& str(const char* key, const std::string& v) {
+    sep(key);
+    s_ << '"' << v << '"';
+    return *this;
+  }
+  [[nodiscard]] std::string text() const { return s_.str() + "\n"; }
+
+ private:
+  Json& open(const char* key, char c) {
+    sep(key);
+    s_ << c;
+    first_.push_back(true);
+    return *this;
+  }
+  Json& close(char c) {
+    first_.pop_back();
+    s_ << c;
+    return *this;
+  }
+  void sep(const char* key) {
+    if (!first_.empty()) {
+      if (!first_.back()) s_ << ", ";
+      first_.back() = false;
+    }
+    if (key != nullptr) s_ << '"' << key << "\": ";
+  }
+  std::ostringstream s_;
+  std::vector<bool> first_;
+};
+
+}  // namespace host

@@ -1,0 +1,449 @@
+// ptp_paper1 — reproduces Wu, Xiong, Lee, Ding on the simulated linear-motor stage:
+// P only, P + look-ahead ILC (Fig. 5), the FIR fitted to the ILC for n2 = 0..6 (Fig. 6,
+// Table 2), P + FIR + SMC on the base move and the robustness cases 1, 2, 3a, 3b, 4, and
+// the same loops in float and fixed point. Prints paper-vs-ours tables.
+//
+//   ptp_paper1 [--config FILE] [--set key=value]... [--csv DIR] [--json FILE] [--quick]
+//
+// Parameter keys: docs/paper1.md ("Parameters"). Units: see examples/paper1/scenario.hpp.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "../common/host_io.hpp"
+#include "scenario.hpp"
+
+using namespace paper1;
+
+namespace {
+
+struct PaperRef {
+  double over, settle, maxe;  // NaN where the paper gives no figure
+};
+
+void print_row(const char* name, const PaperRef& p, const Metrics& m) {
+  const auto f = [](double v) {
+    static char b[4][16];
+    static int i = 0;
+    i = (i + 1) % 4;
+    if (std::isnan(v)) std::snprintf(b[i], 16, "%8s", "-");
+    else std::snprintf(b[i], 16, "%8.1f", v);
+    return b[i];
+  };
+  std::printf("  %-34s %s %s %s | %8.1f %8.1f %8.1f\n", name, f(p.over), f(p.settle), f(p.maxe), m.overshoot_um,
+              m.settle_ms, m.max_err_um);
+}
+void print_header(const char* title) {
+  std::printf("\n%s\n  %-34s %8s %8s %8s | %8s %8s %8s\n", title, "", "paper", "", "", "ours", "", "");
+  std::printf("  %-34s %8s %8s %8s | %8s %8s %8s\n", "", "over um", "t_s ms", "max um", "over um", "t_s ms", "max um");
+}
+
+Metrics worst(const Metrics& a, const Metrics& b) {
+  return {std::max(a.overshoot_um, b.overshoot_um), std::max(a.settle_ms, b.settle_ms),
+          std::max(a.max_err_um, b.max_err_um), std::max(a.steady_um, b.steady_um)};
+}
+
+double ringing_period_ms(const Trace& tr, double after) {
+  std::vector<double> peaks;
+  for (std::size_t k = 1; k + 1 < tr.x.size(); ++k)
+    if (tr.t[k] > after && tr.x[k] > tr.x[k - 1] && tr.x[k] >= tr.x[k + 1] && tr.x[k] > tr.xr[k]) peaks.push_back(tr.t[k]);
+  if (peaks.size() < 2) return NAN;
+  return (peaks[1] - peaks[0]) * 1e3;
+}
+
+// --- the two FIR + SMC configurations ------------------------------------------------------------
+enum class Config { ours, paper };
+
+template <class T>
+Trace run_config(Config c, const Setup& s, const std::vector<double>& coeffs, const Moves& mv, double t_end,
+                 std::uint64_t seed, const ptp::sim::DisturbanceParams* dist = nullptr) {
+  if (c == Config::paper) {
+    Setup sp = s;
+    sp.smc_fmax = 100.0;  // Table 1
+    return run_fir_smc<T, ptp::Fir<T, 3, 4>, 3, 4>(sp, coeffs, mv, t_end, seed, true, dist);
+  }
+  return run_fir_smc<T, ptp::FirIncrement<T, 10, 8>, 11, 8>(s, coeffs, mv, t_end, seed, true, dist);
+}
+
+struct CaseResult {
+  Metrics m;
+  Trace trace;  // seed 1
+};
+
+/// Worst metrics over seeds and over the moves of the sequence.
+template <class T>
+CaseResult run_case(Config c, const Setup& s, const std::vector<double>& coeffs, const Moves& mv, double t_end) {
+  CaseResult r;
+  for (int seed = 1; seed <= s.seeds; ++seed) {
+    Trace tr = run_config<T>(c, s, coeffs, mv, t_end, static_cast<std::uint64_t>(seed));
+    for (std::size_t i = 0; i < mv.size(); ++i) r.m = worst(r.m, segment_metrics(tr, mv, i, t_end));
+    if (seed == 1) r.trace = std::move(tr);
+  }
+  return r;
+}
+
+/// Case 4: a hammer blow while holding at the target; max deviation and recovery within 5 um.
+struct ImpactResult {
+  Metrics m;  // overshoot of the move, settle = recovery after the blow, max_err = deviation
+  Trace trace;
+};
+template <class T>
+ImpactResult run_impact(Config c, const Setup& s, const std::vector<double>& coeffs, const Moves& mv, double t_end,
+                        double t_hit) {
+  ImpactResult r;
+  for (int seed = 1; seed <= s.seeds; ++seed) {
+    auto d = seeded(s, static_cast<std::uint64_t>(seed)).disturbance;
+    d.impulse_time = t_hit;
+    d.impulse_force = 200.0;  // N, for 2 ms: 0.4 N s, ~50 mm/s kick on 7.9 kg
+    d.impulse_duration = 0.002;
+    Trace tr = run_config<T>(c, s, coeffs, mv, t_end, static_cast<std::uint64_t>(seed), &d);
+    const auto k0 = static_cast<std::size_t>(std::lround(t_hit / kT));
+    std::vector<double> after(tr.e.begin() + static_cast<long>(k0), tr.e.end());
+    Metrics m;
+    m.overshoot_um = segment_metrics(tr, mv, 0, t_hit).overshoot_um;
+    m.max_err_um = ptp::sim::max_abs(after) * 1e6;
+    m.settle_ms = ptp::sim::settle_time(after, kT, 0.0, 5e-6) * 1e3;
+    r.m = worst(r.m, m);
+    if (seed == 1) r.trace = std::move(tr);
+  }
+  return r;
+}
+
+void write_trace(const std::filesystem::path& dir, const char* name, const Trace& tr) {
+  std::vector<double> xr_um, x_um, e_um;
+  for (std::size_t i = 0; i < tr.x.size(); ++i) {
+    xr_um.push_back(tr.xr[i] * 1e6);
+    x_um.push_back(tr.x[i] * 1e6);
+    e_um.push_back(tr.e[i] * 1e6);
+  }
+  host::Csv csv;
+  csv.col("t_s", tr.t).col("xr_um", xr_um).col("x_um", x_um).col("e_um", e_um).col("u_fb_U", tr.u_fb)
+      .col("u_ff_U", tr.u_ff).col("u_smc_U", tr.u_smc);
+  if (!csv.write(dir / (std::string(name) + ".csv"))) std::fprintf(stderr, "cannot write %s.csv\n", name);
+}
+
+void json_metrics(host::Json& j, const char* key, const Metrics& m) {
+  j.begin_object(key).num("overshoot_um", m.overshoot_um).num("settle_ms", m.settle_ms).num("max_err_um", m.max_err_um).end_object();
+}
+
+bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
+  auto& p = s.plant;
+  double enc_um = p.encoder.resolution * 1e6, dist_mm = s.distance * 1e3, dur_ms = s.duration * 1e3;
+  const bool ok = ps.get("plant.mass", p.mass, err) && ps.get("plant.damping", p.damping, err) &&
+                  ps.get("plant.kv", p.kv, err) && ps.get("plant.kvi", p.kvi, err) &&
+                  ps.get("plant.lowpass_hz", p.lowpass_hz, err) && ps.get("plant.force_limit", p.force_limit, err) &&
+                  ps.get_int("plant.delay", p.delay_samples, err) && ps.get_int("plant.substeps", p.substeps, err) &&
+                  ps.get("plant.coulomb", p.friction.coulomb, err) && ps.get("plant.breakaway", p.friction.breakaway, err) &&
+                  ps.get("plant.cogging", p.disturbance.cogging_amplitude, err) &&
+                  ps.get("plant.cogging_pitch", p.disturbance.cogging_pitch, err) &&
+                  ps.get("plant.ripple", p.disturbance.ripple, err) && ps.get("plant.random_force", p.disturbance.random_std, err) &&
+                  ps.get("plant.encoder_um", enc_um, err) && ps.get("ctrl.kp", s.kp, err) &&
+                  ps.get("ilc.k_ratio", s.ilc_k_ratio, err) && ps.get_int("ilc.tau", s.ilc_tau, err) &&
+                  ps.get("ilc.cutoff_hz", s.ilc_cutoff_hz, err) && ps.get_int("ilc.cycles", s.ilc_cycles, err) &&
+                  ps.get("smc.lambda", s.smc_lambda, err) && ps.get("smc.delta_counts", s.smc_delta, err) &&
+                  ps.get("smc.fmax", s.smc_fmax, err) && ps.get("fir.ridge", s.fir_ridge, err) &&
+                  ps.get_int("run.seeds", s.seeds, err) && ps.get("move.distance_mm", dist_mm, err) &&
+                  ps.get("move.duration_ms", dur_ms, err);
+  if (!ok) return false;
+  p.encoder.resolution = enc_um * 1e-6;
+  s.distance = dist_mm * 1e-3;
+  s.duration = dur_ms * 1e-3;
+  if (const auto st = p.validate(); ptp::is_error(st)) {
+    err = std::string("plant parameters rejected: ") + ptp::to_string(st);
+    return false;
+  }
+  if (s.ilc_cycles < 1 || s.seeds < 1 || s.ilc_tau >= kCycle || !(s.kp > 0) || !(s.ilc_k_ratio > 0)) {
+    err = "controller parameters out of range (ilc.cycles >= 1, run.seeds >= 1, ilc.tau < 160, ctrl.kp > 0, ilc.k_ratio > 0)";
+    return false;
+  }
+  if (s.distance < 0 || s.distance > 0.015 || !(s.duration >= 0.005)) {
+    err = "move.distance_mm must be in [0, 15] and move.duration_ms >= 5 (counts must fit Q15.16)";
+    return false;
+  }
+  return true;
+}
+
+int usage(int rc) {
+  std::printf(
+      "usage: ptp_paper1 [--config FILE] [--set key=value]... [--csv DIR] [--json FILE] [--quick]\n"
+      "  --config FILE   key = value lines (see docs/paper1.md, 'Parameters')\n"
+      "  --set k=v       one parameter (after --config; may repeat)\n"
+      "  --csv DIR       write CSV traces into DIR (plots: tools/plot_paper1.py DIR)\n"
+      "  --json FILE     write the JSON summary\n"
+      "  --quick         one noise seed instead of five (faster, less strict)\n");
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Setup s;
+  host::ParamSet ps;
+  std::string csv_dir, json_file, err;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto need = [&](const char* what) {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "ptp_paper1: %s needs a value\n", what);
+        std::exit(2);
+      }
+      return std::string(argv[++i]);
+    };
+    if (a == "--help" || a == "-h") return usage(0);
+    if (a == "--config") {
+      if (!ps.load_file(need("--config"), err)) {
+        std::fprintf(stderr, "ptp_paper1: %s\n", err.c_str());
+        return 2;
+      }
+    } else if (a == "--set") {
+      if (!ps.parse_line(need("--set"), "--set", err)) {
+        std::fprintf(stderr, "ptp_paper1: %s\n", err.c_str());
+        return 2;
+      }
+    } else if (a == "--csv") {
+      csv_dir = need("--csv");
+    } else if (a == "--json") {
+      json_file = need("--json");
+    } else if (a == "--quick") {
+      ps.parse_line("run.seeds = 1", "--quick", err);
+    } else {
+      std::fprintf(stderr, "ptp_paper1: unknown argument '%s'\n", a.c_str());
+      return usage(2);
+    }
+  }
+  if (!apply_params(ps, s, err)) {
+    std::fprintf(stderr, "ptp_paper1: %s\n", err.c_str());
+    return 2;
+  }
+  for (const auto& u : ps.unused()) std::fprintf(stderr, "ptp_paper1: warning: unknown parameter %s\n", u.c_str());
+  const std::filesystem::path dir = csv_dir;
+  if (!csv_dir.empty()) std::filesystem::create_directories(dir);
+
+  std::printf("ptp_paper1: Wu, Xiong, Lee, Ding on the simulated stage (m %.1f kg, kv %.0f N s/m, kvi %.0f 1/s, %.0f Hz filter,\n"
+              "  Coulomb %.1f / breakaway %.1f N, Kp %.0f 1/s = %.4f U/count); base move %.1f mm in %.0f ms; %d noise seed(s)\n",
+              s.plant.mass, s.plant.kv, s.plant.kvi, s.plant.lowpass_hz, s.plant.friction.coulomb, s.plant.friction.breakaway,
+              s.kp, s.kp_units(), s.distance * 1e3, s.duration * 1e3, s.seeds);
+
+  // ---- P only and ILC ---------------------------------------------------------------------------
+  const auto ours = run_ilc<double>(s, {1, 10, 40});
+  Setup sp = s;
+  sp.ilc_k_ratio = 0.25;
+  sp.ilc_tau = 4;
+  sp.ilc_cutoff_hz = 50.0;
+  const auto paper_ilc = run_ilc<double>(sp);
+  const Trace& p_only = ours.kept.front();
+  const Metrics& m1 = ours.cycles.front();
+  const double move_end = (s.pre_roll * kT + s.duration);
+  const double ring = ringing_period_ms(p_only, move_end);
+  std::printf("\nP only (cycle 1)                 paper    ours\n");
+  std::printf("  lag at half stroke [ms]       %6.1f  %6.2f\n", 4.5, ours.lag_ms);
+  std::printf("  max tracking error [um]       %6.0f  %6.1f\n", 1000.0, m1.max_err_um);
+  std::printf("  overshoot [um]                %6.0f  %6.1f\n", 65.0, m1.overshoot_um);
+  std::printf("  ringing period [ms]           %6.0f  %6.1f\n", 14.0, ring);
+  std::printf("  5 um-stabilised time [ms]     %6.0f  %6.1f\n", 65.0, m1.settle_ms);
+  std::printf("  steady-state error [um]       %6.0f  %6.1f\n", 5.0, m1.steady_um);
+
+  std::printf("\nP + ILC per cycle (ours: k/Kp %.2f, tau %zu ms, %.0f Hz zero-phase band; paper gains: k/Kp 0.25, tau 4 ms, 50 Hz)\n",
+              s.ilc_k_ratio, s.ilc_tau, s.ilc_cutoff_hz);
+  std::printf("  cycle |        ours: over um  t_s ms  max um | paper gains: over um  t_s ms  max um\n");
+  for (std::size_t c = 0; c < ours.cycles.size(); ++c) {
+    const auto n = c + 1;
+    if (!(n <= 10 || n == 15 || n == 20 || n == 30 || n == 40)) continue;
+    const auto& a = ours.cycles[c];
+    const auto& b = paper_ilc.cycles[std::min(c, paper_ilc.cycles.size() - 1)];
+    std::printf("  %5zu | %20.1f %7.1f %7.1f | %20.1f %7.1f %7.1f\n", n, a.overshoot_um, a.settle_ms, a.max_err_um,
+                b.overshoot_um, b.settle_ms, b.max_err_um);
+  }
+  const auto first_meeting = [&](const std::vector<Metrics>& cs) {
+    for (std::size_t c = 0; c < cs.size(); ++c)
+      if (cs[c].overshoot_um <= 8 && cs[c].settle_ms <= 3 && cs[c].max_err_um <= 20) return static_cast<int>(c + 1);
+    return -1;
+  };
+  std::printf("  targets (over <= 8 um, t_s <= 3 ms, max <= 20 um) first met at cycle: ours %d, paper gains %d"
+              " (paper, on hardware: 30 for over/t_s, 15 for max error)\n",
+              first_meeting(ours.cycles), first_meeting(paper_ilc.cycles));
+
+  // ---- Table 2: FIR fits for n2 = 0..6 (paper structure, n1 = 3) ---------------------------------
+  // Remark 7 window: from the move start to (T_f + tau)/T after it.
+  const auto k1 = static_cast<std::size_t>(s.pre_roll);
+  const auto kl = k1 + static_cast<std::size_t>(std::lround((s.duration) / kT)) + s.ilc_tau;
+  std::vector<double> xr_w(ours.xr_counts.begin(), ours.xr_counts.end()), v_w(ours.vhat_units.begin(), ours.vhat_units.end());
+  const double paper_ssd[7] = {425.7, 118.3, 20.4, 3.7, 3.0, 3.0, 4.1};
+  std::vector<double> ssd_fit(7), ssd_eq16(7), n2s(7);
+  const auto sweep_one = [&]<std::size_t N2>(std::integral_constant<std::size_t, N2>) {
+    ssd_fit[N2] = fit_position_fir_window<3, N2>(xr_w, v_w, k1, kl, false).ssd / 1e5;
+    ssd_eq16[N2] = fit_position_fir_window<3, N2>(xr_w, v_w, k1, kl, true).ssd / 1e5;
+    n2s[N2] = static_cast<double>(N2);
+  };
+  [&]<std::size_t... I>(std::index_sequence<I...>) { (sweep_one(std::integral_constant<std::size_t, I>{}), ...); }(
+      std::make_index_sequence<7>{});
+  std::printf("\nTable 2: SSD between the ILC signal and the FIR (n1 = 3), 1e5 U^2, over the Remark 7 window (%zu samples)\n",
+              kl - k1 + 1);
+  std::printf("  n2            ");
+  for (int i = 0; i < 7; ++i) std::printf("%8d", i);
+  std::printf("\n  paper         ");
+  for (double v : paper_ssd) std::printf("%8.1f", v);
+  std::printf("\n  ours (eq. 15) ");
+  for (double v : ssd_fit) std::printf("%8.1f", v);
+  std::printf("\n  ours + eq. 16 ");
+  for (double v : ssd_eq16) std::printf("%8.1f", v);
+  std::printf("\n");
+
+  // ---- FIR + P + SMC --------------------------------------------------------------------------------
+  const auto fit_paper = fit_position_fir_window<3, 4>(xr_w, v_w, k1, kl, true);
+  const auto fit_ours = fit_increment_fir<10, 8>(ours.xr_counts, ours.vhat_units, s.fir_ridge);
+  std::printf("\nFIR fits: paper structure n1 3, n2 4, eq. 16 -> %s, sum w^ = %.2e; ours on increments n1 10, n2 8, ridge %.0e -> %s\n",
+              ptp::to_string(fit_paper.status), [&] { double a = 0; for (double c : fit_paper.coeffs) a += c; return a; }(),
+              s.fir_ridge, ptp::to_string(fit_ours.status));
+  std::printf("  w^ (paper structure):");
+  for (double c : fit_paper.coeffs) std::printf(" %.4f", c);
+  std::printf("\n");
+  const double t0 = s.pre_roll * kT;  // every move starts after a pre-roll: the look-ahead acts first
+  Moves base(0.0);
+  (void)base.add({t0, s.distance, s.duration});
+  const auto base_ours = run_case<double>(Config::ours, s, fit_ours.coeffs, base, 0.2);
+  const auto base_paper = run_case<double>(Config::paper, s, fit_paper.coeffs, base, 0.2);
+
+  Moves c1(0.0);
+  (void)c1.add({t0, 0.008, 0.025});
+  Moves c2(0.0);
+  (void)c2.add({t0, 0.002, 0.015});
+  (void)c2.add_to(-0.002, 0.2, 0.020);
+  Moves c3a(0.0), c3b(0.0);
+  for (int i = 0; i < 6; ++i) {
+    (void)c3a.add({t0 + 0.1 * i, (i % 2 == 0) ? 0.002 : -0.002, 0.015});
+    (void)c3b.add({t0 + 0.1 * i, 0.002, 0.015});
+  }
+  const auto r1 = run_case<double>(Config::ours, s, fit_ours.coeffs, c1, 0.25);
+  const auto r2 = run_case<double>(Config::ours, s, fit_ours.coeffs, c2, 0.4);
+  const auto r3a = run_case<double>(Config::ours, s, fit_ours.coeffs, c3a, 0.7);
+  const auto r3b = run_case<double>(Config::ours, s, fit_ours.coeffs, c3b, 0.7);
+  const auto r4 = run_impact<double>(Config::ours, s, fit_ours.coeffs, base, 0.3, 0.12);
+  const auto p1 = run_case<double>(Config::paper, s, fit_paper.coeffs, c1, 0.25);
+  const auto p3b = run_case<double>(Config::paper, s, fit_paper.coeffs, c3b, 0.7);
+
+  print_header("P + FIR + SMC, trained once on the base move (worst over seeds and moves; t_s = 5 um-stabilised time)");
+  print_row("base, paper structure (7 taps)", {12, 2, NAN}, base_paper.m);
+  print_row("base, ours (18 taps on increments)", {12, 2, NAN}, base_ours.m);
+  print_row("case 1: 8 mm / 25 ms (7.5 g)", {43.5, 5, NAN}, r1.m);
+  print_row("case 1, paper structure", {43.5, 5, NAN}, p1.m);
+  print_row("case 2: +2 mm then to -2 mm", {10.5, 1, NAN}, r2.m);
+  print_row("case 3a: reciprocating 2 mm", {10.5, 3, NAN}, r3a.m);
+  print_row("case 3b: stair 5 x 2 mm", {15, 8, NAN}, r3b.m);
+  print_row("case 3b, paper structure", {15, 8, NAN}, p3b.m);
+  print_row("case 4: hammer (t_s = recovery)", {NAN, NAN, NAN}, r4.m);
+  std::printf("  case 2 per move (paper: 4.5 um / ~0 ms forward, 10.5 um / 1 ms back):");
+  for (std::size_t i = 0; i < c2.size(); ++i) {
+    const auto m = segment_metrics(r2.trace, c2, i, 0.4);
+    std::printf("  move %zu: %.1f um / %.0f ms", i + 1, m.overshoot_um, m.settle_ms);
+  }
+  std::printf("\n");
+
+  // ---- float and fixed point: the same loops ------------------------------------------------------
+  Setup sq = s;
+  sq.ilc_cycles = 10;
+  const auto ilc_d = run_ilc<double>(sq);
+  const auto ilc_f = run_ilc<float>(sq);
+  const auto ilc_q = run_ilc<Q16>(sq);
+  const auto fir_f = run_case<float>(Config::ours, s, fit_ours.coeffs, base, 0.2);
+  const auto fir_q = run_case<Q16>(Config::ours, s, fit_ours.coeffs, base, 0.2);
+  std::printf("\nScalar types (ILC cycle 10 | P + FIR + SMC base move): over um, t_s ms, max um\n");
+  const auto pr = [](const char* n, const Metrics& a, const Metrics& b) {
+    std::printf("  %-22s %7.1f %6.1f %7.1f | %7.1f %6.1f %7.1f\n", n, a.overshoot_um, a.settle_ms, a.max_err_um, b.overshoot_um,
+                b.settle_ms, b.max_err_um);
+  };
+  pr("double", ilc_d.cycles.back(), base_ours.m);
+  pr("float", ilc_f.cycles.back(), fir_f.m);
+  pr("fixed Q15.16 (int32)", ilc_q.cycles.back(), fir_q.m);
+
+  // ---- outputs -------------------------------------------------------------------------------------
+  if (!csv_dir.empty()) {
+    write_trace(dir, "p_only", p_only);
+    write_trace(dir, "ilc_cycle10", ours.kept[1]);
+    write_trace(dir, "ilc_cycle40", ours.kept[2]);
+    write_trace(dir, "fir_smc_base", base_ours.trace);
+    write_trace(dir, "fir_smc_base_paper", base_paper.trace);
+    write_trace(dir, "case1", r1.trace);
+    write_trace(dir, "case2", r2.trace);
+    write_trace(dir, "case3a", r3a.trace);
+    write_trace(dir, "case3b", r3b.trace);
+    write_trace(dir, "case4", r4.trace);
+    std::vector<double> cyc, o1, t1, e1, o2, t2, e2;
+    for (std::size_t c = 0; c < ours.cycles.size(); ++c) {
+      cyc.push_back(static_cast<double>(c + 1));
+      o1.push_back(ours.cycles[c].overshoot_um);
+      t1.push_back(ours.cycles[c].settle_ms);
+      e1.push_back(ours.cycles[c].max_err_um);
+      const auto& b = paper_ilc.cycles[std::min(c, paper_ilc.cycles.size() - 1)];
+      o2.push_back(b.overshoot_um);
+      t2.push_back(b.settle_ms);
+      e2.push_back(b.max_err_um);
+    }
+    host::Csv().col("cycle", cyc).col("ours_over_um", o1).col("ours_settle_ms", t1).col("ours_max_um", e1)
+        .col("paper_gains_over_um", o2).col("paper_gains_settle_ms", t2).col("paper_gains_max_um", e2)
+        .write(dir / "ilc_cycles.csv");
+    std::vector<double> pssd(paper_ssd, paper_ssd + 7);
+    host::Csv().col("n2", n2s).col("paper", pssd).col("ours_eq15", ssd_fit).col("ours_eq16", ssd_eq16).write(dir / "fir_sweep.csv");
+    // Fig. 6(a): the ILC signal and the FIR outputs for n2 = 0 and 4
+    std::vector<double> t, v, f0, f4;
+    const auto f0c = fit_position_fir_window<3, 0>(xr_w, v_w, k1, kl, true).coeffs;
+    for (std::size_t k = 0; k < kCycle; ++k) {
+      t.push_back(static_cast<double>(k) * kT);
+      v.push_back(ours.vhat_units[k]);
+      double a = 0, b = 0;
+      for (std::size_t i = 0; i < 3; ++i) a += f0c[i] * xr_at(xr_w, static_cast<long>(k) - 2 + static_cast<long>(i));
+      for (std::size_t i = 0; i < 7; ++i) b += fit_paper.coeffs[i] * xr_at(xr_w, static_cast<long>(k) - 2 + static_cast<long>(i));
+      f0.push_back(a);
+      f4.push_back(b);
+    }
+    host::Csv().col("t_s", t).col("ilc_U", v).col("fir_n2_0_U", f0).col("fir_n2_4_U", f4).write(dir / "fir_signals.csv");
+    std::printf("\nCSV traces written to %s (plots: /usr/bin/python3 tools/plot_paper1.py %s)\n", csv_dir.c_str(), csv_dir.c_str());
+  }
+  if (!json_file.empty()) {
+    host::Json j;
+    j.begin_object();
+    j.begin_object("p_only").num("overshoot_um", m1.overshoot_um).num("settle_ms", m1.settle_ms).num("max_err_um", m1.max_err_um)
+        .num("lag_ms", ours.lag_ms).num("ringing_period_ms", ring).num("steady_um", m1.steady_um).end_object();
+    j.begin_array("ilc");
+    for (std::size_t c = 0; c < ours.cycles.size(); ++c)
+      j.begin_object().num("cycle", static_cast<double>(c + 1)).num("overshoot_um", ours.cycles[c].overshoot_um)
+          .num("settle_ms", ours.cycles[c].settle_ms).num("max_err_um", ours.cycles[c].max_err_um).end_object();
+    j.end_array();
+    j.begin_array("ilc_paper_gains");
+    for (std::size_t c = 0; c < paper_ilc.cycles.size(); ++c)
+      j.begin_object().num("cycle", static_cast<double>(c + 1)).num("overshoot_um", paper_ilc.cycles[c].overshoot_um)
+          .num("settle_ms", paper_ilc.cycles[c].settle_ms).num("max_err_um", paper_ilc.cycles[c].max_err_um).end_object();
+    j.end_array();
+    j.begin_array("fir_sweep");
+    for (int i = 0; i < 7; ++i)
+      j.begin_object().num("n2", i).num("ssd", ssd_fit[static_cast<std::size_t>(i)] * 1e5)
+          .num("ssd_eq16", ssd_eq16[static_cast<std::size_t>(i)] * 1e5).num("paper_ssd", paper_ssd[i] * 1e5).end_object();
+    j.end_array();
+    json_metrics(j, "fir_smc", base_ours.m);
+    json_metrics(j, "fir_smc_paper", base_paper.m);
+    j.begin_object("cases");
+    json_metrics(j, "1", r1.m);
+    json_metrics(j, "2", r2.m);
+    json_metrics(j, "3a", r3a.m);
+    json_metrics(j, "3b", r3b.m);
+    json_metrics(j, "4", r4.m);
+    j.end_object();
+    j.begin_object("scalar_types");
+    json_metrics(j, "ilc10_double", ilc_d.cycles.back());
+    json_metrics(j, "ilc10_float", ilc_f.cycles.back());
+    json_metrics(j, "ilc10_q15_16", ilc_q.cycles.back());
+    json_metrics(j, "fir_smc_float", fir_f.m);
+    json_metrics(j, "fir_smc_q15_16", fir_q.m);
+    j.end_object();
+    j.num("seeds", s.seeds);
+    j.end_object();
+    std::ofstream(json_file) << j.text();
+    std::printf("JSON summary written to %s\n", json_file.c_str());
+  }
+  return 0;
+}

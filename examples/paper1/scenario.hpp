@@ -1,0 +1,277 @@
+// Paper 1 scenarios on the simulated stage (host code: shared by ptp_paper1 and the tests).
+//
+// Controller units follow the paper's drive units (design.md): positions in encoder counts of
+// 0.5 um, velocity commands in U = 2^-15 m/s (the 16-bit DAC). With these, Table 1's W, f_max
+// = 100 and delta = 4 um = 8 counts read directly, and one scalar type (float, double or the
+// 32-bit fixed point Q15.16) holds every signal: +-32768 counts = +-16 mm, +-32768 U = +-1 m/s.
+#pragma once
+
+#include <ptp/design/fir_fit.hpp>
+#include <ptp/fir.hpp>
+#include <ptp/ilc.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/loop.hpp>
+#include <ptp/p_control.hpp>
+#include <ptp/reference.hpp>
+#include <ptp/sim/linear_stage.hpp>
+#include <ptp/sim/metrics.hpp>
+#include <ptp/smc.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace paper1 {
+
+inline constexpr double kCount = 0.5e-6;         // m per encoder count
+inline constexpr double kU = 1.0 / 32768.0;      // m/s per command unit
+inline constexpr double kT = 1e-3;               // s, 1 kHz
+inline constexpr std::size_t kCycle = 160;       // ILC cycle: pre-roll + 15 ms move + rest
+using Q16 = ptp::fixed<std::int32_t, 16>;        // Q15.16
+
+struct Setup {
+  ptp::sim::LinearStageParams plant{};
+  double kp{200.0};           // 1/s (SI); 3.2768 U/count
+  // ILC (ours by default; the paper's: k_ratio 0.25, tau 4, cutoff 50)
+  double ilc_k_ratio{1.0};    // k / Kp
+  std::size_t ilc_tau{5};     // samples
+  double ilc_cutoff_hz{150.0};
+  int ilc_cycles{40};
+  int pre_roll{20};           // samples before the move starts (>= max(n2, tau))
+  // SMC (per-sample reading: lambda 1/sample, delta in counts, f_max in U)
+  double smc_lambda{1.0};
+  double smc_delta{8.0};
+  double smc_fmax{25.0};     // U: in-layer gain f_max lambda / delta = 25/8 U/count ~ 190 1/s (paper: 100)
+  double fir_ridge{1e-6};     // relative ridge for the increment-form fit
+  int seeds{5};               // noise seeds for settling statistics (worst reported)
+  // base move (eq. 20)
+  double distance{0.002};
+  double duration{0.015};
+
+  [[nodiscard]] double kp_units() const { return kp * kCount / kU; }
+};
+
+struct Metrics {
+  double overshoot_um{0}, settle_ms{0}, max_err_um{0}, steady_um{0};
+};
+
+struct Trace {
+  std::vector<double> t, xr, x, e, u_fb, u_ff, u_smc;
+  void clear() { *this = Trace{}; }
+};
+
+/// The reference of a run: a move sequence in metres, sampled at 1 kHz.
+using Moves = ptp::MoveSequence<16>;
+
+inline Metrics measure(const Trace& tr, double start, double target, double move_end) {
+  Metrics m;
+  m.overshoot_um = ptp::sim::overshoot(tr.x, start, target) * 1e6;
+  m.settle_ms = ptp::sim::settle_time(tr.e, kT, move_end, 5e-6) * 1e3;
+  m.max_err_um = ptp::sim::max_abs(tr.e) * 1e6;
+  m.steady_um = ptp::sim::steady_state_error(tr.e, 20) * 1e6;
+  return m;
+}
+
+/// Plant parameters for one noise seed (random force and encoder noise re-seeded).
+inline ptp::sim::LinearStageParams seeded(const Setup& s, std::uint64_t seed) {
+  auto p = s.plant;
+  p.disturbance.seed = seed;
+  p.encoder.seed = seed * 7919u + 1u;
+  return p;
+}
+
+// ---------------------------------------------------------------------------------------------
+// P only and P + ILC
+template <class T>
+struct IlcResult {
+  std::vector<Metrics> cycles;  // one per cycle (cycle 1 is P only)
+  std::vector<double> xr_counts, vhat_units;  // the learned signal after the last cycle
+  std::vector<Trace> kept;      // traces of the cycles asked for
+  double lag_ms{0};             // cycle 1 (P only): lag at half stroke
+};
+
+template <class T>
+IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
+  using Q = ptp::LookaheadQueue<T, 1, 0>;
+  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Ilc<T, kCycle, 1>> loop;
+  (void)loop.template block<0>().set_params({s.kp_units(), 0.0});
+  (void)loop.template block<1>().set_params({s.ilc_k_ratio * s.kp_units(), s.ilc_tau, s.ilc_cutoff_hz, 1.0 / kT, false});
+  const ptp::Poly5Move move{s.pre_roll * kT, s.distance, s.duration};
+  IlcResult<T> r;
+  ptp::sim::LinearStage plant;
+  for (int c = 1; c <= s.ilc_cycles; ++c) {
+    (void)plant.set_params(seeded(s, static_cast<std::uint64_t>(c)));
+    plant.reset(0.0);
+    auto& ilc = loop.template block<1>();
+    ilc.begin_cycle();
+    Q q;
+    Trace tr;
+    for (std::size_t k = 0; k < kCycle; ++k) {
+      const double xr = move.at(static_cast<double>(k) * kT).x;
+      q.push(ptp::from_double<T>(xr / kCount));
+      const T xm = ptp::from_double<T>(plant.measured() / kCount);
+      const T u = loop.step(q, xm);
+      tr.t.push_back(static_cast<double>(k) * kT);
+      tr.xr.push_back(xr);
+      tr.x.push_back(plant.measured());
+      tr.e.push_back(xr - plant.measured());
+      const double ufb = ptp::to_double(loop.template block<0>().step(loop.last_input().error));
+      tr.u_fb.push_back(ufb);
+      tr.u_ff.push_back(ptp::to_double(u) - ufb);
+      tr.u_smc.push_back(0.0);
+      plant.step(ptp::to_double(u) * kU);
+    }
+    if (c == s.ilc_cycles) {
+      r.xr_counts.clear();
+      r.vhat_units.clear();
+      for (std::size_t k = 0; k < kCycle; ++k) {
+        r.xr_counts.push_back(tr.xr[k] / kCount);
+        r.vhat_units.push_back(tr.u_ff[k]);
+      }
+    }
+    (void)ilc.end_cycle();
+    r.cycles.push_back(measure(tr, 0.0, s.distance, move.end_time()));
+    if (c == 1) r.lag_ms = ptp::sim::crossing_lag(tr.xr, tr.x, 0.5 * s.distance, kT) * 1e3;
+    for (int kc : keep)
+      if (kc == c) r.kept.push_back(tr);
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// FIR fits to the learned signal (eqs. 14-16), position form and increment form
+struct FirFit {
+  std::vector<double> coeffs;
+  double ssd{0};  // sum of squared deviations from v^ over the fit window, U^2
+  ptp::Status status{ptp::Status::ok};
+};
+
+inline double xr_at(const std::vector<double>& xr, long k) {
+  if (k < 0) return xr.front();
+  if (k >= static_cast<long>(xr.size())) return xr.back();
+  return xr[static_cast<std::size_t>(k)];
+}
+
+/// eq. 13 regressors x_r(k - N1 + 1) ... x_r(k + N2), fitted (eq. 15) and scored over samples
+/// [k1, kl] (Remark 7: the whole transient); eq. 16 applied when `eq16`.
+template <std::size_t N1, std::size_t N2>
+FirFit fit_position_fir_window(const std::vector<double>& xr, const std::vector<double>& vhat, std::size_t k1,
+                               std::size_t kl, bool eq16) {
+  constexpr std::size_t n = N1 + N2;
+  ptp::design::LeastSquares<n> ls;
+  const auto row = [&](long k) {
+    std::array<double, n> r{};
+    for (std::size_t i = 0; i < n; ++i) r[i] = xr_at(xr, k - static_cast<long>(N1) + 1 + static_cast<long>(i));
+    return r;
+  };
+  kl = std::min(kl, xr.size() - 1);
+  for (std::size_t k = k1; k <= kl; ++k) (void)ls.add(row(static_cast<long>(k)), vhat[k]);
+  std::array<double, n> w{};
+  FirFit f;
+  f.status = ls.solve(w);
+  if (ptp::is_error(f.status)) return f;
+  if (eq16) f.status = ptp::design::zero_sum_eq16(w);
+  for (std::size_t k = k1; k <= kl; ++k) {
+    const auto r = row(static_cast<long>(k));
+    double v = 0;
+    for (std::size_t i = 0; i < n; ++i) v += w[i] * r[i];
+    f.ssd += (v - vhat[k]) * (v - vhat[k]);
+  }
+  f.coeffs.assign(w.begin(), w.end());
+  return f;
+}
+
+/// Increment form: regressors x_r(k + j) - x_r(k + j - 1), j = -(N1-1) ... N2.
+template <std::size_t N1, std::size_t N2>
+FirFit fit_increment_fir(const std::vector<double>& xr, const std::vector<double>& vhat, double ridge) {
+  constexpr std::size_t n = N1 + N2;
+  ptp::design::LeastSquares<n> ls;
+  const auto row = [&](long k) {
+    std::array<double, n> r{};
+    for (std::size_t i = 0; i < n; ++i) {
+      const long j = k - static_cast<long>(N1) + 1 + static_cast<long>(i);
+      r[i] = xr_at(xr, j) - xr_at(xr, j - 1);
+    }
+    return r;
+  };
+  for (long k = 0; k < static_cast<long>(xr.size()); ++k) (void)ls.add(row(k), vhat[static_cast<std::size_t>(k)]);
+  std::array<double, n> c{};
+  FirFit f;
+  f.status = ls.solve(c, ridge);
+  if (ptp::is_error(f.status)) return f;
+  for (long k = 0; k < static_cast<long>(xr.size()); ++k) {
+    const auto r = row(k);
+    double v = 0;
+    for (std::size_t i = 0; i < n; ++i) v += c[i] * r[i];
+    f.ssd += (v - vhat[static_cast<std::size_t>(k)]) * (v - vhat[static_cast<std::size_t>(k)]);
+  }
+  f.coeffs.assign(c.begin(), c.end());
+  return f;
+}
+
+// ---------------------------------------------------------------------------------------------
+// P + FIR + SMC on any move sequence. FirBlock is ptp::Fir<T, N1, N2> or FirIncrement.
+template <class T, class FirBlock, std::size_t Past, std::size_t Future>
+Trace run_fir_smc(const Setup& s, const std::vector<double>& coeffs, const Moves& moves, double t_end,
+                  std::uint64_t seed, bool use_smc = true, const ptp::sim::DisturbanceParams* dist = nullptr) {
+  using Q = ptp::LookaheadQueue<T, Past, Future>;
+  ptp::PositionLoop<T, Q, ptp::PControl<T>, FirBlock, ptp::SlidingMode<T>> loop;
+  (void)loop.template block<0>().set_params({s.kp_units(), 0.0});
+  typename FirBlock::Params fp{};
+  for (std::size_t i = 0; i < FirBlock::taps && i < coeffs.size(); ++i) {
+    if constexpr (requires { fp.w; }) fp.w[i] = coeffs[i];
+    else fp.c[i] = coeffs[i];
+  }
+  (void)loop.template block<1>().set_params(fp);
+  (void)loop.template block<2>().set_params({s.smc_lambda, s.smc_delta, use_smc ? s.smc_fmax : 0.0});
+  auto p = seeded(s, seed);
+  if (dist != nullptr) p.disturbance = *dist;
+  ptp::sim::LinearStage plant;
+  (void)plant.set_params(p);
+  const double x0 = moves.start_position();
+  plant.reset(x0);
+  Q q;
+  // the reference generator runs Future samples ahead of the loop
+  const auto ref = [&](long k) { return ptp::from_double<T>(moves.at(static_cast<double>(k) * kT).x / kCount); };
+  q.prime(ref(0));
+  for (std::size_t j = 1; j <= Future; ++j) q.push(ref(static_cast<long>(j)));
+  Trace tr;
+  const auto n = static_cast<long>(std::lround(t_end / kT));
+  for (long k = 0; k < n; ++k) {
+    if (k > 0) q.push(ref(k + static_cast<long>(Future)));
+    const double xr = moves.at(static_cast<double>(k) * kT).x;
+    const T xm = ptp::from_double<T>(plant.measured() / kCount);
+    const T u = loop.step(q, xm);
+    const auto& in = loop.last_input();
+    tr.t.push_back(static_cast<double>(k) * kT);
+    tr.xr.push_back(xr);
+    tr.x.push_back(plant.measured());
+    tr.e.push_back(xr - plant.measured());
+    const double ufb = ptp::to_double(loop.template block<0>().step(in.error));
+    const double uff = ptp::to_double(loop.template block<1>().step(q));
+    tr.u_fb.push_back(ufb);
+    tr.u_ff.push_back(uff);
+    tr.u_smc.push_back(ptp::to_double(u) - ufb - uff);
+    plant.step(ptp::to_double(u) * kU);
+  }
+  return tr;
+}
+
+/// Metrics of the segment of a trace belonging to move i of a sequence (until the next move).
+inline Metrics segment_metrics(const Trace& tr, const Moves& moves, std::size_t i, double t_end) {
+  const auto& m = moves.move(i);
+  const double seg_end = i + 1 < moves.size() ? moves.move(i + 1).start_time : t_end;
+  const auto k0 = static_cast<std::size_t>(std::lround(m.start_time / kT));
+  const auto k1 = std::min(tr.x.size(), static_cast<std::size_t>(std::lround(seg_end / kT)));
+  Trace seg;
+  seg.x.assign(tr.x.begin() + static_cast<long>(k0), tr.x.begin() + static_cast<long>(k1));
+  seg.e.assign(tr.e.begin() + static_cast<long>(k0), tr.e.begin() + static_cast<long>(k1));
+  const double start = moves.at(m.start_time).x;
+  return measure(seg, start, start + m.distance, m.duration);
+}
+
+}  // namespace paper1

@@ -1,0 +1,131 @@
+// ptp/fir.hpp — look-ahead FIR feedforward of paper 1, eq. 13, in two forms.
+//
+// Fir<T, N1, N2> (the paper's form, on positions):
+//   v_fir(k) = sum_{i=1..N1+N2} w_i x_r(k - N1 + i)                                  (eq. 13)
+//   N1 past-and-current samples, N2 future ones; read from a LookaheadQueue<T, >=N1, >=N2>.
+//   A non-zero sum(w) gives v = x sum(w) at rest: remove it with eq. 16 (design/fir_fit.hpp).
+//
+// FirIncrement<T, N1, N2> (documented alternative, on reference increments):
+//   v(k) = sum_{j=-(N1-1)..N2} c_j (x_r(k+j) - x_r(k+j-1))
+//   Zero DC gain by construction (a constant reference has zero increments), so eq. 16 is not
+//   needed, and the increments are small numbers: the least-squares fit is far better
+//   conditioned than on absolute positions. Needs a queue with Past >= N1 + 1.
+//   Equivalent to eq. 13 with N1 + 1 past taps w_i = c_i - c_{i+1} (sum w = 0).
+//
+// Coefficients are kept apart from the state (the queue), as CMSIS-DSP does: one coefficient
+// set can serve several axes. Fixed point: the sum runs in the wide accumulator (exact
+// products), rounded once and saturated at the end (see fixed.hpp).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+
+#include "loop.hpp"
+#include "scalar.hpp"
+#include "status.hpp"
+
+namespace ptp {
+
+namespace detail {
+template <Scalar T, std::size_t N>
+Status load_coefficients(const std::array<double, N>& in, std::array<T, N>& out) noexcept {
+  const double hi = to_double(scalar_traits<T>::max()), lo = to_double(scalar_traits<T>::lowest());
+  for (double c : in) {
+    if (!std::isfinite(c)) return Status::not_finite;
+    if (c > hi || c < lo) return Status::out_of_range;
+  }
+  for (std::size_t i = 0; i < N; ++i) out[i] = from_double<T>(in[i]);
+  return Status::ok;
+}
+}  // namespace detail
+
+template <Scalar T, std::size_t N1, std::size_t N2>
+class Fir {
+  static_assert(N1 >= 1, "ptp::Fir: N1 (past and current samples) must be >= 1");
+
+ public:
+  static constexpr std::size_t taps = N1 + N2;
+  struct Params {
+    std::array<double, N1 + N2> w{};  ///< w_1 ... w_{N1+N2} of eq. 13
+    [[nodiscard]] Status validate() const noexcept {
+      for (double c : w)
+        if (!std::isfinite(c)) return Status::not_finite;
+      return Status::ok;
+    }
+  };
+
+  Fir() = default;
+  explicit Fir(const Params& p) noexcept { (void)set_params(p); }
+  Status set_params(const Params& p) noexcept {
+    std::array<T, taps> w{};
+    const Status s = detail::load_coefficients<T, taps>(p.w, w);
+    if (is_error(s)) return report(s, "Fir::set_params");
+    w_ = w;
+    return s;
+  }
+  void reset() noexcept {}
+  [[nodiscard]] const std::array<T, taps>& coefficients() const noexcept { return w_; }
+
+  /// eq. 13 over a queue holding x_r(k - Past + 1) ... x_r(k + Future).
+  template <class Q>
+  [[nodiscard]] T step(const Q& q) const noexcept {
+    static_assert(Q::past >= N1 && Q::future >= N2, "ptp::Fir: the look-ahead queue is too short");
+    Accumulator<T> acc;
+    for (std::size_t i = 0; i < taps; ++i) acc.mac(w_[i], q.window(Q::past - N1 + i));
+    return acc.value();
+  }
+  template <class Q>
+  [[nodiscard]] T step(const LoopInput<T, Q>& in) const noexcept {
+    return step(*in.queue);
+  }
+
+ private:
+  std::array<T, taps> w_{};
+};
+
+template <Scalar T, std::size_t N1, std::size_t N2>
+class FirIncrement {
+  static_assert(N1 >= 1, "ptp::FirIncrement: N1 must be >= 1");
+
+ public:
+  static constexpr std::size_t taps = N1 + N2;
+  struct Params {
+    std::array<double, N1 + N2> c{};  ///< c_{-(N1-1)} ... c_{N2}
+    [[nodiscard]] Status validate() const noexcept {
+      for (double v : c)
+        if (!std::isfinite(v)) return Status::not_finite;
+      return Status::ok;
+    }
+  };
+
+  FirIncrement() = default;
+  explicit FirIncrement(const Params& p) noexcept { (void)set_params(p); }
+  Status set_params(const Params& p) noexcept {
+    std::array<T, taps> c{};
+    const Status s = detail::load_coefficients<T, taps>(p.c, c);
+    if (is_error(s)) return report(s, "FirIncrement::set_params");
+    c_ = c;
+    return s;
+  }
+  void reset() noexcept {}
+  [[nodiscard]] const std::array<T, taps>& coefficients() const noexcept { return c_; }
+
+  template <class Q>
+  [[nodiscard]] T step(const Q& q) const noexcept {
+    static_assert(Q::past >= N1 + 1 && Q::future >= N2, "ptp::FirIncrement: queue needs Past >= N1 + 1");
+    Accumulator<T> acc;
+    const std::size_t first = Q::past - N1;  // window index of x_r(k - N1 + 1)
+    for (std::size_t i = 0; i < taps; ++i) acc.mac(c_[i], q.window(first + i) - q.window(first + i - 1));
+    return acc.value();
+  }
+  template <class Q>
+  [[nodiscard]] T step(const LoopInput<T, Q>& in) const noexcept {
+    return step(*in.queue);
+  }
+
+ private:
+  std::array<T, taps> c_{};
+};
+
+}  // namespace ptp

@@ -1,0 +1,142 @@
+// ptp/ilc.hpp — A-type iterative learning control with look-ahead (paper 1, eqs. 3-4).
+//
+//   v_i(t)  = v^_i(t) + Kp e_i(t)                         (eq. 3; Kp is PControl, not here)
+//   v^_i(t) = v^_{i-1}(t) + k e_{i-1}(t + tau)            (eq. 4)
+//
+// Memory: one cycle of v^ and one of e (2N values) in ring buffers, updated in place. During
+// cycle i, step(e) outputs v^(t) and records e_i(t). end_cycle() forms the update k e(t + tau)
+// in place in the error ring (reading e(t + tau) before it is overwritten), passes it through
+// the zero-phase learning-band filter (Remark 4; design.md: causal in-loop filters diverge,
+// leaky ones stall) and adds it to v^. For t + tau beyond the cycle the error is taken as the
+// last sample's (point-to-point: the axis is at rest there) or, with `periodic`, wrapped to the
+// cycle's start (a ring: periodic tasks).
+//
+// The cycle should start a pre-roll of at least tau samples before the move (and before the
+// look-ahead FIR's n2), so the learned signal can act before the move begins.
+// Convergence: eq. 9 exactly (design/ilc_design.hpp), eq. 10 where Kp |G| >> 1.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "loop.hpp"
+#include "ring_buffer.hpp"
+#include "scalar.hpp"
+#include "status.hpp"
+#include "zero_phase.hpp"
+
+namespace ptp {
+
+template <Scalar T, std::size_t N, std::size_t FilterSections = 2>
+class Ilc {
+  static_assert(N >= 2, "ptp::Ilc: cycle length N must be >= 2 samples");
+
+ public:
+  static constexpr std::size_t cycle_length = N;
+  struct Params {
+    double k{0.0};               ///< learning gain k > 0 (command units per position unit)
+    std::size_t tau{0};          ///< look-ahead tau in samples, 0 <= tau < N
+    double cutoff_hz{0.0};       ///< learning band (zero-phase); 0 = unfiltered
+    double sample_rate_hz{1000.0};
+    bool periodic{false};        ///< e(t + tau) wraps across the cycle end
+    [[nodiscard]] Status validate() const noexcept {
+      if (!(k > 0.0) || !std::isfinite(k)) return Status::invalid_parameter;
+      if (tau >= N) return Status::out_of_range;
+      return typename ZeroPhaseLowpass<T, FilterSections>::Params{cutoff_hz, sample_rate_hz}.validate();
+    }
+  };
+
+  Ilc() noexcept { reset(); }
+  explicit Ilc(const Params& p) noexcept {
+    reset();
+    (void)set_params(p);
+  }
+
+  /// Takes effect from the next end_cycle(); the learned memory is kept.
+  Status set_params(const Params& p) noexcept {
+    Status s = p.validate();
+    if (is_error(s)) return report(s, "Ilc::set_params");
+    ZeroPhaseLowpass<T, FilterSections> f;
+    s = f.set_params({p.cutoff_hz, p.sample_rate_hz});
+    if (is_error(s)) return report(s, "Ilc::set_params");
+    const T k = from_double<T>(p.k);
+    if (!(k > T{})) return report(Status::out_of_range, "Ilc::set_params");
+    k_ = k;
+    tau_ = p.tau;
+    periodic_ = p.periodic;
+    filter_ = f;
+    ready_ = true;
+    return s;
+  }
+  [[nodiscard]] bool ready() const noexcept { return ready_; }
+
+  /// Forget everything learned: v^ = 0, e = 0, cycle count 0.
+  void reset() noexcept {
+    vhat_.fill(T{});
+    err_.fill(T{});
+    t_ = 0;
+    cycles_ = 0;
+  }
+  /// Start a cycle at t = 0 (recorded errors of an unfinished cycle are overwritten).
+  void begin_cycle() noexcept { t_ = 0; }
+
+  /// One sample: returns v^(t) and records e(t). Past the cycle's end it outputs v^(N-1) and
+  /// records nothing.
+  [[nodiscard]] T step(T e) noexcept {
+    if (t_ >= N) return vhat_.from_oldest(N - 1);
+    const T v = vhat_.from_oldest(t_);
+    err_.ref_from_oldest(t_) = e;
+    ++t_;
+    return v;
+  }
+  template <class Q>
+  [[nodiscard]] T step(const LoopInput<T, Q>& in) noexcept {
+    return step(in.error);
+  }
+
+  /// The learning update between cycles (eq. 4 with the zero-phase band). not_ready without
+  /// valid parameters (nothing is learned).
+  Status end_cycle() noexcept {
+    if (!ready_) return report(Status::not_ready, "Ilc::end_cycle");
+    // k e(t + tau), in place in the error ring: ascending t reads t + tau >= t before writing t
+    if (periodic_) {
+      // e(t + tau) with wrap: rotating the ring left by tau is tau O(1) pop/push pairs
+      for (std::size_t r = 0; r < tau_; ++r) {
+        T first{};
+        (void)err_.pop(first);
+        (void)err_.push(first);
+      }
+      for (std::size_t t = 0; t < N; ++t) err_.ref_from_oldest(t) = k_ * err_.from_oldest(t);
+    } else {
+      const T e_end = err_.from_oldest(N - 1);  // at rest after a point-to-point move
+      for (std::size_t t = 0; t < N; ++t) {
+        const T e_ahead = t + tau_ < N ? err_.from_oldest(t + tau_) : e_end;
+        err_.ref_from_oldest(t) = k_ * e_ahead;
+      }
+    }
+    filter_.apply([this](std::size_t i) -> T& { return err_.ref_from_oldest(i); }, N);
+    for (std::size_t t = 0; t < N; ++t) vhat_.ref_from_oldest(t) = vhat_.from_oldest(t) + err_.from_oldest(t);
+    ++cycles_;
+    t_ = 0;
+    return Status::ok;
+  }
+
+  [[nodiscard]] T feedforward(std::size_t t) const noexcept { return vhat_.from_oldest(t); }
+  [[nodiscard]] T recorded_error(std::size_t t) const noexcept { return err_.from_oldest(t); }
+  [[nodiscard]] std::size_t position() const noexcept { return t_; }
+  [[nodiscard]] std::uint32_t cycles() const noexcept { return cycles_; }
+
+ private:
+  RingBuffer<T, N> vhat_{};
+  RingBuffer<T, N> err_{};
+  ZeroPhaseLowpass<T, FilterSections> filter_{};
+  T k_{};
+  std::size_t tau_{0};
+  std::size_t t_{0};
+  std::uint32_t cycles_{0};
+  bool periodic_{false};
+  bool ready_{false};
+};
+
+}  // namespace ptp

@@ -1,0 +1,48 @@
+// ptp/lookahead_queue.hpp — the reference window of the look-ahead FIR (eq. 13).
+//
+// The reference generator runs `Future` samples ahead: each sample it pushes x_r(k + Future),
+// and the window holds x_r(k - Past + 1) ... x_r(k + Future). at(j) reads x_r(k + j) for
+// j in [-(Past - 1), Future]; current() is x_r(k). Past the end of a trajectory the generator
+// keeps pushing its final value, or calls hold(): the window then holds the final value too.
+// Underflow cannot happen: prime() fills the whole window with the start value (rest).
+#pragma once
+
+#include <cstddef>
+
+#include "ring_buffer.hpp"
+#include "scalar.hpp"
+
+namespace ptp {
+
+template <Scalar T, std::size_t Past, std::size_t Future>
+class LookaheadQueue {
+  static_assert(Past >= 1, "ptp::LookaheadQueue: Past must be >= 1 (it includes the current sample)");
+
+ public:
+  static constexpr std::size_t past = Past;
+  static constexpr std::size_t future = Future;
+  static constexpr std::size_t size = Past + Future;
+
+  LookaheadQueue() noexcept { prime(T{}); }
+  /// Fill the whole window with x0: the axis at rest at x0.
+  void prime(T x0) noexcept { buf_.fill(x0); }
+  void reset() noexcept { prime(T{}); }
+  /// Push x_r(k + Future) for the new sample k (the oldest sample drops out).
+  void push(T x_ahead) noexcept { buf_.push_overwrite(x_ahead); }
+  /// No new reference this sample: repeat the newest value (hold at the trajectory's end).
+  void hold() noexcept { buf_.push_overwrite(buf_.newest()); }
+
+  /// x_r(k + j) for j in [-(Past-1), Future]; out-of-range j clamps to the window's ends.
+  [[nodiscard]] T at(int j) const noexcept {
+    const int i = j + static_cast<int>(Past) - 1;  // index from the oldest
+    return buf_.from_oldest(i < 0 ? 0u : static_cast<std::size_t>(i));
+  }
+  [[nodiscard]] T current() const noexcept { return at(0); }
+  /// Window element i from the oldest: x_r(k - Past + 1 + i), i in [0, size).
+  [[nodiscard]] T window(std::size_t i) const noexcept { return buf_.from_oldest(i); }
+
+ private:
+  RingBuffer<T, Past + Future> buf_{};
+};
+
+}  // namespace ptp
