@@ -65,9 +65,9 @@ Trace run_config(Config c, const Setup& s, const std::vector<double>& coeffs, co
   if (c == Config::paper) {
     Setup sp = s;
     sp.smc_fmax = 100.0;  // Table 1
-    return run_fir_smc<T, ptp::Fir<T, 3, 4>, 3, 4>(sp, coeffs, mv, t_end, seed, true, dist);
+    return run_paper_fir<T>(sp, coeffs, mv, t_end, seed, dist);
   }
-  return run_fir_smc<T, ptp::FirIncrement<T, 10, 8>, 11, 8>(s, coeffs, mv, t_end, seed, true, dist);
+  return run_our_fir<T>(s, coeffs, mv, t_end, seed, dist);
 }
 
 struct CaseResult {
@@ -146,7 +146,7 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
                   ps.get("ilc.k_ratio", s.ilc_k_ratio, err) && ps.get_int("ilc.tau", s.ilc_tau, err) &&
                   ps.get("ilc.cutoff_hz", s.ilc_cutoff_hz, err) && ps.get_int("ilc.cycles", s.ilc_cycles, err) &&
                   ps.get("smc.lambda", s.smc_lambda, err) && ps.get("smc.delta_counts", s.smc_delta, err) &&
-                  ps.get("smc.fmax", s.smc_fmax, err) && ps.get("fir.ridge", s.fir_ridge, err) &&
+                  ps.get("smc.fmax", s.smc_fmax, err) && ps.get("fir.ridge", s.fir_ridge, err) && ps.get("fir.tail_corner", s.tail_corner, err) &&
                   ps.get_int("run.seeds", s.seeds, err) && ps.get("move.distance_mm", dist_mm, err) &&
                   ps.get("move.duration_ms", dur_ms, err);
   if (!ok) return false;
@@ -296,10 +296,12 @@ int main(int argc, char** argv) {
 
   // ---- FIR + P + SMC --------------------------------------------------------------------------------
   const auto fit_paper = fit_position_fir_window<3, 4>(xr_w, v_w, k1, kl, true);
-  const auto fit_ours = fit_increment_fir<10, 8>(ours.xr_counts, ours.vhat_units, s.fir_ridge);
-  std::printf("\nFIR fits: paper structure n1 3, n2 4, eq. 16 -> %s, sum w^ = %.2e; ours on increments n1 10, n2 8, ridge %.0e -> %s\n",
+  auto fit_ours = s.tail_corner > 0 ? fit_increment_fir<10, 8, true>(ours.xr_counts, ours.vhat_units, s.fir_ridge, s.tail_pole())
+                                    : fit_increment_fir<10, 8, false>(ours.xr_counts, ours.vhat_units, s.fir_ridge);
+  if (!(s.tail_corner > 0)) fit_ours.coeffs.push_back(0.0);
+  std::printf("\nFIR fits: paper structure n1 3, n2 4, eq. 16 -> %s, sum w^ = %.2e; ours on increments n1 10, n2 8 + one-pole tail at %.0f rad/s, ridge %.0e -> %s\n",
               ptp::to_string(fit_paper.status), [&] { double a = 0; for (double c : fit_paper.coeffs) a += c; return a; }(),
-              s.fir_ridge, ptp::to_string(fit_ours.status));
+              s.tail_corner, s.fir_ridge, ptp::to_string(fit_ours.status));
   std::printf("  w^ (paper structure):");
   for (double c : fit_paper.coeffs) std::printf(" %.4f", c);
   std::printf("\n");
@@ -329,7 +331,7 @@ int main(int argc, char** argv) {
 
   print_header("P + FIR + SMC, trained once on the base move (worst over seeds and moves; t_s = 5 um-stabilised time)");
   print_row("base, paper structure (7 taps)", {12, 2, NAN}, base_paper.m);
-  print_row("base, ours (18 taps on increments)", {12, 2, NAN}, base_ours.m);
+  print_row("base, ours (18 taps + tail)", {12, 2, NAN}, base_ours.m);
   print_row("case 1: 8 mm / 25 ms (7.5 g)", {43.5, 5, NAN}, r1.m);
   print_row("case 1, paper structure", {43.5, 5, NAN}, p1.m);
   print_row("case 2: +2 mm then to -2 mm", {10.5, 1, NAN}, r2.m);

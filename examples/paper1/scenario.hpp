@@ -10,6 +10,7 @@
 #include <ptp/fir.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
+#include <ptp/one_pole_tail.hpp>
 #include <ptp/loop.hpp>
 #include <ptp/p_control.hpp>
 #include <ptp/reference.hpp>
@@ -52,7 +53,9 @@ struct Setup {
   double distance{0.002};
   double duration{0.015};
 
+  double tail_corner{50.0};   // rad/s, the OnePoleTail corner (the drive's kvi); 0 = no tail
   [[nodiscard]] double kp_units() const { return kp * kCount / kU; }
+  [[nodiscard]] double tail_pole() const { return tail_corner > 0 ? ptp::OnePoleTail<double>::pole_for(tail_corner, kT) : 0.0; }
 };
 
 struct Metrics {
@@ -185,17 +188,22 @@ FirFit fit_position_fir_window(const std::vector<double>& xr, const std::vector<
   return f;
 }
 
-/// Increment form: regressors x_r(k + j) - x_r(k + j - 1), j = -(N1-1) ... N2.
-template <std::size_t N1, std::size_t N2>
-FirFit fit_increment_fir(const std::vector<double>& xr, const std::vector<double>& vhat, double ridge) {
-  constexpr std::size_t n = N1 + N2;
+/// Increment form: regressors x_r(k + j) - x_r(k + j - 1), j = -(N1-1) ... N2, plus (when
+/// tail_pole > 0) the one-pole tail regressor of OnePoleTail as the last coefficient.
+template <std::size_t N1, std::size_t N2, bool Tail = false>
+FirFit fit_increment_fir(const std::vector<double>& xr, const std::vector<double>& vhat, double ridge,
+                         double tail_pole = 0.0) {
+  constexpr std::size_t nf = N1 + N2, n = nf + (Tail ? 1 : 0);
   ptp::design::LeastSquares<n> ls;
+  std::vector<double> q(xr.size(), 0.0);
+  for (std::size_t k = 1; k < xr.size(); ++k) q[k] = tail_pole * q[k - 1] + (1 - tail_pole) * (xr[k] - xr[k - 1]);
   const auto row = [&](long k) {
     std::array<double, n> r{};
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < nf; ++i) {
       const long j = k - static_cast<long>(N1) + 1 + static_cast<long>(i);
       r[i] = xr_at(xr, j) - xr_at(xr, j - 1);
     }
+    if constexpr (Tail) r[nf] = q[static_cast<std::size_t>(k)];
     return r;
   };
   for (long k = 0; k < static_cast<long>(xr.size()); ++k) (void)ls.add(row(k), vhat[static_cast<std::size_t>(k)]);
@@ -214,26 +222,43 @@ FirFit fit_increment_fir(const std::vector<double>& xr, const std::vector<double
 }
 
 // ---------------------------------------------------------------------------------------------
-// P + FIR + SMC on any move sequence. FirBlock is ptp::Fir<T, N1, N2> or FirIncrement.
-template <class T, class FirBlock, std::size_t Past, std::size_t Future>
-Trace run_fir_smc(const Setup& s, const std::vector<double>& coeffs, const Moves& moves, double t_end,
-                  std::uint64_t seed, bool use_smc = true, const ptp::sim::DisturbanceParams* dist = nullptr) {
+// P + feedforward blocks + SMC on any move sequence. The feedforward blocks (Fir, FirIncrement,
+// OnePoleTail) take their coefficients from `coeffs` in order; OnePoleTail uses `tail_pole`.
+template <class T, std::size_t N1, std::size_t N2>
+void configure(ptp::Fir<T, N1, N2>& b, const std::vector<double>& c, std::size_t& at, double) {
+  typename ptp::Fir<T, N1, N2>::Params p{};
+  for (std::size_t i = 0; i < p.w.size() && at < c.size(); ++i) p.w[i] = c[at++];
+  (void)b.set_params(p);
+}
+template <class T, std::size_t N1, std::size_t N2>
+void configure(ptp::FirIncrement<T, N1, N2>& b, const std::vector<double>& c, std::size_t& at, double) {
+  typename ptp::FirIncrement<T, N1, N2>::Params p{};
+  for (std::size_t i = 0; i < p.c.size() && at < c.size(); ++i) p.c[i] = c[at++];
+  (void)b.set_params(p);
+}
+template <class T>
+void configure(ptp::OnePoleTail<T>& b, const std::vector<double>& c, std::size_t& at, double pole) {
+  (void)b.set_params({pole, at < c.size() ? c[at++] : 0.0});
+}
+
+template <class T, std::size_t Past, std::size_t Future, class... FF>
+Trace run_loop(const Setup& s, const std::vector<double>& coeffs, double tail_pole, const Moves& moves, double t_end,
+               std::uint64_t seed, const ptp::sim::DisturbanceParams* dist = nullptr) {
   using Q = ptp::LookaheadQueue<T, Past, Future>;
-  ptp::PositionLoop<T, Q, ptp::PControl<T>, FirBlock, ptp::SlidingMode<T>> loop;
+  using Loop = ptp::PositionLoop<T, Q, ptp::PControl<T>, FF..., ptp::SlidingMode<T>>;
+  constexpr std::size_t n_ff = sizeof...(FF);
+  Loop loop;
   (void)loop.template block<0>().set_params({s.kp_units(), 0.0});
-  typename FirBlock::Params fp{};
-  for (std::size_t i = 0; i < FirBlock::taps && i < coeffs.size(); ++i) {
-    if constexpr (requires { fp.w; }) fp.w[i] = coeffs[i];
-    else fp.c[i] = coeffs[i];
-  }
-  (void)loop.template block<1>().set_params(fp);
-  (void)loop.template block<2>().set_params({s.smc_lambda, s.smc_delta, use_smc ? s.smc_fmax : 0.0});
+  std::size_t at = 0;
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    (configure(loop.template block<1 + I>(), coeffs, at, tail_pole), ...);
+  }(std::make_index_sequence<n_ff>{});
+  (void)loop.template block<1 + n_ff>().set_params({s.smc_lambda, s.smc_delta, s.smc_fmax});
   auto p = seeded(s, seed);
   if (dist != nullptr) p.disturbance = *dist;
   ptp::sim::LinearStage plant;
   (void)plant.set_params(p);
-  const double x0 = moves.start_position();
-  plant.reset(x0);
+  plant.reset(moves.start_position());
   Q q;
   // the reference generator runs Future samples ahead of the loop
   const auto ref = [&](long k) { return ptp::from_double<T>(moves.at(static_cast<double>(k) * kT).x / kCount); };
@@ -246,25 +271,38 @@ Trace run_fir_smc(const Setup& s, const std::vector<double>& coeffs, const Moves
     const double xr = moves.at(static_cast<double>(k) * kT).x;
     const T xm = ptp::from_double<T>(plant.measured() / kCount);
     const T u = loop.step(q, xm);
-    const auto& in = loop.last_input();
+    const double ufb = ptp::to_double(loop.template block<0>().step(loop.last_input().error));
     tr.t.push_back(static_cast<double>(k) * kT);
     tr.xr.push_back(xr);
     tr.x.push_back(plant.measured());
     tr.e.push_back(xr - plant.measured());
-    const double ufb = ptp::to_double(loop.template block<0>().step(in.error));
-    const double uff = ptp::to_double(loop.template block<1>().step(q));
     tr.u_fb.push_back(ufb);
-    tr.u_ff.push_back(uff);
-    tr.u_smc.push_back(ptp::to_double(u) - ufb - uff);
+    const double usmc = ptp::to_double(loop.template block<1 + n_ff>().last_output());
+    tr.u_ff.push_back(ptp::to_double(u) - ufb - usmc);
+    tr.u_smc.push_back(usmc);
     plant.step(ptp::to_double(u) * kU);
   }
   return tr;
 }
 
-/// Metrics of the segment of a trace belonging to move i of a sequence (until the next move).
-inline Metrics segment_metrics(const Trace& tr, const Moves& moves, std::size_t i, double t_end) {
+/// The paper's loop: P + Fir<3, 4> + SMC.
+template <class T>
+Trace run_paper_fir(const Setup& s, const std::vector<double>& w, const Moves& m, double t_end, std::uint64_t seed,
+                    const ptp::sim::DisturbanceParams* d = nullptr) {
+  return run_loop<T, 3, 4, ptp::Fir<T, 3, 4>>(s, w, 0.0, m, t_end, seed, d);
+}
+/// Ours: P + FirIncrement<10, 8> + OnePoleTail + SMC.
+template <class T>
+Trace run_our_fir(const Setup& s, const std::vector<double>& c, const Moves& m, double t_end, std::uint64_t seed,
+                  const ptp::sim::DisturbanceParams* d = nullptr) {
+  return run_loop<T, 11, 8, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>>(s, c, s.tail_pole(), m, t_end, seed, d);
+}
+
+/// Metrics of the segment of a trace belonging to move i of a sequence: until one pre-roll
+/// (20 samples >= the look-ahead n2) before the next move, whose look-ahead acts that early.
+inline Metrics segment_metrics(const Trace& tr, const Moves& moves, std::size_t i, double t_end, double pre = 0.02) {
   const auto& m = moves.move(i);
-  const double seg_end = i + 1 < moves.size() ? moves.move(i + 1).start_time : t_end;
+  const double seg_end = i + 1 < moves.size() ? moves.move(i + 1).start_time - pre : t_end;
   const auto k0 = static_cast<std::size_t>(std::lround(m.start_time / kT));
   const auto k1 = std::min(tr.x.size(), static_cast<std::size_t>(std::lround(seg_end / kT)));
   Trace seg;

@@ -58,20 +58,22 @@ class SlidingMode {
     x_ref_prev_ = x_ref;
     x_meas_prev_ = x_meas;
     primed_ = true;
-    surface_ = de + lambda_ * e;  // eq. 17
-    return f_max_ * sat_unit(surface_ * inv_delta_);  // eq. 18
+    surface_ = de + lambda_ * e;                     // eq. 17
+    out_ = f_max_ * sat_unit(surface_ * inv_delta_);  // eq. 18
+    return out_;
   }
   template <class Q>
   [[nodiscard]] T step(const LoopInput<T, Q>& in) noexcept {
     return step(in.x_ref, in.x_meas);
   }
   [[nodiscard]] T surface() const noexcept { return surface_; }
+  [[nodiscard]] T last_output() const noexcept { return out_; }
 
  private:
   T lambda_{};
   T inv_delta_{};
   T f_max_{};
-  T x_ref_prev_{}, x_meas_prev_{}, surface_{};
+  T x_ref_prev_{}, x_meas_prev_{}, surface_{}, out_{};
   bool primed_{false};
 };
 

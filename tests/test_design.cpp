@@ -1,0 +1,157 @@
+// Design helpers: FIR least squares (eqs. 14-15), eq. 16, ILC convergence (eqs. 8a-12), FRF.
+#include <ptp/design/fir_fit.hpp>
+#include <ptp/design/ilc_design.hpp>
+#include <ptp/sim/frf.hpp>
+#include <ptp/sim/linear_stage.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "alloc_guard.hpp"
+
+namespace {
+
+using namespace ptp::design;
+
+TEST(LeastSquares, RecoversKnownCoefficients) {
+  const std::array<double, 4> w{1.5, -2.0, 0.25, 3.0};
+  LeastSquares<4> ls;
+  std::mt19937 g(3);
+  std::normal_distribution<double> n(0, 1), noise(0, 1e-6);
+  for (int k = 0; k < 500; ++k) {
+    std::array<double, 4> x{n(g), n(g), n(g), n(g)};
+    double v = 0;
+    for (std::size_t i = 0; i < 4; ++i) v += w[i] * x[i];
+    ASSERT_EQ(ls.add(x, v + noise(g)), ptp::Status::ok);
+  }
+  std::array<double, 4> got{};
+  ASSERT_EQ(ls.solve(got), ptp::Status::ok);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(got[i], w[i], 1e-6);
+  EXPECT_NEAR(ls.residual(got), 500 * 1e-12, 500 * 1e-12);
+}
+
+TEST(LeastSquares, IllConditionedIsReportedAndRidgeHelps) {
+  LeastSquares<3> ls;
+  std::array<double, 3> w{9, 9, 9};
+  EXPECT_EQ(ls.solve(w), ptp::Status::not_ready);  // fewer rows than unknowns
+  for (int k = 0; k < 50; ++k) {
+    const double a = std::sin(0.1 * k);
+    ASSERT_EQ(ls.add({a, 2 * a, std::cos(0.1 * k)}, a), ptp::Status::ok);  // columns 0 and 1 collinear
+  }
+  EXPECT_EQ(ls.solve(w), ptp::Status::ill_conditioned);
+  EXPECT_EQ(w[0], 9.0);  // untouched
+  ASSERT_EQ(ls.solve(w, 1e-6), ptp::Status::ok);
+  EXPECT_NEAR(w[0] + 2 * w[1], 1.0, 1e-3);  // the identifiable combination
+  EXPECT_EQ(ls.solve(w, -1.0), ptp::Status::invalid_parameter);
+  EXPECT_EQ(ls.add({NAN, 0, 0}, 1.0), ptp::Status::not_finite);
+  EXPECT_EQ(ls.rows(), 50u);
+}
+
+TEST(Eq16, ReproducesTable1AndZeroesTheSum) {
+  // Table 1 of paper 1: W and the modified W^
+  std::array<double, 7> w{-1.4113, 3.8634, -5.5677, -0.146, -2.0796, -0.8288, 6.1929};
+  const std::array<double, 7> paper_hat{-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833};
+  ASSERT_EQ(zero_sum_eq16(w), ptp::Status::ok);
+  double sum = 0;
+  for (std::size_t i = 0; i < 7; ++i) {
+    EXPECT_NEAR(w[i], paper_hat[i], 6e-4) << i;  // the paper prints 4 decimals
+    sum += w[i];
+  }
+  EXPECT_NEAR(sum, 0.0, 1e-14);
+  std::array<double, 3> z{0, 0, 0};
+  EXPECT_EQ(zero_sum_eq16(z), ptp::Status::invalid_parameter);
+}
+
+TEST(Lookahead, Remark8) {
+  EXPECT_EQ(check_lookahead(4, 4), ptp::Status::ok);
+  EXPECT_EQ(check_lookahead(3, 4), ptp::Status::inconsistent);
+}
+
+TEST(IlcDesign, Eq9IsTheExactFactorCondition) {
+  std::mt19937 g(5);
+  std::uniform_real_distribution<double> mag(0.001, 2.0), ph(-3.1, 3.1), f(1, 400), k(1, 400), tau(0, 0.008);
+  for (int i = 0; i < 5000; ++i) {
+    const FrfPoint p{f(g), mag(g), ph(g)};
+    const double kp = 200, kk = k(g), ta = tau(g);
+    if (std::fabs(ilc_factor(p, kp, kk, ta) - 1.0) < 1e-9) continue;
+    EXPECT_EQ(converges_eq9(p, kp, kk, ta), ilc_factor(p, kp, kk, ta) < 1.0);
+  }
+}
+
+TEST(IlcDesign, Eq11MinimisesTheFactorAndEq10_12AreItsHighGainLimit) {
+  const FrfPoint p{30.0, 0.02, -2.0};
+  const double kp = 200, tau = 0.004;
+  const double k11 = optimal_k_eq11(p, kp, tau);
+  const double f11 = ilc_factor(p, kp, k11, tau);
+  for (double dk : {-5.0, -1.0, 1.0, 5.0}) EXPECT_LT(f11, ilc_factor(p, kp, k11 + dk, tau));
+  // Kp |G| >> 1: eq. 11 -> eq. 12 and the eq. 9 bound -> eq. 10
+  const FrfPoint big{30.0, 1e4, -2.0};
+  EXPECT_NEAR(optimal_k_eq11(big, kp, tau), optimal_k_eq12(30.0, kp, tau), 1e-3);
+  EXPECT_NEAR(k_bound_eq10(30.0, kp, tau), 2 * kp * std::cos(2 * 3.141592653589793 * 30 * tau), 1e-12);
+  // eq. 10 band: cos(w tau) = k / (2 Kp)
+  EXPECT_NEAR(band_eq10(200, 200, 0.004), 1.0 / (6 * 0.004), 1e-9);  // acos(1/2) = pi/3
+  EXPECT_NEAR(band_eq10(200, 50, 0.004), std::acos(0.125) / (2 * 3.141592653589793 * 0.004), 1e-9);
+  // the paper's k/Kp = 0.25 with tau = 4 ms: eq. 10 allows up to ~57.5 Hz (design.md)
+  EXPECT_NEAR(band_eq10(4000, 1000, 0.004), 57.5, 0.1);
+}
+
+TEST(IlcDesign, FilteredFactorStallsAboveTheBand) {
+  const FrfPoint p{300.0, 0.0005, -3.0};
+  EXPECT_NEAR(ilc_factor_filtered(p, 200, 200, 0.005, 0.0), 1.0, 1e-12);
+  EXPECT_NEAR(ilc_factor_filtered(p, 200, 200, 0.005, 1.0), ilc_factor(p, 200, 200, 0.005), 1e-12);
+  EXPECT_NEAR(zero_phase_gain(150, 150, 1), 0.5, 1e-12);  // -6 dB at the cut-off
+  EXPECT_LT(zero_phase_gain(300, 150, 1), 0.06);
+}
+
+// The analytic stage FRF against a sine experiment on the (linear) simulated stage.
+TEST(StageFrf, MatchesSimulatedSineResponse) {
+  ptp::sim::LinearStageParams p;
+  p.friction = ptp::sim::FrictionParams{ptp::sim::FrictionModel::none, 0, 0, 0, 0, 0, 0};
+  p.disturbance = ptp::sim::DisturbanceParams{};
+  p.encoder = ptp::sim::SensorParams{};
+  p.force_limit = 1e9;
+  for (double f : {5.0, 20.0, 40.0, 62.5}) {  // whole numbers of samples per period
+    ptp::sim::LinearStage st;
+    ASSERT_EQ(st.set_params(p), ptp::Status::ok);
+    // velocity command sine; the position's sine component by correlation over whole periods
+    const int per = static_cast<int>(std::lround(1000.0 / f));
+    const int n0 = 20 * per, n = 20 * per;
+    double sc = 0, cc = 0;
+    for (int k = 0; k < n0 + n; ++k) {
+      const double w = 2 * 3.141592653589793 * f * k * 1e-3;
+      const double x = st.step(0.01 * std::sin(w));  // x(k+1)
+      if (k >= n0) {
+        const double w1 = 2 * 3.141592653589793 * f * (k + 1) * 1e-3;
+        sc += x * std::sin(w1);
+        cc += x * std::cos(w1);
+      }
+    }
+    const double mag = 2 * std::hypot(sc, cc) / n / 0.01, ph = std::atan2(cc, sc);
+    const auto g = ptp::sim::linear_stage_frf(p, f);
+    std::printf("%5.1f Hz: simulated |G| %.6g, model %.6g (%.2f %%), phase diff %.4f rad\n", f, mag, g.magnitude,
+                100 * (mag / g.magnitude - 1), std::remainder(ph - g.phase_rad, 2 * 3.141592653589793));
+    EXPECT_NEAR(mag, g.magnitude, 0.02 * g.magnitude) << f << " Hz";
+    EXPECT_NEAR(std::remainder(ph - g.phase_rad, 2 * 3.141592653589793), 0.0, 0.05) << f << " Hz";
+  }
+}
+
+TEST(DesignNoAllocation, FitAndSolve) {
+  LeastSquares<8> ls;
+  std::array<double, 8> w{};
+  const auto n = ptp::test::count_allocations([&] {
+    for (int k = 0; k < 100; ++k) {
+      std::array<double, 8> r{};
+      for (std::size_t i = 0; i < 8; ++i) r[i] = std::sin(0.3 * k + static_cast<double>(i * i));
+      (void)ls.add(r, std::cos(0.1 * k));
+    }
+    (void)ls.solve(w, 1e-9);
+    (void)zero_sum_eq16(w);
+  });
+  EXPECT_EQ(n, 0u);
+}
+
+}  // namespace

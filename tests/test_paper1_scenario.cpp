@@ -1,0 +1,114 @@
+// Paper 1 reproduced on the simulated stage: the targets as regression tests, and the
+// float, double and fixed-point loops agreeing within one encoder count.
+#include <gtest/gtest.h>
+
+#include "../examples/paper1/scenario.hpp"
+
+namespace {
+
+using namespace paper1;
+
+const IlcResult<double>& ours() {
+  static const IlcResult<double> r = [] {
+    paper1::Setup s;
+    s.ilc_cycles = 40;
+    return run_ilc<double>(s);
+  }();
+  return r;
+}
+
+TEST(Paper1Ilc, PonlyResemblesThePaper) {
+  const auto& c1 = ours().cycles.front();
+  EXPECT_NEAR(ours().lag_ms, 4.5, 0.5);           // paper: 4.5 ms
+  EXPECT_NEAR(c1.max_err_um, 1000.0, 150.0);      // paper: about 1 mm
+  EXPECT_NEAR(c1.overshoot_um, 65.0, 15.0);       // paper: 65 um
+  EXPECT_GT(c1.settle_ms, 30.0);                  // paper: 65 ms (tens of ms)
+}
+
+TEST(Paper1Ilc, TargetsMetByCycle10) {
+  const auto& c10 = ours().cycles[9];
+  EXPECT_LE(c10.overshoot_um, 8.0);
+  EXPECT_LE(c10.settle_ms, 3.0);
+  EXPECT_LE(c10.max_err_um, 20.0);
+}
+
+TEST(Paper1Ilc, PaperGainsAreSlowerOnThisPlant) {
+  paper1::Setup s;
+  s.ilc_k_ratio = 0.25;
+  s.ilc_tau = 4;
+  s.ilc_cutoff_hz = 50.0;
+  s.ilc_cycles = 10;
+  const auto r = run_ilc<double>(s);
+  EXPECT_GT(r.cycles.back().max_err_um, 5 * ours().cycles[9].max_err_um);  // design.md: it stalls
+}
+
+std::vector<double> our_fir() {
+  paper1::Setup s;
+  auto f = fit_increment_fir<10, 8, true>(ours().xr_counts, ours().vhat_units, s.fir_ridge, s.tail_pole());
+  EXPECT_EQ(f.status, ptp::Status::ok);
+  return f.coeffs;
+}
+
+Metrics worst_case(const paper1::Setup& s, const std::vector<double>& c, const Moves& mv, double t_end) {
+  Metrics w;
+  for (int seed = 1; seed <= 3; ++seed) {
+    const auto tr = run_our_fir<double>(s, c, mv, t_end, static_cast<std::uint64_t>(seed));
+    for (std::size_t i = 0; i < mv.size(); ++i) {
+      const auto m = segment_metrics(tr, mv, i, t_end);
+      w.overshoot_um = std::max(w.overshoot_um, m.overshoot_um);
+      w.settle_ms = std::max(w.settle_ms, m.settle_ms);
+      w.max_err_um = std::max(w.max_err_um, m.max_err_um);
+    }
+  }
+  return w;
+}
+
+TEST(Paper1FirSmc, BaseMoveAndRobustnessCasesWithoutRetraining) {
+  const paper1::Setup s;
+  const auto c = our_fir();
+  Moves base, c1, c3a, c3b;
+  (void)base.add({0.02, 0.002, 0.015});
+  (void)c1.add({0.02, 0.008, 0.025});
+  for (int i = 0; i < 6; ++i) {
+    (void)c3a.add({0.02 + 0.1 * i, (i % 2 == 0) ? 0.002 : -0.002, 0.015});
+    (void)c3b.add({0.02 + 0.1 * i, 0.002, 0.015});
+  }
+  const auto b = worst_case(s, c, base, 0.2);
+  EXPECT_LE(b.overshoot_um, 12.0);
+  EXPECT_LE(b.settle_ms, 2.0);
+  EXPECT_LE(worst_case(s, c, c1, 0.25).settle_ms, 5.0);
+  EXPECT_LE(worst_case(s, c, c3a, 0.7).settle_ms, 5.0);
+  EXPECT_LE(worst_case(s, c, c3b, 0.7).settle_ms, 5.0);
+}
+
+TEST(Paper1ScalarTypes, FloatDoubleAndFixedAgreeWithinOneCount) {
+  paper1::Setup s;
+  s.ilc_cycles = 10;
+  const auto d = run_ilc<double>(s);
+  const auto f = run_ilc<float>(s);
+  const auto q = run_ilc<Q16>(s);
+  const double count_um = kCount * 1e6 * (1 + 1e-9);  // one count (metrics are in um: allow rounding of the unit change)
+  // From cycle 5 on (where the targets are judged) within one count; in the learning transient
+  // (cycles 2-4, errors of 70-260 um) an LSB difference can flip one more count or stick-slip
+  // event: within two counts there.
+  for (std::size_t c = 0; c < d.cycles.size(); ++c) {
+    const double bound = (c >= 4 ? 1 : 2) * count_um;
+    for (const Metrics* o : {&f.cycles[c], &q.cycles[c]}) {
+      EXPECT_NEAR(o->max_err_um, d.cycles[c].max_err_um, bound) << "cycle " << c + 1;
+      EXPECT_NEAR(o->overshoot_um, d.cycles[c].overshoot_um, bound) << "cycle " << c + 1;
+      EXPECT_NEAR(o->settle_ms, d.cycles[c].settle_ms, c >= 4 ? 0.0 : 1.0) << "cycle " << c + 1;
+    }
+  }
+  const auto c = our_fir();
+  Moves base;
+  (void)base.add({0.02, 0.002, 0.015});
+  const auto td = run_our_fir<double>(s, c, base, 0.2, 1);
+  const auto tf = run_our_fir<float>(s, c, base, 0.2, 1);
+  const auto tq = run_our_fir<Q16>(s, c, base, 0.2, 1);
+  for (std::size_t k = 0; k < td.x.size(); ++k) {
+    EXPECT_NEAR(tf.x[k], td.x[k], kCount * 1.0001) << k;
+    EXPECT_NEAR(tq.x[k], td.x[k], kCount * 1.0001) << k;
+  }
+}
+
+}  // namespace
