@@ -8,3 +8,6 @@ add_custom_target(run_demo
   DEPENDS ptp_paper1
   USES_TERMINAL
   COMMENT "ptp_paper1: paper 1 reproduced on the simulated stage")
+
+add_executable(ptp_plants sim/ptp_plants.cpp)
+target_link_libraries(ptp_plants PRIVATE ptp::ptp ptp_strict)

@@ -32,6 +32,18 @@ TEST(Paper1Ilc, TargetsMetByCycle10) {
   EXPECT_LE(c10.max_err_um, 20.0);
 }
 
+// The linear per-cycle factor of our band exceeds 1 near the 73 Hz mode (ptp_paper1 prints it);
+// on the simulated stage the learning nevertheless stays converged over many cycles.
+TEST(Paper1Ilc, OurBandStaysConvergedOver300Cycles) {
+  paper1::Setup s;
+  s.ilc_cycles = 300;
+  const auto r = run_ilc<double>(s);
+  for (std::size_t c = 9; c < r.cycles.size(); ++c) {
+    ASSERT_LE(r.cycles[c].max_err_um, 8.0) << "cycle " << c + 1;
+    ASSERT_LE(r.cycles[c].settle_ms, 3.0) << "cycle " << c + 1;
+  }
+}
+
 TEST(Paper1Ilc, PaperGainsAreSlowerOnThisPlant) {
   paper1::Setup s;
   s.ilc_k_ratio = 0.25;

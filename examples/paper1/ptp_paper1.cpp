@@ -15,6 +15,9 @@
 #include <string>
 #include <vector>
 
+#include <ptp/design/ilc_design.hpp>
+#include <ptp/sim/frf.hpp>
+
 #include "../common/host_io.hpp"
 #include "scenario.hpp"
 
@@ -229,6 +232,50 @@ int main(int argc, char** argv) {
               s.plant.mass, s.plant.kv, s.plant.kvi, s.plant.lowpass_hz, s.plant.friction.coulomb, s.plant.friction.breakaway,
               s.kp, s.kp_units(), s.distance * 1e3, s.duration * 1e3, s.seeds);
 
+  // ---- ILC design from the stage FRF (eqs. 9-12) -------------------------------------------------
+  {
+    namespace dz = ptp::design;
+    std::vector<dz::FrfPoint> frf;
+    for (double f = 0.5; f < 500.0; f += 0.5) {
+      auto g = ptp::sim::linear_stage_frf(s.plant, f);
+      g.magnitude *= kU / kCount;  // G in counts per U (controller units)
+      frf.push_back(g);
+    }
+    const double kp = s.kp_units();
+    double f_unity = NAN;
+    for (const auto& g : frf)
+      if (kp * g.magnitude < 1.0) {
+        f_unity = g.freq_hz;
+        break;
+      }
+    struct Design {
+      const char* name;
+      double k, tau_s, fc;
+    } designs[] = {{"paper gains", 0.25 * kp, 0.004, 50.0}, {"ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc_tau) * kT, s.ilc_cutoff_hz}};
+    std::printf("\nILC design on the stage FRF (eqs. 9-12): Kp|G| = 1 at %.1f Hz, so eq. 10 (Kp|G| >> 1) is not the limit\n",
+                f_unity);
+    std::printf("  %-12s %6s %6s | %10s %10s | %12s %12s | %s\n", "", "k/Kp", "tau ms", "eq.10 band", "eq.9 band",
+                "|G^| @1 Hz", "eq.11 k/Kp", "worst |F| with the band");
+    for (const auto& d : designs) {
+      double worst = 0, f_worst = 0;
+      for (const auto& g : frf) {
+        const double F = dz::ilc_factor_filtered(g, kp, d.k, d.tau_s, dz::zero_phase_gain(g.freq_hz, d.fc, 1));
+        if (F > worst) {
+          worst = F;
+          f_worst = g.freq_hz;
+        }
+      }
+      std::printf("  %-12s %6.2f %6.1f | %7.1f Hz %7.1f Hz | %12.3f %12.2f | %.3f at %.1f Hz (%.0f Hz band)\n", d.name, d.k / kp,
+                  d.tau_s * 1e3, dz::band_eq10(kp, d.k, d.tau_s), dz::band_eq9(frf, kp, d.k, d.tau_s),
+                  dz::ilc_factor(frf[1], kp, d.k, d.tau_s), dz::optimal_k_eq11(frf[1], kp, d.tau_s) / kp, worst, f_worst, d.fc);
+    }
+    std::printf("  |G^| @1 Hz: error left per cycle at low frequency (eq. 8a); eq. 11 k at 1 Hz; |F| = |1 - Q(1 - G^)| over\n"
+                "  0.5-500 Hz with the zero-phase band Q (< 1 converges, 1 stalls where Q = 0). No band that keeps |F| <= 1\n"
+                "  everywhere can learn the ~73 Hz closed-loop mode (they stall at 7-50 um); ours exceeds 1 there in the\n"
+                "  linear model, yet 300 cycles on the simulated stage (friction, 0.5 um counts) show no growth\n"
+                "  (tests/test_paper1_scenario.cpp). The divergence guard of issue 8 is the safety net on a machine.\n");
+  }
+
   // ---- P only and ILC ---------------------------------------------------------------------------
   const auto ours = run_ilc<double>(s, {1, 10, 40});
   Setup sp = s;
@@ -335,8 +382,8 @@ int main(int argc, char** argv) {
   print_row("case 1: 8 mm / 25 ms (7.5 g)", {43.5, 5, NAN}, r1.m);
   print_row("case 1, paper structure", {43.5, 5, NAN}, p1.m);
   print_row("case 2: +2 mm then to -2 mm", {10.5, 1, NAN}, r2.m);
-  print_row("case 3a: reciprocating 2 mm", {10.5, 3, NAN}, r3a.m);
-  print_row("case 3b: stair 5 x 2 mm", {15, 8, NAN}, r3b.m);
+  print_row("case 3a: reciprocating 6 x 2 mm", {10.5, 3, NAN}, r3a.m);
+  print_row("case 3b: stair 6 x 2 mm", {15, 8, NAN}, r3b.m);
   print_row("case 3b, paper structure", {15, 8, NAN}, p3b.m);
   print_row("case 4: hammer (t_s = recovery)", {NAN, NAN, NAN}, r4.m);
   std::printf("  case 2 per move (paper: 4.5 um / ~0 ms forward, 10.5 um / 1 ms back):");

@@ -97,10 +97,10 @@ struct IlcResult {
   double lag_ms{0};             // cycle 1 (P only): lag at half stroke
 };
 
-template <class T>
+template <class T, std::size_t Sections = 1>
 IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
   using Q = ptp::LookaheadQueue<T, 1, 0>;
-  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Ilc<T, kCycle, 1>> loop;
+  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Ilc<T, kCycle, Sections>> loop;
   (void)loop.template block<0>().set_params({s.kp_units(), 0.0});
   (void)loop.template block<1>().set_params({s.ilc_k_ratio * s.kp_units(), s.ilc_tau, s.ilc_cutoff_hz, 1.0 / kT, false});
   const ptp::Poly5Move move{s.pre_roll * kT, s.distance, s.duration};
