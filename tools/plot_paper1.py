@@ -6,20 +6,11 @@
 DIR holds the CSV files written by `ptp_paper1 --csv DIR`; PNGs go to OUT (default DIR).
 Needs Debian's python3-matplotlib (run with /usr/bin/python3).
 """
-import csv
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
+from ptp_plot import read  # noqa: E402  (sets the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
-
-
-def read(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
 
 
 def ms(t):

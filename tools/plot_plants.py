@@ -3,20 +3,11 @@
 
     /usr/bin/python3 tools/plot_plants.py DIR [OUT]
 """
-import csv
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
+from ptp_plot import read  # noqa: E402  (sets the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
-
-
-def read(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
 
 
 def main():

@@ -21,6 +21,7 @@
 #include <cmath>
 
 #include "../status.hpp"
+#include "delay.hpp"
 #include "disturbance.hpp"
 #include "friction.hpp"
 #include "sensor.hpp"
@@ -54,9 +55,7 @@ struct BallScrewParams {
     p.stiffness = 4.5e7;
     p.nut_damping = 2300.0;
     p.motor_viscous = 0.00100;
-    p.friction.coulomb = p.friction.breakaway = 0.090;
-    p.friction.sigma0 = pre_sliding_stiffness(0.090, 0.1e-6, p.lead);
-    p.friction.sigma1 = 2.0 * std::sqrt(p.friction.sigma0 * p.inertia);
+    p.set_lugre(0.090, 0.1e-6);
     p.laser.seed = 11;
     return p;
   }
@@ -67,11 +66,21 @@ struct BallScrewParams {
     p.stiffness = 8.3e5;
     p.nut_damping = 1700.0;
     p.motor_viscous = 0.00097;
-    p.friction.coulomb = p.friction.breakaway = 0.046;
-    p.friction.sigma0 = pre_sliding_stiffness(0.046, 0.1e-6, p.lead);
-    p.friction.sigma1 = 2.0 * std::sqrt(p.friction.sigma0 * p.inertia);
+    p.set_lugre(0.046, 0.1e-6);
     p.laser.seed = 13;
     return p;
+  }
+  /// LuGre friction at the motor: Coulomb torque tc [N m], pre-sliding table displacement
+  /// `pre` [m] (sigma0 = tc / (pre / r)), critically damped bristles (sigma1 = 2 sqrt(sigma0 J)).
+  void set_lugre(double tc, double pre) noexcept {
+    friction.model = FrictionModel::lugre;
+    friction.coulomb = friction.breakaway = tc;
+    friction.sigma0 = pre_sliding_stiffness(tc, pre, lead);
+    friction.sigma1 = 2.0 * std::sqrt(friction.sigma0 * inertia);
+  }
+  /// Coulomb stick-slip at the motor (the pessimistic case of design.md).
+  void set_coulomb(double tc) noexcept {
+    friction = FrictionParams{FrictionModel::coulomb, tc, tc, 0.0, 0.0, 0.0, 0.0};
   }
   /// LuGre sigma0 [N m/rad] giving a pre-sliding table displacement `pre` [m] at torque Tc.
   [[nodiscard]] static double pre_sliding_stiffness(double tc, double pre, double lead_m) noexcept {
@@ -113,7 +122,7 @@ class BallScrew {
     x_ = x0;
     theta_ = x0 / r_;
     omega_ = v_ = current_ = t_ = 0.0;
-    pending_.fill(0.0);
+    delay_.reset();
     friction_.reset();
     dist_.reset();
     laser_.reset();
@@ -123,13 +132,7 @@ class BallScrew {
   /// Apply the current command of this sample [A] and advance one period.
   /// Returns the laser reading of the table position at the next sample.
   double step(double current_cmd) noexcept {
-    const double c = std::isfinite(current_cmd) ? current_cmd : 0.0;
-    double u = c;
-    if (p_.delay_samples > 0) {
-      u = pending_[0];
-      for (int i = 0; i + 1 < p_.delay_samples; ++i) pending_[static_cast<unsigned>(i)] = pending_[static_cast<unsigned>(i + 1)];
-      pending_[static_cast<unsigned>(p_.delay_samples - 1)] = c;
-    }
+    const double u = delay_.push(current_cmd, p_.delay_samples);
     current_ = u > p_.current_limit ? p_.current_limit : (u < -p_.current_limit ? -p_.current_limit : u);
     dist_.new_period();
     const double dt = p_.period / p_.substeps;
@@ -172,7 +175,7 @@ class BallScrew {
   Friction friction_{};
   Disturbance dist_{};
   Sensor laser_{};
-  std::array<double, 3> pending_{};
+  CommandDelay delay_{};
   double x_{0.0}, v_{0.0}, theta_{0.0}, omega_{0.0}, current_{0.0}, t_{0.0};
   double laser_reading_{0.0}, encoder_reading_{0.0};
 };

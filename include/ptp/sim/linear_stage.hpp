@@ -20,6 +20,7 @@
 #include <cmath>
 
 #include "../status.hpp"
+#include "delay.hpp"
 #include "disturbance.hpp"
 #include "friction.hpp"
 #include "sensor.hpp"
@@ -74,7 +75,7 @@ class LinearStage {
     x_ = x0;
     v_ = vf_ = integ_ = force_ = 0.0;
     t_ = 0.0;
-    pending_.fill(0.0);
+    delay_.reset();
     friction_.reset();
     dist_.reset();
     encoder_.reset();
@@ -85,10 +86,7 @@ class LinearStage {
   /// reading at the next sample.
   double step(double v_ref) noexcept {
     // one-sample (or more) computation delay, then zero-order hold over the period
-    const double u = pending_[0];
-    for (int i = 0; i + 1 < p_.delay_samples; ++i) pending_[static_cast<unsigned>(i)] = pending_[static_cast<unsigned>(i + 1)];
-    if (p_.delay_samples > 0) pending_[static_cast<unsigned>(p_.delay_samples - 1)] = std::isfinite(v_ref) ? v_ref : 0.0;
-    const double u_applied = p_.delay_samples > 0 ? u : (std::isfinite(v_ref) ? v_ref : 0.0);
+    const double u_applied = delay_.push(v_ref, p_.delay_samples);
 
     dist_.new_period();
     const double dt = p_.period / p_.substeps;
@@ -121,7 +119,7 @@ class LinearStage {
   Friction friction_{};
   Disturbance dist_{};
   Sensor encoder_{};
-  std::array<double, 3> pending_{};
+  CommandDelay delay_{};
   double x_{0.0}, v_{0.0}, vf_{0.0}, integ_{0.0}, force_{0.0}, t_{0.0}, measured_{0.0};
 };
 
