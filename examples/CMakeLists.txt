@@ -1,6 +1,7 @@
 # Host demos. Examples may use the full standard library (include/ptp may not).
 add_executable(ptp_paper1 paper1/ptp_paper1.cpp)
 target_link_libraries(ptp_paper1 PRIVATE ptp::ptp ptp_strict)
+target_compile_definitions(ptp_paper1 PRIVATE PTP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # `cmake --workflow --preset demo` builds this target: it runs the main demo.
 add_custom_target(run_demo

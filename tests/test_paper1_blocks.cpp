@@ -214,7 +214,18 @@ TYPED_TEST(Paper1Blocks, ComposedLoopSumsBlocksAndAllocatesNothing) {
   ASSERT_EQ(ilc_loop.template block<0>().set_params({1.0, 0.0}), ptp::Status::ok);
   ASSERT_EQ(ilc_loop.template block<1>().set_params({0.5, 3, 100.0, 1000.0, false}), ptp::Status::ok);
   ptp::LookaheadQueue<T, 1, 0> q1;
+  using Q11 = ptp::LookaheadQueue<T, 11, 8>;
+  ptp::PositionLoop<T, Q11, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> ours;
+  ASSERT_EQ(ours.template block<0>().set_params({1.0, 0.0}), ptp::Status::ok);
+  ASSERT_EQ(ours.template block<2>().set_params({0.95, 1.0}), ptp::Status::ok);
+  ASSERT_EQ(ours.template block<3>().set_params({1.0, 8.0, 25.0}), ptp::Status::ok);
+  Q11 q11;
   const auto n = ptp::test::count_allocations([&] {
+    for (int k = 0; k < 100; ++k) {
+      q11.push(t<T>(k));
+      (void)ours.step(q11, t<T>(k - 1));
+    }
+    ours.reset();
     for (int k = 0; k < 100; ++k) {
       q.push(t<T>(k));
       (void)loop.step(q, t<T>(k - 1));

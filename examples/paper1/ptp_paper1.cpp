@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -451,7 +452,17 @@ int main(int argc, char** argv) {
       f4.push_back(b);
     }
     host::Csv().col("t_s", t).col("ilc_U", v).col("fir_n2_0_U", f0).col("fir_n2_4_U", f4).write(dir / "fir_signals.csv");
-    std::printf("\nCSV traces written to %s (plots: /usr/bin/python3 tools/plot_paper1.py %s)\n", csv_dir.c_str(), csv_dir.c_str());
+    std::printf("\nCSV traces written to %s\n", csv_dir.c_str());
+    // PNG plots: Debian's python3 with matplotlib, when present (the library itself needs neither)
+    std::fflush(stdout);
+    const std::string plot = std::string(PTP_SOURCE_DIR) + "/tools/plot_paper1.py";
+    if (std::filesystem::exists("/usr/bin/python3") && std::filesystem::exists(plot) &&
+        std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0) {
+      const std::string cmd = "/usr/bin/python3 '" + plot + "' '" + csv_dir + "'";
+      if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "ptp_paper1: the plot script failed\n");
+    } else {
+      std::printf("PNG plots need Debian's python3-matplotlib: /usr/bin/python3 %s %s\n", plot.c_str(), csv_dir.c_str());
+    }
   }
   if (!json_file.empty()) {
     host::Json j;
