@@ -52,7 +52,7 @@ TEST(Metrics, RadialErrorOfCircle) {
 
 TEST(Metrics, SquareOvershootOutsideTheDiamond) {
   const std::vector<double> x{1.0, 0.5, 0.0, 1.1}, y{0.0, 0.5, 1.0, 0.1};
-  EXPECT_NEAR(square_overshoot(x, y, 1.0), 0.2 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(square_overshoot(x, y, 1.0), 0.2, 1e-12);  // |1.1| + |0.1| - 1 along the axis
   EXPECT_EQ(square_overshoot(std::vector<double>{0.2}, std::vector<double>{0.2}, 1.0), 0.0);
 }
 

@@ -42,6 +42,13 @@ struct scalar_traits<T> {
   [[nodiscard]] static constexpr bool is_finite(T v) noexcept {
     return v == v && v <= std::numeric_limits<T>::max() && v >= std::numeric_limits<T>::lowest();
   }
+  /// floor(v) for v >= 0 as an index, saturating at `limit`; NaN and v < 0 give 0.
+  [[nodiscard]] static constexpr std::int32_t floor_index(T v, std::int32_t limit) noexcept {
+    if (!(v >= T{0})) return 0;
+    if (!(v < static_cast<T>(limit))) return limit;
+    return static_cast<std::int32_t>(v);
+  }
+  [[nodiscard]] static constexpr T from_int(std::int32_t i) noexcept { return static_cast<T>(i); }
 };
 
 template <class S, int F>
@@ -54,6 +61,13 @@ struct scalar_traits<fixed<S, F>> {
   [[nodiscard]] static constexpr T max() noexcept { return T::max(); }
   [[nodiscard]] static constexpr T lowest() noexcept { return T::min(); }
   [[nodiscard]] static constexpr bool is_finite(T) noexcept { return true; }
+  /// floor(v) for v >= 0 as an index (an arithmetic shift of the raw value), saturating at `limit`.
+  [[nodiscard]] static constexpr std::int32_t floor_index(T v, std::int32_t limit) noexcept {
+    if (v.raw() <= 0) return 0;
+    const std::int32_t i = static_cast<std::int32_t>(v.raw() >> F);
+    return i < limit ? i : limit;
+  }
+  [[nodiscard]] static constexpr T from_int(std::int32_t i) noexcept { return T(static_cast<double>(i)); }
 };
 
 /// What every ptp block needs from its scalar type.

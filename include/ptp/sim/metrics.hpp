@@ -92,13 +92,14 @@ namespace ptp::sim {
 }
 /// Trajectory overshoot of a square path: the triangular references of paper 2 (X and Y a
 /// quarter period apart, amplitude A, centred at 0) trace the square |x| + |y| = A (a diamond).
-/// Returns the largest distance by which the actual path leaves it outwards (>= 0).
+/// Returns the largest excursion beyond it measured along an axis, max(|x| + |y| - A, 0): at a
+/// corner that is how far the reversing axis runs past the reference (paper 2, Table 7).
 [[nodiscard]] inline double square_overshoot(std::span<const double> x, std::span<const double> y,
                                              double amplitude) noexcept {
   const std::size_t n = x.size() < y.size() ? x.size() : y.size();
   double m = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double d = (std::fabs(x[i]) + std::fabs(y[i]) - amplitude) / std::sqrt(2.0);
+    const double d = std::fabs(x[i]) + std::fabs(y[i]) - amplitude;
     m = d > m ? d : m;
   }
   return m;

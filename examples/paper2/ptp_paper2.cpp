@@ -1,0 +1,294 @@
+// ptp_paper2 — reproduces Sato & Maeda (NCTF / Continuous Motion NCTF) on the simulated XY
+// ball-screw table: the design procedure of Sec. 3.2, circles (conventional vs CM), inputs A
+// and B (PI-D vs CM), squares C and D, 1 mm and 100 nm steps, the 5 um and 100 nm circles,
+// with LuGre (pre-sliding) and Coulomb friction. Prints paper-vs-ours tables.
+//
+//   ptp_paper2 [--friction lugre|coulomb] [--config FILE] [--set key=value]... [--csv DIR]
+//              [--json FILE] [--quick]
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "../common/host_io.hpp"
+#include "scenario.hpp"
+
+using namespace paper2;
+
+namespace {
+
+struct ContourRow {
+  std::string input;
+  Ctrl ctrl;
+  Contour c;
+  double paper;  // paper's radial error (circles) or trajectory overshoot (squares), um; NaN if none
+};
+struct StepRow {
+  double size_um;
+  bool x_axis;
+  Ctrl ctrl;
+  StepResult r;
+};
+
+struct Results {
+  std::vector<ContourRow> contours;
+  std::vector<StepRow> steps;
+  double notch_on_circle{0}, notch_on_step{0};
+  std::vector<std::pair<std::string, XYTrace>> traces;
+};
+
+Results run_all(const Design& d, Friction fr, bool quick, bool keep_traces) {
+  Results R;
+  struct C {
+    const char* name;
+    double a, f;
+    bool square;
+    std::vector<std::pair<Ctrl, double>> ctrls;  // controller, paper figure
+  };
+  const double nan = NAN;
+  const std::vector<C> cs = {
+      {"circle_5mm_0.5Hz", 5000.0, 0.5, false, {{Ctrl::nctf, 206.0}, {Ctrl::cm_nctf, 3.891}, {Ctrl::pid, nan}}},
+      {"A", 5000.0, 1.0, false, {{Ctrl::pid, 25.1}, {Ctrl::cm_nctf, 3.81}}},
+      {"B", 1.0, 0.5, false, {{Ctrl::pid, 0.1267}, {Ctrl::cm_nctf, 0.0436}}},
+      {"C", 5000.0, 1.0 / 0.9, true, {{Ctrl::pid, 540.0}, {Ctrl::cm_nctf, 549.0}}},
+      {"D", 1.0, 1.0 / 1.801, true, {{Ctrl::pid, 0.238}, {Ctrl::cm_nctf, 0.0877}}},
+      {"circle_5um_0.1Hz", 5.0, 0.1, false, {{Ctrl::cm_nctf, 0.0201}}},
+      {"circle_100nm_0.25Hz", 0.1, 0.25, false, {{Ctrl::cm_nctf, 0.0100}}},
+  };
+  for (const auto& c : cs) {
+    const double period = 1000.0 / c.f;  // ms
+    // one period to settle, then measure one period (the 0.1 Hz circle: quick mode skips it)
+    if (quick && c.f < 0.2) continue;
+    for (const auto& [ctrl, paper] : c.ctrls) {
+      const AxisRef rx = c.square ? square_axis(c.a, period * 1e-3, false) : circle_axis(c.a, c.f, false);
+      const AxisRef ry = c.square ? square_axis(c.a, period * 1e-3, true) : circle_axis(c.a, c.f, true);
+      double on = 0;
+      const XYTrace tr = run_xy<double>(d, ctrl, rx, ry, 2 * period, fr, &on);
+      const Contour m = contour(tr, period, 2 * period, c.square ? 0.0 : c.a, c.square ? c.a : 0.0);
+      R.contours.push_back({c.name, ctrl, m, paper});
+      if (std::string(c.name) == "circle_5mm_0.5Hz" && ctrl == Ctrl::cm_nctf) R.notch_on_circle = on;
+      if (keep_traces) R.traces.emplace_back(std::string(c.name) + "_" + name(ctrl), tr);
+    }
+  }
+  for (double size : {1000.0, 0.1}) {
+    for (bool x : {true, false}) {
+      for (Ctrl c : {Ctrl::nctf, Ctrl::cm_nctf, Ctrl::pid}) {
+        if (size > 1.0 && c == Ctrl::nctf) continue;  // Fig. 15: PI-D vs CM; Fig. 14: both NCTFs
+        XYTrace tr;
+        const StepResult r = run_step<double>(d, c, x, size, 300.0, fr, 0.05, &tr);
+        R.steps.push_back({size, x, c, r});
+        if (keep_traces) R.traces.emplace_back(std::string("step_") + (size > 1 ? "1mm_" : "100nm_") + (x ? "x_" : "y_") + name(c), tr);
+      }
+    }
+  }
+  return R;
+}
+
+const char* ctrl_label(Ctrl c) { return c == Ctrl::nctf ? "conventional NCTF" : c == Ctrl::cm_nctf ? "CM-NCTF" : "PI-D"; }
+
+void print_results(const Results& R, const char* fr) {
+  std::printf("\nContouring (%s friction): max tracking error per axis and max radial error (circles) or trajectory\n"
+              "overshoot (squares, the diamond |x| + |y| = A), over the second period\n", fr);
+  std::printf("  %-20s %-18s | %12s | %10s %10s %12s\n", "input", "controller", "paper", "max|ex|", "max|ey|", "radial/over");
+  for (const auto& r : R.contours) {
+    const bool sq = r.input == "C" || r.input == "D";
+    const auto fmt = [](double v) {
+      static char b[2][32];
+      static int i = 0;
+      i ^= 1;
+      if (std::isnan(v)) std::snprintf(b[i], 32, "%12s", "-");
+      else if (v < 1.0) std::snprintf(b[i], 32, "%9.1f nm", v * 1e3);
+      else std::snprintf(b[i], 32, "%9.2f um", v);
+      return b[i];
+    };
+    std::printf("  %-20s %-18s | %s | %10s ", r.input.c_str(), ctrl_label(r.ctrl), fmt(r.paper), fmt(r.c.max_x_um));
+    std::printf("%10s %s\n", fmt(r.c.max_y_um), fmt(sq ? r.c.overshoot_um : r.c.radial_um));
+  }
+  const auto find = [&](const char* in, Ctrl c) {
+    for (const auto& r : R.contours)
+      if (r.input == in && r.ctrl == c) return r.c.radial_um;
+    return static_cast<double>(NAN);
+  };
+  std::printf("  ratios: conventional / CM on circle_5mm_0.5Hz = %.1f (paper %.1f, target >= 50); PI-D / CM on A = %.1f"
+              " (paper %.1f), on B = %.1f (paper %.1f) (targets >= 2)\n",
+              find("circle_5mm_0.5Hz", Ctrl::nctf) / find("circle_5mm_0.5Hz", Ctrl::cm_nctf), 206.0 / 3.891,
+              find("A", Ctrl::pid) / find("A", Ctrl::cm_nctf), 25.1 / 3.81, find("B", Ctrl::pid) / find("B", Ctrl::cm_nctf),
+              0.1267 / 0.0436);
+  std::printf("\nSteps (%s friction): overshoot and settling within 5 %% of the step (paper: CM-NCTF no overshoot on 1 mm,\n"
+              "PI-D overshoots; 100 nm: smooth, CM's one-sample impulse does not hurt)\n", fr);
+  std::printf("  %-8s %-4s %-18s | %12s %12s\n", "step", "axis", "controller", "overshoot", "settle ms");
+  for (const auto& s : R.steps) {
+    char ov[32];
+    if (s.size_um < 1.0) std::snprintf(ov, 32, "%9.2f nm", s.r.overshoot_um * 1e3);
+    else std::snprintf(ov, 32, "%9.3f um", s.r.overshoot_um);
+    std::printf("  %-8s %-4s %-18s | %12s %12.1f\n", s.size_um > 1 ? "1 mm" : "100 nm", s.x_axis ? "x" : "y", ctrl_label(s.ctrl), ov,
+                s.r.settle_ms);
+  }
+  std::printf("  conditional notch (X): active %.0f %% of the 5 mm circle (gated on the reference at rest)\n", 100 * R.notch_on_circle);
+}
+
+void write_json(const std::string& file, const Design& d, const Results& R, const Results& other, Friction fr) {
+  host::Json j;
+  j.begin_object();
+  j.begin_object("design").num("K_um_per_ms_A", d.K).num("alpha_fit_per_ms", d.alpha_fit).num("alpha_per_ms", d.params.nct.alpha)
+      .num("kpu", d.kpu).num("kp", d.params.pi.kp).num("ki", d.params.pi.ki).num("notch_hz", d.notch_hz).num("d_micro_um", d.d_micro)
+      .end_object();
+  const auto dump = [&](const char* key, const Results& r) {
+    j.begin_array(key);
+    for (const auto& c : r.contours) {
+      const bool sq = c.input == "C" || c.input == "D";
+      j.begin_object().str("input", c.input).str("controller", name(c.ctrl)).num("max_x_um", c.c.max_x_um).num("max_y_um", c.c.max_y_um);
+      if (sq) j.num("overshoot_um", c.c.overshoot_um);
+      else j.num("radial_um", c.c.radial_um);
+      j.num("paper_um", c.paper).end_object();
+    }
+    j.end_array();
+  };
+  const auto dump_steps = [&](const char* key, const Results& r) {
+    j.begin_array(key);
+    for (const auto& s : r.steps)
+      j.begin_object().num("size_um", s.size_um).str("axis", s.x_axis ? "x" : "y").str("controller", name(s.ctrl))
+          .num("overshoot_um", s.r.overshoot_um).num("settle_ms", s.r.settle_ms).end_object();
+    j.end_array();
+  };
+  dump("contours", R);
+  dump_steps("steps", R);
+  j.str("friction", fr == Friction::lugre ? "lugre" : "coulomb");
+  dump(fr == Friction::lugre ? "contours_coulomb" : "contours_lugre", other);
+  dump_steps(fr == Friction::lugre ? "steps_coulomb" : "steps_lugre", other);
+  j.end_object();
+  std::ofstream(file) << j.text();
+  std::printf("JSON summary written to %s\n", file.c_str());
+}
+
+int usage(int rc) {
+  std::printf(
+      "usage: ptp_paper2 [--friction lugre|coulomb] [--config FILE] [--set key=value]... [--csv DIR] [--json FILE] [--quick]\n"
+      "  --friction M    plant friction for the main results (default lugre); the other model is reported too\n"
+      "  --config FILE   key = value lines (docs/paper2.md, 'Parameters'); --set k=v for one\n"
+      "  --csv DIR       CSV traces (and PNG plots with Debian's python3-matplotlib)\n"
+      "  --json FILE     JSON summary\n"
+      "  --quick         skip the 20 s circle at 0.1 Hz and the second friction model\n");
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  host::ParamSet ps;
+  std::string csv_dir, json_file, err;
+  Friction fr = Friction::lugre;
+  bool quick = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto need = [&](const char* what) {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "ptp_paper2: %s needs a value\n", what);
+        std::exit(2);
+      }
+      return std::string(argv[++i]);
+    };
+    if (a == "--help" || a == "-h") return usage(0);
+    if (a == "--friction") {
+      const std::string m = need("--friction");
+      if (m == "lugre") fr = Friction::lugre;
+      else if (m == "coulomb") fr = Friction::coulomb;
+      else {
+        std::fprintf(stderr, "ptp_paper2: --friction takes lugre or coulomb, not '%s'\n", m.c_str());
+        return 2;
+      }
+    } else if (a == "--config") {
+      if (!ps.load_file(need("--config"), err)) {
+        std::fprintf(stderr, "ptp_paper2: %s\n", err.c_str());
+        return 2;
+      }
+    } else if (a == "--set") {
+      if (!ps.parse_line(need("--set"), "--set", err)) {
+        std::fprintf(stderr, "ptp_paper2: %s\n", err.c_str());
+        return 2;
+      }
+    } else if (a == "--csv") {
+      csv_dir = need("--csv");
+    } else if (a == "--json") {
+      json_file = need("--json");
+    } else if (a == "--quick") {
+      quick = true;
+    } else {
+      std::fprintf(stderr, "ptp_paper2: unknown argument '%s'\n", a.c_str());
+      return usage(2);
+    }
+  }
+  DesignChoices dc;
+  double nct_y = dc.nct_from_y ? 1.0 : 0.0;
+  if (!(ps.get("design.chord_slope", dc.chord_slope, err) && ps.get("design.zeta", dc.zeta, err) &&
+        ps.get("design.margin", dc.margin, err) && ps.get("design.step_current", dc.step_current, err) &&
+        ps.get("design.step_ms", dc.step_ms, err) && ps.get("design.zeta_notch", dc.zeta_notch, err) &&
+        ps.get("design.u_s", dc.u_s, err) && ps.get("design.nct_from_y", nct_y, err))) {
+    std::fprintf(stderr, "ptp_paper2: %s\n", err.c_str());
+    return 2;
+  }
+  dc.nct_from_y = nct_y != 0.0;
+  if (!(dc.chord_slope > 0) || !(dc.zeta > 0) || !(dc.margin > 1) || !(dc.step_current > 0) || !(dc.step_ms > 0) ||
+      !(dc.zeta_notch > 0) || !(dc.u_s > 0)) {
+    std::fprintf(stderr, "ptp_paper2: design parameters out of range (all > 0, design.margin > 1)\n");
+    return 2;
+  }
+  for (const auto& u : ps.unused()) std::fprintf(stderr, "ptp_paper2: warning: unknown parameter %s\n", u.c_str());
+
+  std::printf("ptp_paper2: Sato & Maeda on the simulated XY ball-screw table (Table 1 X and Y axes, 5 kHz, u_s %.1f A);\n"
+              "  one controller parameter set for both axes; the notch on X only\n", dc.u_s);
+  const Friction other = fr == Friction::lugre ? Friction::coulomb : Friction::lugre;
+  const char* frn = fr == Friction::lugre ? "LuGre (0.1 um pre-sliding)" : "Coulomb stick-slip";
+  const char* frn2 = other == Friction::lugre ? "LuGre (0.1 um pre-sliding)" : "Coulomb stick-slip";
+  const Design d = run_design(fr, dc);
+  std::printf("\nDesign procedure (Sec. 3.2) on the %s plant:\n", frn);
+  std::printf("  I   NCT from the free deceleration of the %s axis after a %.1f A / %.0f ms step: top speed %.1f mm/s, grid %.1f um,\n"
+              "      chord m = alpha = %.0f 1/s near the origin; eq. 1 fit: K = %.1f (mm/s)/A, alpha_f = %.2f 1/s\n",
+              dc.nct_from_y ? "Y" : "X", dc.step_current, dc.step_ms, d.params.nct.rate[kNct - 1], d.params.nct.spacing,
+              dc.chord_slope * 1e3, d.K, d.alpha_fit * 1e3);
+  std::printf("  II  ultimate proportional gain K_Pu = %.2f A/(mm/s): P-only bisection on the simulated axes, X %.2f / %.2f and\n"
+              "      Y %.2f / %.2f for a 20 um / 0.1 um (micro-dynamic range) step; one set serves both axes: the smallest\n",
+              d.kpu, d.kpu_x[0], d.kpu_x[1], d.kpu_y[0], d.kpu_y[1]);
+  std::printf("  III eq. 3 with zeta %.2f and KP = K_Pu/%.1f: KP = %.3f A/(mm/s), KI = %.2f A/(mm/s ms), wn = %.2f 1/ms; eq. 5 %s\n",
+              dc.zeta, dc.margin, d.params.pi.kp, d.params.pi.ki, d.params.pi.kp * dc.chord_slope * d.K / (2 * dc.zeta),
+              ptp::is_ok(ptp::design::pi_gains_from_kpu(d.K, dc.chord_slope, dc.zeta, d.kpu, dc.margin).status) ? "holds" : "FAILS");
+  std::printf("  IV  notch at %.1f Hz (ringing of the X open-loop step), d_micro = %.3f um, zeta_notch %.1f, on only with the reference at rest\n",
+              d.notch_hz, d.d_micro, dc.zeta_notch);
+  std::printf("  PI-D baseline (Fig. 7): KP 297 A/mm, KI 1.583e4 A/(mm s), KD 1.47 A s/mm (derivative on the motor side)\n");
+  if (ptp::is_error(d.status)) std::printf("  design status: %s\n", ptp::to_string(d.status));
+
+  const Results R = run_all(d, fr, quick, !csv_dir.empty());
+  print_results(R, frn);
+  Results O;
+  if (!quick) {
+    const Design d2 = run_design(other, dc);
+    O = run_all(d2, other, false, false);
+    print_results(O, frn2);
+  }
+  if (!csv_dir.empty()) {
+    const std::filesystem::path dir = csv_dir;
+    std::filesystem::create_directories(dir);
+    for (const auto& [n, tr] : R.traces) {
+      std::vector<double> ex, ey;
+      for (std::size_t k = 0; k < tr.t.size(); ++k) {
+        ex.push_back(tr.xr[k] - tr.x[k]);
+        ey.push_back(tr.yr[k] - tr.y[k]);
+      }
+      host::Csv().col("t_ms", tr.t).col("xr_um", tr.xr).col("x_um", tr.x).col("ex_um", ex).col("yr_um", tr.yr).col("y_um", tr.y)
+          .col("ey_um", ey).col("ux_A", tr.ux).col("uy_A", tr.uy).write(dir / (n + ".csv"));
+    }
+    std::printf("\nCSV traces written to %s\n", csv_dir.c_str());
+    std::fflush(stdout);
+    const std::string plot = std::string(PTP_SOURCE_DIR) + "/tools/plot_paper2.py";
+    if (std::filesystem::exists("/usr/bin/python3") && std::filesystem::exists(plot) &&
+        std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0) {
+      const std::string cmd = "/usr/bin/python3 '" + plot + "' '" + csv_dir + "'";
+      if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "ptp_paper2: the plot script failed\n");
+    }
+  }
+  if (!json_file.empty()) write_json(json_file, d, R, O, fr);
+  return 0;
+}

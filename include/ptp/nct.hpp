@@ -1,0 +1,92 @@
+// ptp/nct.hpp — the nominal characteristic trajectory (NCT) of paper 2 (Sato & Maeda), as a
+// phase-plane lookup: error e -> NCT error rate.
+//
+// The NCT is the velocity of the mechanism against its remaining distance while it decelerates
+// freely (design.md: the deceleration curve, not the acceleration one, and not a straight line).
+// Near the origin it is linear with slope -alpha (Sec. 3.2 I). The table stores the magnitude
+// f(d) >= 0 at d = i * spacing, i = 0 .. M-1, with f(0) = 0 and f non-decreasing; the lookup is
+// odd-symmetric:   rate(e) = -sign(e) f(|e|)   (moving toward the target shrinks |e|).
+// Beyond the last point the rate holds f(d_max) (the top speed of the curve).
+//
+// Lookup: uniform grid, O(1): one multiply by 1/spacing, a floor, one linear interpolation. No
+// search, no division, the same cycle count for every error (a binary search over a
+// non-uniform grid would cost log2(M) data-dependent branches). design::build_nct resamples a
+// measured curve onto the grid.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "scalar.hpp"
+#include "status.hpp"
+
+namespace ptp {
+
+/// The curve itself, independent of the scalar type (design::build_nct produces it).
+template <std::size_t M>
+struct NctParams {
+  double spacing{0.0};           ///< grid step in error units (> 0)
+  std::array<double, M> rate{};  ///< f(i * spacing) >= 0, f(0) = 0, non-decreasing
+  double alpha{0.0};             ///< slope of the linear part near the origin (> 0), 1/time
+  [[nodiscard]] Status validate() const noexcept {
+    if (!(spacing > 0.0) || !std::isfinite(spacing)) return Status::invalid_parameter;
+    if (!(alpha > 0.0) || !std::isfinite(alpha)) return Status::invalid_parameter;
+    if (rate[0] != 0.0) return Status::invalid_parameter;
+    for (std::size_t i = 1; i < M; ++i) {
+      if (!std::isfinite(rate[i])) return Status::not_finite;
+      if (rate[i] < rate[i - 1]) return Status::invalid_parameter;  // must be monotone
+    }
+    return Status::ok;
+  }
+};
+
+template <Scalar T, std::size_t M>
+class NctTable {
+  static_assert(M >= 2, "ptp::NctTable: at least two points (the origin and one more)");
+  static_assert(M < 0x7fffffff, "ptp::NctTable: too many points");
+
+ public:
+  using Params = NctParams<M>;
+
+  NctTable() = default;
+  explicit NctTable(const Params& p) noexcept { (void)set_params(p); }
+  Status set_params(const Params& p) noexcept {
+    const Status s = p.validate();
+    if (is_error(s)) return report(s, "NctTable::set_params");
+    const double hi = to_double(scalar_traits<T>::max());
+    if (p.rate[M - 1] > hi || p.spacing * static_cast<double>(M - 1) > hi || 1.0 / p.spacing > hi)
+      return report(Status::out_of_range, "NctTable::set_params");
+    for (std::size_t i = 0; i < M; ++i) f_[i] = from_double<T>(p.rate[i]);
+    inv_spacing_ = from_double<T>(1.0 / p.spacing);
+    alpha_ = p.alpha;
+    ready_ = true;
+    return s;
+  }
+  [[nodiscard]] bool ready() const noexcept { return ready_; }
+  [[nodiscard]] double alpha() const noexcept { return alpha_; }
+
+  /// f(|e|) >= 0: the NCT speed at distance |e| from the target.
+  [[nodiscard]] T speed(T e) const noexcept {
+    const T u = abs(e) * inv_spacing_;
+    const std::int32_t i = scalar_traits<T>::floor_index(u, static_cast<std::int32_t>(M - 1));
+    if (i >= static_cast<std::int32_t>(M - 1)) return f_[M - 1];
+    const auto k = static_cast<std::size_t>(i);
+    const T frac = u - scalar_traits<T>::from_int(i);
+    return f_[k] + (f_[k + 1] - f_[k]) * frac;
+  }
+  /// The NCT error rate at error e: -sign(e) f(|e|).
+  [[nodiscard]] T rate(T e) const noexcept {
+    const T f = speed(e);
+    return e < T{} ? f : -f;
+  }
+
+ private:
+  std::array<T, M> f_{};
+  T inv_spacing_{};
+  double alpha_{0.0};
+  bool ready_{false};
+};
+
+}  // namespace ptp

@@ -1,0 +1,107 @@
+// ptp/nctf.hpp — NCTF and Continuous Motion NCTF controllers of paper 2 (Figs. 3-5).
+//
+//   e   = x_r - x
+//   u_p = (actual error rate) - NCT(e)        NCT: the phase-plane lookup (ptp/nct.hpp)
+//         actual error rate = -dx             Conventional (Fig. 3)
+//                           = dx_r - dx       Continuous Motion (Fig. 4): adds the reference rate
+//   u   = notch(PI_freeze(u_p))               eq. 1 integrator, conditional notch (eq. 6)
+//
+// One template, the variant a policy: NctfController<T, M, nctf::ContinuousMotion>. With
+// dx_r = 0 both are the same law (paper: identical for PTP positioning). dx is the measured
+// velocity (paper 2: from the motor encoder), dx_r the reference rate.
+#pragma once
+
+#include <cstddef>
+
+#include "nct.hpp"
+#include "notch.hpp"
+#include "pi_freeze.hpp"
+#include "scalar.hpp"
+#include "status.hpp"
+
+namespace ptp {
+
+namespace nctf {
+struct Conventional {
+  template <class T>
+  [[nodiscard]] static constexpr T error_rate(T /*ref_rate*/, T velocity) noexcept {
+    return -velocity;
+  }
+};
+struct ContinuousMotion {
+  template <class T>
+  [[nodiscard]] static constexpr T error_rate(T ref_rate, T velocity) noexcept {
+    return ref_rate - velocity;
+  }
+};
+}  // namespace nctf
+
+/// Parameters of NctfController: one set for every scalar type and both variants.
+template <std::size_t M>
+struct NctfParams {
+  NctParams<M> nct{};
+  PiFreezeParams pi{};
+  NotchParams notch{};  ///< used when use_notch
+  bool use_notch{false};
+  [[nodiscard]] Status validate() const noexcept {
+    Status s = worst(nct.validate(), pi.validate());
+    if (use_notch) s = worst(s, notch.validate());
+    return s;
+  }
+};
+
+template <Scalar T, std::size_t M, class Variant = nctf::ContinuousMotion>
+class NctfController {
+ public:
+  using Nct = NctTable<T, M>;
+  using Pi = PiFreeze<T>;
+  using Notch = ConditionalNotch<T>;
+  using Params = NctfParams<M>;
+
+  Status set_params(const Params& p) noexcept {
+    const Status s = p.validate();
+    if (is_error(s)) return report(s, "NctfController::set_params");
+    Nct nct;
+    Pi pi;
+    Notch notch;
+    Status r = worst(nct.set_params(p.nct), pi.set_params(p.pi));
+    if (p.use_notch) r = worst(r, notch.set_params(p.notch));
+    if (is_error(r)) return r;
+    nct_ = nct;
+    pi_ = pi;
+    notch_ = notch;
+    use_notch_ = p.use_notch;
+    ready_ = true;
+    return worst(s, r);
+  }
+  [[nodiscard]] bool ready() const noexcept { return ready_; }
+  void reset() noexcept {
+    pi_.reset();
+    notch_.reset();
+    up_ = T{};
+  }
+
+  /// One sample: reference x_r and its rate, measured position and velocity -> current.
+  [[nodiscard]] T step(T x_ref, T ref_rate, T x, T velocity) noexcept {
+    const T e = x_ref - x;
+    up_ = Variant::error_rate(ref_rate, velocity) - nct_.rate(e);
+    const T u = pi_.step(up_);
+    return use_notch_ ? notch_.step(u, e, ref_rate) : u;
+  }
+
+  [[nodiscard]] T nct_deviation() const noexcept { return up_; }
+  [[nodiscard]] const Nct& nct() const noexcept { return nct_; }
+  [[nodiscard]] const Pi& pi() const noexcept { return pi_; }
+  [[nodiscard]] const Notch& notch() const noexcept { return notch_; }
+  [[nodiscard]] Pi& pi() noexcept { return pi_; }
+
+ private:
+  Nct nct_{};
+  Pi pi_{};
+  Notch notch_{};
+  T up_{};
+  bool use_notch_{false};
+  bool ready_{false};
+};
+
+}  // namespace ptp
