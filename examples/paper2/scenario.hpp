@@ -52,7 +52,7 @@ struct Design {
   double notch_hz{0}, d_micro{0};
   ptp::Status status{ptp::Status::not_ready};
   // the PI-D baseline of the paper (Fig. 7), in um / ms / A
-  ptp::PidAntiWindup<double>::Params pid{0.297, 0.01583, 1.47, 3.0, kT};
+  ptp::PidParams pid{0.297, 0.01583, 1.47, kCurrentLimit, kT};
 };
 
 struct DesignChoices {

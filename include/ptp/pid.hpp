@@ -15,21 +15,24 @@
 
 namespace ptp {
 
+/// Parameters of PidAntiWindup (independent of the scalar type).
+struct PidParams {
+  double kp{0.0}, ki{0.0}, kd{0.0};  ///< >= 0
+  double output_limit{0.0};          ///< u_s > 0
+  double period{0.0};                ///< T > 0
+  [[nodiscard]] Status validate() const noexcept {
+    const auto ok = [](double v) { return v >= 0.0 && std::isfinite(v); };
+    if (!ok(kp) || !ok(ki) || !ok(kd)) return Status::invalid_parameter;
+    if (!(output_limit > 0.0) || !std::isfinite(output_limit)) return Status::invalid_parameter;
+    if (!(period > 0.0) || !std::isfinite(period)) return Status::invalid_parameter;
+    return Status::ok;
+  }
+};
+
 template <Scalar T>
 class PidAntiWindup {
  public:
-  struct Params {
-    double kp{0.0}, ki{0.0}, kd{0.0};  ///< >= 0
-    double output_limit{0.0};          ///< u_s > 0
-    double period{0.0};                ///< T > 0
-    [[nodiscard]] Status validate() const noexcept {
-      const auto ok = [](double v) { return v >= 0.0 && std::isfinite(v); };
-      if (!ok(kp) || !ok(ki) || !ok(kd)) return Status::invalid_parameter;
-      if (!(output_limit > 0.0) || !std::isfinite(output_limit)) return Status::invalid_parameter;
-      if (!(period > 0.0) || !std::isfinite(period)) return Status::invalid_parameter;
-      return Status::ok;
-    }
-  };
+  using Params = PidParams;
   PidAntiWindup() = default;
   explicit PidAntiWindup(const Params& p) noexcept { (void)set_params(p); }
   Status set_params(const Params& p) noexcept {

@@ -1,0 +1,76 @@
+// Paper 2 reproduced on the simulated XY ball-screw table: the targets as regression
+// tests (LuGre friction unless stated), and float, double and fixed point agreeing.
+#include <gtest/gtest.h>
+
+#include "../examples/paper2/scenario.hpp"
+
+namespace {
+
+using namespace paper2;
+
+const Design& design_lugre() {
+  static const Design d = run_design(Friction::lugre);
+  return d;
+}
+
+double radial(const Design& d, Ctrl c, double a, double f, Friction fr = Friction::lugre) {
+  const double period = 1000.0 / f;
+  return contour(run_xy<double>(d, c, circle_axis(a, f, false), circle_axis(a, f, true), 2 * period, fr), period, 2 * period, a)
+      .radial_um;
+}
+
+TEST(Paper2Design, ProcedureFindsTheNotchAndAStableGainSet) {
+  const Design& d = design_lugre();
+  EXPECT_NEAR(d.notch_hz, 255.0, 10.0);  // the X nut mode (eigenvalues: 255 Hz)
+  EXPECT_GT(d.d_micro, 0.0);
+  EXPECT_GT(d.kpu, 1.0);
+  EXPECT_LT(d.params.pi.kp, d.kpu);  // eq. 5
+  EXPECT_EQ(ptp::design::pi_gains_from_kpu(d.K, d.params.nct.alpha, 2.0, d.kpu, 4.0).status, ptp::Status::ok);
+}
+
+TEST(Paper2Contour, ContinuousMotionBeatsConventionalByFiftyOnThe5mmCircle) {
+  const double conv = radial(design_lugre(), Ctrl::nctf, 5000, 0.5), cm = radial(design_lugre(), Ctrl::cm_nctf, 5000, 0.5);
+  EXPECT_NEAR(conv, 206.0, 20.0);  // paper: 206 um
+  EXPECT_GE(conv / cm, 50.0);
+}
+
+TEST(Paper2Contour, ContinuousMotionBeatsPidTwiceOnInputsAAndB) {
+  EXPECT_GE(radial(design_lugre(), Ctrl::pid, 5000, 1.0) / radial(design_lugre(), Ctrl::cm_nctf, 5000, 1.0), 2.0);
+  EXPECT_GE(radial(design_lugre(), Ctrl::pid, 1.0, 0.5) / radial(design_lugre(), Ctrl::cm_nctf, 1.0, 0.5), 2.0);
+}
+
+TEST(Paper2Contour, NanometreCirclesWithPreSliding) {
+  EXPECT_LE(radial(design_lugre(), Ctrl::cm_nctf, 1.0, 0.5) * 1e3, 44.0);   // input B
+  EXPECT_LE(radial(design_lugre(), Ctrl::cm_nctf, 5.0, 0.1) * 1e3, 20.0);   // 5 um / 0.1 Hz
+  EXPECT_LE(radial(design_lugre(), Ctrl::cm_nctf, 0.1, 0.25) * 1e3, 10.0);  // 100 nm / 0.25 Hz
+}
+
+TEST(Paper2Contour, CoulombStickSlipDegradesTheNanometreResults) {
+  const Design dc = run_design(Friction::coulomb);
+  EXPECT_GT(radial(dc, Ctrl::cm_nctf, 1.0, 0.5, Friction::coulomb), 2 * radial(design_lugre(), Ctrl::cm_nctf, 1.0, 0.5));
+}
+
+TEST(Paper2Steps, OneMillimetreWithoutOvershootAndSmooth100nm) {
+  for (bool x : {true, false}) {
+    EXPECT_LE(run_step<double>(design_lugre(), Ctrl::cm_nctf, x, 1000.0, 300.0, Friction::lugre, 0.05).overshoot_um, 0.00124);
+    EXPECT_GT(run_step<double>(design_lugre(), Ctrl::pid, x, 1000.0, 300.0, Friction::lugre, 0.05).overshoot_um, 10.0);
+    const auto s = run_step<double>(design_lugre(), Ctrl::cm_nctf, x, 0.1, 300.0, Friction::lugre, 0.05);
+    EXPECT_LE(s.settle_ms, 100.0);
+    EXPECT_LE(s.overshoot_um, 0.005);  // smooth: under 5 % of the step
+  }
+}
+
+TEST(Paper2ScalarTypes, FloatDoubleAndFixedAgree) {
+  const Design& d = design_lugre();
+  const auto circle = [&](auto tag) {
+    using T = decltype(tag);
+    return contour(run_xy<T>(d, Ctrl::cm_nctf, circle_axis(1.0, 0.5, false), circle_axis(1.0, 0.5, true), 4000, Friction::lugre),
+                   2000, 4000, 1.0)
+        .radial_um;
+  };
+  const double rd = circle(double{}), rf = circle(float{}), rq = circle(Q16{});
+  EXPECT_NEAR(rf, rd, 0.003);  // within 3 nm on a 33 nm figure
+  EXPECT_NEAR(rq, rd, 0.003);
+}
+
+}  // namespace
