@@ -203,9 +203,21 @@ TYPED_TEST(Paper2Blocks, NctfVariantsAndComposition) {
   EXPECT_NEAR(d(cm.step(t<T>(3.0), t<T>(0.4), T{}, t<T>(0.5))), 2.3, tol<T>(2));
   // with the reference at rest they are the same law (paper: identical for PTP positioning)
   EXPECT_NEAR(d(cm.step(t<T>(3.0), T{}, T{}, t<T>(0.5))), d(cv.step(t<T>(3.0), T{}, T{}, t<T>(0.5))), tol<T>());
+  auto pn = p;
+  pn.use_notch = true;
+  pn.notch = {255, 1.0, 5000, 10.0, 0.5, true, 0.5, 16, 3};
+  ptp::NctfController<T, 5, ptp::nctf::ContinuousMotion> with_notch;
+  ASSERT_EQ(with_notch.set_params(pn), ptp::Status::ok);
+  ptp::PidAntiWindup<T> pid({1.0, 0.1, 0.1, 5.0, 0.1});
   const auto n = ptp::test::count_allocations([&] {
-    for (int k = 0; k < 1000; ++k) (void)cm.step(t<T>(k * 0.01), t<T>(0.1), t<T>(k * 0.009), t<T>(0.09));
+    for (int k = 0; k < 1000; ++k) {
+      (void)cm.step(t<T>(k * 0.01), t<T>(0.1), t<T>(k * 0.009), t<T>(0.09));
+      (void)with_notch.step(t<T>(1.0), T{}, t<T>(1.0 - 0.001 * (k % 7)), T{});
+      (void)pid.step(t<T>(0.01 * (k % 5)), t<T>(0.1));
+    }
     cm.reset();
+    with_notch.reset();
+    pid.reset();
   });
   EXPECT_EQ(n, 0u);
 }

@@ -50,13 +50,16 @@ TEST(Paper2Contour, CoulombStickSlipDegradesTheNanometreResults) {
   EXPECT_GT(radial(dc, Ctrl::cm_nctf, 1.0, 0.5, Friction::coulomb), 2 * radial(design_lugre(), Ctrl::cm_nctf, 1.0, 0.5));
 }
 
-TEST(Paper2Steps, OneMillimetreWithoutOvershootAndSmooth100nm) {
+TEST(Paper2Steps, OneMillimetreWithoutOvershootAnd100nmSettledIn100ms) {
   for (bool x : {true, false}) {
     EXPECT_LE(run_step<double>(design_lugre(), Ctrl::cm_nctf, x, 1000.0, 300.0, Friction::lugre, 0.05).overshoot_um, 0.00124);
     EXPECT_GT(run_step<double>(design_lugre(), Ctrl::pid, x, 1000.0, 300.0, Friction::lugre, 0.05).overshoot_um, 10.0);
     const auto s = run_step<double>(design_lugre(), Ctrl::cm_nctf, x, 0.1, 300.0, Friction::lugre, 0.05);
     EXPECT_LE(s.settle_ms, 100.0);
-    EXPECT_LE(s.overshoot_um, 0.005);  // smooth: under 5 % of the step
+    EXPECT_LE(s.overshoot_um, 0.005);  // no overshoot beyond 5 % of the step
+    // conventional NCTF rises monotonically (within a laser count or two); CM's one-sample
+    // reference-rate impulse makes X ring below the target (docs/paper2.md: a shortfall)
+    EXPECT_LE(run_step<double>(design_lugre(), Ctrl::nctf, x, 0.1, 300.0, Friction::lugre, 0.05).dip_um, 0.0025);
   }
 }
 

@@ -119,13 +119,16 @@ void print_results(const Results& R, const char* fr) {
               0.1267 / 0.0436);
   std::printf("\nSteps (%s friction): overshoot and settling within 5 %% of the step (paper: CM-NCTF no overshoot on 1 mm,\n"
               "PI-D overshoots; 100 nm: smooth, CM's one-sample impulse does not hurt)\n", fr);
-  std::printf("  %-8s %-4s %-18s | %12s %12s\n", "step", "axis", "controller", "overshoot", "settle ms");
+  std::printf("  %-8s %-4s %-18s | %12s %12s %14s\n", "step", "axis", "controller", "overshoot", "settle ms", "dip after 90%");
   for (const auto& s : R.steps) {
     char ov[32];
     if (s.size_um < 1.0) std::snprintf(ov, 32, "%9.2f nm", s.r.overshoot_um * 1e3);
     else std::snprintf(ov, 32, "%9.3f um", s.r.overshoot_um);
-    std::printf("  %-8s %-4s %-18s | %12s %12.1f\n", s.size_um > 1 ? "1 mm" : "100 nm", s.x_axis ? "x" : "y", ctrl_label(s.ctrl), ov,
-                s.r.settle_ms);
+    char dip[32];
+    if (s.size_um < 1.0) std::snprintf(dip, 32, "%11.2f nm", s.r.dip_um * 1e3);
+    else std::snprintf(dip, 32, "%11.3f um", s.r.dip_um);
+    std::printf("  %-8s %-4s %-18s | %12s %12.1f %14s\n", s.size_um > 1 ? "1 mm" : "100 nm", s.x_axis ? "x" : "y", ctrl_label(s.ctrl), ov,
+                s.r.settle_ms, dip);
   }
   std::printf("  conditional notch (X): active %.0f %% of the 5 mm circle (gated on the reference at rest)\n", 100 * R.notch_on_circle);
 }
@@ -141,8 +144,9 @@ void write_json(const std::string& file, const Design& d, const Results& R, cons
     for (const auto& c : r.contours) {
       const bool sq = c.input == "C" || c.input == "D";
       j.begin_object().str("input", c.input).str("controller", name(c.ctrl)).num("max_x_um", c.c.max_x_um).num("max_y_um", c.c.max_y_um);
+      // squares have no radius: radial_um is null there and overshoot_um holds the trajectory overshoot
+      j.num("radial_um", sq ? static_cast<double>(NAN) : c.c.radial_um);
       if (sq) j.num("overshoot_um", c.c.overshoot_um);
-      else j.num("radial_um", c.c.radial_um);
       j.num("paper_um", c.paper).end_object();
     }
     j.end_array();
@@ -151,7 +155,7 @@ void write_json(const std::string& file, const Design& d, const Results& R, cons
     j.begin_array(key);
     for (const auto& s : r.steps)
       j.begin_object().num("size_um", s.size_um).str("axis", s.x_axis ? "x" : "y").str("controller", name(s.ctrl))
-          .num("overshoot_um", s.r.overshoot_um).num("settle_ms", s.r.settle_ms).end_object();
+          .num("overshoot_um", s.r.overshoot_um).num("settle_ms", s.r.settle_ms).num("dip_um", s.r.dip_um).end_object();
     j.end_array();
   };
   dump("contours", R);

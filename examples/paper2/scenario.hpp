@@ -277,6 +277,7 @@ inline Contour contour(const XYTrace& tr, double from, double to, double radius,
 
 struct StepResult {
   double overshoot_um{0}, settle_ms{0};
+  double dip_um{0};  // the largest fall back after first reaching 90 % of the step (0: smooth)
 };
 /// Step of `size` um on one axis (the other holds): overshoot and the time after the step until
 /// the error stays within `band` (a fraction of the step).
@@ -295,6 +296,13 @@ StepResult run_step(const Design& d, Ctrl c, bool x_axis, double size, double du
   StepResult r;
   r.overshoot_um = ptp::sim::overshoot(after, 0.0, size);
   r.settle_ms = ptp::sim::settle_time(e, kT, 0.0, band * std::fabs(size));
+  double peak = 0;
+  bool reached = false;
+  for (double x : after) {
+    reached = reached || x >= 0.9 * size;
+    peak = std::max(peak, x);
+    if (reached) r.dip_um = std::max(r.dip_um, peak - x);
+  }
   if (keep != nullptr) *keep = tr;
   return r;
 }
