@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "alloc_guard.hpp"
+#include "scalar_helpers.hpp"
 
 namespace {
 
@@ -24,20 +25,9 @@ class Paper1Blocks : public ::testing::Test {};
 using Types = ::testing::Types<double, float, Q16>;
 TYPED_TEST_SUITE(Paper1Blocks, Types);
 
-template <class T>
-double d(T v) {
-  return ptp::to_double(v);
-}
-template <class T>
-T t(double v) {
-  return ptp::from_double<T>(v);
-}
-// tolerance: a few LSBs of the fixed format, float rounding otherwise
-template <class T>
-double tol(double scale = 1.0) {
-  if constexpr (ptp::scalar_traits<T>::is_fixed) return 4.0 / 65536.0 * std::max(1.0, scale);
-  else return 1e-5 * std::max(1.0, scale);
-}
+using ptp::test::d;
+using ptp::test::t;
+using ptp::test::tol;
 
 TYPED_TEST(Paper1Blocks, PControl) {
   using T = TypeParam;

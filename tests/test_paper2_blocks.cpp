@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "alloc_guard.hpp"
+#include "scalar_helpers.hpp"
 
 namespace {
 
@@ -22,18 +23,11 @@ class Paper2Blocks : public ::testing::Test {};
 using Types = ::testing::Types<double, float, Q16>;
 TYPED_TEST_SUITE(Paper2Blocks, Types);
 
-template <class T>
-double d(T v) {
-  return ptp::to_double(v);
-}
-template <class T>
-T t(double v) {
-  return ptp::from_double<T>(v);
-}
+using ptp::test::d;
+using ptp::test::t;
 template <class T>
 double tol(double scale = 1.0) {
-  if constexpr (ptp::scalar_traits<T>::is_fixed) return 8.0 / 65536.0 * std::max(1.0, scale);
-  else return 1e-5 * std::max(1.0, scale);
+  return ptp::test::tol<T>(scale, 8.0);
 }
 
 ptp::NctParams<5> small_nct() {

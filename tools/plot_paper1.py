@@ -9,7 +9,7 @@ Needs Debian's python3-matplotlib (run with /usr/bin/python3).
 import os
 import sys
 
-from ptp_plot import read  # noqa: E402  (sets the Agg backend)
+from ptp_plot import Figures  # noqa: E402  (sets the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 
 
@@ -18,23 +18,10 @@ def ms(t):
 
 
 def main():
-    if len(sys.argv) < 2:
-        print(__doc__)
-        return 2
-    src = sys.argv[1]
-    out = sys.argv[2] if len(sys.argv) > 2 else src
-    os.makedirs(out, exist_ok=True)
-    saved = []
-
-    def save(fig, name):
-        fig.tight_layout()
-        p = os.path.join(out, name)
-        fig.savefig(p, dpi=110)
-        plt.close(fig)
-        saved.append(p)
+    figs = Figures(__doc__)
 
     # P only: the open-loop-like response of the P position loop
-    p = read(os.path.join(src, "p_only.csv"))
+    p = figs.csv("p_only")
     fig, ax = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     ax[0].plot(ms(p["t_s"]), [v / 1e3 for v in p["xr_um"]], "k--", label="reference (eq. 20)")
     ax[0].plot(ms(p["t_s"]), [v / 1e3 for v in p["x_um"]], label="P only")
@@ -47,19 +34,19 @@ def main():
     ax[1].axhline(-5, color="grey", lw=0.5)
     ax[1].set_ylabel("error [um] (zoom)")
     ax[1].set_xlabel("time [ms]")
-    save(fig, "paper1_p_only.png")
+    figs.save(fig, "paper1_p_only.png")
 
     # Fig. 5: ILC cycles 1, 10, 40 and metrics per cycle
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
     for name, lab in (("p_only", "cycle 1 (P only)"), ("ilc_cycle10", "cycle 10"), ("ilc_cycle40", "cycle 40")):
-        d = read(os.path.join(src, name + ".csv"))
+        d = figs.csv(name)
         ax[0].plot(ms(d["t_s"]), [v - 2000 for v in d["x_um"]], label=lab)
     ax[0].set_ylim(-80, 80)
     ax[0].set_xlabel("time [ms]")
     ax[0].set_ylabel("x - 2 mm [um]")
     ax[0].set_title("Fig. 5(b): zoom around 2 mm")
     ax[0].legend()
-    c = read(os.path.join(src, "ilc_cycles.csv"))
+    c = figs.csv("ilc_cycles")
     ax[1].semilogy(c["cycle"], [max(v, 0.1) for v in c["ours_over_um"]], "o-", label="overshoot, ours")
     ax[1].semilogy(c["cycle"], [max(v, 0.1) for v in c["ours_max_um"]], "s-", label="max error, ours")
     ax[1].semilogy(c["cycle"], [max(v, 0.1) for v in c["paper_gains_over_um"]], "o--", label="overshoot, paper gains")
@@ -70,11 +57,11 @@ def main():
     ax[1].set_ylabel("um")
     ax[1].set_title("Fig. 5(d): per cycle")
     ax[1].legend(fontsize=8)
-    save(fig, "paper1_ilc.png")
+    figs.save(fig, "paper1_ilc.png")
 
     # Fig. 6(a) and Table 2
-    s = read(os.path.join(src, "fir_signals.csv"))
-    w = read(os.path.join(src, "fir_sweep.csv"))
+    s = figs.csv("fir_signals")
+    w = figs.csv("fir_sweep")
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
     ax[0].plot(ms(s["t_s"]), s["ilc_U"], "k", label="ILC v^ (cycle 40)")
     ax[0].plot(ms(s["t_s"]), s["fir_n2_0_U"], label="FIR n2 = 0")
@@ -91,14 +78,14 @@ def main():
     ax[1].set_ylabel("SSD [1e5 U^2]")
     ax[1].set_title("Table 2")
     ax[1].legend()
-    save(fig, "paper1_fir_sweep.png")
+    figs.save(fig, "paper1_fir_sweep.png")
 
     # FIR + SMC base move and the cases
     fig, ax = plt.subplots(2, 3, figsize=(13, 7))
     for a, (name, title) in zip(ax.flat, (("fir_smc_base_paper", "base, paper structure"), ("fir_smc_base", "base, ours"),
                                           ("case1", "case 1: 8 mm / 25 ms"), ("case2", "case 2"),
                                           ("case3b", "case 3b: stair"), ("case4", "case 4: hammer"))):
-        d = read(os.path.join(src, name + ".csv"))
+        d = figs.csv(name)
         a.plot(ms(d["t_s"]), d["e_um"])
         a.axhline(5, color="grey", lw=0.5)
         a.axhline(-5, color="grey", lw=0.5)
@@ -106,10 +93,8 @@ def main():
         a.set_title(title)
         a.set_xlabel("time [ms]")
         a.set_ylabel("error [um]")
-    save(fig, "paper1_fir_smc.png")
-    for p in saved:
-        print("wrote", p)
-    return 0
+    figs.save(fig, "paper1_fir_smc.png")
+    return figs.done()
 
 
 if __name__ == "__main__":

@@ -7,7 +7,7 @@ import math
 import os
 import sys
 
-from ptp_plot import read  # noqa: E402  (sets the Agg backend)
+from ptp_plot import Figures  # noqa: E402  (sets the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 
 
@@ -16,29 +16,13 @@ def radial(d, r):
 
 
 def main():
-    if len(sys.argv) < 2:
-        print(__doc__)
-        return 2
-    src = sys.argv[1]
-    out = sys.argv[2] if len(sys.argv) > 2 else src
-    os.makedirs(out, exist_ok=True)
-    saved = []
-
-    def path(n):
-        return os.path.join(src, n + ".csv")
-
-    def save(fig, name):
-        fig.tight_layout()
-        p = os.path.join(out, name)
-        fig.savefig(p, dpi=110)
-        plt.close(fig)
-        saved.append(p)
+    figs = Figures(__doc__)
 
     # Figs. 8-9: conventional vs CM on the 5 mm circle (radial error along the path)
     fig, ax = plt.subplots(1, 3, figsize=(14, 4))
     for name, lab in (("circle_5mm_0.5Hz_nctf", "conventional NCTF"), ("circle_5mm_0.5Hz_cm_nctf", "CM-NCTF"),
                       ("circle_5mm_0.5Hz_pid", "PI-D")):
-        d = read(path(name))
+        d = figs.csv(name)
         ax[0].plot([t / 1e3 for t in d["t_ms"]], radial(d, 5000.0), label=lab)
     ax[0].set_title("5 mm / 0.5 Hz circle: radial error")
     ax[0].set_xlabel("time [s]")
@@ -47,14 +31,14 @@ def main():
     ax[0].legend()
     # Fig. 11: input B, PI-D vs CM in nm
     for name, lab in (("B_pid", "PI-D"), ("B_cm_nctf", "CM-NCTF")):
-        d = read(path(name))
+        d = figs.csv(name)
         ax[1].plot([t / 1e3 for t in d["t_ms"]], [1e3 * v for v in radial(d, 1.0)], label=lab)
     ax[1].set_title("input B (1 um, 0.5 Hz): radial error")
     ax[1].set_xlabel("time [s]")
     ax[1].set_ylabel("radial error [nm]")
     ax[1].legend()
     # Fig. 17: the 100 nm circle
-    d = read(path("circle_100nm_0.25Hz_cm_nctf"))
+    d = figs.csv("circle_100nm_0.25Hz_cm_nctf")
     n = len(d["t_ms"]) // 2
     ax[2].plot([1e3 * v for v in d["xr_um"][n:]], [1e3 * v for v in d["yr_um"][n:]], "k--", label="reference")
     ax[2].plot([1e3 * v for v in d["x_um"][n:]], [1e3 * v for v in d["y_um"][n:]], label="CM-NCTF")
@@ -63,12 +47,12 @@ def main():
     ax[2].set_xlabel("x [nm]")
     ax[2].set_ylabel("y [nm]")
     ax[2].legend()
-    save(fig, "paper2_contours.png")
+    figs.save(fig, "paper2_contours.png")
 
     # Figs. 14-15: steps
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
     for name, lab in (("step_1mm_x_pid", "PI-D, X"), ("step_1mm_x_cm_nctf", "CM-NCTF, X"), ("step_1mm_y_cm_nctf", "CM-NCTF, Y")):
-        d = read(path(name))
+        d = figs.csv(name)
         ax[0].plot(d["t_ms"], d["x_um" if "_x_" in name else "y_um"], label=lab)
     ax[0].set_title("1 mm step (Fig. 15)")
     ax[0].set_xlabel("time [ms]")
@@ -76,16 +60,14 @@ def main():
     ax[0].legend()
     for name, lab in (("step_100nm_x_nctf", "conventional, X"), ("step_100nm_x_cm_nctf", "CM-NCTF, X"),
                       ("step_100nm_y_cm_nctf", "CM-NCTF, Y"), ("step_100nm_x_pid", "PI-D, X")):
-        d = read(path(name))
+        d = figs.csv(name)
         ax[1].plot(d["t_ms"], [1e3 * v for v in d["x_um" if "_x_" in name else "y_um"]], label=lab)
     ax[1].set_title("100 nm step (Fig. 14)")
     ax[1].set_xlabel("time [ms]")
     ax[1].set_ylabel("position [nm]")
     ax[1].legend()
-    save(fig, "paper2_steps.png")
-    for p in saved:
-        print("wrote", p)
-    return 0
+    figs.save(fig, "paper2_steps.png")
+    return figs.done()
 
 
 if __name__ == "__main__":

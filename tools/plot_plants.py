@@ -6,19 +6,14 @@
 import os
 import sys
 
-from ptp_plot import read  # noqa: E402  (sets the Agg backend)
+from ptp_plot import Figures  # noqa: E402  (sets the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 
 
 def main():
-    if len(sys.argv) < 2:
-        print(__doc__)
-        return 2
-    src = sys.argv[1]
-    out = sys.argv[2] if len(sys.argv) > 2 else src
-    os.makedirs(out, exist_ok=True)
-    a = read(os.path.join(src, "paper1_open_loop.csv"))
-    b = read(os.path.join(src, "paper2_open_loop.csv"))
+    figs = Figures(__doc__)
+    a = figs.csv("paper1_open_loop")
+    b = figs.csv("paper2_open_loop")
     fig, ax = plt.subplots(1, 3, figsize=(14, 4))
     ax[0].plot([t * 1e3 for t in a["t_s"]], a["v_m_s"])
     ax[0].axhline(0.1, color="grey", lw=0.5)
@@ -41,11 +36,8 @@ def main():
     ax[2].set_xlabel("position - stop position [mm]")
     ax[2].set_ylabel("velocity [mm/s]")
     ax[2].legend()
-    fig.tight_layout()
-    p = os.path.join(out, "plants_open_loop.png")
-    fig.savefig(p, dpi=110)
-    print("wrote", p)
-    return 0
+    figs.save(fig, "plants_open_loop.png")
+    return figs.done()
 
 
 if __name__ == "__main__":

@@ -168,3 +168,71 @@ class Json {
 };
 
 }  // namespace host
+
+namespace host {
+
+/// The options every ptp demo takes: --config FILE, --set k=v, --csv DIR, --json FILE, --quick,
+/// --help. Demo-specific options go to `extra(arg, next)`, which returns true when it used the
+/// argument (`next()` yields its value). Returns -1 to go on, or the exit code (0 after --help,
+/// 2 on an error, with the message printed).
+struct DemoArgs {
+  ParamSet params;
+  std::string csv_dir, json_file;
+  bool quick{false};
+};
+template <class Extra, class Usage>
+int parse_demo_args(const char* prog, int argc, char** argv, DemoArgs& out, Extra&& extra, Usage&& usage) {
+  std::string err;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    bool missing = false;
+    const auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        missing = true;
+        return {};
+      }
+      return argv[++i];
+    };
+    bool ok = true;
+    if (a == "--help" || a == "-h") {
+      usage();
+      return 0;
+    } else if (a == "--config") {
+      ok = out.params.load_file(next(), err);
+    } else if (a == "--set") {
+      ok = out.params.parse_line(next(), "--set", err);
+    } else if (a == "--csv") {
+      out.csv_dir = next();
+    } else if (a == "--json") {
+      out.json_file = next();
+    } else if (a == "--quick") {
+      out.quick = true;
+    } else if (!extra(a, next, err)) {
+      if (err.empty()) err = "unknown argument '" + a + "'";
+      ok = false;
+    }
+    if (missing) err = a + " needs a value";
+    if (!ok || missing || !err.empty()) {
+      std::fprintf(stderr, "%s: %s\n", prog, err.c_str());
+      usage();
+      return 2;
+    }
+  }
+  return -1;
+}
+
+/// Render PNGs from a demo's CSV directory with tools/<script> when Debian's python3 with
+/// matplotlib is there (the library needs neither); otherwise say how.
+inline void run_plot_script(const char* prog, const std::string& source_dir, const std::string& script, const std::string& dir) {
+  std::fflush(stdout);
+  const std::string plot = source_dir + "/tools/" + script;
+  if (std::filesystem::exists("/usr/bin/python3") && std::filesystem::exists(plot) &&
+      std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0) {
+    const std::string cmd = "/usr/bin/python3 '" + plot + "' '" + dir + "'";
+    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "%s: the plot script failed\n", prog);
+  } else {
+    std::printf("PNG plots need Debian's python3-matplotlib: /usr/bin/python3 %s %s\n", plot.c_str(), dir.c_str());
+  }
+}
+
+}  // namespace host

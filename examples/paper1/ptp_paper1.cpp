@@ -187,39 +187,15 @@ int usage(int rc) {
 
 int main(int argc, char** argv) {
   Setup s;
-  host::ParamSet ps;
-  std::string csv_dir, json_file, err;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const auto need = [&](const char* what) {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "ptp_paper1: %s needs a value\n", what);
-        std::exit(2);
-      }
-      return std::string(argv[++i]);
-    };
-    if (a == "--help" || a == "-h") return usage(0);
-    if (a == "--config") {
-      if (!ps.load_file(need("--config"), err)) {
-        std::fprintf(stderr, "ptp_paper1: %s\n", err.c_str());
-        return 2;
-      }
-    } else if (a == "--set") {
-      if (!ps.parse_line(need("--set"), "--set", err)) {
-        std::fprintf(stderr, "ptp_paper1: %s\n", err.c_str());
-        return 2;
-      }
-    } else if (a == "--csv") {
-      csv_dir = need("--csv");
-    } else if (a == "--json") {
-      json_file = need("--json");
-    } else if (a == "--quick") {
-      ps.parse_line("run.seeds = 1", "--quick", err);
-    } else {
-      std::fprintf(stderr, "ptp_paper1: unknown argument '%s'\n", a.c_str());
-      return usage(2);
-    }
-  }
+  host::DemoArgs args;
+  const int rc = host::parse_demo_args(
+      "ptp_paper1", argc, argv, args, [](const std::string&, auto, std::string&) { return false; }, [] { (void)usage(0); });
+  if (rc >= 0) return rc;
+  host::ParamSet& ps = args.params;
+  std::string err;
+  if (args.quick) (void)ps.parse_line("run.seeds = 1", "--quick", err);
+  const std::string& csv_dir = args.csv_dir;
+  const std::string& json_file = args.json_file;
   if (!apply_params(ps, s, err)) {
     std::fprintf(stderr, "ptp_paper1: %s\n", err.c_str());
     return 2;
@@ -454,15 +430,7 @@ int main(int argc, char** argv) {
     host::Csv().col("t_s", t).col("ilc_U", v).col("fir_n2_0_U", f0).col("fir_n2_4_U", f4).write(dir / "fir_signals.csv");
     std::printf("\nCSV traces written to %s\n", csv_dir.c_str());
     // PNG plots: Debian's python3 with matplotlib, when present (the library itself needs neither)
-    std::fflush(stdout);
-    const std::string plot = std::string(PTP_SOURCE_DIR) + "/tools/plot_paper1.py";
-    if (std::filesystem::exists("/usr/bin/python3") && std::filesystem::exists(plot) &&
-        std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0) {
-      const std::string cmd = "/usr/bin/python3 '" + plot + "' '" + csv_dir + "'";
-      if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "ptp_paper1: the plot script failed\n");
-    } else {
-      std::printf("PNG plots need Debian's python3-matplotlib: /usr/bin/python3 %s %s\n", plot.c_str(), csv_dir.c_str());
-    }
+    host::run_plot_script("ptp_paper1", PTP_SOURCE_DIR, "plot_paper1.py", csv_dir);
   }
   if (!json_file.empty()) {
     host::Json j;

@@ -182,49 +182,25 @@ int usage(int rc) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  host::ParamSet ps;
-  std::string csv_dir, json_file, err;
+  host::DemoArgs args;
   Friction fr = Friction::lugre;
-  bool quick = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const auto need = [&](const char* what) {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "ptp_paper2: %s needs a value\n", what);
-        std::exit(2);
-      }
-      return std::string(argv[++i]);
-    };
-    if (a == "--help" || a == "-h") return usage(0);
-    if (a == "--friction") {
-      const std::string m = need("--friction");
-      if (m == "lugre") fr = Friction::lugre;
-      else if (m == "coulomb") fr = Friction::coulomb;
-      else {
-        std::fprintf(stderr, "ptp_paper2: --friction takes lugre or coulomb, not '%s'\n", m.c_str());
-        return 2;
-      }
-    } else if (a == "--config") {
-      if (!ps.load_file(need("--config"), err)) {
-        std::fprintf(stderr, "ptp_paper2: %s\n", err.c_str());
-        return 2;
-      }
-    } else if (a == "--set") {
-      if (!ps.parse_line(need("--set"), "--set", err)) {
-        std::fprintf(stderr, "ptp_paper2: %s\n", err.c_str());
-        return 2;
-      }
-    } else if (a == "--csv") {
-      csv_dir = need("--csv");
-    } else if (a == "--json") {
-      json_file = need("--json");
-    } else if (a == "--quick") {
-      quick = true;
-    } else {
-      std::fprintf(stderr, "ptp_paper2: unknown argument '%s'\n", a.c_str());
-      return usage(2);
-    }
-  }
+  const int rc = host::parse_demo_args(
+      "ptp_paper2", argc, argv, args,
+      [&](const std::string& a, auto next, std::string& err) {
+        if (a != "--friction") return false;
+        const std::string m = next();
+        if (m == "lugre") fr = Friction::lugre;
+        else if (m == "coulomb") fr = Friction::coulomb;
+        else err = "--friction takes lugre or coulomb, not '" + m + "'";
+        return err.empty();
+      },
+      [] { (void)usage(0); });
+  if (rc >= 0) return rc;
+  host::ParamSet& ps = args.params;
+  std::string err;
+  const bool quick = args.quick;
+  const std::string& csv_dir = args.csv_dir;
+  const std::string& json_file = args.json_file;
   DesignChoices dc;
   double nct_y = dc.nct_from_y ? 1.0 : 0.0;
   if (!(ps.get("design.chord_slope", dc.chord_slope, err) && ps.get("design.zeta", dc.zeta, err) &&
@@ -285,13 +261,7 @@ int main(int argc, char** argv) {
           .col("ey_um", ey).col("ux_A", tr.ux).col("uy_A", tr.uy).write(dir / (n + ".csv"));
     }
     std::printf("\nCSV traces written to %s\n", csv_dir.c_str());
-    std::fflush(stdout);
-    const std::string plot = std::string(PTP_SOURCE_DIR) + "/tools/plot_paper2.py";
-    if (std::filesystem::exists("/usr/bin/python3") && std::filesystem::exists(plot) &&
-        std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0) {
-      const std::string cmd = "/usr/bin/python3 '" + plot + "' '" + csv_dir + "'";
-      if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "ptp_paper2: the plot script failed\n");
-    }
+    host::run_plot_script("ptp_paper2", PTP_SOURCE_DIR, "plot_paper2.py", csv_dir);
   }
   if (!json_file.empty()) write_json(json_file, d, R, O, fr);
   return 0;

@@ -1,0 +1,26 @@
+// Helpers for tests written once for float, double and the fixed-point types.
+#pragma once
+
+#include <ptp/scalar.hpp>
+
+#include <algorithm>
+
+namespace ptp::test {
+
+template <class T>
+double d(T v) {
+  return ptp::to_double(v);
+}
+template <class T>
+T t(double v) {
+  return ptp::from_double<T>(v);
+}
+/// Tolerance for a value of magnitude ~scale: `lsb` least-significant bits of a fixed-point
+/// format (its resolution scaled by the magnitude), or float rounding otherwise.
+template <class T>
+double tol(double scale = 1.0, double lsb = 4.0) {
+  if constexpr (ptp::scalar_traits<T>::is_fixed) return lsb * ptp::to_double(T::epsilon()) * std::max(1.0, scale);
+  else return 1e-5 * std::max(1.0, scale);
+}
+
+}  // namespace ptp::test
