@@ -18,9 +18,15 @@ target_include_directories(ptp INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(ptp INTERFACE cxx_std_20)
 
-option(PTP_BUILD_TESTS    "Build the ptp tests"          ${PROJECT_IS_TOP_LEVEL})
-option(PTP_BUILD_EXAMPLES "Build the ptp examples/demos" ${PROJECT_IS_TOP_LEVEL})
-option(PTP_BUILD_BENCH    "Build the ptp benchmarks"     ${PROJECT_IS_TOP_LEVEL})
+# Host parts default on for the top-level project; a cross build (the fw-* presets) builds the
+# firmware examples instead.
+set(ptp_host_default OFF)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_CROSSCOMPILING)
+  set(ptp_host_default ON)
+endif()
+option(PTP_BUILD_TESTS    "Build the ptp tests"          ${ptp_host_default})
+option(PTP_BUILD_EXAMPLES "Build the ptp examples/demos" ${ptp_host_default})
+option(PTP_BUILD_BENCH    "Build the ptp benchmarks"     ${ptp_host_default})
 
 # Strict warnings for every target of this project (never exported to consumers).
 add_library(ptp_strict INTERFACE)
@@ -52,4 +58,7 @@ if(PTP_BUILD_EXAMPLES)
 endif()
 if(PTP_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(CMAKE_CROSSCOMPILING AND PTP_FW_CPU)
+  add_subdirectory(examples/firmware)
 endif()

@@ -50,3 +50,48 @@ foreach(mode package subdir)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
   set_tests_properties(consumer.${mode} PROPERTIES TIMEOUT 300)
 endforeach()
+
+# --- firmware: cross-built examples run under QEMU, compared with the host build --------------
+# The host builds of the same sources (fixed point and float), always built.
+set(PTP_FW_EXAMPLES fw_fir_smc fw_learn_run fw_cm_nctf)
+set(PTP_FW_DIR ${PROJECT_SOURCE_DIR}/examples/firmware)
+foreach(ex IN LISTS PTP_FW_EXAMPLES)
+  foreach(v fixed float)
+    add_executable(${ex}_host_${v} ${PTP_FW_DIR}/${ex}.cpp ${PTP_FW_DIR}/host_platform.cpp)
+    target_link_libraries(${ex}_host_${v} PRIVATE ptp::ptp ptp_strict)
+    target_compile_options(${ex}_host_${v} PRIVATE -ffp-contract=off)
+    if(v STREQUAL "float")
+      target_compile_definitions(${ex}_host_${v} PRIVATE PTP_FW_FLOAT=1)
+    endif()
+  endforeach()
+endforeach()
+# core -> QEMU board, scalar type (M0+ code runs on the M3 board: the same Thumb subset)
+set(fw_m0plus mps2-an385 fixed)
+set(fw_m3 mps2-an385 fixed)
+set(fw_m4f mps2-an386 float)
+set(fw_m7 mps2-an500 float)
+foreach(core m0plus m3 m4f m7)
+  list(GET fw_${core} 0 machine)
+  list(GET fw_${core} 1 variant)
+  set(bin ${CMAKE_CURRENT_BINARY_DIR}/firmware-${core})
+  add_test(NAME firmware.build.${core}
+           COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${bin} -DCPU=${core}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/build.cmake)
+  set_tests_properties(firmware.build.${core} PROPERTIES FIXTURES_SETUP fw_${core} SKIP_RETURN_CODE 77 TIMEOUT 900)
+  # the --wrap guard turns a heap use into a link error: the probe must fail to link
+  add_test(NAME firmware.heap_probe_fails_to_link.${core} COMMAND ${CMAKE_COMMAND} --build ${bin} --target fw_heap_probe)
+  set_tests_properties(firmware.heap_probe_fails_to_link.${core} PROPERTIES FIXTURES_REQUIRED fw_${core} WILL_FAIL TRUE)
+  foreach(ex IN LISTS PTP_FW_EXAMPLES)
+    set(exact OFF)
+    if(variant STREQUAL "fixed")
+      set(exact ON)
+    endif()
+    add_test(NAME firmware.${ex}.${core}
+             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf -DMACHINE=${machine} -DHOST=$<TARGET_FILE:${ex}_host_${variant}>
+                     -DEXACT=${exact} -DTOL=500 -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/run.cmake)
+    add_test(NAME firmware.noheap.${ex}.${core}
+             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
+    set_tests_properties(firmware.${ex}.${core} firmware.noheap.${ex}.${core}
+                         PROPERTIES FIXTURES_REQUIRED fw_${core} SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+endforeach()

@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "../status.hpp"
+#include "det_math.hpp"
 
 namespace ptp::sim {
 
@@ -66,7 +67,7 @@ class Friction {
   [[nodiscard]] double g(double v) const noexcept {
     if (p_.stribeck_velocity > 0.0) {
       const double r = v / p_.stribeck_velocity;
-      return p_.coulomb + (p_.fs() - p_.coulomb) * std::exp(-r * r);
+      return p_.coulomb + (p_.fs() - p_.coulomb) * det_exp(-r * r);
     }
     return p_.coulomb;
   }
@@ -88,7 +89,7 @@ class Friction {
           z_ += v * dt;
         } else {
           const double zss = v / a;
-          z_ = zss + (z_ - zss) * std::exp(-a * dt);
+          z_ = zss + (z_ - zss) * det_exp(-a * dt);
         }
         const double f = p_.sigma0 * z_ + p_.sigma1 * (z_ - z0) / dt + p_.viscous * v;
         return {v + k * (f_applied - f), f, false};

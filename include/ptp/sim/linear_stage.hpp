@@ -21,6 +21,7 @@
 
 #include "../status.hpp"
 #include "delay.hpp"
+#include "det_math.hpp"
 #include "disturbance.hpp"
 #include "friction.hpp"
 #include "sensor.hpp"
@@ -62,6 +63,8 @@ class LinearStage {
     const Status s = p.validate();
     if (is_error(s)) return s;
     p_ = p;
+    dt_ = p.period / p.substeps;
+    lpf_alpha_ = p.lowpass_hz > 0.0 ? 1.0 - det_exp(-2.0 * 3.141592653589793 * p.lowpass_hz * dt_) : 1.0;
     (void)friction_.set_params(p.friction);
     (void)dist_.set_params(p.disturbance);
     (void)encoder_.set_params(p.encoder);
@@ -89,10 +92,9 @@ class LinearStage {
     const double u_applied = delay_.push(v_ref, p_.delay_samples);
 
     dist_.new_period();
-    const double dt = p_.period / p_.substeps;
-    const double alpha = p_.lowpass_hz > 0.0 ? 1.0 - std::exp(-2.0 * 3.141592653589793 * p_.lowpass_hz * dt) : 1.0;
+    const double dt = dt_;
     for (int i = 0; i < p_.substeps; ++i) {
-      vf_ += alpha * (v_ - vf_);  // H(s): exact first-order update for v held over dt
+      vf_ += lpf_alpha_ * (v_ - vf_);  // H(s): exact first-order update for v held over dt
       const double ev = u_applied - vf_;
       const double cmd = p_.kv * (ev + p_.kvi * integ_);
       const bool sat_hi = cmd > p_.force_limit, sat_lo = cmd < -p_.force_limit;
@@ -120,6 +122,7 @@ class LinearStage {
   Disturbance dist_{};
   Sensor encoder_{};
   CommandDelay delay_{};
+  double dt_{1e-3 / 20}, lpf_alpha_{1.0};
   double x_{0.0}, v_{0.0}, vf_{0.0}, integ_{0.0}, force_{0.0}, t_{0.0}, measured_{0.0};
 };
 

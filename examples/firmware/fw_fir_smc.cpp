@@ -1,0 +1,94 @@
+// Firmware example 1: a P + FIR + SMC position loop (paper 1) closed around the simulated
+// linear-motor stage, both running on the target. float on cores with an FPU (M4F, M7),
+// Q15.16 fixed point on M0+ and M3. The FIR coefficients come from a host tuning session
+// (ILC on the simulated stage, then the least-squares fit: docs/firmware.md).
+#include <ptp/fir.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/loop.hpp>
+#include <ptp/one_pole_tail.hpp>
+#include <ptp/p_control.hpp>
+#include <ptp/reference.hpp>
+#include <ptp/sim/linear_stage.hpp>
+#include <ptp/smc.hpp>
+
+#include <array>
+#include <cstdint>
+
+#include "loop_metrics.hpp"
+#include "platform.hpp"
+
+namespace {
+
+#if defined(PTP_FW_FLOAT)
+using T = float;
+#else
+using T = ptp::fixed<std::int32_t, 16>;
+#endif
+
+constexpr double kCount = 0.5e-6, kU = 1.0 / 32768.0, kT = 1e-3;
+// FirIncrement<10, 8> then the one-pole tail gain (pole e^{-50 T}): ptp_paper1's fit.
+constexpr std::array<double, 19> kCoeffs = {1.46565749,  -3.86086062, 4.26638687,  -2.23833202, 0.37266089,
+                                            1.24651061,  1.61557256,  1.00284788,  0.104384479, -0.867667901,
+                                            -1.11577567, 0.628527239, 4.76075397,  7.40463644,  4.99419201,
+                                            -1.14458629, -6.75939576, 3.57470145,  1.07042664};
+constexpr double kTailPole = 0.95122942450071402;
+
+using Queue = ptp::LookaheadQueue<T, 11, 8>;
+using Loop = ptp::PositionLoop<T, Queue, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>,
+                               ptp::SlidingMode<T>>;
+
+// The plant: deterministic subset (no cogging, ripple or random force: libm-free, so host and
+// target runs are comparable sample by sample); Karnopp friction and the encoder stay.
+ptp::sim::LinearStageParams plant_params() {
+  ptp::sim::LinearStageParams p;
+  p.disturbance = ptp::sim::DisturbanceParams{};
+  return p;
+}
+
+Loop g_loop;
+Queue g_queue;
+ptp::sim::LinearStage g_plant;
+
+int configure() {
+  ptp::Status s = g_loop.block<0>().set_params({200.0 * kCount / kU, 0.0});
+  typename ptp::FirIncrement<T, 10, 8>::Params fp{};
+  for (std::size_t i = 0; i < 18; ++i) fp.c[i] = kCoeffs[i];
+  s = ptp::worst(s, g_loop.block<1>().set_params(fp));
+  s = ptp::worst(s, g_loop.block<2>().set_params({kTailPole, kCoeffs[18]}));
+  s = ptp::worst(s, g_loop.block<3>().set_params({1.0, 8.0, 25.0}));
+  s = ptp::worst(s, g_plant.set_params(plant_params()));
+  return ptp::is_error(s) ? 1 : 0;
+}
+
+/// One move of eq. 20 starting after a 20 ms pre-roll (the look-ahead acts before it).
+void run(const char* name, double x0, double distance, double duration, std::int32_t samples) {
+  const ptp::Poly5Move m{0.02, distance, duration};
+  g_plant.reset(x0);
+  g_loop.reset();
+  const auto ref = [&](std::int32_t k) { return ptp::from_double<T>((x0 + m.at(k * kT).x) / kCount); };
+  g_queue.prime(ref(0));
+  for (std::int32_t j = 1; j <= 8; ++j) g_queue.push(ref(j));
+  fw::MoveMetrics mm{x0, x0 + distance, static_cast<std::int32_t>((0.02 + duration) / kT + 0.5)};
+  for (std::int32_t k = 0; k < samples; ++k) {
+    if (k > 0) g_queue.push(ref(k + 8));
+    const double x = g_plant.measured();
+    mm.sample(k, x0 + m.at(k * kT).x, x);
+    const T u = g_loop.step(g_queue, ptp::from_double<T>(x / kCount));
+    (void)g_plant.step(ptp::to_double(u) * kU);
+  }
+  mm.print(name);
+}
+
+}  // namespace
+
+int main() {
+  if (configure() != 0) {
+    fw::write("configuration rejected\n");
+    return 1;
+  }
+  fw::write("fw_fir_smc: P + FIR + SMC on the simulated paper 1 stage\n");
+  run("base", 0.0, 0.002, 0.015, 200);
+  run("case1", 0.0, 0.008, 0.025, 250);
+  run("back", 0.002, -0.004, 0.020, 250);
+  return 0;
+}

@@ -1,0 +1,136 @@
+// Firmware example 2: learn, then run — all on the target. P + look-ahead ILC learns the base
+// move on the simulated stage for 8 cycles; the look-ahead FIR (increments, n1 10, n2 8, plus
+// the one-pole tail) is fitted to the learned signal with the allocation-free streaming least
+// squares; then P + FIR + SMC runs moves it was never trained on. float with an FPU, Q15.16 without.
+#include <ptp/design/fir_fit.hpp>
+#include <ptp/fir.hpp>
+#include <ptp/ilc.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/loop.hpp>
+#include <ptp/one_pole_tail.hpp>
+#include <ptp/p_control.hpp>
+#include <ptp/reference.hpp>
+#include <ptp/sim/linear_stage.hpp>
+#include <ptp/smc.hpp>
+
+#include <array>
+#include <cstdint>
+
+#include "loop_metrics.hpp"
+#include "platform.hpp"
+
+namespace {
+
+#if defined(PTP_FW_FLOAT)
+using T = float;
+#else
+using T = ptp::fixed<std::int32_t, 16>;
+#endif
+
+constexpr double kCount = 0.5e-6, kU = 1.0 / 32768.0, kT = 1e-3, kKp = 200.0 * kCount / kU;
+constexpr std::size_t kCycle = 160, kPre = 20, kN1 = 10, kN2 = 8, kTaps = kN1 + kN2 + 1;
+constexpr int kCycles = 8;
+
+using IlcQueue = ptp::LookaheadQueue<T, 1, 0>;
+using IlcLoop = ptp::PositionLoop<T, IlcQueue, ptp::PControl<T>, ptp::Ilc<T, kCycle, 1>>;
+using FirQueue = ptp::LookaheadQueue<T, kN1 + 1, kN2>;
+using FirLoop = ptp::PositionLoop<T, FirQueue, ptp::PControl<T>, ptp::FirIncrement<T, kN1, kN2>, ptp::OnePoleTail<T>,
+                                  ptp::SlidingMode<T>>;
+
+ptp::sim::LinearStage g_plant;
+IlcLoop g_ilc;
+FirLoop g_fir;
+ptp::design::LeastSquares<kTaps> g_ls;
+const double kTail = ptp::OnePoleTail<double>::pole_for(50.0, kT);
+
+double base_ref(std::size_t k) { return ptp::Poly5Move{kPre * kT, 0.002, 0.015}.at(static_cast<double>(k) * kT).x; }
+
+void learn() {
+  for (int c = 1; c <= kCycles; ++c) {
+    g_plant.reset(0.0);
+    auto& ilc = g_ilc.block<1>();
+    ilc.begin_cycle();
+    IlcQueue q;
+    fw::MoveMetrics mm{0.0, 0.002, static_cast<std::int32_t>(kPre + 15)};
+    for (std::size_t k = 0; k < kCycle; ++k) {
+      q.push(ptp::from_double<T>(base_ref(k) / kCount));
+      const double x = g_plant.measured();
+      mm.sample(static_cast<std::int32_t>(k), base_ref(k), x);
+      const T u = g_ilc.step(q, ptp::from_double<T>(x / kCount));
+      (void)g_plant.step(ptp::to_double(u) * kU);
+    }
+    (void)ilc.end_cycle();
+    if (c == 1 || c == 4 || c == kCycles) {
+      char name[] = "ilc_cycle0";
+      name[9] = static_cast<char>('0' + c);
+      mm.print(name);
+    }
+  }
+}
+
+/// Fit on the learned v^ (in U) against x_r in counts: increments j = -(n1-1)..n2 and the tail.
+ptp::Status fit(std::array<double, kTaps>& c) {
+  const auto xr = [](long k) {
+    if (k < 0) k = 0;
+    if (k >= static_cast<long>(kCycle)) k = kCycle - 1;
+    return base_ref(static_cast<std::size_t>(k)) / kCount;
+  };
+  double q = 0;
+  for (long k = 0; k < static_cast<long>(kCycle); ++k) {
+    std::array<double, kTaps> row{};
+    for (std::size_t i = 0; i < kN1 + kN2; ++i) {
+      const long j = k - static_cast<long>(kN1) + 1 + static_cast<long>(i);
+      row[i] = xr(j) - xr(j - 1);
+    }
+    if (k > 0) q = kTail * q + (1 - kTail) * (xr(k) - xr(k - 1));
+    row[kTaps - 1] = q;
+    (void)g_ls.add(row, ptp::to_double(g_ilc.block<1>().feedforward(static_cast<std::size_t>(k))));
+  }
+  return g_ls.solve(c, 1e-6);
+}
+
+void run(const char* name, double x0, double distance, double duration, std::int32_t samples) {
+  const ptp::Poly5Move m{0.02, distance, duration};
+  g_plant.reset(x0);
+  g_fir.reset();
+  FirQueue q;
+  const auto ref = [&](std::int32_t k) { return ptp::from_double<T>((x0 + m.at(k * kT).x) / kCount); };
+  q.prime(ref(0));
+  for (std::int32_t j = 1; j <= static_cast<std::int32_t>(kN2); ++j) q.push(ref(j));
+  fw::MoveMetrics mm{x0, x0 + distance, static_cast<std::int32_t>((0.02 + duration) / kT + 0.5)};
+  for (std::int32_t k = 0; k < samples; ++k) {
+    if (k > 0) q.push(ref(k + static_cast<std::int32_t>(kN2)));
+    const double x = g_plant.measured();
+    mm.sample(k, x0 + m.at(k * kT).x, x);
+    const T u = g_fir.step(q, ptp::from_double<T>(x / kCount));
+    (void)g_plant.step(ptp::to_double(u) * kU);
+  }
+  mm.print(name);
+}
+
+}  // namespace
+
+int main() {
+  ptp::sim::LinearStageParams pp;
+  pp.disturbance = ptp::sim::DisturbanceParams{};  // libm-free plant: host and target comparable
+  ptp::Status s = g_plant.set_params(pp);
+  s = ptp::worst(s, g_ilc.block<0>().set_params({kKp, 0.0}));
+  s = ptp::worst(s, g_ilc.block<1>().set_params({kKp, 5, 150.0, 1000.0, false}));
+  if (ptp::is_error(s)) return 1;
+  fw::write("fw_learn_run: ILC on the target, FIR fitted on the target, then non-repetitive moves\n");
+  learn();
+  std::array<double, kTaps> c{};
+  const ptp::Status fs = fit(c);
+  fw::metric("fit.status", static_cast<std::int64_t>(fs));
+  if (ptp::is_error(fs)) return 2;
+  typename ptp::FirIncrement<T, kN1, kN2>::Params fp{};
+  for (std::size_t i = 0; i < kN1 + kN2; ++i) fp.c[i] = c[i];
+  s = ptp::worst(g_fir.block<0>().set_params({kKp, 0.0}), g_fir.block<1>().set_params(fp));
+  s = ptp::worst(s, g_fir.block<2>().set_params({kTail, c[kTaps - 1]}));
+  s = ptp::worst(s, g_fir.block<3>().set_params({1.0, 8.0, 25.0}));
+  if (ptp::is_error(s)) return 3;
+  run("fir_base", 0.0, 0.002, 0.015, 200);
+  run("fir_case1", 0.0, 0.008, 0.025, 250);
+  run("fir_back", 0.002, -0.004, 0.020, 250);
+  return 0;
+}

@@ -1,0 +1,38 @@
+// Output and exit for the firmware examples: ARM semihosting on the target (QEMU), stdio on
+// the host build of the same example. Formatting is done here with integers only: no printf,
+// so no heap and the same text on both sides.
+#pragma once
+
+#include <cstdint>
+
+namespace fw {
+
+void write(const char* s) noexcept;       // one string
+[[noreturn]] void exit(int code) noexcept;
+
+/// Print "name value\n" with value a signed integer.
+inline void metric(const char* name, std::int64_t v) noexcept {
+  char buf[24];
+  int n = 0;
+  const bool neg = v < 0;
+  std::uint64_t u = neg ? static_cast<std::uint64_t>(-(v + 1)) + 1u : static_cast<std::uint64_t>(v);
+  do {
+    buf[n++] = static_cast<char>('0' + static_cast<int>(u % 10u));
+    u /= 10u;
+  } while (u != 0 && n < 22);
+  if (neg) buf[n++] = '-';
+  char out[24];
+  for (int i = 0; i < n; ++i) out[i] = buf[n - 1 - i];
+  out[n] = '\0';
+  write(name);
+  write(" ");
+  write(out);
+  write("\n");
+}
+/// A length in metres printed as whole nanometres (rounded).
+inline void metric_nm(const char* name, double metres) noexcept {
+  const double nm = metres * 1e9;
+  metric(name, static_cast<std::int64_t>(nm < 0 ? nm - 0.5 : nm + 0.5));
+}
+
+}  // namespace fw

@@ -1,0 +1,60 @@
+#!/usr/bin/python3
+"""Flash and RAM of the firmware images, per example and per block (block = its probe image
+minus the empty probe), from the `arm-none-eabi-size -A` reports of the ctest firmware builds.
+
+    /usr/bin/python3 tools/firmware_sizes.py BUILD_TESTS_DIR > table.md
+"""
+import os
+import sys
+
+CORES = ["m0plus", "m3", "m4f", "m7"]
+EXAMPLES = ["fw_fir_smc", "fw_learn_run", "fw_cm_nctf"]
+BLOCKS = [("p", "PControl"), ("fir", "Fir<3,4> + queue"), ("fir_inc", "FirIncrement<10,8> + queue"),
+          ("smc", "SlidingMode"), ("ilc", "Ilc<160> (step + end_cycle)"), ("nct", "NctTable<256>"),
+          ("pi", "PiFreeze"), ("notch", "ConditionalNotch"), ("cm_nctf", "NctfController<256> + notch")]
+
+
+def size(path):
+    sec = {}
+    with open(path) as f:
+        for line in f:
+            parts = line.split()
+            if len(parts) >= 2 and parts[0].startswith(".") and parts[1].isdigit():
+                sec[parts[0]] = int(parts[1])
+    flash = sum(sec.get(s, 0) for s in (".vectors", ".text", ".ARM.exidx", ".init_array", ".data"))
+    ram = sec.get(".data", 0) + sec.get(".bss", 0)
+    return flash, ram
+
+
+def main():
+    if len(sys.argv) < 2:
+        print(__doc__)
+        return 2
+    d = sys.argv[1]
+    rep = lambda core, name: os.path.join(d, "firmware-" + core, name + ".elf.size.txt")  # noqa: E731
+    print("| example | " + " | ".join(f"{c} flash / RAM" for c in CORES) + " |")
+    print("| --- |" + " --- |" * len(CORES))
+    for ex in EXAMPLES:
+        cells = []
+        for c in CORES:
+            f, r = size(rep(c, ex))
+            cells.append(f"{f} / {r}")
+        print(f"| {ex} | " + " | ".join(cells) + " |")
+    print()
+    print("| block (one step() in a loop, minus the empty image) | " + " | ".join(f"{c} flash / RAM" for c in CORES) + " |")
+    print("| --- |" + " --- |" * len(CORES))
+    base = {c: size(rep(c, "probe_none")) for c in CORES}
+    for key, label in BLOCKS:
+        cells = []
+        for c in CORES:
+            f, r = size(rep(c, "probe_" + key))
+            cells.append(f"{f - base[c][0]} / {r - base[c][1]}")
+        print(f"| {label} | " + " | ".join(cells) + " |")
+    print()
+    print("empty image (vectors, startup, semihosting, the loop): " +
+          ", ".join(f"{c} {base[c][0]} / {base[c][1]}" for c in CORES) + " bytes")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
