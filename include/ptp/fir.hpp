@@ -71,8 +71,9 @@ class Fir {
   template <class Q>
   [[nodiscard]] T step(const Q& q) const noexcept {
     static_assert(Q::past >= N1 && Q::future >= N2, "ptp::Fir: the look-ahead queue is too short");
+    const T* x = q.data() + (Q::past - N1);  // x_r(k - N1 + 1), contiguous
     Accumulator<T> acc;
-    for (std::size_t i = 0; i < taps; ++i) acc.mac(w_[i], q.window(Q::past - N1 + i));
+    for (std::size_t i = 0; i < taps; ++i) acc.mac(w_[i], x[i]);
     return acc.value();
   }
   template <class Q>
@@ -114,9 +115,9 @@ class FirIncrement {
   template <class Q>
   [[nodiscard]] T step(const Q& q) const noexcept {
     static_assert(Q::past >= N1 + 1 && Q::future >= N2, "ptp::FirIncrement: queue needs Past >= N1 + 1");
+    const T* x = q.data() + (Q::past - N1);  // x_r(k - N1 + 1); x[-1] = x_r(k - N1) exists
     Accumulator<T> acc;
-    const std::size_t first = Q::past - N1;  // window index of x_r(k - N1 + 1)
-    for (std::size_t i = 0; i < taps; ++i) acc.mac(c_[i], q.window(first + i) - q.window(first + i - 1));
+    for (std::size_t i = 0; i < taps; ++i) acc.mac(c_[i], x[i] - x[i - 1]);
     return acc.value();
   }
   template <class Q>

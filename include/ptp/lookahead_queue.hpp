@@ -5,6 +5,8 @@
 // j in [-(Past - 1), Future]; current() is x_r(k). Past the end of a trajectory the generator
 // keeps pushing its final value, or calls hold(): the window then holds the final value too.
 // Underflow cannot happen: prime() fills the whole window with the start value (rest).
+// Storage: a MirroredRing, so the FIR reads its window as one contiguous array (no wrap, no
+// branch per tap); data() gives that array, oldest first.
 #pragma once
 
 #include <cstddef>
@@ -28,9 +30,9 @@ class LookaheadQueue {
   void prime(T x0) noexcept { buf_.fill(x0); }
   void reset() noexcept { prime(T{}); }
   /// Push x_r(k + Future) for the new sample k (the oldest sample drops out).
-  void push(T x_ahead) noexcept { buf_.push_overwrite(x_ahead); }
+  void push(T x_ahead) noexcept { buf_.push(x_ahead); }
   /// No new reference this sample: repeat the newest value (hold at the trajectory's end).
-  void hold() noexcept { buf_.push_overwrite(buf_.newest()); }
+  void hold() noexcept { buf_.push(buf_.newest()); }
 
   /// x_r(k + j) for j in [-(Past-1), Future]; out-of-range j clamps to the window's ends.
   [[nodiscard]] T at(int j) const noexcept {
@@ -38,11 +40,13 @@ class LookaheadQueue {
     return buf_.from_oldest(i < 0 ? 0u : static_cast<std::size_t>(i));
   }
   [[nodiscard]] T current() const noexcept { return at(0); }
-  /// Window element i from the oldest: x_r(k - Past + 1 + i), i in [0, size).
+  /// Window element i from the oldest: x_r(k - Past + 1 + i), i in [0, size); clamped.
   [[nodiscard]] T window(std::size_t i) const noexcept { return buf_.from_oldest(i); }
+  /// The whole window, oldest first, contiguous (size elements).
+  [[nodiscard]] const T* data() const noexcept { return buf_.window(); }
 
  private:
-  RingBuffer<T, Past + Future> buf_{};
+  MirroredRing<T, Past + Future> buf_{};
 };
 
 }  // namespace ptp

@@ -1,0 +1,309 @@
+// Host loop-timing benchmarks: every block's step() and the composed controller steps, for
+// float, double, Q15 (where it applies) and Q15.16, and the same algorithms written the usual
+// way (bench/baseline.hpp) in the same run, for ratios. Run by tools/run_benchmarks.sh.
+#include <benchmark/benchmark.h>
+
+#include <ptp/fir.hpp>
+#include <ptp/ilc.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/loop.hpp>
+#include <ptp/nctf.hpp>
+#include <ptp/one_pole_tail.hpp>
+#include <ptp/p_control.hpp>
+#include <ptp/smc.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "baseline.hpp"
+
+namespace {
+
+using Q16 = ptp::fixed<std::int32_t, 16>;
+using Q15 = ptp::q15;
+
+// Inputs that change every sample (nothing can be folded away).
+template <class T>
+struct Inputs {
+  std::array<T, 1024> v{};
+  explicit Inputs(double scale) {
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = ptp::from_double<T>(scale * std::sin(0.01 * static_cast<double>(i)));
+  }
+  T operator[](std::size_t i) const { return v[i & 1023u]; }
+};
+
+template <class T, std::size_t N1, std::size_t N2>
+void BM_Fir(benchmark::State& st) {
+  ptp::Fir<T, N1, N2> fir;
+  typename ptp::Fir<T, N1, N2>::Params p{};
+  for (std::size_t i = 0; i < N1 + N2; ++i) p.w[i] = 0.5 / static_cast<double>(i + 1) * ((i % 2) ? -1 : 1);
+  (void)fir.set_params(p);
+  ptp::LookaheadQueue<T, N1, N2> q;
+  const Inputs<T> in(0.5);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    q.push(in[k++]);
+    benchmark::DoNotOptimize(fir.step(q));
+  }
+  st.counters["taps"] = static_cast<double>(N1 + N2);
+}
+BENCHMARK_TEMPLATE(BM_Fir, float, 3, 4);
+BENCHMARK_TEMPLATE(BM_Fir, double, 3, 4);
+BENCHMARK_TEMPLATE(BM_Fir, Q15, 3, 4);
+BENCHMARK_TEMPLATE(BM_Fir, Q16, 3, 4);
+BENCHMARK_TEMPLATE(BM_Fir, float, 10, 8);
+BENCHMARK_TEMPLATE(BM_Fir, Q16, 10, 8);
+BENCHMARK_TEMPLATE(BM_Fir, float, 16, 16);
+BENCHMARK_TEMPLATE(BM_Fir, Q16, 16, 16);
+BENCHMARK_TEMPLATE(BM_Fir, float, 32, 32);
+BENCHMARK_TEMPLATE(BM_Fir, Q16, 32, 32);
+
+template <class T>
+void BM_FirIncrement(benchmark::State& st) {
+  ptp::FirIncrement<T, 10, 8> fir;
+  typename ptp::FirIncrement<T, 10, 8>::Params p{};
+  for (std::size_t i = 0; i < 18; ++i) p.c[i] = 0.1 * static_cast<double>(i) - 0.9;
+  (void)fir.set_params(p);
+  ptp::LookaheadQueue<T, 11, 8> q;
+  const Inputs<T> in(100.0);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    q.push(in[k++]);
+    benchmark::DoNotOptimize(fir.step(q));
+  }
+}
+BENCHMARK_TEMPLATE(BM_FirIncrement, float);
+BENCHMARK_TEMPLATE(BM_FirIncrement, double);
+BENCHMARK_TEMPLATE(BM_FirIncrement, Q16);
+
+template <class T>
+void BM_P(benchmark::State& st) {
+  ptp::PControl<T> p({3.2768, 0.0});
+  const Inputs<T> in(100.0);
+  std::size_t k = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(p.step(in[k++]));
+}
+BENCHMARK_TEMPLATE(BM_P, float);
+BENCHMARK_TEMPLATE(BM_P, double);
+BENCHMARK_TEMPLATE(BM_P, Q16);
+
+template <class T>
+void BM_Smc(benchmark::State& st) {
+  ptp::SlidingMode<T> s({1.0, 8.0, 25.0});
+  const Inputs<T> in(100.0);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(s.step(in[k], in[k + 7]));
+    ++k;
+  }
+}
+BENCHMARK_TEMPLATE(BM_Smc, float);
+BENCHMARK_TEMPLATE(BM_Smc, double);
+BENCHMARK_TEMPLATE(BM_Smc, Q16);
+
+template <class T, std::size_t N>
+void BM_IlcStep(benchmark::State& st) {
+  ptp::Ilc<T, N, 1> ilc({3.0, 5, 150.0, 1000.0, false});
+  const Inputs<T> in(10.0);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    if (ilc.position() >= N) ilc.begin_cycle();
+    benchmark::DoNotOptimize(ilc.step(in[k++]));
+  }
+  st.counters["N"] = static_cast<double>(N);
+}
+BENCHMARK_TEMPLATE(BM_IlcStep, float, 160);
+BENCHMARK_TEMPLATE(BM_IlcStep, Q16, 160);
+BENCHMARK_TEMPLATE(BM_IlcStep, float, 1000);
+BENCHMARK_TEMPLATE(BM_IlcStep, Q16, 1000);
+
+template <class T, std::size_t N>
+void BM_IlcEndCycle(benchmark::State& st) {
+  ptp::Ilc<T, N, 1> ilc({3.0, 5, 150.0, 1000.0, false});
+  const Inputs<T> in(10.0);
+  for (std::size_t k = 0; k < N; ++k) (void)ilc.step(in[k]);
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(ilc.end_cycle());
+    ilc.reset();  // keep the memory bounded
+  }
+  st.counters["N"] = static_cast<double>(N);
+}
+BENCHMARK_TEMPLATE(BM_IlcEndCycle, float, 160);
+BENCHMARK_TEMPLATE(BM_IlcEndCycle, Q16, 160);
+BENCHMARK_TEMPLATE(BM_IlcEndCycle, float, 1000);
+BENCHMARK_TEMPLATE(BM_IlcEndCycle, Q16, 1000);
+
+template <std::size_t M>
+ptp::NctParams<M> nct_params() {
+  ptp::NctParams<M> p;
+  p.spacing = 5000.0 / static_cast<double>(M - 1);
+  p.alpha = 0.05;
+  for (std::size_t i = 1; i < M; ++i) p.rate[i] = std::min(0.05 * p.spacing * static_cast<double>(i), std::sqrt(0.3 * p.spacing * static_cast<double>(i)));
+  return p;
+}
+template <class T, std::size_t M>
+void BM_Nct(benchmark::State& st) {
+  ptp::NctTable<T, M> t(nct_params<M>());
+  const Inputs<T> in(2000.0);
+  std::size_t k = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(t.rate(in[k++]));
+  st.counters["M"] = static_cast<double>(M);
+}
+BENCHMARK_TEMPLATE(BM_Nct, float, 64);
+BENCHMARK_TEMPLATE(BM_Nct, float, 256);
+BENCHMARK_TEMPLATE(BM_Nct, float, 1024);
+BENCHMARK_TEMPLATE(BM_Nct, double, 256);
+BENCHMARK_TEMPLATE(BM_Nct, Q16, 64);
+BENCHMARK_TEMPLATE(BM_Nct, Q16, 256);
+BENCHMARK_TEMPLATE(BM_Nct, Q16, 1024);
+
+template <class T>
+void BM_PiFreeze(benchmark::State& st) {
+  ptp::PiFreeze<T> pi({4.6, 3.3, 6.0, 0.2});
+  const Inputs<T> in(1.0);
+  std::size_t k = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(pi.step(in[k++]));
+}
+BENCHMARK_TEMPLATE(BM_PiFreeze, float);
+BENCHMARK_TEMPLATE(BM_PiFreeze, double);
+BENCHMARK_TEMPLATE(BM_PiFreeze, Q16);
+
+template <class T>
+void BM_Notch(benchmark::State& st) {
+  ptp::ConditionalNotch<T> n({259.0, 1.0, 5000.0, 10.0, 0.5, true, 0.01, 16, 0});
+  const Inputs<T> in(1.0);
+  std::size_t k = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(n.step(in[k++], T{}, T{}));  // active path
+}
+BENCHMARK_TEMPLATE(BM_Notch, float);
+BENCHMARK_TEMPLATE(BM_Notch, double);
+BENCHMARK_TEMPLATE(BM_Notch, Q16);
+
+// --- composed controllers ------------------------------------------------------------------
+template <class T>
+void BM_PFirSmc(benchmark::State& st) {  // ours: P + FirIncrement<10, 8> + tail + SMC
+  using Q = ptp::LookaheadQueue<T, 11, 8>;
+  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> loop;
+  (void)loop.template block<0>().set_params({3.2768, 0.0});
+  typename ptp::FirIncrement<T, 10, 8>::Params p{};
+  for (std::size_t i = 0; i < 18; ++i) p.c[i] = 0.1 * static_cast<double>(i) - 0.9;
+  (void)loop.template block<1>().set_params(p);
+  (void)loop.template block<2>().set_params({0.95, 1.0});
+  (void)loop.template block<3>().set_params({1.0, 8.0, 25.0});
+  Q q;
+  const Inputs<T> in(1000.0);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    q.push(in[k + 8]);
+    benchmark::DoNotOptimize(loop.step(q, in[k]));
+    ++k;
+  }
+}
+BENCHMARK_TEMPLATE(BM_PFirSmc, float);
+BENCHMARK_TEMPLATE(BM_PFirSmc, double);
+BENCHMARK_TEMPLATE(BM_PFirSmc, Q16);
+
+template <class T>
+void BM_PFirSmcPaper(benchmark::State& st) {  // the paper's: P + Fir<3, 4> + SMC
+  using Q = ptp::LookaheadQueue<T, 3, 4>;
+  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T>> loop;
+  (void)loop.template block<0>().set_params({3.2768, 0.0});
+  (void)loop.template block<1>().set_params({{-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833}});
+  (void)loop.template block<2>().set_params({1.0, 8.0, 100.0});
+  Q q;
+  const Inputs<T> in(1000.0);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    q.push(in[k + 4]);
+    benchmark::DoNotOptimize(loop.step(q, in[k]));
+    ++k;
+  }
+}
+BENCHMARK_TEMPLATE(BM_PFirSmcPaper, float);
+BENCHMARK_TEMPLATE(BM_PFirSmcPaper, double);
+BENCHMARK_TEMPLATE(BM_PFirSmcPaper, Q16);
+
+template <class T>
+void BM_CmNctf(benchmark::State& st) {
+  ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion> c;
+  ptp::NctfParams<256> p;
+  p.nct = nct_params<256>();
+  p.pi = {4.6, 3.3, 6.0, 0.2};
+  p.notch = {259.0, 1.0, 5000.0, 0.2, 0.5, true, 0.01, 16, 100};
+  p.use_notch = true;
+  (void)c.set_params(p);
+  const Inputs<T> in(1.0);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(c.step(in[k], in[k + 1], in[k + 3], in[k + 5]));
+    ++k;
+  }
+}
+BENCHMARK_TEMPLATE(BM_CmNctf, float);
+BENCHMARK_TEMPLATE(BM_CmNctf, double);
+BENCHMARK_TEMPLATE(BM_CmNctf, Q16);
+
+// --- the baseline: the same algorithms the usual way ------------------------------------------
+void BM_Baseline_Fir_7(benchmark::State& st) {
+  baseline::Fir fir({-1.4, 3.9, -5.6, -0.1, -2.1, -0.8, 6.2}, 0);
+  baseline::Window w(7);
+  const Inputs<double> in(0.5);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    w.push(in[k++]);
+    const auto& lin = w.linear();
+    baseline::Input i{0, 0, 0, 0, 0, &lin};
+    benchmark::DoNotOptimize(static_cast<baseline::Block&>(fir).step(i));
+  }
+}
+BENCHMARK(BM_Baseline_Fir_7);
+
+void BM_Baseline_PFirSmc(benchmark::State& st) {
+  baseline::Loop loop;
+  loop.add(std::make_unique<baseline::P>(3.2768));
+  std::vector<double> c(18);
+  for (std::size_t i = 0; i < 18; ++i) c[i] = 0.1 * static_cast<double>(i) - 0.9;
+  loop.add(std::make_unique<baseline::FirIncrement>(c, 1));
+  loop.add(std::make_unique<baseline::Smc>(1.0, 8.0, 25.0));
+  baseline::Window w(19);
+  const Inputs<double> in(1000.0);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    w.push(in[k + 8]);
+    const auto& lin = w.linear();
+    const double xr = lin[10];
+    baseline::Input i{xr, in[k], xr - in[k], 0, 0, &lin};
+    benchmark::DoNotOptimize(loop.step(i));
+    ++k;
+  }
+}
+BENCHMARK(BM_Baseline_PFirSmc);
+
+void BM_Baseline_CmNctf(benchmark::State& st) {
+  const auto np = nct_params<256>();
+  std::vector<double> d(256), f(256);
+  for (std::size_t i = 0; i < 256; ++i) {
+    d[i] = np.spacing * static_cast<double>(i);
+    f[i] = np.rate[i];
+  }
+  const auto co = ptp::ConditionalNotch<double>::design(259.0, 1.0, 5000.0);
+  baseline::Chain c;
+  c.add(std::make_unique<baseline::NctDeviation>(baseline::NctTable(d, f)));
+  c.add(std::make_unique<baseline::PiFreeze>(4.6, 3.3, 6.0, 0.2));
+  c.add(std::make_unique<baseline::Notch>(std::vector<double>{co.b0, co.b1, co.b2, co.a1, co.a2}, 0.2));
+  const Inputs<double> in(1.0);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    baseline::Input i{0, 0, in[k], in[k + 1], in[k + 5], nullptr};
+    benchmark::DoNotOptimize(c.step(i));
+    ++k;
+  }
+}
+BENCHMARK(BM_Baseline_CmNctf);
+
+}  // namespace
+
+BENCHMARK_MAIN();
