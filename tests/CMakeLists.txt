@@ -78,6 +78,10 @@ foreach(core m0plus m3 m4f m7)
            COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${bin} -DCPU=${core}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/build.cmake)
   set_tests_properties(firmware.build.${core} PROPERTIES FIXTURES_SETUP fw_${core} SKIP_RETURN_CODE 77 TIMEOUT 900)
+  add_test(NAME firmware.icount_repeatable.${core}
+           COMMAND ${CMAKE_COMMAND} -DELF=${bin}/probe_cm_nctf.elf -DMACHINE=${machine}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/icount.cmake)
+  set_tests_properties(firmware.icount_repeatable.${core} PROPERTIES FIXTURES_REQUIRED fw_${core} SKIP_RETURN_CODE 77 TIMEOUT 300)
   # the --wrap guard turns a heap use into a link error: the probe must fail to link
   add_test(NAME firmware.heap_probe_fails_to_link.${core} COMMAND ${CMAKE_COMMAND} --build ${bin} --target fw_heap_probe)
   set_tests_properties(firmware.heap_probe_fails_to_link.${core} PROPERTIES FIXTURES_REQUIRED fw_${core} WILL_FAIL TRUE)

@@ -7,27 +7,17 @@
 
 #include "platform.hpp"
 
-#if defined(PTP_PROBE_P)
-#include <ptp/p_control.hpp>
-#elif defined(PTP_PROBE_FIR)
 #include <ptp/fir.hpp>
-#include <ptp/lookahead_queue.hpp>
-#elif defined(PTP_PROBE_FIR_INC)
-#include <ptp/fir.hpp>
-#include <ptp/lookahead_queue.hpp>
-#elif defined(PTP_PROBE_SMC)
-#include <ptp/smc.hpp>
-#elif defined(PTP_PROBE_ILC)
 #include <ptp/ilc.hpp>
-#elif defined(PTP_PROBE_NCT)
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/loop.hpp>
 #include <ptp/nct.hpp>
-#elif defined(PTP_PROBE_PI)
-#include <ptp/pi_freeze.hpp>
-#elif defined(PTP_PROBE_NOTCH)
-#include <ptp/notch.hpp>
-#elif defined(PTP_PROBE_CM_NCTF)
 #include <ptp/nctf.hpp>
-#endif
+#include <ptp/notch.hpp>
+#include <ptp/one_pole_tail.hpp>
+#include <ptp/p_control.hpp>
+#include <ptp/pi_freeze.hpp>
+#include <ptp/smc.hpp>
 
 namespace {
 #if defined(PTP_FW_FLOAT)
@@ -35,22 +25,61 @@ using T = float;
 #else
 using T = ptp::fixed<std::int32_t, 16>;
 #endif
-volatile double g_in = 0.25;
-volatile double g_out = 0.0;
-T in() { return ptp::from_double<T>(g_in); }
-void out(T v) { g_out = ptp::to_double(v); }
+// Inputs precomputed in the block's own type (no conversion in the timed loop) and a volatile
+// sink for outputs, so nothing is folded away.
+template <class S>
+struct Source {
+  S v[64];
+  unsigned i = 0;
+  void init(double scale) {
+    for (unsigned k = 0; k < 64; ++k) v[k] = ptp::from_double<S>(scale * (static_cast<double>(k % 17) - 8.0) / 8.0);
+  }
+  S next() { return v[i++ & 63u]; }
+};
+volatile std::uint32_t g_sink = 0;
+template <class S>
+void sink(S x) {
+  std::uint32_t u = 0;
+  if constexpr (ptp::scalar_traits<S>::is_fixed) u = static_cast<std::uint32_t>(x.raw());
+  else __builtin_memcpy(&u, &x, sizeof(u) < sizeof(x) ? sizeof(u) : sizeof(x));
+  g_sink = u;
+}
+Source<T> g_src;
+[[maybe_unused]] T in() { return g_src.next(); }
+[[maybe_unused]] void out(T v) { sink(v); }
 
 #if defined(PTP_PROBE_P)
 ptp::PControl<T> g_b;
 void setup() { (void)g_b.set_params({3.2768, 0.0}); }
 void step() { out(g_b.step(in())); }
-#elif defined(PTP_PROBE_FIR)
-ptp::Fir<T, 3, 4> g_b;
-ptp::LookaheadQueue<T, 3, 4> g_q;
-void setup() { (void)g_b.set_params({{-1.4, 3.9, -5.6, -0.1, -2.1, -0.8, 6.2}}); }
+#elif defined(PTP_PROBE_FIR) || defined(PTP_PROBE_FIR_Q15) || defined(PTP_PROBE_FIR_10_8) || defined(PTP_PROBE_FIR_16_16) || \
+    defined(PTP_PROBE_FIR_32_32)
+#if defined(PTP_PROBE_FIR_10_8)
+constexpr std::size_t N1 = 10, N2 = 8;
+#elif defined(PTP_PROBE_FIR_16_16)
+constexpr std::size_t N1 = 16, N2 = 16;
+#elif defined(PTP_PROBE_FIR_32_32)
+constexpr std::size_t N1 = 32, N2 = 32;
+#else
+constexpr std::size_t N1 = 3, N2 = 4;
+#endif
+#if defined(PTP_PROBE_FIR_Q15)
+using F = ptp::q15;  // 16-bit storage, 64-bit accumulator
+#else
+using F = T;
+#endif
+ptp::Fir<F, N1, N2> g_b;
+ptp::LookaheadQueue<F, N1, N2> g_q;
+Source<F> g_fsrc;
+void setup() {
+  g_fsrc.init(0.5);
+  typename ptp::Fir<F, N1, N2>::Params p{};
+  for (std::size_t i = 0; i < N1 + N2; ++i) p.w[i] = (i % 2 ? -0.5 : 0.5) / static_cast<double>(i + 1);
+  (void)g_b.set_params(p);
+}
 void step() {
-  g_q.push(in());
-  out(g_b.step(g_q));
+  g_q.push(g_fsrc.next());
+  sink(g_b.step(g_q));
 }
 #elif defined(PTP_PROBE_FIR_INC)
 ptp::FirIncrement<T, 10, 8> g_b;
@@ -64,20 +93,33 @@ void step() {
 ptp::SlidingMode<T> g_b;
 void setup() { (void)g_b.set_params({1.0, 8.0, 25.0}); }
 void step() { out(g_b.step(in(), in())); }
-#elif defined(PTP_PROBE_ILC)
-ptp::Ilc<T, 160, 1> g_b;
+#elif defined(PTP_PROBE_ILC) || defined(PTP_PROBE_ILC_1000)
+#if defined(PTP_PROBE_ILC_1000)
+constexpr std::size_t N = 1000;
+#else
+constexpr std::size_t N = 160;
+#endif
+ptp::Ilc<T, N, 1> g_b;
 void setup() { (void)g_b.set_params({3.0, 5, 150.0, 1000.0, false}); }
+// one sample, with the between-cycle update (end_cycle) amortised over the N samples of a cycle
 void step() {
   out(g_b.step(in()));
-  if (g_b.position() >= 160) (void)g_b.end_cycle();
+  if (g_b.position() >= N) (void)g_b.end_cycle();
 }
-#elif defined(PTP_PROBE_NCT)
-ptp::NctTable<T, 256> g_b;
+#elif defined(PTP_PROBE_NCT) || defined(PTP_PROBE_NCT_64) || defined(PTP_PROBE_NCT_1024)
+#if defined(PTP_PROBE_NCT_64)
+constexpr std::size_t M = 64;
+#elif defined(PTP_PROBE_NCT_1024)
+constexpr std::size_t M = 1024;
+#else
+constexpr std::size_t M = 256;
+#endif
+ptp::NctTable<T, M> g_b;
 void setup() {
-  ptp::NctParams<256> p;
-  p.spacing = 20.0;
+  ptp::NctParams<M> p;
+  p.spacing = 5000.0 / static_cast<double>(M - 1);
   p.alpha = 0.05;
-  for (std::size_t i = 1; i < 256; ++i) p.rate[i] = static_cast<double>(i) * 0.2;
+  for (std::size_t i = 1; i < M; ++i) p.rate[i] = static_cast<double>(i) * 0.2;
   (void)g_b.set_params(p);
 }
 void step() { out(g_b.rate(in())); }
@@ -102,14 +144,59 @@ void setup() {
   (void)g_b.set_params(p);
 }
 void step() { out(g_b.step(in(), in(), in(), in())); }
+#elif defined(PTP_PROBE_PFIRSMC_PAPER)
+using Q = ptp::LookaheadQueue<T, 3, 4>;
+ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T>> g_b;
+Q g_q;
+void setup() {
+  (void)g_b.block<0>().set_params({3.2768, 0.0});
+  (void)g_b.block<1>().set_params({{-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833}});
+  (void)g_b.block<2>().set_params({1.0, 8.0, 100.0});
+}
+void step() {
+  g_q.push(in());
+  out(g_b.step(g_q, in()));
+}
+#elif defined(PTP_PROBE_PFIRSMC_OURS)
+using Q = ptp::LookaheadQueue<T, 11, 8>;
+ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> g_b;
+Q g_q;
+void setup() {
+  (void)g_b.block<0>().set_params({3.2768, 0.0});
+  typename ptp::FirIncrement<T, 10, 8>::Params p{};
+  for (std::size_t i = 0; i < 18; ++i) p.c[i] = 0.1 * static_cast<double>(i) - 0.9;
+  (void)g_b.block<1>().set_params(p);
+  (void)g_b.block<2>().set_params({0.95, 1.07});
+  (void)g_b.block<3>().set_params({1.0, 8.0, 25.0});
+}
+void step() {
+  g_q.push(in());
+  out(g_b.step(g_q, in()));
+}
 #else  // PTP_PROBE_NONE: the baseline image
 void setup() {}
 void step() { out(in()); }  // the same conversions as every probe, so they cancel
 #endif
 }  // namespace
 
+// SysTick (SYST_CSR/RVR/CVR). Under QEMU with -icount shift=0 one instruction is 1 ns of virtual
+// time and SysTick runs at 25 MHz: one tick per 40 instructions (docs/benchmarks.md).
+#define SYST_CSR (*reinterpret_cast<volatile std::uint32_t*>(0xE000E010u))
+#define SYST_RVR (*reinterpret_cast<volatile std::uint32_t*>(0xE000E014u))
+#define SYST_CVR (*reinterpret_cast<volatile std::uint32_t*>(0xE000E018u))
+constexpr int kSteps = 10000;
+
 int main() {
+  g_src.init(0.5);
   setup();
-  for (int i = 0; i < 1000; ++i) step();
+  for (int i = 0; i < 16; ++i) step();  // warm up (first-call paths)
+  SYST_RVR = 0x00FFFFFFu;
+  SYST_CVR = 0u;
+  SYST_CSR = 5u;  // enable, processor clock
+  const std::uint32_t t0 = SYST_CVR;
+  for (int i = 0; i < kSteps; ++i) step();
+  const std::uint32_t t1 = SYST_CVR;
+  fw::metric("steps", kSteps);
+  fw::metric("systick_ticks", static_cast<std::int64_t>((t0 - t1) & 0x00FFFFFFu));
   return 0;
 }

@@ -73,6 +73,7 @@ class Fir {
     static_assert(Q::past >= N1 && Q::future >= N2, "ptp::Fir: the look-ahead queue is too short");
     const T* x = q.data() + (Q::past - N1);  // x_r(k - N1 + 1), contiguous
     Accumulator<T> acc;
+#pragma GCC unroll 64  // taps is a compile-time constant: straight-line MACs, no loop overhead
     for (std::size_t i = 0; i < taps; ++i) acc.mac(w_[i], x[i]);
     return acc.value();
   }
@@ -117,6 +118,7 @@ class FirIncrement {
     static_assert(Q::past >= N1 + 1 && Q::future >= N2, "ptp::FirIncrement: queue needs Past >= N1 + 1");
     const T* x = q.data() + (Q::past - N1);  // x_r(k - N1 + 1); x[-1] = x_r(k - N1) exists
     Accumulator<T> acc;
+#pragma GCC unroll 64
     for (std::size_t i = 0; i < taps; ++i) acc.mac(c_[i], x[i] - x[i - 1]);
     return acc.value();
   }

@@ -21,7 +21,8 @@
 //   mac (see fixed_accumulator): products kept exact (2F fractional bits) in an int64 sum that
 //        saturates at +-2^63 (never wraps); from_acc rounds to nearest (ties toward +inf) and
 //        saturates once at the end — the CMSIS-DSP "wide accumulator" scheme. For int16 storage
-//        the sum is exact for more than 2^32 full-scale products; for int32 storage with large
+//        the sum is exact (and needs no per-product check) for up to 2^33 full-scale products;
+//        for int32 storage with large
 //        F (Q31) a partial sum above 2^(63-2F) in value saturates: scale inputs down by
 //        log2(taps) when running Q31 near full scale (as CMSIS advises for arm_fir_q31).
 //
@@ -197,7 +198,16 @@ struct fixed_accumulator {
   std::int64_t raw{0};
 
   constexpr void mac(fixed<S, F> a, fixed<S, F> b) noexcept {
-    raw = detail::sat_add64(raw, std::int64_t{a.raw()} * std::int64_t{b.raw()});
+    if constexpr (sizeof(S) == 2) {
+      // int16 x int16 fits in int32: one 32-bit multiply (MULS on M0+, no 64-bit library call)
+      const std::int64_t p = std::int32_t{a.raw()} * std::int32_t{b.raw()};
+      // |p| <= 2^30: the int64 sum cannot overflow before 2^33 products, far beyond any block
+      // (a FIR's taps are a compile-time count), so the per-product check is skipped; value()
+      // still rounds and saturates.
+      raw += p;
+    } else {
+      raw = detail::sat_add64(raw, std::int64_t{a.raw()} * std::int64_t{b.raw()});
+    }
   }
   /// Add a value at F fractional bits (shifted up to 2F, saturating).
   constexpr void add(fixed<S, F> a) noexcept {

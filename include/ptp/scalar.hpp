@@ -67,7 +67,10 @@ struct scalar_traits<fixed<S, F>> {
     const std::int32_t i = static_cast<std::int32_t>(v.raw() >> F);
     return i < limit ? i : limit;
   }
-  [[nodiscard]] static constexpr T from_int(std::int32_t i) noexcept { return T(static_cast<double>(i)); }
+  /// i as a fixed value, saturating; integer arithmetic only (no floating point on FPU-less cores).
+  [[nodiscard]] static constexpr T from_int(std::int32_t i) noexcept {
+    return T::saturate_raw(static_cast<typename T::wide_type>(i) * T::scale);
+  }
 };
 
 /// What every ptp block needs from its scalar type.
