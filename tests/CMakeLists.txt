@@ -25,6 +25,7 @@ ptp_add_test(test_design     test_design.cpp)
 ptp_add_test(test_paper1_scenario test_paper1_scenario.cpp)
 ptp_add_test(test_paper2_blocks test_paper2_blocks.cpp)
 ptp_add_test(test_paper2_scenario test_paper2_scenario.cpp)
+ptp_add_test(test_robustness  test_robustness.cpp)
 
 # --- every public header compiles on its own (included twice) with the strict embedded flags ---
 # Generated from the header list: a new header is covered at the next configure (CONFIGURE_DEPENDS).

@@ -40,6 +40,7 @@ class Ilc {
     double cutoff_hz{0.0};       ///< learning band (zero-phase); 0 = unfiltered
     double sample_rate_hz{1000.0};
     bool periodic{false};        ///< e(t + tau) wraps across the cycle end
+    std::uint8_t divergence_cycles{0};  ///< freeze learning after this many cycles of growing error energy (0: off)
     [[nodiscard]] Status validate() const noexcept {
       if (!(k > 0.0) || !std::isfinite(k)) return Status::invalid_parameter;
       if (tau >= N) return Status::out_of_range;
@@ -65,18 +66,36 @@ class Ilc {
     k_ = k;
     tau_ = p.tau;
     periodic_ = p.periodic;
+    divergence_cycles_ = p.divergence_cycles;
     filter_ = f;
     ready_ = true;
     return s;
   }
   [[nodiscard]] bool ready() const noexcept { return ready_; }
 
-  /// Forget everything learned: v^ = 0, e = 0, cycle count 0.
+  /// Forget everything learned: v^ = 0, e = 0, cycle count 0, the divergence guard re-armed.
   void reset() noexcept {
     vhat_.fill(T{});
     err_.fill(T{});
     t_ = 0;
     cycles_ = 0;
+    unfreeze();
+  }
+  /// Re-arm the divergence guard (learning resumes at the next end_cycle()).
+  void unfreeze() noexcept {
+    frozen_ = false;
+    growing_ = 0;
+    prev_energy_ = -1.0;
+  }
+  [[nodiscard]] bool frozen() const noexcept { return frozen_; }
+  /// Samples of this cycle whose error was not finite (recorded as 0: no learning there).
+  [[nodiscard]] std::uint32_t bad_samples() const noexcept { return bad_samples_; }
+  /// A sensor fault at this sample: advance in time, learn nothing here.
+  void on_sensor_fault() noexcept {
+    if (t_ < N) {
+      err_.ref_from_oldest(t_) = T{};
+      ++t_;
+    }
   }
   /// Start a cycle at t = 0 (recorded errors of an unfinished cycle are overwritten).
   void begin_cycle() noexcept { t_ = 0; }
@@ -86,7 +105,8 @@ class Ilc {
   [[nodiscard]] T step(T e) noexcept {
     if (t_ >= N) return vhat_.from_oldest(N - 1);
     const T v = vhat_.from_oldest(t_);
-    err_.ref_from_oldest(t_) = e;
+    if (!is_finite(e)) ++bad_samples_;  // NaN/Inf never enters the memory
+    err_.ref_from_oldest(t_) = is_finite(e) ? e : T{};
     ++t_;
     return v;
   }
@@ -99,6 +119,22 @@ class Ilc {
   /// valid parameters (nothing is learned).
   Status end_cycle() noexcept {
     if (!ready_) return report(Status::not_ready, "Ilc::end_cycle");
+    bad_samples_ = 0;
+    // divergence guard: error energy of this cycle against the last one (double: no overflow)
+    if (divergence_cycles_ > 0) {
+      double energy = 0.0;
+      for (std::size_t t = 0; t < N; ++t) {
+        const double x = to_double(err_.from_oldest(t));
+        energy += x * x;
+      }
+      growing_ = (prev_energy_ >= 0.0 && energy > prev_energy_) ? static_cast<std::uint8_t>(growing_ + 1) : std::uint8_t{0};
+      prev_energy_ = energy;
+      if (growing_ >= divergence_cycles_) frozen_ = true;
+    }
+    if (frozen_) {
+      t_ = 0;
+      return report(Status::diverging, "Ilc::end_cycle");  // learning frozen, v^ kept as it is
+    }
     // k e(t + tau), in place in the error ring: ascending t reads t + tau >= t before writing t
     if (periodic_) {
       // e(t + tau) with wrap: rotating the ring left by tau is tau O(1) pop/push pairs
@@ -135,8 +171,12 @@ class Ilc {
   std::size_t tau_{0};
   std::size_t t_{0};
   std::uint32_t cycles_{0};
+  std::uint32_t bad_samples_{0};
+  double prev_energy_{-1.0};
+  std::uint8_t divergence_cycles_{0}, growing_{0};
   bool periodic_{false};
   bool ready_{false};
+  bool frozen_{false};
 };
 
 }  // namespace ptp

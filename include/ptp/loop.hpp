@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "scalar.hpp"
+#include "sensor_guard.hpp"
 #include "status.hpp"
 
 namespace ptp {
@@ -55,6 +56,30 @@ class PositionLoop {
   }
   void reset() noexcept {
     std::apply([](auto&... b) { (b.reset(), ...); }, blocks_);
+    faulted_ = false;
+  }
+
+  /// A sample from a raw sensor reading, checked by `guard` first (NaN, Inf, absurd values,
+  /// jumps). On a fault no block is stepped — every stored state stays as it was — the step
+  /// returns `safe` and *status is sensor_fault. The first good sample after a fault resyncs the
+  /// blocks that difference their inputs (they would otherwise see the whole outage as one step).
+  T step_guarded(const Q& queue, double raw, SensorGuard& guard, Status* status, T safe = T{}) noexcept {
+    const Status s = guard.check(raw);
+    if (status != nullptr) *status = s;
+    if (is_error(s)) {
+      faulted_ = true;
+      std::apply([](auto&... b) { (fault_one(b), ...); }, blocks_);  // time-indexed blocks advance
+      return safe;
+    }
+    if (faulted_) {
+      resync();
+      faulted_ = false;
+    }
+    return step(queue, from_double<T>(raw));
+  }
+  /// Let differencing blocks restart their differences (blocks without resync() are untouched).
+  void resync() noexcept {
+    std::apply([](auto&... b) { (resync_one(b), ...); }, blocks_);
   }
   template <std::size_t I>
   [[nodiscard]] auto& block() noexcept {
@@ -67,8 +92,18 @@ class PositionLoop {
   [[nodiscard]] const LoopInput<T, Q>& last_input() const noexcept { return last_; }
 
  private:
+  template <class B>
+  static void resync_one(B& b) noexcept {
+    if constexpr (requires { b.resync(); }) b.resync();
+  }
+  template <class B>
+  static void fault_one(B& b) noexcept {
+    if constexpr (requires { b.on_sensor_fault(); }) b.on_sensor_fault();
+  }
+
   std::tuple<Blocks...> blocks_{};
   LoopInput<T, Q> last_{};
+  bool faulted_{false};
 };
 
 }  // namespace ptp

@@ -11,12 +11,14 @@
 // velocity (paper 2: from the motor encoder), dx_r the reference rate.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 
 #include "nct.hpp"
 #include "notch.hpp"
 #include "pi_freeze.hpp"
 #include "scalar.hpp"
+#include "sensor_guard.hpp"
 #include "status.hpp"
 
 namespace ptp {
@@ -87,6 +89,19 @@ class NctfController {
     up_ = Variant::error_rate(ref_rate, velocity) - nct_.rate(e);
     const T u = pi_.step(up_);
     return use_notch_ ? notch_.step(u, e, ref_rate) : u;
+  }
+
+  /// One sample from raw readings: the position through `guard` (NaN, Inf, absurd values,
+  /// jumps), the velocity must be finite and within +-v_max. On a fault neither the integrator
+  /// nor the notch moves; the step returns `safe` (default: zero current) and *status is
+  /// sensor_fault.
+  [[nodiscard]] T step_guarded(T x_ref, T ref_rate, double x_raw, double v_raw, SensorGuard& guard, double v_max,
+                               Status* status, T safe = T{}) noexcept {
+    Status s = guard.check(x_raw);
+    if (is_ok(s) && !(std::fabs(v_raw) <= v_max)) s = report(Status::sensor_fault, "NctfController::step_guarded");
+    if (status != nullptr) *status = s;
+    if (is_error(s)) return safe;
+    return step(x_ref, ref_rate, from_double<T>(x_raw), from_double<T>(v_raw));
   }
 
   [[nodiscard]] T nct_deviation() const noexcept { return up_; }

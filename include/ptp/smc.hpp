@@ -50,6 +50,8 @@ class SlidingMode {
   }
   /// Forget the previous sample: the next step's difference is taken as zero.
   void reset() noexcept { primed_ = false; }
+  /// After a sensor outage: restart the difference (PositionLoop::step_guarded calls this).
+  void resync() noexcept { primed_ = false; }
 
   /// One sample from the reference and the measurement.
   [[nodiscard]] T step(T x_ref, T x_meas) noexcept {

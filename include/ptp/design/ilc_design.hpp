@@ -18,6 +18,8 @@
 #include <cstddef>
 #include <span>
 
+#include "../status.hpp"
+
 namespace ptp::design {
 
 struct FrfPoint {
@@ -66,6 +68,15 @@ struct FrfPoint {
   if (c >= 1.0) return 0.0;
   return std::acos(c) / (6.283185307179586 * tau_s);
 }
+/// Parameter check for Ilc + PControl (Status-returning): invalid_parameter for k <= 0 or
+/// Kp <= 0; warn_convergence_bound when the model-free eq. 10, k < 2 Kp cos(w tau), fails
+/// somewhere below the learning band (it may still converge: eq. 10 only holds where
+/// Kp |G| >> 1 — check eq. 9 on FRF points); ok otherwise.
+[[nodiscard]] inline Status check_eq10(double kp, double k, double tau_s, double band_hz) noexcept {
+  if (!(kp > 0.0) || !(k > 0.0) || !(tau_s >= 0.0) || !(band_hz > 0.0)) return Status::invalid_parameter;
+  return band_eq10(kp, k, tau_s) < band_hz ? Status::warn_convergence_bound : Status::ok;
+}
+
 /// The exact learning band: the first FRF point (sorted by frequency) where eq. 9 fails;
 /// +inf when it holds at every point.
 [[nodiscard]] inline double band_eq9(std::span<const FrfPoint> frf, double kp, double k, double tau_s) noexcept {

@@ -1,0 +1,93 @@
+// ptp/sensor_guard.hpp — reject bad position readings before they reach any block's state.
+//
+// A reading is refused (Status::sensor_fault) when it is NaN or infinite, beyond +-max_abs, or
+// more than max_jump per elapsed sample away from the last accepted reading (after an outage of
+// n samples the axis may have moved n + 1 times max_jump). A real jump (re-homing, a glitch-free
+// step of the encoder offset) is accepted again once `rearm_samples` consecutive readings agree
+// with each other within max_jump: the guard re-anchors there. The raw reading is checked in
+// double, before conversion to the loop's scalar (a fixed-point conversion would turn NaN into
+// 0, which looks like a valid position).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "scalar.hpp"
+#include "status.hpp"
+
+namespace ptp {
+
+struct SensorGuardParams {
+  double max_jump{0.0};  ///< largest plausible change per sample (> 0), position units
+  double max_abs{0.0};   ///< largest plausible |position| (> 0); 0 = no limit
+  std::uint16_t rearm_samples{3};  ///< consistent readings needed to accept a jump (>= 1)
+  [[nodiscard]] Status validate() const noexcept {
+    if (!(max_jump > 0.0) || !std::isfinite(max_jump)) return Status::invalid_parameter;
+    if (!(max_abs >= 0.0) || !std::isfinite(max_abs)) return Status::invalid_parameter;
+    if (rearm_samples < 1) return Status::invalid_parameter;
+    return Status::ok;
+  }
+};
+
+class SensorGuard {
+ public:
+  using Params = SensorGuardParams;
+  SensorGuard() = default;
+  explicit SensorGuard(const Params& p) noexcept { (void)set_params(p); }
+  Status set_params(const Params& p) noexcept {
+    const Status s = p.validate();
+    if (is_error(s)) return report(s, "SensorGuard::set_params");
+    p_ = p;
+    ready_ = true;
+    reset();
+    return s;
+  }
+  [[nodiscard]] bool ready() const noexcept { return ready_; }
+  /// Forget the last accepted reading: the next finite, in-range reading is accepted.
+  void reset() noexcept {
+    primed_ = false;
+    agree_ = 0;
+    missed_ = 0;
+    faults_ = 0;
+  }
+
+  /// ok (accepted; `last()` is the reading) or sensor_fault (refused; nothing changes but the
+  /// re-arm bookkeeping). Without parameters every finite reading is accepted.
+  [[nodiscard]] Status check(double raw) noexcept {
+    if (!std::isfinite(raw) || (p_.max_abs > 0.0 && std::fabs(raw) > p_.max_abs)) return fault(false, raw);
+    if (!ready_ || !primed_ || std::fabs(raw - last_) <= p_.max_jump * (1.0 + static_cast<double>(missed_))) return accept(raw);
+    // a jump: accept it only after rearm_samples readings that agree with each other
+    if (agree_ > 0 && std::fabs(raw - candidate_) <= p_.max_jump) {
+      if (++agree_ >= p_.rearm_samples) return accept(raw);
+    } else {
+      agree_ = 1;
+    }
+    candidate_ = raw;
+    return fault(true, raw);
+  }
+  [[nodiscard]] double last() const noexcept { return last_; }
+  [[nodiscard]] std::uint32_t faults() const noexcept { return faults_; }
+
+ private:
+  Status accept(double raw) noexcept {
+    last_ = raw;
+    primed_ = true;
+    agree_ = 0;
+    missed_ = 0;
+    return Status::ok;
+  }
+  Status fault(bool jump, double) noexcept {
+    if (!jump) agree_ = 0;
+    if (missed_ < 0xFFFFu) ++missed_;
+    ++faults_;
+    return report(Status::sensor_fault, "SensorGuard::check");
+  }
+
+  Params p_{};
+  double last_{0.0}, candidate_{0.0};
+  std::uint32_t faults_{0};
+  std::uint16_t agree_{0}, missed_{0};
+  bool primed_{false}, ready_{false};
+};
+
+}  // namespace ptp

@@ -1,0 +1,325 @@
+// Robustness: sensor faults, divergence, parameter checks, fixed-point limits (docs/robustness.md).
+#include <ptp/design/ilc_design.hpp>
+#include <ptp/fir.hpp>
+#include <ptp/ilc.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/loop.hpp>
+#include <ptp/nctf.hpp>
+#include <ptp/one_pole_tail.hpp>
+#include <ptp/p_control.hpp>
+#include <ptp/reference.hpp>
+#include <ptp/sensor_guard.hpp>
+#include <ptp/sim/ball_screw.hpp>
+#include <ptp/sim/linear_stage.hpp>
+#include <ptp/smc.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "alloc_guard.hpp"
+
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+TEST(SensorGuard, RejectsNonFiniteAbsurdAndJumpsThenRearms) {
+  ptp::SensorGuard g;
+  EXPECT_EQ(g.set_params({0.0, 0.0, 3}), ptp::Status::invalid_parameter);
+  ASSERT_EQ(g.set_params({10.0, 1000.0, 3}), ptp::Status::ok);
+  EXPECT_EQ(g.check(5.0), ptp::Status::ok);
+  EXPECT_EQ(g.check(kNan), ptp::Status::sensor_fault);
+  EXPECT_EQ(g.check(kInf), ptp::Status::sensor_fault);
+  EXPECT_EQ(g.check(-kInf), ptp::Status::sensor_fault);
+  EXPECT_EQ(g.check(5000.0), ptp::Status::sensor_fault);  // beyond max_abs
+  EXPECT_EQ(g.last(), 5.0);
+  EXPECT_EQ(g.check(12.0), ptp::Status::ok);              // within max_jump of 5
+  EXPECT_EQ(g.check(300.0), ptp::Status::sensor_fault);   // a single-sample glitch
+  EXPECT_EQ(g.check(14.0), ptp::Status::ok);              // back: accepted at once
+  // a real offset: consistent readings far away are accepted after rearm_samples
+  EXPECT_EQ(g.check(500.0), ptp::Status::sensor_fault);
+  EXPECT_EQ(g.check(502.0), ptp::Status::sensor_fault);
+  EXPECT_EQ(g.check(503.0), ptp::Status::ok);
+  EXPECT_EQ(g.last(), 503.0);
+  EXPECT_EQ(g.faults(), 7u);
+  // after an outage the plausible change grows with the samples missed
+  EXPECT_EQ(g.check(kNan), ptp::Status::sensor_fault);
+  EXPECT_EQ(g.check(kNan), ptp::Status::sensor_fault);
+  EXPECT_EQ(g.check(528.0), ptp::Status::ok);  // 25 after 2 missed samples: within 3 x 10
+}
+
+// --- P + FIR + SMC on the paper 1 stage, faults injected during a move ------------------------
+using T = float;
+using Q = ptp::LookaheadQueue<T, 11, 8>;
+using FirLoop = ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>>;
+constexpr double kCount = 0.5e-6, kU = 1.0 / 32768.0;
+
+struct FirRun {
+  double final_err{0};
+  int faults{0};
+  bool finite{true};
+  bool safe_when_faulted{true};
+};
+
+FirRun run_fir(const std::vector<std::pair<int, double>>& faults) {
+  FirLoop loop;
+  (void)loop.block<0>().set_params({200.0 * kCount / kU, 0.0});
+  typename ptp::FirIncrement<T, 10, 8>::Params fp{};
+  const double c[18] = {1.47, -3.86, 4.27, -2.24, 0.37, 1.25, 1.62, 1.0, 0.1, -0.87, -1.12, 0.63, 4.76, 7.4, 5.0, -1.14, -6.76, 3.57};
+  for (std::size_t i = 0; i < 18; ++i) fp.c[i] = c[i];
+  (void)loop.block<1>().set_params(fp);
+  (void)loop.block<2>().set_params({0.951, 1.07});
+  (void)loop.block<3>().set_params({1.0, 8.0, 25.0});
+  ptp::SensorGuard guard({1200.0, 40000.0, 3});  // counts: 0.6 mm per sample, +-20 mm
+  ptp::sim::LinearStage plant;
+  const ptp::Poly5Move m{0.02, 0.002, 0.015};
+  Q q;
+  q.prime(0.0f);
+  for (int j = 1; j <= 8; ++j) q.push(static_cast<T>(m.at(j * 1e-3).x / kCount));
+  FirRun r;
+  for (int k = 0; k < 200; ++k) {
+    if (k > 0) q.push(static_cast<T>(m.at((k + 8) * 1e-3).x / kCount));
+    double reading = plant.measured() / kCount;
+    for (const auto& [at, value] : faults)
+      if (at == k) reading = value;
+    ptp::Status st = ptp::Status::ok;
+    const T u = loop.step_guarded(q, reading, guard, &st, T{0});
+    if (ptp::is_error(st)) {
+      ++r.faults;
+      r.safe_when_faulted = r.safe_when_faulted && u == 0.0f;
+    }
+    r.finite = r.finite && std::isfinite(u) && std::isfinite(loop.block<3>().surface()) && std::isfinite(loop.block<2>().state());
+    (void)plant.step(static_cast<double>(u) * kU);
+  }
+  r.final_err = std::fabs(0.002 - plant.position());
+  return r;
+}
+
+TEST(SensorFaults, FirSmcLoopRefusesBadReadingsAndRecovers) {
+  const FirRun clean = run_fir({});
+  EXPECT_EQ(clean.faults, 0);
+  // NaN burst during the move, +Inf, -Inf and a 10 mm glitch after it
+  std::vector<std::pair<int, double>> f;
+  for (int k = 25; k < 30; ++k) f.emplace_back(k, kNan);
+  f.emplace_back(60, kInf);
+  f.emplace_back(61, -kInf);
+  f.emplace_back(90, 20000.0);
+  const FirRun faulty = run_fir(f);
+  EXPECT_EQ(faulty.faults, 8);
+  EXPECT_TRUE(faulty.safe_when_faulted);  // the defined safe value: zero velocity command
+  EXPECT_TRUE(faulty.finite);             // no NaN reached any state (SMC, tail, output)
+  EXPECT_LT(faulty.final_err, 5e-6);      // recovered: back within 5 um at the end
+  EXPECT_LT(clean.final_err, 5e-6);
+}
+
+// --- ILC: NaN errors and the divergence guard -------------------------------------------------
+TEST(IlcRobustness, NonFiniteErrorsNeverEnterTheMemory) {
+  ptp::Ilc<double, 16, 1> ilc({0.5, 1, 0.0, 1000.0, false, 0});
+  for (int t = 0; t < 16; ++t) (void)ilc.step(t == 5 ? kNan : (t == 9 ? -kInf : 1.0));
+  EXPECT_EQ(ilc.bad_samples(), 2u);
+  ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);
+  for (std::size_t t = 0; t < 16; ++t) EXPECT_TRUE(std::isfinite(ilc.feedforward(t))) << t;
+  EXPECT_EQ(ilc.feedforward(4), 0.0);  // e(5) was NaN: recorded as 0, no learning from it
+  // a sensor fault advances the cycle without learning
+  ilc.begin_cycle();
+  ilc.on_sensor_fault();
+  EXPECT_EQ(ilc.position(), 1u);
+}
+
+TEST(IlcRobustness, DivergenceGuardFreezesLearning) {
+  // the violated condition of test_paper1_blocks (k = 6 Kp): the error grows every cycle
+  constexpr std::size_t N = 200;
+  ptp::Ilc<double, N, 2> ilc({300.0, 2, 0.0, 1000.0, false, 3});
+  ptp::Status last = ptp::Status::ok;
+  int frozen_at = -1;
+  std::vector<double> vh_at_freeze;
+  for (int c = 0; c < 12; ++c) {
+    ilc.begin_cycle();
+    double x = 0, u_prev = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double tt = static_cast<double>(i) / 100.0;
+      const double xr = i < 20 ? 0.0 : (tt > 1.2 ? 1.0 : std::pow(std::sin(1.5707963 * (tt - 0.2)), 2));
+      const double e = xr - x;
+      const double u = 50.0 * e + ilc.step(e);
+      x += 1e-3 * u_prev;
+      u_prev = u;
+    }
+    last = ilc.end_cycle();
+    if (last == ptp::Status::diverging && frozen_at < 0) {
+      frozen_at = c;
+      for (std::size_t t = 0; t < N; ++t) vh_at_freeze.push_back(ilc.feedforward(t));
+    }
+  }
+  ASSERT_GE(frozen_at, 0);
+  EXPECT_LE(frozen_at, 5);  // 3 growing cycles after the first
+  EXPECT_TRUE(ilc.frozen());
+  EXPECT_EQ(last, ptp::Status::diverging);
+  for (std::size_t t = 0; t < N; ++t) EXPECT_EQ(ilc.feedforward(t), vh_at_freeze[t]);  // learning stopped
+  ilc.unfreeze();
+  EXPECT_FALSE(ilc.frozen());
+}
+
+TEST(ParameterChecks, Eq10WarningAndLookahead) {
+  EXPECT_EQ(ptp::design::check_eq10(200, 50, 0.004, 50.0), ptp::Status::ok);  // band_eq10 = 57.5 Hz
+  EXPECT_EQ(ptp::design::check_eq10(200, 50, 0.004, 150.0), ptp::Status::warn_convergence_bound);
+  EXPECT_EQ(ptp::design::check_eq10(200, 500, 0.004, 1.0), ptp::Status::warn_convergence_bound);  // k > 2 Kp
+  EXPECT_EQ(ptp::design::check_eq10(200, -1, 0.004, 1.0), ptp::Status::invalid_parameter);
+}
+
+// --- CM-NCTF on the ball screw: bad laser and velocity readings -----------------------------
+TEST(SensorFaults, CmNctfRefusesBadReadingsHoldsItsStateAndRecovers) {
+  ptp::NctfParams<16> p;
+  p.nct.spacing = 100.0;
+  p.nct.alpha = 0.05;
+  for (std::size_t i = 1; i < 16; ++i) p.nct.rate[i] = std::min(0.05 * 100.0 * static_cast<double>(i), std::sqrt(0.3 * 100.0 * static_cast<double>(i)));
+  p.pi = {4.6, 3.3, 6.0, 0.2};
+  p.notch = {259.0, 1.0, 5000.0, 0.2, 0.5, true, 1e-6, 16, 100};
+  p.use_notch = true;
+  ptp::NctfController<double, 16> c;
+  ASSERT_EQ(c.set_params(p), ptp::Status::ok);
+  ptp::SensorGuard guard({50.0, 30000.0, 3});  // um per sample, um
+  ptp::sim::BallScrew axis;
+  double prev_enc = axis.motor_position_measured() * 1e6;
+  int faults = 0;
+  for (int k = 0; k < 2500; ++k) {
+    const double xr = 10.0;  // a 10 um step
+    const double enc = axis.motor_position_measured() * 1e6;
+    double x = axis.laser() * 1e6, v = (enc - prev_enc) / 0.2;
+    prev_enc = enc;
+    if (k >= 300 && k < 305) x = kNan;
+    if (k == 400) v = kInf;
+    if (k == 500) x = 1e9;
+    const double integral_before = c.pi().integral();
+    ptp::Status st = ptp::Status::ok;
+    const double u = c.step_guarded(xr, 0.0, x, v, guard, 1000.0, &st);
+    if (ptp::is_error(st)) {
+      ++faults;
+      EXPECT_EQ(u, 0.0);                               // safe: current off
+      EXPECT_EQ(c.pi().integral(), integral_before);  // the integrator did not move
+    }
+    ASSERT_TRUE(std::isfinite(u));
+    ASSERT_TRUE(std::isfinite(c.pi().integral()));
+    (void)axis.step(u);
+  }
+  EXPECT_EQ(faults, 7);
+  EXPECT_NEAR(axis.table_position() * 1e6, 10.0, 0.05);  // recovered and settled
+}
+
+// --- Fixed point at the range limits: every block saturates, nothing wraps ---------------------
+template <class F>
+class FixedLimits : public ::testing::Test {};
+using FixedTypes = ::testing::Types<ptp::q15, ptp::fixed<std::int32_t, 16>>;
+TYPED_TEST_SUITE(FixedLimits, FixedTypes);
+
+template <class F>
+F draw_extreme(std::mt19937_64& g) {
+  using S = typename F::storage_type;
+  std::uniform_int_distribution<int> pick(0, 5);
+  std::uniform_int_distribution<long long> any(std::numeric_limits<S>::min(), std::numeric_limits<S>::max());
+  switch (pick(g)) {
+    case 0: return F::max();
+    case 1: return F::min();
+    case 2: return F::from_raw(static_cast<S>(std::numeric_limits<S>::max() - 1));
+    case 3: return F::from_raw(static_cast<S>(std::numeric_limits<S>::min() + 1));
+    default: return F::from_raw(static_cast<S>(any(g)));
+  }
+}
+template <class F>
+double sat(double v) {
+  return std::clamp(v, F::min().to_double(), F::max().to_double());
+}
+
+TYPED_TEST(FixedLimits, PFirSmcTailAgreeWithTheSaturatedReference) {
+  using F = TypeParam;
+  const double top = F::max().to_double();
+  std::mt19937_64 g(2024);
+  ptp::PControl<F> p({0.75 * top, 0.0});
+  ptp::Fir<F, 2, 2> fir;
+  ASSERT_EQ(fir.set_params({{0.5 * top, -0.25 * top, 0.9 * top, -0.9 * top}}), ptp::Status::ok);
+  ptp::LookaheadQueue<F, 2, 2> q;
+  ptp::SlidingMode<F> smc({0.5 * top, 0.25 * top, 0.75 * top});
+  ptp::OnePoleTail<F> tail({0.5, 0.8 * top});
+  const double eps = 4 * F::epsilon().to_double();
+  for (int i = 0; i < 20000; ++i) {
+    const F a = draw_extreme<F>(g), b = draw_extreme<F>(g);
+    // P: sat(kp * e), the product rounded once
+    EXPECT_NEAR(p.step(a).to_double(), sat<F>(sat<F>(0.75 * top) * a.to_double()), eps + 1e-12);
+    // FIR: the exact sum of products, saturated once at the end
+    q.push(a);
+    double ref = 0;
+    const auto& w = fir.coefficients();
+    for (std::size_t k = 0; k < 4; ++k) ref += w[k].to_double() * q.window(k).to_double();
+    EXPECT_NEAR(fir.step(q).to_double(), sat<F>(ref), eps);
+    // SMC and tail: outputs stay within the limits and the sign of a saturated result is right
+    const F s = smc.step(a, b);
+    EXPECT_LE(std::fabs(s.to_double()), 0.75 * top + eps);
+    const F t = tail.step_increment(a);  // c > 0: no wrap means the output keeps the state's sign
+    if (tail.state() > F{}) {
+      EXPECT_GE(t, F{});
+    }
+    if (tail.state() < F{}) {
+      EXPECT_LE(t, F{});
+    }
+  }
+}
+
+TYPED_TEST(FixedLimits, NctPiNotchIlcStayBoundedWithoutWrapping) {
+  using F = TypeParam;
+  const double top = F::max().to_double();
+  std::mt19937_64 g(7);
+  ptp::NctParams<8> np;
+  np.spacing = top / 8;
+  np.alpha = 0.5;
+  for (std::size_t i = 1; i < 8; ++i) np.rate[i] = top * 0.1 * static_cast<double>(i);
+  ptp::NctTable<F, 8> nct;
+  // Q15 cannot hold 1/spacing for more than two grid points: the table refuses it
+  const bool nct_fits = F::int_bits >= 4;
+  ASSERT_EQ(nct.set_params(np), nct_fits ? ptp::Status::ok : ptp::Status::out_of_range);
+  ptp::PiFreeze<F> pi({0.9 * top, 0.5 * top, 0.8 * top, 0.01});
+  ptp::ConditionalNotch<F> notch({259.0, 1.0, 5000.0, 1e9, 0.5, false, 0.0, 16, 0});  // always on
+  ptp::Ilc<F, 32, 1> ilc({0.5 * top, 2, 200.0, 1000.0, false, 0});
+  for (int i = 0; i < 20000; ++i) {
+    const F a = draw_extreme<F>(g);
+    const double r = nct_fits ? nct.rate(a).to_double() : 0.0;
+    EXPECT_LE(std::fabs(r), top);
+    // no wrap: the sign always opposes the error
+    if (a.to_double() > 0) {
+      EXPECT_LE(r, 0.0);
+    }
+    if (a.to_double() < 0) {
+      EXPECT_GE(r, 0.0);
+    }
+    const F u = pi.step(a);
+    EXPECT_LE(std::fabs(u.to_double()), 0.8 * top + 4 * F::epsilon().to_double());
+    const F y = notch.step(a, F{}, F{});
+    EXPECT_TRUE(y >= F::min() && y <= F::max());
+    (void)ilc.step(a);
+    if (ilc.position() >= 32) {
+      ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);
+    }
+  }
+  // PI with a constant maximal input must sit at +limit (a wrap would flip it negative)
+  ptp::PiFreeze<F> pi2({0.9 * top, 0.5 * top, 0.8 * top, 0.01});
+  for (int i = 0; i < 1000; ++i) (void)pi2.step(F::max());
+  EXPECT_NEAR(pi2.step(F::max()).to_double(), sat<F>(0.8 * top), 4 * F::epsilon().to_double());
+}
+
+TEST(SensorFaults, GuardedStepsAllocateNothing) {
+  FirLoop loop;
+  (void)loop.block<0>().set_params({3.2768, 0.0});
+  ptp::SensorGuard guard({1200.0, 0.0, 3});
+  Q q;
+  const auto n = ptp::test::count_allocations([&] {
+    for (int k = 0; k < 1000; ++k) {
+      ptp::Status st = ptp::Status::ok;
+      (void)loop.step_guarded(q, k % 100 == 0 ? kNan : static_cast<double>(k), guard, &st);
+    }
+  });
+  EXPECT_EQ(n, 0u);
+}
+
+}  // namespace
