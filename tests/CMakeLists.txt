@@ -1,3 +1,9 @@
+option(PTP_BUILD_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
+if(PTP_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+  return()  # the fuzz build runs only the harnesses
+endif()
+
 find_package(GTest REQUIRED)
 include(GoogleTest)
 

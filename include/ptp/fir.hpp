@@ -33,7 +33,7 @@ Status load_coefficients(const std::array<double, N>& in, std::array<T, N>& out)
   const double hi = to_double(scalar_traits<T>::max()), lo = to_double(scalar_traits<T>::lowest());
   for (double c : in) {
     if (!std::isfinite(c)) return Status::not_finite;
-    if (c > hi || c < lo) return Status::out_of_range;
+    if (c > hi || c < lo || std::fabs(c) > max_coefficient) return Status::out_of_range;
   }
   for (std::size_t i = 0; i < N; ++i) out[i] = from_double<T>(in[i]);
   return Status::ok;
@@ -116,10 +116,11 @@ class FirIncrement {
   template <class Q>
   [[nodiscard]] T step(const Q& q) const noexcept {
     static_assert(Q::past >= N1 + 1 && Q::future >= N2, "ptp::FirIncrement: queue needs Past >= N1 + 1");
-    const T* x = q.data() + (Q::past - N1);  // x_r(k - N1 + 1); x[-1] = x_r(k - N1) exists
+    const T* prev = q.data() + (Q::past - N1 - 1);  // x_r(k - N1): Past >= N1 + 1
+    const T* x = prev + 1;                            // x_r(k - N1 + 1)
     Accumulator<T> acc;
 #pragma GCC unroll 64
-    for (std::size_t i = 0; i < taps; ++i) acc.mac(c_[i], x[i] - x[i - 1]);
+    for (std::size_t i = 0; i < taps; ++i) acc.mac(c_[i], x[i] - prev[i]);
     return acc.value();
   }
   template <class Q>

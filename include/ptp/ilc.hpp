@@ -42,7 +42,7 @@ class Ilc {
     bool periodic{false};        ///< e(t + tau) wraps across the cycle end
     std::uint8_t divergence_cycles{0};  ///< freeze learning after this many cycles of growing error energy (0: off)
     [[nodiscard]] Status validate() const noexcept {
-      if (!(k > 0.0) || !std::isfinite(k)) return Status::invalid_parameter;
+      if (!(k > 0.0) || !(k <= max_coefficient)) return Status::invalid_parameter;
       if (tau >= N) return Status::out_of_range;
       return typename ZeroPhaseLowpass<T, FilterSections>::Params{cutoff_hz, sample_rate_hz}.validate();
     }
@@ -106,7 +106,7 @@ class Ilc {
     if (t_ >= N) return vhat_.from_oldest(N - 1);
     const T v = vhat_.from_oldest(t_);
     if (!is_finite(e)) ++bad_samples_;  // NaN/Inf never enters the memory
-    err_.ref_from_oldest(t_) = is_finite(e) ? e : T{};
+    err_.ref_from_oldest(t_) = is_finite(e) ? safe_input(e) : T{};
     ++t_;
     return v;
   }

@@ -63,6 +63,9 @@ class ConditionalNotch {
     const Status s = p.validate();
     if (is_error(s)) return report(s, "ConditionalNotch::set_params");
     const Coefficients c = design(p.freq_hz, p.zeta, p.sample_rate_hz);
+    // extreme but individually valid parameters (zeta ~ 1e300, f ~ 1e-300) can design Inf/NaN
+    for (double v : {c.b0, c.b1, c.b2, c.a1, c.a2})
+      if (!std::isfinite(v) || std::fabs(v) > 4.0) return report(Status::out_of_range, "ConditionalNotch::set_params");
     b0_ = from_double<T>(c.b0);
     b1_ = from_double<T>(c.b1);
     b2_ = from_double<T>(c.b2);
@@ -88,7 +91,8 @@ class ConditionalNotch {
   }
 
   /// Filter x (the command) given the loop error e and the reference rate.
-  [[nodiscard]] T step(T x, T e, T ref_rate) noexcept {
+  [[nodiscard]] T step(T x_in, T e, T ref_rate) noexcept {
+    const T x = safe_input(x_in);  // bounded: the filter state can never overflow to Inf
     const bool rest_ok = !require_rest_ || abs(ref_rate) <= rest_;
     const T ae = abs(e);
     const bool want = enabled_ && rest_ok && ae <= on_;

@@ -23,9 +23,9 @@ struct PiFreezeParams {
   double period{0.0};         ///< sample period T > 0 (same time unit as KI)
   [[nodiscard]] Status validate() const noexcept {
     const auto fin = [](double v) { return std::isfinite(v); };
-    if (!(kp >= 0.0) || !(ki >= 0.0) || !fin(kp) || !fin(ki)) return Status::invalid_parameter;
+    if (!(kp >= 0.0) || !(ki >= 0.0) || !(kp <= max_coefficient) || !(ki <= max_coefficient)) return Status::invalid_parameter;
     if (!(output_limit > 0.0) || !fin(output_limit)) return Status::invalid_parameter;
-    if (!(period > 0.0) || !fin(period)) return Status::invalid_parameter;
+    if (!(period > 0.0) || !(period <= 1e6)) return Status::invalid_parameter;
     if (kp == 0.0 && ki == 0.0) return Status::invalid_parameter;
     return Status::ok;
   }
@@ -45,6 +45,8 @@ class PiFreeze {
     ki_ = from_double<T>(p.ki);
     period_ = from_double<T>(p.period);
     limit_ = from_double<T>(p.output_limit);
+    // the integral never needs to hold more than twice what the output can use
+    ilimit_ = p.ki > 0.0 ? from_double<T>(2.0 * p.output_limit / p.ki) : T{};
     ready_ = true;
     return s;
   }
@@ -56,12 +58,13 @@ class PiFreeze {
   /// Preload the integrator so that ui = u (bumpless start from a known command).
   void preload(T u) noexcept { integral_ = ki_ > T{} ? u / ki_ : T{}; }
 
-  [[nodiscard]] T step(T x) noexcept {
+  [[nodiscard]] T step(T x_in) noexcept {
+    const T x = safe_input(x_in);
     const T u0 = kp_ * x;
     const T ui = ki_ * integral_;
     const T sum = u0 + ui;
     frozen_ = abs(sum) > limit_ && !((x < T{}) != (ui < T{}) && x != T{} && ui != T{});  // eq. 1: x ui >= 0
-    if (!frozen_) integral_ = integral_ + x * period_;
+    if (!frozen_) integral_ = saturate(integral_ + x * period_, ilimit_);
     return saturate(sum, limit_);
   }
   [[nodiscard]] bool frozen() const noexcept { return frozen_; }
@@ -69,7 +72,7 @@ class PiFreeze {
   [[nodiscard]] T integral_output() const noexcept { return ki_ * integral_; }
 
  private:
-  T kp_{}, ki_{}, period_{}, limit_{};
+  T kp_{}, ki_{}, period_{}, limit_{}, ilimit_{};
   T integral_{};
   bool frozen_{false};
   bool ready_{false};

@@ -21,10 +21,10 @@ struct PidParams {
   double output_limit{0.0};          ///< u_s > 0
   double period{0.0};                ///< T > 0
   [[nodiscard]] Status validate() const noexcept {
-    const auto ok = [](double v) { return v >= 0.0 && std::isfinite(v); };
+    const auto ok = [](double v) { return v >= 0.0 && v <= max_coefficient; };
     if (!ok(kp) || !ok(ki) || !ok(kd)) return Status::invalid_parameter;
     if (!(output_limit > 0.0) || !std::isfinite(output_limit)) return Status::invalid_parameter;
-    if (!(period > 0.0) || !std::isfinite(period)) return Status::invalid_parameter;
+    if (!(period > 0.0) || !(period <= 1e6)) return Status::invalid_parameter;
     return Status::ok;
   }
 };
@@ -43,20 +43,22 @@ class PidAntiWindup {
     kd_ = from_double<T>(p.kd);
     limit_ = from_double<T>(p.output_limit);
     period_ = from_double<T>(p.period);
+    ilimit_ = p.ki > 0.0 ? from_double<T>(2.0 * p.output_limit / p.ki) : T{};  // more is never used
     return s;
   }
   void reset() noexcept { integral_ = T{}; }
 
-  [[nodiscard]] T step(T e, T velocity) noexcept {
+  [[nodiscard]] T step(T e_in, T velocity_in) noexcept {
+    const T e = safe_input(e_in), velocity = safe_input(velocity_in);
     const T u = kp_ * e + ki_ * integral_ - kd_ * velocity;
     const bool sat_hi = u > limit_, sat_lo = u < -limit_;
-    if (!((sat_hi && e > T{}) || (sat_lo && e < T{}))) integral_ = integral_ + e * period_;
+    if (!((sat_hi && e > T{}) || (sat_lo && e < T{}))) integral_ = saturate(integral_ + e * period_, ilimit_);
     return saturate(u, limit_);
   }
   [[nodiscard]] T integral() const noexcept { return integral_; }
 
  private:
-  T kp_{}, ki_{}, kd_{}, limit_{}, period_{};
+  T kp_{}, ki_{}, kd_{}, limit_{}, period_{}, ilimit_{};
   T integral_{};
 };
 

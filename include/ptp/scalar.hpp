@@ -139,6 +139,23 @@ template <Scalar T>
 [[nodiscard]] constexpr T saturate(T v, T limit) noexcept {
   return clamp(v, -limit, limit);
 }
+/// The largest magnitude a block accepts as an input signal: 1e12 for float (so sums of products
+/// with coefficients up to 1e6 stay finite: no Inf, so no Inf - Inf = NaN), 1e100 for double, the
+/// whole range for fixed point (which saturates anyway). Blocks clamp their inputs to it.
+template <Scalar T>
+[[nodiscard]] constexpr T safe_limit() noexcept {
+  if constexpr (scalar_traits<T>::is_fixed) return scalar_traits<T>::max();
+  else if constexpr (sizeof(T) <= 4) return static_cast<T>(1e12);
+  else return static_cast<T>(1e100);
+}
+/// Clamp a signal into +-safe_limit<T>() (NaN maps to -limit: defined, and finite).
+template <Scalar T>
+[[nodiscard]] constexpr T safe_input(T v) noexcept {
+  return clamp(v, -safe_limit<T>(), safe_limit<T>());
+}
+/// The largest coefficient magnitude blocks accept (see safe_limit).
+inline constexpr double max_coefficient = 1e6;
+
 /// sat(x) of eq. 18: sign(x) * min(|x|, 1), for x = p / delta computed as p * (1/delta).
 template <Scalar T>
 [[nodiscard]] constexpr T sat_unit(T v) noexcept {

@@ -54,7 +54,8 @@ class ZeroPhaseLowpass {
       const double norm = 1.0 / (1.0 + k / q + k * k);
       const double b0 = k * k * norm;
       const double a1 = 2.0 * (k * k - 1.0) * norm, a2 = (1.0 - k / q + k * k) * norm;
-      if (scalar_traits<T>::is_fixed && (std::fabs(a1) >= to_double(scalar_traits<T>::max()) || b0 <= to_double(T{}) ))
+      if (!std::isfinite(b0) || !std::isfinite(a1) || !std::isfinite(a2) || !(b0 > 0.0) ||
+          (scalar_traits<T>::is_fixed && std::fabs(a1) >= to_double(scalar_traits<T>::max())))
         return report(Status::out_of_range, "ZeroPhaseLowpass::set_params");
       sec[i] = {from_double<T>(b0), from_double<T>(2.0 * b0), from_double<T>(b0), from_double<T>(a1),
                 from_double<T>(a2)};

@@ -15,7 +15,7 @@
 namespace {
 std::atomic<std::size_t> g_count{0};
 std::atomic<bool> g_active{false};
-inline void note() noexcept {
+[[maybe_unused]] inline void note() noexcept {
   if (g_active.load(std::memory_order_relaxed)) g_count.fetch_add(1, std::memory_order_relaxed);
 }
 }  // namespace

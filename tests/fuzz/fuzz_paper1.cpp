@@ -1,0 +1,68 @@
+// libFuzzer: arbitrary parameter sets and sensor/reference sequences for the paper 1 blocks and
+// both composed controllers (P + ILC, P + FIR + tail + SMC), in float, double and Q15.16.
+// Properties: no crash, no UB (ASan + UBSan), no NaN out of a loop, no NaN in the ILC memory.
+#include <ptp/fir.hpp>
+#include <ptp/ilc.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/loop.hpp>
+#include <ptp/one_pole_tail.hpp>
+#include <ptp/p_control.hpp>
+#include <ptp/sensor_guard.hpp>
+#include <ptp/smc.hpp>
+
+#include <cmath>
+#include <cstdint>
+
+#include "fuzz_common.hpp"
+
+namespace {
+
+template <class T>
+bool nan(T v) {
+  return std::isnan(ptp::to_double(v));
+}
+
+template <class T>
+void run(fuzz::Reader& r) {
+  using Q = ptp::LookaheadQueue<T, 11, 8>;
+  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> fir;
+  (void)fir.template block<0>().set_params({r.f64(), r.f64()});
+  typename ptp::FirIncrement<T, 10, 8>::Params fp{};
+  for (auto& c : fp.c) c = r.value();
+  (void)fir.template block<1>().set_params(fp);
+  (void)fir.template block<2>().set_params({r.f64(), r.value()});
+  (void)fir.template block<3>().set_params({r.f64(), r.f64(), r.f64()});
+  ptp::PositionLoop<T, ptp::LookaheadQueue<T, 1, 0>, ptp::PControl<T>, ptp::Ilc<T, 32, 1>> ilc;
+  (void)ilc.template block<0>().set_params({r.f64(), r.f64()});
+  (void)ilc.template block<1>().set_params({r.f64(), r.u8(), r.f64(), r.f64(), (r.u8() & 1u) != 0, r.u8()});
+  ptp::SensorGuard guard;
+  (void)guard.set_params({r.f64(), r.f64(), static_cast<std::uint16_t>(r.u8())});
+  Q q;
+  ptp::LookaheadQueue<T, 1, 0> q1;
+  while (!r.empty()) {
+    const double ref = r.value(), raw = r.value();
+    q.push(ptp::from_double<T>(ref));
+    q1.push(ptp::from_double<T>(ref));
+    ptp::Status s1 = ptp::Status::ok, s2 = ptp::Status::ok;
+    const T u = fir.step_guarded(q, raw, guard, &s1);
+    const T v = ilc.step_guarded(q1, raw, guard, &s2);
+    fuzz::check(!nan(u) && !nan(v));
+    auto& learner = ilc.template block<1>();
+    if (learner.position() >= 32) {
+      (void)learner.end_cycle();
+      for (std::size_t t = 0; t < 32; ++t) fuzz::check(!nan(learner.feedforward(t)));
+    }
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  fuzz::Reader r{data, size};
+  switch (r.u8() % 3u) {
+    case 0: run<float>(r); break;
+    case 1: run<double>(r); break;
+    default: run<ptp::fixed<std::int32_t, 16>>(r); break;
+  }
+  return 0;
+}
