@@ -16,3 +16,6 @@ target_link_libraries(ptp_plants PRIVATE ptp::ptp ptp_strict)
 add_executable(ptp_paper2 paper2/ptp_paper2.cpp)
 target_link_libraries(ptp_paper2 PRIVATE ptp::ptp ptp_strict)
 target_compile_definitions(ptp_paper2 PRIVATE PTP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(ptp_soak soak/ptp_soak.cpp)
+target_link_libraries(ptp_soak PRIVATE ptp::ptp ptp_strict)

@@ -106,3 +106,9 @@ foreach(core m0plus m3 m4f m7)
                          PROPERTIES FIXTURES_REQUIRED fw_${core} SKIP_RETURN_CODE 77 TIMEOUT 300)
   endforeach()
 endforeach()
+
+# --- soak: the short version (the documented 1e8-step run: docs/robustness.md) ----------------
+if(PTP_BUILD_EXAMPLES)  # ptp_soak is an example target (defined after tests/: resolved at generation)
+  add_test(NAME soak.short COMMAND ptp_soak --steps 2000000)
+  set_tests_properties(soak.short PROPERTIES TIMEOUT 600)
+endif()

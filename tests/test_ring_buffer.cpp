@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "alloc_guard.hpp"
 
 namespace {
@@ -86,6 +88,18 @@ TEST(RingBuffer, NoAllocation) {
     }
   });
   EXPECT_EQ(n, 0u);
+}
+
+TEST(MirroredRing, WindowsAreContiguousThroughWraps) {
+  ptp::MirroredRing<int, 4> r;
+  r.fill(0);
+  for (int i = 1; i <= 11; ++i) {
+    r.push(i);
+    const int* w = r.window();  // oldest first, contiguous: no wrap inside a window
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(w[k], std::max(0, i - 3 + k)) << i;
+    EXPECT_EQ(r.newest(), i);
+    EXPECT_EQ(r.from_oldest(99), i);  // clamped to the newest
+  }
 }
 
 static_assert([] {

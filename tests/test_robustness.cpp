@@ -7,6 +7,7 @@
 #include <ptp/nctf.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
+#include <ptp/pid.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sensor_guard.hpp>
 #include <ptp/sim/ball_screw.hpp>
@@ -302,10 +303,41 @@ TYPED_TEST(FixedLimits, NctPiNotchIlcStayBoundedWithoutWrapping) {
       ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);
     }
   }
+  // PI-D: bounded, and a maximal error pushes the output to +limit, never around to negative
+  ptp::PidAntiWindup<F> pid({0.9 * top, 0.5 * top, 0.5 * top, 0.8 * top, 0.01});
+  for (int i = 0; i < 20000; ++i) {
+    const F u = pid.step(draw_extreme<F>(g), draw_extreme<F>(g));
+    EXPECT_LE(std::fabs(u.to_double()), 0.8 * top + 4 * F::epsilon().to_double());
+  }
+  pid.reset();
+  for (int i = 0; i < 100; ++i) (void)pid.step(F::max(), F{});
+  EXPECT_GT(pid.step(F::max(), F{}), F{});
   // PI with a constant maximal input must sit at +limit (a wrap would flip it negative)
   ptp::PiFreeze<F> pi2({0.9 * top, 0.5 * top, 0.8 * top, 0.01});
   for (int i = 0; i < 1000; ++i) (void)pi2.step(F::max());
   EXPECT_NEAR(pi2.step(F::max()).to_double(), sat<F>(0.8 * top), 4 * F::epsilon().to_double());
+}
+
+TEST(ReferenceJumps, QueueHoldsAndClampsAndTheFirStaysFinite) {
+  // a 20 mm reference jump, an absurd 1e30 and a NaN from the generator: defined, finite outputs
+  ptp::FirIncrement<float, 10, 8> fir;
+  typename ptp::FirIncrement<float, 10, 8>::Params fp{};
+  for (auto& c : fp.c) c = 1e6;  // the largest accepted coefficient
+  ASSERT_EQ(fir.set_params(fp), ptp::Status::ok);
+  fp.c[0] = 2e6;
+  EXPECT_EQ(fir.set_params(fp), ptp::Status::out_of_range);  // beyond max_coefficient
+  Q q;
+  q.prime(0.0f);
+  for (const double x : {0.0, 40000.0, 1e30, kNan, -1e30, 0.0}) {
+    q.push(static_cast<float>(x));
+    for (int k = 0; k < 20; ++k) {
+      const float v = fir.step(q);
+      ASSERT_TRUE(std::isfinite(v)) << x;
+      q.hold();  // past the trajectory's end: hold the final value
+    }
+  }
+  EXPECT_EQ(q.current(), 0.0f);
+  EXPECT_LE(std::fabs(q.at(8)), 1e12f);  // safe_limit<float>: pushed values are clamped
 }
 
 TEST(SensorFaults, GuardedStepsAllocateNothing) {

@@ -1,0 +1,155 @@
+// ptp_soak — long runs of both composed controllers on their plants: no drift, no state
+// growth, no NaN, no denormal slowdown (docs/robustness.md).
+//
+//   ptp_soak [--steps N]      (default 1e8 per controller; ctest runs 1e6)
+//
+// P + FIR + SMC (float) on the paper 1 stage repeats 0 -> 2 mm -> 0 moves (200 ms each);
+// CM-NCTF (float) on the X ball screw repeats +-0.5 mm triangle strokes. Per million steps it
+// records the time, the end-of-stroke error and the largest |state|; it fails (exit 1) when the
+// last errors drift from the first, any state is not finite or grows, or the last million steps
+// take more than 1.5x the first (the signature of denormals).
+#include <ptp/fir.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/loop.hpp>
+#include <ptp/nctf.hpp>
+#include <ptp/one_pole_tail.hpp>
+#include <ptp/p_control.hpp>
+#include <ptp/reference.hpp>
+#include <ptp/sim/ball_screw.hpp>
+#include <ptp/sim/linear_stage.hpp>
+#include <ptp/smc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct Block {
+  double seconds{0}, err{0}, state{0};
+};
+
+bool judge(const char* name, const std::vector<Block>& b, double err_tol) {
+  if (b.size() < 2) return true;
+  const Block &f = b.front(), &l = b.back();
+  double max_state = 0, first_state = 0;
+  bool finite = true;
+  for (const auto& x : b) {
+    finite = finite && std::isfinite(x.err) && std::isfinite(x.state);
+    max_state = std::max(max_state, x.state);
+  }
+  first_state = b.front().state;
+  const double slow = l.seconds / f.seconds;
+  const bool drift = std::fabs(l.err - f.err) > err_tol;
+  const bool grows = max_state > 2.0 * first_state + 1e-9;
+  std::printf("%s: %zu x 1e6 steps; end-of-stroke error first %.3g, last %.3g (tolerance %.3g); max |state| %.4g (first %.4g);\n"
+              "  time per 1e6 steps first %.3f s, last %.3f s (ratio %.2f)\n",
+              name, b.size(), f.err, l.err, err_tol, max_state, first_state, f.seconds, l.seconds, slow);
+  const bool ok = finite && !drift && !grows && slow < 1.5;
+  std::printf("  %s%s%s%s\n", ok ? "OK" : "FAIL:", finite ? "" : " not finite", drift ? " drift" : "", grows ? " state growth" : "");
+  if (slow >= 1.5) std::printf("  FAIL: slowdown\n");
+  return ok;
+}
+
+bool soak_fir(long long steps) {
+  using T = float;
+  using Q = ptp::LookaheadQueue<T, 11, 8>;
+  constexpr double kCount = 0.5e-6, kU = 1.0 / 32768.0;
+  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> loop;
+  (void)loop.block<0>().set_params({200.0 * kCount / kU, 0.0});
+  typename ptp::FirIncrement<T, 10, 8>::Params fp{};
+  const double c[18] = {1.47, -3.86, 4.27, -2.24, 0.37, 1.25, 1.62, 1.0, 0.1, -0.87, -1.12, 0.63, 4.76, 7.4, 5.0, -1.14, -6.76, 3.57};
+  for (std::size_t i = 0; i < 18; ++i) fp.c[i] = c[i];
+  (void)loop.block<1>().set_params(fp);
+  (void)loop.block<2>().set_params({0.951, 1.07});
+  (void)loop.block<3>().set_params({1.0, 8.0, 25.0});
+  ptp::sim::LinearStageParams pp;
+  pp.disturbance.random_std = 0.3;
+  ptp::sim::LinearStage plant;
+  (void)plant.set_params(pp);
+  Q q;
+  const auto ref = [](long long k) {  // 0 -> 2 mm at 20 ms, back at 220 ms; period 400 ms
+    const double t = static_cast<double>(k % 400) * 1e-3;
+    return ptp::Poly5Move{0.02, 0.002, 0.015}.at(t).x + ptp::Poly5Move{0.22, -0.002, 0.015}.at(t).x;
+  };
+  std::vector<Block> blocks;
+  auto t0 = std::chrono::steady_clock::now();
+  Block cur;
+  for (long long k = 0; k < steps; ++k) {
+    q.push(static_cast<T>(ref(k + 8) / kCount));
+    const T u = loop.step(q, static_cast<T>(plant.measured() / kCount));
+    (void)plant.step(static_cast<double>(u) * kU);
+    cur.state = std::max({cur.state, std::fabs(static_cast<double>(loop.block<2>().state())), std::fabs(static_cast<double>(u))});
+    if (k % 400 == 199) cur.err = std::fabs(plant.position() - ref(k));  // settled at 2 mm
+    if ((k + 1) % 1000000 == 0) {
+      const auto t1 = std::chrono::steady_clock::now();
+      cur.seconds = std::chrono::duration<double>(t1 - t0).count();
+      blocks.push_back(cur);
+      cur = Block{};
+      t0 = t1;
+    }
+  }
+  return judge("P + FIR + SMC on the paper 1 stage", blocks, 10e-6);
+}
+
+bool soak_nctf(long long steps) {
+  using T = float;
+  ptp::NctfParams<64> p;
+  p.nct.spacing = 20.0;
+  p.nct.alpha = 0.05;
+  for (std::size_t i = 1; i < 64; ++i) p.nct.rate[i] = std::min(0.05 * 20.0 * static_cast<double>(i), std::sqrt(0.3 * 20.0 * static_cast<double>(i)));
+  p.pi = {4.616, 3.278, 6.0, 0.2};
+  p.notch = {259.2, 1.0, 5000.0, 0.211, 0.5, true, 1e-6, 16, 100};
+  p.use_notch = true;
+  ptp::NctfController<T, 64> ctl;
+  (void)ctl.set_params(p);
+  auto bp = ptp::sim::BallScrewParams::x_axis();
+  bp.current_limit = 6.0;
+  ptp::sim::BallScrew axis;
+  (void)axis.set_params(bp);
+  const ptp::Triangle tri{500.0, 2000.0, 0.25, 0.0};  // um, ms: +-0.5 mm strokes, 2 s period
+  std::vector<Block> blocks;
+  auto t0 = std::chrono::steady_clock::now();
+  Block cur;
+  double prev_enc = axis.motor_position_measured() * 1e6, prev_ref = tri.at(0).x;
+  for (long long k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k % 10000) * 0.2;  // exact period: 10000 samples
+    const double xr = tri.at(t).x;
+    const double enc = axis.motor_position_measured() * 1e6;
+    const T u = ctl.step(static_cast<T>(xr), static_cast<T>((xr - prev_ref) / 0.2), static_cast<T>(axis.laser() * 1e6),
+                         static_cast<T>((enc - prev_enc) / 0.2));
+    prev_enc = enc;
+    prev_ref = xr;
+    (void)axis.step(static_cast<double>(u));
+    cur.state = std::max(cur.state, std::fabs(static_cast<double>(ctl.pi().integral())));
+    if (k % 10000 == 4999) cur.err = std::fabs(xr - axis.laser() * 1e6);  // at the turning point
+    if ((k + 1) % 1000000 == 0) {
+      const auto t1 = std::chrono::steady_clock::now();
+      cur.seconds = std::chrono::duration<double>(t1 - t0).count();
+      blocks.push_back(cur);
+      cur = Block{};
+      t0 = t1;
+    }
+  }
+  return judge("CM-NCTF on the X ball screw", blocks, 0.5);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  long long steps = 100000000;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--steps" && i + 1 < argc) steps = std::atoll(argv[++i]);
+    else {
+      std::fprintf(stderr, "usage: ptp_soak [--steps N]\n");
+      return 2;
+    }
+  }
+  if (steps < 2000000) steps = 2000000;
+  const bool a = soak_fir(steps), b = soak_nctf(steps);
+  return a && b ? 0 : 1;
+}
