@@ -19,3 +19,7 @@ target_compile_definitions(ptp_paper2 PRIVATE PTP_SOURCE_DIR="${PROJECT_SOURCE_D
 
 add_executable(ptp_soak soak/ptp_soak.cpp)
 target_link_libraries(ptp_soak PRIVATE ptp::ptp ptp_strict)
+
+add_executable(ptp_tune tune/ptp_tune.cpp)
+target_link_libraries(ptp_tune PRIVATE ptp::ptp ptp_strict)
+target_compile_definitions(ptp_tune PRIVATE PTP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -32,6 +32,12 @@ ptp_add_test(test_paper1_scenario test_paper1_scenario.cpp)
 ptp_add_test(test_paper2_blocks test_paper2_blocks.cpp)
 ptp_add_test(test_paper2_scenario test_paper2_scenario.cpp)
 ptp_add_test(test_robustness  test_robustness.cpp)
+if(PTP_BUILD_EXAMPLES)  # ptp_tune is an example target (defined after tests/: resolved at generation)
+  ptp_add_test(test_tune     test_tune.cpp)
+  target_compile_definitions(test_tune PRIVATE PTP_TUNE_EXE="$<TARGET_FILE:ptp_tune>" PTP_CXX="${CMAKE_CXX_COMPILER}"
+                             PTP_INCLUDE="${PROJECT_SOURCE_DIR}/include")
+  add_dependencies(test_tune ptp_tune)
+endif()
 
 # --- every public header compiles on its own (included twice) with the strict embedded flags ---
 # Generated from the header list: a new header is covered at the next configure (CONFIGURE_DEPENDS).

@@ -1,0 +1,246 @@
+// ptp_tune's logic, as functions (the CLI is ptp_tune.cpp; tests/test_tune.cpp calls these).
+// Every step is one of ptp's own design helpers: the tool adds CSV in, headers and reports out.
+//
+// Units: positions in um, velocities in um/s in the CSV, times in s; the NCTF results are in the
+// controller units of docs/paper2.md (um, ms, A), the ILC/FIR results in the units of the log.
+#pragma once
+
+#include <ptp/design/fir_fit.hpp>
+#include <ptp/design/ilc_design.hpp>
+#include <ptp/design/nctf_design.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "csv.hpp"
+
+namespace tune {
+
+constexpr std::size_t kNctPoints = 256;
+
+inline double sample_period(const std::vector<double>& t) {
+  std::vector<double> d;
+  for (std::size_t i = 1; i < t.size(); ++i) d.push_back(t[i] - t[i - 1]);
+  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
+  return d[d.size() / 2];
+}
+
+// --- nct: Sec. 3.2 steps I and IV from an open-loop step record --------------------------------
+struct NctResult {
+  ptp::NctParams<kNctPoints> nct{};
+  double K{0}, alpha_fit{0}, top_speed{0}, notch_hz{0}, d_micro_um{0}, period_ms{0};
+  std::string error;
+};
+/// Columns: t_s, current_A, position_um, and velocity_um_s or motor_um (motor-side position).
+/// The record: the drive at a constant current, then cut to zero; the NCT is the free deceleration.
+inline NctResult tune_nct(const Table& t, double chord_per_s) {
+  NctResult r;
+  const auto& ts = t.col("t_s");
+  const auto& cur = t.col("current_A");
+  const auto& pos = t.col("position_um");
+  const std::size_t n = ts.size();
+  if (n < 50) {
+    r.error = "need at least 50 samples";
+    return r;
+  }
+  const double T = sample_period(ts) * 1e3;  // ms
+  r.period_ms = T;
+  if (!(T > 0)) {
+    r.error = "t_s must increase";
+    return r;
+  }
+  std::vector<double> v(n, 0.0);
+  if (t.index("velocity_um_s") >= 0) {
+    for (std::size_t i = 0; i < n; ++i) v[i] = t.col("velocity_um_s")[i] * 1e-3;  // um/ms
+  } else if (t.index("motor_um") >= 0) {
+    const auto& m = t.col("motor_um");
+    for (std::size_t i = 1; i < n; ++i) v[i] = (m[i] - m[i - 1]) / T;
+  } else {
+    r.error = "need a velocity_um_s or a motor_um column";
+    return r;
+  }
+  std::size_t on = n, cut = n;
+  for (std::size_t i = 0; i < n; ++i)
+    if (on == n && cur[i] != 0.0) on = i;
+  for (std::size_t i = on; i < n; ++i)
+    if (cur[i] == 0.0) {
+      cut = i;
+      break;
+    }
+  if (on == n || cut == n || cut - on < 10) {
+    r.error = "no step found: current_A must go from 0 to a constant and back to 0";
+    return r;
+  }
+  std::size_t first = 0;
+  const std::size_t nd = ptp::design::free_deceleration(v.data(), n, cut, first);
+  if (nd < 5) {
+    r.error = "no free deceleration after the drive was cut";
+    return r;
+  }
+  const double span = std::fabs(pos[first + nd - 1] - pos[first]);
+  const ptp::Status s = ptp::design::build_nct<kNctPoints>(pos.data() + first, v.data() + first, nd,
+                                                         span / (kNctPoints - 1) * 1.02, chord_per_s * 1e-3, r.nct);
+  if (ptp::is_error(s)) {
+    r.error = std::string("NCT: ") + ptp::to_string(s);
+    return r;
+  }
+  r.top_speed = r.nct.rate[kNctPoints - 1];
+  const auto fit = ptp::design::fit_eq1(v.data() + on + 1, cut - on - 1, T, cur[on]);
+  r.K = fit.K;
+  r.alpha_fit = fit.alpha;
+  // IV: ringing of the position's second difference right after the step
+  std::vector<double> acc;
+  for (std::size_t k = on + 1; k + 1 < std::min(n, on + 400); ++k) acc.push_back(pos[k + 1] - 2 * pos[k] + pos[k - 1]);
+  const auto vib = ptp::design::vibration(acc.data(), acc.size(), 1000.0 / T, 10);
+  if (ptp::is_ok(vib.status)) {
+    r.notch_hz = vib.freq_hz;
+    const double wT = 6.283185307179586 * vib.freq_hz * T * 1e-3;
+    r.d_micro_um = 2.0 * vib.amplitude / (2.0 - 2.0 * std::cos(wT));
+  }
+  return r;
+}
+
+// --- pi: Sec. 3.2 steps II and III from a logged proportional-gain sweep ------------------------
+struct PiResult {
+  double kpu{0};
+  ptp::design::PiGains gains{};
+  std::string error;
+};
+/// Columns: kp, current_pp_A (peak-to-peak of the current once settled, one row per gain).
+/// Oscillation: current_pp_A > 0.5 u_s. K_Pu: geometric midpoint between the last stable and the
+/// first oscillating gain.
+inline PiResult tune_pi(const Table& t, double K, double alpha_per_s, double zeta, double margin, double u_s) {
+  PiResult r;
+  std::vector<std::pair<double, double>> rows;
+  for (std::size_t i = 0; i < t.rows(); ++i) rows.emplace_back(t.col("kp")[i], t.col("current_pp_A")[i]);
+  std::sort(rows.begin(), rows.end());
+  double last_stable = 0;
+  for (const auto& [kp, pp] : rows) {
+    if (pp > 0.5 * u_s) {
+      r.kpu = last_stable > 0 ? std::sqrt(last_stable * kp) : kp;
+      break;
+    }
+    last_stable = kp;
+  }
+  if (!(r.kpu > 0)) {
+    r.error = "no oscillating gain in the sweep (raise the largest kp)";
+    return r;
+  }
+  r.gains = ptp::design::pi_gains_from_kpu(K, alpha_per_s * 1e-3, zeta, r.kpu, margin);
+  if (ptp::is_error(r.gains.status)) r.error = std::string("gains: ") + ptp::to_string(r.gains.status);
+  return r;
+}
+
+// --- ilc: eqs. 9-12 from FRF points ---------------------------------------------------------------
+struct IlcRow {
+  int tau{0};
+  double k{0}, band9{0}, band10{0}, factor_low{0};
+};
+struct IlcResult {
+  std::vector<IlcRow> rows;
+  IlcRow best{};
+  double unity_hz{0};
+  std::string error;
+};
+/// Columns: freq_hz, magnitude, phase_rad (G = position / velocity command, in controller units).
+inline IlcResult tune_ilc(const Table& t, double kp, double period_s, int max_tau) {
+  IlcResult r;
+  std::vector<ptp::design::FrfPoint> frf;
+  for (std::size_t i = 0; i < t.rows(); ++i) frf.push_back({t.col("freq_hz")[i], t.col("magnitude")[i], t.col("phase_rad")[i]});
+  std::sort(frf.begin(), frf.end(), [](const auto& a, const auto& b) { return a.freq_hz < b.freq_hz; });
+  if (frf.size() < 3 || !(frf.front().freq_hz > 0) || !(kp > 0)) {
+    r.error = "need >= 3 FRF points above 0 Hz and kp > 0";
+    return r;
+  }
+  for (const auto& g : frf)
+    if (kp * g.magnitude < 1.0) {
+      r.unity_hz = g.freq_hz;
+      break;
+    }
+  for (int tau = 0; tau <= max_tau; ++tau) {
+    IlcRow row;
+    row.tau = tau;
+    const double ts = tau * period_s;
+    row.k = ptp::design::optimal_k_eq11(frf.front(), kp, ts);  // eq. 11 at the lowest frequency
+    row.band9 = ptp::design::band_eq9(frf, kp, row.k, ts);
+    row.band10 = ptp::design::band_eq10(kp, row.k, ts);
+    row.factor_low = ptp::design::ilc_factor(frf.front(), kp, row.k, ts);
+    r.rows.push_back(row);
+    if (row.k > 0 && (r.best.k <= 0 || row.band9 > r.best.band9)) r.best = row;
+  }
+  if (!(r.best.k > 0)) r.error = "no tau gives a positive eq. 11 gain";
+  return r;
+}
+
+// --- fir: eqs. 14-16 from a logged ILC cycle ---------------------------------------------------------
+struct FirResult {
+  std::vector<std::pair<int, double>> ssd;  // n2, SSD (eq. 15)
+  int n2{0};
+  std::vector<double> w;                    // eq. 16 applied
+  std::string error;
+};
+template <std::size_t N>
+double fit_n(const std::vector<double>& xr, const std::vector<double>& v, int n1, std::size_t k1, std::size_t kl, bool eq16,
+             std::vector<double>* out) {
+  ptp::design::LeastSquares<N> ls;
+  const auto at = [&](long k) { return xr[static_cast<std::size_t>(std::clamp<long>(k, 0, static_cast<long>(xr.size()) - 1))]; };
+  const auto row = [&](std::size_t k) {
+    std::array<double, N> r{};
+    for (std::size_t i = 0; i < N; ++i) r[i] = at(static_cast<long>(k) - n1 + 1 + static_cast<long>(i));
+    return r;
+  };
+  for (std::size_t k = k1; k <= kl; ++k) (void)ls.add(row(k), v[k]);
+  std::array<double, N> w{};
+  if (ptp::is_error(ls.solve(w))) return -1.0;
+  if (eq16) (void)ptp::design::zero_sum_eq16(w);
+  double ssd = 0;
+  for (std::size_t k = k1; k <= kl; ++k) {
+    const auto r = row(k);
+    double y = 0;
+    for (std::size_t i = 0; i < N; ++i) y += w[i] * r[i];
+    ssd += (y - v[k]) * (y - v[k]);
+  }
+  if (out != nullptr) out->assign(w.begin(), w.end());
+  return ssd;
+}
+/// Runtime tap count -> the compile-time LeastSquares<N> (N <= 32).
+template <std::size_t N = 1>
+double fit_dispatch(std::size_t n, const std::vector<double>& xr, const std::vector<double>& v, int n1, std::size_t k1, std::size_t kl,
+                    bool eq16, std::vector<double>* out) {
+  if constexpr (N > 32) {
+    return -1.0;
+  } else {
+    if (n == N) return fit_n<N>(xr, v, n1, k1, kl, eq16, out);
+    return fit_dispatch<N + 1>(n, xr, v, n1, k1, kl, eq16, out);
+  }
+}
+/// Columns: xr, vhat (one ILC cycle: the reference and the learned signal, any consistent units).
+inline FirResult tune_fir(const Table& t, int n1, int n2max, int n2_choice, long k1, long kl) {
+  FirResult r;
+  const auto& xr = t.col("xr");
+  const auto& v = t.col("vhat");
+  const std::size_t a = static_cast<std::size_t>(std::max(0L, k1));
+  const std::size_t b = kl < 0 ? xr.size() - 1 : std::min(xr.size() - 1, static_cast<std::size_t>(kl));
+  if (n1 < 1 || n2max < 0 || n1 + n2max > 32 || b <= a || b - a + 1 < static_cast<std::size_t>(n1 + n2max)) {
+    r.error = "need 1 <= n1, n1 + n2max <= 32 and a window with at least n1 + n2max samples";
+    return r;
+  }
+  double best = -1;
+  for (int n2 = 0; n2 <= n2max; ++n2) {
+    const double s = fit_dispatch(static_cast<std::size_t>(n1 + n2), xr, v, n1, a, b, false, nullptr);
+    r.ssd.emplace_back(n2, s);
+    if (s >= 0 && (best < 0 || s < best)) {
+      best = s;
+      r.n2 = n2;
+    }
+  }
+  if (n2_choice >= 0) r.n2 = n2_choice;
+  if (fit_dispatch(static_cast<std::size_t>(n1 + r.n2), xr, v, n1, a, b, true, &r.w) < 0) r.error = "the fit is ill-conditioned";
+  return r;
+}
+
+}  // namespace tune

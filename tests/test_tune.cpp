@@ -1,0 +1,215 @@
+// ptp_tune on CSV logs generated from the simulated plants: the recovered parameters against the
+// known ones; malformed CSV gets a line/column message, a non-zero exit and no output file.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "../examples/paper1/scenario.hpp"
+#include "../examples/paper2/scenario.hpp"
+#include "../examples/tune/tune_lib.hpp"
+#include <ptp/sim/frf.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path tmp(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / "ptp_tune_test";
+  fs::create_directories(d);
+  return d / name;
+}
+
+tune::Table read_ok(const fs::path& p, const std::vector<std::string>& req) {
+  tune::Table t;
+  std::string err;
+  EXPECT_TRUE(tune::read_csv(p.string(), req, t, err)) << err;
+  return t;
+}
+
+// An open-loop record of the X ball screw: 2 A for 150 ms, then the drive cut.
+fs::path write_step_record() {
+  const fs::path p = tmp("step.csv");
+  std::ofstream o(p);
+  o << "t_s,current_A,position_um,motor_um\n";
+  ptp::sim::BallScrew b;
+  (void)b.set_params(paper2::axis_params(true, paper2::Friction::lugre));
+  for (int k = 0; k < 5000; ++k) {
+    const double i = (k >= 10 && k < 760) ? 2.0 : 0.0;
+    char line[160];
+    std::snprintf(line, sizeof line, "%.6f,%.1f,%.6f,%.6f\n", k * 2e-4, i, b.laser() * 1e6, b.motor_position_measured() * 1e6);
+    o << line;
+    (void)b.step(i);
+  }
+  return p;
+}
+
+TEST(TuneNct, RecoversTheNctKAndTheNutMode) {
+  const auto t = read_ok(write_step_record(), {"t_s", "current_A", "position_um"});
+  const auto r = tune::tune_nct(t, 50.0);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_NEAR(r.period_ms, 0.2, 1e-9);
+  EXPECT_NEAR(r.notch_hz, 255.0, 10.0);  // the X nut mode (eigenvalues: 255 Hz)
+  EXPECT_GT(r.d_micro_um, 0.0);
+  EXPECT_NEAR(r.nct.alpha, 0.05, 1e-12);
+  EXPECT_GT(r.top_speed, 30.0);  // exceeds the fastest reference rate of paper 2 (31.4 mm/s)
+  // eq. 1's K against the model: steady speed per amp = (Km - Tc/i) r / Csd ... within 30 %
+  const auto p = ptp::sim::BallScrewParams::x_axis();
+  const double k_model = (p.torque_constant - p.friction.coulomb / 2.0) / p.motor_viscous * p.screw_radius() * 1e3;  // um/ms per A
+  EXPECT_NEAR(r.K, k_model, 0.3 * k_model);
+  // the same NCT as the demo's design procedure builds from the same kind of record
+  for (std::size_t i = 1; i < tune::kNctPoints; ++i) ASSERT_GE(r.nct.rate[i], r.nct.rate[i - 1]);
+}
+
+TEST(TunePi, UltimateGainFromASweepMatchesTheBisection) {
+  const paper2::Design d = paper2::run_design(paper2::Friction::lugre);
+  // log a sweep on the simulated X axis: P-only NCTF, 20 um step, current peak-to-peak at the end
+  const fs::path p = tmp("sweep.csv");
+  {
+    std::ofstream o(p);
+    o << "kp,current_pp_A\n";
+    for (double kp = 1.0; kp < 60.0; kp *= 1.05) {
+      ptp::sim::BallScrew b;
+      (void)b.set_params(paper2::axis_params(false, paper2::Friction::lugre));
+      ptp::NctfController<double, paper2::kNct> c;
+      ptp::NctfParams<paper2::kNct> np;
+      np.nct = d.params.nct;
+      np.pi = {kp, 0.0, 6.0, 0.2};
+      (void)c.set_params(np);
+      paper2::EncoderVelocity ev;
+      double lo = 1e9, hi = -1e9;
+      for (int k = 0; k < 5000; ++k) {
+        const double u = c.step(20.0, 0.0, b.laser() * 1e6, ev.step(b.motor_position_measured() * 1e6));
+        (void)b.step(u);
+        if (k >= 4500) {
+          lo = std::min(lo, u);
+          hi = std::max(hi, u);
+        }
+      }
+      o << kp << "," << hi - lo << "\n";
+    }
+  }
+  const auto r = tune::tune_pi(read_ok(p, {"kp", "current_pp_A"}), d.K, 50.0, 2.0, 4.0, 6.0);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_NEAR(r.kpu, d.kpu_y[0], 0.06 * d.kpu_y[0]);  // the sweep's 5 % steps against the bisection
+  EXPECT_NEAR(r.gains.kp, r.kpu / 4.0, 1e-12);
+  EXPECT_EQ(r.gains.status, ptp::Status::ok);
+}
+
+TEST(TuneIlc, FindsTheDesignOfDocsPaper1FromTheStageFrf) {
+  const fs::path p = tmp("frf.csv");
+  const paper1::Setup s;
+  {
+    std::ofstream o(p);
+    o.precision(17);
+    o << "freq_hz,magnitude,phase_rad\n";
+    for (double f = 1.0; f < 500.0; f += 1.0) {
+      const auto g = ptp::sim::linear_stage_frf(s.plant, f);
+      o << f << "," << g.magnitude * paper1::kU / paper1::kCount << "," << g.phase_rad << "\n";
+    }
+  }
+  const auto r = tune::tune_ilc(read_ok(p, {"freq_hz", "magnitude", "phase_rad"}), s.kp_units(), 1e-3, 10);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_NEAR(r.unity_hz, 46.5, 1.5);  // ptp_paper1: Kp|G| = 1 at 46.5 Hz
+  EXPECT_NEAR(r.best.k / s.kp_units(), 1.0, 0.05);  // eq. 11 at low frequency: k = Kp
+  EXPECT_GE(r.best.tau, 3);
+  EXPECT_LE(r.best.tau, 7);
+  EXPECT_LT(r.best.factor_low, 0.05);
+  for (const auto& row : r.rows) EXPECT_LE(row.band9, r.best.band9);  // the widest exact band
+}
+
+TEST(TuneFir, ReproducesTable2FromALoggedCycle) {
+  paper1::Setup s;
+  const auto ilc = paper1::run_ilc<double>(s);
+  const fs::path p = tmp("cycle.csv");
+  {
+    std::ofstream o(p);
+    o.precision(17);  // the log at full precision: the fit must equal the demo's
+    o << "xr,vhat\n";
+    for (std::size_t k = 0; k < ilc.xr_counts.size(); ++k) o << ilc.xr_counts[k] << "," << ilc.vhat_units[k] << "\n";
+  }
+  const auto r = tune::tune_fir(read_ok(p, {"xr", "vhat"}), 3, 6, 4, 20, 40);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  ASSERT_EQ(r.ssd.size(), 7u);
+  // the demo's Table 2 (same fit, same window)
+  const double want[7] = {
+      paper1::fit_position_fir_window<3, 0>(ilc.xr_counts, ilc.vhat_units, 20, 40, false).ssd,
+      paper1::fit_position_fir_window<3, 1>(ilc.xr_counts, ilc.vhat_units, 20, 40, false).ssd,
+      paper1::fit_position_fir_window<3, 2>(ilc.xr_counts, ilc.vhat_units, 20, 40, false).ssd,
+      paper1::fit_position_fir_window<3, 3>(ilc.xr_counts, ilc.vhat_units, 20, 40, false).ssd,
+      paper1::fit_position_fir_window<3, 4>(ilc.xr_counts, ilc.vhat_units, 20, 40, false).ssd,
+      paper1::fit_position_fir_window<3, 5>(ilc.xr_counts, ilc.vhat_units, 20, 40, false).ssd,
+      paper1::fit_position_fir_window<3, 6>(ilc.xr_counts, ilc.vhat_units, 20, 40, false).ssd};
+  for (int i = 0; i < 7; ++i) EXPECT_NEAR(r.ssd[static_cast<std::size_t>(i)].second, want[i], 1e-6 * want[i] + 1e-3) << i;
+  EXPECT_EQ(r.n2, 4);
+  double sum = 0;
+  for (double w : r.w) sum += w;
+  EXPECT_NEAR(sum, 0.0, 1e-9);  // eq. 16
+}
+
+// --- malformed CSV ------------------------------------------------------------------------------
+std::string error_of(const std::string& content, const std::vector<std::string>& req) {
+  const fs::path p = tmp("bad.csv");
+  std::ofstream(p) << content;
+  tune::Table t;
+  std::string err;
+  EXPECT_FALSE(tune::read_csv(p.string(), req, t, err));
+  return err;
+}
+
+TEST(TuneCsv, MalformedFilesNameTheLineAndColumn) {
+  EXPECT_NE(error_of("a,b\n1,2\n3,x\n", {"a", "b"}).find(":3:3:"), std::string::npos);        // non-numeric cell
+  EXPECT_NE(error_of("a,b\n1,2\n3\n", {"a", "b"}).find(":3:1: 1 fields"), std::string::npos);  // ragged row
+  EXPECT_NE(error_of("a,b\n1,2\n", {"a", "c"}).find("missing column 'c'"), std::string::npos);
+  EXPECT_NE(error_of("", {"a"}).find("no header"), std::string::npos);
+  EXPECT_NE(error_of("a\n", {"a"}).find("no data rows"), std::string::npos);
+  EXPECT_NE(error_of("a,b\n1,nan\n", {"a"}).find("not a finite number"), std::string::npos);
+  EXPECT_NE(error_of("a,,c\n1,2,3\n", {"a"}).find(":1:3: empty column name"), std::string::npos);
+  // comments and blank lines are fine
+  tune::Table t;
+  std::string err;
+  const fs::path ok = tmp("ok.csv");
+  std::ofstream(ok) << "# a comment\n\na , b\n 1, 2\n\n3,4\n";
+  ASSERT_TRUE(tune::read_csv(ok.string(), {"a", "b"}, t, err)) << err;
+  EXPECT_EQ(t.rows(), 2u);
+  EXPECT_EQ(t.col("b")[1], 4.0);
+}
+
+TEST(TuneCli, MalformedInputExitsNonZeroAndWritesNothing) {
+  const fs::path bad = tmp("cli_bad.csv"), out = tmp("cli_out.hpp");
+  std::ofstream(bad) << "xr,vhat\n1,2\n3,oops\n";
+  fs::remove(out);
+  const std::string cmd = std::string(PTP_TUNE_EXE) + " fir --in " + bad.string() + " --out " + out.string() + " > " +
+                          tmp("cli.log").string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  EXPECT_NE(rc, 0);
+  EXPECT_FALSE(fs::exists(out));
+  std::ifstream log(tmp("cli.log"));
+  const std::string text((std::istreambuf_iterator<char>(log)), {});
+  EXPECT_NE(text.find(":3:3:"), std::string::npos) << text;
+  // and --help works for every subcommand
+  for (const char* sub : {"nct", "pi", "ilc", "fir"})
+    EXPECT_EQ(std::system((std::string(PTP_TUNE_EXE) + " " + sub + " --help > /dev/null").c_str()), 0) << sub;
+}
+
+TEST(TuneCli, WritesAnIncludableHeader) {
+  const fs::path in = write_step_record(), out = tmp("nct_params.hpp"), rep = tmp("nct_report.md");
+  const std::string cmd = std::string(PTP_TUNE_EXE) + " nct --in " + in.string() + " --out " + out.string() + " --report " + rep.string() +
+                          " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  ASSERT_TRUE(fs::exists(out));
+  ASSERT_TRUE(fs::exists(rep));
+  // a program that includes it builds with the strict flags and the parameters are accepted
+  const fs::path main_cpp = tmp("use_nct.cpp"), exe = tmp("use_nct");
+  std::ofstream(main_cpp) << "#include \"" << out.string() << "\"\n#include <ptp/nct.hpp>\n"
+                          << "int main() { ptp::NctTable<float, 256> t(kNct); return t.ready() && kNotchHz > 200 ? 0 : 1; }\n";
+  const std::string cc = std::string(PTP_CXX) + " -std=c++20 -Wall -Wextra -Wconversion -Werror -I" + PTP_INCLUDE + " " + main_cpp.string() +
+                         " -o " + exe.string();
+  ASSERT_EQ(std::system(cc.c_str()), 0);
+  EXPECT_EQ(std::system(exe.string().c_str()), 0);
+}
+
+}  // namespace
