@@ -14,7 +14,7 @@
 #include <array>
 #include <cstdint>
 
-#include "loop_metrics.hpp"
+#include "fir_moves.hpp"
 #include "platform.hpp"
 
 namespace {
@@ -60,25 +60,6 @@ int configure() {
   return ptp::is_error(s) ? 1 : 0;
 }
 
-/// One move of eq. 20 starting after a 20 ms pre-roll (the look-ahead acts before it).
-void run(const char* name, double x0, double distance, double duration, std::int32_t samples) {
-  const ptp::Poly5Move m{0.02, distance, duration};
-  g_plant.reset(x0);
-  g_loop.reset();
-  const auto ref = [&](std::int32_t k) { return ptp::from_double<T>((x0 + m.at(k * kT).x) / kCount); };
-  g_queue.prime(ref(0));
-  for (std::int32_t j = 1; j <= 8; ++j) g_queue.push(ref(j));
-  fw::MoveMetrics mm{x0, x0 + distance, static_cast<std::int32_t>((0.02 + duration) / kT + 0.5)};
-  for (std::int32_t k = 0; k < samples; ++k) {
-    if (k > 0) g_queue.push(ref(k + 8));
-    const double x = g_plant.measured();
-    mm.sample(k, x0 + m.at(k * kT).x, x);
-    const T u = g_loop.step(g_queue, ptp::from_double<T>(x / kCount));
-    (void)g_plant.step(ptp::to_double(u) * kU);
-  }
-  mm.print(name);
-}
-
 }  // namespace
 
 int main() {
@@ -87,8 +68,8 @@ int main() {
     return 1;
   }
   fw::write("fw_fir_smc: P + FIR + SMC on the simulated paper 1 stage\n");
-  run("base", 0.0, 0.002, 0.015, 200);
-  run("case1", 0.0, 0.008, 0.025, 250);
-  run("back", 0.002, -0.004, 0.020, 250);
+  fw::run_move<T>("base", g_loop, g_queue, g_plant, 0.0, 0.002, 0.015, 200, kCount, kU);
+  fw::run_move<T>("case1", g_loop, g_queue, g_plant, 0.0, 0.008, 0.025, 250, kCount, kU);
+  fw::run_move<T>("back", g_loop, g_queue, g_plant, 0.002, -0.004, 0.020, 250, kCount, kU);
   return 0;
 }

@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 
+#include "fir_moves.hpp"
 #include "loop_metrics.hpp"
 #include "platform.hpp"
 
@@ -89,25 +90,6 @@ ptp::Status fit(std::array<double, kTaps>& c) {
   return g_ls.solve(c, 1e-6);
 }
 
-void run(const char* name, double x0, double distance, double duration, std::int32_t samples) {
-  const ptp::Poly5Move m{0.02, distance, duration};
-  g_plant.reset(x0);
-  g_fir.reset();
-  FirQueue q;
-  const auto ref = [&](std::int32_t k) { return ptp::from_double<T>((x0 + m.at(k * kT).x) / kCount); };
-  q.prime(ref(0));
-  for (std::int32_t j = 1; j <= static_cast<std::int32_t>(kN2); ++j) q.push(ref(j));
-  fw::MoveMetrics mm{x0, x0 + distance, static_cast<std::int32_t>((0.02 + duration) / kT + 0.5)};
-  for (std::int32_t k = 0; k < samples; ++k) {
-    if (k > 0) q.push(ref(k + static_cast<std::int32_t>(kN2)));
-    const double x = g_plant.measured();
-    mm.sample(k, x0 + m.at(k * kT).x, x);
-    const T u = g_fir.step(q, ptp::from_double<T>(x / kCount));
-    (void)g_plant.step(ptp::to_double(u) * kU);
-  }
-  mm.print(name);
-}
-
 }  // namespace
 
 int main() {
@@ -129,8 +111,9 @@ int main() {
   s = ptp::worst(s, g_fir.block<2>().set_params({kTail, c[kTaps - 1]}));
   s = ptp::worst(s, g_fir.block<3>().set_params({1.0, 8.0, 25.0}));
   if (ptp::is_error(s)) return 3;
-  run("fir_base", 0.0, 0.002, 0.015, 200);
-  run("fir_case1", 0.0, 0.008, 0.025, 250);
-  run("fir_back", 0.002, -0.004, 0.020, 250);
+  FirQueue q;
+  fw::run_move<T>("fir_base", g_fir, q, g_plant, 0.0, 0.002, 0.015, 200, kCount, kU);
+  fw::run_move<T>("fir_case1", g_fir, q, g_plant, 0.0, 0.008, 0.025, 250, kCount, kU);
+  fw::run_move<T>("fir_back", g_fir, q, g_plant, 0.002, -0.004, 0.020, 250, kCount, kU);
   return 0;
 }

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include <ptp/fixed.hpp>
+
 namespace fuzz {
 
 struct Reader {
@@ -37,6 +39,18 @@ struct Reader {
 /// The harness's one property: a block fed finite inputs never yields NaN (Inf may saturate).
 inline void check(bool ok) {
   if (!ok) __builtin_trap();
+}
+
+/// The first byte picks the scalar type; the harness's run<T>(reader) does the rest.
+template <class Run>
+int dispatch(const std::uint8_t* data, std::size_t size, Run run) {
+  Reader r{data, size};
+  switch (r.u8() % 3u) {
+    case 0: run(r, float{}); break;
+    case 1: run(r, double{}); break;
+    default: run(r, ptp::fixed<std::int32_t, 16>{}); break;
+  }
+  return 0;
 }
 
 }  // namespace fuzz

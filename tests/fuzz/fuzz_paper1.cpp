@@ -58,11 +58,5 @@ void run(fuzz::Reader& r) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  fuzz::Reader r{data, size};
-  switch (r.u8() % 3u) {
-    case 0: run<float>(r); break;
-    case 1: run<double>(r); break;
-    default: run<ptp::fixed<std::int32_t, 16>>(r); break;
-  }
-  return 0;
+  return fuzz::dispatch(data, size, [](fuzz::Reader& r, auto tag) { run<decltype(tag)>(r); });
 }
