@@ -1,7 +1,26 @@
-// ptp/ptp.hpp — umbrella header: every embedded block of ptp (not the host-only sim/ models).
+// ptp/ptp.hpp — umbrella header: every embedded block and the allocation-free design helpers
+// (not the host plant models of ptp/sim/, which are included on their own).
 #pragma once
 
+#include "design/fir_fit.hpp"
+#include "design/ilc_design.hpp"
+#include "design/nctf_design.hpp"
+#include "fir.hpp"
 #include "fixed.hpp"
+#include "ilc.hpp"
+#include "lookahead_queue.hpp"
+#include "loop.hpp"
+#include "nct.hpp"
+#include "nctf.hpp"
+#include "notch.hpp"
+#include "one_pole_tail.hpp"
+#include "p_control.hpp"
+#include "pi_freeze.hpp"
+#include "pid.hpp"
+#include "reference.hpp"
 #include "ring_buffer.hpp"
 #include "scalar.hpp"
+#include "sensor_guard.hpp"
+#include "smc.hpp"
 #include "status.hpp"
+#include "zero_phase.hpp"
