@@ -39,6 +39,17 @@ TEST(Paper2Contour, ContinuousMotionBeatsPidTwiceOnInputsAAndB) {
   EXPECT_GE(radial(design_lugre(), Ctrl::pid, 1.0, 0.5) / radial(design_lugre(), Ctrl::cm_nctf, 1.0, 0.5), 2.0);
 }
 
+TEST(Paper2Contour, PidBaselineAndSquareCReproduceThePaper) {
+  // the paper's PI-D gains unchanged: input A 25.1 um (Table 4); square C 540/549 um (Table 7)
+  EXPECT_NEAR(radial(design_lugre(), Ctrl::pid, 5000, 1.0), 25.1, 0.3 * 25.1);
+  for (Ctrl c : {Ctrl::pid, Ctrl::cm_nctf}) {
+    const double period = 900.0;
+    const auto tr = run_xy<double>(design_lugre(), c, square_axis(5000, 0.9, false), square_axis(5000, 0.9, true), 2 * period,
+                                   Friction::lugre);
+    EXPECT_NEAR(contour(tr, period, 2 * period, 0.0, 5000).overshoot_um, 545.0, 0.15 * 545.0) << name(c);
+  }
+}
+
 TEST(Paper2Contour, NanometreCirclesWithPreSliding) {
   EXPECT_LE(radial(design_lugre(), Ctrl::cm_nctf, 1.0, 0.5) * 1e3, 44.0);   // input B
   EXPECT_LE(radial(design_lugre(), Ctrl::cm_nctf, 5.0, 0.1) * 1e3, 20.0);   // 5 um / 0.1 Hz

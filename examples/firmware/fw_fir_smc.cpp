@@ -25,7 +25,7 @@ using T = float;
 using T = ptp::fixed<std::int32_t, 16>;
 #endif
 
-constexpr double kCount = 0.5e-6, kU = 1.0 / 32768.0, kT = 1e-3;
+constexpr double kCount = 0.5e-6, kU = 1.0 / 32768.0;
 // FirIncrement<10, 8> then the one-pole tail gain (pole e^{-50 T}): ptp_paper1's fit.
 constexpr std::array<double, 19> kCoeffs = {1.46565749,  -3.86086062, 4.26638687,  -2.23833202, 0.37266089,
                                             1.24651061,  1.61557256,  1.00284788,  0.104384479, -0.867667901,

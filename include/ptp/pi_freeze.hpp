@@ -45,8 +45,8 @@ class PiFreeze {
     ki_ = from_double<T>(p.ki);
     period_ = from_double<T>(p.period);
     limit_ = from_double<T>(p.output_limit);
-    // the integral never needs to hold more than twice what the output can use
-    ilimit_ = p.ki > 0.0 ? from_double<T>(2.0 * p.output_limit / p.ki) : T{};
+    // bounded only against overflow (Inf - Inf = NaN); eq. 1 itself prevents windup
+    ilimit_ = p.ki > 0.0 ? safe_limit<T>() : T{};
     ready_ = true;
     return s;
   }

@@ -43,7 +43,9 @@ class PidAntiWindup {
     kd_ = from_double<T>(p.kd);
     limit_ = from_double<T>(p.output_limit);
     period_ = from_double<T>(p.period);
-    ilimit_ = p.ki > 0.0 ? from_double<T>(2.0 * p.output_limit / p.ki) : T{};  // more is never used
+    // bounded only against overflow (Inf - Inf = NaN): with the derivative on the measured
+    // velocity the integral must be able to cancel KD v, which can far exceed u_s
+    ilimit_ = p.ki > 0.0 ? safe_limit<T>() : T{};
     return s;
   }
   void reset() noexcept { integral_ = T{}; }
