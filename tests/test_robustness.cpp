@@ -21,6 +21,8 @@
 #include <random>
 #include <vector>
 
+#include "../examples/paper1/scenario.hpp"
+#include "../examples/paper2/scenario.hpp"
 #include "alloc_guard.hpp"
 
 namespace {
@@ -57,7 +59,8 @@ TEST(SensorGuard, RejectsNonFiniteAbsurdAndJumpsThenRearms) {
 using T = float;
 using Q = ptp::LookaheadQueue<T, 11, 8>;
 using FirLoop = ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>>;
-constexpr double kCount = 0.5e-6, kU = 1.0 / 32768.0;
+using paper1::kCount;
+using paper1::kU;
 
 struct FirRun {
   double final_err{0};
@@ -68,13 +71,7 @@ struct FirRun {
 
 FirRun run_fir(const std::vector<std::pair<int, double>>& faults) {
   FirLoop loop;
-  (void)loop.block<0>().set_params({200.0 * kCount / kU, 0.0});
-  typename ptp::FirIncrement<T, 10, 8>::Params fp{};
-  const double c[18] = {1.47, -3.86, 4.27, -2.24, 0.37, 1.25, 1.62, 1.0, 0.1, -0.87, -1.12, 0.63, 4.76, 7.4, 5.0, -1.14, -6.76, 3.57};
-  for (std::size_t i = 0; i < 18; ++i) fp.c[i] = c[i];
-  (void)loop.block<1>().set_params(fp);
-  (void)loop.block<2>().set_params({0.951, 1.07});
-  (void)loop.block<3>().set_params({1.0, 8.0, 25.0});
+  paper1::configure_example_fir_loop(loop);
   ptp::SensorGuard guard({1200.0, 40000.0, 3});  // counts: 0.6 mm per sample, +-20 mm
   ptp::sim::LinearStage plant;
   const ptp::Poly5Move m{0.02, 0.002, 0.015};
@@ -173,13 +170,7 @@ TEST(ParameterChecks, Eq10WarningAndLookahead) {
 
 // --- CM-NCTF on the ball screw: bad laser and velocity readings -----------------------------
 TEST(SensorFaults, CmNctfRefusesBadReadingsHoldsItsStateAndRecovers) {
-  ptp::NctfParams<16> p;
-  p.nct.spacing = 100.0;
-  p.nct.alpha = 0.05;
-  for (std::size_t i = 1; i < 16; ++i) p.nct.rate[i] = std::min(0.05 * 100.0 * static_cast<double>(i), std::sqrt(0.3 * 100.0 * static_cast<double>(i)));
-  p.pi = {4.6, 3.3, 6.0, 0.2};
-  p.notch = {259.0, 1.0, 5000.0, 0.2, 0.5, true, 1e-6, 16, 100};
-  p.use_notch = true;
+  const auto p = paper2::example_nctf_params<16>(100.0);
   ptp::NctfController<double, 16> c;
   ASSERT_EQ(c.set_params(p), ptp::Status::ok);
   ptp::SensorGuard guard({50.0, 30000.0, 3});  // um per sample, um

@@ -20,11 +20,7 @@
 #include <ptp/smc.hpp>
 
 namespace {
-#if defined(PTP_FW_FLOAT)
-using T = float;
-#else
-using T = ptp::fixed<std::int32_t, 16>;
-#endif
+using T = fw::Scalar;
 // Inputs precomputed in the block's own type (no conversion in the timed loop) and a volatile
 // sink for outputs, so nothing is folded away.
 template <class S>

@@ -19,11 +19,7 @@
 
 namespace {
 
-#if defined(PTP_FW_FLOAT)
-using T = float;
-#else
-using T = ptp::fixed<std::int32_t, 16>;
-#endif
+using T = fw::Scalar;
 
 constexpr double kCount = 0.5e-6, kU = 1.0 / 32768.0;
 // FirIncrement<10, 8> then the one-pole tail gain (pole e^{-50 T}): ptp_paper1's fit.

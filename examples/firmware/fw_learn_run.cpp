@@ -22,11 +22,7 @@
 
 namespace {
 
-#if defined(PTP_FW_FLOAT)
-using T = float;
-#else
-using T = ptp::fixed<std::int32_t, 16>;
-#endif
+using T = fw::Scalar;
 
 constexpr double kCount = 0.5e-6, kU = 1.0 / 32768.0, kT = 1e-3, kKp = 200.0 * kCount / kU;
 constexpr std::size_t kCycle = 160, kPre = 20, kN1 = 10, kN2 = 8, kTaps = kN1 + kN2 + 1;

@@ -3,9 +3,18 @@
 // so no heap and the same text on both sides.
 #pragma once
 
+#include <ptp/fixed.hpp>
+
 #include <cstdint>
 
 namespace fw {
+
+/// The loop's scalar: float on cores with an FPU (PTP_FW_FLOAT, set for M4F/M7), Q15.16 without.
+#if defined(PTP_FW_FLOAT)
+using Scalar = float;
+#else
+using Scalar = ptp::fixed<std::int32_t, 16>;
+#endif
 
 void write(const char* s) noexcept;       // one string
 [[noreturn]] void exit(int code) noexcept;

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -296,6 +297,20 @@ template <class T>
 Trace run_our_fir(const Setup& s, const std::vector<double>& c, const Moves& m, double t_end, std::uint64_t seed,
                   const ptp::sim::DisturbanceParams* d = nullptr) {
   return run_loop<T, 11, 8, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>>(s, c, s.tail_pole(), m, t_end, seed, d);
+}
+
+/// A ready-made "ours" loop configuration (FirIncrement<10, 8> coefficients from a fit on this
+/// stage, tail at kvi, SMC at ~190 1/s in the layer), used by the soak and the robustness tests.
+inline constexpr std::array<double, 18> kExampleFirCoeffs = {1.47, -3.86, 4.27, -2.24, 0.37, 1.25, 1.62, 1.0,  0.1,
+                                                             -0.87, -1.12, 0.63, 4.76, 7.4, 5.0,  -1.14, -6.76, 3.57};
+template <class Loop>
+void configure_example_fir_loop(Loop& loop) {
+  (void)loop.template block<0>().set_params({200.0 * kCount / kU, 0.0});
+  typename std::remove_reference_t<decltype(loop.template block<1>())>::Params fp{};
+  for (std::size_t i = 0; i < fp.c.size(); ++i) fp.c[i] = kExampleFirCoeffs[i];
+  (void)loop.template block<1>().set_params(fp);
+  (void)loop.template block<2>().set_params({0.951, 1.07});
+  (void)loop.template block<3>().set_params({1.0, 8.0, 25.0});
 }
 
 /// Metrics of the segment of a trace belonging to move i of a sequence: until one pre-roll

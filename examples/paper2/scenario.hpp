@@ -307,6 +307,23 @@ StepResult run_step(const Design& d, Ctrl c, bool x_axis, double size, double du
   return r;
 }
 
+/// A ready-made CM-NCTF parameter set in controller units (a Coulomb-like curved NCT with a
+/// 50 1/s chord, ptp_paper2's PI gains and notch), for the soak and the robustness tests.
+template <std::size_t M>
+ptp::NctfParams<M> example_nctf_params(double spacing_um) {
+  ptp::NctfParams<M> p;
+  p.nct.spacing = spacing_um;
+  p.nct.alpha = 0.05;
+  for (std::size_t i = 1; i < M; ++i) {
+    const double d = spacing_um * static_cast<double>(i);
+    p.nct.rate[i] = std::min(0.05 * d, std::sqrt(0.3 * d));
+  }
+  p.pi = {4.616, 3.278, kCurrentLimit, kT};
+  p.notch = {259.2, 1.0, 1000.0 / kT, 0.211, 0.5, true, 1e-6, 16, 100};
+  p.use_notch = true;
+  return p;
+}
+
 // The paper's inputs (Tables 3, 6 and Figs. 16-17); circles: X sine, Y cosine.
 struct Input {
   std::string name;

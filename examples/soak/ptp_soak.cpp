@@ -8,6 +8,9 @@
 // records the time, the end-of-stroke error and the largest |state|; it fails (exit 1) when the
 // last errors drift from the first, any state is not finite or grows, or the last million steps
 // take more than 1.5x the first (the signature of denormals).
+#include "../paper1/scenario.hpp"
+#include "../paper2/scenario.hpp"
+
 #include <ptp/fir.hpp>
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/loop.hpp>
@@ -31,6 +34,22 @@ namespace {
 
 struct Block {
   double seconds{0}, err{0}, state{0};
+};
+
+/// Per million steps: the time, the end-of-stroke error and the largest |state|.
+struct Recorder {
+  std::vector<Block> blocks;
+  Block cur;
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  void state(double v) { cur.state = std::max(cur.state, std::fabs(v)); }
+  void step_done(long long k) {
+    if ((k + 1) % 1000000 != 0) return;
+    const auto t1 = std::chrono::steady_clock::now();
+    cur.seconds = std::chrono::duration<double>(t1 - t0).count();
+    blocks.push_back(cur);
+    cur = Block{};
+    t0 = t1;
+  }
 };
 
 bool judge(const char* name, const std::vector<Block>& b, double err_tol) {
@@ -58,15 +77,10 @@ bool judge(const char* name, const std::vector<Block>& b, double err_tol) {
 bool soak_fir(long long steps) {
   using T = float;
   using Q = ptp::LookaheadQueue<T, 11, 8>;
-  constexpr double kCount = 0.5e-6, kU = 1.0 / 32768.0;
+  using paper1::kCount;
+  using paper1::kU;
   ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> loop;
-  (void)loop.block<0>().set_params({200.0 * kCount / kU, 0.0});
-  typename ptp::FirIncrement<T, 10, 8>::Params fp{};
-  const double c[18] = {1.47, -3.86, 4.27, -2.24, 0.37, 1.25, 1.62, 1.0, 0.1, -0.87, -1.12, 0.63, 4.76, 7.4, 5.0, -1.14, -6.76, 3.57};
-  for (std::size_t i = 0; i < 18; ++i) fp.c[i] = c[i];
-  (void)loop.block<1>().set_params(fp);
-  (void)loop.block<2>().set_params({0.951, 1.07});
-  (void)loop.block<3>().set_params({1.0, 8.0, 25.0});
+  paper1::configure_example_fir_loop(loop);
   ptp::sim::LinearStageParams pp;
   pp.disturbance.random_std = 0.3;
   ptp::sim::LinearStage plant;
@@ -76,35 +90,22 @@ bool soak_fir(long long steps) {
     const double t = static_cast<double>(k % 400) * 1e-3;
     return ptp::Poly5Move{0.02, 0.002, 0.015}.at(t).x + ptp::Poly5Move{0.22, -0.002, 0.015}.at(t).x;
   };
-  std::vector<Block> blocks;
-  auto t0 = std::chrono::steady_clock::now();
-  Block cur;
+  Recorder rec;
   for (long long k = 0; k < steps; ++k) {
     q.push(static_cast<T>(ref(k + 8) / kCount));
     const T u = loop.step(q, static_cast<T>(plant.measured() / kCount));
     (void)plant.step(static_cast<double>(u) * kU);
-    cur.state = std::max({cur.state, std::fabs(static_cast<double>(loop.block<2>().state())), std::fabs(static_cast<double>(u))});
-    if (k % 400 == 199) cur.err = std::fabs(plant.position() - ref(k));  // settled at 2 mm
-    if ((k + 1) % 1000000 == 0) {
-      const auto t1 = std::chrono::steady_clock::now();
-      cur.seconds = std::chrono::duration<double>(t1 - t0).count();
-      blocks.push_back(cur);
-      cur = Block{};
-      t0 = t1;
-    }
+    rec.state(static_cast<double>(loop.block<2>().state()));
+    rec.state(static_cast<double>(u));
+    if (k % 400 == 199) rec.cur.err = std::fabs(plant.position() - ref(k));  // settled at 2 mm
+    rec.step_done(k);
   }
-  return judge("P + FIR + SMC on the paper 1 stage", blocks, 10e-6);
+  return judge("P + FIR + SMC on the paper 1 stage", rec.blocks, 10e-6);
 }
 
 bool soak_nctf(long long steps) {
   using T = float;
-  ptp::NctfParams<64> p;
-  p.nct.spacing = 20.0;
-  p.nct.alpha = 0.05;
-  for (std::size_t i = 1; i < 64; ++i) p.nct.rate[i] = std::min(0.05 * 20.0 * static_cast<double>(i), std::sqrt(0.3 * 20.0 * static_cast<double>(i)));
-  p.pi = {4.616, 3.278, 6.0, 0.2};
-  p.notch = {259.2, 1.0, 5000.0, 0.211, 0.5, true, 1e-6, 16, 100};
-  p.use_notch = true;
+  const auto p = paper2::example_nctf_params<64>(20.0);
   ptp::NctfController<T, 64> ctl;
   (void)ctl.set_params(p);
   auto bp = ptp::sim::BallScrewParams::x_axis();
@@ -112,9 +113,7 @@ bool soak_nctf(long long steps) {
   ptp::sim::BallScrew axis;
   (void)axis.set_params(bp);
   const ptp::Triangle tri{500.0, 2000.0, 0.25, 0.0};  // um, ms: +-0.5 mm strokes, 2 s period
-  std::vector<Block> blocks;
-  auto t0 = std::chrono::steady_clock::now();
-  Block cur;
+  Recorder rec;
   double prev_enc = axis.motor_position_measured() * 1e6, prev_ref = tri.at(0).x;
   for (long long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k % 10000) * 0.2;  // exact period: 10000 samples
@@ -125,17 +124,11 @@ bool soak_nctf(long long steps) {
     prev_enc = enc;
     prev_ref = xr;
     (void)axis.step(static_cast<double>(u));
-    cur.state = std::max(cur.state, std::fabs(static_cast<double>(ctl.pi().integral())));
-    if (k % 10000 == 4999) cur.err = std::fabs(xr - axis.laser() * 1e6);  // at the turning point
-    if ((k + 1) % 1000000 == 0) {
-      const auto t1 = std::chrono::steady_clock::now();
-      cur.seconds = std::chrono::duration<double>(t1 - t0).count();
-      blocks.push_back(cur);
-      cur = Block{};
-      t0 = t1;
-    }
+    rec.state(static_cast<double>(ctl.pi().integral()));
+    if (k % 10000 == 4999) rec.cur.err = std::fabs(xr - axis.laser() * 1e6);  // at the turning point
+    rec.step_done(k);
   }
-  return judge("CM-NCTF on the X ball screw", blocks, 0.5);
+  return judge("CM-NCTF on the X ball screw", rec.blocks, 0.5);
 }
 
 }  // namespace

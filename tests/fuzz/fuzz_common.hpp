@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include <ptp/fixed.hpp>
+#include <ptp/scalar.hpp>
 
 namespace fuzz {
 
@@ -35,6 +36,11 @@ struct Reader {
     return (m & 3u) == 0 ? v : std::fmod(std::isfinite(v) ? v : 0.0, 1e4);
   }
 };
+
+template <class T>
+bool nan(T v) {
+  return std::isnan(ptp::to_double(v));
+}
 
 /// The harness's one property: a block fed finite inputs never yields NaN (Inf may saturate).
 inline void check(bool ok) {

@@ -17,10 +17,7 @@
 
 namespace {
 
-template <class T>
-bool nan(T v) {
-  return std::isnan(ptp::to_double(v));
-}
+using fuzz::nan;
 
 template <class T>
 void run(fuzz::Reader& r) {
