@@ -1,4 +1,14 @@
 cmake_minimum_required(VERSION 3.25)
+
+# A compiler named by a preset (g++, clang++) but missing from PATH: say so in one line, before
+# project() prints CMake's longer message.
+if(DEFINED CMAKE_CXX_COMPILER AND NOT IS_ABSOLUTE "${CMAKE_CXX_COMPILER}" AND NOT CMAKE_TOOLCHAIN_FILE)
+  find_program(PTP_CXX_ON_PATH NAMES ${CMAKE_CXX_COMPILER} NO_CACHE)
+  if(NOT PTP_CXX_ON_PATH)
+    message(FATAL_ERROR "ptp: C++ compiler '${CMAKE_CXX_COMPILER}' not on PATH (Debian: g++ or clang)")
+  endif()
+endif()
+
 project(ptp
   VERSION 0.1.0
   DESCRIPTION "Header-only C++20 precision motion-control blocks for microcontroller firmware"
@@ -7,6 +17,23 @@ project(ptp
 if(PROJECT_IS_TOP_LEVEL)
   set(CMAKE_CXX_EXTENSIONS OFF)  # -std=c++20, not gnu++20
 endif()
+
+# ptp needs C++20 (concepts, <span>, <bit>): one clear line instead of hundreds of errors later.
+include(CheckCXXSourceCompiles)
+set(PTP_SAVED_CXX_STANDARD ${CMAKE_CXX_STANDARD})
+set(CMAKE_CXX_STANDARD 20)
+check_cxx_source_compiles([=[
+#include <bit>
+#include <concepts>
+#include <span>
+template <std::floating_point T> constexpr T twice(T x) { return x + x; }
+int main() { float a[2] = {1.0f, 2.0f}; std::span<float> s(a); return static_cast<int>(twice(s[0])) - 2; }
+]=] PTP_HAVE_CXX20)
+set(CMAKE_CXX_STANDARD ${PTP_SAVED_CXX_STANDARD})
+if(NOT PTP_HAVE_CXX20)
+  message(FATAL_ERROR "ptp: needs C++20 (GCC >= 10, Clang >= 13; Debian: g++); see CMakeError.log")
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

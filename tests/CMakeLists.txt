@@ -4,7 +4,10 @@ if(PTP_BUILD_FUZZ)
   return()  # the fuzz build runs only the harnesses
 endif()
 
-find_package(GTest REQUIRED)
+find_package(GTest QUIET)
+if(NOT GTest_FOUND)
+  message(FATAL_ERROR "ptp: tests need GoogleTest (Debian: libgtest-dev), or -DPTP_BUILD_TESTS=OFF")
+endif()
 include(GoogleTest)
 
 add_library(ptp_test_support STATIC support/alloc_guard.cpp)
@@ -78,26 +81,53 @@ foreach(ex IN LISTS PTP_FW_EXAMPLES)
     endif()
   endforeach()
 endforeach()
+# The cross toolchain and QEMU are optional. They are looked up on PATH (and CMAKE_PROGRAM_PATH)
+# only, not in CMake's built-in system directories, so a PATH without them behaves exactly like a
+# machine without the packages: .ci/run checks that path on every run.
+find_program(PTP_ARM_GXX NAMES arm-none-eabi-g++ NO_CMAKE_SYSTEM_PATH)
+find_program(PTP_ARM_NM NAMES arm-none-eabi-nm NO_CMAKE_SYSTEM_PATH)
+find_program(PTP_QEMU NAMES qemu-system-arm NO_CMAKE_SYSTEM_PATH)
+set(fw_missing "")
+set(fw_packages "")
+if(NOT PTP_ARM_GXX OR NOT PTP_ARM_NM)
+  list(APPEND fw_missing arm-none-eabi-g++)
+  list(APPEND fw_packages gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi
+                          binutils-arm-none-eabi)
+endif()
+if(NOT PTP_QEMU)
+  list(APPEND fw_missing qemu-system-arm)
+  list(APPEND fw_packages qemu-system-arm)
+endif()
+if(fw_missing)
+  list(JOIN fw_missing " and " fw_missing_text)
+  list(JOIN fw_packages " " fw_packages_text)
+  message(STATUS "ptp: firmware tests disabled (not run): ${fw_missing_text} not on PATH "
+                 "(Debian: apt-get install ${fw_packages_text})")
+else()
+  message(STATUS "ptp: firmware tests run on m0plus m3 m4f m7 (${PTP_ARM_GXX}, ${PTP_QEMU})")
+endif()
 # core -> QEMU board, scalar type (M0+ code runs on the M3 board: the same Thumb subset)
 set(fw_m0plus mps2-an385 fixed)
 set(fw_m3 mps2-an385 fixed)
 set(fw_m4f mps2-an386 float)
 set(fw_m7 mps2-an500 float)
+set(fw_tools -DQEMU=${PTP_QEMU} -DNM=${PTP_ARM_NM})
 foreach(core m0plus m3 m4f m7)
   list(GET fw_${core} 0 machine)
   list(GET fw_${core} 1 variant)
   set(bin ${CMAKE_CURRENT_BINARY_DIR}/firmware-${core})
+  set(fw_tests firmware.build.${core} firmware.icount_repeatable.${core} firmware.heap_probe_fails_to_link.${core})
   add_test(NAME firmware.build.${core}
-           COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${bin} -DCPU=${core}
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/build.cmake)
-  set_tests_properties(firmware.build.${core} PROPERTIES FIXTURES_SETUP fw_${core} SKIP_RETURN_CODE 77 TIMEOUT 900)
+           COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${bin} -DCPU=${core} -DARM_GXX=${PTP_ARM_GXX}
+                   "-DGENERATOR=${CMAKE_GENERATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/build.cmake)
+  set_tests_properties(firmware.build.${core} PROPERTIES FIXTURES_SETUP fw_${core} TIMEOUT 900)
   add_test(NAME firmware.icount_repeatable.${core}
-           COMMAND ${CMAKE_COMMAND} -DELF=${bin}/probe_cm_nctf.elf -DMACHINE=${machine}
+           COMMAND ${CMAKE_COMMAND} -DELF=${bin}/probe_cm_nctf.elf -DMACHINE=${machine} ${fw_tools}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/icount.cmake)
-  set_tests_properties(firmware.icount_repeatable.${core} PROPERTIES FIXTURES_REQUIRED fw_${core} SKIP_RETURN_CODE 77 TIMEOUT 300)
-  # the --wrap guard turns a heap use into a link error: the probe must fail to link
-  add_test(NAME firmware.heap_probe_fails_to_link.${core} COMMAND ${CMAKE_COMMAND} --build ${bin} --target fw_heap_probe)
-  set_tests_properties(firmware.heap_probe_fails_to_link.${core} PROPERTIES FIXTURES_REQUIRED fw_${core} WILL_FAIL TRUE)
+  # The --wrap guard turns a heap use into a link error: the probe must fail to link, and for
+  # that reason (the undefined __wrap_malloc), not for any other.
+  add_test(NAME firmware.heap_probe_fails_to_link.${core}
+           COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/heap_probe.cmake)
   foreach(ex IN LISTS PTP_FW_EXAMPLES)
     set(exact OFF)
     if(variant STREQUAL "fixed")
@@ -105,12 +135,16 @@ foreach(core m0plus m3 m4f m7)
     endif()
     add_test(NAME firmware.${ex}.${core}
              COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf -DMACHINE=${machine} -DHOST=$<TARGET_FILE:${ex}_host_${variant}>
-                     -DEXACT=${exact} -DTOL=500 -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/run.cmake)
+                     -DEXACT=${exact} -DTOL=500 ${fw_tools} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/run.cmake)
     add_test(NAME firmware.noheap.${ex}.${core}
-             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
-    set_tests_properties(firmware.${ex}.${core} firmware.noheap.${ex}.${core}
-                         PROPERTIES FIXTURES_REQUIRED fw_${core} SKIP_RETURN_CODE 77 TIMEOUT 300)
+             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf ${fw_tools} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
+    list(APPEND fw_tests firmware.${ex}.${core} firmware.noheap.${ex}.${core})
   endforeach()
+  list(REMOVE_ITEM fw_tests firmware.build.${core})
+  set_tests_properties(${fw_tests} PROPERTIES FIXTURES_REQUIRED fw_${core} TIMEOUT 300)
+  if(fw_missing)
+    set_tests_properties(firmware.build.${core} ${fw_tests} PROPERTIES DISABLED TRUE)
+  endif()
 endforeach()
 
 # --- soak: the short version (the documented 1e8-step run: docs/robustness.md) ----------------

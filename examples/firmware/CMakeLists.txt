@@ -64,8 +64,9 @@ foreach(pr IN LISTS PTP_FW_PROBES)
 endforeach()
 
 # Negative control for the no-heap link guard: this probe calls malloc and must fail to link
-# (tests/firmware/build.cmake builds it on request and expects the failure).
+# (tests/firmware/heap_probe.cmake builds it on request and expects that link error).
 add_executable(fw_heap_probe heap_probe.cpp startup.cpp)
 set_target_properties(fw_heap_probe PROPERTIES SUFFIX ".elf" EXCLUDE_FROM_ALL ON)
+target_include_directories(fw_heap_probe PRIVATE ${PTP_ROOT}/include)
 target_compile_options(fw_heap_probe PRIVATE ${cpu} -O2 -ffreestanding -fno-exceptions -fno-rtti)
 target_link_options(fw_heap_probe PRIVATE ${link_flags})

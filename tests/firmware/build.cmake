@@ -1,11 +1,14 @@
 # ctest fixture: configure and build examples/firmware for one core with the arm toolchain.
-# Inputs: SRC (repository root), BIN (build dir), CPU. Exit 77 (skipped) without the toolchain.
-find_program(ARM_GXX arm-none-eabi-g++)
-if(NOT ARM_GXX)
-  message("SKIPPED: arm-none-eabi-g++ not found (Debian: gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi)")
-  cmake_language(EXIT 77)
+# Inputs: SRC (repository root), BIN (build dir), CPU, ARM_GXX (found at configure time; without
+# it tests/CMakeLists.txt registers the firmware tests as disabled), GENERATOR (the host build's).
+cmake_minimum_required(VERSION 3.25)
+if(NOT EXISTS "${ARM_GXX}")
+  message(FATAL_ERROR "arm-none-eabi-g++ '${ARM_GXX}' is gone since configure: reconfigure the host build")
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -S ${SRC}/examples/firmware -B ${BIN} -G Ninja -DCMAKE_BUILD_TYPE=Release
+get_filename_component(arm_bin "${ARM_GXX}" DIRECTORY)
+# The toolchain file names the compilers by name: put the configured toolchain first on PATH.
+set(ENV{PATH} "${arm_bin}:$ENV{PATH}")
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SRC}/examples/firmware -B ${BIN} -G ${GENERATOR} -DCMAKE_BUILD_TYPE=Release
                         -DCMAKE_TOOLCHAIN_FILE=${SRC}/cmake/arm-none-eabi.cmake -DPTP_FW_CPU=${CPU}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)

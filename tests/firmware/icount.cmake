@@ -1,9 +1,9 @@
 # ctest: instruction counts under QEMU -icount shift=0 are deterministic: two runs of the same
 # probe print the same SysTick count (docs/benchmarks.md relies on this).
-find_program(QEMU qemu-system-arm)
-if(NOT QEMU OR NOT EXISTS ${ELF})
-  message("SKIPPED: qemu-system-arm or ${ELF} missing")
-  cmake_language(EXIT 77)
+# Inputs: ELF, MACHINE, QEMU (found at configure time).
+cmake_minimum_required(VERSION 3.25)
+if(NOT EXISTS "${QEMU}" OR NOT EXISTS "${ELF}")
+  message(FATAL_ERROR "qemu-system-arm '${QEMU}' or ${ELF} missing")
 endif()
 set(runs "")
 foreach(i 1 2)

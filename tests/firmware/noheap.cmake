@@ -1,8 +1,8 @@
 # ctest: the firmware image holds no allocator, exception or atexit machinery (toolchain.md).
-find_program(NM arm-none-eabi-nm)
-if(NOT NM OR NOT EXISTS ${ELF})
-  message("SKIPPED: arm-none-eabi-nm or ${ELF} missing")
-  cmake_language(EXIT 77)
+# Inputs: ELF, NM (found at configure time).
+cmake_minimum_required(VERSION 3.25)
+if(NOT EXISTS "${NM}" OR NOT EXISTS "${ELF}")
+  message(FATAL_ERROR "arm-none-eabi-nm '${NM}' or ${ELF} missing")
 endif()
 execute_process(COMMAND ${NM} ${ELF} OUTPUT_VARIABLE syms RESULT_VARIABLE rc)
 foreach(bad malloc free realloc _malloc_r _free_r _sbrk _sbrk_r _Znwj _Znaj _ZdlPv __cxa_ __gxx_personality _Unwind_ atexit)

@@ -1,14 +1,10 @@
 # ctest: run one firmware example under QEMU and compare its metrics with the host build.
 # Inputs: ELF, MACHINE, HOST (host executable of the same example), EXACT (ON: fixed point, every
 # line identical; OFF: float, numbers within TOL of the host's), TOL.
-find_program(QEMU qemu-system-arm)
-if(NOT QEMU)
-  message("SKIPPED: qemu-system-arm not found (Debian: qemu-system-arm)")
-  cmake_language(EXIT 77)
-endif()
-if(NOT EXISTS ${ELF})
-  message("SKIPPED: ${ELF} was not built (no arm toolchain)")
-  cmake_language(EXIT 77)
+# QEMU: found at configure time.
+cmake_minimum_required(VERSION 3.25)
+if(NOT EXISTS "${QEMU}" OR NOT EXISTS "${ELF}")
+  message(FATAL_ERROR "qemu-system-arm '${QEMU}' or ${ELF} missing")
 endif()
 execute_process(COMMAND timeout 120 ${QEMU} -M ${MACHINE} -nographic -semihosting-config enable=on,target=native -kernel ${ELF}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

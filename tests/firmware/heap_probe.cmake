@@ -1,0 +1,13 @@
+# ctest: negative control for the no-heap link guard. fw_heap_probe calls malloc; with the
+# --wrap flags its link must fail on the undefined __wrap_malloc (any other failure is a failure).
+# Inputs: BIN (the core's firmware build directory, configured by build.cmake).
+cmake_minimum_required(VERSION 3.25)
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${BIN} --target fw_heap_probe
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc EQUAL 0)
+  message(FATAL_ERROR "fw_heap_probe linked: the --wrap guard does not catch malloc")
+endif()
+if(NOT "${out}${err}" MATCHES "undefined reference to .__wrap_malloc")
+  message(FATAL_ERROR "fw_heap_probe failed for another reason than the guard:\n${out}\n${err}")
+endif()
+message("fw_heap_probe fails to link on __wrap_malloc, as it must")
