@@ -34,6 +34,14 @@ if(NOT PTP_HAVE_CXX20)
   message(FATAL_ERROR "ptp: needs C++20 (GCC >= 10, Clang >= 13; Debian: g++); see CMakeError.log")
 endif()
 
+# The version macros of ptp/version.hpp must match project(VERSION).
+file(STRINGS include/ptp/version.hpp ptp_version_lines REGEX "^#define PTP_VERSION_(MAJOR|MINOR|PATCH) ")
+string(REGEX REPLACE "[^;]*MAJOR ([0-9]+);[^;]*MINOR ([0-9]+);[^;]*PATCH ([0-9]+)" "\\1.\\2.\\3"
+       ptp_header_version "${ptp_version_lines}")
+if(NOT ptp_header_version STREQUAL PROJECT_VERSION)
+  message(FATAL_ERROR "ptp: include/ptp/version.hpp says ${ptp_header_version}, CMakeLists.txt ${PROJECT_VERSION}")
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

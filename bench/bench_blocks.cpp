@@ -4,13 +4,14 @@
 #include <benchmark/benchmark.h>
 
 #include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/loop.hpp>
-#include <ptp/nctf.hpp>
+#include <ptp/position_loop.hpp>
+#include <ptp/nctf_controller.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
-#include <ptp/smc.hpp>
+#include <ptp/sliding_mode.hpp>
 
 #include <array>
 #include <cmath>
@@ -137,8 +138,8 @@ BENCHMARK_TEMPLATE(BM_IlcEndCycle, float, 1000);
 BENCHMARK_TEMPLATE(BM_IlcEndCycle, Q16, 1000);
 
 template <std::size_t M>
-ptp::NctParams<M> nct_params() {
-  ptp::NctParams<M> p;
+ptp::NctTableParams<M> nct_params() {
+  ptp::NctTableParams<M> p;
   p.spacing = 5000.0 / static_cast<double>(M - 1);
   p.alpha = 0.05;
   for (std::size_t i = 1; i < M; ++i) p.rate[i] = std::min(0.05 * p.spacing * static_cast<double>(i), std::sqrt(0.3 * p.spacing * static_cast<double>(i)));
@@ -229,7 +230,7 @@ BENCHMARK_TEMPLATE(BM_PFirSmcPaper, Q16);
 template <class T>
 void BM_CmNctf(benchmark::State& st) {
   ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion> c;
-  ptp::NctfParams<256> p;
+  ptp::NctfControllerParams<256> p;
   p.nct = nct_params<256>();
   p.pi = {4.6, 3.3, 6.0, 0.2};
   p.notch = {259.0, 1.0, 5000.0, 0.2, 0.5, true, 0.01, 16, 100};

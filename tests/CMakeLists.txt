@@ -57,6 +57,12 @@ foreach(h IN LISTS PTP_PUBLIC_HEADERS)
            COMMAND ${CMAKE_CXX_COMPILER} ${PTP_EMBEDDED_FLAGS} -I${PROJECT_SOURCE_DIR}/include ${src})
 endforeach()
 
+# ... and with an older standard, every header stops at the one #error of ptp/version.hpp.
+add_test(NAME header_cxx17_clear_error
+         COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DINCLUDE=${PROJECT_SOURCE_DIR}/include
+                 "-DHEADERS=${PTP_PUBLIC_HEADERS}" -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cxx17
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cxx17_error.cmake)
+
 # --- consumers: find_package from an install prefix, and add_subdirectory ---------------------
 foreach(mode package subdir)
   add_test(NAME consumer.${mode}

@@ -55,7 +55,7 @@ TEST(Eq16, ReproducesTable1AndZeroesTheSum) {
   // Table 1 of paper 1: W and the modified W^
   std::array<double, 7> w{-1.4113, 3.8634, -5.5677, -0.146, -2.0796, -0.8288, 6.1929};
   const std::array<double, 7> paper_hat{-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833};
-  ASSERT_EQ(zero_sum_eq16(w), ptp::Status::ok);
+  ASSERT_EQ(remove_dc_gain(w), ptp::Status::ok);
   double sum = 0;
   for (std::size_t i = 0; i < 7; ++i) {
     EXPECT_NEAR(w[i], paper_hat[i], 6e-4) << i;  // the paper prints 4 decimals
@@ -63,7 +63,7 @@ TEST(Eq16, ReproducesTable1AndZeroesTheSum) {
   }
   EXPECT_NEAR(sum, 0.0, 1e-14);
   std::array<double, 3> z{0, 0, 0};
-  EXPECT_EQ(zero_sum_eq16(z), ptp::Status::invalid_parameter);
+  EXPECT_EQ(remove_dc_gain(z), ptp::Status::invalid_parameter);
 }
 
 TEST(Lookahead, Remark8) {
@@ -78,25 +78,25 @@ TEST(IlcDesign, Eq9IsTheExactFactorCondition) {
     const FrfPoint p{f(g), mag(g), ph(g)};
     const double kp = 200, kk = k(g), ta = tau(g);
     if (std::fabs(ilc_factor(p, kp, kk, ta) - 1.0) < 1e-9) continue;
-    EXPECT_EQ(converges_eq9(p, kp, kk, ta), ilc_factor(p, kp, kk, ta) < 1.0);
+    EXPECT_EQ(ilc_converges(p, kp, kk, ta), ilc_factor(p, kp, kk, ta) < 1.0);
   }
 }
 
 TEST(IlcDesign, Eq11MinimisesTheFactorAndEq10_12AreItsHighGainLimit) {
   const FrfPoint p{30.0, 0.02, -2.0};
   const double kp = 200, tau = 0.004;
-  const double k11 = optimal_k_eq11(p, kp, tau);
+  const double k11 = optimal_learning_gain(p, kp, tau);
   const double f11 = ilc_factor(p, kp, k11, tau);
   for (double dk : {-5.0, -1.0, 1.0, 5.0}) EXPECT_LT(f11, ilc_factor(p, kp, k11 + dk, tau));
   // Kp |G| >> 1: eq. 11 -> eq. 12 and the eq. 9 bound -> eq. 10
   const FrfPoint big{30.0, 1e4, -2.0};
-  EXPECT_NEAR(optimal_k_eq11(big, kp, tau), optimal_k_eq12(30.0, kp, tau), 1e-3);
-  EXPECT_NEAR(k_bound_eq10(30.0, kp, tau), 2 * kp * std::cos(2 * 3.141592653589793 * 30 * tau), 1e-12);
+  EXPECT_NEAR(optimal_learning_gain(big, kp, tau), optimal_learning_gain_at(30.0, kp, tau), 1e-3);
+  EXPECT_NEAR(learning_gain_bound(30.0, kp, tau), 2 * kp * std::cos(2 * 3.141592653589793 * 30 * tau), 1e-12);
   // eq. 10 band: cos(w tau) = k / (2 Kp)
-  EXPECT_NEAR(band_eq10(200, 200, 0.004), 1.0 / (6 * 0.004), 1e-9);  // acos(1/2) = pi/3
-  EXPECT_NEAR(band_eq10(200, 50, 0.004), std::acos(0.125) / (2 * 3.141592653589793 * 0.004), 1e-9);
-  // the paper's k/Kp = 0.25 with tau = 4 ms: eq. 10 allows up to ~57.5 Hz (design.md)
-  EXPECT_NEAR(band_eq10(4000, 1000, 0.004), 57.5, 0.1);
+  EXPECT_NEAR(learning_band_model_free(200, 200, 0.004), 1.0 / (6 * 0.004), 1e-9);  // acos(1/2) = pi/3
+  EXPECT_NEAR(learning_band_model_free(200, 50, 0.004), std::acos(0.125) / (2 * 3.141592653589793 * 0.004), 1e-9);
+  // the paper's k/Kp = 0.25 with tau = 4 ms: eq. 10 allows up to ~57.5 Hz (docs/design_notes.md)
+  EXPECT_NEAR(learning_band_model_free(4000, 1000, 0.004), 57.5, 0.1);
 }
 
 TEST(IlcDesign, FilteredFactorStallsAboveTheBand) {
@@ -149,7 +149,7 @@ TEST(DesignNoAllocation, FitAndSolve) {
       (void)ls.add(r, std::cos(0.1 * k));
     }
     (void)ls.solve(w, 1e-9);
-    (void)zero_sum_eq16(w);
+    (void)remove_dc_gain(w);
   });
   EXPECT_EQ(n, 0u);
 }

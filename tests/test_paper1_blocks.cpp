@@ -1,12 +1,13 @@
 // Paper 1 blocks against hand-computed values, for float, double and Q15.16.
 #include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/loop.hpp>
+#include <ptp/position_loop.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
-#include <ptp/smc.hpp>
-#include <ptp/zero_phase.hpp>
+#include <ptp/sliding_mode.hpp>
+#include <ptp/zero_phase_lowpass.hpp>
 
 #include <gtest/gtest.h>
 

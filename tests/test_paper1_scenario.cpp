@@ -51,7 +51,7 @@ TEST(Paper1Ilc, PaperGainsAreSlowerOnThisPlant) {
   s.ilc_cutoff_hz = 50.0;
   s.ilc_cycles = 10;
   const auto r = run_ilc<double>(s);
-  EXPECT_GT(r.cycles.back().max_err_um, 5 * ours().cycles[9].max_err_um);  // design.md: it stalls
+  EXPECT_GT(r.cycles.back().max_err_um, 5 * ours().cycles[9].max_err_um);  // docs/design_notes.md: it stalls
 }
 
 std::vector<double> our_fir() {

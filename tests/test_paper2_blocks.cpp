@@ -1,10 +1,10 @@
 // Paper 2 blocks and design helpers, for float, double and Q15.16.
 #include <ptp/design/nctf_design.hpp>
-#include <ptp/nct.hpp>
-#include <ptp/nctf.hpp>
-#include <ptp/notch.hpp>
+#include <ptp/nct_table.hpp>
+#include <ptp/nctf_controller.hpp>
+#include <ptp/conditional_notch.hpp>
 #include <ptp/pi_freeze.hpp>
-#include <ptp/pid.hpp>
+#include <ptp/pid_anti_windup.hpp>
 
 #include <gtest/gtest.h>
 
@@ -30,8 +30,8 @@ double tol(double scale = 1.0) {
   return ptp::test::tol<T>(scale, 8.0);
 }
 
-ptp::NctParams<5> small_nct() {
-  ptp::NctParams<5> p;
+ptp::NctTableParams<5> small_nct() {
+  ptp::NctTableParams<5> p;
   p.spacing = 2.0;
   p.rate = {0.0, 1.0, 1.5, 1.8, 2.0};
   p.alpha = 0.5;
@@ -180,7 +180,7 @@ TYPED_TEST(Paper2Blocks, NotchSwitchesBumplesslyWithHysteresisRestGateAndDwell) 
 
 TYPED_TEST(Paper2Blocks, NctfVariantsAndComposition) {
   using T = TypeParam;
-  ptp::NctfParams<5> p;
+  ptp::NctfControllerParams<5> p;
   p.nct = small_nct();
   p.pi = {2.0, 0.0, 100.0, 0.1};
   ptp::NctfController<T, 5, ptp::nctf::ContinuousMotion> cm;
@@ -231,7 +231,7 @@ TEST(NctfDesign, BuildNctFromAConstantDeceleration) {
   }
   x.push_back(xx);
   v.push_back(0.0);
-  ptp::NctParams<64> nct;
+  ptp::NctTableParams<64> nct;
   const double m = 1.0, spacing = 100.0 / 63;
   ASSERT_EQ(ptp::design::build_nct<64>(x.data(), v.data(), x.size(), spacing, m, nct), ptp::Status::ok);
   EXPECT_EQ(nct.alpha, m);
@@ -247,7 +247,7 @@ TEST(NctfDesign, Eq1FitRecoversKAndAlpha) {
   const double K = 40.0, alpha = 0.006, T = 0.2, u = 2.0;
   std::vector<double> v;
   for (int i = 0; i < 700; ++i) v.push_back(K * u * (1 - std::exp(-alpha * T * i)));
-  const auto f = ptp::design::fit_eq1(v.data(), v.size(), T, u);
+  const auto f = ptp::design::fit_first_order(v.data(), v.size(), T, u);
   ASSERT_EQ(f.status, ptp::Status::ok);
   EXPECT_NEAR(f.K, K, 1e-3 * K);
   EXPECT_NEAR(f.alpha, alpha, 1e-3 * alpha);
@@ -255,11 +255,11 @@ TEST(NctfDesign, Eq1FitRecoversKAndAlpha) {
 
 TEST(NctfDesign, GainsEq3AndPracticalStabilityEq5) {
   const double K = 50, alpha = 0.05;
-  const auto g = ptp::design::pi_gains_eq3(K, alpha, 2.0, 3.0, 20.0);
+  const auto g = ptp::design::pi_gains(K, alpha, 2.0, 3.0, 20.0);
   EXPECT_NEAR(g.kp, 2 * 2.0 * 3.0 / (alpha * K), 1e-12);
   EXPECT_NEAR(g.ki, 9.0 / (alpha * K), 1e-12);
   EXPECT_EQ(g.status, ptp::Status::ok);  // zeta 2 < 20 * 2.5 / 6
-  EXPECT_EQ(ptp::design::pi_gains_eq3(K, alpha, 2.0, 30.0, 20.0).status, ptp::Status::inconsistent);  // eq. 5 fails
+  EXPECT_EQ(ptp::design::pi_gains(K, alpha, 2.0, 30.0, 20.0).status, ptp::Status::inconsistent);  // eq. 5 fails
   const auto h = ptp::design::pi_gains_from_kpu(K, alpha, 2.0, 20.0, 4.0);
   EXPECT_NEAR(h.kp, 5.0, 1e-12);  // K_Pu / margin
   EXPECT_EQ(h.status, ptp::Status::ok);

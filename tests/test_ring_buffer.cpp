@@ -1,3 +1,4 @@
+#include <ptp/mirrored_ring.hpp>
 #include <ptp/ring_buffer.hpp>
 
 #include <gtest/gtest.h>

@@ -1,18 +1,19 @@
 // Robustness: sensor faults, divergence, parameter checks, fixed-point limits (docs/robustness.md).
 #include <ptp/design/ilc_design.hpp>
 #include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/loop.hpp>
-#include <ptp/nctf.hpp>
+#include <ptp/position_loop.hpp>
+#include <ptp/nctf_controller.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
-#include <ptp/pid.hpp>
+#include <ptp/pid_anti_windup.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sensor_guard.hpp>
 #include <ptp/sim/ball_screw.hpp>
 #include <ptp/sim/linear_stage.hpp>
-#include <ptp/smc.hpp>
+#include <ptp/sliding_mode.hpp>
 
 #include <gtest/gtest.h>
 
@@ -162,10 +163,10 @@ TEST(IlcRobustness, DivergenceGuardFreezesLearning) {
 }
 
 TEST(ParameterChecks, Eq10WarningAndLookahead) {
-  EXPECT_EQ(ptp::design::check_eq10(200, 50, 0.004, 50.0), ptp::Status::ok);  // band_eq10 = 57.5 Hz
-  EXPECT_EQ(ptp::design::check_eq10(200, 50, 0.004, 150.0), ptp::Status::warn_convergence_bound);
-  EXPECT_EQ(ptp::design::check_eq10(200, 500, 0.004, 1.0), ptp::Status::warn_convergence_bound);  // k > 2 Kp
-  EXPECT_EQ(ptp::design::check_eq10(200, -1, 0.004, 1.0), ptp::Status::invalid_parameter);
+  EXPECT_EQ(ptp::design::check_learning_gain(200, 50, 0.004, 50.0), ptp::Status::ok);  // learning_band_model_free = 57.5 Hz
+  EXPECT_EQ(ptp::design::check_learning_gain(200, 50, 0.004, 150.0), ptp::Status::warn_convergence_bound);
+  EXPECT_EQ(ptp::design::check_learning_gain(200, 500, 0.004, 1.0), ptp::Status::warn_convergence_bound);  // k > 2 Kp
+  EXPECT_EQ(ptp::design::check_learning_gain(200, -1, 0.004, 1.0), ptp::Status::invalid_parameter);
 }
 
 // --- CM-NCTF on the ball screw: bad laser and velocity readings -----------------------------
@@ -263,7 +264,7 @@ TYPED_TEST(FixedLimits, NctPiNotchIlcStayBoundedWithoutWrapping) {
   using F = TypeParam;
   const double top = F::max().to_double();
   std::mt19937_64 g(7);
-  ptp::NctParams<8> np;
+  ptp::NctTableParams<8> np;
   np.spacing = top / 8;
   np.alpha = 0.5;
   for (std::size_t i = 1; i < 8; ++i) np.rate[i] = top * 0.1 * static_cast<double>(i);

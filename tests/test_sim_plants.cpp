@@ -163,7 +163,7 @@ Mode simulated_mode(BallScrewParams p) {
 TEST(BallScrew, XAxisNutModeMatchesEigenvalues) {
   const auto p = BallScrewParams::x_axis();
   const Mode e = eigen_mode(p), s = simulated_mode(p);
-  EXPECT_NEAR(e.freq_hz, 255.0, 3.0);  // design.md: about 255 Hz on X
+  EXPECT_NEAR(e.freq_hz, 255.0, 3.0);  // docs/design_notes.md: about 255 Hz on X
   EXPECT_NEAR(s.freq_hz, e.freq_hz, 0.01 * e.freq_hz);
   EXPECT_NEAR(s.zeta, e.zeta, 0.1 * e.zeta);  // lightly damped, zeta ~ 0.04
   EXPECT_LT(e.zeta, 0.06);

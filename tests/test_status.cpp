@@ -17,19 +17,42 @@ TEST(Status, Classification) {
   using ptp::Status;
   EXPECT_TRUE(ptp::is_ok(Status::ok));
   EXPECT_TRUE(ptp::is_warning(Status::warn_convergence_bound));
-  EXPECT_TRUE(ptp::is_usable(Status::warn_saturated));
+  EXPECT_TRUE(ptp::is_usable(Status::warn_convergence_bound));
+  EXPECT_FALSE(ptp::is_error(Status::warn_convergence_bound));
   EXPECT_TRUE(ptp::is_error(Status::invalid_parameter));
-  EXPECT_FALSE(ptp::is_error(Status::warn_clamped));
-  EXPECT_EQ(ptp::worst(Status::ok, Status::warn_clamped), Status::warn_clamped);
-  EXPECT_EQ(ptp::worst(Status::not_finite, Status::warn_clamped), Status::not_finite);
-  EXPECT_EQ(ptp::worst(Status::warn_saturated, Status::inconsistent), Status::inconsistent);
+  EXPECT_EQ(ptp::worst(Status::ok, Status::warn_convergence_bound), Status::warn_convergence_bound);
+  EXPECT_EQ(ptp::worst(Status::not_finite, Status::warn_convergence_bound), Status::not_finite);
+  EXPECT_EQ(ptp::worst(Status::warn_convergence_bound, Status::inconsistent), Status::inconsistent);
+  EXPECT_EQ(ptp::worst(Status::inconsistent, Status::not_finite), Status::inconsistent);  // first error wins
   EXPECT_STREQ(ptp::to_string(Status::ill_conditioned), "ill_conditioned");
+}
+
+// The values are part of the contract (logs, telemetry): fixed, and classified by range, not by
+// their order in the enum.
+TEST(Status, FixedValuesInRanges) {
+  using ptp::Status;
+  static_assert(static_cast<int>(Status::ok) == 0x00);
+  static_assert(static_cast<int>(Status::warn_convergence_bound) == 0x10);
+  static_assert(static_cast<int>(Status::invalid_parameter) == 0x40);
+  static_assert(static_cast<int>(Status::buffer_full) == 0x48);
+  for (int v = 0; v < 256; ++v) {
+    const auto s = static_cast<Status>(v);
+    EXPECT_EQ(ptp::is_warning(s), v >= 0x10 && v < 0x40) << v;
+    EXPECT_EQ(ptp::is_error(s), v != 0 && !(v >= 0x10 && v < 0x40)) << v;  // unknown values are errors
+  }
+  for (auto s : {Status::invalid_parameter, Status::inconsistent, Status::not_finite, Status::out_of_range,
+                 Status::ill_conditioned, Status::not_ready, Status::sensor_fault, Status::diverging,
+                 Status::buffer_full}) {
+    EXPECT_TRUE(ptp::is_error(s));
+    EXPECT_STRNE(ptp::to_string(s), "unknown");
+  }
+  EXPECT_STREQ(ptp::to_string(static_cast<Status>(0x7F)), "unknown");
 }
 
 TEST(Status, HookSeesErrorsOnly) {
   ptp::set_error_hook(&hook);
   g_calls = 0;
-  EXPECT_EQ(ptp::report(ptp::Status::warn_saturated, "x"), ptp::Status::warn_saturated);
+  EXPECT_EQ(ptp::report(ptp::Status::warn_convergence_bound, "x"), ptp::Status::warn_convergence_bound);
   EXPECT_EQ(g_calls, 0);
   EXPECT_EQ(ptp::report(ptp::Status::sensor_fault, "x"), ptp::Status::sensor_fault);
   EXPECT_EQ(g_calls, 1);

@@ -75,7 +75,7 @@ TEST(TunePi, UltimateGainFromASweepMatchesTheBisection) {
       ptp::sim::BallScrew b;
       (void)b.set_params(paper2::axis_params(false, paper2::Friction::lugre));
       ptp::NctfController<double, paper2::kNct> c;
-      ptp::NctfParams<paper2::kNct> np;
+      ptp::NctfControllerParams<paper2::kNct> np;
       np.nct = d.params.nct;
       np.pi = {kp, 0.0, 6.0, 0.2};
       (void)c.set_params(np);
@@ -204,7 +204,7 @@ TEST(TuneCli, WritesAnIncludableHeader) {
   ASSERT_TRUE(fs::exists(rep));
   // a program that includes it builds with the strict flags and the parameters are accepted
   const fs::path main_cpp = tmp("use_nct.cpp"), exe = tmp("use_nct");
-  std::ofstream(main_cpp) << "#include \"" << out.string() << "\"\n#include <ptp/nct.hpp>\n"
+  std::ofstream(main_cpp) << "#include \"" << out.string() << "\"\n#include <ptp/nct_table.hpp>\n"
                           << "int main() { ptp::NctTable<float, 256> t(kNct); return t.ready() && kNotchHz > 200 ? 0 : 1; }\n";
   const std::string cc = std::string(PTP_CXX) + " -std=c++20 -Wall -Wextra -Wconversion -Werror -I" + PTP_INCLUDE + " " + main_cpp.string() +
                          " -o " + exe.string();

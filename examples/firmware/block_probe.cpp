@@ -8,16 +8,17 @@
 #include "platform.hpp"
 
 #include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/loop.hpp>
-#include <ptp/nct.hpp>
-#include <ptp/nctf.hpp>
-#include <ptp/notch.hpp>
+#include <ptp/position_loop.hpp>
+#include <ptp/nct_table.hpp>
+#include <ptp/nctf_controller.hpp>
+#include <ptp/conditional_notch.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
 #include <ptp/pi_freeze.hpp>
-#include <ptp/smc.hpp>
+#include <ptp/sliding_mode.hpp>
 
 namespace {
 using T = fw::Scalar;
@@ -112,7 +113,7 @@ constexpr std::size_t M = 256;
 #endif
 ptp::NctTable<T, M> g_b;
 void setup() {
-  ptp::NctParams<M> p;
+  ptp::NctTableParams<M> p;
   p.spacing = 5000.0 / static_cast<double>(M - 1);
   p.alpha = 0.05;
   for (std::size_t i = 1; i < M; ++i) p.rate[i] = static_cast<double>(i) * 0.2;
@@ -130,7 +131,7 @@ void step() { out(g_b.step(in(), in(), T{})); }
 #elif defined(PTP_PROBE_CM_NCTF)
 ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion> g_b;
 void setup() {
-  ptp::NctfParams<256> p;
+  ptp::NctfControllerParams<256> p;
   p.nct.spacing = 20.0;
   p.nct.alpha = 0.05;
   for (std::size_t i = 1; i < 256; ++i) p.nct.rate[i] = static_cast<double>(i) * 0.2;

@@ -5,7 +5,7 @@
 // run (recorded every 10th sample: RAM is 16 KiB). The gains and the notch are ptp_paper2's
 // design (docs/paper2.md).
 #include <ptp/design/nctf_design.hpp>
-#include <ptp/nctf.hpp>
+#include <ptp/nctf_controller.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sim/ball_screw.hpp>
 
@@ -26,7 +26,7 @@ ptp::sim::BallScrew g_axis;
 ptp::NctfController<T, kNct, ptp::nctf::ContinuousMotion> g_ctl;
 std::array<double, kRec> g_x{}, g_v{};
 
-ptp::Status design(ptp::NctfParams<kNct>& p) {
+ptp::Status design(ptp::NctfControllerParams<kNct>& p) {
   // I: 2 A for 150 ms, then the drive cut, on the Y axis (as ptp_paper2); every 10th sample kept
   ptp::sim::BallScrew ol;
   (void)ol.set_params(ptp::sim::BallScrewParams::y_axis());
@@ -93,7 +93,7 @@ void run(const char* name, Ref ref, std::size_t n, std::size_t from) {
 }  // namespace
 
 int main() {
-  ptp::NctfParams<kNct> p;
+  ptp::NctfControllerParams<kNct> p;
   const ptp::Status s = design(p);
   fw::metric("nct.status", static_cast<std::int64_t>(s));
   if (ptp::is_error(s) || ptp::is_error(g_ctl.set_params(p))) return 1;

@@ -3,13 +3,14 @@
 // Q15.16 fixed point on M0+ and M3. The FIR coefficients come from a host tuning session
 // (ILC on the simulated stage, then the least-squares fit: docs/firmware.md).
 #include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/loop.hpp>
+#include <ptp/position_loop.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sim/linear_stage.hpp>
-#include <ptp/smc.hpp>
+#include <ptp/sliding_mode.hpp>
 
 #include <array>
 #include <cstdint>

@@ -4,14 +4,15 @@
 // squares; then P + FIR + SMC runs moves it was never trained on. float with an FPU, Q15.16 without.
 #include <ptp/design/fir_fit.hpp>
 #include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/loop.hpp>
+#include <ptp/position_loop.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sim/linear_stage.hpp>
-#include <ptp/smc.hpp>
+#include <ptp/sliding_mode.hpp>
 
 #include <array>
 #include <cstdint>

@@ -243,8 +243,8 @@ int main(int argc, char** argv) {
         }
       }
       std::printf("  %-12s %6.2f %6.1f | %7.1f Hz %7.1f Hz | %12.3f %12.2f | %.3f at %.1f Hz (%.0f Hz band)\n", d.name, d.k / kp,
-                  d.tau_s * 1e3, dz::band_eq10(kp, d.k, d.tau_s), dz::band_eq9(frf, kp, d.k, d.tau_s),
-                  dz::ilc_factor(frf[1], kp, d.k, d.tau_s), dz::optimal_k_eq11(frf[1], kp, d.tau_s) / kp, worst, f_worst, d.fc);
+                  d.tau_s * 1e3, dz::learning_band_model_free(kp, d.k, d.tau_s), dz::learning_band_exact(frf, kp, d.k, d.tau_s),
+                  dz::ilc_factor(frf[1], kp, d.k, d.tau_s), dz::optimal_learning_gain(frf[1], kp, d.tau_s) / kp, worst, f_worst, d.fc);
     }
     std::printf("  |G^| @1 Hz: error left per cycle at low frequency (eq. 8a); eq. 11 k at 1 Hz; |F| = |1 - Q(1 - G^)| over\n"
                 "  0.5-500 Hz with the zero-phase band Q (< 1 converges, 1 stalls where Q = 0). No band that keeps |F| <= 1\n"

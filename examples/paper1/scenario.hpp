@@ -1,6 +1,6 @@
 // Paper 1 scenarios on the simulated stage (host code: shared by ptp_paper1 and the tests).
 //
-// Controller units follow the paper's drive units (design.md): positions in encoder counts of
+// Controller units follow the paper's drive units (docs/design_notes.md): positions in encoder counts of
 // 0.5 um, velocity commands in U = 2^-15 m/s (the 16-bit DAC). With these, Table 1's W, f_max
 // = 100 and delta = 4 um = 8 counts read directly, and one scalar type (float, double or the
 // 32-bit fixed point Q15.16) holds every signal: +-32768 counts = +-16 mm, +-32768 U = +-1 m/s.
@@ -8,15 +8,16 @@
 
 #include <ptp/design/fir_fit.hpp>
 #include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/one_pole_tail.hpp>
-#include <ptp/loop.hpp>
+#include <ptp/position_loop.hpp>
 #include <ptp/p_control.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sim/linear_stage.hpp>
 #include <ptp/sim/metrics.hpp>
-#include <ptp/smc.hpp>
+#include <ptp/sliding_mode.hpp>
 
 #include <algorithm>
 #include <array>
@@ -178,7 +179,7 @@ FirFit fit_position_fir_window(const std::vector<double>& xr, const std::vector<
   FirFit f;
   f.status = ls.solve(w);
   if (ptp::is_error(f.status)) return f;
-  if (eq16) f.status = ptp::design::zero_sum_eq16(w);
+  if (eq16) f.status = ptp::design::remove_dc_gain(w);
   for (std::size_t k = k1; k <= kl; ++k) {
     const auto r = row(static_cast<long>(k));
     double v = 0;

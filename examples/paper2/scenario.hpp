@@ -7,8 +7,8 @@
 #pragma once
 
 #include <ptp/design/nctf_design.hpp>
-#include <ptp/nctf.hpp>
-#include <ptp/pid.hpp>
+#include <ptp/nctf_controller.hpp>
+#include <ptp/pid_anti_windup.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sim/ball_screw.hpp>
 #include <ptp/sim/metrics.hpp>
@@ -46,22 +46,22 @@ inline ptp::sim::BallScrewParams axis_params(bool x_axis, Friction f, double cur
 // ---------------------------------------------------------------------------------------------
 // The design procedure of Sec. 3.2, run on the simulated plant
 struct Design {
-  ptp::NctfParams<kNct> params{};  // NCT + PI (+ notch for X)
+  ptp::NctfControllerParams<kNct> params{};  // NCT + PI (+ notch for X)
   double K{0}, alpha_fit{0}, kpu{0};
   std::array<double, 2> kpu_x{}, kpu_y{};  // {20 um step, 0.1 um step}
   double notch_hz{0}, d_micro{0};
   ptp::Status status{ptp::Status::not_ready};
   // the PI-D baseline of the paper (Fig. 7), in um / ms / A
-  ptp::PidParams pid{0.297, 0.01583, 1.47, kCurrentLimit, kT};
+  ptp::PidAntiWindupParams pid{0.297, 0.01583, 1.47, kCurrentLimit, kT};
 };
 
 struct DesignChoices {
-  double chord_slope{0.05};   // m = alpha [1/ms] (50 1/s; design.md: 50-100 1/s)
+  double chord_slope{0.05};   // m = alpha [1/ms] (50 1/s; docs/design_notes.md: 50-100 1/s)
   double zeta{2.0};           // eq. 3 damping (zeta 1 at margin 2 limit-cycles in the pre-sliding range)
   double margin{4.0};         // KP = K_Pu / margin: with 2, CM's one-sample step impulse overshoots 100 nm steps by ~115 nm
   double step_current{2.0};   // A, open-loop step for the NCT (top speed > fastest reference rate)
   double step_ms{150.0};      // ms before the drive is cut
-  double zeta_notch{1.0};     // design.md: ~1 with rest gating (paper: 3)
+  double zeta_notch{1.0};     // docs/design_notes.md: ~1 with rest gating (paper: 3)
   std::uint16_t notch_dwell{100};  // samples (20 ms) the on-conditions must hold: not mid-transient
   double u_s{kCurrentLimit};  // A, controller output limit (and the plant's, see axis_params)
   bool nct_from_y{true};      // the paper's NCT came from ref. [29]'s mechanism: the Y axis
@@ -97,7 +97,7 @@ inline Design run_design(Friction fr, const DesignChoices& c = {}) {
   const double span = std::fabs(x[first + nd - 1] - x[first]);
   d.status = ptp::design::build_nct<kNct>(x.data() + first, v.data() + first, nd, span / (kNct - 1) * 1.02, c.chord_slope,
                                           d.params.nct);
-  const auto fit = ptp::design::fit_eq1(v.data() + 1, n_on - 1, kT, c.step_current);
+  const auto fit = ptp::design::fit_first_order(v.data() + 1, n_on - 1, kT, c.step_current);
   d.K = fit.K;
   d.alpha_fit = fit.alpha;
   // II: ultimate proportional gain: P-only NCTF on the X axis; sustained oscillation = the
@@ -110,7 +110,7 @@ inline Design run_design(Friction fr, const DesignChoices& c = {}) {
     ptp::sim::BallScrew b;
     (void)b.set_params(axis_params(on_x, fr));
     ptp::NctfController<double, kNct> ctl;
-    ptp::NctfParams<kNct> p;
+    ptp::NctfControllerParams<kNct> p;
     p.nct = d.params.nct;
     p.pi = {kp, 0.0, c.u_s, kT};
     (void)ctl.set_params(p);
@@ -310,8 +310,8 @@ StepResult run_step(const Design& d, Ctrl c, bool x_axis, double size, double du
 /// A ready-made CM-NCTF parameter set in controller units (a Coulomb-like curved NCT with a
 /// 50 1/s chord, ptp_paper2's PI gains and notch), for the soak and the robustness tests.
 template <std::size_t M>
-ptp::NctfParams<M> example_nctf_params(double spacing_um) {
-  ptp::NctfParams<M> p;
+ptp::NctfControllerParams<M> example_nctf_params(double spacing_um) {
+  ptp::NctfControllerParams<M> p;
   p.nct.spacing = spacing_um;
   p.nct.alpha = 0.05;
   for (std::size_t i = 1; i < M; ++i) {

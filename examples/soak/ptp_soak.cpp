@@ -12,15 +12,16 @@
 #include "../paper2/scenario.hpp"
 
 #include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/loop.hpp>
-#include <ptp/nctf.hpp>
+#include <ptp/position_loop.hpp>
+#include <ptp/nctf_controller.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sim/ball_screw.hpp>
 #include <ptp/sim/linear_stage.hpp>
-#include <ptp/smc.hpp>
+#include <ptp/sliding_mode.hpp>
 
 #include <algorithm>
 #include <chrono>

@@ -124,10 +124,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "ptp_tune nct: %s: %s\n", in.c_str(), r.error.c_str());
       return 2;
     }
-    h.line("#include <ptp/nct.hpp>\n").line("// Controller units: um, ms, A (docs/paper2.md).");
+    h.line("#include <ptp/nct_table.hpp>\n").line("// Controller units: um, ms, A (docs/paper2.md).");
     std::string rates;
     for (std::size_t i = 0; i < tune::kNctPoints; ++i) rates += (i ? ", " : "") + fmt(r.nct.rate[i]);
-    h.line("inline constexpr ptp::NctParams<" + std::to_string(tune::kNctPoints) + "> kNct{" + fmt(r.nct.spacing) + ", {" + rates +
+    h.line("inline constexpr ptp::NctTableParams<" + std::to_string(tune::kNctPoints) + "> kNct{" + fmt(r.nct.spacing) + ", {" + rates +
            "}, " + fmt(r.nct.alpha) + "};");
     h.num("kNctK", r.K, "eq. 1 K, (um/ms)/A").num("kNctAlphaFit", r.alpha_fit, "eq. 1 alpha of the step, 1/ms");
     h.num("kNotchHz", r.notch_hz, "step IV: ringing of the step response (0: none found)").num("kDMicroUm", r.d_micro_um, "micro-dynamic range, um");

@@ -31,7 +31,7 @@ inline double sample_period(const std::vector<double>& t) {
 
 // --- nct: Sec. 3.2 steps I and IV from an open-loop step record --------------------------------
 struct NctResult {
-  ptp::NctParams<kNctPoints> nct{};
+  ptp::NctTableParams<kNctPoints> nct{};
   double K{0}, alpha_fit{0}, top_speed{0}, notch_hz{0}, d_micro_um{0}, period_ms{0};
   std::string error;
 };
@@ -89,7 +89,7 @@ inline NctResult tune_nct(const Table& t, double chord_per_s) {
     return r;
   }
   r.top_speed = r.nct.rate[kNctPoints - 1];
-  const auto fit = ptp::design::fit_eq1(v.data() + on + 1, cut - on - 1, T, cur[on]);
+  const auto fit = ptp::design::fit_first_order(v.data() + on + 1, cut - on - 1, T, cur[on]);
   r.K = fit.K;
   r.alpha_fit = fit.alpha;
   // IV: ringing of the position's second difference right after the step
@@ -165,9 +165,9 @@ inline IlcResult tune_ilc(const Table& t, double kp, double period_s, int max_ta
     IlcRow row;
     row.tau = tau;
     const double ts = tau * period_s;
-    row.k = ptp::design::optimal_k_eq11(frf.front(), kp, ts);  // eq. 11 at the lowest frequency
-    row.band9 = ptp::design::band_eq9(frf, kp, row.k, ts);
-    row.band10 = ptp::design::band_eq10(kp, row.k, ts);
+    row.k = ptp::design::optimal_learning_gain(frf.front(), kp, ts);  // eq. 11 at the lowest frequency
+    row.band9 = ptp::design::learning_band_exact(frf, kp, row.k, ts);
+    row.band10 = ptp::design::learning_band_model_free(kp, row.k, ts);
     row.factor_low = ptp::design::ilc_factor(frf.front(), kp, row.k, ts);
     r.rows.push_back(row);
     if (row.k > 0 && (r.best.k <= 0 || row.band9 > r.best.band9)) r.best = row;
@@ -196,7 +196,7 @@ double fit_n(const std::vector<double>& xr, const std::vector<double>& v, int n1
   for (std::size_t k = k1; k <= kl; ++k) (void)ls.add(row(k), v[k]);
   std::array<double, N> w{};
   if (ptp::is_error(ls.solve(w))) return -1.0;
-  if (eq16) (void)ptp::design::zero_sum_eq16(w);
+  if (eq16) (void)ptp::design::remove_dc_gain(w);
   double ssd = 0;
   for (std::size_t k = k1; k <= kl; ++k) {
     const auto r = row(k);

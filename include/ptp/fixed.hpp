@@ -29,6 +29,8 @@
 // one() does not exist when F == digits (Q15, Q31): 1.0 saturates to max() = 1 - 2^-F.
 #pragma once
 
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <compare>
 #include <cstdint>
 #include <limits>

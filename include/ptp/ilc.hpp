@@ -6,7 +6,7 @@
 // Memory: one cycle of v^ and one of e (2N values) in ring buffers, updated in place. During
 // cycle i, step(e) outputs v^(t) and records e_i(t). end_cycle() forms the update k e(t + tau)
 // in place in the error ring (reading e(t + tau) before it is overwritten), passes it through
-// the zero-phase learning-band filter (Remark 4; design.md: causal in-loop filters diverge,
+// the zero-phase learning-band filter (Remark 4; docs/design_notes.md: causal in-loop filters diverge,
 // leaky ones stall) and adds it to v^. For t + tau beyond the cycle the error is taken as the
 // last sample's (point-to-point: the axis is at rest there) or, with `periodic`, wrapped to the
 // cycle's start (a ring: periodic tasks).
@@ -16,15 +16,17 @@
 // Convergence: eq. 9 exactly (design/ilc_design.hpp), eq. 10 where Kp |G| >> 1.
 #pragma once
 
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 
-#include "loop.hpp"
+#include "position_loop.hpp"
 #include "ring_buffer.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
-#include "zero_phase.hpp"
+#include "zero_phase_lowpass.hpp"
 
 namespace ptp {
 

@@ -9,9 +9,11 @@
 // branch per tap); data() gives that array, oldest first.
 #pragma once
 
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <cstddef>
 
-#include "ring_buffer.hpp"
+#include "mirrored_ring.hpp"
 #include "scalar.hpp"
 
 namespace ptp {

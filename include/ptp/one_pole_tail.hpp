@@ -2,16 +2,18 @@
 //
 //   q(k) = a q(k-1) + (1 - a) (x_r(k) - x_r(k-1)),   v(k) = c q(k)
 //
-// Extension beyond paper 1 (design.md): after a move the ideal feedforward keeps a tail while
+// Extension beyond paper 1 (docs/design_notes.md): after a move the ideal feedforward keeps a tail while
 // the drive's velocity integrator unwinds (time constant 1/kvi), and a FIR falls silent N1
 // samples after the move. With a = exp(-kvi T) this regressor carries that tail; fit c together
 // with the FIR coefficients (one more column in the least squares). Zero output at rest.
 // The (1 - a) normalisation keeps |q| <= max |increment|, so fixed point cannot overflow.
 #pragma once
 
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <cmath>
 
-#include "loop.hpp"
+#include "position_loop.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 

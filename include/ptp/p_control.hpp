@@ -1,7 +1,9 @@
 // ptp/p_control.hpp — proportional position controller: v = Kp e (eq. 3, feedback part).
 #pragma once
 
-#include "loop.hpp"
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+
+#include "position_loop.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 

@@ -8,6 +8,8 @@
 // KI * T and the limit are computed once in set_params.
 #pragma once
 
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <cmath>
 
 #include "scalar.hpp"

@@ -11,6 +11,8 @@
 // trajectory is planned once per move, not a per-sample cost on the critical path.
 #pragma once
 
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <array>
 #include <cmath>
 #include <cstddef>

@@ -8,6 +8,8 @@
 //   - finiteness: fixed values are always finite, floats are checked.
 #pragma once
 
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <concepts>
 #include <cstdint>
 #include <limits>

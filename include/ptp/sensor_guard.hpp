@@ -9,6 +9,8 @@
 // 0, which looks like a valid position).
 #pragma once
 
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <cmath>
 #include <cstdint>
 

@@ -5,37 +5,46 @@
 // (log, trip a safe state, breakpoint). No hook installed: errors are only returned.
 #pragma once
 
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <cstdint>
 
 namespace ptp {
 
+/// Numeric values are fixed (they go into logs and over the wire) and grouped in ranges:
+/// 0 ok, 0x10-0x3F warnings (the values were accepted), 0x40-0x7F errors (nothing was changed,
+/// or a step used its defined safe value). New codes take the next free value of their range.
 enum class Status : std::uint8_t {
-  ok = 0,
+  ok = 0x00,
 
   // Warnings: the call succeeded and the values are used, but something deserves a look.
-  warn_convergence_bound,  ///< ILC gain beyond the model-free eq. 10 bound (may still converge)
-  warn_saturated,          ///< an output or an intermediate hit its limit
-  warn_clamped,            ///< a request was clamped into the valid range
+  warn_convergence_bound = 0x10,  ///< ILC gain beyond the model-free eq. 10 bound (may still converge)
 
   // Errors: nothing was changed (parameters) or a defined safe value was used (steps).
-  invalid_parameter,  ///< a parameter is outside its valid range (sign, zero, NaN, ...)
-  inconsistent,       ///< parameters are valid alone but not together (e.g. n2*T < tau)
-  not_finite,         ///< an input was NaN or infinite
-  out_of_range,       ///< an index or a value beyond what the block can represent
-  ill_conditioned,    ///< a linear system was singular or too badly conditioned to solve
-  not_ready,          ///< the block has no valid parameters / not enough data yet
-  sensor_fault,       ///< a measured value was rejected (NaN, Inf or an absurd jump)
-  diverging,          ///< a learning loop's error grew; learning was frozen
-  buffer_full,        ///< a push into a full buffer was refused
-  buffer_empty,       ///< a read from an empty buffer
+  invalid_parameter = 0x40,  ///< a parameter is outside its valid range (sign, zero, NaN, ...)
+  inconsistent = 0x41,       ///< parameters are valid alone but not together (e.g. n2*T < tau)
+  not_finite = 0x42,         ///< an input was NaN or infinite
+  out_of_range = 0x43,       ///< a value beyond what the block or its scalar type can represent
+  ill_conditioned = 0x44,    ///< a linear system was singular or too badly conditioned to solve
+  not_ready = 0x45,          ///< the block has no valid parameters / not enough data yet
+  sensor_fault = 0x46,       ///< a measured value was rejected (NaN, Inf or an absurd jump)
+  diverging = 0x47,          ///< a learning loop's error grew; learning was frozen
+  buffer_full = 0x48,        ///< a push into a full buffer was refused
 };
+
+inline constexpr std::uint8_t status_warning_first = 0x10;
+inline constexpr std::uint8_t status_error_first = 0x40;
+inline constexpr std::uint8_t status_error_last = 0x7F;
 
 [[nodiscard]] constexpr bool is_ok(Status s) noexcept { return s == Status::ok; }
 [[nodiscard]] constexpr bool is_warning(Status s) noexcept {
-  return s >= Status::warn_convergence_bound && s <= Status::warn_clamped;
+  const auto v = static_cast<std::uint8_t>(s);
+  return v >= status_warning_first && v < status_error_first;
 }
 /// true for ok and for warnings: the values were accepted.
 [[nodiscard]] constexpr bool is_usable(Status s) noexcept { return is_ok(s) || is_warning(s); }
+/// Any value outside ok and the warning range counts as an error, even one this header does not
+/// name (a corrupted or newer log value is never taken for success).
 [[nodiscard]] constexpr bool is_error(Status s) noexcept { return !is_usable(s); }
 
 /// The more severe of two statuses (errors over warnings over ok; first error wins).
@@ -50,8 +59,6 @@ enum class Status : std::uint8_t {
   switch (s) {
     case Status::ok: return "ok";
     case Status::warn_convergence_bound: return "warn_convergence_bound";
-    case Status::warn_saturated: return "warn_saturated";
-    case Status::warn_clamped: return "warn_clamped";
     case Status::invalid_parameter: return "invalid_parameter";
     case Status::inconsistent: return "inconsistent";
     case Status::not_finite: return "not_finite";
@@ -61,7 +68,6 @@ enum class Status : std::uint8_t {
     case Status::sensor_fault: return "sensor_fault";
     case Status::diverging: return "diverging";
     case Status::buffer_full: return "buffer_full";
-    case Status::buffer_empty: return "buffer_empty";
   }
   return "unknown";
 }

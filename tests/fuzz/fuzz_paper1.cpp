@@ -2,13 +2,14 @@
 // both composed controllers (P + ILC, P + FIR + tail + SMC), in float, double and Q15.16.
 // Properties: no crash, no UB (ASan + UBSan), no NaN out of a loop, no NaN in the ILC memory.
 #include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/loop.hpp>
+#include <ptp/position_loop.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
 #include <ptp/sensor_guard.hpp>
-#include <ptp/smc.hpp>
+#include <ptp/sliding_mode.hpp>
 
 #include <cmath>
 #include <cstdint>

@@ -1,8 +1,8 @@
 // libFuzzer: arbitrary NCT curves, PI, notch and PI-D parameters and raw position/velocity
 // sequences for the NCTF controllers (both variants), in float, double and Q15.16.
 // Properties: no crash, no UB, no NaN out, no NaN in the integrator.
-#include <ptp/nctf.hpp>
-#include <ptp/pid.hpp>
+#include <ptp/nctf_controller.hpp>
+#include <ptp/pid_anti_windup.hpp>
 #include <ptp/sensor_guard.hpp>
 
 #include <cmath>
@@ -16,7 +16,7 @@ using fuzz::nan;
 
 template <class T>
 void run(fuzz::Reader& r) {
-  ptp::NctfParams<16> p;
+  ptp::NctfControllerParams<16> p;
   p.nct.spacing = r.f64();
   p.nct.alpha = r.f64();
   double acc = 0;

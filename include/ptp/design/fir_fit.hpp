@@ -13,6 +13,8 @@
 // Work in double: this is a design step, not the per-sample loop.
 #pragma once
 
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -114,7 +116,7 @@ class LeastSquares {
 /// eq. 16: make the coefficient sum zero, moving each w_i in proportion to w_i^2.
 /// invalid_parameter (w unchanged) when all coefficients are zero or any is not finite.
 template <std::size_t N>
-Status zero_sum_eq16(std::array<double, N>& w) noexcept {
+Status remove_dc_gain(std::array<double, N>& w) noexcept {
   double sum = 0.0, sq = 0.0;
   for (double v : w) {
     if (!std::isfinite(v)) return Status::not_finite;

@@ -9,9 +9,11 @@
 //   model-free        k = Kp cos(tau w)                                             (eq. 12)
 // With a zero-phase learning band Q(w) (real, 0..1) the per-cycle factor is
 //   F = 1 - Q (1 - G^)     (the update k Q e^{j w tau} E passes G / (1 + Kp G))
-// so learning converges where |F| < 1 and stalls (F -> 1) where Q -> 0. design.md: on a faithful
+// so learning converges where |F| < 1 and stalls (F -> 1) where Q -> 0. docs/design_notes.md: on a faithful
 // plant Kp|G| = 1 near 44 Hz, so eq. 10's bound is not the real limit: use the exact factor.
 #pragma once
+
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <cmath>
 #include <complex>
@@ -44,25 +46,25 @@ struct FrfPoint {
   return std::abs(1.0 - q * (1.0 - gh));
 }
 /// eq. 9 (true: converges at this frequency).
-[[nodiscard]] inline bool converges_eq9(const FrfPoint& g, double kp, double k, double tau_s) noexcept {
+[[nodiscard]] inline bool ilc_converges(const FrfPoint& g, double kp, double k, double tau_s) noexcept {
   const double wt = g.omega() * tau_s;
   return k * g.magnitude < 2.0 * kp * g.magnitude * std::cos(wt) + 2.0 * std::cos(wt + g.phase_rad);
 }
 /// eq. 10 bound on k (model-free).
-[[nodiscard]] inline double k_bound_eq10(double freq_hz, double kp, double tau_s) noexcept {
+[[nodiscard]] inline double learning_gain_bound(double freq_hz, double kp, double tau_s) noexcept {
   return 2.0 * kp * std::cos(6.283185307179586 * freq_hz * tau_s);
 }
 /// eq. 11: the k of fastest convergence at this frequency.
-[[nodiscard]] inline double optimal_k_eq11(const FrfPoint& g, double kp, double tau_s) noexcept {
+[[nodiscard]] inline double optimal_learning_gain(const FrfPoint& g, double kp, double tau_s) noexcept {
   const double wt = g.omega() * tau_s;
   return kp * std::cos(wt) + std::cos(wt + g.phase_rad) / g.magnitude;
 }
 /// eq. 12 (model-free).
-[[nodiscard]] inline double optimal_k_eq12(double freq_hz, double kp, double tau_s) noexcept {
+[[nodiscard]] inline double optimal_learning_gain_at(double freq_hz, double kp, double tau_s) noexcept {
   return kp * std::cos(6.283185307179586 * freq_hz * tau_s);
 }
 /// The learning band eq. 10 implies: the lowest frequency where k < 2 Kp cos(w tau) fails.
-[[nodiscard]] inline double band_eq10(double kp, double k, double tau_s) noexcept {
+[[nodiscard]] inline double learning_band_model_free(double kp, double k, double tau_s) noexcept {
   if (!(tau_s > 0.0)) return k < 2.0 * kp ? INFINITY : 0.0;
   const double c = k / (2.0 * kp);
   if (c >= 1.0) return 0.0;
@@ -72,16 +74,16 @@ struct FrfPoint {
 /// Kp <= 0; warn_convergence_bound when the model-free eq. 10, k < 2 Kp cos(w tau), fails
 /// somewhere below the learning band (it may still converge: eq. 10 only holds where
 /// Kp |G| >> 1 — check eq. 9 on FRF points); ok otherwise.
-[[nodiscard]] inline Status check_eq10(double kp, double k, double tau_s, double band_hz) noexcept {
+[[nodiscard]] inline Status check_learning_gain(double kp, double k, double tau_s, double band_hz) noexcept {
   if (!(kp > 0.0) || !(k > 0.0) || !(tau_s >= 0.0) || !(band_hz > 0.0)) return Status::invalid_parameter;
-  return band_eq10(kp, k, tau_s) < band_hz ? Status::warn_convergence_bound : Status::ok;
+  return learning_band_model_free(kp, k, tau_s) < band_hz ? Status::warn_convergence_bound : Status::ok;
 }
 
 /// The exact learning band: the first FRF point (sorted by frequency) where eq. 9 fails;
 /// +inf when it holds at every point.
-[[nodiscard]] inline double band_eq9(std::span<const FrfPoint> frf, double kp, double k, double tau_s) noexcept {
+[[nodiscard]] inline double learning_band_exact(std::span<const FrfPoint> frf, double kp, double k, double tau_s) noexcept {
   for (const FrfPoint& g : frf)
-    if (!converges_eq9(g, kp, k, tau_s)) return g.freq_hz;
+    if (!ilc_converges(g, kp, k, tau_s)) return g.freq_hz;
   return INFINITY;
 }
 /// Largest per-cycle factor over the FRF points with band gain q(f) (callable double -> double).

@@ -2,7 +2,7 @@
 //
 //   I   NCT, alpha and K from an open-loop record: the free-deceleration curve (velocity vs
 //       distance still to go after the drive is cut) resampled onto a uniform grid, with a
-//       chord of slope m near the origin (alpha = m, design.md), and K from a fit of eq. 1,
+//       chord of slope m near the origin (alpha = m, docs/design_notes.md), and K from a fit of eq. 1,
 //       X/U = K alpha_f / (s (s + alpha_f)), to the accelerating part.
 //   II  the ultimate proportional gain K_Pu: bisection on a caller-supplied experiment
 //       `oscillates(kp)` (the simulated plant, or a logged sweep on a machine).
@@ -12,11 +12,13 @@
 // Everything is allocation-free and in double (design-time code; it can also run on a target).
 #pragma once
 
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <array>
 #include <cmath>
 #include <cstddef>
 
-#include "../nct.hpp"
+#include "../nct_table.hpp"
 #include "../status.hpp"
 
 namespace ptp::design {
@@ -25,11 +27,11 @@ namespace ptp::design {
 /// from the moment the drive is cut until the stop (x monotone toward the stop). Grid step
 /// `spacing`; chord slope m (alpha) near the origin: f(d) = min(m d, curve(d)).
 template <std::size_t M>
-Status build_nct(const double* x, const double* v, std::size_t n, double spacing, double m, NctParams<M>& out) noexcept {
+Status build_nct(const double* x, const double* v, std::size_t n, double spacing, double m, NctTableParams<M>& out) noexcept {
   if (n < 2 || !(spacing > 0.0) || !(m > 0.0) || !std::isfinite(spacing) || !std::isfinite(m)) return Status::invalid_parameter;
   const double stop = x[n - 1];
   const double dir = x[0] <= stop ? 1.0 : -1.0;  // direction of travel
-  NctParams<M> p;
+  NctTableParams<M> p;
   p.spacing = spacing;
   p.alpha = m;
   p.rate[0] = 0.0;
@@ -74,7 +76,7 @@ struct FirstOrderFit {
 };
 /// I: fit eq. 1's velocity step response v(t) = K u (1 - exp(-alpha t)) to n samples at period
 /// T after a step of size u (golden-section search on alpha, K in closed form).
-[[nodiscard]] inline FirstOrderFit fit_eq1(const double* v, std::size_t n, double T, double u) noexcept {
+[[nodiscard]] inline FirstOrderFit fit_first_order(const double* v, std::size_t n, double T, double u) noexcept {
   FirstOrderFit r;
   if (n < 3 || !(T > 0.0) || u == 0.0) {
     r.status = Status::invalid_parameter;
@@ -127,7 +129,7 @@ struct PiGains {
 };
 /// III: eq. 3 for given zeta and wn, with the eq. 5 check (warn_convergence_bound-like:
 /// inconsistent when eq. 5 fails).
-[[nodiscard]] inline PiGains pi_gains_eq3(double K, double alpha, double zeta, double wn, double kpu) noexcept {
+[[nodiscard]] inline PiGains pi_gains(double K, double alpha, double zeta, double wn, double kpu) noexcept {
   PiGains g{2.0 * zeta * wn / (alpha * K), wn * wn / (alpha * K), zeta, wn, Status::ok};
   if (!(K > 0.0) || !(alpha > 0.0) || !(zeta > 0.0) || !(wn > 0.0)) g.status = Status::invalid_parameter;
   else if (!(zeta < kpu * K * alpha / (2.0 * wn))) g.status = Status::inconsistent;  // eq. 5
@@ -139,7 +141,7 @@ struct PiGains {
   if (!(margin > 1.0) || !(kpu > 0.0)) return {0, 0, zeta, 0, Status::invalid_parameter};
   const double kp = kpu / margin;
   const double wn = kp * alpha * K / (2.0 * zeta);
-  return pi_gains_eq3(K, alpha, zeta, wn, kpu);
+  return pi_gains(K, alpha, zeta, wn, kpu);
 }
 
 struct Vibration {

@@ -17,6 +17,8 @@
 // mainly in friction and in X's lightly damped ~255 Hz nut mode.
 #pragma once
 
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <array>
 #include <cmath>
 
@@ -78,7 +80,7 @@ struct BallScrewParams {
     friction.sigma0 = pre_sliding_stiffness(tc, pre, lead);
     friction.sigma1 = 2.0 * std::sqrt(friction.sigma0 * inertia);
   }
-  /// Coulomb stick-slip at the motor (the pessimistic case of design.md).
+  /// Coulomb stick-slip at the motor (the pessimistic case of docs/design_notes.md).
   void set_coulomb(double tc) noexcept {
     friction = FrictionParams{FrictionModel::coulomb, tc, tc, 0.0, 0.0, 0.0, 0.0};
   }

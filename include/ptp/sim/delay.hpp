@@ -3,6 +3,8 @@
 // A non-finite command is replaced by 0 before it can reach the plant's state.
 #pragma once
 
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <array>
 #include <cmath>
 

@@ -7,6 +7,8 @@
 // presets do): a fused multiply-add would round differently.
 #pragma once
 
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 namespace ptp::sim {
 
 /// e^x: halve x until |x| < 2^-8, a degree-10 Taylor series, then square back.

@@ -6,6 +6,8 @@
 //   impulse   a rectangular force pulse (the "hammer" of paper 1 case 4)
 #pragma once
 
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <cmath>
 #include <cstdint>
 

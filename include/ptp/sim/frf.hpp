@@ -7,6 +7,8 @@
 // Nyquist frequency; a measured FRF can replace it point for point.
 #pragma once
 
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <complex>
 
 #include "../design/ilc_design.hpp"

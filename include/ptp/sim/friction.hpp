@@ -5,7 +5,7 @@
 //   stribeck  as coulomb, sliding force g(v) = F_c + (F_s - F_c) exp(-(v/v_s)^2)
 //   lugre     bristle state z: dz/dt = v - sigma0 |v| z / g(v); F = sigma0 z + sigma1 dz/dt
 //             + sigma2 v. Pre-sliding displacement (elastic, before gross sliding) ~ F_c/sigma0.
-// design.md: Coulomb stick-slip alone turns 100 nm steps into staircases; LuGre with ~0.1 um
+// docs/design_notes.md: Coulomb stick-slip alone turns 100 nm steps into staircases; LuGre with ~0.1 um
 // pre-sliding gives the smooth nanometre steps of paper 2. Coulomb stays the pessimistic case.
 //
 // advance() integrates one semi-implicit Euler step of  inertia * dv/dt = f_applied - F(v):
@@ -13,6 +13,8 @@
 // (no chattering and no tiny stick window to tune). LuGre's z uses the exact exponential
 // solution for v held over the step, which stays stable at any speed.
 #pragma once
+
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <cmath>
 #include <cstdint>

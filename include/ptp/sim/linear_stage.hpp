@@ -12,9 +12,12 @@
 // `substeps` fixed semi-implicit Euler steps per period: deterministic, bit-identical runs.
 //
 // Units are SI throughout (m, m/s, N). The paper's Table 1 gains are drive units; the SI values
-// here reproduce its P-only behaviour (design.md): kv = kvp*kf ~ 4000 N s/m, kvi ~ 40 rad/s.
+// here reproduce its P-only behaviour (docs/design_notes.md): kv = kvp*kf ~ 4000 N s/m, kvi = 50 rad/s
+// (docs/simulation.md).
 // Allocation-free, so the same plant can run on a target.
 #pragma once
+
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <array>
 #include <cmath>

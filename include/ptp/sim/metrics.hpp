@@ -6,6 +6,8 @@
 // (contour) error of a circle, trajectory overshoot of a square (diamond) path.
 #pragma once
 
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <cmath>
 #include <cstddef>
 #include <span>

@@ -4,6 +4,8 @@
 // (std::normal_distribution is implementation-defined, so it is not used).
 #pragma once
 
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <cmath>
 #include <cstdint>
 

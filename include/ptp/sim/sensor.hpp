@@ -5,6 +5,8 @@
 // added before quantisation, from the sensor's own seeded generator.
 #pragma once
 
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <cmath>
 #include <cstdint>
 

@@ -1,8 +1,8 @@
-// ptp/nct.hpp — the nominal characteristic trajectory (NCT) of paper 2 (Sato & Maeda), as a
+// ptp/nct_table.hpp — the nominal characteristic trajectory (NCT) of paper 2 (Sato & Maeda), as a
 // phase-plane lookup: error e -> NCT error rate.
 //
 // The NCT is the velocity of the mechanism against its remaining distance while it decelerates
-// freely (design.md: the deceleration curve, not the acceleration one, and not a straight line).
+// freely (docs/design_notes.md: the deceleration curve, not the acceleration one, and not a straight line).
 // Near the origin it is linear with slope -alpha (Sec. 3.2 I). The table stores the magnitude
 // f(d) >= 0 at d = i * spacing, i = 0 .. M-1, with f(0) = 0 and f non-decreasing; the lookup is
 // odd-symmetric:   rate(e) = -sign(e) f(|e|)   (moving toward the target shrinks |e|).
@@ -13,6 +13,8 @@
 // non-uniform grid would cost log2(M) data-dependent branches). design::build_nct resamples a
 // measured curve onto the grid.
 #pragma once
+
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <array>
 #include <cmath>
@@ -26,7 +28,7 @@ namespace ptp {
 
 /// The curve itself, independent of the scalar type (design::build_nct produces it).
 template <std::size_t M>
-struct NctParams {
+struct NctTableParams {
   double spacing{0.0};           ///< grid step in error units (> 0)
   std::array<double, M> rate{};  ///< f(i * spacing) >= 0, f(0) = 0, non-decreasing
   double alpha{0.0};             ///< slope of the linear part near the origin (> 0), 1/time
@@ -48,7 +50,7 @@ class NctTable {
   static_assert(M < 0x7fffffff, "ptp::NctTable: too many points");
 
  public:
-  using Params = NctParams<M>;
+  using Params = NctTableParams<M>;
 
   NctTable() = default;
   explicit NctTable(const Params& p) noexcept { (void)set_params(p); }

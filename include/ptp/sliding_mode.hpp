@@ -1,9 +1,9 @@
-// ptp/smc.hpp — saturated sliding-mode term of paper 1, eqs. 17-18.
+// ptp/sliding_mode.hpp — saturated sliding-mode term of paper 1, eqs. 17-18.
 //
 //   p   = de + lambda e                                                             (eq. 17)
 //   v_s = f_max sat(p / delta),  sat(y) = sign(y) min(|y|, 1)                       (eq. 18)
 //
-// Per-sample reading (design.md): e in position units, de = e(k) - e(k-1) in position units
+// Per-sample reading (docs/design_notes.md): e in position units, de = e(k) - e(k-1) in position units
 // per sample, lambda per sample (paper: 1), delta in position units (paper: 4 um = 8 counts).
 // The reference rate is differenced exactly like the measurement (de = dx_r - dx, both
 // backward differences): the analytic dx_r is skewed by a T / 2 and keeps the SMC saturated.
@@ -13,9 +13,11 @@
 // 1/delta is computed once in set_params: step() has no division.
 #pragma once
 
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <cmath>
 
-#include "loop.hpp"
+#include "position_loop.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 

@@ -1,12 +1,14 @@
-// ptp/pid.hpp — PI-D with an anti-windup integrator, the baseline of paper 2 (Fig. 7).
+// ptp/pid_anti_windup.hpp — PI-D with an anti-windup integrator, the baseline of paper 2 (Fig. 7).
 //
 //   u = sat(KP e + KI integral(e dt) - KD v, u_s)
 //
-// The derivative acts on a measured velocity v (the motor side: design.md, the table side
+// The derivative acts on a measured velocity v (the motor side: docs/design_notes.md, the table side
 // destabilises the X axis), not on the error, so reference steps cause no kick. Anti-windup:
 // the integral is held while the output saturates in the direction of the error (conditional
 // integration). The integral state is integral(e dt) in error units.
 #pragma once
+
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <cmath>
 
@@ -16,7 +18,7 @@
 namespace ptp {
 
 /// Parameters of PidAntiWindup (independent of the scalar type).
-struct PidParams {
+struct PidAntiWindupParams {
   double kp{0.0}, ki{0.0}, kd{0.0};  ///< >= 0
   double output_limit{0.0};          ///< u_s > 0
   double period{0.0};                ///< T > 0
@@ -32,7 +34,7 @@ struct PidParams {
 template <Scalar T>
 class PidAntiWindup {
  public:
-  using Params = PidParams;
+  using Params = PidAntiWindupParams;
   PidAntiWindup() = default;
   explicit PidAntiWindup(const Params& p) noexcept { (void)set_params(p); }
   Status set_params(const Params& p) noexcept {

@@ -1,16 +1,18 @@
-// ptp/notch.hpp — the conditional notch filter of paper 2, eq. 6, active only in the
+// ptp/conditional_notch.hpp — the conditional notch filter of paper 2, eq. 6, active only in the
 // micro-dynamic range.
 //
 //   G(s) = (s^2 + w^2) / (s^2 + 2 zeta w s + w^2)                                      (eq. 6)
 //   Tustin with pre-warp at w: s = c (z - 1)/(z + 1), c = w / tan(w T / 2), so the notch
 //   lands exactly on w. DC gain 1.
 //
-// Condition (design.md): on while |e| <= d_micro and (optionally) the reference is at rest,
+// Condition (docs/design_notes.md): on while |e| <= d_micro and (optionally) the reference is at rest,
 // off again when |e| > d_micro (1 + hysteresis) or the reference moves; with a dwell, the
 // on-conditions must hold for dwell_samples in a row (not during a step's transient). Bumpless: switching on
 // starts the filter in its steady state for the current input (output = input, no kick);
 // switching off cross-fades from the filtered to the raw signal over `fade_samples`.
 #pragma once
+
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <cmath>
 #include <cstdint>
@@ -21,9 +23,9 @@
 namespace ptp {
 
 /// Parameters of ConditionalNotch (independent of the scalar type).
-struct NotchParams {
+struct ConditionalNotchParams {
   double freq_hz{0.0};          ///< notch frequency (> 0, below Nyquist)
-  double zeta{1.0};             ///< zeta_notch > 0 (paper: 3; design.md: ~1 with gating)
+  double zeta{1.0};             ///< zeta_notch > 0 (paper: 3; docs/design_notes.md: ~1 with gating)
   double sample_rate_hz{5000.0};
   double d_micro{0.0};          ///< micro-dynamic range (error units), >= 0; 0 = never active
   double hysteresis{0.2};       ///< off above d_micro (1 + hysteresis), >= 0
@@ -45,7 +47,7 @@ struct NotchParams {
 template <Scalar T>
 class ConditionalNotch {
  public:
-  using Params = NotchParams;
+  using Params = ConditionalNotchParams;
   struct Coefficients {
     double b0, b1, b2, a1, a2;  ///< normalised (a0 = 1)
   };

@@ -1,6 +1,6 @@
-// ptp/zero_phase.hpp — zero-phase Butterworth low-pass, forward-backward over a stored record.
+// ptp/zero_phase_lowpass.hpp — zero-phase Butterworth low-pass, forward-backward over a stored record.
 //
-// The ILC learning band (design.md): a causal filter inside the learning loop adds phase and
+// The ILC learning band (docs/design_notes.md): a causal filter inside the learning loop adds phase and
 // diverges; a leaky filter on v-hat stalls. Filtering the stored update forward and then
 // backward cancels the phase exactly (magnitude squared: a 2S-pole design gives a 4S-pole
 // zero-phase response with -6 dB at the cut-off). Runs in place between cycles.
@@ -11,6 +11,8 @@
 // transient. Fixed point: each section output and state update is one wide accumulation with
 // a single rounding; coefficients need >= 2 integer bits (|a1| < 2).
 #pragma once
+
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <array>
 #include <cmath>

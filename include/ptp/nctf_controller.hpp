@@ -1,7 +1,7 @@
-// ptp/nctf.hpp — NCTF and Continuous Motion NCTF controllers of paper 2 (Figs. 3-5).
+// ptp/nctf_controller.hpp — NCTF and Continuous Motion NCTF controllers of paper 2 (Figs. 3-5).
 //
 //   e   = x_r - x
-//   u_p = (actual error rate) - NCT(e)        NCT: the phase-plane lookup (ptp/nct.hpp)
+//   u_p = (actual error rate) - NCT(e)        NCT: the phase-plane lookup (ptp/nct_table.hpp)
 //         actual error rate = -dx             Conventional (Fig. 3)
 //                           = dx_r - dx       Continuous Motion (Fig. 4): adds the reference rate
 //   u   = notch(PI_freeze(u_p))               eq. 1 integrator, conditional notch (eq. 6)
@@ -11,11 +11,13 @@
 // velocity (paper 2: from the motor encoder), dx_r the reference rate.
 #pragma once
 
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+
 #include <cmath>
 #include <cstddef>
 
-#include "nct.hpp"
-#include "notch.hpp"
+#include "nct_table.hpp"
+#include "conditional_notch.hpp"
 #include "pi_freeze.hpp"
 #include "scalar.hpp"
 #include "sensor_guard.hpp"
@@ -40,10 +42,10 @@ struct ContinuousMotion {
 
 /// Parameters of NctfController: one set for every scalar type and both variants.
 template <std::size_t M>
-struct NctfParams {
-  NctParams<M> nct{};
+struct NctfControllerParams {
+  NctTableParams<M> nct{};
   PiFreezeParams pi{};
-  NotchParams notch{};  ///< used when use_notch
+  ConditionalNotchParams notch{};  ///< used when use_notch
   bool use_notch{false};
   [[nodiscard]] Status validate() const noexcept {
     Status s = worst(nct.validate(), pi.validate());
@@ -58,7 +60,7 @@ class NctfController {
   using Nct = NctTable<T, M>;
   using Pi = PiFreeze<T>;
   using Notch = ConditionalNotch<T>;
-  using Params = NctfParams<M>;
+  using Params = NctfControllerParams<M>;
 
   Status set_params(const Params& p) noexcept {
     const Status s = p.validate();

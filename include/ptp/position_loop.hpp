@@ -1,4 +1,4 @@
-// ptp/loop.hpp — composing blocks into one position loop by static polymorphism.
+// ptp/position_loop.hpp — composing blocks into one position loop by static polymorphism.
 //
 // Every loop block sees the same per-sample input and returns its share of the command:
 //
@@ -9,6 +9,8 @@
 //   P + ILC:        PositionLoop<T, Q, PControl<T>, Ilc<T, N>>
 //   P + FIR + SMC:  PositionLoop<T, Q, PControl<T>, Fir<T, N1, N2>, SlidingMode<T>>
 #pragma once
+
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <concepts>
 #include <cstddef>

@@ -1,0 +1,23 @@
+// ptp/version.hpp — the library version, and the language check every ptp header starts with.
+//
+// Every public header includes this one first, so a build with a standard older than C++20 stops
+// at one clear #error instead of hundreds of errors from <span> and concepts further down.
+// The version matches project(ptp VERSION ...) in CMakeLists.txt (the configure checks it).
+#pragma once
+
+#if !defined(__cplusplus) || __cplusplus < 202002L
+#error "ptp needs C++20: compile with -std=c++20 (CMake: target_link_libraries(app ptp::ptp) sets it)"
+#include <ptp_stops_here_without_cpp20>  // a missing header is fatal: nothing after the #error
+#endif
+
+#define PTP_VERSION_MAJOR 0
+#define PTP_VERSION_MINOR 1
+#define PTP_VERSION_PATCH 0
+/// MAJOR * 10000 + MINOR * 100 + PATCH, for #if comparisons.
+#define PTP_VERSION (PTP_VERSION_MAJOR * 10000 + PTP_VERSION_MINOR * 100 + PTP_VERSION_PATCH)
+
+namespace ptp {
+inline constexpr int version_major = PTP_VERSION_MAJOR;
+inline constexpr int version_minor = PTP_VERSION_MINOR;
+inline constexpr int version_patch = PTP_VERSION_PATCH;
+}  // namespace ptp
