@@ -82,7 +82,8 @@ BENCHMARK_TEMPLATE(BM_FirIncrement, Q16);
 
 template <class T>
 void BM_P(benchmark::State& st) {
-  ptp::PControl<T> p({3.2768, 0.0});
+  ptp::PControl<T> p;
+  if (ptp::is_error(p.set_params({.kp = 3.2768}))) st.SkipWithError("PControl params");
   const Inputs<T> in(100.0);
   std::size_t k = 0;
   for (auto _ : st) benchmark::DoNotOptimize(p.step(in[k++]));
@@ -93,7 +94,9 @@ BENCHMARK_TEMPLATE(BM_P, Q16);
 
 template <class T>
 void BM_Smc(benchmark::State& st) {
-  ptp::SlidingMode<T> s({1.0, 8.0, 25.0});
+  ptp::SlidingMode<T> s;
+  if (ptp::is_error(s.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0})))
+    st.SkipWithError("SlidingMode params");
   const Inputs<T> in(100.0);
   std::size_t k = 0;
   for (auto _ : st) {
@@ -188,12 +191,12 @@ template <class T>
 void BM_PFirSmc(benchmark::State& st) {  // ours: P + FirIncrement<10, 8> + tail + SMC
   using Q = ptp::LookaheadQueue<T, 11, 8>;
   ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> loop;
-  (void)loop.template block<0>().set_params({3.2768, 0.0});
+  (void)loop.template block<0>().set_params({.kp = 3.2768});
   typename ptp::FirIncrement<T, 10, 8>::Params p{};
   for (std::size_t i = 0; i < 18; ++i) p.c[i] = 0.1 * static_cast<double>(i) - 0.9;
   (void)loop.template block<1>().set_params(p);
-  (void)loop.template block<2>().set_params({0.95, 1.0});
-  (void)loop.template block<3>().set_params({1.0, 8.0, 25.0});
+  (void)loop.template block<2>().set_params({.pole = 0.95, .gain = 1.0});
+  (void)loop.template block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0});
   Q q;
   const Inputs<T> in(1000.0);
   std::size_t k = 0;
@@ -211,9 +214,9 @@ template <class T>
 void BM_PFirSmcPaper(benchmark::State& st) {  // the paper's: P + Fir<3, 4> + SMC
   using Q = ptp::LookaheadQueue<T, 3, 4>;
   ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T>> loop;
-  (void)loop.template block<0>().set_params({3.2768, 0.0});
-  (void)loop.template block<1>().set_params({{-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833}});
-  (void)loop.template block<2>().set_params({1.0, 8.0, 100.0});
+  (void)loop.template block<0>().set_params({.kp = 3.2768});
+  (void)loop.template block<1>().set_params({.w = {-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833}});
+  (void)loop.template block<2>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 100.0});
   Q q;
   const Inputs<T> in(1000.0);
   std::size_t k = 0;

@@ -34,10 +34,10 @@ TYPED_TEST(Paper1Blocks, PControl) {
   using T = TypeParam;
   ptp::PControl<T> p;
   EXPECT_FALSE(p.ready());
-  EXPECT_EQ(p.set_params({0.0, 0.0}), ptp::Status::invalid_parameter);
-  EXPECT_EQ(p.set_params({-1.0, 0.0}), ptp::Status::invalid_parameter);
-  EXPECT_EQ(p.set_params({std::nan(""), 0.0}), ptp::Status::invalid_parameter);
-  ASSERT_EQ(p.set_params({3.2768, 1000.0}), ptp::Status::ok);
+  EXPECT_EQ(p.set_params({.kp = 0.0}), ptp::Status::invalid_parameter);
+  EXPECT_EQ(p.set_params({.kp = -1.0}), ptp::Status::invalid_parameter);
+  EXPECT_EQ(p.set_params({.kp = std::nan("")}), ptp::Status::not_finite);
+  ASSERT_EQ(p.set_params({.kp = 3.2768, .output_limit = 1000.0}), ptp::Status::ok);
   EXPECT_NEAR(d(p.step(t<T>(10.0))), 32.768, tol<T>(33));
   EXPECT_NEAR(d(p.step(t<T>(-500.0))), -1000.0, tol<T>(1000));  // output limit
 }
@@ -61,7 +61,7 @@ TYPED_TEST(Paper1Blocks, LookaheadQueueWindowAndHold) {
 TYPED_TEST(Paper1Blocks, FirEq13HandComputed) {
   using T = TypeParam;
   ptp::Fir<T, 3, 2> fir;
-  ASSERT_EQ(fir.set_params({{1.0, -2.0, 0.5, 3.0, -1.5}}), ptp::Status::ok);
+  ASSERT_EQ(fir.set_params({.w = {1.0, -2.0, 0.5, 3.0, -1.5}}), ptp::Status::ok);
   ptp::LookaheadQueue<T, 3, 2> q;
   q.prime(T{});
   for (double x : {1.0, 2.0, 4.0, 8.0, 16.0}) q.push(t<T>(x));
@@ -74,7 +74,7 @@ TYPED_TEST(Paper1Blocks, FirEq13HandComputed) {
   EXPECT_EQ(fir.set_params(bad), ptp::Status::not_finite);
   EXPECT_NEAR(d(fir.coefficients()[1]), -2.0, tol<T>());  // unchanged
   if constexpr (ptp::scalar_traits<T>::is_fixed) {
-    EXPECT_EQ(fir.set_params({{1e6, 0, 0, 0, 0}}), ptp::Status::out_of_range);  // beyond Q15.16
+    EXPECT_EQ(fir.set_params({.w = {1e6, 0, 0, 0, 0}}), ptp::Status::out_of_range);  // beyond Q15.16
   }
 }
 
@@ -82,10 +82,10 @@ TYPED_TEST(Paper1Blocks, FirIncrementZeroAtRestAndEquivalentToPositionForm) {
   using T = TypeParam;
   const std::array<double, 4> c{0.5, -1.0, 2.0, 0.25};  // N1 = 2, N2 = 2
   ptp::FirIncrement<T, 2, 2> inc;
-  ASSERT_EQ(inc.set_params({c}), ptp::Status::ok);
+  ASSERT_EQ(inc.set_params({.c = c}), ptp::Status::ok);
   // position form with N1 + 1 = 3 past taps: w_i = c_i - c_{i+1} (c_0 = c_5 = 0 at the ends)
   ptp::Fir<T, 3, 2> pos;
-  ASSERT_EQ(pos.set_params({{-c[0], c[0] - c[1], c[1] - c[2], c[2] - c[3], c[3]}}), ptp::Status::ok);
+  ASSERT_EQ(pos.set_params({.w = {-c[0], c[0] - c[1], c[1] - c[2], c[2] - c[3], c[3]}}), ptp::Status::ok);
   ptp::LookaheadQueue<T, 3, 2> q;
   q.prime(t<T>(7.0));
   EXPECT_NEAR(d(inc.step(q)), 0.0, tol<T>());  // zero DC gain by construction
@@ -102,10 +102,10 @@ TYPED_TEST(Paper1Blocks, FirIncrementZeroAtRestAndEquivalentToPositionForm) {
 TYPED_TEST(Paper1Blocks, SlidingModeLayerAndSaturation) {
   using T = TypeParam;
   ptp::SlidingMode<T> smc;
-  EXPECT_EQ(smc.set_params({0.0, 8.0, 100.0}), ptp::Status::invalid_parameter);
-  EXPECT_EQ(smc.set_params({1.0, 0.0, 100.0}), ptp::Status::invalid_parameter);
-  EXPECT_EQ(smc.set_params({1.0, 8.0, -1.0}), ptp::Status::invalid_parameter);
-  ASSERT_EQ(smc.set_params({1.0, 8.0, 100.0}), ptp::Status::ok);
+  EXPECT_EQ(smc.set_params({.lambda_per_sample = 0.0, .delta = 8.0, .f_max = 100.0}), ptp::Status::invalid_parameter);
+  EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 0.0, .f_max = 100.0}), ptp::Status::invalid_parameter);
+  EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = -1.0}), ptp::Status::invalid_parameter);
+  ASSERT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 100.0}), ptp::Status::ok);
   // first sample: de = 0, p = lambda e = 2 -> 100 * 2/8 = 25
   EXPECT_NEAR(d(smc.step(t<T>(10.0), t<T>(8.0))), 25.0, tol<T>(25));
   // next: reference +3, measurement +1 -> de = 2, e = 4, p = 6 -> 75
@@ -180,8 +180,8 @@ TYPED_TEST(Paper1Blocks, IlcPeriodicWraps) {
 TYPED_TEST(Paper1Blocks, OnePoleTail) {
   using T = TypeParam;
   ptp::OnePoleTail<T> tail;
-  EXPECT_EQ(tail.set_params({1.0, 1.0}), ptp::Status::invalid_parameter);
-  ASSERT_EQ(tail.set_params({0.5, 2.0}), ptp::Status::ok);
+  EXPECT_EQ(tail.set_params({.pole = 1.0, .gain = 1.0}), ptp::Status::invalid_parameter);
+  ASSERT_EQ(tail.set_params({.pole = 0.5, .gain = 2.0}), ptp::Status::ok);
   EXPECT_NEAR(d(tail.step_increment(t<T>(4.0))), 2.0 * 2.0, tol<T>(4));  // q = 0.5 * 4
   EXPECT_NEAR(d(tail.step_increment(T{})), 2.0 * 1.0, tol<T>(4));       // q = 0.5 * 2
   EXPECT_NEAR(d(tail.step_increment(T{})), 2.0 * 0.5, tol<T>(4));
@@ -193,23 +193,23 @@ TYPED_TEST(Paper1Blocks, ComposedLoopSumsBlocksAndAllocatesNothing) {
   using T = TypeParam;
   using Q = ptp::LookaheadQueue<T, 3, 2>;
   ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Fir<T, 3, 2>, ptp::SlidingMode<T>> loop;
-  ASSERT_EQ(loop.template block<0>().set_params({2.0, 0.0}), ptp::Status::ok);
-  ASSERT_EQ(loop.template block<1>().set_params({{0, 0, 1.0, 0, 0}}), ptp::Status::ok);  // v_fir = x_r(k)
-  ASSERT_EQ(loop.template block<2>().set_params({1.0, 8.0, 16.0}), ptp::Status::ok);
+  ASSERT_EQ(loop.template block<0>().set_params({.kp = 2.0}), ptp::Status::ok);
+  ASSERT_EQ(loop.template block<1>().set_params({.w = {0, 0, 1.0, 0, 0}}), ptp::Status::ok);  // v_fir = x_r(k)
+  ASSERT_EQ(loop.template block<2>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 16.0}), ptp::Status::ok);
   Q q;
   q.prime(t<T>(10.0));
   // e = 10 - 6 = 4: P 8, FIR 10, SMC 16 * 4/8 = 8
   EXPECT_NEAR(d(loop.step(q, t<T>(6.0))), 26.0, tol<T>(26));
   EXPECT_NEAR(d(loop.last_input().error), 4.0, tol<T>());
   ptp::PositionLoop<T, ptp::LookaheadQueue<T, 1, 0>, ptp::PControl<T>, ptp::Ilc<T, 64, 2>> ilc_loop;
-  ASSERT_EQ(ilc_loop.template block<0>().set_params({1.0, 0.0}), ptp::Status::ok);
+  ASSERT_EQ(ilc_loop.template block<0>().set_params({.kp = 1.0}), ptp::Status::ok);
   ASSERT_EQ(ilc_loop.template block<1>().set_params({0.5, 3, 100.0, 1000.0, false}), ptp::Status::ok);
   ptp::LookaheadQueue<T, 1, 0> q1;
   using Q11 = ptp::LookaheadQueue<T, 11, 8>;
   ptp::PositionLoop<T, Q11, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> ours;
-  ASSERT_EQ(ours.template block<0>().set_params({1.0, 0.0}), ptp::Status::ok);
-  ASSERT_EQ(ours.template block<2>().set_params({0.95, 1.0}), ptp::Status::ok);
-  ASSERT_EQ(ours.template block<3>().set_params({1.0, 8.0, 25.0}), ptp::Status::ok);
+  ASSERT_EQ(ours.template block<0>().set_params({.kp = 1.0}), ptp::Status::ok);
+  ASSERT_EQ(ours.template block<2>().set_params({.pole = 0.95, .gain = 1.0}), ptp::Status::ok);
+  ASSERT_EQ(ours.template block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}), ptp::Status::ok);
   Q11 q11;
   const auto n = ptp::test::count_allocations([&] {
     for (int k = 0; k < 100; ++k) {

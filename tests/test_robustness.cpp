@@ -230,12 +230,18 @@ TYPED_TEST(FixedLimits, PFirSmcTailAgreeWithTheSaturatedReference) {
   using F = TypeParam;
   const double top = F::max().to_double();
   std::mt19937_64 g(2024);
-  ptp::PControl<F> p({0.75 * top, 0.0});
+  ptp::PControl<F> p;
+  ASSERT_EQ(p.set_params({.kp = 0.75 * top}), ptp::Status::ok);
   ptp::Fir<F, 2, 2> fir;
-  ASSERT_EQ(fir.set_params({{0.5 * top, -0.25 * top, 0.9 * top, -0.9 * top}}), ptp::Status::ok);
+  ASSERT_EQ(fir.set_params({.w = {0.5 * top, -0.25 * top, 0.9 * top, -0.9 * top}}), ptp::Status::ok);
   ptp::LookaheadQueue<F, 2, 2> q;
-  ptp::SlidingMode<F> smc({0.5 * top, 0.25 * top, 0.75 * top});
-  ptp::OnePoleTail<F> tail({0.5, 0.8 * top});
+  ptp::SlidingMode<F> smc;
+  // 1/delta must be representable: Q15 (below 1) can hold no 1/delta, and says so
+  const bool smc_fits = F::max().to_double() > 1.0;
+  ASSERT_EQ(smc.set_params({.lambda_per_sample = 0.5 * top, .delta = 0.25 * top, .f_max = 0.75 * top}),
+            smc_fits ? ptp::Status::ok : ptp::Status::out_of_range);
+  ptp::OnePoleTail<F> tail;
+  ASSERT_EQ(tail.set_params({.pole = 0.5, .gain = 0.8 * top}), ptp::Status::ok);
   const double eps = 4 * F::epsilon().to_double();
   for (int i = 0; i < 20000; ++i) {
     const F a = draw_extreme<F>(g), b = draw_extreme<F>(g);
@@ -248,8 +254,10 @@ TYPED_TEST(FixedLimits, PFirSmcTailAgreeWithTheSaturatedReference) {
     for (std::size_t k = 0; k < 4; ++k) ref += w[k].to_double() * q.window(k).to_double();
     EXPECT_NEAR(fir.step(q).to_double(), sat<F>(ref), eps);
     // SMC and tail: outputs stay within the limits and the sign of a saturated result is right
-    const F s = smc.step(a, b);
-    EXPECT_LE(std::fabs(s.to_double()), 0.75 * top + eps);
+    if (smc_fits) {
+      const F s = smc.step(a, b);
+      EXPECT_LE(std::fabs(s.to_double()), 0.75 * top + eps);
+    }
     const F t = tail.step_increment(a);  // c > 0: no wrap means the output keeps the state's sign
     if (tail.state() > F{}) {
       EXPECT_GE(t, F{});
@@ -317,7 +325,7 @@ TEST(ReferenceJumps, QueueHoldsAndClampsAndTheFirStaysFinite) {
   for (auto& c : fp.c) c = 1e6;  // the largest accepted coefficient
   ASSERT_EQ(fir.set_params(fp), ptp::Status::ok);
   fp.c[0] = 2e6;
-  EXPECT_EQ(fir.set_params(fp), ptp::Status::out_of_range);  // beyond max_coefficient
+  EXPECT_EQ(fir.set_params(fp), ptp::Status::invalid_parameter);  // beyond max_coefficient: invalid for every type
   Q q;
   q.prime(0.0f);
   for (const double x : {0.0, 40000.0, 1e30, kNan, -1e30, 0.0}) {
@@ -334,7 +342,7 @@ TEST(ReferenceJumps, QueueHoldsAndClampsAndTheFirStaysFinite) {
 
 TEST(SensorFaults, GuardedStepsAllocateNothing) {
   FirLoop loop;
-  (void)loop.block<0>().set_params({3.2768, 0.0});
+  (void)loop.block<0>().set_params({.kp = 3.2768});
   ptp::SensorGuard guard({1200.0, 0.0, 3});
   Q q;
   const auto n = ptp::test::count_allocations([&] {

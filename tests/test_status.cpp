@@ -8,8 +8,8 @@ namespace {
 
 ptp::Status g_last = ptp::Status::ok;
 int g_calls = 0;
-void hook(ptp::Status s, const char*) noexcept {
-  g_last = s;
+void hook(const ptp::ErrorInfo& e) noexcept {
+  g_last = e.status;
   ++g_calls;
 }
 

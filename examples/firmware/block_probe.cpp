@@ -47,7 +47,7 @@ Source<T> g_src;
 
 #if defined(PTP_PROBE_P)
 ptp::PControl<T> g_b;
-void setup() { (void)g_b.set_params({3.2768, 0.0}); }
+void setup() { (void)g_b.set_params({.kp = 3.2768}); }
 void step() { out(g_b.step(in())); }
 #elif defined(PTP_PROBE_FIR) || defined(PTP_PROBE_FIR_Q15) || defined(PTP_PROBE_FIR_10_8) || defined(PTP_PROBE_FIR_16_16) || \
     defined(PTP_PROBE_FIR_32_32)
@@ -81,14 +81,14 @@ void step() {
 #elif defined(PTP_PROBE_FIR_INC)
 ptp::FirIncrement<T, 10, 8> g_b;
 ptp::LookaheadQueue<T, 11, 8> g_q;
-void setup() { (void)g_b.set_params({{0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8}}); }
+void setup() { (void)g_b.set_params({.c = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8}}); }
 void step() {
   g_q.push(in());
   out(g_b.step(g_q));
 }
 #elif defined(PTP_PROBE_SMC)
 ptp::SlidingMode<T> g_b;
-void setup() { (void)g_b.set_params({1.0, 8.0, 25.0}); }
+void setup() { (void)g_b.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}); }
 void step() { out(g_b.step(in(), in())); }
 #elif defined(PTP_PROBE_ILC) || defined(PTP_PROBE_ILC_1000)
 #if defined(PTP_PROBE_ILC_1000)
@@ -146,9 +146,9 @@ using Q = ptp::LookaheadQueue<T, 3, 4>;
 ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T>> g_b;
 Q g_q;
 void setup() {
-  (void)g_b.block<0>().set_params({3.2768, 0.0});
-  (void)g_b.block<1>().set_params({{-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833}});
-  (void)g_b.block<2>().set_params({1.0, 8.0, 100.0});
+  (void)g_b.block<0>().set_params({.kp = 3.2768});
+  (void)g_b.block<1>().set_params({.w = {-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833}});
+  (void)g_b.block<2>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 100.0});
 }
 void step() {
   g_q.push(in());
@@ -159,12 +159,12 @@ using Q = ptp::LookaheadQueue<T, 11, 8>;
 ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> g_b;
 Q g_q;
 void setup() {
-  (void)g_b.block<0>().set_params({3.2768, 0.0});
+  (void)g_b.block<0>().set_params({.kp = 3.2768});
   typename ptp::FirIncrement<T, 10, 8>::Params p{};
   for (std::size_t i = 0; i < 18; ++i) p.c[i] = 0.1 * static_cast<double>(i) - 0.9;
   (void)g_b.block<1>().set_params(p);
-  (void)g_b.block<2>().set_params({0.95, 1.07});
-  (void)g_b.block<3>().set_params({1.0, 8.0, 25.0});
+  (void)g_b.block<2>().set_params({.pole = 0.95, .gain = 1.07});
+  (void)g_b.block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0});
 }
 void step() {
   g_q.push(in());

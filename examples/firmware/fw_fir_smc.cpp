@@ -47,12 +47,12 @@ Queue g_queue;
 ptp::sim::LinearStage g_plant;
 
 int configure() {
-  ptp::Status s = g_loop.block<0>().set_params({200.0 * kCount / kU, 0.0});
+  ptp::Status s = g_loop.block<0>().set_params({.kp = 200.0 * kCount / kU});
   typename ptp::FirIncrement<T, 10, 8>::Params fp{};
   for (std::size_t i = 0; i < 18; ++i) fp.c[i] = kCoeffs[i];
   s = ptp::worst(s, g_loop.block<1>().set_params(fp));
-  s = ptp::worst(s, g_loop.block<2>().set_params({kTailPole, kCoeffs[18]}));
-  s = ptp::worst(s, g_loop.block<3>().set_params({1.0, 8.0, 25.0}));
+  s = ptp::worst(s, g_loop.block<2>().set_params({.pole = kTailPole, .gain = kCoeffs[18]}));
+  s = ptp::worst(s, g_loop.block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}));
   s = ptp::worst(s, g_plant.set_params(plant_params()));
   return ptp::is_error(s) ? 1 : 0;
 }

@@ -93,7 +93,7 @@ int main() {
   ptp::sim::LinearStageParams pp;
   pp.disturbance = ptp::sim::DisturbanceParams{};  // libm-free plant: host and target comparable
   ptp::Status s = g_plant.set_params(pp);
-  s = ptp::worst(s, g_ilc.block<0>().set_params({kKp, 0.0}));
+  s = ptp::worst(s, g_ilc.block<0>().set_params({.kp = kKp}));
   s = ptp::worst(s, g_ilc.block<1>().set_params({kKp, 5, 150.0, 1000.0, false}));
   if (ptp::is_error(s)) return 1;
   fw::write("fw_learn_run: ILC on the target, FIR fitted on the target, then non-repetitive moves\n");
@@ -104,9 +104,9 @@ int main() {
   if (ptp::is_error(fs)) return 2;
   typename ptp::FirIncrement<T, kN1, kN2>::Params fp{};
   for (std::size_t i = 0; i < kN1 + kN2; ++i) fp.c[i] = c[i];
-  s = ptp::worst(g_fir.block<0>().set_params({kKp, 0.0}), g_fir.block<1>().set_params(fp));
-  s = ptp::worst(s, g_fir.block<2>().set_params({kTail, c[kTaps - 1]}));
-  s = ptp::worst(s, g_fir.block<3>().set_params({1.0, 8.0, 25.0}));
+  s = ptp::worst(g_fir.block<0>().set_params({.kp = kKp}), g_fir.block<1>().set_params(fp));
+  s = ptp::worst(s, g_fir.block<2>().set_params({.pole = kTail, .gain = c[kTaps - 1]}));
+  s = ptp::worst(s, g_fir.block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}));
   if (ptp::is_error(s)) return 3;
   FirQueue q;
   fw::run_move<T>("fir_base", g_fir, q, g_plant, 0.0, 0.002, 0.015, 200, kCount, kU);

@@ -103,7 +103,7 @@ template <class T, std::size_t Sections = 1>
 IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
   using Q = ptp::LookaheadQueue<T, 1, 0>;
   ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Ilc<T, kCycle, Sections>> loop;
-  (void)loop.template block<0>().set_params({s.kp_units(), 0.0});
+  (void)loop.template block<0>().set_params({.kp = s.kp_units()});
   (void)loop.template block<1>().set_params({s.ilc_k_ratio * s.kp_units(), s.ilc_tau, s.ilc_cutoff_hz, 1.0 / kT, false});
   const ptp::Poly5Move move{s.pre_roll * kT, s.distance, s.duration};
   IlcResult<T> r;
@@ -124,7 +124,7 @@ IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
       tr.xr.push_back(xr);
       tr.x.push_back(plant.measured());
       tr.e.push_back(xr - plant.measured());
-      const double ufb = ptp::to_double(loop.template block<0>().step(loop.last_input().error));
+      const double ufb = ptp::to_double(loop.template block<0>().output());  // each block's share, logged
       tr.u_fb.push_back(ufb);
       tr.u_ff.push_back(ptp::to_double(u) - ufb);
       tr.u_smc.push_back(0.0);
@@ -240,7 +240,7 @@ void configure(ptp::FirIncrement<T, N1, N2>& b, const std::vector<double>& c, st
 }
 template <class T>
 void configure(ptp::OnePoleTail<T>& b, const std::vector<double>& c, std::size_t& at, double pole) {
-  (void)b.set_params({pole, at < c.size() ? c[at++] : 0.0});
+  (void)b.set_params({.pole = pole, .gain = at < c.size() ? c[at++] : 0.0});
 }
 
 template <class T, std::size_t Past, std::size_t Future, class... FF>
@@ -250,12 +250,12 @@ Trace run_loop(const Setup& s, const std::vector<double>& coeffs, double tail_po
   using Loop = ptp::PositionLoop<T, Q, ptp::PControl<T>, FF..., ptp::SlidingMode<T>>;
   constexpr std::size_t n_ff = sizeof...(FF);
   Loop loop;
-  (void)loop.template block<0>().set_params({s.kp_units(), 0.0});
+  (void)loop.template block<0>().set_params({.kp = s.kp_units()});
   std::size_t at = 0;
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     (configure(loop.template block<1 + I>(), coeffs, at, tail_pole), ...);
   }(std::make_index_sequence<n_ff>{});
-  (void)loop.template block<1 + n_ff>().set_params({s.smc_lambda, s.smc_delta, s.smc_fmax});
+  (void)loop.template block<1 + n_ff>().set_params({.lambda_per_sample = s.smc_lambda, .delta = s.smc_delta, .f_max = s.smc_fmax});
   auto p = seeded(s, seed);
   if (dist != nullptr) p.disturbance = *dist;
   ptp::sim::LinearStage plant;
@@ -273,13 +273,13 @@ Trace run_loop(const Setup& s, const std::vector<double>& coeffs, double tail_po
     const double xr = moves.at(static_cast<double>(k) * kT).x;
     const T xm = ptp::from_double<T>(plant.measured() / kCount);
     const T u = loop.step(q, xm);
-    const double ufb = ptp::to_double(loop.template block<0>().step(loop.last_input().error));
+    const double ufb = ptp::to_double(loop.template block<0>().output());  // each block's share, logged
     tr.t.push_back(static_cast<double>(k) * kT);
     tr.xr.push_back(xr);
     tr.x.push_back(plant.measured());
     tr.e.push_back(xr - plant.measured());
     tr.u_fb.push_back(ufb);
-    const double usmc = ptp::to_double(loop.template block<1 + n_ff>().last_output());
+    const double usmc = ptp::to_double(loop.template block<1 + n_ff>().output());
     tr.u_ff.push_back(ptp::to_double(u) - ufb - usmc);
     tr.u_smc.push_back(usmc);
     plant.step(ptp::to_double(u) * kU);
@@ -306,12 +306,12 @@ inline constexpr std::array<double, 18> kExampleFirCoeffs = {1.47, -3.86, 4.27, 
                                                              -0.87, -1.12, 0.63, 4.76, 7.4, 5.0,  -1.14, -6.76, 3.57};
 template <class Loop>
 void configure_example_fir_loop(Loop& loop) {
-  (void)loop.template block<0>().set_params({200.0 * kCount / kU, 0.0});
+  (void)loop.template block<0>().set_params({.kp = 200.0 * kCount / kU});
   typename std::remove_reference_t<decltype(loop.template block<1>())>::Params fp{};
   for (std::size_t i = 0; i < fp.c.size(); ++i) fp.c[i] = kExampleFirCoeffs[i];
   (void)loop.template block<1>().set_params(fp);
-  (void)loop.template block<2>().set_params({0.951, 1.07});
-  (void)loop.template block<3>().set_params({1.0, 8.0, 25.0});
+  (void)loop.template block<2>().set_params({.pole = 0.951, .gain = 1.07});
+  (void)loop.template block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0});
 }
 
 /// Metrics of the segment of a trace belonging to move i of a sequence: until one pre-roll

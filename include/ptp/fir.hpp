@@ -18,69 +18,75 @@
 #include <cmath>
 #include <cstddef>
 
+#include "params.hpp"
 #include "position_loop.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 
 namespace ptp {
 
-namespace detail {
-template <Scalar T, std::size_t N>
-Status load_coefficients(const std::array<double, N>& in, std::array<T, N>& out) noexcept {
-  const double hi = to_double(scalar_traits<T>::max()), lo = to_double(scalar_traits<T>::lowest());
-  for (double c : in) {
-    if (!std::isfinite(c)) return Status::not_finite;
-    if (c > hi || c < lo || std::fabs(c) > max_coefficient) return Status::out_of_range;
-  }
-  for (std::size_t i = 0; i < N; ++i) out[i] = from_double<T>(in[i]);
-  return Status::ok;
-}
-}  // namespace detail
+/// Parameters of Fir<T, N1, N2> with Taps = N1 + N2. Units: cmd per pos.
+template <std::size_t Taps>
+struct FirParams {
+  std::array<double, Taps> w{};  ///< w_1 ... w_{N1+N2} of eq. 13, cmd per pos
 
+  static constexpr const char* block = "Fir";
+  static constexpr auto fields() noexcept {
+    return std::tuple{field("w", &FirParams::w, "cmd/pos", "weights w_1 ... w_{N1+N2} (eq. 13)")
+                          .at_least(-max_coefficient)
+                          .at_most(max_coefficient)};
+  }
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept { return check_fields(*this); }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
+};
+
+/// set_params replaces the weights; the FIR itself has no state (the queue holds it).
 template <Scalar T, std::size_t N1, std::size_t N2>
 class Fir {
   static_assert(N1 >= 1, "ptp::Fir: N1 (past and current samples) must be >= 1");
 
  public:
   static constexpr std::size_t taps = N1 + N2;
-  struct Params {
-    std::array<double, N1 + N2> w{};  ///< w_1 ... w_{N1+N2} of eq. 13
-    [[nodiscard]] Status validate() const noexcept {
-      for (double c : w)
-        if (!std::isfinite(c)) return Status::not_finite;
-      return Status::ok;
-    }
-  };
+  using Params = FirParams<taps>;
 
   Fir() = default;
-  explicit Fir(const Params& p) noexcept { (void)set_params(p); }
   Status set_params(const Params& p) noexcept {
-    std::array<T, taps> w{};
-    const Status s = detail::load_coefficients<T, taps>(p.w, w);
-    if (is_error(s)) return report(s, "Fir::set_params");
-    w_ = w;
-    return s;
+    ErrorInfo e = p.check();
+    if (is_ok(e.status)) e = check_representable<T, Params>("w", p.w);
+    if (is_error(e.status)) return diag_.reject(e);
+    for (std::size_t i = 0; i < taps; ++i) w_[i] = from_double<T>(p.w[i]);
+    ready_ = true;
+    diag_.accept();
+    return e.status;
   }
-  void reset() noexcept {}
+  [[nodiscard]] bool ready() const noexcept { return ready_; }
+  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  void reset() noexcept { out_ = T{}; }
   [[nodiscard]] const std::array<T, taps>& coefficients() const noexcept { return w_; }
 
   /// eq. 13 over a queue holding x_r(k - Past + 1) ... x_r(k + Future).
   template <class Q>
-  [[nodiscard]] T step(const Q& q) const noexcept {
+  [[nodiscard]] T step(const Q& q) noexcept {
     static_assert(Q::past >= N1 && Q::future >= N2, "ptp::Fir: the look-ahead queue is too short");
     const T* x = q.data() + (Q::past - N1);  // x_r(k - N1 + 1), contiguous
     Accumulator<T> acc;
 #pragma GCC unroll 64  // taps is a compile-time constant: straight-line MACs, no loop overhead
     for (std::size_t i = 0; i < taps; ++i) acc.mac(w_[i], x[i]);
-    return acc.value();
+    out_ = acc.value();
+    return out_;
   }
   template <class Q>
-  [[nodiscard]] T step(const LoopInput<T, Q>& in) const noexcept {
+  [[nodiscard]] T step(const LoopInput<T, Q>& in) noexcept {
     return step(*in.queue);
   }
+  /// The output of the last step (for logging a block's share of the command).
+  [[nodiscard]] T output() const noexcept { return out_; }
 
  private:
   std::array<T, taps> w_{};
+  T out_{};
+  bool ready_{false};
+  ParamDiagnostics diag_{};
 };
 
 }  // namespace ptp

@@ -16,57 +16,75 @@
 #include <array>
 #include <cstddef>
 
-#include "fir.hpp"  // detail::load_coefficients
+#include "params.hpp"
 #include "position_loop.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 
 namespace ptp {
 
+/// Parameters of FirIncrement<T, N1, N2> with Taps = N1 + N2. Units: cmd per pos (of increment).
+template <std::size_t Taps>
+struct FirIncrementParams {
+  std::array<double, Taps> c{};  ///< c_{-(N1-1)} ... c_{N2}, cmd per pos
+
+  static constexpr const char* block = "FirIncrement";
+  static constexpr auto fields() noexcept {
+    return std::tuple{field("c", &FirIncrementParams::c, "cmd/pos", "coefficients c_{-(N1-1)} ... c_{N2}")
+                          .at_least(-max_coefficient)
+                          .at_most(max_coefficient)};
+  }
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept { return check_fields(*this); }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
+};
+
+/// set_params replaces the coefficients; the FIR itself has no state (the queue holds it).
 template <Scalar T, std::size_t N1, std::size_t N2>
 class FirIncrement {
   static_assert(N1 >= 1, "ptp::FirIncrement: N1 must be >= 1");
 
  public:
   static constexpr std::size_t taps = N1 + N2;
-  struct Params {
-    std::array<double, N1 + N2> c{};  ///< c_{-(N1-1)} ... c_{N2}
-    [[nodiscard]] Status validate() const noexcept {
-      for (double v : c)
-        if (!std::isfinite(v)) return Status::not_finite;
-      return Status::ok;
-    }
-  };
+  using Params = FirIncrementParams<taps>;
 
   FirIncrement() = default;
-  explicit FirIncrement(const Params& p) noexcept { (void)set_params(p); }
   Status set_params(const Params& p) noexcept {
-    std::array<T, taps> c{};
-    const Status s = detail::load_coefficients<T, taps>(p.c, c);
-    if (is_error(s)) return report(s, "FirIncrement::set_params");
-    c_ = c;
-    return s;
+    ErrorInfo e = p.check();
+    if (is_ok(e.status)) e = check_representable<T, Params>("c", p.c);
+    if (is_error(e.status)) return diag_.reject(e);
+    for (std::size_t i = 0; i < taps; ++i) c_[i] = from_double<T>(p.c[i]);
+    ready_ = true;
+    diag_.accept();
+    return e.status;
   }
-  void reset() noexcept {}
+  [[nodiscard]] bool ready() const noexcept { return ready_; }
+  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  void reset() noexcept { out_ = T{}; }
   [[nodiscard]] const std::array<T, taps>& coefficients() const noexcept { return c_; }
 
   template <class Q>
-  [[nodiscard]] T step(const Q& q) const noexcept {
+  [[nodiscard]] T step(const Q& q) noexcept {
     static_assert(Q::past >= N1 + 1 && Q::future >= N2, "ptp::FirIncrement: queue needs Past >= N1 + 1");
     const T* prev = q.data() + (Q::past - N1 - 1);  // x_r(k - N1): Past >= N1 + 1
-    const T* x = prev + 1;                            // x_r(k - N1 + 1)
+    const T* x = prev + 1;                          // x_r(k - N1 + 1)
     Accumulator<T> acc;
 #pragma GCC unroll 64
     for (std::size_t i = 0; i < taps; ++i) acc.mac(c_[i], x[i] - prev[i]);
-    return acc.value();
+    out_ = acc.value();
+    return out_;
   }
   template <class Q>
-  [[nodiscard]] T step(const LoopInput<T, Q>& in) const noexcept {
+  [[nodiscard]] T step(const LoopInput<T, Q>& in) noexcept {
     return step(*in.queue);
   }
+  /// The output of the last step (for logging a block's share of the command).
+  [[nodiscard]] T output() const noexcept { return out_; }
 
  private:
   std::array<T, taps> c_{};
+  T out_{};
+  bool ready_{false};
+  ParamDiagnostics diag_{};
 };
 
 }  // namespace ptp

@@ -13,38 +13,55 @@
 
 #include <cmath>
 
+#include "params.hpp"
 #include "position_loop.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 
 namespace ptp {
 
+/// Parameters of OnePoleTail. Units: pos and cmd as the loop's position and command units.
+struct OnePoleTailParams {
+  double pole{0.0};  ///< a = exp(-kvi T), dimensionless
+  double gain{0.0};  ///< c, cmd per pos (of increment)
+
+  static constexpr const char* block = "OnePoleTail";
+  static constexpr auto fields() noexcept {
+    return std::tuple{field("pole", &OnePoleTailParams::pole, "", "pole a = exp(-kvi T)").at_least(0).less_than(1),
+                      field("gain", &OnePoleTailParams::gain, "cmd/pos", "gain c (fitted with the FIR)")
+                          .at_least(-max_coefficient)
+                          .at_most(max_coefficient)};
+  }
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept { return check_fields(*this); }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
+};
+
+/// set_params changes the coefficients and keeps the regressor state q.
 template <Scalar T>
 class OnePoleTail {
  public:
-  struct Params {
-    double pole{0.0};  ///< a in [0, 1)
-    double gain{0.0};  ///< c (finite)
-    [[nodiscard]] Status validate() const noexcept {
-      if (!(pole >= 0.0 && pole < 1.0)) return Status::invalid_parameter;
-      if (!std::isfinite(gain)) return Status::not_finite;
-      return Status::ok;
-    }
-  };
+  using Params = OnePoleTailParams;
   /// The pole for a corner of `rad_per_s` at sample period `period_s`.
-  [[nodiscard]] static double pole_for(double rad_per_s, double period_s) noexcept { return std::exp(-rad_per_s * period_s); }
+  [[nodiscard]] static double pole_for(double rad_per_s, double period_s) noexcept {
+    return std::exp(-rad_per_s * period_s);
+  }
 
   OnePoleTail() = default;
-  explicit OnePoleTail(const Params& p) noexcept { (void)set_params(p); }
   Status set_params(const Params& p) noexcept {
-    const Status s = p.validate();
-    if (is_error(s)) return report(s, "OnePoleTail::set_params");
+    ErrorInfo e = p.check();
+    if (is_ok(e.status))
+      e = check_representable<T, Params>(std::array<Converted, 2>{{{"pole", p.pole}, {"gain", p.gain}}});
+    if (is_error(e.status)) return diag_.reject(e);
     a_ = from_double<T>(p.pole);
     b_ = from_double<T>(1.0 - p.pole);
     c_ = from_double<T>(p.gain);
-    return s;
+    ready_ = true;
+    diag_.accept();
+    return e.status;
   }
-  void reset() noexcept { q_ = T{}; }
+  [[nodiscard]] bool ready() const noexcept { return ready_; }
+  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  void reset() noexcept { q_ = out_ = T{}; }
 
   /// Advance with the increment x_r(k) - x_r(k-1); returns c q(k).
   [[nodiscard]] T step_increment(T dx) noexcept {
@@ -52,7 +69,8 @@ class OnePoleTail {
     acc.mac(a_, q_);
     acc.mac(b_, dx);
     q_ = acc.value();
-    return c_ * q_;
+    out_ = c_ * q_;
+    return out_;
   }
   template <class Q>
   [[nodiscard]] T step(const Q& q) noexcept {
@@ -63,9 +81,13 @@ class OnePoleTail {
     return step(*in.queue);
   }
   [[nodiscard]] T state() const noexcept { return q_; }
+  /// The output of the last step (for logging a block's share of the command).
+  [[nodiscard]] T output() const noexcept { return out_; }
 
  private:
-  T a_{}, b_{}, c_{}, q_{};
+  T a_{}, b_{}, c_{}, q_{}, out_{};
+  bool ready_{false};
+  ParamDiagnostics diag_{};
 };
 
 }  // namespace ptp

@@ -1,50 +1,72 @@
-// ptp/p_control.hpp — proportional position controller: v = Kp e (eq. 3, feedback part).
+// ptp/p_control.hpp — proportional position controller: v = Kp e (paper 1, eq. 3, feedback part).
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
+#include "params.hpp"
 #include "position_loop.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 
 namespace ptp {
 
+/// Parameters of PControl. Units: positions in the loop's position unit (pos), commands in its
+/// command unit (cmd); paper 1 uses encoder counts and U = 2^-15 m/s.
+struct PControlParams {
+  double kp{0.0};            ///< Kp, cmd per pos
+  double output_limit{0.0};  ///< |v| limit in cmd; 0 = the scalar's full range
+
+  static constexpr const char* block = "PControl";
+  static constexpr auto fields() noexcept {
+    return std::tuple{
+        field("kp", &PControlParams::kp, "cmd/pos", "position gain Kp (eq. 3)").greater_than(0).at_most(max_coefficient),
+        field("output_limit", &PControlParams::output_limit, "cmd", "|v| limit; 0 = the scalar's full range")
+            .at_least(0)
+            .at_most(max_signal)};
+  }
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept { return check_fields(*this); }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
+};
+
+/// v = Kp e, saturated. set_params changes only the gains (the block has no state).
 template <Scalar T>
 class PControl {
  public:
-  struct Params {
-    double kp{0.0};                ///< Kp > 0, command units per position unit
-    double output_limit{0.0};      ///< |v| limit (> 0), 0 = the scalar's full range
-    [[nodiscard]] Status validate() const noexcept {
-      if (!(kp > 0.0) || !(kp < 1e12)) return Status::invalid_parameter;
-      if (!(output_limit >= 0.0) || !(output_limit < 1e30)) return Status::invalid_parameter;
-      return Status::ok;
-    }
-  };
+  using Params = PControlParams;
 
   PControl() = default;
-  explicit PControl(const Params& p) noexcept { (void)set_params(p); }
   Status set_params(const Params& p) noexcept {
-    const Status s = p.validate();
-    if (is_error(s)) return report(s, "PControl::set_params");
+    ErrorInfo e = p.check();
+    if (is_ok(e.status))
+      e = check_representable<T, Params>(std::array<Converted, 2>{{{"kp", p.kp}, {"output_limit", p.output_limit}}});
+    if (is_error(e.status)) return diag_.reject(e);
     kp_ = from_double<T>(p.kp);
     limit_ = p.output_limit > 0.0 ? from_double<T>(p.output_limit) : scalar_traits<T>::max();
     ready_ = true;
-    return s;
+    diag_.accept();
+    return e.status;
   }
-  void reset() noexcept {}
+  void reset() noexcept { out_ = T{}; }
   [[nodiscard]] bool ready() const noexcept { return ready_; }
+  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
 
-  [[nodiscard]] T step(T e) const noexcept { return saturate(kp_ * e, limit_); }
+  [[nodiscard]] T step(T e) noexcept {
+    out_ = saturate(kp_ * e, limit_);
+    return out_;
+  }
   template <class Q>
-  [[nodiscard]] T step(const LoopInput<T, Q>& in) const noexcept {
+  [[nodiscard]] T step(const LoopInput<T, Q>& in) noexcept {
     return step(in.error);
   }
+  /// The output of the last step (for logging a block's share of the command).
+  [[nodiscard]] T output() const noexcept { return out_; }
 
  private:
   T kp_{};
   T limit_{};
+  T out_{};
   bool ready_{false};
+  ParamDiagnostics diag_{};
 };
 
 }  // namespace ptp

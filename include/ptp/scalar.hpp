@@ -155,8 +155,11 @@ template <Scalar T>
 [[nodiscard]] constexpr T safe_input(T v) noexcept {
   return clamp(v, -safe_limit<T>(), safe_limit<T>());
 }
-/// The largest coefficient magnitude blocks accept (see safe_limit).
+/// The largest coefficient (gain) magnitude a parameter struct accepts (see safe_limit).
 inline constexpr double max_coefficient = 1e6;
+/// The largest signal magnitude (a limit, a threshold) a parameter struct accepts: float's
+/// safe_limit, so one parameter set is valid for every scalar type that can represent it.
+inline constexpr double max_signal = 1e12;
 
 /// sat(x) of eq. 18: sign(x) * min(|x|, 1), for x = p / delta computed as p * (1/delta).
 template <Scalar T>

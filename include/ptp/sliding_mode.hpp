@@ -17,41 +17,64 @@
 
 #include <cmath>
 
+#include "params.hpp"
 #include "position_loop.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 
 namespace ptp {
 
+/// Parameters of SlidingMode, read per sample (docs/design_notes.md). Units: pos and cmd as the
+/// loop's position and command units; time in samples.
+struct SlidingModeParams {
+  double lambda_per_sample{1.0};  ///< lambda of eq. 17 (paper: 1)
+  double delta{8.0};              ///< boundary layer delta, pos (paper: 4 um = 8 counts)
+  double f_max{0.0};              ///< f_max of eq. 18, cmd
+
+  static constexpr const char* block = "SlidingMode";
+  static constexpr auto fields() noexcept {
+    return std::tuple{field("lambda_per_sample", &SlidingModeParams::lambda_per_sample, "1/sample",
+                            "surface slope lambda (eq. 17)")
+                          .greater_than(0)
+                          .at_most(max_coefficient),
+                      field("delta", &SlidingModeParams::delta, "pos", "boundary layer delta (eq. 18)")
+                          .greater_than(0)
+                          .at_most(max_signal),
+                      field("f_max", &SlidingModeParams::f_max, "cmd", "term amplitude f_max (eq. 18)")
+                          .at_least(0)
+                          .at_most(max_coefficient)};
+  }
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept { return check_fields(*this); }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
+};
+
+/// set_params changes only the gains; the stored previous sample is kept (no jump in de).
 template <Scalar T>
 class SlidingMode {
  public:
-  struct Params {
-    double lambda{1.0};  ///< lambda > 0, per sample
-    double delta{8.0};   ///< boundary layer delta > 0, position units
-    double f_max{0.0};   ///< f_max >= 0, command units
-    [[nodiscard]] Status validate() const noexcept {
-      if (!(lambda > 0.0) || !std::isfinite(lambda)) return Status::invalid_parameter;
-      if (!(delta > 0.0) || !std::isfinite(delta)) return Status::invalid_parameter;
-      if (!(f_max >= 0.0) || !std::isfinite(f_max)) return Status::invalid_parameter;
-      return Status::ok;
-    }
-  };
+  using Params = SlidingModeParams;
 
   SlidingMode() = default;
-  explicit SlidingMode(const Params& p) noexcept { (void)set_params(p); }
   Status set_params(const Params& p) noexcept {
-    Status s = p.validate();
-    if (is_error(s)) return report(s, "SlidingMode::set_params");
-    const double inv = 1.0 / p.delta;
-    if (scalar_traits<T>::is_fixed && to_double(from_double<T>(inv)) == 0.0) return report(Status::out_of_range, "SlidingMode::set_params");
-    lambda_ = from_double<T>(p.lambda);
-    inv_delta_ = from_double<T>(inv);
+    ErrorInfo e = p.check();
+    if (is_ok(e.status))
+      e = check_representable<T, Params>(std::array<Converted, 3>{
+          {{"lambda_per_sample", p.lambda_per_sample}, {"delta", 1.0 / p.delta}, {"f_max", p.f_max}}});
+    if (is_error(e.status)) return diag_.reject(e);
+    lambda_ = from_double<T>(p.lambda_per_sample);
+    inv_delta_ = from_double<T>(1.0 / p.delta);
     f_max_ = from_double<T>(p.f_max);
-    return s;
+    ready_ = true;
+    diag_.accept();
+    return e.status;
   }
+  [[nodiscard]] bool ready() const noexcept { return ready_; }
+  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   /// Forget the previous sample: the next step's difference is taken as zero.
-  void reset() noexcept { primed_ = false; }
+  void reset() noexcept {
+    primed_ = false;
+    surface_ = out_ = T{};
+  }
   /// After a sensor outage: restart the difference (PositionLoop::step_guarded calls this).
   void resync() noexcept { primed_ = false; }
 
@@ -62,7 +85,7 @@ class SlidingMode {
     x_ref_prev_ = x_ref;
     x_meas_prev_ = x_meas;
     primed_ = true;
-    surface_ = de + lambda_ * e;                     // eq. 17
+    surface_ = de + lambda_ * e;                      // eq. 17
     out_ = f_max_ * sat_unit(surface_ * inv_delta_);  // eq. 18
     return out_;
   }
@@ -71,7 +94,8 @@ class SlidingMode {
     return step(in.x_ref, in.x_meas);
   }
   [[nodiscard]] T surface() const noexcept { return surface_; }
-  [[nodiscard]] T last_output() const noexcept { return out_; }
+  /// The output of the last step (for logging a block's share of the command).
+  [[nodiscard]] T output() const noexcept { return out_; }
 
  private:
   T lambda_{};
@@ -79,6 +103,8 @@ class SlidingMode {
   T f_max_{};
   T x_ref_prev_{}, x_meas_prev_{}, surface_{}, out_{};
   bool primed_{false};
+  bool ready_{false};
+  ParamDiagnostics diag_{};
 };
 
 }  // namespace ptp

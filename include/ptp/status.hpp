@@ -72,8 +72,17 @@ inline constexpr std::uint8_t status_error_last = 0x7F;
   return "unknown";
 }
 
+/// What went wrong and where: the status, the block (or function), and for a rejected parameter
+/// the field and, in an array field, the element. All strings are static (no allocation).
+struct ErrorInfo {
+  Status status{Status::ok};
+  const char* where{""};  ///< block or function, e.g. "PControl" or "NctfController::step_guarded"
+  const char* field{""};  ///< parameter field, e.g. "kp"; "" when not about a parameter
+  int index{-1};          ///< element of an array field; -1 for a scalar field
+};
+
 /// Optional error hook: a plain function pointer (no std::function, no heap).
-using ErrorHook = void (*)(Status, const char* where) noexcept;
+using ErrorHook = void (*)(const ErrorInfo&) noexcept;
 
 namespace detail {
 inline ErrorHook g_error_hook = nullptr;
@@ -83,10 +92,11 @@ inline ErrorHook g_error_hook = nullptr;
 inline void set_error_hook(ErrorHook hook) noexcept { detail::g_error_hook = hook; }
 
 /// Forward an error to the hook (if any) and hand the status back, so that
-/// `return report(Status::invalid_parameter, "Fir::set_params");` reads naturally.
-inline Status report(Status s, const char* where) noexcept {
-  if (is_error(s) && detail::g_error_hook != nullptr) detail::g_error_hook(s, where);
-  return s;
+/// `return report(e);` reads naturally. Warnings and ok never reach the hook.
+inline Status report(const ErrorInfo& e) noexcept {
+  if (is_error(e.status) && detail::g_error_hook != nullptr) detail::g_error_hook(e);
+  return e.status;
 }
+inline Status report(Status s, const char* where) noexcept { return report(ErrorInfo{s, where, "", -1}); }
 
 }  // namespace ptp

@@ -24,14 +24,14 @@ template <class T>
 void run(fuzz::Reader& r) {
   using Q = ptp::LookaheadQueue<T, 11, 8>;
   ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> fir;
-  (void)fir.template block<0>().set_params({r.f64(), r.f64()});
+  (void)fir.template block<0>().set_params({.kp = r.f64(), .output_limit = r.f64()});
   typename ptp::FirIncrement<T, 10, 8>::Params fp{};
   for (auto& c : fp.c) c = r.value();
   (void)fir.template block<1>().set_params(fp);
-  (void)fir.template block<2>().set_params({r.f64(), r.value()});
-  (void)fir.template block<3>().set_params({r.f64(), r.f64(), r.f64()});
+  (void)fir.template block<2>().set_params({.pole = r.f64(), .gain = r.value()});
+  (void)fir.template block<3>().set_params({.lambda_per_sample = r.f64(), .delta = r.f64(), .f_max = r.f64()});
   ptp::PositionLoop<T, ptp::LookaheadQueue<T, 1, 0>, ptp::PControl<T>, ptp::Ilc<T, 32, 1>> ilc;
-  (void)ilc.template block<0>().set_params({r.f64(), r.f64()});
+  (void)ilc.template block<0>().set_params({.kp = r.f64(), .output_limit = r.f64()});
   (void)ilc.template block<1>().set_params({r.f64(), r.u8(), r.f64(), r.f64(), (r.u8() & 1u) != 0, r.u8()});
   ptp::SensorGuard guard;
   (void)guard.set_params({r.f64(), r.f64(), static_cast<std::uint16_t>(r.u8())});

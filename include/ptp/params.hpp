@@ -1,0 +1,182 @@
+// ptp/params.hpp — one field list per parameter struct: validation, diagnostics and docs.
+//
+// Every block's parameter struct (PControlParams, SlidingModeParams, ...) is a plain aggregate
+// of doubles, integers, bools and std::arrays of double, independent of the scalar type. Next to
+// its fields it lists them once:
+//
+//   static constexpr const char* block = "PControl";
+//   static constexpr auto fields() noexcept {
+//     return std::tuple{field("kp", &PControlParams::kp, "cmd/pos", "position gain Kp").greater_than(0)
+//                           .at_most(max_coefficient), ...};
+//   }
+//
+// From that one list follow: range and finiteness checks with an ErrorInfo that names the block,
+// the field and the array element (check_fields); the demos' `--set block.field=value` keys; and
+// the parameter reference in docs/blocks.md (tools/ptp_params prints it). The default shown there
+// is the value of a default-constructed struct, so docs, validation and code cannot drift.
+#pragma once
+
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <tuple>
+#include <type_traits>
+
+#include "scalar.hpp"
+#include "status.hpp"
+
+namespace ptp {
+
+/// One field of a parameter struct P: its name, the member, its unit, its valid range.
+/// Floating fields must be finite and inside the range; integer fields inside the range;
+/// bools are not range-checked. For std::array<double, N> fields every element is checked.
+template <class P, class M>
+struct Field {
+  const char* name;
+  M P::*member;
+  const char* unit;  ///< "" for dimensionless
+  const char* what;  ///< one line for the docs
+  double lo{-std::numeric_limits<double>::infinity()};
+  double hi{std::numeric_limits<double>::infinity()};
+  bool lo_open{false};
+  bool hi_open{false};
+
+  [[nodiscard]] constexpr Field greater_than(double v) const noexcept { return with_lo(v, true); }
+  [[nodiscard]] constexpr Field at_least(double v) const noexcept { return with_lo(v, false); }
+  [[nodiscard]] constexpr Field less_than(double v) const noexcept { return with_hi(v, true); }
+  [[nodiscard]] constexpr Field at_most(double v) const noexcept { return with_hi(v, false); }
+
+  /// true when v lies in the valid range (NaN never does).
+  [[nodiscard]] constexpr bool in_range(double v) const noexcept {
+    const bool above = lo_open ? v > lo : v >= lo;
+    const bool below = hi_open ? v < hi : v <= hi;
+    return above && below;
+  }
+
+ private:
+  [[nodiscard]] constexpr Field with_lo(double v, bool open) const noexcept {
+    Field f = *this;
+    f.lo = v;
+    f.lo_open = open;
+    return f;
+  }
+  [[nodiscard]] constexpr Field with_hi(double v, bool open) const noexcept {
+    Field f = *this;
+    f.hi = v;
+    f.hi_open = open;
+    return f;
+  }
+};
+
+template <class P, class M>
+[[nodiscard]] constexpr Field<P, M> field(const char* name, M P::*member, const char* unit,
+                                          const char* what) noexcept {
+  return Field<P, M>{name, member, unit, what};
+}
+
+namespace detail {
+template <class M>
+struct is_std_array : std::false_type {};
+template <class E, std::size_t N>
+struct is_std_array<std::array<E, N>> : std::true_type {};
+
+template <class P, class M>
+constexpr bool check_field(const P& p, const Field<P, M>& f, ErrorInfo& e) noexcept {
+  const M& v = p.*(f.member);
+  if constexpr (std::is_same_v<M, bool>) {
+    return true;
+  } else if constexpr (is_std_array<M>::value) {
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const double x = static_cast<double>(v[i]);
+      if (!std::isfinite(x) || !f.in_range(x)) {
+        e = ErrorInfo{std::isfinite(x) ? Status::invalid_parameter : Status::not_finite, P::block, f.name,
+                      static_cast<int>(i)};
+        return false;
+      }
+    }
+    return true;
+  } else {
+    const double x = static_cast<double>(v);
+    if constexpr (std::is_floating_point_v<M>) {
+      if (!std::isfinite(x)) {
+        e = ErrorInfo{Status::not_finite, P::block, f.name, -1};
+        return false;
+      }
+    }
+    if (!f.in_range(x)) {
+      e = ErrorInfo{Status::invalid_parameter, P::block, f.name, -1};
+      return false;
+    }
+    return true;
+  }
+}
+}  // namespace detail
+
+/// Check every field of p against its list; the first failure names its block, field and element.
+template <class P>
+[[nodiscard]] constexpr ErrorInfo check_fields(const P& p) noexcept {
+  ErrorInfo e{Status::ok, P::block, "", -1};
+  std::apply([&](const auto&... f) { (void)(detail::check_field(p, f, e) && ...); }, P::fields());
+  return e;
+}
+
+/// An error about one field of P (for the checks that involve more than one field).
+template <class P>
+[[nodiscard]] constexpr ErrorInfo field_error(Status s, const char* field_name, int index = -1) noexcept {
+  return ErrorInfo{s, P::block, field_name, index};
+}
+
+/// true when v converts to T without leaving T's range and, for v != 0, without rounding to 0:
+/// a parameter that the scalar type cannot hold is out_of_range, never silently saturated.
+template <Scalar T>
+[[nodiscard]] constexpr bool representable(double v) noexcept {
+  if constexpr (scalar_traits<T>::is_fixed) {
+    if (!(std::fabs(v) <= to_double(scalar_traits<T>::max()))) return false;
+    return v == 0.0 || to_double(from_double<T>(v)) != 0.0;
+  } else {
+    return std::fabs(v) <= static_cast<double>(std::numeric_limits<T>::max());
+  }
+}
+
+/// Convert the fields a block stores in T: the first one T cannot hold gives out_of_range,
+/// naming the field. `checks` are {name, value} pairs.
+struct Converted {
+  const char* name;
+  double value;
+  int index{-1};
+};
+template <Scalar T, class P, std::size_t N>
+[[nodiscard]] constexpr ErrorInfo check_representable(const std::array<Converted, N>& values) noexcept {
+  for (const Converted& c : values)
+    if (!representable<T>(c.value)) return field_error<P>(Status::out_of_range, c.name, c.index);
+  return ErrorInfo{Status::ok, P::block, "", -1};
+}
+/// The same for every element of an array field.
+template <Scalar T, class P, std::size_t N>
+[[nodiscard]] constexpr ErrorInfo check_representable(const char* name, const std::array<double, N>& v) noexcept {
+  for (std::size_t i = 0; i < N; ++i)
+    if (!representable<T>(v[i])) return field_error<P>(Status::out_of_range, name, static_cast<int>(i));
+  return ErrorInfo{Status::ok, P::block, "", -1};
+}
+
+/// The diagnostic state every block keeps: the last rejected parameter (status ok when none).
+class ParamDiagnostics {
+ public:
+  /// Record a rejection, forward it to the error hook and return its status.
+  Status reject(const ErrorInfo& e) noexcept {
+    last_ = e;
+    return report(e);
+  }
+  void accept() noexcept { last_ = ErrorInfo{}; }
+  /// The last rejected parameter: block, field, element and status (status ok: none since the
+  /// last accepted set).
+  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return last_; }
+
+ private:
+  ErrorInfo last_{};
+};
+
+}  // namespace ptp
