@@ -36,6 +36,14 @@ struct Inputs {
   T operator[](std::size_t i) const { return v[i & 1023u]; }
 };
 
+/// A block configured from its parameters; a rejected set marks the benchmark as an error.
+template <class B>
+B configured(benchmark::State& st, const typename B::Params& p) {
+  B b;
+  if (ptp::is_error(b.set_params(p))) st.SkipWithError(b.last_error().field);
+  return b;
+}
+
 template <class T, std::size_t N1, std::size_t N2>
 void BM_Fir(benchmark::State& st) {
   ptp::Fir<T, N1, N2> fir;
@@ -110,7 +118,7 @@ BENCHMARK_TEMPLATE(BM_Smc, Q16);
 
 template <class T, std::size_t N>
 void BM_IlcStep(benchmark::State& st) {
-  ptp::Ilc<T, N, 1> ilc({3.0, 5, 150.0, 1000.0, false});
+  auto ilc = configured<ptp::Ilc<T, N, 1>>(st, {.k = 3.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0});
   const Inputs<T> in(10.0);
   std::size_t k = 0;
   for (auto _ : st) {
@@ -126,7 +134,7 @@ BENCHMARK_TEMPLATE(BM_IlcStep, Q16, 1000);
 
 template <class T, std::size_t N>
 void BM_IlcEndCycle(benchmark::State& st) {
-  ptp::Ilc<T, N, 1> ilc({3.0, 5, 150.0, 1000.0, false});
+  auto ilc = configured<ptp::Ilc<T, N, 1>>(st, {.k = 3.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0});
   const Inputs<T> in(10.0);
   for (std::size_t k = 0; k < N; ++k) (void)ilc.step(in[k]);
   for (auto _ : st) {
@@ -150,7 +158,7 @@ ptp::NctTableParams<M> nct_params() {
 }
 template <class T, std::size_t M>
 void BM_Nct(benchmark::State& st) {
-  ptp::NctTable<T, M> t(nct_params<M>());
+  auto t = configured<ptp::NctTable<T, M>>(st, nct_params<M>());
   const Inputs<T> in(2000.0);
   std::size_t k = 0;
   for (auto _ : st) benchmark::DoNotOptimize(t.rate(in[k++]));
@@ -166,7 +174,7 @@ BENCHMARK_TEMPLATE(BM_Nct, Q16, 1024);
 
 template <class T>
 void BM_PiFreeze(benchmark::State& st) {
-  ptp::PiFreeze<T> pi({4.6, 3.3, 6.0, 0.2});
+  auto pi = configured<ptp::PiFreeze<T>>(st, {.kp = 4.6, .ki_per_s = 3.3e3, .output_limit = 6.0, .sample_rate_hz = 5000.0});
   const Inputs<T> in(1.0);
   std::size_t k = 0;
   for (auto _ : st) benchmark::DoNotOptimize(pi.step(in[k++]));
@@ -177,7 +185,9 @@ BENCHMARK_TEMPLATE(BM_PiFreeze, Q16);
 
 template <class T>
 void BM_Notch(benchmark::State& st) {
-  ptp::ConditionalNotch<T> n({259.0, 1.0, 5000.0, 10.0, 0.5, true, 0.01, 16, 0});
+  auto n = configured<ptp::ConditionalNotch<T>>(st, {.freq_hz = 259.0, .zeta = 1.0, .sample_rate_hz = 5000.0, .d_micro = 10.0,
+                                                   .hysteresis = 0.5, .require_rest = true, .rest_rate = 0.01,
+                                                   .fade_samples = 16, .dwell_samples = 0});
   const Inputs<T> in(1.0);
   std::size_t k = 0;
   for (auto _ : st) benchmark::DoNotOptimize(n.step(in[k++], T{}, T{}));  // active path
@@ -235,8 +245,8 @@ void BM_CmNctf(benchmark::State& st) {
   ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion> c;
   ptp::NctfControllerParams<256> p;
   p.nct = nct_params<256>();
-  p.pi = {4.6, 3.3, 6.0, 0.2};
-  p.notch = {259.0, 1.0, 5000.0, 0.2, 0.5, true, 0.01, 16, 100};
+  p.pi = {.kp = 4.6, .ki_per_s = 3.3e3, .output_limit = 6.0, .sample_rate_hz = 5000.0};
+  p.notch = {.freq_hz = 259.0, .zeta = 1.0, .sample_rate_hz = 5000.0, .d_micro = 0.2, .hysteresis = 0.5, .require_rest = true, .rest_rate = 0.01, .fade_samples = 16, .dwell_samples = 100};
   p.use_notch = true;
   (void)c.set_params(p);
   const Inputs<T> in(1.0);

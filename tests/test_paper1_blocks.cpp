@@ -70,7 +70,7 @@ TYPED_TEST(Paper1Blocks, FirEq13HandComputed) {
   // at rest at x0 the output is x0 * sum(w) (eq. 16 removes it)
   q.prime(t<T>(100.0));
   EXPECT_NEAR(d(fir.step(q)), 100.0 * 1.0, tol<T>(100));
-  typename ptp::Fir<T, 3, 2>::Params bad{{1.0, std::nan(""), 0, 0, 0}};
+  const ptp::FirParams<5> bad{.w = {1.0, std::nan(""), 0, 0, 0}};
   EXPECT_EQ(fir.set_params(bad), ptp::Status::not_finite);
   EXPECT_NEAR(d(fir.coefficients()[1]), -2.0, tol<T>());  // unchanged
   if constexpr (ptp::scalar_traits<T>::is_fixed) {
@@ -122,8 +122,8 @@ TYPED_TEST(Paper1Blocks, SlidingModeLayerAndSaturation) {
 TYPED_TEST(Paper1Blocks, ZeroPhaseLowpassIsSymmetricWithUnitDcGain) {
   using T = TypeParam;
   ptp::ZeroPhaseLowpass<T, 1> f;
-  EXPECT_EQ(f.set_params({600.0, 1000.0}), ptp::Status::invalid_parameter);  // above Nyquist
-  ASSERT_EQ(f.set_params({100.0, 1000.0}), ptp::Status::ok);
+  EXPECT_EQ(f.set_params({.cutoff_hz = 600.0, .sample_rate_hz = 1000.0}), ptp::Status::inconsistent);  // above Nyquist
+  ASSERT_EQ(f.set_params({.cutoff_hz = 100.0, .sample_rate_hz = 1000.0}), ptp::Status::ok);
   std::array<T, 101> x{};
   x[50] = t<T>(100.0);
   f.apply(x);
@@ -147,9 +147,9 @@ TYPED_TEST(Paper1Blocks, IlcUpdateByHand) {
   using T = TypeParam;
   ptp::Ilc<T, 5, 1> ilc;
   EXPECT_EQ(ilc.end_cycle(), ptp::Status::not_ready);
-  EXPECT_EQ(ilc.set_params({0.0, 1, 0.0, 1000.0, false}), ptp::Status::invalid_parameter);   // k <= 0
-  EXPECT_EQ(ilc.set_params({0.5, 5, 0.0, 1000.0, false}), ptp::Status::out_of_range);        // tau beyond the cycle
-  ASSERT_EQ(ilc.set_params({0.5, 2, 0.0, 1000.0, false}), ptp::Status::ok);                  // no band filter
+  EXPECT_EQ(ilc.set_params({.k = 0.0, .tau_samples = 1, .sample_rate_hz = 1000.0}), ptp::Status::invalid_parameter);   // k <= 0
+  EXPECT_EQ(ilc.set_params({.k = 0.5, .tau_samples = 5, .sample_rate_hz = 1000.0}), ptp::Status::out_of_range);        // tau beyond the cycle
+  ASSERT_EQ(ilc.set_params({.k = 0.5, .tau_samples = 2, .sample_rate_hz = 1000.0}), ptp::Status::ok);                  // no band filter
   ilc.begin_cycle();
   const double e1[] = {1, 2, 3, 4, 5};
   for (double e : e1) EXPECT_EQ(ilc.step(t<T>(e)), T{});  // first cycle: v^ = 0
@@ -170,7 +170,7 @@ TYPED_TEST(Paper1Blocks, IlcUpdateByHand) {
 TYPED_TEST(Paper1Blocks, IlcPeriodicWraps) {
   using T = TypeParam;
   ptp::Ilc<T, 4, 1> ilc;
-  ASSERT_EQ(ilc.set_params({1.0, 1, 0.0, 1000.0, true}), ptp::Status::ok);
+  ASSERT_EQ(ilc.set_params({.k = 1.0, .tau_samples = 1, .sample_rate_hz = 1000.0, .periodic = true}), ptp::Status::ok);
   for (double e : {1.0, 2.0, 3.0, 4.0}) (void)ilc.step(t<T>(e));
   ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);
   const double want[] = {2, 3, 4, 1};  // e(t + 1) with the ring wrapping to the start
@@ -203,7 +203,7 @@ TYPED_TEST(Paper1Blocks, ComposedLoopSumsBlocksAndAllocatesNothing) {
   EXPECT_NEAR(d(loop.last_input().error), 4.0, tol<T>());
   ptp::PositionLoop<T, ptp::LookaheadQueue<T, 1, 0>, ptp::PControl<T>, ptp::Ilc<T, 64, 2>> ilc_loop;
   ASSERT_EQ(ilc_loop.template block<0>().set_params({.kp = 1.0}), ptp::Status::ok);
-  ASSERT_EQ(ilc_loop.template block<1>().set_params({0.5, 3, 100.0, 1000.0, false}), ptp::Status::ok);
+  ASSERT_EQ(ilc_loop.template block<1>().set_params({.k = 0.5, .tau_samples = 3, .cutoff_hz = 100.0, .sample_rate_hz = 1000.0}), ptp::Status::ok);
   ptp::LookaheadQueue<T, 1, 0> q1;
   using Q11 = ptp::LookaheadQueue<T, 11, 8>;
   ptp::PositionLoop<T, Q11, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> ours;
@@ -237,7 +237,7 @@ TYPED_TEST(Paper1Blocks, ComposedLoopSumsBlocksAndAllocatesNothing) {
 std::vector<double> ilc_energy(double kp, double k, std::size_t tau, double cutoff, int cycles) {
   constexpr std::size_t N = 200;
   ptp::Ilc<double, N, 2> ilc;
-  EXPECT_EQ(ilc.set_params({k, tau, cutoff, 1000.0, false}), ptp::Status::ok);
+  EXPECT_EQ(ilc.set_params({.k = k, .tau_samples = static_cast<std::uint32_t>(tau), .cutoff_hz = cutoff, .sample_rate_hz = 1000.0}), ptp::Status::ok);
   std::vector<double> energy;
   for (int c = 0; c < cycles; ++c) {
     ilc.begin_cycle();

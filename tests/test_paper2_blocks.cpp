@@ -72,23 +72,23 @@ TYPED_TEST(Paper2Blocks, NctLookupInterpolatesSymmetricallyAndSaturates) {
 TYPED_TEST(Paper2Blocks, PiFreezeRuleOfEq1) {
   using T = TypeParam;
   ptp::PiFreeze<T> pi;
-  EXPECT_EQ(pi.set_params({1.0, 1.0, 0.0, 1.0}), ptp::Status::invalid_parameter);  // no limit
-  EXPECT_EQ(pi.set_params({0.0, 0.0, 1.0, 1.0}), ptp::Status::invalid_parameter);  // no gain
-  ASSERT_EQ(pi.set_params({1.0, 0.5, 2.0, 0.1}), ptp::Status::ok);
-  // unsaturated: integrates x dt
+  EXPECT_EQ(pi.set_params({.kp = 1.0, .ki_per_s = 1.0, .output_limit = 0.0, .sample_rate_hz = 1.0}), ptp::Status::invalid_parameter);  // no limit
+  EXPECT_EQ(pi.set_params({.kp = 0.0, .ki_per_s = 0.0, .output_limit = 1.0, .sample_rate_hz = 1.0}), ptp::Status::invalid_parameter);  // no gain
+  ASSERT_EQ(pi.set_params({.kp = 1.0, .ki_per_s = 0.5, .output_limit = 2.0, .sample_rate_hz = 10.0}), ptp::Status::ok);
+  // unsaturated: integrates x dt (KI / f_s = 0.05 per sample)
   EXPECT_NEAR(d(pi.step(t<T>(1.0))), 1.0, tol<T>());  // u0 = 1, ui = 0 (before this sample's integration)
-  EXPECT_NEAR(d(pi.integral()), 0.1, tol<T>());
+  EXPECT_NEAR(d(pi.integral_output()), 0.05, tol<T>());
   EXPECT_FALSE(pi.frozen());
   // saturated with x ui >= 0: frozen (eq. 1)
   for (int k = 0; k < 5; ++k) (void)pi.step(t<T>(10.0));
   EXPECT_TRUE(pi.frozen());
-  const double held = d(pi.integral());
+  const double held = d(pi.integral_output());
   EXPECT_NEAR(d(pi.step(t<T>(10.0))), 2.0, tol<T>());  // output at the limit
-  EXPECT_NEAR(d(pi.integral()), held, tol<T>());        // not wound up
+  EXPECT_NEAR(d(pi.integral_output()), held, tol<T>());  // not wound up
   // saturated but x ui < 0: integrates (unwinds)
   (void)pi.step(t<T>(-10.0));
   EXPECT_FALSE(pi.frozen());
-  EXPECT_NEAR(d(pi.integral()), held - 1.0, tol<T>(10));
+  EXPECT_NEAR(d(pi.integral_output()), held - 0.5, tol<T>(10));
   pi.reset();
   EXPECT_EQ(pi.integral(), T{});
 }
@@ -96,8 +96,8 @@ TYPED_TEST(Paper2Blocks, PiFreezeRuleOfEq1) {
 TYPED_TEST(Paper2Blocks, PidAntiWindupByHand) {
   using T = TypeParam;
   ptp::PidAntiWindup<T> pid;
-  EXPECT_EQ(pid.set_params({-1, 0, 0, 1, 1}), ptp::Status::invalid_parameter);
-  ASSERT_EQ(pid.set_params({2.0, 1.0, 0.5, 10.0, 0.1}), ptp::Status::ok);
+  EXPECT_EQ(pid.set_params({.kp = -1, .output_limit = 1, .sample_rate_hz = 1}), ptp::Status::invalid_parameter);
+  ASSERT_EQ(pid.set_params({.kp = 2.0, .ki_per_s = 1.0, .kd = 0.5, .output_limit = 10.0, .sample_rate_hz = 10.0}), ptp::Status::ok);
   EXPECT_NEAR(d(pid.step(t<T>(1.0), t<T>(2.0))), 2.0 - 1.0, tol<T>());  // KP e - KD v, integral 0 -> 0.1
   EXPECT_NEAR(d(pid.step(t<T>(1.0), t<T>(0.0))), 2.0 + 0.1, tol<T>());
   for (int k = 0; k < 50; ++k) (void)pid.step(t<T>(20.0), T{});  // saturated: integral held
@@ -111,7 +111,7 @@ TYPED_TEST(Paper2Blocks, NotchFrequencyResponse) {
   using T = TypeParam;
   const double fs = 5000, fn = 255, zeta = 1.0;
   ptp::ConditionalNotch<T> n;
-  ASSERT_EQ(n.set_params({fn, zeta, fs, 1e6, 0.0, false, 0.0, 0, 0}), ptp::Status::ok);  // always on
+  ASSERT_EQ(n.set_params({.freq_hz = fn, .zeta = zeta, .sample_rate_hz = fs, .d_micro = 1e4, .hysteresis = 0.0, .require_rest = false, .rest_rate = 0.0, .fade_samples = 0, .dwell_samples = 0}), ptp::Status::ok);  // always on
   const auto gain = [&](double f) {
     n.reset();
     double s = 0, c = 0;
@@ -133,13 +133,13 @@ TYPED_TEST(Paper2Blocks, NotchFrequencyResponse) {
     EXPECT_NEAR(gain(f), eq6, f < 100 ? 0.01 : 0.1) << f;  // Tustin warps high frequencies a little
   }
   EXPECT_NEAR(gain(5.0), 1.0, 0.01);  // unity far below
-  EXPECT_EQ(n.set_params({3000, 1, fs, 1, 0, false, 0, 0, 0}), ptp::Status::invalid_parameter);  // above Nyquist
+  EXPECT_EQ(n.set_params({.freq_hz = 3000, .zeta = 1, .sample_rate_hz = fs, .d_micro = 1, .hysteresis = 0, .require_rest = false, .rest_rate = 0, .fade_samples = 0, .dwell_samples = 0}), ptp::Status::inconsistent);  // above Nyquist
 }
 
 TYPED_TEST(Paper2Blocks, NotchSwitchesBumplesslyWithHysteresisRestGateAndDwell) {
   using T = TypeParam;
   ptp::ConditionalNotch<T> n;
-  ASSERT_EQ(n.set_params({255, 1.0, 5000, 1.0, 0.5, true, 0.01, 16, 5}), ptp::Status::ok);
+  ASSERT_EQ(n.set_params({.freq_hz = 255, .zeta = 1.0, .sample_rate_hz = 5000, .d_micro = 1.0, .hysteresis = 0.5, .require_rest = true, .rest_rate = 0.01, .fade_samples = 16, .dwell_samples = 5}), ptp::Status::ok);
   // a command with a 255 Hz ripple on a constant level
   const auto cmd = [](int k) { return 2.0 + 0.3 * std::sin(2 * 3.141592653589793 * 255 * k / 5000.0); };
   double prev = cmd(0), worst_jump = 0, ripple_jump = 0;
@@ -182,7 +182,7 @@ TYPED_TEST(Paper2Blocks, NctfVariantsAndComposition) {
   using T = TypeParam;
   ptp::NctfControllerParams<5> p;
   p.nct = small_nct();
-  p.pi = {2.0, 0.0, 100.0, 0.1};
+  p.pi = {.kp = 2.0, .ki_per_s = 0.0, .output_limit = 100.0, .sample_rate_hz = 5000.0};
   ptp::NctfController<T, 5, ptp::nctf::ContinuousMotion> cm;
   ptp::NctfController<T, 5, ptp::nctf::Conventional> cv;
   auto bad = p;
@@ -199,10 +199,12 @@ TYPED_TEST(Paper2Blocks, NctfVariantsAndComposition) {
   EXPECT_NEAR(d(cm.step(t<T>(3.0), T{}, T{}, t<T>(0.5))), d(cv.step(t<T>(3.0), T{}, T{}, t<T>(0.5))), tol<T>());
   auto pn = p;
   pn.use_notch = true;
-  pn.notch = {255, 1.0, 5000, 10.0, 0.5, true, 0.5, 16, 3};
+  pn.notch = {.freq_hz = 255, .zeta = 1.0, .sample_rate_hz = p.pi.sample_rate_hz, .d_micro = 10.0, .hysteresis = 0.5,
+              .require_rest = true, .rest_rate = 0.5, .fade_samples = 16, .dwell_samples = 3};
   ptp::NctfController<T, 5, ptp::nctf::ContinuousMotion> with_notch;
   ASSERT_EQ(with_notch.set_params(pn), ptp::Status::ok);
-  ptp::PidAntiWindup<T> pid({1.0, 0.1, 0.1, 5.0, 0.1});
+  ptp::PidAntiWindup<T> pid;
+  ASSERT_EQ(pid.set_params({.kp = 1.0, .ki_per_s = 0.1, .kd = 0.1, .output_limit = 5.0, .sample_rate_hz = 10.0}), ptp::Status::ok);
   const auto n = ptp::test::count_allocations([&] {
     for (int k = 0; k < 1000; ++k) {
       (void)cm.step(t<T>(k * 0.01), t<T>(0.1), t<T>(k * 0.009), t<T>(0.09));

@@ -25,6 +25,7 @@
 #include "../examples/paper1/scenario.hpp"
 #include "../examples/paper2/scenario.hpp"
 #include "alloc_guard.hpp"
+#include "scalar_helpers.hpp"
 
 namespace {
 
@@ -33,8 +34,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 TEST(SensorGuard, RejectsNonFiniteAbsurdAndJumpsThenRearms) {
   ptp::SensorGuard g;
-  EXPECT_EQ(g.set_params({0.0, 0.0, 3}), ptp::Status::invalid_parameter);
-  ASSERT_EQ(g.set_params({10.0, 1000.0, 3}), ptp::Status::ok);
+  EXPECT_EQ(g.set_params({.max_jump = 0.0, .max_abs = 0.0, .rearm_samples = 3}), ptp::Status::invalid_parameter);
+  ASSERT_EQ(g.set_params({.max_jump = 10.0, .max_abs = 1000.0, .rearm_samples = 3}), ptp::Status::ok);
   EXPECT_EQ(g.check(5.0), ptp::Status::ok);
   EXPECT_EQ(g.check(kNan), ptp::Status::sensor_fault);
   EXPECT_EQ(g.check(kInf), ptp::Status::sensor_fault);
@@ -73,7 +74,7 @@ struct FirRun {
 FirRun run_fir(const std::vector<std::pair<int, double>>& faults) {
   FirLoop loop;
   paper1::configure_example_fir_loop(loop);
-  ptp::SensorGuard guard({1200.0, 40000.0, 3});  // counts: 0.6 mm per sample, +-20 mm
+  auto guard = ptp::test::configured<ptp::SensorGuard>({.max_jump = 1200.0, .max_abs = 40000.0, .rearm_samples = 3});  // counts: 0.6 mm per sample, +-20 mm
   ptp::sim::LinearStage plant;
   const ptp::Poly5Move m{0.02, 0.002, 0.015};
   Q q;
@@ -117,7 +118,7 @@ TEST(SensorFaults, FirSmcLoopRefusesBadReadingsAndRecovers) {
 
 // --- ILC: NaN errors and the divergence guard -------------------------------------------------
 TEST(IlcRobustness, NonFiniteErrorsNeverEnterTheMemory) {
-  ptp::Ilc<double, 16, 1> ilc({0.5, 1, 0.0, 1000.0, false, 0});
+  auto ilc = ptp::test::configured<ptp::Ilc<double, 16, 1>>({.k = 0.5, .tau_samples = 1, .sample_rate_hz = 1000.0});
   for (int t = 0; t < 16; ++t) (void)ilc.step(t == 5 ? kNan : (t == 9 ? -kInf : 1.0));
   EXPECT_EQ(ilc.bad_samples(), 2u);
   ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);
@@ -132,7 +133,8 @@ TEST(IlcRobustness, NonFiniteErrorsNeverEnterTheMemory) {
 TEST(IlcRobustness, DivergenceGuardFreezesLearning) {
   // the violated condition of test_paper1_blocks (k = 6 Kp): the error grows every cycle
   constexpr std::size_t N = 200;
-  ptp::Ilc<double, N, 2> ilc({300.0, 2, 0.0, 1000.0, false, 3});
+  auto ilc = ptp::test::configured<ptp::Ilc<double, N, 2>>(
+      {.k = 300.0, .tau_samples = 2, .sample_rate_hz = 1000.0, .divergence_cycles = 3});
   ptp::Status last = ptp::Status::ok;
   int frozen_at = -1;
   std::vector<double> vh_at_freeze;
@@ -174,7 +176,7 @@ TEST(SensorFaults, CmNctfRefusesBadReadingsHoldsItsStateAndRecovers) {
   const auto p = paper2::example_nctf_params<16>(100.0);
   ptp::NctfController<double, 16> c;
   ASSERT_EQ(c.set_params(p), ptp::Status::ok);
-  ptp::SensorGuard guard({50.0, 30000.0, 3});  // um per sample, um
+  auto guard = ptp::test::configured<ptp::SensorGuard>({.max_jump = 50.0, .max_abs = 30000.0, .rearm_samples = 3});  // um per sample, um
   ptp::sim::BallScrew axis;
   double prev_enc = axis.motor_position_measured() * 1e6;
   int faults = 0;
@@ -280,9 +282,13 @@ TYPED_TEST(FixedLimits, NctPiNotchIlcStayBoundedWithoutWrapping) {
   // Q15 cannot hold 1/spacing for more than two grid points: the table refuses it
   const bool nct_fits = F::int_bits >= 4;
   ASSERT_EQ(nct.set_params(np), nct_fits ? ptp::Status::ok : ptp::Status::out_of_range);
-  ptp::PiFreeze<F> pi({0.9 * top, 0.5 * top, 0.8 * top, 0.01});
-  ptp::ConditionalNotch<F> notch({259.0, 1.0, 5000.0, 1e9, 0.5, false, 0.0, 16, 0});  // always on
-  ptp::Ilc<F, 32, 1> ilc({0.5 * top, 2, 200.0, 1000.0, false, 0});
+  auto pi = ptp::test::configured<ptp::PiFreeze<F>>(
+      {.kp = 0.9 * top, .ki_per_s = 0.5 * top, .output_limit = 0.8 * top, .sample_rate_hz = 100.0});
+  auto notch = ptp::test::configured<ptp::ConditionalNotch<F>>(  // always on (e = 0 <= d_micro)
+      {.freq_hz = 259.0, .zeta = 1.0, .sample_rate_hz = 5000.0, .d_micro = 0.6 * top, .hysteresis = 0.5,
+       .require_rest = false, .rest_rate = 0.0, .fade_samples = 16, .dwell_samples = 0});
+  auto ilc = ptp::test::configured<ptp::Ilc<F, 32, 1>>(
+      {.k = 0.5 * top, .tau_samples = 2, .cutoff_hz = 200.0, .sample_rate_hz = 1000.0});
   for (int i = 0; i < 20000; ++i) {
     const F a = draw_extreme<F>(g);
     const double r = nct_fits ? nct.rate(a).to_double() : 0.0;
@@ -304,7 +310,8 @@ TYPED_TEST(FixedLimits, NctPiNotchIlcStayBoundedWithoutWrapping) {
     }
   }
   // PI-D: bounded, and a maximal error pushes the output to +limit, never around to negative
-  ptp::PidAntiWindup<F> pid({0.9 * top, 0.5 * top, 0.5 * top, 0.8 * top, 0.01});
+  auto pid = ptp::test::configured<ptp::PidAntiWindup<F>>(
+      {.kp = 0.9 * top, .ki_per_s = 0.5 * top, .kd = 0.5 * top, .output_limit = 0.8 * top, .sample_rate_hz = 100.0});
   for (int i = 0; i < 20000; ++i) {
     const F u = pid.step(draw_extreme<F>(g), draw_extreme<F>(g));
     EXPECT_LE(std::fabs(u.to_double()), 0.8 * top + 4 * F::epsilon().to_double());
@@ -313,7 +320,8 @@ TYPED_TEST(FixedLimits, NctPiNotchIlcStayBoundedWithoutWrapping) {
   for (int i = 0; i < 100; ++i) (void)pid.step(F::max(), F{});
   EXPECT_GT(pid.step(F::max(), F{}), F{});
   // PI with a constant maximal input must sit at +limit (a wrap would flip it negative)
-  ptp::PiFreeze<F> pi2({0.9 * top, 0.5 * top, 0.8 * top, 0.01});
+  auto pi2 = ptp::test::configured<ptp::PiFreeze<F>>(
+      {.kp = 0.9 * top, .ki_per_s = 0.5 * top, .output_limit = 0.8 * top, .sample_rate_hz = 100.0});
   for (int i = 0; i < 1000; ++i) (void)pi2.step(F::max());
   EXPECT_NEAR(pi2.step(F::max()).to_double(), sat<F>(0.8 * top), 4 * F::epsilon().to_double());
 }
@@ -343,7 +351,7 @@ TEST(ReferenceJumps, QueueHoldsAndClampsAndTheFirStaysFinite) {
 TEST(SensorFaults, GuardedStepsAllocateNothing) {
   FirLoop loop;
   (void)loop.block<0>().set_params({.kp = 3.2768});
-  ptp::SensorGuard guard({1200.0, 0.0, 3});
+  auto guard = ptp::test::configured<ptp::SensorGuard>({.max_jump = 1200.0, .max_abs = 0.0, .rearm_samples = 3});
   Q q;
   const auto n = ptp::test::count_allocations([&] {
     for (int k = 0; k < 1000; ++k) {

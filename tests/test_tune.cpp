@@ -77,7 +77,7 @@ TEST(TunePi, UltimateGainFromASweepMatchesTheBisection) {
       ptp::NctfController<double, paper2::kNct> c;
       ptp::NctfControllerParams<paper2::kNct> np;
       np.nct = d.params.nct;
-      np.pi = {kp, 0.0, 6.0, 0.2};
+      np.pi = {.kp = kp, .ki_per_s = 0.0, .output_limit = 6.0, .sample_rate_hz = 5000.0};
       (void)c.set_params(np);
       paper2::EncoderVelocity ev;
       double lo = 1e9, hi = -1e9;
@@ -205,7 +205,7 @@ TEST(TuneCli, WritesAnIncludableHeader) {
   // a program that includes it builds with the strict flags and the parameters are accepted
   const fs::path main_cpp = tmp("use_nct.cpp"), exe = tmp("use_nct");
   std::ofstream(main_cpp) << "#include \"" << out.string() << "\"\n#include <ptp/nct_table.hpp>\n"
-                          << "int main() { ptp::NctTable<float, 256> t(kNct); return t.ready() && kNotchHz > 200 ? 0 : 1; }\n";
+                          << "int main() { ptp::NctTable<float, 256> t; return ptp::is_ok(t.set_params(kNct)) && kNotchHz > 200 ? 0 : 1; }\n";
   const std::string cc = std::string(PTP_CXX) + " -std=c++20 -Wall -Wextra -Wconversion -Werror -I" + PTP_INCLUDE + " " + main_cpp.string() +
                          " -o " + exe.string();
   ASSERT_EQ(std::system(cc.c_str()), 0);

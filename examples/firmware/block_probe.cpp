@@ -97,7 +97,7 @@ constexpr std::size_t N = 1000;
 constexpr std::size_t N = 160;
 #endif
 ptp::Ilc<T, N, 1> g_b;
-void setup() { (void)g_b.set_params({3.0, 5, 150.0, 1000.0, false}); }
+void setup() { (void)g_b.set_params({.k = 3.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0}); }
 // one sample, with the between-cycle update (end_cycle) amortised over the N samples of a cycle
 void step() {
   out(g_b.step(in()));
@@ -122,11 +122,11 @@ void setup() {
 void step() { out(g_b.rate(in())); }
 #elif defined(PTP_PROBE_PI)
 ptp::PiFreeze<T> g_b;
-void setup() { (void)g_b.set_params({4.6, 3.3, 6.0, 0.2}); }
+void setup() { (void)g_b.set_params({.kp = 4.6, .ki_per_s = 3.3e3, .output_limit = 6.0, .sample_rate_hz = 5000.0}); }
 void step() { out(g_b.step(in())); }
 #elif defined(PTP_PROBE_NOTCH)
 ptp::ConditionalNotch<T> g_b;
-void setup() { (void)g_b.set_params({259.0, 1.0, 5000.0, 1.0, 0.5, true, 0.01, 16, 0}); }
+void setup() { (void)g_b.set_params({.freq_hz = 259.0, .zeta = 1.0, .sample_rate_hz = 5000.0, .d_micro = 1.0, .hysteresis = 0.5, .require_rest = true, .rest_rate = 0.01, .fade_samples = 16, .dwell_samples = 0}); }
 void step() { out(g_b.step(in(), in(), T{})); }
 #elif defined(PTP_PROBE_CM_NCTF)
 ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion> g_b;
@@ -135,8 +135,8 @@ void setup() {
   p.nct.spacing = 20.0;
   p.nct.alpha = 0.05;
   for (std::size_t i = 1; i < 256; ++i) p.nct.rate[i] = static_cast<double>(i) * 0.2;
-  p.pi = {4.6, 3.3, 6.0, 0.2};
-  p.notch = {259.0, 1.0, 5000.0, 0.2, 0.5, true, 0.01, 16, 100};
+  p.pi = {.kp = 4.6, .ki_per_s = 3.3e3, .output_limit = 6.0, .sample_rate_hz = 5000.0};
+  p.notch = {.freq_hz = 259.0, .zeta = 1.0, .sample_rate_hz = 5000.0, .d_micro = 0.2, .hysteresis = 0.5, .require_rest = true, .rest_rate = 0.01, .fade_samples = 16, .dwell_samples = 100};
   p.use_notch = true;
   (void)g_b.set_params(p);
 }

@@ -48,8 +48,8 @@ ptp::Status design(ptp::NctfControllerParams<kNct>& p) {
   const std::size_t nd = ptp::design::free_deceleration(g_v.data(), n, cut, first);
   const double span = std::fabs(g_x[first + nd - 1] - g_x[first]);
   const ptp::Status s = ptp::design::build_nct<kNct>(g_x.data() + first, g_v.data() + first, nd, span / (kNct - 1) * 1.02, 0.05, p.nct);
-  p.pi = {4.616, 3.278, 6.0, kT};                                   // ptp_paper2: zeta 2, K_Pu / 4
-  p.notch = {259.2, 1.0, 1000.0 / kT, 0.211, 0.5, true, 1e-6, 16, 100};  // step IV
+  p.pi = {.kp = 4.616, .ki_per_s = 3.278 * 1e3, .output_limit = 6.0, .sample_rate_hz = 1000.0 / kT};                                   // ptp_paper2: zeta 2, K_Pu / 4
+  p.notch = {.freq_hz = 259.2, .zeta = 1.0, .sample_rate_hz = 1000.0 / kT, .d_micro = 0.211, .hysteresis = 0.5, .require_rest = true, .rest_rate = 1e-6, .fade_samples = 16, .dwell_samples = 100};  // step IV
   p.use_notch = true;
   return s;
 }

@@ -94,7 +94,7 @@ int main() {
   pp.disturbance = ptp::sim::DisturbanceParams{};  // libm-free plant: host and target comparable
   ptp::Status s = g_plant.set_params(pp);
   s = ptp::worst(s, g_ilc.block<0>().set_params({.kp = kKp}));
-  s = ptp::worst(s, g_ilc.block<1>().set_params({kKp, 5, 150.0, 1000.0, false}));
+  s = ptp::worst(s, g_ilc.block<1>().set_params({.k = kKp, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0}));
   if (ptp::is_error(s)) return 1;
   fw::write("fw_learn_run: ILC on the target, FIR fitted on the target, then non-repetitive moves\n");
   learn();

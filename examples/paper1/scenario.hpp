@@ -104,7 +104,7 @@ IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
   using Q = ptp::LookaheadQueue<T, 1, 0>;
   ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Ilc<T, kCycle, Sections>> loop;
   (void)loop.template block<0>().set_params({.kp = s.kp_units()});
-  (void)loop.template block<1>().set_params({s.ilc_k_ratio * s.kp_units(), s.ilc_tau, s.ilc_cutoff_hz, 1.0 / kT, false});
+  (void)loop.template block<1>().set_params({.k = s.ilc_k_ratio * s.kp_units(), .tau_samples = static_cast<std::uint32_t>(s.ilc_tau), .cutoff_hz = s.ilc_cutoff_hz, .sample_rate_hz = 1.0 / kT});
   const ptp::Poly5Move move{s.pre_roll * kT, s.distance, s.duration};
   IlcResult<T> r;
   ptp::sim::LinearStage plant;

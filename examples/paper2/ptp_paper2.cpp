@@ -137,7 +137,7 @@ void write_json(const std::string& file, const Design& d, const Results& R, cons
   host::Json j;
   j.begin_object();
   j.begin_object("design").num("K_um_per_ms_A", d.K).num("alpha_fit_per_ms", d.alpha_fit).num("alpha_per_ms", d.params.nct.alpha)
-      .num("kpu", d.kpu).num("kp", d.params.pi.kp).num("ki", d.params.pi.ki).num("notch_hz", d.notch_hz).num("d_micro_um", d.d_micro)
+      .num("kpu", d.kpu).num("kp", d.params.pi.kp).num("ki", d.params.pi.ki_per_s * 1e-3).num("notch_hz", d.notch_hz).num("d_micro_um", d.d_micro)
       .end_object();
   const auto dump = [&](const char* key, const Results& r) {
     j.begin_array(key);
@@ -233,7 +233,7 @@ int main(int argc, char** argv) {
               "      Y %.2f / %.2f for a 20 um / 0.1 um (micro-dynamic range) step; one set serves both axes: the smallest\n",
               d.kpu, d.kpu_x[0], d.kpu_x[1], d.kpu_y[0], d.kpu_y[1]);
   std::printf("  III eq. 3 with zeta %.2f and KP = K_Pu/%.1f: KP = %.3f A/(mm/s), KI = %.2f A/(mm/s ms), wn = %.2f 1/ms; eq. 5 %s\n",
-              dc.zeta, dc.margin, d.params.pi.kp, d.params.pi.ki, d.params.pi.kp * dc.chord_slope * d.K / (2 * dc.zeta),
+              dc.zeta, dc.margin, d.params.pi.kp, d.params.pi.ki_per_s * 1e-3, d.params.pi.kp * dc.chord_slope * d.K / (2 * dc.zeta),
               ptp::is_ok(ptp::design::pi_gains_from_kpu(d.K, dc.chord_slope, dc.zeta, d.kpu, dc.margin).status) ? "holds" : "FAILS");
   std::printf("  IV  notch at %.1f Hz (ringing of the X open-loop step), d_micro = %.3f um, zeta_notch %.1f, on only with the reference at rest\n",
               d.notch_hz, d.d_micro, dc.zeta_notch);

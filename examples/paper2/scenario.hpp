@@ -52,7 +52,7 @@ struct Design {
   double notch_hz{0}, d_micro{0};
   ptp::Status status{ptp::Status::not_ready};
   // the PI-D baseline of the paper (Fig. 7), in um / ms / A
-  ptp::PidAntiWindupParams pid{0.297, 0.01583, 1.47, kCurrentLimit, kT};
+  ptp::PidAntiWindupParams pid{.kp = 0.297, .ki_per_s = 15.83, .kd = 1.47, .output_limit = kCurrentLimit, .sample_rate_hz = 1000.0 / kT};
 };
 
 struct DesignChoices {
@@ -112,7 +112,7 @@ inline Design run_design(Friction fr, const DesignChoices& c = {}) {
     ptp::NctfController<double, kNct> ctl;
     ptp::NctfControllerParams<kNct> p;
     p.nct = d.params.nct;
-    p.pi = {kp, 0.0, c.u_s, kT};
+    p.pi = {.kp = kp, .ki_per_s = 0.0, .output_limit = c.u_s, .sample_rate_hz = 1000.0 / kT};
     (void)ctl.set_params(p);
     EncoderVelocity e;
     double lo = 1e9, hi = -1e9;
@@ -138,7 +138,7 @@ inline Design run_design(Friction fr, const DesignChoices& c = {}) {
   d.kpu = std::min({d.kpu_x[0], d.kpu_x[1], d.kpu_y[0], d.kpu_y[1]});
   // III: eq. 3 with alpha = m and the eq. 5 check
   const auto g = ptp::design::pi_gains_from_kpu(d.K, c.chord_slope, c.zeta, d.kpu, c.margin);
-  d.params.pi = {g.kp, g.ki, c.u_s, kT};
+  d.params.pi = {.kp = g.kp, .ki_per_s = g.ki * 1e3, .output_limit = c.u_s, .sample_rate_hz = 1000.0 / kT};  // gains per ms
   d.pid.output_limit = c.u_s;
   d.status = ptp::worst(d.status, g.status);
   // IV: notch frequency and micro-dynamic range from the X axis's open-loop step response. The
@@ -156,7 +156,7 @@ inline Design run_design(Friction fr, const DesignChoices& c = {}) {
   d.notch_hz = vib.freq_hz;
   const double wT = 6.283185307179586 * vib.freq_hz * kT * 1e-3;
   d.d_micro = 2.0 * vib.amplitude / (2.0 - 2.0 * std::cos(wT));  // twice the elastic ringing amplitude
-  d.params.notch = {d.notch_hz, c.zeta_notch, 1000.0 / kT, d.d_micro, 0.5, true, 1e-6, 16, c.notch_dwell};
+  d.params.notch = {.freq_hz = d.notch_hz, .zeta = c.zeta_notch, .sample_rate_hz = 1000.0 / kT, .d_micro = d.d_micro, .hysteresis = 0.5, .require_rest = true, .rest_rate = 1e-6, .fade_samples = 16, .dwell_samples = c.notch_dwell};
   d.params.use_notch = ptp::is_ok(vib.status);
   d.status = ptp::worst(d.status, vib.status);
   return d;
@@ -318,8 +318,8 @@ ptp::NctfControllerParams<M> example_nctf_params(double spacing_um) {
     const double d = spacing_um * static_cast<double>(i);
     p.nct.rate[i] = std::min(0.05 * d, std::sqrt(0.3 * d));
   }
-  p.pi = {4.616, 3.278, kCurrentLimit, kT};
-  p.notch = {259.2, 1.0, 1000.0 / kT, 0.211, 0.5, true, 1e-6, 16, 100};
+  p.pi = {.kp = 4.616, .ki_per_s = 3.278e3, .output_limit = kCurrentLimit, .sample_rate_hz = 1000.0 / kT};
+  p.notch = {.freq_hz = 259.2, .zeta = 1.0, .sample_rate_hz = 1000.0 / kT, .d_micro = 0.211, .hysteresis = 0.5, .require_rest = true, .rest_rate = 1e-6, .fade_samples = 16, .dwell_samples = 100};
   p.use_notch = true;
   return p;
 }

@@ -127,8 +127,8 @@ int main(int argc, char** argv) {
     h.line("#include <ptp/nct_table.hpp>\n").line("// Controller units: um, ms, A (docs/paper2.md).");
     std::string rates;
     for (std::size_t i = 0; i < tune::kNctPoints; ++i) rates += (i ? ", " : "") + fmt(r.nct.rate[i]);
-    h.line("inline constexpr ptp::NctTableParams<" + std::to_string(tune::kNctPoints) + "> kNct{" + fmt(r.nct.spacing) + ", {" + rates +
-           "}, " + fmt(r.nct.alpha) + "};");
+    h.line("inline constexpr ptp::NctTableParams<" + std::to_string(tune::kNctPoints) + "> kNct{.spacing = " +
+           fmt(r.nct.spacing) + ", .rate = {" + rates + "}, .alpha = " + fmt(r.nct.alpha) + "};");
     h.num("kNctK", r.K, "eq. 1 K, (um/ms)/A").num("kNctAlphaFit", r.alpha_fit, "eq. 1 alpha of the step, 1/ms");
     h.num("kNotchHz", r.notch_hz, "step IV: ringing of the step response (0: none found)").num("kDMicroUm", r.d_micro_um, "micro-dynamic range, um");
     report += "| result | value |\n| --- | --- |\n| sample period | " + fmt(r.period_ms) + " ms |\n| NCT top speed | " + fmt(r.top_speed) +
@@ -173,8 +173,8 @@ int main(int argc, char** argv) {
       return 2;
     }
     const int n1 = static_cast<int>(num("n1", 3));
-    h.line("#include <ptp/fir.hpp>\n").line("// eq. 13 coefficients w_1..w_{n1+n2} after eq. 16 (sum = 0): ptp::Fir<T, " + std::to_string(n1) + ", " +
-                                             std::to_string(r.n2) + ">::Params");
+    h.line("#include <ptp/fir.hpp>\n").line("// eq. 13 coefficients w_1..w_{n1+n2} after eq. 16 (sum = 0): ptp::FirParams<" +
+                                             std::to_string(n1 + static_cast<int>(r.n2)) + ">{.w = kFirW...}");
     std::string w;
     for (std::size_t i = 0; i < r.w.size(); ++i) w += (i ? ", " : "") + fmt(r.w[i]);
     h.line("inline constexpr int kFirN1 = " + std::to_string(n1) + ", kFirN2 = " + std::to_string(r.n2) + ";");

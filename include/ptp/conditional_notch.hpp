@@ -18,32 +18,52 @@
 #include <cstdint>
 
 #include "scalar.hpp"
+#include "params.hpp"
 #include "status.hpp"
 
 namespace ptp {
 
-/// Parameters of ConditionalNotch (independent of the scalar type).
+/// Parameters of ConditionalNotch (independent of the scalar type). Units: pos is the loop's
+/// position (error) unit, rates are pos per the velocity's time unit.
 struct ConditionalNotchParams {
-  double freq_hz{0.0};          ///< notch frequency (> 0, below Nyquist)
-  double zeta{1.0};             ///< zeta_notch > 0 (paper: 3; docs/design_notes.md: ~1 with gating)
-  double sample_rate_hz{5000.0};
-  double d_micro{0.0};          ///< micro-dynamic range (error units), >= 0; 0 = never active
-  double hysteresis{0.2};       ///< off above d_micro (1 + hysteresis), >= 0
-  bool require_rest{true};      ///< also require |reference rate| <= rest_rate
-  double rest_rate{0.0};        ///< rate threshold for "at rest" (>= 0)
-  std::uint16_t fade_samples{16};  ///< cross-fade length on switch-off (0 = hard switch)
+  double freq_hz{0.0};             ///< notch frequency, below sample_rate_hz / 2
+  double zeta{1.0};                ///< zeta_notch (paper: 3; docs/design_notes.md: ~1 with gating)
+  double sample_rate_hz{5000.0};   ///< loop rate
+  double d_micro{0.0};             ///< micro-dynamic range, pos; 0 = never active
+  double hysteresis{0.2};          ///< off above d_micro (1 + hysteresis)
+  bool require_rest{true};         ///< also require |reference rate| <= rest_rate
+  double rest_rate{0.0};           ///< rate threshold for "at rest", pos per time unit
+  std::uint16_t fade_samples{16};  ///< cross-fade length on switch-off; 0 = hard switch
   std::uint16_t dwell_samples{0};  ///< the on-conditions must hold this many samples in a row
-  [[nodiscard]] Status validate() const noexcept {
-    const auto fin = [](double v) { return std::isfinite(v); };
-    if (!(sample_rate_hz > 0.0) || !fin(sample_rate_hz)) return Status::invalid_parameter;
-    if (!(freq_hz > 0.0) || !(freq_hz < 0.5 * sample_rate_hz)) return Status::invalid_parameter;
-    if (!(zeta > 0.0) || !fin(zeta)) return Status::invalid_parameter;
-    if (!(d_micro >= 0.0) || !fin(d_micro) || !(hysteresis >= 0.0) || !fin(hysteresis)) return Status::invalid_parameter;
-    if (!(rest_rate >= 0.0) || !fin(rest_rate)) return Status::invalid_parameter;
-    return Status::ok;
+
+  [[nodiscard]] constexpr bool operator==(const ConditionalNotchParams&) const noexcept = default;
+
+  static constexpr const char* block = "ConditionalNotch";
+  static constexpr auto fields() noexcept {
+    using P = ConditionalNotchParams;
+    return std::tuple{
+        field("freq_hz", &P::freq_hz, "Hz", "notch frequency (eq. 6), below sample_rate_hz / 2").greater_than(0),
+        field("zeta", &P::zeta, "", "notch damping zeta_notch").greater_than(0).at_most(max_coefficient),
+        field("sample_rate_hz", &P::sample_rate_hz, "Hz", "loop rate").greater_than(0).at_most(1e7),
+        field("d_micro", &P::d_micro, "pos", "micro-dynamic range: on while |e| <= d_micro; 0 = never")
+            .at_least(0)
+            .at_most(max_signal),
+        field("hysteresis", &P::hysteresis, "", "off above d_micro (1 + hysteresis)").at_least(0).at_most(1e3),
+        field("require_rest", &P::require_rest, "", "also require |reference rate| <= rest_rate"),
+        field("rest_rate", &P::rest_rate, "pos/t", "rate threshold for \"at rest\"").at_least(0).at_most(max_signal),
+        field("fade_samples", &P::fade_samples, "samples", "cross-fade length on switch-off; 0 = hard switch"),
+        field("dwell_samples", &P::dwell_samples, "samples", "the on-conditions must hold this many samples")};
   }
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept {
+    const ErrorInfo e = check_fields(*this);
+    if (is_ok(e.status) && !(freq_hz < 0.5 * sample_rate_hz))
+      return field_error<ConditionalNotchParams>(Status::inconsistent, "freq_hz");  // above Nyquist
+    return e;
+  }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
+/// set_params designs the filter and resets it (inactive, no fade): call it at rest.
 template <Scalar T>
 class ConditionalNotch {
  public:
@@ -56,18 +76,21 @@ class ConditionalNotch {
     const double w = 6.283185307179586 * freq_hz, period = 1.0 / fs;
     const double c = w / std::tan(w * period / 2.0);
     const double c2 = c * c, w2 = w * w, a0 = c2 + 2.0 * zeta * w * c + w2;
-    return {(c2 + w2) / a0, 2.0 * (w2 - c2) / a0, (c2 + w2) / a0, 2.0 * (w2 - c2) / a0, (c2 - 2.0 * zeta * w * c + w2) / a0};
+    return {(c2 + w2) / a0, 2.0 * (w2 - c2) / a0, (c2 + w2) / a0, 2.0 * (w2 - c2) / a0,
+            (c2 - 2.0 * zeta * w * c + w2) / a0};
   }
 
   ConditionalNotch() = default;
-  explicit ConditionalNotch(const Params& p) noexcept { (void)set_params(p); }
   Status set_params(const Params& p) noexcept {
-    const Status s = p.validate();
-    if (is_error(s)) return report(s, "ConditionalNotch::set_params");
+    ErrorInfo e = p.check();
+    if (is_ok(e.status))
+      e = check_representable<T, Params>(std::array<Converted, 2>{
+          {{"d_micro", p.d_micro * (1.0 + p.hysteresis), true}, {"rest_rate", p.rest_rate, true}}});
+    if (is_error(e.status)) return diag_.reject(e);
     const Coefficients c = design(p.freq_hz, p.zeta, p.sample_rate_hz);
     // extreme but individually valid parameters (zeta ~ 1e300, f ~ 1e-300) can design Inf/NaN
     for (double v : {c.b0, c.b1, c.b2, c.a1, c.a2})
-      if (!std::isfinite(v) || std::fabs(v) > 4.0) return report(Status::out_of_range, "ConditionalNotch::set_params");
+      if (!std::isfinite(v) || std::fabs(v) > 4.0) return diag_.reject(field_error<Params>(Status::out_of_range, "zeta"));
     b0_ = from_double<T>(c.b0);
     b1_ = from_double<T>(c.b1);
     b2_ = from_double<T>(c.b2);
@@ -82,8 +105,12 @@ class ConditionalNotch {
     fade_step_ = p.fade_samples > 0 ? from_double<T>(1.0 / p.fade_samples) : T{};
     dwell_ = p.dwell_samples;
     reset();
-    return s;
+    ready_ = true;
+    diag_.accept();
+    return e.status;
   }
+  [[nodiscard]] bool ready() const noexcept { return ready_; }
+  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   void reset() noexcept {
     s1_ = s2_ = T{};
     active_ = false;
@@ -141,6 +168,8 @@ class ConditionalNotch {
   T fade_step_{}, fade_w_{};
   std::uint16_t fade_len_{0}, fade_left_{0}, dwell_{0}, held_{0};
   bool require_rest_{true}, enabled_{false}, active_{false};
+  bool ready_{false};
+  ParamDiagnostics diag_{};
 };
 
 }  // namespace ptp

@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "params.hpp"
 #include "position_loop.hpp"
 #include "ring_buffer.hpp"
 #include "scalar.hpp"
@@ -30,49 +31,65 @@
 
 namespace ptp {
 
+/// Parameters of Ilc. Units: pos and cmd as the loop's position and command units; one cycle
+/// holds N samples at sample_rate_hz.
+struct IlcParams {
+  double k{0.0};                      ///< learning gain k, cmd per pos (eq. 4)
+  std::uint32_t tau_samples{0};       ///< look-ahead tau in samples, below the cycle length N
+  double cutoff_hz{0.0};              ///< learning band (zero-phase); 0 = unfiltered
+  double sample_rate_hz{1000.0};      ///< loop rate
+  bool periodic{false};               ///< e(t + tau) wraps across the cycle end
+  std::uint8_t divergence_cycles{0};  ///< freeze learning after this many cycles of growing error energy; 0 = off
+
+  static constexpr const char* block = "Ilc";
+  static constexpr auto fields() noexcept {
+    return std::tuple{
+        field("k", &IlcParams::k, "cmd/pos", "learning gain k (eq. 4)").greater_than(0).at_most(max_coefficient),
+        field("tau_samples", &IlcParams::tau_samples, "samples", "look-ahead tau, below the cycle length N"),
+        field("cutoff_hz", &IlcParams::cutoff_hz, "Hz", "learning band (zero-phase); 0 = unfiltered").at_least(0),
+        field("sample_rate_hz", &IlcParams::sample_rate_hz, "Hz", "loop rate").greater_than(0).at_most(1e7),
+        field("periodic", &IlcParams::periodic, "", "e(t + tau) wraps across the cycle end"),
+        field("divergence_cycles", &IlcParams::divergence_cycles, "cycles",
+              "freeze learning after this many cycles of growing error energy; 0 = off")};
+  }
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept {
+    const ErrorInfo e = check_fields(*this);
+    if (is_error(e.status)) return e;
+    const ErrorInfo band = ZeroPhaseLowpassParams{.cutoff_hz = cutoff_hz, .sample_rate_hz = sample_rate_hz}.check();
+    return is_error(band.status) ? field_error<IlcParams>(band.status, band.field) : e;
+  }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
+};
+
 template <Scalar T, std::size_t N, std::size_t FilterSections = 2>
 class Ilc {
   static_assert(N >= 2, "ptp::Ilc: cycle length N must be >= 2 samples");
 
  public:
   static constexpr std::size_t cycle_length = N;
-  struct Params {
-    double k{0.0};               ///< learning gain k > 0 (command units per position unit)
-    std::size_t tau{0};          ///< look-ahead tau in samples, 0 <= tau < N
-    double cutoff_hz{0.0};       ///< learning band (zero-phase); 0 = unfiltered
-    double sample_rate_hz{1000.0};
-    bool periodic{false};        ///< e(t + tau) wraps across the cycle end
-    std::uint8_t divergence_cycles{0};  ///< freeze learning after this many cycles of growing error energy (0: off)
-    [[nodiscard]] Status validate() const noexcept {
-      if (!(k > 0.0) || !(k <= max_coefficient)) return Status::invalid_parameter;
-      if (tau >= N) return Status::out_of_range;
-      return typename ZeroPhaseLowpass<T, FilterSections>::Params{cutoff_hz, sample_rate_hz}.validate();
-    }
-  };
+  using Params = IlcParams;
 
   Ilc() noexcept { reset(); }
-  explicit Ilc(const Params& p) noexcept {
-    reset();
-    (void)set_params(p);
-  }
 
   /// Takes effect from the next end_cycle(); the learned memory is kept.
   Status set_params(const Params& p) noexcept {
-    Status s = p.validate();
-    if (is_error(s)) return report(s, "Ilc::set_params");
+    ErrorInfo e = p.check();
+    if (is_ok(e.status) && p.tau_samples >= N) e = field_error<Params>(Status::out_of_range, "tau_samples");
+    if (is_ok(e.status)) e = check_representable<T, Params>(std::array<Converted, 1>{{{"k", p.k}}});
+    if (is_error(e.status)) return diag_.reject(e);
     ZeroPhaseLowpass<T, FilterSections> f;
-    s = f.set_params({p.cutoff_hz, p.sample_rate_hz});
-    if (is_error(s)) return report(s, "Ilc::set_params");
-    const T k = from_double<T>(p.k);
-    if (!(k > T{})) return report(Status::out_of_range, "Ilc::set_params");
-    k_ = k;
-    tau_ = p.tau;
+    const Status fs = f.set_params({.cutoff_hz = p.cutoff_hz, .sample_rate_hz = p.sample_rate_hz});
+    if (is_error(fs)) return diag_.reject(field_error<Params>(fs, "cutoff_hz"));
+    k_ = from_double<T>(p.k);
+    tau_ = p.tau_samples;
     periodic_ = p.periodic;
     divergence_cycles_ = p.divergence_cycles;
     filter_ = f;
     ready_ = true;
-    return s;
+    diag_.accept();
+    return e.status;
   }
+  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   [[nodiscard]] bool ready() const noexcept { return ready_; }
 
   /// Forget everything learned: v^ = 0, e = 0, cycle count 0, the divergence guard re-armed.
@@ -81,6 +98,7 @@ class Ilc {
     err_.fill(T{});
     t_ = 0;
     cycles_ = 0;
+    out_ = T{};
     unfreeze();
   }
   /// Re-arm the divergence guard (learning resumes at the next end_cycle()).
@@ -105,8 +123,9 @@ class Ilc {
   /// One sample: returns v^(t) and records e(t). Past the cycle's end it outputs v^(N-1) and
   /// records nothing.
   [[nodiscard]] T step(T e) noexcept {
-    if (t_ >= N) return vhat_.from_oldest(N - 1);
+    if (t_ >= N) return out_ = vhat_.from_oldest(N - 1);
     const T v = vhat_.from_oldest(t_);
+    out_ = v;
     if (!is_finite(e)) ++bad_samples_;  // NaN/Inf never enters the memory
     err_.ref_from_oldest(t_) = is_finite(e) ? safe_input(e) : T{};
     ++t_;
@@ -116,6 +135,8 @@ class Ilc {
   [[nodiscard]] T step(const LoopInput<T, Q>& in) noexcept {
     return step(in.error);
   }
+  /// The output of the last step, v^(t) (for logging a block's share of the command).
+  [[nodiscard]] T output() const noexcept { return out_; }
 
   /// The learning update between cycles (eq. 4 with the zero-phase band). not_ready without
   /// valid parameters (nothing is learned).
@@ -177,8 +198,10 @@ class Ilc {
   double prev_energy_{-1.0};
   std::uint8_t divergence_cycles_{0}, growing_{0};
   bool periodic_{false};
+  T out_{};
   bool ready_{false};
   bool frozen_{false};
+  ParamDiagnostics diag_{};
 };
 
 }  // namespace ptp

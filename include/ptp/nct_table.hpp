@@ -22,28 +22,43 @@
 #include <cstdint>
 
 #include "scalar.hpp"
+#include "params.hpp"
 #include "status.hpp"
 
 namespace ptp {
 
-/// The curve itself, independent of the scalar type (design::build_nct produces it).
+/// The curve itself, independent of the scalar type (design::build_nct produces it). Units: pos
+/// is the controller's position unit, rates are pos per the velocity's time unit (paper 2: um and
+/// um/ms, so alpha is in 1/ms).
 template <std::size_t M>
 struct NctTableParams {
-  double spacing{0.0};           ///< grid step in error units (> 0)
-  std::array<double, M> rate{};  ///< f(i * spacing) >= 0, f(0) = 0, non-decreasing
-  double alpha{0.0};             ///< slope of the linear part near the origin (> 0), 1/time
-  [[nodiscard]] Status validate() const noexcept {
-    if (!(spacing > 0.0) || !std::isfinite(spacing)) return Status::invalid_parameter;
-    if (!(alpha > 0.0) || !std::isfinite(alpha)) return Status::invalid_parameter;
-    if (rate[0] != 0.0) return Status::invalid_parameter;
-    for (std::size_t i = 1; i < M; ++i) {
-      if (!std::isfinite(rate[i])) return Status::not_finite;
-      if (rate[i] < rate[i - 1]) return Status::invalid_parameter;  // must be monotone
-    }
-    return Status::ok;
+  double spacing{0.0};           ///< grid step, pos
+  std::array<double, M> rate{};  ///< f(i spacing), pos per time unit: f(0) = 0, non-decreasing
+  double alpha{0.0};             ///< slope of the linear part near the origin, 1 per time unit
+
+  static constexpr const char* block = "NctTable";
+  static constexpr auto fields() noexcept {
+    return std::tuple{
+        field("spacing", &NctTableParams::spacing, "pos", "grid step of the table").greater_than(0).at_most(max_signal),
+        field("rate", &NctTableParams::rate, "pos/t", "NCT speed f(i spacing): f(0) = 0, non-decreasing")
+            .at_least(0)
+            .at_most(max_signal),
+        field("alpha", &NctTableParams::alpha, "1/t", "slope near the origin (alpha = m, eqs. 2-5)")
+            .greater_than(0)
+            .at_most(max_coefficient)};
   }
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept {
+    const ErrorInfo e = check_fields(*this);
+    if (is_error(e.status)) return e;
+    if (rate[0] != 0.0) return field_error<NctTableParams>(Status::invalid_parameter, "rate", 0);
+    for (std::size_t i = 1; i < M; ++i)  // must be monotone
+      if (rate[i] < rate[i - 1]) return field_error<NctTableParams>(Status::invalid_parameter, "rate", static_cast<int>(i));
+    return e;
+  }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
+/// set_params replaces the table; it keeps no other state.
 template <Scalar T, std::size_t M>
 class NctTable {
   static_assert(M >= 2, "ptp::NctTable: at least two points (the origin and one more)");
@@ -53,19 +68,21 @@ class NctTable {
   using Params = NctTableParams<M>;
 
   NctTable() = default;
-  explicit NctTable(const Params& p) noexcept { (void)set_params(p); }
   Status set_params(const Params& p) noexcept {
-    const Status s = p.validate();
-    if (is_error(s)) return report(s, "NctTable::set_params");
-    const double hi = to_double(scalar_traits<T>::max());
-    if (p.rate[M - 1] > hi || p.spacing * static_cast<double>(M - 1) > hi || 1.0 / p.spacing > hi)
-      return report(Status::out_of_range, "NctTable::set_params");
+    ErrorInfo e = p.check();
+    if (is_ok(e.status)) e = check_representable<T, Params>("rate", p.rate);
+    if (is_ok(e.status))
+      e = check_representable<T, Params>(std::array<Converted, 2>{
+          {{"spacing", p.spacing * static_cast<double>(M - 1)}, {"spacing", 1.0 / p.spacing}}});
+    if (is_error(e.status)) return diag_.reject(e);
     for (std::size_t i = 0; i < M; ++i) f_[i] = from_double<T>(p.rate[i]);
     inv_spacing_ = from_double<T>(1.0 / p.spacing);
     alpha_ = p.alpha;
     ready_ = true;
-    return s;
+    diag_.accept();
+    return e.status;
   }
+  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   [[nodiscard]] bool ready() const noexcept { return ready_; }
   [[nodiscard]] double alpha() const noexcept { return alpha_; }
 
@@ -89,6 +106,7 @@ class NctTable {
   T inv_spacing_{};
   double alpha_{0.0};
   bool ready_{false};
+  ParamDiagnostics diag_{};
 };
 
 }  // namespace ptp

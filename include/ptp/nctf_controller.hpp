@@ -21,6 +21,7 @@
 #include "pi_freeze.hpp"
 #include "scalar.hpp"
 #include "sensor_guard.hpp"
+#include "params.hpp"
 #include "status.hpp"
 
 namespace ptp {
@@ -40,20 +41,33 @@ struct ContinuousMotion {
 };
 }  // namespace nctf
 
-/// Parameters of NctfController: one set for every scalar type and both variants.
+/// Parameters of NctfController: one set for every scalar type and both variants. The units
+/// are those of its parts (NctTableParams, PiFreezeParams, ConditionalNotchParams).
 template <std::size_t M>
 struct NctfControllerParams {
   NctTableParams<M> nct{};
   PiFreezeParams pi{};
   ConditionalNotchParams notch{};  ///< used when use_notch
   bool use_notch{false};
-  [[nodiscard]] Status validate() const noexcept {
-    Status s = worst(nct.validate(), pi.validate());
-    if (use_notch) s = worst(s, notch.validate());
-    return s;
+
+  static constexpr const char* block = "NctfController";
+  static constexpr auto fields() noexcept {
+    return std::tuple{field("use_notch", &NctfControllerParams::use_notch, "", "run the conditional notch (eq. 6)")};
   }
+  /// The first failing part names its own block (NctTable, PiFreeze, ConditionalNotch) and field.
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept {
+    ErrorInfo e = nct.check();
+    if (is_ok(e.status)) e = pi.check();
+    if (is_ok(e.status) && use_notch) e = notch.check();
+    if (is_ok(e.status) && use_notch && notch.sample_rate_hz != pi.sample_rate_hz)
+      e = field_error<ConditionalNotchParams>(Status::inconsistent, "sample_rate_hz");  // one loop rate
+    return e;
+  }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
+/// set_params is safe mid-run: the NCT is replaced, the PI keeps its integral output (PiFreeze),
+/// and the notch is redesigned (and reset) only when its parameters changed.
 template <Scalar T, std::size_t M, class Variant = nctf::ContinuousMotion>
 class NctfController {
  public:
@@ -63,26 +77,39 @@ class NctfController {
   using Params = NctfControllerParams<M>;
 
   Status set_params(const Params& p) noexcept {
-    const Status s = p.validate();
-    if (is_error(s)) return report(s, "NctfController::set_params");
+    ErrorInfo e = p.check();
+    if (is_error(e.status)) return diag_.reject(e);
+    // every part is tried on a copy first: a set that one scalar type cannot hold changes nothing
     Nct nct;
-    Pi pi;
-    Notch notch;
-    Status r = worst(nct.set_params(p.nct), pi.set_params(p.pi));
-    if (p.use_notch) r = worst(r, notch.set_params(p.notch));
-    if (is_error(r)) return r;
+    Pi pi = pi_;
+    Notch notch = notch_;
+    const bool notch_changed = p.use_notch && !(notch_set_ && p.notch == notch_params_);
+    const Status sn = nct.set_params(p.nct);
+    if (is_error(sn)) return diag_.reject(nct.last_error());
+    const Status sp = pi.set_params(p.pi);
+    if (is_error(sp)) return diag_.reject(pi.last_error());
+    Status s = worst(e.status, worst(sn, sp));
+    if (notch_changed) {
+      const Status so = notch.set_params(p.notch);
+      if (is_error(so)) return diag_.reject(notch.last_error());
+      s = worst(s, so);
+      notch_params_ = p.notch;
+      notch_set_ = true;
+    }
     nct_ = nct;
     pi_ = pi;
     notch_ = notch;
     use_notch_ = p.use_notch;
     ready_ = true;
-    return worst(s, r);
+    diag_.accept();
+    return s;
   }
+  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   [[nodiscard]] bool ready() const noexcept { return ready_; }
   void reset() noexcept {
     pi_.reset();
     notch_.reset();
-    up_ = T{};
+    up_ = out_ = T{};
   }
 
   /// One sample: reference x_r and its rate, measured position and velocity -> current.
@@ -90,7 +117,8 @@ class NctfController {
     const T e = x_ref - x;
     up_ = Variant::error_rate(ref_rate, velocity) - nct_.rate(e);
     const T u = pi_.step(up_);
-    return use_notch_ ? notch_.step(u, e, ref_rate) : u;
+    out_ = use_notch_ ? notch_.step(u, e, ref_rate) : u;
+    return out_;
   }
 
   /// One sample from raw readings: the position through `guard` (NaN, Inf, absurd values,
@@ -107,6 +135,8 @@ class NctfController {
   }
 
   [[nodiscard]] T nct_deviation() const noexcept { return up_; }
+  /// The output of the last step (the current command).
+  [[nodiscard]] T output() const noexcept { return out_; }
   [[nodiscard]] const Nct& nct() const noexcept { return nct_; }
   [[nodiscard]] const Pi& pi() const noexcept { return pi_; }
   [[nodiscard]] const Notch& notch() const noexcept { return notch_; }
@@ -117,8 +147,12 @@ class NctfController {
   Pi pi_{};
   Notch notch_{};
   T up_{};
+  T out_{};
+  ConditionalNotchParams notch_params_{};
+  bool notch_set_{false};
   bool use_notch_{false};
   bool ready_{false};
+  ParamDiagnostics diag_{};
 };
 
 }  // namespace ptp

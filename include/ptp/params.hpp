@@ -131,12 +131,14 @@ template <class P>
 
 /// true when v converts to T without leaving T's range and, for v != 0, without rounding to 0:
 /// a parameter that the scalar type cannot hold is out_of_range, never silently saturated.
+/// (`may_vanish`: for a threshold, rounding a tiny value to 0 is harmless and allowed.)
 template <Scalar T>
-[[nodiscard]] constexpr bool representable(double v) noexcept {
+[[nodiscard]] constexpr bool representable(double v, bool may_vanish = false) noexcept {
   if constexpr (scalar_traits<T>::is_fixed) {
     if (!(std::fabs(v) <= to_double(scalar_traits<T>::max()))) return false;
-    return v == 0.0 || to_double(from_double<T>(v)) != 0.0;
+    return may_vanish || v == 0.0 || to_double(from_double<T>(v)) != 0.0;
   } else {
+    (void)may_vanish;
     return std::fabs(v) <= static_cast<double>(std::numeric_limits<T>::max());
   }
 }
@@ -146,12 +148,12 @@ template <Scalar T>
 struct Converted {
   const char* name;
   double value;
-  int index{-1};
+  bool may_vanish{false};  ///< a threshold: rounding a tiny value to 0 is allowed
 };
 template <Scalar T, class P, std::size_t N>
 [[nodiscard]] constexpr ErrorInfo check_representable(const std::array<Converted, N>& values) noexcept {
   for (const Converted& c : values)
-    if (!representable<T>(c.value)) return field_error<P>(Status::out_of_range, c.name, c.index);
+    if (!representable<T>(c.value, c.may_vanish)) return field_error<P>(Status::out_of_range, c.name);
   return ErrorInfo{Status::ok, P::block, "", -1};
 }
 /// The same for every element of an array field.

@@ -5,7 +5,8 @@
 // The derivative acts on a measured velocity v (the motor side: docs/design_notes.md, the table side
 // destabilises the X axis), not on the error, so reference steps cause no kick. Anti-windup:
 // the integral is held while the output saturates in the direction of the error (conditional
-// integration). The integral state is integral(e dt) in error units.
+// integration). Time is in seconds, the loop rate in Hz; the state is the sum of e over the
+// integrating samples and ui = (KI / f_s) * sum, as in PiFreeze.
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -13,57 +14,88 @@
 #include <cmath>
 
 #include "scalar.hpp"
+#include "params.hpp"
 #include "status.hpp"
 
 namespace ptp {
 
-/// Parameters of PidAntiWindup (independent of the scalar type).
+/// Parameters of PidAntiWindup (independent of the scalar type). Units: pos is the error's unit,
+/// vel the measured velocity's, cmd the output's (paper 2: um, um/ms, A).
 struct PidAntiWindupParams {
-  double kp{0.0}, ki{0.0}, kd{0.0};  ///< >= 0
-  double output_limit{0.0};          ///< u_s > 0
-  double period{0.0};                ///< T > 0
-  [[nodiscard]] Status validate() const noexcept {
-    const auto ok = [](double v) { return v >= 0.0 && v <= max_coefficient; };
-    if (!ok(kp) || !ok(ki) || !ok(kd)) return Status::invalid_parameter;
-    if (!(output_limit > 0.0) || !std::isfinite(output_limit)) return Status::invalid_parameter;
-    if (!(period > 0.0) || !(period <= 1e6)) return Status::invalid_parameter;
-    return Status::ok;
+  double kp{0.0};                 ///< KP, cmd per pos
+  double ki_per_s{0.0};           ///< KI, cmd per (pos s)
+  double kd{0.0};                 ///< KD, cmd per vel (on the measured velocity)
+  double output_limit{0.0};       ///< u_s, cmd
+  double sample_rate_hz{5000.0};  ///< loop rate
+
+  static constexpr const char* block = "PidAntiWindup";
+  static constexpr auto fields() noexcept {
+    using P = PidAntiWindupParams;
+    return std::tuple{
+        field("kp", &P::kp, "cmd/pos", "proportional gain KP").at_least(0).at_most(max_coefficient),
+        field("ki_per_s", &P::ki_per_s, "cmd/(pos s)", "integral gain KI").at_least(0).at_most(1e12),
+        field("kd", &P::kd, "cmd/vel", "derivative gain KD, on the measured velocity").at_least(0).at_most(max_coefficient),
+        field("output_limit", &P::output_limit, "cmd", "u_s: output limit").greater_than(0).at_most(max_signal),
+        field("sample_rate_hz", &P::sample_rate_hz, "Hz", "loop rate").greater_than(0).at_most(1e7)};
   }
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept {
+    const ErrorInfo e = check_fields(*this);
+    if (is_ok(e.status) && !(ki_per_s / sample_rate_hz <= max_coefficient))
+      return field_error<PidAntiWindupParams>(Status::invalid_parameter, "ki_per_s");
+    return e;
+  }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
+/// set_params keeps the integral output ui (bumpless when KI changes at rest).
 template <Scalar T>
 class PidAntiWindup {
  public:
   using Params = PidAntiWindupParams;
   PidAntiWindup() = default;
-  explicit PidAntiWindup(const Params& p) noexcept { (void)set_params(p); }
   Status set_params(const Params& p) noexcept {
-    const Status s = p.validate();
-    if (is_error(s)) return report(s, "PidAntiWindup::set_params");
+    ErrorInfo e = p.check();
+    const double ki_t = p.ki_per_s / p.sample_rate_hz;
+    if (is_ok(e.status))
+      e = check_representable<T, Params>(std::array<Converted, 4>{
+          {{"kp", p.kp}, {"ki_per_s", ki_t}, {"kd", p.kd}, {"output_limit", p.output_limit}}});
+    if (is_error(e.status)) return diag_.reject(e);
+    const T ui = ki_t_ * integral_;
     kp_ = from_double<T>(p.kp);
-    ki_ = from_double<T>(p.ki);
+    ki_t_ = from_double<T>(ki_t);
     kd_ = from_double<T>(p.kd);
     limit_ = from_double<T>(p.output_limit);
-    period_ = from_double<T>(p.period);
     // bounded only against overflow (Inf - Inf = NaN): with the derivative on the measured
     // velocity the integral must be able to cancel KD v, which can far exceed u_s
-    ilimit_ = p.ki > 0.0 ? safe_limit<T>() : T{};
-    return s;
+    ilimit_ = p.ki_per_s > 0.0 ? safe_limit<T>() : T{};
+    integral_ = ki_t_ > T{} ? saturate(ui / ki_t_, ilimit_) : T{};
+    ready_ = true;
+    diag_.accept();
+    return e.status;
   }
-  void reset() noexcept { integral_ = T{}; }
+  [[nodiscard]] bool ready() const noexcept { return ready_; }
+  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  void reset() noexcept { integral_ = out_ = T{}; }
 
   [[nodiscard]] T step(T e_in, T velocity_in) noexcept {
     const T e = safe_input(e_in), velocity = safe_input(velocity_in);
-    const T u = kp_ * e + ki_ * integral_ - kd_ * velocity;
+    const T u = kp_ * e + ki_t_ * integral_ - kd_ * velocity;
     const bool sat_hi = u > limit_, sat_lo = u < -limit_;
-    if (!((sat_hi && e > T{}) || (sat_lo && e < T{}))) integral_ = saturate(integral_ + e * period_, ilimit_);
-    return saturate(u, limit_);
+    if (!((sat_hi && e > T{}) || (sat_lo && e < T{}))) integral_ = saturate(integral_ + e, ilimit_);
+    out_ = saturate(u, limit_);
+    return out_;
   }
+  /// The integrator state: the sum of e over the integrating samples (integral e dt times f_s).
   [[nodiscard]] T integral() const noexcept { return integral_; }
+  [[nodiscard]] T integral_output() const noexcept { return ki_t_ * integral_; }
+  /// The output of the last step.
+  [[nodiscard]] T output() const noexcept { return out_; }
 
  private:
-  T kp_{}, ki_{}, kd_{}, limit_{}, period_{}, ilimit_{};
-  T integral_{};
+  T kp_{}, ki_t_{}, kd_{}, limit_{}, ilimit_{};
+  T integral_{}, out_{};
+  bool ready_{false};
+  ParamDiagnostics diag_{};
 };
 
 }  // namespace ptp

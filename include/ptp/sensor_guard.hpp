@@ -15,35 +15,49 @@
 #include <cstdint>
 
 #include "scalar.hpp"
+#include "params.hpp"
 #include "status.hpp"
 
 namespace ptp {
 
+/// Parameters of SensorGuard. Units: pos, the raw reading's position unit.
 struct SensorGuardParams {
-  double max_jump{0.0};  ///< largest plausible change per sample (> 0), position units
-  double max_abs{0.0};   ///< largest plausible |position| (> 0); 0 = no limit
-  std::uint16_t rearm_samples{3};  ///< consistent readings needed to accept a jump (>= 1)
-  [[nodiscard]] Status validate() const noexcept {
-    if (!(max_jump > 0.0) || !std::isfinite(max_jump)) return Status::invalid_parameter;
-    if (!(max_abs >= 0.0) || !std::isfinite(max_abs)) return Status::invalid_parameter;
-    if (rearm_samples < 1) return Status::invalid_parameter;
-    return Status::ok;
+  double max_jump{0.0};            ///< largest plausible change per sample, pos
+  double max_abs{0.0};             ///< largest plausible |position|, pos; 0 = no limit
+  std::uint16_t rearm_samples{3};  ///< consistent readings needed to accept a jump
+
+  static constexpr const char* block = "SensorGuard";
+  static constexpr auto fields() noexcept {
+    return std::tuple{field("max_jump", &SensorGuardParams::max_jump, "pos/sample",
+                            "largest plausible change per sample")
+                          .greater_than(0)
+                          .at_most(1e300),
+                      field("max_abs", &SensorGuardParams::max_abs, "pos", "largest plausible |position|; 0 = no limit")
+                          .at_least(0)
+                          .at_most(1e300),
+                      field("rearm_samples", &SensorGuardParams::rearm_samples, "samples",
+                            "consistent readings needed to accept a jump")
+                          .at_least(1)};
   }
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept { return check_fields(*this); }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
+/// set_params re-arms the guard: the next finite, in-range reading is accepted.
 class SensorGuard {
  public:
   using Params = SensorGuardParams;
   SensorGuard() = default;
-  explicit SensorGuard(const Params& p) noexcept { (void)set_params(p); }
   Status set_params(const Params& p) noexcept {
-    const Status s = p.validate();
-    if (is_error(s)) return report(s, "SensorGuard::set_params");
+    const ErrorInfo e = p.check();
+    if (is_error(e.status)) return diag_.reject(e);
     p_ = p;
     ready_ = true;
     reset();
-    return s;
+    diag_.accept();
+    return e.status;
   }
+  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   [[nodiscard]] bool ready() const noexcept { return ready_; }
   /// Forget the last accepted reading: the next finite, in-range reading is accepted.
   void reset() noexcept {
@@ -86,6 +100,7 @@ class SensorGuard {
   }
 
   Params p_{};
+  ParamDiagnostics diag_{};
   double last_{0.0}, candidate_{0.0};
   std::uint32_t faults_{0};
   std::uint16_t agree_{0}, missed_{0};

@@ -18,38 +18,54 @@
 #include <cmath>
 #include <cstddef>
 
+#include "params.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 
 namespace ptp {
 
+/// Parameters of ZeroPhaseLowpass (the ILC learning band).
+struct ZeroPhaseLowpassParams {
+  double cutoff_hz{0.0};         ///< band edge; 0 disables the filter (pass-through)
+  double sample_rate_hz{1000.0};  ///< loop rate
+
+  static constexpr const char* block = "ZeroPhaseLowpass";
+  static constexpr auto fields() noexcept {
+    return std::tuple{field("cutoff_hz", &ZeroPhaseLowpassParams::cutoff_hz, "Hz",
+                            "learning band edge, below sample_rate_hz / 2; 0 = pass-through")
+                          .at_least(0),
+                      field("sample_rate_hz", &ZeroPhaseLowpassParams::sample_rate_hz, "Hz", "loop rate")
+                          .greater_than(0)
+                          .at_most(1e7)};
+  }
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept {
+    const ErrorInfo e = check_fields(*this);
+    if (is_ok(e.status) && !(cutoff_hz < 0.5 * sample_rate_hz))
+      return field_error<ZeroPhaseLowpassParams>(Status::inconsistent, "cutoff_hz");  // above Nyquist
+    return e;
+  }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
+};
+
+/// set_params designs new sections; the filter keeps no state between calls of apply().
 template <Scalar T, std::size_t Sections>
 class ZeroPhaseLowpass {
   static_assert(Sections >= 1, "ptp::ZeroPhaseLowpass: at least one section");
 
  public:
-  struct Params {
-    double cutoff_hz{0.0};       ///< 0 < cutoff < sample_rate / 2 (0 disables: pass-through)
-    double sample_rate_hz{1000.0};
-    [[nodiscard]] Status validate() const noexcept {
-      if (!(sample_rate_hz > 0.0) || !std::isfinite(sample_rate_hz)) return Status::invalid_parameter;
-      if (!(cutoff_hz >= 0.0) || !(cutoff_hz < 0.5 * sample_rate_hz)) return Status::invalid_parameter;
-      return Status::ok;
-    }
-  };
+  using Params = ZeroPhaseLowpassParams;
   struct Section {
     T b0{}, b1{}, b2{}, a1{}, a2{};  // y = b0 x + s1; s1 = b1 x - a1 y + s2; s2 = b2 x - a2 y
   };
 
   Status set_params(const Params& p) noexcept {
-    const Status s = p.validate();
-    if (is_error(s)) return report(s, "ZeroPhaseLowpass::set_params");
-    enabled_ = p.cutoff_hz > 0.0;
-    if (!enabled_) return s;
+    const ErrorInfo e = p.check();
+    if (is_error(e.status)) return diag_.reject(e);
+    std::array<Section, Sections> sec{};
+    const bool enabled = p.cutoff_hz > 0.0;
     constexpr double pi = 3.141592653589793;
     const double k = std::tan(pi * p.cutoff_hz / p.sample_rate_hz);  // pre-warped
-    std::array<Section, Sections> sec{};
-    for (std::size_t i = 0; i < Sections; ++i) {
+    for (std::size_t i = 0; enabled && i < Sections; ++i) {
       // Butterworth pole pair i of order 2S: q = 1 / (2 cos(theta_i))
       const double theta = pi * (2.0 * static_cast<double>(i) + 1.0) / (4.0 * static_cast<double>(Sections));
       const double q = 1.0 / (2.0 * std::cos(theta));
@@ -58,13 +74,18 @@ class ZeroPhaseLowpass {
       const double a1 = 2.0 * (k * k - 1.0) * norm, a2 = (1.0 - k / q + k * k) * norm;
       if (!std::isfinite(b0) || !std::isfinite(a1) || !std::isfinite(a2) || !(b0 > 0.0) ||
           (scalar_traits<T>::is_fixed && std::fabs(a1) >= to_double(scalar_traits<T>::max())))
-        return report(Status::out_of_range, "ZeroPhaseLowpass::set_params");
+        return diag_.reject(field_error<Params>(Status::out_of_range, "cutoff_hz"));  // no usable design
       sec[i] = {from_double<T>(b0), from_double<T>(2.0 * b0), from_double<T>(b0), from_double<T>(a1),
                 from_double<T>(a2)};
     }
+    enabled_ = enabled;
     sections_ = sec;
-    return s;
+    ready_ = true;
+    diag_.accept();
+    return e.status;
   }
+  [[nodiscard]] bool ready() const noexcept { return ready_; }
+  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   [[nodiscard]] bool enabled() const noexcept { return enabled_; }
 
   /// Filter n samples in place, forward then backward; `at(i)` returns a T& to sample i.
@@ -108,6 +129,8 @@ class ZeroPhaseLowpass {
 
   std::array<Section, Sections> sections_{};
   bool enabled_{false};
+  bool ready_{false};
+  ParamDiagnostics diag_{};
 };
 
 }  // namespace ptp

@@ -32,9 +32,9 @@ void run(fuzz::Reader& r) {
   (void)fir.template block<3>().set_params({.lambda_per_sample = r.f64(), .delta = r.f64(), .f_max = r.f64()});
   ptp::PositionLoop<T, ptp::LookaheadQueue<T, 1, 0>, ptp::PControl<T>, ptp::Ilc<T, 32, 1>> ilc;
   (void)ilc.template block<0>().set_params({.kp = r.f64(), .output_limit = r.f64()});
-  (void)ilc.template block<1>().set_params({r.f64(), r.u8(), r.f64(), r.f64(), (r.u8() & 1u) != 0, r.u8()});
+  (void)ilc.template block<1>().set_params({.k = r.f64(), .tau_samples = r.u8(), .cutoff_hz = r.f64(), .sample_rate_hz = r.f64(), .periodic = (r.u8() & 1u) != 0, .divergence_cycles = r.u8()});
   ptp::SensorGuard guard;
-  (void)guard.set_params({r.f64(), r.f64(), static_cast<std::uint16_t>(r.u8())});
+  (void)guard.set_params({.max_jump = r.f64(), .max_abs = r.f64(), .rearm_samples = static_cast<std::uint16_t>(r.u8())});
   Q q;
   ptp::LookaheadQueue<T, 1, 0> q1;
   while (!r.empty()) {
