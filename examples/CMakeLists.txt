@@ -23,3 +23,7 @@ target_link_libraries(ptp_soak PRIVATE ptp::ptp ptp_strict)
 add_executable(ptp_tune tune/ptp_tune.cpp)
 target_link_libraries(ptp_tune PRIVATE ptp::ptp ptp_strict)
 target_compile_definitions(ptp_tune PRIVATE PTP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The parameter reference of docs/blocks.md, generated from the field lists (tests: --check).
+add_executable(ptp_params params/ptp_params.cpp)
+target_link_libraries(ptp_params PRIVATE ptp::ptp ptp_strict)

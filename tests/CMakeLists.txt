@@ -154,6 +154,11 @@ foreach(core m0plus m3 m4f m7)
   endif()
 endforeach()
 
+# --- docs: the parameter reference in docs/blocks.md is what the field lists say --------------
+if(PTP_BUILD_EXAMPLES)
+  add_test(NAME docs.params_reference COMMAND ptp_params --check ${PROJECT_SOURCE_DIR}/docs/blocks.md)
+endif()
+
 # --- soak: the short version (the documented 1e8-step run: docs/robustness.md) ----------------
 if(PTP_BUILD_EXAMPLES)  # ptp_soak is an example target (defined after tests/: resolved at generation)
   add_test(NAME soak.short COMMAND ptp_soak --steps 2000000)

@@ -4,8 +4,18 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake --preset gcc-release > /dev/null
-cmake --build --preset gcc-release --target ptp_paper1 ptp_paper2 ptp_plants > /dev/null
+cmake --build --preset gcc-release --target ptp_paper1 ptp_paper2 ptp_plants ptp_params > /dev/null
 out=build/gcc-release/results
+# the parameter reference of docs/blocks.md, from the field lists
+./build/gcc-release/examples/ptp_params > build/gcc-release/params_reference.md
+/usr/bin/python3 - build/gcc-release/params_reference.md docs/blocks.md <<'PY'
+import sys
+ref = open(sys.argv[1]).read()
+doc = open(sys.argv[2]).read()
+b, e = "<!-- ptp_params: begin -->\n", "<!-- ptp_params: end -->"
+i, j = doc.index(b) + len(b), doc.index(e)
+open(sys.argv[2], "w").write(doc[:i] + ref + doc[j:])
+PY
 mkdir -p "$out/plants" "$out/paper1" "$out/paper2"
 ./build/gcc-release/examples/ptp_plants "$out/plants" > /dev/null
 ./build/gcc-release/examples/ptp_paper1 --csv "$out/paper1" --json "$out/paper1/summary.json" > "$out/paper1/stdout.txt"

@@ -47,7 +47,7 @@ Source<T> g_src;
 
 #if defined(PTP_PROBE_P)
 ptp::PControl<T> g_b;
-void setup() { (void)g_b.set_params({.kp = 3.2768}); }
+void setup() { fw::require(g_b.set_params({.kp = 3.2768}), "probe set_params"); }
 void step() { out(g_b.step(in())); }
 #elif defined(PTP_PROBE_FIR) || defined(PTP_PROBE_FIR_Q15) || defined(PTP_PROBE_FIR_10_8) || defined(PTP_PROBE_FIR_16_16) || \
     defined(PTP_PROBE_FIR_32_32)
@@ -72,7 +72,7 @@ void setup() {
   g_fsrc.init(0.5);
   typename ptp::Fir<F, N1, N2>::Params p{};
   for (std::size_t i = 0; i < N1 + N2; ++i) p.w[i] = (i % 2 ? -0.5 : 0.5) / static_cast<double>(i + 1);
-  (void)g_b.set_params(p);
+  fw::require(g_b.set_params(p), "probe set_params");
 }
 void step() {
   g_q.push(g_fsrc.next());
@@ -81,14 +81,14 @@ void step() {
 #elif defined(PTP_PROBE_FIR_INC)
 ptp::FirIncrement<T, 10, 8> g_b;
 ptp::LookaheadQueue<T, 11, 8> g_q;
-void setup() { (void)g_b.set_params({.c = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8}}); }
+void setup() { fw::require(g_b.set_params({.c = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8}}), "probe set_params"); }
 void step() {
   g_q.push(in());
   out(g_b.step(g_q));
 }
 #elif defined(PTP_PROBE_SMC)
 ptp::SlidingMode<T> g_b;
-void setup() { (void)g_b.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}); }
+void setup() { fw::require(g_b.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}), "probe set_params"); }
 void step() { out(g_b.step(in(), in())); }
 #elif defined(PTP_PROBE_ILC) || defined(PTP_PROBE_ILC_1000)
 #if defined(PTP_PROBE_ILC_1000)
@@ -97,7 +97,7 @@ constexpr std::size_t N = 1000;
 constexpr std::size_t N = 160;
 #endif
 ptp::Ilc<T, N, 1> g_b;
-void setup() { (void)g_b.set_params({.k = 3.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0}); }
+void setup() { fw::require(g_b.set_params({.k = 3.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0}), "probe set_params"); }
 // one sample, with the between-cycle update (end_cycle) amortised over the N samples of a cycle
 void step() {
   out(g_b.step(in()));
@@ -117,16 +117,16 @@ void setup() {
   p.spacing = 5000.0 / static_cast<double>(M - 1);
   p.alpha = 0.05;
   for (std::size_t i = 1; i < M; ++i) p.rate[i] = static_cast<double>(i) * 0.2;
-  (void)g_b.set_params(p);
+  fw::require(g_b.set_params(p), "probe set_params");
 }
 void step() { out(g_b.rate(in())); }
 #elif defined(PTP_PROBE_PI)
 ptp::PiFreeze<T> g_b;
-void setup() { (void)g_b.set_params({.kp = 4.6, .ki_per_s = 3.3e3, .output_limit = 6.0, .sample_rate_hz = 5000.0}); }
+void setup() { fw::require(g_b.set_params({.kp = 4.6, .ki_per_s = 3.3e3, .output_limit = 6.0, .sample_rate_hz = 5000.0}), "probe set_params"); }
 void step() { out(g_b.step(in())); }
 #elif defined(PTP_PROBE_NOTCH)
 ptp::ConditionalNotch<T> g_b;
-void setup() { (void)g_b.set_params({.freq_hz = 259.0, .zeta = 1.0, .sample_rate_hz = 5000.0, .d_micro = 1.0, .hysteresis = 0.5, .require_rest = true, .rest_rate = 0.01, .fade_samples = 16, .dwell_samples = 0}); }
+void setup() { fw::require(g_b.set_params({.freq_hz = 259.0, .zeta = 1.0, .sample_rate_hz = 5000.0, .d_micro = 1.0, .hysteresis = 0.5, .require_rest = true, .rest_rate = 0.01, .fade_samples = 16, .dwell_samples = 0}), "probe set_params"); }
 void step() { out(g_b.step(in(), in(), T{})); }
 #elif defined(PTP_PROBE_CM_NCTF)
 ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion> g_b;
@@ -138,7 +138,7 @@ void setup() {
   p.pi = {.kp = 4.6, .ki_per_s = 3.3e3, .output_limit = 6.0, .sample_rate_hz = 5000.0};
   p.notch = {.freq_hz = 259.0, .zeta = 1.0, .sample_rate_hz = 5000.0, .d_micro = 0.2, .hysteresis = 0.5, .require_rest = true, .rest_rate = 0.01, .fade_samples = 16, .dwell_samples = 100};
   p.use_notch = true;
-  (void)g_b.set_params(p);
+  fw::require(g_b.set_params(p), "probe set_params");
 }
 void step() { out(g_b.step(in(), in(), in(), in())); }
 #elif defined(PTP_PROBE_PFIRSMC_PAPER)
@@ -146,9 +146,9 @@ using Q = ptp::LookaheadQueue<T, 3, 4>;
 ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T>> g_b;
 Q g_q;
 void setup() {
-  (void)g_b.block<0>().set_params({.kp = 3.2768});
-  (void)g_b.block<1>().set_params({.w = {-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833}});
-  (void)g_b.block<2>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 100.0});
+  fw::require(g_b.block<0>().set_params({.kp = 3.2768}), "probe set_params");
+  fw::require(g_b.block<1>().set_params({.w = {-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833}}), "probe set_params");
+  fw::require(g_b.block<2>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 100.0}), "probe set_params");
 }
 void step() {
   g_q.push(in());
@@ -159,12 +159,12 @@ using Q = ptp::LookaheadQueue<T, 11, 8>;
 ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> g_b;
 Q g_q;
 void setup() {
-  (void)g_b.block<0>().set_params({.kp = 3.2768});
+  fw::require(g_b.block<0>().set_params({.kp = 3.2768}), "probe set_params");
   typename ptp::FirIncrement<T, 10, 8>::Params p{};
   for (std::size_t i = 0; i < 18; ++i) p.c[i] = 0.1 * static_cast<double>(i) - 0.9;
-  (void)g_b.block<1>().set_params(p);
-  (void)g_b.block<2>().set_params({.pole = 0.95, .gain = 1.07});
-  (void)g_b.block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0});
+  fw::require(g_b.block<1>().set_params(p), "probe set_params");
+  fw::require(g_b.block<2>().set_params({.pole = 0.95, .gain = 1.07}), "probe set_params");
+  fw::require(g_b.block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}), "probe set_params");
 }
 void step() {
   g_q.push(in());

@@ -29,7 +29,7 @@ std::array<double, kRec> g_x{}, g_v{};
 ptp::Status design(ptp::NctfControllerParams<kNct>& p) {
   // I: 2 A for 150 ms, then the drive cut, on the Y axis (as ptp_paper2); every 10th sample kept
   ptp::sim::BallScrew ol;
-  (void)ol.set_params(ptp::sim::BallScrewParams::y_axis());
+  fw::require(ol.set_params(ptp::sim::BallScrewParams::y_axis()), "open-loop plant");
   std::size_t n = 0, cut = 0;
   double prev = um(ol.motor_position_measured());
   for (std::size_t k = 0; k < 8000 && n < kRec; ++k) {
@@ -59,7 +59,7 @@ template <class Ref>
 void run(const char* name, Ref ref, std::size_t n, std::size_t from) {
   auto p = ptp::sim::BallScrewParams::x_axis();
   p.current_limit = 6.0;
-  (void)g_axis.set_params(p);
+  fw::require(g_axis.set_params(p), "X axis plant");
   g_ctl.reset();
   double prev_enc = um(g_axis.motor_position_measured()), prev_ref = ref(0);
   double worst = 0, overshoot = 0;

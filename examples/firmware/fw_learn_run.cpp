@@ -57,7 +57,7 @@ void learn() {
       const T u = g_ilc.step(q, ptp::from_double<T>(x / kCount));
       (void)g_plant.step(ptp::to_double(u) * kU);
     }
-    (void)ilc.end_cycle();
+    (void)ilc.end_cycle();  // deliberately not checked: a diverging ILC shows in the cycle metrics
     if (c == 1 || c == 4 || c == kCycles) {
       char name[] = "ilc_cycle0";
       name[9] = static_cast<char>('0' + c);
@@ -82,7 +82,7 @@ ptp::Status fit(std::array<double, kTaps>& c) {
     }
     if (k > 0) q = kTail * q + (1 - kTail) * (xr(k) - xr(k - 1));
     row[kTaps - 1] = q;
-    (void)g_ls.add(row, ptp::to_double(g_ilc.block<1>().feedforward(static_cast<std::size_t>(k))));
+    fw::require(g_ls.add(row, ptp::to_double(g_ilc.block<1>().feedforward(static_cast<std::size_t>(k)))), "fit row");
   }
   return g_ls.solve(c, 1e-6);
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <ptp/fixed.hpp>
+#include <ptp/status.hpp>
 
 #include <cstdint>
 
@@ -42,6 +43,17 @@ inline void metric(const char* name, std::int64_t v) noexcept {
 inline void metric_nm(const char* name, double metres) noexcept {
   const double nm = metres * 1e9;
   metric(name, static_cast<std::int64_t>(nm < 0 ? nm - 0.5 : nm + 0.5));
+}
+
+/// A firmware's own constant parameters were rejected: print which and stop with exit code 2.
+inline void require(ptp::Status s, const char* what) noexcept {
+  if (!ptp::is_error(s)) return;
+  write("error: ");
+  write(what);
+  write(": ");
+  write(ptp::to_string(s));
+  write("\n");
+  exit(2);
 }
 
 }  // namespace fw

@@ -21,6 +21,7 @@
 
 #include "../common/host_io.hpp"
 #include "scenario.hpp"
+#include "../common/checked.hpp"
 
 using namespace paper1;
 
@@ -331,19 +332,19 @@ int main(int argc, char** argv) {
   std::printf("\n");
   const double t0 = s.pre_roll * kT;  // every move starts after a pre-roll: the look-ahead acts first
   Moves base(0.0);
-  (void)base.add({t0, s.distance, s.duration});
+  ptp_examples::require(base.add({t0, s.distance, s.duration}), "base move");
   const auto base_ours = run_case<double>(Config::ours, s, fit_ours.coeffs, base, 0.2);
   const auto base_paper = run_case<double>(Config::paper, s, fit_paper.coeffs, base, 0.2);
 
   Moves c1(0.0);
-  (void)c1.add({t0, 0.008, 0.025});
+  ptp_examples::require(c1.add({t0, 0.008, 0.025}), "c1 move");
   Moves c2(0.0);
-  (void)c2.add({t0, 0.002, 0.015});
-  (void)c2.add_to(-0.002, 0.2, 0.020);
+  ptp_examples::require(c2.add({t0, 0.002, 0.015}), "c2 move");
+  ptp_examples::require(c2.add_to(-0.002, 0.2, 0.020), "c2 move");
   Moves c3a(0.0), c3b(0.0);
   for (int i = 0; i < 6; ++i) {
-    (void)c3a.add({t0 + 0.1 * i, (i % 2 == 0) ? 0.002 : -0.002, 0.015});
-    (void)c3b.add({t0 + 0.1 * i, 0.002, 0.015});
+    ptp_examples::require(c3a.add({t0 + 0.1 * i, (i % 2 == 0) ? 0.002 : -0.002, 0.015}), "c3a move");
+    ptp_examples::require(c3b.add({t0 + 0.1 * i, 0.002, 0.015}), "c3b move");
   }
   const auto r1 = run_case<double>(Config::ours, s, fit_ours.coeffs, c1, 0.25);
   const auto r2 = run_case<double>(Config::ours, s, fit_ours.coeffs, c2, 0.4);

@@ -27,6 +27,7 @@
 #include <type_traits>
 #include <utility>
 #include <vector>
+#include "../common/checked.hpp"
 
 namespace paper1 {
 
@@ -103,13 +104,13 @@ template <class T, std::size_t Sections = 1>
 IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
   using Q = ptp::LookaheadQueue<T, 1, 0>;
   ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Ilc<T, kCycle, Sections>> loop;
-  (void)loop.template block<0>().set_params({.kp = s.kp_units()});
-  (void)loop.template block<1>().set_params({.k = s.ilc_k_ratio * s.kp_units(), .tau_samples = static_cast<std::uint32_t>(s.ilc_tau), .cutoff_hz = s.ilc_cutoff_hz, .sample_rate_hz = 1.0 / kT});
+  ptp_examples::configure(loop.template block<0>(), {.kp = s.kp_units()});
+  ptp_examples::configure(loop.template block<1>(), {.k = s.ilc_k_ratio * s.kp_units(), .tau_samples = static_cast<std::uint32_t>(s.ilc_tau), .cutoff_hz = s.ilc_cutoff_hz, .sample_rate_hz = 1.0 / kT});
   const ptp::Poly5Move move{s.pre_roll * kT, s.distance, s.duration};
   IlcResult<T> r;
   ptp::sim::LinearStage plant;
   for (int c = 1; c <= s.ilc_cycles; ++c) {
-    (void)plant.set_params(seeded(s, static_cast<std::uint64_t>(c)));
+    ptp_examples::require(plant.set_params(seeded(s, static_cast<std::uint64_t>(c))), "plant");
     plant.reset(0.0);
     auto& ilc = loop.template block<1>();
     ilc.begin_cycle();
@@ -138,7 +139,7 @@ IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
         r.vhat_units.push_back(tr.u_ff[k]);
       }
     }
-    (void)ilc.end_cycle();
+    (void)ilc.end_cycle();  // deliberately not checked: a diverging ILC shows in the cycle metrics
     r.cycles.push_back(measure(tr, 0.0, s.distance, move.end_time()));
     if (c == 1) r.lag_ms = ptp::sim::crossing_lag(tr.xr, tr.x, 0.5 * s.distance, kT) * 1e3;
     for (int kc : keep)
@@ -174,7 +175,7 @@ FirFit fit_position_fir_window(const std::vector<double>& xr, const std::vector<
     return r;
   };
   kl = std::min(kl, xr.size() - 1);
-  for (std::size_t k = k1; k <= kl; ++k) (void)ls.add(row(static_cast<long>(k)), vhat[k]);
+  for (std::size_t k = k1; k <= kl; ++k) ptp_examples::require(ls.add(row(static_cast<long>(k)), vhat[k]), "fit row");
   std::array<double, n> w{};
   FirFit f;
   f.status = ls.solve(w);
@@ -208,7 +209,7 @@ FirFit fit_increment_fir(const std::vector<double>& xr, const std::vector<double
     if constexpr (Tail) r[nf] = q[static_cast<std::size_t>(k)];
     return r;
   };
-  for (long k = 0; k < static_cast<long>(xr.size()); ++k) (void)ls.add(row(k), vhat[static_cast<std::size_t>(k)]);
+  for (long k = 0; k < static_cast<long>(xr.size()); ++k) ptp_examples::require(ls.add(row(k), vhat[static_cast<std::size_t>(k)]), "fit row");
   std::array<double, n> c{};
   FirFit f;
   f.status = ls.solve(c, ridge);
@@ -230,17 +231,17 @@ template <class T, std::size_t N1, std::size_t N2>
 void configure(ptp::Fir<T, N1, N2>& b, const std::vector<double>& c, std::size_t& at, double) {
   typename ptp::Fir<T, N1, N2>::Params p{};
   for (std::size_t i = 0; i < p.w.size() && at < c.size(); ++i) p.w[i] = c[at++];
-  (void)b.set_params(p);
+  ptp_examples::configure(b, p);
 }
 template <class T, std::size_t N1, std::size_t N2>
 void configure(ptp::FirIncrement<T, N1, N2>& b, const std::vector<double>& c, std::size_t& at, double) {
   typename ptp::FirIncrement<T, N1, N2>::Params p{};
   for (std::size_t i = 0; i < p.c.size() && at < c.size(); ++i) p.c[i] = c[at++];
-  (void)b.set_params(p);
+  ptp_examples::configure(b, p);
 }
 template <class T>
 void configure(ptp::OnePoleTail<T>& b, const std::vector<double>& c, std::size_t& at, double pole) {
-  (void)b.set_params({.pole = pole, .gain = at < c.size() ? c[at++] : 0.0});
+  ptp_examples::configure(b, {.pole = pole, .gain = at < c.size() ? c[at++] : 0.0});
 }
 
 template <class T, std::size_t Past, std::size_t Future, class... FF>
@@ -250,16 +251,16 @@ Trace run_loop(const Setup& s, const std::vector<double>& coeffs, double tail_po
   using Loop = ptp::PositionLoop<T, Q, ptp::PControl<T>, FF..., ptp::SlidingMode<T>>;
   constexpr std::size_t n_ff = sizeof...(FF);
   Loop loop;
-  (void)loop.template block<0>().set_params({.kp = s.kp_units()});
+  ptp_examples::configure(loop.template block<0>(), {.kp = s.kp_units()});
   std::size_t at = 0;
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     (configure(loop.template block<1 + I>(), coeffs, at, tail_pole), ...);
   }(std::make_index_sequence<n_ff>{});
-  (void)loop.template block<1 + n_ff>().set_params({.lambda_per_sample = s.smc_lambda, .delta = s.smc_delta, .f_max = s.smc_fmax});
+  ptp_examples::configure(loop.template block<1 + n_ff>(), {.lambda_per_sample = s.smc_lambda, .delta = s.smc_delta, .f_max = s.smc_fmax});
   auto p = seeded(s, seed);
   if (dist != nullptr) p.disturbance = *dist;
   ptp::sim::LinearStage plant;
-  (void)plant.set_params(p);
+  ptp_examples::require(plant.set_params(p), "plant");
   plant.reset(moves.start_position());
   Q q;
   // the reference generator runs Future samples ahead of the loop
@@ -306,12 +307,12 @@ inline constexpr std::array<double, 18> kExampleFirCoeffs = {1.47, -3.86, 4.27, 
                                                              -0.87, -1.12, 0.63, 4.76, 7.4, 5.0,  -1.14, -6.76, 3.57};
 template <class Loop>
 void configure_example_fir_loop(Loop& loop) {
-  (void)loop.template block<0>().set_params({.kp = 200.0 * kCount / kU});
+  ptp_examples::configure(loop.template block<0>(), {.kp = 200.0 * kCount / kU});
   typename std::remove_reference_t<decltype(loop.template block<1>())>::Params fp{};
   for (std::size_t i = 0; i < fp.c.size(); ++i) fp.c[i] = kExampleFirCoeffs[i];
-  (void)loop.template block<1>().set_params(fp);
-  (void)loop.template block<2>().set_params({.pole = 0.951, .gain = 1.07});
-  (void)loop.template block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0});
+  ptp_examples::configure(loop.template block<1>(), fp);
+  ptp_examples::configure(loop.template block<2>(), {.pole = 0.951, .gain = 1.07});
+  ptp_examples::configure(loop.template block<3>(), {.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0});
 }
 
 /// Metrics of the segment of a trace belonging to move i of a sequence: until one pre-roll

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+#include "../common/checked.hpp"
 
 namespace paper2 {
 
@@ -83,7 +84,7 @@ inline Design run_design(Friction fr, const DesignChoices& c = {}) {
   Design d;
   // I: open-loop step, then the drive cut: free deceleration -> NCT; eq. 1 fit -> K
   ptp::sim::BallScrew ol;
-  (void)ol.set_params(axis_params(!c.nct_from_y, fr));
+  ptp_examples::require(ol.set_params(axis_params(!c.nct_from_y, fr)), "open-loop plant");
   std::vector<double> x, v;
   EncoderVelocity ev;
   const auto n_on = static_cast<std::size_t>(c.step_ms / kT);
@@ -108,12 +109,12 @@ inline Design run_design(Friction fr, const DesignChoices& c = {}) {
   bool on_x = true;
   const auto oscillates = [&](double kp) {
     ptp::sim::BallScrew b;
-    (void)b.set_params(axis_params(on_x, fr));
+    ptp_examples::require(b.set_params(axis_params(on_x, fr)), "axis plant");
     ptp::NctfController<double, kNct> ctl;
     ptp::NctfControllerParams<kNct> p;
     p.nct = d.params.nct;
     p.pi = {.kp = kp, .ki_per_s = 0.0, .output_limit = c.u_s, .sample_rate_hz = 1000.0 / kT};
-    (void)ctl.set_params(p);
+    ptp_examples::configure(ctl, p);
     EncoderVelocity e;
     double lo = 1e9, hi = -1e9;
     for (int k = 0; k < 5000; ++k) {
@@ -145,7 +146,7 @@ inline Design run_design(Friction fr, const DesignChoices& c = {}) {
   // second difference of the laser position removes the accelerating trend and leaves the
   // nut's ringing; its amplitude back in position units (/ (2 - 2 cos wT)) sets d_micro.
   ptp::sim::BallScrew ox;
-  (void)ox.set_params(axis_params(true, fr));
+  ptp_examples::require(ox.set_params(axis_params(true, fr)), "X axis plant");
   std::vector<double> xs, acc;
   for (int k = 0; k < 400; ++k) {
     (void)ox.step(k >= 10 ? c.step_current : 0.0);
@@ -170,9 +171,9 @@ class AxisController {
   AxisController(Ctrl c, const Design& d, bool notch) : c_(c) {
     auto p = d.params;
     p.use_notch = notch && d.params.use_notch;
-    (void)cm_.set_params(p);
-    (void)conv_.set_params(p);
-    (void)pid_.set_params(d.pid);
+    ptp_examples::configure(cm_, p);
+    ptp_examples::configure(conv_, p);
+    ptp_examples::configure(pid_, d.pid);
   }
   double step(double xr, double xr_rate, double x, double v) {
     const T a = ptp::from_double<T>(xr), ar = ptp::from_double<T>(xr_rate), b = ptp::from_double<T>(x),
@@ -220,8 +221,8 @@ template <class T>
 XYTrace run_xy(const Design& d, Ctrl c, const AxisRef& rx, const AxisRef& ry, double duration, Friction fr,
                double* notch_on_fraction = nullptr) {
   ptp::sim::BallScrew bx, by;
-  (void)bx.set_params(axis_params(true, fr));
-  (void)by.set_params(axis_params(false, fr));
+  ptp_examples::require(bx.set_params(axis_params(true, fr)), "X axis plant");
+  ptp_examples::require(by.set_params(axis_params(false, fr)), "Y axis plant");
   bx.reset(rx.at(0.0) * 1e-6);
   by.reset(ry.at(0.0) * 1e-6);
   AxisController<T> cx(c, d, true), cy(c, d, false);

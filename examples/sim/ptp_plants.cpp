@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../common/host_io.hpp"
+#include "../common/checked.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {
@@ -34,8 +35,8 @@ int main(int argc, char** argv) {
   host::Csv().col("t_s", t).col("x_mm", x_mm).col("v_m_s", v).write(dir / "paper1_open_loop.csv");
 
   ptp::sim::BallScrew bx, by;
-  (void)bx.set_params(ptp::sim::BallScrewParams::x_axis());
-  (void)by.set_params(ptp::sim::BallScrewParams::y_axis());
+  ptp_examples::require(bx.set_params(ptp::sim::BallScrewParams::x_axis()), "X axis plant");
+  ptp_examples::require(by.set_params(ptp::sim::BallScrewParams::y_axis()), "Y axis plant");
   std::vector<double> t2, xx, vx, xy, vy, ix;
   for (int k = 0; k < 2500; ++k) {
     const double i = (k >= 50 && k < 1050) ? 1.0 : 0.0;

@@ -30,6 +30,7 @@
 #include <cstdlib>
 #include <string>
 #include <vector>
+#include "../common/checked.hpp"
 
 namespace {
 
@@ -85,7 +86,7 @@ bool soak_fir(long long steps) {
   ptp::sim::LinearStageParams pp;
   pp.disturbance.random_std = 0.3;
   ptp::sim::LinearStage plant;
-  (void)plant.set_params(pp);
+  ptp_examples::require(plant.set_params(pp), "plant");
   Q q;
   const auto ref = [](long long k) {  // 0 -> 2 mm at 20 ms, back at 220 ms; period 400 ms
     const double t = static_cast<double>(k % 400) * 1e-3;
@@ -108,11 +109,11 @@ bool soak_nctf(long long steps) {
   using T = float;
   const auto p = paper2::example_nctf_params<64>(20.0);
   ptp::NctfController<T, 64> ctl;
-  (void)ctl.set_params(p);
+  ptp_examples::configure(ctl, p);
   auto bp = ptp::sim::BallScrewParams::x_axis();
   bp.current_limit = 6.0;
   ptp::sim::BallScrew axis;
-  (void)axis.set_params(bp);
+  ptp_examples::require(axis.set_params(bp), "axis");
   const ptp::Triangle tri{500.0, 2000.0, 0.25, 0.0};  // um, ms: +-0.5 mm strokes, 2 s period
   Recorder rec;
   double prev_enc = axis.motor_position_measured() * 1e6, prev_ref = tri.at(0).x;

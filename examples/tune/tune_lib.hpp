@@ -193,10 +193,11 @@ double fit_n(const std::vector<double>& xr, const std::vector<double>& v, int n1
     for (std::size_t i = 0; i < N; ++i) r[i] = at(static_cast<long>(k) - n1 + 1 + static_cast<long>(i));
     return r;
   };
-  for (std::size_t k = k1; k <= kl; ++k) (void)ls.add(row(k), v[k]);
+  for (std::size_t k = k1; k <= kl; ++k)
+    if (ptp::is_error(ls.add(row(k), v[k]))) return -1.0;  // a non-finite log value
   std::array<double, N> w{};
   if (ptp::is_error(ls.solve(w))) return -1.0;
-  if (eq16) (void)ptp::design::remove_dc_gain(w);
+  if (eq16 && ptp::is_error(ptp::design::remove_dc_gain(w))) return -1.0;
   double ssd = 0;
   for (std::size_t k = k1; k <= kl; ++k) {
     const auto r = row(k);
