@@ -49,7 +49,8 @@ class FirIncrement : public Block {
   FirIncrement(std::vector<double> c, std::size_t offset) : c_(std::move(c)), offset_(offset) {}
   double step(const Input& in) override {
     double s = 0;
-    for (std::size_t i = 0; i < c_.size(); ++i) s += c_[i] * ((*in.window)[offset_ + i] - (*in.window)[offset_ + i - 1]);
+    for (std::size_t i = 0; i < c_.size(); ++i)
+      s += c_[i] * ((*in.window)[offset_ + i] - (*in.window)[offset_ + i - 1]);
     return s;
   }
 
@@ -115,7 +116,8 @@ class NctTable {
     const double a = std::fabs(e);
     auto it = std::upper_bound(d_.begin(), d_.end(), a);
     double f;
-    if (it == d_.end()) f = f_.back();
+    if (it == d_.end())
+      f = f_.back();
     else {
       const auto i = static_cast<std::size_t>(it - d_.begin());
       const double w = (a - d_[i - 1]) / (d_[i] - d_[i - 1]);

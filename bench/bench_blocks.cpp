@@ -7,10 +7,10 @@
 #include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/position_loop.hpp>
 #include <ptp/nctf_controller.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
+#include <ptp/position_loop.hpp>
 #include <ptp/sliding_mode.hpp>
 
 #include <array>
@@ -31,7 +31,8 @@ template <class T>
 struct Inputs {
   std::array<T, 1024> v{};
   explicit Inputs(double scale) {
-    for (std::size_t i = 0; i < v.size(); ++i) v[i] = ptp::from_double<T>(scale * std::sin(0.01 * static_cast<double>(i)));
+    for (std::size_t i = 0; i < v.size(); ++i)
+      v[i] = ptp::from_double<T>(scale * std::sin(0.01 * static_cast<double>(i)));
   }
   T operator[](std::size_t i) const { return v[i & 1023u]; }
 };
@@ -118,7 +119,8 @@ BENCHMARK_TEMPLATE(BM_Smc, Q16);
 
 template <class T, std::size_t N>
 void BM_IlcStep(benchmark::State& st) {
-  auto ilc = configured<ptp::Ilc<T, N, 1>>(st, {.k = 3.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0});
+  auto ilc = configured<ptp::Ilc<T, N, 1>>(
+      st, {.k = 3.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0});
   const Inputs<T> in(10.0);
   std::size_t k = 0;
   for (auto _ : st) {
@@ -134,7 +136,8 @@ BENCHMARK_TEMPLATE(BM_IlcStep, Q16, 1000);
 
 template <class T, std::size_t N>
 void BM_IlcEndCycle(benchmark::State& st) {
-  auto ilc = configured<ptp::Ilc<T, N, 1>>(st, {.k = 3.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0});
+  auto ilc = configured<ptp::Ilc<T, N, 1>>(
+      st, {.k = 3.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0});
   const Inputs<T> in(10.0);
   for (std::size_t k = 0; k < N; ++k) (void)ilc.step(in[k]);
   for (auto _ : st) {
@@ -153,7 +156,9 @@ ptp::NctTableParams<M> nct_params() {
   ptp::NctTableParams<M> p;
   p.spacing = 5000.0 / static_cast<double>(M - 1);
   p.alpha = 0.05;
-  for (std::size_t i = 1; i < M; ++i) p.rate[i] = std::min(0.05 * p.spacing * static_cast<double>(i), std::sqrt(0.3 * p.spacing * static_cast<double>(i)));
+  for (std::size_t i = 1; i < M; ++i)
+    p.rate[i] = std::min(0.05 * p.spacing * static_cast<double>(i),
+                         std::sqrt(0.3 * p.spacing * static_cast<double>(i)));
   return p;
 }
 template <class T, std::size_t M>
@@ -174,7 +179,8 @@ BENCHMARK_TEMPLATE(BM_Nct, Q16, 1024);
 
 template <class T>
 void BM_PiFreeze(benchmark::State& st) {
-  auto pi = configured<ptp::PiFreeze<T>>(st, {.kp = 4.6, .ki_per_s = 3.3e3, .output_limit = 6.0, .sample_rate_hz = 5000.0});
+  auto pi = configured<ptp::PiFreeze<T>>(
+      st, {.kp = 4.6, .ki_per_s = 3.3e3, .output_limit = 6.0, .sample_rate_hz = 5000.0});
   const Inputs<T> in(1.0);
   std::size_t k = 0;
   for (auto _ : st) benchmark::DoNotOptimize(pi.step(in[k++]));
@@ -185,9 +191,15 @@ BENCHMARK_TEMPLATE(BM_PiFreeze, Q16);
 
 template <class T>
 void BM_Notch(benchmark::State& st) {
-  auto n = configured<ptp::ConditionalNotch<T>>(st, {.freq_hz = 259.0, .zeta = 1.0, .sample_rate_hz = 5000.0, .d_micro = 10.0,
-                                                   .hysteresis = 0.5, .require_rest = true, .rest_rate = 0.01,
-                                                   .fade_samples = 16, .dwell_samples = 0});
+  auto n = configured<ptp::ConditionalNotch<T>>(st, {.freq_hz = 259.0,
+                                                     .zeta = 1.0,
+                                                     .sample_rate_hz = 5000.0,
+                                                     .d_micro = 10.0,
+                                                     .hysteresis = 0.5,
+                                                     .require_rest = true,
+                                                     .rest_rate = 0.01,
+                                                     .fade_samples = 16,
+                                                     .dwell_samples = 0});
   const Inputs<T> in(1.0);
   std::size_t k = 0;
   for (auto _ : st) benchmark::DoNotOptimize(n.step(in[k++], T{}, T{}));  // active path
@@ -200,7 +212,9 @@ BENCHMARK_TEMPLATE(BM_Notch, Q16);
 template <class T>
 void BM_PFirSmc(benchmark::State& st) {  // ours: P + FirIncrement<10, 8> + tail + SMC
   using Q = ptp::LookaheadQueue<T, 11, 8>;
-  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> loop;
+  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>,
+                    ptp::SlidingMode<T>>
+      loop;
   (void)loop.template block<0>().set_params({.kp = 3.2768});
   typename ptp::FirIncrement<T, 10, 8>::Params p{};
   for (std::size_t i = 0; i < 18; ++i) p.c[i] = 0.1 * static_cast<double>(i) - 0.9;
@@ -225,7 +239,8 @@ void BM_PFirSmcPaper(benchmark::State& st) {  // the paper's: P + Fir<3, 4> + SM
   using Q = ptp::LookaheadQueue<T, 3, 4>;
   ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T>> loop;
   (void)loop.template block<0>().set_params({.kp = 3.2768});
-  (void)loop.template block<1>().set_params({.w = {-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833}});
+  (void)loop.template block<1>().set_params(
+      {.w = {-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833}});
   (void)loop.template block<2>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 100.0});
   Q q;
   const Inputs<T> in(1000.0);
@@ -246,7 +261,15 @@ void BM_CmNctf(benchmark::State& st) {
   ptp::NctfControllerParams<256> p;
   p.nct = nct_params<256>();
   p.pi = {.kp = 4.6, .ki_per_s = 3.3e3, .output_limit = 6.0, .sample_rate_hz = 5000.0};
-  p.notch = {.freq_hz = 259.0, .zeta = 1.0, .sample_rate_hz = 5000.0, .d_micro = 0.2, .hysteresis = 0.5, .require_rest = true, .rest_rate = 0.01, .fade_samples = 16, .dwell_samples = 100};
+  p.notch = {.freq_hz = 259.0,
+             .zeta = 1.0,
+             .sample_rate_hz = 5000.0,
+             .d_micro = 0.2,
+             .hysteresis = 0.5,
+             .require_rest = true,
+             .rest_rate = 0.01,
+             .fade_samples = 16,
+             .dwell_samples = 100};
   p.use_notch = true;
   (void)c.set_params(p);
   const Inputs<T> in(1.0);

@@ -94,7 +94,8 @@ TEST(IlcDesign, Eq11MinimisesTheFactorAndEq10_12AreItsHighGainLimit) {
   EXPECT_NEAR(learning_gain_bound(30.0, kp, tau), 2 * kp * std::cos(2 * 3.141592653589793 * 30 * tau), 1e-12);
   // eq. 10 band: cos(w tau) = k / (2 Kp)
   EXPECT_NEAR(learning_band_model_free(200, 200, 0.004), 1.0 / (6 * 0.004), 1e-9);  // acos(1/2) = pi/3
-  EXPECT_NEAR(learning_band_model_free(200, 50, 0.004), std::acos(0.125) / (2 * 3.141592653589793 * 0.004), 1e-9);
+  EXPECT_NEAR(learning_band_model_free(200, 50, 0.004), std::acos(0.125) / (2 * 3.141592653589793 * 0.004),
+              1e-9);
   // the paper's k/Kp = 0.25 with tau = 4 ms: eq. 10 allows up to ~57.5 Hz (docs/design_notes.md)
   EXPECT_NEAR(learning_band_model_free(4000, 1000, 0.004), 57.5, 0.1);
 }
@@ -132,8 +133,9 @@ TEST(StageFrf, MatchesSimulatedSineResponse) {
     }
     const double mag = 2 * std::hypot(sc, cc) / n / 0.01, ph = std::atan2(cc, sc);
     const auto g = ptp::sim::linear_stage_frf(p, f);
-    std::printf("%5.1f Hz: simulated |G| %.6g, model %.6g (%.2f %%), phase diff %.4f rad\n", f, mag, g.magnitude,
-                100 * (mag / g.magnitude - 1), std::remainder(ph - g.phase_rad, 2 * 3.141592653589793));
+    std::printf("%5.1f Hz: simulated |G| %.6g, model %.6g (%.2f %%), phase diff %.4f rad\n", f, mag,
+                g.magnitude, 100 * (mag / g.magnitude - 1),
+                std::remainder(ph - g.phase_rad, 2 * 3.141592653589793));
     EXPECT_NEAR(mag, g.magnitude, 0.02 * g.magnitude) << f << " Hz";
     EXPECT_NEAR(std::remainder(ph - g.phase_rad, 2 * 3.141592653589793), 0.0, 0.05) << f << " Hz";
   }

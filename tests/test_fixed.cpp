@@ -76,10 +76,12 @@ void exhaustive_q15(Op op, RefOp ref, const char* name) {
   std::size_t bad = 0;
   for (std::int32_t a = -32768; a <= 32767; ++a) {
     for (std::int32_t b : q15_sweep()) {
-      const auto got = op(q15::from_raw(static_cast<std::int16_t>(a)), q15::from_raw(static_cast<std::int16_t>(b))).raw();
+      const auto got =
+          op(q15::from_raw(static_cast<std::int16_t>(a)), q15::from_raw(static_cast<std::int16_t>(b))).raw();
       const auto want = ref(a, b);
       if (i128{got} != want && ++bad <= 5) {
-        ADD_FAILURE() << name << " a=" << a << " b=" << b << " got " << got << " want " << static_cast<long long>(want);
+        ADD_FAILURE() << name << " a=" << a << " b=" << b << " got " << got << " want "
+                      << static_cast<long long>(want);
       }
     }
   }
@@ -87,16 +89,20 @@ void exhaustive_q15(Op op, RefOp ref, const char* name) {
 }
 
 TEST(FixedQ15, AddExhaustive) {
-  exhaustive_q15([](q15 a, q15 b) { return a + b; }, [](i128 a, i128 b) { return Ref<q15>::add(a, b); }, "add");
+  exhaustive_q15([](q15 a, q15 b) { return a + b; }, [](i128 a, i128 b) { return Ref<q15>::add(a, b); },
+                 "add");
 }
 TEST(FixedQ15, SubExhaustive) {
-  exhaustive_q15([](q15 a, q15 b) { return a - b; }, [](i128 a, i128 b) { return Ref<q15>::sub(a, b); }, "sub");
+  exhaustive_q15([](q15 a, q15 b) { return a - b; }, [](i128 a, i128 b) { return Ref<q15>::sub(a, b); },
+                 "sub");
 }
 TEST(FixedQ15, MulExhaustive) {
-  exhaustive_q15([](q15 a, q15 b) { return a * b; }, [](i128 a, i128 b) { return Ref<q15>::mul(a, b); }, "mul");
+  exhaustive_q15([](q15 a, q15 b) { return a * b; }, [](i128 a, i128 b) { return Ref<q15>::mul(a, b); },
+                 "mul");
 }
 TEST(FixedQ15, DivExhaustive) {
-  exhaustive_q15([](q15 a, q15 b) { return a / b; }, [](i128 a, i128 b) { return Ref<q15>::div(a, b); }, "div");
+  exhaustive_q15([](q15 a, q15 b) { return a / b; }, [](i128 a, i128 b) { return Ref<q15>::div(a, b); },
+                 "div");
 }
 
 TEST(FixedQ15, ConvertExhaustive) {
@@ -108,7 +114,8 @@ TEST(FixedQ15, ConvertExhaustive) {
     // Midpoints (exact ties) round away from zero; just inside a tie rounds to the nearer side.
     const double mid = (static_cast<double>(r) + 0.5) / 32768.0;
     ASSERT_EQ(i128{q15(mid).raw()}, Ref<q15>::from_double(mid)) << r;
-    ASSERT_EQ(i128{q15(std::nextafter(mid, -10.0)).raw()}, Ref<q15>::from_double(std::nextafter(mid, -10.0))) << r;
+    ASSERT_EQ(i128{q15(std::nextafter(mid, -10.0)).raw()}, Ref<q15>::from_double(std::nextafter(mid, -10.0)))
+        << r;
     ASSERT_EQ(i128{q15(-mid).raw()}, Ref<q15>::from_double(-mid)) << r;
   }
   EXPECT_EQ(q15(0.5 / 32768.0).raw(), 1);    // tie away from zero
@@ -151,12 +158,18 @@ typename Fx::storage_type draw(std::mt19937_64& g) {
   std::uniform_int_distribution<long long> any(lo, hi);
   std::uniform_int_distribution<long long> small(-1000, 1000);
   switch (pick(g)) {
-    case 0: return lo;
-    case 1: return hi;
-    case 2: return static_cast<S>(lo + std::uniform_int_distribution<int>(0, 3)(g));
-    case 3: return static_cast<S>(hi - std::uniform_int_distribution<int>(0, 3)(g));
-    case 4: return static_cast<S>(small(g));
-    default: return static_cast<S>(any(g));
+    case 0:
+      return lo;
+    case 1:
+      return hi;
+    case 2:
+      return static_cast<S>(lo + std::uniform_int_distribution<int>(0, 3)(g));
+    case 3:
+      return static_cast<S>(hi - std::uniform_int_distribution<int>(0, 3)(g));
+    case 4:
+      return static_cast<S>(small(g));
+    default:
+      return static_cast<S>(any(g));
   }
 }
 
@@ -249,9 +262,10 @@ TEST(FixedAccumulator, ExactSumThenOneRounding) {
 TEST(FixedAccumulator, Q15SumOfFullScaleProductsIsExact) {
   ptp::fixed_accumulator<std::int16_t, 15> acc;
   for (int k = 0; k < 1000; ++k) acc.mac(q15::min(), q15::min());  // 1000 * (+1.0)
-  EXPECT_EQ(acc.value(), q15::max());                               // saturates once, at the end
+  EXPECT_EQ(acc.value(), q15::max());                              // saturates once, at the end
   for (int k = 0; k < 1000; ++k) acc.mac(q15::min(), q15::max());  // back to ~ +0.03
-  EXPECT_EQ(i128{acc.value().raw()}, round_half_up(i128{1000} * 32768 * 32768 - i128{1000} * 32768 * 32767, 32768));
+  EXPECT_EQ(i128{acc.value().raw()},
+            round_half_up(i128{1000} * 32768 * 32768 - i128{1000} * 32768 * 32767, 32768));
 }
 
 TEST(FixedAccumulator, SaturatesInsteadOfWrapping) {

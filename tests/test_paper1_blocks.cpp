@@ -3,9 +3,9 @@
 #include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/position_loop.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
+#include <ptp/position_loop.hpp>
 #include <ptp/sliding_mode.hpp>
 #include <ptp/zero_phase_lowpass.hpp>
 
@@ -52,8 +52,8 @@ TYPED_TEST(Paper1Blocks, LookaheadQueueWindowAndHold) {
   EXPECT_EQ(q.at(-2), t<T>(5.0));
   EXPECT_EQ(q.current(), t<T>(20.0));
   EXPECT_EQ(q.at(2), t<T>(40.0));
-  EXPECT_EQ(q.at(7), t<T>(40.0));  // clamps to the newest
-  EXPECT_EQ(q.at(-9), t<T>(5.0));  // and to the oldest
+  EXPECT_EQ(q.at(7), t<T>(40.0));        // clamps to the newest
+  EXPECT_EQ(q.at(-9), t<T>(5.0));        // and to the oldest
   for (int i = 0; i < 5; ++i) q.hold();  // past the trajectory's end: holds the final value
   for (int j = -2; j <= 2; ++j) EXPECT_EQ(q.at(j), t<T>(40.0));
 }
@@ -102,9 +102,12 @@ TYPED_TEST(Paper1Blocks, FirIncrementZeroAtRestAndEquivalentToPositionForm) {
 TYPED_TEST(Paper1Blocks, SlidingModeLayerAndSaturation) {
   using T = TypeParam;
   ptp::SlidingMode<T> smc;
-  EXPECT_EQ(smc.set_params({.lambda_per_sample = 0.0, .delta = 8.0, .f_max = 100.0}), ptp::Status::invalid_parameter);
-  EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 0.0, .f_max = 100.0}), ptp::Status::invalid_parameter);
-  EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = -1.0}), ptp::Status::invalid_parameter);
+  EXPECT_EQ(smc.set_params({.lambda_per_sample = 0.0, .delta = 8.0, .f_max = 100.0}),
+            ptp::Status::invalid_parameter);
+  EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 0.0, .f_max = 100.0}),
+            ptp::Status::invalid_parameter);
+  EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = -1.0}),
+            ptp::Status::invalid_parameter);
   ASSERT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 100.0}), ptp::Status::ok);
   // first sample: de = 0, p = lambda e = 2 -> 100 * 2/8 = 25
   EXPECT_NEAR(d(smc.step(t<T>(10.0), t<T>(8.0))), 25.0, tol<T>(25));
@@ -122,12 +125,14 @@ TYPED_TEST(Paper1Blocks, SlidingModeLayerAndSaturation) {
 TYPED_TEST(Paper1Blocks, ZeroPhaseLowpassIsSymmetricWithUnitDcGain) {
   using T = TypeParam;
   ptp::ZeroPhaseLowpass<T, 1> f;
-  EXPECT_EQ(f.set_params({.cutoff_hz = 600.0, .sample_rate_hz = 1000.0}), ptp::Status::inconsistent);  // above Nyquist
+  EXPECT_EQ(f.set_params({.cutoff_hz = 600.0, .sample_rate_hz = 1000.0}),
+            ptp::Status::inconsistent);  // above Nyquist
   ASSERT_EQ(f.set_params({.cutoff_hz = 100.0, .sample_rate_hz = 1000.0}), ptp::Status::ok);
   std::array<T, 101> x{};
   x[50] = t<T>(100.0);
   f.apply(x);
-  for (std::size_t i = 0; i < 50; ++i) EXPECT_NEAR(d(x[50 - i]), d(x[50 + i]), tol<T>(100) * 4) << i;  // zero phase
+  for (std::size_t i = 0; i < 50; ++i)
+    EXPECT_NEAR(d(x[50 - i]), d(x[50 + i]), tol<T>(100) * 4) << i;  // zero phase
   double sum = 0;
   for (auto v : x) sum += d(v);
   EXPECT_NEAR(sum, 100.0, 0.01 * 100.0);  // unit DC gain
@@ -147,9 +152,12 @@ TYPED_TEST(Paper1Blocks, IlcUpdateByHand) {
   using T = TypeParam;
   ptp::Ilc<T, 5, 1> ilc;
   EXPECT_EQ(ilc.end_cycle(), ptp::Status::not_ready);
-  EXPECT_EQ(ilc.set_params({.k = 0.0, .tau_samples = 1, .sample_rate_hz = 1000.0}), ptp::Status::invalid_parameter);   // k <= 0
-  EXPECT_EQ(ilc.set_params({.k = 0.5, .tau_samples = 5, .sample_rate_hz = 1000.0}), ptp::Status::out_of_range);        // tau beyond the cycle
-  ASSERT_EQ(ilc.set_params({.k = 0.5, .tau_samples = 2, .sample_rate_hz = 1000.0}), ptp::Status::ok);                  // no band filter
+  EXPECT_EQ(ilc.set_params({.k = 0.0, .tau_samples = 1, .sample_rate_hz = 1000.0}),
+            ptp::Status::invalid_parameter);  // k <= 0
+  EXPECT_EQ(ilc.set_params({.k = 0.5, .tau_samples = 5, .sample_rate_hz = 1000.0}),
+            ptp::Status::out_of_range);  // tau beyond the cycle
+  ASSERT_EQ(ilc.set_params({.k = 0.5, .tau_samples = 2, .sample_rate_hz = 1000.0}),
+            ptp::Status::ok);  // no band filter
   ilc.begin_cycle();
   const double e1[] = {1, 2, 3, 4, 5};
   for (double e : e1) EXPECT_EQ(ilc.step(t<T>(e)), T{});  // first cycle: v^ = 0
@@ -170,7 +178,8 @@ TYPED_TEST(Paper1Blocks, IlcUpdateByHand) {
 TYPED_TEST(Paper1Blocks, IlcPeriodicWraps) {
   using T = TypeParam;
   ptp::Ilc<T, 4, 1> ilc;
-  ASSERT_EQ(ilc.set_params({.k = 1.0, .tau_samples = 1, .sample_rate_hz = 1000.0, .periodic = true}), ptp::Status::ok);
+  ASSERT_EQ(ilc.set_params({.k = 1.0, .tau_samples = 1, .sample_rate_hz = 1000.0, .periodic = true}),
+            ptp::Status::ok);
   for (double e : {1.0, 2.0, 3.0, 4.0}) (void)ilc.step(t<T>(e));
   ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);
   const double want[] = {2, 3, 4, 1};  // e(t + 1) with the ring wrapping to the start
@@ -183,7 +192,7 @@ TYPED_TEST(Paper1Blocks, OnePoleTail) {
   EXPECT_EQ(tail.set_params({.pole = 1.0, .gain = 1.0}), ptp::Status::invalid_parameter);
   ASSERT_EQ(tail.set_params({.pole = 0.5, .gain = 2.0}), ptp::Status::ok);
   EXPECT_NEAR(d(tail.step_increment(t<T>(4.0))), 2.0 * 2.0, tol<T>(4));  // q = 0.5 * 4
-  EXPECT_NEAR(d(tail.step_increment(T{})), 2.0 * 1.0, tol<T>(4));       // q = 0.5 * 2
+  EXPECT_NEAR(d(tail.step_increment(T{})), 2.0 * 1.0, tol<T>(4));        // q = 0.5 * 2
   EXPECT_NEAR(d(tail.step_increment(T{})), 2.0 * 0.5, tol<T>(4));
   tail.reset();
   EXPECT_EQ(tail.state(), T{});
@@ -194,8 +203,10 @@ TYPED_TEST(Paper1Blocks, ComposedLoopSumsBlocksAndAllocatesNothing) {
   using Q = ptp::LookaheadQueue<T, 3, 2>;
   ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Fir<T, 3, 2>, ptp::SlidingMode<T>> loop;
   ASSERT_EQ(loop.template block<0>().set_params({.kp = 2.0}), ptp::Status::ok);
-  ASSERT_EQ(loop.template block<1>().set_params({.w = {0, 0, 1.0, 0, 0}}), ptp::Status::ok);  // v_fir = x_r(k)
-  ASSERT_EQ(loop.template block<2>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 16.0}), ptp::Status::ok);
+  ASSERT_EQ(loop.template block<1>().set_params({.w = {0, 0, 1.0, 0, 0}}),
+            ptp::Status::ok);  // v_fir = x_r(k)
+  ASSERT_EQ(loop.template block<2>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 16.0}),
+            ptp::Status::ok);
   Q q;
   q.prime(t<T>(10.0));
   // e = 10 - 6 = 4: P 8, FIR 10, SMC 16 * 4/8 = 8
@@ -203,13 +214,18 @@ TYPED_TEST(Paper1Blocks, ComposedLoopSumsBlocksAndAllocatesNothing) {
   EXPECT_NEAR(d(loop.last_input().error), 4.0, tol<T>());
   ptp::PositionLoop<T, ptp::LookaheadQueue<T, 1, 0>, ptp::PControl<T>, ptp::Ilc<T, 64, 2>> ilc_loop;
   ASSERT_EQ(ilc_loop.template block<0>().set_params({.kp = 1.0}), ptp::Status::ok);
-  ASSERT_EQ(ilc_loop.template block<1>().set_params({.k = 0.5, .tau_samples = 3, .cutoff_hz = 100.0, .sample_rate_hz = 1000.0}), ptp::Status::ok);
+  ASSERT_EQ(ilc_loop.template block<1>().set_params(
+                {.k = 0.5, .tau_samples = 3, .cutoff_hz = 100.0, .sample_rate_hz = 1000.0}),
+            ptp::Status::ok);
   ptp::LookaheadQueue<T, 1, 0> q1;
   using Q11 = ptp::LookaheadQueue<T, 11, 8>;
-  ptp::PositionLoop<T, Q11, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> ours;
+  ptp::PositionLoop<T, Q11, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>,
+                    ptp::SlidingMode<T>>
+      ours;
   ASSERT_EQ(ours.template block<0>().set_params({.kp = 1.0}), ptp::Status::ok);
   ASSERT_EQ(ours.template block<2>().set_params({.pole = 0.95, .gain = 1.0}), ptp::Status::ok);
-  ASSERT_EQ(ours.template block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}), ptp::Status::ok);
+  ASSERT_EQ(ours.template block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}),
+            ptp::Status::ok);
   Q11 q11;
   const auto n = ptp::test::count_allocations([&] {
     for (int k = 0; k < 100; ++k) {
@@ -237,7 +253,11 @@ TYPED_TEST(Paper1Blocks, ComposedLoopSumsBlocksAndAllocatesNothing) {
 std::vector<double> ilc_energy(double kp, double k, std::size_t tau, double cutoff, int cycles) {
   constexpr std::size_t N = 200;
   ptp::Ilc<double, N, 2> ilc;
-  EXPECT_EQ(ilc.set_params({.k = k, .tau_samples = static_cast<std::uint32_t>(tau), .cutoff_hz = cutoff, .sample_rate_hz = 1000.0}), ptp::Status::ok);
+  EXPECT_EQ(ilc.set_params({.k = k,
+                            .tau_samples = static_cast<std::uint32_t>(tau),
+                            .cutoff_hz = cutoff,
+                            .sample_rate_hz = 1000.0}),
+            ptp::Status::ok);
   std::vector<double> energy;
   for (int c = 0; c < cycles; ++c) {
     ilc.begin_cycle();

@@ -19,10 +19,10 @@ const IlcResult<double>& ours() {
 
 TEST(Paper1Ilc, PonlyResemblesThePaper) {
   const auto& c1 = ours().cycles.front();
-  EXPECT_NEAR(ours().lag_ms, 4.5, 0.5);           // paper: 4.5 ms
-  EXPECT_NEAR(c1.max_err_um, 1000.0, 150.0);      // paper: about 1 mm
-  EXPECT_NEAR(c1.overshoot_um, 65.0, 15.0);       // paper: 65 um
-  EXPECT_GT(c1.settle_ms, 30.0);                  // paper: 65 ms (tens of ms)
+  EXPECT_NEAR(ours().lag_ms, 4.5, 0.5);       // paper: 4.5 ms
+  EXPECT_NEAR(c1.max_err_um, 1000.0, 150.0);  // paper: about 1 mm
+  EXPECT_NEAR(c1.overshoot_um, 65.0, 15.0);   // paper: 65 um
+  EXPECT_GT(c1.settle_ms, 30.0);              // paper: 65 ms (tens of ms)
 }
 
 TEST(Paper1Ilc, TargetsMetByCycle10) {
@@ -99,7 +99,8 @@ TEST(Paper1ScalarTypes, FloatDoubleAndFixedAgreeWithinOneCount) {
   const auto d = run_ilc<double>(s);
   const auto f = run_ilc<float>(s);
   const auto q = run_ilc<Q16>(s);
-  const double count_um = kCount * 1e6 * (1 + 1e-9);  // one count (metrics are in um: allow rounding of the unit change)
+  const double count_um =
+      kCount * 1e6 * (1 + 1e-9);  // one count (metrics are in um: allow rounding of the unit change)
   // From cycle 5 on (where the targets are judged) within one count; in the learning transient
   // (cycles 2-4, errors of 70-260 um) an LSB difference can flip one more count or stick-slip
   // event: within two counts there.

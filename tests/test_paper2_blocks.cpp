@@ -1,8 +1,8 @@
 // Paper 2 blocks and design helpers, for float, double and Q15.16.
+#include <ptp/conditional_notch.hpp>
 #include <ptp/design/nctf_design.hpp>
 #include <ptp/nct_table.hpp>
 #include <ptp/nctf_controller.hpp>
-#include <ptp/conditional_notch.hpp>
 #include <ptp/pi_freeze.hpp>
 #include <ptp/pid_anti_windup.hpp>
 
@@ -53,10 +53,10 @@ TYPED_TEST(Paper2Blocks, NctLookupInterpolatesSymmetricallyAndSaturates) {
   EXPECT_EQ(nct.set_params(bad), ptp::Status::invalid_parameter);
   EXPECT_FALSE(nct.ready());
   ASSERT_EQ(nct.set_params(small_nct()), ptp::Status::ok);
-  EXPECT_NEAR(d(nct.rate(t<T>(1.0))), -0.5, tol<T>());   // linear part: slope -alpha
-  EXPECT_NEAR(d(nct.rate(t<T>(3.0))), -1.25, tol<T>());  // between 1.0 and 1.5
-  EXPECT_NEAR(d(nct.rate(t<T>(-3.0))), 1.25, tol<T>());  // odd symmetry
-  EXPECT_NEAR(d(nct.rate(t<T>(8.0))), -2.0, tol<T>());   // last point
+  EXPECT_NEAR(d(nct.rate(t<T>(1.0))), -0.5, tol<T>());    // linear part: slope -alpha
+  EXPECT_NEAR(d(nct.rate(t<T>(3.0))), -1.25, tol<T>());   // between 1.0 and 1.5
+  EXPECT_NEAR(d(nct.rate(t<T>(-3.0))), 1.25, tol<T>());   // odd symmetry
+  EXPECT_NEAR(d(nct.rate(t<T>(8.0))), -2.0, tol<T>());    // last point
   EXPECT_NEAR(d(nct.rate(t<T>(500.0))), -2.0, tol<T>());  // beyond: holds the top speed
   EXPECT_EQ(d(nct.rate(T{})), 0.0);
   // monotone: |rate| never decreases with |e|
@@ -72,9 +72,12 @@ TYPED_TEST(Paper2Blocks, NctLookupInterpolatesSymmetricallyAndSaturates) {
 TYPED_TEST(Paper2Blocks, PiFreezeRuleOfEq1) {
   using T = TypeParam;
   ptp::PiFreeze<T> pi;
-  EXPECT_EQ(pi.set_params({.kp = 1.0, .ki_per_s = 1.0, .output_limit = 0.0, .sample_rate_hz = 1.0}), ptp::Status::invalid_parameter);  // no limit
-  EXPECT_EQ(pi.set_params({.kp = 0.0, .ki_per_s = 0.0, .output_limit = 1.0, .sample_rate_hz = 1.0}), ptp::Status::invalid_parameter);  // no gain
-  ASSERT_EQ(pi.set_params({.kp = 1.0, .ki_per_s = 0.5, .output_limit = 2.0, .sample_rate_hz = 10.0}), ptp::Status::ok);
+  EXPECT_EQ(pi.set_params({.kp = 1.0, .ki_per_s = 1.0, .output_limit = 0.0, .sample_rate_hz = 1.0}),
+            ptp::Status::invalid_parameter);  // no limit
+  EXPECT_EQ(pi.set_params({.kp = 0.0, .ki_per_s = 0.0, .output_limit = 1.0, .sample_rate_hz = 1.0}),
+            ptp::Status::invalid_parameter);  // no gain
+  ASSERT_EQ(pi.set_params({.kp = 1.0, .ki_per_s = 0.5, .output_limit = 2.0, .sample_rate_hz = 10.0}),
+            ptp::Status::ok);
   // unsaturated: integrates x dt (KI / f_s = 0.05 per sample)
   EXPECT_NEAR(d(pi.step(t<T>(1.0))), 1.0, tol<T>());  // u0 = 1, ui = 0 (before this sample's integration)
   EXPECT_NEAR(d(pi.integral_output()), 0.05, tol<T>());
@@ -83,7 +86,7 @@ TYPED_TEST(Paper2Blocks, PiFreezeRuleOfEq1) {
   for (int k = 0; k < 5; ++k) (void)pi.step(t<T>(10.0));
   EXPECT_TRUE(pi.frozen());
   const double held = d(pi.integral_output());
-  EXPECT_NEAR(d(pi.step(t<T>(10.0))), 2.0, tol<T>());  // output at the limit
+  EXPECT_NEAR(d(pi.step(t<T>(10.0))), 2.0, tol<T>());    // output at the limit
   EXPECT_NEAR(d(pi.integral_output()), held, tol<T>());  // not wound up
   // saturated but x ui < 0: integrates (unwinds)
   (void)pi.step(t<T>(-10.0));
@@ -96,8 +99,11 @@ TYPED_TEST(Paper2Blocks, PiFreezeRuleOfEq1) {
 TYPED_TEST(Paper2Blocks, PidAntiWindupByHand) {
   using T = TypeParam;
   ptp::PidAntiWindup<T> pid;
-  EXPECT_EQ(pid.set_params({.kp = -1, .output_limit = 1, .sample_rate_hz = 1}), ptp::Status::invalid_parameter);
-  ASSERT_EQ(pid.set_params({.kp = 2.0, .ki_per_s = 1.0, .kd = 0.5, .output_limit = 10.0, .sample_rate_hz = 10.0}), ptp::Status::ok);
+  EXPECT_EQ(pid.set_params({.kp = -1, .output_limit = 1, .sample_rate_hz = 1}),
+            ptp::Status::invalid_parameter);
+  ASSERT_EQ(
+      pid.set_params({.kp = 2.0, .ki_per_s = 1.0, .kd = 0.5, .output_limit = 10.0, .sample_rate_hz = 10.0}),
+      ptp::Status::ok);
   EXPECT_NEAR(d(pid.step(t<T>(1.0), t<T>(2.0))), 2.0 - 1.0, tol<T>());  // KP e - KD v, integral 0 -> 0.1
   EXPECT_NEAR(d(pid.step(t<T>(1.0), t<T>(0.0))), 2.0 + 0.1, tol<T>());
   for (int k = 0; k < 50; ++k) (void)pid.step(t<T>(20.0), T{});  // saturated: integral held
@@ -111,7 +117,16 @@ TYPED_TEST(Paper2Blocks, NotchFrequencyResponse) {
   using T = TypeParam;
   const double fs = 5000, fn = 255, zeta = 1.0;
   ptp::ConditionalNotch<T> n;
-  ASSERT_EQ(n.set_params({.freq_hz = fn, .zeta = zeta, .sample_rate_hz = fs, .d_micro = 1e4, .hysteresis = 0.0, .require_rest = false, .rest_rate = 0.0, .fade_samples = 0, .dwell_samples = 0}), ptp::Status::ok);  // always on
+  ASSERT_EQ(n.set_params({.freq_hz = fn,
+                          .zeta = zeta,
+                          .sample_rate_hz = fs,
+                          .d_micro = 1e4,
+                          .hysteresis = 0.0,
+                          .require_rest = false,
+                          .rest_rate = 0.0,
+                          .fade_samples = 0,
+                          .dwell_samples = 0}),
+            ptp::Status::ok);  // always on
   const auto gain = [&](double f) {
     n.reset();
     double s = 0, c = 0;
@@ -133,13 +148,31 @@ TYPED_TEST(Paper2Blocks, NotchFrequencyResponse) {
     EXPECT_NEAR(gain(f), eq6, f < 100 ? 0.01 : 0.1) << f;  // Tustin warps high frequencies a little
   }
   EXPECT_NEAR(gain(5.0), 1.0, 0.01);  // unity far below
-  EXPECT_EQ(n.set_params({.freq_hz = 3000, .zeta = 1, .sample_rate_hz = fs, .d_micro = 1, .hysteresis = 0, .require_rest = false, .rest_rate = 0, .fade_samples = 0, .dwell_samples = 0}), ptp::Status::inconsistent);  // above Nyquist
+  EXPECT_EQ(n.set_params({.freq_hz = 3000,
+                          .zeta = 1,
+                          .sample_rate_hz = fs,
+                          .d_micro = 1,
+                          .hysteresis = 0,
+                          .require_rest = false,
+                          .rest_rate = 0,
+                          .fade_samples = 0,
+                          .dwell_samples = 0}),
+            ptp::Status::inconsistent);  // above Nyquist
 }
 
 TYPED_TEST(Paper2Blocks, NotchSwitchesBumplesslyWithHysteresisRestGateAndDwell) {
   using T = TypeParam;
   ptp::ConditionalNotch<T> n;
-  ASSERT_EQ(n.set_params({.freq_hz = 255, .zeta = 1.0, .sample_rate_hz = 5000, .d_micro = 1.0, .hysteresis = 0.5, .require_rest = true, .rest_rate = 0.01, .fade_samples = 16, .dwell_samples = 5}), ptp::Status::ok);
+  ASSERT_EQ(n.set_params({.freq_hz = 255,
+                          .zeta = 1.0,
+                          .sample_rate_hz = 5000,
+                          .d_micro = 1.0,
+                          .hysteresis = 0.5,
+                          .require_rest = true,
+                          .rest_rate = 0.01,
+                          .fade_samples = 16,
+                          .dwell_samples = 5}),
+            ptp::Status::ok);
   // a command with a 255 Hz ripple on a constant level
   const auto cmd = [](int k) { return 2.0 + 0.3 * std::sin(2 * 3.141592653589793 * 255 * k / 5000.0); };
   double prev = cmd(0), worst_jump = 0, ripple_jump = 0;
@@ -196,15 +229,25 @@ TYPED_TEST(Paper2Blocks, NctfVariantsAndComposition) {
   // CM adds the reference rate: u_p = 0.4 - 0.5 + 1.25 = 1.15 -> 2.3
   EXPECT_NEAR(d(cm.step(t<T>(3.0), t<T>(0.4), T{}, t<T>(0.5))), 2.3, tol<T>(2));
   // with the reference at rest they are the same law (paper: identical for PTP positioning)
-  EXPECT_NEAR(d(cm.step(t<T>(3.0), T{}, T{}, t<T>(0.5))), d(cv.step(t<T>(3.0), T{}, T{}, t<T>(0.5))), tol<T>());
+  EXPECT_NEAR(d(cm.step(t<T>(3.0), T{}, T{}, t<T>(0.5))), d(cv.step(t<T>(3.0), T{}, T{}, t<T>(0.5))),
+              tol<T>());
   auto pn = p;
   pn.use_notch = true;
-  pn.notch = {.freq_hz = 255, .zeta = 1.0, .sample_rate_hz = p.pi.sample_rate_hz, .d_micro = 10.0, .hysteresis = 0.5,
-              .require_rest = true, .rest_rate = 0.5, .fade_samples = 16, .dwell_samples = 3};
+  pn.notch = {.freq_hz = 255,
+              .zeta = 1.0,
+              .sample_rate_hz = p.pi.sample_rate_hz,
+              .d_micro = 10.0,
+              .hysteresis = 0.5,
+              .require_rest = true,
+              .rest_rate = 0.5,
+              .fade_samples = 16,
+              .dwell_samples = 3};
   ptp::NctfController<T, 5, ptp::nctf::ContinuousMotion> with_notch;
   ASSERT_EQ(with_notch.set_params(pn), ptp::Status::ok);
   ptp::PidAntiWindup<T> pid;
-  ASSERT_EQ(pid.set_params({.kp = 1.0, .ki_per_s = 0.1, .kd = 0.1, .output_limit = 5.0, .sample_rate_hz = 10.0}), ptp::Status::ok);
+  ASSERT_EQ(
+      pid.set_params({.kp = 1.0, .ki_per_s = 0.1, .kd = 0.1, .output_limit = 5.0, .sample_rate_hz = 10.0}),
+      ptp::Status::ok);
   const auto n = ptp::test::count_allocations([&] {
     for (int k = 0; k < 1000; ++k) {
       (void)cm.step(t<T>(k * 0.01), t<T>(0.1), t<T>(k * 0.009), t<T>(0.09));
@@ -242,7 +285,8 @@ TEST(NctfDesign, BuildNctFromAConstantDeceleration) {
     const double want = std::min(m * g, std::sqrt(2 * a * std::min(g, v0 * v0 / (2 * a))));
     EXPECT_NEAR(nct.rate[i], want, 0.05) << g;
   }
-  EXPECT_EQ(ptp::design::build_nct<64>(x.data(), v.data(), 1, spacing, m, nct), ptp::Status::invalid_parameter);
+  EXPECT_EQ(ptp::design::build_nct<64>(x.data(), v.data(), 1, spacing, m, nct),
+            ptp::Status::invalid_parameter);
 }
 
 TEST(NctfDesign, Eq1FitRecoversKAndAlpha) {
@@ -261,7 +305,8 @@ TEST(NctfDesign, GainsEq3AndPracticalStabilityEq5) {
   EXPECT_NEAR(g.kp, 2 * 2.0 * 3.0 / (alpha * K), 1e-12);
   EXPECT_NEAR(g.ki, 9.0 / (alpha * K), 1e-12);
   EXPECT_EQ(g.status, ptp::Status::ok);  // zeta 2 < 20 * 2.5 / 6
-  EXPECT_EQ(ptp::design::pi_gains(K, alpha, 2.0, 30.0, 20.0).status, ptp::Status::inconsistent);  // eq. 5 fails
+  EXPECT_EQ(ptp::design::pi_gains(K, alpha, 2.0, 30.0, 20.0).status,
+            ptp::Status::inconsistent);  // eq. 5 fails
   const auto h = ptp::design::pi_gains_from_kpu(K, alpha, 2.0, 20.0, 4.0);
   EXPECT_NEAR(h.kp, 5.0, 1e-12);  // K_Pu / margin
   EXPECT_EQ(h.status, ptp::Status::ok);

@@ -15,7 +15,8 @@ const Design& design_lugre() {
 
 double radial(const Design& d, Ctrl c, double a, double f, Friction fr = Friction::lugre) {
   const double period = 1000.0 / f;
-  return contour(run_xy<double>(d, c, circle_axis(a, f, false), circle_axis(a, f, true), 2 * period, fr), period, 2 * period, a)
+  return contour(run_xy<double>(d, c, circle_axis(a, f, false), circle_axis(a, f, true), 2 * period, fr),
+                 period, 2 * period, a)
       .radial_um;
 }
 
@@ -29,14 +30,17 @@ TEST(Paper2Design, ProcedureFindsTheNotchAndAStableGainSet) {
 }
 
 TEST(Paper2Contour, ContinuousMotionBeatsConventionalByFiftyOnThe5mmCircle) {
-  const double conv = radial(design_lugre(), Ctrl::nctf, 5000, 0.5), cm = radial(design_lugre(), Ctrl::cm_nctf, 5000, 0.5);
+  const double conv = radial(design_lugre(), Ctrl::nctf, 5000, 0.5),
+               cm = radial(design_lugre(), Ctrl::cm_nctf, 5000, 0.5);
   EXPECT_NEAR(conv, 206.0, 20.0);  // paper: 206 um
   EXPECT_GE(conv / cm, 50.0);
 }
 
 TEST(Paper2Contour, ContinuousMotionBeatsPidTwiceOnInputsAAndB) {
-  EXPECT_GE(radial(design_lugre(), Ctrl::pid, 5000, 1.0) / radial(design_lugre(), Ctrl::cm_nctf, 5000, 1.0), 2.0);
-  EXPECT_GE(radial(design_lugre(), Ctrl::pid, 1.0, 0.5) / radial(design_lugre(), Ctrl::cm_nctf, 1.0, 0.5), 2.0);
+  EXPECT_GE(radial(design_lugre(), Ctrl::pid, 5000, 1.0) / radial(design_lugre(), Ctrl::cm_nctf, 5000, 1.0),
+            2.0);
+  EXPECT_GE(radial(design_lugre(), Ctrl::pid, 1.0, 0.5) / radial(design_lugre(), Ctrl::cm_nctf, 1.0, 0.5),
+            2.0);
 }
 
 TEST(Paper2Contour, PidBaselineAndSquareCReproduceThePaper) {
@@ -44,8 +48,8 @@ TEST(Paper2Contour, PidBaselineAndSquareCReproduceThePaper) {
   EXPECT_NEAR(radial(design_lugre(), Ctrl::pid, 5000, 1.0), 25.1, 0.3 * 25.1);
   for (Ctrl c : {Ctrl::pid, Ctrl::cm_nctf}) {
     const double period = 900.0;
-    const auto tr = run_xy<double>(design_lugre(), c, square_axis(5000, 0.9, false), square_axis(5000, 0.9, true), 2 * period,
-                                   Friction::lugre);
+    const auto tr = run_xy<double>(design_lugre(), c, square_axis(5000, 0.9, false),
+                                   square_axis(5000, 0.9, true), 2 * period, Friction::lugre);
     EXPECT_NEAR(contour(tr, period, 2 * period, 0.0, 5000).overshoot_um, 545.0, 0.15 * 545.0) << name(c);
   }
 }
@@ -58,19 +62,25 @@ TEST(Paper2Contour, NanometreCirclesWithPreSliding) {
 
 TEST(Paper2Contour, CoulombStickSlipDegradesTheNanometreResults) {
   const Design dc = run_design(Friction::coulomb);
-  EXPECT_GT(radial(dc, Ctrl::cm_nctf, 1.0, 0.5, Friction::coulomb), 2 * radial(design_lugre(), Ctrl::cm_nctf, 1.0, 0.5));
+  EXPECT_GT(radial(dc, Ctrl::cm_nctf, 1.0, 0.5, Friction::coulomb),
+            2 * radial(design_lugre(), Ctrl::cm_nctf, 1.0, 0.5));
 }
 
 TEST(Paper2Steps, OneMillimetreWithoutOvershootAnd100nmSettledIn100ms) {
   for (bool x : {true, false}) {
-    EXPECT_LE(run_step<double>(design_lugre(), Ctrl::cm_nctf, x, 1000.0, 300.0, Friction::lugre, 0.05).overshoot_um, 0.00124);
-    EXPECT_GT(run_step<double>(design_lugre(), Ctrl::pid, x, 1000.0, 300.0, Friction::lugre, 0.05).overshoot_um, 10.0);
+    EXPECT_LE(
+        run_step<double>(design_lugre(), Ctrl::cm_nctf, x, 1000.0, 300.0, Friction::lugre, 0.05).overshoot_um,
+        0.00124);
+    EXPECT_GT(
+        run_step<double>(design_lugre(), Ctrl::pid, x, 1000.0, 300.0, Friction::lugre, 0.05).overshoot_um,
+        10.0);
     const auto s = run_step<double>(design_lugre(), Ctrl::cm_nctf, x, 0.1, 300.0, Friction::lugre, 0.05);
     EXPECT_LE(s.settle_ms, 100.0);
     EXPECT_LE(s.overshoot_um, 0.005);  // no overshoot beyond 5 % of the step
     // conventional NCTF rises monotonically (within a laser count or two); CM's one-sample
     // reference-rate impulse makes X ring below the target (docs/paper2.md: a shortfall)
-    EXPECT_LE(run_step<double>(design_lugre(), Ctrl::nctf, x, 0.1, 300.0, Friction::lugre, 0.05).dip_um, 0.0025);
+    EXPECT_LE(run_step<double>(design_lugre(), Ctrl::nctf, x, 0.1, 300.0, Friction::lugre, 0.05).dip_um,
+              0.0025);
   }
 }
 
@@ -78,7 +88,8 @@ TEST(Paper2ScalarTypes, FloatDoubleAndFixedAgree) {
   const Design& d = design_lugre();
   const auto circle = [&](auto tag) {
     using T = decltype(tag);
-    return contour(run_xy<T>(d, Ctrl::cm_nctf, circle_axis(1.0, 0.5, false), circle_axis(1.0, 0.5, true), 4000, Friction::lugre),
+    return contour(run_xy<T>(d, Ctrl::cm_nctf, circle_axis(1.0, 0.5, false), circle_axis(1.0, 0.5, true),
+                             4000, Friction::lugre),
                    2000, 4000, 1.0)
         .radial_um;
   };

@@ -20,7 +20,8 @@ using Q16 = ptp::fixed<std::int32_t, 16>;
 using Q15 = ptp::fixed<std::int16_t, 15>;
 
 std::string describe(const ptp::ErrorInfo& e) {
-  return std::string(ptp::to_string(e.status)) + " " + e.where + "." + e.field + "[" + std::to_string(e.index) + "]";
+  return std::string(ptp::to_string(e.status)) + " " + e.where + "." + e.field + "[" +
+         std::to_string(e.index) + "]";
 }
 
 // One constexpr parameter set configures float, double and the fixed types alike.
@@ -57,7 +58,8 @@ TEST(Params, DiagnosticsNameBlockFieldAndElement) {
 
   EXPECT_EQ(p.set_params({.kp = -1.0}), ptp::Status::invalid_parameter);
   seen.push_back(describe(p.last_error()));
-  EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = std::nan("")}), ptp::Status::not_finite);
+  EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = std::nan("")}),
+            ptp::Status::not_finite);
   seen.push_back(describe(smc.last_error()));
   EXPECT_EQ(fir.set_params({.w = {0.0, 0.0, 0.0, 2e6, 0.0}}), ptp::Status::invalid_parameter);
   seen.push_back(describe(fir.last_error()));
@@ -99,7 +101,8 @@ TEST(Params, GainsBeyondTheCapAreRejected) {
   EXPECT_STREQ(p.last_error().field, "kp");
   EXPECT_EQ(p.set_params({.kp = ptp::max_coefficient}), ptp::Status::ok);
   ptp::SlidingMode<double> smc;
-  EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 1e9}), ptp::Status::invalid_parameter);
+  EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 1e9}),
+            ptp::Status::invalid_parameter);
   EXPECT_STREQ(smc.last_error().field, "f_max");
 }
 
@@ -112,7 +115,8 @@ TEST(Params, FixedPointRejectsWhatItCannotHold) {
   EXPECT_EQ(p.set_params({.kp = 3.2768, .output_limit = 1e5}), ptp::Status::out_of_range);
   EXPECT_STREQ(p.last_error().field, "output_limit");
   ptp::SlidingMode<Q16> smc;  // 1/delta rounds to 0 in Q15.16: the field named is delta
-  EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 1e6, .f_max = 1.0}), ptp::Status::out_of_range);
+  EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 1e6, .f_max = 1.0}),
+            ptp::Status::out_of_range);
   EXPECT_STREQ(smc.last_error().field, "delta");
   ptp::Fir<Q15, 2, 1> fir;  // Q15 holds [-1, 1)
   EXPECT_EQ(fir.set_params({.w = {0.5, 1.5, 0.0}}), ptp::Status::out_of_range);

@@ -69,7 +69,8 @@ TEST(Triangle, ShapeAndSlope) {
   const ptp::Triangle q{0.005, 0.9, 0.25, 0.0};  // quarter period later: starts at 0, rising
   EXPECT_NEAR(q.at(0.0).x, 0.0, 1e-12);
   // X and Y a quarter apart trace |x| + |y| = A
-  for (double s = 0; s < 1.8; s += 0.01) EXPECT_NEAR(std::fabs(t.at(s).x) + std::fabs(q.at(s).x), 0.005, 1e-12);
+  for (double s = 0; s < 1.8; s += 0.01)
+    EXPECT_NEAR(std::fabs(t.at(s).x) + std::fabs(q.at(s).x), 0.005, 1e-12);
 }
 
 }  // namespace

@@ -103,12 +103,14 @@ TEST(MirroredRing, WindowsAreContiguousThroughWraps) {
   }
 }
 
-static_assert([] {
-  ptp::RingBuffer<int, 2> rb;
-  rb.push_overwrite(1);
-  rb.push_overwrite(2);
-  rb.push_overwrite(3);
-  return rb.oldest() == 2 && rb.newest() == 3;
-}(), "RingBuffer is usable in constant expressions");
+static_assert(
+    [] {
+      ptp::RingBuffer<int, 2> rb;
+      rb.push_overwrite(1);
+      rb.push_overwrite(2);
+      rb.push_overwrite(3);
+      return rb.oldest() == 2 && rb.newest() == 3;
+    }(),
+    "RingBuffer is usable in constant expressions");
 
 }  // namespace

@@ -4,11 +4,11 @@
 #include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/position_loop.hpp>
 #include <ptp/nctf_controller.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
 #include <ptp/pid_anti_windup.hpp>
+#include <ptp/position_loop.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sensor_guard.hpp>
 #include <ptp/sim/ball_screw.hpp>
@@ -34,7 +34,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 TEST(SensorGuard, RejectsNonFiniteAbsurdAndJumpsThenRearms) {
   ptp::SensorGuard g;
-  EXPECT_EQ(g.set_params({.max_jump = 0.0, .max_abs = 0.0, .rearm_samples = 3}), ptp::Status::invalid_parameter);
+  EXPECT_EQ(g.set_params({.max_jump = 0.0, .max_abs = 0.0, .rearm_samples = 3}),
+            ptp::Status::invalid_parameter);
   ASSERT_EQ(g.set_params({.max_jump = 10.0, .max_abs = 1000.0, .rearm_samples = 3}), ptp::Status::ok);
   EXPECT_EQ(g.check(5.0), ptp::Status::ok);
   EXPECT_EQ(g.check(kNan), ptp::Status::sensor_fault);
@@ -42,9 +43,9 @@ TEST(SensorGuard, RejectsNonFiniteAbsurdAndJumpsThenRearms) {
   EXPECT_EQ(g.check(-kInf), ptp::Status::sensor_fault);
   EXPECT_EQ(g.check(5000.0), ptp::Status::sensor_fault);  // beyond max_abs
   EXPECT_EQ(g.last(), 5.0);
-  EXPECT_EQ(g.check(12.0), ptp::Status::ok);              // within max_jump of 5
-  EXPECT_EQ(g.check(300.0), ptp::Status::sensor_fault);   // a single-sample glitch
-  EXPECT_EQ(g.check(14.0), ptp::Status::ok);              // back: accepted at once
+  EXPECT_EQ(g.check(12.0), ptp::Status::ok);             // within max_jump of 5
+  EXPECT_EQ(g.check(300.0), ptp::Status::sensor_fault);  // a single-sample glitch
+  EXPECT_EQ(g.check(14.0), ptp::Status::ok);             // back: accepted at once
   // a real offset: consistent readings far away are accepted after rearm_samples
   EXPECT_EQ(g.check(500.0), ptp::Status::sensor_fault);
   EXPECT_EQ(g.check(502.0), ptp::Status::sensor_fault);
@@ -60,7 +61,8 @@ TEST(SensorGuard, RejectsNonFiniteAbsurdAndJumpsThenRearms) {
 // --- P + FIR + SMC on the paper 1 stage, faults injected during a move ------------------------
 using T = float;
 using Q = ptp::LookaheadQueue<T, 11, 8>;
-using FirLoop = ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>>;
+using FirLoop = ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>,
+                                  ptp::SlidingMode<T>>;
 using paper1::kCount;
 using paper1::kU;
 
@@ -74,7 +76,8 @@ struct FirRun {
 FirRun run_fir(const std::vector<std::pair<int, double>>& faults) {
   FirLoop loop;
   paper1::configure_example_fir_loop(loop);
-  auto guard = ptp::test::configured<ptp::SensorGuard>({.max_jump = 1200.0, .max_abs = 40000.0, .rearm_samples = 3});  // counts: 0.6 mm per sample, +-20 mm
+  auto guard = ptp::test::configured<ptp::SensorGuard>(
+      {.max_jump = 1200.0, .max_abs = 40000.0, .rearm_samples = 3});  // counts: 0.6 mm per sample, +-20 mm
   ptp::sim::LinearStage plant;
   const ptp::Poly5Move m{0.02, 0.002, 0.015};
   Q q;
@@ -92,7 +95,8 @@ FirRun run_fir(const std::vector<std::pair<int, double>>& faults) {
       ++r.faults;
       r.safe_when_faulted = r.safe_when_faulted && u == 0.0f;
     }
-    r.finite = r.finite && std::isfinite(u) && std::isfinite(loop.block<3>().surface()) && std::isfinite(loop.block<2>().state());
+    r.finite = r.finite && std::isfinite(u) && std::isfinite(loop.block<3>().surface()) &&
+               std::isfinite(loop.block<2>().state());
     (void)plant.step(static_cast<double>(u) * kU);
   }
   r.final_err = std::fabs(0.002 - plant.position());
@@ -118,7 +122,8 @@ TEST(SensorFaults, FirSmcLoopRefusesBadReadingsAndRecovers) {
 
 // --- ILC: NaN errors and the divergence guard -------------------------------------------------
 TEST(IlcRobustness, NonFiniteErrorsNeverEnterTheMemory) {
-  auto ilc = ptp::test::configured<ptp::Ilc<double, 16, 1>>({.k = 0.5, .tau_samples = 1, .sample_rate_hz = 1000.0});
+  auto ilc =
+      ptp::test::configured<ptp::Ilc<double, 16, 1>>({.k = 0.5, .tau_samples = 1, .sample_rate_hz = 1000.0});
   for (int t = 0; t < 16; ++t) (void)ilc.step(t == 5 ? kNan : (t == 9 ? -kInf : 1.0));
   EXPECT_EQ(ilc.bad_samples(), 2u);
   ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);
@@ -165,9 +170,11 @@ TEST(IlcRobustness, DivergenceGuardFreezesLearning) {
 }
 
 TEST(ParameterChecks, Eq10WarningAndLookahead) {
-  EXPECT_EQ(ptp::design::check_learning_gain(200, 50, 0.004, 50.0), ptp::Status::ok);  // learning_band_model_free = 57.5 Hz
+  EXPECT_EQ(ptp::design::check_learning_gain(200, 50, 0.004, 50.0),
+            ptp::Status::ok);  // learning_band_model_free = 57.5 Hz
   EXPECT_EQ(ptp::design::check_learning_gain(200, 50, 0.004, 150.0), ptp::Status::warn_convergence_bound);
-  EXPECT_EQ(ptp::design::check_learning_gain(200, 500, 0.004, 1.0), ptp::Status::warn_convergence_bound);  // k > 2 Kp
+  EXPECT_EQ(ptp::design::check_learning_gain(200, 500, 0.004, 1.0),
+            ptp::Status::warn_convergence_bound);  // k > 2 Kp
   EXPECT_EQ(ptp::design::check_learning_gain(200, -1, 0.004, 1.0), ptp::Status::invalid_parameter);
 }
 
@@ -176,7 +183,8 @@ TEST(SensorFaults, CmNctfRefusesBadReadingsHoldsItsStateAndRecovers) {
   const auto p = paper2::example_nctf_params<16>(100.0);
   ptp::NctfController<double, 16> c;
   ASSERT_EQ(c.set_params(p), ptp::Status::ok);
-  auto guard = ptp::test::configured<ptp::SensorGuard>({.max_jump = 50.0, .max_abs = 30000.0, .rearm_samples = 3});  // um per sample, um
+  auto guard = ptp::test::configured<ptp::SensorGuard>(
+      {.max_jump = 50.0, .max_abs = 30000.0, .rearm_samples = 3});  // um per sample, um
   ptp::sim::BallScrew axis;
   double prev_enc = axis.motor_position_measured() * 1e6;
   int faults = 0;
@@ -193,7 +201,7 @@ TEST(SensorFaults, CmNctfRefusesBadReadingsHoldsItsStateAndRecovers) {
     const double u = c.step_guarded(xr, 0.0, x, v, guard, 1000.0, &st);
     if (ptp::is_error(st)) {
       ++faults;
-      EXPECT_EQ(u, 0.0);                               // safe: current off
+      EXPECT_EQ(u, 0.0);                              // safe: current off
       EXPECT_EQ(c.pi().integral(), integral_before);  // the integrator did not move
     }
     ASSERT_TRUE(std::isfinite(u));
@@ -216,11 +224,16 @@ F draw_extreme(std::mt19937_64& g) {
   std::uniform_int_distribution<int> pick(0, 5);
   std::uniform_int_distribution<long long> any(std::numeric_limits<S>::min(), std::numeric_limits<S>::max());
   switch (pick(g)) {
-    case 0: return F::max();
-    case 1: return F::min();
-    case 2: return F::from_raw(static_cast<S>(std::numeric_limits<S>::max() - 1));
-    case 3: return F::from_raw(static_cast<S>(std::numeric_limits<S>::min() + 1));
-    default: return F::from_raw(static_cast<S>(any(g)));
+    case 0:
+      return F::max();
+    case 1:
+      return F::min();
+    case 2:
+      return F::from_raw(static_cast<S>(std::numeric_limits<S>::max() - 1));
+    case 3:
+      return F::from_raw(static_cast<S>(std::numeric_limits<S>::min() + 1));
+    default:
+      return F::from_raw(static_cast<S>(any(g)));
   }
 }
 template <class F>
@@ -285,8 +298,15 @@ TYPED_TEST(FixedLimits, NctPiNotchIlcStayBoundedWithoutWrapping) {
   auto pi = ptp::test::configured<ptp::PiFreeze<F>>(
       {.kp = 0.9 * top, .ki_per_s = 0.5 * top, .output_limit = 0.8 * top, .sample_rate_hz = 100.0});
   auto notch = ptp::test::configured<ptp::ConditionalNotch<F>>(  // always on (e = 0 <= d_micro)
-      {.freq_hz = 259.0, .zeta = 1.0, .sample_rate_hz = 5000.0, .d_micro = 0.6 * top, .hysteresis = 0.5,
-       .require_rest = false, .rest_rate = 0.0, .fade_samples = 16, .dwell_samples = 0});
+      {.freq_hz = 259.0,
+       .zeta = 1.0,
+       .sample_rate_hz = 5000.0,
+       .d_micro = 0.6 * top,
+       .hysteresis = 0.5,
+       .require_rest = false,
+       .rest_rate = 0.0,
+       .fade_samples = 16,
+       .dwell_samples = 0});
   auto ilc = ptp::test::configured<ptp::Ilc<F, 32, 1>>(
       {.k = 0.5 * top, .tau_samples = 2, .cutoff_hz = 200.0, .sample_rate_hz = 1000.0});
   for (int i = 0; i < 20000; ++i) {
@@ -310,8 +330,11 @@ TYPED_TEST(FixedLimits, NctPiNotchIlcStayBoundedWithoutWrapping) {
     }
   }
   // PI-D: bounded, and a maximal error pushes the output to +limit, never around to negative
-  auto pid = ptp::test::configured<ptp::PidAntiWindup<F>>(
-      {.kp = 0.9 * top, .ki_per_s = 0.5 * top, .kd = 0.5 * top, .output_limit = 0.8 * top, .sample_rate_hz = 100.0});
+  auto pid = ptp::test::configured<ptp::PidAntiWindup<F>>({.kp = 0.9 * top,
+                                                           .ki_per_s = 0.5 * top,
+                                                           .kd = 0.5 * top,
+                                                           .output_limit = 0.8 * top,
+                                                           .sample_rate_hz = 100.0});
   for (int i = 0; i < 20000; ++i) {
     const F u = pid.step(draw_extreme<F>(g), draw_extreme<F>(g));
     EXPECT_LE(std::fabs(u.to_double()), 0.8 * top + 4 * F::epsilon().to_double());
@@ -333,7 +356,8 @@ TEST(ReferenceJumps, QueueHoldsAndClampsAndTheFirStaysFinite) {
   for (auto& c : fp.c) c = 1e6;  // the largest accepted coefficient
   ASSERT_EQ(fir.set_params(fp), ptp::Status::ok);
   fp.c[0] = 2e6;
-  EXPECT_EQ(fir.set_params(fp), ptp::Status::invalid_parameter);  // beyond max_coefficient: invalid for every type
+  EXPECT_EQ(fir.set_params(fp),
+            ptp::Status::invalid_parameter);  // beyond max_coefficient: invalid for every type
   Q q;
   q.prime(0.0f);
   for (const double x : {0.0, 40000.0, 1e30, kNan, -1e30, 0.0}) {
@@ -351,7 +375,8 @@ TEST(ReferenceJumps, QueueHoldsAndClampsAndTheFirStaysFinite) {
 TEST(SensorFaults, GuardedStepsAllocateNothing) {
   FirLoop loop;
   (void)loop.block<0>().set_params({.kp = 3.2768});
-  auto guard = ptp::test::configured<ptp::SensorGuard>({.max_jump = 1200.0, .max_abs = 0.0, .rearm_samples = 3});
+  auto guard =
+      ptp::test::configured<ptp::SensorGuard>({.max_jump = 1200.0, .max_abs = 0.0, .rearm_samples = 3});
   Q q;
   const auto n = ptp::test::count_allocations([&] {
     for (int k = 0; k < 1000; ++k) {

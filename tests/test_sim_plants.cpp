@@ -79,7 +79,8 @@ TEST(LinearStage, ComputationDelayShiftsResponseByOneSample) {
     xa.push_back(a.step(k >= 3 ? 0.1 : 0.0));
     xb.push_back(b.step(k >= 3 ? 0.1 : 0.0));
   }
-  for (int k = 1; k < 20; ++k) EXPECT_DOUBLE_EQ(xb[static_cast<unsigned>(k)], xa[static_cast<unsigned>(k - 1)]);
+  for (int k = 1; k < 20; ++k)
+    EXPECT_DOUBLE_EQ(xb[static_cast<unsigned>(k)], xa[static_cast<unsigned>(k - 1)]);
 }
 
 TEST(LinearStage, ForceLimitHolds) {
@@ -119,7 +120,8 @@ struct Mode {
 Mode eigen_mode(const BallScrewParams& p) {
   const double r = p.screw_radius(), J = p.inertia, M = p.table_mass;
   const double a3 = J * M, a2 = p.motor_viscous * M + (J + r * r * M) * p.nut_damping;
-  const double a1 = (J + r * r * M) * p.stiffness + p.motor_viscous * p.nut_damping, a0 = p.motor_viscous * p.stiffness;
+  const double a1 = (J + r * r * M) * p.stiffness + p.motor_viscous * p.nut_damping,
+               a0 = p.motor_viscous * p.stiffness;
   // real root by Newton from 0 (it is small and negative), then deflate to a quadratic
   double s = 0;
   for (int i = 0; i < 200; ++i) s -= (((a3 * s + a2) * s + a1) * s + a0) / ((3 * a3 * s + 2 * a2) * s + a1);
@@ -150,7 +152,8 @@ Mode simulated_mode(BallScrewParams p) {
   for (std::size_t k = 1; k + 1 < d.size(); ++k) {
     const double a = d[k] - off, b1 = d[k + 1] - off;
     if (a < 0 && b1 >= 0) zc.push_back(static_cast<double>(k) + a / (a - b1));
-    if (d[k] - off > d[k - 1] - off && d[k] - off >= d[k + 1] - off && d[k] - off > 0) peaks.push_back(d[k] - off);
+    if (d[k] - off > d[k - 1] - off && d[k] - off >= d[k + 1] - off && d[k] - off > 0)
+      peaks.push_back(d[k] - off);
   }
   EXPECT_GE(zc.size(), 4u);
   const double period = (zc.back() - zc.front()) / static_cast<double>(zc.size() - 1) * p.period;
@@ -242,7 +245,8 @@ TEST(Friction, BreakawayFoundByForceRamp) {
 TEST(Friction, LuGrePreSlidingIsElasticBelowCoulomb) {
   const double fc = 0.09, sigma0 = 286.0, J = 1.81e-4;
   Friction f;
-  ASSERT_EQ(f.set_params({FrictionModel::lugre, fc, fc, 0, 0, sigma0, 2 * std::sqrt(sigma0 * J)}), ptp::Status::ok);
+  ASSERT_EQ(f.set_params({FrictionModel::lugre, fc, fc, 0, 0, sigma0, 2 * std::sqrt(sigma0 * J)}),
+            ptp::Status::ok);
   double v = 0, th = 0;
   const double dt = 2e-5;
   for (int k = 0; k < 50000; ++k) {  // 1 s at half the Coulomb torque
@@ -266,7 +270,8 @@ TEST(Friction, InvalidParamsRejected) {
   Friction f;
   EXPECT_EQ(f.set_params({FrictionModel::lugre, 0.1, 0.1, 0, 0, 0.0, 0}), ptp::Status::invalid_parameter);
   EXPECT_EQ(f.set_params({FrictionModel::coulomb, -1, 0, 0, 0, 0, 0}), ptp::Status::invalid_parameter);
-  EXPECT_EQ(f.set_params({FrictionModel::coulomb, std::nan(""), 0, 0, 0, 0, 0}), ptp::Status::invalid_parameter);
+  EXPECT_EQ(f.set_params({FrictionModel::coulomb, std::nan(""), 0, 0, 0, 0, 0}),
+            ptp::Status::invalid_parameter);
 }
 
 // ---------------------------------------------------------------------------------------------

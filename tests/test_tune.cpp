@@ -8,10 +8,10 @@
 #include <fstream>
 #include <string>
 
+#include <ptp/sim/frf.hpp>
 #include "../examples/paper1/scenario.hpp"
 #include "../examples/paper2/scenario.hpp"
 #include "../examples/tune/tune_lib.hpp"
-#include <ptp/sim/frf.hpp>
 
 namespace {
 
@@ -40,7 +40,8 @@ fs::path write_step_record() {
   for (int k = 0; k < 5000; ++k) {
     const double i = (k >= 10 && k < 760) ? 2.0 : 0.0;
     char line[160];
-    std::snprintf(line, sizeof line, "%.6f,%.1f,%.6f,%.6f\n", k * 2e-4, i, b.laser() * 1e6, b.motor_position_measured() * 1e6);
+    std::snprintf(line, sizeof line, "%.6f,%.1f,%.6f,%.6f\n", k * 2e-4, i, b.laser() * 1e6,
+                  b.motor_position_measured() * 1e6);
     o << line;
     (void)b.step(i);
   }
@@ -58,7 +59,8 @@ TEST(TuneNct, RecoversTheNctKAndTheNutMode) {
   EXPECT_GT(r.top_speed, 30.0);  // exceeds the fastest reference rate of paper 2 (31.4 mm/s)
   // eq. 1's K against the model: steady speed per amp = (Km - Tc/i) r / Csd ... within 30 %
   const auto p = ptp::sim::BallScrewParams::x_axis();
-  const double k_model = (p.torque_constant - p.friction.coulomb / 2.0) / p.motor_viscous * p.screw_radius() * 1e3;  // um/ms per A
+  const double k_model = (p.torque_constant - p.friction.coulomb / 2.0) / p.motor_viscous * p.screw_radius() *
+                         1e3;  // um/ms per A
   EXPECT_NEAR(r.K, k_model, 0.3 * k_model);
   // the same NCT as the demo's design procedure builds from the same kind of record
   for (std::size_t i = 1; i < tune::kNctPoints; ++i) ASSERT_GE(r.nct.rate[i], r.nct.rate[i - 1]);
@@ -113,7 +115,7 @@ TEST(TuneIlc, FindsTheDesignOfDocsPaper1FromTheStageFrf) {
   }
   const auto r = tune::tune_ilc(read_ok(p, {"freq_hz", "magnitude", "phase_rad"}), s.kp_units(), 1e-3, 10);
   ASSERT_TRUE(r.error.empty()) << r.error;
-  EXPECT_NEAR(r.unity_hz, 46.5, 1.5);  // ptp_paper1: Kp|G| = 1 at 46.5 Hz
+  EXPECT_NEAR(r.unity_hz, 46.5, 1.5);               // ptp_paper1: Kp|G| = 1 at 46.5 Hz
   EXPECT_NEAR(r.best.k / s.kp_units(), 1.0, 0.05);  // eq. 11 at low frequency: k = Kp
   EXPECT_GE(r.best.tau, 3);
   EXPECT_LE(r.best.tau, 7);
@@ -129,7 +131,8 @@ TEST(TuneFir, ReproducesTable2FromALoggedCycle) {
     std::ofstream o(p);
     o.precision(17);  // the log at full precision: the fit must equal the demo's
     o << "xr,vhat\n";
-    for (std::size_t k = 0; k < ilc.xr_counts.size(); ++k) o << ilc.xr_counts[k] << "," << ilc.vhat_units[k] << "\n";
+    for (std::size_t k = 0; k < ilc.xr_counts.size(); ++k)
+      o << ilc.xr_counts[k] << "," << ilc.vhat_units[k] << "\n";
   }
   const auto r = tune::tune_fir(read_ok(p, {"xr", "vhat"}), 3, 6, 4, 20, 40);
   ASSERT_TRUE(r.error.empty()) << r.error;
@@ -143,7 +146,8 @@ TEST(TuneFir, ReproducesTable2FromALoggedCycle) {
       paper1::fit_position_fir_window<3, 4>(ilc.xr_counts, ilc.vhat_units, 20, 40, false).ssd,
       paper1::fit_position_fir_window<3, 5>(ilc.xr_counts, ilc.vhat_units, 20, 40, false).ssd,
       paper1::fit_position_fir_window<3, 6>(ilc.xr_counts, ilc.vhat_units, 20, 40, false).ssd};
-  for (int i = 0; i < 7; ++i) EXPECT_NEAR(r.ssd[static_cast<std::size_t>(i)].second, want[i], 1e-6 * want[i] + 1e-3) << i;
+  for (int i = 0; i < 7; ++i)
+    EXPECT_NEAR(r.ssd[static_cast<std::size_t>(i)].second, want[i], 1e-6 * want[i] + 1e-3) << i;
   EXPECT_EQ(r.n2, 4);
   double sum = 0;
   for (double w : r.w) sum += w;
@@ -161,7 +165,7 @@ std::string error_of(const std::string& content, const std::vector<std::string>&
 }
 
 TEST(TuneCsv, MalformedFilesNameTheLineAndColumn) {
-  EXPECT_NE(error_of("a,b\n1,2\n3,x\n", {"a", "b"}).find(":3:3:"), std::string::npos);        // non-numeric cell
+  EXPECT_NE(error_of("a,b\n1,2\n3,x\n", {"a", "b"}).find(":3:3:"), std::string::npos);  // non-numeric cell
   EXPECT_NE(error_of("a,b\n1,2\n3\n", {"a", "b"}).find(":3:1: 1 fields"), std::string::npos);  // ragged row
   EXPECT_NE(error_of("a,b\n1,2\n", {"a", "c"}).find("missing column 'c'"), std::string::npos);
   EXPECT_NE(error_of("", {"a"}).find("no header"), std::string::npos);
@@ -182,8 +186,8 @@ TEST(TuneCli, MalformedInputExitsNonZeroAndWritesNothing) {
   const fs::path bad = tmp("cli_bad.csv"), out = tmp("cli_out.hpp");
   std::ofstream(bad) << "xr,vhat\n1,2\n3,oops\n";
   fs::remove(out);
-  const std::string cmd = std::string(PTP_TUNE_EXE) + " fir --in " + bad.string() + " --out " + out.string() + " > " +
-                          tmp("cli.log").string() + " 2>&1";
+  const std::string cmd = std::string(PTP_TUNE_EXE) + " fir --in " + bad.string() + " --out " + out.string() +
+                          " > " + tmp("cli.log").string() + " 2>&1";
   const int rc = std::system(cmd.c_str());
   EXPECT_NE(rc, 0);
   EXPECT_FALSE(fs::exists(out));
@@ -197,17 +201,18 @@ TEST(TuneCli, MalformedInputExitsNonZeroAndWritesNothing) {
 
 TEST(TuneCli, WritesAnIncludableHeader) {
   const fs::path in = write_step_record(), out = tmp("nct_params.hpp"), rep = tmp("nct_report.md");
-  const std::string cmd = std::string(PTP_TUNE_EXE) + " nct --in " + in.string() + " --out " + out.string() + " --report " + rep.string() +
-                          " > /dev/null 2>&1";
+  const std::string cmd = std::string(PTP_TUNE_EXE) + " nct --in " + in.string() + " --out " + out.string() +
+                          " --report " + rep.string() + " > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   ASSERT_TRUE(fs::exists(out));
   ASSERT_TRUE(fs::exists(rep));
   // a program that includes it builds with the strict flags and the parameters are accepted
   const fs::path main_cpp = tmp("use_nct.cpp"), exe = tmp("use_nct");
   std::ofstream(main_cpp) << "#include \"" << out.string() << "\"\n#include <ptp/nct_table.hpp>\n"
-                          << "int main() { ptp::NctTable<float, 256> t; return ptp::is_ok(t.set_params(kNct)) && kNotchHz > 200 ? 0 : 1; }\n";
-  const std::string cc = std::string(PTP_CXX) + " -std=c++20 -Wall -Wextra -Wconversion -Werror -I" + PTP_INCLUDE + " " + main_cpp.string() +
-                         " -o " + exe.string();
+                          << "int main() { ptp::NctTable<float, 256> t; return "
+                             "ptp::is_ok(t.set_params(kNct)) && kNotchHz > 200 ? 0 : 1; }\n";
+  const std::string cc = std::string(PTP_CXX) + " -std=c++20 -Wall -Wextra -Wconversion -Werror -I" +
+                         PTP_INCLUDE + " " + main_cpp.string() + " -o " + exe.string();
   ASSERT_EQ(std::system(cc.c_str()), 0);
   EXPECT_EQ(std::system(exe.string().c_str()), 0);
 }

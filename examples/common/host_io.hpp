@@ -132,8 +132,10 @@ class Json {
   Json& num(const char* key, double v) {
     sep(key);
     char buf[48];
-    if (std::isfinite(v)) std::snprintf(buf, sizeof buf, "%.6g", v);
-    else std::snprintf(buf, sizeof buf, "null");
+    if (std::isfinite(v))
+      std::snprintf(buf, sizeof buf, "%.6g", v);
+    else
+      std::snprintf(buf, sizeof buf, "null");
     s_ << buf;
     return *this;
   }
@@ -223,7 +225,8 @@ int parse_demo_args(const char* prog, int argc, char** argv, DemoArgs& out, Extr
 
 /// Render PNGs from a demo's CSV directory with tools/<script> when Debian's python3 with
 /// matplotlib is there (the library needs neither); otherwise say how.
-inline void run_plot_script(const char* prog, const std::string& source_dir, const std::string& script, const std::string& dir) {
+inline void run_plot_script(const char* prog, const std::string& source_dir, const std::string& script,
+                            const std::string& dir) {
   std::fflush(stdout);
   const std::string plot = source_dir + "/tools/" + script;
   if (std::filesystem::exists("/usr/bin/python3") && std::filesystem::exists(plot) &&
@@ -231,7 +234,8 @@ inline void run_plot_script(const char* prog, const std::string& source_dir, con
     const std::string cmd = "/usr/bin/python3 '" + plot + "' '" + dir + "'";
     if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "%s: the plot script failed\n", prog);
   } else {
-    std::printf("PNG plots need Debian's python3-matplotlib: /usr/bin/python3 %s %s\n", plot.c_str(), dir.c_str());
+    std::printf("PNG plots need Debian's python3-matplotlib: /usr/bin/python3 %s %s\n", plot.c_str(),
+                dir.c_str());
   }
 }
 

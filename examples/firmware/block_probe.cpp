@@ -7,17 +7,17 @@
 
 #include "platform.hpp"
 
+#include <ptp/conditional_notch.hpp>
 #include <ptp/fir.hpp>
 #include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/position_loop.hpp>
 #include <ptp/nct_table.hpp>
 #include <ptp/nctf_controller.hpp>
-#include <ptp/conditional_notch.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
 #include <ptp/pi_freeze.hpp>
+#include <ptp/position_loop.hpp>
 #include <ptp/sliding_mode.hpp>
 
 namespace {
@@ -29,7 +29,8 @@ struct Source {
   S v[64];
   unsigned i = 0;
   void init(double scale) {
-    for (unsigned k = 0; k < 64; ++k) v[k] = ptp::from_double<S>(scale * (static_cast<double>(k % 17) - 8.0) / 8.0);
+    for (unsigned k = 0; k < 64; ++k)
+      v[k] = ptp::from_double<S>(scale * (static_cast<double>(k % 17) - 8.0) / 8.0);
   }
   S next() { return v[i++ & 63u]; }
 };
@@ -37,8 +38,10 @@ volatile std::uint32_t g_sink = 0;
 template <class S>
 void sink(S x) {
   std::uint32_t u = 0;
-  if constexpr (ptp::scalar_traits<S>::is_fixed) u = static_cast<std::uint32_t>(x.raw());
-  else __builtin_memcpy(&u, &x, sizeof(u) < sizeof(x) ? sizeof(u) : sizeof(x));
+  if constexpr (ptp::scalar_traits<S>::is_fixed)
+    u = static_cast<std::uint32_t>(x.raw());
+  else
+    __builtin_memcpy(&u, &x, sizeof(u) < sizeof(x) ? sizeof(u) : sizeof(x));
   g_sink = u;
 }
 Source<T> g_src;
@@ -49,8 +52,8 @@ Source<T> g_src;
 ptp::PControl<T> g_b;
 void setup() { fw::require(g_b.set_params({.kp = 3.2768}), "probe set_params"); }
 void step() { out(g_b.step(in())); }
-#elif defined(PTP_PROBE_FIR) || defined(PTP_PROBE_FIR_Q15) || defined(PTP_PROBE_FIR_10_8) || defined(PTP_PROBE_FIR_16_16) || \
-    defined(PTP_PROBE_FIR_32_32)
+#elif defined(PTP_PROBE_FIR) || defined(PTP_PROBE_FIR_Q15) || defined(PTP_PROBE_FIR_10_8) || \
+    defined(PTP_PROBE_FIR_16_16) || defined(PTP_PROBE_FIR_32_32)
 #if defined(PTP_PROBE_FIR_10_8)
 constexpr std::size_t N1 = 10, N2 = 8;
 #elif defined(PTP_PROBE_FIR_16_16)
@@ -81,14 +84,20 @@ void step() {
 #elif defined(PTP_PROBE_FIR_INC)
 ptp::FirIncrement<T, 10, 8> g_b;
 ptp::LookaheadQueue<T, 11, 8> g_q;
-void setup() { fw::require(g_b.set_params({.c = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8}}), "probe set_params"); }
+void setup() {
+  fw::require(g_b.set_params({.c = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5,
+                                    1.6, 1.7, 1.8}}),
+              "probe set_params");
+}
 void step() {
   g_q.push(in());
   out(g_b.step(g_q));
 }
 #elif defined(PTP_PROBE_SMC)
 ptp::SlidingMode<T> g_b;
-void setup() { fw::require(g_b.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}), "probe set_params"); }
+void setup() {
+  fw::require(g_b.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}), "probe set_params");
+}
 void step() { out(g_b.step(in(), in())); }
 #elif defined(PTP_PROBE_ILC) || defined(PTP_PROBE_ILC_1000)
 #if defined(PTP_PROBE_ILC_1000)
@@ -97,7 +106,10 @@ constexpr std::size_t N = 1000;
 constexpr std::size_t N = 160;
 #endif
 ptp::Ilc<T, N, 1> g_b;
-void setup() { fw::require(g_b.set_params({.k = 3.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0}), "probe set_params"); }
+void setup() {
+  fw::require(g_b.set_params({.k = 3.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0}),
+              "probe set_params");
+}
 // one sample, with the between-cycle update (end_cycle) amortised over the N samples of a cycle
 void step() {
   out(g_b.step(in()));
@@ -122,11 +134,25 @@ void setup() {
 void step() { out(g_b.rate(in())); }
 #elif defined(PTP_PROBE_PI)
 ptp::PiFreeze<T> g_b;
-void setup() { fw::require(g_b.set_params({.kp = 4.6, .ki_per_s = 3.3e3, .output_limit = 6.0, .sample_rate_hz = 5000.0}), "probe set_params"); }
+void setup() {
+  fw::require(g_b.set_params({.kp = 4.6, .ki_per_s = 3.3e3, .output_limit = 6.0, .sample_rate_hz = 5000.0}),
+              "probe set_params");
+}
 void step() { out(g_b.step(in())); }
 #elif defined(PTP_PROBE_NOTCH)
 ptp::ConditionalNotch<T> g_b;
-void setup() { fw::require(g_b.set_params({.freq_hz = 259.0, .zeta = 1.0, .sample_rate_hz = 5000.0, .d_micro = 1.0, .hysteresis = 0.5, .require_rest = true, .rest_rate = 0.01, .fade_samples = 16, .dwell_samples = 0}), "probe set_params"); }
+void setup() {
+  fw::require(g_b.set_params({.freq_hz = 259.0,
+                              .zeta = 1.0,
+                              .sample_rate_hz = 5000.0,
+                              .d_micro = 1.0,
+                              .hysteresis = 0.5,
+                              .require_rest = true,
+                              .rest_rate = 0.01,
+                              .fade_samples = 16,
+                              .dwell_samples = 0}),
+              "probe set_params");
+}
 void step() { out(g_b.step(in(), in(), T{})); }
 #elif defined(PTP_PROBE_CM_NCTF)
 ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion> g_b;
@@ -136,19 +162,29 @@ void setup() {
   p.nct.alpha = 0.05;
   for (std::size_t i = 1; i < 256; ++i) p.nct.rate[i] = static_cast<double>(i) * 0.2;
   p.pi = {.kp = 4.6, .ki_per_s = 3.3e3, .output_limit = 6.0, .sample_rate_hz = 5000.0};
-  p.notch = {.freq_hz = 259.0, .zeta = 1.0, .sample_rate_hz = 5000.0, .d_micro = 0.2, .hysteresis = 0.5, .require_rest = true, .rest_rate = 0.01, .fade_samples = 16, .dwell_samples = 100};
+  p.notch = {.freq_hz = 259.0,
+             .zeta = 1.0,
+             .sample_rate_hz = 5000.0,
+             .d_micro = 0.2,
+             .hysteresis = 0.5,
+             .require_rest = true,
+             .rest_rate = 0.01,
+             .fade_samples = 16,
+             .dwell_samples = 100};
   p.use_notch = true;
   fw::require(g_b.set_params(p), "probe set_params");
 }
 void step() { out(g_b.step(in(), in(), in(), in())); }
 #elif defined(PTP_PROBE_PFIRSMC_PAPER)
 using Q = ptp::LookaheadQueue<T, 3, 4>;
-ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T>> g_b;
+ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T> > g_b;
 Q g_q;
 void setup() {
   fw::require(g_b.block<0>().set_params({.kp = 3.2768}), "probe set_params");
-  fw::require(g_b.block<1>().set_params({.w = {-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833}}), "probe set_params");
-  fw::require(g_b.block<2>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 100.0}), "probe set_params");
+  fw::require(g_b.block<1>().set_params({.w = {-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833}}),
+              "probe set_params");
+  fw::require(g_b.block<2>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 100.0}),
+              "probe set_params");
 }
 void step() {
   g_q.push(in());
@@ -156,7 +192,9 @@ void step() {
 }
 #elif defined(PTP_PROBE_PFIRSMC_OURS)
 using Q = ptp::LookaheadQueue<T, 11, 8>;
-ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> g_b;
+ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>,
+                  ptp::SlidingMode<T> >
+    g_b;
 Q g_q;
 void setup() {
   fw::require(g_b.block<0>().set_params({.kp = 3.2768}), "probe set_params");
@@ -164,7 +202,8 @@ void setup() {
   for (std::size_t i = 0; i < 18; ++i) p.c[i] = 0.1 * static_cast<double>(i) - 0.9;
   fw::require(g_b.block<1>().set_params(p), "probe set_params");
   fw::require(g_b.block<2>().set_params({.pole = 0.95, .gain = 1.07}), "probe set_params");
-  fw::require(g_b.block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}), "probe set_params");
+  fw::require(g_b.block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}),
+              "probe set_params");
 }
 void step() {
   g_q.push(in());

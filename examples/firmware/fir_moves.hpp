@@ -13,8 +13,8 @@
 namespace fw {
 
 template <class T, class Loop, class Queue>
-void run_move(const char* name, Loop& loop, Queue& q, ptp::sim::LinearStage& plant, double x0, double distance, double duration,
-              std::int32_t samples, double count, double unit) {
+void run_move(const char* name, Loop& loop, Queue& q, ptp::sim::LinearStage& plant, double x0,
+              double distance, double duration, std::int32_t samples, double count, double unit) {
   constexpr double kT = 1e-3;
   constexpr auto kAhead = static_cast<std::int32_t>(Queue::future);
   const ptp::Poly5Move m{0.02, distance, duration};

@@ -47,9 +47,21 @@ ptp::Status design(ptp::NctfControllerParams<kNct>& p) {
   std::size_t first = 0;
   const std::size_t nd = ptp::design::free_deceleration(g_v.data(), n, cut, first);
   const double span = std::fabs(g_x[first + nd - 1] - g_x[first]);
-  const ptp::Status s = ptp::design::build_nct<kNct>(g_x.data() + first, g_v.data() + first, nd, span / (kNct - 1) * 1.02, 0.05, p.nct);
-  p.pi = {.kp = 4.616, .ki_per_s = 3.278 * 1e3, .output_limit = 6.0, .sample_rate_hz = 1000.0 / kT};                                   // ptp_paper2: zeta 2, K_Pu / 4
-  p.notch = {.freq_hz = 259.2, .zeta = 1.0, .sample_rate_hz = 1000.0 / kT, .d_micro = 0.211, .hysteresis = 0.5, .require_rest = true, .rest_rate = 1e-6, .fade_samples = 16, .dwell_samples = 100};  // step IV
+  const ptp::Status s = ptp::design::build_nct<kNct>(g_x.data() + first, g_v.data() + first, nd,
+                                                     span / (kNct - 1) * 1.02, 0.05, p.nct);
+  p.pi = {.kp = 4.616,
+          .ki_per_s = 3.278 * 1e3,
+          .output_limit = 6.0,
+          .sample_rate_hz = 1000.0 / kT};  // ptp_paper2: zeta 2, K_Pu / 4
+  p.notch = {.freq_hz = 259.2,
+             .zeta = 1.0,
+             .sample_rate_hz = 1000.0 / kT,
+             .d_micro = 0.211,
+             .hysteresis = 0.5,
+             .require_rest = true,
+             .rest_rate = 1e-6,
+             .fade_samples = 16,
+             .dwell_samples = 100};  // step IV
   p.use_notch = true;
   return s;
 }
@@ -67,8 +79,9 @@ void run(const char* name, Ref ref, std::size_t n, std::size_t from) {
   for (std::size_t k = 0; k < n; ++k) {
     const double xr = ref(k);
     const double enc = um(g_axis.motor_position_measured());
-    const T u = g_ctl.step(ptp::from_double<T>(xr), ptp::from_double<T>((xr - prev_ref) / kT), ptp::from_double<T>(um(g_axis.laser())),
-                           ptp::from_double<T>((enc - prev_enc) / kT));
+    const T u =
+        g_ctl.step(ptp::from_double<T>(xr), ptp::from_double<T>((xr - prev_ref) / kT),
+                   ptp::from_double<T>(um(g_axis.laser())), ptp::from_double<T>((enc - prev_enc) / kT));
     prev_enc = enc;
     prev_ref = xr;
     const double e = xr - um(g_axis.laser());
@@ -100,9 +113,11 @@ int main() {
   fw::metric("nct.top_speed_um_per_s", static_cast<std::int64_t>(p.nct.rate[kNct - 1] * 1000.0 + 0.5));
   fw::write("fw_cm_nctf: CM-NCTF + conditional notch, Q15.16, simulated X ball-screw axis\n");
   // a 100 nm step at 10 ms; error after 100 ms (settled)
-  run("step100nm", [](std::size_t k) { return k >= 50 ? 0.1 : 0.0; }, 1500, 550);
+  run(
+      "step100nm", [](std::size_t k) { return k >= 50 ? 0.1 : 0.0; }, 1500, 550);
   // square D on one axis: 1 um triangle, period 1.801 s, second half measured
   const ptp::Triangle tri{1.0, 1801.0, 0.5, 0.0};
-  run("triangle1um", [&](std::size_t k) { return tri.at(static_cast<double>(k) * kT).x; }, 18010, 9005);
+  run(
+      "triangle1um", [&](std::size_t k) { return tri.at(static_cast<double>(k) * kT).x; }, 18010, 9005);
   return 0;
 }

@@ -5,9 +5,9 @@
 #include <ptp/fir.hpp>
 #include <ptp/fir_increment.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/position_loop.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
+#include <ptp/position_loop.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sim/linear_stage.hpp>
 #include <ptp/sliding_mode.hpp>
@@ -24,10 +24,10 @@ using T = fw::Scalar;
 
 constexpr double kCount = 0.5e-6, kU = 1.0 / 32768.0;
 // FirIncrement<10, 8> then the one-pole tail gain (pole e^{-50 T}): ptp_paper1's fit.
-constexpr std::array<double, 19> kCoeffs = {1.46565749,  -3.86086062, 4.26638687,  -2.23833202, 0.37266089,
-                                            1.24651061,  1.61557256,  1.00284788,  0.104384479, -0.867667901,
-                                            -1.11577567, 0.628527239, 4.76075397,  7.40463644,  4.99419201,
-                                            -1.14458629, -6.75939576, 3.57470145,  1.07042664};
+constexpr std::array<double, 19> kCoeffs = {1.46565749,  -3.86086062, 4.26638687, -2.23833202, 0.37266089,
+                                            1.24651061,  1.61557256,  1.00284788, 0.104384479, -0.867667901,
+                                            -1.11577567, 0.628527239, 4.76075397, 7.40463644,  4.99419201,
+                                            -1.14458629, -6.75939576, 3.57470145, 1.07042664};
 constexpr double kTailPole = 0.95122942450071402;
 
 using Queue = ptp::LookaheadQueue<T, 11, 8>;

@@ -7,9 +7,9 @@
 #include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/position_loop.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
+#include <ptp/position_loop.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sim/linear_stage.hpp>
 #include <ptp/sliding_mode.hpp>
@@ -32,8 +32,8 @@ constexpr int kCycles = 8;
 using IlcQueue = ptp::LookaheadQueue<T, 1, 0>;
 using IlcLoop = ptp::PositionLoop<T, IlcQueue, ptp::PControl<T>, ptp::Ilc<T, kCycle, 1>>;
 using FirQueue = ptp::LookaheadQueue<T, kN1 + 1, kN2>;
-using FirLoop = ptp::PositionLoop<T, FirQueue, ptp::PControl<T>, ptp::FirIncrement<T, kN1, kN2>, ptp::OnePoleTail<T>,
-                                  ptp::SlidingMode<T>>;
+using FirLoop = ptp::PositionLoop<T, FirQueue, ptp::PControl<T>, ptp::FirIncrement<T, kN1, kN2>,
+                                  ptp::OnePoleTail<T>, ptp::SlidingMode<T>>;
 
 ptp::sim::LinearStage g_plant;
 IlcLoop g_ilc;
@@ -41,7 +41,9 @@ FirLoop g_fir;
 ptp::design::LeastSquares<kTaps> g_ls;
 const double kTail = ptp::OnePoleTail<double>::pole_for(50.0, kT);
 
-double base_ref(std::size_t k) { return ptp::Poly5Move{kPre * kT, 0.002, 0.015}.at(static_cast<double>(k) * kT).x; }
+double base_ref(std::size_t k) {
+  return ptp::Poly5Move{kPre * kT, 0.002, 0.015}.at(static_cast<double>(k) * kT).x;
+}
 
 void learn() {
   for (int c = 1; c <= kCycles; ++c) {
@@ -82,7 +84,8 @@ ptp::Status fit(std::array<double, kTaps>& c) {
     }
     if (k > 0) q = kTail * q + (1 - kTail) * (xr(k) - xr(k - 1));
     row[kTaps - 1] = q;
-    fw::require(g_ls.add(row, ptp::to_double(g_ilc.block<1>().feedforward(static_cast<std::size_t>(k)))), "fit row");
+    fw::require(g_ls.add(row, ptp::to_double(g_ilc.block<1>().feedforward(static_cast<std::size_t>(k)))),
+                "fit row");
   }
   return g_ls.solve(c, 1e-6);
 }
@@ -94,7 +97,8 @@ int main() {
   pp.disturbance = ptp::sim::DisturbanceParams{};  // libm-free plant: host and target comparable
   ptp::Status s = g_plant.set_params(pp);
   s = ptp::worst(s, g_ilc.block<0>().set_params({.kp = kKp}));
-  s = ptp::worst(s, g_ilc.block<1>().set_params({.k = kKp, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0}));
+  s = ptp::worst(s, g_ilc.block<1>().set_params(
+                        {.k = kKp, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0}));
   if (ptp::is_error(s)) return 1;
   fw::write("fw_learn_run: ILC on the target, FIR fitted on the target, then non-repetitive moves\n");
   learn();

@@ -10,8 +10,8 @@ namespace fw {
 
 struct MoveMetrics {
   double start{0}, target{0};
-  std::int32_t end_sample{0};   // sample at which the reference reaches the target (T_f)
-  double delta{5e-6};           // settle band [m]
+  std::int32_t end_sample{0};  // sample at which the reference reaches the target (T_f)
+  double delta{5e-6};          // settle band [m]
   double overshoot{0}, max_err{0};
   std::int32_t last_bad{-1};
 
@@ -24,7 +24,9 @@ struct MoveMetrics {
     if (k >= end_sample && std::fabs(e) > delta) last_bad = k;
   }
   /// t_s - T_f in samples (0 when within the band from T_f on).
-  [[nodiscard]] std::int32_t settle_samples() const noexcept { return last_bad < end_sample ? 0 : last_bad + 1 - end_sample; }
+  [[nodiscard]] std::int32_t settle_samples() const noexcept {
+    return last_bad < end_sample ? 0 : last_bad + 1 - end_sample;
+  }
   void print(const char* prefix) const noexcept {
     char name[48];
     const auto put = [&](const char* what) {

@@ -17,7 +17,7 @@ using Scalar = float;
 using Scalar = ptp::fixed<std::int32_t, 16>;
 #endif
 
-void write(const char* s) noexcept;       // one string
+void write(const char* s) noexcept;  // one string
 [[noreturn]] void exit(int code) noexcept;
 
 /// Print "name value\n" with value a signed integer.

@@ -51,5 +51,19 @@ extern "C" void Reset_Handler() {
 }
 
 __attribute__((section(".vectors"), used)) void (*const g_vectors[16])() = {
-    reinterpret_cast<void (*)()>(&_estack), Reset_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler,
-    Fault_Handler, nullptr, nullptr, nullptr, nullptr, Fault_Handler, Fault_Handler, nullptr, Fault_Handler, Fault_Handler};
+    reinterpret_cast<void (*)()>(&_estack),
+    Reset_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
+    Fault_Handler,
+    Fault_Handler,
+    nullptr,
+    Fault_Handler,
+    Fault_Handler};

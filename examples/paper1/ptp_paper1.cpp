@@ -19,9 +19,9 @@
 #include <ptp/design/ilc_design.hpp>
 #include <ptp/sim/frf.hpp>
 
+#include "../common/checked.hpp"
 #include "../common/host_io.hpp"
 #include "scenario.hpp"
-#include "../common/checked.hpp"
 
 using namespace paper1;
 
@@ -36,16 +36,19 @@ void print_row(const char* name, const PaperRef& p, const Metrics& m) {
     static char b[4][16];
     static int i = 0;
     i = (i + 1) % 4;
-    if (std::isnan(v)) std::snprintf(b[i], 16, "%8s", "-");
-    else std::snprintf(b[i], 16, "%8.1f", v);
+    if (std::isnan(v))
+      std::snprintf(b[i], 16, "%8s", "-");
+    else
+      std::snprintf(b[i], 16, "%8.1f", v);
     return b[i];
   };
-  std::printf("  %-34s %s %s %s | %8.1f %8.1f %8.1f\n", name, f(p.over), f(p.settle), f(p.maxe), m.overshoot_um,
-              m.settle_ms, m.max_err_um);
+  std::printf("  %-34s %s %s %s | %8.1f %8.1f %8.1f\n", name, f(p.over), f(p.settle), f(p.maxe),
+              m.overshoot_um, m.settle_ms, m.max_err_um);
 }
 void print_header(const char* title) {
   std::printf("\n%s\n  %-34s %8s %8s %8s | %8s %8s %8s\n", title, "", "paper", "", "", "ours", "", "");
-  std::printf("  %-34s %8s %8s %8s | %8s %8s %8s\n", "", "over um", "t_s ms", "max um", "over um", "t_s ms", "max um");
+  std::printf("  %-34s %8s %8s %8s | %8s %8s %8s\n", "", "over um", "t_s ms", "max um", "over um", "t_s ms",
+              "max um");
 }
 
 Metrics worst(const Metrics& a, const Metrics& b) {
@@ -56,7 +59,8 @@ Metrics worst(const Metrics& a, const Metrics& b) {
 double ringing_period_ms(const Trace& tr, double after) {
   std::vector<double> peaks;
   for (std::size_t k = 1; k + 1 < tr.x.size(); ++k)
-    if (tr.t[k] > after && tr.x[k] > tr.x[k - 1] && tr.x[k] >= tr.x[k + 1] && tr.x[k] > tr.xr[k]) peaks.push_back(tr.t[k]);
+    if (tr.t[k] > after && tr.x[k] > tr.x[k - 1] && tr.x[k] >= tr.x[k + 1] && tr.x[k] > tr.xr[k])
+      peaks.push_back(tr.t[k]);
   if (peaks.size() < 2) return NAN;
   return (peaks[1] - peaks[0]) * 1e3;
 }
@@ -82,7 +86,8 @@ struct CaseResult {
 
 /// Worst metrics over seeds and over the moves of the sequence.
 template <class T>
-CaseResult run_case(Config c, const Setup& s, const std::vector<double>& coeffs, const Moves& mv, double t_end) {
+CaseResult run_case(Config c, const Setup& s, const std::vector<double>& coeffs, const Moves& mv,
+                    double t_end) {
   CaseResult r;
   for (int seed = 1; seed <= s.seeds; ++seed) {
     Trace tr = run_config<T>(c, s, coeffs, mv, t_end, static_cast<std::uint64_t>(seed));
@@ -98,8 +103,8 @@ struct ImpactResult {
   Trace trace;
 };
 template <class T>
-ImpactResult run_impact(Config c, const Setup& s, const std::vector<double>& coeffs, const Moves& mv, double t_end,
-                        double t_hit) {
+ImpactResult run_impact(Config c, const Setup& s, const std::vector<double>& coeffs, const Moves& mv,
+                        double t_end, double t_hit) {
   ImpactResult r;
   for (int seed = 1; seed <= s.seeds; ++seed) {
     auto d = seeded(s, static_cast<std::uint64_t>(seed)).disturbance;
@@ -127,33 +132,45 @@ void write_trace(const std::filesystem::path& dir, const char* name, const Trace
     e_um.push_back(tr.e[i] * 1e6);
   }
   host::Csv csv;
-  csv.col("t_s", tr.t).col("xr_um", xr_um).col("x_um", x_um).col("e_um", e_um).col("u_fb_U", tr.u_fb)
-      .col("u_ff_U", tr.u_ff).col("u_smc_U", tr.u_smc);
+  csv.col("t_s", tr.t)
+      .col("xr_um", xr_um)
+      .col("x_um", x_um)
+      .col("e_um", e_um)
+      .col("u_fb_U", tr.u_fb)
+      .col("u_ff_U", tr.u_ff)
+      .col("u_smc_U", tr.u_smc);
   if (!csv.write(dir / (std::string(name) + ".csv"))) std::fprintf(stderr, "cannot write %s.csv\n", name);
 }
 
 void json_metrics(host::Json& j, const char* key, const Metrics& m) {
-  j.begin_object(key).num("overshoot_um", m.overshoot_um).num("settle_ms", m.settle_ms).num("max_err_um", m.max_err_um).end_object();
+  j.begin_object(key)
+      .num("overshoot_um", m.overshoot_um)
+      .num("settle_ms", m.settle_ms)
+      .num("max_err_um", m.max_err_um)
+      .end_object();
 }
 
 bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
   auto& p = s.plant;
   double enc_um = p.encoder.resolution * 1e6, dist_mm = s.distance * 1e3, dur_ms = s.duration * 1e3;
-  const bool ok = ps.get("plant.mass", p.mass, err) && ps.get("plant.damping", p.damping, err) &&
-                  ps.get("plant.kv", p.kv, err) && ps.get("plant.kvi", p.kvi, err) &&
-                  ps.get("plant.lowpass_hz", p.lowpass_hz, err) && ps.get("plant.force_limit", p.force_limit, err) &&
-                  ps.get_int("plant.delay", p.delay_samples, err) && ps.get_int("plant.substeps", p.substeps, err) &&
-                  ps.get("plant.coulomb", p.friction.coulomb, err) && ps.get("plant.breakaway", p.friction.breakaway, err) &&
-                  ps.get("plant.cogging", p.disturbance.cogging_amplitude, err) &&
-                  ps.get("plant.cogging_pitch", p.disturbance.cogging_pitch, err) &&
-                  ps.get("plant.ripple", p.disturbance.ripple, err) && ps.get("plant.random_force", p.disturbance.random_std, err) &&
-                  ps.get("plant.encoder_um", enc_um, err) && ps.get("ctrl.kp", s.kp, err) &&
-                  ps.get("ilc.k_ratio", s.ilc_k_ratio, err) && ps.get_int("ilc.tau", s.ilc_tau, err) &&
-                  ps.get("ilc.cutoff_hz", s.ilc_cutoff_hz, err) && ps.get_int("ilc.cycles", s.ilc_cycles, err) &&
-                  ps.get("smc.lambda", s.smc_lambda, err) && ps.get("smc.delta_counts", s.smc_delta, err) &&
-                  ps.get("smc.fmax", s.smc_fmax, err) && ps.get("fir.ridge", s.fir_ridge, err) && ps.get("fir.tail_corner", s.tail_corner, err) &&
-                  ps.get_int("run.seeds", s.seeds, err) && ps.get("move.distance_mm", dist_mm, err) &&
-                  ps.get("move.duration_ms", dur_ms, err);
+  const bool ok =
+      ps.get("plant.mass", p.mass, err) && ps.get("plant.damping", p.damping, err) &&
+      ps.get("plant.kv", p.kv, err) && ps.get("plant.kvi", p.kvi, err) &&
+      ps.get("plant.lowpass_hz", p.lowpass_hz, err) && ps.get("plant.force_limit", p.force_limit, err) &&
+      ps.get_int("plant.delay", p.delay_samples, err) && ps.get_int("plant.substeps", p.substeps, err) &&
+      ps.get("plant.coulomb", p.friction.coulomb, err) &&
+      ps.get("plant.breakaway", p.friction.breakaway, err) &&
+      ps.get("plant.cogging", p.disturbance.cogging_amplitude, err) &&
+      ps.get("plant.cogging_pitch", p.disturbance.cogging_pitch, err) &&
+      ps.get("plant.ripple", p.disturbance.ripple, err) &&
+      ps.get("plant.random_force", p.disturbance.random_std, err) &&
+      ps.get("plant.encoder_um", enc_um, err) && ps.get("ctrl.kp", s.kp, err) &&
+      ps.get("ilc.k_ratio", s.ilc_k_ratio, err) && ps.get_int("ilc.tau", s.ilc_tau, err) &&
+      ps.get("ilc.cutoff_hz", s.ilc_cutoff_hz, err) && ps.get_int("ilc.cycles", s.ilc_cycles, err) &&
+      ps.get("smc.lambda", s.smc_lambda, err) && ps.get("smc.delta_counts", s.smc_delta, err) &&
+      ps.get("smc.fmax", s.smc_fmax, err) && ps.get("fir.ridge", s.fir_ridge, err) &&
+      ps.get("fir.tail_corner", s.tail_corner, err) && ps.get_int("run.seeds", s.seeds, err) &&
+      ps.get("move.distance_mm", dist_mm, err) && ps.get("move.duration_ms", dur_ms, err);
   if (!ok) return false;
   p.encoder.resolution = enc_um * 1e-6;
   s.distance = dist_mm * 1e-3;
@@ -163,7 +180,9 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
     return false;
   }
   if (s.ilc_cycles < 1 || s.seeds < 1 || s.ilc_tau >= kCycle || !(s.kp > 0) || !(s.ilc_k_ratio > 0)) {
-    err = "controller parameters out of range (ilc.cycles >= 1, run.seeds >= 1, ilc.tau < 160, ctrl.kp > 0, ilc.k_ratio > 0)";
+    err =
+        "controller parameters out of range (ilc.cycles >= 1, run.seeds >= 1, ilc.tau < 160, ctrl.kp > 0, "
+        "ilc.k_ratio > 0)";
     return false;
   }
   if (s.distance < 0 || s.distance > 0.015 || !(s.duration >= 0.005)) {
@@ -190,7 +209,8 @@ int main(int argc, char** argv) {
   Setup s;
   host::DemoArgs args;
   const int rc = host::parse_demo_args(
-      "ptp_paper1", argc, argv, args, [](const std::string&, auto, std::string&) { return false; }, [] { (void)usage(0); });
+      "ptp_paper1", argc, argv, args, [](const std::string&, auto, std::string&) { return false; },
+      [] { (void)usage(0); });
   if (rc >= 0) return rc;
   host::ParamSet& ps = args.params;
   std::string err;
@@ -201,14 +221,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ptp_paper1: %s\n", err.c_str());
     return 2;
   }
-  for (const auto& u : ps.unused()) std::fprintf(stderr, "ptp_paper1: warning: unknown parameter %s\n", u.c_str());
+  for (const auto& u : ps.unused())
+    std::fprintf(stderr, "ptp_paper1: warning: unknown parameter %s\n", u.c_str());
   const std::filesystem::path dir = csv_dir;
   if (!csv_dir.empty()) std::filesystem::create_directories(dir);
 
-  std::printf("ptp_paper1: Wu, Xiong, Lee, Ding on the simulated stage (m %.1f kg, kv %.0f N s/m, kvi %.0f 1/s, %.0f Hz filter,\n"
-              "  Coulomb %.1f / breakaway %.1f N, Kp %.0f 1/s = %.4f U/count); base move %.1f mm in %.0f ms; %d noise seed(s)\n",
-              s.plant.mass, s.plant.kv, s.plant.kvi, s.plant.lowpass_hz, s.plant.friction.coulomb, s.plant.friction.breakaway,
-              s.kp, s.kp_units(), s.distance * 1e3, s.duration * 1e3, s.seeds);
+  std::printf(
+      "ptp_paper1: Wu, Xiong, Lee, Ding on the simulated stage (m %.1f kg, kv %.0f N s/m, kvi %.0f 1/s, %.0f "
+      "Hz filter,\n"
+      "  Coulomb %.1f / breakaway %.1f N, Kp %.0f 1/s = %.4f U/count); base move %.1f mm in %.0f ms; %d "
+      "noise seed(s)\n",
+      s.plant.mass, s.plant.kv, s.plant.kvi, s.plant.lowpass_hz, s.plant.friction.coulomb,
+      s.plant.friction.breakaway, s.kp, s.kp_units(), s.distance * 1e3, s.duration * 1e3, s.seeds);
 
   // ---- ILC design from the stage FRF (eqs. 9-12) -------------------------------------------------
   {
@@ -229,29 +253,40 @@ int main(int argc, char** argv) {
     struct Design {
       const char* name;
       double k, tau_s, fc;
-    } designs[] = {{"paper gains", 0.25 * kp, 0.004, 50.0}, {"ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc_tau) * kT, s.ilc_cutoff_hz}};
-    std::printf("\nILC design on the stage FRF (eqs. 9-12): Kp|G| = 1 at %.1f Hz, so eq. 10 (Kp|G| >> 1) is not the limit\n",
-                f_unity);
-    std::printf("  %-12s %6s %6s | %10s %10s | %12s %12s | %s\n", "", "k/Kp", "tau ms", "eq.10 band", "eq.9 band",
-                "|G^| @1 Hz", "eq.11 k/Kp", "worst |F| with the band");
+    } designs[] = {{"paper gains", 0.25 * kp, 0.004, 50.0},
+                   {"ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc_tau) * kT, s.ilc_cutoff_hz}};
+    std::printf(
+        "\nILC design on the stage FRF (eqs. 9-12): Kp|G| = 1 at %.1f Hz, so eq. 10 (Kp|G| >> 1) is not the "
+        "limit\n",
+        f_unity);
+    std::printf("  %-12s %6s %6s | %10s %10s | %12s %12s | %s\n", "", "k/Kp", "tau ms", "eq.10 band",
+                "eq.9 band", "|G^| @1 Hz", "eq.11 k/Kp", "worst |F| with the band");
     for (const auto& d : designs) {
       double worst = 0, f_worst = 0;
       for (const auto& g : frf) {
-        const double F = dz::ilc_factor_filtered(g, kp, d.k, d.tau_s, dz::zero_phase_gain(g.freq_hz, d.fc, 1));
+        const double F =
+            dz::ilc_factor_filtered(g, kp, d.k, d.tau_s, dz::zero_phase_gain(g.freq_hz, d.fc, 1));
         if (F > worst) {
           worst = F;
           f_worst = g.freq_hz;
         }
       }
-      std::printf("  %-12s %6.2f %6.1f | %7.1f Hz %7.1f Hz | %12.3f %12.2f | %.3f at %.1f Hz (%.0f Hz band)\n", d.name, d.k / kp,
-                  d.tau_s * 1e3, dz::learning_band_model_free(kp, d.k, d.tau_s), dz::learning_band_exact(frf, kp, d.k, d.tau_s),
-                  dz::ilc_factor(frf[1], kp, d.k, d.tau_s), dz::optimal_learning_gain(frf[1], kp, d.tau_s) / kp, worst, f_worst, d.fc);
+      std::printf(
+          "  %-12s %6.2f %6.1f | %7.1f Hz %7.1f Hz | %12.3f %12.2f | %.3f at %.1f Hz (%.0f Hz band)\n",
+          d.name, d.k / kp, d.tau_s * 1e3, dz::learning_band_model_free(kp, d.k, d.tau_s),
+          dz::learning_band_exact(frf, kp, d.k, d.tau_s), dz::ilc_factor(frf[1], kp, d.k, d.tau_s),
+          dz::optimal_learning_gain(frf[1], kp, d.tau_s) / kp, worst, f_worst, d.fc);
     }
-    std::printf("  |G^| @1 Hz: error left per cycle at low frequency (eq. 8a); eq. 11 k at 1 Hz; |F| = |1 - Q(1 - G^)| over\n"
-                "  0.5-500 Hz with the zero-phase band Q (< 1 converges, 1 stalls where Q = 0). No band that keeps |F| <= 1\n"
-                "  everywhere can learn the ~73 Hz closed-loop mode (they stall at 7-50 um); ours exceeds 1 there in the\n"
-                "  linear model, yet 300 cycles on the simulated stage (friction, 0.5 um counts) show no growth\n"
-                "  (tests/test_paper1_scenario.cpp). The divergence guard of issue 8 is the safety net on a machine.\n");
+    std::printf(
+        "  |G^| @1 Hz: error left per cycle at low frequency (eq. 8a); eq. 11 k at 1 Hz; |F| = |1 - Q(1 - "
+        "G^)| over\n"
+        "  0.5-500 Hz with the zero-phase band Q (< 1 converges, 1 stalls where Q = 0). No band that keeps "
+        "|F| <= 1\n"
+        "  everywhere can learn the ~73 Hz closed-loop mode (they stall at 7-50 um); ours exceeds 1 there in "
+        "the\n"
+        "  linear model, yet 300 cycles on the simulated stage (friction, 0.5 um counts) show no growth\n"
+        "  (tests/test_paper1_scenario.cpp). The divergence guard of issue 8 is the safety net on a "
+        "machine.\n");
   }
 
   // ---- P only and ILC ---------------------------------------------------------------------------
@@ -273,31 +308,36 @@ int main(int argc, char** argv) {
   std::printf("  5 um-stabilised time [ms]     %6.0f  %6.1f\n", 65.0, m1.settle_ms);
   std::printf("  steady-state error [um]       %6.0f  %6.1f\n", 5.0, m1.steady_um);
 
-  std::printf("\nP + ILC per cycle (ours: k/Kp %.2f, tau %zu ms, %.0f Hz zero-phase band; paper gains: k/Kp 0.25, tau 4 ms, 50 Hz)\n",
-              s.ilc_k_ratio, s.ilc_tau, s.ilc_cutoff_hz);
+  std::printf(
+      "\nP + ILC per cycle (ours: k/Kp %.2f, tau %zu ms, %.0f Hz zero-phase band; paper gains: k/Kp 0.25, "
+      "tau 4 ms, 50 Hz)\n",
+      s.ilc_k_ratio, s.ilc_tau, s.ilc_cutoff_hz);
   std::printf("  cycle |        ours: over um  t_s ms  max um | paper gains: over um  t_s ms  max um\n");
   for (std::size_t c = 0; c < ours.cycles.size(); ++c) {
     const auto n = c + 1;
     if (!(n <= 10 || n == 15 || n == 20 || n == 30 || n == 40)) continue;
     const auto& a = ours.cycles[c];
     const auto& b = paper_ilc.cycles[std::min(c, paper_ilc.cycles.size() - 1)];
-    std::printf("  %5zu | %20.1f %7.1f %7.1f | %20.1f %7.1f %7.1f\n", n, a.overshoot_um, a.settle_ms, a.max_err_um,
-                b.overshoot_um, b.settle_ms, b.max_err_um);
+    std::printf("  %5zu | %20.1f %7.1f %7.1f | %20.1f %7.1f %7.1f\n", n, a.overshoot_um, a.settle_ms,
+                a.max_err_um, b.overshoot_um, b.settle_ms, b.max_err_um);
   }
   const auto first_meeting = [&](const std::vector<Metrics>& cs) {
     for (std::size_t c = 0; c < cs.size(); ++c)
-      if (cs[c].overshoot_um <= 8 && cs[c].settle_ms <= 3 && cs[c].max_err_um <= 20) return static_cast<int>(c + 1);
+      if (cs[c].overshoot_um <= 8 && cs[c].settle_ms <= 3 && cs[c].max_err_um <= 20)
+        return static_cast<int>(c + 1);
     return -1;
   };
-  std::printf("  targets (over <= 8 um, t_s <= 3 ms, max <= 20 um) first met at cycle: ours %d, paper gains %d"
-              " (paper, on hardware: 30 for over/t_s, 15 for max error)\n",
-              first_meeting(ours.cycles), first_meeting(paper_ilc.cycles));
+  std::printf(
+      "  targets (over <= 8 um, t_s <= 3 ms, max <= 20 um) first met at cycle: ours %d, paper gains %d"
+      " (paper, on hardware: 30 for over/t_s, 15 for max error)\n",
+      first_meeting(ours.cycles), first_meeting(paper_ilc.cycles));
 
   // ---- Table 2: FIR fits for n2 = 0..6 (paper structure, n1 = 3) ---------------------------------
   // Remark 7 window: from the move start to (T_f + tau)/T after it.
   const auto k1 = static_cast<std::size_t>(s.pre_roll);
   const auto kl = k1 + static_cast<std::size_t>(std::lround((s.duration) / kT)) + s.ilc_tau;
-  std::vector<double> xr_w(ours.xr_counts.begin(), ours.xr_counts.end()), v_w(ours.vhat_units.begin(), ours.vhat_units.end());
+  std::vector<double> xr_w(ours.xr_counts.begin(), ours.xr_counts.end()),
+      v_w(ours.vhat_units.begin(), ours.vhat_units.end());
   const double paper_ssd[7] = {425.7, 118.3, 20.4, 3.7, 3.0, 3.0, 4.1};
   std::vector<double> ssd_fit(7), ssd_eq16(7), n2s(7);
   const auto sweep_one = [&]<std::size_t N2>(std::integral_constant<std::size_t, N2>) {
@@ -305,10 +345,14 @@ int main(int argc, char** argv) {
     ssd_eq16[N2] = fit_position_fir_window<3, N2>(xr_w, v_w, k1, kl, true).ssd / 1e5;
     n2s[N2] = static_cast<double>(N2);
   };
-  [&]<std::size_t... I>(std::index_sequence<I...>) { (sweep_one(std::integral_constant<std::size_t, I>{}), ...); }(
-      std::make_index_sequence<7>{});
-  std::printf("\nTable 2: SSD between the ILC signal and the FIR (n1 = 3), 1e5 U^2, over the Remark 7 window (%zu samples)\n",
-              kl - k1 + 1);
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    (sweep_one(std::integral_constant<std::size_t, I>{}), ...);
+  }
+  (std::make_index_sequence<7>{});
+  std::printf(
+      "\nTable 2: SSD between the ILC signal and the FIR (n1 = 3), 1e5 U^2, over the Remark 7 window (%zu "
+      "samples)\n",
+      kl - k1 + 1);
   std::printf("  n2            ");
   for (int i = 0; i < 7; ++i) std::printf("%8d", i);
   std::printf("\n  paper         ");
@@ -321,12 +365,21 @@ int main(int argc, char** argv) {
 
   // ---- FIR + P + SMC --------------------------------------------------------------------------------
   const auto fit_paper = fit_position_fir_window<3, 4>(xr_w, v_w, k1, kl, true);
-  auto fit_ours = s.tail_corner > 0 ? fit_increment_fir<10, 8, true>(ours.xr_counts, ours.vhat_units, s.fir_ridge, s.tail_pole())
-                                    : fit_increment_fir<10, 8, false>(ours.xr_counts, ours.vhat_units, s.fir_ridge);
+  auto fit_ours =
+      s.tail_corner > 0
+          ? fit_increment_fir<10, 8, true>(ours.xr_counts, ours.vhat_units, s.fir_ridge, s.tail_pole())
+          : fit_increment_fir<10, 8, false>(ours.xr_counts, ours.vhat_units, s.fir_ridge);
   if (!(s.tail_corner > 0)) fit_ours.coeffs.push_back(0.0);
-  std::printf("\nFIR fits: paper structure n1 3, n2 4, eq. 16 -> %s, sum w^ = %.2e; ours on increments n1 10, n2 8 + one-pole tail at %.0f rad/s, ridge %.0e -> %s\n",
-              ptp::to_string(fit_paper.status), [&] { double a = 0; for (double c : fit_paper.coeffs) a += c; return a; }(),
-              s.tail_corner, s.fir_ridge, ptp::to_string(fit_ours.status));
+  std::printf(
+      "\nFIR fits: paper structure n1 3, n2 4, eq. 16 -> %s, sum w^ = %.2e; ours on increments n1 10, n2 8 + "
+      "one-pole tail at %.0f rad/s, ridge %.0e -> %s\n",
+      ptp::to_string(fit_paper.status),
+      [&] {
+        double a = 0;
+        for (double c : fit_paper.coeffs) a += c;
+        return a;
+      }(),
+      s.tail_corner, s.fir_ridge, ptp::to_string(fit_ours.status));
   std::printf("  w^ (paper structure):");
   for (double c : fit_paper.coeffs) std::printf(" %.4f", c);
   std::printf("\n");
@@ -354,7 +407,9 @@ int main(int argc, char** argv) {
   const auto p1 = run_case<double>(Config::paper, s, fit_paper.coeffs, c1, 0.25);
   const auto p3b = run_case<double>(Config::paper, s, fit_paper.coeffs, c3b, 0.7);
 
-  print_header("P + FIR + SMC, trained once on the base move (worst over seeds and moves; t_s = 5 um-stabilised time)");
+  print_header(
+      "P + FIR + SMC, trained once on the base move (worst over seeds and moves; t_s = 5 um-stabilised "
+      "time)");
   print_row("base, paper structure (7 taps)", {12, 2, NAN}, base_paper.m);
   print_row("base, ours (18 taps + tail)", {12, 2, NAN}, base_ours.m);
   print_row("case 1: 8 mm / 25 ms (7.5 g)", {43.5, 5, NAN}, r1.m);
@@ -381,8 +436,8 @@ int main(int argc, char** argv) {
   const auto fir_q = run_case<Q16>(Config::ours, s, fit_ours.coeffs, base, 0.2);
   std::printf("\nScalar types (ILC cycle 10 | P + FIR + SMC base move): over um, t_s ms, max um\n");
   const auto pr = [](const char* n, const Metrics& a, const Metrics& b) {
-    std::printf("  %-22s %7.1f %6.1f %7.1f | %7.1f %6.1f %7.1f\n", n, a.overshoot_um, a.settle_ms, a.max_err_um, b.overshoot_um,
-                b.settle_ms, b.max_err_um);
+    std::printf("  %-22s %7.1f %6.1f %7.1f | %7.1f %6.1f %7.1f\n", n, a.overshoot_um, a.settle_ms,
+                a.max_err_um, b.overshoot_um, b.settle_ms, b.max_err_um);
   };
   pr("double", ilc_d.cycles.back(), base_ours.m);
   pr("float", ilc_f.cycles.back(), fir_f.m);
@@ -411,11 +466,22 @@ int main(int argc, char** argv) {
       t2.push_back(b.settle_ms);
       e2.push_back(b.max_err_um);
     }
-    host::Csv().col("cycle", cyc).col("ours_over_um", o1).col("ours_settle_ms", t1).col("ours_max_um", e1)
-        .col("paper_gains_over_um", o2).col("paper_gains_settle_ms", t2).col("paper_gains_max_um", e2)
+    host::Csv()
+        .col("cycle", cyc)
+        .col("ours_over_um", o1)
+        .col("ours_settle_ms", t1)
+        .col("ours_max_um", e1)
+        .col("paper_gains_over_um", o2)
+        .col("paper_gains_settle_ms", t2)
+        .col("paper_gains_max_um", e2)
         .write(dir / "ilc_cycles.csv");
     std::vector<double> pssd(paper_ssd, paper_ssd + 7);
-    host::Csv().col("n2", n2s).col("paper", pssd).col("ours_eq15", ssd_fit).col("ours_eq16", ssd_eq16).write(dir / "fir_sweep.csv");
+    host::Csv()
+        .col("n2", n2s)
+        .col("paper", pssd)
+        .col("ours_eq15", ssd_fit)
+        .col("ours_eq16", ssd_eq16)
+        .write(dir / "fir_sweep.csv");
     // Fig. 6(a): the ILC signal and the FIR outputs for n2 = 0 and 4
     std::vector<double> t, v, f0, f4;
     const auto f0c = fit_position_fir_window<3, 0>(xr_w, v_w, k1, kl, true).coeffs;
@@ -423,12 +489,19 @@ int main(int argc, char** argv) {
       t.push_back(static_cast<double>(k) * kT);
       v.push_back(ours.vhat_units[k]);
       double a = 0, b = 0;
-      for (std::size_t i = 0; i < 3; ++i) a += f0c[i] * xr_at(xr_w, static_cast<long>(k) - 2 + static_cast<long>(i));
-      for (std::size_t i = 0; i < 7; ++i) b += fit_paper.coeffs[i] * xr_at(xr_w, static_cast<long>(k) - 2 + static_cast<long>(i));
+      for (std::size_t i = 0; i < 3; ++i)
+        a += f0c[i] * xr_at(xr_w, static_cast<long>(k) - 2 + static_cast<long>(i));
+      for (std::size_t i = 0; i < 7; ++i)
+        b += fit_paper.coeffs[i] * xr_at(xr_w, static_cast<long>(k) - 2 + static_cast<long>(i));
       f0.push_back(a);
       f4.push_back(b);
     }
-    host::Csv().col("t_s", t).col("ilc_U", v).col("fir_n2_0_U", f0).col("fir_n2_4_U", f4).write(dir / "fir_signals.csv");
+    host::Csv()
+        .col("t_s", t)
+        .col("ilc_U", v)
+        .col("fir_n2_0_U", f0)
+        .col("fir_n2_4_U", f4)
+        .write(dir / "fir_signals.csv");
     std::printf("\nCSV traces written to %s\n", csv_dir.c_str());
     // PNG plots: Debian's python3 with matplotlib, when present (the library itself needs neither)
     host::run_plot_script("ptp_paper1", PTP_SOURCE_DIR, "plot_paper1.py", csv_dir);
@@ -436,22 +509,40 @@ int main(int argc, char** argv) {
   if (!json_file.empty()) {
     host::Json j;
     j.begin_object();
-    j.begin_object("p_only").num("overshoot_um", m1.overshoot_um).num("settle_ms", m1.settle_ms).num("max_err_um", m1.max_err_um)
-        .num("lag_ms", ours.lag_ms).num("ringing_period_ms", ring).num("steady_um", m1.steady_um).end_object();
+    j.begin_object("p_only")
+        .num("overshoot_um", m1.overshoot_um)
+        .num("settle_ms", m1.settle_ms)
+        .num("max_err_um", m1.max_err_um)
+        .num("lag_ms", ours.lag_ms)
+        .num("ringing_period_ms", ring)
+        .num("steady_um", m1.steady_um)
+        .end_object();
     j.begin_array("ilc");
     for (std::size_t c = 0; c < ours.cycles.size(); ++c)
-      j.begin_object().num("cycle", static_cast<double>(c + 1)).num("overshoot_um", ours.cycles[c].overshoot_um)
-          .num("settle_ms", ours.cycles[c].settle_ms).num("max_err_um", ours.cycles[c].max_err_um).end_object();
+      j.begin_object()
+          .num("cycle", static_cast<double>(c + 1))
+          .num("overshoot_um", ours.cycles[c].overshoot_um)
+          .num("settle_ms", ours.cycles[c].settle_ms)
+          .num("max_err_um", ours.cycles[c].max_err_um)
+          .end_object();
     j.end_array();
     j.begin_array("ilc_paper_gains");
     for (std::size_t c = 0; c < paper_ilc.cycles.size(); ++c)
-      j.begin_object().num("cycle", static_cast<double>(c + 1)).num("overshoot_um", paper_ilc.cycles[c].overshoot_um)
-          .num("settle_ms", paper_ilc.cycles[c].settle_ms).num("max_err_um", paper_ilc.cycles[c].max_err_um).end_object();
+      j.begin_object()
+          .num("cycle", static_cast<double>(c + 1))
+          .num("overshoot_um", paper_ilc.cycles[c].overshoot_um)
+          .num("settle_ms", paper_ilc.cycles[c].settle_ms)
+          .num("max_err_um", paper_ilc.cycles[c].max_err_um)
+          .end_object();
     j.end_array();
     j.begin_array("fir_sweep");
     for (int i = 0; i < 7; ++i)
-      j.begin_object().num("n2", i).num("ssd", ssd_fit[static_cast<std::size_t>(i)] * 1e5)
-          .num("ssd_eq16", ssd_eq16[static_cast<std::size_t>(i)] * 1e5).num("paper_ssd", paper_ssd[i] * 1e5).end_object();
+      j.begin_object()
+          .num("n2", i)
+          .num("ssd", ssd_fit[static_cast<std::size_t>(i)] * 1e5)
+          .num("ssd_eq16", ssd_eq16[static_cast<std::size_t>(i)] * 1e5)
+          .num("paper_ssd", paper_ssd[i] * 1e5)
+          .end_object();
     j.end_array();
     json_metrics(j, "fir_smc", base_ours.m);
     json_metrics(j, "fir_smc_paper", base_paper.m);

@@ -12,8 +12,8 @@
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/one_pole_tail.hpp>
-#include <ptp/position_loop.hpp>
 #include <ptp/p_control.hpp>
+#include <ptp/position_loop.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sim/linear_stage.hpp>
 #include <ptp/sim/metrics.hpp>
@@ -31,34 +31,36 @@
 
 namespace paper1 {
 
-inline constexpr double kCount = 0.5e-6;         // m per encoder count
-inline constexpr double kU = 1.0 / 32768.0;      // m/s per command unit
-inline constexpr double kT = 1e-3;               // s, 1 kHz
-inline constexpr std::size_t kCycle = 160;       // ILC cycle: pre-roll + 15 ms move + rest
-using Q16 = ptp::fixed<std::int32_t, 16>;        // Q15.16
+inline constexpr double kCount = 0.5e-6;     // m per encoder count
+inline constexpr double kU = 1.0 / 32768.0;  // m/s per command unit
+inline constexpr double kT = 1e-3;           // s, 1 kHz
+inline constexpr std::size_t kCycle = 160;   // ILC cycle: pre-roll + 15 ms move + rest
+using Q16 = ptp::fixed<std::int32_t, 16>;    // Q15.16
 
 struct Setup {
   ptp::sim::LinearStageParams plant{};
-  double kp{200.0};           // 1/s (SI); 3.2768 U/count
+  double kp{200.0};  // 1/s (SI); 3.2768 U/count
   // ILC (ours by default; the paper's: k_ratio 0.25, tau 4, cutoff 50)
-  double ilc_k_ratio{1.0};    // k / Kp
-  std::size_t ilc_tau{5};     // samples
+  double ilc_k_ratio{1.0};  // k / Kp
+  std::size_t ilc_tau{5};   // samples
   double ilc_cutoff_hz{150.0};
   int ilc_cycles{40};
-  int pre_roll{20};           // samples before the move starts (>= max(n2, tau))
+  int pre_roll{20};  // samples before the move starts (>= max(n2, tau))
   // SMC (per-sample reading: lambda 1/sample, delta in counts, f_max in U)
   double smc_lambda{1.0};
   double smc_delta{8.0};
-  double smc_fmax{25.0};     // U: in-layer gain f_max lambda / delta = 25/8 U/count ~ 190 1/s (paper: 100)
-  double fir_ridge{1e-6};     // relative ridge for the increment-form fit
-  int seeds{5};               // noise seeds for settling statistics (worst reported)
+  double smc_fmax{25.0};   // U: in-layer gain f_max lambda / delta = 25/8 U/count ~ 190 1/s (paper: 100)
+  double fir_ridge{1e-6};  // relative ridge for the increment-form fit
+  int seeds{5};            // noise seeds for settling statistics (worst reported)
   // base move (eq. 20)
   double distance{0.002};
   double duration{0.015};
 
-  double tail_corner{50.0};   // rad/s, the OnePoleTail corner (the drive's kvi); 0 = no tail
+  double tail_corner{50.0};  // rad/s, the OnePoleTail corner (the drive's kvi); 0 = no tail
   [[nodiscard]] double kp_units() const { return kp * kCount / kU; }
-  [[nodiscard]] double tail_pole() const { return tail_corner > 0 ? ptp::OnePoleTail<double>::pole_for(tail_corner, kT) : 0.0; }
+  [[nodiscard]] double tail_pole() const {
+    return tail_corner > 0 ? ptp::OnePoleTail<double>::pole_for(tail_corner, kT) : 0.0;
+  }
 };
 
 struct Metrics {
@@ -94,10 +96,10 @@ inline ptp::sim::LinearStageParams seeded(const Setup& s, std::uint64_t seed) {
 // P only and P + ILC
 template <class T>
 struct IlcResult {
-  std::vector<Metrics> cycles;  // one per cycle (cycle 1 is P only)
+  std::vector<Metrics> cycles;                // one per cycle (cycle 1 is P only)
   std::vector<double> xr_counts, vhat_units;  // the learned signal after the last cycle
-  std::vector<Trace> kept;      // traces of the cycles asked for
-  double lag_ms{0};             // cycle 1 (P only): lag at half stroke
+  std::vector<Trace> kept;                    // traces of the cycles asked for
+  double lag_ms{0};                           // cycle 1 (P only): lag at half stroke
 };
 
 template <class T, std::size_t Sections = 1>
@@ -105,7 +107,10 @@ IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
   using Q = ptp::LookaheadQueue<T, 1, 0>;
   ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Ilc<T, kCycle, Sections>> loop;
   ptp_examples::configure(loop.template block<0>(), {.kp = s.kp_units()});
-  ptp_examples::configure(loop.template block<1>(), {.k = s.ilc_k_ratio * s.kp_units(), .tau_samples = static_cast<std::uint32_t>(s.ilc_tau), .cutoff_hz = s.ilc_cutoff_hz, .sample_rate_hz = 1.0 / kT});
+  ptp_examples::configure(loop.template block<1>(), {.k = s.ilc_k_ratio * s.kp_units(),
+                                                     .tau_samples = static_cast<std::uint32_t>(s.ilc_tau),
+                                                     .cutoff_hz = s.ilc_cutoff_hz,
+                                                     .sample_rate_hz = 1.0 / kT});
   const ptp::Poly5Move move{s.pre_roll * kT, s.distance, s.duration};
   IlcResult<T> r;
   ptp::sim::LinearStage plant;
@@ -171,11 +176,13 @@ FirFit fit_position_fir_window(const std::vector<double>& xr, const std::vector<
   ptp::design::LeastSquares<n> ls;
   const auto row = [&](long k) {
     std::array<double, n> r{};
-    for (std::size_t i = 0; i < n; ++i) r[i] = xr_at(xr, k - static_cast<long>(N1) + 1 + static_cast<long>(i));
+    for (std::size_t i = 0; i < n; ++i)
+      r[i] = xr_at(xr, k - static_cast<long>(N1) + 1 + static_cast<long>(i));
     return r;
   };
   kl = std::min(kl, xr.size() - 1);
-  for (std::size_t k = k1; k <= kl; ++k) ptp_examples::require(ls.add(row(static_cast<long>(k)), vhat[k]), "fit row");
+  for (std::size_t k = k1; k <= kl; ++k)
+    ptp_examples::require(ls.add(row(static_cast<long>(k)), vhat[k]), "fit row");
   std::array<double, n> w{};
   FirFit f;
   f.status = ls.solve(w);
@@ -199,7 +206,8 @@ FirFit fit_increment_fir(const std::vector<double>& xr, const std::vector<double
   constexpr std::size_t nf = N1 + N2, n = nf + (Tail ? 1 : 0);
   ptp::design::LeastSquares<n> ls;
   std::vector<double> q(xr.size(), 0.0);
-  for (std::size_t k = 1; k < xr.size(); ++k) q[k] = tail_pole * q[k - 1] + (1 - tail_pole) * (xr[k] - xr[k - 1]);
+  for (std::size_t k = 1; k < xr.size(); ++k)
+    q[k] = tail_pole * q[k - 1] + (1 - tail_pole) * (xr[k] - xr[k - 1]);
   const auto row = [&](long k) {
     std::array<double, n> r{};
     for (std::size_t i = 0; i < nf; ++i) {
@@ -209,7 +217,8 @@ FirFit fit_increment_fir(const std::vector<double>& xr, const std::vector<double
     if constexpr (Tail) r[nf] = q[static_cast<std::size_t>(k)];
     return r;
   };
-  for (long k = 0; k < static_cast<long>(xr.size()); ++k) ptp_examples::require(ls.add(row(k), vhat[static_cast<std::size_t>(k)]), "fit row");
+  for (long k = 0; k < static_cast<long>(xr.size()); ++k)
+    ptp_examples::require(ls.add(row(k), vhat[static_cast<std::size_t>(k)]), "fit row");
   std::array<double, n> c{};
   FirFit f;
   f.status = ls.solve(c, ridge);
@@ -245,8 +254,8 @@ void configure(ptp::OnePoleTail<T>& b, const std::vector<double>& c, std::size_t
 }
 
 template <class T, std::size_t Past, std::size_t Future, class... FF>
-Trace run_loop(const Setup& s, const std::vector<double>& coeffs, double tail_pole, const Moves& moves, double t_end,
-               std::uint64_t seed, const ptp::sim::DisturbanceParams* dist = nullptr) {
+Trace run_loop(const Setup& s, const std::vector<double>& coeffs, double tail_pole, const Moves& moves,
+               double t_end, std::uint64_t seed, const ptp::sim::DisturbanceParams* dist = nullptr) {
   using Q = ptp::LookaheadQueue<T, Past, Future>;
   using Loop = ptp::PositionLoop<T, Q, ptp::PControl<T>, FF..., ptp::SlidingMode<T>>;
   constexpr std::size_t n_ff = sizeof...(FF);
@@ -255,8 +264,10 @@ Trace run_loop(const Setup& s, const std::vector<double>& coeffs, double tail_po
   std::size_t at = 0;
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     (configure(loop.template block<1 + I>(), coeffs, at, tail_pole), ...);
-  }(std::make_index_sequence<n_ff>{});
-  ptp_examples::configure(loop.template block<1 + n_ff>(), {.lambda_per_sample = s.smc_lambda, .delta = s.smc_delta, .f_max = s.smc_fmax});
+  }
+  (std::make_index_sequence<n_ff>{});
+  ptp_examples::configure(loop.template block<1 + n_ff>(),
+                          {.lambda_per_sample = s.smc_lambda, .delta = s.smc_delta, .f_max = s.smc_fmax});
   auto p = seeded(s, seed);
   if (dist != nullptr) p.disturbance = *dist;
   ptp::sim::LinearStage plant;
@@ -264,7 +275,9 @@ Trace run_loop(const Setup& s, const std::vector<double>& coeffs, double tail_po
   plant.reset(moves.start_position());
   Q q;
   // the reference generator runs Future samples ahead of the loop
-  const auto ref = [&](long k) { return ptp::from_double<T>(moves.at(static_cast<double>(k) * kT).x / kCount); };
+  const auto ref = [&](long k) {
+    return ptp::from_double<T>(moves.at(static_cast<double>(k) * kT).x / kCount);
+  };
   q.prime(ref(0));
   for (std::size_t j = 1; j <= Future; ++j) q.push(ref(static_cast<long>(j)));
   Trace tr;
@@ -290,21 +303,23 @@ Trace run_loop(const Setup& s, const std::vector<double>& coeffs, double tail_po
 
 /// The paper's loop: P + Fir<3, 4> + SMC.
 template <class T>
-Trace run_paper_fir(const Setup& s, const std::vector<double>& w, const Moves& m, double t_end, std::uint64_t seed,
-                    const ptp::sim::DisturbanceParams* d = nullptr) {
+Trace run_paper_fir(const Setup& s, const std::vector<double>& w, const Moves& m, double t_end,
+                    std::uint64_t seed, const ptp::sim::DisturbanceParams* d = nullptr) {
   return run_loop<T, 3, 4, ptp::Fir<T, 3, 4>>(s, w, 0.0, m, t_end, seed, d);
 }
 /// Ours: P + FirIncrement<10, 8> + OnePoleTail + SMC.
 template <class T>
-Trace run_our_fir(const Setup& s, const std::vector<double>& c, const Moves& m, double t_end, std::uint64_t seed,
-                  const ptp::sim::DisturbanceParams* d = nullptr) {
-  return run_loop<T, 11, 8, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>>(s, c, s.tail_pole(), m, t_end, seed, d);
+Trace run_our_fir(const Setup& s, const std::vector<double>& c, const Moves& m, double t_end,
+                  std::uint64_t seed, const ptp::sim::DisturbanceParams* d = nullptr) {
+  return run_loop<T, 11, 8, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>>(s, c, s.tail_pole(), m, t_end,
+                                                                              seed, d);
 }
 
 /// A ready-made "ours" loop configuration (FirIncrement<10, 8> coefficients from a fit on this
 /// stage, tail at kvi, SMC at ~190 1/s in the layer), used by the soak and the robustness tests.
-inline constexpr std::array<double, 18> kExampleFirCoeffs = {1.47, -3.86, 4.27, -2.24, 0.37, 1.25, 1.62, 1.0,  0.1,
-                                                             -0.87, -1.12, 0.63, 4.76, 7.4, 5.0,  -1.14, -6.76, 3.57};
+inline constexpr std::array<double, 18> kExampleFirCoeffs = {1.47, -3.86, 4.27, -2.24, 0.37,  1.25,
+                                                             1.62, 1.0,   0.1,  -0.87, -1.12, 0.63,
+                                                             4.76, 7.4,   5.0,  -1.14, -6.76, 3.57};
 template <class Loop>
 void configure_example_fir_loop(Loop& loop) {
   ptp_examples::configure(loop.template block<0>(), {.kp = 200.0 * kCount / kU});
@@ -317,7 +332,8 @@ void configure_example_fir_loop(Loop& loop) {
 
 /// Metrics of the segment of a trace belonging to move i of a sequence: until one pre-roll
 /// (20 samples >= the look-ahead n2) before the next move, whose look-ahead acts that early.
-inline Metrics segment_metrics(const Trace& tr, const Moves& moves, std::size_t i, double t_end, double pre = 0.02) {
+inline Metrics segment_metrics(const Trace& tr, const Moves& moves, std::size_t i, double t_end,
+                               double pre = 0.02) {
   const auto& m = moves.move(i);
   const double seg_end = i + 1 < moves.size() ? moves.move(i + 1).start_time - pre : t_end;
   const auto k0 = static_cast<std::size_t>(std::lround(m.start_time / kT));

@@ -50,7 +50,11 @@ Results run_all(const Design& d, Friction fr, bool quick, bool keep_traces) {
   };
   const double nan = NAN;
   const std::vector<C> cs = {
-      {"circle_5mm_0.5Hz", 5000.0, 0.5, false, {{Ctrl::nctf, 206.0}, {Ctrl::cm_nctf, 3.891}, {Ctrl::pid, nan}}},
+      {"circle_5mm_0.5Hz",
+       5000.0,
+       0.5,
+       false,
+       {{Ctrl::nctf, 206.0}, {Ctrl::cm_nctf, 3.891}, {Ctrl::pid, nan}}},
       {"A", 5000.0, 1.0, false, {{Ctrl::pid, 25.1}, {Ctrl::cm_nctf, 3.81}}},
       {"B", 1.0, 0.5, false, {{Ctrl::pid, 0.1267}, {Ctrl::cm_nctf, 0.0436}}},
       {"C", 5000.0, 1.0 / 0.9, true, {{Ctrl::pid, 540.0}, {Ctrl::cm_nctf, 549.0}}},
@@ -80,31 +84,42 @@ Results run_all(const Design& d, Friction fr, bool quick, bool keep_traces) {
         XYTrace tr;
         const StepResult r = run_step<double>(d, c, x, size, 300.0, fr, 0.05, &tr);
         R.steps.push_back({size, x, c, r});
-        if (keep_traces) R.traces.emplace_back(std::string("step_") + (size > 1 ? "1mm_" : "100nm_") + (x ? "x_" : "y_") + name(c), tr);
+        if (keep_traces)
+          R.traces.emplace_back(
+              std::string("step_") + (size > 1 ? "1mm_" : "100nm_") + (x ? "x_" : "y_") + name(c), tr);
       }
     }
   }
   return R;
 }
 
-const char* ctrl_label(Ctrl c) { return c == Ctrl::nctf ? "conventional NCTF" : c == Ctrl::cm_nctf ? "CM-NCTF" : "PI-D"; }
+const char* ctrl_label(Ctrl c) {
+  return c == Ctrl::nctf ? "conventional NCTF" : c == Ctrl::cm_nctf ? "CM-NCTF" : "PI-D";
+}
 
 void print_results(const Results& R, const char* fr) {
-  std::printf("\nContouring (%s friction): max tracking error per axis and max radial error (circles) or trajectory\n"
-              "overshoot (squares, the diamond |x| + |y| = A), over the second period\n", fr);
-  std::printf("  %-20s %-18s | %12s | %10s %10s %12s\n", "input", "controller", "paper", "max|ex|", "max|ey|", "radial/over");
+  std::printf(
+      "\nContouring (%s friction): max tracking error per axis and max radial error (circles) or trajectory\n"
+      "overshoot (squares, the diamond |x| + |y| = A), over the second period\n",
+      fr);
+  std::printf("  %-20s %-18s | %12s | %10s %10s %12s\n", "input", "controller", "paper", "max|ex|", "max|ey|",
+              "radial/over");
   for (const auto& r : R.contours) {
     const bool sq = r.input == "C" || r.input == "D";
     const auto fmt = [](double v) {
       static char b[2][32];
       static int i = 0;
       i ^= 1;
-      if (std::isnan(v)) std::snprintf(b[i], 32, "%12s", "-");
-      else if (v < 1.0) std::snprintf(b[i], 32, "%9.1f nm", v * 1e3);
-      else std::snprintf(b[i], 32, "%9.2f um", v);
+      if (std::isnan(v))
+        std::snprintf(b[i], 32, "%12s", "-");
+      else if (v < 1.0)
+        std::snprintf(b[i], 32, "%9.1f nm", v * 1e3);
+      else
+        std::snprintf(b[i], 32, "%9.2f um", v);
       return b[i];
     };
-    std::printf("  %-20s %-18s | %s | %10s ", r.input.c_str(), ctrl_label(r.ctrl), fmt(r.paper), fmt(r.c.max_x_um));
+    std::printf("  %-20s %-18s | %s | %10s ", r.input.c_str(), ctrl_label(r.ctrl), fmt(r.paper),
+                fmt(r.c.max_x_um));
     std::printf("%10s %s\n", fmt(r.c.max_y_um), fmt(sq ? r.c.overshoot_um : r.c.radial_um));
   }
   const auto find = [&](const char* in, Ctrl c) {
@@ -112,38 +127,61 @@ void print_results(const Results& R, const char* fr) {
       if (r.input == in && r.ctrl == c) return r.c.radial_um;
     return static_cast<double>(NAN);
   };
-  std::printf("  ratios: conventional / CM on circle_5mm_0.5Hz = %.1f (paper %.1f, target >= 50); PI-D / CM on A = %.1f"
-              " (paper %.1f), on B = %.1f (paper %.1f) (targets >= 2)\n",
-              find("circle_5mm_0.5Hz", Ctrl::nctf) / find("circle_5mm_0.5Hz", Ctrl::cm_nctf), 206.0 / 3.891,
-              find("A", Ctrl::pid) / find("A", Ctrl::cm_nctf), 25.1 / 3.81, find("B", Ctrl::pid) / find("B", Ctrl::cm_nctf),
-              0.1267 / 0.0436);
-  std::printf("\nSteps (%s friction): overshoot and settling within 5 %% of the step (paper: CM-NCTF no overshoot on 1 mm,\n"
-              "PI-D overshoots; 100 nm: smooth, CM's one-sample impulse does not hurt)\n", fr);
-  std::printf("  %-8s %-4s %-18s | %12s %12s %14s\n", "step", "axis", "controller", "overshoot", "settle ms", "dip after 90%");
+  std::printf(
+      "  ratios: conventional / CM on circle_5mm_0.5Hz = %.1f (paper %.1f, target >= 50); PI-D / CM on A = "
+      "%.1f"
+      " (paper %.1f), on B = %.1f (paper %.1f) (targets >= 2)\n",
+      find("circle_5mm_0.5Hz", Ctrl::nctf) / find("circle_5mm_0.5Hz", Ctrl::cm_nctf), 206.0 / 3.891,
+      find("A", Ctrl::pid) / find("A", Ctrl::cm_nctf), 25.1 / 3.81,
+      find("B", Ctrl::pid) / find("B", Ctrl::cm_nctf), 0.1267 / 0.0436);
+  std::printf(
+      "\nSteps (%s friction): overshoot and settling within 5 %% of the step (paper: CM-NCTF no overshoot on "
+      "1 mm,\n"
+      "PI-D overshoots; 100 nm: smooth, CM's one-sample impulse does not hurt)\n",
+      fr);
+  std::printf("  %-8s %-4s %-18s | %12s %12s %14s\n", "step", "axis", "controller", "overshoot", "settle ms",
+              "dip after 90%");
   for (const auto& s : R.steps) {
     char ov[32];
-    if (s.size_um < 1.0) std::snprintf(ov, 32, "%9.2f nm", s.r.overshoot_um * 1e3);
-    else std::snprintf(ov, 32, "%9.3f um", s.r.overshoot_um);
+    if (s.size_um < 1.0)
+      std::snprintf(ov, 32, "%9.2f nm", s.r.overshoot_um * 1e3);
+    else
+      std::snprintf(ov, 32, "%9.3f um", s.r.overshoot_um);
     char dip[32];
-    if (s.size_um < 1.0) std::snprintf(dip, 32, "%11.2f nm", s.r.dip_um * 1e3);
-    else std::snprintf(dip, 32, "%11.3f um", s.r.dip_um);
-    std::printf("  %-8s %-4s %-18s | %12s %12.1f %14s\n", s.size_um > 1 ? "1 mm" : "100 nm", s.x_axis ? "x" : "y", ctrl_label(s.ctrl), ov,
-                s.r.settle_ms, dip);
+    if (s.size_um < 1.0)
+      std::snprintf(dip, 32, "%11.2f nm", s.r.dip_um * 1e3);
+    else
+      std::snprintf(dip, 32, "%11.3f um", s.r.dip_um);
+    std::printf("  %-8s %-4s %-18s | %12s %12.1f %14s\n", s.size_um > 1 ? "1 mm" : "100 nm",
+                s.x_axis ? "x" : "y", ctrl_label(s.ctrl), ov, s.r.settle_ms, dip);
   }
-  std::printf("  conditional notch (X): active %.0f %% of the 5 mm circle (gated on the reference at rest)\n", 100 * R.notch_on_circle);
+  std::printf("  conditional notch (X): active %.0f %% of the 5 mm circle (gated on the reference at rest)\n",
+              100 * R.notch_on_circle);
 }
 
-void write_json(const std::string& file, const Design& d, const Results& R, const Results& other, Friction fr) {
+void write_json(const std::string& file, const Design& d, const Results& R, const Results& other,
+                Friction fr) {
   host::Json j;
   j.begin_object();
-  j.begin_object("design").num("K_um_per_ms_A", d.K).num("alpha_fit_per_ms", d.alpha_fit).num("alpha_per_ms", d.params.nct.alpha)
-      .num("kpu", d.kpu).num("kp", d.params.pi.kp).num("ki", d.params.pi.ki_per_s * 1e-3).num("notch_hz", d.notch_hz).num("d_micro_um", d.d_micro)
+  j.begin_object("design")
+      .num("K_um_per_ms_A", d.K)
+      .num("alpha_fit_per_ms", d.alpha_fit)
+      .num("alpha_per_ms", d.params.nct.alpha)
+      .num("kpu", d.kpu)
+      .num("kp", d.params.pi.kp)
+      .num("ki", d.params.pi.ki_per_s * 1e-3)
+      .num("notch_hz", d.notch_hz)
+      .num("d_micro_um", d.d_micro)
       .end_object();
   const auto dump = [&](const char* key, const Results& r) {
     j.begin_array(key);
     for (const auto& c : r.contours) {
       const bool sq = c.input == "C" || c.input == "D";
-      j.begin_object().str("input", c.input).str("controller", name(c.ctrl)).num("max_x_um", c.c.max_x_um).num("max_y_um", c.c.max_y_um);
+      j.begin_object()
+          .str("input", c.input)
+          .str("controller", name(c.ctrl))
+          .num("max_x_um", c.c.max_x_um)
+          .num("max_y_um", c.c.max_y_um);
       // squares have no radius: radial_um is null there and overshoot_um holds the trajectory overshoot
       j.num("radial_um", sq ? static_cast<double>(NAN) : c.c.radial_um);
       if (sq) j.num("overshoot_um", c.c.overshoot_um);
@@ -154,8 +192,14 @@ void write_json(const std::string& file, const Design& d, const Results& R, cons
   const auto dump_steps = [&](const char* key, const Results& r) {
     j.begin_array(key);
     for (const auto& s : r.steps)
-      j.begin_object().num("size_um", s.size_um).str("axis", s.x_axis ? "x" : "y").str("controller", name(s.ctrl))
-          .num("overshoot_um", s.r.overshoot_um).num("settle_ms", s.r.settle_ms).num("dip_um", s.r.dip_um).end_object();
+      j.begin_object()
+          .num("size_um", s.size_um)
+          .str("axis", s.x_axis ? "x" : "y")
+          .str("controller", name(s.ctrl))
+          .num("overshoot_um", s.r.overshoot_um)
+          .num("settle_ms", s.r.settle_ms)
+          .num("dip_um", s.r.dip_um)
+          .end_object();
     j.end_array();
   };
   dump("contours", R);
@@ -170,8 +214,10 @@ void write_json(const std::string& file, const Design& d, const Results& R, cons
 
 int usage(int rc) {
   std::printf(
-      "usage: ptp_paper2 [--friction lugre|coulomb] [--config FILE] [--set key=value]... [--csv DIR] [--json FILE] [--quick]\n"
-      "  --friction M    plant friction for the main results (default lugre); the other model is reported too\n"
+      "usage: ptp_paper2 [--friction lugre|coulomb] [--config FILE] [--set key=value]... [--csv DIR] [--json "
+      "FILE] [--quick]\n"
+      "  --friction M    plant friction for the main results (default lugre); the other model is reported "
+      "too\n"
       "  --config FILE   key = value lines (docs/paper2.md, 'Parameters'); --set k=v for one\n"
       "  --csv DIR       CSV traces (and PNG plots with Debian's python3-matplotlib)\n"
       "  --json FILE     JSON summary\n"
@@ -189,9 +235,12 @@ int main(int argc, char** argv) {
       [&](const std::string& a, auto next, std::string& err) {
         if (a != "--friction") return false;
         const std::string m = next();
-        if (m == "lugre") fr = Friction::lugre;
-        else if (m == "coulomb") fr = Friction::coulomb;
-        else err = "--friction takes lugre or coulomb, not '" + m + "'";
+        if (m == "lugre")
+          fr = Friction::lugre;
+        else if (m == "coulomb")
+          fr = Friction::coulomb;
+        else
+          err = "--friction takes lugre or coulomb, not '" + m + "'";
         return err.empty();
       },
       [] { (void)usage(0); });
@@ -211,33 +260,51 @@ int main(int argc, char** argv) {
     return 2;
   }
   dc.nct_from_y = nct_y != 0.0;
-  if (!(dc.chord_slope > 0) || !(dc.zeta > 0) || !(dc.margin > 1) || !(dc.step_current > 0) || !(dc.step_ms > 0) ||
-      !(dc.zeta_notch > 0) || !(dc.u_s > 0)) {
+  if (!(dc.chord_slope > 0) || !(dc.zeta > 0) || !(dc.margin > 1) || !(dc.step_current > 0) ||
+      !(dc.step_ms > 0) || !(dc.zeta_notch > 0) || !(dc.u_s > 0)) {
     std::fprintf(stderr, "ptp_paper2: design parameters out of range (all > 0, design.margin > 1)\n");
     return 2;
   }
-  for (const auto& u : ps.unused()) std::fprintf(stderr, "ptp_paper2: warning: unknown parameter %s\n", u.c_str());
+  for (const auto& u : ps.unused())
+    std::fprintf(stderr, "ptp_paper2: warning: unknown parameter %s\n", u.c_str());
 
-  std::printf("ptp_paper2: Sato & Maeda on the simulated XY ball-screw table (Table 1 X and Y axes, 5 kHz, u_s %.1f A);\n"
-              "  one controller parameter set for both axes; the notch on X only\n", dc.u_s);
+  std::printf(
+      "ptp_paper2: Sato & Maeda on the simulated XY ball-screw table (Table 1 X and Y axes, 5 kHz, u_s %.1f "
+      "A);\n"
+      "  one controller parameter set for both axes; the notch on X only\n",
+      dc.u_s);
   const Friction other = fr == Friction::lugre ? Friction::coulomb : Friction::lugre;
   const char* frn = fr == Friction::lugre ? "LuGre (0.1 um pre-sliding)" : "Coulomb stick-slip";
   const char* frn2 = other == Friction::lugre ? "LuGre (0.1 um pre-sliding)" : "Coulomb stick-slip";
   const Design d = run_design(fr, dc);
   std::printf("\nDesign procedure (Sec. 3.2) on the %s plant:\n", frn);
-  std::printf("  I   NCT from the free deceleration of the %s axis after a %.1f A / %.0f ms step: top speed %.1f mm/s, grid %.1f um,\n"
-              "      chord m = alpha = %.0f 1/s near the origin; eq. 1 fit: K = %.1f (mm/s)/A, alpha_f = %.2f 1/s\n",
-              dc.nct_from_y ? "Y" : "X", dc.step_current, dc.step_ms, d.params.nct.rate[kNct - 1], d.params.nct.spacing,
-              dc.chord_slope * 1e3, d.K, d.alpha_fit * 1e3);
-  std::printf("  II  ultimate proportional gain K_Pu = %.2f A/(mm/s): P-only bisection on the simulated axes, X %.2f / %.2f and\n"
-              "      Y %.2f / %.2f for a 20 um / 0.1 um (micro-dynamic range) step; one set serves both axes: the smallest\n",
-              d.kpu, d.kpu_x[0], d.kpu_x[1], d.kpu_y[0], d.kpu_y[1]);
-  std::printf("  III eq. 3 with zeta %.2f and KP = K_Pu/%.1f: KP = %.3f A/(mm/s), KI = %.2f A/(mm/s ms), wn = %.2f 1/ms; eq. 5 %s\n",
-              dc.zeta, dc.margin, d.params.pi.kp, d.params.pi.ki_per_s * 1e-3, d.params.pi.kp * dc.chord_slope * d.K / (2 * dc.zeta),
-              ptp::is_ok(ptp::design::pi_gains_from_kpu(d.K, dc.chord_slope, dc.zeta, d.kpu, dc.margin).status) ? "holds" : "FAILS");
-  std::printf("  IV  notch at %.1f Hz (ringing of the X open-loop step), d_micro = %.3f um, zeta_notch %.1f, on only with the reference at rest\n",
-              d.notch_hz, d.d_micro, dc.zeta_notch);
-  std::printf("  PI-D baseline (Fig. 7): KP 297 A/mm, KI 1.583e4 A/(mm s), KD 1.47 A s/mm (derivative on the motor side)\n");
+  std::printf(
+      "  I   NCT from the free deceleration of the %s axis after a %.1f A / %.0f ms step: top speed %.1f "
+      "mm/s, grid %.1f um,\n"
+      "      chord m = alpha = %.0f 1/s near the origin; eq. 1 fit: K = %.1f (mm/s)/A, alpha_f = %.2f 1/s\n",
+      dc.nct_from_y ? "Y" : "X", dc.step_current, dc.step_ms, d.params.nct.rate[kNct - 1],
+      d.params.nct.spacing, dc.chord_slope * 1e3, d.K, d.alpha_fit * 1e3);
+  std::printf(
+      "  II  ultimate proportional gain K_Pu = %.2f A/(mm/s): P-only bisection on the simulated axes, X %.2f "
+      "/ %.2f and\n"
+      "      Y %.2f / %.2f for a 20 um / 0.1 um (micro-dynamic range) step; one set serves both axes: the "
+      "smallest\n",
+      d.kpu, d.kpu_x[0], d.kpu_x[1], d.kpu_y[0], d.kpu_y[1]);
+  std::printf(
+      "  III eq. 3 with zeta %.2f and KP = K_Pu/%.1f: KP = %.3f A/(mm/s), KI = %.2f A/(mm/s ms), wn = %.2f "
+      "1/ms; eq. 5 %s\n",
+      dc.zeta, dc.margin, d.params.pi.kp, d.params.pi.ki_per_s * 1e-3,
+      d.params.pi.kp * dc.chord_slope * d.K / (2 * dc.zeta),
+      ptp::is_ok(ptp::design::pi_gains_from_kpu(d.K, dc.chord_slope, dc.zeta, d.kpu, dc.margin).status)
+          ? "holds"
+          : "FAILS");
+  std::printf(
+      "  IV  notch at %.1f Hz (ringing of the X open-loop step), d_micro = %.3f um, zeta_notch %.1f, on only "
+      "with the reference at rest\n",
+      d.notch_hz, d.d_micro, dc.zeta_notch);
+  std::printf(
+      "  PI-D baseline (Fig. 7): KP 297 A/mm, KI 1.583e4 A/(mm s), KD 1.47 A s/mm (derivative on the motor "
+      "side)\n");
   if (ptp::is_error(d.status)) std::printf("  design status: %s\n", ptp::to_string(d.status));
 
   const Results R = run_all(d, fr, quick, !csv_dir.empty());
@@ -257,8 +324,17 @@ int main(int argc, char** argv) {
         ex.push_back(tr.xr[k] - tr.x[k]);
         ey.push_back(tr.yr[k] - tr.y[k]);
       }
-      host::Csv().col("t_ms", tr.t).col("xr_um", tr.xr).col("x_um", tr.x).col("ex_um", ex).col("yr_um", tr.yr).col("y_um", tr.y)
-          .col("ey_um", ey).col("ux_A", tr.ux).col("uy_A", tr.uy).write(dir / (n + ".csv"));
+      host::Csv()
+          .col("t_ms", tr.t)
+          .col("xr_um", tr.xr)
+          .col("x_um", tr.x)
+          .col("ex_um", ex)
+          .col("yr_um", tr.yr)
+          .col("y_um", tr.y)
+          .col("ey_um", ey)
+          .col("ux_A", tr.ux)
+          .col("uy_A", tr.uy)
+          .write(dir / (n + ".csv"));
     }
     std::printf("\nCSV traces written to %s\n", csv_dir.c_str());
     host::run_plot_script("ptp_paper2", PTP_SOURCE_DIR, "plot_paper2.py", csv_dir);

@@ -53,19 +53,24 @@ struct Design {
   double notch_hz{0}, d_micro{0};
   ptp::Status status{ptp::Status::not_ready};
   // the PI-D baseline of the paper (Fig. 7), in um / ms / A
-  ptp::PidAntiWindupParams pid{.kp = 0.297, .ki_per_s = 15.83, .kd = 1.47, .output_limit = kCurrentLimit, .sample_rate_hz = 1000.0 / kT};
+  ptp::PidAntiWindupParams pid{.kp = 0.297,
+                               .ki_per_s = 15.83,
+                               .kd = 1.47,
+                               .output_limit = kCurrentLimit,
+                               .sample_rate_hz = 1000.0 / kT};
 };
 
 struct DesignChoices {
-  double chord_slope{0.05};   // m = alpha [1/ms] (50 1/s; docs/design_notes.md: 50-100 1/s)
-  double zeta{2.0};           // eq. 3 damping (zeta 1 at margin 2 limit-cycles in the pre-sliding range)
-  double margin{4.0};         // KP = K_Pu / margin: with 2, CM's one-sample step impulse overshoots 100 nm steps by ~115 nm
-  double step_current{2.0};   // A, open-loop step for the NCT (top speed > fastest reference rate)
-  double step_ms{150.0};      // ms before the drive is cut
-  double zeta_notch{1.0};     // docs/design_notes.md: ~1 with rest gating (paper: 3)
+  double chord_slope{0.05};  // m = alpha [1/ms] (50 1/s; docs/design_notes.md: 50-100 1/s)
+  double zeta{2.0};          // eq. 3 damping (zeta 1 at margin 2 limit-cycles in the pre-sliding range)
+  double margin{
+      4.0};  // KP = K_Pu / margin: with 2, CM's one-sample step impulse overshoots 100 nm steps by ~115 nm
+  double step_current{2.0};        // A, open-loop step for the NCT (top speed > fastest reference rate)
+  double step_ms{150.0};           // ms before the drive is cut
+  double zeta_notch{1.0};          // docs/design_notes.md: ~1 with rest gating (paper: 3)
   std::uint16_t notch_dwell{100};  // samples (20 ms) the on-conditions must hold: not mid-transient
-  double u_s{kCurrentLimit};  // A, controller output limit (and the plant's, see axis_params)
-  bool nct_from_y{true};      // the paper's NCT came from ref. [29]'s mechanism: the Y axis
+  double u_s{kCurrentLimit};       // A, controller output limit (and the plant's, see axis_params)
+  bool nct_from_y{true};           // the paper's NCT came from ref. [29]'s mechanism: the Y axis
 };
 
 /// Velocity from the motor encoder by backward difference [um/ms].
@@ -96,8 +101,8 @@ inline Design run_design(Friction fr, const DesignChoices& c = {}) {
   std::size_t first = 0;
   const std::size_t nd = ptp::design::free_deceleration(v.data(), v.size(), n_on, first);
   const double span = std::fabs(x[first + nd - 1] - x[first]);
-  d.status = ptp::design::build_nct<kNct>(x.data() + first, v.data() + first, nd, span / (kNct - 1) * 1.02, c.chord_slope,
-                                          d.params.nct);
+  d.status = ptp::design::build_nct<kNct>(x.data() + first, v.data() + first, nd, span / (kNct - 1) * 1.02,
+                                          c.chord_slope, d.params.nct);
   const auto fit = ptp::design::fit_first_order(v.data() + 1, n_on - 1, kT, c.step_current);
   d.K = fit.K;
   d.alpha_fit = fit.alpha;
@@ -139,7 +144,10 @@ inline Design run_design(Friction fr, const DesignChoices& c = {}) {
   d.kpu = std::min({d.kpu_x[0], d.kpu_x[1], d.kpu_y[0], d.kpu_y[1]});
   // III: eq. 3 with alpha = m and the eq. 5 check
   const auto g = ptp::design::pi_gains_from_kpu(d.K, c.chord_slope, c.zeta, d.kpu, c.margin);
-  d.params.pi = {.kp = g.kp, .ki_per_s = g.ki * 1e3, .output_limit = c.u_s, .sample_rate_hz = 1000.0 / kT};  // gains per ms
+  d.params.pi = {.kp = g.kp,
+                 .ki_per_s = g.ki * 1e3,
+                 .output_limit = c.u_s,
+                 .sample_rate_hz = 1000.0 / kT};  // gains per ms
   d.pid.output_limit = c.u_s;
   d.status = ptp::worst(d.status, g.status);
   // IV: notch frequency and micro-dynamic range from the X axis's open-loop step response. The
@@ -157,7 +165,15 @@ inline Design run_design(Friction fr, const DesignChoices& c = {}) {
   d.notch_hz = vib.freq_hz;
   const double wT = 6.283185307179586 * vib.freq_hz * kT * 1e-3;
   d.d_micro = 2.0 * vib.amplitude / (2.0 - 2.0 * std::cos(wT));  // twice the elastic ringing amplitude
-  d.params.notch = {.freq_hz = d.notch_hz, .zeta = c.zeta_notch, .sample_rate_hz = 1000.0 / kT, .d_micro = d.d_micro, .hysteresis = 0.5, .require_rest = true, .rest_rate = 1e-6, .fade_samples = 16, .dwell_samples = c.notch_dwell};
+  d.params.notch = {.freq_hz = d.notch_hz,
+                    .zeta = c.zeta_notch,
+                    .sample_rate_hz = 1000.0 / kT,
+                    .d_micro = d.d_micro,
+                    .hysteresis = 0.5,
+                    .require_rest = true,
+                    .rest_rate = 1e-6,
+                    .fade_samples = 16,
+                    .dwell_samples = c.notch_dwell};
   d.params.use_notch = ptp::is_ok(vib.status);
   d.status = ptp::worst(d.status, vib.status);
   return d;
@@ -179,13 +195,18 @@ class AxisController {
     const T a = ptp::from_double<T>(xr), ar = ptp::from_double<T>(xr_rate), b = ptp::from_double<T>(x),
             bv = ptp::from_double<T>(v);
     switch (c_) {
-      case Ctrl::cm_nctf: return ptp::to_double(cm_.step(a, ar, b, bv));
-      case Ctrl::nctf: return ptp::to_double(conv_.step(a, ar, b, bv));
-      case Ctrl::pid: return ptp::to_double(pid_.step(a - b, bv));
+      case Ctrl::cm_nctf:
+        return ptp::to_double(cm_.step(a, ar, b, bv));
+      case Ctrl::nctf:
+        return ptp::to_double(conv_.step(a, ar, b, bv));
+      case Ctrl::pid:
+        return ptp::to_double(pid_.step(a - b, bv));
     }
     return 0.0;
   }
-  [[nodiscard]] bool notch_active() const { return c_ == Ctrl::cm_nctf ? cm_.notch().active() : conv_.notch().active(); }
+  [[nodiscard]] bool notch_active() const {
+    return c_ == Ctrl::cm_nctf ? cm_.notch().active() : conv_.notch().active();
+  }
 
  private:
   Ctrl c_;
@@ -206,10 +227,14 @@ struct AxisRef {
   double from{0}, to{0}, t_step{0};
   [[nodiscard]] double at(double t) const {
     switch (kind) {
-      case sine: return s.at(t).x;
-      case triangle: return tri.at(t).x;
-      case step: return t >= t_step ? to : from;
-      case hold: return from;
+      case sine:
+        return s.at(t).x;
+      case triangle:
+        return tri.at(t).x;
+      case step:
+        return t >= t_step ? to : from;
+      case hold:
+        return from;
     }
     return 0;
   }
@@ -283,8 +308,8 @@ struct StepResult {
 /// Step of `size` um on one axis (the other holds): overshoot and the time after the step until
 /// the error stays within `band` (a fraction of the step).
 template <class T>
-StepResult run_step(const Design& d, Ctrl c, bool x_axis, double size, double duration, Friction fr, double band,
-                    XYTrace* keep = nullptr) {
+StepResult run_step(const Design& d, Ctrl c, bool x_axis, double size, double duration, Friction fr,
+                    double band, XYTrace* keep = nullptr) {
   AxisRef s{AxisRef::step, {}, {}, 0.0, size, 10.0}, h{AxisRef::hold, {}, {}, 0.0, 0.0, 0.0};
   const XYTrace tr = x_axis ? run_xy<T>(d, c, s, h, duration, fr) : run_xy<T>(d, c, h, s, duration, fr);
   const auto& pos = x_axis ? tr.x : tr.y;
@@ -320,7 +345,15 @@ ptp::NctfControllerParams<M> example_nctf_params(double spacing_um) {
     p.nct.rate[i] = std::min(0.05 * d, std::sqrt(0.3 * d));
   }
   p.pi = {.kp = 4.616, .ki_per_s = 3.278e3, .output_limit = kCurrentLimit, .sample_rate_hz = 1000.0 / kT};
-  p.notch = {.freq_hz = 259.2, .zeta = 1.0, .sample_rate_hz = 1000.0 / kT, .d_micro = 0.211, .hysteresis = 0.5, .require_rest = true, .rest_rate = 1e-6, .fade_samples = 16, .dwell_samples = 100};
+  p.notch = {.freq_hz = 259.2,
+             .zeta = 1.0,
+             .sample_rate_hz = 1000.0 / kT,
+             .d_micro = 0.211,
+             .hysteresis = 0.5,
+             .require_rest = true,
+             .rest_rate = 1e-6,
+             .fade_samples = 16,
+             .dwell_samples = 100};
   p.use_notch = true;
   return p;
 }

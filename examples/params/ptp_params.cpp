@@ -23,8 +23,8 @@ std::string num(double v) {
   std::snprintf(buf, sizeof buf, "%g", v);
   std::string s;  // 1e+06 -> 1e6
   for (const char* c = buf; *c != '\0'; ++c) {
-    if (*c == '+' || (*c == '0' && c > buf && (c[-1] == '+' || c[-1] == 'e' || c[-1] == '-') && c[-1] != '.' &&
-                      std::string(buf).find('e') < static_cast<std::size_t>(c - buf)))
+    if (*c == '+' || (*c == '0' && c > buf && (c[-1] == '+' || c[-1] == 'e' || c[-1] == '-') &&
+                      c[-1] != '.' && std::string(buf).find('e') < static_cast<std::size_t>(c - buf)))
       continue;
     s += *c;
   }
@@ -102,18 +102,23 @@ std::string reference() {
          "block, the field and the element.\n\n";
   table<ptp::PControlParams>(out, "PControlParams", "");
   table<ptp::FirParams<7>>(out, "FirParams<Taps>", "`Taps` = N1 + N2 of `Fir<T, N1, N2>`.");
-  table<ptp::FirIncrementParams<18>>(out, "FirIncrementParams<Taps>", "`Taps` = N1 + N2 of `FirIncrement<T, N1, N2>`.");
+  table<ptp::FirIncrementParams<18>>(out, "FirIncrementParams<Taps>",
+                                     "`Taps` = N1 + N2 of `FirIncrement<T, N1, N2>`.");
   table<ptp::OnePoleTailParams>(out, "OnePoleTailParams", "");
   table<ptp::SlidingModeParams>(out, "SlidingModeParams", "");
-  table<ptp::IlcParams>(out, "IlcParams", "`tau_samples` must also be below the cycle length N of `Ilc<T, N>` (`out_of_range`).");
+  table<ptp::IlcParams>(
+      out, "IlcParams",
+      "`tau_samples` must also be below the cycle length N of `Ilc<T, N>` (`out_of_range`).");
   table<ptp::ZeroPhaseLowpassParams>(out, "ZeroPhaseLowpassParams", "");
   table<ptp::SensorGuardParams>(out, "SensorGuardParams", "");
-  table<ptp::NctTableParams<256>>(out, "NctTableParams<M>", "`rate` has M elements: `rate[0]` = 0, non-decreasing.");
+  table<ptp::NctTableParams<256>>(out, "NctTableParams<M>",
+                                  "`rate` has M elements: `rate[0]` = 0, non-decreasing.");
   table<ptp::PiFreezeParams>(out, "PiFreezeParams", "At least one of `kp`, `ki_per_s` is non-zero.");
   table<ptp::ConditionalNotchParams>(out, "ConditionalNotchParams", "");
-  table<ptp::NctfControllerParams<256>>(out, "NctfControllerParams<M>",
-                                        "Also holds `nct` (NctTableParams<M>), `pi` (PiFreezeParams) and `notch`\n"
-                                        "(ConditionalNotchParams); the notch runs at the PI's `sample_rate_hz`.");
+  table<ptp::NctfControllerParams<256>>(
+      out, "NctfControllerParams<M>",
+      "Also holds `nct` (NctTableParams<M>), `pi` (PiFreezeParams) and `notch`\n"
+      "(ConditionalNotchParams); the notch runs at the PI's `sample_rate_hz`.");
   table<ptp::PidAntiWindupParams>(out, "PidAntiWindupParams", "");
   return out.str();
 }
@@ -135,10 +140,13 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "ptp_params: %s has no %s ... %s section\n", argv[2], kBegin, kEnd);
       return 1;
     }
-    const std::string have = doc.substr(b + std::string(kBegin).size() + 1, e - b - std::string(kBegin).size() - 1);
+    const std::string have =
+        doc.substr(b + std::string(kBegin).size() + 1, e - b - std::string(kBegin).size() - 1);
     if (have != ref) {
-      std::fprintf(stderr, "ptp_params: the parameter reference in %s is stale; regenerate it with\n"
-                           "  tools/make_docs.sh (or paste the output of ptp_params between the markers)\n", argv[2]);
+      std::fprintf(stderr,
+                   "ptp_params: the parameter reference in %s is stale; regenerate it with\n"
+                   "  tools/make_docs.sh (or paste the output of ptp_params between the markers)\n",
+                   argv[2]);
       return 1;
     }
     std::printf("parameter reference in %s matches the code\n", argv[2]);

@@ -13,8 +13,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "../common/host_io.hpp"
 #include "../common/checked.hpp"
+#include "../common/host_io.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {
@@ -49,7 +49,13 @@ int main(int argc, char** argv) {
     bx.step(i);
     by.step(i);
   }
-  host::Csv().col("t_s", t2).col("current_A", ix).col("x_mm", xx).col("x_v_mm_s", vx).col("y_mm", xy).col("y_v_mm_s", vy)
+  host::Csv()
+      .col("t_s", t2)
+      .col("current_A", ix)
+      .col("x_mm", xx)
+      .col("x_v_mm_s", vx)
+      .col("y_mm", xy)
+      .col("y_v_mm_s", vy)
       .write(dir / "paper2_open_loop.csv");
   std::printf("wrote %s/paper1_open_loop.csv and paper2_open_loop.csv\n", dir.c_str());
   return 0;

@@ -14,10 +14,10 @@
 #include <ptp/fir.hpp>
 #include <ptp/fir_increment.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/position_loop.hpp>
 #include <ptp/nctf_controller.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
+#include <ptp/position_loop.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sim/ball_screw.hpp>
 #include <ptp/sim/linear_stage.hpp>
@@ -67,11 +67,14 @@ bool judge(const char* name, const std::vector<Block>& b, double err_tol) {
   const double slow = l.seconds / f.seconds;
   const bool drift = std::fabs(l.err - f.err) > err_tol;
   const bool grows = max_state > 2.0 * first_state + 1e-9;
-  std::printf("%s: %zu x 1e6 steps; end-of-stroke error first %.3g, last %.3g (tolerance %.3g); max |state| %.4g (first %.4g);\n"
-              "  time per 1e6 steps first %.3f s, last %.3f s (ratio %.2f)\n",
-              name, b.size(), f.err, l.err, err_tol, max_state, first_state, f.seconds, l.seconds, slow);
+  std::printf(
+      "%s: %zu x 1e6 steps; end-of-stroke error first %.3g, last %.3g (tolerance %.3g); max |state| %.4g "
+      "(first %.4g);\n"
+      "  time per 1e6 steps first %.3f s, last %.3f s (ratio %.2f)\n",
+      name, b.size(), f.err, l.err, err_tol, max_state, first_state, f.seconds, l.seconds, slow);
   const bool ok = finite && !drift && !grows && slow < 1.5;
-  std::printf("  %s%s%s%s\n", ok ? "OK" : "FAIL:", finite ? "" : " not finite", drift ? " drift" : "", grows ? " state growth" : "");
+  std::printf("  %s%s%s%s\n", ok ? "OK" : "FAIL:", finite ? "" : " not finite", drift ? " drift" : "",
+              grows ? " state growth" : "");
   if (slow >= 1.5) std::printf("  FAIL: slowdown\n");
   return ok;
 }
@@ -81,7 +84,9 @@ bool soak_fir(long long steps) {
   using Q = ptp::LookaheadQueue<T, 11, 8>;
   using paper1::kCount;
   using paper1::kU;
-  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> loop;
+  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>,
+                    ptp::SlidingMode<T>>
+      loop;
   paper1::configure_example_fir_loop(loop);
   ptp::sim::LinearStageParams pp;
   pp.disturbance.random_std = 0.3;
@@ -121,8 +126,8 @@ bool soak_nctf(long long steps) {
     const double t = static_cast<double>(k % 10000) * 0.2;  // exact period: 10000 samples
     const double xr = tri.at(t).x;
     const double enc = axis.motor_position_measured() * 1e6;
-    const T u = ctl.step(static_cast<T>(xr), static_cast<T>((xr - prev_ref) / 0.2), static_cast<T>(axis.laser() * 1e6),
-                         static_cast<T>((enc - prev_enc) / 0.2));
+    const T u = ctl.step(static_cast<T>(xr), static_cast<T>((xr - prev_ref) / 0.2),
+                         static_cast<T>(axis.laser() * 1e6), static_cast<T>((enc - prev_enc) / 0.2));
     prev_enc = enc;
     prev_ref = xr;
     (void)axis.step(static_cast<double>(u));
@@ -138,7 +143,8 @@ bool soak_nctf(long long steps) {
 int main(int argc, char** argv) {
   long long steps = 100000000;
   for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) == "--steps" && i + 1 < argc) steps = std::atoll(argv[++i]);
+    if (std::string(argv[i]) == "--steps" && i + 1 < argc)
+      steps = std::atoll(argv[++i]);
     else {
       std::fprintf(stderr, "usage: ptp_soak [--steps N]\n");
       return 2;

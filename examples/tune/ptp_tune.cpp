@@ -4,7 +4,8 @@
 //   ptp_tune nct --in step.csv  --out nct.hpp [--report R.md] [--chord 50]
 //   ptp_tune pi  --in sweep.csv --out pi.hpp  [--report R.md] --K k --alpha a --us A [--zeta 2] [--margin 4]
 //   ptp_tune ilc --in frf.csv   --out ilc.hpp [--report R.md] --kp kp [--period 0.001] [--max-tau 10]
-//   ptp_tune fir --in cycle.csv --out fir.hpp [--report R.md] [--n1 3] [--n2max 6] [--n2 N] [--from k] [--to k]
+//   ptp_tune fir --in cycle.csv --out fir.hpp [--report R.md] [--n1 3] [--n2max 6] [--n2 N] [--from k] [--to
+//   k]
 //
 // A malformed file gets a message with its line and column, exit status 2, and nothing is written.
 #include <cstdio>
@@ -21,21 +22,27 @@
 namespace {
 
 const char* const kUsage[] = {
-    "usage: ptp_tune <nct|pi|ilc|fir> --in FILE --out HEADER [--report FILE.md] [options]   (ptp_tune SUB --help)",
+    "usage: ptp_tune <nct|pi|ilc|fir> --in FILE --out HEADER [--report FILE.md] [options]   (ptp_tune SUB "
+    "--help)",
     "ptp_tune nct: open-loop step record -> NCT table, K, alpha (Sec. 3.2 I), notch and d_micro (IV)\n"
     "  --in FILE     columns t_s, current_A, position_um and velocity_um_s or motor_um: a constant current,\n"
     "                then the drive cut to 0 (the free deceleration is the NCT)\n"
     "  --chord S     slope of the NCT near the origin, 1/s (alpha; default 50)",
     "ptp_tune pi: proportional-gain sweep -> ultimate gain -> PI gains with the eq. 5 check (II-III)\n"
-    "  --in FILE     columns kp, current_pp_A (current peak-to-peak once settled, P-only NCTF, one row per kp)\n"
-    "  --K K --alpha A   from ptp_tune nct ((um/ms)/A and 1/s);  --us A   current limit u_s (oscillation: pp > u_s/2)\n"
+    "  --in FILE     columns kp, current_pp_A (current peak-to-peak once settled, P-only NCTF, one row per "
+    "kp)\n"
+    "  --K K --alpha A   from ptp_tune nct ((um/ms)/A and 1/s);  --us A   current limit u_s (oscillation: pp "
+    "> u_s/2)\n"
     "  --zeta Z (2)  --margin M (4): KP = K_Pu / M",
     "ptp_tune ilc: FRF points -> exact convergence region, recommended k, tau and learning band (eqs. 9-12)\n"
-    "  --in FILE     columns freq_hz, magnitude, phase_rad of G = position / velocity command (controller units)\n"
+    "  --in FILE     columns freq_hz, magnitude, phase_rad of G = position / velocity command (controller "
+    "units)\n"
     "  --kp KP       the P gain in the same units;  --period T (0.001 s);  --max-tau N (10 samples)",
-    "ptp_tune fir: one logged ILC cycle -> FIR coefficients (eq. 15), eq. 16, and the SSD-vs-n2 table (Table 2)\n"
+    "ptp_tune fir: one logged ILC cycle -> FIR coefficients (eq. 15), eq. 16, and the SSD-vs-n2 table (Table "
+    "2)\n"
     "  --in FILE     columns xr, vhat (reference and learned signal of one cycle, one row per sample)\n"
-    "  --n1 N (3)  --n2max N (6)  --n2 N (default: the n2 of least SSD)  --from K --to K (fit window, samples)"};
+    "  --n1 N (3)  --n2max N (6)  --n2 N (default: the n2 of least SSD)  --from K --to K (fit window, "
+    "samples)"};
 
 int usage(int which, int rc) {
   std::fprintf(rc == 0 ? stdout : stderr, "%s\n", kUsage[which]);
@@ -48,8 +55,8 @@ std::string fmt(double v) {
   return b;
 }
 
-bool write_all(const tune::Header& h, const std::string& out, const std::string& report_path, const std::string& report,
-               const std::string& plot_csv) {
+bool write_all(const tune::Header& h, const std::string& out, const std::string& report_path,
+               const std::string& report, const std::string& plot_csv) {
   std::string err;
   if (!h.write(out, err)) {
     std::fprintf(stderr, "ptp_tune: %s\n", err.c_str());
@@ -80,7 +87,8 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") return usage(which, 0);
     if (a.rfind("--", 0) != 0 || i + 1 >= argc) {
-      std::fprintf(stderr, "ptp_tune %s: '%s' needs a value (options are --name value)\n", sub.c_str(), a.c_str());
+      std::fprintf(stderr, "ptp_tune %s: '%s' needs a value (options are --name value)\n", sub.c_str(),
+                   a.c_str());
       return usage(which, 2);
     }
     opt[a.substr(2)] = argv[++i];
@@ -97,7 +105,8 @@ int main(int argc, char** argv) {
     char* end = nullptr;
     const double v = std::strtod(it->second.c_str(), &end);
     if (end == it->second.c_str() || *end != '\0' || !std::isfinite(v)) {
-      std::fprintf(stderr, "ptp_tune %s: --%s needs a number, got '%s'\n", sub.c_str(), k, it->second.c_str());
+      std::fprintf(stderr, "ptp_tune %s: --%s needs a number, got '%s'\n", sub.c_str(), k,
+                   it->second.c_str());
       std::exit(2);
     }
     return v;
@@ -107,8 +116,11 @@ int main(int argc, char** argv) {
     return usage(which, 2);
   }
   const std::string in = opt["in"], out = opt["out"], rep = opt.count("report") ? opt["report"] : "";
-  const std::vector<std::vector<std::string>> required = {
-      {}, {"t_s", "current_A", "position_um"}, {"kp", "current_pp_A"}, {"freq_hz", "magnitude", "phase_rad"}, {"xr", "vhat"}};
+  const std::vector<std::vector<std::string>> required = {{},
+                                                          {"t_s", "current_A", "position_um"},
+                                                          {"kp", "current_pp_A"},
+                                                          {"freq_hz", "magnitude", "phase_rad"},
+                                                          {"xr", "vhat"}};
   tune::Table t;
   std::string err;
   if (!tune::read_csv(in, required[static_cast<std::size_t>(which)], t, err)) {
@@ -116,7 +128,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   tune::Header h(sub + " from " + std::filesystem::path(in).filename().string());
-  std::string report = "# ptp_tune " + sub + "\n\nInput: `" + in + "` (" + std::to_string(t.rows()) + " rows).\n\n", plot;
+  std::string report = "# ptp_tune " + sub + "\n\nInput: `" + in + "` (" + std::to_string(t.rows()) +
+                       " rows).\n\n",
+              plot;
 
   if (which == 1) {
     const auto r = tune::tune_nct(t, num("chord", 50.0));
@@ -129,55 +143,80 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < tune::kNctPoints; ++i) rates += (i ? ", " : "") + fmt(r.nct.rate[i]);
     h.line("inline constexpr ptp::NctTableParams<" + std::to_string(tune::kNctPoints) + "> kNct{.spacing = " +
            fmt(r.nct.spacing) + ", .rate = {" + rates + "}, .alpha = " + fmt(r.nct.alpha) + "};");
-    h.num("kNctK", r.K, "eq. 1 K, (um/ms)/A").num("kNctAlphaFit", r.alpha_fit, "eq. 1 alpha of the step, 1/ms");
-    h.num("kNotchHz", r.notch_hz, "step IV: ringing of the step response (0: none found)").num("kDMicroUm", r.d_micro_um, "micro-dynamic range, um");
-    report += "| result | value |\n| --- | --- |\n| sample period | " + fmt(r.period_ms) + " ms |\n| NCT top speed | " + fmt(r.top_speed) +
-              " mm/s |\n| grid | " + fmt(r.nct.spacing) + " um x " + std::to_string(tune::kNctPoints) + " |\n| alpha (chord) | " +
-              fmt(r.nct.alpha * 1e3) + " 1/s |\n| K (eq. 1) | " + fmt(r.K) + " (mm/s)/A |\n| alpha of the step | " + fmt(r.alpha_fit * 1e3) +
-              " 1/s |\n| notch | " + fmt(r.notch_hz) + " Hz |\n| d_micro | " + fmt(r.d_micro_um) + " um |\n";
+    h.num("kNctK", r.K, "eq. 1 K, (um/ms)/A")
+        .num("kNctAlphaFit", r.alpha_fit, "eq. 1 alpha of the step, 1/ms");
+    h.num("kNotchHz", r.notch_hz, "step IV: ringing of the step response (0: none found)")
+        .num("kDMicroUm", r.d_micro_um, "micro-dynamic range, um");
+    report += "| result | value |\n| --- | --- |\n| sample period | " + fmt(r.period_ms) +
+              " ms |\n| NCT top speed | " + fmt(r.top_speed) + " mm/s |\n| grid | " + fmt(r.nct.spacing) +
+              " um x " + std::to_string(tune::kNctPoints) + " |\n| alpha (chord) | " +
+              fmt(r.nct.alpha * 1e3) + " 1/s |\n| K (eq. 1) | " + fmt(r.K) +
+              " (mm/s)/A |\n| alpha of the step | " + fmt(r.alpha_fit * 1e3) + " 1/s |\n| notch | " +
+              fmt(r.notch_hz) + " Hz |\n| d_micro | " + fmt(r.d_micro_um) + " um |\n";
     plot = "distance_um,nct_speed_mm_s\n";
-    for (std::size_t i = 0; i < tune::kNctPoints; ++i) plot += fmt(r.nct.spacing * static_cast<double>(i)) + "," + fmt(r.nct.rate[i]) + "\n";
+    for (std::size_t i = 0; i < tune::kNctPoints; ++i)
+      plot += fmt(r.nct.spacing * static_cast<double>(i)) + "," + fmt(r.nct.rate[i]) + "\n";
   } else if (which == 2) {
-    const auto r = tune::tune_pi(t, num("K", 0, true), num("alpha", 0, true), num("zeta", 2.0), num("margin", 4.0), num("us", 0, true));
+    const auto r = tune::tune_pi(t, num("K", 0, true), num("alpha", 0, true), num("zeta", 2.0),
+                                 num("margin", 4.0), num("us", 0, true));
     if (!r.error.empty()) {
       std::fprintf(stderr, "ptp_tune pi: %s: %s\n", in.c_str(), r.error.c_str());
       return 2;
     }
     h.line("// PI gains (eq. 3), controller units um, ms, A; eq. 5 holds.");
-    h.num("kPiKp", r.gains.kp).num("kPiKi", r.gains.ki).num("kPiKpu", r.kpu, "ultimate proportional gain").num("kPiZeta", r.gains.zeta).num("kPiWn", r.gains.wn, "1/ms");
-    report += "| result | value |\n| --- | --- |\n| K_Pu | " + fmt(r.kpu) + " |\n| KP | " + fmt(r.gains.kp) + " |\n| KI | " + fmt(r.gains.ki) +
-              " |\n| zeta, wn | " + fmt(r.gains.zeta) + ", " + fmt(r.gains.wn) + " 1/ms |\n| eq. 5 | holds (KP < K_Pu) |\n";
+    h.num("kPiKp", r.gains.kp)
+        .num("kPiKi", r.gains.ki)
+        .num("kPiKpu", r.kpu, "ultimate proportional gain")
+        .num("kPiZeta", r.gains.zeta)
+        .num("kPiWn", r.gains.wn, "1/ms");
+    report += "| result | value |\n| --- | --- |\n| K_Pu | " + fmt(r.kpu) + " |\n| KP | " + fmt(r.gains.kp) +
+              " |\n| KI | " + fmt(r.gains.ki) + " |\n| zeta, wn | " + fmt(r.gains.zeta) + ", " +
+              fmt(r.gains.wn) + " 1/ms |\n| eq. 5 | holds (KP < K_Pu) |\n";
     plot = "kp,current_pp_A\n";
-    for (std::size_t i = 0; i < t.rows(); ++i) plot += fmt(t.col("kp")[i]) + "," + fmt(t.col("current_pp_A")[i]) + "\n";
+    for (std::size_t i = 0; i < t.rows(); ++i)
+      plot += fmt(t.col("kp")[i]) + "," + fmt(t.col("current_pp_A")[i]) + "\n";
   } else if (which == 3) {
-    const auto r = tune::tune_ilc(t, num("kp", 0, true), num("period", 1e-3), static_cast<int>(num("max-tau", 10)));
+    const auto r =
+        tune::tune_ilc(t, num("kp", 0, true), num("period", 1e-3), static_cast<int>(num("max-tau", 10)));
     if (!r.error.empty()) {
       std::fprintf(stderr, "ptp_tune ilc: %s: %s\n", in.c_str(), r.error.c_str());
       return 2;
     }
-    h.line("// ILC (eqs. 9-12 on the logged FRF): k from eq. 11 at the lowest frequency, tau with the widest exact band.");
-    h.num("kIlcK", r.best.k).num("kIlcTauSamples", r.best.tau).num("kIlcBandHz", r.best.band9, "eq. 9 holds below this");
-    report += "Kp|G| = 1 at " + fmt(r.unity_hz) + " Hz: eq. 10 is valid only well below it.\n\n| tau | k (eq. 11) | eq. 9 band Hz | eq. 10 band Hz | |G^| at the lowest f |\n| --- | --- | --- | --- | --- |\n";
+    h.line(
+        "// ILC (eqs. 9-12 on the logged FRF): k from eq. 11 at the lowest frequency, tau with the widest "
+        "exact band.");
+    h.num("kIlcK", r.best.k)
+        .num("kIlcTauSamples", r.best.tau)
+        .num("kIlcBandHz", r.best.band9, "eq. 9 holds below this");
+    report += "Kp|G| = 1 at " + fmt(r.unity_hz) +
+              " Hz: eq. 10 is valid only well below it.\n\n| tau | k (eq. 11) | eq. 9 band Hz | eq. 10 band "
+              "Hz | |G^| at the lowest f |\n| --- | --- | --- | --- | --- |\n";
     plot = "tau,band9_hz,band10_hz\n";
     for (const auto& row : r.rows) {
-      report += "| " + std::to_string(row.tau) + " | " + fmt(row.k) + " | " + fmt(row.band9) + " | " + fmt(row.band10) + " | " + fmt(row.factor_low) + " |\n";
-      plot += std::to_string(row.tau) + "," + fmt(std::isfinite(row.band9) ? row.band9 : -1) + "," + fmt(std::isfinite(row.band10) ? row.band10 : -1) + "\n";
+      report += "| " + std::to_string(row.tau) + " | " + fmt(row.k) + " | " + fmt(row.band9) + " | " +
+                fmt(row.band10) + " | " + fmt(row.factor_low) + " |\n";
+      plot += std::to_string(row.tau) + "," + fmt(std::isfinite(row.band9) ? row.band9 : -1) + "," +
+              fmt(std::isfinite(row.band10) ? row.band10 : -1) + "\n";
     }
-    report += "\nRecommended: tau = " + std::to_string(r.best.tau) + " samples, k = " + fmt(r.best.k) + ", a zero-phase band at or below " +
-              fmt(r.best.band9) + " Hz (check |1 - Q(1 - G^)| <= 1 with ptp::design::worst_factor).\n";
+    report += "\nRecommended: tau = " + std::to_string(r.best.tau) + " samples, k = " + fmt(r.best.k) +
+              ", a zero-phase band at or below " + fmt(r.best.band9) +
+              " Hz (check |1 - Q(1 - G^)| <= 1 with ptp::design::worst_factor).\n";
   } else {
-    const auto r = tune::tune_fir(t, static_cast<int>(num("n1", 3)), static_cast<int>(num("n2max", 6)), static_cast<int>(num("n2", -1)),
-                                  static_cast<long>(num("from", 0)), static_cast<long>(num("to", -1)));
+    const auto r = tune::tune_fir(t, static_cast<int>(num("n1", 3)), static_cast<int>(num("n2max", 6)),
+                                  static_cast<int>(num("n2", -1)), static_cast<long>(num("from", 0)),
+                                  static_cast<long>(num("to", -1)));
     if (!r.error.empty()) {
       std::fprintf(stderr, "ptp_tune fir: %s: %s\n", in.c_str(), r.error.c_str());
       return 2;
     }
     const int n1 = static_cast<int>(num("n1", 3));
-    h.line("#include <ptp/fir.hpp>\n").line("// eq. 13 coefficients w_1..w_{n1+n2} after eq. 16 (sum = 0): ptp::FirParams<" +
-                                             std::to_string(n1 + static_cast<int>(r.n2)) + ">{.w = kFirW...}");
+    h.line("#include <ptp/fir.hpp>\n")
+        .line("// eq. 13 coefficients w_1..w_{n1+n2} after eq. 16 (sum = 0): ptp::FirParams<" +
+              std::to_string(n1 + static_cast<int>(r.n2)) + ">{.w = kFirW...}");
     std::string w;
     for (std::size_t i = 0; i < r.w.size(); ++i) w += (i ? ", " : "") + fmt(r.w[i]);
-    h.line("inline constexpr int kFirN1 = " + std::to_string(n1) + ", kFirN2 = " + std::to_string(r.n2) + ";");
+    h.line("inline constexpr int kFirN1 = " + std::to_string(n1) + ", kFirN2 = " + std::to_string(r.n2) +
+           ";");
     h.line("inline constexpr double kFirW[] = {" + w + "};");
     report += "| n2 | SSD (eq. 15) |\n| --- | --- |\n";
     plot = "n2,ssd\n";

@@ -82,8 +82,8 @@ inline NctResult tune_nct(const Table& t, double chord_per_s) {
     return r;
   }
   const double span = std::fabs(pos[first + nd - 1] - pos[first]);
-  const ptp::Status s = ptp::design::build_nct<kNctPoints>(pos.data() + first, v.data() + first, nd,
-                                                         span / (kNctPoints - 1) * 1.02, chord_per_s * 1e-3, r.nct);
+  const ptp::Status s = ptp::design::build_nct<kNctPoints>(
+      pos.data() + first, v.data() + first, nd, span / (kNctPoints - 1) * 1.02, chord_per_s * 1e-3, r.nct);
   if (ptp::is_error(s)) {
     r.error = std::string("NCT: ") + ptp::to_string(s);
     return r;
@@ -94,7 +94,8 @@ inline NctResult tune_nct(const Table& t, double chord_per_s) {
   r.alpha_fit = fit.alpha;
   // IV: ringing of the position's second difference right after the step
   std::vector<double> acc;
-  for (std::size_t k = on + 1; k + 1 < std::min(n, on + 400); ++k) acc.push_back(pos[k + 1] - 2 * pos[k] + pos[k - 1]);
+  for (std::size_t k = on + 1; k + 1 < std::min(n, on + 400); ++k)
+    acc.push_back(pos[k + 1] - 2 * pos[k] + pos[k - 1]);
   const auto vib = ptp::design::vibration(acc.data(), acc.size(), 1000.0 / T, 10);
   if (ptp::is_ok(vib.status)) {
     r.notch_hz = vib.freq_hz;
@@ -113,7 +114,8 @@ struct PiResult {
 /// Columns: kp, current_pp_A (peak-to-peak of the current once settled, one row per gain).
 /// Oscillation: current_pp_A > 0.5 u_s. K_Pu: geometric midpoint between the last stable and the
 /// first oscillating gain.
-inline PiResult tune_pi(const Table& t, double K, double alpha_per_s, double zeta, double margin, double u_s) {
+inline PiResult tune_pi(const Table& t, double K, double alpha_per_s, double zeta, double margin,
+                        double u_s) {
   PiResult r;
   std::vector<std::pair<double, double>> rows;
   for (std::size_t i = 0; i < t.rows(); ++i) rows.emplace_back(t.col("kp")[i], t.col("current_pp_A")[i]);
@@ -150,7 +152,8 @@ struct IlcResult {
 inline IlcResult tune_ilc(const Table& t, double kp, double period_s, int max_tau) {
   IlcResult r;
   std::vector<ptp::design::FrfPoint> frf;
-  for (std::size_t i = 0; i < t.rows(); ++i) frf.push_back({t.col("freq_hz")[i], t.col("magnitude")[i], t.col("phase_rad")[i]});
+  for (std::size_t i = 0; i < t.rows(); ++i)
+    frf.push_back({t.col("freq_hz")[i], t.col("magnitude")[i], t.col("phase_rad")[i]});
   std::sort(frf.begin(), frf.end(), [](const auto& a, const auto& b) { return a.freq_hz < b.freq_hz; });
   if (frf.size() < 3 || !(frf.front().freq_hz > 0) || !(kp > 0)) {
     r.error = "need >= 3 FRF points above 0 Hz and kp > 0";
@@ -180,14 +183,16 @@ inline IlcResult tune_ilc(const Table& t, double kp, double period_s, int max_ta
 struct FirResult {
   std::vector<std::pair<int, double>> ssd;  // n2, SSD (eq. 15)
   int n2{0};
-  std::vector<double> w;                    // eq. 16 applied
+  std::vector<double> w;  // eq. 16 applied
   std::string error;
 };
 template <std::size_t N>
-double fit_n(const std::vector<double>& xr, const std::vector<double>& v, int n1, std::size_t k1, std::size_t kl, bool eq16,
-             std::vector<double>* out) {
+double fit_n(const std::vector<double>& xr, const std::vector<double>& v, int n1, std::size_t k1,
+             std::size_t kl, bool eq16, std::vector<double>* out) {
   ptp::design::LeastSquares<N> ls;
-  const auto at = [&](long k) { return xr[static_cast<std::size_t>(std::clamp<long>(k, 0, static_cast<long>(xr.size()) - 1))]; };
+  const auto at = [&](long k) {
+    return xr[static_cast<std::size_t>(std::clamp<long>(k, 0, static_cast<long>(xr.size()) - 1))];
+  };
   const auto row = [&](std::size_t k) {
     std::array<double, N> r{};
     for (std::size_t i = 0; i < N; ++i) r[i] = at(static_cast<long>(k) - n1 + 1 + static_cast<long>(i));
@@ -210,8 +215,8 @@ double fit_n(const std::vector<double>& xr, const std::vector<double>& v, int n1
 }
 /// Runtime tap count -> the compile-time LeastSquares<N> (N <= 32).
 template <std::size_t N = 1>
-double fit_dispatch(std::size_t n, const std::vector<double>& xr, const std::vector<double>& v, int n1, std::size_t k1, std::size_t kl,
-                    bool eq16, std::vector<double>* out) {
+double fit_dispatch(std::size_t n, const std::vector<double>& xr, const std::vector<double>& v, int n1,
+                    std::size_t k1, std::size_t kl, bool eq16, std::vector<double>* out) {
   if constexpr (N > 32) {
     return -1.0;
   } else {
@@ -240,7 +245,8 @@ inline FirResult tune_fir(const Table& t, int n1, int n2max, int n2_choice, long
     }
   }
   if (n2_choice >= 0) r.n2 = n2_choice;
-  if (fit_dispatch(static_cast<std::size_t>(n1 + r.n2), xr, v, n1, a, b, true, &r.w) < 0) r.error = "the fit is ill-conditioned";
+  if (fit_dispatch(static_cast<std::size_t>(n1 + r.n2), xr, v, n1, a, b, true, &r.w) < 0)
+    r.error = "the fit is ill-conditioned";
   return r;
 }
 

@@ -17,8 +17,8 @@
 #include <cmath>
 #include <cstdint>
 
-#include "scalar.hpp"
 #include "params.hpp"
+#include "scalar.hpp"
 #include "status.hpp"
 
 namespace ptp {
@@ -42,17 +42,24 @@ struct ConditionalNotchParams {
   static constexpr auto fields() noexcept {
     using P = ConditionalNotchParams;
     return std::tuple{
-        field("freq_hz", &P::freq_hz, "Hz", "notch frequency (eq. 6), below sample_rate_hz / 2").greater_than(0),
+        field("freq_hz", &P::freq_hz, "Hz", "notch frequency (eq. 6), below sample_rate_hz / 2")
+            .greater_than(0),
         field("zeta", &P::zeta, "", "notch damping zeta_notch").greater_than(0).at_most(max_coefficient),
         field("sample_rate_hz", &P::sample_rate_hz, "Hz", "loop rate").greater_than(0).at_most(1e7),
         field("d_micro", &P::d_micro, "pos", "micro-dynamic range: on while |e| <= d_micro; 0 = never")
             .at_least(0)
             .at_most(max_signal),
-        field("hysteresis", &P::hysteresis, "", "off above d_micro (1 + hysteresis)").at_least(0).at_most(1e3),
+        field("hysteresis", &P::hysteresis, "", "off above d_micro (1 + hysteresis)")
+            .at_least(0)
+            .at_most(1e3),
         field("require_rest", &P::require_rest, "", "also require |reference rate| <= rest_rate"),
-        field("rest_rate", &P::rest_rate, "pos/t", "rate threshold for \"at rest\"").at_least(0).at_most(max_signal),
-        field("fade_samples", &P::fade_samples, "samples", "cross-fade length on switch-off; 0 = hard switch"),
-        field("dwell_samples", &P::dwell_samples, "samples", "the on-conditions must hold this many samples")};
+        field("rest_rate", &P::rest_rate, "pos/t", "rate threshold for \"at rest\"")
+            .at_least(0)
+            .at_most(max_signal),
+        field("fade_samples", &P::fade_samples, "samples",
+              "cross-fade length on switch-off; 0 = hard switch"),
+        field("dwell_samples", &P::dwell_samples, "samples",
+              "the on-conditions must hold this many samples")};
   }
   [[nodiscard]] constexpr ErrorInfo check() const noexcept {
     const ErrorInfo e = check_fields(*this);
@@ -90,7 +97,8 @@ class ConditionalNotch {
     const Coefficients c = design(p.freq_hz, p.zeta, p.sample_rate_hz);
     // extreme but individually valid parameters (zeta ~ 1e300, f ~ 1e-300) can design Inf/NaN
     for (double v : {c.b0, c.b1, c.b2, c.a1, c.a2})
-      if (!std::isfinite(v) || std::fabs(v) > 4.0) return diag_.reject(field_error<Params>(Status::out_of_range, "zeta"));
+      if (!std::isfinite(v) || std::fabs(v) > 4.0)
+        return diag_.reject(field_error<Params>(Status::out_of_range, "zeta"));
     b0_ = from_double<T>(c.b0);
     b1_ = from_double<T>(c.b1);
     b2_ = from_double<T>(c.b2);

@@ -89,7 +89,7 @@ class fixed {
 
   /// From floating point: round to nearest (ties away from zero), saturate, NaN -> 0.
   template <class Fp>
-    requires std::is_floating_point_v<Fp>
+  requires std::is_floating_point_v<Fp>
   constexpr explicit fixed(Fp v) noexcept : raw_(from_floating(static_cast<double>(v))) {}
 
   [[nodiscard]] static constexpr fixed from_raw(Storage r) noexcept {
@@ -115,10 +115,8 @@ class fixed {
     return static_cast<double>(raw_) / detail::pow2(F);
   }
   template <class Fp>
-    requires std::is_floating_point_v<Fp>
-  constexpr explicit operator Fp() const noexcept {
-    return static_cast<Fp>(to_double());
-  }
+  requires std::is_floating_point_v<Fp>
+  constexpr explicit operator Fp() const noexcept { return static_cast<Fp>(to_double()); }
 
   // --- arithmetic: wide intermediate, documented rounding, saturation ----------------------
   friend constexpr fixed operator+(fixed a, fixed b) noexcept {
@@ -166,7 +164,7 @@ class fixed {
 
  private:
   static constexpr Storage from_floating(double v) noexcept {
-    if (!(v == v)) return Storage{0};  // NaN
+    if (!(v == v)) return Storage{0};      // NaN
     const double s = v * detail::pow2(F);  // exact: power-of-two scaling
     if (s >= static_cast<double>(raw_max)) return raw_max;
     if (s <= static_cast<double>(raw_min)) return raw_min;

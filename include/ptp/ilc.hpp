@@ -34,19 +34,23 @@ namespace ptp {
 /// Parameters of Ilc. Units: pos and cmd as the loop's position and command units; one cycle
 /// holds N samples at sample_rate_hz.
 struct IlcParams {
-  double k{0.0};                      ///< learning gain k, cmd per pos (eq. 4)
-  std::uint32_t tau_samples{0};       ///< look-ahead tau in samples, below the cycle length N
-  double cutoff_hz{0.0};              ///< learning band (zero-phase); 0 = unfiltered
-  double sample_rate_hz{1000.0};      ///< loop rate
-  bool periodic{false};               ///< e(t + tau) wraps across the cycle end
-  std::uint8_t divergence_cycles{0};  ///< freeze learning after this many cycles of growing error energy; 0 = off
+  double k{0.0};                  ///< learning gain k, cmd per pos (eq. 4)
+  std::uint32_t tau_samples{0};   ///< look-ahead tau in samples, below the cycle length N
+  double cutoff_hz{0.0};          ///< learning band (zero-phase); 0 = unfiltered
+  double sample_rate_hz{1000.0};  ///< loop rate
+  bool periodic{false};           ///< e(t + tau) wraps across the cycle end
+  std::uint8_t divergence_cycles{
+      0};  ///< freeze learning after this many cycles of growing error energy; 0 = off
 
   static constexpr const char* block = "Ilc";
   static constexpr auto fields() noexcept {
     return std::tuple{
-        field("k", &IlcParams::k, "cmd/pos", "learning gain k (eq. 4)").greater_than(0).at_most(max_coefficient),
+        field("k", &IlcParams::k, "cmd/pos", "learning gain k (eq. 4)")
+            .greater_than(0)
+            .at_most(max_coefficient),
         field("tau_samples", &IlcParams::tau_samples, "samples", "look-ahead tau, below the cycle length N"),
-        field("cutoff_hz", &IlcParams::cutoff_hz, "Hz", "learning band (zero-phase); 0 = unfiltered").at_least(0),
+        field("cutoff_hz", &IlcParams::cutoff_hz, "Hz", "learning band (zero-phase); 0 = unfiltered")
+            .at_least(0),
         field("sample_rate_hz", &IlcParams::sample_rate_hz, "Hz", "loop rate").greater_than(0).at_most(1e7),
         field("periodic", &IlcParams::periodic, "", "e(t + tau) wraps across the cycle end"),
         field("divergence_cycles", &IlcParams::divergence_cycles, "cycles",
@@ -55,7 +59,8 @@ struct IlcParams {
   [[nodiscard]] constexpr ErrorInfo check() const noexcept {
     const ErrorInfo e = check_fields(*this);
     if (is_error(e.status)) return e;
-    const ErrorInfo band = ZeroPhaseLowpassParams{.cutoff_hz = cutoff_hz, .sample_rate_hz = sample_rate_hz}.check();
+    const ErrorInfo band =
+        ZeroPhaseLowpassParams{.cutoff_hz = cutoff_hz, .sample_rate_hz = sample_rate_hz}.check();
     return is_error(band.status) ? field_error<IlcParams>(band.status, band.field) : e;
   }
   [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
@@ -150,7 +155,8 @@ class Ilc {
         const double x = to_double(err_.from_oldest(t));
         energy += x * x;
       }
-      growing_ = (prev_energy_ >= 0.0 && energy > prev_energy_) ? static_cast<std::uint8_t>(growing_ + 1) : std::uint8_t{0};
+      growing_ = (prev_energy_ >= 0.0 && energy > prev_energy_) ? static_cast<std::uint8_t>(growing_ + 1)
+                                                                : std::uint8_t{0};
       prev_energy_ = energy;
       if (growing_ >= divergence_cycles_) frozen_ = true;
     }

@@ -30,7 +30,9 @@ class MirroredRing {
     head_ = head_ + 1 == N ? 0 : head_ + 1;
   }
   /// i-th element from the oldest, i in [0, N): clamped to N - 1 (never out of bounds).
-  [[nodiscard]] constexpr T from_oldest(std::size_t i) const noexcept { return data_[head_ + (i < N ? i : N - 1)]; }
+  [[nodiscard]] constexpr T from_oldest(std::size_t i) const noexcept {
+    return data_[head_ + (i < N ? i : N - 1)];
+  }
   /// The N elements oldest first, contiguous: window()[i] for i in [0, N).
   [[nodiscard]] constexpr const T* window() const noexcept { return data_.data() + head_; }
   [[nodiscard]] constexpr T newest() const noexcept { return data_[head_ + N - 1]; }

@@ -21,8 +21,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "scalar.hpp"
 #include "params.hpp"
+#include "scalar.hpp"
 #include "status.hpp"
 
 namespace ptp {
@@ -39,7 +39,9 @@ struct NctTableParams {
   static constexpr const char* block = "NctTable";
   static constexpr auto fields() noexcept {
     return std::tuple{
-        field("spacing", &NctTableParams::spacing, "pos", "grid step of the table").greater_than(0).at_most(max_signal),
+        field("spacing", &NctTableParams::spacing, "pos", "grid step of the table")
+            .greater_than(0)
+            .at_most(max_signal),
         field("rate", &NctTableParams::rate, "pos/t", "NCT speed f(i spacing): f(0) = 0, non-decreasing")
             .at_least(0)
             .at_most(max_signal),
@@ -52,7 +54,8 @@ struct NctTableParams {
     if (is_error(e.status)) return e;
     if (rate[0] != 0.0) return field_error<NctTableParams>(Status::invalid_parameter, "rate", 0);
     for (std::size_t i = 1; i < M; ++i)  // must be monotone
-      if (rate[i] < rate[i - 1]) return field_error<NctTableParams>(Status::invalid_parameter, "rate", static_cast<int>(i));
+      if (rate[i] < rate[i - 1])
+        return field_error<NctTableParams>(Status::invalid_parameter, "rate", static_cast<int>(i));
     return e;
   }
   [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }

@@ -16,12 +16,12 @@
 #include <cmath>
 #include <cstddef>
 
-#include "nct_table.hpp"
 #include "conditional_notch.hpp"
+#include "nct_table.hpp"
+#include "params.hpp"
 #include "pi_freeze.hpp"
 #include "scalar.hpp"
 #include "sensor_guard.hpp"
-#include "params.hpp"
 #include "status.hpp"
 
 namespace ptp {
@@ -52,7 +52,8 @@ struct NctfControllerParams {
 
   static constexpr const char* block = "NctfController";
   static constexpr auto fields() noexcept {
-    return std::tuple{field("use_notch", &NctfControllerParams::use_notch, "", "run the conditional notch (eq. 6)")};
+    return std::tuple{
+        field("use_notch", &NctfControllerParams::use_notch, "", "run the conditional notch (eq. 6)")};
   }
   /// The first failing part names its own block (NctTable, PiFreeze, ConditionalNotch) and field.
   [[nodiscard]] constexpr ErrorInfo check() const noexcept {
@@ -125,10 +126,11 @@ class NctfController {
   /// jumps), the velocity must be finite and within +-v_max. On a fault neither the integrator
   /// nor the notch moves; the step returns `safe` (default: zero current) and *status is
   /// sensor_fault.
-  [[nodiscard]] T step_guarded(T x_ref, T ref_rate, double x_raw, double v_raw, SensorGuard& guard, double v_max,
-                               Status* status, T safe = T{}) noexcept {
+  [[nodiscard]] T step_guarded(T x_ref, T ref_rate, double x_raw, double v_raw, SensorGuard& guard,
+                               double v_max, Status* status, T safe = T{}) noexcept {
     Status s = guard.check(x_raw);
-    if (is_ok(s) && !(std::fabs(v_raw) <= v_max)) s = report(Status::sensor_fault, "NctfController::step_guarded");
+    if (is_ok(s) && !(std::fabs(v_raw) <= v_max))
+      s = report(Status::sensor_fault, "NctfController::step_guarded");
     if (status != nullptr) *status = s;
     if (is_error(s)) return safe;
     return step(x_ref, ref_rate, from_double<T>(x_raw), from_double<T>(v_raw));

@@ -27,10 +27,11 @@ struct OnePoleTailParams {
 
   static constexpr const char* block = "OnePoleTail";
   static constexpr auto fields() noexcept {
-    return std::tuple{field("pole", &OnePoleTailParams::pole, "", "pole a = exp(-kvi T)").at_least(0).less_than(1),
-                      field("gain", &OnePoleTailParams::gain, "cmd/pos", "gain c (fitted with the FIR)")
-                          .at_least(-max_coefficient)
-                          .at_most(max_coefficient)};
+    return std::tuple{
+        field("pole", &OnePoleTailParams::pole, "", "pole a = exp(-kvi T)").at_least(0).less_than(1),
+        field("gain", &OnePoleTailParams::gain, "cmd/pos", "gain c (fitted with the FIR)")
+            .at_least(-max_coefficient)
+            .at_most(max_coefficient)};
   }
   [[nodiscard]] constexpr ErrorInfo check() const noexcept { return check_fields(*this); }
   [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }

@@ -19,7 +19,9 @@ struct PControlParams {
   static constexpr const char* block = "PControl";
   static constexpr auto fields() noexcept {
     return std::tuple{
-        field("kp", &PControlParams::kp, "cmd/pos", "position gain Kp (eq. 3)").greater_than(0).at_most(max_coefficient),
+        field("kp", &PControlParams::kp, "cmd/pos", "position gain Kp (eq. 3)")
+            .greater_than(0)
+            .at_most(max_coefficient),
         field("output_limit", &PControlParams::output_limit, "cmd", "|v| limit; 0 = the scalar's full range")
             .at_least(0)
             .at_most(max_signal)};
@@ -38,7 +40,8 @@ class PControl {
   Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
-      e = check_representable<T, Params>(std::array<Converted, 2>{{{"kp", p.kp}, {"output_limit", p.output_limit}}});
+      e = check_representable<T, Params>(
+          std::array<Converted, 2>{{{"kp", p.kp}, {"output_limit", p.output_limit}}});
     if (is_error(e.status)) return diag_.reject(e);
     kp_ = from_double<T>(p.kp);
     limit_ = p.output_limit > 0.0 ? from_double<T>(p.output_limit) : scalar_traits<T>::max();

@@ -158,7 +158,8 @@ template <Scalar T, class P, std::size_t N>
 }
 /// The same for every element of an array field.
 template <Scalar T, class P, std::size_t N>
-[[nodiscard]] constexpr ErrorInfo check_representable(const char* name, const std::array<double, N>& v) noexcept {
+[[nodiscard]] constexpr ErrorInfo check_representable(const char* name,
+                                                      const std::array<double, N>& v) noexcept {
   for (std::size_t i = 0; i < N; ++i)
     if (!representable<T>(v[i])) return field_error<P>(Status::out_of_range, name, static_cast<int>(i));
   return ErrorInfo{Status::ok, P::block, "", -1};

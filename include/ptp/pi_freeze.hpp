@@ -13,8 +13,8 @@
 
 #include <cmath>
 
-#include "scalar.hpp"
 #include "params.hpp"
+#include "scalar.hpp"
 #include "status.hpp"
 
 namespace ptp {
@@ -22,9 +22,9 @@ namespace ptp {
 /// Parameters of PiFreeze (independent of the scalar type). Units: in is the PI input's unit
 /// (NCTF: pos per the velocity's time unit), cmd the output's (paper 2: A).
 struct PiFreezeParams {
-  double kp{0.0};                ///< KP, cmd per in
-  double ki_per_s{0.0};          ///< KI, cmd per (in s)
-  double output_limit{0.0};      ///< u_s, cmd
+  double kp{0.0};                 ///< KP, cmd per in
+  double ki_per_s{0.0};           ///< KI, cmd per (in s)
+  double output_limit{0.0};       ///< u_s, cmd
   double sample_rate_hz{5000.0};  ///< loop rate
 
   static constexpr const char* block = "PiFreeze";
@@ -61,8 +61,8 @@ class PiFreeze {
     ErrorInfo e = p.check();
     const double ki_t = p.ki_per_s / p.sample_rate_hz;
     if (is_ok(e.status))
-      e = check_representable<T, Params>(std::array<Converted, 3>{
-          {{"kp", p.kp}, {"ki_per_s", ki_t}, {"output_limit", p.output_limit}}});
+      e = check_representable<T, Params>(
+          std::array<Converted, 3>{{{"kp", p.kp}, {"ki_per_s", ki_t}, {"output_limit", p.output_limit}}});
     if (is_error(e.status)) return diag_.reject(e);
     const T ui = integral_output();
     kp_ = from_double<T>(p.kp);

@@ -13,8 +13,8 @@
 
 #include <cmath>
 
-#include "scalar.hpp"
 #include "params.hpp"
+#include "scalar.hpp"
 #include "status.hpp"
 
 namespace ptp {
@@ -34,8 +34,12 @@ struct PidAntiWindupParams {
     return std::tuple{
         field("kp", &P::kp, "cmd/pos", "proportional gain KP").at_least(0).at_most(max_coefficient),
         field("ki_per_s", &P::ki_per_s, "cmd/(pos s)", "integral gain KI").at_least(0).at_most(1e12),
-        field("kd", &P::kd, "cmd/vel", "derivative gain KD, on the measured velocity").at_least(0).at_most(max_coefficient),
-        field("output_limit", &P::output_limit, "cmd", "u_s: output limit").greater_than(0).at_most(max_signal),
+        field("kd", &P::kd, "cmd/vel", "derivative gain KD, on the measured velocity")
+            .at_least(0)
+            .at_most(max_coefficient),
+        field("output_limit", &P::output_limit, "cmd", "u_s: output limit")
+            .greater_than(0)
+            .at_most(max_signal),
         field("sample_rate_hz", &P::sample_rate_hz, "Hz", "loop rate").greater_than(0).at_most(1e7)};
   }
   [[nodiscard]] constexpr ErrorInfo check() const noexcept {

@@ -28,9 +28,9 @@ namespace ptp {
 /// sample (x_r(k - past + 1) ... x_r(k + future)), see LookaheadQueue.
 template <Scalar T, class Q>
 struct LoopInput {
-  T x_ref{};      ///< x_r(k)
-  T x_meas{};     ///< x(k), measured
-  T error{};      ///< e(k) = x_r(k) - x(k)
+  T x_ref{};   ///< x_r(k)
+  T x_meas{};  ///< x(k), measured
+  T error{};   ///< e(k) = x_r(k) - x(k)
   const Q* queue{nullptr};
 };
 
@@ -41,8 +41,7 @@ concept LoopBlock = requires(B b, const LoopInput<T, Q>& in) {
 };
 
 template <Scalar T, class Q, class... Blocks>
-  requires(LoopBlock<Blocks, T, Q> && ...)
-class PositionLoop {
+requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
  public:
   PositionLoop() = default;
   explicit PositionLoop(Blocks... b) : blocks_(std::move(b)...) {}

@@ -46,8 +46,8 @@ struct Poly5Move {
     if (u >= 1.0) return {distance, 0.0, 0.0};
     const double u2 = u * u, u3 = u2 * u;
     const double s6 = 6.0 * distance;
-    return {s6 * (u3 * u2 - 2.5 * u2 * u2 + (5.0 / 3.0) * u3),                    // eq. 20
-            s6 * (5.0 * u2 * u2 - 10.0 * u3 + 5.0 * u2) / duration,             // d/dt
+    return {s6 * (u3 * u2 - 2.5 * u2 * u2 + (5.0 / 3.0) * u3),                 // eq. 20
+            s6 * (5.0 * u2 * u2 - 10.0 * u3 + 5.0 * u2) / duration,            // d/dt
             s6 * (20.0 * u3 - 30.0 * u2 + 10.0 * u) / (duration * duration)};  // d2/dt2
   }
   [[nodiscard]] double end_time() const noexcept { return start_time + duration; }
@@ -117,14 +117,16 @@ struct Sine {
   double offset{0.0};
 
   [[nodiscard]] Status validate() const noexcept {
-    if (!std::isfinite(amplitude) || !std::isfinite(phase) || !std::isfinite(offset)) return Status::invalid_parameter;
+    if (!std::isfinite(amplitude) || !std::isfinite(phase) || !std::isfinite(offset))
+      return Status::invalid_parameter;
     if (!(frequency > 0.0) || !std::isfinite(frequency)) return Status::invalid_parameter;
     return Status::ok;
   }
   [[nodiscard]] RefSample at(double t) const noexcept {
     const double w = 6.283185307179586 * frequency;
     const double th = w * t + phase;
-    return {offset + amplitude * std::sin(th), amplitude * w * std::cos(th), -amplitude * w * w * std::sin(th)};
+    return {offset + amplitude * std::sin(th), amplitude * w * std::cos(th),
+            -amplitude * w * w * std::sin(th)};
   }
   [[nodiscard]] RefSample at_sample(std::int64_t k, double period) const noexcept {
     return at(static_cast<double>(k) * period);
@@ -140,7 +142,8 @@ struct Triangle {
   double offset{0.0};
 
   [[nodiscard]] Status validate() const noexcept {
-    if (!std::isfinite(amplitude) || !std::isfinite(phase) || !std::isfinite(offset)) return Status::invalid_parameter;
+    if (!std::isfinite(amplitude) || !std::isfinite(phase) || !std::isfinite(offset))
+      return Status::invalid_parameter;
     if (!(period > 0.0) || !std::isfinite(period)) return Status::invalid_parameter;
     return Status::ok;
   }

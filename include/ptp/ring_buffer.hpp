@@ -89,9 +89,7 @@ class RingBuffer {
 
  private:
   static constexpr std::size_t wrap(std::size_t i) noexcept { return i >= N ? i - N : i; }
-  constexpr std::size_t clamp_index(std::size_t i) const noexcept {
-    return i < size_ ? i : size_ - 1;
-  }
+  constexpr std::size_t clamp_index(std::size_t i) const noexcept { return i < size_ ? i : size_ - 1; }
   constexpr std::size_t physical(std::size_t logical) const noexcept {
     return wrap(head_ + logical);  // head_ < N and logical < N: one conditional subtract
   }

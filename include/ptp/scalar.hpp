@@ -23,7 +23,7 @@ template <class T>
 struct scalar_traits;  // specialised below; an unsupported T fails the Scalar concept
 
 template <class T>
-  requires std::is_floating_point_v<T>
+requires std::is_floating_point_v<T>
 struct scalar_traits<T> {
   static constexpr bool is_fixed = false;
   struct accumulator {
@@ -78,19 +78,19 @@ struct scalar_traits<fixed<S, F>> {
 /// What every ptp block needs from its scalar type.
 template <class T>
 concept Scalar = std::is_default_constructible_v<T> && std::is_trivially_copyable_v<T> &&
-                 requires(T a, T b, double d, typename scalar_traits<T>::accumulator acc) {
-                   { scalar_traits<T>::from_double(d) } -> std::same_as<T>;
-                   { scalar_traits<T>::to_double(a) } -> std::same_as<double>;
-                   { scalar_traits<T>::is_finite(a) } -> std::same_as<bool>;
-                   { a + b } -> std::same_as<T>;
-                   { a - b } -> std::same_as<T>;
-                   { a * b } -> std::same_as<T>;
-                   { a / b } -> std::same_as<T>;
-                   { -a } -> std::same_as<T>;
-                   { a < b } -> std::convertible_to<bool>;
-                   acc.mac(a, b);
-                   { acc.value() } -> std::same_as<T>;
-                 };
+    requires(T a, T b, double d, typename scalar_traits<T>::accumulator acc) {
+  { scalar_traits<T>::from_double(d) } -> std::same_as<T>;
+  { scalar_traits<T>::to_double(a) } -> std::same_as<double>;
+  { scalar_traits<T>::is_finite(a) } -> std::same_as<bool>;
+  { a + b } -> std::same_as<T>;
+  { a - b } -> std::same_as<T>;
+  { a* b } -> std::same_as<T>;
+  { a / b } -> std::same_as<T>;
+  { -a } -> std::same_as<T>;
+  { a < b } -> std::convertible_to<bool>;
+  acc.mac(a, b);
+  { acc.value() } -> std::same_as<T>;
+};
 
 template <Scalar T>
 using Accumulator = typename scalar_traits<T>::accumulator;
@@ -146,9 +146,12 @@ template <Scalar T>
 /// whole range for fixed point (which saturates anyway). Blocks clamp their inputs to it.
 template <Scalar T>
 [[nodiscard]] constexpr T safe_limit() noexcept {
-  if constexpr (scalar_traits<T>::is_fixed) return scalar_traits<T>::max();
-  else if constexpr (sizeof(T) <= 4) return static_cast<T>(1e12);
-  else return static_cast<T>(1e100);
+  if constexpr (scalar_traits<T>::is_fixed)
+    return scalar_traits<T>::max();
+  else if constexpr (sizeof(T) <= 4)
+    return static_cast<T>(1e12);
+  else
+    return static_cast<T>(1e100);
 }
 /// Clamp a signal into +-safe_limit<T>() (NaN maps to -limit: defined, and finite).
 template <Scalar T>

@@ -14,8 +14,8 @@
 #include <cmath>
 #include <cstdint>
 
-#include "scalar.hpp"
 #include "params.hpp"
+#include "scalar.hpp"
 #include "status.hpp"
 
 namespace ptp {
@@ -28,16 +28,16 @@ struct SensorGuardParams {
 
   static constexpr const char* block = "SensorGuard";
   static constexpr auto fields() noexcept {
-    return std::tuple{field("max_jump", &SensorGuardParams::max_jump, "pos/sample",
-                            "largest plausible change per sample")
-                          .greater_than(0)
-                          .at_most(1e300),
-                      field("max_abs", &SensorGuardParams::max_abs, "pos", "largest plausible |position|; 0 = no limit")
-                          .at_least(0)
-                          .at_most(1e300),
-                      field("rearm_samples", &SensorGuardParams::rearm_samples, "samples",
-                            "consistent readings needed to accept a jump")
-                          .at_least(1)};
+    return std::tuple{
+        field("max_jump", &SensorGuardParams::max_jump, "pos/sample", "largest plausible change per sample")
+            .greater_than(0)
+            .at_most(1e300),
+        field("max_abs", &SensorGuardParams::max_abs, "pos", "largest plausible |position|; 0 = no limit")
+            .at_least(0)
+            .at_most(1e300),
+        field("rearm_samples", &SensorGuardParams::rearm_samples, "samples",
+              "consistent readings needed to accept a jump")
+            .at_least(1)};
   }
   [[nodiscard]] constexpr ErrorInfo check() const noexcept { return check_fields(*this); }
   [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
@@ -71,7 +71,8 @@ class SensorGuard {
   /// re-arm bookkeeping). Without parameters every finite reading is accepted.
   [[nodiscard]] Status check(double raw) noexcept {
     if (!std::isfinite(raw) || (p_.max_abs > 0.0 && std::fabs(raw) > p_.max_abs)) return fault(false, raw);
-    if (!ready_ || !primed_ || std::fabs(raw - last_) <= p_.max_jump * (1.0 + static_cast<double>(missed_))) return accept(raw);
+    if (!ready_ || !primed_ || std::fabs(raw - last_) <= p_.max_jump * (1.0 + static_cast<double>(missed_)))
+      return accept(raw);
     // a jump: accept it only after rearm_samples readings that agree with each other
     if (agree_ > 0 && std::fabs(raw - candidate_) <= p_.max_jump) {
       if (++agree_ >= p_.rearm_samples) return accept(raw);

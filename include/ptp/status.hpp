@@ -57,17 +57,28 @@ inline constexpr std::uint8_t status_error_last = 0x7F;
 
 [[nodiscard]] constexpr const char* to_string(Status s) noexcept {
   switch (s) {
-    case Status::ok: return "ok";
-    case Status::warn_convergence_bound: return "warn_convergence_bound";
-    case Status::invalid_parameter: return "invalid_parameter";
-    case Status::inconsistent: return "inconsistent";
-    case Status::not_finite: return "not_finite";
-    case Status::out_of_range: return "out_of_range";
-    case Status::ill_conditioned: return "ill_conditioned";
-    case Status::not_ready: return "not_ready";
-    case Status::sensor_fault: return "sensor_fault";
-    case Status::diverging: return "diverging";
-    case Status::buffer_full: return "buffer_full";
+    case Status::ok:
+      return "ok";
+    case Status::warn_convergence_bound:
+      return "warn_convergence_bound";
+    case Status::invalid_parameter:
+      return "invalid_parameter";
+    case Status::inconsistent:
+      return "inconsistent";
+    case Status::not_finite:
+      return "not_finite";
+    case Status::out_of_range:
+      return "out_of_range";
+    case Status::ill_conditioned:
+      return "ill_conditioned";
+    case Status::not_ready:
+      return "not_ready";
+    case Status::sensor_fault:
+      return "sensor_fault";
+    case Status::diverging:
+      return "diverging";
+    case Status::buffer_full:
+      return "buffer_full";
   }
   return "unknown";
 }

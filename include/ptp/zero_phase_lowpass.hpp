@@ -26,7 +26,7 @@ namespace ptp {
 
 /// Parameters of ZeroPhaseLowpass (the ILC learning band).
 struct ZeroPhaseLowpassParams {
-  double cutoff_hz{0.0};         ///< band edge; 0 disables the filter (pass-through)
+  double cutoff_hz{0.0};          ///< band edge; 0 disables the filter (pass-through)
   double sample_rate_hz{1000.0};  ///< loop rate
 
   static constexpr const char* block = "ZeroPhaseLowpass";

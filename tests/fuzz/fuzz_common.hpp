@@ -52,9 +52,15 @@ template <class Run>
 int dispatch(const std::uint8_t* data, std::size_t size, Run run) {
   Reader r{data, size};
   switch (r.u8() % 3u) {
-    case 0: run(r, float{}); break;
-    case 1: run(r, double{}); break;
-    default: run(r, ptp::fixed<std::int32_t, 16>{}); break;
+    case 0:
+      run(r, float{});
+      break;
+    case 1:
+      run(r, double{});
+      break;
+    default:
+      run(r, ptp::fixed<std::int32_t, 16>{});
+      break;
   }
   return 0;
 }

@@ -5,9 +5,9 @@
 #include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/position_loop.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
+#include <ptp/position_loop.hpp>
 #include <ptp/sensor_guard.hpp>
 #include <ptp/sliding_mode.hpp>
 
@@ -23,18 +23,27 @@ using fuzz::nan;
 template <class T>
 void run(fuzz::Reader& r) {
   using Q = ptp::LookaheadQueue<T, 11, 8>;
-  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>, ptp::SlidingMode<T>> fir;
+  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>,
+                    ptp::SlidingMode<T>>
+      fir;
   (void)fir.template block<0>().set_params({.kp = r.f64(), .output_limit = r.f64()});
   typename ptp::FirIncrement<T, 10, 8>::Params fp{};
   for (auto& c : fp.c) c = r.value();
   (void)fir.template block<1>().set_params(fp);
   (void)fir.template block<2>().set_params({.pole = r.f64(), .gain = r.value()});
-  (void)fir.template block<3>().set_params({.lambda_per_sample = r.f64(), .delta = r.f64(), .f_max = r.f64()});
+  (void)fir.template block<3>().set_params(
+      {.lambda_per_sample = r.f64(), .delta = r.f64(), .f_max = r.f64()});
   ptp::PositionLoop<T, ptp::LookaheadQueue<T, 1, 0>, ptp::PControl<T>, ptp::Ilc<T, 32, 1>> ilc;
   (void)ilc.template block<0>().set_params({.kp = r.f64(), .output_limit = r.f64()});
-  (void)ilc.template block<1>().set_params({.k = r.f64(), .tau_samples = r.u8(), .cutoff_hz = r.f64(), .sample_rate_hz = r.f64(), .periodic = (r.u8() & 1u) != 0, .divergence_cycles = r.u8()});
+  (void)ilc.template block<1>().set_params({.k = r.f64(),
+                                            .tau_samples = r.u8(),
+                                            .cutoff_hz = r.f64(),
+                                            .sample_rate_hz = r.f64(),
+                                            .periodic = (r.u8() & 1u) != 0,
+                                            .divergence_cycles = r.u8()});
   ptp::SensorGuard guard;
-  (void)guard.set_params({.max_jump = r.f64(), .max_abs = r.f64(), .rearm_samples = static_cast<std::uint16_t>(r.u8())});
+  (void)guard.set_params(
+      {.max_jump = r.f64(), .max_abs = r.f64(), .rearm_samples = static_cast<std::uint16_t>(r.u8())});
   Q q;
   ptp::LookaheadQueue<T, 1, 0> q1;
   while (!r.empty()) {

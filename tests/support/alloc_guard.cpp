@@ -33,8 +33,7 @@ bool new_counted() noexcept { return true; }
 bool new_counted() noexcept { return false; }
 #endif
 
-AllocGuard::AllocGuard() noexcept
-    : start_(g_count.load()), outer_active_(g_active.exchange(true)) {}
+AllocGuard::AllocGuard() noexcept : start_(g_count.load()), outer_active_(g_active.exchange(true)) {}
 AllocGuard::~AllocGuard() { g_active.store(outer_active_); }
 std::size_t AllocGuard::count() const noexcept { return g_count.load() - start_; }
 
@@ -75,7 +74,9 @@ void* raw_aligned(std::size_t a, std::size_t n) noexcept { return __libc_memalig
 void raw_free(void* p) noexcept { __libc_free(p); }
 #else
 void* raw_malloc(std::size_t n) noexcept { return std::malloc(n); }
-void* raw_aligned(std::size_t a, std::size_t n) noexcept { return std::aligned_alloc(a, (n + a - 1) / a * a); }
+void* raw_aligned(std::size_t a, std::size_t n) noexcept {
+  return std::aligned_alloc(a, (n + a - 1) / a * a);
+}
 void raw_free(void* p) noexcept { raw_free(p); }
 #endif
 void* counted_new(std::size_t n) {

@@ -22,8 +22,10 @@ T t(double v) {
 /// format (its resolution scaled by the magnitude), or float rounding otherwise.
 template <class T>
 double tol(double scale = 1.0, double lsb = 4.0) {
-  if constexpr (ptp::scalar_traits<T>::is_fixed) return lsb * ptp::to_double(T::epsilon()) * std::max(1.0, scale);
-  else return 1e-5 * std::max(1.0, scale);
+  if constexpr (ptp::scalar_traits<T>::is_fixed)
+    return lsb * ptp::to_double(T::epsilon()) * std::max(1.0, scale);
+  else
+    return 1e-5 * std::max(1.0, scale);
 }
 
 /// A block configured from designated parameters; a rejected set fails the test, naming the field.
@@ -31,7 +33,8 @@ template <class B>
 B configured(const typename B::Params& p) {
   B b;
   const ptp::Status s = b.set_params(p);
-  EXPECT_TRUE(ptp::is_usable(s)) << ptp::to_string(s) << " " << b.last_error().where << "." << b.last_error().field;
+  EXPECT_TRUE(ptp::is_usable(s)) << ptp::to_string(s) << " " << b.last_error().where << "."
+                                 << b.last_error().field;
   return b;
 }
 

@@ -39,7 +39,8 @@ struct FrfPoint {
   return std::abs((1.0 + (kp - k * la) * G) / (1.0 + kp * G));
 }
 /// |1 - Q (1 - G^)| with a zero-phase band gain q in [0, 1].
-[[nodiscard]] inline double ilc_factor_filtered(const FrfPoint& g, double kp, double k, double tau_s, double q) noexcept {
+[[nodiscard]] inline double ilc_factor_filtered(const FrfPoint& g, double kp, double k, double tau_s,
+                                                double q) noexcept {
   const std::complex<double> G = g.value();
   const std::complex<double> la = std::polar(1.0, g.omega() * tau_s);
   const std::complex<double> gh = (1.0 + (kp - k * la) * G) / (1.0 + kp * G);
@@ -81,14 +82,16 @@ struct FrfPoint {
 
 /// The exact learning band: the first FRF point (sorted by frequency) where eq. 9 fails;
 /// +inf when it holds at every point.
-[[nodiscard]] inline double learning_band_exact(std::span<const FrfPoint> frf, double kp, double k, double tau_s) noexcept {
+[[nodiscard]] inline double learning_band_exact(std::span<const FrfPoint> frf, double kp, double k,
+                                                double tau_s) noexcept {
   for (const FrfPoint& g : frf)
     if (!ilc_converges(g, kp, k, tau_s)) return g.freq_hz;
   return INFINITY;
 }
 /// Largest per-cycle factor over the FRF points with band gain q(f) (callable double -> double).
 template <class Band>
-[[nodiscard]] double worst_factor(std::span<const FrfPoint> frf, double kp, double k, double tau_s, Band q) noexcept {
+[[nodiscard]] double worst_factor(std::span<const FrfPoint> frf, double kp, double k, double tau_s,
+                                  Band q) noexcept {
   double w = 0.0;
   for (const FrfPoint& g : frf) {
     const double f = ilc_factor_filtered(g, kp, k, tau_s, q(g.freq_hz));

@@ -27,8 +27,10 @@ namespace ptp::design {
 /// from the moment the drive is cut until the stop (x monotone toward the stop). Grid step
 /// `spacing`; chord slope m (alpha) near the origin: f(d) = min(m d, curve(d)).
 template <std::size_t M>
-Status build_nct(const double* x, const double* v, std::size_t n, double spacing, double m, NctTableParams<M>& out) noexcept {
-  if (n < 2 || !(spacing > 0.0) || !(m > 0.0) || !std::isfinite(spacing) || !std::isfinite(m)) return Status::invalid_parameter;
+Status build_nct(const double* x, const double* v, std::size_t n, double spacing, double m,
+                 NctTableParams<M>& out) noexcept {
+  if (n < 2 || !(spacing > 0.0) || !(m > 0.0) || !std::isfinite(spacing) || !std::isfinite(m))
+    return Status::invalid_parameter;
   const double stop = x[n - 1];
   const double dir = x[0] <= stop ? 1.0 : -1.0;  // direction of travel
   NctTableParams<M> p;
@@ -42,7 +44,8 @@ Status build_nct(const double* x, const double* v, std::size_t n, double spacing
     double c = std::fabs(v[0]);
     for (std::size_t k = n - 1; k > 0; --k) {
       const double d1 = dir * (stop - x[k]), d0 = dir * (stop - x[k - 1]);
-      if (!std::isfinite(d0) || !std::isfinite(d1) || !std::isfinite(v[k]) || !std::isfinite(v[k - 1])) return Status::not_finite;
+      if (!std::isfinite(d0) || !std::isfinite(d1) || !std::isfinite(v[k]) || !std::isfinite(v[k - 1]))
+        return Status::not_finite;
       if (g >= d1 && g <= d0) {
         const double w = d0 > d1 ? (g - d1) / (d0 - d1) : 0.0;
         c = std::fabs(v[k]) + w * (std::fabs(v[k - 1]) - std::fabs(v[k]));
@@ -61,7 +64,8 @@ Status build_nct(const double* x, const double* v, std::size_t n, double spacing
 
 /// Slice the free deceleration out of an open-loop record: from the first sample after
 /// `cut_index` until the speed first reaches zero (or the record ends). Returns the count.
-[[nodiscard]] inline std::size_t free_deceleration(const double* v, std::size_t n, std::size_t cut_index, std::size_t& first) noexcept {
+[[nodiscard]] inline std::size_t free_deceleration(const double* v, std::size_t n, std::size_t cut_index,
+                                                   std::size_t& first) noexcept {
   first = cut_index;
   std::size_t k = cut_index;
   while (k < n && v[k] != 0.0 && (v[k] > 0.0) == (v[cut_index] > 0.0)) ++k;
@@ -76,7 +80,8 @@ struct FirstOrderFit {
 };
 /// I: fit eq. 1's velocity step response v(t) = K u (1 - exp(-alpha t)) to n samples at period
 /// T after a step of size u (golden-section search on alpha, K in closed form).
-[[nodiscard]] inline FirstOrderFit fit_first_order(const double* v, std::size_t n, double T, double u) noexcept {
+[[nodiscard]] inline FirstOrderFit fit_first_order(const double* v, std::size_t n, double T,
+                                                   double u) noexcept {
   FirstOrderFit r;
   if (n < 3 || !(T > 0.0) || u == 0.0) {
     r.status = Status::invalid_parameter;
@@ -102,8 +107,10 @@ struct FirstOrderFit {
   double K = 0;
   for (int it = 0; it < 200; ++it) {
     const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
-    if (cost(std::exp(a), K) < cost(std::exp(b), K)) hi = b;
-    else lo = a;
+    if (cost(std::exp(a), K) < cost(std::exp(b), K))
+      hi = b;
+    else
+      lo = a;
   }
   r.alpha = std::exp(0.5 * (lo + hi));
   r.residual = cost(r.alpha, r.K);
@@ -117,8 +124,10 @@ template <class Experiment>
 [[nodiscard]] double ultimate_gain(Experiment&& oscillates, double kp_lo, double kp_hi, int iterations = 30) {
   for (int i = 0; i < iterations; ++i) {
     const double mid = std::sqrt(kp_lo * kp_hi);  // geometric: gains span decades
-    if (oscillates(mid)) kp_hi = mid;
-    else kp_lo = mid;
+    if (oscillates(mid))
+      kp_hi = mid;
+    else
+      kp_lo = mid;
   }
   return std::sqrt(kp_lo * kp_hi);
 }
@@ -131,13 +140,16 @@ struct PiGains {
 /// inconsistent when eq. 5 fails).
 [[nodiscard]] inline PiGains pi_gains(double K, double alpha, double zeta, double wn, double kpu) noexcept {
   PiGains g{2.0 * zeta * wn / (alpha * K), wn * wn / (alpha * K), zeta, wn, Status::ok};
-  if (!(K > 0.0) || !(alpha > 0.0) || !(zeta > 0.0) || !(wn > 0.0)) g.status = Status::invalid_parameter;
-  else if (!(zeta < kpu * K * alpha / (2.0 * wn))) g.status = Status::inconsistent;  // eq. 5
+  if (!(K > 0.0) || !(alpha > 0.0) || !(zeta > 0.0) || !(wn > 0.0))
+    g.status = Status::invalid_parameter;
+  else if (!(zeta < kpu * K * alpha / (2.0 * wn)))
+    g.status = Status::inconsistent;  // eq. 5
   return g;
 }
 /// III: pick KP = K_Pu / margin (eq. 5 with margin), then wn from eq. 3a for the chosen zeta,
 /// and KI from eq. 3b.
-[[nodiscard]] inline PiGains pi_gains_from_kpu(double K, double alpha, double zeta, double kpu, double margin) noexcept {
+[[nodiscard]] inline PiGains pi_gains_from_kpu(double K, double alpha, double zeta, double kpu,
+                                               double margin) noexcept {
   if (!(margin > 1.0) || !(kpu > 0.0)) return {0, 0, zeta, 0, Status::invalid_parameter};
   const double kp = kpu / margin;
   const double wn = kp * alpha * K / (2.0 * zeta);
@@ -154,7 +166,8 @@ struct Vibration {
 /// of 2 window + 1 samples (about one period), then zero crossings with hysteresis (a crossing
 /// counts only after the deviation went below -30 % of its peak since the last one), so sensor
 /// quantisation cannot add crossings.
-[[nodiscard]] inline Vibration vibration(const double* s, std::size_t n, double fs, std::size_t window) noexcept {
+[[nodiscard]] inline Vibration vibration(const double* s, std::size_t n, double fs,
+                                         std::size_t window) noexcept {
   Vibration r;
   if (n < 4 * window || window < 2 || !(fs > 0.0)) {
     r.status = Status::invalid_parameter;

@@ -31,17 +31,17 @@
 namespace ptp::sim {
 
 struct BallScrewParams {
-  double period{2e-4};        ///< T [s] (5 kHz)
-  int substeps{10};           ///< integration steps per period, >= 1
-  int delay_samples{1};       ///< computation delay in periods, 0..3
-  double inertia{1.81e-4};    ///< J [kg m^2]
+  double period{2e-4};            ///< T [s] (5 kHz)
+  int substeps{10};               ///< integration steps per period, >= 1
+  int delay_samples{1};           ///< computation delay in periods, 0..3
+  double inertia{1.81e-4};        ///< J [kg m^2]
   double torque_constant{0.172};  ///< Km [N m/A]
-  double lead{2e-3};          ///< screw lead [m/rev]
-  double table_mass{17.5};    ///< M [kg]
-  double stiffness{4.5e7};    ///< Kn [N/m]
-  double nut_damping{2300.0}; ///< Cn [N s/m]
-  double motor_viscous{0.001};  ///< Csd [N m s/rad]
-  double current_limit{3.0};  ///< u_s [A] (not stated in the paper; 3 A is plausible)
+  double lead{2e-3};              ///< screw lead [m/rev]
+  double table_mass{17.5};        ///< M [kg]
+  double stiffness{4.5e7};        ///< Kn [N/m]
+  double nut_damping{2300.0};     ///< Cn [N s/m]
+  double motor_viscous{0.001};    ///< Csd [N m s/rad]
+  double current_limit{3.0};      ///< u_s [A] (not stated in the paper; 3 A is plausible)
   /// X-axis LuGre: sigma0 = Tc / (0.1 um / r) for 0.1 um pre-sliding, sigma1 = 2 sqrt(sigma0 J).
   FrictionParams friction{FrictionModel::lugre, 0.090, 0.090, 0.0, 0.0, 286.479, 0.45541};
   DisturbanceParams disturbance{};  ///< forces on the table [N]
@@ -152,16 +152,16 @@ class BallScrew {
     return laser_reading_;
   }
 
-  [[nodiscard]] double table_position() const noexcept { return x_; }        ///< true [m]
-  [[nodiscard]] double table_velocity() const noexcept { return v_; }        ///< true [m/s]
-  [[nodiscard]] double motor_angle() const noexcept { return theta_; }       ///< true [rad]
-  [[nodiscard]] double motor_velocity() const noexcept { return omega_; }    ///< true [rad/s]
+  [[nodiscard]] double table_position() const noexcept { return x_; }      ///< true [m]
+  [[nodiscard]] double table_velocity() const noexcept { return v_; }      ///< true [m/s]
+  [[nodiscard]] double motor_angle() const noexcept { return theta_; }     ///< true [rad]
+  [[nodiscard]] double motor_velocity() const noexcept { return omega_; }  ///< true [rad/s]
   /// Motor velocity as table-equivalent linear velocity r*omega [m/s].
   [[nodiscard]] double motor_linear_velocity() const noexcept { return r_ * omega_; }
-  [[nodiscard]] double laser() const noexcept { return laser_reading_; }     ///< measured [m]
+  [[nodiscard]] double laser() const noexcept { return laser_reading_; }  ///< measured [m]
   /// Motor encoder angle as table-equivalent position r*theta, quantised [m].
   [[nodiscard]] double motor_position_measured() const noexcept { return encoder_reading_; }
-  [[nodiscard]] double current() const noexcept { return current_; }        ///< applied [A]
+  [[nodiscard]] double current() const noexcept { return current_; }  ///< applied [A]
   [[nodiscard]] double time() const noexcept { return t_; }
   [[nodiscard]] const Friction& friction() const noexcept { return friction_; }
 

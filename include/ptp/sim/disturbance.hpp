@@ -24,9 +24,9 @@ struct DisturbanceParams {
   double ripple_pitch{0.016};     ///< p_r > 0
   double random_std{0.0};         ///< random force standard deviation (>= 0)
   std::uint64_t seed{1};
-  double impulse_time{-1.0};      ///< start of the pulse [s]; negative = none
-  double impulse_force{0.0};      ///< pulse force
-  double impulse_duration{0.0};   ///< pulse length [s] (>= 0)
+  double impulse_time{-1.0};     ///< start of the pulse [s]; negative = none
+  double impulse_force{0.0};     ///< pulse force
+  double impulse_duration{0.0};  ///< pulse length [s] (>= 0)
 
   [[nodiscard]] Status validate() const noexcept {
     const auto fin = [](double v) { return std::isfinite(v); };

@@ -78,7 +78,8 @@ class Friction {
   Result advance(double v, double f_applied, double inertia, double dt) noexcept {
     const double k = dt / inertia;
     switch (p_.model) {
-      case FrictionModel::none: return {v + k * f_applied, 0.0, false};
+      case FrictionModel::none:
+        return {v + k * f_applied, 0.0, false};
       case FrictionModel::viscous: {
         const double f = p_.viscous * v;
         return {v + k * (f_applied - f), f, false};
@@ -97,7 +98,8 @@ class Friction {
         return {v + k * (f_applied - f), f, false};
       }
       case FrictionModel::coulomb:
-      case FrictionModel::stribeck: break;
+      case FrictionModel::stribeck:
+        break;
     }
     // Karnopp: at rest, stay at rest unless the applied force beats the breakaway level.
     if (v == 0.0) {
@@ -110,7 +112,9 @@ class Friction {
   }
 
  private:
-  static double cross_zero(double v0, double v1) noexcept { return (v0 > 0.0) != (v1 > 0.0) && v0 != 0.0 ? 0.0 : v1; }
+  static double cross_zero(double v0, double v1) noexcept {
+    return (v0 > 0.0) != (v1 > 0.0) && v0 != 0.0 ? 0.0 : v1;
+  }
 
   FrictionParams p_{};
   double z_{0.0};

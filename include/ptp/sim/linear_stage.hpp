@@ -48,8 +48,8 @@ struct LinearStageParams {
   [[nodiscard]] Status validate() const noexcept {
     const auto pos = [](double v) { return v > 0.0 && std::isfinite(v); };
     const auto nonneg = [](double v) { return v >= 0.0 && std::isfinite(v); };
-    if (!pos(period) || !pos(mass) || !nonneg(damping) || !pos(kv) || !nonneg(kvi) ||
-        !nonneg(lowpass_hz) || !pos(force_limit))
+    if (!pos(period) || !pos(mass) || !nonneg(damping) || !pos(kv) || !nonneg(kvi) || !nonneg(lowpass_hz) ||
+        !pos(force_limit))
       return Status::invalid_parameter;
     if (substeps < 1 || substeps > 10000 || delay_samples < 0 || delay_samples > 3)
       return Status::invalid_parameter;
@@ -113,10 +113,10 @@ class LinearStage {
     return measured_;
   }
 
-  [[nodiscard]] double position() const noexcept { return x_; }  ///< true position [m]
-  [[nodiscard]] double velocity() const noexcept { return v_; }  ///< true velocity [m/s]
+  [[nodiscard]] double position() const noexcept { return x_; }         ///< true position [m]
+  [[nodiscard]] double velocity() const noexcept { return v_; }         ///< true velocity [m/s]
   [[nodiscard]] double measured() const noexcept { return measured_; }  ///< last encoder reading
-  [[nodiscard]] double force() const noexcept { return force_; }  ///< motor force [N]
+  [[nodiscard]] double force() const noexcept { return force_; }        ///< motor force [N]
   [[nodiscard]] double time() const noexcept { return t_; }
 
  private:

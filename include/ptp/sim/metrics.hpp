@@ -81,7 +81,8 @@ namespace ptp::sim {
 /// Radial error of an actual XY path against the reference path sample by sample:
 /// max | |p_k| - |r_k| | — the contour error measure when the reference is a circle about 0.
 [[nodiscard]] inline double max_radial_error_vs(std::span<const double> x, std::span<const double> y,
-                                                std::span<const double> xr, std::span<const double> yr) noexcept {
+                                                std::span<const double> xr,
+                                                std::span<const double> yr) noexcept {
   std::size_t n = x.size() < y.size() ? x.size() : y.size();
   n = n < xr.size() ? n : xr.size();
   n = n < yr.size() ? n : yr.size();

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Format every C++ file of the repository with the pinned clang-format (14, Debian 12).
+#   tools/format.sh          rewrite the files in place
+#   tools/format.sh --check  change nothing; exit 1 and list the files that are not formatted
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cf=$(command -v clang-format-14 || true)
+if [ -z "$cf" ]; then
+  echo "tools/format.sh: clang-format-14 not found (Debian: apt-get install clang-format-14)" >&2
+  exit 2
+fi
+mapfile -t files < <(git ls-files '*.hpp' '*.cpp')
+if [ "${1:-}" = "--check" ]; then
+  bad=()
+  for f in "${files[@]}"; do
+    "$cf" --dry-run --Werror "$f" > /dev/null 2>&1 || bad+=("$f")
+  done
+  if [ ${#bad[@]} -gt 0 ]; then
+    echo "not formatted with clang-format-14 (run tools/format.sh):"
+    printf '  %s\n' "${bad[@]}"
+    exit 1
+  fi
+  echo "format: ${#files[@]} files formatted (clang-format-14)"
+  # what the formatter cannot break (long string literals, URLs): at most 110 characters too
+  long=$(perl -CSD -ne 'print "$ARGV: $.\n" if length($_) > 111; close ARGV if eof' "${files[@]}" | head -n 20)
+  if [ -n "$long" ]; then
+    echo "lines over 110 characters:"
+    echo "$long"
+    exit 1
+  fi
+  exit 0
+fi
+"$cf" -i "${files[@]}"
