@@ -36,6 +36,7 @@ ptp_add_test(test_paper2_blocks test_paper2_blocks.cpp)
 ptp_add_test(test_paper2_scenario test_paper2_scenario.cpp)
 ptp_add_test(test_robustness  test_robustness.cpp)
 ptp_add_test(test_params     test_params.cpp)
+ptp_add_test(test_composition test_composition.cpp)
 if(PTP_BUILD_EXAMPLES)  # ptp_tune is an example target (defined after tests/: resolved at generation)
   ptp_add_test(test_tune     test_tune.cpp)
   target_compile_definitions(test_tune PRIVATE PTP_TUNE_EXE="$<TARGET_FILE:ptp_tune>" PTP_CXX="${CMAKE_CXX_COMPILER}"

@@ -18,11 +18,12 @@ LABELS = {
     "fir_inc": "FirIncrement<10,8>", "smc": "SlidingMode", "ilc": "Ilc<160>: step + end_cycle / 160",
     "ilc_1000": "Ilc<1000>: step + end_cycle / 1000", "nct": "NctTable<256>", "nct_64": "NctTable<64>",
     "nct_1024": "NctTable<1024>", "pi": "PiFreeze", "notch": "ConditionalNotch (active)",
-    "cm_nctf": "CM-NCTF step (NCT 256 + PI + notch)", "pfirsmc_paper": "P + Fir<3,4> + SMC (paper)",
+    "cm_nctf": "CM-NCTF step (NCT 256 + PI + notch)",
+    "cm_nctf_loop": "the same CM-NCTF in a PositionLoop (rate from the queue)", "pfirsmc_paper": "P + Fir<3,4> + SMC (paper)",
     "pfirsmc_ours": "P + FirIncrement<10,8> + tail + SMC (ours)",
 }
 ORDER = ["p", "smc", "fir", "fir_q15", "fir_10_8", "fir_16_16", "fir_32_32", "fir_inc", "ilc", "ilc_1000",
-         "nct_64", "nct", "nct_1024", "pi", "notch", "cm_nctf", "pfirsmc_paper", "pfirsmc_ours"]
+         "nct_64", "nct", "nct_1024", "pi", "notch", "cm_nctf", "cm_nctf_loop", "pfirsmc_paper", "pfirsmc_ours"]
 
 
 def cmd(c):

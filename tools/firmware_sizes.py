@@ -11,7 +11,8 @@ CORES = ["m0plus", "m3", "m4f", "m7"]
 EXAMPLES = ["fw_fir_smc", "fw_learn_run", "fw_cm_nctf"]
 BLOCKS = [("p", "PControl"), ("fir", "Fir<3,4> + queue"), ("fir_inc", "FirIncrement<10,8> + queue"),
           ("smc", "SlidingMode"), ("ilc", "Ilc<160> (step + end_cycle)"), ("nct", "NctTable<256>"),
-          ("pi", "PiFreeze"), ("notch", "ConditionalNotch"), ("cm_nctf", "NctfController<256> + notch")]
+          ("pi", "PiFreeze"), ("notch", "ConditionalNotch"), ("cm_nctf", "NctfController<256> + notch"),
+          ("cm_nctf_loop", "PositionLoop<NctfController<256>> + notch")]
 
 
 def size(path):

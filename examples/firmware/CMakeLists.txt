@@ -48,7 +48,7 @@ foreach(ex IN LISTS PTP_FW_EXAMPLES)
 endforeach()
 
 # One image per block for the size report (docs/firmware.md): size(probe) - size(probe_none).
-set(PTP_FW_PROBES none p fir fir_q15 fir_10_8 fir_16_16 fir_32_32 fir_inc smc ilc ilc_1000 nct nct_64 nct_1024 pi notch cm_nctf
+set(PTP_FW_PROBES none p fir fir_q15 fir_10_8 fir_16_16 fir_32_32 fir_inc smc ilc ilc_1000 nct nct_64 nct_1024 pi notch cm_nctf cm_nctf_loop
     pfirsmc_paper pfirsmc_ours)
 foreach(pr IN LISTS PTP_FW_PROBES)
   string(TOUPPER ${pr} PR)

@@ -154,8 +154,17 @@ void setup() {
               "probe set_params");
 }
 void step() { out(g_b.step(in(), in(), T{})); }
-#elif defined(PTP_PROBE_CM_NCTF)
-ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion> g_b;
+#elif defined(PTP_PROBE_CM_NCTF) || defined(PTP_PROBE_CM_NCTF_LOOP)
+using Nctf = ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion>;
+#if defined(PTP_PROBE_CM_NCTF)
+Nctf g_b;
+Nctf& nctf() { return g_b; }
+#else  // the same controller composed in a PositionLoop (the reference rate from the queue)
+using Q = ptp::LookaheadQueue<T, 2, 0>;
+ptp::PositionLoop<T, Q, Nctf> g_b;
+Q g_q;
+Nctf& nctf() { return g_b.get<Nctf>(); }
+#endif
 void setup() {
   ptp::NctfControllerParams<256> p;
   p.nct.spacing = 20.0;
@@ -172,9 +181,19 @@ void setup() {
              .fade_samples = 16,
              .dwell_samples = 100};
   p.use_notch = true;
-  fw::require(g_b.set_params(p), "probe set_params");
+  fw::require(nctf().set_params(p), "probe set_params");
+#if defined(PTP_PROBE_CM_NCTF_LOOP)
+  fw::require(g_b.set_params({.rate_scale = 5.0}), "probe set_params");
+#endif
 }
+#if defined(PTP_PROBE_CM_NCTF)
 void step() { out(g_b.step(in(), in(), in(), in())); }
+#else
+void step() {
+  g_q.push(in());
+  out(g_b.step(g_q, in(), in()));
+}
+#endif
 #elif defined(PTP_PROBE_PFIRSMC_PAPER)
 using Q = ptp::LookaheadQueue<T, 3, 4>;
 ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T> > g_b;

@@ -20,6 +20,7 @@
 #include "nct_table.hpp"
 #include "params.hpp"
 #include "pi_freeze.hpp"
+#include "position_loop.hpp"
 #include "scalar.hpp"
 #include "sensor_guard.hpp"
 #include "status.hpp"
@@ -113,6 +114,11 @@ class NctfController {
     up_ = out_ = T{};
   }
 
+  /// As a block of a PositionLoop: the reference rate and the velocity come with the input.
+  template <class Q>
+  [[nodiscard]] T step(const LoopInput<T, Q>& in) noexcept {
+    return step(in.x_ref, in.ref_rate, in.x_meas, in.velocity);
+  }
   /// One sample: reference x_r and its rate, measured position and velocity -> current.
   [[nodiscard]] T step(T x_ref, T ref_rate, T x, T velocity) noexcept {
     const T e = x_ref - x;

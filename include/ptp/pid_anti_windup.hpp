@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "params.hpp"
+#include "position_loop.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 
@@ -81,6 +82,11 @@ class PidAntiWindup {
   [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   void reset() noexcept { integral_ = out_ = T{}; }
 
+  /// As a block of a PositionLoop: the error and the measured velocity come with the input.
+  template <class Q>
+  [[nodiscard]] T step(const LoopInput<T, Q>& in) noexcept {
+    return step(in.error, in.velocity);
+  }
   [[nodiscard]] T step(T e_in, T velocity_in) noexcept {
     const T e = safe_input(e_in), velocity = safe_input(velocity_in);
     const T u = kp_ * e + ki_t_ * integral_ - kd_ * velocity;

@@ -5,9 +5,13 @@
 //   struct Block { T step(const LoopInput<T, Q>&); void reset(); };
 //
 // PositionLoop<T, Q, Blocks...> sums the outputs of its blocks in one step(). There is no
-// virtual call and no function pointer: the compiler sees the whole loop and inlines it.
+// virtual call and no function pointer: the compiler sees the whole loop and inlines it. The
+// input carries what any block of either paper needs, so one composer builds them all:
 //   P + ILC:        PositionLoop<T, Q, PControl<T>, Ilc<T, N>>
 //   P + FIR + SMC:  PositionLoop<T, Q, PControl<T>, Fir<T, N1, N2>, SlidingMode<T>>
+//   CM-NCTF:        PositionLoop<T, Q, NctfController<T, M>>            (+ a user block, e.g. a DOB)
+//   PI-D:           PositionLoop<T, Q, PidAntiWindup<T>>
+// Blocks are reached by type (loop.get<PControl<T>>()) or by position (loop.block<0>()).
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -18,6 +22,7 @@
 #include <tuple>
 #include <utility>
 
+#include "params.hpp"
 #include "scalar.hpp"
 #include "sensor_guard.hpp"
 #include "status.hpp"
@@ -28,10 +33,28 @@ namespace ptp {
 /// sample (x_r(k - past + 1) ... x_r(k + future)), see LookaheadQueue.
 template <Scalar T, class Q>
 struct LoopInput {
-  T x_ref{};   ///< x_r(k)
-  T x_meas{};  ///< x(k), measured
-  T error{};   ///< e(k) = x_r(k) - x(k)
+  T x_ref{};     ///< x_r(k)
+  T ref_rate{};  ///< (x_r(k) - x_r(k-1)) * rate_scale: the reference rate in the velocity's unit
+  T x_meas{};    ///< x(k), measured
+  T error{};     ///< e(k) = x_r(k) - x(k)
+  T velocity{};  ///< measured velocity (0 when the loop is stepped without one)
+  T u_prev{};    ///< the loop's command of the previous sample (0 after reset)
   const Q* queue{nullptr};
+};
+
+/// Parameters of PositionLoop.
+struct PositionLoopParams {
+  double rate_scale{1.0};  ///< samples per velocity time unit: ref_rate = dx_r per sample * rate_scale
+
+  static constexpr const char* block = "PositionLoop";
+  static constexpr auto fields() noexcept {
+    return std::tuple{field("rate_scale", &PositionLoopParams::rate_scale, "samples/t",
+                            "reference rate = dx_r per sample times this (paper 2: 5 per ms at 5 kHz)")
+                          .greater_than(0)
+                          .at_most(max_coefficient)};
+  }
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept { return check_fields(*this); }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
 template <class B, class T, class Q>
@@ -43,44 +66,77 @@ concept LoopBlock = requires(B b, const LoopInput<T, Q>& in) {
 template <Scalar T, class Q, class... Blocks>
 requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
  public:
+  using Params = PositionLoopParams;
+
   PositionLoop() = default;
   explicit PositionLoop(Blocks... b) : blocks_(std::move(b)...) {}
 
-  /// One control sample: e = x_r - x, u = sum of the blocks' outputs.
-  T step(const Q& queue, T x_meas) noexcept {
+  /// The loop's own parameters (the blocks have theirs). Optional: the default rate_scale is 1.
+  Status set_params(const Params& p) noexcept {
+    ErrorInfo e = p.check();
+    if (is_ok(e.status))
+      e = check_representable<T, Params>(std::array<Converted, 1>{{{"rate_scale", p.rate_scale}}});
+    if (is_error(e.status)) return diag_.reject(e);
+    rate_scale_ = from_double<T>(p.rate_scale);
+    diag_.accept();
+    return e.status;
+  }
+  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+
+  /// One control sample: e = x_r - x, u = sum of the blocks' outputs. `velocity` is the measured
+  /// velocity for the blocks that use one (NCTF, PI-D, a disturbance observer).
+  T step(const Q& queue, T x_meas, T velocity = T{}) noexcept {
     const T xr = queue.current();
     last_.x_ref = xr;
+    if constexpr (Q::past >= 2) last_.ref_rate = (xr - queue.at(-1)) * rate_scale_;
     last_.x_meas = x_meas;
     last_.error = xr - x_meas;
+    last_.velocity = velocity;
+    last_.u_prev = u_;
     last_.queue = &queue;
-    return std::apply([this](auto&... b) { return (T{} + ... + b.step(last_)); }, blocks_);
+    u_ = std::apply([this](auto&... b) { return (T{} + ... + b.step(last_)); }, blocks_);
+    return u_;
   }
   void reset() noexcept {
     std::apply([](auto&... b) { (b.reset(), ...); }, blocks_);
     faulted_ = false;
+    u_ = T{};
   }
+  /// The command of the last step.
+  [[nodiscard]] T output() const noexcept { return u_; }
 
   /// A sample from a raw sensor reading, checked by `guard` first (NaN, Inf, absurd values,
   /// jumps). On a fault no block is stepped — every stored state stays as it was — the step
   /// returns `safe` and *status is sensor_fault. The first good sample after a fault resyncs the
   /// blocks that difference their inputs (they would otherwise see the whole outage as one step).
-  T step_guarded(const Q& queue, double raw, SensorGuard& guard, Status* status, T safe = T{}) noexcept {
+  T step_guarded(const Q& queue, double raw, SensorGuard& guard, Status* status, T safe = T{},
+                 T velocity = T{}) noexcept {
     const Status s = guard.check(raw);
     if (status != nullptr) *status = s;
     if (is_error(s)) {
       faulted_ = true;
       std::apply([](auto&... b) { (fault_one(b), ...); }, blocks_);  // time-indexed blocks advance
+      u_ = safe;  // what the axis got: the next sample's u_prev
       return safe;
     }
     if (faulted_) {
       resync();
       faulted_ = false;
     }
-    return step(queue, from_double<T>(raw));
+    return step(queue, from_double<T>(raw), velocity);
   }
   /// Let differencing blocks restart their differences (blocks without resync() are untouched).
   void resync() noexcept {
     std::apply([](auto&... b) { (resync_one(b), ...); }, blocks_);
+  }
+  /// A block by its type (when the type occurs once in the loop).
+  template <class B>
+  [[nodiscard]] B& get() noexcept {
+    return std::get<B>(blocks_);
+  }
+  template <class B>
+  [[nodiscard]] const B& get() const noexcept {
+    return std::get<B>(blocks_);
   }
   template <std::size_t I>
   [[nodiscard]] auto& block() noexcept {
@@ -104,7 +160,10 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
 
   std::tuple<Blocks...> blocks_{};
   LoopInput<T, Q> last_{};
+  T rate_scale_{one<T>()};
+  T u_{};
   bool faulted_{false};
+  ParamDiagnostics diag_{};
 };
 
 }  // namespace ptp

@@ -38,4 +38,12 @@ B configured(const typename B::Params& p) {
   return b;
 }
 
+/// Configure a block in place; a rejected set fails the test, naming the field.
+template <class B>
+void configure(B& b, const typename B::Params& p) {
+  const ptp::Status s = b.set_params(p);
+  EXPECT_TRUE(ptp::is_usable(s)) << ptp::to_string(s) << " " << b.last_error().where << "."
+                                 << b.last_error().field;
+}
+
 }  // namespace ptp::test
