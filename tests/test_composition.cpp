@@ -62,15 +62,17 @@ class DisturbanceObserver {
     const T dv = primed_ ? in.velocity - v_prev_ : T{};
     v_prev_ = in.velocity;
     primed_ = true;
+    u_prev_seen_ = in.u_prev;
     d_ = d_ + g_ * (in.u_prev - a_ * dv - d_);
     out_ = d_;
     return out_;
   }
   [[nodiscard]] T output() const noexcept { return out_; }
   [[nodiscard]] T estimate() const noexcept { return d_; }
+  [[nodiscard]] T u_prev_seen() const noexcept { return u_prev_seen_; }
 
  private:
-  T a_{}, g_{}, d_{}, v_prev_{}, out_{};
+  T a_{}, g_{}, d_{}, v_prev_{}, out_{}, u_prev_seen_{};
   bool primed_{false}, ready_{false};
   ptp::ParamDiagnostics diag_{};
 };
@@ -120,9 +122,24 @@ TEST(Composition, PidIsABlockToo) {
   Q q;
   q.prime(1.0);
   EXPECT_DOUBLE_EQ(loop.step(q, 0.0, 2.0), 2.0 * 1.0 - 0.5 * 2.0);  // KP e - KD v, integral 0
-  EXPECT_DOUBLE_EQ(loop.last_input().u_prev, 0.0);
-  (void)loop.step(q, 0.0, 0.0);
-  EXPECT_DOUBLE_EQ(loop.last_input().u_prev, 1.0);  // the previous command reaches the blocks
+  EXPECT_DOUBLE_EQ(loop.output(), 1.0);
+}
+
+// The previous command reaches the blocks: the observer sees the loop's last output.
+TEST(Composition, BlocksSeeThePreviousCommand) {
+  using Q = ptp::LookaheadQueue<double, 2, 0>;
+  ptp::PositionLoop<double, Q, ptp::PControl<double>, DisturbanceObserver<double>> loop;
+  ptp::test::configure(loop.get<ptp::PControl<double>>(), {.kp = 2.0});
+  ptp::test::configure(loop.get<DisturbanceObserver<double>>(), {.inertia = 0.0, .gain = 0.5});
+  Q q;
+  q.prime(1.0);
+  const double u0 = loop.step(q, 0.0);
+  EXPECT_DOUBLE_EQ(loop.get<DisturbanceObserver<double>>().u_prev_seen(), 0.0);  // after reset: 0
+  (void)loop.step(q, 0.0);
+  EXPECT_DOUBLE_EQ(loop.get<DisturbanceObserver<double>>().u_prev_seen(), u0);
+  loop.reset();
+  (void)loop.step(q, 0.0);
+  EXPECT_DOUBLE_EQ(loop.get<DisturbanceObserver<double>>().u_prev_seen(), 0.0);
 }
 
 // A user block composed with CM-NCTF: a 1.5 A load step on the X ball screw (an 810 N table force).

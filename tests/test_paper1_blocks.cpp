@@ -211,7 +211,12 @@ TYPED_TEST(Paper1Blocks, ComposedLoopSumsBlocksAndAllocatesNothing) {
   q.prime(t<T>(10.0));
   // e = 10 - 6 = 4: P 8, FIR 10, SMC 16 * 4/8 = 8
   EXPECT_NEAR(d(loop.step(q, t<T>(6.0))), 26.0, tol<T>(26));
-  EXPECT_NEAR(d(loop.last_input().error), 4.0, tol<T>());
+  // each block's share, logged without recomputing it
+  EXPECT_NEAR(d(loop.template block<0>().output()), 8.0, tol<T>());
+  EXPECT_NEAR(d(loop.template block<1>().output()), 10.0, tol<T>());
+  EXPECT_NEAR(d(loop.template block<2>().output()), 8.0, tol<T>(8));
+  EXPECT_EQ(loop.output(), loop.template block<0>().output() + loop.template block<1>().output() +
+                               loop.template block<2>().output());
   ptp::PositionLoop<T, ptp::LookaheadQueue<T, 1, 0>, ptp::PControl<T>, ptp::Ilc<T, 64, 2>> ilc_loop;
   ASSERT_EQ(ilc_loop.template block<0>().set_params({.kp = 1.0}), ptp::Status::ok);
   ASSERT_EQ(ilc_loop.template block<1>().set_params(

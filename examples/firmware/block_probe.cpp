@@ -229,8 +229,9 @@ void step() {
   out(g_b.step(g_q, in()));
 }
 #else  // PTP_PROBE_NONE: the baseline image
-void setup() {}
-void step() { out(in()); }  // the same conversions as every probe, so they cancel
+volatile ptp::Status g_none_status = ptp::Status::ok;
+void setup() { fw::require(g_none_status, "none"); }  // the same error report as every probe: it cancels
+void step() { out(in()); }                            // the same conversions as every probe, so they cancel
 #endif
 }  // namespace
 

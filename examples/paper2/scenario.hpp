@@ -63,8 +63,8 @@ struct Design {
 struct DesignChoices {
   double chord_slope{0.05};  // m = alpha [1/ms] (50 1/s; docs/design_notes.md: 50-100 1/s)
   double zeta{2.0};          // eq. 3 damping (zeta 1 at margin 2 limit-cycles in the pre-sliding range)
-  double margin{
-      4.0};  // KP = K_Pu / margin: with 2, CM's one-sample step impulse overshoots 100 nm steps by ~115 nm
+  // KP = K_Pu / margin: with 2, CM's one-sample step impulse overshoots 100 nm steps by ~115 nm
+  double margin{4.0};
   double step_current{2.0};        // A, open-loop step for the NCT (top speed > fastest reference rate)
   double step_ms{150.0};           // ms before the drive is cut
   double zeta_notch{1.0};          // docs/design_notes.md: ~1 with rest gating (paper: 3)

@@ -86,15 +86,17 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
   /// One control sample: e = x_r - x, u = sum of the blocks' outputs. `velocity` is the measured
   /// velocity for the blocks that use one (NCTF, PI-D, a disturbance observer).
   T step(const Q& queue, T x_meas, T velocity = T{}) noexcept {
-    const T xr = queue.current();
-    last_.x_ref = xr;
-    if constexpr (Q::past >= 2) last_.ref_rate = (xr - queue.at(-1)) * rate_scale_;
-    last_.x_meas = x_meas;
-    last_.error = xr - x_meas;
-    last_.velocity = velocity;
-    last_.u_prev = u_;
-    last_.queue = &queue;
-    u_ = std::apply([this](auto&... b) { return (T{} + ... + b.step(last_)); }, blocks_);
+    // a local input: after inlining, whatever no block reads (the rate for paper 1's blocks, the
+    // queue pointer for NCTF) is never computed
+    LoopInput<T, Q> in;
+    in.x_ref = queue.current();
+    if constexpr (Q::past >= 2) in.ref_rate = (in.x_ref - queue.at(-1)) * rate_scale_;
+    in.x_meas = x_meas;
+    in.error = in.x_ref - x_meas;
+    in.velocity = velocity;
+    in.u_prev = u_;
+    in.queue = &queue;
+    u_ = std::apply([&in](auto&... b) { return (T{} + ... + b.step(in)); }, blocks_);
     return u_;
   }
   void reset() noexcept {
@@ -146,7 +148,6 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
   [[nodiscard]] const auto& block() const noexcept {
     return std::get<I>(blocks_);
   }
-  [[nodiscard]] const LoopInput<T, Q>& last_input() const noexcept { return last_; }
 
  private:
   template <class B>
@@ -159,7 +160,6 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
   }
 
   std::tuple<Blocks...> blocks_{};
-  LoopInput<T, Q> last_{};
   T rate_scale_{one<T>()};
   T u_{};
   bool faulted_{false};
