@@ -59,6 +59,11 @@ foreach(h IN LISTS PTP_PUBLIC_HEADERS)
            COMMAND ${CMAKE_CXX_COMPILER} ${PTP_EMBEDDED_FLAGS} -I${PROJECT_SOURCE_DIR}/include ${src})
 endforeach()
 
+# ... the umbrella header includes every embedded one (the header list above is the block list) ...
+add_test(NAME header_umbrella_complete
+         COMMAND ${CMAKE_COMMAND} -DINCLUDE=${PROJECT_SOURCE_DIR}/include "-DHEADERS=${PTP_PUBLIC_HEADERS}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/umbrella.cmake)
+
 # ... and with an older standard, every header stops at the one #error of ptp/version.hpp.
 add_test(NAME header_cxx17_clear_error
          COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DINCLUDE=${PROJECT_SOURCE_DIR}/include

@@ -12,18 +12,16 @@ import sys
 STEPS = 10000          # steps timed per probe (block_probe.cpp)
 INSTR_PER_TICK = 40    # SysTick at 25 MHz under -icount shift=0 (1 instruction = 1 ns)
 CORES = ["m0plus", "m3", "m4f", "m7"]
-LABELS = {
-    "p": "PControl", "fir": "Fir<3,4> (7 taps) + queue push", "fir_q15": "Fir<3,4> in Q15 + queue push",
-    "fir_10_8": "Fir<10,8> (18 taps)", "fir_16_16": "Fir<16,16> (32 taps)", "fir_32_32": "Fir<32,32> (64 taps)",
-    "fir_inc": "FirIncrement<10,8>", "smc": "SlidingMode", "ilc": "Ilc<160>: step + end_cycle / 160",
-    "ilc_1000": "Ilc<1000>: step + end_cycle / 1000", "nct": "NctTable<256>", "nct_64": "NctTable<64>",
-    "nct_1024": "NctTable<1024>", "pi": "PiFreeze", "notch": "ConditionalNotch (active)",
-    "cm_nctf": "CM-NCTF step (NCT 256 + PI + notch)",
-    "cm_nctf_loop": "the same CM-NCTF in a PositionLoop (rate from the queue)", "pfirsmc_paper": "P + Fir<3,4> + SMC (paper)",
-    "pfirsmc_ours": "P + FirIncrement<10,8> + tail + SMC (ours)",
-}
-ORDER = ["p", "smc", "fir", "fir_q15", "fir_10_8", "fir_16_16", "fir_32_32", "fir_inc", "ilc", "ilc_1000",
-         "nct_64", "nct", "nct_1024", "pi", "notch", "cm_nctf", "cm_nctf_loop", "pfirsmc_paper", "pfirsmc_ours"]
+def _probes():
+    """The probe list shared with the firmware build (examples/firmware/probes.csv)."""
+    path = os.path.join(os.path.dirname(__file__), "..", "examples", "firmware", "probes.csv")
+    with open(path) as f:
+        rows = [line.rstrip("\n").split(",", 2) for line in f if line.strip() and not line.startswith("#")]
+    return rows[1:]  # without the header
+
+
+LABELS = {p: label for p, _, label in _probes()}
+ORDER = [p for p, _, _ in _probes()]
 
 
 def cmd(c):

@@ -9,10 +9,9 @@ import sys
 
 CORES = ["m0plus", "m3", "m4f", "m7"]
 EXAMPLES = ["fw_fir_smc", "fw_learn_run", "fw_cm_nctf"]
-BLOCKS = [("p", "PControl"), ("fir", "Fir<3,4> + queue"), ("fir_inc", "FirIncrement<10,8> + queue"),
-          ("smc", "SlidingMode"), ("ilc", "Ilc<160> (step + end_cycle)"), ("nct", "NctTable<256>"),
-          ("pi", "PiFreeze"), ("notch", "ConditionalNotch"), ("cm_nctf", "NctfController<256> + notch"),
-          ("cm_nctf_loop", "PositionLoop<NctfController<256>> + notch")]
+with open(os.path.join(os.path.dirname(__file__), "..", "examples", "firmware", "probes.csv")) as _f:
+    _rows = [line.rstrip("\n").split(",", 2) for line in _f if line.strip() and not line.startswith("#")][1:]
+BLOCKS = [(p, label) for p, size, label in _rows if size == "yes"]  # the probe list of the firmware build
 
 
 def size(path):

@@ -48,8 +48,14 @@ foreach(ex IN LISTS PTP_FW_EXAMPLES)
 endforeach()
 
 # One image per block for the size report (docs/firmware.md): size(probe) - size(probe_none).
-set(PTP_FW_PROBES none p fir fir_q15 fir_10_8 fir_16_16 fir_32_32 fir_inc smc ilc ilc_1000 nct nct_64 nct_1024 pi notch cm_nctf cm_nctf_loop
-    pfirsmc_paper pfirsmc_ours)
+# the probe list (probes.csv): first column, without the header and comments
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/probes.csv probe_rows REGEX "^[a-z0-9_]+,(yes|no),")
+set(PTP_FW_PROBES none)
+foreach(row IN LISTS probe_rows)
+  string(REGEX REPLACE ",.*" "" probe "${row}")
+  list(APPEND PTP_FW_PROBES ${probe})
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/probes.csv)
 foreach(pr IN LISTS PTP_FW_PROBES)
   string(TOUPPER ${pr} PR)
   add_executable(probe_${pr} block_probe.cpp startup.cpp)

@@ -18,6 +18,7 @@
 #include "nctf_controller.hpp"
 #include "one_pole_tail.hpp"
 #include "p_control.hpp"
+#include "params.hpp"
 #include "pi_freeze.hpp"
 #include "pid_anti_windup.hpp"
 #include "position_loop.hpp"
