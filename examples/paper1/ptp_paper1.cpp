@@ -203,93 +203,65 @@ int usage(int rc) {
   return rc;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Setup s;
-  host::DemoArgs args;
-  const int rc = host::parse_demo_args(
-      "ptp_paper1", argc, argv, args, [](const std::string&, auto, std::string&) { return false; },
-      [] { (void)usage(0); });
-  if (rc >= 0) return rc;
-  host::ParamSet& ps = args.params;
-  std::string err;
-  if (args.quick) (void)ps.parse_line("run.seeds = 1", "--quick", err);
-  const std::string& csv_dir = args.csv_dir;
-  const std::string& json_file = args.json_file;
-  if (!apply_params(ps, s, err)) {
-    std::fprintf(stderr, "ptp_paper1: %s\n", err.c_str());
-    return 2;
+/// ILC design from the stage FRF (eqs. 9-12): the bands and the exact per-cycle factor.
+void print_ilc_design(const Setup& s) {
+  namespace dz = ptp::design;
+  std::vector<dz::FrfPoint> frf;
+  for (double f = 0.5; f < 500.0; f += 0.5) {
+    auto g = ptp::sim::linear_stage_frf(s.plant, f);
+    g.magnitude *= kU / kCount;  // G in counts per U (controller units)
+    frf.push_back(g);
   }
-  for (const auto& u : ps.unused())
-    std::fprintf(stderr, "ptp_paper1: warning: unknown parameter %s\n", u.c_str());
-  const std::filesystem::path dir = csv_dir;
-  if (!csv_dir.empty()) std::filesystem::create_directories(dir);
-
+  const double kp = s.kp_units();
+  double f_unity = NAN;
+  for (const auto& g : frf)
+    if (kp * g.magnitude < 1.0) {
+      f_unity = g.freq_hz;
+      break;
+    }
+  struct Design {
+    const char* name;
+    double k, tau_s, fc;
+  } designs[] = {{"paper gains", 0.25 * kp, 0.004, 50.0},
+                 {"ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc_tau) * kT, s.ilc_cutoff_hz}};
   std::printf(
-      "ptp_paper1: Wu, Xiong, Lee, Ding on the simulated stage (m %.1f kg, kv %.0f N s/m, kvi %.0f 1/s, %.0f "
-      "Hz filter,\n"
-      "  Coulomb %.1f / breakaway %.1f N, Kp %.0f 1/s = %.4f U/count); base move %.1f mm in %.0f ms; %d "
-      "noise seed(s)\n",
-      s.plant.mass, s.plant.kv, s.plant.kvi, s.plant.lowpass_hz, s.plant.friction.coulomb,
-      s.plant.friction.breakaway, s.kp, s.kp_units(), s.distance * 1e3, s.duration * 1e3, s.seeds);
-
-  // ---- ILC design from the stage FRF (eqs. 9-12) -------------------------------------------------
-  {
-    namespace dz = ptp::design;
-    std::vector<dz::FrfPoint> frf;
-    for (double f = 0.5; f < 500.0; f += 0.5) {
-      auto g = ptp::sim::linear_stage_frf(s.plant, f);
-      g.magnitude *= kU / kCount;  // G in counts per U (controller units)
-      frf.push_back(g);
-    }
-    const double kp = s.kp_units();
-    double f_unity = NAN;
-    for (const auto& g : frf)
-      if (kp * g.magnitude < 1.0) {
-        f_unity = g.freq_hz;
-        break;
+      "\nILC design on the stage FRF (eqs. 9-12): Kp|G| = 1 at %.1f Hz, so eq. 10 (Kp|G| >> 1) is not the "
+      "limit\n",
+      f_unity);
+  std::printf("  %-12s %6s %6s | %10s %10s | %12s %12s | %s\n", "", "k/Kp", "tau ms", "eq.10 band",
+              "eq.9 band", "|G^| @1 Hz", "eq.11 k/Kp", "worst |F| with the band");
+  for (const auto& d : designs) {
+    double worst = 0, f_worst = 0;
+    for (const auto& g : frf) {
+      const double F = dz::ilc_factor_filtered(g, kp, d.k, d.tau_s, dz::zero_phase_gain(g.freq_hz, d.fc, 1));
+      if (F > worst) {
+        worst = F;
+        f_worst = g.freq_hz;
       }
-    struct Design {
-      const char* name;
-      double k, tau_s, fc;
-    } designs[] = {{"paper gains", 0.25 * kp, 0.004, 50.0},
-                   {"ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc_tau) * kT, s.ilc_cutoff_hz}};
-    std::printf(
-        "\nILC design on the stage FRF (eqs. 9-12): Kp|G| = 1 at %.1f Hz, so eq. 10 (Kp|G| >> 1) is not the "
-        "limit\n",
-        f_unity);
-    std::printf("  %-12s %6s %6s | %10s %10s | %12s %12s | %s\n", "", "k/Kp", "tau ms", "eq.10 band",
-                "eq.9 band", "|G^| @1 Hz", "eq.11 k/Kp", "worst |F| with the band");
-    for (const auto& d : designs) {
-      double worst = 0, f_worst = 0;
-      for (const auto& g : frf) {
-        const double F =
-            dz::ilc_factor_filtered(g, kp, d.k, d.tau_s, dz::zero_phase_gain(g.freq_hz, d.fc, 1));
-        if (F > worst) {
-          worst = F;
-          f_worst = g.freq_hz;
-        }
-      }
-      std::printf(
-          "  %-12s %6.2f %6.1f | %7.1f Hz %7.1f Hz | %12.3f %12.2f | %.3f at %.1f Hz (%.0f Hz band)\n",
-          d.name, d.k / kp, d.tau_s * 1e3, dz::learning_band_model_free(kp, d.k, d.tau_s),
-          dz::learning_band_exact(frf, kp, d.k, d.tau_s), dz::ilc_factor(frf[1], kp, d.k, d.tau_s),
-          dz::optimal_learning_gain(frf[1], kp, d.tau_s) / kp, worst, f_worst, d.fc);
     }
-    std::printf(
-        "  |G^| @1 Hz: error left per cycle at low frequency (eq. 8a); eq. 11 k at 1 Hz; |F| = |1 - Q(1 - "
-        "G^)| over\n"
-        "  0.5-500 Hz with the zero-phase band Q (< 1 converges, 1 stalls where Q = 0). No band that keeps "
-        "|F| <= 1\n"
-        "  everywhere can learn the ~73 Hz closed-loop mode (they stall at 7-50 um); ours exceeds 1 there in "
-        "the\n"
-        "  linear model, yet 300 cycles on the simulated stage (friction, 0.5 um counts) show no growth\n"
-        "  (tests/test_paper1_scenario.cpp). The divergence guard of issue 8 is the safety net on a "
-        "machine.\n");
+    std::printf("  %-12s %6.2f %6.1f | %7.1f Hz %7.1f Hz | %12.3f %12.2f | %.3f at %.1f Hz (%.0f Hz band)\n",
+                d.name, d.k / kp, d.tau_s * 1e3, dz::learning_band_model_free(kp, d.k, d.tau_s),
+                dz::learning_band_exact(frf, kp, d.k, d.tau_s), dz::ilc_factor(frf[1], kp, d.k, d.tau_s),
+                dz::optimal_learning_gain(frf[1], kp, d.tau_s) / kp, worst, f_worst, d.fc);
   }
+  std::printf(
+      "  |G^| @1 Hz: error left per cycle at low frequency (eq. 8a); eq. 11 k at 1 Hz; |F| = |1 - Q(1 - "
+      "G^)| over\n"
+      "  0.5-500 Hz with the zero-phase band Q (< 1 converges, 1 stalls where Q = 0). No band that keeps "
+      "|F| <= 1\n"
+      "  everywhere can learn the ~73 Hz closed-loop mode (they stall at 7-50 um); ours exceeds 1 there in "
+      "the\n"
+      "  linear model, yet 300 cycles on the simulated stage (friction, 0.5 um counts) show no growth\n"
+      "  (tests/test_paper1_scenario.cpp). The divergence guard of issue 8 is the safety net on a "
+      "machine.\n");
+}
 
-  // ---- P only and ILC ---------------------------------------------------------------------------
+struct IlcTables {
+  IlcResult<double> ours, paper_ilc;
+  double ring{0};
+};
+/// P only (cycle 1) against the paper, then P + ILC per cycle with our gains and the paper's.
+IlcTables print_p_only_and_ilc(const Setup& s) {
   const auto ours = run_ilc<double>(s, {1, 10, 40});
   Setup sp = s;
   sp.ilc_k_ratio = 0.25;
@@ -332,13 +304,21 @@ int main(int argc, char** argv) {
       " (paper, on hardware: 30 for over/t_s, 15 for max error)\n",
       first_meeting(ours.cycles), first_meeting(paper_ilc.cycles));
 
-  // ---- Table 2: FIR fits for n2 = 0..6 (paper structure, n1 = 3) ---------------------------------
+  return {.ours = ours, .paper_ilc = paper_ilc, .ring = ring};
+}
+
+constexpr double kPaperSsd[7] = {425.7, 118.3, 20.4, 3.7, 3.0, 3.0, 4.1};  // Table 2, 1e5 U^2
+struct Table2 {
+  std::size_t k1{0}, kl{0};
+  std::vector<double> xr_w, v_w, ssd_fit, ssd_eq16, n2s;
+};
+/// Table 2: FIR fits for n2 = 0..6 (paper structure, n1 = 3) to the learned signal.
+Table2 print_table2(const Setup& s, const IlcResult<double>& ours) {
   // Remark 7 window: from the move start to (T_f + tau)/T after it.
   const auto k1 = static_cast<std::size_t>(s.pre_roll);
   const auto kl = k1 + static_cast<std::size_t>(std::lround((s.duration) / kT)) + s.ilc_tau;
   std::vector<double> xr_w(ours.xr_counts.begin(), ours.xr_counts.end()),
       v_w(ours.vhat_units.begin(), ours.vhat_units.end());
-  const double paper_ssd[7] = {425.7, 118.3, 20.4, 3.7, 3.0, 3.0, 4.1};
   std::vector<double> ssd_fit(7), ssd_eq16(7), n2s(7);
   const auto sweep_one = [&]<std::size_t N2>(std::integral_constant<std::size_t, N2>) {
     ssd_fit[N2] = fit_position_fir_window<3, N2>(xr_w, v_w, k1, kl, false).ssd / 1e5;
@@ -356,14 +336,25 @@ int main(int argc, char** argv) {
   std::printf("  n2            ");
   for (int i = 0; i < 7; ++i) std::printf("%8d", i);
   std::printf("\n  paper         ");
-  for (double v : paper_ssd) std::printf("%8.1f", v);
+  for (double v : kPaperSsd) std::printf("%8.1f", v);
   std::printf("\n  ours (eq. 15) ");
   for (double v : ssd_fit) std::printf("%8.1f", v);
   std::printf("\n  ours + eq. 16 ");
   for (double v : ssd_eq16) std::printf("%8.1f", v);
   std::printf("\n");
 
-  // ---- FIR + P + SMC --------------------------------------------------------------------------------
+  return {.k1 = k1, .kl = kl, .xr_w = xr_w, .v_w = v_w, .ssd_fit = ssd_fit, .ssd_eq16 = ssd_eq16, .n2s = n2s};
+}
+
+struct FirCases {
+  FirFit fit_paper, fit_ours;
+  Moves base, c2;
+  CaseResult base_ours, base_paper, r1, r2, r3a, r3b, p1, p3b;
+  ImpactResult r4;
+};
+/// P + FIR + SMC trained once on the base move: the base move and the paper's cases 1-4.
+FirCases print_fir_smc(const Setup& s, const IlcResult<double>& ours, const Table2& t) {
+  const auto& [k1, kl, xr_w, v_w, ssd_fit_unused, ssd_eq16_unused, n2s_unused] = t;
   const auto fit_paper = fit_position_fir_window<3, 4>(xr_w, v_w, k1, kl, true);
   auto fit_ours =
       s.tail_corner > 0
@@ -426,7 +417,32 @@ int main(int argc, char** argv) {
   }
   std::printf("\n");
 
-  // ---- float and fixed point: the same loops ------------------------------------------------------
+  return {.fit_paper = fit_paper,
+          .fit_ours = fit_ours,
+          .base = base,
+          .c2 = c2,
+          .base_ours = base_ours,
+          .base_paper = base_paper,
+          .r1 = r1,
+          .r2 = r2,
+          .r3a = r3a,
+          .r3b = r3b,
+          .p1 = p1,
+          .p3b = p3b,
+          .r4 = r4};
+}
+
+struct ScalarRuns {
+  IlcResult<double> ilc_d;
+  IlcResult<float> ilc_f;
+  IlcResult<Q16> ilc_q;
+  CaseResult fir_f, fir_q;
+};
+/// float and fixed point: the same loops as double.
+ScalarRuns print_scalar_types(const Setup& s, const FirCases& f) {
+  const auto& fit_ours = f.fit_ours;
+  const auto& base = f.base;
+  const auto& base_ours = f.base_ours;
   Setup sq = s;
   sq.ilc_cycles = 10;
   const auto ilc_d = run_ilc<double>(sq);
@@ -443,127 +459,181 @@ int main(int argc, char** argv) {
   pr("float", ilc_f.cycles.back(), fir_f.m);
   pr("fixed Q15.16 (int32)", ilc_q.cycles.back(), fir_q.m);
 
-  // ---- outputs -------------------------------------------------------------------------------------
-  if (!csv_dir.empty()) {
-    write_trace(dir, "p_only", p_only);
-    write_trace(dir, "ilc_cycle10", ours.kept[1]);
-    write_trace(dir, "ilc_cycle40", ours.kept[2]);
-    write_trace(dir, "fir_smc_base", base_ours.trace);
-    write_trace(dir, "fir_smc_base_paper", base_paper.trace);
-    write_trace(dir, "case1", r1.trace);
-    write_trace(dir, "case2", r2.trace);
-    write_trace(dir, "case3a", r3a.trace);
-    write_trace(dir, "case3b", r3b.trace);
-    write_trace(dir, "case4", r4.trace);
-    std::vector<double> cyc, o1, t1, e1, o2, t2, e2;
-    for (std::size_t c = 0; c < ours.cycles.size(); ++c) {
-      cyc.push_back(static_cast<double>(c + 1));
-      o1.push_back(ours.cycles[c].overshoot_um);
-      t1.push_back(ours.cycles[c].settle_ms);
-      e1.push_back(ours.cycles[c].max_err_um);
-      const auto& b = paper_ilc.cycles[std::min(c, paper_ilc.cycles.size() - 1)];
-      o2.push_back(b.overshoot_um);
-      t2.push_back(b.settle_ms);
-      e2.push_back(b.max_err_um);
-    }
-    host::Csv()
-        .col("cycle", cyc)
-        .col("ours_over_um", o1)
-        .col("ours_settle_ms", t1)
-        .col("ours_max_um", e1)
-        .col("paper_gains_over_um", o2)
-        .col("paper_gains_settle_ms", t2)
-        .col("paper_gains_max_um", e2)
-        .write(dir / "ilc_cycles.csv");
-    std::vector<double> pssd(paper_ssd, paper_ssd + 7);
-    host::Csv()
-        .col("n2", n2s)
-        .col("paper", pssd)
-        .col("ours_eq15", ssd_fit)
-        .col("ours_eq16", ssd_eq16)
-        .write(dir / "fir_sweep.csv");
-    // Fig. 6(a): the ILC signal and the FIR outputs for n2 = 0 and 4
-    std::vector<double> t, v, f0, f4;
-    const auto f0c = fit_position_fir_window<3, 0>(xr_w, v_w, k1, kl, true).coeffs;
-    for (std::size_t k = 0; k < kCycle; ++k) {
-      t.push_back(static_cast<double>(k) * kT);
-      v.push_back(ours.vhat_units[k]);
-      double a = 0, b = 0;
-      for (std::size_t i = 0; i < 3; ++i)
-        a += f0c[i] * xr_at(xr_w, static_cast<long>(k) - 2 + static_cast<long>(i));
-      for (std::size_t i = 0; i < 7; ++i)
-        b += fit_paper.coeffs[i] * xr_at(xr_w, static_cast<long>(k) - 2 + static_cast<long>(i));
-      f0.push_back(a);
-      f4.push_back(b);
-    }
-    host::Csv()
-        .col("t_s", t)
-        .col("ilc_U", v)
-        .col("fir_n2_0_U", f0)
-        .col("fir_n2_4_U", f4)
-        .write(dir / "fir_signals.csv");
-    std::printf("\nCSV traces written to %s\n", csv_dir.c_str());
-    // PNG plots: Debian's python3 with matplotlib, when present (the library itself needs neither)
-    host::run_plot_script("ptp_paper1", PTP_SOURCE_DIR, "plot_paper1.py", csv_dir);
+  return {.ilc_d = ilc_d, .ilc_f = ilc_f, .ilc_q = ilc_q, .fir_f = fir_f, .fir_q = fir_q};
+}
+
+/// CSV traces and tables for the plots (tools/plot_paper1.py), and the PNGs when matplotlib is there.
+void write_csv(const std::string& csv_dir, const IlcTables& il, const Table2& tb, const FirCases& f) {
+  const std::filesystem::path dir = csv_dir;
+  const auto& [ours, paper_ilc, ring] = il;
+  const Trace& p_only = ours.kept.front();
+  const auto& [k1, kl, xr_w, v_w, ssd_fit, ssd_eq16, n2s] = tb;
+  const auto& [fit_paper, fit_ours, base, c2, base_ours, base_paper, r1, r2, r3a, r3b, p1, p3b, r4] = f;
+  write_trace(dir, "p_only", p_only);
+  write_trace(dir, "ilc_cycle10", ours.kept[1]);
+  write_trace(dir, "ilc_cycle40", ours.kept[2]);
+  write_trace(dir, "fir_smc_base", base_ours.trace);
+  write_trace(dir, "fir_smc_base_paper", base_paper.trace);
+  write_trace(dir, "case1", r1.trace);
+  write_trace(dir, "case2", r2.trace);
+  write_trace(dir, "case3a", r3a.trace);
+  write_trace(dir, "case3b", r3b.trace);
+  write_trace(dir, "case4", r4.trace);
+  std::vector<double> cyc, o1, t1, e1, o2, t2, e2;
+  for (std::size_t c = 0; c < ours.cycles.size(); ++c) {
+    cyc.push_back(static_cast<double>(c + 1));
+    o1.push_back(ours.cycles[c].overshoot_um);
+    t1.push_back(ours.cycles[c].settle_ms);
+    e1.push_back(ours.cycles[c].max_err_um);
+    const auto& b = paper_ilc.cycles[std::min(c, paper_ilc.cycles.size() - 1)];
+    o2.push_back(b.overshoot_um);
+    t2.push_back(b.settle_ms);
+    e2.push_back(b.max_err_um);
   }
-  if (!json_file.empty()) {
-    host::Json j;
-    j.begin_object();
-    j.begin_object("p_only")
-        .num("overshoot_um", m1.overshoot_um)
-        .num("settle_ms", m1.settle_ms)
-        .num("max_err_um", m1.max_err_um)
-        .num("lag_ms", ours.lag_ms)
-        .num("ringing_period_ms", ring)
-        .num("steady_um", m1.steady_um)
+  host::Csv()
+      .col("cycle", cyc)
+      .col("ours_over_um", o1)
+      .col("ours_settle_ms", t1)
+      .col("ours_max_um", e1)
+      .col("paper_gains_over_um", o2)
+      .col("paper_gains_settle_ms", t2)
+      .col("paper_gains_max_um", e2)
+      .write(dir / "ilc_cycles.csv");
+  std::vector<double> pssd(kPaperSsd, kPaperSsd + 7);
+  host::Csv()
+      .col("n2", n2s)
+      .col("paper", pssd)
+      .col("ours_eq15", ssd_fit)
+      .col("ours_eq16", ssd_eq16)
+      .write(dir / "fir_sweep.csv");
+  // Fig. 6(a): the ILC signal and the FIR outputs for n2 = 0 and 4
+  std::vector<double> t, v, f0, f4;
+  const auto f0c = fit_position_fir_window<3, 0>(xr_w, v_w, k1, kl, true).coeffs;
+  for (std::size_t k = 0; k < kCycle; ++k) {
+    t.push_back(static_cast<double>(k) * kT);
+    v.push_back(ours.vhat_units[k]);
+    double a = 0, b = 0;
+    for (std::size_t i = 0; i < 3; ++i)
+      a += f0c[i] * xr_at(xr_w, static_cast<long>(k) - 2 + static_cast<long>(i));
+    for (std::size_t i = 0; i < 7; ++i)
+      b += fit_paper.coeffs[i] * xr_at(xr_w, static_cast<long>(k) - 2 + static_cast<long>(i));
+    f0.push_back(a);
+    f4.push_back(b);
+  }
+  host::Csv()
+      .col("t_s", t)
+      .col("ilc_U", v)
+      .col("fir_n2_0_U", f0)
+      .col("fir_n2_4_U", f4)
+      .write(dir / "fir_signals.csv");
+  std::printf("\nCSV traces written to %s\n", csv_dir.c_str());
+  // PNG plots: Debian's python3 with matplotlib, when present (the library itself needs neither)
+  host::run_plot_script("ptp_paper1", PTP_SOURCE_DIR, "plot_paper1.py", csv_dir);
+}
+
+/// The JSON summary (docs/paper1_results.md shows it).
+void write_json(const std::string& json_file, const Setup& s, const IlcTables& il, const Table2& t,
+                const FirCases& f, const ScalarRuns& sr) {
+  const auto& [ours, paper_ilc, ring] = il;
+  const Metrics& m1 = ours.cycles.front();
+  const auto& [k1, kl, xr_w, v_w, ssd_fit, ssd_eq16, n2s] = t;
+  const auto& [fit_paper, fit_ours, base, c2, base_ours, base_paper, r1, r2, r3a, r3b, p1, p3b, r4] = f;
+  const auto& [ilc_d, ilc_f, ilc_q, fir_f, fir_q] = sr;
+  host::Json j;
+  j.begin_object();
+  j.begin_object("p_only")
+      .num("overshoot_um", m1.overshoot_um)
+      .num("settle_ms", m1.settle_ms)
+      .num("max_err_um", m1.max_err_um)
+      .num("lag_ms", ours.lag_ms)
+      .num("ringing_period_ms", ring)
+      .num("steady_um", m1.steady_um)
+      .end_object();
+  j.begin_array("ilc");
+  for (std::size_t c = 0; c < ours.cycles.size(); ++c)
+    j.begin_object()
+        .num("cycle", static_cast<double>(c + 1))
+        .num("overshoot_um", ours.cycles[c].overshoot_um)
+        .num("settle_ms", ours.cycles[c].settle_ms)
+        .num("max_err_um", ours.cycles[c].max_err_um)
         .end_object();
-    j.begin_array("ilc");
-    for (std::size_t c = 0; c < ours.cycles.size(); ++c)
-      j.begin_object()
-          .num("cycle", static_cast<double>(c + 1))
-          .num("overshoot_um", ours.cycles[c].overshoot_um)
-          .num("settle_ms", ours.cycles[c].settle_ms)
-          .num("max_err_um", ours.cycles[c].max_err_um)
-          .end_object();
-    j.end_array();
-    j.begin_array("ilc_paper_gains");
-    for (std::size_t c = 0; c < paper_ilc.cycles.size(); ++c)
-      j.begin_object()
-          .num("cycle", static_cast<double>(c + 1))
-          .num("overshoot_um", paper_ilc.cycles[c].overshoot_um)
-          .num("settle_ms", paper_ilc.cycles[c].settle_ms)
-          .num("max_err_um", paper_ilc.cycles[c].max_err_um)
-          .end_object();
-    j.end_array();
-    j.begin_array("fir_sweep");
-    for (int i = 0; i < 7; ++i)
-      j.begin_object()
-          .num("n2", i)
-          .num("ssd", ssd_fit[static_cast<std::size_t>(i)] * 1e5)
-          .num("ssd_eq16", ssd_eq16[static_cast<std::size_t>(i)] * 1e5)
-          .num("paper_ssd", paper_ssd[i] * 1e5)
-          .end_object();
-    j.end_array();
-    json_metrics(j, "fir_smc", base_ours.m);
-    json_metrics(j, "fir_smc_paper", base_paper.m);
-    j.begin_object("cases");
-    json_metrics(j, "1", r1.m);
-    json_metrics(j, "2", r2.m);
-    json_metrics(j, "3a", r3a.m);
-    json_metrics(j, "3b", r3b.m);
-    json_metrics(j, "4", r4.m);
-    j.end_object();
-    j.begin_object("scalar_types");
-    json_metrics(j, "ilc10_double", ilc_d.cycles.back());
-    json_metrics(j, "ilc10_float", ilc_f.cycles.back());
-    json_metrics(j, "ilc10_q15_16", ilc_q.cycles.back());
-    json_metrics(j, "fir_smc_float", fir_f.m);
-    json_metrics(j, "fir_smc_q15_16", fir_q.m);
-    j.end_object();
-    j.num("seeds", s.seeds);
-    j.end_object();
-    std::ofstream(json_file) << j.text();
-    std::printf("JSON summary written to %s\n", json_file.c_str());
+  j.end_array();
+  j.begin_array("ilc_paper_gains");
+  for (std::size_t c = 0; c < paper_ilc.cycles.size(); ++c)
+    j.begin_object()
+        .num("cycle", static_cast<double>(c + 1))
+        .num("overshoot_um", paper_ilc.cycles[c].overshoot_um)
+        .num("settle_ms", paper_ilc.cycles[c].settle_ms)
+        .num("max_err_um", paper_ilc.cycles[c].max_err_um)
+        .end_object();
+  j.end_array();
+  j.begin_array("fir_sweep");
+  for (int i = 0; i < 7; ++i)
+    j.begin_object()
+        .num("n2", i)
+        .num("ssd", ssd_fit[static_cast<std::size_t>(i)] * 1e5)
+        .num("ssd_eq16", ssd_eq16[static_cast<std::size_t>(i)] * 1e5)
+        .num("paper_ssd", kPaperSsd[i] * 1e5)
+        .end_object();
+  j.end_array();
+  json_metrics(j, "fir_smc", base_ours.m);
+  json_metrics(j, "fir_smc_paper", base_paper.m);
+  j.begin_object("cases");
+  json_metrics(j, "1", r1.m);
+  json_metrics(j, "2", r2.m);
+  json_metrics(j, "3a", r3a.m);
+  json_metrics(j, "3b", r3b.m);
+  json_metrics(j, "4", r4.m);
+  j.end_object();
+  j.begin_object("scalar_types");
+  json_metrics(j, "ilc10_double", ilc_d.cycles.back());
+  json_metrics(j, "ilc10_float", ilc_f.cycles.back());
+  json_metrics(j, "ilc10_q15_16", ilc_q.cycles.back());
+  json_metrics(j, "fir_smc_float", fir_f.m);
+  json_metrics(j, "fir_smc_q15_16", fir_q.m);
+  j.end_object();
+  j.num("seeds", s.seeds);
+  j.end_object();
+  std::ofstream(json_file) << j.text();
+  std::printf("JSON summary written to %s\n", json_file.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Setup s;
+  host::DemoArgs args;
+  const int rc = host::parse_demo_args(
+      "ptp_paper1", argc, argv, args, [](const std::string&, auto, std::string&) { return false; },
+      [] { (void)usage(0); });
+  if (rc >= 0) return rc;
+  host::ParamSet& ps = args.params;
+  std::string err;
+  if (args.quick) (void)ps.parse_line("run.seeds = 1", "--quick", err);
+  const std::string& csv_dir = args.csv_dir;
+  const std::string& json_file = args.json_file;
+  if (!apply_params(ps, s, err)) {
+    std::fprintf(stderr, "ptp_paper1: %s\n", err.c_str());
+    return 2;
   }
+  for (const auto& u : ps.unused())
+    std::fprintf(stderr, "ptp_paper1: warning: unknown parameter %s\n", u.c_str());
+  if (!csv_dir.empty()) std::filesystem::create_directories(csv_dir);
+
+  std::printf(
+      "ptp_paper1: Wu, Xiong, Lee, Ding on the simulated stage (m %.1f kg, kv %.0f N s/m, kvi %.0f 1/s, %.0f "
+      "Hz filter,\n"
+      "  Coulomb %.1f / breakaway %.1f N, Kp %.0f 1/s = %.4f U/count); base move %.1f mm in %.0f ms; %d "
+      "noise seed(s)\n",
+      s.plant.mass, s.plant.kv, s.plant.kvi, s.plant.lowpass_hz, s.plant.friction.coulomb,
+      s.plant.friction.breakaway, s.kp, s.kp_units(), s.distance * 1e3, s.duration * 1e3, s.seeds);
+
+  print_ilc_design(s);
+  const IlcTables il = print_p_only_and_ilc(s);
+  const Table2 t = print_table2(s, il.ours);
+  const FirCases f = print_fir_smc(s, il.ours, t);
+  const ScalarRuns sr = print_scalar_types(s, f);
+  if (!csv_dir.empty()) write_csv(csv_dir, il, t, f);
+  if (!json_file.empty()) write_json(json_file, s, il, t, f, sr);
   return 0;
 }
