@@ -225,58 +225,28 @@ int usage(int rc) {
   return rc;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  host::DemoArgs args;
-  Friction fr = Friction::lugre;
-  const int rc = host::parse_demo_args(
-      "ptp_paper2", argc, argv, args,
-      [&](const std::string& a, auto next, std::string& err) {
-        if (a != "--friction") return false;
-        const std::string m = next();
-        if (m == "lugre")
-          fr = Friction::lugre;
-        else if (m == "coulomb")
-          fr = Friction::coulomb;
-        else
-          err = "--friction takes lugre or coulomb, not '" + m + "'";
-        return err.empty();
-      },
-      [] { (void)usage(0); });
-  if (rc >= 0) return rc;
-  host::ParamSet& ps = args.params;
+/// The design choices from --config/--set (design.*); false, with the reason printed, on an error.
+bool read_design_choices(host::ParamSet& ps, DesignChoices& dc) {
   std::string err;
-  const bool quick = args.quick;
-  const std::string& csv_dir = args.csv_dir;
-  const std::string& json_file = args.json_file;
-  DesignChoices dc;
   double nct_y = dc.nct_from_y ? 1.0 : 0.0;
   if (!(ps.get("design.chord_slope", dc.chord_slope, err) && ps.get("design.zeta", dc.zeta, err) &&
         ps.get("design.margin", dc.margin, err) && ps.get("design.step_current", dc.step_current, err) &&
         ps.get("design.step_ms", dc.step_ms, err) && ps.get("design.zeta_notch", dc.zeta_notch, err) &&
         ps.get("design.u_s", dc.u_s, err) && ps.get("design.nct_from_y", nct_y, err))) {
     std::fprintf(stderr, "ptp_paper2: %s\n", err.c_str());
-    return 2;
+    return false;
   }
   dc.nct_from_y = nct_y != 0.0;
   if (!(dc.chord_slope > 0) || !(dc.zeta > 0) || !(dc.margin > 1) || !(dc.step_current > 0) ||
       !(dc.step_ms > 0) || !(dc.zeta_notch > 0) || !(dc.u_s > 0)) {
     std::fprintf(stderr, "ptp_paper2: design parameters out of range (all > 0, design.margin > 1)\n");
-    return 2;
+    return false;
   }
-  for (const auto& u : ps.unused())
-    std::fprintf(stderr, "ptp_paper2: warning: unknown parameter %s\n", u.c_str());
+  return true;
+}
 
-  std::printf(
-      "ptp_paper2: Sato & Maeda on the simulated XY ball-screw table (Table 1 X and Y axes, 5 kHz, u_s %.1f "
-      "A);\n"
-      "  one controller parameter set for both axes; the notch on X only\n",
-      dc.u_s);
-  const Friction other = fr == Friction::lugre ? Friction::coulomb : Friction::lugre;
-  const char* frn = fr == Friction::lugre ? "LuGre (0.1 um pre-sliding)" : "Coulomb stick-slip";
-  const char* frn2 = other == Friction::lugre ? "LuGre (0.1 um pre-sliding)" : "Coulomb stick-slip";
-  const Design d = run_design(fr, dc);
+/// The design procedure's outputs, steps I-IV, and the PI-D baseline.
+void print_design(const Design& d, const DesignChoices& dc, const char* frn) {
   std::printf("\nDesign procedure (Sec. 3.2) on the %s plant:\n", frn);
   std::printf(
       "  I   NCT from the free deceleration of the %s axis after a %.1f A / %.0f ms step: top speed %.1f "
@@ -306,7 +276,73 @@ int main(int argc, char** argv) {
       "  PI-D baseline (Fig. 7): KP 297 A/mm, KI 1.583e4 A/(mm s), KD 1.47 A s/mm (derivative on the motor "
       "side)\n");
   if (ptp::is_error(d.status)) std::printf("  design status: %s\n", ptp::to_string(d.status));
+}
 
+/// CSV traces for the plots (tools/plot_paper2.py), and the PNGs when matplotlib is there.
+void write_csv(const std::string& csv_dir, const Results& R) {
+  const std::filesystem::path dir = csv_dir;
+  std::filesystem::create_directories(dir);
+  for (const auto& [n, tr] : R.traces) {
+    std::vector<double> ex, ey;
+    for (std::size_t k = 0; k < tr.t.size(); ++k) {
+      ex.push_back(tr.xr[k] - tr.x[k]);
+      ey.push_back(tr.yr[k] - tr.y[k]);
+    }
+    host::Csv()
+        .col("t_ms", tr.t)
+        .col("xr_um", tr.xr)
+        .col("x_um", tr.x)
+        .col("ex_um", ex)
+        .col("yr_um", tr.yr)
+        .col("y_um", tr.y)
+        .col("ey_um", ey)
+        .col("ux_A", tr.ux)
+        .col("uy_A", tr.uy)
+        .write(dir / (n + ".csv"));
+  }
+  std::printf("\nCSV traces written to %s\n", csv_dir.c_str());
+  host::run_plot_script("ptp_paper2", PTP_SOURCE_DIR, "plot_paper2.py", csv_dir);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  host::DemoArgs args;
+  Friction fr = Friction::lugre;
+  const int rc = host::parse_demo_args(
+      "ptp_paper2", argc, argv, args,
+      [&](const std::string& a, auto next, std::string& err) {
+        if (a != "--friction") return false;
+        const std::string m = next();
+        if (m == "lugre")
+          fr = Friction::lugre;
+        else if (m == "coulomb")
+          fr = Friction::coulomb;
+        else
+          err = "--friction takes lugre or coulomb, not '" + m + "'";
+        return err.empty();
+      },
+      [] { (void)usage(0); });
+  if (rc >= 0) return rc;
+  host::ParamSet& ps = args.params;
+  const bool quick = args.quick;
+  const std::string& csv_dir = args.csv_dir;
+  const std::string& json_file = args.json_file;
+  DesignChoices dc;
+  if (!read_design_choices(ps, dc)) return 2;
+  for (const auto& u : ps.unused())
+    std::fprintf(stderr, "ptp_paper2: warning: unknown parameter %s\n", u.c_str());
+
+  std::printf(
+      "ptp_paper2: Sato & Maeda on the simulated XY ball-screw table (Table 1 X and Y axes, 5 kHz, u_s %.1f "
+      "A);\n"
+      "  one controller parameter set for both axes; the notch on X only\n",
+      dc.u_s);
+  const Friction other = fr == Friction::lugre ? Friction::coulomb : Friction::lugre;
+  const char* frn = fr == Friction::lugre ? "LuGre (0.1 um pre-sliding)" : "Coulomb stick-slip";
+  const char* frn2 = other == Friction::lugre ? "LuGre (0.1 um pre-sliding)" : "Coulomb stick-slip";
+  const Design d = run_design(fr, dc);
+  print_design(d, dc, frn);
   const Results R = run_all(d, fr, quick, !csv_dir.empty());
   print_results(R, frn);
   Results O;
@@ -315,30 +351,7 @@ int main(int argc, char** argv) {
     O = run_all(d2, other, false, false);
     print_results(O, frn2);
   }
-  if (!csv_dir.empty()) {
-    const std::filesystem::path dir = csv_dir;
-    std::filesystem::create_directories(dir);
-    for (const auto& [n, tr] : R.traces) {
-      std::vector<double> ex, ey;
-      for (std::size_t k = 0; k < tr.t.size(); ++k) {
-        ex.push_back(tr.xr[k] - tr.x[k]);
-        ey.push_back(tr.yr[k] - tr.y[k]);
-      }
-      host::Csv()
-          .col("t_ms", tr.t)
-          .col("xr_um", tr.xr)
-          .col("x_um", tr.x)
-          .col("ex_um", ex)
-          .col("yr_um", tr.yr)
-          .col("y_um", tr.y)
-          .col("ey_um", ey)
-          .col("ux_A", tr.ux)
-          .col("uy_A", tr.uy)
-          .write(dir / (n + ".csv"));
-    }
-    std::printf("\nCSV traces written to %s\n", csv_dir.c_str());
-    host::run_plot_script("ptp_paper2", PTP_SOURCE_DIR, "plot_paper2.py", csv_dir);
-  }
+  if (!csv_dir.empty()) write_csv(csv_dir, R);
   if (!json_file.empty()) write_json(json_file, d, R, O, fr);
   return 0;
 }
