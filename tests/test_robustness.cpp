@@ -136,7 +136,7 @@ TEST(IlcRobustness, NonFiniteErrorsNeverEnterTheMemory) {
 }
 
 TEST(IlcRobustness, DivergenceGuardFreezesLearning) {
-  // the violated condition of test_paper1_blocks (k = 6 Kp): the error grows every cycle
+  // the violated condition of test_ilc.cpp (k = 6 Kp): the error grows every cycle
   constexpr std::size_t N = 200;
   auto ilc = ptp::test::configured<ptp::Ilc<double, N, 2>>(
       {.k = 300.0, .tau_samples = 2, .sample_rate_hz = 1000.0, .divergence_cycles = 3});

@@ -1,0 +1,112 @@
+// Ilc: against hand-computed values, for float, double and Q15.16.
+#include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
+#include <ptp/ilc.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/one_pole_tail.hpp>
+#include <ptp/p_control.hpp>
+#include <ptp/position_loop.hpp>
+#include <ptp/sliding_mode.hpp>
+#include <ptp/zero_phase_lowpass.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "alloc_guard.hpp"
+#include "scalar_helpers.hpp"
+
+namespace {
+
+using Q16 = ptp::fixed<std::int32_t, 16>;
+
+template <class T>
+class IlcTest : public ::testing::Test {};
+using Types = ::testing::Types<double, float, Q16>;
+TYPED_TEST_SUITE(IlcTest, Types);
+
+using ptp::test::d;
+using ptp::test::t;
+using ptp::test::tol;
+
+std::vector<double> ilc_energy(double kp, double k, std::size_t tau, double cutoff, int cycles) {
+  constexpr std::size_t N = 200;
+  ptp::Ilc<double, N, 2> ilc;
+  EXPECT_EQ(ilc.set_params({.k = k,
+                            .tau_samples = static_cast<std::uint32_t>(tau),
+                            .cutoff_hz = cutoff,
+                            .sample_rate_hz = 1000.0}),
+            ptp::Status::ok);
+  std::vector<double> energy;
+  for (int c = 0; c < cycles; ++c) {
+    ilc.begin_cycle();
+    double x = 0, u_prev = 0, en = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double tt = static_cast<double>(i) / 100.0;
+      const double xr = i < 20 ? 0.0 : (tt > 1.2 ? 1.0 : std::pow(std::sin(1.5707963 * (tt - 0.2)), 2));
+      const double e = xr - x;
+      en += e * e;
+      const double u = kp * e + ilc.step(e);
+      x += 1e-3 * u_prev;
+      u_prev = u;
+    }
+    (void)ilc.end_cycle();
+    energy.push_back(en);
+  }
+  return energy;
+}
+
+TYPED_TEST(IlcTest, IlcUpdateByHand) {
+  using T = TypeParam;
+  ptp::Ilc<T, 5, 1> ilc;
+  EXPECT_EQ(ilc.end_cycle(), ptp::Status::not_ready);
+  EXPECT_EQ(ilc.set_params({.k = 0.0, .tau_samples = 1, .sample_rate_hz = 1000.0}),
+            ptp::Status::invalid_parameter);  // k <= 0
+  EXPECT_EQ(ilc.set_params({.k = 0.5, .tau_samples = 5, .sample_rate_hz = 1000.0}),
+            ptp::Status::out_of_range);  // tau beyond the cycle
+  ASSERT_EQ(ilc.set_params({.k = 0.5, .tau_samples = 2, .sample_rate_hz = 1000.0}),
+            ptp::Status::ok);  // no band filter
+  ilc.begin_cycle();
+  const double e1[] = {1, 2, 3, 4, 5};
+  for (double e : e1) EXPECT_EQ(ilc.step(t<T>(e)), T{});  // first cycle: v^ = 0
+  ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);
+  // v^(t) = 0.5 e(t + 2), e beyond the end held at e(4) = 5: 1.5, 2, 2.5, 2.5, 2.5
+  const double want[] = {1.5, 2.0, 2.5, 2.5, 2.5};
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_NEAR(d(ilc.feedforward(i)), want[i], tol<T>());
+  ilc.begin_cycle();
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_NEAR(d(ilc.step(t<T>(-2.0))), want[i], tol<T>());
+  EXPECT_NEAR(d(ilc.step(t<T>(9.0))), 2.5, tol<T>());  // past the cycle: holds v^(N-1), records nothing
+  ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_NEAR(d(ilc.feedforward(i)), want[i] - 1.0, tol<T>());
+  EXPECT_EQ(ilc.cycles(), 2u);
+  ilc.reset();
+  EXPECT_EQ(ilc.feedforward(0), T{});
+}
+
+TYPED_TEST(IlcTest, IlcPeriodicWraps) {
+  using T = TypeParam;
+  ptp::Ilc<T, 4, 1> ilc;
+  ASSERT_EQ(ilc.set_params({.k = 1.0, .tau_samples = 1, .sample_rate_hz = 1000.0, .periodic = true}),
+            ptp::Status::ok);
+  for (double e : {1.0, 2.0, 3.0, 4.0}) (void)ilc.step(t<T>(e));
+  ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);
+  const double want[] = {2, 3, 4, 1};  // e(t + 1) with the ring wrapping to the start
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(d(ilc.feedforward(i)), want[i], tol<T>());
+}
+
+TEST(IlcConvergence, ErrorEnergyFallsEveryCycleWhenConditionHolds) {
+  const auto e = ilc_energy(50.0, 50.0, 2, 100.0, 12);
+  for (std::size_t i = 1; i < e.size(); ++i) EXPECT_LT(e[i], e[i - 1]) << "cycle " << i + 1;
+  EXPECT_LT(e.back(), 1e-3 * e.front());
+}
+
+TEST(IlcConvergence, ErrorEnergyGrowsWhenConditionIsViolated) {
+  // k = 6 Kp > 2 Kp cos(w tau) at every frequency: eq. 10 fails everywhere (and eq. 9 where
+  // Kp |G| >> 1, i.e. at the low frequencies that dominate the error)
+  const auto e = ilc_energy(50.0, 300.0, 2, 0.0, 12);
+  for (std::size_t i = 1; i < e.size(); ++i) EXPECT_GT(e[i], e[i - 1]) << "cycle " << i + 1;
+  EXPECT_GT(e.back(), 1e6 * e.front());
+}
+
+}  // namespace

@@ -1,0 +1,45 @@
+// OnePoleTail: against hand-computed values, for float, double and Q15.16.
+#include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
+#include <ptp/ilc.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/one_pole_tail.hpp>
+#include <ptp/p_control.hpp>
+#include <ptp/position_loop.hpp>
+#include <ptp/sliding_mode.hpp>
+#include <ptp/zero_phase_lowpass.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "alloc_guard.hpp"
+#include "scalar_helpers.hpp"
+
+namespace {
+
+using Q16 = ptp::fixed<std::int32_t, 16>;
+
+template <class T>
+class OnePoleTailTest : public ::testing::Test {};
+using Types = ::testing::Types<double, float, Q16>;
+TYPED_TEST_SUITE(OnePoleTailTest, Types);
+
+using ptp::test::d;
+using ptp::test::t;
+using ptp::test::tol;
+
+TYPED_TEST(OnePoleTailTest, OnePoleTail) {
+  using T = TypeParam;
+  ptp::OnePoleTail<T> tail;
+  EXPECT_EQ(tail.set_params({.pole = 1.0, .gain = 1.0}), ptp::Status::invalid_parameter);
+  ASSERT_EQ(tail.set_params({.pole = 0.5, .gain = 2.0}), ptp::Status::ok);
+  EXPECT_NEAR(d(tail.step_increment(t<T>(4.0))), 2.0 * 2.0, tol<T>(4));  // q = 0.5 * 4
+  EXPECT_NEAR(d(tail.step_increment(T{})), 2.0 * 1.0, tol<T>(4));        // q = 0.5 * 2
+  EXPECT_NEAR(d(tail.step_increment(T{})), 2.0 * 0.5, tol<T>(4));
+  tail.reset();
+  EXPECT_EQ(tail.state(), T{});
+}
+
+}  // namespace

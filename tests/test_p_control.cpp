@@ -1,0 +1,45 @@
+// PControl: against hand-computed values, for float, double and Q15.16.
+#include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
+#include <ptp/ilc.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/one_pole_tail.hpp>
+#include <ptp/p_control.hpp>
+#include <ptp/position_loop.hpp>
+#include <ptp/sliding_mode.hpp>
+#include <ptp/zero_phase_lowpass.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "alloc_guard.hpp"
+#include "scalar_helpers.hpp"
+
+namespace {
+
+using Q16 = ptp::fixed<std::int32_t, 16>;
+
+template <class T>
+class PControlTest : public ::testing::Test {};
+using Types = ::testing::Types<double, float, Q16>;
+TYPED_TEST_SUITE(PControlTest, Types);
+
+using ptp::test::d;
+using ptp::test::t;
+using ptp::test::tol;
+
+TYPED_TEST(PControlTest, PControl) {
+  using T = TypeParam;
+  ptp::PControl<T> p;
+  EXPECT_FALSE(p.ready());
+  EXPECT_EQ(p.set_params({.kp = 0.0}), ptp::Status::invalid_parameter);
+  EXPECT_EQ(p.set_params({.kp = -1.0}), ptp::Status::invalid_parameter);
+  EXPECT_EQ(p.set_params({.kp = std::nan("")}), ptp::Status::not_finite);
+  ASSERT_EQ(p.set_params({.kp = 3.2768, .output_limit = 1000.0}), ptp::Status::ok);
+  EXPECT_NEAR(d(p.step(t<T>(10.0))), 32.768, tol<T>(33));
+  EXPECT_NEAR(d(p.step(t<T>(-500.0))), -1000.0, tol<T>(1000));  // output limit
+}
+
+}  // namespace

@@ -1,0 +1,56 @@
+// SlidingMode: against hand-computed values, for float, double and Q15.16.
+#include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
+#include <ptp/ilc.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/one_pole_tail.hpp>
+#include <ptp/p_control.hpp>
+#include <ptp/position_loop.hpp>
+#include <ptp/sliding_mode.hpp>
+#include <ptp/zero_phase_lowpass.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "alloc_guard.hpp"
+#include "scalar_helpers.hpp"
+
+namespace {
+
+using Q16 = ptp::fixed<std::int32_t, 16>;
+
+template <class T>
+class SlidingModeTest : public ::testing::Test {};
+using Types = ::testing::Types<double, float, Q16>;
+TYPED_TEST_SUITE(SlidingModeTest, Types);
+
+using ptp::test::d;
+using ptp::test::t;
+using ptp::test::tol;
+
+TYPED_TEST(SlidingModeTest, SlidingModeLayerAndSaturation) {
+  using T = TypeParam;
+  ptp::SlidingMode<T> smc;
+  EXPECT_EQ(smc.set_params({.lambda_per_sample = 0.0, .delta = 8.0, .f_max = 100.0}),
+            ptp::Status::invalid_parameter);
+  EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 0.0, .f_max = 100.0}),
+            ptp::Status::invalid_parameter);
+  EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = -1.0}),
+            ptp::Status::invalid_parameter);
+  ASSERT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 100.0}), ptp::Status::ok);
+  // first sample: de = 0, p = lambda e = 2 -> 100 * 2/8 = 25
+  EXPECT_NEAR(d(smc.step(t<T>(10.0), t<T>(8.0))), 25.0, tol<T>(25));
+  // next: reference +3, measurement +1 -> de = 2, e = 4, p = 6 -> 75
+  EXPECT_NEAR(d(smc.step(t<T>(13.0), t<T>(9.0))), 75.0, tol<T>(75));
+  EXPECT_NEAR(d(smc.surface()), 6.0, tol<T>(6));
+  // saturation
+  EXPECT_NEAR(d(smc.step(t<T>(100.0), t<T>(9.0))), 100.0, tol<T>(100));
+  EXPECT_NEAR(d(smc.step(t<T>(-100.0), t<T>(9.0))), -100.0, tol<T>(100));
+  // a moving reference tracked exactly gives de = 0 and e = 0: no output (x_r differenced like x)
+  smc.reset();
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(d(smc.step(t<T>(50.0 * k), t<T>(50.0 * k))), 0.0, tol<T>());
+}
+
+}  // namespace
