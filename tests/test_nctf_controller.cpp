@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "alloc_guard.hpp"
+#include "paper2_fixtures.hpp"
 #include "scalar_helpers.hpp"
 
 namespace {
@@ -30,13 +31,7 @@ double tol(double scale = 1.0) {
   return ptp::test::tol<T>(scale, 8.0);
 }
 
-ptp::NctTableParams<5> small_nct() {
-  ptp::NctTableParams<5> p;
-  p.spacing = 2.0;
-  p.rate = {0.0, 1.0, 1.5, 1.8, 2.0};
-  p.alpha = 0.5;
-  return p;
-}
+using ptp::test::small_nct;
 
 TYPED_TEST(NctfControllerTest, NctfVariantsAndComposition) {
   using T = TypeParam;

@@ -549,24 +549,18 @@ void write_json(const std::string& json_file, const Setup& s, const IlcTables& i
       .num("ringing_period_ms", ring)
       .num("steady_um", m1.steady_um)
       .end_object();
-  j.begin_array("ilc");
-  for (std::size_t c = 0; c < ours.cycles.size(); ++c)
-    j.begin_object()
-        .num("cycle", static_cast<double>(c + 1))
-        .num("overshoot_um", ours.cycles[c].overshoot_um)
-        .num("settle_ms", ours.cycles[c].settle_ms)
-        .num("max_err_um", ours.cycles[c].max_err_um)
-        .end_object();
-  j.end_array();
-  j.begin_array("ilc_paper_gains");
-  for (std::size_t c = 0; c < paper_ilc.cycles.size(); ++c)
-    j.begin_object()
-        .num("cycle", static_cast<double>(c + 1))
-        .num("overshoot_um", paper_ilc.cycles[c].overshoot_um)
-        .num("settle_ms", paper_ilc.cycles[c].settle_ms)
-        .num("max_err_um", paper_ilc.cycles[c].max_err_um)
-        .end_object();
-  j.end_array();
+  for (const auto& [key, cycles] :
+       {std::pair{"ilc", &ours.cycles}, std::pair{"ilc_paper_gains", &paper_ilc.cycles}}) {
+    j.begin_array(key);
+    for (std::size_t c = 0; c < cycles->size(); ++c)
+      j.begin_object()
+          .num("cycle", static_cast<double>(c + 1))
+          .num("overshoot_um", (*cycles)[c].overshoot_um)
+          .num("settle_ms", (*cycles)[c].settle_ms)
+          .num("max_err_um", (*cycles)[c].max_err_um)
+          .end_object();
+    j.end_array();
+  }
   j.begin_array("fir_sweep");
   for (int i = 0; i < 7; ++i)
     j.begin_object()
