@@ -47,8 +47,8 @@ TEST(Paper1Ilc, OurBandStaysConvergedOver300Cycles) {
 TEST(Paper1Ilc, PaperGainsAreSlowerOnThisPlant) {
   paper1::Setup s;
   s.ilc_k_ratio = 0.25;
-  s.ilc_tau = 4;
-  s.ilc_cutoff_hz = 50.0;
+  s.ilc.tau_samples = 4;
+  s.ilc.cutoff_hz = 50.0;
   s.ilc_cycles = 10;
   const auto r = run_ilc<double>(s);
   EXPECT_GT(r.cycles.back().max_err_um, 5 * ours().cycles[9].max_err_um);  // docs/design_notes.md: it stalls

@@ -2,12 +2,14 @@
 // and a small JSON writer. (Examples may use the full standard library; include/ptp may not.)
 #pragma once
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -72,13 +74,31 @@ class ParamSet {
   bool get_int(const std::string& key, Int& out, std::string& err) {
     double d = static_cast<double>(out);
     if (!get(key, d, err)) return false;
-    if (d != std::floor(d) || d < 0 || d > 1e9) {
-      err = key + ": needs a non-negative whole number";
+    const double hi = std::min(1e9, static_cast<double>(std::numeric_limits<Int>::max()));
+    if (d != std::floor(d) || d < 0 || d > hi) {
+      err = key + ": needs a whole number in [0, " + std::to_string(static_cast<long long>(hi)) + "]";
       return false;
     }
     out = static_cast<Int>(d);
     return true;
   }
+  /// Read a flag (true/false, 1/0) into `out` if the key is present.
+  bool get_bool(const std::string& key, bool& out, std::string& err) {
+    const auto it = values_.find(key);
+    if (it == values_.end()) return true;
+    used_[key] = true;
+    const std::string& v = it->second.first;
+    if (v == "true" || v == "1") {
+      out = true;
+    } else if (v == "false" || v == "0") {
+      out = false;
+    } else {
+      err = it->second.second + ": '" + key + "' needs true/false or 1/0, got '" + v + "'";
+      return false;
+    }
+    return true;
+  }
+  [[nodiscard]] bool has(const std::string& key) const { return values_.count(key) != 0; }
   /// Keys given but never read: most likely typos.
   [[nodiscard]] std::vector<std::string> unused() const {
     std::vector<std::string> u;

@@ -21,6 +21,7 @@
 
 #include "../common/checked.hpp"
 #include "../common/host_io.hpp"
+#include "../common/param_keys.hpp"
 #include "scenario.hpp"
 
 using namespace paper1;
@@ -73,7 +74,7 @@ Trace run_config(Config c, const Setup& s, const std::vector<double>& coeffs, co
                  std::uint64_t seed, const ptp::sim::DisturbanceParams* dist = nullptr) {
   if (c == Config::paper) {
     Setup sp = s;
-    sp.smc_fmax = 100.0;  // Table 1
+    sp.smc.f_max = 100.0;  // Table 1
     return run_paper_fir<T>(sp, coeffs, mv, t_end, seed, dist);
   }
   return run_our_fir<T>(s, coeffs, mv, t_end, seed, dist);
@@ -165,12 +166,12 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
       ps.get("plant.ripple", p.disturbance.ripple, err) &&
       ps.get("plant.random_force", p.disturbance.random_std, err) &&
       ps.get("plant.encoder_um", enc_um, err) && ps.get("ctrl.kp", s.kp, err) &&
-      ps.get("ilc.k_ratio", s.ilc_k_ratio, err) && ps.get_int("ilc.tau", s.ilc_tau, err) &&
-      ps.get("ilc.cutoff_hz", s.ilc_cutoff_hz, err) && ps.get_int("ilc.cycles", s.ilc_cycles, err) &&
-      ps.get("smc.lambda", s.smc_lambda, err) && ps.get("smc.delta_counts", s.smc_delta, err) &&
-      ps.get("smc.fmax", s.smc_fmax, err) && ps.get("fir.ridge", s.fir_ridge, err) &&
-      ps.get("fir.tail_corner", s.tail_corner, err) && ps.get_int("run.seeds", s.seeds, err) &&
-      ps.get("move.distance_mm", dist_mm, err) && ps.get("move.duration_ms", dur_ms, err);
+      ps.get("ilc.k_ratio", s.ilc_k_ratio, err) && ps.get_int("ilc.cycles", s.ilc_cycles, err) &&
+      host::FieldKeys<ptp::IlcParams>("ilc", {"k", "sample_rate_hz"}).read_into(ps, s.ilc, err) &&
+      host::FieldKeys<ptp::SlidingModeParams>("smc").read_into(ps, s.smc, err) &&
+      ps.get("fir.ridge", s.fir_ridge, err) && ps.get("fir.tail_corner", s.tail_corner, err) &&
+      ps.get_int("run.seeds", s.seeds, err) && ps.get("move.distance_mm", dist_mm, err) &&
+      ps.get("move.duration_ms", dur_ms, err);
   if (!ok) return false;
   p.encoder.resolution = enc_um * 1e-6;
   s.distance = dist_mm * 1e-3;
@@ -179,9 +180,10 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
     err = std::string("plant parameters rejected: ") + ptp::to_string(st);
     return false;
   }
-  if (s.ilc_cycles < 1 || s.seeds < 1 || s.ilc_tau >= kCycle || !(s.kp > 0) || !(s.ilc_k_ratio > 0)) {
+  if (s.ilc_cycles < 1 || s.seeds < 1 || s.ilc.tau_samples >= kCycle || !(s.kp > 0) || !(s.ilc_k_ratio > 0)) {
     err =
-        "controller parameters out of range (ilc.cycles >= 1, run.seeds >= 1, ilc.tau < 160, ctrl.kp > 0, "
+        "controller parameters out of range (ilc.cycles >= 1, run.seeds >= 1, ilc.tau_samples < 160, ctrl.kp "
+        "> 0, "
         "ilc.k_ratio > 0)";
     return false;
   }
@@ -223,7 +225,7 @@ void print_ilc_design(const Setup& s) {
     const char* name;
     double k, tau_s, fc;
   } designs[] = {{"paper gains", 0.25 * kp, 0.004, 50.0},
-                 {"ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc_tau) * kT, s.ilc_cutoff_hz}};
+                 {"ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc.tau_samples) * kT, s.ilc.cutoff_hz}};
   std::printf(
       "\nILC design on the stage FRF (eqs. 9-12): Kp|G| = 1 at %.1f Hz, so eq. 10 (Kp|G| >> 1) is not the "
       "limit\n",
@@ -265,8 +267,8 @@ IlcTables print_p_only_and_ilc(const Setup& s) {
   const auto ours = run_ilc<double>(s, {1, 10, 40});
   Setup sp = s;
   sp.ilc_k_ratio = 0.25;
-  sp.ilc_tau = 4;
-  sp.ilc_cutoff_hz = 50.0;
+  sp.ilc.tau_samples = 4;
+  sp.ilc.cutoff_hz = 50.0;
   const auto paper_ilc = run_ilc<double>(sp);
   const Trace& p_only = ours.kept.front();
   const Metrics& m1 = ours.cycles.front();
@@ -281,9 +283,9 @@ IlcTables print_p_only_and_ilc(const Setup& s) {
   std::printf("  steady-state error [um]       %6.0f  %6.1f\n", 5.0, m1.steady_um);
 
   std::printf(
-      "\nP + ILC per cycle (ours: k/Kp %.2f, tau %zu ms, %.0f Hz zero-phase band; paper gains: k/Kp 0.25, "
+      "\nP + ILC per cycle (ours: k/Kp %.2f, tau %u ms, %.0f Hz zero-phase band; paper gains: k/Kp 0.25, "
       "tau 4 ms, 50 Hz)\n",
-      s.ilc_k_ratio, s.ilc_tau, s.ilc_cutoff_hz);
+      s.ilc_k_ratio, static_cast<unsigned>(s.ilc.tau_samples), s.ilc.cutoff_hz);
   std::printf("  cycle |        ours: over um  t_s ms  max um | paper gains: over um  t_s ms  max um\n");
   for (std::size_t c = 0; c < ours.cycles.size(); ++c) {
     const auto n = c + 1;
@@ -316,7 +318,7 @@ struct Table2 {
 Table2 print_table2(const Setup& s, const IlcResult<double>& ours) {
   // Remark 7 window: from the move start to (T_f + tau)/T after it.
   const auto k1 = static_cast<std::size_t>(s.pre_roll);
-  const auto kl = k1 + static_cast<std::size_t>(std::lround((s.duration) / kT)) + s.ilc_tau;
+  const auto kl = k1 + static_cast<std::size_t>(std::lround((s.duration) / kT)) + s.ilc.tau_samples;
   std::vector<double> xr_w(ours.xr_counts.begin(), ours.xr_counts.end()),
       v_w(ours.vhat_units.begin(), ours.vhat_units.end());
   std::vector<double> ssd_fit(7), ssd_eq16(7), n2s(7);

@@ -41,15 +41,15 @@ struct Setup {
   ptp::sim::LinearStageParams plant{};
   double kp{200.0};  // 1/s (SI); 3.2768 U/count
   // ILC (ours by default; the paper's: k_ratio 0.25, tau 4, cutoff 50)
-  double ilc_k_ratio{1.0};  // k / Kp
-  std::size_t ilc_tau{5};   // samples
-  double ilc_cutoff_hz{150.0};
+  double ilc_k_ratio{1.0};  // k / Kp: the ILC block's k is this times Kp (ilc.k is not a key)
+  // the ILC's look-ahead and band (--set ilc.tau_samples, ilc.cutoff_hz, ...); k and the sample
+  // rate are filled in from k_ratio and the loop rate when the block is configured
+  ptp::IlcParams ilc{.k = 1.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1.0 / kT};
   int ilc_cycles{40};
   int pre_roll{20};  // samples before the move starts (>= max(n2, tau))
-  // SMC (per-sample reading: lambda 1/sample, delta in counts, f_max in U)
-  double smc_lambda{1.0};
-  double smc_delta{8.0};
-  double smc_fmax{25.0};   // U: in-layer gain f_max lambda / delta = 25/8 U/count ~ 190 1/s (paper: 100)
+  // SMC (per-sample reading: lambda 1/sample, delta in counts, f_max in U); in-layer gain
+  // f_max lambda / delta = 25/8 U/count ~ 190 1/s (paper: f_max 100)
+  ptp::SlidingModeParams smc{.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0};
   double fir_ridge{1e-6};  // relative ridge for the increment-form fit
   int seeds{5};            // noise seeds for settling statistics (worst reported)
   // base move (eq. 20)
@@ -107,10 +107,10 @@ IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
   using Q = ptp::LookaheadQueue<T, 1, 0>;
   ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Ilc<T, kCycle, Sections>> loop;
   ptp_examples::configure(loop.template block<0>(), {.kp = s.kp_units()});
-  ptp_examples::configure(loop.template block<1>(), {.k = s.ilc_k_ratio * s.kp_units(),
-                                                     .tau_samples = static_cast<std::uint32_t>(s.ilc_tau),
-                                                     .cutoff_hz = s.ilc_cutoff_hz,
-                                                     .sample_rate_hz = 1.0 / kT});
+  ptp::IlcParams ip = s.ilc;
+  ip.k = s.ilc_k_ratio * s.kp_units();
+  ip.sample_rate_hz = 1.0 / kT;
+  ptp_examples::configure(loop.template block<1>(), ip);
   const ptp::Poly5Move move{s.pre_roll * kT, s.distance, s.duration};
   IlcResult<T> r;
   ptp::sim::LinearStage plant;
@@ -266,8 +266,7 @@ Trace run_loop(const Setup& s, const std::vector<double>& coeffs, double tail_po
     (configure(loop.template block<1 + I>(), coeffs, at, tail_pole), ...);
   }
   (std::make_index_sequence<n_ff>{});
-  ptp_examples::configure(loop.template block<1 + n_ff>(),
-                          {.lambda_per_sample = s.smc_lambda, .delta = s.smc_delta, .f_max = s.smc_fmax});
+  ptp_examples::configure(loop.template block<1 + n_ff>(), s.smc);
   auto p = seeded(s, seed);
   if (dist != nullptr) p.disturbance = *dist;
   ptp::sim::LinearStage plant;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../common/host_io.hpp"
+#include "../common/param_keys.hpp"
 #include "scenario.hpp"
 
 using namespace paper2;
@@ -330,6 +331,14 @@ int main(int argc, char** argv) {
   const std::string& json_file = args.json_file;
   DesignChoices dc;
   if (!read_design_choices(ps, dc)) return 2;
+  // pi.* and notch.* override what the design procedure chose (the field names of
+  // PiFreezeParams and ConditionalNotchParams); their sample rate is the loop's.
+  host::FieldKeys<ptp::PiFreezeParams> pi_keys("pi", {"sample_rate_hz"});
+  host::FieldKeys<ptp::ConditionalNotchParams> notch_keys("notch", {"sample_rate_hz"});
+  if (std::string err; !pi_keys.read(ps, err) || !notch_keys.read(ps, err)) {
+    std::fprintf(stderr, "ptp_paper2: %s\n", err.c_str());
+    return 2;
+  }
   for (const auto& u : ps.unused())
     std::fprintf(stderr, "ptp_paper2: warning: unknown parameter %s\n", u.c_str());
 
@@ -341,13 +350,29 @@ int main(int argc, char** argv) {
   const Friction other = fr == Friction::lugre ? Friction::coulomb : Friction::lugre;
   const char* frn = fr == Friction::lugre ? "LuGre (0.1 um pre-sliding)" : "Coulomb stick-slip";
   const char* frn2 = other == Friction::lugre ? "LuGre (0.1 um pre-sliding)" : "Coulomb stick-slip";
-  const Design d = run_design(fr, dc);
+  const auto designed = [&](Friction f, Design& d) {
+    d = run_design(f, dc);
+    pi_keys.apply(d.params.pi);
+    notch_keys.apply(d.params.notch);
+    for (const ptp::ErrorInfo& e : {ptp::check_fields(d.params.pi), ptp::check_fields(d.params.notch)}) {
+      if (!ptp::is_error(e.status)) continue;
+      std::fprintf(stderr, "ptp_paper2: %s.%s: %s (see docs/blocks.md)\n", e.where, e.field,
+                   ptp::to_string(e.status));
+      return false;
+    }
+    return true;
+  };
+  Design d;
+  if (!designed(fr, d)) return 2;
   print_design(d, dc, frn);
+  for (const auto& keys : {pi_keys.given(), notch_keys.given()})
+    for (const auto& k : keys) std::printf("  --set %s overrides the designed value\n", k.c_str());
   const Results R = run_all(d, fr, quick, !csv_dir.empty());
   print_results(R, frn);
   Results O;
   if (!quick) {
-    const Design d2 = run_design(other, dc);
+    Design d2;
+    if (!designed(other, d2)) return 2;
     O = run_all(d2, other, false, false);
     print_results(O, frn2);
   }
