@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "baseline.hpp"
+#include "kernels.hpp"
 
 namespace {
 
@@ -341,6 +342,26 @@ void BM_Baseline_CmNctf(benchmark::State& st) {
 }
 BENCHMARK(BM_Baseline_CmNctf);
 
+}  // namespace
+
+// --- every kernel of the list (examples/firmware/probes.csv), on its recorded samples ---------
+namespace {
+template <class K>
+void BM_Kernel(benchmark::State& st) {
+  static const auto in = ptp_bench::inputs<K>();  // converted once, outside the timed loop
+  K k;
+  if (ptp::is_error(k.setup())) st.SkipWithError("kernel setup");
+  std::size_t i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(k.step(in[i]));
+    i = i + 1 == in.size() ? 0 : i + 1;
+  }
+}
+#define PTP_KERNEL(name)                                                                     \
+  BENCHMARK_TEMPLATE(BM_Kernel, ptp_bench::k_##name<float>)->Name("kernel/" #name "/float"); \
+  BENCHMARK_TEMPLATE(BM_Kernel, ptp_bench::k_##name<Q16>)->Name("kernel/" #name "/Q15.16");
+#include "kernel_list.inc"
+#undef PTP_KERNEL
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -118,6 +118,17 @@ set(fw_m3 mps2-an385 fixed)
 set(fw_m4f mps2-an386 float)
 set(fw_m7 mps2-an500 float)
 set(fw_tools -DQEMU=${PTP_QEMU} -DNM=${PTP_ARM_NM})
+# The counted kernels (examples/firmware/probes.csv) and the trace counter.
+add_executable(ptp_trace_count firmware/trace_count.cpp)
+target_link_libraries(ptp_trace_count PRIVATE ptp_strict)
+file(STRINGS ${PTP_FW_DIR}/probes.csv fw_probe_rows REGEX "^[a-z0-9_]+,(yes|no),")
+set(fw_kernels "")
+foreach(row IN LISTS fw_probe_rows)
+  string(REGEX REPLACE ",.*" "" k "${row}")
+  list(APPEND fw_kernels ${k})
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PTP_FW_DIR}/probes.csv)
+set(PTP_FW_COUNTS ${CMAKE_BINARY_DIR}/fw-counts)
 foreach(core m0plus m3 m4f m7)
   list(GET fw_${core} 0 machine)
   list(GET fw_${core} 1 variant)
@@ -128,7 +139,8 @@ foreach(core m0plus m3 m4f m7)
                    "-DGENERATOR=${CMAKE_GENERATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/build.cmake)
   set_tests_properties(firmware.build.${core} PROPERTIES FIXTURES_SETUP fw_${core} TIMEOUT 900)
   add_test(NAME firmware.icount_repeatable.${core}
-           COMMAND ${CMAKE_COMMAND} -DELF=${bin}/probe_cm_nctf.elf -DMACHINE=${machine} ${fw_tools}
+           COMMAND ${CMAKE_COMMAND} -DELF=${bin}/count_fir.elf -DMACHINE=${machine} ${fw_tools}
+                   -DCOUNTER=$<TARGET_FILE:ptp_trace_count>
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/icount.cmake)
   # The --wrap guard turns a heap use into a link error: the probe must fail to link, and for
   # that reason (the undefined __wrap_malloc), not for any other.
@@ -146,6 +158,15 @@ foreach(core m0plus m3 m4f m7)
              COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf ${fw_tools} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
     list(APPEND fw_tests firmware.${ex}.${core} firmware.noheap.${ex}.${core})
   endforeach()
+  foreach(k IN LISTS fw_kernels)
+    add_test(NAME firmware.count.${k}.${core}
+             COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -DNAME=${k} -DCORE=${core} -DCOMPILER=gcc -DMACHINE=${machine}
+                     -DQEMU=${PTP_QEMU} -DCOUNTER=$<TARGET_FILE:ptp_trace_count>
+                     -DBUDGETS=${PROJECT_SOURCE_DIR}/bench/budgets.csv -DRESULTS=${PTP_FW_COUNTS}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/count.cmake)
+    set_tests_properties(firmware.count.${k}.${core} PROPERTIES FIXTURES_SETUP fw_counts)
+    list(APPEND fw_tests firmware.count.${k}.${core})
+  endforeach()
   list(REMOVE_ITEM fw_tests firmware.build.${core})
   set_tests_properties(${fw_tests} PROPERTIES FIXTURES_REQUIRED fw_${core} TIMEOUT 300)
   if(fw_missing)
@@ -153,10 +174,22 @@ foreach(core m0plus m3 m4f m7)
   endif()
 endforeach()
 
+# --- docs: the target tables of docs/benchmarks.md are what the counts above measure ----------
+add_test(NAME docs.target_tables
+         COMMAND ${CMAKE_COMMAND} -DRESULTS=${PTP_FW_COUNTS} -DPROBES=${PTP_FW_DIR}/probes.csv
+                 -DDOC=${PROJECT_SOURCE_DIR}/docs/benchmarks.md -DMODE=check -DARM_GXX=${PTP_ARM_GXX}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/target_tables.cmake)
+set_tests_properties(docs.target_tables PROPERTIES FIXTURES_REQUIRED fw_counts SKIP_REGULAR_EXPRESSION "SKIPPED:")
+if(fw_missing)
+  set_tests_properties(docs.target_tables PROPERTIES DISABLED TRUE)
+endif()
+
 # --- docs: the parameter reference in docs/blocks.md is what the field lists say --------------
 if(PTP_BUILD_EXAMPLES)
   add_test(NAME docs.params_reference COMMAND ptp_params --check ${PROJECT_SOURCE_DIR}/docs/blocks.md)
 endif()
+add_test(NAME docs.params_every_block
+         COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/params_listed.cmake)
 
 # --- soak: the short version (the documented 1e8-step run: docs/robustness.md) ----------------
 if(PTP_BUILD_EXAMPLES)  # ptp_soak is an example target (defined after tests/: resolved at generation)

@@ -52,3 +52,36 @@ TYPED_TEST(FirIncrementTest, FirIncrementZeroAtRestAndEquivalentToPositionForm) 
 }
 
 }  // namespace
+
+namespace {
+// The step runs the filter on positions (w_0 = -c_0, w_i = c_{i-1} - c_i, w_N = c_{N-1}); it
+// must give the increment form's sum: exactly in Q15.16 (exact products, one rounding), to
+// rounding in floating point.
+template <class T>
+void position_form_matches_increments() {
+  ptp::FirIncrement<T, 3, 2> f;
+  const ptp::FirIncrementParams<5> p{.c = {0.75, -1.5, 2.25, 0.5, -0.125}};
+  ASSERT_TRUE(ptp::is_ok(f.set_params(p)));
+  ptp::LookaheadQueue<T, 4, 2> q;
+  std::uint32_t s = 12345;
+  for (int k = 0; k < 200; ++k) {
+    s = s * 1664525u + 1013904223u;
+    q.push(ptp::from_double<T>(static_cast<double>(s >> 8) / 65536.0 - 128.0));
+    const T y = f.step(q);
+    ptp::Accumulator<T> ref;
+    for (int j = -2; j <= 2; ++j)
+      ref.mac(ptp::from_double<T>(p.c[static_cast<std::size_t>(j + 2)]), q.at(j) - q.at(j - 1));
+    if constexpr (ptp::scalar_traits<T>::is_fixed)
+      ASSERT_EQ(y.raw(), ref.value().raw()) << k;
+    else
+      ASSERT_NEAR(static_cast<double>(y), static_cast<double>(ref.value()), sizeof(T) == 4 ? 1e-3 : 1e-10)
+          << k;
+  }
+}
+}  // namespace
+
+TEST(FirIncrementPositionForm, SameSumAsTheIncrements) {
+  position_form_matches_increments<double>();
+  position_form_matches_increments<float>();
+  position_form_matches_increments<Q16>();
+}

@@ -2,10 +2,14 @@
 //
 // The reference implements each documented rule from its mathematical definition
 // (floor division of exact rationals), not by re-running the implementation's shifts.
+#include <ptp/fir.hpp>
 #include <ptp/fixed.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/scalar.hpp>
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -282,3 +286,82 @@ TEST(FixedAccumulator, SaturatesInsteadOfWrapping) {
 }
 
 }  // namespace
+
+// The narrow register (int32 for Q15, unchecked int64 for Q15.16) gives the wide register's
+// result exactly whenever fits(sum |w.raw|) holds, and fits() is tight: one more unit of l1
+// would allow an overflow with full-scale inputs.
+namespace {
+template <class T, std::size_t N>
+void expect_narrow_equals_wide(const std::array<T, N>& w, const std::array<T, N>& x) {
+  typename ptp::scalar_traits<T>::narrow_accumulator n;
+  ptp::Accumulator<T> a;
+  for (std::size_t i = 0; i < N; ++i) {
+    n.mac(w[i], x[i]);
+    a.mac(w[i], x[i]);
+  }
+  EXPECT_EQ(n.value().raw(), a.value().raw());
+}
+}  // namespace
+
+TEST(FixedNarrowAccumulator, FitsIsTheExactBound) {
+  using N15 = ptp::fixed_narrow_accumulator<std::int16_t, 15>;
+  // l1 * 2^15 + 2^14 <= 2^31 - 1  <=>  l1 <= 65535
+  EXPECT_TRUE(N15::fits(65535));
+  EXPECT_FALSE(N15::fits(65536));
+  using N16 = ptp::fixed_narrow_accumulator<std::int32_t, 16>;
+  EXPECT_TRUE(N16::fits((std::uint64_t{1} << 32) - 1));
+  EXPECT_FALSE(N16::fits(std::uint64_t{1} << 32));
+}
+
+TEST(FixedNarrowAccumulator, SameResultAsTheWideOneAtTheBound) {
+  using Q15 = ptp::q15;
+  // two taps with sum |raw| = 65535 (the bound) against the worst inputs, both signs
+  const std::array<Q15, 2> w{Q15::from_raw(32767), Q15::from_raw(32767)};        // sum |raw| = 65534
+  const std::array<Q15, 2> w_edge{Q15::from_raw(32767), Q15::from_raw(-32768)};  // sum |raw| = 65535
+  ASSERT_TRUE(ptp::narrow_fits<Q15>(ptp::raw_l1(w_edge)));
+  for (std::int16_t xr : {std::int16_t{-32768}, std::int16_t{32767}, std::int16_t{-1}, std::int16_t{1}}) {
+    const std::array<Q15, 2> x{Q15::from_raw(xr), Q15::from_raw(static_cast<std::int16_t>(-xr - 1))};
+    expect_narrow_equals_wide(w, x);
+    expect_narrow_equals_wide(w_edge, x);
+    const std::array<Q15, 2> same{Q15::from_raw(xr), Q15::from_raw(xr)};
+    expect_narrow_equals_wide(w_edge, same);
+  }
+  using Q16 = ptp::fixed<std::int32_t, 16>;
+  const std::array<Q16, 3> w16{Q16::from_raw(std::numeric_limits<std::int32_t>::max()),
+                               Q16::from_raw(std::numeric_limits<std::int32_t>::min() + 20000),
+                               Q16::from_raw(12345)};
+  ASSERT_TRUE(ptp::narrow_fits<Q16>(ptp::raw_l1(w16)));
+  const std::array<Q16, 3> x16{Q16::from_raw(std::numeric_limits<std::int32_t>::min()),
+                               Q16::from_raw(std::numeric_limits<std::int32_t>::max()), Q16::from_raw(-7)};
+  expect_narrow_equals_wide(w16, x16);
+}
+
+TEST(FixedNarrowAccumulator, FirFallsBackToTheWideSumWhenTheBoundFails) {
+  // sum |w| = 3.5 > 2 in Q15: the int32 sum could wrap; the FIR must saturate instead
+  using Q15 = ptp::q15;
+  ptp::Fir<Q15, 4, 0> fir;
+  ASSERT_TRUE(ptp::is_ok(fir.set_params({.w = {0.9, 0.9, 0.9, 0.8}})));
+  ptp::LookaheadQueue<Q15, 4, 0> q;
+  for (int i = 0; i < 4; ++i) q.push(Q15::max());
+  EXPECT_EQ(fir.step(q).raw(), Q15::max().raw());  // 3.5 saturates to max, no wrap to a negative
+  for (int i = 0; i < 4; ++i) q.push(Q15::min());
+  EXPECT_EQ(fir.step(q).raw(), Q15::min().raw());
+}
+
+// The ARMv6-M multiply (four 16 x 16 products) against the 64-bit product, corners and random.
+TEST(FixedMulWide, HalvesEqualTheLongMultiply) {
+  const std::int32_t lo = std::numeric_limits<std::int32_t>::min(),
+                     hi = std::numeric_limits<std::int32_t>::max();
+  const std::int32_t corners[] = {lo, lo + 1, -65537, -65536, -65535, -1, 0,
+                                  1,  65535,  65536,  65537,  hi - 1, hi};
+  for (std::int32_t a : corners)
+    for (std::int32_t b : corners)
+      ASSERT_EQ(ptp::detail::mul_wide_halves(a, b), std::int64_t{a} * b) << a << " " << b;
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<std::int32_t> u(lo, hi);
+  for (int i = 0; i < 200000; ++i) {
+    const std::int32_t a = u(rng), b = u(rng);
+    ASSERT_EQ(ptp::detail::mul_wide_halves(a, b), std::int64_t{a} * b) << a << " " << b;
+  }
+  static_assert(ptp::detail::mul_wide_halves(-3, 5) == -15);
+}

@@ -9,21 +9,6 @@ import platform
 import subprocess
 import sys
 
-STEPS = 10000          # steps timed per probe (block_probe.cpp)
-INSTR_PER_TICK = 40    # SysTick at 25 MHz under -icount shift=0 (1 instruction = 1 ns)
-CORES = ["m0plus", "m3", "m4f", "m7"]
-def _probes():
-    """The probe list shared with the firmware build (examples/firmware/probes.csv)."""
-    path = os.path.join(os.path.dirname(__file__), "..", "examples", "firmware", "probes.csv")
-    with open(path) as f:
-        rows = [line.rstrip("\n").split(",", 2) for line in f if line.strip() and not line.startswith("#")]
-    return rows[1:]  # without the header
-
-
-LABELS = {p: label for p, _, label in _probes()}
-ORDER = [p for p, _, _ in _probes()]
-
-
 def cmd(c):
     try:
         return subprocess.run(c, capture_output=True, text=True, shell=True).stdout.strip().splitlines()[0]
@@ -38,18 +23,7 @@ def main():
     for b in host["benchmarks"]:
         if b.get("aggregate_name") == "median":
             med[b["run_name"]] = b["real_time"]
-    ticks = {}
-    for line in open(os.path.join(d, "targets.txt")):
-        p = line.split()
-        if len(p) == 3 and p[2].isdigit():
-            ticks[(p[0], p[1])] = int(p[2])
-    instr = {}
-    for (core, probe), t in ticks.items():
-        if probe == "none":
-            continue
-        base = ticks.get((core, "none"), 0)
-        instr[(core, probe)] = (t - base) * INSTR_PER_TICK / STEPS
-    json.dump({"host_ns": med, "target_instructions_per_step": {f"{c}/{p}": v for (c, p), v in instr.items()}},
+    json.dump({"host_ns": med},
               open(os.path.join(d, "benchmarks.json"), "w"), indent=1)
 
     g = lambda n: med.get(n, float("nan"))  # noqa: E731
@@ -61,11 +35,7 @@ def main():
     P()
     P(f"- host: {platform.machine()}, {cmd('nproc')} cores, `{cmd('g++ --version')}`, `-O3 -DNDEBUG -std=c++20`,")
     P("  Google Benchmark, median of 3 repetitions. A shared VM: compare ratios, not absolute nanoseconds.")
-    P(f"- targets: `{cmd('arm-none-eabi-g++ --version')}`, `-O2 -ffp-contract=off` (flags in")
-    P("  examples/firmware/CMakeLists.txt), QEMU `-icount shift=0`: every instruction advances virtual time by 1 ns,")
-    P("  SysTick at 25 MHz counts one tick per 40 instructions; 10 000 steps per block, minus the empty probe's loop.")
-    P("  **These are executed instructions, not cycles**: QEMU models no pipeline, flash wait states or FPU latency.")
-    P("  Repeatable to the tick (test `firmware.icount_repeatable.<core>`).")
+    P("- targets: exact executed instructions per step under QEMU, below.")
     P()
     P("## Host: ptp against the usual way (virtual blocks, std::vector buffers, double)")
     P()
@@ -84,81 +54,54 @@ def main():
     for n, v in med.items():
         P(f"| `{n}` | {v:.2f} |")
     P()
-    P("## Targets: executed instructions per step")
+    P("## Targets: executed instructions of every single step")
     P()
-    P("| block | " + " | ".join(CORES) + " |")
-    P("| --- |" + " --- |" * len(CORES))
-    for p in ORDER:
-        cells = [f"{instr[(c, p)]:.0f}" if (c, p) in instr else "-" for c in CORES]
-        P(f"| {LABELS[p]} | " + " | ".join(cells) + " |")
+    P("Every kernel (examples/firmware/probes.csv, defined once in bench/kernels.hpp: the ptp blocks, the")
+    P("composed controllers and the hand-written peers) is one out-of-line call `kernel_step(&sample)`, stepped")
+    P("once per sample recorded from closed-loop runs on the simulated plants (bench/recorded_inputs.hpp: the")
+    P("paper 1 stage under P + FIR + SMC through two moves; the paper 2 X axis under CM-NCTF through a 100 um")
+    P("step with the current saturated and the PI frozen, a 1 um step that switches the notch off and on, and")
+    P("the 5 mm circle). QEMU runs with one instruction per translation block and logs every executed")
+    P("instruction; `ptp_trace_count` counts the instructions between two marker calls around each step and")
+    P("reads the regime marker after it. The empty kernel `none` (the same call, no work) is subtracted. These")
+    P("are **executed instructions, not cycles**: QEMU models no pipeline, wait states or FPU latency.")
+    P("Deterministic: ctest `firmware.icount_repeatable.<core>` checks two runs agree, and ctest")
+    P("`docs.target_tables` regenerates the section below and fails when it differs from this file.")
     P()
-    P("Scalar type on the targets: Q15.16 on M0+/M3 (no FPU), float on M4F/M7 (the `Fir<3,4> in Q15` row is")
-    P("Q15 everywhere).")
+    P(f"Target compiler: `{cmd('arm-none-eabi-g++ --version')}`; flags in examples/firmware/CMakeLists.txt")
+    P("(`-O2 -ffp-contract=off`). Scalar type: Q15.16 on M0+/M3, float on M4F/M7; the Q15 rows are Q15")
+    P("everywhere. Stack: the deepest word below the caller's stack pointer that the step wrote (painted).")
     P()
-    P("### Scaling")
+    P("<!-- target-counts: begin -->")
+    P("<!-- target-counts: end -->")
     P()
-    for what, keys in (("FIR taps", [("fir", 7), ("fir_10_8", 18), ("fir_16_16", 32), ("fir_32_32", 64)]),
-                       ("NCT table size", [("nct_64", 64), ("nct", 256), ("nct_1024", 1024)]),
-                       ("ILC cycle length", [("ilc", 160), ("ilc_1000", 1000)])):
-        P(f"- {what}: " + "; ".join(
-            f"{n}: " + ", ".join(f"{c} {instr.get((c, k), float('nan')):.0f}" for c in CORES) for k, n in keys))
+    P("### What limits them (from the disassembly: `arm-none-eabi-objdump -d -C count_<kernel>.elf`)")
     P()
-    P("### Highest loop rate on a 168 MHz Cortex-M4F")
-    P()
-    P("From the M4F instruction counts with an assumed **1.25 cycles per instruction** (M4 with zero-wait")
-    P("flash or ART cache; FPU ops single-cycle, loads 2, taken branches 2-3); real CPI depends on the part.")
-    P()
-    P("| controller | instructions | cycles (x1.25) | max rate at 1 % CPU | at 10 % CPU |")
-    P("| --- | --- | --- | --- | --- |")
-    for p in ("pfirsmc_paper", "pfirsmc_ours", "cm_nctf"):
-        n = instr.get(("m4f", p))
-        if n is None:
-            continue
-        cyc = 1.25 * n
-        P(f"| {LABELS[p]} | {n:.0f} | {cyc:.0f} | {0.01 * 168e6 / cyc / 1e3:.1f} kHz | {0.10 * 168e6 / cyc / 1e3:.0f} kHz |")
-    P()
-    P("## Goals (issue 7), measured")
-    P()
-    fir = instr.get(("m4f", "fir"), float("nan"))
-    q15 = instr.get(("m4f", "fir_q15"), float("nan"))
-    full = instr.get(("m4f", "pfirsmc_paper"), float("nan"))
-    ours = instr.get(("m4f", "pfirsmc_ours"), float("nan"))
-    cm = instr.get(("m4f", "cm_nctf"), float("nan"))
-    ok = lambda a, b: "met" if a <= b else "**not met**"  # noqa: E731
-    P("| goal | target | measured | |")
-    P("| --- | --- | --- | --- |")
-    P(f"| 7-tap float FIR on M4F (incl. the window push) | <= 30 | {fir:.0f} | {ok(fir, 30)} |")
-    P(f"| full P + FIR + SMC step on M4F (paper's 7 taps / ours 18 + tail) | <= 70 | {full:.0f} / {ours:.0f} | {ok(full, 70)} |")
-    P(f"| CM-NCTF step on M4F | <= 80 | {cm:.0f} | {ok(cm, 80)} |")
-    P(f"| 7-tap Q15 FIR on M4F | <= 31 | {q15:.0f} | {ok(q15, 31)} |")
-    r1 = g("BM_Baseline_PFirSmc") / g("BM_PFirSmc<float>")
-    r2 = g("BM_Baseline_CmNctf") / g("BM_CmNctf<float>")
-    P(f"| host full-controller steps vs baseline | >= 3x | P+FIR+SMC {r1:.1f}x, CM-NCTF {r2:.1f}x | "
-      f"{ok(3, r1)} / {ok(3, r2)} |")
-    P()
-    P("### What limits them (read from the disassembly, `arm-none-eabi-objdump -d -C probe_*.elf`)")
-    P()
-    P("- **Float FIR, 61 vs 30.** The loop is fully unrolled (`#pragma GCC unroll`). Each tap takes 4")
-    P("  instructions: load coefficient, load sample, `vmul`, `vadd`. `-ffp-contract=off` forbids the fused `vmla`:")
-    P("  the firmware tests need host and target to round identically. Pushing into the look-ahead window (two")
-    P("  stores into the mirrored ring, index wrap, address set-up) adds ~20, and IEEE semantics keep one `vadd`")
-    P("  of the accumulator's initial 0. A per-sample filter pays for its delay-line update every sample; the")
-    P("  ~30-instruction figures of block-processing FIRs spread it over a block of 64. With")
-    P("  `-ffp-contract=fast` each tap saves one instruction.")
-    P("- **Q15 FIR, 65 vs 31.** Each tap is `ldrsh` x 2 + `smlal` (after the int32-product change) plus the")
-    P("  window push. The dual 16-bit MAC (`smlald`) needs samples packed in pairs, which GCC does not generate")
-    P("  from this code; an intrinsic path for M4/M7 would be needed to reach it (not done).")
-    P("- **P + FIR + SMC, 117 (paper's 7 taps) / 185 (ours, 18 taps + tail).** That is the FIR above plus the")
-    P("  SMC (43: two differences, a multiply-add, a clamp, a multiply) and P (10). Ours spends 2.5x the taps")
-    P("  for the 0 ms settling of docs/paper1.md.")
-    P("- **CM-NCTF, 121 vs 80.** NCT lookup 42 (abs, scale, floor with a range check, interpolation, sign), PI with")
-    P("  the freeze rule 38 (its comparisons are branches), and the notch condition plus filter when active (66).")
-    P("  Without an FPU (M0+/M3) everything runs in Q15.16. There each 32 x 32 -> 64 multiply is `smull`")
-    P("  (M3) or a 64-bit library call (M0+, which has no long multiply): hence 259 and 667 instructions.")
-    P("- **Host, CM-NCTF 2.4x.** The baseline has the same arithmetic, and its only overheads are three virtual")
-    P("  calls and `std::upper_bound` over 256 entries (8 compares). ptp's advantage there is the O(1)")
-    P("  lookup and inlining; both loops are ~5–12 ns. P + FIR + SMC (4.4x) and the FIR (8.5x) gain more:")
-    P("  the baseline's window is a modulo-indexed vector copied per sample.")
+    P("- **Multiply-accumulate on M4F.** GCC 12 never emits `vmla` for Cortex-M4: with `-ffp-contract=off`")
+    P("  (the ISO default, which keeps host and target rounding alike) each tap is `vmul` + `vadd`; with")
+    P("  contraction allowed it emits the fused `vfma`, never `vmla`. Per the Cortex-M4 TRM `vmul` and `vadd`")
+    P("  take 1 cycle each and `vfma`/`vmla` 3, so the separate pair is the faster code although it is one")
+    P("  more instruction: we keep it. A 7-tap dot product is therefore 14 loads + 7 `vmul` + 6 `vadd` = 27")
+    P("  instructions before any delay line; the float FIR goal of 30 including the window push is out of")
+    P("  reach with honest code. The hand-written peer (shift delay line, no input clamp) spends 32.")
+    P("- **Float FIR + push.** The dot product is unrolled with constant offsets (ptp::dot); the mirrored ring")
+    P("  costs two stores and a branch-free wrap; the input clamp is one `vabs` + compare on the in-range path")
+    P("  (ptp::safe_input; the clamp itself is out of line).")
+    P("- **Q15 FIR.** When the weights' sum of |raw| values proves that an int32 sum cannot overflow (sum |w|")
+    P("  < 2 for Q15), set_params selects the int32 register (one `smlabb` per tap) and the result is the")
+    P("  same as the int64 one; otherwise the int64 sum. The taps are still loaded one halfword at a time:")
+    P("  the dual MAC `smlad` needs an ACLE intrinsic path (not done).")
+    P("- **CM-NCTF.** NCT lookup (abs, scale, floor with a range check, interpolation, sign), PI with the")
+    P("  freeze rule (one product for the sign test of eq. 1, `vabs` for the limits) and the notch: off it")
+    P("  only evaluates its conditions; on, three products per sample (the Tustin notch has b2 = b0 and")
+    P("  b1 = a1). The worst step is the fade-out, which runs the filter and the cross-fade.")
+    P("- **M0+.** Q15.16 products are 32 x 32 -> 64-bit multiplies, a library call on a core without a long")
+    P("  multiply; they dominate every M0+ figure.")
+    P("- **ILC.** The worst step is the one that runs `end_cycle()` (the between-cycle update, O(N) with the")
+    P("  zero-phase band) in the same step: it must not run in the control interrupt (issue 15 moves it to")
+    P("  the main loop).")
+    P("- **The composed CM-NCTF (PositionLoop).** It pushes the reference into its queue (with the input")
+    P("  clamp) and derives the reference rate from it: work the direct call receives precomputed.")
     return 0
 
 

@@ -47,8 +47,9 @@ foreach(ex IN LISTS PTP_FW_EXAMPLES)
     COMMAND arm-none-eabi-size -A $<TARGET_FILE:${ex}> > $<TARGET_FILE:${ex}>.size.txt VERBATIM)
 endforeach()
 
-# One image per block for the size report (docs/firmware.md): size(probe) - size(probe_none).
-# the probe list (probes.csv): first column, without the header and comments
+# Two images per kernel of probes.csv (bench/kernels.hpp, k_<name>): probe_<name> for the size
+# report (size(probe) - size(probe_none), docs/firmware.md) and count_<name>, which steps the
+# kernel on the recorded closed-loop samples between trace markers (tests/firmware/count.cmake).
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/probes.csv probe_rows REGEX "^[a-z0-9_]+,(yes|no),")
 set(PTP_FW_PROBES none)
 foreach(row IN LISTS probe_rows)
@@ -57,16 +58,24 @@ foreach(row IN LISTS probe_rows)
 endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/probes.csv)
 foreach(pr IN LISTS PTP_FW_PROBES)
-  string(TOUPPER ${pr} PR)
-  add_executable(probe_${pr} block_probe.cpp startup.cpp)
-  set_target_properties(probe_${pr} PROPERTIES SUFFIX ".elf")
-  target_include_directories(probe_${pr} PRIVATE ${PTP_ROOT}/include)
-  target_compile_options(probe_${pr} PRIVATE ${compile_flags})
-  target_compile_definitions(probe_${pr} PRIVATE PTP_PROBE_${PR}=1 $<$<BOOL:${fpu_float}>:PTP_FW_FLOAT=1>)
-  target_link_options(probe_${pr} PRIVATE ${link_flags})
-  target_link_libraries(probe_${pr} PRIVATE m)
-  add_custom_command(TARGET probe_${pr} POST_BUILD
-    COMMAND arm-none-eabi-size -A $<TARGET_FILE:probe_${pr}> > $<TARGET_FILE:probe_${pr}>.size.txt VERBATIM)
+  foreach(kind probe count)
+    set(t ${kind}_${pr})
+    add_executable(${t} block_probe.cpp startup.cpp)
+    set_target_properties(${t} PROPERTIES SUFFIX ".elf")
+    target_include_directories(${t} PRIVATE ${PTP_ROOT}/include)
+    target_compile_options(${t} PRIVATE ${compile_flags})
+    target_compile_definitions(${t} PRIVATE PTP_KERNEL=k_${pr} $<$<BOOL:${fpu_float}>:PTP_FW_FLOAT=1>
+                                            $<$<STREQUAL:${kind},count>:PTP_COUNT=1>)
+    target_link_options(${t} PRIVATE ${link_flags})
+    target_link_libraries(${t} PRIVATE m)
+    if(kind STREQUAL "probe")
+      add_custom_command(TARGET ${t} POST_BUILD
+        COMMAND arm-none-eabi-size -A $<TARGET_FILE:${t}> > $<TARGET_FILE:${t}>.size.txt VERBATIM)
+    else()
+      # the step's own frame, from the compiler (the stack high-water mark is measured at run time)
+      target_compile_options(${t} PRIVATE -fstack-usage)
+    endif()
+  endforeach()
 endforeach()
 
 # Negative control for the no-heap link guard: this probe calls malloc and must fail to link

@@ -1,258 +1,117 @@
-// One ptp block in an otherwise empty image: its flash and RAM cost is this image's size minus
-// the `none` probe's (docs/firmware.md). Built once per block with -DPTP_PROBE_<NAME>.
-// The step runs on volatile inputs so that nothing is folded away.
+// One kernel of bench/kernels.hpp (a ptp block, a composed controller or a hand-written peer)
+// in an otherwise empty image, built once per line of probes.csv with -DPTP_KERNEL=k_<name>.
+//
+// Size image (default): the step runs on volatile inputs; its flash and RAM cost is this
+// image's size minus the `none` image's (docs/firmware.md).
+//
+// Count image (-DPTP_COUNT=1): the step runs once per recorded closed-loop sample
+// (bench/recorded_inputs.hpp), between two marker calls; QEMU's instruction trace
+// (tests/firmware/count.cmake) counts the instructions between the markers for every single
+// step, and the regime marker after each step says which branch it took. Every kernel, the
+// empty `none` included, is the same out-of-line call `kernel_step(&sample)`, so the call and
+// loop overhead cancel exactly when none's count is subtracted.
 #include <ptp/scalar.hpp>
 
 #include <cstdint>
 
+#include "../../bench/kernels.hpp"
 #include "platform.hpp"
 
-#include <ptp/conditional_notch.hpp>
-#include <ptp/fir.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/ilc.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/nct_table.hpp>
-#include <ptp/nctf_controller.hpp>
-#include <ptp/one_pole_tail.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/pi_freeze.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/sliding_mode.hpp>
+#if !defined(PTP_KERNEL)
+#error "build with -DPTP_KERNEL=k_<name> (examples/firmware/CMakeLists.txt does)"
+#endif
 
 namespace {
-using T = fw::Scalar;
-// Inputs precomputed in the block's own type (no conversion in the timed loop) and a volatile
-// sink for outputs, so nothing is folded away.
-template <class S>
-struct Source {
-  S v[64];
-  unsigned i = 0;
-  void init(double scale) {
-    for (unsigned k = 0; k < 64; ++k)
-      v[k] = ptp::from_double<S>(scale * (static_cast<double>(k % 17) - 8.0) / 8.0);
-  }
-  S next() { return v[i++ & 63u]; }
-};
+using K = ptp_bench::PTP_KERNEL<fw::Scalar>;
+using S = typename K::Scalar;
+using Input = typename K::Input;
+
+K g_k;
 volatile std::uint32_t g_sink = 0;
-template <class S>
-void sink(S x) {
+
+template <class V>
+void sink(V x) {
   std::uint32_t u = 0;
-  if constexpr (ptp::scalar_traits<S>::is_fixed)
+  if constexpr (ptp::scalar_traits<V>::is_fixed)
     u = static_cast<std::uint32_t>(x.raw());
   else
     __builtin_memcpy(&u, &x, sizeof(u) < sizeof(x) ? sizeof(u) : sizeof(x));
   g_sink = u;
 }
-Source<T> g_src;
-[[maybe_unused]] T in() { return g_src.next(); }
-[[maybe_unused]] void out(T v) { sink(v); }
 
-#if defined(PTP_PROBE_P)
-ptp::PControl<T> g_b;
-void setup() { fw::require(g_b.set_params({.kp = 3.2768}), "probe set_params"); }
-void step() { out(g_b.step(in())); }
-#elif defined(PTP_PROBE_FIR) || defined(PTP_PROBE_FIR_Q15) || defined(PTP_PROBE_FIR_10_8) || \
-    defined(PTP_PROBE_FIR_16_16) || defined(PTP_PROBE_FIR_32_32)
-#if defined(PTP_PROBE_FIR_10_8)
-constexpr std::size_t N1 = 10, N2 = 8;
-#elif defined(PTP_PROBE_FIR_16_16)
-constexpr std::size_t N1 = 16, N2 = 16;
-#elif defined(PTP_PROBE_FIR_32_32)
-constexpr std::size_t N1 = 32, N2 = 32;
-#else
-constexpr std::size_t N1 = 3, N2 = 4;
-#endif
-#if defined(PTP_PROBE_FIR_Q15)
-using F = ptp::q15;  // 16-bit storage, 64-bit accumulator
-#else
-using F = T;
-#endif
-ptp::Fir<F, N1, N2> g_b;
-ptp::LookaheadQueue<F, N1, N2> g_q;
-Source<F> g_fsrc;
-void setup() {
-  g_fsrc.init(0.5);
-  typename ptp::Fir<F, N1, N2>::Params p{};
-  for (std::size_t i = 0; i < N1 + N2; ++i) p.w[i] = (i % 2 ? -0.5 : 0.5) / static_cast<double>(i + 1);
-  fw::require(g_b.set_params(p), "probe set_params");
-}
-void step() {
-  g_q.push(g_fsrc.next());
-  sink(g_b.step(g_q));
-}
-#elif defined(PTP_PROBE_FIR_INC)
-ptp::FirIncrement<T, 10, 8> g_b;
-ptp::LookaheadQueue<T, 11, 8> g_q;
-void setup() {
-  fw::require(g_b.set_params({.c = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5,
-                                    1.6, 1.7, 1.8}}),
-              "probe set_params");
-}
-void step() {
-  g_q.push(in());
-  out(g_b.step(g_q));
-}
-#elif defined(PTP_PROBE_SMC)
-ptp::SlidingMode<T> g_b;
-void setup() {
-  fw::require(g_b.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}), "probe set_params");
-}
-void step() { out(g_b.step(in(), in())); }
-#elif defined(PTP_PROBE_ILC) || defined(PTP_PROBE_ILC_1000)
-#if defined(PTP_PROBE_ILC_1000)
-constexpr std::size_t N = 1000;
-#else
-constexpr std::size_t N = 160;
-#endif
-ptp::Ilc<T, N, 1> g_b;
-void setup() {
-  fw::require(g_b.set_params({.k = 3.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0}),
-              "probe set_params");
-}
-// one sample, with the between-cycle update (end_cycle) amortised over the N samples of a cycle
-void step() {
-  out(g_b.step(in()));
-  if (g_b.position() >= N) (void)g_b.end_cycle();
-}
-#elif defined(PTP_PROBE_NCT) || defined(PTP_PROBE_NCT_64) || defined(PTP_PROBE_NCT_1024)
-#if defined(PTP_PROBE_NCT_64)
-constexpr std::size_t M = 64;
-#elif defined(PTP_PROBE_NCT_1024)
-constexpr std::size_t M = 1024;
-#else
-constexpr std::size_t M = 256;
-#endif
-ptp::NctTable<T, M> g_b;
-void setup() {
-  ptp::NctTableParams<M> p;
-  p.spacing = 5000.0 / static_cast<double>(M - 1);
-  p.alpha = 0.05;
-  for (std::size_t i = 1; i < M; ++i) p.rate[i] = static_cast<double>(i) * 0.2;
-  fw::require(g_b.set_params(p), "probe set_params");
-}
-void step() { out(g_b.rate(in())); }
-#elif defined(PTP_PROBE_PI)
-ptp::PiFreeze<T> g_b;
-void setup() {
-  fw::require(g_b.set_params({.kp = 4.6, .ki_per_s = 3.3e3, .output_limit = 6.0, .sample_rate_hz = 5000.0}),
-              "probe set_params");
-}
-void step() { out(g_b.step(in())); }
-#elif defined(PTP_PROBE_NOTCH)
-ptp::ConditionalNotch<T> g_b;
-void setup() {
-  fw::require(g_b.set_params({.freq_hz = 259.0,
-                              .zeta = 1.0,
-                              .sample_rate_hz = 5000.0,
-                              .d_micro = 1.0,
-                              .hysteresis = 0.5,
-                              .require_rest = true,
-                              .rest_rate = 0.01,
-                              .fade_samples = 16,
-                              .dwell_samples = 0}),
-              "probe set_params");
-}
-void step() { out(g_b.step(in(), in(), T{})); }
-#elif defined(PTP_PROBE_CM_NCTF) || defined(PTP_PROBE_CM_NCTF_LOOP)
-using Nctf = ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion>;
-#if defined(PTP_PROBE_CM_NCTF)
-Nctf g_b;
-Nctf& nctf() { return g_b; }
-#else  // the same controller composed in a PositionLoop (the reference rate from the queue)
-using Q = ptp::LookaheadQueue<T, 2, 0>;
-ptp::PositionLoop<T, Q, Nctf> g_b;
-Q g_q;
-Nctf& nctf() { return g_b.get<Nctf>(); }
-#endif
-void setup() {
-  ptp::NctfControllerParams<256> p;
-  p.nct.spacing = 20.0;
-  p.nct.alpha = 0.05;
-  for (std::size_t i = 1; i < 256; ++i) p.nct.rate[i] = static_cast<double>(i) * 0.2;
-  p.pi = {.kp = 4.6, .ki_per_s = 3.3e3, .output_limit = 6.0, .sample_rate_hz = 5000.0};
-  p.notch = {.freq_hz = 259.0,
-             .zeta = 1.0,
-             .sample_rate_hz = 5000.0,
-             .d_micro = 0.2,
-             .hysteresis = 0.5,
-             .require_rest = true,
-             .rest_rate = 0.01,
-             .fade_samples = 16,
-             .dwell_samples = 100};
-  p.use_notch = true;
-  fw::require(nctf().set_params(p), "probe set_params");
-#if defined(PTP_PROBE_CM_NCTF_LOOP)
-  fw::require(g_b.set_params({.rate_scale = 5.0}), "probe set_params");
-#endif
-}
-#if defined(PTP_PROBE_CM_NCTF)
-void step() { out(g_b.step(in(), in(), in(), in())); }
-#else
-void step() {
-  g_q.push(in());
-  out(g_b.step(g_q, in(), in()));
-}
-#endif
-#elif defined(PTP_PROBE_PFIRSMC_PAPER)
-using Q = ptp::LookaheadQueue<T, 3, 4>;
-ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T> > g_b;
-Q g_q;
-void setup() {
-  fw::require(g_b.block<0>().set_params({.kp = 3.2768}), "probe set_params");
-  fw::require(g_b.block<1>().set_params({.w = {-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833}}),
-              "probe set_params");
-  fw::require(g_b.block<2>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 100.0}),
-              "probe set_params");
-}
-void step() {
-  g_q.push(in());
-  out(g_b.step(g_q, in()));
-}
-#elif defined(PTP_PROBE_PFIRSMC_OURS)
-using Q = ptp::LookaheadQueue<T, 11, 8>;
-ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>,
-                  ptp::SlidingMode<T> >
-    g_b;
-Q g_q;
-void setup() {
-  fw::require(g_b.block<0>().set_params({.kp = 3.2768}), "probe set_params");
-  typename ptp::FirIncrement<T, 10, 8>::Params p{};
-  for (std::size_t i = 0; i < 18; ++i) p.c[i] = 0.1 * static_cast<double>(i) - 0.9;
-  fw::require(g_b.block<1>().set_params(p), "probe set_params");
-  fw::require(g_b.block<2>().set_params({.pole = 0.95, .gain = 1.07}), "probe set_params");
-  fw::require(g_b.block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}),
-              "probe set_params");
-}
-void step() {
-  g_q.push(in());
-  out(g_b.step(g_q, in()));
-}
-#else  // PTP_PROBE_NONE: the baseline image
-volatile ptp::Status g_none_status = ptp::Status::ok;
-void setup() { fw::require(g_none_status, "none"); }  // the same error report as every probe: it cancels
-void step() { out(in()); }                            // the same conversions as every probe, so they cancel
-#endif
+// The timed call: one step on one sample, its output stored (the same for every kernel).
+__attribute__((noinline)) void kernel_step(const Input* in) { sink(g_k.step(*in)); }
 }  // namespace
 
-// SysTick (SYST_CSR/RVR/CVR). Under QEMU with -icount shift=0 one instruction is 1 ns of virtual
-// time and SysTick runs at 25 MHz: one tick per 40 instructions (docs/benchmarks.md).
-#define SYST_CSR (*reinterpret_cast<volatile std::uint32_t*>(0xE000E010u))
-#define SYST_RVR (*reinterpret_cast<volatile std::uint32_t*>(0xE000E014u))
-#define SYST_CVR (*reinterpret_cast<volatile std::uint32_t*>(0xE000E018u))
-constexpr int kSteps = 10000;
+#if defined(PTP_COUNT)
+// Markers for the trace: distinct bodies, so no identical-code folding merges them.
+extern "C" {
+volatile std::uint32_t g_mark = 0;
+__attribute__((noinline)) void ptp_mark_begin() { g_mark = 1; }
+__attribute__((noinline)) void ptp_mark_end() { g_mark = 2; }
+__attribute__((noinline)) void ptp_regime_0() { g_mark = 10; }
+__attribute__((noinline)) void ptp_regime_1() { g_mark = 11; }
+__attribute__((noinline)) void ptp_regime_2() { g_mark = 12; }
+__attribute__((noinline)) void ptp_regime_3() { g_mark = 13; }
+}
+namespace {
+constexpr auto kInputs = ptp_bench::inputs<K>();  // in flash, in the kernel's own type
+static_assert(K::regimes.size() <= 4, "four regime markers");
+void (*const kRegime[4])() = {ptp_regime_0, ptp_regime_1, ptp_regime_2, ptp_regime_3};
+
+// Stack high-water mark of the steps: main paints the free stack below its own stack pointer
+// before the loop and looks for the deepest word a step overwrote.
+constexpr std::uint32_t kPaint = 0xA5A5A5A5u, kPaintWords = 512;
+}  // namespace
 
 int main() {
-  g_src.init(0.5);
-  setup();
-  for (int i = 0; i < 16; ++i) step();  // warm up (first-call paths)
-  SYST_RVR = 0x00FFFFFFu;
-  SYST_CVR = 0u;
-  SYST_CSR = 5u;  // enable, processor clock
-  const std::uint32_t t0 = SYST_CVR;
-  for (int i = 0; i < kSteps; ++i) step();
-  const std::uint32_t t1 = SYST_CVR;
-  fw::metric("steps", kSteps);
-  fw::metric("systick_ticks", static_cast<std::int64_t>((t0 - t1) & 0x00FFFFFFu));
+  fw::require(g_k.setup(), "kernel setup");
+  volatile std::uint32_t* sp = nullptr;
+  __asm__ volatile("mov %0, sp" : "=r"(sp));
+  for (std::uint32_t i = 1; i <= kPaintWords; ++i) sp[-static_cast<std::int32_t>(i)] = kPaint;
+  for (unsigned pass = 0; pass < K::passes; ++pass) {
+    for (const Input& in : kInputs) {
+      ptp_mark_begin();
+      kernel_step(&in);
+      ptp_mark_end();
+      kRegime[g_k.regime()]();
+    }
+  }
+  std::uint32_t deepest = 0;  // before any other call writes below sp
+  for (std::uint32_t i = 1; i <= kPaintWords; ++i)
+    if (sp[-static_cast<std::int32_t>(i)] != kPaint) deepest = i;
+  fw::metric("steps", static_cast<std::int64_t>(kInputs.size() * K::passes));
+  fw::metric("stack_bytes", static_cast<std::int64_t>(deepest * 4u));
+  for (std::size_t r = 0; r < K::regimes.size(); ++r) {  // the names behind ptp_regime_<r>
+    fw::metric("regime", static_cast<std::int64_t>(r));
+    fw::write(K::regimes[r]);
+    fw::write("\n");
+  }
   return 0;
 }
+
+#else  // the size image
+namespace {
+volatile std::uint32_t g_seed = 1;
+S next() {  // a value that changes every call and cannot be folded
+  g_seed = g_seed * 1664525u + 1013904223u;
+  return ptp::from_double<S>(static_cast<double>(static_cast<std::int32_t>(g_seed >> 20) - 2048) / 4096.0);
+}
+template <class I>
+I make_input() {
+  if constexpr (std::is_same_v<I, ptp_bench::In1<S> >)
+    return {next(), next(), next()};
+  else
+    return {next(), next(), next(), next(), next(), next()};
+}
+}  // namespace
+
+int main() {
+  fw::require(g_k.setup(), "kernel setup");
+  for (int i = 0; i < 1000; ++i) {
+    const Input in = make_input<Input>();
+    kernel_step(&in);
+  }
+  return 0;
+}
+#endif

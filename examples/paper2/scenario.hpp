@@ -217,6 +217,7 @@ class AxisController {
 
 struct XYTrace {
   std::vector<double> t, xr, yr, x, y, ux, uy;  // ms, um, A
+  std::vector<double> vx;                       // the X controller's velocity input, um/ms
 };
 
 /// Reference of one axis: position at time t [ms].
@@ -261,7 +262,8 @@ XYTrace run_xy(const Design& d, Ctrl c, const AxisRef& rx, const AxisRef& ry, do
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * kT;
     const double xr = rx.at(t), yr = ry.at(t);
-    const double ux = cx.step(xr, (xr - px) / kT, um(bx.laser()), ex.step(um(bx.motor_position_measured())));
+    const double vx = ex.step(um(bx.motor_position_measured()));
+    const double ux = cx.step(xr, (xr - px) / kT, um(bx.laser()), vx);
     const double uy = cy.step(yr, (yr - py) / kT, um(by.laser()), ey.step(um(by.motor_position_measured())));
     px = xr;
     py = yr;
@@ -271,6 +273,7 @@ XYTrace run_xy(const Design& d, Ctrl c, const AxisRef& rx, const AxisRef& ry, do
     tr.yr.push_back(yr);
     tr.x.push_back(um(bx.laser()));
     tr.y.push_back(um(by.laser()));
+    tr.vx.push_back(vx);
     tr.ux.push_back(ux);
     tr.uy.push_back(uy);
     (void)bx.step(ux);

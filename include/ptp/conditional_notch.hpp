@@ -99,11 +99,11 @@ class ConditionalNotch {
     for (double v : {c.b0, c.b1, c.b2, c.a1, c.a2})
       if (!std::isfinite(v) || std::fabs(v) > 4.0)
         return diag_.reject(field_error<Params>(Status::out_of_range, "zeta"));
+    // design() gives b2 = b0 and b1 = a1 exactly (the same expressions): the step uses that
+    if (c.b2 != c.b0 || c.b1 != c.a1) return diag_.reject(field_error<Params>(Status::inconsistent, "zeta"));
     b0_ = from_double<T>(c.b0);
-    b1_ = from_double<T>(c.b1);
-    b2_ = from_double<T>(c.b2);
     a1_ = from_double<T>(c.a1);
-    a2_ = from_double<T>(c.a2);
+    na2_ = from_double<T>(-c.a2);
     on_ = from_double<T>(p.d_micro);
     off_ = from_double<T>(p.d_micro * (1.0 + p.hysteresis));
     rest_ = from_double<T>(p.rest_rate);
@@ -135,9 +135,9 @@ class ConditionalNotch {
     const bool want = enabled_ && rest_ok && ae <= on_;
     held_ = want ? (held_ < dwell_ ? static_cast<std::uint16_t>(held_ + 1) : held_) : std::uint16_t{0};
     if (!active_ && want && held_ >= dwell_) {
-      active_ = true;  // bumpless on: steady state for the current input, y = x
-      s2_ = (b2_ - a2_) * x;
-      s1_ = (b1_ - a1_) * x + s2_;
+      active_ = true;          // bumpless on: steady state for the current input, y = x
+      s2_ = (b0_ + na2_) * x;  // (b2 - a2) x
+      s1_ = s2_;               // (b1 - a1) x + s2, b1 = a1
       fade_left_ = 0;
     } else if (active_ && (!rest_ok || ae > off_)) {
       active_ = false;  // off: fade from the filtered output to the raw input
@@ -145,17 +145,16 @@ class ConditionalNotch {
       fade_w_ = one<T>();
     }
     if (!active_ && fade_left_ == 0) return x;
-    Accumulator<T> y;
-    y.mac(b0_, x);
+    // transposed direct form II of eq. 6 after Tustin, whose numerator is symmetric (b2 = b0)
+    // and whose b1 equals a1: y = b0 x + s1, s1' = a1 (x - y) + s2, s2' = b0 x - a2 y —
+    // three products per sample instead of five
+    Accumulator<T> y = Accumulator<T>::of(b0_, x);
     y.add(s1_);
     const T out = y.value();
-    Accumulator<T> n1;
-    n1.mac(b1_, x);
-    n1.mac(-a1_, out);
+    Accumulator<T> n1 = Accumulator<T>::of(a1_, x - out);
     n1.add(s2_);
-    Accumulator<T> n2;
-    n2.mac(b2_, x);
-    n2.mac(-a2_, out);
+    Accumulator<T> n2 = Accumulator<T>::of(b0_, x);
+    n2.mac(na2_, out);
     s1_ = n1.value();
     s2_ = n2.value();
     if (active_) return out;
@@ -168,9 +167,11 @@ class ConditionalNotch {
     return x + fade_w_ * (out - x);
   }
   [[nodiscard]] bool active() const noexcept { return active_; }
+  /// Switched off and still cross-fading from the filtered output to the raw input.
+  [[nodiscard]] bool fading() const noexcept { return !active_ && fade_left_ > 0; }
 
  private:
-  T b0_{}, b1_{}, b2_{}, a1_{}, a2_{};
+  T b0_{}, a1_{}, na2_{};  // b0 = b2, a1 = b1, -a2
   T s1_{}, s2_{};
   T on_{}, off_{}, rest_{};
   T fade_step_{}, fade_w_{};

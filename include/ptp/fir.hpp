@@ -8,8 +8,10 @@
 // The form on reference increments is FirIncrement (fir_increment.hpp).
 //
 // Coefficients are kept apart from the state (the queue), as CMSIS-DSP does: one coefficient
-// set can serve several axes. Fixed point: the sum runs in the wide accumulator (exact
-// products), rounded once and saturated at the end (see fixed.hpp).
+// set can serve several axes. Fixed point: exact products, rounded once and saturated at the
+// end (see fixed.hpp); when the weights' sum of |raw| values proves that a narrower register
+// cannot overflow (Q15: sum |w| < 2, int32 sum; Q15.16: int64 without per-product checks),
+// set_params selects it: the same result, fewer instructions.
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -55,6 +57,7 @@ class Fir {
     if (is_ok(e.status)) e = check_representable<T, Params>("w", p.w);
     if (is_error(e.status)) return diag_.reject(e);
     for (std::size_t i = 0; i < taps; ++i) w_[i] = from_double<T>(p.w[i]);
+    narrow_ = narrow_fits<T>(raw_l1(w_));  // fixed point: the int32 (Q15) register is exact
     ready_ = true;
     diag_.accept();
     return e.status;
@@ -68,11 +71,8 @@ class Fir {
   template <class Q>
   [[nodiscard]] T step(const Q& q) noexcept {
     static_assert(Q::past >= N1 && Q::future >= N2, "ptp::Fir: the look-ahead queue is too short");
-    const T* x = q.data() + (Q::past - N1);  // x_r(k - N1 + 1), contiguous
-    Accumulator<T> acc;
-#pragma GCC unroll 64  // taps is a compile-time constant: straight-line MACs, no loop overhead
-    for (std::size_t i = 0; i < taps; ++i) acc.mac(w_[i], x[i]);
-    out_ = acc.value();
+    const T* x = q.data() + (Q::past - N1);   // x_r(k - N1 + 1), contiguous
+    out_ = dot<taps>(w_.data(), x, narrow_);  // eq. 13, unrolled
     return out_;
   }
   template <class Q>
@@ -85,6 +85,7 @@ class Fir {
  private:
   std::array<T, taps> w_{};
   T out_{};
+  bool narrow_{false};
   bool ready_{false};
   ParamDiagnostics diag_{};
 };

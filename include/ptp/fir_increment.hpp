@@ -53,6 +53,19 @@ class FirIncrement {
     if (is_ok(e.status)) e = check_representable<T, Params>("c", p.c);
     if (is_error(e.status)) return diag_.reject(e);
     for (std::size_t i = 0; i < taps; ++i) c_[i] = from_double<T>(p.c[i]);
+    // the same sum on positions: w_0 = -c_0, w_i = c_{i-1} - c_i, w_N = c_{N-1} (sum w = 0), so
+    // a step is one dot product over N + 1 samples instead of N differences and a dot product.
+    // Fixed point: w is exact in T unless a difference saturates, then the increments are kept.
+    bool exact = true;
+    for (std::size_t i = 0; i <= taps; ++i) {
+      const double wi = (i < taps ? p.c[i] : 0.0) * -1.0 + (i > 0 ? p.c[i - 1] : 0.0);
+      w_[i] = from_double<T>(wi);
+      if constexpr (scalar_traits<T>::is_fixed)
+        exact = exact && w_[i] == (i > 0 ? c_[i - 1] : T{}) - (i < taps ? c_[i] : T{}) &&
+                representable<T>(wi, true);
+    }
+    positions_ = exact;
+    narrow_ = narrow_fits<T>(raw_l1(w_));
     ready_ = true;
     diag_.accept();
     return e.status;
@@ -66,11 +79,14 @@ class FirIncrement {
   [[nodiscard]] T step(const Q& q) noexcept {
     static_assert(Q::past >= N1 + 1 && Q::future >= N2, "ptp::FirIncrement: queue needs Past >= N1 + 1");
     const T* prev = q.data() + (Q::past - N1 - 1);  // x_r(k - N1): Past >= N1 + 1
-    const T* x = prev + 1;                          // x_r(k - N1 + 1)
-    Accumulator<T> acc;
-#pragma GCC unroll 64
-    for (std::size_t i = 0; i < taps; ++i) acc.mac(c_[i], x[i] - prev[i]);
-    out_ = acc.value();
+    if (positions_) [[likely]] {
+      out_ = dot<taps + 1>(w_.data(), prev, narrow_);
+    } else {  // fixed point with weights that T cannot hold exactly: the increments themselves
+      const T* x = prev + 1;
+      Accumulator<T> acc;
+      for (std::size_t i = 0; i < taps; ++i) acc.mac(c_[i], x[i] - prev[i]);
+      out_ = acc.value();
+    }
     return out_;
   }
   template <class Q>
@@ -82,7 +98,9 @@ class FirIncrement {
 
  private:
   std::array<T, taps> c_{};
+  std::array<T, taps + 1> w_{};  // the same filter on positions
   T out_{};
+  bool positions_{false}, narrow_{false};
   bool ready_{false};
   ParamDiagnostics diag_{};
 };

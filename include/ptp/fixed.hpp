@@ -66,6 +66,29 @@ constexpr std::int64_t sat_add64(std::int64_t a, std::int64_t b) noexcept {
   if (b < 0 && a < lo - b) return lo;
   return a + b;
 }
+// a * b exactly, from four 16 x 16 products with 32-bit multiplies (MULS): for cores without a
+// long multiply (ARMv6-M: Cortex-M0/M0+), where int64 * int64 is a library call that multiplies
+// three 32-bit pairs. Defined everywhere so that the host tests check it.
+constexpr std::int64_t mul_wide_halves(std::int32_t a, std::int32_t b) noexcept {
+  const bool neg = (a < 0) != (b < 0);
+  const std::uint32_t ua = a < 0 ? 0u - static_cast<std::uint32_t>(a) : static_cast<std::uint32_t>(a);
+  const std::uint32_t ub = b < 0 ? 0u - static_cast<std::uint32_t>(b) : static_cast<std::uint32_t>(b);
+  const std::uint32_t al = ua & 0xFFFFu, ah = ua >> 16, bl = ub & 0xFFFFu, bh = ub >> 16;
+  const std::uint32_t ll = al * bl, lh = al * bh, hl = ah * bl, hh = ah * bh;
+  const std::uint32_t mid = lh + hl;
+  const std::uint32_t mid_carry = mid < lh ? 0x10000u : 0u;
+  const std::uint32_t lo = ll + (mid << 16);
+  const std::uint32_t hi = hh + (mid >> 16) + mid_carry + (lo < ll ? 1u : 0u);
+  const std::uint64_t m = (std::uint64_t{hi} << 32) | lo;  // |a b| <= 2^62: no sign overflow
+  return neg ? -static_cast<std::int64_t>(m) : static_cast<std::int64_t>(m);
+}
+constexpr std::int64_t mul_wide(std::int32_t a, std::int32_t b) noexcept {
+#if defined(__ARM_ARCH_6M__)
+  return mul_wide_halves(a, b);
+#else
+  return std::int64_t{a} * std::int64_t{b};  // one SMULL where the core has it
+#endif
+}
 }  // namespace detail
 
 template <class Storage, int F>
@@ -120,16 +143,34 @@ class fixed {
 
   // --- arithmetic: wide intermediate, documented rounding, saturation ----------------------
   friend constexpr fixed operator+(fixed a, fixed b) noexcept {
-    return saturate_raw(wide_type{a.raw_} + wide_type{b.raw_});
+    if constexpr (sizeof(Storage) == 4) {  // 32-bit add with an overflow test, not a 64-bit sum
+      Storage r{};
+      if (__builtin_add_overflow(a.raw_, b.raw_, &r)) [[unlikely]]
+        return a.raw_ < 0 ? min() : max();
+      return from_raw(r);
+    } else {
+      return saturate_raw(wide_type{a.raw_} + wide_type{b.raw_});
+    }
   }
   friend constexpr fixed operator-(fixed a, fixed b) noexcept {
-    return saturate_raw(wide_type{a.raw_} - wide_type{b.raw_});
+    if constexpr (sizeof(Storage) == 4) {
+      Storage r{};
+      if (__builtin_sub_overflow(a.raw_, b.raw_, &r)) [[unlikely]]
+        return a.raw_ < 0 ? min() : max();
+      return from_raw(r);
+    } else {
+      return saturate_raw(wide_type{a.raw_} - wide_type{b.raw_});
+    }
   }
   friend constexpr fixed operator-(fixed a) noexcept { return saturate_raw(-wide_type{a.raw_}); }
   friend constexpr fixed operator+(fixed a) noexcept { return a; }
 
   friend constexpr fixed operator*(fixed a, fixed b) noexcept {
-    const wide_type p = wide_type{a.raw_} * wide_type{b.raw_};  // exact: |p| <= 2^(2*digits)
+    wide_type p{};  // exact: |p| <= 2^(2*digits)
+    if constexpr (sizeof(Storage) == 4)
+      p = detail::mul_wide(a.raw_, b.raw_);
+    else
+      p = wide_type{a.raw_} * wide_type{b.raw_};
     if constexpr (F == 0) {
       return saturate_raw(p);
     } else {
@@ -197,6 +238,13 @@ template <class S, int F>
 struct fixed_accumulator {
   std::int64_t raw{0};
 
+  /// Start from a product (exact).
+  [[nodiscard]] static constexpr fixed_accumulator of(fixed<S, F> a, fixed<S, F> b) noexcept {
+    fixed_accumulator acc;
+    acc.mac(a, b);
+    return acc;
+  }
+
   constexpr void mac(fixed<S, F> a, fixed<S, F> b) noexcept {
     if constexpr (sizeof(S) == 2) {
       // int16 x int16 fits in int32: one 32-bit multiply (MULS on M0+, no 64-bit library call)
@@ -206,7 +254,7 @@ struct fixed_accumulator {
       // still rounds and saturates.
       raw += p;
     } else {
-      raw = detail::sat_add64(raw, std::int64_t{a.raw()} * std::int64_t{b.raw()});
+      raw = detail::sat_add64(raw, detail::mul_wide(a.raw(), b.raw()));
     }
   }
   /// Add a value at F fractional bits (shifted up to 2F, saturating).
@@ -233,6 +281,41 @@ struct fixed_accumulator {
   static constexpr fixed<S, F> clamp_to(std::int64_t r) noexcept {
     if (r > std::int64_t{std::numeric_limits<S>::max()}) return fixed<S, F>::max();
     if (r < std::int64_t{std::numeric_limits<S>::min()}) return fixed<S, F>::min();
+    return fixed<S, F>::from_raw(static_cast<S>(r));
+  }
+};
+
+/// The narrow multiply-accumulate register: int32 for int16 storage (Q15: one 32-bit multiply
+/// and add per product, SMLABB-class code), int64 without the per-product saturation check for
+/// int32 storage. It is exact and cannot overflow when fits(l1) holds, where l1 is the sum of
+/// the coefficients' |raw| values (any input raw value, min() included): then every partial sum
+/// is bounded by l1 * 2^(digits) + 2^(F-1) <= the register's max. value() rounds and saturates
+/// exactly as fixed_accumulator's does, so both give the same result whenever fits(l1) holds.
+/// A block checks fits() when its coefficients are set (Fir, FirIncrement) and falls back to the
+/// wide register when it does not.
+template <class S, int F>
+struct fixed_narrow_accumulator {
+  using wide = std::conditional_t<sizeof(S) == 2, std::int32_t, std::int64_t>;
+  wide raw{0};
+
+  /// true when the sum of n products w_i x_i with sum |w_i.raw| <= l1 cannot overflow `wide`.
+  [[nodiscard]] static constexpr bool fits(std::uint64_t l1) noexcept {
+    constexpr std::uint64_t in_max = std::uint64_t{1} << std::numeric_limits<S>::digits;  // |min()|
+    constexpr std::uint64_t half = F > 0 ? std::uint64_t{1} << (F > 0 ? F - 1 : 0) : 0;
+    constexpr auto lim = static_cast<std::uint64_t>(std::numeric_limits<wide>::max());
+    return l1 <= (lim - half) / in_max;
+  }
+  constexpr void mac(fixed<S, F> a, fixed<S, F> b) noexcept {
+    if constexpr (sizeof(S) == 2)
+      raw += wide{a.raw()} * wide{b.raw()};
+    else
+      raw += detail::mul_wide(a.raw(), b.raw());
+  }
+  [[nodiscard]] constexpr fixed<S, F> value() const noexcept {
+    wide r = raw;
+    if constexpr (F > 0) r = (r + (wide{1} << (F - 1))) >> F;
+    if (r > wide{std::numeric_limits<S>::max()}) return fixed<S, F>::max();
+    if (r < wide{std::numeric_limits<S>::min()}) return fixed<S, F>::min();
     return fixed<S, F>::from_raw(static_cast<S>(r));
   }
 };

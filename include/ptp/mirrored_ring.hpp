@@ -25,9 +25,11 @@ class MirroredRing {
   }
   /// Drop the oldest element, append v as the newest.
   constexpr void push(const T& v) noexcept {
-    data_[head_] = v;
-    data_[head_ + N] = v;
-    head_ = head_ + 1 == N ? 0 : head_ + 1;
+    T* p = data_.data() + head_;
+    p[0] = v;
+    p[N] = v;
+    const std::size_t h = head_ + 1;
+    head_ = h < N ? h : 0;  // branch-free wrap
   }
   /// i-th element from the oldest, i in [0, N): clamped to N - 1 (never out of bounds).
   [[nodiscard]] constexpr T from_oldest(std::size_t i) const noexcept {

@@ -90,7 +90,7 @@ class PiFreeze {
     const T u0 = kp_ * x;
     const T ui = ki_t_ * integral_;
     const T sum = u0 + ui;
-    frozen_ = abs(sum) > limit_ && !((x < T{}) != (ui < T{}) && x != T{} && ui != T{});  // eq. 1: x ui >= 0
+    frozen_ = abs(sum) > limit_ && same_sign_or_zero(x, ui);  // eq. 1: |u| > u_s and x ui >= 0
     if (!frozen_) integral_ = saturate(integral_ + x, ilimit_);
     out_ = saturate(sum, limit_);
     return out_;

@@ -10,10 +10,12 @@
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
+#include <array>
 #include <concepts>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
 #include "fixed.hpp"
 
@@ -28,6 +30,8 @@ struct scalar_traits<T> {
   static constexpr bool is_fixed = false;
   struct accumulator {
     T sum{0};
+    /// Start from a product (no add of a zero).
+    [[nodiscard]] static constexpr accumulator of(T a, T b) noexcept { return {a * b}; }
     constexpr void mac(T a, T b) noexcept { sum += a * b; }
     constexpr void add(T a) noexcept { sum += a; }
     [[nodiscard]] constexpr T value() const noexcept { return sum; }
@@ -58,6 +62,7 @@ struct scalar_traits<fixed<S, F>> {
   using T = fixed<S, F>;
   static constexpr bool is_fixed = true;
   using accumulator = fixed_accumulator<S, F>;
+  using narrow_accumulator = fixed_narrow_accumulator<S, F>;
   [[nodiscard]] static constexpr T from_double(double v) noexcept { return T(v); }
   [[nodiscard]] static constexpr double to_double(T v) noexcept { return v.to_double(); }
   [[nodiscard]] static constexpr T max() noexcept { return T::max(); }
@@ -95,6 +100,57 @@ concept Scalar = std::is_default_constructible_v<T> && std::is_trivially_copyabl
 template <Scalar T>
 using Accumulator = typename scalar_traits<T>::accumulator;
 
+/// true when a dot product with coefficients whose |raw| values sum to at most l1 may use the
+/// narrow register (fixed point, see fixed_narrow_accumulator); false for floating point.
+template <Scalar T>
+[[nodiscard]] constexpr bool narrow_fits(std::uint64_t l1) noexcept {
+  if constexpr (scalar_traits<T>::is_fixed)
+    return scalar_traits<T>::narrow_accumulator::fits(l1);
+  else
+    return (void)l1, false;
+}
+/// sum |w_i.raw| of fixed-point coefficients (the bound narrow_fits takes).
+template <Scalar T, std::size_t N>
+[[nodiscard]] constexpr std::uint64_t raw_l1(const std::array<T, N>& w) noexcept {
+  std::uint64_t l1 = 0;
+  if constexpr (scalar_traits<T>::is_fixed)
+    for (const T& c : w)
+      l1 += static_cast<std::uint64_t>(c.raw() < 0 ? -std::int64_t{c.raw()} : std::int64_t{c.raw()});
+  return l1;
+}
+
+namespace detail {
+template <class A, class T, std::size_t... I>
+constexpr T dot_in(const T* w, const T* x, std::index_sequence<I...>) noexcept {
+  A acc;
+  (acc.mac(w[I], x[I]), ...);  // straight-line: constant offsets, no loop, no index arithmetic
+  return acc.value();
+}
+template <class T, std::size_t... I>
+constexpr T dot_fp(const T* w, const T* x, std::index_sequence<I...>) noexcept {
+  T acc = w[0] * x[0];  // from the first product: no add of a zero
+  ((acc += w[I + 1] * x[I + 1]), ...);
+  return acc;
+}
+}  // namespace detail
+/// sum_{i < N} w[i] x[i] in tap order, unrolled. Floating point: products and sums in T, in
+/// order (the same result as the plain loop). Fixed point: exact products, one rounding and
+/// saturation at the end; `narrow` (from narrow_fits when the coefficients were set) selects
+/// the narrow register, which gives the same result faster.
+template <std::size_t N, Scalar T>
+[[nodiscard]] constexpr T dot(const T* w, const T* x, bool narrow = false) noexcept {
+  static_assert(N >= 1, "ptp::dot: at least one tap");
+  if constexpr (scalar_traits<T>::is_fixed) {
+    if (narrow)
+      return detail::dot_in<typename scalar_traits<T>::narrow_accumulator>(w, x,
+                                                                           std::make_index_sequence<N>{});
+    return detail::dot_in<Accumulator<T>>(w, x, std::make_index_sequence<N>{});
+  } else {
+    (void)narrow;
+    return detail::dot_fp(w, x, std::make_index_sequence<N - 1>{});
+  }
+}
+
 // --- helpers -----------------------------------------------------------------------------------
 template <Scalar T>
 [[nodiscard]] constexpr T from_double(double v) noexcept {
@@ -119,7 +175,12 @@ template <Scalar T>
 }
 template <Scalar T>
 [[nodiscard]] constexpr T abs(T v) noexcept {
-  return v < T{} ? -v : v;  // fixed: -min() saturates to max()
+  if constexpr (std::is_same_v<T, float>)
+    return __builtin_fabsf(v);  // one vabs; a compare-and-negate costs five on M4F
+  else if constexpr (std::is_same_v<T, double>)
+    return __builtin_fabs(v);
+  else
+    return v < T{} ? -v : v;  // fixed: -min() saturates to max()
 }
 template <Scalar T>
 [[nodiscard]] constexpr T min(T a, T b) noexcept {
@@ -136,9 +197,14 @@ template <Scalar T>
   if (v > hi) return hi;
   return v;
 }
-/// Saturate symmetrically to [-limit, limit] (limit >= 0).
+/// Saturate symmetrically to [-limit, limit] (limit >= 0); NaN maps to -limit. Floating point
+/// tests |v| <= limit first: one compare on the common, in-range path.
 template <Scalar T>
 [[nodiscard]] constexpr T saturate(T v, T limit) noexcept {
+  if constexpr (!scalar_traits<T>::is_fixed) {
+    if (abs(v) <= limit) [[likely]]
+      return v;
+  }
   return clamp(v, -limit, limit);
 }
 /// The largest magnitude a block accepts as an input signal: 1e12 for float (so sums of products
@@ -153,10 +219,32 @@ template <Scalar T>
   else
     return static_cast<T>(1e100);
 }
-/// Clamp a signal into +-safe_limit<T>() (NaN maps to -limit: defined, and finite).
+namespace detail {
+/// The rare path of safe_input: out of line, so the common path stays one compare.
+template <class T>
+[[gnu::noinline, gnu::cold]] constexpr T clamp_signal(T v) noexcept {
+  return clamp(v, -safe_limit<T>(), safe_limit<T>());
+}
+}  // namespace detail
+/// Clamp a signal into +-safe_limit<T>() (NaN maps to -limit: defined, and finite). The common
+/// case costs one compare and a branch: |v| <= limit (NaN fails it) for floating point; for
+/// fixed point only min() lies below -limit = -max().
 template <Scalar T>
 [[nodiscard]] constexpr T safe_input(T v) noexcept {
-  return clamp(v, -safe_limit<T>(), safe_limit<T>());
+  if constexpr (scalar_traits<T>::is_fixed) {
+    return v < -safe_limit<T>() ? -safe_limit<T>() : v;
+  } else {
+    T mag{};
+    if constexpr (std::is_same_v<T, float>)
+      mag = __builtin_fabsf(v);  // vabs: no conversion to double (soft-float on M4F)
+    else if constexpr (std::is_same_v<T, double>)
+      mag = __builtin_fabs(v);
+    else
+      mag = __builtin_fabsl(v);
+    if (mag <= safe_limit<T>()) [[likely]]
+      return v;
+    return detail::clamp_signal(v);
+  }
 }
 /// The largest coefficient (gain) magnitude a parameter struct accepts (see safe_limit).
 inline constexpr double max_coefficient = 1e6;
@@ -164,6 +252,14 @@ inline constexpr double max_coefficient = 1e6;
 /// safe_limit, so one parameter set is valid for every scalar type that can represent it.
 inline constexpr double max_signal = 1e12;
 
+/// a b >= 0, without the product's rounding in fixed point (a tiny product must not read as 0).
+template <Scalar T>
+[[nodiscard]] constexpr bool same_sign_or_zero(T a, T b) noexcept {
+  if constexpr (scalar_traits<T>::is_fixed)
+    return (a.raw() ^ b.raw()) >= 0 || a.raw() == 0 || b.raw() == 0;
+  else
+    return a * b >= T{};  // bounded inputs: the product is finite; a zero gives +-0 >= 0
+}
 /// sat(x) of eq. 18: sign(x) * min(|x|, 1), for x = p / delta computed as p * (1/delta).
 template <Scalar T>
 [[nodiscard]] constexpr T sat_unit(T v) noexcept {

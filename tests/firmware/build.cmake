@@ -14,7 +14,7 @@ execute_process(COMMAND ${CMAKE_COMMAND} -S ${SRC}/examples/firmware -B ${BIN} -
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "configure failed:\n${out}\n${err}")
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} --build ${BIN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${BIN} --parallel 4 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "build failed (a heap use shows as an undefined __wrap_ symbol):\n${out}\n${err}")
 endif()

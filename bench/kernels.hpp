@@ -1,0 +1,443 @@
+// The timed kernels: every ptp block's step, the composed controllers, and the hand-written
+// peers an MCU engineer would write instead — defined once here and run by both the firmware
+// counts (examples/firmware/block_probe.cpp: exact instructions per step on the emulated cores)
+// and the host benchmark (bench/bench_blocks.cpp). examples/firmware/probes.csv lists them;
+// kernel `k_<name>` belongs to its line `<name>`.
+//
+// A kernel is configured once by setup() (not timed) and then stepped on the recorded
+// closed-loop samples of bench/recorded_inputs.hpp, converted to its scalar type at compile
+// time (no conversion in the timed step). regime() names the branch the last step took, so a
+// report can say which regime gives the worst step.
+//
+//   template <class T> struct k_name {
+//     using Scalar = ...;                      // T, or a fixed type (the Q15 kernels)
+//     using Input = In1<Scalar> or In2<Scalar>; // paper 1 or paper 2 samples
+//     static constexpr double input_scale;     // recorded value * scale -> the kernel's input
+//     static constexpr unsigned passes;        // times the recorded samples are stepped
+//     static constexpr std::array<const char*, R> regimes;
+//     ptp::Status setup();  Scalar step(const Input&);  unsigned regime() const;
+//   };
+#pragma once
+
+#include <ptp/conditional_notch.hpp>
+#include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
+#include <ptp/ilc.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/nct_table.hpp>
+#include <ptp/nctf_controller.hpp>
+#include <ptp/one_pole_tail.hpp>
+#include <ptp/p_control.hpp>
+#include <ptp/pi_freeze.hpp>
+#include <ptp/position_loop.hpp>
+#include <ptp/sliding_mode.hpp>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "recorded_inputs.hpp"
+
+namespace ptp_bench {
+
+namespace rec = recorded;
+
+/// Paper 1 samples (counts): the reference `Future` samples ahead (what the generator pushes),
+/// the reference now, the measured position.
+template <class T>
+struct In1 {
+  T ref_ahead{}, ref{}, x{};
+};
+/// Paper 2 samples (um, um/ms): reference, its rate, position, velocity, and the signals inside
+/// the CM-NCTF that ran them: the PI input u_p and the PI output u (the notch's input).
+template <class T>
+struct In2 {
+  T ref{}, ref_rate{}, x{}, v{}, up{}, u{};
+};
+
+inline constexpr std::size_t p1_samples = rec::p1_ref.size();
+inline constexpr std::size_t p2_samples = rec::p2_ref.size();
+
+template <class T>
+constexpr std::array<In1<T>, p1_samples> p1_inputs(double scale) {
+  std::array<In1<T>, p1_samples> a{};
+  for (std::size_t k = 0; k < p1_samples; ++k)
+    a[k] = {ptp::from_double<T>(rec::p1_ref_ahead[k] * scale), ptp::from_double<T>(rec::p1_ref[k] * scale),
+            ptp::from_double<T>(rec::p1_x[k] * scale)};
+  return a;
+}
+template <class T>
+constexpr std::array<In2<T>, p2_samples> p2_inputs(double scale) {
+  std::array<In2<T>, p2_samples> a{};
+  for (std::size_t k = 0; k < p2_samples; ++k)
+    a[k] = {ptp::from_double<T>(rec::p2_ref[k] * scale), ptp::from_double<T>(rec::p2_ref_rate[k] * scale),
+            ptp::from_double<T>(rec::p2_x[k] * scale),   ptp::from_double<T>(rec::p2_v[k] * scale),
+            ptp::from_double<T>(rec::p2_up[k] * scale),  ptp::from_double<T>(rec::p2_u[k] * scale)};
+  return a;
+}
+/// The recorded samples of a kernel, in its own type.
+template <class K>
+constexpr auto inputs() {
+  using S = typename K::Scalar;
+  if constexpr (std::is_same_v<typename K::Input, In1<S>>)
+    return p1_inputs<S>(K::input_scale);
+  else
+    return p2_inputs<S>(K::input_scale);
+}
+
+// --- shared parameter sets -------------------------------------------------------------------
+/// 200 1/s in command units per count (paper 1).
+inline constexpr ptp::PControlParams p1_p{.kp = 3.2768};
+inline constexpr ptp::SlidingModeParams p1_smc{.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0};
+/// Thresholds of the regime queries, in the kernel's type at compile time (no run-time
+/// conversion, which costs thousands of instructions in soft-float).
+template <class T>
+inline constexpr T smc_delta = ptp::from_double<T>(p1_smc.delta);
+template <class T>
+inline constexpr T pi_limit = ptp::from_double<T>(rec::p2_pi.output_limit);
+/// The paper's FIR (n1 = 3, n2 = 4) of its Table 3.
+inline constexpr std::array<double, 7> paper_w{-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833};
+/// Weights for the long FIRs: alternating, decaying (the count does not depend on their values).
+template <std::size_t Taps>
+constexpr ptp::FirParams<Taps> synthetic_fir() {
+  ptp::FirParams<Taps> p{};
+  for (std::size_t i = 0; i < Taps; ++i) p.w[i] = (i % 2 ? -0.5 : 0.5) / static_cast<double>(i + 1);
+  return p;
+}
+/// The recorded CM-NCTF design resampled to M points (the same curve on another grid).
+template <std::size_t M>
+ptp::NctTableParams<M> p2_nct() {
+  constexpr std::size_t R = rec::p2_nct_rate.size();
+  ptp::NctTableParams<M> p;
+  p.spacing = rec::p2_nct_spacing * static_cast<double>(R - 1) / static_cast<double>(M - 1);
+  p.alpha = rec::p2_nct_alpha;
+  for (std::size_t i = 0; i < M; ++i) {
+    const double u = static_cast<double>(i) * static_cast<double>(R - 1) / static_cast<double>(M - 1);
+    const auto j = static_cast<std::size_t>(u);
+    p.rate[i] = j + 1 < R ? rec::p2_nct_rate[j] +
+                                (rec::p2_nct_rate[j + 1] - rec::p2_nct_rate[j]) * (u - static_cast<double>(j))
+                          : rec::p2_nct_rate[R - 1];
+  }
+  return p;
+}
+inline ptp::NctfControllerParams<256> p2_nctf() {
+  ptp::NctfControllerParams<256> p;
+  p.nct = p2_nct<256>();
+  p.pi = rec::p2_pi;
+  p.notch = rec::p2_notch;
+  p.use_notch = true;
+  return p;
+}
+
+/// What every kernel shares: its scalar and input type, no input scaling, one pass, no branches
+/// worth naming (a kernel with regimes declares its own `regimes` and `regime()`).
+template <class S, template <class> class In>
+struct Kernel {
+  using Scalar = S;
+  using Input = In<S>;
+  static constexpr double input_scale = 1.0;
+  static constexpr unsigned passes = 1;
+  static constexpr std::array<const char*, 1> regimes{"-"};
+  [[nodiscard]] unsigned regime() const { return 0; }
+};
+
+// --- the empty reference ---------------------------------------------------------------------
+/// The same call with no work: its count is subtracted from every kernel's.
+template <class T>
+struct k_none : Kernel<T, In1> {
+  ptp::Status setup() { return ptp::Status::ok; }
+  T step(const In1<T>& in) { return in.x; }
+};
+
+// --- paper 1 blocks --------------------------------------------------------------------------
+template <class T>
+struct k_p : Kernel<T, In1> {
+  ptp::PControl<T> b;
+  ptp::Status setup() { return b.set_params(p1_p); }
+  T step(const In1<T>& in) { return b.step(in.ref - in.x); }
+};
+
+template <class T>
+struct k_smc : Kernel<T, In1> {
+  static constexpr std::array<const char*, 2> regimes{"in the layer", "saturated"};
+  ptp::SlidingMode<T> b;
+  ptp::Status setup() { return b.set_params(p1_smc); }
+  T step(const In1<T>& in) { return b.step(in.ref, in.x); }
+  [[nodiscard]] unsigned regime() const { return ptp::abs(b.surface()) >= smc_delta<T> ? 1u : 0u; }
+};
+
+/// Fir<N1, N2> on the queue it reads, with the push of the new reference sample.
+template <class T, std::size_t N1, std::size_t N2>
+struct FirKernel : Kernel<T, In1> {
+  ptp::Fir<T, N1, N2> b;
+  ptp::LookaheadQueue<T, N1, N2> q;
+  ptp::Status setup() {
+    if constexpr (N1 + N2 == 7) {
+      ptp::FirParams<7> p{};
+      p.w = paper_w;
+      return b.set_params(p);
+    } else {
+      return b.set_params(synthetic_fir<N1 + N2>());
+    }
+  }
+  T step(const In1<T>& in) {
+    q.push(in.ref_ahead);
+    return b.step(q);
+  }
+};
+template <class T>
+struct k_fir : FirKernel<T, 3, 4> {};
+template <class T>
+struct k_fir_10_8 : FirKernel<T, 10, 8> {};
+template <class T>
+struct k_fir_16_16 : FirKernel<T, 16, 16> {};
+template <class T>
+struct k_fir_32_32 : FirKernel<T, 32, 32> {};
+
+/// The 7-tap FIR in Q15 (inputs scaled into [-1, 1): 2^-13 per count).
+template <class>
+struct k_fir_q15 : Kernel<ptp::q15, In1> {
+  static constexpr double input_scale = 1.0 / 8192.0;
+  ptp::Fir<Scalar, 3, 4> b;
+  ptp::LookaheadQueue<Scalar, 3, 4> q;
+  ptp::Status setup() { return b.set_params(synthetic_fir<7>()); }
+  Scalar step(const Input& in) {
+    q.push(in.ref_ahead);
+    return b.step(q);
+  }
+};
+
+template <class T>
+struct k_fir_inc : Kernel<T, In1> {
+  ptp::FirIncrement<T, 10, 8> b;
+  ptp::LookaheadQueue<T, 11, 8> q;
+  ptp::Status setup() {
+    ptp::FirIncrementParams<18> p{};
+    for (std::size_t i = 0; i < 18; ++i) p.c[i] = rec::p1_fir_inc[i];
+    return b.set_params(p);
+  }
+  T step(const In1<T>& in) {
+    q.push(in.ref_ahead);
+    return b.step(q);
+  }
+};
+
+/// One ILC sample; at the end of a cycle the between-cycle update runs in the same step (as
+/// it would in the control interrupt): that step is the worst, the mean amortises it.
+template <class T, std::size_t N>
+struct IlcKernel : Kernel<T, In1> {
+  static constexpr unsigned passes = N > p1_samples ? static_cast<unsigned>(N / p1_samples + 1) : 1u;
+  static constexpr std::array<const char*, 2> regimes{"step", "step + end_cycle"};
+  ptp::Ilc<T, N, 1> b;
+  bool ended{false};
+  ptp::Status setup() {
+    return b.set_params({.k = 3.2768, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0});
+  }
+  T step(const In1<T>& in) {
+    const T v = b.step(in.ref - in.x);
+    ended = b.position() >= N;
+    if (ended) (void)b.end_cycle();
+    return v;
+  }
+  [[nodiscard]] unsigned regime() const { return ended ? 1u : 0u; }
+};
+template <class T>
+struct k_ilc : IlcKernel<T, 160> {};
+template <class T>
+struct k_ilc_1000 : IlcKernel<T, 1000> {};
+
+/// P + Fir<3,4> + SMC, the paper's loop.
+template <class T>
+struct k_pfirsmc_paper : Kernel<T, In1> {
+  static constexpr std::array<const char*, 2> regimes{"SMC in the layer", "SMC saturated"};
+  using Q = ptp::LookaheadQueue<T, 3, 4>;
+  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T>> b;
+  Q q;
+  ptp::Status setup() {
+    ptp::FirParams<7> w{};
+    w.w = paper_w;
+    ptp::SlidingModeParams s = p1_smc;
+    s.f_max = 100.0;  // the paper's
+    return ptp::worst(b.template get<ptp::PControl<T>>().set_params(p1_p),
+                      ptp::worst(b.template get<ptp::Fir<T, 3, 4>>().set_params(w),
+                                 b.template get<ptp::SlidingMode<T>>().set_params(s)));
+  }
+  T step(const In1<T>& in) {
+    q.push(in.ref_ahead);
+    return b.step(q, in.x);
+  }
+  [[nodiscard]] unsigned regime() const {
+    return ptp::abs(b.template get<ptp::SlidingMode<T>>().surface()) >= smc_delta<T> ? 1u : 0u;
+  }
+};
+
+/// P + FirIncrement<10,8> + tail + SMC, ours.
+template <class T>
+struct k_pfirsmc_ours : Kernel<T, In1> {
+  static constexpr std::array<const char*, 2> regimes{"SMC in the layer", "SMC saturated"};
+  using Q = ptp::LookaheadQueue<T, 11, 8>;
+  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>,
+                    ptp::SlidingMode<T>>
+      b;
+  Q q;
+  ptp::Status setup() {
+    ptp::FirIncrementParams<18> c{};
+    for (std::size_t i = 0; i < 18; ++i) c.c[i] = rec::p1_fir_inc[i];
+    return ptp::worst(ptp::worst(b.template get<ptp::PControl<T>>().set_params(p1_p),
+                                 b.template get<ptp::FirIncrement<T, 10, 8>>().set_params(c)),
+                      ptp::worst(b.template get<ptp::OnePoleTail<T>>().set_params(
+                                     {.pole = rec::p1_tail_pole, .gain = rec::p1_tail_gain}),
+                                 b.template get<ptp::SlidingMode<T>>().set_params(p1_smc)));
+  }
+  T step(const In1<T>& in) {
+    q.push(in.ref_ahead);
+    return b.step(q, in.x);
+  }
+  [[nodiscard]] unsigned regime() const {
+    return ptp::abs(b.template get<ptp::SlidingMode<T>>().surface()) >= smc_delta<T> ? 1u : 0u;
+  }
+};
+
+// --- paper 2 blocks --------------------------------------------------------------------------
+template <class T, std::size_t M>
+struct NctKernel : Kernel<T, In2> {
+  static constexpr std::array<const char*, 2> regimes{"in the table", "beyond its end"};
+  ptp::NctTable<T, M> b;
+  T last_e{}, end{};
+  ptp::Status setup() {
+    const auto p = p2_nct<M>();
+    end = ptp::from_double<T>(p.spacing * static_cast<double>(M - 1));
+    return b.set_params(p);
+  }
+  T step(const In2<T>& in) {
+    last_e = in.ref - in.x;
+    return b.rate(last_e);
+  }
+  [[nodiscard]] unsigned regime() const { return ptp::abs(last_e) >= end ? 1u : 0u; }
+};
+template <class T>
+struct k_nct_64 : NctKernel<T, 64> {};
+template <class T>
+struct k_nct : NctKernel<T, 256> {};
+template <class T>
+struct k_nct_1024 : NctKernel<T, 1024> {};
+
+template <class T>
+struct k_pi : Kernel<T, In2> {
+  static constexpr std::array<const char*, 3> regimes{"linear", "saturated", "frozen"};
+  ptp::PiFreeze<T> b;
+  ptp::Status setup() { return b.set_params(rec::p2_pi); }
+  T step(const In2<T>& in) { return b.step(in.up); }
+  [[nodiscard]] unsigned regime() const {
+    if (b.frozen()) return 2;
+    return ptp::abs(b.output()) >= pi_limit<T> ? 1u : 0u;
+  }
+};
+
+template <class T>
+struct k_notch : Kernel<T, In2> {
+  static constexpr std::array<const char*, 3> regimes{"off", "on", "fading out"};
+  ptp::ConditionalNotch<T> b;
+  ptp::Status setup() { return b.set_params(rec::p2_notch); }
+  T step(const In2<T>& in) { return b.step(in.u, in.ref - in.x, in.ref_rate); }
+  [[nodiscard]] unsigned regime() const { return b.active() ? 1u : b.fading() ? 2u : 0u; }
+};
+
+/// The regime of a CM-NCTF step, the costliest part first.
+template <class C>
+unsigned nctf_regime(const C& c) {
+  if (c.notch().fading()) return 3;
+  if (c.pi().frozen()) return 2;
+  return c.notch().active() ? 1u : 0u;
+}
+inline constexpr std::array<const char*, 4> nctf_regimes{"notch off", "notch on", "PI frozen",
+                                                         "notch fading out"};
+
+template <class T>
+struct k_cm_nctf : Kernel<T, In2> {
+  static constexpr auto regimes = nctf_regimes;
+  ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion> b;
+  ptp::Status setup() { return b.set_params(p2_nctf()); }
+  T step(const In2<T>& in) { return b.step(in.ref, in.ref_rate, in.x, in.v); }
+  [[nodiscard]] unsigned regime() const { return nctf_regime(b); }
+};
+
+/// The same CM-NCTF composed in a PositionLoop: the reference rate from the queue.
+template <class T>
+struct k_cm_nctf_loop : Kernel<T, In2> {
+  static constexpr auto regimes = nctf_regimes;
+  using Nctf = ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion>;
+  using Q = ptp::LookaheadQueue<T, 2, 0>;
+  ptp::PositionLoop<T, Q, Nctf> b;
+  Q q;
+  ptp::Status setup() {
+    return ptp::worst(b.template get<Nctf>().set_params(p2_nctf()),
+                      b.set_params({.rate_scale = rec::p2_pi.sample_rate_hz * 1e-3}));  // per ms
+  }
+  T step(const In2<T>& in) {
+    q.push(in.ref);
+    return b.step(q, in.x, in.v);
+  }
+  [[nodiscard]] unsigned regime() const { return nctf_regime(b.template get<Nctf>()); }
+};
+
+// --- hand-written peers (what an engineer writes without a library) --------------------------
+/// A 7-tap FIR on a shift delay line, fully unrolled; float, or Q15.16 raw integers with an
+/// int64 sum on the FPU-less cores. No input clamp, no saturation: the plain version.
+template <class T>
+struct k_hand_fir : Kernel<T, In1> {
+  static constexpr bool fixed = ptp::scalar_traits<T>::is_fixed;
+  using Raw = std::conditional_t<fixed, std::int32_t, T>;
+  std::array<Raw, 7> w{}, x{};
+  ptp::Status setup() {
+    for (std::size_t i = 0; i < 7; ++i) {
+      if constexpr (fixed)
+        w[i] = ptp::from_double<T>(paper_w[i]).raw();
+      else
+        w[i] = static_cast<T>(paper_w[i]);
+    }
+    return ptp::Status::ok;
+  }
+  T step(const In1<T>& in) {
+#pragma GCC unroll 8
+    for (std::size_t i = 0; i + 1 < 7; ++i) x[i] = x[i + 1];
+    if constexpr (fixed) {
+      x[6] = in.ref_ahead.raw();
+      std::int64_t acc = 0;
+#pragma GCC unroll 8
+      for (std::size_t i = 0; i < 7; ++i) acc += static_cast<std::int64_t>(w[i]) * x[i];
+      return T::from_raw(static_cast<std::int32_t>(acc >> 16));
+    } else {
+      x[6] = in.ref_ahead;
+      T acc = 0;
+#pragma GCC unroll 8
+      for (std::size_t i = 0; i < 7; ++i) acc += w[i] * x[i];
+      return acc;
+    }
+  }
+};
+
+/// A 7-tap Q15 FIR with an int32 accumulator (CMSIS-style q15 arithmetic, one sample).
+template <class>
+struct k_hand_fir_q15 : Kernel<ptp::q15, In1> {
+  static constexpr double input_scale = 1.0 / 8192.0;
+  std::array<std::int16_t, 7> w{}, x{};
+  ptp::Status setup() {
+    const auto p = synthetic_fir<7>();
+    for (std::size_t i = 0; i < 7; ++i) w[i] = ptp::from_double<Scalar>(p.w[i]).raw();
+    return ptp::Status::ok;
+  }
+  Scalar step(const Input& in) {
+#pragma GCC unroll 8
+    for (std::size_t i = 0; i + 1 < 7; ++i) x[i] = x[i + 1];
+    x[6] = in.ref_ahead.raw();
+    std::int32_t acc = 0;
+#pragma GCC unroll 8
+    for (std::size_t i = 0; i < 7; ++i) acc += static_cast<std::int32_t>(w[i]) * x[i];
+    acc = (acc + (1 << 14)) >> 15;
+    acc = acc > 32767 ? 32767 : acc < -32768 ? -32768 : acc;
+    return Scalar::from_raw(static_cast<std::int16_t>(acc));
+  }
+};
+
+}  // namespace ptp_bench
