@@ -158,6 +158,10 @@ foreach(core m0plus m3 m4f m7)
              COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf ${fw_tools} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
     list(APPEND fw_tests firmware.${ex}.${core} firmware.noheap.${ex}.${core})
   endforeach()
+  add_test(NAME firmware.ramfunc.${core}
+           COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_cm_nctf.elf ${fw_tools}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/ramfunc.cmake)
+  list(APPEND fw_tests firmware.ramfunc.${core})
   foreach(k IN LISTS fw_kernels)
     add_test(NAME firmware.count.${k}.${core}
              COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -DNAME=${k} -DCORE=${core} -DCOMPILER=gcc -DMACHINE=${machine}

@@ -6,6 +6,7 @@
 // design (docs/paper2.md).
 #include <ptp/design/nctf_design.hpp>
 #include <ptp/nctf_controller.hpp>
+#include <ptp/placement.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sim/ball_screw.hpp>
 
@@ -66,6 +67,10 @@ ptp::Status design(ptp::NctfControllerParams<kNct>& p) {
   return s;
 }
 
+/// The control step, placed in RAM on the target (PTP_HOT, examples/firmware/CMakeLists.txt
+/// defines PTP_HOT_SECTION for this example; ctest firmware.ramfunc.<core> checks the address).
+PTP_HOT T control_step(T xr, T rate, T x, T v) { return g_ctl.step(xr, rate, x, v); }
+
 /// Run a reference for n samples; print the worst |e| after `from` samples, in picometres.
 template <class Ref>
 void run(const char* name, Ref ref, std::size_t n, std::size_t from) {
@@ -80,8 +85,8 @@ void run(const char* name, Ref ref, std::size_t n, std::size_t from) {
     const double xr = ref(k);
     const double enc = um(g_axis.motor_position_measured());
     const T u =
-        g_ctl.step(ptp::from_double<T>(xr), ptp::from_double<T>((xr - prev_ref) / kT),
-                   ptp::from_double<T>(um(g_axis.laser())), ptp::from_double<T>((enc - prev_enc) / kT));
+        control_step(ptp::from_double<T>(xr), ptp::from_double<T>((xr - prev_ref) / kT),
+                     ptp::from_double<T>(um(g_axis.laser())), ptp::from_double<T>((enc - prev_enc) / kT));
     prev_enc = enc;
     prev_ref = xr;
     const double e = xr - um(g_axis.laser());

@@ -20,7 +20,8 @@ SECTIONS
     __init_array_end = .;
   } > FLASH
   _sidata = LOADADDR(.data);
-  .data : { . = ALIGN(4); _sdata = .; *(.data*) . = ALIGN(4); _edata = .; } > RAM AT> FLASH
+  /* *(.ramfunc*): functions marked PTP_HOT (ptp/placement.hpp) run from RAM, copied with .data */
+  .data : { . = ALIGN(4); _sdata = .; *(.data*) *(.ramfunc*) . = ALIGN(4); _edata = .; } > RAM AT> FLASH
   .bss (NOLOAD) : { . = ALIGN(4); _sbss = .; *(.bss*) *(COMMON) . = ALIGN(4); _ebss = .; } > RAM
   _estack = ORIGIN(RAM) + LENGTH(RAM);
   ASSERT(_estack - _ebss >= _min_stack, "not enough RAM left for the stack")

@@ -21,6 +21,7 @@
 #include "params.hpp"
 #include "pi_freeze.hpp"
 #include "pid_anti_windup.hpp"
+#include "placement.hpp"
 #include "position_loop.hpp"
 #include "reference.hpp"
 #include "ring_buffer.hpp"

@@ -1,0 +1,28 @@
+# ctest: the control step of fw_cm_nctf, marked PTP_HOT (ptp/placement.hpp), is linked into RAM
+# (0x20000000...) and the rest of the code stays in flash; the example's own test checks that it
+# still runs and gives the host build's result.
+# Inputs: ELF, NM.
+cmake_minimum_required(VERSION 3.25)
+execute_process(COMMAND ${NM} -C ${ELF} OUTPUT_VARIABLE syms RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "nm failed on ${ELF}")
+endif()
+string(REGEX MATCH "([0-9a-f]+) [Tt] [^\n]*control_step\\(" hit "${syms}")
+if(NOT hit)
+  message(FATAL_ERROR "no control_step in ${ELF}")
+endif()
+string(REGEX MATCH "([0-9a-f]+) [Tt] main\n" m "${syms}")
+set(main_addr ${CMAKE_MATCH_1})
+string(REGEX MATCH "^[0-9a-f]+" addr "${hit}")
+if(NOT addr MATCHES "^2[0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f]$")
+  message(FATAL_ERROR "control_step is at 0x${addr}, not in RAM (0x2xxxxxxx)")
+endif()
+if(main_addr MATCHES "^2")
+  message(FATAL_ERROR "main is in RAM too (0x${main_addr}): the section is not limited to PTP_HOT")
+endif()
+# flatten: no ptp block step is left behind in flash (called through a veneer from RAM)
+string(REGEX MATCH "[^\n]*ptp[0-9A-Za-z_]*4step[^\n]*_veneer" back "${syms}")
+if(back)
+  message(FATAL_ERROR "a block step stayed in flash: ${back}")
+endif()
+message("control_step at 0x${addr} (RAM), main at 0x${main_addr} (flash)")
