@@ -71,6 +71,8 @@ if command -v arm-none-eabi-g++ > /dev/null; then
     echo "set_params and a loop over step()) minus the empty one. The flash includes the design math in double"
     echo "(soft-float on M0+/M3, where most of it goes): the block's own, and for the NCT and CM-NCTF rows the"
     echo "kernel's resampling of the recorded NCT, which a firmware with a fixed table would not carry."
+    echo "fw_cm_nctf runs its control step from RAM (PTP_HOT, docs/firmware.md): its RAM includes that code"
+    echo "(2.1 KB on M3/M4F/M7, 4.4 KB on M0+, where flatten inlines more), and its flash holds the copy."
     echo
     /usr/bin/python3 tools/firmware_sizes.py build/gcc-release/tests
   } > docs/firmware_sizes.md
