@@ -39,7 +39,8 @@ file(STRINGS include/ptp/version.hpp ptp_version_lines REGEX "^#define PTP_VERSI
 string(REGEX REPLACE "[^;]*MAJOR ([0-9]+);[^;]*MINOR ([0-9]+);[^;]*PATCH ([0-9]+)" "\\1.\\2.\\3"
        ptp_header_version "${ptp_version_lines}")
 if(NOT ptp_header_version STREQUAL PROJECT_VERSION)
-  message(FATAL_ERROR "ptp: include/ptp/version.hpp says ${ptp_header_version}, CMakeLists.txt ${PROJECT_VERSION}")
+  message(FATAL_ERROR "ptp: include/ptp/version.hpp says ${ptp_header_version}, "
+                      "CMakeLists.txt ${PROJECT_VERSION}")
 endif()
 
 include(GNUInstallDirs)

@@ -24,7 +24,8 @@ endfunction()
 # One file per block (test_<header name>.cpp) plus topic and scenario files: every test_*.cpp here
 # is registered, so a new block's test needs no list (CONFIGURE_DEPENDS: picked up at the next
 # build). test_tune needs the ptp_tune example and is registered below.
-file(GLOB PTP_TEST_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+file(GLOB PTP_TEST_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 list(REMOVE_ITEM PTP_TEST_SOURCES test_tune.cpp)
 foreach(src IN LISTS PTP_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
@@ -32,8 +33,8 @@ foreach(src IN LISTS PTP_TEST_SOURCES)
 endforeach()
 if(PTP_BUILD_EXAMPLES)  # ptp_tune is an example target (defined after tests/: resolved at generation)
   ptp_add_test(test_tune     test_tune.cpp)
-  target_compile_definitions(test_tune PRIVATE PTP_TUNE_EXE="$<TARGET_FILE:ptp_tune>" PTP_CXX="${CMAKE_CXX_COMPILER}"
-                             PTP_INCLUDE="${PROJECT_SOURCE_DIR}/include")
+  target_compile_definitions(test_tune PRIVATE PTP_TUNE_EXE="$<TARGET_FILE:ptp_tune>"
+                             PTP_CXX="${CMAKE_CXX_COMPILER}" PTP_INCLUDE="${PROJECT_SOURCE_DIR}/include")
   add_dependencies(test_tune ptp_tune)
 endif()
 
@@ -133,9 +134,11 @@ foreach(core m0plus m3 m4f m7)
   list(GET fw_${core} 0 machine)
   list(GET fw_${core} 1 variant)
   set(bin ${CMAKE_CURRENT_BINARY_DIR}/firmware-${core})
-  set(fw_tests firmware.build.${core} firmware.icount_repeatable.${core} firmware.heap_probe_fails_to_link.${core})
+  set(fw_tests firmware.build.${core} firmware.icount_repeatable.${core}
+               firmware.heap_probe_fails_to_link.${core})
   add_test(NAME firmware.build.${core}
-           COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${bin} -DCPU=${core} -DARM_GXX=${PTP_ARM_GXX}
+           COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${bin} -DCPU=${core}
+                   -DARM_GXX=${PTP_ARM_GXX}
                    "-DGENERATOR=${CMAKE_GENERATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/build.cmake)
   set_tests_properties(firmware.build.${core} PROPERTIES FIXTURES_SETUP fw_${core} TIMEOUT 900)
   add_test(NAME firmware.icount_repeatable.${core}
@@ -152,10 +155,12 @@ foreach(core m0plus m3 m4f m7)
       set(exact ON)
     endif()
     add_test(NAME firmware.${ex}.${core}
-             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf -DMACHINE=${machine} -DHOST=$<TARGET_FILE:${ex}_host_${variant}>
+             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf -DMACHINE=${machine}
+                     -DHOST=$<TARGET_FILE:${ex}_host_${variant}>
                      -DEXACT=${exact} -DTOL=500 ${fw_tools} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/run.cmake)
     add_test(NAME firmware.noheap.${ex}.${core}
-             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf ${fw_tools} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
+             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf ${fw_tools}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
     list(APPEND fw_tests firmware.${ex}.${core} firmware.noheap.${ex}.${core})
   endforeach()
   add_test(NAME firmware.ramfunc.${core}
@@ -164,7 +169,8 @@ foreach(core m0plus m3 m4f m7)
   list(APPEND fw_tests firmware.ramfunc.${core})
   foreach(k IN LISTS fw_kernels)
     add_test(NAME firmware.count.${k}.${core}
-             COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -DNAME=${k} -DCORE=${core} -DCOMPILER=gcc -DMACHINE=${machine}
+             COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -DNAME=${k} -DCORE=${core} -DCOMPILER=gcc
+                     -DMACHINE=${machine}
                      -DQEMU=${PTP_QEMU} -DCOUNTER=$<TARGET_FILE:ptp_trace_count>
                      -DBUDGETS=${PROJECT_SOURCE_DIR}/bench/budgets.csv -DRESULTS=${PTP_FW_COUNTS}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/count.cmake)
@@ -183,7 +189,8 @@ add_test(NAME docs.target_tables
          COMMAND ${CMAKE_COMMAND} -DRESULTS=${PTP_FW_COUNTS} -DPROBES=${PTP_FW_DIR}/probes.csv
                  -DDOC=${PROJECT_SOURCE_DIR}/docs/benchmarks.md -DMODE=check -DARM_GXX=${PTP_ARM_GXX}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/target_tables.cmake)
-set_tests_properties(docs.target_tables PROPERTIES FIXTURES_REQUIRED fw_counts SKIP_REGULAR_EXPRESSION "SKIPPED:")
+set_tests_properties(docs.target_tables PROPERTIES FIXTURES_REQUIRED fw_counts
+                                                   SKIP_REGULAR_EXPRESSION "SKIPPED:")
 if(fw_missing)
   set_tests_properties(docs.target_tables PROPERTIES DISABLED TRUE)
 endif()
@@ -193,7 +200,8 @@ if(PTP_BUILD_EXAMPLES)
   add_test(NAME docs.params_reference COMMAND ptp_params --check ${PROJECT_SOURCE_DIR}/docs/blocks.md)
 endif()
 add_test(NAME docs.params_every_block
-         COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/params_listed.cmake)
+         COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/params_listed.cmake)
 
 # --- soak: the short version (the documented 1e8-step run: docs/robustness.md) ----------------
 if(PTP_BUILD_EXAMPLES)  # ptp_soak is an example target (defined after tests/: resolved at generation)

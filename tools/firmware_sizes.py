@@ -41,7 +41,8 @@ def main():
             cells.append(f"{f} / {r}")
         print(f"| {ex} | " + " | ".join(cells) + " |")
     print()
-    print("| block (one step() in a loop, minus the empty image) | " + " | ".join(f"{c} flash / RAM" for c in CORES) + " |")
+    print("| block (one step() in a loop, minus the empty image) | " + " | ".join(f"{c} flash / "
+          "RAM" for c in CORES) + " |")
     print("| --- |" + " --- |" * len(CORES))
     base = {c: size(rep(c, "probe_none")) for c in CORES}
     for key, label in BLOCKS:

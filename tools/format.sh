@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Format every C++ file of the repository with the pinned clang-format (14, Debian 12).
 #   tools/format.sh          rewrite the files in place
-#   tools/format.sh --check  change nothing; exit 1 and list the files that are not formatted
+#   tools/format.sh --check  change nothing; exit 1 and list the files that are not formatted, or
+#                            any line over 110 characters in them or in the CMake, Python and
+#                            shell files (JSON is exempt: its strings cannot be broken)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cf=$(command -v clang-format-14 || true)
@@ -21,8 +23,11 @@ if [ "${1:-}" = "--check" ]; then
     exit 1
   fi
   echo "format: ${#files[@]} files formatted (clang-format-14)"
-  # what the formatter cannot break (long string literals, URLs): at most 110 characters too
-  long=$(perl -CSD -ne 'print "$ARGV: $.\n" if length($_) > 111; close ARGV if eof' "${files[@]}" | head -n 20)
+  # what the formatter cannot break (long string literals, URLs), and the build and tool
+  # scripts, which it does not format: at most 110 characters too
+  mapfile -t scripts < <(git ls-files '*.cmake' '*CMakeLists.txt' '*.py' '*.sh' '.ci/run')
+  long=$(perl -CSD -ne 'print "$ARGV: $.\n" if length($_) > 111; close ARGV if eof' \
+           "${files[@]}" "${scripts[@]}" | head -n 20)
   if [ -n "$long" ]; then
     echo "lines over 110 characters:"
     echo "$long"

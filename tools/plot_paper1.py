@@ -38,7 +38,8 @@ def main():
 
     # Fig. 5: ILC cycles 1, 10, 40 and metrics per cycle
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
-    for name, lab in (("p_only", "cycle 1 (P only)"), ("ilc_cycle10", "cycle 10"), ("ilc_cycle40", "cycle 40")):
+    for name, lab in (("p_only", "cycle 1 (P only)"), ("ilc_cycle10", "cycle 10"),
+                      ("ilc_cycle40", "cycle 40")):
         d = figs.csv(name)
         ax[0].plot(ms(d["t_s"]), [v - 2000 for v in d["x_um"]], label=lab)
     ax[0].set_ylim(-80, 80)
@@ -49,8 +50,10 @@ def main():
     c = figs.csv("ilc_cycles")
     ax[1].semilogy(c["cycle"], [max(v, 0.1) for v in c["ours_over_um"]], "o-", label="overshoot, ours")
     ax[1].semilogy(c["cycle"], [max(v, 0.1) for v in c["ours_max_um"]], "s-", label="max error, ours")
-    ax[1].semilogy(c["cycle"], [max(v, 0.1) for v in c["paper_gains_over_um"]], "o--", label="overshoot, paper gains")
-    ax[1].semilogy(c["cycle"], [max(v, 0.1) for v in c["paper_gains_max_um"]], "s--", label="max error, paper gains")
+    ax[1].semilogy(c["cycle"], [max(v, 0.1) for v in c["paper_gains_over_um"]], "o--",
+                   label="overshoot, paper gains")
+    ax[1].semilogy(c["cycle"], [max(v, 0.1) for v in c["paper_gains_max_um"]], "s--",
+                   label="max error, paper gains")
     ax[1].axhline(8, color="grey", lw=0.5)
     ax[1].axhline(20, color="grey", lw=0.5)
     ax[1].set_xlabel("ILC cycle")
@@ -82,7 +85,8 @@ def main():
 
     # FIR + SMC base move and the cases
     fig, ax = plt.subplots(2, 3, figsize=(13, 7))
-    for a, (name, title) in zip(ax.flat, (("fir_smc_base_paper", "base, paper structure"), ("fir_smc_base", "base, ours"),
+    for a, (name, title) in zip(ax.flat, (("fir_smc_base_paper", "base, paper structure"),
+                                          ("fir_smc_base", "base, ours"),
                                           ("case1", "case 1: 8 mm / 25 ms"), ("case2", "case 2"),
                                           ("case3b", "case 3b: stair"), ("case4", "case 4: hammer"))):
         d = figs.csv(name)

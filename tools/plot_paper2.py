@@ -51,7 +51,8 @@ def main():
 
     # Figs. 14-15: steps
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
-    for name, lab in (("step_1mm_x_pid", "PI-D, X"), ("step_1mm_x_cm_nctf", "CM-NCTF, X"), ("step_1mm_y_cm_nctf", "CM-NCTF, Y")):
+    for name, lab in (("step_1mm_x_pid", "PI-D, X"), ("step_1mm_x_cm_nctf", "CM-NCTF, X"),
+                      ("step_1mm_y_cm_nctf", "CM-NCTF, Y")):
         d = figs.csv(name)
         ax[0].plot(d["t_ms"], d["x_um" if "_x_" in name else "y_um"], label=lab)
     ax[0].set_title("1 mm step (Fig. 15)")

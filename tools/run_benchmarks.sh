@@ -14,7 +14,8 @@ echo "host benchmarks ..."
   --benchmark_format=json --benchmark_out="$out/host.json" > /dev/null
 echo "target counts (every kernel on every core, exact per step) ..."
 ctest --preset gcc-release -R 'firmware\.(build|count)' > /dev/null || {
-  echo "a firmware count failed (over budget?): ctest --preset gcc-release -R firmware.count --output-on-failure"
+  echo "a firmware count failed (over budget?):" \
+       "ctest --preset gcc-release -R firmware.count --output-on-failure"
   exit 1
 }
 /usr/bin/python3 tools/bench_report.py "$out" > docs/benchmarks.md

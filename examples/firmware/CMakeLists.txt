@@ -1,6 +1,7 @@
 # ptp firmware examples for the QEMU MPS2 boards. A project of its own, configured with the
 # arm-none-eabi toolchain file once per core (tests/firmware/run.cmake does this):
-#   cmake -S examples/firmware -B build/fw-m4f -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake -DPTP_FW_CPU=m4f
+#   cmake -S examples/firmware -B build/fw-m4f -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake \
+#         -DPTP_FW_CPU=m4f
 cmake_minimum_required(VERSION 3.25)
 project(ptp_firmware LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
@@ -31,7 +32,8 @@ set(compile_flags ${cpu} -O2 -ffreestanding -fno-exceptions -fno-rtti -fno-threa
 # The no-heap guard: any use of the allocator becomes an undefined __wrap_* symbol at link time.
 set(link_flags ${cpu} -T${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld -nostartfiles --specs=nano.specs -Wl,--gc-sections
     -Wl,--no-warn-rwx-segments
-    -Wl,--wrap=malloc,--wrap=_malloc_r,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=_sbrk,--wrap=_sbrk_r,--wrap=_Znwj,--wrap=_Znaj)
+    -Wl,--wrap=malloc,--wrap=_malloc_r,--wrap=calloc,--wrap=realloc,--wrap=free
+    -Wl,--wrap=_sbrk,--wrap=_sbrk_r,--wrap=_Znwj,--wrap=_Znaj)
 
 foreach(ex IN LISTS PTP_FW_EXAMPLES)
   add_executable(${ex} ${ex}.cpp startup.cpp)

@@ -8,13 +8,15 @@ endif()
 get_filename_component(arm_bin "${ARM_GXX}" DIRECTORY)
 # The toolchain file names the compilers by name: put the configured toolchain first on PATH.
 set(ENV{PATH} "${arm_bin}:$ENV{PATH}")
-execute_process(COMMAND ${CMAKE_COMMAND} -S ${SRC}/examples/firmware -B ${BIN} -G ${GENERATOR} -DCMAKE_BUILD_TYPE=Release
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SRC}/examples/firmware -B ${BIN} -G ${GENERATOR}
+                        -DCMAKE_BUILD_TYPE=Release
                         -DCMAKE_TOOLCHAIN_FILE=${SRC}/cmake/arm-none-eabi.cmake -DPTP_FW_CPU=${CPU}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "configure failed:\n${out}\n${err}")
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} --build ${BIN} --parallel 4 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${BIN} --parallel 4
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "build failed (a heap use shows as an undefined __wrap_ symbol):\n${out}\n${err}")
 endif()

@@ -6,7 +6,8 @@ cmake_minimum_required(VERSION 3.25)
 if(NOT EXISTS "${QEMU}" OR NOT EXISTS "${ELF}")
   message(FATAL_ERROR "qemu-system-arm '${QEMU}' or ${ELF} missing")
 endif()
-execute_process(COMMAND timeout 120 ${QEMU} -M ${MACHINE} -nographic -semihosting-config enable=on,target=native -kernel ${ELF}
+execute_process(COMMAND timeout 120 ${QEMU} -M ${MACHINE} -nographic
+                        -semihosting-config enable=on,target=native -kernel ${ELF}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(target_text "${out}${err}")  # QEMU 7.2 writes semihosting output to stderr
 if(NOT rc EQUAL 0)
@@ -23,7 +24,8 @@ list(FILTER hl INCLUDE REGEX "^[a-z0-9_.]+ -?[0-9]+$")
 list(LENGTH tl nt)
 list(LENGTH hl nh)
 if(NOT nt EQUAL nh OR nt EQUAL 0)
-  message(FATAL_ERROR "metric lines differ in number (target ${nt}, host ${nh}):\n${target_text}\n--- host ---\n${host_text}")
+  message(FATAL_ERROR "metric lines differ in number (target ${nt}, host ${nh}):\n${target_text}\n"
+                      "--- host ---\n${host_text}")
 endif()
 math(EXPR last "${nt} - 1")
 foreach(i RANGE ${last})

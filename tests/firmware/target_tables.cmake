@@ -55,11 +55,14 @@ foreach(k IN LISTS kernels)
   string(APPEND md "\n")
 endforeach()
 
-string(APPEND md "\nM4F in detail: the single steps' minimum, mean and maximum, the regime (branch) of the worst ")
-string(APPEND md "step, and the stack the step used (painted high-water mark below the caller's stack pointer):\n\n")
-string(APPEND md "| kernel | min | mean | max | worst step | stack B |\n| --- | --- | --- | --- | --- | --- |\n")
+string(APPEND md "\nM4F in detail: the single steps' minimum, mean and maximum, the regime (branch) of the "
+                 "worst step, and the stack the step used (painted high-water mark below the caller's stack "
+                 "pointer):\n\n")
+string(APPEND md "| kernel | min | mean | max | worst step | stack B |\n"
+                 "| --- | --- | --- | --- | --- | --- |\n")
 foreach(k IN LISTS kernels)
-  string(APPEND md "| ${label_${k}} | ${min_${k}_m4f} | ${mean_${k}_m4f} | ${max_${k}_m4f} | ${regime_${k}_m4f} | ")
+  string(APPEND md "| ${label_${k}} | ${min_${k}_m4f} | ${mean_${k}_m4f} | ${max_${k}_m4f} | "
+                   "${regime_${k}_m4f} | ")
   string(APPEND md "${stack_${k}_m4f} |\n")
 endforeach()
 
@@ -112,7 +115,8 @@ if(MODE STREQUAL "check" AND DEFINED ARM_GXX)
   file(READ ${DOC} doc_all)
   string(FIND "${doc_all}" "${ver}" at)
   if(at LESS 0)
-    message("SKIPPED: ${DOC} was generated with another compiler than '${ver}': counts differ between versions")
+    message("SKIPPED: ${DOC} was generated with another compiler than '${ver}': "
+            "counts differ between versions")
     return()
   endif()
 endif()
