@@ -52,18 +52,26 @@ foreach(ex IN LISTS PTP_FW_EXAMPLES)
     COMMAND arm-none-eabi-size -A $<TARGET_FILE:${ex}> > $<TARGET_FILE:${ex}>.size.txt VERBATIM)
 endforeach()
 
-# Two images per kernel of probes.csv (bench/kernels.hpp, k_<name>): probe_<name> for the size
-# report (size(probe) - size(probe_none), docs/firmware.md) and count_<name>, which steps the
-# kernel on the recorded closed-loop samples between trace markers (tests/firmware/count.cmake).
+# Per kernel of probes.csv (bench/kernels.hpp, k_<name>): count_<name>, which steps the kernel on
+# the recorded closed-loop samples between trace markers (tests/firmware/count.cmake), and for the
+# rows with size = yes probe_<name> for the size report (size(probe) - size(probe_none)).
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/probes.csv probe_rows REGEX "^[a-z0-9_]+,(yes|no),")
 set(PTP_FW_PROBES none)
+set(PTP_FW_SIZED none)  # size images only where the size report uses them (size = yes)
 foreach(row IN LISTS probe_rows)
   string(REGEX REPLACE ",.*" "" probe "${row}")
   list(APPEND PTP_FW_PROBES ${probe})
+  if(row MATCHES "^[a-z0-9_]+,yes,")
+    list(APPEND PTP_FW_SIZED ${probe})
+  endif()
 endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/probes.csv)
 foreach(pr IN LISTS PTP_FW_PROBES)
-  foreach(kind probe count)
+  set(kinds count)
+  if(pr IN_LIST PTP_FW_SIZED)
+    list(APPEND kinds probe)
+  endif()
+  foreach(kind IN LISTS kinds)
     set(t ${kind}_${pr})
     add_executable(${t} block_probe.cpp startup.cpp)
     set_target_properties(${t} PROPERTIES SUFFIX ".elf")
