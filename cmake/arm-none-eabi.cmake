@@ -1,5 +1,6 @@
-# Toolchain file for bare-metal Cortex-M with the Debian gcc-arm-none-eabi packages.
+# Toolchain file for bare-metal Cortex-M with the Debian gcc-arm-none-eabi packages:
 #   cmake -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake -DPTP_FW_CPU=m4f ...
+# The core's flags are in ptp_cores.cmake (the firmware project adds them); Clang: arm-clang.cmake.
 set(CMAKE_SYSTEM_NAME Generic)
 set(CMAKE_SYSTEM_PROCESSOR arm)
 set(CMAKE_C_COMPILER arm-none-eabi-gcc)

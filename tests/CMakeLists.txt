@@ -94,6 +94,9 @@ endforeach()
 find_program(PTP_ARM_GXX NAMES arm-none-eabi-g++ NO_CMAKE_SYSTEM_PATH)
 find_program(PTP_ARM_NM NAMES arm-none-eabi-nm NO_CMAKE_SYSTEM_PATH)
 find_program(PTP_QEMU NAMES qemu-system-arm NO_CMAKE_SYSTEM_PATH)
+# The second firmware compiler: Clang with LLD (cmake/arm-clang.cmake), on the same newlib.
+find_program(PTP_FW_CLANGXX NAMES clang++ clang++-14 NO_CMAKE_SYSTEM_PATH)
+find_program(PTP_FW_LLD NAMES ld.lld ld.lld-14 NO_CMAKE_SYSTEM_PATH)
 set(fw_missing "")
 set(fw_packages "")
 if(NOT PTP_ARM_GXX OR NOT PTP_ARM_NM)
@@ -105,19 +108,28 @@ if(NOT PTP_QEMU)
   list(APPEND fw_missing qemu-system-arm)
   list(APPEND fw_packages qemu-system-arm)
 endif()
+include(${PROJECT_SOURCE_DIR}/cmake/ptp_cores.cmake)
+set(fw_compilers gcc clang)
+set(fw_clang_missing OFF)
+if(NOT PTP_FW_CLANGXX OR NOT PTP_FW_LLD)
+  set(fw_clang_missing ON)
+endif()
 if(fw_missing)
   list(JOIN fw_missing " and " fw_missing_text)
   list(JOIN fw_packages " " fw_packages_text)
   message(STATUS "ptp: firmware tests disabled (not run): ${fw_missing_text} not on PATH "
                  "(Debian: apt-get install ${fw_packages_text})")
 else()
-  message(STATUS "ptp: firmware tests run on m0plus m3 m4f m7 (${PTP_ARM_GXX}, ${PTP_QEMU})")
+  list(JOIN PTP_CORES " " fw_cores_text)
+  list(JOIN PTP_CORES_CLANG " " fw_clang_cores_text)
+  message(STATUS "ptp: firmware tests run on ${fw_cores_text} with GCC (${PTP_QEMU})")
+  if(fw_clang_missing)
+    message(STATUS "ptp: firmware tests with Clang disabled (not run): clang++ and ld.lld not both "
+                   "on PATH (Debian: apt-get install clang lld)")
+  else()
+    message(STATUS "ptp: firmware tests run on ${fw_clang_cores_text} with Clang + LLD")
+  endif()
 endif()
-# core -> QEMU board, scalar type (M0+ code runs on the M3 board: the same Thumb subset)
-set(fw_m0plus mps2-an385 fixed)
-set(fw_m3 mps2-an385 fixed)
-set(fw_m4f mps2-an386 float)
-set(fw_m7 mps2-an500 float)
 set(fw_tools -DQEMU=${PTP_QEMU} -DNM=${PTP_ARM_NM})
 # The counted kernels (examples/firmware/probes.csv) and the trace counter.
 add_executable(ptp_trace_count firmware/trace_count.cpp)
@@ -128,67 +140,89 @@ foreach(row IN LISTS fw_probe_rows)
   string(REGEX REPLACE ",.*" "" k "${row}")
   list(APPEND fw_kernels ${k})
 endforeach()
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PTP_FW_DIR}/probes.csv)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PTP_FW_DIR}/probes.csv
+                                                               ${PROJECT_SOURCE_DIR}/cmake/ptp_cores.cmake)
 set(PTP_FW_COUNTS ${CMAKE_BINARY_DIR}/fw-counts)
-foreach(core m0plus m3 m4f m7)
-  list(GET fw_${core} 0 machine)
-  list(GET fw_${core} 1 variant)
-  set(bin ${CMAKE_CURRENT_BINARY_DIR}/firmware-${core})
-  set(fw_tests firmware.build.${core} firmware.icount_repeatable.${core}
-               firmware.heap_probe_fails_to_link.${core})
-  add_test(NAME firmware.build.${core}
-           COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${bin} -DCPU=${core}
-                   -DARM_GXX=${PTP_ARM_GXX}
-                   "-DGENERATOR=${CMAKE_GENERATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/build.cmake)
-  set_tests_properties(firmware.build.${core} PROPERTIES FIXTURES_SETUP fw_${core} TIMEOUT 900)
-  add_test(NAME firmware.icount_repeatable.${core}
-           COMMAND ${CMAKE_COMMAND} -DELF=${bin}/count_fir.elf -DMACHINE=${machine} ${fw_tools}
-                   -DCOUNTER=$<TARGET_FILE:ptp_trace_count>
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/icount.cmake)
-  # The --wrap guard turns a heap use into a link error: the probe must fail to link, and for
-  # that reason (the undefined __wrap_malloc), not for any other.
-  add_test(NAME firmware.heap_probe_fails_to_link.${core}
-           COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/heap_probe.cmake)
-  foreach(ex IN LISTS PTP_FW_EXAMPLES)
-    set(exact OFF)
-    if(variant STREQUAL "fixed")
-      set(exact ON)
-    endif()
-    add_test(NAME firmware.${ex}.${core}
-             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf -DMACHINE=${machine}
-                     -DHOST=$<TARGET_FILE:${ex}_host_${variant}>
-                     -DEXACT=${exact} -DTOL=500 ${fw_tools} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/run.cmake)
-    add_test(NAME firmware.noheap.${ex}.${core}
-             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf ${fw_tools}
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
-    list(APPEND fw_tests firmware.${ex}.${core} firmware.noheap.${ex}.${core})
-  endforeach()
-  add_test(NAME firmware.ramfunc.${core}
-           COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_cm_nctf.elf ${fw_tools}
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/ramfunc.cmake)
-  list(APPEND fw_tests firmware.ramfunc.${core})
-  foreach(k IN LISTS fw_kernels)
-    add_test(NAME firmware.count.${k}.${core}
-             COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -DNAME=${k} -DCORE=${core} -DCOMPILER=gcc
-                     -DMACHINE=${machine}
-                     -DQEMU=${PTP_QEMU} -DCOUNTER=$<TARGET_FILE:ptp_trace_count>
-                     -DBUDGETS=${PROJECT_SOURCE_DIR}/bench/budgets.csv -DRESULTS=${PTP_FW_COUNTS}
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/count.cmake)
-    set_tests_properties(firmware.count.${k}.${core} PROPERTIES FIXTURES_SETUP fw_counts)
-    list(APPEND fw_tests firmware.count.${k}.${core})
-  endforeach()
-  list(REMOVE_ITEM fw_tests firmware.build.${core})
-  set_tests_properties(${fw_tests} PROPERTIES FIXTURES_REQUIRED fw_${core} TIMEOUT 300)
-  if(fw_missing)
-    set_tests_properties(firmware.build.${core} ${fw_tests} PROPERTIES DISABLED TRUE)
+# One firmware build per core and compiler; the tests of the GCC build are named by the core
+# (firmware.count.fir.m4f), those of the Clang build by core-clang (firmware.count.fir.m4f-clang).
+foreach(core IN LISTS PTP_CORES)
+  ptp_core(${core} fwc)
+  set(machine ${fwc_MACHINE})
+  set(variant fixed)
+  if(fwc_FPU)
+    set(variant float)
   endif()
+  foreach(cc IN LISTS fw_compilers)
+    if(cc STREQUAL "clang" AND NOT core IN_LIST PTP_CORES_CLANG)
+      continue()
+    endif()
+    if(cc STREQUAL "gcc")
+      set(tag ${core})
+      set(toolchain arm-none-eabi.cmake)
+    else()
+      set(tag ${core}-clang)
+      set(toolchain arm-clang.cmake)
+    endif()
+    set(bin ${CMAKE_CURRENT_BINARY_DIR}/firmware-${tag})
+    set(fw_tests firmware.icount_repeatable.${tag} firmware.heap_probe_fails_to_link.${tag})
+    add_test(NAME firmware.build.${tag}
+             COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${bin} -DCPU=${core}
+                     -DARM_GXX=${PTP_ARM_GXX} -DTOOLCHAIN=${toolchain}
+                     "-DGENERATOR=${CMAKE_GENERATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/build.cmake)
+    set_tests_properties(firmware.build.${tag} PROPERTIES FIXTURES_SETUP fw_${tag} TIMEOUT 900)
+    add_test(NAME firmware.icount_repeatable.${tag}
+             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/count_fir.elf -DMACHINE=${machine} ${fw_tools}
+                     -DCOUNTER=$<TARGET_FILE:ptp_trace_count>
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/icount.cmake)
+    # The --wrap guard turns a heap use into a link error: the probe must fail to link, and for
+    # that reason (the undefined __wrap_malloc), not for any other.
+    add_test(NAME firmware.heap_probe_fails_to_link.${tag}
+             COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/heap_probe.cmake)
+    foreach(ex IN LISTS PTP_FW_EXAMPLES)
+      set(exact OFF)
+      if(variant STREQUAL "fixed")
+        set(exact ON)
+      endif()
+      add_test(NAME firmware.${ex}.${tag}
+               COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf -DMACHINE=${machine}
+                       -DHOST=$<TARGET_FILE:${ex}_host_${variant}>
+                       -DEXACT=${exact} -DTOL=500 ${fw_tools}
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/run.cmake)
+      add_test(NAME firmware.noheap.${ex}.${tag}
+               COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf ${fw_tools}
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
+      list(APPEND fw_tests firmware.${ex}.${tag} firmware.noheap.${ex}.${tag})
+    endforeach()
+    add_test(NAME firmware.ramfunc.${tag}
+             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_cm_nctf.elf -DCOMPILER=${cc} ${fw_tools}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/ramfunc.cmake)
+    list(APPEND fw_tests firmware.ramfunc.${tag})
+    foreach(k IN LISTS fw_kernels)
+      add_test(NAME firmware.count.${k}.${tag}
+               COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -DNAME=${k} -DCORE=${core} -DCOMPILER=${cc}
+                       -DMACHINE=${machine}
+                       -DQEMU=${PTP_QEMU} -DCOUNTER=$<TARGET_FILE:ptp_trace_count>
+                       -DBUDGETS=${PROJECT_SOURCE_DIR}/bench/budgets.csv -DRESULTS=${PTP_FW_COUNTS}
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/count.cmake)
+      set_tests_properties(firmware.count.${k}.${tag} PROPERTIES FIXTURES_SETUP fw_counts)
+      list(APPEND fw_tests firmware.count.${k}.${tag})
+    endforeach()
+    set_tests_properties(${fw_tests} PROPERTIES FIXTURES_REQUIRED fw_${tag} TIMEOUT 300)
+    if(fw_missing OR (cc STREQUAL "clang" AND fw_clang_missing))
+      set_tests_properties(firmware.build.${tag} ${fw_tests} PROPERTIES DISABLED TRUE)
+    endif()
+  endforeach()
 endforeach()
 
 # --- docs: the target tables of docs/benchmarks.md are what the counts above measure ----------
+set(fw_clang_arg "")
+if(NOT fw_clang_missing)
+  set(fw_clang_arg -DCLANG=${PTP_FW_CLANGXX})
+endif()
 add_test(NAME docs.target_tables
          COMMAND ${CMAKE_COMMAND} -DRESULTS=${PTP_FW_COUNTS} -DPROBES=${PTP_FW_DIR}/probes.csv
                  -DDOC=${PROJECT_SOURCE_DIR}/docs/benchmarks.md -DMODE=check -DARM_GXX=${PTP_ARM_GXX}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/target_tables.cmake)
+                 ${fw_clang_arg} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/target_tables.cmake)
 set_tests_properties(docs.target_tables PROPERTIES FIXTURES_REQUIRED fw_counts
                                                    SKIP_REGULAR_EXPRESSION "SKIPPED:")
 if(fw_missing)

@@ -78,9 +78,19 @@ def main():
     P("Deterministic: ctest `firmware.icount_repeatable.<core>` checks two runs agree, and ctest")
     P("`docs.target_tables` regenerates the section below and fails when it differs from this file.")
     P()
-    P(f"Target compiler: `{cmd('arm-none-eabi-g++ --version')}`; flags in examples/firmware/CMakeLists.txt")
-    P("(`-O2 -ffp-contract=off`). Scalar type: Q15.16 on M0+/M3, float on M4F/M7; the Q15 rows are Q15")
-    P("everywhere. Stack: the deepest word below the caller's stack pointer that the step wrote (painted).")
+    P(f"Target compilers: `{cmd('arm-none-eabi-g++ --version')}` (cmake/arm-none-eabi.cmake) on")
+    P(f"every core, and `{cmd('clang++ --version')}` with LLD (cmake/arm-clang.cmake, the same "
+      "newlib-nano and")
+    P("libstdc++ headers) on M0+, M4F and M33, one core per architecture (ARMv6-M, ARMv7E-M, ARMv8-M "
+      "mainline;")
+    P("M3 and M7 build with Clang too, presets `fw-m3-clang` and `fw-m7-clang`, but the test suite "
+      "leaves them")
+    P("out for its run time). Flags in examples/firmware/CMakeLists.txt (`-O2 -ffp-contract=off`; Clang")
+    P("`-fno-builtin -fomit-frame-pointer` where GCC has `-ffreestanding`). Scalar type: Q15.16 on M0+/M3,")
+    P("float on M4F/M7/M33; the Q15 rows are Q15 everywhere. Stack: the deepest word below the caller's "
+      "stack")
+    P("pointer that the step wrote (painted), next to the step function's own frame from "
+      "`-fstack-usage`.")
     P()
     P("<!-- target-counts: begin -->")
     P("<!-- target-counts: end -->")
@@ -94,7 +104,7 @@ def main():
     P("  take 1 cycle each and `vfma`/`vmla` 3, so the separate pair is the faster code although it is one")
     P("  more instruction: we keep it. A 7-tap dot product is therefore 14 loads + 7 `vmul` + 6 `vadd` = 27")
     P("  instructions before any delay line; the float FIR goal of 30 including the window push is out of")
-    P("  reach with honest code. The hand-written peer (shift delay line, no input clamp) spends 32.")
+    P("  reach with honest code. The hand-written peer (shift delay line, no input clamp) is in the tables.")
     P("- **Float FIR + push.** The dot product is unrolled with constant offsets (ptp::dot); the "
       "mirrored ring")
     P("  costs two stores and a branch-free wrap; the input clamp is one `vabs` + compare on the "
@@ -114,6 +124,17 @@ def main():
     P("- **ILC.** The worst step is the one that runs `end_cycle()` (the between-cycle update, O(N) with the")
     P("  zero-phase band) in the same step: it must not run in the control interrupt (issue 15 moves it to")
     P("  the main loop).")
+    P("- **Clang 14 against GCC 12.** Clang addresses every global by a `movw`/`movt` pair where GCC "
+      "loads")
+    P("  one base from the literal pool and uses offsets, so small kernels on globals cost it a few more;")
+    P("  it turns the hand-written shift loop into a `memmove` call unless built with `-fno-builtin` "
+      "(we do);")
+    P("  it does not use the DSP halfword multiplies (`smlabb`) for the Q15 sums, so the Q15 kernels cost")
+    P("  it more; the notch and the CM-NCTF step are its largest gaps. On the long FIRs the two are close.")
+    P("  The tables list what each compiler does with the same source: no source is tuned for one of them.")
+    P("- **The call itself.** `kernel_step` is `noipa` for GCC: without it GCC passed the input fields in")
+    P("  registers to a specialised clone (IPA-SRA), which moved their loads out of the measured region;")
+    P("  counts published before this fix were 2-4 instructions lower for that reason.")
     P("- **The composed CM-NCTF (PositionLoop).** It pushes the reference into its queue (with the input")
     P("  clamp) and derives the reference rate from it: work the direct call receives precomputed.")
     return 0

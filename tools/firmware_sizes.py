@@ -7,7 +7,7 @@ minus the empty probe), from the `arm-none-eabi-size -A` reports of the ctest fi
 import os
 import sys
 
-CORES = ["m0plus", "m3", "m4f", "m7"]
+CORES = ["m0plus", "m3", "m4f", "m7", "m33"]
 EXAMPLES = ["fw_fir_smc", "fw_learn_run", "fw_cm_nctf"]
 with open(os.path.join(os.path.dirname(__file__), "..", "examples", "firmware", "probes.csv")) as _f:
     _rows = [line.rstrip("\n").split(",", 2) for line in _f if line.strip() and not line.startswith("#")][1:]

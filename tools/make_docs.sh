@@ -65,7 +65,12 @@ mkdir -p "$out/plants" "$out/paper1" "$out/paper2"
 } > docs/paper2_results.md
 # firmware sizes: the ctest firmware builds (needs the arm toolchain)
 if command -v arm-none-eabi-g++ > /dev/null; then
-  ctest --preset gcc-release -R 'firmware\.build' > /dev/null
+  ctest --preset gcc-release -R 'firmware\.build\.[a-z0-9]+$' > /dev/null
+  for d in build/gcc-release/tests/firmware-m0plus build/gcc-release/tests/firmware-m3 \
+           build/gcc-release/tests/firmware-m4f build/gcc-release/tests/firmware-m7 \
+           build/gcc-release/tests/firmware-m33; do
+    cmake --build "$d" --target fw_sizes > /dev/null  # the size images (not in the default build)
+  done
   {
     echo "# Firmware image sizes"
     echo

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Loop-timing benchmarks, one command: the host Google Benchmark suite (with its baseline) and
 # the exact instructions of every single step of every kernel on the emulated Cortex-M0+, M3,
-# M4F and M7 (the firmware.count ctests: QEMU instruction traces). Writes
+# M4F, M7 and M33 with GCC, and M0+, M4F and M33 with Clang (the firmware.count ctests: QEMU
+# instruction traces). Writes
 # build/gcc-release/bench-results/benchmarks.json and docs/benchmarks.md.   tools/run_benchmarks.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."

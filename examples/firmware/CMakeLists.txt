@@ -2,41 +2,60 @@
 # arm-none-eabi toolchain file once per core (tests/firmware/run.cmake does this):
 #   cmake -S examples/firmware -B build/fw-m4f -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake \
 #         -DPTP_FW_CPU=m4f
+# (or cmake/arm-clang.cmake for Clang + LLD; the cores are listed in cmake/ptp_cores.cmake).
 cmake_minimum_required(VERSION 3.25)
 project(ptp_firmware LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
-set(PTP_FW_CPU "m4f" CACHE STRING "target core: m0plus, m3, m4f or m7")
+set(PTP_FW_CPU "m4f" CACHE STRING "target core (cmake/ptp_cores.cmake: m0plus, m3, m4f, m7, m33)")
 set(PTP_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 set(PTP_FW_EXAMPLES fw_fir_smc fw_learn_run fw_cm_nctf)
 
-if(PTP_FW_CPU STREQUAL "m0plus")
-  set(cpu -mcpu=cortex-m0plus -mfloat-abi=soft -mthumb)
-elseif(PTP_FW_CPU STREQUAL "m3")
-  set(cpu -mcpu=cortex-m3 -mfloat-abi=soft -mthumb)
-elseif(PTP_FW_CPU STREQUAL "m4f")
-  set(cpu -mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard -mthumb)
-  set(fpu_float ON)
-elseif(PTP_FW_CPU STREQUAL "m7")
-  set(cpu -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb)
-  set(fpu_float ON)
-else()
-  message(FATAL_ERROR "PTP_FW_CPU must be m0plus, m3, m4f or m7")
-endif()
+include(${PTP_ROOT}/cmake/ptp_cores.cmake)
+ptp_core(${PTP_FW_CPU} core)
+set(cpu ${core_FLAGS})
+set(fpu_float ${core_FPU})
 
-set(compile_flags ${cpu} -O2 -ffreestanding -fno-exceptions -fno-rtti -fno-threadsafe-statics
+# GCC (cmake/arm-none-eabi.cmake) or Clang + LLD (cmake/arm-clang.cmake), the same flags where
+# both have them. Clang gets -fno-builtin instead of -ffreestanding: in freestanding mode Clang
+# treats main as an ordinary function and mangles it (_Z4mainv), so the startup's call to main
+# would not link; -fno-builtin keeps the part that matters for speed (no loop turned into a call
+# of newlib-nano's byte-wise memmove). -fomit-frame-pointer: Clang keeps r7 as a frame pointer
+# on Arm otherwise (GCC omits it at -O2).
+set(compile_flags ${cpu} -O2 -fno-exceptions -fno-rtti -fno-threadsafe-statics
     -fno-use-cxa-atexit -ffunction-sections -fdata-sections -ffp-contract=off
     -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND compile_flags -ffreestanding)
+  set(ptp_compiler gcc)
+  # newlib-nano by specs; GNU ld 2.39+ warns about the RWX RAM segment that holds .ramfunc
+  set(link_libs -nostartfiles --specs=nano.specs -Wl,--no-warn-rwx-segments)
+  set(fw_libs m)
+elseif(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set(ptp_compiler clang)
+  list(APPEND compile_flags -fno-builtin -fomit-frame-pointer)
+  set(link_libs "")  # -nostdlib, then newlib-nano, libm and libgcc by path (arm-clang.cmake)
+  set(fw_libs "")
+else()
+  message(FATAL_ERROR "the firmware examples build with arm-none-eabi-gcc or Clang, not "
+                      "${CMAKE_CXX_COMPILER_ID}")
+endif()
 # The no-heap guard: any use of the allocator becomes an undefined __wrap_* symbol at link time.
-set(link_flags ${cpu} -T${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld -nostartfiles --specs=nano.specs -Wl,--gc-sections
-    -Wl,--no-warn-rwx-segments
+set(link_flags ${cpu} -L${CMAKE_CURRENT_SOURCE_DIR} -T${CMAKE_CURRENT_SOURCE_DIR}/${core_LD}
+    ${link_libs} -Wl,--gc-sections
     -Wl,--wrap=malloc,--wrap=_malloc_r,--wrap=calloc,--wrap=realloc,--wrap=free
     -Wl,--wrap=_sbrk,--wrap=_sbrk_r,--wrap=_Znwj,--wrap=_Znaj)
+find_program(PTP_ARM_SIZE NAMES arm-none-eabi-size llvm-size llvm-size-14 REQUIRED)
+
+# The startup code, compiled once and linked into every image.
+add_library(fw_startup OBJECT startup.cpp)
+target_include_directories(fw_startup PRIVATE ${PTP_ROOT}/include)
+target_compile_options(fw_startup PRIVATE ${compile_flags})
 
 foreach(ex IN LISTS PTP_FW_EXAMPLES)
-  add_executable(${ex} ${ex}.cpp startup.cpp)
+  add_executable(${ex} ${ex}.cpp $<TARGET_OBJECTS:fw_startup>)
   set_target_properties(${ex} PROPERTIES SUFFIX ".elf")
   target_include_directories(${ex} PRIVATE ${PTP_ROOT}/include)
   target_compile_options(${ex} PRIVATE ${compile_flags})
@@ -44,12 +63,12 @@ foreach(ex IN LISTS PTP_FW_EXAMPLES)
     target_compile_definitions(${ex} PRIVATE PTP_FW_FLOAT=1)
   endif()
   target_link_options(${ex} PRIVATE ${link_flags})
-  target_link_libraries(${ex} PRIVATE m)
-  if(ex STREQUAL "fw_cm_nctf")  # its control step runs from RAM (ptp/placement.hpp)
+  target_link_libraries(${ex} PRIVATE ${fw_libs})
+    if(ex STREQUAL "fw_cm_nctf")  # its control step runs from RAM (ptp/placement.hpp)
     target_compile_definitions(${ex} PRIVATE "PTP_HOT_SECTION=\".ramfunc\"")
   endif()
   add_custom_command(TARGET ${ex} POST_BUILD
-    COMMAND arm-none-eabi-size -A $<TARGET_FILE:${ex}> > $<TARGET_FILE:${ex}>.size.txt VERBATIM)
+    COMMAND ${PTP_ARM_SIZE} -A $<TARGET_FILE:${ex}> > $<TARGET_FILE:${ex}>.size.txt VERBATIM)
 endforeach()
 
 # Per kernel of probes.csv (bench/kernels.hpp, k_<name>): count_<name>, which steps the kernel on
@@ -58,6 +77,7 @@ endforeach()
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/probes.csv probe_rows REGEX "^[a-z0-9_]+,(yes|no),")
 set(PTP_FW_PROBES none)
 set(PTP_FW_SIZED none)  # size images only where the size report uses them (size = yes)
+set(fw_size_images "")
 foreach(row IN LISTS probe_rows)
   string(REGEX REPLACE ",.*" "" probe "${row}")
   list(APPEND PTP_FW_PROBES ${probe})
@@ -73,17 +93,21 @@ foreach(pr IN LISTS PTP_FW_PROBES)
   endif()
   foreach(kind IN LISTS kinds)
     set(t ${kind}_${pr})
-    add_executable(${t} block_probe.cpp startup.cpp)
+    add_executable(${t} block_probe.cpp $<TARGET_OBJECTS:fw_startup>)
     set_target_properties(${t} PROPERTIES SUFFIX ".elf")
     target_include_directories(${t} PRIVATE ${PTP_ROOT}/include)
     target_compile_options(${t} PRIVATE ${compile_flags})
     target_compile_definitions(${t} PRIVATE PTP_KERNEL=k_${pr} $<$<BOOL:${fpu_float}>:PTP_FW_FLOAT=1>
                                             $<$<STREQUAL:${kind},count>:PTP_COUNT=1>)
     target_link_options(${t} PRIVATE ${link_flags})
-    target_link_libraries(${t} PRIVATE m)
+    target_link_libraries(${t} PRIVATE ${fw_libs})
     if(kind STREQUAL "probe")
+      # only the size report needs them (tools/make_docs.sh builds fw_sizes): not in the default
+      # build, which the tests run on every core and compiler
+      set_target_properties(${t} PROPERTIES EXCLUDE_FROM_ALL ON)
+      list(APPEND fw_size_images ${t})
       add_custom_command(TARGET ${t} POST_BUILD
-        COMMAND arm-none-eabi-size -A $<TARGET_FILE:${t}> > $<TARGET_FILE:${t}>.size.txt VERBATIM)
+        COMMAND ${PTP_ARM_SIZE} -A $<TARGET_FILE:${t}> > $<TARGET_FILE:${t}>.size.txt VERBATIM)
     else()
       # the step's own frame, from the compiler (the stack high-water mark is measured at run time)
       target_compile_options(${t} PRIVATE -fstack-usage)
@@ -91,10 +115,12 @@ foreach(pr IN LISTS PTP_FW_PROBES)
   endforeach()
 endforeach()
 
+add_custom_target(fw_sizes DEPENDS ${fw_size_images} ${PTP_FW_EXAMPLES})
+
 # Negative control for the no-heap link guard: this probe calls malloc and must fail to link
 # (tests/firmware/heap_probe.cmake builds it on request and expects that link error).
 add_executable(fw_heap_probe heap_probe.cpp startup.cpp)
 set_target_properties(fw_heap_probe PROPERTIES SUFFIX ".elf" EXCLUDE_FROM_ALL ON)
 target_include_directories(fw_heap_probe PRIVATE ${PTP_ROOT}/include)
-target_compile_options(fw_heap_probe PRIVATE ${cpu} -O2 -ffreestanding -fno-exceptions -fno-rtti)
+target_compile_options(fw_heap_probe PRIVATE ${cpu} -O2 -fno-exceptions -fno-rtti)
 target_link_options(fw_heap_probe PRIVATE ${link_flags})

@@ -39,9 +39,18 @@ void sink(V x) {
   g_sink = u;
 }
 
-// The timed call: one step on one sample, its output stored (the same for every kernel).
-__attribute__((noinline)) void kernel_step(const Input* in) { sink(g_k.step(*in)); }
 }  // namespace
+
+// The timed call: one step on one sample, its output stored (the same for every kernel). It
+// must stay a real call with this signature: GCC's noipa stops it from being cloned with the
+// input fields passed in registers (IPA-SRA would move their loads out of the measured call);
+// Clang changes no signature of a function with external linkage.
+#if defined(__clang__)
+__attribute__((noinline)) void kernel_step(const Input* in);
+#else
+__attribute__((noinline, noipa)) void kernel_step(const Input* in);
+#endif
+void kernel_step(const Input* in) { sink(g_k.step(*in)); }
 
 #if defined(PTP_COUNT)
 // Markers for the trace: distinct bodies, so no identical-code folding merges them.

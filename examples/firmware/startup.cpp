@@ -9,7 +9,9 @@ extern "C" {
 extern std::uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _estack;
 extern void (*__init_array_start[])();
 extern void (*__init_array_end[])();
-int main();
+// The program's main, by its symbol: C++ forbids a program to call main by name (Clang's -Wmain
+// in hosted mode), and the startup is the one place that must.
+int ptp_program_main() __asm__("main");
 void Reset_Handler();
 void Fault_Handler();
 }
@@ -47,7 +49,7 @@ extern "C" void Reset_Handler() {
   __asm__ volatile("dsb\n isb" ::: "memory");
 #endif
   for (auto* f = __init_array_start; f < __init_array_end; ++f) (*f)();
-  fw::exit(main());
+  fw::exit(ptp_program_main());
 }
 
 __attribute__((section(".vectors"), used)) void (*const g_vectors[16])() = {

@@ -13,11 +13,12 @@
 //
 //   .data : { ... *(.data*) *(.ramfunc*) ... } > RAM AT> FLASH
 //
-// (examples/firmware/mps2.ld). GNU ld inserts a long-branch veneer for calls between flash and
-// RAM. The marked function is `flatten`: every call in it whose body the compiler sees (all of
-// ptp's block steps) is inlined, so the whole step moves to RAM; what it cannot inline (the
-// soft-float or 64-bit library routines on M0+/M3) stays in flash. Nothing in include/ptp is
-// placed by itself.
+// (examples/firmware/sections.ld). The linker inserts a long-branch veneer (GNU ld) or thunk (LLD)
+// for calls between flash and RAM. The marked function is `flatten`: with GCC every call in it
+// whose body the compiler sees (all of ptp's block steps) is inlined, recursively, so the whole
+// step moves to RAM; what it cannot inline (the soft-float or 64-bit library routines on M0+/M3)
+// stays in flash. Clang 14's flatten inlines only the calls written in the marked function itself,
+// so with Clang larger block steps can stay in flash. Nothing in include/ptp is placed by itself.
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error

@@ -1,6 +1,7 @@
 # ctest fixture: configure and build examples/firmware for one core with the arm toolchain.
 # Inputs: SRC (repository root), BIN (build dir), CPU, ARM_GXX (found at configure time; without
-# it tests/CMakeLists.txt registers the firmware tests as disabled), GENERATOR (the host build's).
+# it tests/CMakeLists.txt registers the firmware tests as disabled), GENERATOR (the host build's),
+# TOOLCHAIN (a file of cmake/: arm-none-eabi.cmake or arm-clang.cmake).
 cmake_minimum_required(VERSION 3.25)
 if(NOT EXISTS "${ARM_GXX}")
   message(FATAL_ERROR "arm-none-eabi-g++ '${ARM_GXX}' is gone since configure: reconfigure the host build")
@@ -10,7 +11,7 @@ get_filename_component(arm_bin "${ARM_GXX}" DIRECTORY)
 set(ENV{PATH} "${arm_bin}:$ENV{PATH}")
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SRC}/examples/firmware -B ${BIN} -G ${GENERATOR}
                         -DCMAKE_BUILD_TYPE=Release
-                        -DCMAKE_TOOLCHAIN_FILE=${SRC}/cmake/arm-none-eabi.cmake -DPTP_FW_CPU=${CPU}
+                        -DCMAKE_TOOLCHAIN_FILE=${SRC}/cmake/${TOOLCHAIN} -DPTP_FW_CPU=${CPU}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "configure failed:\n${out}\n${err}")
@@ -20,4 +21,4 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${BIN} --parallel 4
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "build failed (a heap use shows as an undefined __wrap_ symbol):\n${out}\n${err}")
 endif()
-message("built the firmware examples for ${CPU}")
+message("built the firmware examples for ${CPU} (${TOOLCHAIN})")

@@ -7,7 +7,8 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${BIN} --target fw_heap_probe
 if(rc EQUAL 0)
   message(FATAL_ERROR "fw_heap_probe linked: the --wrap guard does not catch malloc")
 endif()
-if(NOT "${out}${err}" MATCHES "undefined reference to .__wrap_malloc")
+# GNU ld: "undefined reference to `__wrap_malloc'"; LLD: "undefined symbol: __wrap_malloc"
+if(NOT "${out}${err}" MATCHES "(undefined reference to .|undefined symbol: )__wrap_malloc")
   message(FATAL_ERROR "fw_heap_probe failed for another reason than the guard:\n${out}\n${err}")
 endif()
 message("fw_heap_probe fails to link on __wrap_malloc, as it must")

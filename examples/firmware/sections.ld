@@ -1,0 +1,23 @@
+/* Sections shared by the board linker scripts (mps2.ld, mps2_an505.ld), which define the
+   memory regions FLASH (code) and RAM (data, stack) and INCLUDE this file. */
+ENTRY(Reset_Handler)
+_min_stack = 4K;
+
+SECTIONS
+{
+  .vectors : { KEEP(*(.vectors)) } > FLASH
+  .text : { *(.text*) *(.rodata*) . = ALIGN(4); } > FLASH
+  .ARM.exidx : { *(.ARM.exidx*) } > FLASH
+  .init_array : {
+    . = ALIGN(4);
+    __init_array_start = .;
+    KEEP(*(SORT(.init_array.*))) KEEP(*(.init_array))
+    __init_array_end = .;
+  } > FLASH
+  _sidata = LOADADDR(.data);
+  /* *(.ramfunc*): functions marked PTP_HOT (ptp/placement.hpp) run from RAM, copied with .data */
+  .data : { . = ALIGN(4); _sdata = .; *(.data*) *(.ramfunc*) . = ALIGN(4); _edata = .; } > RAM AT> FLASH
+  .bss (NOLOAD) : { . = ALIGN(4); _sbss = .; *(.bss*) *(COMMON) . = ALIGN(4); _ebss = .; } > RAM
+  _estack = ORIGIN(RAM) + LENGTH(RAM);
+  ASSERT(_estack - _ebss >= _min_stack, "not enough RAM left for the stack")
+}
