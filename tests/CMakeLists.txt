@@ -64,6 +64,11 @@ add_test(NAME header_cxx17_clear_error
                  "-DHEADERS=${PTP_PUBLIC_HEADERS}" -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cxx17
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cxx17_error.cmake)
 
+add_test(NAME compile_time_rejects_invalid_parameters
+         COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DINCLUDE=${PROJECT_SOURCE_DIR}/include
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/compile_time
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_time_reject.cmake)
+
 # --- consumers: find_package from an install prefix, and add_subdirectory ---------------------
 foreach(mode package subdir)
   add_test(NAME consumer.${mode}
@@ -86,6 +91,16 @@ foreach(ex IN LISTS PTP_FW_EXAMPLES)
     if(v STREQUAL "float")
       target_compile_definitions(${ex}_host_${v} PRIVATE PTP_FW_FLOAT=1)
     endif()
+  endforeach()
+endforeach()
+foreach(v nctf fir)  # compile-time configuration (fw_static.cpp), host side
+  foreach(sc fixed float)
+    add_executable(fw_static_${v}_host_${sc} ${PTP_FW_DIR}/fw_static.cpp ${PTP_FW_DIR}/host_platform.cpp)
+    target_link_libraries(fw_static_${v}_host_${sc} PRIVATE ptp::ptp ptp_strict)
+    target_compile_options(fw_static_${v}_host_${sc} PRIVATE -ffp-contract=off)
+    string(TOUPPER ${v} V)
+    target_compile_definitions(fw_static_${v}_host_${sc} PRIVATE PTP_STATIC_${V}=1
+                                                          $<$<STREQUAL:${sc},float>:PTP_FW_FLOAT=1>)
   endforeach()
 endforeach()
 # The cross toolchain and QEMU are optional. They are looked up on PATH (and CMAKE_PROGRAM_PATH)
@@ -192,6 +207,34 @@ foreach(core IN LISTS PTP_CORES)
                COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf ${fw_tools}
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
       list(APPEND fw_tests firmware.${ex}.${tag} firmware.noheap.${ex}.${tag})
+    endforeach()
+    if(core STREQUAL "m4f")  # the STM32F405 board example and its negative control
+      foreach(mode mailbox torn)
+        set(elf fw_board)
+        if(mode STREQUAL "torn")
+          set(elf fw_board_torn)
+        endif()
+        add_test(NAME firmware.board_${mode}.${tag}
+                 COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${elf}.elf -DMODE=${mode} -DQEMU=${PTP_QEMU}
+                         -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board.cmake)
+        list(APPEND fw_tests firmware.board_${mode}.${tag})
+      endforeach()
+      add_test(NAME firmware.board_ilc.${tag}
+               COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_board_ilc.elf -DMODE=ilc -DQEMU=${PTP_QEMU}
+                       -DHOST=$<TARGET_FILE:fw_learn_run_host_float>
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board.cmake)
+      list(APPEND fw_tests firmware.board_ilc.${tag})
+      add_test(NAME firmware.noheap.fw_board.${tag}
+               COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_board_real.elf ${fw_tools}
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
+      list(APPEND fw_tests firmware.noheap.fw_board.${tag})
+    endif()
+    foreach(v nctf fir)  # configured at compile time: no design math in the image
+      add_test(NAME firmware.static_config.${v}.${tag}
+               COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -DVARIANT=${v} -DLIMIT=8192 -DMACHINE=${machine}
+                       -DHOST=$<TARGET_FILE:fw_static_${v}_host_${variant}> ${fw_tools}
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/static_config.cmake)
+      list(APPEND fw_tests firmware.static_config.${v}.${tag})
     endforeach()
     add_test(NAME firmware.ramfunc.${tag}
              COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_cm_nctf.elf -DCOMPILER=${cc} ${fw_tools}

@@ -109,4 +109,85 @@ TEST(IlcConvergence, ErrorEnergyGrowsWhenConditionIsViolated) {
   EXPECT_GT(e.back(), 1e6 * e.front());
 }
 
+// ilc::Background: the update computed from the main loop while the interrupt keeps stepping
+// (here: dwell samples between the cycle's end and the update) gives exactly the in-place
+// learning, for every scalar type, when each update is adopted at the next begin_cycle().
+template <class L>
+std::vector<double> run_learning(L& ilc, bool background, int cycles) {
+  constexpr std::size_t N = L::cycle_length;
+  std::vector<double> ff;
+  for (int c = 0; c < cycles; ++c) {
+    ilc.begin_cycle();
+    double x = 0, u_prev = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double xr = i < 8 ? 0.0 : 1.0 - std::exp(-static_cast<double>(i - 8) / 6.0);
+      const double e = xr - x;
+      const double u = 2.0 * e + d(ilc.step(t<decltype(ilc.output())>(e)));
+      x += 0.2 * u_prev;
+      u_prev = u;
+    }
+    if constexpr (requires { ilc.update_in_background(); }) {
+      for (int k = 0; k < 7; ++k) (void)ilc.step(t<decltype(ilc.output())>(0.5));  // dwell: not recorded
+      EXPECT_EQ(ilc.update_in_background(), ptp::Status::ok);
+      EXPECT_TRUE(ilc.update_pending());
+    } else {
+      EXPECT_FALSE(background);
+      EXPECT_EQ(ilc.end_cycle(), ptp::Status::ok);
+    }
+    for (std::size_t i = 0; i < N; ++i) ff.push_back(d(ilc.feedforward(i)));
+  }
+  return ff;
+}
+
+TYPED_TEST(IlcTest, BackgroundUpdateLearnsAsInPlace) {
+  using T = TypeParam;
+  const ptp::IlcParams p{.k = 0.6, .tau_samples = 2, .cutoff_hz = 40.0, .sample_rate_hz = 1000.0};
+  auto in_place = ptp::test::configured<ptp::Ilc<T, 48, 1>>(p);
+  auto bg = ptp::test::configured<ptp::Ilc<T, 48, 1, ptp::ilc::Background>>(p);
+  const auto a = run_learning(in_place, false, 6);
+  // the background Ilc's feedforward() is the v^ in use: the update shows after begin_cycle()
+  std::vector<double> b;
+  for (int c = 0; c < 6; ++c) {
+    auto one = run_learning(bg, true, 1);
+    (void)one;
+    bg.begin_cycle();  // adopt (run_learning's next begin_cycle() would do the same)
+    for (std::size_t i = 0; i < 48; ++i) b.push_back(d(bg.feedforward(i)));
+  }
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    ASSERT_EQ(a[i], b[i]) << "sample " << i % 48 << " cycle " << i / 48;
+  double learned = 0.0;
+  for (const double v : a) learned = std::fmax(learned, std::fabs(v));
+  EXPECT_GT(learned, 0.1);  // it learned something
+  EXPECT_EQ(bg.cycles(), 6u);
+}
+
+// The hand-over rules: nothing to update before a cycle is recorded or twice for one cycle;
+// the interrupt keeps the old v^ until begin_cycle(); an update asked for after a new cycle
+// began is refused (its record is being overwritten) and recording goes on.
+TYPED_TEST(IlcTest, BackgroundHandOver) {
+  using T = TypeParam;
+  auto ilc = ptp::test::configured<ptp::Ilc<T, 8, 1, ptp::ilc::Background>>(
+      {.k = 1.0, .tau_samples = 0, .sample_rate_hz = 1000.0});
+  for (int i = 0; i < 5; ++i) (void)ilc.step(t<T>(0.25));
+  EXPECT_EQ(ilc.update_in_background(), ptp::Status::not_ready);  // the cycle is not complete
+  for (int i = 0; i < 3; ++i) (void)ilc.step(t<T>(0.25));
+  EXPECT_EQ(ilc.update_in_background(), ptp::Status::ok);
+  EXPECT_EQ(ilc.update_in_background(), ptp::Status::not_ready);  // the same cycle again
+  EXPECT_NEAR(d(ilc.step(t<T>(0.0))), 0.0, tol<T>());             // still the old v^ (0)
+  EXPECT_NEAR(d(ilc.feedforward(3)), 0.0, tol<T>());
+  ilc.begin_cycle();  // the interrupt adopts it
+  EXPECT_FALSE(ilc.update_pending());
+  EXPECT_NEAR(d(ilc.feedforward(3)), 0.25, tol<T>());
+  for (int i = 0; i < 8; ++i) EXPECT_NEAR(d(ilc.step(t<T>(0.5))), 0.25, tol<T>());
+  ilc.begin_cycle();  // no update was made for that cycle: v^ stays
+  EXPECT_NEAR(d(ilc.feedforward(3)), 0.25, tol<T>());
+  (void)ilc.step(t<T>(1.0));
+  EXPECT_EQ(ilc.update_in_background(), ptp::Status::not_ready);  // the record is live
+  for (int i = 0; i < 7; ++i) (void)ilc.step(t<T>(1.0));
+  EXPECT_EQ(ilc.update_in_background(), ptp::Status::ok);  // that cycle was recorded in full
+  ilc.begin_cycle();
+  EXPECT_NEAR(d(ilc.feedforward(3)), 1.25, tol<T>());
+}
+
 }  // namespace

@@ -208,9 +208,15 @@ TEST(TuneCli, WritesAnIncludableHeader) {
   ASSERT_TRUE(fs::exists(rep));
   // a program that includes it builds with the strict flags and the parameters are accepted
   const fs::path main_cpp = tmp("use_nct.cpp"), exe = tmp("use_nct");
-  std::ofstream(main_cpp) << "#include \"" << out.string() << "\"\n#include <ptp/nct_table.hpp>\n"
-                          << "int main() { ptp::NctTable<float, 256> t; return "
-                             "ptp::is_ok(t.set_params(kNct)) && kNotchHz > 200 ? 0 : 1; }\n";
+  // and configures the block at compile time the same as at run time
+  std::ofstream(main_cpp)
+      << "#include \"" << out.string() << "\"\n#include <ptp/nct_table.hpp>\n"
+      << "#include <ptp/compile_time.hpp>\n"
+      << "constinit auto g = ptp::make_configured<ptp::NctTable<float, 256>>(kNct);\n"
+      << "int main() { ptp::NctTable<float, 256> t; if (!ptp::is_ok(t.set_params(kNct)) || "
+         "kNotchHz <= 200) return 1;\n"
+      << "  for (float e = -500; e < 500; e += 0.37f) if (t.rate(e) != g.rate(e)) return 2;\n"
+      << "  return 0; }\n";
   const std::string cc = std::string(PTP_CXX) + " -std=c++20 -Wall -Wextra -Wconversion -Werror -I" +
                          PTP_INCLUDE + " " + main_cpp.string() + " -o " + exe.string();
   ASSERT_EQ(std::system(cc.c_str()), 0);

@@ -43,10 +43,10 @@ else()
                       "${CMAKE_CXX_COMPILER_ID}")
 endif()
 # The no-heap guard: any use of the allocator becomes an undefined __wrap_* symbol at link time.
-set(link_flags ${cpu} -L${CMAKE_CURRENT_SOURCE_DIR} -T${CMAKE_CURRENT_SOURCE_DIR}/${core_LD}
-    ${link_libs} -Wl,--gc-sections
+set(link_common ${cpu} -L${CMAKE_CURRENT_SOURCE_DIR} ${link_libs} -Wl,--gc-sections
     -Wl,--wrap=malloc,--wrap=_malloc_r,--wrap=calloc,--wrap=realloc,--wrap=free
     -Wl,--wrap=_sbrk,--wrap=_sbrk_r,--wrap=_Znwj,--wrap=_Znaj)
+set(link_flags -T${CMAKE_CURRENT_SOURCE_DIR}/${core_LD} ${link_common})
 find_program(PTP_ARM_SIZE NAMES arm-none-eabi-size llvm-size llvm-size-14 REQUIRED)
 
 # The startup code, compiled once and linked into every image.
@@ -69,6 +69,48 @@ foreach(ex IN LISTS PTP_FW_EXAMPLES)
   endif()
   add_custom_command(TARGET ${ex} POST_BUILD
     COMMAND ${PTP_ARM_SIZE} -A $<TARGET_FILE:${ex}> > $<TARGET_FILE:${ex}>.size.txt VERBATIM)
+endforeach()
+
+# The STM32F405 board example (Cortex-M4F): fw_board runs on QEMU's netduinoplus2 with the virtual
+# axis (tests/firmware/board.cmake); fw_board_real is the same firmware on the register-level
+# STM32F4 axis (board/stm32f4_axis.hpp) and the real chip's timer values: built, not run;
+# fw_board_torn hands the gains over without the mailbox, and its test expects torn sets.
+if(PTP_FW_CPU STREQUAL "m4f")
+  foreach(t fw_board fw_board_real fw_board_torn)  # _torn: the negative control of the hand-over
+    add_executable(${t} fw_board.cpp board/stm32f4_board.cpp $<TARGET_OBJECTS:fw_startup>)
+    set_target_properties(${t} PROPERTIES SUFFIX ".elf")
+    target_include_directories(${t} PRIVATE ${PTP_ROOT}/include)
+    target_compile_options(${t} PRIVATE ${compile_flags})
+    target_compile_definitions(${t} PRIVATE PTP_FW_FLOAT=1 $<$<STREQUAL:${t},fw_board_real>:PTP_BOARD_REAL=1>
+                                            $<$<STREQUAL:${t},fw_board_torn>:PTP_BOARD_TORN_CONTROL=1>)
+    target_link_options(${t} PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/stm32f405.ld ${link_common})
+    target_link_libraries(${t} PRIVATE ${fw_libs})
+  endforeach()
+  # the ILC's between-cycle update in the main loop while the interrupt keeps stepping
+  add_executable(fw_board_ilc fw_board_ilc.cpp board/stm32f4_board.cpp $<TARGET_OBJECTS:fw_startup>)
+  set_target_properties(fw_board_ilc PROPERTIES SUFFIX ".elf")
+  target_include_directories(fw_board_ilc PRIVATE ${PTP_ROOT}/include)
+  target_compile_options(fw_board_ilc PRIVATE ${compile_flags})
+  target_compile_definitions(fw_board_ilc PRIVATE PTP_FW_FLOAT=1)
+  target_link_options(fw_board_ilc PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/stm32f405.ld ${link_common})
+  target_link_libraries(fw_board_ilc PRIVATE ${fw_libs})
+endif()
+
+# Compile-time configuration (fw_static.cpp): CM-NCTF + notch, P + FIR + SMC, and the empty image
+# they are measured against (tests/firmware/static_config.cmake).
+foreach(v none nctf fir)
+  set(t fw_static_${v})
+  add_executable(${t} fw_static.cpp $<TARGET_OBJECTS:fw_startup>)
+  set_target_properties(${t} PROPERTIES SUFFIX ".elf")
+  target_include_directories(${t} PRIVATE ${PTP_ROOT}/include)
+  target_compile_options(${t} PRIVATE ${compile_flags})
+  string(TOUPPER ${v} V)
+  target_compile_definitions(${t} PRIVATE $<$<BOOL:${fpu_float}>:PTP_FW_FLOAT=1>
+                                          $<$<NOT:$<STREQUAL:${v},none>>:PTP_STATIC_${V}=1>)
+  target_link_options(${t} PRIVATE ${link_flags})
+  target_link_libraries(${t} PRIVATE ${fw_libs})
+  add_custom_command(TARGET ${t} POST_BUILD
+    COMMAND ${PTP_ARM_SIZE} -A $<TARGET_FILE:${t}> > $<TARGET_FILE:${t}>.size.txt VERBATIM)
 endforeach()
 
 # Per kernel of probes.csv (bench/kernels.hpp, k_<name>): count_<name>, which steps the kernel on

@@ -1,9 +1,8 @@
 // Firmware example 3: a Continuous Motion NCTF loop with the conditional notch (paper 2) in
 // Q15.16 fixed point on every core, closed around the simulated X ball-screw axis (LuGre
 // friction, whose update uses ptp::sim::det_exp: host and target runs are bit-comparable).
-// Design step I runs on the target: the NCT is built from the free deceleration of an open-loop
-// run (recorded every 10th sample: RAM is 16 KiB). The gains and the notch are ptp_paper2's
-// design (docs/paper2.md).
+// Design step I runs on the target (x_axis_design.hpp): the NCT is built from the free
+// deceleration of an open-loop run. The gains and the notch are ptp_paper2's design.
 #include <ptp/design/nctf_design.hpp>
 #include <ptp/nctf_controller.hpp>
 #include <ptp/placement.hpp>
@@ -15,57 +14,17 @@
 #include <cstdint>
 
 #include "platform.hpp"
+#include "x_axis_design.hpp"
 
 namespace {
 
 using T = ptp::fixed<std::int32_t, 16>;  // um, ms, A
-constexpr double kT = 0.2;               // ms
-constexpr std::size_t kNct = 64, kRec = 160, kDecim = 10;
-double um(double m) { return m * 1e6; }
+constexpr std::size_t kNct = 64;
+constexpr double kT = fw::kT_ms;
+using fw::um;
 
 ptp::sim::BallScrew g_axis;
 ptp::NctfController<T, kNct, ptp::nctf::ContinuousMotion> g_ctl;
-std::array<double, kRec> g_x{}, g_v{};
-
-ptp::Status design(ptp::NctfControllerParams<kNct>& p) {
-  // I: 2 A for 150 ms, then the drive cut, on the Y axis (as ptp_paper2); every 10th sample kept
-  ptp::sim::BallScrew ol;
-  fw::require(ol.set_params(ptp::sim::BallScrewParams::y_axis()), "open-loop plant");
-  std::size_t n = 0, cut = 0;
-  double prev = um(ol.motor_position_measured());
-  for (std::size_t k = 0; k < 8000 && n < kRec; ++k) {
-    (void)ol.step(k < 750 ? 2.0 : 0.0);
-    const double enc = um(ol.motor_position_measured());
-    const double v = (enc - prev) / kT;
-    prev = enc;
-    if (k == 750) cut = n;
-    if (k % kDecim == 0) {
-      g_x[n] = um(ol.laser());
-      g_v[n] = v;
-      ++n;
-    }
-  }
-  std::size_t first = 0;
-  const std::size_t nd = ptp::design::free_deceleration(g_v.data(), n, cut, first);
-  const double span = std::fabs(g_x[first + nd - 1] - g_x[first]);
-  const ptp::Status s = ptp::design::build_nct<kNct>(g_x.data() + first, g_v.data() + first, nd,
-                                                     span / (kNct - 1) * 1.02, 0.05, p.nct);
-  p.pi = {.kp = 4.616,
-          .ki_per_s = 3.278 * 1e3,
-          .output_limit = 6.0,
-          .sample_rate_hz = 1000.0 / kT};  // ptp_paper2: zeta 2, K_Pu / 4
-  p.notch = {.freq_hz = 259.2,
-             .zeta = 1.0,
-             .sample_rate_hz = 1000.0 / kT,
-             .d_micro = 0.211,
-             .hysteresis = 0.5,
-             .require_rest = true,
-             .rest_rate = 1e-6,
-             .fade_samples = 16,
-             .dwell_samples = 100};  // step IV
-  p.use_notch = true;
-  return s;
-}
 
 /// The control step, placed in RAM on the target (PTP_HOT, examples/firmware/CMakeLists.txt
 /// defines PTP_HOT_SECTION for this example; ctest firmware.ramfunc.<core> checks the address).
@@ -112,7 +71,7 @@ void run(const char* name, Ref ref, std::size_t n, std::size_t from) {
 
 int main() {
   ptp::NctfControllerParams<kNct> p;
-  const ptp::Status s = design(p);
+  const ptp::Status s = fw::design_x_axis(p);
   fw::metric("nct.status", static_cast<std::int64_t>(s));
   if (ptp::is_error(s) || ptp::is_error(g_ctl.set_params(p))) return 1;
   fw::metric("nct.top_speed_um_per_s", static_cast<std::int64_t>(p.nct.rate[kNct - 1] * 1000.0 + 0.5));

@@ -2,6 +2,7 @@
 // linear-motor stage, both running on the target. float on cores with an FPU (M4F, M7),
 // Q15.16 fixed point on M0+ and M3. The FIR coefficients come from a host tuning session
 // (ILC on the simulated stage, then the least-squares fit: docs/firmware.md).
+#include <ptp/compile_time.hpp>
 #include <ptp/fir.hpp>
 #include <ptp/fir_increment.hpp>
 #include <ptp/lookahead_queue.hpp>
@@ -23,16 +24,28 @@ namespace {
 using T = fw::Scalar;
 
 constexpr double kCount = 0.5e-6, kU = 1.0 / 32768.0;
-// FirIncrement<10, 8> then the one-pole tail gain (pole e^{-50 T}): ptp_paper1's fit.
-constexpr std::array<double, 19> kCoeffs = {1.46565749,  -3.86086062, 4.26638687, -2.23833202, 0.37266089,
-                                            1.24651061,  1.61557256,  1.00284788, 0.104384479, -0.867667901,
-                                            -1.11577567, 0.628527239, 4.76075397, 7.40463644,  4.99419201,
-                                            -1.14458629, -6.75939576, 3.57470145, 1.07042664};
-constexpr double kTailPole = 0.95122942450071402;
+constexpr std::size_t kN1 = 10, kN2 = 8;
+using Queue = ptp::LookaheadQueue<T, kN1 + 1, kN2>;
+using Fir = ptp::FirIncrement<T, kN1, kN2>;
+using Loop = ptp::PositionLoop<T, Queue, ptp::PControl<T>, Fir, ptp::OnePoleTail<T>, ptp::SlidingMode<T>>;
 
-using Queue = ptp::LookaheadQueue<T, 11, 8>;
-using Loop = ptp::PositionLoop<T, Queue, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>,
-                               ptp::SlidingMode<T>>;
+// ptp_paper1's fit: the FirIncrement<10, 8> coefficients, then the one-pole tail (pole e^{-50 T})
+// and its gain; P and SMC as in the paper. Configured at compile time (ptp/compile_time.hpp):
+// the image holds the scalar-typed coefficients only.
+constexpr ptp::PControlParams kP{.kp = 200.0 * kCount / kU};
+constexpr Fir::Params kFir{.c = {1.46565749, -3.86086062, 4.26638687, -2.23833202, 0.37266089, 1.24651061,
+                                 1.61557256, 1.00284788, 0.104384479, -0.867667901, -1.11577567, 0.628527239,
+                                 4.76075397, 7.40463644, 4.99419201, -1.14458629, -6.75939576, 3.57470145}};
+constexpr ptp::OnePoleTailParams kTail{.pole = 0.95122942450071402, .gain = 1.07042664};
+constexpr ptp::SlidingModeParams kSmc{.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0};
+consteval Loop make_loop() {
+  Loop l;
+  ptp::require_configured(l.block<0>().set_params(kP));
+  ptp::require_configured(l.block<1>().set_params(kFir));
+  ptp::require_configured(l.block<2>().set_params(kTail));
+  ptp::require_configured(l.block<3>().set_params(kSmc));
+  return l;
+}
 
 // The plant: deterministic subset (no cogging, ripple or random force: libm-free, so host and
 // target runs are comparable sample by sample); Karnopp friction and the encoder stay.
@@ -42,20 +55,11 @@ ptp::sim::LinearStageParams plant_params() {
   return p;
 }
 
-Loop g_loop;
+constinit Loop g_loop = make_loop();
 Queue g_queue;
 ptp::sim::LinearStage g_plant;
 
-int configure() {
-  ptp::Status s = g_loop.block<0>().set_params({.kp = 200.0 * kCount / kU});
-  typename ptp::FirIncrement<T, 10, 8>::Params fp{};
-  for (std::size_t i = 0; i < 18; ++i) fp.c[i] = kCoeffs[i];
-  s = ptp::worst(s, g_loop.block<1>().set_params(fp));
-  s = ptp::worst(s, g_loop.block<2>().set_params({.pole = kTailPole, .gain = kCoeffs[18]}));
-  s = ptp::worst(s, g_loop.block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0}));
-  s = ptp::worst(s, g_plant.set_params(plant_params()));
-  return ptp::is_error(s) ? 1 : 0;
-}
+int configure() { return ptp::is_error(g_plant.set_params(plant_params())) ? 1 : 0; }
 
 }  // namespace
 

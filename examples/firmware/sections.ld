@@ -5,7 +5,8 @@ _min_stack = 4K;
 
 SECTIONS
 {
-  .vectors : { KEEP(*(.vectors)) } > FLASH
+  /* the 16 core vectors (startup.cpp), then a board's interrupt vectors if it has any */
+  .vectors : { KEEP(*(.vectors)) KEEP(*(.vectors_irq)) } > FLASH
   .text : { *(.text*) *(.rodata*) . = ALIGN(4); } > FLASH
   .ARM.exidx : { *(.ARM.exidx*) } > FLASH
   .init_array : {

@@ -27,8 +27,9 @@ std::uintptr_t semihost(std::uintptr_t op, const void* arg) noexcept {
 constexpr std::uintptr_t SYS_WRITE0 = 0x04, SYS_EXIT_EXTENDED = 0x20, ADP_Stopped_ApplicationExit = 0x20026;
 }  // namespace
 
-void fw::write(const char* s) noexcept { (void)semihost(SYS_WRITE0, s); }
-void fw::exit(int code) noexcept {
+// weak: a board example brings its own (fw_board: USART1 and a system reset)
+__attribute__((weak)) void fw::write(const char* s) noexcept { (void)semihost(SYS_WRITE0, s); }
+__attribute__((weak)) void fw::exit(int code) noexcept {
   const std::uintptr_t block[2] = {ADP_Stopped_ApplicationExit, static_cast<std::uintptr_t>(code)};
   (void)semihost(SYS_EXIT_EXTENDED, block);
   for (;;) {

@@ -138,7 +138,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "ptp_tune nct: %s: %s\n", in.c_str(), r.error.c_str());
       return 2;
     }
-    h.line("#include <ptp/nct_table.hpp>\n").line("// Controller units: um, ms, A (docs/paper2.md).");
+    h.line("#include <ptp/nct_table.hpp>\n")
+        .line("// Controller units: um, ms, A (docs/paper2.md). Configure at run time with set_params(kNct),")
+        .line("// or at compile time (no design math in the image, ptp/compile_time.hpp):")
+        .line("//   constinit auto g_nct = ptp::make_configured<ptp::NctTable<T, " +
+              std::to_string(tune::kNctPoints) + ">>(kNct);");
     std::string rates;
     for (std::size_t i = 0; i < tune::kNctPoints; ++i) rates += (i ? ", " : "") + fmt(r.nct.rate[i]);
     h.line("inline constexpr ptp::NctTableParams<" + std::to_string(tune::kNctPoints) + "> kNct{.spacing = " +
@@ -218,6 +222,10 @@ int main(int argc, char** argv) {
     h.line("inline constexpr int kFirN1 = " + std::to_string(n1) + ", kFirN2 = " + std::to_string(r.n2) +
            ";");
     h.line("inline constexpr double kFirW[] = {" + w + "};");
+    h.line("// the block's parameters: set_params(kFir), or at compile time (ptp/compile_time.hpp)")
+        .line("//   constinit auto g_fir = ptp::make_configured<ptp::Fir<T, kFirN1, kFirN2>>(kFir);");
+    h.line("inline constexpr ptp::FirParams<" + std::to_string(n1 + static_cast<int>(r.n2)) +
+           "> kFir{.w = {" + w + "}};");
     report += "| n2 | SSD (eq. 15) |\n| --- | --- |\n";
     plot = "n2,ssd\n";
     for (const auto& [n2, s] : r.ssd) {

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "cx_math.hpp"
 #include "params.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
@@ -79,16 +80,16 @@ class ConditionalNotch {
     double b0, b1, b2, a1, a2;  ///< normalised (a0 = 1)
   };
   /// eq. 6 by Tustin with pre-warp.
-  [[nodiscard]] static Coefficients design(double freq_hz, double zeta, double fs) noexcept {
+  [[nodiscard]] static constexpr Coefficients design(double freq_hz, double zeta, double fs) noexcept {
     const double w = 6.283185307179586 * freq_hz, period = 1.0 / fs;
-    const double c = w / std::tan(w * period / 2.0);
+    const double c = w / cx::tan(w * period / 2.0);
     const double c2 = c * c, w2 = w * w, a0 = c2 + 2.0 * zeta * w * c + w2;
     return {(c2 + w2) / a0, 2.0 * (w2 - c2) / a0, (c2 + w2) / a0, 2.0 * (w2 - c2) / a0,
             (c2 - 2.0 * zeta * w * c + w2) / a0};
   }
 
   ConditionalNotch() = default;
-  Status set_params(const Params& p) noexcept {
+  constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
       e = check_representable<T, Params>(std::array<Converted, 2>{
@@ -97,7 +98,7 @@ class ConditionalNotch {
     const Coefficients c = design(p.freq_hz, p.zeta, p.sample_rate_hz);
     // extreme but individually valid parameters (zeta ~ 1e300, f ~ 1e-300) can design Inf/NaN
     for (double v : {c.b0, c.b1, c.b2, c.a1, c.a2})
-      if (!std::isfinite(v) || std::fabs(v) > 4.0)
+      if (!cx::isfinite(v) || cx::fabs(v) > 4.0)
         return diag_.reject(field_error<Params>(Status::out_of_range, "zeta"));
     // design() gives b2 = b0 and b1 = a1 exactly (the same expressions): the step uses that
     if (c.b2 != c.b0 || c.b1 != c.a1) return diag_.reject(field_error<Params>(Status::inconsistent, "zeta"));
@@ -117,9 +118,9 @@ class ConditionalNotch {
     diag_.accept();
     return e.status;
   }
-  [[nodiscard]] bool ready() const noexcept { return ready_; }
-  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
-  void reset() noexcept {
+  [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
+  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  constexpr void reset() noexcept {
     s1_ = s2_ = T{};
     active_ = false;
     fade_left_ = 0;

@@ -52,7 +52,7 @@ class Fir {
   using Params = FirParams<taps>;
 
   Fir() = default;
-  Status set_params(const Params& p) noexcept {
+  constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status)) e = check_representable<T, Params>("w", p.w);
     if (is_error(e.status)) return diag_.reject(e);
@@ -62,9 +62,9 @@ class Fir {
     diag_.accept();
     return e.status;
   }
-  [[nodiscard]] bool ready() const noexcept { return ready_; }
-  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
-  void reset() noexcept { out_ = T{}; }
+  [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
+  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  constexpr void reset() noexcept { out_ = T{}; }
   [[nodiscard]] const std::array<T, taps>& coefficients() const noexcept { return w_; }
 
   /// eq. 13 over a queue holding x_r(k - Past + 1) ... x_r(k + Future).

@@ -48,7 +48,7 @@ class FirIncrement {
   using Params = FirIncrementParams<taps>;
 
   FirIncrement() = default;
-  Status set_params(const Params& p) noexcept {
+  constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status)) e = check_representable<T, Params>("c", p.c);
     if (is_error(e.status)) return diag_.reject(e);
@@ -70,9 +70,9 @@ class FirIncrement {
     diag_.accept();
     return e.status;
   }
-  [[nodiscard]] bool ready() const noexcept { return ready_; }
-  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
-  void reset() noexcept { out_ = T{}; }
+  [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
+  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  constexpr void reset() noexcept { out_ = T{}; }
   [[nodiscard]] const std::array<T, taps>& coefficients() const noexcept { return c_; }
 
   template <class Q>

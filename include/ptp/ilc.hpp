@@ -11,6 +11,14 @@
 // last sample's (point-to-point: the axis is at rest there) or, with `periodic`, wrapped to the
 // cycle's start (a ring: periodic tasks).
 //
+// Where the update runs: with ilc::InPlace (the default) end_cycle() does it in the caller, in
+// O(N) with the band filter (M4F: ~22 000 instructions for N = 160) -- too long for a control
+// interrupt. With ilc::Background a second v^ buffer (N more values) lets the main loop run
+// update_in_background() while the interrupt keeps stepping: the interrupt records the cycle, the
+// main loop computes the next v^ into the buffer the interrupt does not read, and the interrupt's
+// next begin_cycle() switches to it (O(1)). A cycle that starts while the update still runs is
+// stepped with the old v^ and not recorded; the update then still lands at the next boundary.
+//
 // The cycle should start a pre-roll of at least tau samples before the move (and before the
 // look-ahead FIR's n2), so the learned signal can act before the move begins.
 // Convergence: eq. 9 exactly (design/ilc_design.hpp), eq. 10 where Kp |G| >> 1.
@@ -18,9 +26,12 @@
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
+#include <array>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "params.hpp"
 #include "position_loop.hpp"
@@ -66,18 +77,26 @@ struct IlcParams {
   [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
-template <Scalar T, std::size_t N, std::size_t FilterSections = 2>
+namespace ilc {
+struct InPlace {};     ///< end_cycle() updates v^ in place, in the calling context
+struct Background {};  ///< update_in_background() from the main loop, adopted at begin_cycle()
+}  // namespace ilc
+
+template <Scalar T, std::size_t N, std::size_t FilterSections = 2, class Update = ilc::InPlace>
 class Ilc {
   static_assert(N >= 2, "ptp::Ilc: cycle length N must be >= 2 samples");
+  static_assert(std::is_same_v<Update, ilc::InPlace> || std::is_same_v<Update, ilc::Background>,
+                "ptp::Ilc: Update is ilc::InPlace or ilc::Background");
+  static constexpr bool background = std::is_same_v<Update, ilc::Background>;
 
  public:
   static constexpr std::size_t cycle_length = N;
   using Params = IlcParams;
 
-  Ilc() noexcept { reset(); }
+  constexpr Ilc() noexcept { reset(); }
 
   /// Takes effect from the next end_cycle(); the learned memory is kept.
-  Status set_params(const Params& p) noexcept {
+  constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status) && p.tau_samples >= N) e = field_error<Params>(Status::out_of_range, "tau_samples");
     if (is_ok(e.status)) e = check_representable<T, Params>(std::array<Converted, 1>{{{"k", p.k}}});
@@ -98,16 +117,20 @@ class Ilc {
   [[nodiscard]] bool ready() const noexcept { return ready_; }
 
   /// Forget everything learned: v^ = 0, e = 0, cycle count 0, the divergence guard re-armed.
-  void reset() noexcept {
-    vhat_.fill(T{});
+  constexpr void reset() noexcept {
+    for (auto& v : vhat_) v.fill(T{});
     err_.fill(T{});
     t_ = 0;
     cycles_ = 0;
     out_ = T{};
+    if constexpr (background) {
+      active_ = 0;
+      h_ = Handover{};
+    }
     unfreeze();
   }
   /// Re-arm the divergence guard (learning resumes at the next end_cycle()).
-  void unfreeze() noexcept {
+  constexpr void unfreeze() noexcept {
     frozen_ = false;
     growing_ = 0;
     prev_energy_ = -1.0;
@@ -118,22 +141,39 @@ class Ilc {
   /// A sensor fault at this sample: advance in time, learn nothing here.
   void on_sensor_fault() noexcept {
     if (t_ < N) {
-      err_.ref_from_oldest(t_) = T{};
-      ++t_;
+      if (recording()) err_.ref_from_oldest(t_) = T{};
+      advance();
     }
   }
-  /// Start a cycle at t = 0 (recorded errors of an unfinished cycle are overwritten).
-  void begin_cycle() noexcept { t_ = 0; }
+  /// Start a cycle at t = 0 (recorded errors of an unfinished cycle are overwritten). With
+  /// ilc::Background: switch to the v^ that update_in_background() finished, if any (O(1)), and
+  /// record this cycle unless that update is running right now.
+  void begin_cycle() noexcept {
+    if constexpr (background) {
+      const std::uint32_t a = load(h_.adopted, std::memory_order_relaxed);
+      if (load(h_.published, std::memory_order_acquire) != a) {
+        active_ ^= 1u;
+        store(h_.adopted, a + 1u, std::memory_order_release);
+      }
+      bad_samples_ = 0;
+      const bool busy = load(h_.updating, std::memory_order_seq_cst) != 0u;
+      store(h_.recording, busy ? 0u : 1u, std::memory_order_seq_cst);
+    }
+    t_ = 0;
+  }
 
   /// One sample: returns v^(t) and records e(t). Past the cycle's end it outputs v^(N-1) and
   /// records nothing.
   [[nodiscard]] T step(T e) noexcept {
-    if (t_ >= N) return out_ = vhat_.from_oldest(N - 1);
-    const T v = vhat_.from_oldest(t_);
+    const RingBuffer<T, N>& vhat = live();
+    if (t_ >= N) return out_ = vhat.from_oldest(N - 1);
+    const T v = vhat.from_oldest(t_);
     out_ = v;
-    if (!is_finite(e)) ++bad_samples_;  // NaN/Inf never enters the memory
-    err_.ref_from_oldest(t_) = is_finite(e) ? safe_input(e) : T{};
-    ++t_;
+    if (recording()) {
+      if (!is_finite(e)) ++bad_samples_;  // NaN/Inf never enters the memory
+      err_.ref_from_oldest(t_) = is_finite(e) ? safe_input(e) : T{};
+    }
+    advance();
     return v;
   }
   template <class Q>
@@ -143,11 +183,73 @@ class Ilc {
   /// The output of the last step, v^(t) (for logging a block's share of the command).
   [[nodiscard]] T output() const noexcept { return out_; }
 
-  /// The learning update between cycles (eq. 4 with the zero-phase band). not_ready without
-  /// valid parameters (nothing is learned).
-  Status end_cycle() noexcept {
+  /// The learning update between cycles (eq. 4 with the zero-phase band), in the caller (for
+  /// ilc::InPlace). not_ready without valid parameters (nothing is learned).
+  Status end_cycle() noexcept requires(!background) {
     if (!ready_) return report(Status::not_ready, "Ilc::end_cycle");
     bad_samples_ = 0;
+    const Status s = learn(vhat_[0], vhat_[0]);
+    t_ = 0;
+    return s;
+  }
+
+  /// ilc::Background, from the main loop: the learning update of the cycle the interrupt
+  /// finished recording, into the v^ buffer it does not read; its next begin_cycle() adopts it.
+  /// ok when an update was made; not_ready when there is nothing new (no complete recorded cycle
+  /// since the last update, or the last update not adopted yet) or when a new cycle began before
+  /// this call (its record is being overwritten): nothing changes then; diverging as end_cycle().
+  Status update_in_background() noexcept requires(background) {
+    if (!ready_) return report(Status::not_ready, "Ilc::update_in_background");
+    const std::uint32_t rec = load(h_.recorded, std::memory_order_acquire);
+    const std::uint32_t pub = h_.published;
+    if (rec == h_.updated_for || pub != load(h_.adopted, std::memory_order_acquire)) return Status::not_ready;
+    store(h_.updating, 1u, std::memory_order_seq_cst);          // from here no cycle starts recording
+    if (load(h_.recording, std::memory_order_seq_cst) != 0u) {  // one started just before: live record
+      store(h_.updating, 0u, std::memory_order_seq_cst);
+      return Status::not_ready;
+    }
+    const std::uint32_t back = active_ ^ 1u;  // the interrupt switches only when published != adopted
+    const Status s = learn(vhat_[back], vhat_[active_]);
+    h_.updated_for = rec;
+    if (is_ok(s)) store(h_.published, pub + 1u, std::memory_order_release);
+    store(h_.updating, 0u, std::memory_order_seq_cst);
+    return s;
+  }
+  /// ilc::Background: an update is finished and waits for the next begin_cycle().
+  [[nodiscard]] bool update_pending() const noexcept requires(background) {
+    return load(h_.published, std::memory_order_acquire) != load(h_.adopted, std::memory_order_acquire);
+  }
+
+  [[nodiscard]] T feedforward(std::size_t t) const noexcept { return live().from_oldest(t); }
+  [[nodiscard]] T recorded_error(std::size_t t) const noexcept { return err_.from_oldest(t); }
+  [[nodiscard]] std::size_t position() const noexcept { return t_; }
+  [[nodiscard]] std::uint32_t cycles() const noexcept { return cycles_; }
+
+ private:
+  [[nodiscard]] const RingBuffer<T, N>& live() const noexcept {
+    if constexpr (background)
+      return vhat_[active_];
+    else
+      return vhat_[0];
+  }
+  [[nodiscard]] bool recording() const noexcept {
+    if constexpr (background)
+      return load(h_.recording, std::memory_order_relaxed) != 0u;
+    else
+      return true;
+  }
+  void advance() noexcept {
+    ++t_;
+    if constexpr (background) {
+      if (t_ == N && load(h_.recording, std::memory_order_relaxed) != 0u) {
+        store(h_.recording, 0u, std::memory_order_seq_cst);
+        store(h_.recorded, h_.recorded + 1u, std::memory_order_release);
+      }
+    }
+  }
+  /// eq. 4 with the band: out = from + filtered k e(t + tau), from the recorded error (in place in
+  /// the error ring). out and from may be the same buffer.
+  Status learn(RingBuffer<T, N>& out, const RingBuffer<T, N>& from) noexcept {
     // divergence guard: error energy of this cycle against the last one (double: no overflow)
     if (divergence_cycles_ > 0) {
       double energy = 0.0;
@@ -160,10 +262,7 @@ class Ilc {
       prev_energy_ = energy;
       if (growing_ >= divergence_cycles_) frozen_ = true;
     }
-    if (frozen_) {
-      t_ = 0;
-      return report(Status::diverging, "Ilc::end_cycle");  // learning frozen, v^ kept as it is
-    }
+    if (frozen_) return report(Status::diverging, "Ilc::end_cycle");  // learning frozen, v^ kept as it is
     // k e(t + tau), in place in the error ring: ascending t reads t + tau >= t before writing t
     if (periodic_) {
       // e(t + tau) with wrap: rotating the ring left by tau is tau O(1) pop/push pairs
@@ -181,19 +280,13 @@ class Ilc {
       }
     }
     filter_.apply([this](std::size_t i) -> T& { return err_.ref_from_oldest(i); }, N);
-    for (std::size_t t = 0; t < N; ++t) vhat_.ref_from_oldest(t) = vhat_.from_oldest(t) + err_.from_oldest(t);
+    for (std::size_t t = 0; t < N; ++t) out.ref_from_oldest(t) = from.from_oldest(t) + err_.from_oldest(t);
     ++cycles_;
-    t_ = 0;
     return Status::ok;
   }
 
-  [[nodiscard]] T feedforward(std::size_t t) const noexcept { return vhat_.from_oldest(t); }
-  [[nodiscard]] T recorded_error(std::size_t t) const noexcept { return err_.from_oldest(t); }
-  [[nodiscard]] std::size_t position() const noexcept { return t_; }
-  [[nodiscard]] std::uint32_t cycles() const noexcept { return cycles_; }
-
- private:
-  RingBuffer<T, N> vhat_{};
+  std::array<RingBuffer<T, N>, background ? 2 : 1> vhat_{};  // ilc::Background: the second is the back buffer
+  std::uint32_t active_{0};                                  // the v^ that step() reads (the interrupt's)
   RingBuffer<T, N> err_{};
   ZeroPhaseLowpass<T, FilterSections> filter_{};
   T k_{};
@@ -208,6 +301,25 @@ class Ilc {
   bool ready_{false};
   bool frozen_{false};
   ParamDiagnostics diag_{};
+  // ilc::Background hand-over: each word has one writer (I: interrupt, M: main loop), accessed
+  // through std::atomic_ref (32-bit loads and stores only: lock-free on every Cortex-M) so that
+  // the block stays copyable
+  struct NoHandover {};
+  struct Handover {
+    std::uint32_t recording{1};    // I: this cycle's errors are being recorded
+    std::uint32_t recorded{0};     // I: complete recorded cycles
+    std::uint32_t adopted{0};      // I: updates switched to
+    std::uint32_t published{0};    // M: updates finished
+    std::uint32_t updating{0};     // M: an update is reading the record
+    std::uint32_t updated_for{0};  // M: the recorded count the last update used
+  };
+  [[no_unique_address]] std::conditional_t<background, Handover, NoHandover> h_{};
+  static std::uint32_t load(const std::uint32_t& w, std::memory_order o) noexcept {
+    return std::atomic_ref<std::uint32_t>(const_cast<std::uint32_t&>(w)).load(o);
+  }
+  static void store(std::uint32_t& w, std::uint32_t v, std::memory_order o) noexcept {
+    std::atomic_ref<std::uint32_t>(w).store(v, o);
+  }
 };
 
 }  // namespace ptp

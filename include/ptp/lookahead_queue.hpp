@@ -27,10 +27,10 @@ class LookaheadQueue {
   static constexpr std::size_t future = Future;
   static constexpr std::size_t size = Past + Future;
 
-  LookaheadQueue() noexcept { prime(T{}); }
+  constexpr LookaheadQueue() noexcept { prime(T{}); }
   /// Fill the whole window with x0: the axis at rest at x0.
-  void prime(T x0) noexcept { buf_.fill(safe_input(x0)); }
-  void reset() noexcept { prime(T{}); }
+  constexpr void prime(T x0) noexcept { buf_.fill(safe_input(x0)); }
+  constexpr void reset() noexcept { prime(T{}); }
   /// Push x_r(k + Future) for the new sample k (the oldest sample drops out).
   void push(T x_ahead) noexcept { buf_.push(safe_input(x_ahead)); }  // bounded: see safe_limit
   /// No new reference this sample: repeat the newest value (hold at the trajectory's end).

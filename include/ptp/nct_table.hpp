@@ -71,7 +71,7 @@ class NctTable {
   using Params = NctTableParams<M>;
 
   NctTable() = default;
-  Status set_params(const Params& p) noexcept {
+  constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status)) e = check_representable<T, Params>("rate", p.rate);
     if (is_ok(e.status))
@@ -85,8 +85,8 @@ class NctTable {
     diag_.accept();
     return e.status;
   }
-  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
-  [[nodiscard]] bool ready() const noexcept { return ready_; }
+  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
   [[nodiscard]] double alpha() const noexcept { return alpha_; }
 
   /// f(|e|) >= 0: the NCT speed at distance |e| from the target.

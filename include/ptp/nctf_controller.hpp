@@ -78,7 +78,7 @@ class NctfController {
   using Notch = ConditionalNotch<T>;
   using Params = NctfControllerParams<M>;
 
-  Status set_params(const Params& p) noexcept {
+  constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_error(e.status)) return diag_.reject(e);
     // every part is tried on a copy first: a set that one scalar type cannot hold changes nothing
@@ -106,9 +106,9 @@ class NctfController {
     diag_.accept();
     return s;
   }
-  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
-  [[nodiscard]] bool ready() const noexcept { return ready_; }
-  void reset() noexcept {
+  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
+  constexpr void reset() noexcept {
     pi_.reset();
     notch_.reset();
     up_ = out_ = T{};

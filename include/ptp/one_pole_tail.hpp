@@ -48,7 +48,7 @@ class OnePoleTail {
   }
 
   OnePoleTail() = default;
-  Status set_params(const Params& p) noexcept {
+  constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
       e = check_representable<T, Params>(std::array<Converted, 2>{{{"pole", p.pole}, {"gain", p.gain}}});
@@ -60,9 +60,9 @@ class OnePoleTail {
     diag_.accept();
     return e.status;
   }
-  [[nodiscard]] bool ready() const noexcept { return ready_; }
-  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
-  void reset() noexcept { q_ = out_ = T{}; }
+  [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
+  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  constexpr void reset() noexcept { q_ = out_ = T{}; }
 
   /// Advance with the increment x_r(k) - x_r(k-1); returns c q(k).
   [[nodiscard]] T step_increment(T dx) noexcept {

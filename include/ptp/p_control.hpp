@@ -37,7 +37,7 @@ class PControl {
   using Params = PControlParams;
 
   PControl() = default;
-  Status set_params(const Params& p) noexcept {
+  constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
       e = check_representable<T, Params>(
@@ -49,9 +49,9 @@ class PControl {
     diag_.accept();
     return e.status;
   }
-  void reset() noexcept { out_ = T{}; }
-  [[nodiscard]] bool ready() const noexcept { return ready_; }
-  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  constexpr void reset() noexcept { out_ = T{}; }
+  [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
+  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
 
   [[nodiscard]] T step(T e) noexcept {
     out_ = saturate(kp_ * e, limit_);

@@ -25,6 +25,7 @@
 #include <tuple>
 #include <type_traits>
 
+#include "cx_math.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 
@@ -91,8 +92,8 @@ constexpr bool check_field(const P& p, const Field<P, M>& f, ErrorInfo& e) noexc
   } else if constexpr (is_std_array<M>::value) {
     for (std::size_t i = 0; i < v.size(); ++i) {
       const double x = static_cast<double>(v[i]);
-      if (!std::isfinite(x) || !f.in_range(x)) {
-        e = ErrorInfo{std::isfinite(x) ? Status::invalid_parameter : Status::not_finite, P::block, f.name,
+      if (!cx::isfinite(x) || !f.in_range(x)) {
+        e = ErrorInfo{cx::isfinite(x) ? Status::invalid_parameter : Status::not_finite, P::block, f.name,
                       static_cast<int>(i)};
         return false;
       }
@@ -101,7 +102,7 @@ constexpr bool check_field(const P& p, const Field<P, M>& f, ErrorInfo& e) noexc
   } else {
     const double x = static_cast<double>(v);
     if constexpr (std::is_floating_point_v<M>) {
-      if (!std::isfinite(x)) {
+      if (!cx::isfinite(x)) {
         e = ErrorInfo{Status::not_finite, P::block, f.name, -1};
         return false;
       }
@@ -135,11 +136,11 @@ template <class P>
 template <Scalar T>
 [[nodiscard]] constexpr bool representable(double v, bool may_vanish = false) noexcept {
   if constexpr (scalar_traits<T>::is_fixed) {
-    if (!(std::fabs(v) <= to_double(scalar_traits<T>::max()))) return false;
+    if (!(cx::fabs(v) <= to_double(scalar_traits<T>::max()))) return false;
     return may_vanish || v == 0.0 || to_double(from_double<T>(v)) != 0.0;
   } else {
     (void)may_vanish;
-    return std::fabs(v) <= static_cast<double>(std::numeric_limits<T>::max());
+    return cx::fabs(v) <= static_cast<double>(std::numeric_limits<T>::max());
   }
 }
 
@@ -169,14 +170,14 @@ template <Scalar T, class P, std::size_t N>
 class ParamDiagnostics {
  public:
   /// Record a rejection, forward it to the error hook and return its status.
-  Status reject(const ErrorInfo& e) noexcept {
+  constexpr Status reject(const ErrorInfo& e) noexcept {
     last_ = e;
     return report(e);
   }
-  void accept() noexcept { last_ = ErrorInfo{}; }
+  constexpr void accept() noexcept { last_ = ErrorInfo{}; }
   /// The last rejected parameter: block, field, element and status (status ok: none since the
   /// last accepted set).
-  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return last_; }
+  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return last_; }
 
  private:
   ErrorInfo last_{};

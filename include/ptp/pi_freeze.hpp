@@ -51,13 +51,30 @@ struct PiFreezeParams {
 
 /// set_params keeps the integrator's output ui (the sum is rescaled to the new KI), so a change
 /// of KI at rest does not move the command; a change of KP moves it by the change of KP x only.
+/// adopt() takes a coefficient set prepared on another instance (set_params there, in the main
+/// loop) in O(1), without design math, for the control interrupt, and keeps the whole command
+/// (bumpless for KP too); ptp::Mailbox carries the set between them (mailbox.hpp).
 template <Scalar T>
 class PiFreeze {
  public:
   using Params = PiFreezeParams;
+  /// The scalar-typed gains of one parameter set, as set_params computed them. Only a
+  /// configured block hands out a valid one (coefficients()); adopt() refuses any other.
+  class Coefficients {
+   public:
+    [[nodiscard]] bool valid() const noexcept { return valid_; }
+    [[nodiscard]] T kp() const noexcept { return kp_; }
+    [[nodiscard]] T ki_per_sample() const noexcept { return ki_t_; }
+    [[nodiscard]] T output_limit() const noexcept { return limit_; }
+
+   private:
+    friend class PiFreeze;
+    T kp_{}, ki_t_{}, limit_{}, ilimit_{};
+    bool valid_{false};
+  };
 
   PiFreeze() = default;
-  Status set_params(const Params& p) noexcept {
+  constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     const double ki_t = p.ki_per_s / p.sample_rate_hz;
     if (is_ok(e.status))
@@ -75,18 +92,46 @@ class PiFreeze {
     diag_.accept();
     return e.status;
   }
-  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
-  [[nodiscard]] bool ready() const noexcept { return ready_; }
-  void reset() noexcept {
-    integral_ = T{};
+  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
+  constexpr void reset() noexcept {
+    integral_ = x_last_ = T{};
     frozen_ = false;
     out_ = T{};
   }
   /// Preload the integrator so that ui = u (bumpless start from a known command).
-  void preload(T u) noexcept { integral_ = ki_t_ > T{} ? saturate(u / ki_t_, ilimit_) : T{}; }
+  constexpr void preload(T u) noexcept { integral_ = ki_t_ > T{} ? saturate(u / ki_t_, ilimit_) : T{}; }
+
+  /// This block's gains, for another instance's adopt() (invalid until set_params succeeded).
+  [[nodiscard]] Coefficients coefficients() const noexcept {
+    Coefficients c;
+    c.kp_ = kp_;
+    c.ki_t_ = ki_t_;
+    c.limit_ = limit_;
+    c.ilimit_ = ilimit_;
+    c.valid_ = ready_;
+    return c;
+  }
+  /// Switch to `c` between two samples, bumpless: the integrator is preloaded so that the last
+  /// input gives the same unsaturated command KP x + ui with the new gains as with the old ones
+  /// (exact up to the scalar type's rounding; not possible with KI = 0, where the command moves
+  /// by the change of KP x). Status::not_ready for a set that no configured block produced
+  /// (nothing changes).
+  Status adopt(const Coefficients& c) noexcept {
+    if (!c.valid_) return report(Status::not_ready, "PiFreeze::adopt");
+    const T sum = kp_ * x_last_ + ki_t_ * integral_;
+    kp_ = c.kp_;
+    ki_t_ = c.ki_t_;
+    limit_ = c.limit_;
+    ilimit_ = c.ilimit_;
+    preload(sum - kp_ * x_last_);
+    ready_ = true;
+    return Status::ok;
+  }
 
   [[nodiscard]] T step(T x_in) noexcept {
     const T x = safe_input(x_in);
+    x_last_ = x;  // for a bumpless adopt()
     const T u0 = kp_ * x;
     const T ui = ki_t_ * integral_;
     const T sum = u0 + ui;
@@ -99,13 +144,13 @@ class PiFreeze {
   /// The integrator state: the sum of x over the unfrozen samples (integral x dt times f_s).
   [[nodiscard]] T integral() const noexcept { return integral_; }
   /// ui = KI integral(x dt), the integral part of the output.
-  [[nodiscard]] T integral_output() const noexcept { return ki_t_ * integral_; }
+  [[nodiscard]] constexpr T integral_output() const noexcept { return ki_t_ * integral_; }
   /// The output of the last step.
   [[nodiscard]] T output() const noexcept { return out_; }
 
  private:
   T kp_{}, ki_t_{}, limit_{}, ilimit_{};
-  T integral_{}, out_{};
+  T integral_{}, out_{}, x_last_{};
   bool frozen_{false};
   bool ready_{false};
   ParamDiagnostics diag_{};

@@ -52,13 +52,28 @@ struct PidAntiWindupParams {
   [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
-/// set_params keeps the integral output ui (bumpless when KI changes at rest).
+/// set_params keeps the integral output ui (bumpless when KI changes at rest). adopt() takes a
+/// coefficient set prepared on another instance in O(1) and keeps the whole command (bumpless for
+/// KP and KD too), for the control interrupt (see PiFreeze and mailbox.hpp).
 template <Scalar T>
 class PidAntiWindup {
  public:
   using Params = PidAntiWindupParams;
+  /// The scalar-typed gains of one parameter set; valid only from a configured block.
+  class Coefficients {
+   public:
+    [[nodiscard]] bool valid() const noexcept { return valid_; }
+    [[nodiscard]] T kp() const noexcept { return kp_; }
+    [[nodiscard]] T ki_per_sample() const noexcept { return ki_t_; }
+    [[nodiscard]] T kd() const noexcept { return kd_; }
+
+   private:
+    friend class PidAntiWindup;
+    T kp_{}, ki_t_{}, kd_{}, limit_{}, ilimit_{};
+    bool valid_{false};
+  };
   PidAntiWindup() = default;
-  Status set_params(const Params& p) noexcept {
+  constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     const double ki_t = p.ki_per_s / p.sample_rate_hz;
     if (is_ok(e.status))
@@ -78,9 +93,37 @@ class PidAntiWindup {
     diag_.accept();
     return e.status;
   }
-  [[nodiscard]] bool ready() const noexcept { return ready_; }
-  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
-  void reset() noexcept { integral_ = out_ = T{}; }
+  [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
+  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  constexpr void reset() noexcept { integral_ = out_ = e_last_ = v_last_ = T{}; }
+
+  /// This block's gains, for another instance's adopt() (invalid until set_params succeeded).
+  [[nodiscard]] Coefficients coefficients() const noexcept {
+    Coefficients c;
+    c.kp_ = kp_;
+    c.ki_t_ = ki_t_;
+    c.kd_ = kd_;
+    c.limit_ = limit_;
+    c.ilimit_ = ilimit_;
+    c.valid_ = ready_;
+    return c;
+  }
+  /// Switch to `c` between two samples, bumpless: the integrator is preloaded so that the last
+  /// inputs give the same unsaturated command KP e + ui - KD v as before (not possible with
+  /// KI = 0). Status::not_ready for a set that no configured block produced (nothing changes).
+  Status adopt(const Coefficients& c) noexcept {
+    if (!c.valid_) return report(Status::not_ready, "PidAntiWindup::adopt");
+    const T sum = kp_ * e_last_ + ki_t_ * integral_ - kd_ * v_last_;
+    kp_ = c.kp_;
+    ki_t_ = c.ki_t_;
+    kd_ = c.kd_;
+    limit_ = c.limit_;
+    ilimit_ = c.ilimit_;
+    const T ui = sum - kp_ * e_last_ + kd_ * v_last_;
+    integral_ = ki_t_ > T{} ? saturate(ui / ki_t_, ilimit_) : T{};
+    ready_ = true;
+    return Status::ok;
+  }
 
   /// As a block of a PositionLoop: the error and the measured velocity come with the input.
   template <class Q>
@@ -89,6 +132,8 @@ class PidAntiWindup {
   }
   [[nodiscard]] T step(T e_in, T velocity_in) noexcept {
     const T e = safe_input(e_in), velocity = safe_input(velocity_in);
+    e_last_ = e;  // for a bumpless adopt()
+    v_last_ = velocity;
     const T u = kp_ * e + ki_t_ * integral_ - kd_ * velocity;
     const bool sat_hi = u > limit_, sat_lo = u < -limit_;
     if (!((sat_hi && e > T{}) || (sat_lo && e < T{}))) integral_ = saturate(integral_ + e, ilimit_);
@@ -103,7 +148,7 @@ class PidAntiWindup {
 
  private:
   T kp_{}, ki_t_{}, kd_{}, limit_{}, ilimit_{};
-  T integral_{}, out_{};
+  T integral_{}, out_{}, e_last_{}, v_last_{};
   bool ready_{false};
   ParamDiagnostics diag_{};
 };

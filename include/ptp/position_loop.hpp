@@ -72,7 +72,7 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
   explicit PositionLoop(Blocks... b) : blocks_(std::move(b)...) {}
 
   /// The loop's own parameters (the blocks have theirs). Optional: the default rate_scale is 1.
-  Status set_params(const Params& p) noexcept {
+  constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
       e = check_representable<T, Params>(std::array<Converted, 1>{{{"rate_scale", p.rate_scale}}});
@@ -81,7 +81,7 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
     diag_.accept();
     return e.status;
   }
-  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
 
   /// One control sample: e = x_r - x, u = sum of the blocks' outputs. `velocity` is the measured
   /// velocity for the blocks that use one (NCTF, PI-D, a disturbance observer).
@@ -99,7 +99,7 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
     u_ = std::apply([&in](auto&... b) { return (T{} + ... + b.step(in)); }, blocks_);
     return u_;
   }
-  void reset() noexcept {
+  constexpr void reset() noexcept {
     std::apply([](auto&... b) { (b.reset(), ...); }, blocks_);
     faulted_ = false;
     u_ = T{};
@@ -133,19 +133,19 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
   }
   /// A block by its type (when the type occurs once in the loop).
   template <class B>
-  [[nodiscard]] B& get() noexcept {
+  [[nodiscard]] constexpr B& get() noexcept {
     return std::get<B>(blocks_);
   }
   template <class B>
-  [[nodiscard]] const B& get() const noexcept {
+  [[nodiscard]] constexpr const B& get() const noexcept {
     return std::get<B>(blocks_);
   }
   template <std::size_t I>
-  [[nodiscard]] auto& block() noexcept {
+  [[nodiscard]] constexpr auto& block() noexcept {
     return std::get<I>(blocks_);
   }
   template <std::size_t I>
-  [[nodiscard]] const auto& block() const noexcept {
+  [[nodiscard]] constexpr const auto& block() const noexcept {
     return std::get<I>(blocks_);
   }
 

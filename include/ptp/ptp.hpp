@@ -4,7 +4,9 @@
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
+#include "compile_time.hpp"
 #include "conditional_notch.hpp"
+#include "cx_math.hpp"
 #include "design/fir_fit.hpp"
 #include "design/ilc_design.hpp"
 #include "design/nctf_design.hpp"
@@ -13,6 +15,7 @@
 #include "fixed.hpp"
 #include "ilc.hpp"
 #include "lookahead_queue.hpp"
+#include "mailbox.hpp"
 #include "mirrored_ring.hpp"
 #include "nct_table.hpp"
 #include "nctf_controller.hpp"

@@ -48,7 +48,7 @@ class SensorGuard {
  public:
   using Params = SensorGuardParams;
   SensorGuard() = default;
-  Status set_params(const Params& p) noexcept {
+  constexpr Status set_params(const Params& p) noexcept {
     const ErrorInfo e = p.check();
     if (is_error(e.status)) return diag_.reject(e);
     p_ = p;
@@ -57,10 +57,10 @@ class SensorGuard {
     diag_.accept();
     return e.status;
   }
-  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
-  [[nodiscard]] bool ready() const noexcept { return ready_; }
+  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
   /// Forget the last accepted reading: the next finite, in-range reading is accepted.
-  void reset() noexcept {
+  constexpr void reset() noexcept {
     primed_ = false;
     agree_ = 0;
     missed_ = 0;

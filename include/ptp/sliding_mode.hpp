@@ -55,7 +55,7 @@ class SlidingMode {
   using Params = SlidingModeParams;
 
   SlidingMode() = default;
-  Status set_params(const Params& p) noexcept {
+  constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
       e = check_representable<T, Params>(std::array<Converted, 3>{
@@ -68,10 +68,10 @@ class SlidingMode {
     diag_.accept();
     return e.status;
   }
-  [[nodiscard]] bool ready() const noexcept { return ready_; }
-  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
+  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   /// Forget the previous sample: the next step's difference is taken as zero.
-  void reset() noexcept {
+  constexpr void reset() noexcept {
     primed_ = false;
     surface_ = out_ = T{};
   }

@@ -8,6 +8,7 @@
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <cstdint>
+#include <type_traits>
 
 namespace ptp {
 
@@ -104,10 +105,13 @@ inline void set_error_hook(ErrorHook hook) noexcept { detail::g_error_hook = hoo
 
 /// Forward an error to the hook (if any) and hand the status back, so that
 /// `return report(e);` reads naturally. Warnings and ok never reach the hook.
-inline Status report(const ErrorInfo& e) noexcept {
+/// constexpr: a block configured at compile time (constinit, see docs/firmware.md) reports to
+/// no hook; a rejected set there is a compile error instead (the initializer is not constant).
+constexpr Status report(const ErrorInfo& e) noexcept {
+  if (std::is_constant_evaluated()) return e.status;
   if (is_error(e.status) && detail::g_error_hook != nullptr) detail::g_error_hook(e);
   return e.status;
 }
-inline Status report(Status s, const char* where) noexcept { return report(ErrorInfo{s, where, "", -1}); }
+constexpr Status report(Status s, const char* where) noexcept { return report(ErrorInfo{s, where, "", -1}); }
 
 }  // namespace ptp

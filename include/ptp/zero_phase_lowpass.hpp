@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "cx_math.hpp"
 #include "params.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
@@ -58,22 +59,22 @@ class ZeroPhaseLowpass {
     T b0{}, b1{}, b2{}, a1{}, a2{};  // y = b0 x + s1; s1 = b1 x - a1 y + s2; s2 = b2 x - a2 y
   };
 
-  Status set_params(const Params& p) noexcept {
+  constexpr Status set_params(const Params& p) noexcept {
     const ErrorInfo e = p.check();
     if (is_error(e.status)) return diag_.reject(e);
     std::array<Section, Sections> sec{};
     const bool enabled = p.cutoff_hz > 0.0;
     constexpr double pi = 3.141592653589793;
-    const double k = std::tan(pi * p.cutoff_hz / p.sample_rate_hz);  // pre-warped
+    const double k = cx::tan(pi * p.cutoff_hz / p.sample_rate_hz);  // pre-warped
     for (std::size_t i = 0; enabled && i < Sections; ++i) {
       // Butterworth pole pair i of order 2S: q = 1 / (2 cos(theta_i))
       const double theta = pi * (2.0 * static_cast<double>(i) + 1.0) / (4.0 * static_cast<double>(Sections));
-      const double q = 1.0 / (2.0 * std::cos(theta));
+      const double q = 1.0 / (2.0 * cx::cos(theta));
       const double norm = 1.0 / (1.0 + k / q + k * k);
       const double b0 = k * k * norm;
       const double a1 = 2.0 * (k * k - 1.0) * norm, a2 = (1.0 - k / q + k * k) * norm;
-      if (!std::isfinite(b0) || !std::isfinite(a1) || !std::isfinite(a2) || !(b0 > 0.0) ||
-          (scalar_traits<T>::is_fixed && std::fabs(a1) >= to_double(scalar_traits<T>::max())))
+      if (!cx::isfinite(b0) || !cx::isfinite(a1) || !cx::isfinite(a2) || !(b0 > 0.0) ||
+          (scalar_traits<T>::is_fixed && cx::fabs(a1) >= to_double(scalar_traits<T>::max())))
         return diag_.reject(field_error<Params>(Status::out_of_range, "cutoff_hz"));  // no usable design
       sec[i] = {from_double<T>(b0), from_double<T>(2.0 * b0), from_double<T>(b0), from_double<T>(a1),
                 from_double<T>(a2)};

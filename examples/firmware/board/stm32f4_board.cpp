@@ -1,0 +1,81 @@
+// STM32F405 board support for the board examples (see stm32f4_board.hpp).
+#include "stm32f4_board.hpp"
+
+#include <array>
+
+#include "../platform.hpp"
+#include "stm32f4_regs.hpp"
+
+extern "C" void Default_IRQHandler() {
+  fw::write("unexpected interrupt\n");
+  fw::exit(4);
+}
+
+namespace {
+// STM32F405: 82 external interrupts after the 16 core vectors (startup.cpp); TIM2 is number 28.
+using Handler = void (*)();
+constexpr std::array<Handler, 82> irq_table() {
+  std::array<Handler, 82> t{};
+  for (auto& h : t) h = Default_IRQHandler;
+  t[stm32f4::TIM2_IRQn] = TIM2_IRQHandler;
+  return t;
+}
+__attribute__((section(".vectors_irq"), used)) const std::array<Handler, 82> g_irq_vectors = irq_table();
+}  // namespace
+
+void board::usart_init() noexcept {
+  using namespace stm32f4;
+  modify(RCC_AHB1ENR, 0u, 1u << 0);                                       // GPIOA
+  modify(RCC_APB2ENR, 0u, 1u << 4);                                       // USART1
+  modify(GPIOA_MODER, (3u << 18) | (3u << 20), (2u << 18) | (2u << 20));  // PA9, PA10: AF
+  modify(GPIOA_AFRH, (0xFu << 4) | (0xFu << 8), (7u << 4) | (7u << 8));   // AF7
+  reg(USART1_BRR) = 0x2D9u;                                               // 115200 baud at 84 MHz APB2
+  reg(USART1_CR1) = (1u << 13) | (1u << 3) | (1u << 2);                   // UE, TE, RE
+}
+
+void board::control_timer_start(std::uint32_t period_us) noexcept {
+  using namespace stm32f4;
+  modify(RCC_APB1ENR, 0u, (1u << 0) | (1u << 3));  // TIM2, TIM5
+  reg(NVIC_ISER0) = 1u << TIM2_IRQn;
+#if defined(PTP_BOARD_REAL)
+  // the real chip: 84 MHz timer clock (APB1 x 2)
+  TIM5.PSC() = 83u;  // 1 MHz
+  TIM5.ARR() = 0xFFFFFFFFu;
+  TIM5.EGR() = TIM_EGR_UG;
+  TIM2.PSC() = 0;
+  TIM2.ARR() = 84u * period_us - 1u;
+  TIM2.EGR() = TIM_EGR_UG;
+  TIM2.SR() = 0;
+#else
+  // QEMU 7.2 clocks TIM2..5 at 1 GHz and adds the time of the last PSC/CNT/EGR write to every
+  // period: never write those; ARR in ns gives an exact rate (docs/firmware.md)
+  TIM5.ARR() = 0xFFFFFFFFu;
+  TIM2.ARR() = 1000u * period_us;
+#endif
+  TIM5.CR1() = TIM_CR1_CEN;
+  TIM2.DIER() = TIM_DIER_UIE;
+  TIM2.CR1() = TIM_CR1_CEN;
+}
+
+void board::control_timer_stop() noexcept {
+  stm32f4::TIM2.CR1() = 0;
+  stm32f4::TIM2.DIER() = 0;
+}
+
+std::uint32_t board::clock() noexcept { return stm32f4::TIM5.CNT(); }
+
+// Text over USART1; exit by a system reset request (QEMU with -no-reboot then quits).
+void fw::write(const char* s) noexcept {
+  using namespace stm32f4;
+  for (; *s != '\0'; ++s) {
+    while ((reg(USART1_SR) & USART_SR_TXE) == 0u) {
+    }
+    reg(USART1_DR) = static_cast<unsigned char>(*s);
+  }
+}
+void fw::exit(int code) noexcept {
+  fw::metric("exit", code);
+  stm32f4::reg(stm32f4::SCB_AIRCR) = stm32f4::AIRCR_SYSRESETREQ;
+  for (;;) {
+  }
+}

@@ -1,0 +1,21 @@
+// The STM32F405 board support of the board examples (fw_board, fw_board_ilc): USART1 text output
+// (fw::write), the exit by a system reset request (fw::exit), the interrupt vector table with
+// TIM2, and the control timer. The example defines TIM2_IRQHandler, its control interrupt.
+#pragma once
+
+#include <cstdint>
+
+extern "C" void TIM2_IRQHandler();
+
+namespace board {
+
+void usart_init() noexcept;
+/// TIM2's update interrupt every `period_us` (QEMU: the workaround sequence; the real chip, with
+/// PTP_BOARD_REAL: PSC/ARR for its 84 MHz timer clock). Also starts TIM5 as a free-running clock.
+void control_timer_start(std::uint32_t period_us) noexcept;
+void control_timer_stop() noexcept;
+/// TIM5's count: nanoseconds of QEMU's virtual time (instructions, with -icount shift=0), or
+/// microseconds on the real chip (prescaler 83).
+[[nodiscard]] std::uint32_t clock() noexcept;
+
+}  // namespace board

@@ -1,0 +1,111 @@
+// Firmware example 5: learning on the board without stalling the interrupt (STM32F405, QEMU
+// netduinoplus2). P + look-ahead ILC (paper 1) runs in TIM2's interrupt at 1 kHz on the
+// simulated linear stage; the repetitive task is the base move (2 mm in 15 ms) in cycles of 160
+// samples, each followed by 40 samples at rest. The ILC's between-cycle update (O(N) with the
+// zero-phase band: on M4F ~22 000 instructions, more than one 5 kHz period) runs in the main loop
+// (ptp::ilc::Background: a second v^ buffer) while the interrupt keeps stepping; the interrupt
+// switches to the new v^ at the next cycle's begin_cycle(). The learning is the same as
+// fw_learn_run's in-place one: the test compares the cycles' metrics with its host build.
+#include <ptp/ilc.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/p_control.hpp>
+#include <ptp/position_loop.hpp>
+#include <ptp/reference.hpp>
+
+#include <cstdint>
+
+#include "board/stm32f4_board.hpp"
+#include "board/stm32f4_regs.hpp"
+#include "board/virtual_axis.hpp"
+#include "loop_metrics.hpp"
+#include "platform.hpp"
+
+namespace {
+
+using T = float;
+constexpr double kCount = 0.5e-6, kU = board::VirtualStage::command_unit, kT = 1e-3,
+                 kKp = 200.0 * kCount / kU;
+constexpr std::size_t kCycle = 160, kPre = 20, kRest = 40;
+constexpr std::uint32_t kCycles = 8;
+
+using IlcQueue = ptp::LookaheadQueue<T, 1, 0>;
+using Learner = ptp::Ilc<T, kCycle, 1, ptp::ilc::Background>;
+using IlcLoop = ptp::PositionLoop<T, IlcQueue, ptp::PControl<T>, Learner>;
+
+board::VirtualStage g_stage{kT * 1e6};
+IlcLoop g_loop;
+IlcQueue g_queue;
+fw::MoveMetrics g_mm;
+volatile std::uint32_t g_sample = 0, g_cycle = 0;  // g_cycle: cycles begun
+volatile bool g_report = false;                    // a cycle's metrics wait for main()
+fw::MoveMetrics g_done;                            // those metrics (valid while g_report)
+
+double base_ref(std::size_t k) {
+  return ptp::Poly5Move{kPre * kT, 0.002, 0.015}.at(static_cast<double>(k) * kT).x;
+}
+
+}  // namespace
+
+extern "C" void TIM2_IRQHandler() {
+  stm32f4::TIM2.SR() = ~stm32f4::TIM_SR_UIF;
+  const std::uint32_t k = g_sample % (kCycle + kRest);
+  if (k == 0) {  // a cycle boundary: back to the start, adopt the finished update (O(1))
+    if (g_cycle >= kCycles) return;
+    g_stage.return_to(0.0);
+    g_loop.block<1>().begin_cycle();
+    g_queue = IlcQueue{};
+    g_mm = fw::MoveMetrics{0.0, 0.002, static_cast<std::int32_t>(kPre + 15)};
+    g_cycle = g_cycle + 1;
+  }
+  const double ref = base_ref(k < kCycle ? k : kCycle - 1);
+  g_queue.push(ptp::from_double<T>(ref / kCount));
+  const double x = g_stage.read_positions().table_um * 1e-6;
+  if (k < kCycle) g_mm.sample(static_cast<std::int32_t>(k), ref, x);
+  if (k == kCycle) {  // the cycle is recorded: hand its metrics to main()
+    g_done = g_mm;
+    g_report = true;
+  }
+  g_stage.write_command(g_loop.step(g_queue, ptp::from_double<T>(x / kCount)));
+  g_sample = g_sample + 1;
+}
+
+int main() {
+  board::usart_init();
+  fw::write("fw_board_ilc: P + ILC in TIM2's interrupt at 1 kHz, the update in main(), STM32F405\n");
+  fw::require(g_stage.configure(), "virtual stage");
+  fw::require(g_loop.block<0>().set_params({.kp = kKp}), "P");
+  fw::require(g_loop.block<1>().set_params(
+                  {.k = kKp, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0}),
+              "ILC");                // fw_learn_run's design
+  board::control_timer_start(1000);  // 1 kHz
+  std::uint32_t updates = 0, skipped = 0, longest = 0, reported = 0;
+  auto& ilc = g_loop.block<1>();
+  while (g_cycle < kCycles || g_sample % (kCycle + kRest) != 0) {
+    if (g_report) {  // a cycle finished: its metrics (copied by the interrupt), then learn from it
+      const fw::MoveMetrics mm = g_done;
+      g_report = false;
+      ++reported;
+      const std::uint32_t t0 = board::clock();
+      const ptp::Status s = ilc.update_in_background();  // the interrupt keeps running meanwhile
+      const std::uint32_t took = board::clock() - t0;
+      if (ptp::is_ok(s)) {
+        ++updates;
+        longest = took > longest ? took : longest;
+      } else {
+        ++skipped;
+      }
+      if (reported == 1 || reported == 4 || reported == kCycles) {
+        char name[] = "ilc_cycle0";
+        name[9] = static_cast<char>('0' + reported);
+        mm.print(name);
+      }
+    }
+  }
+  board::control_timer_stop();
+  fw::metric("cycles", reported);
+  fw::metric("updates", updates);
+  fw::metric("skipped", skipped);
+  // virtual ns of the longest update, interrupts included (with -icount shift=0: instructions)
+  fw::metric("update_ns", longest);
+  return 0;
+}

@@ -1,0 +1,80 @@
+// Firmware example 6: controllers configured at compile time. The parameters are constants
+// (static_params.hpp, as ptp_tune writes them); `constinit` blocks built by
+// ptp::make_configured hold the scalar-typed coefficients in .data, and the image contains no
+// set_params and no design math: on M0+/M3 not one soft-float double routine (ctest
+// firmware.static_config.<core> checks nm for __aeabi_d* and the flash over the empty image).
+//   -DPTP_STATIC_NCTF: CM-NCTF with the conditional notch (NCT 64, PI, notch)
+//   -DPTP_STATIC_FIR:  P + Fir<3,4> + SMC in a PositionLoop
+//   neither:           the empty image (the same startup, loop and output)
+// The loop steps the controller on inputs made from integers (as an encoder and a DAC give them),
+// so nothing at run time converts from double either.
+#include <ptp/compile_time.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/position_loop.hpp>
+
+#include <cstdint>
+
+#include "platform.hpp"
+#include "static_params.hpp"
+
+namespace {
+
+using T = fw::Scalar;
+volatile std::int32_t g_source = 1;  // stands for the sensors: not foldable
+volatile std::int32_t g_sink = 0;
+
+#if defined(PTP_STATIC_NCTF) || defined(PTP_STATIC_FIR)
+// a count of 1/1024 of the unit, in T without any double
+template <class S>
+S from_counts(std::int32_t c) noexcept {
+  if constexpr (ptp::scalar_traits<S>::is_fixed)
+    return S::from_raw(c * (1 << (S::frac_bits - 10)));
+  else
+    return static_cast<S>(c) * (1.0f / 1024.0f);
+}
+template <class S>
+std::int32_t to_counts(S v) noexcept {
+  if constexpr (ptp::scalar_traits<S>::is_fixed)
+    return v.raw() / (1 << (S::frac_bits - 10));
+  else
+    return static_cast<std::int32_t>(v * 1024.0f);
+}
+#endif
+
+#if defined(PTP_STATIC_NCTF)
+using Ctl = ptp::NctfController<T, fw::tuned::kNctPoints, ptp::nctf::ContinuousMotion>;
+constinit Ctl g_ctl = ptp::make_configured<Ctl>(fw::tuned::kNctf);
+std::int32_t step(std::int32_t k, std::int32_t noise) noexcept {
+  const std::int32_t ref = (k & 1023) < 512 ? 1024 : 0;  // a 1 um square wave, in counts
+  return to_counts<T>(
+      g_ctl.step(from_counts<T>(ref), T{}, from_counts<T>(ref - 40 + noise), from_counts<T>(noise)));
+}
+#elif defined(PTP_STATIC_FIR)
+using Queue = ptp::LookaheadQueue<T, 3, 4>;
+using Loop = ptp::PositionLoop<T, Queue, ptp::PControl<T>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T> >;
+consteval Loop make_loop() {
+  Loop l;
+  ptp::require_configured(l.block<0>().set_params(fw::tuned::kP));
+  ptp::require_configured(l.block<1>().set_params(fw::tuned::kFir));
+  ptp::require_configured(l.block<2>().set_params(fw::tuned::kSmc));
+  return l;
+}
+constinit Loop g_loop = make_loop();
+constinit Queue g_queue{};
+std::int32_t step(std::int32_t k, std::int32_t noise) noexcept {
+  g_queue.push(from_counts<T>((k & 1023) < 512 ? 4096 : 0));
+  return to_counts<T>(g_loop.step(g_queue, from_counts<T>(noise)));
+}
+#else
+std::int32_t step(std::int32_t k, std::int32_t noise) noexcept { return k + noise; }
+#endif
+
+}  // namespace
+
+int main() {
+  std::int32_t sum = 0;
+  for (std::int32_t k = 0; k < 5000; ++k) sum += step(k, g_source & 7);
+  g_sink = sum;
+  fw::metric("checksum", sum);
+  return 0;
+}
