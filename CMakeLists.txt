@@ -83,6 +83,10 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ptpConfigVersion.cm
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ptpConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/ptpConfigVersion.cmake
         DESTINATION ${PTP_CMAKE_DIR})
+# the target kit: toolchain files, the core list, ptp_firmware() and its startup and linker parts
+install(FILES cmake/arm-none-eabi.cmake cmake/arm-clang.cmake cmake/ptp_cores.cmake cmake/ptp_firmware.cmake
+        DESTINATION ${PTP_CMAKE_DIR})
+install(DIRECTORY cmake/target DESTINATION ${PTP_CMAKE_DIR})
 
 # --- project parts ---------------------------------------------------------------------------
 if(PTP_BUILD_TESTS)

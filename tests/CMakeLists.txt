@@ -236,6 +236,15 @@ foreach(core IN LISTS PTP_CORES)
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/static_config.cmake)
       list(APPEND fw_tests firmware.static_config.${v}.${tag})
     endforeach()
+    if(core STREQUAL "m4f" AND cc STREQUAL "gcc")  # an out-of-tree project on the installed kit
+      add_test(NAME firmware.consumer_package.${tag}
+               COMMAND ${CMAKE_COMMAND} -DMODE=firmware -DPTP_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-firmware
+                       "-DGENERATOR=${CMAKE_GENERATOR}" -DCXX=${CMAKE_CXX_COMPILER} -DARM_GXX=${PTP_ARM_GXX}
+                       -DQEMU=${PTP_QEMU}
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+      list(APPEND fw_tests firmware.consumer_package.${tag})
+    endif()
     add_test(NAME firmware.ramfunc.${tag}
              COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_cm_nctf.elf -DCOMPILER=${cc} ${fw_tools}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/ramfunc.cmake)

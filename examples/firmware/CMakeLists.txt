@@ -13,62 +13,34 @@ set(PTP_FW_CPU "m4f" CACHE STRING "target core (cmake/ptp_cores.cmake: m0plus, m
 set(PTP_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 set(PTP_FW_EXAMPLES fw_fir_smc fw_learn_run fw_cm_nctf)
 
-include(${PTP_ROOT}/cmake/ptp_cores.cmake)
+# The target kit (cmake/ptp_firmware.cmake, installed with the package): the core's flags, the
+# firmware flags of both compilers, the startup, sections.ld and the heap guard.
+include(${PTP_ROOT}/cmake/ptp_firmware.cmake)
 ptp_core(${PTP_FW_CPU} core)
-set(cpu ${core_FLAGS})
 set(fpu_float ${core_FPU})
-
-# GCC (cmake/arm-none-eabi.cmake) or Clang + LLD (cmake/arm-clang.cmake), the same flags where
-# both have them. Clang gets -fno-builtin instead of -ffreestanding: in freestanding mode Clang
-# treats main as an ordinary function and mangles it (_Z4mainv), so the startup's call to main
-# would not link; -fno-builtin keeps the part that matters for speed (no loop turned into a call
-# of newlib-nano's byte-wise memmove). -fomit-frame-pointer: Clang keeps r7 as a frame pointer
-# on Arm otherwise (GCC omits it at -O2).
-set(compile_flags ${cpu} -O2 -fno-exceptions -fno-rtti -fno-threadsafe-statics
-    -fno-use-cxa-atexit -ffunction-sections -fdata-sections -ffp-contract=off
-    -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  list(APPEND compile_flags -ffreestanding)
   set(ptp_compiler gcc)
-  # newlib-nano by specs; GNU ld 2.39+ warns about the RWX RAM segment that holds .ramfunc
-  set(link_libs -nostartfiles --specs=nano.specs -Wl,--no-warn-rwx-segments)
-  set(fw_libs m)
-elseif(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  set(ptp_compiler clang)
-  list(APPEND compile_flags -fno-builtin -fomit-frame-pointer)
-  set(link_libs "")  # -nostdlib, then newlib-nano, libm and libgcc by path (arm-clang.cmake)
-  set(fw_libs "")
 else()
-  message(FATAL_ERROR "the firmware examples build with arm-none-eabi-gcc or Clang, not "
-                      "${CMAKE_CXX_COMPILER_ID}")
+  set(ptp_compiler clang)
 endif()
-# The no-heap guard: any use of the allocator becomes an undefined __wrap_* symbol at link time.
-set(link_common ${cpu} -L${CMAKE_CURRENT_SOURCE_DIR} ${link_libs} -Wl,--gc-sections
-    -Wl,--wrap=malloc,--wrap=_malloc_r,--wrap=calloc,--wrap=realloc,--wrap=free
-    -Wl,--wrap=_sbrk,--wrap=_sbrk_r,--wrap=_Znwj,--wrap=_Znaj)
-set(link_flags -T${CMAKE_CURRENT_SOURCE_DIR}/${core_LD} ${link_common})
-find_program(PTP_ARM_SIZE NAMES arm-none-eabi-size llvm-size llvm-size-14 REQUIRED)
+set(compile_flags ${core_FLAGS} ${PTP_FW_COMPILE_FLAGS})
 
-# The startup code, compiled once and linked into every image.
-add_library(fw_startup OBJECT startup.cpp)
+# The kit's startup and the examples' semihosting platform, compiled once for every image.
+add_library(fw_startup OBJECT ${PTP_TARGET_KIT_DIR}/startup.cpp semihosting.cpp)
 target_include_directories(fw_startup PRIVATE ${PTP_ROOT}/include)
 target_compile_options(fw_startup PRIVATE ${compile_flags})
+# fw_image(<target> <linker script> <sources>...): an image of this project on the kit
+function(fw_image t script)
+  add_executable(${t} ${ARGN} $<TARGET_OBJECTS:fw_startup>)
+  target_include_directories(${t} PRIVATE ${PTP_ROOT}/include)
+  ptp_firmware(${t} CORE ${PTP_FW_CPU} LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/${script} NO_STARTUP)
+endfunction()
 
 foreach(ex IN LISTS PTP_FW_EXAMPLES)
-  add_executable(${ex} ${ex}.cpp $<TARGET_OBJECTS:fw_startup>)
-  set_target_properties(${ex} PROPERTIES SUFFIX ".elf")
-  target_include_directories(${ex} PRIVATE ${PTP_ROOT}/include)
-  target_compile_options(${ex} PRIVATE ${compile_flags})
-  if(fpu_float)
-    target_compile_definitions(${ex} PRIVATE PTP_FW_FLOAT=1)
-  endif()
-  target_link_options(${ex} PRIVATE ${link_flags})
-  target_link_libraries(${ex} PRIVATE ${fw_libs})
-    if(ex STREQUAL "fw_cm_nctf")  # its control step runs from RAM (ptp/placement.hpp)
+  fw_image(${ex} ${core_LD} ${ex}.cpp)
+  if(ex STREQUAL "fw_cm_nctf")  # its control step runs from RAM (ptp/placement.hpp)
     target_compile_definitions(${ex} PRIVATE "PTP_HOT_SECTION=\".ramfunc\"")
   endif()
-  add_custom_command(TARGET ${ex} POST_BUILD
-    COMMAND ${PTP_ARM_SIZE} -A $<TARGET_FILE:${ex}> > $<TARGET_FILE:${ex}>.size.txt VERBATIM)
 endforeach()
 
 # The STM32F405 board example (Cortex-M4F): fw_board runs on QEMU's netduinoplus2 with the virtual
@@ -77,40 +49,20 @@ endforeach()
 # fw_board_torn hands the gains over without the mailbox, and its test expects torn sets.
 if(PTP_FW_CPU STREQUAL "m4f")
   foreach(t fw_board fw_board_real fw_board_torn)  # _torn: the negative control of the hand-over
-    add_executable(${t} fw_board.cpp board/stm32f4_board.cpp $<TARGET_OBJECTS:fw_startup>)
-    set_target_properties(${t} PROPERTIES SUFFIX ".elf")
-    target_include_directories(${t} PRIVATE ${PTP_ROOT}/include)
-    target_compile_options(${t} PRIVATE ${compile_flags})
-    target_compile_definitions(${t} PRIVATE PTP_FW_FLOAT=1 $<$<STREQUAL:${t},fw_board_real>:PTP_BOARD_REAL=1>
+    fw_image(${t} stm32f405.ld fw_board.cpp board/stm32f4_board.cpp)
+    target_compile_definitions(${t} PRIVATE $<$<STREQUAL:${t},fw_board_real>:PTP_BOARD_REAL=1>
                                             $<$<STREQUAL:${t},fw_board_torn>:PTP_BOARD_TORN_CONTROL=1>)
-    target_link_options(${t} PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/stm32f405.ld ${link_common})
-    target_link_libraries(${t} PRIVATE ${fw_libs})
   endforeach()
   # the ILC's between-cycle update in the main loop while the interrupt keeps stepping
-  add_executable(fw_board_ilc fw_board_ilc.cpp board/stm32f4_board.cpp $<TARGET_OBJECTS:fw_startup>)
-  set_target_properties(fw_board_ilc PROPERTIES SUFFIX ".elf")
-  target_include_directories(fw_board_ilc PRIVATE ${PTP_ROOT}/include)
-  target_compile_options(fw_board_ilc PRIVATE ${compile_flags})
-  target_compile_definitions(fw_board_ilc PRIVATE PTP_FW_FLOAT=1)
-  target_link_options(fw_board_ilc PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/stm32f405.ld ${link_common})
-  target_link_libraries(fw_board_ilc PRIVATE ${fw_libs})
+  fw_image(fw_board_ilc stm32f405.ld fw_board_ilc.cpp board/stm32f4_board.cpp)
 endif()
 
 # Compile-time configuration (fw_static.cpp): CM-NCTF + notch, P + FIR + SMC, and the empty image
 # they are measured against (tests/firmware/static_config.cmake).
 foreach(v none nctf fir)
-  set(t fw_static_${v})
-  add_executable(${t} fw_static.cpp $<TARGET_OBJECTS:fw_startup>)
-  set_target_properties(${t} PROPERTIES SUFFIX ".elf")
-  target_include_directories(${t} PRIVATE ${PTP_ROOT}/include)
-  target_compile_options(${t} PRIVATE ${compile_flags})
+  fw_image(fw_static_${v} ${core_LD} fw_static.cpp)
   string(TOUPPER ${v} V)
-  target_compile_definitions(${t} PRIVATE $<$<BOOL:${fpu_float}>:PTP_FW_FLOAT=1>
-                                          $<$<NOT:$<STREQUAL:${v},none>>:PTP_STATIC_${V}=1>)
-  target_link_options(${t} PRIVATE ${link_flags})
-  target_link_libraries(${t} PRIVATE ${fw_libs})
-  add_custom_command(TARGET ${t} POST_BUILD
-    COMMAND ${PTP_ARM_SIZE} -A $<TARGET_FILE:${t}> > $<TARGET_FILE:${t}>.size.txt VERBATIM)
+  target_compile_definitions(fw_static_${v} PRIVATE $<$<NOT:$<STREQUAL:${v},none>>:PTP_STATIC_${V}=1>)
 endforeach()
 
 # Per kernel of probes.csv (bench/kernels.hpp, k_<name>): count_<name>, which steps the kernel on
@@ -135,34 +87,24 @@ foreach(pr IN LISTS PTP_FW_PROBES)
   endif()
   foreach(kind IN LISTS kinds)
     set(t ${kind}_${pr})
-    add_executable(${t} block_probe.cpp $<TARGET_OBJECTS:fw_startup>)
-    set_target_properties(${t} PROPERTIES SUFFIX ".elf")
-    target_include_directories(${t} PRIVATE ${PTP_ROOT}/include)
-    target_compile_options(${t} PRIVATE ${compile_flags})
-    target_compile_definitions(${t} PRIVATE PTP_KERNEL=k_${pr} $<$<BOOL:${fpu_float}>:PTP_FW_FLOAT=1>
-                                            $<$<STREQUAL:${kind},count>:PTP_COUNT=1>)
-    target_link_options(${t} PRIVATE ${link_flags})
-    target_link_libraries(${t} PRIVATE ${fw_libs})
+    fw_image(${t} ${core_LD} block_probe.cpp)
+    target_compile_definitions(${t} PRIVATE PTP_KERNEL=k_${pr} $<$<STREQUAL:${kind},count>:PTP_COUNT=1>)
     if(kind STREQUAL "probe")
       # only the size report needs them (tools/make_docs.sh builds fw_sizes): not in the default
       # build, which the tests run on every core and compiler
       set_target_properties(${t} PROPERTIES EXCLUDE_FROM_ALL ON)
       list(APPEND fw_size_images ${t})
-      add_custom_command(TARGET ${t} POST_BUILD
-        COMMAND ${PTP_ARM_SIZE} -A $<TARGET_FILE:${t}> > $<TARGET_FILE:${t}>.size.txt VERBATIM)
     else()
       # the step's own frame, from the compiler (the stack high-water mark is measured at run time)
       target_compile_options(${t} PRIVATE -fstack-usage)
     endif()
   endforeach()
 endforeach()
-
 add_custom_target(fw_sizes DEPENDS ${fw_size_images} ${PTP_FW_EXAMPLES})
 
 # Negative control for the no-heap link guard: this probe calls malloc and must fail to link
 # (tests/firmware/heap_probe.cmake builds it on request and expects that link error).
-add_executable(fw_heap_probe heap_probe.cpp startup.cpp)
-set_target_properties(fw_heap_probe PROPERTIES SUFFIX ".elf" EXCLUDE_FROM_ALL ON)
+add_executable(fw_heap_probe heap_probe.cpp $<TARGET_OBJECTS:fw_startup>)
 target_include_directories(fw_heap_probe PRIVATE ${PTP_ROOT}/include)
-target_compile_options(fw_heap_probe PRIVATE ${cpu} -O2 -fno-exceptions -fno-rtti)
-target_link_options(fw_heap_probe PRIVATE ${link_flags})
+ptp_firmware(fw_heap_probe CORE ${PTP_FW_CPU} LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/${core_LD} NO_STARTUP)
+set_target_properties(fw_heap_probe PROPERTIES EXCLUDE_FROM_ALL ON)

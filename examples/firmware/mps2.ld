@@ -5,4 +5,5 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 256K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 16K
 }
-INCLUDE sections.ld
+_min_stack = 4K;
+INCLUDE sections.ld  /* cmake/target/sections.ld (the target kit) */

@@ -6,4 +6,5 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x10000000, LENGTH = 256K
   RAM   (rwx) : ORIGIN = 0x38000000, LENGTH = 16K
 }
-INCLUDE sections.ld
+_min_stack = 4K;
+INCLUDE sections.ld  /* cmake/target/sections.ld (the target kit) */

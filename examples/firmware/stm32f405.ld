@@ -7,4 +7,5 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 1024K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
 }
-INCLUDE sections.ld
+_min_stack = 4K;
+INCLUDE sections.ld  /* cmake/target/sections.ld (the target kit) */

@@ -13,7 +13,7 @@
 //
 //   .data : { ... *(.data*) *(.ramfunc*) ... } > RAM AT> FLASH
 //
-// (examples/firmware/sections.ld). The linker inserts a long-branch veneer (GNU ld) or thunk (LLD)
+// (cmake/target/sections.ld). The linker inserts a long-branch veneer (GNU ld) or thunk (LLD)
 // for calls between flash and RAM. The marked function is `flatten`: with GCC every call in it
 // whose body the compiler sees (all of ptp's block steps) is inlined, recursively, so the whole
 // step moves to RAM; what it cannot inline (the soft-float or 64-bit library routines on M0+/M3)

@@ -1,5 +1,7 @@
-# ctest driver: builds tests/consumer against ptp one way (MODE=package|subdir) and runs it.
-# Inputs: MODE, PTP_SOURCE_DIR, WORK_DIR, CXX, GENERATOR.
+# ctest driver: builds tests/consumer against ptp one way (MODE=package|subdir) and runs it;
+# MODE=firmware: builds tests/consumer/firmware, an out-of-tree firmware project, against the
+# installed package and its target kit with the installed toolchain file, and runs it in QEMU.
+# Inputs: MODE, PTP_SOURCE_DIR, WORK_DIR, CXX, GENERATOR; for MODE=firmware ARM_GXX, QEMU.
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
 
@@ -22,6 +24,26 @@ if(MODE STREQUAL "package")
   endif()
   run(${CMAKE_COMMAND} -S ${PTP_SOURCE_DIR}/tests/consumer -B ${WORK_DIR}/consumer ${common}
       -DPTP_CONSUME=package -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
+elseif(MODE STREQUAL "firmware")
+  run(${CMAKE_COMMAND} -S ${PTP_SOURCE_DIR} -B ${WORK_DIR}/ptp-build ${common}
+      -DPTP_BUILD_TESTS=OFF -DPTP_BUILD_EXAMPLES=OFF -DPTP_BUILD_BENCH=OFF)
+  run(${CMAKE_COMMAND} --install ${WORK_DIR}/ptp-build --prefix ${WORK_DIR}/prefix)
+  set(tc ${WORK_DIR}/prefix/share/cmake/ptp/arm-none-eabi.cmake)
+  if(NOT EXISTS ${tc})
+    message(FATAL_ERROR "install did not place the toolchain file ${tc}")
+  endif()
+  get_filename_component(arm_bin "${ARM_GXX}" DIRECTORY)
+  set(ENV{PATH} "${arm_bin}:$ENV{PATH}")  # the toolchain file names the compilers by name
+  run(${CMAKE_COMMAND} -S ${PTP_SOURCE_DIR}/tests/consumer/firmware -B ${WORK_DIR}/consumer -G ${GENERATOR}
+      -DCMAKE_BUILD_TYPE=Release -DCMAKE_TOOLCHAIN_FILE=${tc} -DPTP_FW_CPU=m4f
+      -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
+  run(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer)
+  run(timeout -s KILL 60 ${QEMU} -M mps2-an386 -nographic -no-reboot -kernel ${WORK_DIR}/consumer/app.elf)
+  if(NOT last_output MATCHES "ptp firmware consumer: ok [0-9]+")
+    message(FATAL_ERROR "the firmware printed: ${last_output}")
+  endif()
+  message(STATUS "firmware consumer ok: ${last_output}")
+  return()
 elseif(MODE STREQUAL "subdir")
   run(${CMAKE_COMMAND} -S ${PTP_SOURCE_DIR}/tests/consumer -B ${WORK_DIR}/consumer ${common}
       -DPTP_CONSUME=subdir -DPTP_SOURCE_DIR=${PTP_SOURCE_DIR})

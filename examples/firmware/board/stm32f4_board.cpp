@@ -12,7 +12,7 @@ extern "C" void Default_IRQHandler() {
 }
 
 namespace {
-// STM32F405: 82 external interrupts after the 16 core vectors (startup.cpp); TIM2 is number 28.
+// STM32F405: 82 external interrupts after the 16 core vectors (the kit's startup.cpp); TIM2 is number 28.
 using Handler = void (*)();
 constexpr std::array<Handler, 82> irq_table() {
   std::array<Handler, 82> t{};

@@ -1,7 +1,8 @@
-/* Sections shared by the board linker scripts (mps2.ld, mps2_an505.ld), which define the
-   memory regions FLASH (code) and RAM (data, stack) and INCLUDE this file. */
+/* ptp's sections for Cortex-M images (the target kit): a memory script defines the regions
+   FLASH (code) and RAM (data, stack) and the symbol _min_stack (the RAM to leave free for the
+   stack), then INCLUDEs this file (memory.ld.in, or the examples' mps2.ld, mps2_an505.ld,
+   stm32f405.ld). startup.cpp uses the symbols defined here. */
 ENTRY(Reset_Handler)
-_min_stack = 4K;
 
 SECTIONS
 {
