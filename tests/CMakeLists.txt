@@ -224,6 +224,13 @@ foreach(core IN LISTS PTP_CORES)
                        -DHOST=$<TARGET_FILE:fw_learn_run_host_float>
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board.cmake)
       list(APPEND fw_tests firmware.board_ilc.${tag})
+      if(PTP_BUILD_EXAMPLES)  # ptp_tune is an example target
+        add_test(NAME firmware.board_log.${tag}
+                 COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_board_log.elf -DQEMU=${PTP_QEMU}
+                         -DTUNE=$<TARGET_FILE:ptp_tune> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/board-log-${tag}
+                         -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board_log.cmake)
+        list(APPEND fw_tests firmware.board_log.${tag})
+      endif()
       add_test(NAME firmware.noheap.fw_board.${tag}
                COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_board_real.elf ${fw_tools}
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include <ptp/log_frame.hpp>
 #include <ptp/sim/frf.hpp>
 #include "../examples/paper1/scenario.hpp"
 #include "../examples/paper2/scenario.hpp"
@@ -221,6 +222,41 @@ TEST(TuneCli, WritesAnIncludableHeader) {
                          PTP_INCLUDE + " " + main_cpp.string() + " -o " + exe.string();
   ASSERT_EQ(std::system(cc.c_str()), 0);
   EXPECT_EQ(std::system(exe.string().c_str()), 0);
+}
+
+// ptp_tune decode: a captured stream of log frames (one byte lost in transit) -> the CSV the
+// other subcommands read, the damaged record left out and reported.
+TEST(TuneCli, DecodesALogStream) {
+  std::vector<std::uint8_t> bytes;
+  std::array<std::uint8_t, ptp::log::max_frame_size(64)> buf{};
+  std::uint16_t seq = 0;
+  auto add = [&](std::size_t n) {
+    bytes.insert(bytes.end(), buf.begin(), buf.begin() + static_cast<long>(n));
+  };
+  add(ptp::log::encode_header(seq++, "t_s,current_A,position_um", buf.data(), buf.size()));
+  std::size_t damaged_at = 0;
+  for (int k = 0; k < 50; ++k) {
+    if (k == 20) damaged_at = bytes.size() + 4;
+    add(ptp::log::encode_record<3>(seq++, {static_cast<float>(k) * 0.5f, 2.0f, static_cast<float>(k * k)},
+                                   buf.data(), buf.size()));
+  }
+  bytes.erase(bytes.begin() + static_cast<long>(damaged_at));
+  const fs::path in = tmp("uart.bin"), out = tmp("log.csv"), err = tmp("decode.err");
+  std::ofstream(in, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  const std::string cmd = std::string(PTP_TUNE_EXE) + " decode --in " + in.string() + " --out " +
+                          out.string() + " > /dev/null 2> " + err.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  tune::Table t;
+  std::string e;
+  ASSERT_TRUE(tune::read_csv(out.string(), {"t_s", "current_A", "position_um"}, t, e)) << e;
+  ASSERT_EQ(t.rows(), 49u);
+  EXPECT_EQ(t.col("t_s")[19], 9.5);
+  EXPECT_EQ(t.col("t_s")[20], 10.5);  // record 20 was damaged: 21 follows
+  EXPECT_EQ(t.col("position_um")[48], 49.0 * 49.0);
+  std::ifstream log(err);
+  const std::string text((std::istreambuf_iterator<char>(log)), {});
+  EXPECT_NE(text.find("1 damaged, 1 missing, 49 rows"), std::string::npos) << text;
 }
 
 }  // namespace

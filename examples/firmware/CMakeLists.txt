@@ -55,6 +55,8 @@ if(PTP_FW_CPU STREQUAL "m4f")
   endforeach()
   # the ILC's between-cycle update in the main loop while the interrupt keeps stepping
   fw_image(fw_board_ilc stm32f405.ld fw_board_ilc.cpp board/stm32f4_board.cpp)
+  # the board logs its own step I experiment (LogRing + ptp::log frames over USART1)
+  fw_image(fw_board_log stm32f405.ld fw_board_log.cpp board/stm32f4_board.cpp)
 endif()
 
 # Compile-time configuration (fw_static.cpp): CM-NCTF + notch, P + FIR + SMC, and the empty image

@@ -6,6 +6,7 @@
 //   ptp_tune ilc --in frf.csv   --out ilc.hpp [--report R.md] --kp kp [--period 0.001] [--max-tau 10]
 //   ptp_tune fir --in cycle.csv --out fir.hpp [--report R.md] [--n1 3] [--n2max 6] [--n2 N] [--from k] [--to
 //   k]
+//   ptp_tune decode --in stream.bin --out log.csv   (frames of ptp/log_frame.hpp, e.g. a UART capture)
 //
 // A malformed file gets a message with its line and column, exit status 2, and nothing is written.
 #include <cstdio>
@@ -17,12 +18,14 @@
 #include <vector>
 
 #include "../common/host_io.hpp"
+#include "log_decode.hpp"
 #include "tune_lib.hpp"
 
 namespace {
 
 const char* const kUsage[] = {
-    "usage: ptp_tune <nct|pi|ilc|fir> --in FILE --out HEADER [--report FILE.md] [options]   (ptp_tune SUB "
+    "usage: ptp_tune <nct|pi|ilc|fir|decode> --in FILE --out HEADER [--report FILE.md] [options]   (ptp_tune "
+    "SUB "
     "--help)",
     "ptp_tune nct: open-loop step record -> NCT table, K, alpha (Sec. 3.2 I), notch and d_micro (IV)\n"
     "  --in FILE     columns t_s, current_A, position_um and velocity_um_s or motor_um: a constant current,\n"
@@ -42,7 +45,10 @@ const char* const kUsage[] = {
     "2)\n"
     "  --in FILE     columns xr, vhat (reference and learned signal of one cycle, one row per sample)\n"
     "  --n1 N (3)  --n2max N (6)  --n2 N (default: the n2 of least SSD)  --from K --to K (fit window, "
-    "samples)"};
+    "samples)",
+    "ptp_tune decode: a captured log stream (ptp/log_frame.hpp frames, e.g. from a UART) -> CSV\n"
+    "  --in FILE     the raw bytes;  --out FILE.csv   the header's columns, one row per record\n"
+    "  damaged frames (a lost or flipped byte) are skipped and counted on stderr"};
 
 int usage(int which, int rc) {
   std::fprintf(rc == 0 ? stdout : stderr, "%s\n", kUsage[which]);
@@ -80,7 +86,12 @@ bool write_all(const tune::Header& h, const std::string& out, const std::string&
 int main(int argc, char** argv) {
   if (argc < 2) return usage(0, 2);
   const std::string sub = argv[1];
-  const int which = sub == "nct" ? 1 : sub == "pi" ? 2 : sub == "ilc" ? 3 : sub == "fir" ? 4 : 0;
+  const int which = sub == "nct"      ? 1
+                    : sub == "pi"     ? 2
+                    : sub == "ilc"    ? 3
+                    : sub == "fir"    ? 4
+                    : sub == "decode" ? 5
+                                      : 0;
   if (which == 0) return usage(0, sub == "--help" || sub == "-h" ? 0 : 2);
   std::map<std::string, std::string> opt;
   for (int i = 2; i < argc; ++i) {
@@ -116,6 +127,31 @@ int main(int argc, char** argv) {
     return usage(which, 2);
   }
   const std::string in = opt["in"], out = opt["out"], rep = opt.count("report") ? opt["report"] : "";
+  if (which == 5) {  // decode: bytes -> CSV
+    std::ifstream f(in, std::ios::binary);
+    if (!f) {
+      std::fprintf(stderr, "ptp_tune decode: cannot read %s\n", in.c_str());
+      return 2;
+    }
+    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)), {});
+    const tune::DecodedLog log = tune::decode_log(bytes);
+    std::fprintf(stderr, "ptp_tune decode: %zu frames, %zu damaged, %zu missing, %zu rows\n", log.frames_ok,
+                 log.frames_bad, log.frames_missing, log.rows.size());
+    if (log.columns.empty()) {
+      std::fprintf(stderr, "ptp_tune decode: %s: no header frame (no column names)\n", in.c_str());
+      return 2;
+    }
+    std::string csv;
+    for (std::size_t c = 0; c < log.columns.size(); ++c) csv += (c ? "," : "") + log.columns[c];
+    csv += "\n";
+    for (const auto& row : log.rows) {
+      for (std::size_t c = 0; c < row.size(); ++c) csv += (c ? "," : "") + fmt(row[c]);
+      csv += "\n";
+    }
+    std::ofstream(out) << csv;
+    std::printf("wrote %s\n", out.c_str());
+    return 0;
+  }
   const std::vector<std::vector<std::string>> required = {{},
                                                           {"t_s", "current_A", "position_um"},
                                                           {"kp", "current_pp_A"},

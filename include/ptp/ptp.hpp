@@ -14,6 +14,8 @@
 #include "fir_increment.hpp"
 #include "fixed.hpp"
 #include "ilc.hpp"
+#include "log_frame.hpp"
+#include "log_ring.hpp"
 #include "lookahead_queue.hpp"
 #include "mailbox.hpp"
 #include "mirrored_ring.hpp"

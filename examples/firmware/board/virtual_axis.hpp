@@ -17,8 +17,9 @@ namespace board {
 class VirtualAxis {
  public:
   explicit VirtualAxis(double period_us) noexcept : period_us_(period_us) {}
-  ptp::Status configure() noexcept {
-    auto p = ptp::sim::BallScrewParams::x_axis();
+  /// The X axis of paper 2 (or, with y_axis, the Y axis its step I runs on).
+  ptp::Status configure(bool y_axis = false) noexcept {
+    auto p = y_axis ? ptp::sim::BallScrewParams::y_axis() : ptp::sim::BallScrewParams::x_axis();
     p.current_limit = 6.0;
     return plant_.set_params(p);
   }

@@ -1,0 +1,120 @@
+// The log recorder (ptp/log_ring.hpp), the frames (ptp/log_frame.hpp) and the host decoder
+// (examples/tune/log_decode.hpp): records in, the same records out, and a lost, flipped or merged
+// byte costs exactly the frames it touched.
+#include <ptp/log_frame.hpp>
+#include <ptp/log_ring.hpp>
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "../examples/tune/log_decode.hpp"
+
+namespace {
+
+TEST(LogFrame, Crc16CcittFalse) {
+  constexpr std::array<std::uint8_t, 9> check{'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+  static_assert(ptp::log::crc16(check.data(), check.size()) == 0x29B1u);
+  EXPECT_EQ(ptp::log::crc16(check.data(), check.size()), 0x29B1u);
+}
+
+TEST(LogRing, FifoAndCountedDrops) {
+  ptp::LogRing<std::array<float, 3>, 4> ring;
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(ring.push({static_cast<float>(i), 0.f, 0.f}));
+  EXPECT_FALSE(ring.push({9.f, 0.f, 0.f}));  // full: the new record is dropped, not an old one
+  EXPECT_EQ(ring.dropped(), 1u);
+  EXPECT_EQ(ring.size(), 4u);
+  std::array<float, 3> r{};
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_TRUE(ring.pop(r));
+    EXPECT_EQ(r[0], static_cast<float>(i));
+  }
+  EXPECT_FALSE(ring.pop(r));
+  for (int i = 0; i < 10; ++i) {  // wraps around
+    EXPECT_TRUE(ring.push({static_cast<float>(10 + i), 0.f, 0.f}));
+    ASSERT_TRUE(ring.pop(r));
+    EXPECT_EQ(r[0], static_cast<float>(10 + i));
+  }
+}
+
+// A stream as the firmware sends it: the header, then one frame per record (zeros included, so
+// COBS has work to do). starts[i]: where frame i begins.
+std::vector<std::uint8_t> stream_of(int records, std::vector<std::size_t>& starts) {
+  std::vector<std::uint8_t> s;
+  std::array<std::uint8_t, ptp::log::max_frame_size(64)> buf{};
+  std::uint16_t seq = 0;
+  auto add = [&](std::size_t n) {
+    EXPECT_GT(n, 0u);
+    starts.push_back(s.size());
+    s.insert(s.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n));
+  };
+  add(ptp::log::encode_header(seq++, "t_s,current_A,position_um", buf.data(), buf.size()));
+  for (int k = 0; k < records; ++k)
+    add(ptp::log::encode_record<3>(
+        seq++, {static_cast<float>(k) * 2e-4f, k % 7 == 0 ? 0.0f : 1.5f, -0.25f * static_cast<float>(k)},
+        buf.data(), buf.size()));
+  return s;
+}
+
+TEST(LogFrame, RoundTrip) {
+  std::vector<std::size_t> starts;
+  const auto s = stream_of(100, starts);
+  const tune::DecodedLog log = tune::decode_log(s);
+  ASSERT_EQ(log.columns, (std::vector<std::string>{"t_s", "current_A", "position_um"}));
+  ASSERT_EQ(log.rows.size(), 100u);
+  for (int k = 0; k < 100; ++k) {
+    EXPECT_EQ(log.rows[static_cast<std::size_t>(k)][0], static_cast<double>(static_cast<float>(k) * 2e-4f));
+    EXPECT_EQ(log.rows[static_cast<std::size_t>(k)][1], k % 7 == 0 ? 0.0 : 1.5);
+    EXPECT_EQ(log.rows[static_cast<std::size_t>(k)][2], static_cast<double>(-0.25f * static_cast<float>(k)));
+  }
+  EXPECT_EQ(log.frames_ok, 101u);
+  EXPECT_EQ(log.frames_bad, 0u);
+  EXPECT_EQ(log.frames_missing, 0u);
+}
+
+TEST(LogFrame, ALostByteCostsItsFrameOnly) {
+  std::vector<std::size_t> starts;
+  auto s = stream_of(100, starts);
+  s.erase(s.begin() + static_cast<std::ptrdiff_t>(starts[41] + 5));  // inside record 40's frame
+  const tune::DecodedLog log = tune::decode_log(s);
+  EXPECT_EQ(log.frames_bad, 1u);
+  EXPECT_EQ(log.frames_missing, 1u);
+  ASSERT_EQ(log.rows.size(), 99u);
+  EXPECT_EQ(log.rows[39][2], -0.25 * 39);
+  EXPECT_EQ(log.rows[40][2], -0.25 * 41);  // record 40 is gone, 41 follows
+}
+
+TEST(LogFrame, AFlippedBitOrALostDelimiterIsCaught) {
+  std::vector<std::size_t> starts;
+  auto flipped = stream_of(50, starts);
+  flipped[starts[11] + 6] ^= 0x10u;
+  const tune::DecodedLog a = tune::decode_log(flipped);
+  EXPECT_EQ(a.frames_bad, 1u);
+  EXPECT_EQ(a.rows.size(), 49u);
+  auto merged = stream_of(50, starts);
+  merged.erase(merged.begin() + static_cast<std::ptrdiff_t>(starts[21] - 1));  // record 19's delimiter
+  const tune::DecodedLog b = tune::decode_log(merged);
+  EXPECT_EQ(b.frames_bad, 1u);      // records 19 and 20 run into one frame
+  EXPECT_EQ(b.frames_missing, 2u);  // both lost
+  EXPECT_EQ(b.rows.size(), 48u);
+}
+
+TEST(LogFrame, LongFramesAndLimits) {
+  const std::string name(ptp::log::kMaxBody, 'a');  // over 254 non-zero bytes: COBS's 0xFF blocks
+  std::array<std::uint8_t, ptp::log::max_frame_size(ptp::log::kMaxBody)> buf{};
+  const std::size_t n = ptp::log::encode_header(7, name.c_str(), buf.data(), buf.size());
+  ASSERT_GT(n, 0u);
+  const tune::DecodedLog log =
+      tune::decode_log(std::vector<std::uint8_t>(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n)));
+  ASSERT_EQ(log.columns.size(), 1u);
+  EXPECT_EQ(log.columns[0], name);
+  EXPECT_EQ(ptp::log::encode_header(7, name.c_str(), buf.data(), buf.size() - 1), 0u);  // too small
+  const std::string too_long(ptp::log::kMaxBody + 1, 'b');
+  std::array<std::uint8_t, 400> big{};
+  EXPECT_EQ(ptp::log::encode_header(0, too_long.c_str(), big.data(), big.size()), 0u);
+}
+
+}  // namespace
