@@ -225,11 +225,23 @@ foreach(core IN LISTS PTP_CORES)
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board.cmake)
       list(APPEND fw_tests firmware.board_ilc.${tag})
       if(PTP_BUILD_EXAMPLES)  # ptp_tune is an example target
+        # the closed tuning loop: firmware 1's logs -> ptp_tune -> headers -> firmware 2 (the second
+        # half with GCC only: it builds in the firmware tree and contours for 15 s)
+        set(tuned ${CMAKE_CURRENT_BINARY_DIR}/board-log-${tag})
         add_test(NAME firmware.board_log.${tag}
                  COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_board_log.elf -DQEMU=${PTP_QEMU}
-                         -DTUNE=$<TARGET_FILE:ptp_tune> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/board-log-${tag}
+                         -DTUNE=$<TARGET_FILE:ptp_tune> -DWORK=${tuned}
+                         -DRESULTS=${PROJECT_SOURCE_DIR}/docs/paper2_results.md
                          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board_log.cmake)
+        set_tests_properties(firmware.board_log.${tag} PROPERTIES FIXTURES_SETUP board_tuned_${tag})
         list(APPEND fw_tests firmware.board_log.${tag})
+        if(cc STREQUAL "gcc")
+          add_test(NAME firmware.board_tuned.${tag}
+                   COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -DTUNED=${tuned} -DQEMU=${PTP_QEMU}
+                           -DRESULTS=${PROJECT_SOURCE_DIR}/docs/paper2_results.md
+                           -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board_tuned.cmake)
+          list(APPEND fw_tests firmware.board_tuned.${tag})
+        endif()
       endif()
       add_test(NAME firmware.noheap.fw_board.${tag}
                COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_board_real.elf ${fw_tools}
@@ -267,6 +279,10 @@ foreach(core IN LISTS PTP_CORES)
       list(APPEND fw_tests firmware.count.${k}.${tag})
     endforeach()
     set_tests_properties(${fw_tests} PROPERTIES FIXTURES_REQUIRED fw_${tag} TIMEOUT 300)
+    if(TEST firmware.board_tuned.${tag})  # after the board's own logs have been tuned
+      set_tests_properties(firmware.board_tuned.${tag}
+                           PROPERTIES FIXTURES_REQUIRED "fw_${tag};board_tuned_${tag}")
+    endif()
     if(fw_missing OR (cc STREQUAL "clang" AND fw_clang_missing))
       set_tests_properties(firmware.build.${tag} ${fw_tests} PROPERTIES DISABLED TRUE)
     endif()

@@ -63,12 +63,14 @@ TEST(LogFrame, RoundTrip) {
   std::vector<std::size_t> starts;
   const auto s = stream_of(100, starts);
   const tune::DecodedLog log = tune::decode_log(s);
-  ASSERT_EQ(log.columns, (std::vector<std::string>{"t_s", "current_A", "position_um"}));
-  ASSERT_EQ(log.rows.size(), 100u);
+  ASSERT_EQ(log.tables.size(), 1u);
+  const auto& t = log.tables[0];
+  ASSERT_EQ(t.columns, (std::vector<std::string>{"t_s", "current_A", "position_um"}));
+  ASSERT_EQ(t.rows.size(), 100u);
   for (int k = 0; k < 100; ++k) {
-    EXPECT_EQ(log.rows[static_cast<std::size_t>(k)][0], static_cast<double>(static_cast<float>(k) * 2e-4f));
-    EXPECT_EQ(log.rows[static_cast<std::size_t>(k)][1], k % 7 == 0 ? 0.0 : 1.5);
-    EXPECT_EQ(log.rows[static_cast<std::size_t>(k)][2], static_cast<double>(-0.25f * static_cast<float>(k)));
+    EXPECT_EQ(t.rows[static_cast<std::size_t>(k)][0], static_cast<double>(static_cast<float>(k) * 2e-4f));
+    EXPECT_EQ(t.rows[static_cast<std::size_t>(k)][1], k % 7 == 0 ? 0.0 : 1.5);
+    EXPECT_EQ(t.rows[static_cast<std::size_t>(k)][2], static_cast<double>(-0.25f * static_cast<float>(k)));
   }
   EXPECT_EQ(log.frames_ok, 101u);
   EXPECT_EQ(log.frames_bad, 0u);
@@ -82,9 +84,45 @@ TEST(LogFrame, ALostByteCostsItsFrameOnly) {
   const tune::DecodedLog log = tune::decode_log(s);
   EXPECT_EQ(log.frames_bad, 1u);
   EXPECT_EQ(log.frames_missing, 1u);
-  ASSERT_EQ(log.rows.size(), 99u);
-  EXPECT_EQ(log.rows[39][2], -0.25 * 39);
-  EXPECT_EQ(log.rows[40][2], -0.25 * 41);  // record 40 is gone, 41 follows
+  ASSERT_EQ(log.tables.size(), 1u);
+  const auto& rows = log.tables[0].rows;
+  ASSERT_EQ(rows.size(), 99u);
+  EXPECT_EQ(rows[39][2], -0.25 * 39);
+  EXPECT_EQ(rows[40][2], -0.25 * 41);  // record 40 is gone, 41 follows
+}
+
+// Two experiments in one stream, each with its own header (fw_board_log: step I, then the gain
+// sweep): two tables; a record whose width is not its header's is refused, and records after a
+// lost header are counted, never filed under the previous table's columns.
+TEST(LogFrame, EachHeaderStartsATable) {
+  std::vector<std::uint8_t> s;
+  std::array<std::uint8_t, ptp::log::max_frame_size(64)> buf{};
+  std::uint16_t seq = 0;
+  std::size_t second_header = 0;
+  const auto add = [&](std::size_t n) { s.insert(s.end(), buf.begin(), buf.begin() + static_cast<long>(n)); };
+  add(ptp::log::encode_header(seq++, "a,b", buf.data(), buf.size()));
+  for (int k = 0; k < 5; ++k)
+    add(ptp::log::encode_record<2>(seq++, {1.0f * static_cast<float>(k), 2.0f}, buf.data(), buf.size()));
+  add(ptp::log::encode_record<3>(seq++, {1.0f, 2.0f, 3.0f}, buf.data(), buf.size()));  // wrong width
+  second_header = s.size();
+  add(ptp::log::encode_header(seq++, "kp,pp,run", buf.data(), buf.size()));
+  for (int k = 0; k < 3; ++k)
+    add(ptp::log::encode_record<3>(seq++, {0.5f, 0.1f, 2.0f}, buf.data(), buf.size()));
+  const tune::DecodedLog log = tune::decode_log(s);
+  ASSERT_EQ(log.tables.size(), 2u);
+  EXPECT_EQ(log.tables[0].columns, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(log.tables[0].rows.size(), 5u);
+  EXPECT_EQ(log.tables[1].columns, (std::vector<std::string>{"kp", "pp", "run"}));
+  EXPECT_EQ(log.tables[1].rows.size(), 3u);
+  EXPECT_EQ(log.rows_wrong_width, 1u);
+
+  auto lost = s;
+  lost.erase(lost.begin() + static_cast<long>(second_header + 3));  // the second header is damaged
+  const tune::DecodedLog l = tune::decode_log(lost);
+  ASSERT_EQ(l.tables.size(), 1u);
+  EXPECT_EQ(l.tables[0].rows.size(), 5u);
+  EXPECT_EQ(l.rows_wrong_width, 4u);  // the 3-wide rows do not join the 2-wide table
+  EXPECT_EQ(l.frames_bad, 1u);
 }
 
 TEST(LogFrame, AFlippedBitOrALostDelimiterIsCaught) {
@@ -93,13 +131,13 @@ TEST(LogFrame, AFlippedBitOrALostDelimiterIsCaught) {
   flipped[starts[11] + 6] ^= 0x10u;
   const tune::DecodedLog a = tune::decode_log(flipped);
   EXPECT_EQ(a.frames_bad, 1u);
-  EXPECT_EQ(a.rows.size(), 49u);
+  EXPECT_EQ(a.tables.at(0).rows.size(), 49u);
   auto merged = stream_of(50, starts);
   merged.erase(merged.begin() + static_cast<std::ptrdiff_t>(starts[21] - 1));  // record 19's delimiter
   const tune::DecodedLog b = tune::decode_log(merged);
   EXPECT_EQ(b.frames_bad, 1u);      // records 19 and 20 run into one frame
   EXPECT_EQ(b.frames_missing, 2u);  // both lost
-  EXPECT_EQ(b.rows.size(), 48u);
+  EXPECT_EQ(b.tables.at(0).rows.size(), 48u);
 }
 
 TEST(LogFrame, LongFramesAndLimits) {
@@ -109,8 +147,9 @@ TEST(LogFrame, LongFramesAndLimits) {
   ASSERT_GT(n, 0u);
   const tune::DecodedLog log =
       tune::decode_log(std::vector<std::uint8_t>(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n)));
-  ASSERT_EQ(log.columns.size(), 1u);
-  EXPECT_EQ(log.columns[0], name);
+  ASSERT_EQ(log.tables.size(), 1u);
+  ASSERT_EQ(log.tables[0].columns.size(), 1u);
+  EXPECT_EQ(log.tables[0].columns[0], name);
   EXPECT_EQ(ptp::log::encode_header(7, name.c_str(), buf.data(), buf.size() - 1), 0u);  // too small
   const std::string too_long(ptp::log::kMaxBody + 1, 'b');
   std::array<std::uint8_t, 400> big{};

@@ -102,6 +102,34 @@ TEST(TunePi, UltimateGainFromASweepMatchesTheBisection) {
   EXPECT_EQ(r.gains.status, ptp::Status::ok);
 }
 
+// Several sweeps in one file (the board sweeps X and Y in the macro and the micro range): each run
+// gets its own ultimate gain from its own rows, in any order; the smallest counts. A run that never
+// oscillates is an error, not silently ignored: its ultimate gain could be the smallest.
+TEST(TunePi, RunsAreSweptSeparatelyAndTheSmallestUltimateGainCounts) {
+  const fs::path p = tmp("runs.csv");
+  {
+    std::ofstream o(p);
+    o << "run,kp,current_pp_A\n";
+    // run 0 oscillates from 20, run 1 from 12; rows shuffled, a bisection's order
+    for (const double kp : {32.0, 16.0, 24.0, 20.0, 18.0, 19.0})
+      o << "0," << kp << "," << (kp >= 20 ? 8 : 0.5) << "\n";
+    for (const double kp : {8.0, 16.0, 12.0, 10.0, 11.0})
+      o << "1," << kp << "," << (kp >= 12 ? 12 : 0.1) << "\n";
+  }
+  const auto r = tune::tune_pi(read_ok(p, {"kp", "current_pp_A"}), 49.2, 50.0, 2.0, 4.0, 6.0);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  ASSERT_EQ(r.runs.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.runs[0].kpu, std::sqrt(19.0 * 20.0));
+  EXPECT_DOUBLE_EQ(r.runs[1].kpu, std::sqrt(11.0 * 12.0));
+  EXPECT_DOUBLE_EQ(r.kpu, std::sqrt(11.0 * 12.0));
+  {
+    std::ofstream o(p, std::ios::app);
+    o << "2,5,0.1\n2,50,0.2\n";  // run 2 stays stable up to 50
+  }
+  const auto bad = tune::tune_pi(read_ok(p, {"kp", "current_pp_A"}), 49.2, 50.0, 2.0, 4.0, 6.0);
+  EXPECT_NE(bad.error.find("run 2 never oscillates"), std::string::npos) << bad.error;
+}
+
 TEST(TuneIlc, FindsTheDesignOfDocsPaper1FromTheStageFrf) {
   const fs::path p = tmp("frf.csv");
   const paper1::Setup s;

@@ -55,8 +55,13 @@ if(PTP_FW_CPU STREQUAL "m4f")
   endforeach()
   # the ILC's between-cycle update in the main loop while the interrupt keeps stepping
   fw_image(fw_board_ilc stm32f405.ld fw_board_ilc.cpp board/stm32f4_board.cpp)
-  # the board logs its own step I experiment (LogRing + ptp::log frames over USART1)
+  # the closed tuning loop (docs/tuning.md): firmware 1 logs step I and the P-only sweep
+  # (LogRing + ptp::log frames over USART1); firmware 2 runs CM-NCTF from the headers ptp_tune
+  # wrote from those logs into <this build>/tuned/, so it is built on demand, not by default
   fw_image(fw_board_log stm32f405.ld fw_board_log.cpp board/stm32f4_board.cpp)
+  fw_image(fw_board_tuned stm32f405.ld fw_board_tuned.cpp board/stm32f4_board.cpp)
+  set_target_properties(fw_board_tuned PROPERTIES EXCLUDE_FROM_ALL ON)
+  target_include_directories(fw_board_tuned PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 
 # Compile-time configuration (fw_static.cpp): CM-NCTF + notch, P + FIR + SMC, and the empty image

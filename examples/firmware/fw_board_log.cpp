@@ -1,14 +1,28 @@
-// Firmware example 7: the board logs its own experiment for the tuning tools (STM32F405, QEMU
-// netduinoplus2). Paper 2's step I runs in TIM2's interrupt at 5 kHz on the virtual Y axis:
-// 2 A for 150 ms, then the drive cut (the free deceleration is the NCT). Every sample the
-// interrupt pushes one record (t, current, table and motor position) into a ptp::LogRing; the
-// main loop drains it over USART1 as ptp::log frames (COBS, CRC-16, sequence numbers), header
-// first. On the host: `ptp_tune decode` turns the captured stream into the CSV that
-// `ptp_tune nct` reads (ctest firmware.board_log.m4f runs that chain).
+// Firmware example 7 ("firmware 1" of the closed tuning loop, docs/tuning.md): the board runs
+// paper 2's design experiments and logs them for the tuning tools (STM32F405, QEMU
+// netduinoplus2). Every experiment runs in TIM2's interrupt at 5 kHz on the virtual axis; the
+// main loop sets each one up while the interrupt is idle and drains the log over USART1 as
+// ptp::log frames (COBS, CRC-16, sequence numbers), each table after its own header frame.
+//
+// Table 1, step I: 2 A for 150 ms on the Y axis, then the drive cut (the free deceleration is the
+//   NCT); one record per sample (t, current, table and motor position).
+// Table 2, step II: the P-only gain sweep. The sweep needs an NCT, so the main loop builds one
+//   from the records it has just sent (ptp::design, the same functions as `ptp_tune nct`; design
+//   math is fine in main). Four runs, as the host demo: X and Y, each in the macro range (a 20 um
+//   step) and the micro-dynamic range (0.1 um). Per run the gain doubles from 1 until the loop
+//   oscillates (the current swings over more than u_s / 2 in the last 100 ms of a 1 s
+//   experiment), then 5 bisections in the last bracket; one record per experiment.
+//
+// On the host: `ptp_tune decode --table 1` -> `ptp_tune nct`, `--table 2` -> `ptp_tune pi`; the
+// headers they write build firmware 2 (fw_board_tuned). ctest firmware.board_log.m4f runs it.
+#include <ptp/design/nctf_design.hpp>
 #include <ptp/log_frame.hpp>
 #include <ptp/log_ring.hpp>
+#include <ptp/nctf_controller.hpp>
 
 #include <array>
+#include <atomic>
+#include <cmath>
 #include <cstdint>
 
 #include "board/stm32f4_board.hpp"
@@ -18,11 +32,27 @@
 
 namespace {
 
-constexpr std::uint32_t kSamples = 2500, kCut = 750;  // 0.5 s; the drive cut at 150 ms
-using Record = std::array<float, 4>;                  // t_s, current_A, position_um, motor_um
-board::VirtualAxis g_axis{200.0};
+constexpr double kT = 0.2;                                      // ms (5 kHz)
+constexpr std::uint32_t kSamples = 2500, kCut = 750;            // step I: 0.5 s, the drive cut at 150 ms
+constexpr std::uint32_t kRunSamples = 5000, kWatchFrom = 4500;  // step II: 1 s, the last 100 ms watched
+constexpr float kUs = 6.0f;                                     // A, the current limit u_s
+constexpr std::size_t kNct = 256;                               // as ptp_tune nct
+using Record = std::array<float, 4>;  // table 1: t_s, current_A, position_um, motor_um
+
+board::VirtualAxis g_axis{kT * 1000.0};
 ptp::LogRing<Record, 256> g_log;
-volatile std::uint32_t g_sample = 0;
+ptp::NctfController<float, kNct> g_ctl;  // step II: P-only, the NCT from step I
+
+// What the interrupt does: set by main (release) when the interrupt's objects are ready, and
+// back to idle by the interrupt (release) when it is done with them.
+enum Phase : std::uint32_t { kStepI, kIdle, kRunning };
+std::atomic<std::uint32_t> g_phase{kStepI};
+std::uint32_t g_k = 0;  // the sample within the phase (the interrupt's while not idle)
+struct Run {
+  float step_um;
+  double prev_motor_um;
+  float lo, hi;  // the current in the watched window
+} g_run{};
 
 void send(const std::uint8_t* p, std::size_t n) noexcept {
   using namespace stm32f4;
@@ -33,37 +63,125 @@ void send(const std::uint8_t* p, std::size_t n) noexcept {
   }
 }
 
+void wait_for_interrupt() noexcept { __asm volatile("wfi"); }  // QEMU skips the idle time
+
 }  // namespace
 
 extern "C" void TIM2_IRQHandler() {
   stm32f4::TIM2.SR() = ~stm32f4::TIM_SR_UIF;
-  const std::uint32_t k = g_sample;
-  if (k >= kSamples) return;
-  const float amps = k < kCut ? 2.0f : 0.0f;
+  const std::uint32_t phase = g_phase.load(std::memory_order_acquire);
+  if (phase == kIdle) return;
+  const std::uint32_t k = g_k;
   const board::Positions pos = g_axis.read_positions();
-  (void)g_log.push({static_cast<float>(k) * 2e-4f, amps, static_cast<float>(pos.table_um),
-                    static_cast<float>(pos.motor_um)});  // a full ring drops the record, counted
-  g_axis.write_command(amps);
-  g_sample = k + 1;
+  if (phase == kStepI) {
+    const float amps = k < kCut ? 2.0f : 0.0f;
+    (void)g_log.push({static_cast<float>(k) * 2e-4f, amps, static_cast<float>(pos.table_um),
+                      static_cast<float>(pos.motor_um)});  // a full ring drops the record, counted
+    g_axis.write_command(amps);
+  } else {  // one sample of a P-only experiment (the host demo's step II, the same loop)
+    const double v = k == 0 ? 0.0 : (pos.motor_um - g_run.prev_motor_um) / kT;
+    g_run.prev_motor_um = pos.motor_um;
+    const float u = g_ctl.step(g_run.step_um, 0.0f, static_cast<float>(pos.table_um), static_cast<float>(v));
+    g_axis.write_command(u);
+    if (k >= kWatchFrom) {
+      g_run.lo = u < g_run.lo ? u : g_run.lo;
+      g_run.hi = u > g_run.hi ? u : g_run.hi;
+    }
+  }
+  g_k = k + 1;
+  if ((phase == kStepI && k + 1 == kSamples) || (phase == kRunning && k + 1 == kRunSamples))
+    g_phase.store(kIdle, std::memory_order_release);
 }
+
+namespace {
+
+std::array<std::uint8_t, ptp::log::max_frame_size(64)> g_frame{};
+std::uint16_t g_seq = 0;
+void send_header(const char* columns) noexcept {
+  send(g_frame.data(), ptp::log::encode_header(g_seq++, columns, g_frame.data(), g_frame.size()));
+}
+template <std::size_t N>
+void send_record(const std::array<float, N>& r) noexcept {
+  send(g_frame.data(), ptp::log::encode_record<N>(g_seq++, r, g_frame.data(), g_frame.size()));
+}
+
+// Step I's records as sent (float), kept for the board's own NCT: 2 x 20 KB of RAM.
+std::array<double, kSamples> g_pos{}, g_vel{};
+ptp::NctfControllerParams<kNct> g_params{};
+
+/// One P-only experiment in the interrupt; returns the current's peak-to-peak once settled.
+float experiment(bool x_axis, float step_um, double kp) noexcept {
+  fw::require(g_axis.configure(!x_axis), "axis");  // at rest at 0, as the host's fresh plant
+  g_params.pi = {.kp = kp, .ki_per_s = 0.0, .output_limit = kUs, .sample_rate_hz = 1000.0 / kT};
+  fw::require(g_ctl.set_params(g_params), "P-only controller");
+  g_ctl.reset();
+  g_run = {step_um, 0.0, 1e9f, -1e9f};
+  g_k = 0;
+  g_phase.store(kRunning, std::memory_order_release);
+  while (g_phase.load(std::memory_order_acquire) == kRunning) wait_for_interrupt();
+  return g_run.hi - g_run.lo;
+}
+
+}  // namespace
 
 int main() {
   board::usart_init();
-  if (ptp::is_error(g_axis.configure(true))) return 1;
-  std::array<std::uint8_t, ptp::log::max_frame_size(64)> frame{};
-  std::uint16_t seq = 0;
-  send(frame.data(),
-       ptp::log::encode_header(seq++, "t_s,current_A,position_um,motor_um", frame.data(), frame.size()));
+  fw::require(g_axis.configure(true), "Y axis");
+  send_header("t_s,current_A,position_um,motor_um");
   board::control_timer_start(200);  // 5 kHz
+
+  // --- step I: drain the interrupt's records over the USART, keep them for the NCT ---
   Record r{};
+  std::uint32_t n = 0;
   for (;;) {
     // read "done" before trying the ring: a record pushed after a failed pop() but before the
     // check would otherwise be left behind
-    const bool done = g_sample >= kSamples;
+    const bool done = g_phase.load(std::memory_order_acquire) != kStepI;
     if (g_log.pop(r)) {
-      send(frame.data(), ptp::log::encode_record<4>(seq++, r, frame.data(), frame.size()));
+      send_record<4>(r);
+      if (n < kSamples) {
+        g_pos[n] = static_cast<double>(r[2]);
+        g_vel[n] = static_cast<double>(r[3]);  // the motor position; its difference below
+        ++n;
+      }
     } else if (done) {
       break;
+    }
+  }
+  for (std::uint32_t i = n; i-- > 1;) g_vel[i] = (g_vel[i] - g_vel[i - 1]) / kT;  // um/ms, as ptp_tune
+  g_vel[0] = 0.0;
+  std::size_t first = 0;
+  const std::size_t nd = ptp::design::free_deceleration(g_vel.data(), n, kCut, first);
+  const double span = nd > 1 ? std::fabs(g_pos[first + nd - 1] - g_pos[first]) : 0.0;
+  fw::require(ptp::design::build_nct<kNct>(g_pos.data() + first, g_vel.data() + first, nd,
+                                           span / (kNct - 1) * 1.02, 0.05, g_params.nct),
+              "NCT from step I");
+
+  // --- step II: the P-only sweep, four runs ---
+  send_header("run,kp,current_pp_A");
+  struct Sweep {
+    bool x_axis;
+    float step_um;
+  };
+  constexpr std::array<Sweep, 4> kRuns{{{true, 20.0f}, {true, 0.1f}, {false, 20.0f}, {false, 0.1f}}};
+  for (std::size_t run = 0; run < kRuns.size(); ++run) {
+    const auto tried = [&](double kp) {
+      const float pp = experiment(kRuns[run].x_axis, kRuns[run].step_um, kp);
+      send_record<3>({static_cast<float>(run), static_cast<float>(kp), pp});
+      return pp > 0.5f * kUs;
+    };
+    double lo = 0.0, hi = 0.0;
+    for (double kp = 1.0; kp <= 512.0; kp *= 2.0) {
+      if (tried(kp)) {
+        hi = kp;
+        break;
+      }
+      lo = kp;
+    }
+    if (hi == 0.0 || lo == 0.0) continue;     // never or always oscillates: ptp_tune pi says so
+    for (int i = 0; i < 5; ++i) {             // the bracket to 2^(1/32): K_Pu within 1.1 %
+      const double mid = std::sqrt(lo * hi);  // geometric: gains span decades
+      (tried(mid) ? hi : lo) = mid;
     }
   }
   board::control_timer_stop();

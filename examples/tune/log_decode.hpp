@@ -1,7 +1,8 @@
 // Host side of ptp/log_frame.hpp: split a captured byte stream at the 0x00 delimiters, undo
 // COBS, check the CRC and the sequence numbers, and collect the header's columns and the
 // records. A frame damaged by a lost or flipped byte is rejected and counted; the stream goes on
-// at the next delimiter. Used by `ptp_tune decode`.
+// at the next delimiter. Every header frame starts a new table (a board may log several
+// experiments one after the other, each with its own columns). Used by `ptp_tune decode`.
 #pragma once
 
 #include <ptp/log_frame.hpp>
@@ -13,11 +14,15 @@
 
 namespace tune {
 
+struct LogTable {
+  std::vector<std::string> columns;       // from its header frame
+  std::vector<std::vector<double>> rows;  // one per data frame, in order
+};
 struct DecodedLog {
-  std::vector<std::string> columns;                               // from the last header frame
-  std::vector<std::vector<double>> rows;                          // one per data frame, in order
+  std::vector<LogTable> tables;  // one per header frame, in the order they arrived
   std::size_t frames_ok = 0, frames_bad = 0, frames_missing = 0;  // bad: COBS or CRC; missing: seq gaps
-  std::size_t rows_wrong_width = 0;  // data frames whose width is not the header's
+  std::size_t rows_wrong_width = 0;    // data frames whose width is not their header's
+  std::size_t rows_before_header = 0;  // data frames before any header (the header was lost)
 };
 
 /// COBS-decode one frame (without its delimiter); false when malformed.
@@ -62,18 +67,22 @@ inline DecodedLog decode_log(const std::vector<std::uint8_t>& stream) {
     const std::uint8_t* body = raw.data() + 3;
     const std::size_t len = n - 3;
     if (raw[0] == ptp::log::kHeader) {
-      log.columns.clear();
+      auto& columns = log.tables.emplace_back().columns;
       std::string name;
       for (std::size_t i = 0; i <= len; ++i) {
         if (i == len || body[i] == ',') {
-          log.columns.push_back(name);
+          columns.push_back(name);
           name.clear();
         } else {
           name.push_back(static_cast<char>(body[i]));
         }
       }
     } else if (raw[0] == ptp::log::kData) {
-      if (len % 4 != 0 || (!log.columns.empty() && len / 4 != log.columns.size())) {
+      if (log.tables.empty()) {
+        ++log.rows_before_header;
+        return;
+      }
+      if (len % 4 != 0 || len / 4 != log.tables.back().columns.size()) {
         ++log.rows_wrong_width;
         return;
       }
@@ -83,7 +92,7 @@ inline DecodedLog decode_log(const std::vector<std::uint8_t>& stream) {
         std::memcpy(&f, body + 4 * k, 4);
         row[k] = static_cast<double>(f);
       }
-      log.rows.push_back(std::move(row));
+      log.tables.back().rows.push_back(std::move(row));
     }
   };
   for (const std::uint8_t b : stream) {

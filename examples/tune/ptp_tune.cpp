@@ -6,7 +6,8 @@
 //   ptp_tune ilc --in frf.csv   --out ilc.hpp [--report R.md] --kp kp [--period 0.001] [--max-tau 10]
 //   ptp_tune fir --in cycle.csv --out fir.hpp [--report R.md] [--n1 3] [--n2max 6] [--n2 N] [--from k] [--to
 //   k]
-//   ptp_tune decode --in stream.bin --out log.csv   (frames of ptp/log_frame.hpp, e.g. a UART capture)
+//   ptp_tune decode --in stream.bin --out log.csv [--table N]   (ptp/log_frame.hpp frames, e.g. a UART
+//   capture)
 //
 // A malformed file gets a message with its line and column, exit status 2, and nothing is written.
 #include <cstdio>
@@ -34,6 +35,7 @@ const char* const kUsage[] = {
     "ptp_tune pi: proportional-gain sweep -> ultimate gain -> PI gains with the eq. 5 check (II-III)\n"
     "  --in FILE     columns kp, current_pp_A (current peak-to-peak once settled, P-only NCTF, one row per "
     "kp)\n"
+    "                and optionally run (several sweeps, e.g. per axis and range: the smallest K_Pu counts)\n"
     "  --K K --alpha A   from ptp_tune nct ((um/ms)/A and 1/s);  --us A   current limit u_s (oscillation: pp "
     "> u_s/2)\n"
     "  --zeta Z (2)  --margin M (4): KP = K_Pu / M",
@@ -48,6 +50,7 @@ const char* const kUsage[] = {
     "samples)",
     "ptp_tune decode: a captured log stream (ptp/log_frame.hpp frames, e.g. from a UART) -> CSV\n"
     "  --in FILE     the raw bytes;  --out FILE.csv   the header's columns, one row per record\n"
+    "  --table N     every header frame starts a table (one per experiment); write the N-th (1)\n"
     "  damaged frames (a lost or flipped byte) are skipped and counted on stderr"};
 
 int usage(int which, int rc) {
@@ -135,16 +138,35 @@ int main(int argc, char** argv) {
     }
     const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)), {});
     const tune::DecodedLog log = tune::decode_log(bytes);
-    std::fprintf(stderr, "ptp_tune decode: %zu frames, %zu damaged, %zu missing, %zu rows\n", log.frames_ok,
-                 log.frames_bad, log.frames_missing, log.rows.size());
-    if (log.columns.empty()) {
+    std::size_t rows = 0;
+    for (const auto& tab : log.tables) rows += tab.rows.size();
+    std::fprintf(stderr, "ptp_tune decode: %zu frames, %zu damaged, %zu missing, %zu rows", log.frames_ok,
+                 log.frames_bad, log.frames_missing, rows);
+    if (log.rows_wrong_width + log.rows_before_header > 0)
+      std::fprintf(stderr, " (%zu refused: not their header's width or before any header)",
+                   log.rows_wrong_width + log.rows_before_header);
+    std::fprintf(stderr, "\n");
+    for (std::size_t i = 0; i < log.tables.size(); ++i) {
+      std::string cols;
+      for (const auto& c : log.tables[i].columns) cols += (cols.empty() ? "" : ",") + c;
+      std::fprintf(stderr, "  table %zu: %s (%zu rows)\n", i + 1, cols.c_str(), log.tables[i].rows.size());
+    }
+    if (log.tables.empty()) {
       std::fprintf(stderr, "ptp_tune decode: %s: no header frame (no column names)\n", in.c_str());
       return 2;
     }
+    const double which_table = num("table", 1.0);
+    if (which_table < 1.0 || which_table > static_cast<double>(log.tables.size()) ||
+        which_table != static_cast<double>(static_cast<std::size_t>(which_table))) {
+      std::fprintf(stderr, "ptp_tune decode: --table %g: the stream holds %zu table(s)\n", which_table,
+                   log.tables.size());
+      return 2;
+    }
+    const tune::LogTable& tab = log.tables[static_cast<std::size_t>(which_table) - 1];
     std::string csv;
-    for (std::size_t c = 0; c < log.columns.size(); ++c) csv += (c ? "," : "") + log.columns[c];
+    for (std::size_t c = 0; c < tab.columns.size(); ++c) csv += (c ? "," : "") + tab.columns[c];
     csv += "\n";
-    for (const auto& row : log.rows) {
+    for (const auto& row : tab.rows) {
       for (std::size_t c = 0; c < row.size(); ++c) csv += (c ? "," : "") + fmt(row[c]);
       csv += "\n";
     }
@@ -209,6 +231,12 @@ int main(int argc, char** argv) {
         .num("kPiKpu", r.kpu, "ultimate proportional gain")
         .num("kPiZeta", r.gains.zeta)
         .num("kPiWn", r.gains.wn, "1/ms");
+    if (r.runs.size() > 1) {
+      report += "| run | gains tried | K_Pu |\n| --- | --- | --- |\n";
+      for (const auto& run : r.runs)
+        report += "| " + fmt(run.run) + " | " + std::to_string(run.gains) + " | " + fmt(run.kpu) + " |\n";
+      report += "\nThe smallest K_Pu counts (one parameter set for every run).\n\n";
+    }
     report += "| result | value |\n| --- | --- |\n| K_Pu | " + fmt(r.kpu) + " |\n| KP | " + fmt(r.gains.kp) +
               " |\n| KI | " + fmt(r.gains.ki) + " |\n| zeta, wn | " + fmt(r.gains.zeta) + ", " +
               fmt(r.gains.wn) + " 1/ms |\n| eq. 5 | holds (KP < K_Pu) |\n";

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -106,32 +107,50 @@ inline NctResult tune_nct(const Table& t, double chord_per_s) {
 }
 
 // --- pi: Sec. 3.2 steps II and III from a logged proportional-gain sweep ------------------------
+struct PiRun {
+  double run{0}, kpu{0};  // the run's id and its ultimate gain (0: it never oscillated)
+  std::size_t gains{0};   // rows in the run
+};
 struct PiResult {
   double kpu{0};
+  std::vector<PiRun> runs;  // one per value of the `run` column (one run when there is none)
   ptp::design::PiGains gains{};
   std::string error;
 };
-/// Columns: kp, current_pp_A (peak-to-peak of the current once settled, one row per gain).
-/// Oscillation: current_pp_A > 0.5 u_s. K_Pu: geometric midpoint between the last stable and the
-/// first oscillating gain.
+/// Columns: kp, current_pp_A (peak-to-peak of the current once settled, one row per gain), and
+/// optionally `run`: several sweeps in one file (paper 2 sweeps each axis in the macro and the
+/// micro-dynamic range; one parameter set serves all of them, so the smallest K_Pu counts).
+/// Oscillation: current_pp_A > 0.5 u_s. A run's K_Pu: the geometric midpoint between its largest
+/// stable gain below its smallest oscillating one (rows in any order: a grid, a bisection, both).
 inline PiResult tune_pi(const Table& t, double K, double alpha_per_s, double zeta, double margin,
                         double u_s) {
   PiResult r;
-  std::vector<std::pair<double, double>> rows;
-  for (std::size_t i = 0; i < t.rows(); ++i) rows.emplace_back(t.col("kp")[i], t.col("current_pp_A")[i]);
-  std::sort(rows.begin(), rows.end());
-  double last_stable = 0;
-  for (const auto& [kp, pp] : rows) {
-    if (pp > 0.5 * u_s) {
-      r.kpu = last_stable > 0 ? std::sqrt(last_stable * kp) : kp;
-      break;
-    }
-    last_stable = kp;
+  const bool has_run = t.index("run") >= 0;
+  std::map<double, std::vector<std::pair<double, double>>> runs;
+  for (std::size_t i = 0; i < t.rows(); ++i)
+    runs[has_run ? t.col("run")[i] : 0.0].emplace_back(t.col("kp")[i], t.col("current_pp_A")[i]);
+  for (auto& [id, rows] : runs) {
+    PiRun run{id, 0.0, rows.size()};
+    double first_osc = 0;
+    for (const auto& [kp, pp] : rows)
+      if (pp > 0.5 * u_s && (first_osc == 0 || kp < first_osc)) first_osc = kp;
+    double last_stable = 0;
+    for (const auto& [kp, pp] : rows)
+      if (!(pp > 0.5 * u_s) && kp < first_osc && kp > last_stable) last_stable = kp;
+    if (first_osc > 0) run.kpu = last_stable > 0 ? std::sqrt(last_stable * first_osc) : first_osc;
+    r.runs.push_back(run);
+    if (run.kpu > 0 && (r.kpu == 0 || run.kpu < r.kpu)) r.kpu = run.kpu;
   }
   if (!(r.kpu > 0)) {
     r.error = "no oscillating gain in the sweep (raise the largest kp)";
     return r;
   }
+  for (const auto& run : r.runs)
+    if (run.kpu == 0) {
+      r.error = "run " + std::to_string(static_cast<long>(run.run)) +
+                " never oscillates (raise its largest kp): its ultimate gain may be the smallest";
+      return r;
+    }
   r.gains = ptp::design::pi_gains_from_kpu(K, alpha_per_s * 1e-3, zeta, r.kpu, margin);
   if (ptp::is_error(r.gains.status)) r.error = std::string("gains: ") + ptp::to_string(r.gains.status);
   return r;

@@ -1,24 +1,41 @@
-# ctest: the board logs its own experiment and the host tunes from it. fw_board_log runs paper 2's
-# step I in TIM2's interrupt on the virtual Y axis and sends every sample as a ptp::log frame over
-# USART1, captured to a file; `ptp_tune decode` makes the CSV, `ptp_tune nct` the NCT. Every frame
-# must arrive (none damaged or missing, 2500 rows), and the NCT's top speed must be within 5 % of
-# the host demo's step I on the same plant (53.9 mm/s, docs/paper2_results.md).
-# Inputs: ELF, QEMU, TUNE (ptp_tune), WORK.
+# ctest: the board logs its own design experiments and the host tunes from them (the first half of
+# the closed tuning loop, docs/tuning.md). fw_board_log runs paper 2's step I and the P-only gain
+# sweep in TIM2's interrupt on the virtual axes and sends them as two tables of ptp::log frames
+# over USART1, captured to a file. `ptp_tune decode` makes the CSVs, `ptp_tune nct` the NCT and
+# `ptp_tune pi` the PI gains. Every frame must arrive, the NCT's top speed must be within 5 % of
+# the host demo's step I (53.9 mm/s) and the ultimate gain within 5 % of the host demo's
+# bisection on the same plants (the "kpu" of docs/paper2_results.md). The headers are left in
+# WORK for firmware 2 (board_tuned.cmake).
+# Inputs: ELF, QEMU, TUNE (ptp_tune), WORK, RESULTS (docs/paper2_results.md).
 cmake_minimum_required(VERSION 3.25)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
-execute_process(COMMAND timeout -s KILL 120 ${QEMU} -M netduinoplus2 -display none -monitor none
+execute_process(COMMAND timeout -s KILL 300 ${QEMU} -M netduinoplus2 -display none -monitor none
                         -serial file:${WORK}/uart.bin -icount shift=0,sleep=off -no-reboot -kernel ${ELF}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK}/uart.bin)
   message(FATAL_ERROR "the board run failed (${rc}):\n${out}\n${err}")
 endif()
-execute_process(COMMAND ${TUNE} decode --in ${WORK}/uart.bin --out ${WORK}/step.csv
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+foreach(table 1 2)
+  set(csv ${WORK}/step.csv)
+  if(table EQUAL 2)
+    set(csv ${WORK}/sweep.csv)
+  endif()
+  execute_process(COMMAND ${TUNE} decode --in ${WORK}/uart.bin --out ${csv} --table ${table}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT err MATCHES " 0 damaged, 0 missing, [0-9]+ rows\n"
+     OR NOT err MATCHES "table 1: t_s,current_A,position_um,motor_um \\(2500 rows\\)"
+     OR NOT err MATCHES "table 2: run,kp,current_pp_A \\(([0-9]+) rows\\)")
+    message(FATAL_ERROR "decode (${rc}): not every frame arrived:\n${out}\n${err}")
+  endif()
+endforeach()
 message("${err}")
-if(NOT rc EQUAL 0 OR NOT err MATCHES "2501 frames, 0 damaged, 0 missing, 2500 rows")
-  message(FATAL_ERROR "decode (${rc}): not every frame arrived:\n${out}\n${err}")
-endif()
+set(sweep_rows ${CMAKE_MATCH_1})
+
+# the host demo's figures on the same plants
+file(STRINGS ${RESULTS} json REGEX "^\\{\"design\"")
+string(JSON host_kpu GET "${json}" design kpu)
+
 execute_process(COMMAND ${TUNE} nct --in ${WORK}/step.csv --out ${WORK}/nct.hpp --report ${WORK}/nct.md
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
@@ -29,13 +46,50 @@ if(NOT report MATCHES "NCT top speed \\| ([0-9.]+) mm/s")
   message(FATAL_ERROR "no top speed in the report:\n${report}")
 endif()
 set(top ${CMAKE_MATCH_1})
-# within 5 % of 53.9, in integer arithmetic: |top * 1000 - 53900| <= 2695
-string(REGEX REPLACE "^([0-9]+)\\.([0-9][0-9][0-9]).*" "\\1\\2" milli "${top}")
-math(EXPR diff "${milli} - 53900")
-if(diff LESS 0)
-  math(EXPR diff "-${diff}")
+if(NOT report MATCHES "K \\(eq. 1\\) \\| ([0-9.]+) \\(mm/s\\)/A"
+   OR NOT report MATCHES "alpha \\(chord\\) \\| ([0-9.]+) 1/s")
+  message(FATAL_ERROR "no K or alpha in the report:\n${report}")
 endif()
-if(diff GREATER 2695)
-  message(FATAL_ERROR "NCT top speed ${top} mm/s from the board's log, the host's is 53.9 mm/s")
+string(REGEX MATCH "K \\(eq. 1\\) \\| ([0-9.]+)" _ "${report}")
+set(K ${CMAKE_MATCH_1})
+string(REGEX MATCH "alpha \\(chord\\) \\| ([0-9.]+)" _ "${report}")
+set(alpha ${CMAKE_MATCH_1})
+
+execute_process(COMMAND ${TUNE} pi --in ${WORK}/sweep.csv --out ${WORK}/pi.hpp --report ${WORK}/pi.md
+                        --K ${K} --alpha ${alpha} --us 6
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "ptp_tune pi failed on the board's sweep (${rc}):\n${out}\n${err}")
 endif()
-message("the board's own log gives an NCT top speed of ${top} mm/s (host demo 53.9)")
+file(READ ${WORK}/pi.md pi_report)
+if(NOT pi_report MATCHES "\\| K_Pu \\| ([0-9.]+) \\|")
+  message(FATAL_ERROR "no K_Pu in the report:\n${pi_report}")
+endif()
+set(kpu ${CMAKE_MATCH_1})
+
+# |a - b| <= pct % of b, in integer micro-units (CMake's math has no floating point)
+function(within what a b pct)
+  string(REGEX REPLACE "^([0-9]+)\\.?([0-9]*)$" "\\1;\\2" pa "${a}")
+  string(REGEX REPLACE "^([0-9]+)\\.?([0-9]*)$" "\\1;\\2" pb "${b}")
+  foreach(v a b)
+    list(GET p${v} 0 int)
+    list(LENGTH p${v} n)
+    set(frac "")
+    if(n GREATER 1)
+      list(GET p${v} 1 frac)
+    endif()
+    string(SUBSTRING "${frac}000000" 0 6 frac)
+    math(EXPR ${v}_u "${int} * 1000000 + 1${frac} - 1000000")
+  endforeach()
+  math(EXPR diff "${a_u} - ${b_u}")
+  if(diff LESS 0)
+    math(EXPR diff "-${diff}")
+  endif()
+  math(EXPR lim "${b_u} * ${pct} / 100")
+  if(diff GREATER lim)
+    message(FATAL_ERROR "${what}: the board gives ${a}, the host demo ${b} (more than ${pct} % apart)")
+  endif()
+  message("${what}: board ${a}, host demo ${b} (within ${pct} %)")
+endfunction()
+within("NCT top speed, mm/s" ${top} 53.9 5)
+within("ultimate gain K_Pu (${sweep_rows} experiments)" ${kpu} ${host_kpu} 5)

@@ -37,6 +37,8 @@ class VirtualAxis {
     disabled_ = true;
     command_ = 0.0f;
   }
+  /// At rest with the table at x_um (the start of a contour).
+  void reset_to(double x_um) noexcept { plant_.reset(x_um * 1e-6); }
   [[nodiscard]] std::uint32_t now_us() const noexcept {
     return static_cast<std::uint32_t>(static_cast<double>(samples_) * period_us_);
   }
