@@ -219,9 +219,13 @@ foreach(core IN LISTS PTP_CORES)
                          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board.cmake)
         list(APPEND fw_tests firmware.board_${mode}.${tag})
       endforeach()
+      set(ilc_tune "")
+      if(PTP_BUILD_EXAMPLES)  # ptp_tune fir on the last cycle's log
+        set(ilc_tune -DTUNE=$<TARGET_FILE:ptp_tune> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/board-ilc-${tag})
+      endif()
       add_test(NAME firmware.board_ilc.${tag}
                COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_board_ilc.elf -DMODE=ilc -DQEMU=${PTP_QEMU}
-                       -DHOST=$<TARGET_FILE:fw_learn_run_host_float>
+                       -DHOST=$<TARGET_FILE:fw_learn_run_host_float> ${ilc_tune}
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board.cmake)
       list(APPEND fw_tests firmware.board_ilc.${tag})
       if(PTP_BUILD_EXAMPLES)  # ptp_tune is an example target

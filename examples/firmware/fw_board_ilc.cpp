@@ -6,12 +6,17 @@
 // (ptp::ilc::Background: a second v^ buffer) while the interrupt keeps stepping; the interrupt
 // switches to the new v^ at the next cycle's begin_cycle(). The learning is the same as
 // fw_learn_run's in-place one: the test compares the cycles' metrics with its host build.
+// The last cycle is logged on USART2 as ptp::log frames (xr in counts, the learned signal v^ in
+// command units, one record per sample) for `ptp_tune fir`, paper 1's FIR fit (docs/tuning.md).
 #include <ptp/ilc.hpp>
+#include <ptp/log_frame.hpp>
+#include <ptp/log_ring.hpp>
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/p_control.hpp>
 #include <ptp/position_loop.hpp>
 #include <ptp/reference.hpp>
 
+#include <array>
 #include <cstdint>
 
 #include "board/stm32f4_board.hpp"
@@ -39,6 +44,7 @@ fw::MoveMetrics g_mm;
 volatile std::uint32_t g_sample = 0, g_cycle = 0;  // g_cycle: cycles begun
 volatile bool g_report = false;                    // a cycle's metrics wait for main()
 fw::MoveMetrics g_done;                            // those metrics (valid while g_report)
+ptp::LogRing<std::array<float, 2>, 256> g_log;     // the last cycle: xr [counts], v^ [U]
 
 double base_ref(std::size_t k) {
   return ptp::Poly5Move{kPre * kT, 0.002, 0.015}.at(static_cast<double>(k) * kT).x;
@@ -65,7 +71,10 @@ extern "C" void TIM2_IRQHandler() {
     g_done = g_mm;
     g_report = true;
   }
-  g_stage.write_command(g_loop.step(g_queue, ptp::from_double<T>(x / kCount)));
+  const T u = g_loop.step(g_queue, ptp::from_double<T>(x / kCount));
+  if (g_cycle == kCycles && k < kCycle)  // v^: the command less the P loop's share
+    (void)g_log.push({static_cast<float>(ref / kCount), u - g_loop.block<0>().output()});
+  g_stage.write_command(u);
   g_sample = g_sample + 1;
 }
 
@@ -102,6 +111,18 @@ int main() {
     }
   }
   board::control_timer_stop();
+  // the last cycle's record for ptp_tune fir, on the log channel
+  board::log_usart_init();
+  std::array<std::uint8_t, ptp::log::max_frame_size(16)> frame{};
+  std::uint16_t seq = 0;
+  board::log_send(frame.data(), ptp::log::encode_header(seq++, "xr,vhat", frame.data(), frame.size()));
+  std::array<float, 2> rec{};
+  std::uint32_t logged = 0;
+  while (g_log.pop(rec)) {
+    board::log_send(frame.data(), ptp::log::encode_record<2>(seq++, rec, frame.data(), frame.size()));
+    ++logged;
+  }
+  fw::metric("logged", logged);
   fw::metric("cycles", reported);
   fw::metric("updates", updates);
   fw::metric("skipped", skipped);

@@ -7,16 +7,26 @@
 #   shows that the checksum test of MODE=mailbox can fail.
 # MODE=ilc (fw_board_ilc): P + ILC in the interrupt, the ILC update in the main loop: every cycle
 #   updated and adopted, and the cycles' metrics equal to fw_learn_run's in-place learning (HOST:
-#   its host build, float).
-# Inputs: ELF, QEMU, MODE, HOST (MODE=ilc).
+#   its host build, float). With TUNE (ptp_tune) the last cycle's log from USART2 is decoded
+#   and fitted by `ptp_tune fir` (paper 1's Table 2 from the board): every frame arrives, the
+#   eq. 16 fit is made, and the SSD has the paper's shape: n2 = 2 cuts it by more than 10x
+#   against n2 = 0 (the look-ahead is what the learned signal needs), and n2 = 3..6 stay within 2x
+#   of each other (it levels off).
+# Inputs: ELF, QEMU, MODE, HOST (MODE=ilc), TUNE and WORK (optional, MODE=ilc).
 cmake_minimum_required(VERSION 3.25)
 if(NOT EXISTS "${QEMU}" OR NOT EXISTS "${ELF}")
   message(FATAL_ERROR "qemu-system-arm '${QEMU}' or ${ELF} missing")
 endif()
 # -icount shift=0,sleep=off: one instruction per ns of virtual time, TIM2 exact and repeatable;
 # -no-reboot: the example's system reset request ends QEMU
-execute_process(COMMAND timeout -s KILL 120 ${QEMU} -M netduinoplus2 -nographic -icount shift=0,sleep=off
-                        -no-reboot -kernel ${ELF}
+set(log_serial "")
+if(MODE STREQUAL "ilc" AND TUNE)
+  file(REMOVE_RECURSE ${WORK})
+  file(MAKE_DIRECTORY ${WORK})
+  set(log_serial -serial file:${WORK}/usart2.bin)  # the second -serial is USART2
+endif()
+execute_process(COMMAND timeout -s KILL 120 ${QEMU} -M netduinoplus2 -display none -monitor none
+                        -serial stdio ${log_serial} -icount shift=0,sleep=off -no-reboot -kernel ${ELF}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "QEMU exited with ${rc}:\n${out}\n${err}")
@@ -47,6 +57,57 @@ if(MODE STREQUAL "ilc")
     string(APPEND fail " no ilc_cycle metrics from the host build ${HOST};")
   elseif(NOT got STREQUAL want)
     string(APPEND fail " the learning differs from the in-place one:\n  board ${got}\n  host  ${want};")
+  endif()
+  if(TUNE)
+    value(logged logged)
+    execute_process(COMMAND ${TUNE} decode --in ${WORK}/usart2.bin --out ${WORK}/cycle.csv
+                    RESULT_VARIABLE drc ERROR_VARIABLE derr OUTPUT_QUIET)
+    if(NOT drc EQUAL 0 OR NOT derr MATCHES "161 frames, 0 damaged, 0 missing, 160 rows"
+       OR NOT logged EQUAL 160)
+      string(APPEND fail " the last cycle's log (${logged} records sent):
+${derr};")
+    else()
+      execute_process(COMMAND ${TUNE} fir --in ${WORK}/cycle.csv --out ${WORK}/fir.hpp --report ${WORK}/fir.md
+                              --n1 3 --n2max 6 --from 20 --to 40
+                      RESULT_VARIABLE frc OUTPUT_VARIABLE fout ERROR_VARIABLE ferr)
+      if(NOT frc EQUAL 0)
+        string(APPEND fail " ptp_tune fir on the board's cycle (${frc}):
+${fout}
+${ferr};")
+      else()
+        file(READ ${WORK}/fir.md report)
+        set(ssd "")
+        foreach(n2 RANGE 6)
+          if(NOT report MATCHES "\\| ${n2} \\| ([0-9]+)[.0-9]* \\|")
+            message(FATAL_ERROR "no SSD for n2 = ${n2} in the report:
+${report}")
+          endif()
+          list(APPEND ssd ${CMAKE_MATCH_1})
+        endforeach()
+        message("Table 2 from the board's log (SSD, U^2, n2 = 0..6): ${ssd}")
+        list(GET ssd 0 s0)
+        list(GET ssd 2 s2)
+        math(EXPR s2x10 "${s2} * 10")
+        if(NOT s2x10 LESS s0)
+          string(APPEND fail " SSD at n2 = 2 (${s2}) not 10x below n2 = 0 (${s0});")
+        endif()
+        set(lo 0)
+        set(hi 0)
+        foreach(i 3 4 5 6)
+          list(GET ssd ${i} v)
+          if(lo EQUAL 0 OR v LESS lo)
+            set(lo ${v})
+          endif()
+          if(v GREATER hi)
+            set(hi ${v})
+          endif()
+        endforeach()
+        math(EXPR lo2 "${lo} * 2")
+        if(hi GREATER lo2)
+          string(APPEND fail " SSD at n2 = 3..6 does not level off (${lo} .. ${hi});")
+        endif()
+      endif()
+    endif()
   endif()
   if(fail)
     message(FATAL_ERROR "fw_board_ilc:${fail}")

@@ -33,6 +33,25 @@ void board::usart_init() noexcept {
   reg(USART1_CR1) = (1u << 13) | (1u << 3) | (1u << 2);                   // UE, TE, RE
 }
 
+void board::log_usart_init() noexcept {
+  using namespace stm32f4;
+  modify(RCC_AHB1ENR, 0u, 1u << 0);                                        // GPIOA
+  modify(RCC_APB1ENR, 0u, 1u << 17);                                       // USART2
+  modify(GPIOA_MODER, (3u << 4) | (3u << 6), (2u << 4) | (2u << 6));       // PA2, PA3: AF
+  modify(GPIOA_AFRL, (0xFu << 8) | (0xFu << 12), (7u << 8) | (7u << 12));  // AF7
+  reg(USART2_BRR) = 0x16Du;                                                // 115200 baud at 42 MHz APB1
+  reg(USART2_CR1) = (1u << 13) | (1u << 3);                                // UE, TE
+}
+
+void board::log_send(const std::uint8_t* bytes, std::size_t n) noexcept {
+  using namespace stm32f4;
+  for (std::size_t i = 0; i < n; ++i) {
+    while ((reg(USART2_SR) & USART_SR_TXE) == 0u) {
+    }
+    reg(USART2_DR) = bytes[i];
+  }
+}
+
 void board::control_timer_start(std::uint32_t period_us) noexcept {
   using namespace stm32f4;
   modify(RCC_APB1ENR, 0u, (1u << 0) | (1u << 3));  // TIM2, TIM5

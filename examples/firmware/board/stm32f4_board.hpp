@@ -3,6 +3,7 @@
 // TIM2, and the control timer. The example defines TIM2_IRQHandler, its control interrupt.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 extern "C" void TIM2_IRQHandler();
@@ -10,6 +11,10 @@ extern "C" void TIM2_IRQHandler();
 namespace board {
 
 void usart_init() noexcept;
+/// USART2, a second channel for binary log frames (ptp/log_frame.hpp) beside USART1's text
+/// (QEMU: the second -serial).
+void log_usart_init() noexcept;
+void log_send(const std::uint8_t* bytes, std::size_t n) noexcept;
 /// TIM2's update interrupt every `period_us` (QEMU: the workaround sequence; the real chip, with
 /// PTP_BOARD_REAL: PSC/ARR for its 84 MHz timer clock). Also starts TIM5 as a free-running clock.
 void control_timer_start(std::uint32_t period_us) noexcept;

@@ -58,6 +58,12 @@ inline constexpr std::uint32_t USART1_DR = USART1 + 0x04u;
 inline constexpr std::uint32_t USART1_BRR = USART1 + 0x08u;
 inline constexpr std::uint32_t USART1_CR1 = USART1 + 0x0Cu;  // 13 UE, 3 TE, 2 RE
 inline constexpr std::uint32_t USART_SR_TXE = 1u << 7;
+// USART2 (APB1, RCC_APB1ENR bit 17): PA2 TX, PA3 RX, AF7; QEMU's second -serial
+inline constexpr std::uint32_t USART2 = 0x40004400u;
+inline constexpr std::uint32_t USART2_SR = USART2 + 0x00u;
+inline constexpr std::uint32_t USART2_DR = USART2 + 0x04u;
+inline constexpr std::uint32_t USART2_BRR = USART2 + 0x08u;
+inline constexpr std::uint32_t USART2_CR1 = USART2 + 0x0Cu;
 
 // Cortex-M4 core (ARMv7-M ARM B3.4): NVIC enable and priority, SCB reset
 inline constexpr std::uint32_t NVIC_ISER0 = 0xE000E100u;
