@@ -73,8 +73,7 @@ void paper2_samples(std::ostringstream& o) {
   std::vector<double> xr, rate, x, v, up, u;
   const auto take = [&](const AxisRef& r, std::size_t n, double shift) {
     const AxisRef hold{};
-    const XYTrace tr =
-        run_xy<double>(d, Ctrl::cm_nctf, r, hold, static_cast<double>(n) * kT, Friction::lugre);
+    const XYTrace tr = run_xy<double>(d, Ctrl::cm_nctf, r, hold, static_cast<double>(n) * kT);
     // the same controller replayed on its own inputs gives its inner signals exactly
     ptp::NctfController<double, kNct, ptp::nctf::ContinuousMotion> c;
     ptp_examples::configure(c, d.params);

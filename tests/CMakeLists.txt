@@ -38,6 +38,30 @@ if(PTP_BUILD_EXAMPLES)  # ptp_tune is an example target (defined after tests/: r
   add_dependencies(test_tune ptp_tune)
 endif()
 
+# --- the demos on a user's machine (docs/machine.md): settings that must not run silently ---
+if(PTP_BUILD_EXAMPLES)
+  # name | arguments | the output that must appear (the exit status is not what is checked)
+  set(p2 $<TARGET_FILE:ptp_paper2>)
+  add_test(NAME paper2.machine.contradiction
+           COMMAND ${p2} --quick --set loop.rate_hz=10000 --set plant.period_s=2e-4)
+  set_tests_properties(paper2.machine.contradiction PROPERTIES
+                       PASS_REGULAR_EXPRESSION "plant.period_s = .* contradicts loop.rate_hz")
+  add_test(NAME paper2.machine.unknown_key COMMAND ${p2} --quick --set plant.tabel_mass=20)
+  set_tests_properties(paper2.machine.unknown_key PROPERTIES PASS_REGULAR_EXPRESSION
+                       "unknown parameter plant.tabel_mass" FAIL_REGULAR_EXPRESSION "Contouring")
+  add_test(NAME paper2.machine.u_s_above_amplifier
+           COMMAND ${p2} --quick --set plant.current_limit=3 --set design.u_s=6)
+  set_tests_properties(paper2.machine.u_s_above_amplifier PROPERTIES PASS_REGULAR_EXPRESSION
+                       "design.u_s = 6 A .* contradicts the . axis's plant current_limit = 3 A")
+  add_test(NAME paper2.machine.design_stops COMMAND ${p2} --quick --set design.step_current=0.05)
+  set_tests_properties(paper2.machine.design_stops PROPERTIES PASS_REGULAR_EXPRESSION
+                       "the design procedure stopped: step I" FAIL_REGULAR_EXPRESSION "Contouring")
+  # the whole procedure on every variant: each design completes and its notch is on the nut mode
+  add_test(NAME paper2.sweep COMMAND ${p2} --sweep)
+  set_tests_properties(paper2.sweep PROPERTIES PASS_REGULAR_EXPRESSION "of 7 variants pass"
+                       FAIL_REGULAR_EXPRESSION "stopped:|notch not within|no notch")
+endif()
+
 # --- every public header compiles on its own (included twice) with the strict embedded flags ---
 # Generated from the header list: a new header is covered at the next configure (CONFIGURE_DEPENDS).
 file(GLOB_RECURSE PTP_PUBLIC_HEADERS CONFIGURE_DEPENDS

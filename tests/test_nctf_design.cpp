@@ -5,6 +5,7 @@
 #include <ptp/nctf_controller.hpp>
 #include <ptp/pi_freeze.hpp>
 #include <ptp/pid_anti_windup.hpp>
+#include <ptp/sim/ball_screw.hpp>
 
 #include <gtest/gtest.h>
 
@@ -93,6 +94,81 @@ TEST(NctfDesign, VibrationFromANoisyDampedRing) {
   const auto v = ptp::design::vibration(acc.data(), acc.size(), 5000, 10);
   ASSERT_EQ(v.status, ptp::Status::ok);
   EXPECT_NEAR(v.freq_hz, 255.0, 5.0);
+}
+
+// Step IV, robust: a damped ring on a cubic trend with a step-like onset, quantised to the laser's
+// counts: both estimators find it, they agree, and the spectral one is within 0.5 %.
+TEST(NctfDesign, EstimateModeOnATrendWithAnOnset) {
+  std::vector<double> s;
+  for (int k = 0; k < 300; ++k) {
+    const double t = k / 5000.0;
+    const double trend = -0.1 + 2.0 * t - 30.0 * t * t;  // um: static deflection, then decaying
+    const double ring = 0.03 * std::exp(-60 * t) * std::cos(2 * 3.141592653589793 * 212.0 * t);
+    s.push_back(std::round((k == 0 ? 0.0 : trend + ring) / 0.00124) * 0.00124);
+  }
+  const auto m = ptp::design::estimate_mode(s.data(), s.size(), 5000, 50, 2000);
+  ASSERT_EQ(m.status, ptp::Status::ok);
+  EXPECT_NEAR(m.freq_hz, 212.0, 0.005 * 212.0);
+  EXPECT_NEAR(m.crossings_hz, 212.0, 0.03 * 212.0);
+  EXPECT_GT(m.confidence, 0.0);
+  EXPECT_LE(m.confidence, 1.0);
+}
+
+// No ringing (a smooth trend and quantisation noise), a ring beyond the search band, NaN and bad
+// arguments: never an ok estimate, so no notch is designed from it.
+TEST(NctfDesign, EstimateModeRefusesWhatIsNotAMode) {
+  std::vector<double> smooth, fast;
+  for (int k = 0; k < 300; ++k) {
+    const double t = k / 5000.0;
+    smooth.push_back(std::round((0.5 * t + 3 * t * t) / 0.00124) * 0.00124 + 0.0001 * ((k * 7919) % 13));
+    fast.push_back(0.05 * std::exp(-20 * t) * std::sin(2 * 3.141592653589793 * 1800.0 * t));
+  }
+  EXPECT_NE(ptp::design::estimate_mode(smooth.data(), smooth.size(), 5000, 50, 2000).status, ptp::Status::ok);
+  const auto beyond = ptp::design::estimate_mode(fast.data(), fast.size(), 5000, 50, 1000);
+  EXPECT_NE(beyond.status, ptp::Status::ok);
+  EXPECT_EQ(beyond.freq_hz, 0.0);
+  fast[100] = std::nan("");
+  EXPECT_EQ(ptp::design::estimate_mode(fast.data(), fast.size(), 5000, 50, 2000).status,
+            ptp::Status::not_finite);
+  EXPECT_EQ(ptp::design::estimate_mode(smooth.data(), 16, 5000, 50, 2000).status,
+            ptp::Status::invalid_parameter);
+  EXPECT_EQ(ptp::design::estimate_mode(smooth.data(), smooth.size(), 5000, 50, 2600).status,
+            ptp::Status::invalid_parameter);  // above Nyquist
+}
+
+// Issue 16's plant variants: the nut's deflection after the open-loop step (laser minus motor
+// encoder) gives the nut mode within 3 % of the model's eigenvalue on every one of them, at the
+// variant's own loop rate, where the second difference of the position did not (191 Hz for 210,
+// 553 for 256, 2093 for 256 at 10 kHz).
+TEST(NctfDesign, EstimateModeFindsTheNutModeOnPlantVariants) {
+  struct Variant {
+    const char* name;
+    double mass, friction, stiffness, loop_hz;
+  };
+  for (const Variant v :
+       {Variant{"nominal", 1, 1, 1, 5000}, Variant{"mass x1.5", 1.5, 1, 1, 5000},
+        Variant{"mass x0.7", 0.7, 1, 1, 5000}, Variant{"friction x2", 1, 2, 1, 5000},
+        Variant{"friction x0.5", 1, 0.5, 1, 5000}, Variant{"stiffness x0.5", 1, 1, 0.5, 5000},
+        Variant{"10 kHz loop", 1, 1, 1, 10000}}) {
+    auto p = ptp::sim::BallScrewParams::x_axis();
+    p.current_limit = 6.0;
+    p.table_mass *= v.mass;
+    p.stiffness *= v.stiffness;
+    p.set_lugre(0.090 * v.friction, 0.1e-6);
+    p.period = 1.0 / v.loop_hz;
+    ptp::sim::BallScrew b;
+    ASSERT_EQ(b.set_params(p), ptp::Status::ok);
+    std::vector<double> d;
+    const auto on = static_cast<int>(std::lround(2e-3 * v.loop_hz)),
+               n = static_cast<int>(std::lround(60e-3 * v.loop_hz));
+    for (int k = 0; k <= on + n; ++k) {
+      (void)b.step(k >= on ? 2.0 : 0.0);
+      if (k > on) d.push_back((b.laser() - b.motor_position_measured()) * 1e6);
+    }
+    const auto m = ptp::design::estimate_mode(d.data(), d.size(), v.loop_hz, 50, 0.45 * v.loop_hz);
+    ASSERT_EQ(m.status, ptp::Status::ok) << v.name;
+    EXPECT_NEAR(m.freq_hz, p.nut_mode_hz(), 0.03 * p.nut_mode_hz()) << v.name;
+  }
 }
 
 }  // namespace

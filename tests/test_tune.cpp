@@ -252,6 +252,29 @@ TEST(TuneCli, WritesAnIncludableHeader) {
   EXPECT_EQ(std::system(exe.string().c_str()), 0);
 }
 
+// --machine: the machine description's loop rate must agree with the log's sample period; a
+// contradiction names both and writes nothing.
+TEST(TuneCli, AMachineThatContradictsTheLogIsRefused) {
+  const fs::path in = write_step_record(), out = tmp("nct_machine.hpp"), cfg = tmp("machine.cfg"),
+                 err = tmp("machine.err");
+  fs::remove(out);
+  std::ofstream(cfg) << "# my machine\nloop.rate_hz = 10000\n";
+  const std::string cmd = std::string(PTP_TUNE_EXE) + " nct --in " + in.string() + " --out " + out.string() +
+                          " --machine " + cfg.string() + " > /dev/null 2> " + err.string();
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+  EXPECT_FALSE(fs::exists(out));
+  std::ifstream e(err);
+  const std::string text((std::istreambuf_iterator<char>(e)), {});
+  EXPECT_NE(text.find("contradicts loop.rate_hz = 10000"), std::string::npos) << text;
+  EXPECT_NE(text.find("machine.cfg:2"), std::string::npos) << text;
+  std::ofstream(cfg) << "loop.rate_hz = 5000\n";
+  EXPECT_EQ(std::system((std::string(PTP_TUNE_EXE) + " nct --in " + in.string() + " --out " + out.string() +
+                         " --machine " + cfg.string() + " > /dev/null 2>&1")
+                            .c_str()),
+            0);
+  EXPECT_TRUE(fs::exists(out));
+}
+
 // ptp_tune decode: a captured stream of log frames (one byte lost in transit) -> the CSV the
 // other subcommands read, the damaged record left out and reported.
 TEST(TuneCli, DecodesALogStream) {

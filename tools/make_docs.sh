@@ -20,7 +20,7 @@ PY
 # the closed-loop samples the instruction counts run on (ctest bench.recorded_inputs_current)
 cmake --build --preset gcc-release --target ptp_record_inputs > /dev/null
 ./build/gcc-release/bench/ptp_record_inputs > bench/recorded_inputs.hpp
-mkdir -p "$out/plants" "$out/paper1" "$out/paper2"
+mkdir -p "$out/plants" "$out/paper1" "$out/paper2" "$out/sweep"
 ./build/gcc-release/examples/ptp_plants "$out/plants" > /dev/null
 ./build/gcc-release/examples/ptp_paper1 --csv "$out/paper1" \
   --json "$out/paper1/summary.json" > "$out/paper1/stdout.txt"
@@ -29,6 +29,21 @@ mkdir -p "$out/plants" "$out/paper1" "$out/paper2"
 ./build/gcc-release/examples/ptp_paper2 --csv "$out/paper2" \
   --json "$out/paper2/summary.json" > "$out/paper2/stdout.txt"
 /usr/bin/python3 tools/plot_paper2.py "$out/paper2" docs/img
+# the procedure on plant variants (ptp_paper2 --sweep): its table goes into docs/paper2.md
+# ("On your machine"), its plot into docs/img; a variant that fails is reported, not an error here
+./build/gcc-release/examples/ptp_paper2 --sweep --csv "$out/sweep" > "$out/sweep/stdout.txt" 2> /dev/null \
+  || true
+/usr/bin/python3 tools/plot_sweep.py "$out/sweep" "$out/sweep" > /dev/null
+cp "$out/sweep/sweep.png" docs/img/paper2_sweep.png
+/usr/bin/python3 - "$out/sweep/stdout.txt" docs/paper2.md <<'PY'
+import sys
+skip = ("sweep table written", "wrote ", "PNG plots")
+table = "".join(line for line in open(sys.argv[1]) if not line.startswith(skip))
+doc = open(sys.argv[2]).read()
+b, e = "<!-- ptp_sweep: begin -->\n", "<!-- ptp_sweep: end -->"
+i, j = doc.index(b) + len(b), doc.index(e)
+open(sys.argv[2], "w").write(doc[:i] + "```text\n" + table.strip("\n") + "\n```\n" + doc[j:])
+PY
 {
   echo "# Paper 1 — raw results of \`ptp_paper1\`"
   echo

@@ -99,6 +99,11 @@ class ParamSet {
     return true;
   }
   [[nodiscard]] bool has(const std::string& key) const { return values_.count(key) != 0; }
+  /// Where a key was given ("file:line" or "--set"), for messages that name two keys.
+  [[nodiscard]] std::string where(const std::string& key) const {
+    const auto it = values_.find(key);
+    return it == values_.end() ? std::string("default") : it->second.second;
+  }
   /// Keys given but never read: most likely typos.
   [[nodiscard]] std::vector<std::string> unused() const {
     std::vector<std::string> u;

@@ -21,6 +21,7 @@
 
 #include "../common/checked.hpp"
 #include "../common/host_io.hpp"
+#include "../common/machine.hpp"
 #include "../common/param_keys.hpp"
 #include "scenario.hpp"
 
@@ -153,6 +154,15 @@ void json_metrics(host::Json& j, const char* key, const Metrics& m) {
 
 bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
   auto& p = s.plant;
+  // the machine description's loop rate (docs/machine.md): paper 1's procedure runs at 1 kHz only
+  // so far (its record lengths are samples), so any other rate is refused rather than ignored
+  double rate_hz = 1.0 / kT;
+  if (!host::read_loop_rate(ps, rate_hz, rate_hz, err)) return false;
+  if (rate_hz != 1.0 / kT) {
+    err = "loop.rate_hz = " + std::to_string(rate_hz) + " (" + ps.where("loop.rate_hz") +
+          "): ptp_paper1 runs paper 1's procedure at 1000 Hz only so far";
+    return false;
+  }
   double enc_um = p.encoder.resolution * 1e6, dist_mm = s.distance * 1e3, dur_ms = s.duration * 1e3;
   const bool ok =
       ps.get("plant.mass", p.mass, err) && ps.get("plant.damping", p.damping, err) &&
@@ -612,8 +622,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ptp_paper1: %s\n", err.c_str());
     return 2;
   }
-  for (const auto& u : ps.unused())
-    std::fprintf(stderr, "ptp_paper1: warning: unknown parameter %s\n", u.c_str());
+  if (const auto unknown = ps.unused(); !unknown.empty()) {  // a typo must not run the nominal plant
+    for (const auto& u : unknown) std::fprintf(stderr, "ptp_paper1: unknown parameter %s\n", u.c_str());
+    std::fprintf(stderr, "ptp_paper1: the keys are listed in docs/machine.md and docs/paper1.md\n");
+    return 2;
+  }
   if (!csv_dir.empty()) std::filesystem::create_directories(csv_dir);
 
   std::printf(

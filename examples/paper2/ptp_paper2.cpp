@@ -5,6 +5,8 @@
 //
 //   ptp_paper2 [--friction lugre|coulomb] [--config FILE] [--set key=value]... [--csv DIR]
 //              [--json FILE] [--quick]
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "../common/host_io.hpp"
+#include "../common/machine.hpp"
 #include "../common/param_keys.hpp"
 #include "scenario.hpp"
 
@@ -41,7 +44,7 @@ struct Results {
   std::vector<std::pair<std::string, XYTrace>> traces;
 };
 
-Results run_all(const Design& d, Friction fr, bool quick, bool keep_traces) {
+Results run_all(const Design& d, bool quick, bool keep_traces) {
   Results R;
   struct C {
     const char* name;
@@ -71,7 +74,7 @@ Results run_all(const Design& d, Friction fr, bool quick, bool keep_traces) {
       const AxisRef rx = c.square ? square_axis(c.a, period * 1e-3, false) : circle_axis(c.a, c.f, false);
       const AxisRef ry = c.square ? square_axis(c.a, period * 1e-3, true) : circle_axis(c.a, c.f, true);
       double on = 0;
-      const XYTrace tr = run_xy<double>(d, ctrl, rx, ry, 2 * period, fr, &on);
+      const XYTrace tr = run_xy<double>(d, ctrl, rx, ry, 2 * period, &on);
       const Contour m = contour(tr, period, 2 * period, c.square ? 0.0 : c.a, c.square ? c.a : 0.0);
       R.contours.push_back({c.name, ctrl, m, paper});
       if (std::string(c.name) == "circle_5mm_0.5Hz" && ctrl == Ctrl::cm_nctf) R.notch_on_circle = on;
@@ -83,7 +86,7 @@ Results run_all(const Design& d, Friction fr, bool quick, bool keep_traces) {
       for (Ctrl c : {Ctrl::nctf, Ctrl::cm_nctf, Ctrl::pid}) {
         if (size > 1.0 && c == Ctrl::nctf) continue;  // Fig. 15: PI-D vs CM; Fig. 14: both NCTFs
         XYTrace tr;
-        const StepResult r = run_step<double>(d, c, x, size, 300.0, fr, 0.05, &tr);
+        const StepResult r = run_step<double>(d, c, x, size, 300.0, 0.05, &tr);
         R.steps.push_back({size, x, c, r});
         if (keep_traces)
           R.traces.emplace_back(
@@ -141,7 +144,7 @@ void print_results(const Results& R, const char* fr) {
       "PI-D overshoots; 100 nm: smooth, CM's one-sample impulse does not hurt)\n",
       fr);
   std::printf("  %-8s %-4s %-18s | %12s %12s %14s\n", "step", "axis", "controller", "overshoot", "settle ms",
-              "dip after 90%");
+              "fall back");
   for (const auto& s : R.steps) {
     char ov[32];
     if (s.size_um < 1.0)
@@ -216,39 +219,82 @@ void write_json(const std::string& file, const Design& d, const Results& R, cons
 int usage(int rc) {
   std::printf(
       "usage: ptp_paper2 [--friction lugre|coulomb] [--config FILE] [--set key=value]... [--csv DIR] [--json "
-      "FILE] [--quick]\n"
+      "FILE] [--quick] [--sweep]\n"
       "  --friction M    plant friction for the main results (default lugre); the other model is reported "
       "too\n"
-      "  --config FILE   key = value lines (docs/paper2.md, 'Parameters'); --set k=v for one\n"
+      "  --config FILE   the machine and the design choices as key = value lines (docs/machine.md);\n"
+      "                  --set k=v for one\n"
       "  --csv DIR       CSV traces (and PNG plots with Debian's python3-matplotlib)\n"
       "  --json FILE     JSON summary\n"
-      "  --quick         skip the 20 s circle at 0.1 Hz and the second friction model\n");
+      "  --quick         skip the 20 s circle at 0.1 Hz and the second friction model\n"
+      "  --sweep         the whole procedure on plant variants of the machine (mass, friction, stiffness,\n"
+      "                  loop rate): one robustness table (and sweep.csv + a plot with --csv)\n");
   return rc;
 }
 
+/// The machine from --config/--set: Table 1 at 5 kHz with friction `fr`, then the loop.* and
+/// plant.* keys (examples/common/machine.hpp, docs/machine.md).
+bool read_machine(host::ParamSet& ps, Friction fr, Machine& m, std::string& err) {
+  m = Machine::paper(fr);
+  return host::read_loop_rate(ps, m.loop_hz, m.loop_hz, err) &&
+         host::read_ball_screw(ps, "plant.", m.x, err) && host::read_ball_screw(ps, "plant.", m.y, err) &&
+         host::read_ball_screw(ps, "plant.x.", m.x, err) && host::read_ball_screw(ps, "plant.y.", m.y, err);
+}
+
 /// The design choices from --config/--set (design.*); false, with the reason printed, on an error.
-bool read_design_choices(host::ParamSet& ps, DesignChoices& dc) {
+/// design.u_s defaults to the amplifier's limit (the smaller plant current_limit); above it, it
+/// contradicts the machine.
+bool read_design_choices(host::ParamSet& ps, const Machine& m, DesignChoices& dc) {
   std::string err;
-  double nct_y = dc.nct_from_y ? 1.0 : 0.0;
+  bool nct_y = dc.nct_from_y, check = dc.check;
+  dc.u_s = std::min(m.x.current_limit, m.y.current_limit);
   if (!(ps.get("design.chord_slope", dc.chord_slope, err) && ps.get("design.zeta", dc.zeta, err) &&
         ps.get("design.margin", dc.margin, err) && ps.get("design.step_current", dc.step_current, err) &&
         ps.get("design.step_ms", dc.step_ms, err) && ps.get("design.zeta_notch", dc.zeta_notch, err) &&
-        ps.get("design.u_s", dc.u_s, err) && ps.get("design.nct_from_y", nct_y, err))) {
+        ps.get("design.notch_dwell_ms", dc.notch_dwell_ms, err) && ps.get("design.u_s", dc.u_s, err) &&
+        ps.get_bool("design.nct_from_y", nct_y, err) && ps.get_bool("design.check", check, err) &&
+        ps.get("design.fastest_rate_mm_s", dc.fastest_rate_mm_s, err))) {
     std::fprintf(stderr, "ptp_paper2: %s\n", err.c_str());
     return false;
   }
-  dc.nct_from_y = nct_y != 0.0;
+  dc.nct_from_y = nct_y;
+  dc.check = check;
   if (!(dc.chord_slope > 0) || !(dc.zeta > 0) || !(dc.margin > 1) || !(dc.step_current > 0) ||
-      !(dc.step_ms > 0) || !(dc.zeta_notch > 0) || !(dc.u_s > 0)) {
+      !(dc.step_ms > 0) || !(dc.zeta_notch > 0) || !(dc.u_s > 0) || !(dc.notch_dwell_ms >= 0)) {
     std::fprintf(stderr, "ptp_paper2: design parameters out of range (all > 0, design.margin > 1)\n");
+    return false;
+  }
+  const double amp = std::min(m.x.current_limit, m.y.current_limit);
+  if (dc.u_s > amp) {
+    const char* k = m.x.current_limit <= m.y.current_limit ? "x" : "y";
+    std::fprintf(
+        stderr,
+        "ptp_paper2: design.u_s = %g A (%s) contradicts the %s axis's plant current_limit = %g A (%s): the "
+        "controller's limit cannot exceed the amplifier's\n",
+        dc.u_s, ps.where("design.u_s").c_str(), k, amp,
+        ps.has(std::string("plant.") + k + ".current_limit")
+            ? ps.where(std::string("plant.") + k + ".current_limit").c_str()
+            : ps.where("plant.current_limit").c_str());
     return false;
   }
   return true;
 }
 
-/// The design procedure's outputs, steps I-IV, and the PI-D baseline.
+/// Each step's status, confidence and message, as run_design reported them.
+void print_steps(const Design& d) {
+  for (const auto& r : d.steps)
+    std::printf("  %-5s %-24s confidence %.2f  %s\n", r.step.c_str(), ptp::to_string(r.status), r.confidence,
+                r.message.c_str());
+  if (!d.failure.empty()) std::printf("  STOPPED at %s\n", d.failure.c_str());
+}
+
+/// The design procedure's outputs, steps I-IV, the check in motion and the PI-D baseline.
 void print_design(const Design& d, const DesignChoices& dc, const char* frn) {
-  std::printf("\nDesign procedure (Sec. 3.2) on the %s plant:\n", frn);
+  std::printf("\nDesign procedure (Sec. 3.2) on the %s plant, loop %.0f Hz:\n", frn, d.machine.loop_hz);
+  if (!d.failure.empty()) {
+    print_steps(d);
+    return;
+  }
   std::printf(
       "  I   NCT from the free deceleration of the %s axis after a %.1f A / %.0f ms step: top speed %.1f "
       "mm/s, grid %.1f um,\n"
@@ -262,21 +308,29 @@ void print_design(const Design& d, const DesignChoices& dc, const char* frn) {
       "smallest\n",
       d.kpu, d.kpu_x[0], d.kpu_x[1], d.kpu_y[0], d.kpu_y[1]);
   std::printf(
-      "  III eq. 3 with zeta %.2f and KP = K_Pu/%.1f: KP = %.3f A/(mm/s), KI = %.2f A/(mm/s ms), wn = %.2f "
+      "  III eq. 3 with zeta %.2f and KP = K_Pu/%.2f: KP = %.3f A/(mm/s), KI = %.2f A/(mm/s ms), wn = %.2f "
       "1/ms; eq. 5 %s\n",
-      dc.zeta, dc.margin, d.params.pi.kp, d.params.pi.ki_per_s * 1e-3,
+      dc.zeta, d.margin, d.params.pi.kp, d.params.pi.ki_per_s * 1e-3,
       d.params.pi.kp * dc.chord_slope * d.K / (2 * dc.zeta),
-      ptp::is_ok(ptp::design::pi_gains_from_kpu(d.K, dc.chord_slope, dc.zeta, d.kpu, dc.margin).status)
+      ptp::is_ok(ptp::design::pi_gains_from_kpu(d.K, dc.chord_slope, dc.zeta, d.kpu, d.margin).status)
           ? "holds"
           : "FAILS");
+  if (d.params.use_notch)
+    std::printf(
+        "  IV  notch at %.1f Hz (the nut's deflection after the X open-loop step: %.1f Hz by zero crossings, "
+        "%.1f Hz by\n      the spectrum; model %.1f Hz), d_micro = %.3f um, zeta_notch %.1f, on only with "
+        "the reference at rest\n",
+        d.notch_hz, d.mode.crossings_hz, d.mode.spectral_hz, d.machine.axis(true).nut_mode_hz(), d.d_micro,
+        dc.zeta_notch);
+  else
+    std::printf("  IV  no measurable nut mode on X: no notch\n");
   std::printf(
-      "  IV  notch at %.1f Hz (ringing of the X open-loop step), d_micro = %.3f um, zeta_notch %.1f, on only "
-      "with the reference at rest\n",
-      d.notch_hz, d.d_micro, dc.zeta_notch);
-  std::printf(
-      "  PI-D baseline (Fig. 7): KP 297 A/mm, KI 1.583e4 A/(mm s), KD 1.47 A s/mm (derivative on the motor "
-      "side)\n");
-  if (ptp::is_error(d.status)) std::printf("  design status: %s\n", ptp::to_string(d.status));
+      "  PI-D baseline (Fig. 7), scaled by (J + M r^2) / Km x %.3f: KP %.0f A/mm, KI %.4g A/(mm s), KD %.3g "
+      "A "
+      "s/mm (derivative on the motor side)\n",
+      d.pid_scale, d.pid.kp * 1e3, d.pid.ki_per_s * 1e3, d.pid.kd);
+  std::printf("  step reports:\n");
+  print_steps(d);
 }
 
 /// CSV traces for the plots (tools/plot_paper2.py), and the PNGs when matplotlib is there.
@@ -305,14 +359,165 @@ void write_csv(const std::string& csv_dir, const Results& R) {
   host::run_plot_script("ptp_paper2", PTP_SOURCE_DIR, "plot_paper2.py", csv_dir);
 }
 
+// --- --sweep: the procedure on variants of the machine ---------------------------------------
+struct Variant {
+  const char* name;
+  double mass{1}, friction{1}, stiffness{1}, rate{1};  // factors on the machine's values
+};
+struct SweepRow {
+  std::string name;
+  Design d;
+  double mode_hz{0}, circle_cm{0}, circle_conv{0}, a_cm{0}, a_pid{0}, b_cm{0}, b_pid{0};
+  StepResult s100x{}, s100y{}, s1mx{}, s1my{};
+  std::vector<std::string> fails;
+  double seconds{0};
+};
+
+Machine variant_of(const Machine& m, const Variant& v) {
+  Machine r = m;
+  r.loop_hz = m.loop_hz * v.rate;
+  for (auto* p : {&r.x, &r.y}) {
+    p->table_mass *= v.mass;
+    p->stiffness *= v.stiffness;
+    if (p->friction.model == ptp::sim::FrictionModel::lugre) {
+      const double pre = p->friction.coulomb / p->friction.sigma0 * p->screw_radius();
+      p->set_lugre(p->friction.coulomb * v.friction, pre);
+    } else {
+      p->set_coulomb(p->friction.coulomb * v.friction);
+    }
+  }
+  return r;
+}
+
+SweepRow sweep_one(const Machine& m, const DesignChoices& dc, const Variant& v) {
+  SweepRow row;
+  row.name = v.name;
+  row.d = run_design(variant_of(m, v), dc);
+  row.mode_hz = row.d.machine.axis(true).nut_mode_hz();
+  if (!row.d.failure.empty()) {
+    row.fails.push_back("design: " + row.d.failure);
+    return row;
+  }
+  const auto radial = [&](Ctrl c, double a, double f) {
+    const double period = 1000.0 / f;
+    return contour(run_xy<double>(row.d, c, circle_axis(a, f, false), circle_axis(a, f, true), 2 * period),
+                   period, 2 * period, a)
+        .radial_um;
+  };
+  row.circle_cm = radial(Ctrl::cm_nctf, 5000, 0.5);
+  row.circle_conv = radial(Ctrl::nctf, 5000, 0.5);
+  row.a_cm = radial(Ctrl::cm_nctf, 5000, 1.0);
+  row.a_pid = radial(Ctrl::pid, 5000, 1.0);
+  row.b_cm = radial(Ctrl::cm_nctf, 1.0, 0.5);
+  row.b_pid = radial(Ctrl::pid, 1.0, 0.5);
+  row.s100x = run_step<double>(row.d, Ctrl::cm_nctf, true, 0.1, 300.0, 0.05);
+  row.s100y = run_step<double>(row.d, Ctrl::cm_nctf, false, 0.1, 300.0, 0.05);
+  row.s1mx = run_step<double>(row.d, Ctrl::cm_nctf, true, 1000.0, 300.0, 0.05);
+  row.s1my = run_step<double>(row.d, Ctrl::cm_nctf, false, 1000.0, 300.0, 0.05);
+  // the paper's criteria (docs/paper2.md), and step IV against the model's nut mode
+  if (row.d.params.use_notch && std::fabs(row.d.notch_hz - row.mode_hz) > 0.03 * row.mode_hz)
+    row.fails.push_back("notch not within 3 % of the nut mode");
+  if (!row.d.params.use_notch) row.fails.push_back("no notch");
+  if (row.circle_conv / row.circle_cm < 50) row.fails.push_back("conventional / CM < 50 on the 5 mm circle");
+  if (row.a_pid / row.a_cm < 2) row.fails.push_back("PI-D / CM < 2 on A");
+  if (row.b_pid / row.b_cm < 2) row.fails.push_back("PI-D / CM < 2 on B");
+  for (const auto* st : {&row.s1mx, &row.s1my})
+    if (st->overshoot_um > 0.01 * 1000.0) row.fails.push_back("1 mm step overshoots by more than 1 %");
+  for (const auto* st : {&row.s100x, &row.s100y})
+    if (st->overshoot_um > 0.005 || st->settle_ms > 300.0)
+      row.fails.push_back("100 nm step: overshoot or settling");
+  // the paper's Fig. 14: smooth (issue 16's goal: no fall back beyond 5 nm)
+  if (std::max(row.s100x.dip_um, row.s100y.dip_um) > 0.005)
+    row.fails.push_back("100 nm step not smooth (falls back > 5 nm)");
+  return row;
+}
+
+int run_sweep(const Machine& m, const DesignChoices& dc, const std::string& csv_dir) {
+  const std::vector<Variant> variants = {{"nominal"},
+                                         {"mass x1.5", 1.5},
+                                         {"mass x0.7", 0.7},
+                                         {"friction x2", 1, 2},
+                                         {"friction x0.5", 1, 0.5},
+                                         {"nut stiffness x0.5", 1, 1, 0.5},
+                                         {"loop x2 (10 kHz)", 1, 1, 1, 2}};
+  std::printf(
+      "ptp_paper2 --sweep: the design procedure (steps I-IV and the check in motion) on %zu variants "
+      "of the machine\n  (both axes scaled; loop %.0f Hz, u_s %.1f A)\n",
+      variants.size(), m.loop_hz, dc.u_s);
+  std::vector<SweepRow> rows;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    const auto t = std::chrono::steady_clock::now();
+    rows.push_back(sweep_one(m, dc, variants[i]));
+    const auto now = std::chrono::steady_clock::now();
+    rows.back().seconds = std::chrono::duration<double>(now - t).count();
+    const double spent = std::chrono::duration<double>(now - t0).count();
+    const double left = spent / static_cast<double>(i + 1) * static_cast<double>(variants.size() - i - 1);
+    std::fprintf(stderr, "  [%zu/%zu] %-20s %s in %.1f s; about %.0f s left\n", i + 1, variants.size(),
+                 variants[i].name, rows.back().fails.empty() ? "pass" : "FAIL", rows.back().seconds, left);
+  }
+  std::printf("\n  %-20s | %7s %7s %5s | %6s %6s %5s | %8s %6s | %7s %6s | %7s %6s | %8s %7s %8s | %s\n",
+              "variant", "mode Hz", "notch", "conf", "K_Pu", "KP", "KP/", "5mm CM", "cv/CM", "A CM", "PID/CM",
+              "B CM", "PID/CM", "100nm ov", "settle", "fall", "result");
+  std::printf("  %-20s | %7s %7s %5s | %6s %6s %5s | %8s %6s | %7s %6s | %7s %6s | %8s %7s %8s |\n", "", "",
+              "", "", "", "", "K_Pu", "um", "", "um", "", "nm", "", "nm (X)", "ms", "nm");
+  for (const auto& r : rows) {
+    if (!r.d.failure.empty()) {
+      std::printf("  %-20s | %7.1f  stopped: %s\n", r.name.c_str(), r.mode_hz, r.d.failure.c_str());
+      continue;
+    }
+    std::printf(
+        "  %-20s | %7.1f %7.1f %5.2f | %6.2f %6.3f %5.2f | %8.3f %6.0f | %7.3f %6.1f | %7.1f %6.1f | %8.2f "
+        "%7.1f "
+        "%8.2f | %s\n",
+        r.name.c_str(), r.mode_hz, r.d.notch_hz, r.d.mode.confidence, r.d.kpu, r.d.params.pi.kp, r.d.margin,
+        r.circle_cm, r.circle_conv / r.circle_cm, r.a_cm, r.a_pid / r.a_cm, r.b_cm * 1e3, r.b_pid / r.b_cm,
+        std::max(r.s100x.overshoot_um, r.s100y.overshoot_um) * 1e3,
+        std::max(r.s100x.settle_ms, r.s100y.settle_ms), std::max(r.s100x.dip_um, r.s100y.dip_um) * 1e3,
+        r.fails.empty() ? "pass" : "FAIL");
+  }
+  std::size_t failed = 0;
+  for (const auto& r : rows)
+    if (!r.fails.empty()) {
+      ++failed;
+      for (const auto& f : r.fails) std::printf("  %s: %s\n", r.name.c_str(), f.c_str());
+    }
+  std::printf(
+      "  criteria: notch within 3 %% of the model's nut mode; conventional / CM >= 50 on the 5 mm "
+      "circle;\n  PI-D / CM >= 2 on A and B (PI-D scaled by the stated rule); 1 mm steps within 1 %%; "
+      "100 nm steps within 5 %%, settled by 300 ms\n  and smooth (no fall back beyond 5 nm, the larger of X "
+      "and Y)\n");
+  std::printf("  %zu of %zu variants pass\n", rows.size() - failed, rows.size());
+  if (!csv_dir.empty()) {
+    std::filesystem::create_directories(csv_dir);
+    std::ofstream o(std::filesystem::path(csv_dir) / "sweep.csv");
+    o << "variant,mode_hz,notch_hz,kpu,kp,circle_cm_um,circle_conv_um,a_cm_um,a_pid_um,b_cm_um,b_pid_um,"
+         "step100_overshoot_nm,step100_dip_nm,pass\n";
+    for (const auto& r : rows)
+      o << '"' << r.name << "\"," << r.mode_hz << ',' << r.d.notch_hz << ',' << r.d.kpu << ','
+        << r.d.params.pi.kp << ',' << r.circle_cm << ',' << r.circle_conv << ',' << r.a_cm << ',' << r.a_pid
+        << ',' << r.b_cm << ',' << r.b_pid << ','
+        << std::max(r.s100x.overshoot_um, r.s100y.overshoot_um) * 1e3 << ','
+        << std::max(r.s100x.dip_um, r.s100y.dip_um) * 1e3 << ',' << (r.fails.empty() ? 1 : 0) << "\n";
+    std::printf("\nsweep table written to %s/sweep.csv\n", csv_dir.c_str());
+    host::run_plot_script("ptp_paper2", PTP_SOURCE_DIR, "plot_sweep.py", csv_dir);
+  }
+  return failed == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   host::DemoArgs args;
   Friction fr = Friction::lugre;
+  bool sweep = false;
   const int rc = host::parse_demo_args(
       "ptp_paper2", argc, argv, args,
       [&](const std::string& a, auto next, std::string& err) {
+        if (a == "--sweep") {
+          sweep = true;
+          return true;
+        }
         if (a != "--friction") return false;
         const std::string m = next();
         if (m == "lugre")
@@ -329,8 +534,13 @@ int main(int argc, char** argv) {
   const bool quick = args.quick;
   const std::string& csv_dir = args.csv_dir;
   const std::string& json_file = args.json_file;
+  Machine machine;
+  if (std::string err; !read_machine(ps, fr, machine, err)) {
+    std::fprintf(stderr, "ptp_paper2: %s\n", err.c_str());
+    return 2;
+  }
   DesignChoices dc;
-  if (!read_design_choices(ps, dc)) return 2;
+  if (!read_design_choices(ps, machine, dc)) return 2;
   // pi.* and notch.* override what the design procedure chose (the field names of
   // PiFreezeParams and ConditionalNotchParams); their sample rate is the loop's.
   host::FieldKeys<ptp::PiFreezeParams> pi_keys("pi", {"sample_rate_hz"});
@@ -339,19 +549,29 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ptp_paper2: %s\n", err.c_str());
     return 2;
   }
-  for (const auto& u : ps.unused())
-    std::fprintf(stderr, "ptp_paper2: warning: unknown parameter %s\n", u.c_str());
+  if (const auto unknown = ps.unused(); !unknown.empty()) {  // a typo must not run the nominal plant
+    for (const auto& u : unknown) std::fprintf(stderr, "ptp_paper2: unknown parameter %s\n", u.c_str());
+    std::fprintf(stderr, "ptp_paper2: the keys are listed in docs/machine.md and docs/paper2.md\n");
+    return 2;
+  }
+  if (sweep) return run_sweep(machine, dc, csv_dir);
 
   std::printf(
-      "ptp_paper2: Sato & Maeda on the simulated XY ball-screw table (Table 1 X and Y axes, 5 kHz, u_s %.1f "
-      "A);\n"
+      "ptp_paper2: Sato & Maeda on the simulated XY ball-screw table (Table 1 X and Y axes unless --set, "
+      "%.0f "
+      "Hz, u_s %.1f A);\n"
       "  one controller parameter set for both axes; the notch on X only\n",
-      dc.u_s);
+      machine.loop_hz, dc.u_s);
   const Friction other = fr == Friction::lugre ? Friction::coulomb : Friction::lugre;
   const char* frn = fr == Friction::lugre ? "LuGre (0.1 um pre-sliding)" : "Coulomb stick-slip";
   const char* frn2 = other == Friction::lugre ? "LuGre (0.1 um pre-sliding)" : "Coulomb stick-slip";
-  const auto designed = [&](Friction f, Design& d) {
-    d = run_design(f, dc);
+  const auto designed = [&](const Machine& m, Design& d, const char* label) {
+    d = run_design(m, dc);
+    if (!d.failure.empty()) {
+      print_design(d, dc, label);
+      std::fprintf(stderr, "ptp_paper2: the design procedure stopped: %s\n", d.failure.c_str());
+      return false;
+    }
     pi_keys.apply(d.params.pi);
     notch_keys.apply(d.params.notch);
     for (const ptp::ErrorInfo& e : {ptp::check_fields(d.params.pi), ptp::check_fields(d.params.notch)}) {
@@ -363,17 +583,27 @@ int main(int argc, char** argv) {
     return true;
   };
   Design d;
-  if (!designed(fr, d)) return 2;
+  if (!designed(machine, d, frn)) return 3;
   print_design(d, dc, frn);
   for (const auto& keys : {pi_keys.given(), notch_keys.given()})
     for (const auto& k : keys) std::printf("  --set %s overrides the designed value\n", k.c_str());
-  const Results R = run_all(d, fr, quick, !csv_dir.empty());
+  const Results R = run_all(d, quick, !csv_dir.empty());
   print_results(R, frn);
   Results O;
   if (!quick) {
+    // the other friction model on the same machine (its Coulomb level and pre-sliding distance)
+    Machine m2 = machine;
+    for (auto* p : {&m2.x, &m2.y}) {
+      const double pre =
+          p->friction.sigma0 > 0 ? p->friction.coulomb / p->friction.sigma0 * p->screw_radius() : 0.1e-6;
+      if (other == Friction::coulomb)
+        p->set_coulomb(p->friction.coulomb);
+      else
+        p->set_lugre(p->friction.coulomb, pre > 0 ? pre : 0.1e-6);
+    }
     Design d2;
-    if (!designed(other, d2)) return 2;
-    O = run_all(d2, other, false, false);
+    if (!designed(m2, d2, frn2)) return 3;
+    O = run_all(d2, false, false);
     print_results(O, frn2);
   }
   if (!csv_dir.empty()) write_csv(csv_dir, R);

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 #include "../common/checked.hpp"
@@ -37,27 +38,63 @@ inline const char* name(Ctrl c) { return c == Ctrl::nctf ? "nctf" : c == Ctrl::c
 /// square C's 530 um corner errors (Table 8); with 3 A they double (docs/paper2.md).
 inline constexpr double kCurrentLimit = 6.0;
 
+/// The machine a design is for: the two axes of the XY table and the loop rate. Machine::paper
+/// is Table 1 at 5 kHz; ptp_paper2 reads any other from `loop.*` and `plant.*` keys
+/// (machine_keys.hpp, docs/paper2.md "On your machine"). The plants' own `period` is always the
+/// loop's: there is one clock.
+struct Machine {
+  double loop_hz{1000.0 / kT};
+  ptp::sim::BallScrewParams x{}, y{};
+  [[nodiscard]] double T() const { return 1000.0 / loop_hz; }  // ms
+  [[nodiscard]] ptp::sim::BallScrewParams axis(bool x_axis) const {
+    auto p = x_axis ? x : y;
+    p.period = 1e-3 * T();
+    return p;
+  }
+  [[nodiscard]] std::size_t samples(double ms) const {
+    return static_cast<std::size_t>(std::lround(ms / T()));
+  }
+  [[nodiscard]] static Machine paper(Friction f, double current_limit = kCurrentLimit) {
+    Machine m;
+    m.x = ptp::sim::BallScrewParams::x_axis();
+    m.y = ptp::sim::BallScrewParams::y_axis();
+    for (auto* p : {&m.x, &m.y}) {
+      if (f == Friction::coulomb) p->set_coulomb(p->friction.coulomb);
+      p->current_limit = current_limit;
+    }
+    return m;
+  }
+};
+
 inline ptp::sim::BallScrewParams axis_params(bool x_axis, Friction f, double current_limit = kCurrentLimit) {
-  auto p = x_axis ? ptp::sim::BallScrewParams::x_axis() : ptp::sim::BallScrewParams::y_axis();
-  if (f == Friction::coulomb) p.set_coulomb(p.friction.coulomb);
-  p.current_limit = current_limit;
-  return p;
+  return Machine::paper(f, current_limit).axis(x_axis);
 }
 
 // ---------------------------------------------------------------------------------------------
 // The design procedure of Sec. 3.2, run on the simulated plant
+struct StepReport {
+  std::string step;  // "I" ... "IV", "check"
+  ptp::Status status{ptp::Status::not_ready};
+  double confidence{0};  // 0..1 where the step estimates something (IV: the two estimates' agreement)
+  std::string message;   // what was found, or why the step failed and what to do
+};
 struct Design {
+  Machine machine{};
   ptp::NctfControllerParams<kNct> params{};  // NCT + PI (+ notch for X)
-  double K{0}, alpha_fit{0}, kpu{0};
+  double K{0}, alpha_fit{0}, kpu{0}, margin{0};
   std::array<double, 2> kpu_x{}, kpu_y{};  // {20 um step, 0.1 um step}
   double notch_hz{0}, d_micro{0};
+  ptp::design::ModeEstimate mode{};  // step IV's estimate of the nut mode
   ptp::Status status{ptp::Status::not_ready};
-  // the PI-D baseline of the paper (Fig. 7), in um / ms / A
+  std::vector<StepReport> steps;  // one per design step and the check in motion, in order
+  std::string failure;            // empty, or the step that stopped the procedure and why
+  // the PI-D baseline of the paper (Fig. 7), in um / ms / A, scaled to the machine (pid_for)
   ptp::PidAntiWindupParams pid{.kp = 0.297,
                                .ki_per_s = 15.83,
                                .kd = 1.47,
                                .output_limit = kCurrentLimit,
                                .sample_rate_hz = 1000.0 / kT};
+  double pid_scale{1.0};
 };
 
 struct DesignChoices {
@@ -68,115 +105,49 @@ struct DesignChoices {
   double step_current{2.0};        // A, open-loop step for the NCT (top speed > fastest reference rate)
   double step_ms{150.0};           // ms before the drive is cut
   double zeta_notch{1.0};          // docs/design_notes.md: ~1 with rest gating (paper: 3)
-  std::uint16_t notch_dwell{100};  // samples (20 ms) the on-conditions must hold: not mid-transient
+  double notch_dwell_ms{20.0};     // the on-conditions must hold this long: not mid-transient
   double u_s{kCurrentLimit};       // A, controller output limit (and the plant's, see axis_params)
   bool nct_from_y{true};           // the paper's NCT came from ref. [29]'s mechanism: the Y axis
+  bool check{true};                // check the controller in motion after designing (and adapt the margin)
+  double fastest_rate_mm_s{31.4};  // the fastest reference rate to be tracked (5 mm at 1 Hz)
 };
+
+/// A number for a message: 4 significant digits.
+inline std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
 
 /// Velocity from the motor encoder by backward difference [um/ms].
 struct EncoderVelocity {
+  double T{kT};
   double prev{0};
   bool primed{false};
   double step(double enc_um) {
-    const double v = primed ? (enc_um - prev) / kT : 0.0;
+    const double v = primed ? (enc_um - prev) / T : 0.0;
     prev = enc_um;
     primed = true;
     return v;
   }
 };
 
-inline Design run_design(Friction fr, const DesignChoices& c = {}) {
-  Design d;
-  // I: open-loop step, then the drive cut: free deceleration -> NCT; eq. 1 fit -> K
-  ptp::sim::BallScrew ol;
-  ptp_examples::require(ol.set_params(axis_params(!c.nct_from_y, fr)), "open-loop plant");
-  std::vector<double> x, v;
-  EncoderVelocity ev;
-  const auto n_on = static_cast<std::size_t>(c.step_ms / kT);
-  for (std::size_t k = 0; k < n_on + 10000; ++k) {
-    (void)ol.step(k < n_on ? c.step_current : 0.0);
-    x.push_back(um(ol.laser()));
-    v.push_back(ev.step(um(ol.motor_position_measured())));
-  }
-  std::size_t first = 0;
-  const std::size_t nd = ptp::design::free_deceleration(v.data(), v.size(), n_on, first);
-  const double span = std::fabs(x[first + nd - 1] - x[first]);
-  d.status = ptp::design::build_nct<kNct>(x.data() + first, v.data() + first, nd, span / (kNct - 1) * 1.02,
-                                          c.chord_slope, d.params.nct);
-  const auto fit = ptp::design::fit_first_order(v.data() + 1, n_on - 1, kT, c.step_current);
-  d.K = fit.K;
-  d.alpha_fit = fit.alpha;
-  // II: ultimate proportional gain: P-only NCTF on the X axis; sustained oscillation = the
-  // current swinging over more than a quarter of +-u_s in the last 100 ms. Run in the macro
-  // range (a 20 um step) and in the micro-dynamic range (a 0.1 um step, where the screw rests on
-  // the pre-sliding spring and the loop becomes unstable at a lower gain); K_Pu is the smaller.
-  double step_um = 20.0;
-  bool on_x = true;
-  const auto oscillates = [&](double kp) {
-    ptp::sim::BallScrew b;
-    ptp_examples::require(b.set_params(axis_params(on_x, fr)), "axis plant");
-    ptp::NctfController<double, kNct> ctl;
-    ptp::NctfControllerParams<kNct> p;
-    p.nct = d.params.nct;
-    p.pi = {.kp = kp, .ki_per_s = 0.0, .output_limit = c.u_s, .sample_rate_hz = 1000.0 / kT};
-    ptp_examples::configure(ctl, p);
-    EncoderVelocity e;
-    double lo = 1e9, hi = -1e9;
-    for (int k = 0; k < 5000; ++k) {
-      const double u = ctl.step(step_um, 0.0, um(b.laser()), e.step(um(b.motor_position_measured())));
-      (void)b.step(u);
-      if (k >= 4500) {
-        lo = std::min(lo, u);
-        hi = std::max(hi, u);
-      }
-    }
-    return hi - lo > 0.25 * 2 * c.u_s;
+/// The paper's PI-D gains, scaled by a stated rule so that every comparison is like with like:
+/// the gains grow with the torque the motor needs per unit of acceleration, (J + M r^2) / Km,
+/// taken on the axis that needs the most (one parameter set serves both axes), relative to
+/// Table 1's X axis. On a rigid-body model this keeps the PI-D's closed-loop poles where the
+/// paper's gains put them. The sample rate is the machine's.
+inline void pid_for(const Machine& m, Design& d) {
+  const auto need = [](const ptp::sim::BallScrewParams& p) {
+    const double r = p.screw_radius();
+    return (p.inertia + p.table_mass * r * r) / p.torque_constant;
   };
-  // one parameter set serves both axes: the smallest ultimate gain over axis and range counts
-  for (bool axis : {true, false}) {
-    on_x = axis;
-    step_um = 20.0;
-    const double macro = ptp::design::ultimate_gain(oscillates, 0.05, 200.0, 24);
-    step_um = 0.1;
-    const double micro = ptp::design::ultimate_gain(oscillates, 0.05, 200.0, 24);
-    (axis ? d.kpu_x : d.kpu_y) = {macro, micro};
-  }
-  d.kpu = std::min({d.kpu_x[0], d.kpu_x[1], d.kpu_y[0], d.kpu_y[1]});
-  // III: eq. 3 with alpha = m and the eq. 5 check
-  const auto g = ptp::design::pi_gains_from_kpu(d.K, c.chord_slope, c.zeta, d.kpu, c.margin);
-  d.params.pi = {.kp = g.kp,
-                 .ki_per_s = g.ki * 1e3,
-                 .output_limit = c.u_s,
-                 .sample_rate_hz = 1000.0 / kT};  // gains per ms
-  d.pid.output_limit = c.u_s;
-  d.status = ptp::worst(d.status, g.status);
-  // IV: notch frequency and micro-dynamic range from the X axis's open-loop step response. The
-  // second difference of the laser position removes the accelerating trend and leaves the
-  // nut's ringing; its amplitude back in position units (/ (2 - 2 cos wT)) sets d_micro.
-  ptp::sim::BallScrew ox;
-  ptp_examples::require(ox.set_params(axis_params(true, fr)), "X axis plant");
-  std::vector<double> xs, acc;
-  for (int k = 0; k < 400; ++k) {
-    (void)ox.step(k >= 10 ? c.step_current : 0.0);
-    xs.push_back(um(ox.laser()));
-  }
-  for (std::size_t k = 1; k + 1 < xs.size(); ++k) acc.push_back(xs[k + 1] - 2 * xs[k] + xs[k - 1]);
-  const auto vib = ptp::design::vibration(acc.data() + 10, 300, 1000.0 / kT, 10);
-  d.notch_hz = vib.freq_hz;
-  const double wT = 6.283185307179586 * vib.freq_hz * kT * 1e-3;
-  d.d_micro = 2.0 * vib.amplitude / (2.0 - 2.0 * std::cos(wT));  // twice the elastic ringing amplitude
-  d.params.notch = {.freq_hz = d.notch_hz,
-                    .zeta = c.zeta_notch,
-                    .sample_rate_hz = 1000.0 / kT,
-                    .d_micro = d.d_micro,
-                    .hysteresis = 0.5,
-                    .require_rest = true,
-                    .rest_rate = 1e-6,
-                    .fade_samples = 16,
-                    .dwell_samples = c.notch_dwell};
-  d.params.use_notch = ptp::is_ok(vib.status);
-  d.status = ptp::worst(d.status, vib.status);
-  return d;
+  const auto x0 = ptp::sim::BallScrewParams::x_axis(), y0 = ptp::sim::BallScrewParams::y_axis();
+  d.pid_scale = std::max(need(m.x), need(m.y)) / std::max(need(x0), need(y0));
+  d.pid.kp = 0.297 * d.pid_scale;
+  d.pid.ki_per_s = 15.83 * d.pid_scale;
+  d.pid.kd = 1.47 * d.pid_scale;
+  d.pid.sample_rate_hz = m.loop_hz;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -241,30 +212,32 @@ struct AxisRef {
   }
 };
 
-/// Run the XY table for `duration` ms; the reference rate is the backward difference of the
-/// reference, like the measured velocity (so a step gives the one-sample impulse of Fig. 14).
+/// Run the XY table of the design's machine for `duration` ms; the reference rate is the
+/// backward difference of the reference, like the measured velocity (so a step gives the
+/// one-sample impulse of Fig. 14).
 template <class T>
-XYTrace run_xy(const Design& d, Ctrl c, const AxisRef& rx, const AxisRef& ry, double duration, Friction fr,
+XYTrace run_xy(const Design& d, Ctrl c, const AxisRef& rx, const AxisRef& ry, double duration,
                double* notch_on_fraction = nullptr) {
+  const double Tm = d.machine.T();
   ptp::sim::BallScrew bx, by;
-  ptp_examples::require(bx.set_params(axis_params(true, fr)), "X axis plant");
-  ptp_examples::require(by.set_params(axis_params(false, fr)), "Y axis plant");
+  ptp_examples::require(bx.set_params(d.machine.axis(true)), "X axis plant");
+  ptp_examples::require(by.set_params(d.machine.axis(false)), "Y axis plant");
   bx.reset(rx.at(0.0) * 1e-6);
   by.reset(ry.at(0.0) * 1e-6);
   AxisController<T> cx(c, d, true), cy(c, d, false);
-  EncoderVelocity ex, ey;
+  EncoderVelocity ex{Tm}, ey{Tm};
   (void)ex.step(um(bx.motor_position_measured()));
   (void)ey.step(um(by.motor_position_measured()));
   XYTrace tr;
   double px = rx.at(0.0), py = ry.at(0.0);
   std::size_t on = 0;
-  const auto n = static_cast<std::size_t>(duration / kT);
+  const std::size_t n = d.machine.samples(duration);
   for (std::size_t k = 0; k < n; ++k) {
-    const double t = static_cast<double>(k) * kT;
+    const double t = static_cast<double>(k) * Tm;
     const double xr = rx.at(t), yr = ry.at(t);
     const double vx = ex.step(um(bx.motor_position_measured()));
-    const double ux = cx.step(xr, (xr - px) / kT, um(bx.laser()), vx);
-    const double uy = cy.step(yr, (yr - py) / kT, um(by.laser()), ey.step(um(by.motor_position_measured())));
+    const double ux = cx.step(xr, (xr - px) / Tm, um(bx.laser()), vx);
+    const double uy = cy.step(yr, (yr - py) / Tm, um(by.laser()), ey.step(um(by.motor_position_measured())));
     px = xr;
     py = yr;
     on += cx.notch_active() ? 1u : 0u;
@@ -306,15 +279,17 @@ inline Contour contour(const XYTrace& tr, double from, double to, double radius,
 
 struct StepResult {
   double overshoot_um{0}, settle_ms{0};
-  double dip_um{0};  // the largest fall back after first reaching 90 % of the step (0: smooth)
+  // the largest fall back from the running maximum after the step (0: monotone). Not only after
+  // reaching 90 %: a ring that stays below 90 % is not smooth either.
+  double dip_um{0};
 };
 /// Step of `size` um on one axis (the other holds): overshoot and the time after the step until
 /// the error stays within `band` (a fraction of the step).
 template <class T>
-StepResult run_step(const Design& d, Ctrl c, bool x_axis, double size, double duration, Friction fr,
-                    double band, XYTrace* keep = nullptr) {
+StepResult run_step(const Design& d, Ctrl c, bool x_axis, double size, double duration, double band,
+                    XYTrace* keep = nullptr) {
   AxisRef s{AxisRef::step, {}, {}, 0.0, size, 10.0}, h{AxisRef::hold, {}, {}, 0.0, 0.0, 0.0};
-  const XYTrace tr = x_axis ? run_xy<T>(d, c, s, h, duration, fr) : run_xy<T>(d, c, h, s, duration, fr);
+  const XYTrace tr = x_axis ? run_xy<T>(d, c, s, h, duration) : run_xy<T>(d, c, h, s, duration);
   const auto& pos = x_axis ? tr.x : tr.y;
   std::vector<double> after, e;
   for (std::size_t k = 0; k < pos.size(); ++k)
@@ -324,16 +299,213 @@ StepResult run_step(const Design& d, Ctrl c, bool x_axis, double size, double du
     }
   StepResult r;
   r.overshoot_um = ptp::sim::overshoot(after, 0.0, size);
-  r.settle_ms = ptp::sim::settle_time(e, kT, 0.0, band * std::fabs(size));
-  double peak = 0;
-  bool reached = false;
+  r.settle_ms = ptp::sim::settle_time(e, d.machine.T(), 0.0, band * std::fabs(size));
+  double peak = after.empty() ? 0.0 : after.front();
   for (double x : after) {
-    reached = reached || x >= 0.9 * size;
     peak = std::max(peak, x);
-    if (reached) r.dip_um = std::max(r.dip_um, peak - x);
+    r.dip_um = std::max(r.dip_um, peak - x);
   }
   if (keep != nullptr) *keep = tr;
   return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The design procedure of Sec. 3.2 on a machine: every step reports a status (and a confidence
+// where it estimates something); the procedure stops at the first step that fails, with a
+// message, instead of producing a controller from a failed estimate. Every duration is a time.
+inline Design run_design(const Machine& m, const DesignChoices& c = {}) {
+  Design d;
+  d.machine = m;
+  const double Tm = m.T(), fs = m.loop_hz;
+  const auto fail = [&](const char* step, ptp::Status st, const std::string& why) {
+    d.steps.push_back({step, st, 0.0, why});
+    d.failure = std::string("step ") + step + ": " + why;
+    d.status = ptp::is_error(st) ? st : ptp::Status::inconsistent;
+    return d;
+  };
+  const auto plant_ok = [&](const ptp::sim::BallScrewParams& p, ptp::sim::BallScrew& b) {
+    return ptp::is_ok(b.set_params(p));
+  };
+  // I: open-loop step, then the drive cut: free deceleration -> NCT; eq. 1 fit -> K
+  ptp::sim::BallScrew ol;
+  if (!plant_ok(m.axis(!c.nct_from_y), ol))
+    return fail("I", ptp::Status::invalid_parameter, "the plant's parameters are rejected");
+  std::vector<double> x, v;
+  EncoderVelocity ev{Tm};
+  const std::size_t n_on = m.samples(c.step_ms), n_coast = m.samples(2000.0);
+  for (std::size_t k = 0; k < n_on + n_coast; ++k) {
+    (void)ol.step(k < n_on ? c.step_current : 0.0);
+    x.push_back(um(ol.laser()));
+    v.push_back(ev.step(um(ol.motor_position_measured())));
+  }
+  std::size_t first = 0;
+  const std::size_t nd = ptp::design::free_deceleration(v.data(), v.size(), n_on, first);
+  if (nd < 10)
+    return fail("I", ptp::Status::not_ready,
+                "no free deceleration after the drive was cut (raise design.step_current or design.step_ms)");
+  const double span = std::fabs(x[first + nd - 1] - x[first]);
+  const ptp::Status nct_st = ptp::design::build_nct<kNct>(
+      x.data() + first, v.data() + first, nd, span / (kNct - 1) * 1.02, c.chord_slope, d.params.nct);
+  if (ptp::is_error(nct_st))
+    return fail("I", nct_st, "the NCT could not be built from the free deceleration");
+  const auto fit = ptp::design::fit_first_order(v.data() + 1, n_on - 1, Tm, c.step_current);
+  d.K = fit.K;
+  d.alpha_fit = fit.alpha;
+  const double top = d.params.nct.rate[kNct - 1];
+  if (!(d.K > 0.0)) return fail("I", ptp::Status::ill_conditioned, "the eq. 1 fit gave no K > 0");
+  d.steps.push_back(
+      {"I", top >= c.fastest_rate_mm_s ? ptp::Status::ok : ptp::Status::warn_convergence_bound,
+       std::min(1.0, top / c.fastest_rate_mm_s),
+       "NCT top speed " + num(top) + " mm/s" +
+           (top >= c.fastest_rate_mm_s ? ""
+                                       : " is below the fastest reference rate: raise design.step_current")});
+  // II: ultimate proportional gain: P-only NCTF; sustained oscillation = the current swinging
+  // over more than a quarter of +-u_s in the last 100 ms of a 1 s run. In the macro range (a
+  // 20 um step) and in the micro-dynamic range (0.1 um, on the pre-sliding spring); the smallest.
+  double step_um = 20.0;
+  bool on_x = true;
+  const std::size_t n_run = m.samples(1000.0), n_watch = m.samples(900.0);
+  const auto oscillates = [&](double kp) {
+    ptp::sim::BallScrew b;
+    ptp_examples::require(b.set_params(m.axis(on_x)), "axis plant");
+    ptp::NctfController<double, kNct> ctl;
+    ptp::NctfControllerParams<kNct> p;
+    p.nct = d.params.nct;
+    p.pi = {.kp = kp, .ki_per_s = 0.0, .output_limit = c.u_s, .sample_rate_hz = fs};
+    ptp_examples::configure(ctl, p);
+    EncoderVelocity e{Tm};
+    double lo = 1e9, hi = -1e9;
+    for (std::size_t k = 0; k < n_run; ++k) {
+      const double u = ctl.step(step_um, 0.0, um(b.laser()), e.step(um(b.motor_position_measured())));
+      (void)b.step(u);
+      if (k >= n_watch) {
+        lo = std::min(lo, u);
+        hi = std::max(hi, u);
+      }
+    }
+    return hi - lo > 0.25 * 2 * c.u_s;
+  };
+  constexpr double kp_lo = 0.05, kp_hi = 200.0;
+  for (bool axis : {true, false}) {
+    on_x = axis;
+    step_um = 20.0;
+    const double macro = ptp::design::ultimate_gain(oscillates, kp_lo, kp_hi, 24);
+    step_um = 0.1;
+    const double micro = ptp::design::ultimate_gain(oscillates, kp_lo, kp_hi, 24);
+    (axis ? d.kpu_x : d.kpu_y) = {macro, micro};
+  }
+  d.kpu = std::min({d.kpu_x[0], d.kpu_x[1], d.kpu_y[0], d.kpu_y[1]});
+  const double kpu_max = std::max({d.kpu_x[0], d.kpu_x[1], d.kpu_y[0], d.kpu_y[1]});
+  if (kpu_max > 0.999 * kp_hi || d.kpu < 1.001 * kp_lo)
+    return fail("II", ptp::Status::not_ready,
+                "a run did not change from stable to oscillating between KP " + num(kp_lo) + " and " +
+                    num(kp_hi) + ": no ultimate gain (check the plant and design.u_s)");
+  d.steps.push_back({"II", ptp::Status::ok, 1.0, "K_Pu " + num(d.kpu)});
+  // III: eq. 3 with alpha = m and the eq. 5 check
+  const auto gains = [&](double margin) {
+    const auto g = ptp::design::pi_gains_from_kpu(d.K, c.chord_slope, c.zeta, d.kpu, margin);
+    d.params.pi = {.kp = g.kp, .ki_per_s = g.ki * 1e3, .output_limit = c.u_s, .sample_rate_hz = fs};
+    d.margin = margin;
+    return g.status;
+  };
+  if (const ptp::Status g = gains(c.margin); ptp::is_error(g))
+    return fail("III", g, "eq. 3 / eq. 5: the PI gains are not valid for this K_Pu, K and chord");
+  d.steps.push_back({"III", ptp::Status::ok, 1.0, "KP = K_Pu / " + num(c.margin)});
+  // IV: the nut mode from the X axis's open-loop step: the deflection (laser minus motor side)
+  // over 60 ms, two estimators cross-checked (ptp::design::estimate_mode); d_micro = twice the
+  // step's elastic swing. No measurable mode: no notch (the paper designs one only then).
+  ptp::sim::BallScrew ox;
+  if (!plant_ok(m.axis(true), ox))
+    return fail("IV", ptp::Status::invalid_parameter, "the X plant is rejected");
+  std::vector<double> defl;
+  const std::size_t k_on = m.samples(2.0), n_rec = m.samples(60.0);
+  for (std::size_t k = 0; k <= k_on + n_rec; ++k) {
+    (void)ox.step(k >= k_on ? c.step_current : 0.0);
+    if (k > k_on) defl.push_back(um(ox.laser() - ox.motor_position_measured()));
+  }
+  d.mode = ptp::design::estimate_mode(defl.data(), defl.size(), fs, 50.0, 0.45 * fs);
+  if (d.mode.status == ptp::Status::inconsistent)
+    return fail(
+        "IV", ptp::Status::inconsistent,
+        "the nut mode's two estimates disagree (" + num(d.mode.crossings_hz) + " Hz by zero crossings, " +
+            num(d.mode.spectral_hz) +
+            " Hz by the spectrum): redo the open-loop step (longer, larger current) or set notch.freq_hz");
+  d.params.use_notch = ptp::is_ok(d.mode.status);
+  d.notch_hz = d.mode.freq_hz;
+  d.d_micro = 2.0 * d.mode.amplitude;
+  d.params.notch = {
+      .freq_hz = d.params.use_notch ? d.notch_hz : 0.25 * fs,
+      .zeta = c.zeta_notch,
+      .sample_rate_hz = fs,
+      .d_micro = d.params.use_notch ? d.d_micro : 0.0,
+      .hysteresis = 0.5,
+      .require_rest = true,
+      .rest_rate = 1e-6,
+      .fade_samples = 16,
+      .dwell_samples = static_cast<std::uint16_t>(std::min<std::size_t>(m.samples(c.notch_dwell_ms), 65535))};
+  d.steps.push_back({"IV", d.mode.status, d.mode.confidence,
+                     d.params.use_notch
+                         ? "nut mode " + num(d.notch_hz) + " Hz, d_micro " + num(d.d_micro) + " um"
+                         : std::string("no measurable mode: no notch")});
+  pid_for(m, d);
+  d.pid.output_limit = c.u_s;
+  d.status = ptp::Status::ok;
+  if (!c.check) return d;
+  // The check in motion: the designed CM-NCTF on the model, on steps in both ranges and both
+  // axes, and on circle B. It must not overshoot a step by more than 5 %, settle (5 % band)
+  // within 300 ms, and stay within 25 % of circle B's radius (a limit cycle on the pre-sliding
+  // spring reaches ~40 %; Coulomb stick-slip gives 11 %). If a step fails, the gain was too
+  // high for this machine: KP = K_Pu / margin is lowered (margin x 1.5, at most twice) and III
+  // and the check are redone; if it still fails, the procedure stops and says so.
+  for (int attempt = 0;; ++attempt) {
+    std::string worst_what;
+    double worst_margin = 1e9;  // criterion / measured: >= 1 passes
+    for (const double size : {0.1, 1000.0})
+      for (const bool ax : {true, false}) {
+        const StepResult r = run_step<double>(d, Ctrl::cm_nctf, ax, size, 310.0, 0.05);
+        const double over = (0.05 * size) / std::max(r.overshoot_um, 1e-12);
+        const double settle = 300.0 / std::max(r.settle_ms, 1e-9);
+        const std::string what = std::string(size < 1.0 ? "100 nm" : "1 mm") + " step on " + (ax ? "X" : "Y");
+        if (over < worst_margin) {
+          worst_margin = over;
+          worst_what = what + ": overshoot " + num(r.overshoot_um * 1e3) + " nm";
+        }
+        if (settle < worst_margin) {
+          worst_margin = settle;
+          worst_what = what + ": settles in " + num(r.settle_ms) + " ms";
+        }
+      }
+    const XYTrace b =
+        run_xy<double>(d, Ctrl::cm_nctf, AxisRef{AxisRef::sine, {1.0, 0.5e-3, 0.0, 0.0}, {}, 0, 0, 0},
+                       AxisRef{AxisRef::sine, {1.0, 0.5e-3, 1.5707963267948966, 0.0}, {}, 0, 0, 0}, 4000.0);
+    const double radial = contour(b, 2000.0, 4000.0, 1.0).radial_um;
+    const bool steps_ok = worst_margin >= 1.0;
+    const double circle_margin = 0.25 / std::max(radial, 1e-12);
+    char msg[256];
+    std::snprintf(msg, sizeof msg, "margin %.2f (%s), circle B %.2f (radial %.1f nm) at KP = K_Pu / %.2f",
+                  worst_margin, worst_what.c_str(), circle_margin, radial * 1e3, d.margin);
+    if (steps_ok && circle_margin >= 1.0) {
+      d.steps.push_back(
+          {"check", ptp::Status::ok, std::min(1.0, std::min(worst_margin, circle_margin) - 0.0), msg});
+      return d;
+    }
+    if (!steps_ok && attempt < 2) {
+      d.steps.push_back({"check", ptp::Status::warn_convergence_bound, 0.0,
+                         std::string(msg) + ": lowering the gain (margin x 1.5) and redoing III"});
+      if (const ptp::Status g = gains(d.margin * 1.5); ptp::is_error(g))
+        return fail("III", g, "eq. 3 / eq. 5 with the lowered gain");
+      continue;
+    }
+    return fail(
+        "check", ptp::Status::inconsistent,
+        std::string(msg) +
+            (steps_ok ? ": the contour is outside 25 % of circle B: redo step I (the NCT) on the machine"
+                      : ": the steps still fail with the gain lowered twice: redo step II on the machine"));
+  }
+}
+
+inline Design run_design(Friction fr, const DesignChoices& c = {}) {
+  return run_design(Machine::paper(fr), c);
 }
 
 /// A ready-made CM-NCTF parameter set in controller units (a Coulomb-like curved NCT with a

@@ -9,7 +9,12 @@
 //   ptp_tune decode --in stream.bin --out log.csv [--table N]   (ptp/log_frame.hpp frames, e.g. a UART
 //   capture)
 //
+// --machine FILE (every subcommand): the machine description of docs/machine.md. Its loop.rate_hz
+// is checked against a log's sample period (nct) and is the default --period (ilc); its
+// plant[.x|.y].current_limit is the default --us (pi). A contradiction names both.
 // A malformed file gets a message with its line and column, exit status 2, and nothing is written.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -19,15 +24,15 @@
 #include <vector>
 
 #include "../common/host_io.hpp"
+#include "../common/machine.hpp"
 #include "log_decode.hpp"
 #include "tune_lib.hpp"
 
 namespace {
 
 const char* const kUsage[] = {
-    "usage: ptp_tune <nct|pi|ilc|fir|decode> --in FILE --out HEADER [--report FILE.md] [options]   (ptp_tune "
-    "SUB "
-    "--help)",
+    "usage: ptp_tune <nct|pi|ilc|fir|decode> --in FILE --out HEADER [--report FILE.md] [--machine FILE] "
+    "[options]\n  (ptp_tune SUB --help; --machine: the machine description of docs/machine.md)",
     "ptp_tune nct: open-loop step record -> NCT table, K, alpha (Sec. 3.2 I), notch and d_micro (IV)\n"
     "  --in FILE     columns t_s, current_A, position_um and velocity_um_s or motor_um: a constant current,\n"
     "                then the drive cut to 0 (the free deceleration is the NCT)\n"
@@ -125,6 +130,26 @@ int main(int argc, char** argv) {
     }
     return v;
   };
+  // the machine description, when given: defaults and a cross-check of the logs
+  double machine_hz = 0.0, machine_us = 0.0;
+  std::string machine_where;
+  if (opt.count("machine")) {
+    host::ParamSet ms;
+    std::string err;
+    if (!ms.load_file(opt["machine"], err) || !host::read_loop_rate(ms, 0.0, machine_hz, err)) {
+      if (err.empty()) err = opt["machine"] + ": loop.rate_hz is missing";
+      std::fprintf(stderr, "ptp_tune %s: %s\n", sub.c_str(), err.c_str());
+      return 2;
+    }
+    machine_where = ms.where("loop.rate_hz");
+    for (const char* k : {"plant.current_limit", "plant.x.current_limit", "plant.y.current_limit"}) {
+      double v = 0.0;
+      if (ms.has(k) && ms.get(k, v, err) && v > 0.0)
+        machine_us = machine_us > 0.0 ? std::min(machine_us, v) : v;
+    }
+    if (which == 3 && !opt.count("period")) opt["period"] = fmt(1.0 / machine_hz);
+    if (which == 2 && !opt.count("us") && machine_us > 0.0) opt["us"] = fmt(machine_us);
+  }
   if (!opt.count("in") || !opt.count("out")) {
     std::fprintf(stderr, "ptp_tune %s: --in and --out are required\n", sub.c_str());
     return usage(which, 2);
@@ -196,6 +221,13 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "ptp_tune nct: %s: %s\n", in.c_str(), r.error.c_str());
       return 2;
     }
+    if (machine_hz > 0.0 && std::fabs(r.period_ms * 1e-3 * machine_hz - 1.0) > 0.01) {
+      std::fprintf(
+          stderr,
+          "ptp_tune nct: the log's sample period %g ms (t_s of %s) contradicts loop.rate_hz = %g (%s)\n",
+          r.period_ms, in.c_str(), machine_hz, machine_where.c_str());
+      return 2;
+    }
     h.line("#include <ptp/nct_table.hpp>\n")
         .line("// Controller units: um, ms, A (docs/paper2.md). Configure at run time with set_params(kNct),")
         .line("// or at compile time (no design math in the image, ptp/compile_time.hpp):")
@@ -207,14 +239,17 @@ int main(int argc, char** argv) {
            fmt(r.nct.spacing) + ", .rate = {" + rates + "}, .alpha = " + fmt(r.nct.alpha) + "};");
     h.num("kNctK", r.K, "eq. 1 K, (um/ms)/A")
         .num("kNctAlphaFit", r.alpha_fit, "eq. 1 alpha of the step, 1/ms");
-    h.num("kNotchHz", r.notch_hz, "step IV: ringing of the step response (0: none found)")
+    h.num("kNotchHz", r.notch_hz, "step IV: the nut mode (0: none found, or its estimates disagreed)")
         .num("kDMicroUm", r.d_micro_um, "micro-dynamic range, um");
     report += "| result | value |\n| --- | --- |\n| sample period | " + fmt(r.period_ms) +
               " ms |\n| NCT top speed | " + fmt(r.top_speed) + " mm/s |\n| grid | " + fmt(r.nct.spacing) +
               " um x " + std::to_string(tune::kNctPoints) + " |\n| alpha (chord) | " +
               fmt(r.nct.alpha * 1e3) + " 1/s |\n| K (eq. 1) | " + fmt(r.K) +
               " (mm/s)/A |\n| alpha of the step | " + fmt(r.alpha_fit * 1e3) + " 1/s |\n| notch | " +
-              fmt(r.notch_hz) + " Hz |\n| d_micro | " + fmt(r.d_micro_um) + " um |\n";
+              fmt(r.notch_hz) + " Hz |\n| d_micro | " + fmt(r.d_micro_um) + " um |\n| step IV | " +
+              ptp::to_string(r.mode.status) + ", confidence " + fmt(r.mode.confidence) + " (" +
+              r.mode_method + "; crossings " + fmt(r.mode.crossings_hz) + " Hz, spectrum " +
+              fmt(r.mode.spectral_hz) + " Hz) |\n";
     plot = "distance_um,nct_speed_mm_s\n";
     for (std::size_t i = 0; i < tune::kNctPoints; ++i)
       plot += fmt(r.nct.spacing * static_cast<double>(i)) + "," + fmt(r.nct.rate[i]) + "\n";

@@ -34,6 +34,8 @@ inline double sample_period(const std::vector<double>& t) {
 struct NctResult {
   ptp::NctTableParams<kNctPoints> nct{};
   double K{0}, alpha_fit{0}, top_speed{0}, notch_hz{0}, d_micro_um{0}, period_ms{0};
+  ptp::design::ModeEstimate mode{};  // step IV (notch_hz = 0: no mode found, or the estimates disagreed)
+  std::string mode_method;
   std::string error;
 };
 /// Columns: t_s, current_A, position_um, and velocity_um_s or motor_um (motor-side position).
@@ -93,15 +95,34 @@ inline NctResult tune_nct(const Table& t, double chord_per_s) {
   const auto fit = ptp::design::fit_first_order(v.data() + on + 1, cut - on - 1, T, cur[on]);
   r.K = fit.K;
   r.alpha_fit = fit.alpha;
-  // IV: ringing of the position's second difference right after the step
-  std::vector<double> acc;
-  for (std::size_t k = on + 1; k + 1 < std::min(n, on + 400); ++k)
-    acc.push_back(pos[k + 1] - 2 * pos[k] + pos[k - 1]);
-  const auto vib = ptp::design::vibration(acc.data(), acc.size(), 1000.0 / T, 10);
-  if (ptp::is_ok(vib.status)) {
-    r.notch_hz = vib.freq_hz;
-    const double wT = 6.283185307179586 * vib.freq_hz * T * 1e-3;
-    r.d_micro_um = 2.0 * vib.amplitude / (2.0 - 2.0 * std::cos(wT));
+  // IV: the nut mode. With a motor-side position, from the deflection (position - motor) over
+  // 60 ms after the step, two estimates cross-checked (ptp::design::estimate_mode); with only a
+  // velocity, from the ringing of the position's second difference (less reliable: a few
+  // counts of ringing on a trend), reported as such.
+  const double fs = 1000.0 / T;
+  if (t.index("motor_um") >= 0) {
+    const auto& m = t.col("motor_um");
+    std::vector<double> defl;
+    for (std::size_t k = on + 1; k < std::min(n, on + 1 + static_cast<std::size_t>(60.0 / T)); ++k)
+      defl.push_back(pos[k] - m[k]);
+    r.mode = ptp::design::estimate_mode(defl.data(), defl.size(), fs, 50.0, 0.45 * fs);
+    r.mode_method = "deflection (position - motor), zero crossings and spectrum cross-checked";
+    if (ptp::is_ok(r.mode.status)) {
+      r.notch_hz = r.mode.freq_hz;
+      r.d_micro_um = 2.0 * r.mode.amplitude;
+    }
+  } else {
+    std::vector<double> acc;
+    for (std::size_t k = on + 1; k + 1 < std::min(n, on + 400); ++k)
+      acc.push_back(pos[k + 1] - 2 * pos[k] + pos[k - 1]);
+    const auto vib = ptp::design::vibration(acc.data(), acc.size(), fs, 10);
+    r.mode_method = "second difference of the position (no motor_um column: less reliable)";
+    r.mode.status = vib.status;
+    if (ptp::is_ok(vib.status)) {
+      r.notch_hz = vib.freq_hz;
+      const double wT = 6.283185307179586 * vib.freq_hz * T * 1e-3;
+      r.d_micro_um = 2.0 * vib.amplitude / (2.0 - 2.0 * std::cos(wT));
+    }
   }
   return r;
 }

@@ -8,7 +8,9 @@
 //       `oscillates(kp)` (the simulated plant, or a logged sweep on a machine).
 //   III PI gains by eq. 3, KP = 2 zeta wn / (alpha K), KI = wn^2 / (alpha K), checked against
 //       the practical stability condition eq. 5, zeta < K_Pu K alpha / (2 wn) (<=> KP < K_Pu).
-//   IV  the notch frequency and the micro-dynamic range from the open-loop step response.
+//   IV  the notch frequency and the micro-dynamic range from the open-loop step response: the
+//       ringing of the nut's deflection (table minus motor-side position), estimated twice
+//       (zero crossings and the spectral peak) and cross-checked (estimate_mode).
 // Everything is allocation-free and in double (design-time code; it can also run on a target).
 #pragma once
 
@@ -202,6 +204,151 @@ struct Vibration {
   }
   r.freq_hz = fs * static_cast<double>(crossings - 1) / (last - first);
   r.amplitude = amp;
+  r.status = Status::ok;
+  return r;
+}
+
+/// IV, robust: the frequency and amplitude of one lightly damped mode in a record, estimated
+/// twice and cross-checked. Meant for the nut's deflection after an open-loop current step (the
+/// laser minus the motor-side position, in which the accelerating trend is small and smooth,
+/// unlike the position itself, whose second difference leaves only a few counts of ringing).
+///   1. a least-squares cubic over the record removes the slow trend (the static deflection M a / Kn
+///      that decays as the axis speeds up); a cubic, not a moving mean, because a moving mean is a
+///      high-pass that pulls the frequency up;
+///   2. zero crossings of the residual with hysteresis (crossings_hz);
+///   3. the peak of the residual's Hann-windowed spectrum between f_min and f_max, first on a grid
+///      of a quarter bin, then refined by golden-section search (spectral_hz);
+///   4. they must agree within `agree` (relative): then status ok, freq_hz = the spectral one, and
+///      confidence = 1 - |difference| / (agree * freq) in [0, 1]. When they disagree, or a
+///      method finds nothing, status is inconsistent (or not_ready) and freq_hz is 0: no notch
+///      is better than a notch at the wrong frequency.
+/// amplitude: the largest |residual|: the step's elastic swing (its onset and first half-swing). O(n)
+/// memory-free passes; the spectral search costs about 8 n (f_max - f_min) / (fs / n) multiply-adds.
+struct ModeEstimate {
+  double freq_hz{0.0}, amplitude{0.0}, confidence{0.0};
+  double crossings_hz{0.0}, spectral_hz{0.0};
+  Status status{Status::not_ready};
+};
+[[nodiscard]] inline ModeEstimate estimate_mode(const double* s, std::size_t n, double fs, double f_min,
+                                                double f_max, double agree = 0.03) noexcept {
+  ModeEstimate r;
+  if (s == nullptr || n < 32 || !(fs > 0.0) || !(f_min > 0.0) || !(f_max > f_min) || !(f_max <= 0.5 * fs) ||
+      !(agree > 0.0)) {
+    r.status = Status::invalid_parameter;
+    return r;
+  }
+  // 1. cubic trend on t in [-1, 1]: normal equations of the 4 monomials, solved by elimination
+  const auto t_of = [&](std::size_t k) {
+    return 2.0 * static_cast<double>(k) / static_cast<double>(n - 1) - 1.0;
+  };
+  double a[4][5] = {};
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!std::isfinite(s[k])) {
+      r.status = Status::not_finite;
+      return r;
+    }
+    const double t = t_of(k), p[4] = {1.0, t, t * t, t * t * t};
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 4; ++j) a[i][j] += p[i] * p[j];
+      a[i][4] += p[i] * s[k];
+    }
+  }
+  for (int c = 0; c < 4; ++c) {
+    for (int i = c + 1; i < 4; ++i) {
+      const double f = a[i][c] / a[c][c];
+      for (int j = c; j < 5; ++j) a[i][j] -= f * a[c][j];
+    }
+  }
+  double coef[4] = {};
+  for (int i = 3; i >= 0; --i) {
+    double v = a[i][4];
+    for (int j = i + 1; j < 4; ++j) v -= a[i][j] * coef[j];
+    coef[i] = v / a[i][i];
+  }
+  const auto res = [&](std::size_t k) {
+    const double t = t_of(k);
+    return s[k] - (coef[0] + t * (coef[1] + t * (coef[2] + t * coef[3])));
+  };
+  double amp = 0.0;
+  for (std::size_t k = 0; k < n; ++k) amp = std::fabs(res(k)) > amp ? std::fabs(res(k)) : amp;
+  if (!(amp > 0.0)) return r;
+  r.amplitude = amp;
+  // 2. zero crossings (upward, each armed by a swing below half the residual's RMS: quantisation
+  // noise cannot count; the RMS, not the peak, because the step's onset is the peak)
+  {
+    double ms = 0.0;
+    for (std::size_t k = 0; k < n; ++k) ms += res(k) * res(k);
+    const double h = 0.5 * std::sqrt(ms / static_cast<double>(n));
+    double first = -1.0, last = -1.0, prev = res(0);
+    std::size_t crossings = 0;
+    bool armed = false;
+    for (std::size_t k = 1; k < n; ++k) {
+      const double d = res(k);
+      if (d < -h) armed = true;
+      if (armed && prev < 0.0 && d >= 0.0) {
+        const double t = static_cast<double>(k) - d / (d - prev);
+        if (first < 0.0) first = t;
+        last = t;
+        ++crossings;
+        armed = false;
+      }
+      prev = d;
+    }
+    if (crossings >= 3) r.crossings_hz = fs * static_cast<double>(crossings - 1) / (last - first);
+  }
+  // 3. spectral peak of the Hann-windowed residual
+  const double two_pi = 6.283185307179586;
+  const auto power = [&](double f) {
+    double re = 0.0, im = 0.0;
+    const double w = two_pi * f / fs;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double hann = 0.5 - 0.5 * std::cos(two_pi * static_cast<double>(k) / static_cast<double>(n - 1));
+      const double v = hann * res(k);
+      re += v * std::cos(w * static_cast<double>(k));
+      im -= v * std::sin(w * static_cast<double>(k));
+    }
+    return re * re + im * im;
+  };
+  const double step = 0.25 * fs / static_cast<double>(n);
+  double best_f = f_min, best_p = -1.0;
+  for (double f = f_min; f <= f_max; f += step) {
+    const double p = power(f);
+    if (p > best_p) {
+      best_p = p;
+      best_f = f;
+    }
+  }
+  double lo = best_f - step > f_min ? best_f - step : f_min,
+         hi = best_f + step < f_max ? best_f + step : f_max;
+  const double g = 0.6180339887498949;
+  double c1 = hi - g * (hi - lo), c2 = lo + g * (hi - lo), p1 = power(c1), p2 = power(c2);
+  for (int i = 0; i < 40 && hi - lo > 1e-4; ++i) {
+    if (p1 > p2) {
+      hi = c2;
+      c2 = c1;
+      p2 = p1;
+      c1 = hi - g * (hi - lo);
+      p1 = power(c1);
+    } else {
+      lo = c1;
+      c1 = c2;
+      p1 = p2;
+      c2 = lo + g * (hi - lo);
+      p2 = power(c2);
+    }
+  }
+  const double fs_peak = 0.5 * (lo + hi);
+  // a peak on the search band's edge is not a mode inside it
+  if (fs_peak > f_min + step && fs_peak < f_max - step) r.spectral_hz = fs_peak;
+  // 4. cross-check
+  if (!(r.crossings_hz > 0.0) || !(r.spectral_hz > 0.0)) return r;  // not_ready: no ringing found
+  const double diff = std::fabs(r.crossings_hz - r.spectral_hz) / r.spectral_hz;
+  if (diff > agree) {
+    r.status = Status::inconsistent;
+    return r;
+  }
+  r.freq_hz = r.spectral_hz;
+  r.confidence = 1.0 - diff / agree;
   r.status = Status::ok;
   return r;
 }

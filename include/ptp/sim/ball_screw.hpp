@@ -49,6 +49,14 @@ struct BallScrewParams {
   double encoder_counts_per_rev{1048576.0};  ///< motor encoder (2^20; 0 = ideal)
 
   [[nodiscard]] double screw_radius() const noexcept { return lead / 6.283185307179586; }
+  /// The nut mode of the linearised two-mass model (the motor sliding, so the friction adds no
+  /// stiffness): reduced mass 1/m = 1/M + r^2/J, damped natural frequency [Hz]. What step IV of
+  /// the design procedure should find; the tests compare its estimate with this.
+  [[nodiscard]] double nut_mode_hz() const noexcept {
+    const double r = screw_radius(), m = 1.0 / (1.0 / table_mass + r * r / inertia);
+    const double wn = std::sqrt(stiffness / m), zeta = nut_damping / (2.0 * std::sqrt(stiffness * m));
+    return zeta < 1.0 ? wn * std::sqrt(1.0 - zeta * zeta) / 6.283185307179586 : 0.0;
+  }
 
   /// Table 1, X axis (heavy table, stiff nut, 255 Hz mode).
   [[nodiscard]] static BallScrewParams x_axis() noexcept {

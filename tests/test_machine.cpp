@@ -1,0 +1,92 @@
+// The machine description (examples/common/machine.hpp, docs/machine.md): one key = value file
+// for the plant, the loop rate and the sensors; contradictions name both keys.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "../examples/common/machine.hpp"
+
+namespace {
+
+host::ParamSet keys(std::initializer_list<const char*> lines) {
+  host::ParamSet ps;
+  std::string err;
+  for (const char* l : lines) EXPECT_TRUE(ps.parse_line(l, "--set", err)) << err;
+  return ps;
+}
+
+TEST(Machine, LoopRateAndAgreeingPeriod) {
+  auto ps = keys({"loop.rate_hz = 10000", "plant.period_s = 1e-4"});
+  double hz = 0;
+  std::string err;
+  ASSERT_TRUE(host::read_loop_rate(ps, 5000.0, hz, err)) << err;
+  EXPECT_EQ(hz, 10000.0);
+  EXPECT_TRUE(ps.unused().empty());
+  auto none = keys({});
+  ASSERT_TRUE(host::read_loop_rate(none, 5000.0, hz, err));
+  EXPECT_EQ(hz, 5000.0);  // the demo's default
+}
+
+TEST(Machine, AContradictionNamesBothKeys) {
+  host::ParamSet ps;
+  std::string err;
+  ASSERT_TRUE(ps.parse_line("loop.rate_hz = 10000", "machine.cfg:3", err));
+  ASSERT_TRUE(ps.parse_line("plant.period_s = 2e-4", "machine.cfg:7", err));
+  double hz = 0;
+  ASSERT_FALSE(host::read_loop_rate(ps, 5000.0, hz, err));
+  EXPECT_NE(err.find("plant.period_s"), std::string::npos) << err;
+  EXPECT_NE(err.find("machine.cfg:7"), std::string::npos) << err;
+  EXPECT_NE(err.find("loop.rate_hz"), std::string::npos) << err;
+  EXPECT_NE(err.find("machine.cfg:3"), std::string::npos) << err;
+  auto bad = keys({"loop.rate_hz = -5"});
+  EXPECT_FALSE(host::read_loop_rate(bad, 5000.0, hz, err));
+}
+
+TEST(Machine, BothAxesThenOneAxis) {
+  auto ps = keys(
+      {"plant.table_mass = 20", "plant.y.table_mass = 4", "plant.stiffness = 2e7", "plant.laser_nm = 5"});
+  auto x = ptp::sim::BallScrewParams::x_axis(), y = ptp::sim::BallScrewParams::y_axis();
+  std::string err;
+  ASSERT_TRUE(host::read_ball_screw(ps, "plant.", x, err)) << err;
+  ASSERT_TRUE(host::read_ball_screw(ps, "plant.", y, err)) << err;
+  ASSERT_TRUE(host::read_ball_screw(ps, "plant.x.", x, err)) << err;
+  ASSERT_TRUE(host::read_ball_screw(ps, "plant.y.", y, err)) << err;
+  EXPECT_EQ(x.table_mass, 20.0);
+  EXPECT_EQ(y.table_mass, 4.0);
+  EXPECT_EQ(x.stiffness, 2e7);
+  EXPECT_EQ(y.stiffness, 2e7);
+  EXPECT_DOUBLE_EQ(x.laser.resolution, 5e-9);
+  EXPECT_TRUE(ps.unused().empty());
+}
+
+// Friction keys keep the model: a Coulomb torque of a LuGre axis keeps its pre-sliding distance
+// (sigma0 follows), and a pre-sliding distance changes only sigma0.
+TEST(Machine, FrictionKeysKeepTheModel) {
+  auto ps = keys({"plant.coulomb_Nm = 0.18"});
+  auto x = ptp::sim::BallScrewParams::x_axis();
+  const auto x0 = x;
+  std::string err;
+  ASSERT_TRUE(host::read_ball_screw(ps, "plant.", x, err)) << err;
+  EXPECT_EQ(x.friction.model, ptp::sim::FrictionModel::lugre);
+  EXPECT_DOUBLE_EQ(x.friction.coulomb, 0.18);
+  EXPECT_NEAR(x.friction.coulomb / x.friction.sigma0, x0.friction.coulomb / x0.friction.sigma0, 1e-15);
+  auto pre = keys({"plant.pre_sliding_um = 0.2"});
+  auto x2 = x0;
+  ASSERT_TRUE(host::read_ball_screw(pre, "plant.", x2, err)) << err;
+  EXPECT_NEAR(x2.friction.sigma0, x0.friction.sigma0 / 2, 1e-9 * x0.friction.sigma0);
+}
+
+TEST(Machine, RejectedValuesSayWhich) {
+  std::string err;
+  auto neg = keys({"plant.x.table_mass = -1"});
+  auto x = ptp::sim::BallScrewParams::x_axis();
+  EXPECT_FALSE(host::read_ball_screw(neg, "plant.x.", x, err));
+  EXPECT_NE(err.find("plant.x."), std::string::npos) << err;
+  auto text = keys({"plant.inertia = heavy"});
+  EXPECT_FALSE(host::read_ball_screw(text, "plant.", x, err));
+  EXPECT_NE(err.find("plant.inertia"), std::string::npos) << err;
+  auto pre = keys({"plant.pre_sliding_um = 0"});
+  EXPECT_FALSE(host::read_ball_screw(pre, "plant.", x, err));
+}
+
+}  // namespace
