@@ -5,15 +5,9 @@
 #include <string>
 
 #include "../examples/common/machine.hpp"
+#include "param_set_helpers.hpp"
 
 namespace {
-
-host::ParamSet keys(std::initializer_list<const char*> lines) {
-  host::ParamSet ps;
-  std::string err;
-  for (const char* l : lines) EXPECT_TRUE(ps.parse_line(l, "--set", err)) << err;
-  return ps;
-}
 
 TEST(Machine, LoopRateAndAgreeingPeriod) {
   auto ps = keys({"loop.rate_hz = 10000", "plant.period_s = 1e-4"});

@@ -8,15 +8,9 @@
 #include <string>
 
 #include "../examples/common/param_keys.hpp"
+#include "param_set_helpers.hpp"
 
 namespace {
-
-host::ParamSet keys(std::initializer_list<const char*> lines) {
-  host::ParamSet ps;
-  std::string err;
-  for (const char* l : lines) EXPECT_TRUE(ps.parse_line(l, "--set", err)) << err;
-  return ps;
-}
 
 TEST(ParamKeys, FieldNamesAreTheKeys) {
   auto ps = keys({"smc.delta = 4", "smc.f_max = 50"});

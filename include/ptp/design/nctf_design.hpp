@@ -158,6 +158,35 @@ struct PiGains {
   return pi_gains(K, alpha, zeta, wn, kpu);
 }
 
+namespace detail {
+/// Upward zero crossings of value(k) for k in [from, to), each armed by a swing below -h (noise
+/// cannot count); the first and last crossing times in samples (interpolated). The frequency is
+/// fs (crossings - 1) / (last - first).
+struct Crossings {
+  std::size_t count{0};
+  double first{-1.0}, last{-1.0};
+};
+template <class F>
+[[nodiscard]] Crossings upward_crossings(F&& value, std::size_t from, std::size_t to, double h) noexcept {
+  Crossings c;
+  double prev = value(from);
+  bool armed = false;
+  for (std::size_t k = from + 1; k < to; ++k) {
+    const double d = value(k);
+    if (d < -h) armed = true;
+    if (armed && prev < 0.0 && d >= 0.0) {
+      const double t = static_cast<double>(k) - d / (d - prev);
+      if (c.first < 0.0) c.first = t;
+      c.last = t;
+      ++c.count;
+      armed = false;
+    }
+    prev = d;
+  }
+  return c;
+}
+}  // namespace detail
+
 struct Vibration {
   double freq_hz{0.0};    ///< dominant ringing frequency
   double amplitude{0.0};  ///< largest half-swing about the local mean
@@ -182,22 +211,9 @@ struct Vibration {
   };
   double amp = 0;
   for (std::size_t k = window; k + window < n; ++k) amp = std::fabs(dev(k)) > amp ? std::fabs(dev(k)) : amp;
-  const double h = 0.3 * amp;
-  double first = -1, last = -1, prev = 0;
-  std::size_t crossings = 0;
-  bool armed = false;
-  for (std::size_t k = window; k + window < n; ++k) {
-    const double d = dev(k);
-    if (d < -h) armed = true;
-    if (armed && k > window && prev < 0 && d >= 0) {
-      const double t = static_cast<double>(k) - d / (d - prev);
-      if (first < 0) first = t;
-      last = t;
-      ++crossings;
-      armed = false;
-    }
-    prev = d;
-  }
+  const detail::Crossings c = detail::upward_crossings(dev, window, n - window, 0.3 * amp);
+  const std::size_t crossings = c.count;
+  const double first = c.first, last = c.last;
   if (crossings < 3 || !(amp > 0.0)) {
     r.status = Status::not_ready;
     return r;
@@ -279,22 +295,8 @@ struct ModeEstimate {
     double ms = 0.0;
     for (std::size_t k = 0; k < n; ++k) ms += res(k) * res(k);
     const double h = 0.5 * std::sqrt(ms / static_cast<double>(n));
-    double first = -1.0, last = -1.0, prev = res(0);
-    std::size_t crossings = 0;
-    bool armed = false;
-    for (std::size_t k = 1; k < n; ++k) {
-      const double d = res(k);
-      if (d < -h) armed = true;
-      if (armed && prev < 0.0 && d >= 0.0) {
-        const double t = static_cast<double>(k) - d / (d - prev);
-        if (first < 0.0) first = t;
-        last = t;
-        ++crossings;
-        armed = false;
-      }
-      prev = d;
-    }
-    if (crossings >= 3) r.crossings_hz = fs * static_cast<double>(crossings - 1) / (last - first);
+    const detail::Crossings c = detail::upward_crossings(res, 0, n, h);
+    if (c.count >= 3) r.crossings_hz = fs * static_cast<double>(c.count - 1) / (c.last - c.first);
   }
   // 3. spectral peak of the Hann-windowed residual
   const double two_pi = 6.283185307179586;
