@@ -39,6 +39,8 @@ if(PTP_BUILD_EXAMPLES)  # ptp_tune is an example target (defined after tests/: r
 endif()
 
 # --- the demos on a user's machine (docs/machine.md): settings that must not run silently ---
+# (demo runs, not unit tests: the sanitizer presets leave them out; their code runs under ASan in
+# test_machine and test_paper2_scenario)
 if(PTP_BUILD_EXAMPLES)
   # name | arguments | the output that must appear (the exit status is not what is checked)
   set(p2 $<TARGET_FILE:ptp_paper2>)
@@ -252,9 +254,9 @@ foreach(core IN LISTS PTP_CORES)
                        -DHOST=$<TARGET_FILE:fw_learn_run_host_float> ${ilc_tune}
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board.cmake)
       list(APPEND fw_tests firmware.board_ilc.${tag})
-      if(PTP_BUILD_EXAMPLES)  # ptp_tune is an example target
-        # the closed tuning loop: firmware 1's logs -> ptp_tune -> headers -> firmware 2 (the second
-        # half with GCC only: it builds in the firmware tree and contours for 15 s)
+      # the closed tuning loop: firmware 1's logs -> ptp_tune -> headers -> firmware 2, with GCC only
+      # (firmware 1 runs 37 s of QEMU and firmware 2 15 s, and CI's time is short; Clang builds both)
+      if(PTP_BUILD_EXAMPLES AND cc STREQUAL "gcc")  # ptp_tune is an example target
         set(tuned ${CMAKE_CURRENT_BINARY_DIR}/board-log-${tag})
         add_test(NAME firmware.board_log.${tag}
                  COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_board_log.elf -DQEMU=${PTP_QEMU}
@@ -262,14 +264,11 @@ foreach(core IN LISTS PTP_CORES)
                          -DRESULTS=${PROJECT_SOURCE_DIR}/docs/paper2_results.md
                          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board_log.cmake)
         set_tests_properties(firmware.board_log.${tag} PROPERTIES FIXTURES_SETUP board_tuned_${tag})
-        list(APPEND fw_tests firmware.board_log.${tag})
-        if(cc STREQUAL "gcc")
-          add_test(NAME firmware.board_tuned.${tag}
-                   COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -DTUNED=${tuned} -DQEMU=${PTP_QEMU}
-                           -DRESULTS=${PROJECT_SOURCE_DIR}/docs/paper2_results.md
-                           -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board_tuned.cmake)
-          list(APPEND fw_tests firmware.board_tuned.${tag})
-        endif()
+        add_test(NAME firmware.board_tuned.${tag}
+                 COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -DTUNED=${tuned} -DQEMU=${PTP_QEMU}
+                         -DRESULTS=${PROJECT_SOURCE_DIR}/docs/paper2_results.md
+                         -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board_tuned.cmake)
+        list(APPEND fw_tests firmware.board_log.${tag} firmware.board_tuned.${tag})
       endif()
       add_test(NAME firmware.noheap.fw_board.${tag}
                COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_board_real.elf ${fw_tools}
