@@ -63,7 +63,8 @@ TEST(Machine, FrictionKeysKeepTheModel) {
   ASSERT_TRUE(host::read_ball_screw(ps, "plant.", x, err)) << err;
   EXPECT_EQ(x.friction.model, ptp::sim::FrictionModel::lugre);
   EXPECT_DOUBLE_EQ(x.friction.coulomb, 0.18);
-  EXPECT_NEAR(x.friction.coulomb / x.friction.sigma0, x0.friction.coulomb / x0.friction.sigma0, 1e-15);
+  EXPECT_NEAR(x.pre_sliding(), x0.pre_sliding(), 1e-15);
+  EXPECT_NEAR(x0.pre_sliding(), 0.1e-6, 1e-15);  // Table 1's 0.1 um, recovered from sigma0
   auto pre = keys({"plant.pre_sliding_um = 0.2"});
   auto x2 = x0;
   ASSERT_TRUE(host::read_ball_screw(pre, "plant.", x2, err)) << err;

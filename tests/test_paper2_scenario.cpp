@@ -65,8 +65,7 @@ TEST(Paper2Design, AFailedStepStopsTheProcedure) {
 TEST(Paper2Design, TheCheckInMotionLowersAGainThatIsTooHigh) {
   Machine m = Machine::paper(Friction::lugre);
   for (auto* p : {&m.x, &m.y}) {
-    const double pre = p->friction.coulomb / p->friction.sigma0 * p->screw_radius();
-    p->set_lugre(0.5 * p->friction.coulomb, pre);
+    p->set_lugre(0.5 * p->friction.coulomb, p->pre_sliding());
   }
   const Design d = run_design(m);
   ASSERT_TRUE(d.failure.empty()) << d.failure;

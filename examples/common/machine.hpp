@@ -50,10 +50,8 @@ inline bool read_loop_rate(ParamSet& ps, double def, double& rate_hz, std::strin
 inline bool read_ball_screw(ParamSet& ps, const std::string& prefix, ptp::sim::BallScrewParams& p,
                             std::string& err) {
   const auto key = [&](const char* f) { return prefix + f; };
-  double coulomb = p.friction.coulomb, pre_um = 0.0, laser_nm = p.laser.resolution * 1e9;
+  double coulomb = p.friction.coulomb, pre_um = p.pre_sliding() * 1e6, laser_nm = p.laser.resolution * 1e9;
   const bool lugre = p.friction.model == ptp::sim::FrictionModel::lugre;
-  if (lugre && p.friction.sigma0 > 0.0)
-    pre_um = p.friction.coulomb / p.friction.sigma0 * p.screw_radius() * 1e6;  // table-side pre-sliding
   const bool ok =
       ps.get(key("inertia"), p.inertia, err) && ps.get(key("torque_constant"), p.torque_constant, err) &&
       ps.get(key("lead"), p.lead, err) && ps.get(key("table_mass"), p.table_mass, err) &&

@@ -380,8 +380,7 @@ Machine variant_of(const Machine& m, const Variant& v) {
     p->table_mass *= v.mass;
     p->stiffness *= v.stiffness;
     if (p->friction.model == ptp::sim::FrictionModel::lugre) {
-      const double pre = p->friction.coulomb / p->friction.sigma0 * p->screw_radius();
-      p->set_lugre(p->friction.coulomb * v.friction, pre);
+      p->set_lugre(p->friction.coulomb * v.friction, p->pre_sliding());
     } else {
       p->set_coulomb(p->friction.coulomb * v.friction);
     }
@@ -594,12 +593,10 @@ int main(int argc, char** argv) {
     // the other friction model on the same machine (its Coulomb level and pre-sliding distance)
     Machine m2 = machine;
     for (auto* p : {&m2.x, &m2.y}) {
-      const double pre =
-          p->friction.sigma0 > 0 ? p->friction.coulomb / p->friction.sigma0 * p->screw_radius() : 0.1e-6;
       if (other == Friction::coulomb)
         p->set_coulomb(p->friction.coulomb);
       else
-        p->set_lugre(p->friction.coulomb, pre > 0 ? pre : 0.1e-6);
+        p->set_lugre(p->friction.coulomb, 0.1e-6);  // Table 1's pre-sliding (a Coulomb axis has none)
     }
     Design d2;
     if (!designed(m2, d2, frn2)) return 3;

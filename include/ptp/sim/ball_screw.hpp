@@ -80,6 +80,13 @@ struct BallScrewParams {
     p.laser.seed = 13;
     return p;
   }
+  /// The LuGre pre-sliding table displacement [m] that set_lugre was given (the inverse of
+  /// pre_sliding_stiffness); 0 for a model without bristles.
+  [[nodiscard]] double pre_sliding() const noexcept {
+    return friction.model == FrictionModel::lugre && friction.sigma0 > 0.0
+               ? friction.coulomb / friction.sigma0 * screw_radius()
+               : 0.0;
+  }
   /// LuGre friction at the motor: Coulomb torque tc [N m], pre-sliding table displacement
   /// `pre` [m] (sigma0 = tc / (pre / r)), critically damped bristles (sigma1 = 2 sqrt(sigma0 J)).
   void set_lugre(double tc, double pre) noexcept {
