@@ -18,8 +18,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// One directory per test: ctest runs the tests of this file in parallel, and two of them writing
+// the same step.csv raced (one read a file the other was rewriting).
 fs::path tmp(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / "ptp_tune_test";
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path d = fs::temp_directory_path() / "ptp_tune_test" /
+                     (std::string(info->test_suite_name()) + "." + info->name());
   fs::create_directories(d);
   return d / name;
 }
