@@ -19,6 +19,7 @@
 //   };
 #pragma once
 
+#include <ptp/compile_time.hpp>
 #include <ptp/conditional_notch.hpp>
 #include <ptp/fir.hpp>
 #include <ptp/fir_increment.hpp>
@@ -106,7 +107,7 @@ constexpr ptp::FirParams<Taps> synthetic_fir() {
 }
 /// The recorded CM-NCTF design resampled to M points (the same curve on another grid).
 template <std::size_t M>
-ptp::NctTableParams<M> p2_nct() {
+constexpr ptp::NctTableParams<M> p2_nct() {
   constexpr std::size_t R = rec::p2_nct_rate.size();
   ptp::NctTableParams<M> p;
   p.spacing = rec::p2_nct_spacing * static_cast<double>(R - 1) / static_cast<double>(M - 1);
@@ -120,7 +121,7 @@ ptp::NctTableParams<M> p2_nct() {
   }
   return p;
 }
-inline ptp::NctfControllerParams<256> p2_nctf() {
+constexpr ptp::NctfControllerParams<256> p2_nctf() {
   ptp::NctfControllerParams<256> p;
   p.nct = p2_nct<256>();
   p.pi = rec::p2_pi;
@@ -305,9 +306,13 @@ struct NctKernel : Kernel<T, In2> {
   ptp::NctTable<T, M> b;
   T last_e{}, end{};
   ptp::Status setup() {
-    const auto p = p2_nct<M>();
-    end = ptp::from_double<T>(p.spacing * static_cast<double>(M - 1));
-    return b.set_params(p);
+    // The table is converted at compile time: the traced count run logs every instruction, and
+    // on the M0+ the soft-double conversion of 1024 points was 96 % of the run (6.4 M of 6.7 M).
+    static constexpr auto kConfigured = ptp::make_configured<ptp::NctTable<T, M>>(p2_nct<M>());
+    b = kConfigured;
+    static constexpr double kEnd = p2_nct<M>().spacing * static_cast<double>(M - 1);
+    end = ptp::from_double<T>(kEnd);
+    return ptp::Status::ok;
   }
   T step(const In2<T>& in) {
     last_e = in.ref - in.x;
@@ -356,8 +361,13 @@ inline constexpr std::array<const char*, 4> nctf_regimes{"notch off", "notch on"
 template <class T>
 struct k_cm_nctf : Kernel<T, In2> {
   static constexpr auto regimes = nctf_regimes;
-  ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion> b;
-  ptp::Status setup() { return b.set_params(p2_nctf()); }
+  using Nctf = ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion>;
+  Nctf b;
+  ptp::Status setup() {
+    static constexpr auto kConfigured = ptp::make_configured<Nctf>(p2_nctf());  // as NctKernel
+    b = kConfigured;
+    return ptp::Status::ok;
+  }
   T step(const In2<T>& in) { return b.step(in.ref, in.ref_rate, in.x, in.v); }
   [[nodiscard]] unsigned regime() const { return nctf_regime(b); }
 };
@@ -371,8 +381,9 @@ struct k_cm_nctf_loop : Kernel<T, In2> {
   ptp::PositionLoop<T, Q, Nctf> b;
   Q q;
   ptp::Status setup() {
-    return ptp::worst(b.template get<Nctf>().set_params(p2_nctf()),
-                      b.set_params({.rate_scale = rec::p2_pi.sample_rate_hz * 1e-3}));  // per ms
+    static constexpr auto kConfigured = ptp::make_configured<Nctf>(p2_nctf());  // as NctKernel
+    b.template get<Nctf>() = kConfigured;
+    return b.set_params({.rate_scale = rec::p2_pi.sample_rate_hz * 1e-3});  // per ms
   }
   T step(const In2<T>& in) {
     q.push(in.ref);
