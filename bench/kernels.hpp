@@ -130,6 +130,20 @@ constexpr ptp::NctfControllerParams<256> p2_nctf() {
   return p;
 }
 
+/// Block b configured from Params(): at compile time in the traced count images (PTP_COUNT: the
+/// trace logs every instruction, and on the M0+ the soft-double conversion of a 1024-point table
+/// was 96 % of the run), at run time elsewhere (the size images keep set_params' code).
+template <auto Params, class B>
+ptp::Status configure_block(B& b) {
+#if defined(PTP_COUNT)
+  static constexpr B kConfigured = ptp::make_configured<B>(Params());
+  b = kConfigured;
+  return ptp::Status::ok;
+#else
+  return b.set_params(Params());
+#endif
+}
+
 /// What every kernel shares: its scalar and input type, no input scaling, one pass, no branches
 /// worth naming (a kernel with regimes declares its own `regimes` and `regime()`).
 template <class S, template <class> class In>
@@ -306,13 +320,9 @@ struct NctKernel : Kernel<T, In2> {
   ptp::NctTable<T, M> b;
   T last_e{}, end{};
   ptp::Status setup() {
-    // The table is converted at compile time: the traced count run logs every instruction, and
-    // on the M0+ the soft-double conversion of 1024 points was 96 % of the run (6.4 M of 6.7 M).
-    static constexpr auto kConfigured = ptp::make_configured<ptp::NctTable<T, M>>(p2_nct<M>());
-    b = kConfigured;
     static constexpr double kEnd = p2_nct<M>().spacing * static_cast<double>(M - 1);
     end = ptp::from_double<T>(kEnd);
-    return ptp::Status::ok;
+    return configure_block<&p2_nct<M>>(b);
   }
   T step(const In2<T>& in) {
     last_e = in.ref - in.x;
@@ -363,11 +373,7 @@ struct k_cm_nctf : Kernel<T, In2> {
   static constexpr auto regimes = nctf_regimes;
   using Nctf = ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion>;
   Nctf b;
-  ptp::Status setup() {
-    static constexpr auto kConfigured = ptp::make_configured<Nctf>(p2_nctf());  // as NctKernel
-    b = kConfigured;
-    return ptp::Status::ok;
-  }
+  ptp::Status setup() { return configure_block<&p2_nctf>(b); }
   T step(const In2<T>& in) { return b.step(in.ref, in.ref_rate, in.x, in.v); }
   [[nodiscard]] unsigned regime() const { return nctf_regime(b); }
 };
@@ -381,9 +387,8 @@ struct k_cm_nctf_loop : Kernel<T, In2> {
   ptp::PositionLoop<T, Q, Nctf> b;
   Q q;
   ptp::Status setup() {
-    static constexpr auto kConfigured = ptp::make_configured<Nctf>(p2_nctf());  // as NctKernel
-    b.template get<Nctf>() = kConfigured;
-    return b.set_params({.rate_scale = rec::p2_pi.sample_rate_hz * 1e-3});  // per ms
+    return ptp::worst(configure_block<&p2_nctf>(b.template get<Nctf>()),
+                      b.set_params({.rate_scale = rec::p2_pi.sample_rate_hz * 1e-3}));  // per ms
   }
   T step(const In2<T>& in) {
     q.push(in.ref);

@@ -58,6 +58,10 @@ if(PTP_BUILD_EXAMPLES)
   add_test(NAME paper2.machine.design_stops COMMAND ${p2} --quick --set design.step_current=0.05)
   set_tests_properties(paper2.machine.design_stops PROPERTIES PASS_REGULAR_EXPRESSION
                        "the design procedure stopped: step I" FAIL_REGULAR_EXPRESSION "Contouring")
+  # paper 1's procedure on every variant: each ILC design (choose_ilc) and FIR fit completes
+  add_test(NAME paper1.sweep COMMAND $<TARGET_FILE:ptp_paper1> --sweep)
+  set_tests_properties(paper1.sweep PROPERTIES PASS_REGULAR_EXPRESSION "of 5 variants pass"
+                       FAIL_REGULAR_EXPRESSION "ILC design:|FIR fit:")
   # the whole procedure on every variant: each design completes and its notch is on the nut mode
   add_test(NAME paper2.sweep COMMAND ${p2} --sweep)
   set_tests_properties(paper2.sweep PROPERTIES PASS_REGULAR_EXPRESSION "of 7 variants pass"

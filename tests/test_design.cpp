@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <random>
 #include <vector>
@@ -139,6 +142,88 @@ TEST(StageFrf, MatchesSimulatedSineResponse) {
     EXPECT_NEAR(mag, g.magnitude, 0.02 * g.magnitude) << f << " Hz";
     EXPECT_NEAR(std::remainder(ph - g.phase_rad, 2 * 3.141592653589793), 0.0, 0.05) << f << " Hz";
   }
+}
+
+// choose_ilc: a first-order lag stage, G = 1 / (s (1 + s / wc)) in counts per U (an integrator
+// behind a low-pass, the shape of paper 1's velocity-commanded stage).
+std::vector<FrfPoint> lag_stage(double wc_hz, double gain) {
+  std::vector<FrfPoint> frf;
+  for (int i = 1; i < 1000; ++i) {
+    const double f = 0.5 * i, w = 2 * 3.141592653589793 * f;
+    const std::complex<double> s(0.0, w);
+    const std::complex<double> g = gain / (s * (1.0 + s / (2 * 3.141592653589793 * wc_hz)));
+    frf.push_back({f, std::abs(g), std::arg(g)});
+  }
+  return frf;
+}
+std::array<double, 160> ramp_move(double counts) {
+  std::array<double, 160> r{};
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    const double u = std::clamp((static_cast<double>(k) - 20.0) / 15.0, 0.0, 1.0);
+    r[k] = counts * u * u * u * (10 - 15 * u + 6 * u * u);  // fifth-order, rest to rest in 15 samples
+  }
+  return r;
+}
+
+TEST(ChooseIlc, RejectsInvalidInput) {
+  const auto frf = lag_stage(30.0, 1000.0);
+  const auto r = ramp_move(4000);
+  EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(frf), 0.0, 1e-3, r, 38, {}).status,
+            ptp::Status::invalid_parameter);
+  EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, r, 160, {}).status,
+            ptp::Status::invalid_parameter);
+  IlcSearchParams bad;
+  bad.max_factor = 0.9;  // below 1: no design could ever be allowed
+  EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, r, 38, bad).status,
+            ptp::Status::invalid_parameter);
+  auto unsorted = frf;
+  std::swap(unsorted[3], unsorted[4]);
+  EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(unsorted), 3.0, 1e-3, r, 38, {}).status,
+            ptp::Status::invalid_parameter);
+  std::vector<FrfPoint> one{frf.front()};
+  EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(one), 3.0, 1e-3, r, 38, {}).status,
+            ptp::Status::invalid_parameter);
+}
+
+// The predicted P-only error is the closed loop's: for an integrator behind a fast lag, the
+// ramp's following error e = v / (Kp g) during the move's constant-speed middle.
+TEST(ChooseIlc, PredictsThePOnlyError) {
+  const auto frf = lag_stage(200.0, 1000.0);
+  const auto r = ramp_move(4000);
+  const double kp = 3.0;
+  const auto c = choose_ilc(std::span<const FrfPoint>(frf), kp, 1e-3, r, 38, {});
+  ASSERT_EQ(c.status, ptp::Status::ok);
+  const double vmax = 4000.0 * 1.875 / 0.015;  // counts/s at the middle of the fifth-order move
+  EXPECT_NEAR(c.p_only_max, vmax / (kp * 1000.0), 0.1 * vmax / (kp * 1000.0));
+  EXPECT_LT(c.move_max, 0.1 * c.p_only_max);  // ten cycles learn most of it
+}
+
+// Every candidate obeys the growth bound, and a slower stage (more lag) gets more look-ahead.
+TEST(ChooseIlc, RespectsTheFactorBoundAndLeadsAMoreLaggingStage) {
+  const auto r = ramp_move(4000);
+  IlcSearchParams sp;
+  sp.max_factor = 1.1;  // the lag stages have no design below the default bound
+  const auto fast_frf = lag_stage(60.0, 1000.0), slow_frf = lag_stage(20.0, 1000.0);
+  const auto fast = choose_ilc(std::span<const FrfPoint>(fast_frf), 3.0, 1e-3, r, 38, sp);
+  const auto slow = choose_ilc(std::span<const FrfPoint>(slow_frf), 3.0, 1e-3, r, 38, sp);
+  ASSERT_EQ(fast.status, ptp::Status::ok);
+  ASSERT_EQ(slow.status, ptp::Status::ok);
+  std::printf("fast: tau %zu k/Kp %.2f band %.0f Hz; slow: tau %zu k/Kp %.2f band %.0f Hz\n",
+              fast.tau_samples, fast.k_ratio, fast.cutoff_hz, slow.tau_samples, slow.k_ratio, slow.cutoff_hz);
+  EXPECT_LE(fast.worst_factor, sp.max_factor);
+  EXPECT_LE(slow.worst_factor, sp.max_factor);
+  EXPECT_GT(slow.tau_samples, fast.tau_samples);
+  // recompute the worst factor of the choice from the public formula: the same figure
+  double wf = 0;
+  for (const auto& p : slow_frf)
+    wf = std::max(wf, ilc_factor_filtered(p, 3.0, slow.k, static_cast<double>(slow.tau_samples) * 1e-3,
+                                          zero_phase_gain(p.freq_hz, slow.cutoff_hz, 1)));
+  EXPECT_NEAR(wf, slow.worst_factor, 1e-12);
+  // no design of the grid keeps |F| <= 1 on the slow stage: a status, not a design
+  IlcSearchParams strict;
+  strict.max_factor = 1.0;
+  EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(slow_frf), 3.0, 1e-3, r, 38, strict).status,
+            ptp::Status::diverging);
 }
 
 TEST(DesignNoAllocation, FitAndSolve) {

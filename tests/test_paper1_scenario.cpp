@@ -75,6 +75,50 @@ Metrics worst_case(const paper1::Setup& s, const std::vector<double>& c, const M
   return w;
 }
 
+// The ILC designed from the stage's FRF (choose_ilc): it predicts the P-only error the
+// simulation measures and leads the heavier (more lagging) table of issue 16 (mass x1.5) more.
+// Its growth bound is what keeps learning converged over hundreds of cycles: with |F| allowed
+// up to 1.1 the heavier table learns the targets sooner than the nominal design does, but its
+// error then grows (the linear prediction coming true); within the default bound it does not.
+TEST(Paper1IlcDesign, FromTheFrfOnAHeavierTable) {
+  paper1::Setup s;
+  s.seeds = 1;
+  const auto nominal = design_ilc(s, stage_frf(s.plant));
+  ASSERT_EQ(nominal.status, ptp::Status::ok);
+  const auto p_only = run_ilc<double>(s).cycles.front().max_err_um;
+  EXPECT_NEAR(nominal.p_only_max * kCount * 1e6, p_only, 0.02 * p_only);
+
+  paper1::Setup heavy = s;
+  heavy.plant.mass *= 1.5;
+  heavy.ilc_cycles = 300;
+  const int fixed = first_meeting(run_ilc<double>(heavy).cycles);
+  const auto frf = stage_frf(heavy.plant);
+  const auto growth = [](const std::vector<Metrics>& cs) {  // cycle 300 against the best from cycle 10
+    double best = 1e9;
+    for (std::size_t c = 9; c < cs.size(); ++c) best = std::min(best, cs[c].max_err_um);
+    return cs.back().max_err_um / best;
+  };
+  ptp::design::IlcSearchParams loose;
+  loose.max_factor = 1.1;
+  const auto fast = design_ilc(heavy, frf, loose);
+  ASSERT_EQ(fast.status, ptp::Status::ok);
+  EXPECT_GT(fast.tau_samples, nominal.tau_samples);
+  EXPECT_GT(fast.worst_factor, 1.0025);
+  paper1::Setup h1 = heavy;
+  apply(h1, fast);
+  const auto r1 = run_ilc<double>(h1);
+  ASSERT_GT(first_meeting(r1.cycles), 0);
+  EXPECT_LT(first_meeting(r1.cycles), fixed < 0 ? 301 : fixed);
+  EXPECT_GT(growth(r1.cycles), 5.0);
+
+  const auto safe = design_ilc(heavy, frf);
+  ASSERT_EQ(safe.status, ptp::Status::ok);
+  EXPECT_LE(safe.worst_factor, 1.0025);
+  paper1::Setup h2 = heavy;
+  apply(h2, safe);
+  EXPECT_LT(growth(run_ilc<double>(h2).cycles), 2.0);
+}
+
 TEST(Paper1FirSmc, BaseMoveAndRobustnessCasesWithoutRetraining) {
   const paper1::Setup s;
   const auto c = our_fir();

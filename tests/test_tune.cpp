@@ -156,6 +156,34 @@ TEST(TuneIlc, FindsTheDesignOfDocsPaper1FromTheStageFrf) {
   for (const auto& row : r.rows) EXPECT_LE(row.band9, r.best.band9);  // the widest exact band
 }
 
+// With the move: choose_ilc's design, the same as ptp_paper1's "from the FRF" row (design_ilc).
+TEST(TuneIlc, ChoosesTheDesignForAMove) {
+  const fs::path p = tmp("frf.csv");
+  const paper1::Setup s;
+  const auto frf = paper1::stage_frf(s.plant);
+  {
+    std::ofstream o(p);
+    o.precision(17);
+    o << "freq_hz,magnitude,phase_rad\n";
+    for (const auto& g : frf) o << g.freq_hz << "," << g.magnitude << "," << g.phase_rad << "\n";
+  }
+  const tune::IlcMove mv{
+      .distance = s.distance / paper1::kCount, .duration_s = s.duration, .pre_roll = s.pre_roll};
+  const auto r =
+      tune::tune_ilc(read_ok(p, {"freq_hz", "magnitude", "phase_rad"}), s.kp_units(), 1e-3, 10, &mv);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  ASSERT_TRUE(r.has_choice);
+  const auto demo = paper1::design_ilc(s, frf);
+  EXPECT_EQ(r.choice.tau_samples, demo.tau_samples);
+  EXPECT_NEAR(r.choice.k, demo.k, 1e-9);
+  EXPECT_NEAR(r.choice.cutoff_hz, demo.cutoff_hz, 1e-9);
+  EXPECT_NEAR(r.choice.p_only_max, demo.p_only_max, 0.01 * demo.p_only_max);  // 256- vs 160-sample cycle
+  const tune::IlcMove none{.distance = 0.0, .duration_s = 0.015};
+  EXPECT_FALSE(
+      tune::tune_ilc(read_ok(p, {"freq_hz", "magnitude", "phase_rad"}), s.kp_units(), 1e-3, 10, &none)
+          .error.empty());
+}
+
 TEST(TuneFir, ReproducesTable2FromALoggedCycle) {
   paper1::Setup s;
   const auto ilc = paper1::run_ilc<double>(s);

@@ -17,6 +17,19 @@ b, e = "<!-- ptp_params: begin -->\n", "<!-- ptp_params: end -->"
 i, j = doc.index(b) + len(b), doc.index(e)
 open(sys.argv[2], "w").write(doc[:i] + ref + doc[j:])
 PY
+# insert_table OUTPUT DOC MARKER: a demo's printed table into DOC between the MARKER comments
+insert_table() {
+  /usr/bin/python3 - "$1" "$2" "$3" <<'PY'
+import sys
+skip = ("sweep table written", "wrote ", "PNG plots")
+table = "".join(line for line in open(sys.argv[1]) if not line.startswith(skip))
+doc = open(sys.argv[2]).read()
+b, e = "<!-- %s: begin -->\n" % sys.argv[3], "<!-- %s: end -->" % sys.argv[3]
+i, j = doc.index(b) + len(b), doc.index(e)
+open(sys.argv[2], "w").write(doc[:i] + "```text\n" + table.strip("\n") + "\n```\n" + doc[j:])
+PY
+}
+
 # the closed-loop samples the instruction counts run on (ctest bench.recorded_inputs_current)
 cmake --build --preset gcc-release --target ptp_record_inputs > /dev/null
 ./build/gcc-release/bench/ptp_record_inputs > bench/recorded_inputs.hpp
@@ -35,15 +48,12 @@ mkdir -p "$out/plants" "$out/paper1" "$out/paper2" "$out/sweep"
   || true
 /usr/bin/python3 tools/plot_sweep.py "$out/sweep" "$out/sweep" > /dev/null
 cp "$out/sweep/sweep.png" docs/img/paper2_sweep.png
-/usr/bin/python3 - "$out/sweep/stdout.txt" docs/paper2.md <<'PY'
-import sys
-skip = ("sweep table written", "wrote ", "PNG plots")
-table = "".join(line for line in open(sys.argv[1]) if not line.startswith(skip))
-doc = open(sys.argv[2]).read()
-b, e = "<!-- ptp_sweep: begin -->\n", "<!-- ptp_sweep: end -->"
-i, j = doc.index(b) + len(b), doc.index(e)
-open(sys.argv[2], "w").write(doc[:i] + "```text\n" + table.strip("\n") + "\n```\n" + doc[j:])
-PY
+insert_table "$out/sweep/stdout.txt" docs/paper2.md ptp_sweep
+# the same for paper 1 (ptp_paper1 --sweep): its table into docs/paper1.md ("On your machine")
+mkdir -p "$out/sweep1"
+./build/gcc-release/examples/ptp_paper1 --sweep --csv "$out/sweep1" > "$out/sweep1/stdout.txt" 2> /dev/null \
+  || true
+insert_table "$out/sweep1/stdout.txt" docs/paper1.md ptp_sweep1
 {
   echo "# Paper 1 — raw results of \`ptp_paper1\`"
   echo

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -250,6 +251,39 @@ int parse_demo_args(const char* prog, int argc, char** argv, DemoArgs& out, Extr
 
 /// Render PNGs from a demo's CSV directory with tools/<script> when Debian's python3 with
 /// matplotlib is there (the library needs neither); otherwise say how.
+/// Runs one(i) for i = 0 .. n-1 (one returns true when item i passed). After each, a progress
+/// line on stderr: the item's name(i), pass or FAIL, its seconds and an estimate of the time
+/// left. Returns each item's seconds.
+template <class One, class Name>
+std::vector<double> run_with_progress(std::size_t n, One&& one, Name&& name) {
+  std::vector<double> secs;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto t = std::chrono::steady_clock::now();
+    const bool pass = one(i);
+    const auto now = std::chrono::steady_clock::now();
+    secs.push_back(std::chrono::duration<double>(now - t).count());
+    const double spent = std::chrono::duration<double>(now - t0).count();
+    const double left = spent / static_cast<double>(i + 1) * static_cast<double>(n - i - 1);
+    std::fprintf(stderr, "  [%zu/%zu] %-20s %s in %.1f s; about %.0f s left\n", i + 1, n, name(i),
+                 pass ? "pass" : "FAIL", secs.back(), left);
+  }
+  return secs;
+}
+
+/// Prints every failure of every row ("  <name>: <failure>", rows with .name and .fails) and
+/// returns how many rows failed.
+template <class Rows>
+std::size_t print_failures(const Rows& rows) {
+  std::size_t failed = 0;
+  for (const auto& r : rows)
+    if (!r.fails.empty()) {
+      ++failed;
+      for (const auto& f : r.fails) std::printf("  %s: %s\n", r.name.c_str(), f.c_str());
+    }
+  return failed;
+}
+
 inline void run_plot_script(const char* prog, const std::string& source_dir, const std::string& script,
                             const std::string& dir) {
   std::fflush(stdout);

@@ -3,10 +3,11 @@
 // Table 2), P + FIR + SMC on the base move and the robustness cases 1, 2, 3a, 3b, 4, and
 // the same loops in float and fixed point. Prints paper-vs-ours tables.
 //
-//   ptp_paper1 [--config FILE] [--set key=value]... [--csv DIR] [--json FILE] [--quick]
+//   ptp_paper1 [--config FILE] [--set key=value]... [--csv DIR] [--json FILE] [--quick] [--sweep]
 //
 // Parameter keys: docs/paper1.md ("Parameters"). Units: see examples/paper1/scenario.hpp.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -206,24 +207,21 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
 
 int usage(int rc) {
   std::printf(
-      "usage: ptp_paper1 [--config FILE] [--set key=value]... [--csv DIR] [--json FILE] [--quick]\n"
+      "usage: ptp_paper1 [--config FILE] [--set key=value]... [--csv DIR] [--json FILE] [--quick] [--sweep]\n"
       "  --config FILE   key = value lines (see docs/paper1.md, 'Parameters')\n"
       "  --set k=v       one parameter (after --config; may repeat)\n"
       "  --csv DIR       write CSV traces into DIR (plots: tools/plot_paper1.py DIR)\n"
       "  --json FILE     write the JSON summary\n"
-      "  --quick         one noise seed instead of five (faster, less strict)\n");
+      "  --quick         one noise seed instead of five (faster, less strict)\n"
+      "  --sweep         the design procedure on variants of the stage (mass, friction): one robustness\n"
+      "                  table (and sweep1.csv with --csv)\n");
   return rc;
 }
 
 /// ILC design from the stage FRF (eqs. 9-12): the bands and the exact per-cycle factor.
 void print_ilc_design(const Setup& s) {
   namespace dz = ptp::design;
-  std::vector<dz::FrfPoint> frf;
-  for (double f = 0.5; f < 500.0; f += 0.5) {
-    auto g = ptp::sim::linear_stage_frf(s.plant, f);
-    g.magnitude *= kU / kCount;  // G in counts per U (controller units)
-    frf.push_back(g);
-  }
+  const std::vector<dz::FrfPoint> frf = stage_frf(s.plant);  // G in counts per U (controller units)
   const double kp = s.kp_units();
   double f_unity = NAN;
   for (const auto& g : frf)
@@ -231,11 +229,13 @@ void print_ilc_design(const Setup& s) {
       f_unity = g.freq_hz;
       break;
     }
+  const dz::IlcChoice chosen = design_ilc(s, frf);
   struct Design {
     const char* name;
     double k, tau_s, fc;
   } designs[] = {{"paper gains", 0.25 * kp, 0.004, 50.0},
-                 {"ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc.tau_samples) * kT, s.ilc.cutoff_hz}};
+                 {"ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc.tau_samples) * kT, s.ilc.cutoff_hz},
+                 {"from the FRF", chosen.k, static_cast<double>(chosen.tau_samples) * kT, chosen.cutoff_hz}};
   std::printf(
       "\nILC design on the stage FRF (eqs. 9-12): Kp|G| = 1 at %.1f Hz, so eq. 10 (Kp|G| >> 1) is not the "
       "limit\n",
@@ -256,6 +256,13 @@ void print_ilc_design(const Setup& s) {
                 dz::learning_band_exact(frf, kp, d.k, d.tau_s), dz::ilc_factor(frf[1], kp, d.k, d.tau_s),
                 dz::optimal_learning_gain(frf[1], kp, d.tau_s) / kp, worst, f_worst, d.fc);
   }
+  std::printf(
+      "  from the FRF: choose_ilc (%s, %zu candidates with |F| <= 1.0025): the P-only error of the move "
+      "predicted "
+      "%.0f um,\n  after 10 cycles %.1f um during the move and %.1f um from 3 ms after it (linear model, no "
+      "friction)\n",
+      ptp::to_string(chosen.status), chosen.candidates, chosen.p_only_max * kCount * 1e6,
+      chosen.move_max * kCount * 1e6, chosen.settle_max * kCount * 1e6);
   std::printf(
       "  |G^| @1 Hz: error left per cycle at low frequency (eq. 8a); eq. 11 k at 1 Hz; |F| = |1 - Q(1 - "
       "G^)| over\n"
@@ -305,12 +312,6 @@ IlcTables print_p_only_and_ilc(const Setup& s) {
     std::printf("  %5zu | %20.1f %7.1f %7.1f | %20.1f %7.1f %7.1f\n", n, a.overshoot_um, a.settle_ms,
                 a.max_err_um, b.overshoot_um, b.settle_ms, b.max_err_um);
   }
-  const auto first_meeting = [&](const std::vector<Metrics>& cs) {
-    for (std::size_t c = 0; c < cs.size(); ++c)
-      if (cs[c].overshoot_um <= 8 && cs[c].settle_ms <= 3 && cs[c].max_err_um <= 20)
-        return static_cast<int>(c + 1);
-    return -1;
-  };
   std::printf(
       "  targets (over <= 8 um, t_s <= 3 ms, max <= 20 um) first met at cycle: ours %d, paper gains %d"
       " (paper, on hardware: 30 for over/t_s, 15 for max error)\n",
@@ -358,6 +359,34 @@ Table2 print_table2(const Setup& s, const IlcResult<double>& ours) {
   return {.k1 = k1, .kl = kl, .xr_w = xr_w, .v_w = v_w, .ssd_fit = ssd_fit, .ssd_eq16 = ssd_eq16, .n2s = n2s};
 }
 
+struct CaseMoves {
+  Moves base, c1, c2, c3a, c3b;
+};
+/// The base move (eq. 20) and the paper's cases 1-3b; every move starts after a pre-roll, so
+/// the look-ahead acts first.
+CaseMoves case_moves(const Setup& s) {
+  const double t0 = s.pre_roll * kT;
+  CaseMoves m{Moves(0.0), Moves(0.0), Moves(0.0), Moves(0.0), Moves(0.0)};
+  ptp_examples::require(m.base.add({t0, s.distance, s.duration}), "base move");
+  ptp_examples::require(m.c1.add({t0, 0.008, 0.025}), "c1 move");
+  ptp_examples::require(m.c2.add({t0, 0.002, 0.015}), "c2 move");
+  ptp_examples::require(m.c2.add_to(-0.002, 0.2, 0.020), "c2 move");
+  for (int i = 0; i < 6; ++i) {
+    ptp_examples::require(m.c3a.add({t0 + 0.1 * i, (i % 2 == 0) ? 0.002 : -0.002, 0.015}), "c3a move");
+    ptp_examples::require(m.c3b.add({t0 + 0.1 * i, 0.002, 0.015}), "c3b move");
+  }
+  return m;
+}
+/// Our FIR (increments n1 10, n2 8, and the one-pole tail unless its corner is 0) fitted to the
+/// learned signal of the last ILC cycle.
+FirFit fit_ours_fir(const Setup& s, const IlcResult<double>& ilc) {
+  auto f = s.tail_corner > 0
+               ? fit_increment_fir<10, 8, true>(ilc.xr_counts, ilc.vhat_units, s.fir_ridge, s.tail_pole())
+               : fit_increment_fir<10, 8, false>(ilc.xr_counts, ilc.vhat_units, s.fir_ridge);
+  if (!(s.tail_corner > 0)) f.coeffs.push_back(0.0);
+  return f;
+}
+
 struct FirCases {
   FirFit fit_paper, fit_ours;
   Moves base, c2;
@@ -368,11 +397,7 @@ struct FirCases {
 FirCases print_fir_smc(const Setup& s, const IlcResult<double>& ours, const Table2& t) {
   const auto& [k1, kl, xr_w, v_w, ssd_fit_unused, ssd_eq16_unused, n2s_unused] = t;
   const auto fit_paper = fit_position_fir_window<3, 4>(xr_w, v_w, k1, kl, true);
-  auto fit_ours =
-      s.tail_corner > 0
-          ? fit_increment_fir<10, 8, true>(ours.xr_counts, ours.vhat_units, s.fir_ridge, s.tail_pole())
-          : fit_increment_fir<10, 8, false>(ours.xr_counts, ours.vhat_units, s.fir_ridge);
-  if (!(s.tail_corner > 0)) fit_ours.coeffs.push_back(0.0);
+  const auto fit_ours = fit_ours_fir(s, ours);
   std::printf(
       "\nFIR fits: paper structure n1 3, n2 4, eq. 16 -> %s, sum w^ = %.2e; ours on increments n1 10, n2 8 + "
       "one-pole tail at %.0f rad/s, ridge %.0e -> %s\n",
@@ -386,22 +411,9 @@ FirCases print_fir_smc(const Setup& s, const IlcResult<double>& ours, const Tabl
   std::printf("  w^ (paper structure):");
   for (double c : fit_paper.coeffs) std::printf(" %.4f", c);
   std::printf("\n");
-  const double t0 = s.pre_roll * kT;  // every move starts after a pre-roll: the look-ahead acts first
-  Moves base(0.0);
-  ptp_examples::require(base.add({t0, s.distance, s.duration}), "base move");
+  const auto [base, c1, c2, c3a, c3b] = case_moves(s);
   const auto base_ours = run_case<double>(Config::ours, s, fit_ours.coeffs, base, 0.2);
   const auto base_paper = run_case<double>(Config::paper, s, fit_paper.coeffs, base, 0.2);
-
-  Moves c1(0.0);
-  ptp_examples::require(c1.add({t0, 0.008, 0.025}), "c1 move");
-  Moves c2(0.0);
-  ptp_examples::require(c2.add({t0, 0.002, 0.015}), "c2 move");
-  ptp_examples::require(c2.add_to(-0.002, 0.2, 0.020), "c2 move");
-  Moves c3a(0.0), c3b(0.0);
-  for (int i = 0; i < 6; ++i) {
-    ptp_examples::require(c3a.add({t0 + 0.1 * i, (i % 2 == 0) ? 0.002 : -0.002, 0.015}), "c3a move");
-    ptp_examples::require(c3b.add({t0 + 0.1 * i, 0.002, 0.015}), "c3b move");
-  }
   const auto r1 = run_case<double>(Config::ours, s, fit_ours.coeffs, c1, 0.25);
   const auto r2 = run_case<double>(Config::ours, s, fit_ours.coeffs, c2, 0.4);
   const auto r3a = run_case<double>(Config::ours, s, fit_ours.coeffs, c3a, 0.7);
@@ -604,13 +616,140 @@ void write_json(const std::string& json_file, const Setup& s, const IlcTables& i
   std::printf("JSON summary written to %s\n", json_file.c_str());
 }
 
+// --- --sweep: the procedure on variants of the stage ---------------------------------------------
+struct Variant {
+  const char* name;
+  double mass{1}, friction{1};  // factors on the machine's mass and on Coulomb and breakaway
+};
+struct SweepRow {
+  std::string name;
+  ptp::design::IlcChoice ilc;
+  int first_designed{-1}, first_fixed{-1};  // the cycle meeting the ILC targets
+  Metrics c10;                              // cycle 10 of the designed ILC
+  std::array<Metrics, 5> cases{};           // base, 1, 2, 3a, 3b with P + FIR + SMC
+  std::vector<std::string> fails;
+  double seconds{0};
+};
+constexpr std::array<const char*, 5> kCaseNames{"base", "case 1", "case 2", "case 3a", "case 3b"};
+
+/// One variant: the ILC designed from its FRF, learned for 40 cycles, our FIR fitted to what it
+/// learned, and P + FIR + SMC on the base move and cases 1-3b. Fails against issue 16's goals:
+/// ILC targets by cycle 10; every case within 12 um overshoot and 5 ms 5 um-settling.
+SweepRow sweep_one(const Setup& nominal, const Variant& v) {
+  SweepRow row;
+  row.name = v.name;
+  Setup s = nominal;
+  s.plant.mass *= v.mass;
+  s.plant.friction.coulomb *= v.friction;
+  s.plant.friction.breakaway *= v.friction;
+  s.ilc_cycles = 40;
+  row.first_fixed = first_meeting(run_ilc<double>(s).cycles);  // the nominal stage's design
+  row.ilc = design_ilc(s, stage_frf(s.plant));
+  if (ptp::is_error(row.ilc.status)) {
+    row.fails.push_back(std::string("ILC design: ") + ptp::to_string(row.ilc.status));
+    return row;
+  }
+  apply(s, row.ilc);
+  const auto ilc = run_ilc<double>(s);
+  row.first_designed = first_meeting(ilc.cycles);
+  row.c10 = ilc.cycles[9];
+  if (row.first_designed < 0 || row.first_designed > 10)
+    row.fails.push_back("ILC targets not met by cycle 10");
+  const FirFit fit = fit_ours_fir(s, ilc);
+  if (ptp::is_error(fit.status)) {
+    row.fails.push_back(std::string("FIR fit: ") + ptp::to_string(fit.status));
+    return row;
+  }
+  const auto m = case_moves(s);
+  const std::array<std::pair<const Moves*, double>, 5> runs{
+      {{&m.base, 0.2}, {&m.c1, 0.25}, {&m.c2, 0.4}, {&m.c3a, 0.7}, {&m.c3b, 0.7}}};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    row.cases[i] = run_case<double>(Config::ours, s, fit.coeffs, *runs[i].first, runs[i].second).m;
+    if (row.cases[i].overshoot_um > 12.0 || row.cases[i].settle_ms > 5.0)
+      row.fails.push_back(std::string(kCaseNames[i]) + ": beyond 12 um or 5 ms");
+  }
+  return row;
+}
+
+int run_sweep(const Setup& s, const std::string& csv_dir) {
+  const std::vector<Variant> variants = {
+      {"nominal"}, {"mass x1.5", 1.5}, {"mass x0.7", 0.7}, {"friction x2", 1, 2}, {"friction x0.5", 1, 0.5}};
+  std::printf(
+      "ptp_paper1 --sweep: the ILC designed from each variant's FRF (choose_ilc), learned 40 cycles, our FIR "
+      "fitted\n  to it, P + FIR + SMC on the base move and cases 1-3b (%d noise seed(s), worst reported)\n",
+      s.seeds);
+  std::vector<SweepRow> rows;
+  const auto secs = host::run_with_progress(
+      variants.size(),
+      [&](std::size_t i) {
+        rows.push_back(sweep_one(s, variants[i]));
+        return rows.back().fails.empty();
+      },
+      [&](std::size_t i) { return variants[i].name; });
+  for (std::size_t i = 0; i < rows.size(); ++i) rows[i].seconds = secs[i];
+  std::printf("\n  %-14s | %5s %4s %6s %6s | %5s %5s | %-11s | %-11s | %-11s | %-11s | %-11s | %-11s | %s\n",
+              "variant", "k/Kp", "tau", "band", "|F|", "ILC", "fixed", "cycle 10", "base", "case 1", "case 2",
+              "case 3a", "case 3b", "result");
+  std::printf("  %-14s | %5s %4s %6s %6s | %5s %5s | %-11s | %-11s | %-11s | %-11s | %-11s | %-11s |\n", "",
+              "", "ms", "Hz", "", "met", "met", "max/t_s", "over/t_s", "over/t_s", "over/t_s", "over/t_s",
+              "over/t_s");
+  const auto pair = [](double a, double b) {
+    static char buf[8][16];
+    static int i = 0;
+    i = (i + 1) % 8;
+    std::snprintf(buf[i], 16, "%5.1f/%-5.1f", a, b);
+    return buf[i];
+  };
+  for (const auto& r : rows) {
+    std::printf("  %-14s | %5.2f %4zu %6.1f %6.3f | %5d %5d | %s | %s | %s | %s | %s | %s | %s\n",
+                r.name.c_str(), r.ilc.k_ratio, r.ilc.tau_samples, r.ilc.cutoff_hz, r.ilc.worst_factor,
+                r.first_designed, r.first_fixed, pair(r.c10.max_err_um, r.c10.settle_ms),
+                pair(r.cases[0].overshoot_um, r.cases[0].settle_ms),
+                pair(r.cases[1].overshoot_um, r.cases[1].settle_ms),
+                pair(r.cases[2].overshoot_um, r.cases[2].settle_ms),
+                pair(r.cases[3].overshoot_um, r.cases[3].settle_ms),
+                pair(r.cases[4].overshoot_um, r.cases[4].settle_ms), r.fails.empty() ? "pass" : "FAIL");
+  }
+  const std::size_t failed = host::print_failures(rows);
+  std::printf(
+      "  ILC met: the first cycle meeting 8 um / 3 ms / 20 um (-1: not in 40); fixed: the nominal stage's "
+      "design\n"
+      "  (k/Kp %.2f, tau %u, %.0f Hz) on the same variant. Criteria (issue 16): ILC met by cycle 10; base "
+      "and\n"
+      "  cases 1-3b within 12 um overshoot and 5 ms (5 um-settling), the worst move of each case\n",
+      s.ilc_k_ratio, static_cast<unsigned>(s.ilc.tau_samples), s.ilc.cutoff_hz);
+  std::printf("  %zu of %zu variants pass\n", rows.size() - failed, rows.size());
+  if (!csv_dir.empty()) {
+    std::filesystem::create_directories(csv_dir);
+    std::ofstream o(std::filesystem::path(csv_dir) / "sweep1.csv");
+    o << "variant,k_ratio,tau_samples,cutoff_hz,worst_factor,ilc_met,fixed_met";
+    for (const char* c : {"base", "c1", "c2", "c3a", "c3b"})
+      o << ',' << c << "_over_um," << c << "_settle_ms";
+    o << ",pass\n";
+    for (const auto& r : rows) {
+      o << '"' << r.name << "\"," << r.ilc.k_ratio << ',' << r.ilc.tau_samples << ',' << r.ilc.cutoff_hz
+        << ',' << r.ilc.worst_factor << ',' << r.first_designed << ',' << r.first_fixed;
+      for (const auto& c : r.cases) o << ',' << c.overshoot_um << ',' << c.settle_ms;
+      o << ',' << (r.fails.empty() ? 1 : 0) << "\n";
+    }
+    std::printf("\nsweep table written to %s/sweep1.csv\n", csv_dir.c_str());
+  }
+  return failed == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Setup s;
   host::DemoArgs args;
+  bool sweep = false;
   const int rc = host::parse_demo_args(
-      "ptp_paper1", argc, argv, args, [](const std::string&, auto, std::string&) { return false; },
+      "ptp_paper1", argc, argv, args,
+      [&](const std::string& a, auto, std::string&) {
+        if (a != "--sweep") return false;
+        sweep = true;
+        return true;
+      },
       [] { (void)usage(0); });
   if (rc >= 0) return rc;
   host::ParamSet& ps = args.params;
@@ -627,6 +766,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ptp_paper1: the keys are listed in docs/machine.md and docs/paper1.md\n");
     return 2;
   }
+  if (sweep) return run_sweep(s, csv_dir);
   if (!csv_dir.empty()) std::filesystem::create_directories(csv_dir);
 
   std::printf(

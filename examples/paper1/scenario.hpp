@@ -7,6 +7,7 @@
 #pragma once
 
 #include <ptp/design/fir_fit.hpp>
+#include <ptp/design/ilc_design.hpp>
 #include <ptp/fir.hpp>
 #include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
@@ -15,6 +16,7 @@
 #include <ptp/p_control.hpp>
 #include <ptp/position_loop.hpp>
 #include <ptp/reference.hpp>
+#include <ptp/sim/frf.hpp>
 #include <ptp/sim/linear_stage.hpp>
 #include <ptp/sim/metrics.hpp>
 #include <ptp/sliding_mode.hpp>
@@ -151,6 +153,50 @@ IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
       if (kc == c) r.kept.push_back(tr);
   }
   return r;
+}
+
+/// The first cycle meeting the paper's ILC targets (overshoot <= 8 um, 5 um-settling <= 3 ms,
+/// max error <= 20 um); -1 when none does.
+inline int first_meeting(const std::vector<Metrics>& cs) {
+  for (std::size_t c = 0; c < cs.size(); ++c)
+    if (cs[c].overshoot_um <= 8 && cs[c].settle_ms <= 3 && cs[c].max_err_um <= 20)
+      return static_cast<int>(c + 1);
+  return -1;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The ILC designed from the stage's frequency response (ptp::design::choose_ilc)
+
+/// The stage's FRF in controller units (counts per U), 0.5 ... 499.5 Hz in 0.5 Hz steps: what a
+/// sine sweep on the machine measures; here the linear model of the simulated stage (its
+/// friction, cogging and noise are not in it).
+inline std::vector<ptp::design::FrfPoint> stage_frf(const ptp::sim::LinearStageParams& p) {
+  std::vector<ptp::design::FrfPoint> frf;
+  for (int i = 1; i < 1000; ++i) {
+    auto g = ptp::sim::linear_stage_frf(p, 0.5 * i);
+    g.magnitude *= kU / kCount;
+    frf.push_back(g);
+  }
+  return frf;
+}
+/// k, tau and the band for this stage and the base move, predicted from the FRF: the paper's
+/// targets in counts (20 um during the move, 5 um from 3 ms after its end), scored at cycle 10.
+inline ptp::design::IlcChoice design_ilc(const Setup& s, const std::vector<ptp::design::FrfPoint>& frf,
+                                         ptp::design::IlcSearchParams sp = {}) {
+  std::array<double, kCycle> r{};
+  const ptp::Poly5Move move{s.pre_roll * kT, s.distance, s.duration};
+  for (std::size_t k = 0; k < kCycle; ++k) r[k] = move.at(static_cast<double>(k) * kT).x / kCount;
+  sp.move_tolerance = 20e-6 / kCount;
+  sp.settle_tolerance = 5e-6 / kCount;
+  const auto settle_from = static_cast<std::size_t>(std::lround((s.pre_roll * kT + s.duration + 0.003) / kT));
+  return ptp::design::choose_ilc(std::span<const ptp::design::FrfPoint>(frf), s.kp_units(), kT, r,
+                                 std::min(settle_from, kCycle - 1), sp);
+}
+/// The chosen design into the setup (k as a ratio of Kp, as Setup keeps it).
+inline void apply(Setup& s, const ptp::design::IlcChoice& c) {
+  s.ilc_k_ratio = c.k_ratio;
+  s.ilc.tau_samples = static_cast<std::uint32_t>(c.tau_samples);
+  s.ilc.cutoff_hz = c.cutoff_hz;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -6,7 +6,6 @@
 //   ptp_paper2 [--friction lugre|coulomb] [--config FILE] [--set key=value]... [--csv DIR]
 //              [--json FILE] [--quick]
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -444,17 +443,14 @@ int run_sweep(const Machine& m, const DesignChoices& dc, const std::string& csv_
       "of the machine\n  (both axes scaled; loop %.0f Hz, u_s %.1f A)\n",
       variants.size(), m.loop_hz, dc.u_s);
   std::vector<SweepRow> rows;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (std::size_t i = 0; i < variants.size(); ++i) {
-    const auto t = std::chrono::steady_clock::now();
-    rows.push_back(sweep_one(m, dc, variants[i]));
-    const auto now = std::chrono::steady_clock::now();
-    rows.back().seconds = std::chrono::duration<double>(now - t).count();
-    const double spent = std::chrono::duration<double>(now - t0).count();
-    const double left = spent / static_cast<double>(i + 1) * static_cast<double>(variants.size() - i - 1);
-    std::fprintf(stderr, "  [%zu/%zu] %-20s %s in %.1f s; about %.0f s left\n", i + 1, variants.size(),
-                 variants[i].name, rows.back().fails.empty() ? "pass" : "FAIL", rows.back().seconds, left);
-  }
+  const auto secs = host::run_with_progress(
+      variants.size(),
+      [&](std::size_t i) {
+        rows.push_back(sweep_one(m, dc, variants[i]));
+        return rows.back().fails.empty();
+      },
+      [&](std::size_t i) { return variants[i].name; });
+  for (std::size_t i = 0; i < rows.size(); ++i) rows[i].seconds = secs[i];
   std::printf("\n  %-20s | %7s %7s %5s | %6s %6s %5s | %8s %6s | %7s %6s | %7s %6s | %8s %7s %8s | %s\n",
               "variant", "mode Hz", "notch", "conf", "K_Pu", "KP", "KP/", "5mm CM", "cv/CM", "A CM", "PID/CM",
               "B CM", "PID/CM", "100nm ov", "settle", "fall", "result");
@@ -475,12 +471,7 @@ int run_sweep(const Machine& m, const DesignChoices& dc, const std::string& csv_
         std::max(r.s100x.settle_ms, r.s100y.settle_ms), std::max(r.s100x.dip_um, r.s100y.dip_um) * 1e3,
         r.fails.empty() ? "pass" : "FAIL");
   }
-  std::size_t failed = 0;
-  for (const auto& r : rows)
-    if (!r.fails.empty()) {
-      ++failed;
-      for (const auto& f : r.fails) std::printf("  %s: %s\n", r.name.c_str(), f.c_str());
-    }
+  const std::size_t failed = host::print_failures(rows);
   std::printf(
       "  criteria: notch within 3 %% of the model's nut mode; conventional / CM >= 50 on the 5 mm "
       "circle;\n  PI-D / CM >= 2 on A and B (PI-D scaled by the stated rule); 1 mm steps within 1 %%; "

@@ -4,6 +4,7 @@
 //   ptp_tune nct --in step.csv  --out nct.hpp [--report R.md] [--chord 50]
 //   ptp_tune pi  --in sweep.csv --out pi.hpp  [--report R.md] --K k --alpha a --us A [--zeta 2] [--margin 4]
 //   ptp_tune ilc --in frf.csv   --out ilc.hpp [--report R.md] --kp kp [--period 0.001] [--max-tau 10]
+//                [--move D --move-s T [--pre-roll 20] [--move-tol E] [--settle-tol E]]
 //   ptp_tune fir --in cycle.csv --out fir.hpp [--report R.md] [--n1 3] [--n2max 6] [--n2 N] [--from k] [--to
 //   k]
 //   ptp_tune decode --in stream.bin --out log.csv [--table N]   (ptp/log_frame.hpp frames, e.g. a UART
@@ -47,7 +48,10 @@ const char* const kUsage[] = {
     "ptp_tune ilc: FRF points -> exact convergence region, recommended k, tau and learning band (eqs. 9-12)\n"
     "  --in FILE     columns freq_hz, magnitude, phase_rad of G = position / velocity command (controller "
     "units)\n"
-    "  --kp KP       the P gain in the same units;  --period T (0.001 s);  --max-tau N (10 samples)",
+    "  --kp KP       the P gain in the same units;  --period T (0.001 s);  --max-tau N (10 samples)\n"
+    "  --move D --move-s T   the move to learn (D in the FRF's position unit, T in s): k, tau and the band\n"
+    "                chosen by the predicted error after 10 cycles (ptp::design::choose_ilc, |F| <= 1.0025)\n"
+    "  --pre-roll N (20)  --move-tol E (1 % of D)  --settle-tol E (0.25 % of D, from 3 ms after the move)",
     "ptp_tune fir: one logged ILC cycle -> FIR coefficients (eq. 15), eq. 16, and the SSD-vs-n2 table (Table "
     "2)\n"
     "  --in FILE     columns xr, vhat (reference and learned signal of one cycle, one row per sample)\n"
@@ -279,18 +283,48 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < t.rows(); ++i)
       plot += fmt(t.col("kp")[i]) + "," + fmt(t.col("current_pp_A")[i]) + "\n";
   } else if (which == 3) {
-    const auto r =
-        tune::tune_ilc(t, num("kp", 0, true), num("period", 1e-3), static_cast<int>(num("max-tau", 10)));
+    tune::IlcMove mv;
+    const bool with_move = opt.count("move") > 0;
+    if (with_move) {
+      mv.distance = num("move", 0);
+      mv.duration_s = num("move-s", 0, true);
+      mv.pre_roll = static_cast<int>(num("pre-roll", 20));
+      mv.move_tolerance = num("move-tol", 0);
+      mv.settle_tolerance = num("settle-tol", 0);
+    }
+    const auto r = tune::tune_ilc(t, num("kp", 0, true), num("period", 1e-3),
+                                  static_cast<int>(num("max-tau", 10)), with_move ? &mv : nullptr);
     if (!r.error.empty()) {
       std::fprintf(stderr, "ptp_tune ilc: %s: %s\n", in.c_str(), r.error.c_str());
       return 2;
     }
-    h.line(
-        "// ILC (eqs. 9-12 on the logged FRF): k from eq. 11 at the lowest frequency, tau with the widest "
-        "exact band.");
-    h.num("kIlcK", r.best.k)
-        .num("kIlcTauSamples", r.best.tau)
-        .num("kIlcBandHz", r.best.band9, "eq. 9 holds below this");
+    if (r.has_choice) {
+      const auto& c = r.choice;
+      h.line(
+          "// ILC chosen for the move (ptp::design::choose_ilc on the logged FRF): the smallest predicted "
+          "error "
+          "after\n// 10 cycles among the designs whose exact factor |1 - Q(1 - G^)| stays <= 1.0025 at every "
+          "point.");
+      h.num("kIlcK", c.k)
+          .num("kIlcTauSamples", static_cast<double>(c.tau_samples))
+          .num("kIlcBandHz", c.cutoff_hz, "the zero-phase band's cut-off (IlcParams::cutoff_hz)");
+      report += "Chosen for the move (" + fmt(mv.distance) + " in " + fmt(mv.duration_s) + " s, cycle of " +
+                std::to_string(r.cycle_samples) + " samples): k = " + fmt(c.k) + " (k/Kp " + fmt(c.k_ratio) +
+                "), tau = " + std::to_string(c.tau_samples) + " samples, band " + fmt(c.cutoff_hz) +
+                " Hz; worst |F| " + fmt(c.worst_factor) + " at " + fmt(c.worst_factor_hz) +
+                " Hz; predicted max error: P only " + fmt(c.p_only_max) + ", after 10 cycles " +
+                fmt(c.move_max) + " during the move and " + fmt(c.settle_max) + " from 3 ms after it (" +
+                std::to_string(c.candidates) +
+                " designs within the bound). The prediction is linear: check " +
+                "the cycles on the machine.\n\n";
+    } else {
+      h.line(
+          "// ILC (eqs. 9-12 on the logged FRF): k from eq. 11 at the lowest frequency, tau with the widest "
+          "exact band.");
+      h.num("kIlcK", r.best.k)
+          .num("kIlcTauSamples", r.best.tau)
+          .num("kIlcBandHz", r.best.band9, "eq. 9 holds below this");
+    }
     report += "Kp|G| = 1 at " + fmt(r.unity_hz) +
               " Hz: eq. 10 is valid only well below it.\n\n| tau | k (eq. 11) | eq. 9 band Hz | eq. 10 band "
               "Hz | |G^| at the lowest f |\n| --- | --- | --- | --- | --- |\n";

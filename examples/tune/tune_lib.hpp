@@ -10,10 +10,12 @@
 #include <ptp/design/nctf_design.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -182,14 +184,66 @@ struct IlcRow {
   int tau{0};
   double k{0}, band9{0}, band10{0}, factor_low{0};
 };
+/// The move the ILC is to learn (position units of the FRF): rest, a fifth-order move of
+/// `distance` in `duration_s` after `pre_roll` samples, rest. The tolerances are the targets
+/// the predicted error is scored against (0: 1 % of the distance during the move and 0.25 %
+/// from 3 ms after it, paper 1's 20 um and 5 um on its 2 mm move).
+struct IlcMove {
+  double distance{0}, duration_s{0};
+  int pre_roll{20};
+  double move_tolerance{0}, settle_tolerance{0};
+};
 struct IlcResult {
   std::vector<IlcRow> rows;
   IlcRow best{};
   double unity_hz{0};
+  bool has_choice{false};  // a move was given: choose_ilc's design
+  ptp::design::IlcChoice choice{};
+  std::size_t cycle_samples{0};
   std::string error;
 };
+/// choose_ilc on the smallest cycle (256 or 1024 samples) that holds the move and 100 ms of rest.
+inline void choose_for_move(const std::vector<ptp::design::FrfPoint>& frf, double kp, double period_s,
+                            const IlcMove& mv, IlcResult& r) {
+  const auto move_n = static_cast<std::size_t>(std::ceil(mv.duration_s / period_s));
+  const std::size_t need = static_cast<std::size_t>(std::max(mv.pre_roll, 0)) + move_n +
+                           static_cast<std::size_t>(std::ceil(0.1 / period_s));
+  ptp::design::IlcSearchParams sp;
+  sp.move_tolerance = mv.move_tolerance > 0 ? mv.move_tolerance : 0.01 * std::fabs(mv.distance);
+  sp.settle_tolerance = mv.settle_tolerance > 0 ? mv.settle_tolerance : 0.0025 * std::fabs(mv.distance);
+  const auto settle_from = static_cast<std::size_t>(mv.pre_roll) + move_n +
+                           static_cast<std::size_t>(std::lround(0.003 / period_s));
+  const auto run = [&]<std::size_t N>(std::integral_constant<std::size_t, N>) {
+    std::array<double, N> ref{};
+    for (std::size_t k = 0; k < N; ++k) {
+      const double u =
+          std::clamp((static_cast<double>(k) - mv.pre_roll) * period_s / mv.duration_s, 0.0, 1.0);
+      ref[k] = mv.distance * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+    }
+    r.cycle_samples = N;
+    r.choice = ptp::design::choose_ilc(std::span<const ptp::design::FrfPoint>(frf), kp, period_s, ref,
+                                       std::min(settle_from, N - 1), sp);
+  };
+  if (!(mv.duration_s > 0) || !(mv.distance != 0) || mv.pre_roll < 0) {
+    r.error = "the move needs a distance != 0, a duration > 0 and a pre-roll >= 0";
+  } else if (need <= 256) {
+    run(std::integral_constant<std::size_t, 256>{});
+  } else if (need <= 1024) {
+    run(std::integral_constant<std::size_t, 1024>{});
+  } else {
+    r.error = "the move and 100 ms of rest need more than 1024 samples (a shorter move or a lower rate)";
+  }
+  if (r.error.empty() && ptp::is_error(r.choice.status))
+    r.error = std::string("choose_ilc: ") + ptp::to_string(r.choice.status) +
+              (r.choice.status == ptp::Status::diverging
+                   ? " (no design keeps |F| <= 1.0025 at every measured point)"
+                   : "");
+  r.has_choice = r.error.empty();
+}
 /// Columns: freq_hz, magnitude, phase_rad (G = position / velocity command, in controller units).
-inline IlcResult tune_ilc(const Table& t, double kp, double period_s, int max_tau) {
+/// With a move: also choose_ilc's (k, tau, band) for it (the exact factor and the predicted error).
+inline IlcResult tune_ilc(const Table& t, double kp, double period_s, int max_tau,
+                          const IlcMove* move = nullptr) {
   IlcResult r;
   std::vector<ptp::design::FrfPoint> frf;
   for (std::size_t i = 0; i < t.rows(); ++i)
@@ -216,6 +270,7 @@ inline IlcResult tune_ilc(const Table& t, double kp, double period_s, int max_ta
     if (row.k > 0 && (r.best.k <= 0 || row.band9 > r.best.band9)) r.best = row;
   }
   if (!(r.best.k > 0)) r.error = "no tau gives a positive eq. 11 gain";
+  if (r.error.empty() && move != nullptr) choose_for_move(frf, kp, period_s, *move, r);
   return r;
 }
 

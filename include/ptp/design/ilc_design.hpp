@@ -15,6 +15,7 @@
 
 #include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
 
+#include <array>
 #include <cmath>
 #include <complex>
 #include <cstddef>
@@ -104,6 +105,190 @@ template <class Band>
 [[nodiscard]] inline double zero_phase_gain(double f, double fc, std::size_t sections) noexcept {
   if (!(fc > 0.0)) return 1.0;
   return 1.0 / (1.0 + std::pow(f / fc, 4.0 * static_cast<double>(sections)));
+}
+
+// --- choosing k, tau and the band from a measured FRF ----------------------------------------
+//
+// eqs. 9-12 say where learning converges; they do not say which design learns a given move
+// fastest. choose_ilc predicts, from the FRF alone, the error of the P + ILC loop after n cycles
+// of one move and picks the (k, tau, band) with the smallest predicted error, among the designs
+// whose exact per-cycle factor |F| stays below a bound at every measured frequency:
+//   E_0 = S R,  S = 1 / (1 + Kp G)         the P-only error of the move r (cycle 1)
+//   E_n = F^n E_0,  F = 1 - Q (1 - G^)     after n learning cycles (G^: eq. 8a)
+// evaluated on the DFT of the cycle, zero-padded to twice its length (the cycle starts and ends
+// at rest, so the wrap-around is small). Between FRF points G is interpolated linearly; below
+// the lowest point the plant is taken as an integrator (G ~ 1/f: position from a velocity
+// command). The prediction is linear: friction, quantisation and noise are not in it, so the
+// chosen design is to be checked on the machine (or its simulation) over the cycles.
+
+/// The search grid and the scoring of choose_ilc. The tolerances are in the FRF's position unit.
+struct IlcSearchParams {
+  double k_ratio_min{0.25};         ///< smallest k / Kp tried
+  double k_ratio_max{1.5};          ///< largest k / Kp tried
+  std::size_t k_steps{6};           ///< k / Kp values, evenly spaced
+  std::size_t tau_max_samples{10};  ///< look-ahead tau = 0 .. this, in samples
+  double cutoff_min_hz{25.0};       ///< lowest band edge tried
+  double cutoff_max_hz{250.0};      ///< highest band edge tried (capped below Nyquist)
+  std::size_t cutoff_steps{10};     ///< band edges, geometrically spaced
+  std::size_t sections{1};          ///< the band's Butterworth sections (Ilc's Sections)
+  unsigned cycles{10};              ///< the cycle whose predicted error is scored
+  /// largest |F| allowed at any FRF point: the growth per cycle of whatever the move does not
+  /// excite (noise, other moves). 1.0025^300 ~ 2: at most a doubling over 300 cycles. On paper
+  /// 1's stage a design at 1.018 met the targets 10 cycles sooner and grew to 143 um by cycle 300.
+  double max_factor{1.0025};
+  double move_tolerance{40.0};    ///< error allowed before settle_from (paper 1: 20 um in counts)
+  double settle_tolerance{10.0};  ///< error allowed from settle_from on (paper 1: 5 um in counts)
+
+  [[nodiscard]] constexpr Status validate() const noexcept {
+    const bool ok = k_ratio_min > 0.0 && k_ratio_max >= k_ratio_min && k_steps >= 1 && cutoff_min_hz > 0.0 &&
+                    cutoff_max_hz >= cutoff_min_hz && cutoff_steps >= 1 && sections >= 1 && cycles >= 1 &&
+                    max_factor >= 1.0 && move_tolerance > 0.0 && settle_tolerance > 0.0 &&
+                    tau_max_samples < 1000;
+    return ok ? Status::ok : Status::invalid_parameter;
+  }
+};
+
+/// The chosen design and what the FRF predicts for it.
+struct IlcChoice {
+  Status status{Status::not_ready};  ///< ok; invalid_parameter; diverging: no candidate met max_factor
+  double k{0.0};                     ///< learning gain, in the units of Kp
+  double k_ratio{0.0};               ///< k / Kp
+  std::size_t tau_samples{0};
+  double cutoff_hz{0.0};
+  double worst_factor{0.0};     ///< largest |F| over the FRF points, with the band
+  double worst_factor_hz{0.0};  ///< where it is
+  double p_only_max{0.0};       ///< predicted max |e| of cycle 1 (P only)
+  double move_max{0.0};         ///< predicted max |e| before settle_from after `cycles` cycles
+  double settle_max{0.0};       ///< the same from settle_from on
+  double score{0.0};            ///< max(move_max / move_tolerance, settle_max / settle_tolerance)
+  std::size_t candidates{0};    ///< designs that met max_factor
+};
+
+namespace detail {
+/// G at f from FRF points sorted by frequency (linear interpolation of the complex value; an
+/// integrator below the first point; the last point held above the last).
+[[nodiscard]] inline std::complex<double> frf_at(std::span<const FrfPoint> frf, double f) noexcept {
+  if (f <= frf.front().freq_hz) return frf.front().value() * (frf.front().freq_hz / f);
+  for (std::size_t i = 1; i < frf.size(); ++i)
+    if (f <= frf[i].freq_hz) {
+      const double a = (f - frf[i - 1].freq_hz) / (frf[i].freq_hz - frf[i - 1].freq_hz);
+      return frf[i - 1].value() * (1.0 - a) + frf[i].value() * a;
+    }
+  return frf.back().value();
+}
+}  // namespace detail
+
+/// choose_ilc over a cycle of N samples of the reference r (position units of the FRF), with
+/// the move settled from sample settle_from on. frf: sorted by frequency, > 0 Hz.
+template <std::size_t N>
+[[nodiscard]] IlcChoice choose_ilc(std::span<const FrfPoint> frf, double kp, double period_s,
+                                   const std::array<double, N>& r, std::size_t settle_from,
+                                   const IlcSearchParams& sp) noexcept {
+  using C = std::complex<double>;
+  constexpr std::size_t L = 2 * N;  // zero-padded length
+  constexpr std::size_t B = N + 1;  // bins 0 .. N of the real signal's spectrum
+  IlcChoice best;
+  if (frf.size() < 2 || !(frf.front().freq_hz > 0.0) || !(kp > 0.0) || !(period_s > 0.0) ||
+      settle_from >= N || is_error(sp.validate())) {
+    best.status = Status::invalid_parameter;
+    return best;
+  }
+  for (std::size_t i = 1; i < frf.size(); ++i)
+    if (!(frf[i].freq_hz > frf[i - 1].freq_hz) || !std::isfinite(frf[i].magnitude)) {
+      best.status = Status::invalid_parameter;
+      return best;
+    }
+  // the increments of r (zero at both ends of a cycle at rest), their spectrum, and the error's
+  // transfer from them: S / (1 - z^-1); at DC its limit, from the lowest bin
+  std::array<C, L> tw{};
+  for (std::size_t j = 0; j < L; ++j)
+    tw[j] = std::polar(1.0, -6.283185307179586 * static_cast<double>(j) / static_cast<double>(L));
+  std::array<C, B> dr{}, g{}, h{};
+  for (std::size_t b = 0; b < B; ++b) {
+    C acc{};
+    for (std::size_t t = 1; t < N; ++t) acc += (r[t] - r[t - 1]) * tw[(b * t) % L];
+    dr[b] = acc;
+  }
+  const double df = 1.0 / (static_cast<double>(L) * period_s);
+  for (std::size_t b = 1; b < B; ++b) {
+    g[b] = detail::frf_at(frf, df * static_cast<double>(b));
+    const C s = 1.0 / (1.0 + kp * g[b]);
+    h[b] = s / (1.0 - tw[b]);
+  }
+  h[0] = C(h[1].real(), 0.0);
+  // e(t) over the cycle from a spectrum (inverse real DFT), and its maxima
+  const auto maxima = [&](const std::array<C, B>& e, double& move_max, double& settle_max) {
+    move_max = 0.0;
+    settle_max = 0.0;
+    for (std::size_t t = 0; t < N; ++t) {
+      double v = e[0].real() + e[N].real() * ((t % 2 == 0) ? 1.0 : -1.0);
+      for (std::size_t b = 1; b < N; ++b) v += 2.0 * (e[b] * std::conj(tw[(b * t) % L])).real();
+      v = std::fabs(v / static_cast<double>(L));
+      (t < settle_from ? move_max : settle_max) = std::fmax(t < settle_from ? move_max : settle_max, v);
+    }
+  };
+  std::array<C, B> e0{}, en{};
+  for (std::size_t b = 0; b < B; ++b) e0[b] = h[b] * dr[b];
+  double p_move = 0.0, p_settle = 0.0;
+  maxima(e0, p_move, p_settle);
+  best.p_only_max = std::fmax(p_move, p_settle);
+  best.status = Status::diverging;
+  const double nyquist = 0.5 / period_s;
+  const double fc_max = std::fmin(sp.cutoff_max_hz, 0.9 * nyquist);
+  const double fc_min = std::fmin(sp.cutoff_min_hz, fc_max);
+  for (std::size_t ik = 0; ik < sp.k_steps; ++ik) {
+    const double kr = sp.k_steps == 1
+                          ? sp.k_ratio_min
+                          : sp.k_ratio_min + (sp.k_ratio_max - sp.k_ratio_min) * static_cast<double>(ik) /
+                                                 static_cast<double>(sp.k_steps - 1);
+    const double k = kr * kp;
+    for (std::size_t tau = 0; tau <= sp.tau_max_samples; ++tau) {
+      const double tau_s = static_cast<double>(tau) * period_s;
+      for (std::size_t ic = 0; ic < sp.cutoff_steps; ++ic) {
+        const double fc =
+            sp.cutoff_steps == 1
+                ? fc_max
+                : fc_min * std::pow(fc_max / fc_min,
+                                    static_cast<double>(ic) / static_cast<double>(sp.cutoff_steps - 1));
+        // the exact factor at every measured point: the growth bound
+        double wf = 0.0, wf_hz = 0.0;
+        for (const FrfPoint& p : frf) {
+          if (p.freq_hz > nyquist) break;
+          const double f = ilc_factor_filtered(p, kp, k, tau_s, zero_phase_gain(p.freq_hz, fc, sp.sections));
+          if (f > wf) {
+            wf = f;
+            wf_hz = p.freq_hz;
+          }
+        }
+        if (!(wf <= sp.max_factor)) continue;
+        ++best.candidates;
+        en[0] = C{};  // Q(0) = 1 and G^(0) = 0: the mean error is learned away
+        for (std::size_t b = 1; b < B; ++b) {
+          const double w = 6.283185307179586 * df * static_cast<double>(b);
+          const C gh = (1.0 + (kp - k * std::polar(1.0, w * tau_s)) * g[b]) / (1.0 + kp * g[b]);
+          const C F = 1.0 - zero_phase_gain(df * static_cast<double>(b), fc, sp.sections) * (1.0 - gh);
+          en[b] = e0[b] * std::pow(F, static_cast<double>(sp.cycles));
+        }
+        double mm = 0.0, sm = 0.0;
+        maxima(en, mm, sm);
+        const double score = std::fmax(mm / sp.move_tolerance, sm / sp.settle_tolerance);
+        if (best.status != Status::ok || score < best.score)
+          best = IlcChoice{.status = Status::ok,
+                           .k = k,
+                           .k_ratio = kr,
+                           .tau_samples = tau,
+                           .cutoff_hz = fc,
+                           .worst_factor = wf,
+                           .worst_factor_hz = wf_hz,
+                           .p_only_max = best.p_only_max,
+                           .move_max = mm,
+                           .settle_max = sm,
+                           .score = score,
+                           .candidates = best.candidates};
+      }
+    }
+  }
+  return best;
 }
 
 }  // namespace ptp::design
