@@ -215,6 +215,54 @@ TEST(TuneFir, ReproducesTable2FromALoggedCycle) {
   EXPECT_NEAR(sum, 0.0, 1e-9);  // eq. 16
 }
 
+// With a second move's cycle: every (n1, n2) is fitted on the first and scored on the second, the
+// held-out SSD is the demo's (ptp_paper1's held-out row of Table 2), and the choice is its least.
+TEST(TuneFir, ChoosesN1AndN2OnAHeldOutMove) {
+  paper1::Setup s;
+  const auto base = paper1::run_ilc<double>(s);
+  paper1::Setup sv = s;
+  sv.distance = paper1::kHeldOutDistance;
+  sv.duration = paper1::kHeldOutDuration;
+  const auto held = paper1::run_ilc<double>(sv);
+  const auto write = [](const fs::path& p, const paper1::IlcResult<double>& r) {
+    std::ofstream o(p);
+    o.precision(17);
+    o << "xr,vhat\n";
+    for (std::size_t k = 0; k < r.xr_counts.size(); ++k)
+      o << r.xr_counts[k] << "," << r.vhat_units[k] << "\n";
+  };
+  const fs::path pf = tmp("fit.csv"), pv = tmp("held.csv");
+  write(pf, base);
+  write(pv, held);
+  const auto [k1, kl] = paper1::remark7_window(s, s.duration);
+  const auto [vk1, vkl] = paper1::remark7_window(s, paper1::kHeldOutDuration);
+  const auto ft = read_ok(pf, {"xr", "vhat"}), vt = read_ok(pv, {"xr", "vhat"});
+  const auto r = tune::tune_fir(ft, 2, 6, -1, static_cast<long>(k1), static_cast<long>(kl), &vt,
+                                static_cast<long>(vk1), static_cast<long>(vkl), 4);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  ASSERT_TRUE(r.validated);
+  ASSERT_EQ(r.rows.size(), 3u * 7u);  // n1 = 2..4, n2 = 0..6
+  double best = 1e300;
+  for (const auto& row : r.rows) {
+    ASSERT_GE(row.held_out, 0.0);
+    best = std::min(best, row.held_out);
+    if (row.n1 == 3 && row.n2 == 4) {
+      const auto f = paper1::fit_position_fir_window<3, 4>(base.xr_counts, base.vhat_units, k1, kl, true);
+      EXPECT_NEAR(row.held_out,
+                  paper1::position_fir_ssd(f.coeffs, 3, held.xr_counts, held.vhat_units, vk1, vkl),
+                  1e-6 * row.held_out);
+    }
+  }
+  for (const auto& row : r.rows) {
+    if (row.n1 == r.n1 && row.n2 == r.n2) {
+      EXPECT_EQ(row.held_out, best);
+    }
+  }
+  EXPECT_EQ(r.w.size(), static_cast<std::size_t>(r.n1 + r.n2));
+  // a validation window too short for the taps is an error, not a choice
+  EXPECT_FALSE(tune::tune_fir(ft, 3, 6, -1, 20, 40, &vt, 0, 3).error.empty());
+}
+
 // --- malformed CSV ------------------------------------------------------------------------------
 std::string error_of(const std::string& content, const std::vector<std::string>& req) {
   const fs::path p = tmp("bad.csv");

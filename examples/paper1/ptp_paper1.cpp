@@ -323,19 +323,30 @@ IlcTables print_p_only_and_ilc(const Setup& s) {
 constexpr double kPaperSsd[7] = {425.7, 118.3, 20.4, 3.7, 3.0, 3.0, 4.1};  // Table 2, 1e5 U^2
 struct Table2 {
   std::size_t k1{0}, kl{0};
-  std::vector<double> xr_w, v_w, ssd_fit, ssd_eq16, n2s;
+  std::vector<double> xr_w, v_w, ssd_fit, ssd_eq16, ssd_held_out, n2s;
+  int n2_held_out{0};  // the n2 of least held-out SSD
 };
 /// Table 2: FIR fits for n2 = 0..6 (paper structure, n1 = 3) to the learned signal.
 Table2 print_table2(const Setup& s, const IlcResult<double>& ours) {
   // Remark 7 window: from the move start to (T_f + tau)/T after it.
-  const auto k1 = static_cast<std::size_t>(s.pre_roll);
-  const auto kl = k1 + static_cast<std::size_t>(std::lround((s.duration) / kT)) + s.ilc.tau_samples;
+  const auto win = remark7_window(s, s.duration);  // not a structured binding: the lambda below uses it
+  const std::size_t k1 = win.first, kl = win.second;
+  // the held-out move: the ILC learns it too, and each fit to the base move is scored on it
+  Setup sv = s;
+  sv.distance = kHeldOutDistance;
+  sv.duration = kHeldOutDuration;
+  const auto held = run_ilc<double>(sv);
+  const auto vwin = remark7_window(s, kHeldOutDuration);
+  const std::size_t vk1 = vwin.first, vkl = vwin.second;
+  std::vector<double> ssd_held(7);
   std::vector<double> xr_w(ours.xr_counts.begin(), ours.xr_counts.end()),
       v_w(ours.vhat_units.begin(), ours.vhat_units.end());
   std::vector<double> ssd_fit(7), ssd_eq16(7), n2s(7);
   const auto sweep_one = [&]<std::size_t N2>(std::integral_constant<std::size_t, N2>) {
     ssd_fit[N2] = fit_position_fir_window<3, N2>(xr_w, v_w, k1, kl, false).ssd / 1e5;
-    ssd_eq16[N2] = fit_position_fir_window<3, N2>(xr_w, v_w, k1, kl, true).ssd / 1e5;
+    const auto f16 = fit_position_fir_window<3, N2>(xr_w, v_w, k1, kl, true);
+    ssd_eq16[N2] = f16.ssd / 1e5;
+    ssd_held[N2] = position_fir_ssd(f16.coeffs, 3, held.xr_counts, held.vhat_units, vk1, vkl) / 1e5;
     n2s[N2] = static_cast<double>(N2);
   };
   [&]<std::size_t... I>(std::index_sequence<I...>) {
@@ -354,9 +365,24 @@ Table2 print_table2(const Setup& s, const IlcResult<double>& ours) {
   for (double v : ssd_fit) std::printf("%8.1f", v);
   std::printf("\n  ours + eq. 16 ");
   for (double v : ssd_eq16) std::printf("%8.1f", v);
-  std::printf("\n");
+  std::printf("\n  held out      ");
+  for (double v : ssd_held) std::printf("%8.1f", v);
+  const int n2_held = static_cast<int>(std::min_element(ssd_held.begin(), ssd_held.end()) - ssd_held.begin());
+  std::printf(
+      "\n  held out: the eq. 16 fit to the base move scored on the learned signal of a %.0f mm / %.0f ms "
+      "move "
+      "(not\n  a case; its Remark 7 window, %zu samples): least at n2 = %d\n",
+      kHeldOutDistance * 1e3, kHeldOutDuration * 1e3, vkl - vk1 + 1, n2_held);
 
-  return {.k1 = k1, .kl = kl, .xr_w = xr_w, .v_w = v_w, .ssd_fit = ssd_fit, .ssd_eq16 = ssd_eq16, .n2s = n2s};
+  return {.k1 = k1,
+          .kl = kl,
+          .xr_w = xr_w,
+          .v_w = v_w,
+          .ssd_fit = ssd_fit,
+          .ssd_eq16 = ssd_eq16,
+          .ssd_held_out = ssd_held,
+          .n2s = n2s,
+          .n2_held_out = n2_held};
 }
 
 struct CaseMoves {
@@ -395,7 +421,7 @@ struct FirCases {
 };
 /// P + FIR + SMC trained once on the base move: the base move and the paper's cases 1-4.
 FirCases print_fir_smc(const Setup& s, const IlcResult<double>& ours, const Table2& t) {
-  const auto& [k1, kl, xr_w, v_w, ssd_fit_unused, ssd_eq16_unused, n2s_unused] = t;
+  const auto& [k1, kl, xr_w, v_w, ssd_fit_unused, ssd_eq16_unused, held_unused, n2s_unused, n2h_unused] = t;
   const auto fit_paper = fit_position_fir_window<3, 4>(xr_w, v_w, k1, kl, true);
   const auto fit_ours = fit_ours_fir(s, ours);
   std::printf(
@@ -408,6 +434,30 @@ FirCases print_fir_smc(const Setup& s, const IlcResult<double>& ours, const Tabl
         return a;
       }(),
       s.tail_corner, s.fir_ridge, ptp::to_string(fit_ours.status));
+  // our structure's n1 and n2 against a move the fit did not see (issue 16): the fit's own SSD
+  // falls with every tap, the held-out one has its least where the structure generalises
+  {
+    Setup sv = s;
+    sv.distance = kHeldOutDistance;
+    sv.duration = kHeldOutDuration;
+    const auto held = run_ilc<double>(sv);
+    std::printf(
+        "  ours, n1/n2: SSD on the fitted cycle / on the held-out %.0f mm / %.0f ms move's (1e5 U^2)\n   ",
+        kHeldOutDistance * 1e3, kHeldOutDuration * 1e3);
+    const auto one = [&]<std::size_t N1, std::size_t N2>(std::index_sequence<N1, N2>) {
+      const auto f =
+          fit_increment_fir<N1, N2, true>(ours.xr_counts, ours.vhat_units, s.fir_ridge, s.tail_pole());
+      std::printf(
+          "  %zu/%zu %.2f / %.2f", N1, N2, f.ssd / 1e5,
+          increment_fir_ssd<N1, N2, true>(f.coeffs, s.tail_pole(), held.xr_counts, held.vhat_units) / 1e5);
+    };
+    one(std::index_sequence<3, 4>{});
+    one(std::index_sequence<6, 6>{});
+    one(std::index_sequence<10, 8>{});
+    one(std::index_sequence<14, 10>{});
+    one(std::index_sequence<20, 12>{});
+    std::printf("\n");
+  }
   std::printf("  w^ (paper structure):");
   for (double c : fit_paper.coeffs) std::printf(" %.4f", c);
   std::printf("\n");
@@ -491,7 +541,7 @@ void write_csv(const std::string& csv_dir, const IlcTables& il, const Table2& tb
   const std::filesystem::path dir = csv_dir;
   const auto& [ours, paper_ilc, ring] = il;
   const Trace& p_only = ours.kept.front();
-  const auto& [k1, kl, xr_w, v_w, ssd_fit, ssd_eq16, n2s] = tb;
+  const auto& [k1, kl, xr_w, v_w, ssd_fit, ssd_eq16, ssd_held_out, n2s, n2_held_out] = tb;
   const auto& [fit_paper, fit_ours, base, c2, base_ours, base_paper, r1, r2, r3a, r3b, p1, p3b, r4] = f;
   write_trace(dir, "p_only", p_only);
   write_trace(dir, "ilc_cycle10", ours.kept[1]);
@@ -529,6 +579,7 @@ void write_csv(const std::string& csv_dir, const IlcTables& il, const Table2& tb
       .col("paper", pssd)
       .col("ours_eq15", ssd_fit)
       .col("ours_eq16", ssd_eq16)
+      .col("ours_held_out", ssd_held_out)
       .write(dir / "fir_sweep.csv");
   // Fig. 6(a): the ILC signal and the FIR outputs for n2 = 0 and 4
   std::vector<double> t, v, f0, f4;
@@ -560,7 +611,7 @@ void write_json(const std::string& json_file, const Setup& s, const IlcTables& i
                 const FirCases& f, const ScalarRuns& sr) {
   const auto& [ours, paper_ilc, ring] = il;
   const Metrics& m1 = ours.cycles.front();
-  const auto& [k1, kl, xr_w, v_w, ssd_fit, ssd_eq16, n2s] = t;
+  const auto& [k1, kl, xr_w, v_w, ssd_fit, ssd_eq16, ssd_held_out, n2s, n2_held_out] = t;
   const auto& [fit_paper, fit_ours, base, c2, base_ours, base_paper, r1, r2, r3a, r3b, p1, p3b, r4] = f;
   const auto& [ilc_d, ilc_f, ilc_q, fir_f, fir_q] = sr;
   host::Json j;
@@ -591,6 +642,7 @@ void write_json(const std::string& json_file, const Setup& s, const IlcTables& i
         .num("n2", i)
         .num("ssd", ssd_fit[static_cast<std::size_t>(i)] * 1e5)
         .num("ssd_eq16", ssd_eq16[static_cast<std::size_t>(i)] * 1e5)
+        .num("ssd_held_out", ssd_held_out[static_cast<std::size_t>(i)] * 1e5)
         .num("paper_ssd", kPaperSsd[i] * 1e5)
         .end_object();
   j.end_array();

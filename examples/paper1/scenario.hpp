@@ -246,15 +246,16 @@ FirFit fit_position_fir_window(const std::vector<double>& xr, const std::vector<
 
 /// Increment form: regressors x_r(k + j) - x_r(k + j - 1), j = -(N1-1) ... N2, plus (when
 /// tail_pole > 0) the one-pole tail regressor of OnePoleTail as the last coefficient.
-template <std::size_t N1, std::size_t N2, bool Tail = false>
-FirFit fit_increment_fir(const std::vector<double>& xr, const std::vector<double>& vhat, double ridge,
-                         double tail_pole = 0.0) {
-  constexpr std::size_t nf = N1 + N2, n = nf + (Tail ? 1 : 0);
-  ptp::design::LeastSquares<n> ls;
-  std::vector<double> q(xr.size(), 0.0);
-  for (std::size_t k = 1; k < xr.size(); ++k)
-    q[k] = tail_pole * q[k - 1] + (1 - tail_pole) * (xr[k] - xr[k - 1]);
-  const auto row = [&](long k) {
+template <std::size_t N1, std::size_t N2, bool Tail>
+struct IncrementRows {
+  static constexpr std::size_t nf = N1 + N2, n = nf + (Tail ? 1 : 0);
+  const std::vector<double>& xr;
+  std::vector<double> q;  // the tail regressor
+  IncrementRows(const std::vector<double>& x, double tail_pole) : xr(x), q(x.size(), 0.0) {
+    for (std::size_t k = 1; k < xr.size(); ++k)
+      q[k] = tail_pole * q[k - 1] + (1 - tail_pole) * (xr[k] - xr[k - 1]);
+  }
+  [[nodiscard]] std::array<double, n> operator()(long k) const {
     std::array<double, n> r{};
     for (std::size_t i = 0; i < nf; ++i) {
       const long j = k - static_cast<long>(N1) + 1 + static_cast<long>(i);
@@ -262,21 +263,59 @@ FirFit fit_increment_fir(const std::vector<double>& xr, const std::vector<double
     }
     if constexpr (Tail) r[nf] = q[static_cast<std::size_t>(k)];
     return r;
-  };
-  for (long k = 0; k < static_cast<long>(xr.size()); ++k)
-    ptp_examples::require(ls.add(row(k), vhat[static_cast<std::size_t>(k)]), "fit row");
-  std::array<double, n> c{};
-  FirFit f;
-  f.status = ls.solve(c, ridge);
-  if (ptp::is_error(f.status)) return f;
+  }
+};
+/// SSD of increment-form coefficients against a cycle's learned signal (the whole cycle).
+template <std::size_t N1, std::size_t N2, bool Tail = false>
+double increment_fir_ssd(const std::vector<double>& c, double tail_pole, const std::vector<double>& xr,
+                         const std::vector<double>& vhat) {
+  const IncrementRows<N1, N2, Tail> row(xr, tail_pole);
+  double ssd = 0;
   for (long k = 0; k < static_cast<long>(xr.size()); ++k) {
     const auto r = row(k);
     double v = 0;
-    for (std::size_t i = 0; i < n; ++i) v += c[i] * r[i];
-    f.ssd += (v - vhat[static_cast<std::size_t>(k)]) * (v - vhat[static_cast<std::size_t>(k)]);
+    for (std::size_t i = 0; i < r.size() && i < c.size(); ++i) v += c[i] * r[i];
+    ssd += (v - vhat[static_cast<std::size_t>(k)]) * (v - vhat[static_cast<std::size_t>(k)]);
   }
+  return ssd;
+}
+template <std::size_t N1, std::size_t N2, bool Tail = false>
+FirFit fit_increment_fir(const std::vector<double>& xr, const std::vector<double>& vhat, double ridge,
+                         double tail_pole = 0.0) {
+  const IncrementRows<N1, N2, Tail> row(xr, tail_pole);
+  ptp::design::LeastSquares<IncrementRows<N1, N2, Tail>::n> ls;
+  for (long k = 0; k < static_cast<long>(xr.size()); ++k)
+    ptp_examples::require(ls.add(row(k), vhat[static_cast<std::size_t>(k)]), "fit row");
+  std::array<double, IncrementRows<N1, N2, Tail>::n> c{};
+  FirFit f;
+  f.status = ls.solve(c, ridge);
+  if (ptp::is_error(f.status)) return f;
   f.coeffs.assign(c.begin(), c.end());
+  f.ssd = increment_fir_ssd<N1, N2, Tail>(f.coeffs, tail_pole, xr, vhat);
   return f;
+}
+
+/// The move the FIR's structure is validated on (issue 16: choose n1 and n2 on a move not used
+/// for the fit): neither the base move nor one of the cases.
+inline constexpr double kHeldOutDistance = 0.004;  // m
+inline constexpr double kHeldOutDuration = 0.022;  // s
+/// SSD of position-form coefficients w (eq. 13, n1 taps back) against another cycle's learned
+/// signal over its samples [k1, kl].
+inline double position_fir_ssd(const std::vector<double>& w, std::size_t n1, const std::vector<double>& xr,
+                               const std::vector<double>& vhat, std::size_t k1, std::size_t kl) {
+  double ssd = 0;
+  for (std::size_t k = k1; k <= std::min(kl, xr.size() - 1); ++k) {
+    double y = 0;
+    for (std::size_t i = 0; i < w.size(); ++i)
+      y += w[i] * xr_at(xr, static_cast<long>(k) - static_cast<long>(n1) + 1 + static_cast<long>(i));
+    ssd += (y - vhat[k]) * (y - vhat[k]);
+  }
+  return ssd;
+}
+/// The Remark 7 window of a cycle: from the move's start to (T_f + tau) / T after it.
+inline std::pair<std::size_t, std::size_t> remark7_window(const Setup& s, double duration) {
+  const auto k1 = static_cast<std::size_t>(s.pre_roll);
+  return {k1, k1 + static_cast<std::size_t>(std::lround(duration / kT)) + s.ilc.tau_samples};
 }
 
 // ---------------------------------------------------------------------------------------------

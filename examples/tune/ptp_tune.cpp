@@ -5,8 +5,8 @@
 //   ptp_tune pi  --in sweep.csv --out pi.hpp  [--report R.md] --K k --alpha a --us A [--zeta 2] [--margin 4]
 //   ptp_tune ilc --in frf.csv   --out ilc.hpp [--report R.md] --kp kp [--period 0.001] [--max-tau 10]
 //                [--move D --move-s T [--pre-roll 20] [--move-tol E] [--settle-tol E]]
-//   ptp_tune fir --in cycle.csv --out fir.hpp [--report R.md] [--n1 3] [--n2max 6] [--n2 N] [--from k] [--to
-//   k]
+//   ptp_tune fir --in cycle.csv --out fir.hpp [--report R.md] [--n1 3] [--n2max 6] [--n2 N] [--from k]
+//                [--to k] [--validate other.csv [--n1max N] [--val-from k] [--val-to k]]
 //   ptp_tune decode --in stream.bin --out log.csv [--table N]   (ptp/log_frame.hpp frames, e.g. a UART
 //   capture)
 //
@@ -56,7 +56,9 @@ const char* const kUsage[] = {
     "2)\n"
     "  --in FILE     columns xr, vhat (reference and learned signal of one cycle, one row per sample)\n"
     "  --n1 N (3)  --n2max N (6)  --n2 N (default: the n2 of least SSD)  --from K --to K (fit window, "
-    "samples)",
+    "samples)\n"
+    "  --validate FILE   another move's learned cycle (xr, vhat): n1 in [n1, n1max] and n2 in [0, n2max]\n"
+    "                chosen by the SSD on it (held out of the fit);  --n1max N (n1)  --val-from K --val-to K",
     "ptp_tune decode: a captured log stream (ptp/log_frame.hpp frames, e.g. from a UART) -> CSV\n"
     "  --in FILE     the raw bytes;  --out FILE.csv   the header's columns, one row per record\n"
     "  --table N     every header frame starts a table (one per experiment); write the N-th (1)\n"
@@ -339,14 +341,22 @@ int main(int argc, char** argv) {
               ", a zero-phase band at or below " + fmt(r.best.band9) +
               " Hz (check |1 - Q(1 - G^)| <= 1 with ptp::design::worst_factor).\n";
   } else {
+    tune::Table vt;
+    const bool validate = opt.count("validate") > 0;
+    if (validate && !tune::read_csv(opt["validate"], {"xr", "vhat"}, vt, err)) {
+      std::fprintf(stderr, "ptp_tune fir: %s: %s\n", opt["validate"].c_str(), err.c_str());
+      return 2;
+    }
     const auto r = tune::tune_fir(t, static_cast<int>(num("n1", 3)), static_cast<int>(num("n2max", 6)),
                                   static_cast<int>(num("n2", -1)), static_cast<long>(num("from", 0)),
-                                  static_cast<long>(num("to", -1)));
+                                  static_cast<long>(num("to", -1)), validate ? &vt : nullptr,
+                                  static_cast<long>(num("val-from", 0)), static_cast<long>(num("val-to", -1)),
+                                  static_cast<int>(num("n1max", 0)));
     if (!r.error.empty()) {
       std::fprintf(stderr, "ptp_tune fir: %s: %s\n", in.c_str(), r.error.c_str());
       return 2;
     }
-    const int n1 = static_cast<int>(num("n1", 3));
+    const int n1 = r.n1;
     h.line("#include <ptp/fir.hpp>\n")
         .line("// eq. 13 coefficients w_1..w_{n1+n2} after eq. 16 (sum = 0): ptp::FirParams<" +
               std::to_string(n1 + static_cast<int>(r.n2)) + ">{.w = kFirW...}");
@@ -359,13 +369,27 @@ int main(int argc, char** argv) {
         .line("//   constinit auto g_fir = ptp::make_configured<ptp::Fir<T, kFirN1, kFirN2>>(kFir);");
     h.line("inline constexpr ptp::FirParams<" + std::to_string(n1 + static_cast<int>(r.n2)) +
            "> kFir{.w = {" + w + "}};");
-    report += "| n2 | SSD (eq. 15) |\n| --- | --- |\n";
-    plot = "n2,ssd\n";
-    for (const auto& [n2, s] : r.ssd) {
-      report += "| " + std::to_string(n2) + " | " + fmt(s) + " |\n";
-      plot += std::to_string(n2) + "," + fmt(s) + "\n";
+    if (r.validated) {
+      report += "| n1 | n2 | SSD on the fitted cycle (eq. 15) | held-out SSD (eq. 16, " + opt["validate"] +
+                ") |\n| --- | --- | --- | --- |\n";
+      plot = "n1,n2,ssd,held_out\n";
+      for (const auto& row : r.rows) {
+        report += "| " + std::to_string(row.n1) + " | " + std::to_string(row.n2) + " | " + fmt(row.ssd) +
+                  " | " + fmt(row.held_out) + " |\n";
+        plot += std::to_string(row.n1) + "," + std::to_string(row.n2) + "," + fmt(row.ssd) + "," +
+                fmt(row.held_out) + "\n";
+      }
+      report += "\nChosen by the held-out SSD: n1 = " + std::to_string(r.n1) +
+                ", n2 = " + std::to_string(r.n2) + "; coefficients after eq. 16: " + w + "\n";
+    } else {
+      report += "| n2 | SSD (eq. 15) |\n| --- | --- |\n";
+      plot = "n2,ssd\n";
+      for (const auto& [n2, s] : r.ssd) {
+        report += "| " + std::to_string(n2) + " | " + fmt(s) + " |\n";
+        plot += std::to_string(n2) + "," + fmt(s) + "\n";
+      }
+      report += "\nChosen n2 = " + std::to_string(r.n2) + "; coefficients after eq. 16: " + w + "\n";
     }
-    report += "\nChosen n2 = " + std::to_string(r.n2) + "; coefficients after eq. 16: " + w + "\n";
   }
   return write_all(h, out, rep, report, plot) ? 0 : 2;
 }

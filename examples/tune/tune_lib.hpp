@@ -274,73 +274,127 @@ inline IlcResult tune_ilc(const Table& t, double kp, double period_s, int max_ta
   return r;
 }
 
-// --- fir: eqs. 14-16 from a logged ILC cycle ---------------------------------------------------------
-struct FirResult {
-  std::vector<std::pair<int, double>> ssd;  // n2, SSD (eq. 15)
-  int n2{0};
-  std::vector<double> w;  // eq. 16 applied
-  std::string error;
+// --- fir: eqs. 14-16 from a logged ILC cycle, n1 and n2 chosen on another ----------------------------
+/// One logged ILC cycle (columns xr, vhat) and the window [a, b] a fit or a score uses.
+struct FirCycle {
+  const std::vector<double>* xr{nullptr};
+  const std::vector<double>* v{nullptr};
+  std::size_t a{0}, b{0};
 };
-template <std::size_t N>
-double fit_n(const std::vector<double>& xr, const std::vector<double>& v, int n1, std::size_t k1,
-             std::size_t kl, bool eq16, std::vector<double>* out) {
-  ptp::design::LeastSquares<N> ls;
-  const auto at = [&](long k) {
-    return xr[static_cast<std::size_t>(std::clamp<long>(k, 0, static_cast<long>(xr.size()) - 1))];
-  };
-  const auto row = [&](std::size_t k) {
-    std::array<double, N> r{};
-    for (std::size_t i = 0; i < N; ++i) r[i] = at(static_cast<long>(k) - n1 + 1 + static_cast<long>(i));
-    return r;
-  };
-  for (std::size_t k = k1; k <= kl; ++k)
-    if (ptp::is_error(ls.add(row(k), v[k]))) return -1.0;  // a non-finite log value
-  std::array<double, N> w{};
-  if (ptp::is_error(ls.solve(w))) return -1.0;
-  if (eq16 && ptp::is_error(ptp::design::remove_dc_gain(w))) return -1.0;
+/// eq. 13's regressor i at sample k: x_r(k - n1 + 1 + i), held at the cycle's ends.
+inline double fir_regressor(const FirCycle& c, int n1, std::size_t k, std::size_t i) {
+  const long j = static_cast<long>(k) - n1 + 1 + static_cast<long>(i);
+  return (*c.xr)[static_cast<std::size_t>(std::clamp<long>(j, 0, static_cast<long>(c.xr->size()) - 1))];
+}
+inline double fir_output(const std::vector<double>& w, int n1, const FirCycle& c, std::size_t k) {
+  double y = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) y += w[i] * fir_regressor(c, n1, k, i);
+  return y;
+}
+/// SSD between the FIR's output and the learned signal over the cycle's window.
+inline double fir_ssd(const std::vector<double>& w, int n1, const FirCycle& c) {
   double ssd = 0;
-  for (std::size_t k = k1; k <= kl; ++k) {
-    const auto r = row(k);
-    double y = 0;
-    for (std::size_t i = 0; i < N; ++i) y += w[i] * r[i];
-    ssd += (y - v[k]) * (y - v[k]);
+  for (std::size_t k = c.a; k <= c.b; ++k) {
+    const double d = fir_output(w, n1, c, k) - (*c.v)[k];
+    ssd += d * d;
   }
-  if (out != nullptr) out->assign(w.begin(), w.end());
   return ssd;
+}
+template <std::size_t N>
+bool fit_n(const FirCycle& c, int n1, bool eq16, std::vector<double>& out) {
+  ptp::design::LeastSquares<N> ls;
+  for (std::size_t k = c.a; k <= c.b; ++k) {
+    std::array<double, N> r{};
+    for (std::size_t i = 0; i < N; ++i) r[i] = fir_regressor(c, n1, k, i);
+    if (ptp::is_error(ls.add(r, (*c.v)[k]))) return false;  // a non-finite log value
+  }
+  std::array<double, N> w{};
+  if (ptp::is_error(ls.solve(w))) return false;
+  if (eq16 && ptp::is_error(ptp::design::remove_dc_gain(w))) return false;
+  out.assign(w.begin(), w.end());
+  return true;
 }
 /// Runtime tap count -> the compile-time LeastSquares<N> (N <= 32).
 template <std::size_t N = 1>
-double fit_dispatch(std::size_t n, const std::vector<double>& xr, const std::vector<double>& v, int n1,
-                    std::size_t k1, std::size_t kl, bool eq16, std::vector<double>* out) {
+bool fit_dispatch(std::size_t n, const FirCycle& c, int n1, bool eq16, std::vector<double>& out) {
   if constexpr (N > 32) {
-    return -1.0;
+    return false;
   } else {
-    if (n == N) return fit_n<N>(xr, v, n1, k1, kl, eq16, out);
-    return fit_dispatch<N + 1>(n, xr, v, n1, k1, kl, eq16, out);
+    if (n == N) return fit_n<N>(c, n1, eq16, out);
+    return fit_dispatch<N + 1>(n, c, n1, eq16, out);
   }
 }
+struct FirRow {
+  int n1{0}, n2{0};
+  double ssd{-1};       // eq. 15's fit on the logged cycle (-1: ill-conditioned)
+  double held_out{-1};  // the eq. 16 coefficients on the validation cycle (-1: none given)
+};
+struct FirResult {
+  std::vector<std::pair<int, double>> ssd;  // n2, SSD (eq. 15) at the chosen n1
+  std::vector<FirRow> rows;                 // every (n1, n2) tried
+  int n1{0}, n2{0};
+  bool validated{false};  // n1 and n2 chosen by the held-out error
+  std::vector<double> w;  // eq. 16 applied
+  std::string error;
+};
+/// The window [k1, kl] of a cycle (kl < 0: to its end), checked against the taps.
+inline bool fir_window(const Table& t, long k1, long kl, std::size_t taps, FirCycle& c, std::string& err) {
+  c.xr = &t.col("xr");
+  c.v = &t.col("vhat");
+  c.a = static_cast<std::size_t>(std::max(0L, k1));
+  c.b = kl < 0 ? c.xr->size() - 1 : std::min(c.xr->size() - 1, static_cast<std::size_t>(kl));
+  if (c.b <= c.a || c.b - c.a + 1 < taps) {
+    err = "a window needs at least n1 + n2max samples";
+    return false;
+  }
+  return true;
+}
 /// Columns: xr, vhat (one ILC cycle: the reference and the learned signal, any consistent units).
-inline FirResult tune_fir(const Table& t, int n1, int n2max, int n2_choice, long k1, long kl) {
+/// Without `validation`: n1 as given, n2 of least SSD over [k1, kl] (or n2_choice), as Table 2.
+/// With it (another move's learned cycle, window [vk1, vkl]): every n1 in [n1, n1max] and n2 in
+/// [0, n2max] is fitted on the first cycle and scored on the second, and the pair of least
+/// held-out SSD is chosen (a fit's own SSD only falls with more taps; a held-out one need not).
+inline FirResult tune_fir(const Table& t, int n1, int n2max, int n2_choice, long k1, long kl,
+                          const Table* validation = nullptr, long vk1 = 0, long vkl = -1, int n1max = 0) {
   FirResult r;
-  const auto& xr = t.col("xr");
-  const auto& v = t.col("vhat");
-  const std::size_t a = static_cast<std::size_t>(std::max(0L, k1));
-  const std::size_t b = kl < 0 ? xr.size() - 1 : std::min(xr.size() - 1, static_cast<std::size_t>(kl));
-  if (n1 < 1 || n2max < 0 || n1 + n2max > 32 || b <= a || b - a + 1 < static_cast<std::size_t>(n1 + n2max)) {
-    r.error = "need 1 <= n1, n1 + n2max <= 32 and a window with at least n1 + n2max samples";
+  n1max = std::max(n1max, n1);
+  if (n1 < 1 || n2max < 0 || n1max + n2max > 32) {
+    r.error = "need 1 <= n1 and n1max + n2max <= 32";
+    return r;
+  }
+  const auto taps = static_cast<std::size_t>(n1max + n2max);
+  FirCycle fit, val;
+  if (!fir_window(t, k1, kl, taps, fit, r.error)) return r;
+  r.validated = validation != nullptr;
+  if (r.validated && !fir_window(*validation, vk1, vkl, taps, val, r.error)) {
+    r.error = "validation: " + r.error;
     return r;
   }
   double best = -1;
-  for (int n2 = 0; n2 <= n2max; ++n2) {
-    const double s = fit_dispatch(static_cast<std::size_t>(n1 + n2), xr, v, n1, a, b, false, nullptr);
-    r.ssd.emplace_back(n2, s);
-    if (s >= 0 && (best < 0 || s < best)) {
-      best = s;
-      r.n2 = n2;
+  r.n1 = n1;
+  for (int a = n1; a <= (r.validated ? n1max : n1); ++a)
+    for (int n2 = 0; n2 <= n2max; ++n2) {
+      FirRow row{a, n2};
+      std::vector<double> w;
+      if (fit_dispatch(static_cast<std::size_t>(a + n2), fit, a, false, w)) row.ssd = fir_ssd(w, a, fit);
+      if (r.validated && fit_dispatch(static_cast<std::size_t>(a + n2), fit, a, true, w))
+        row.held_out = fir_ssd(w, a, val);
+      r.rows.push_back(row);
+      const double score = r.validated ? row.held_out : row.ssd;
+      if (score >= 0 && (best < 0 || score < best)) {
+        best = score;
+        r.n1 = a;
+        r.n2 = n2;
+      }
     }
+  if (best < 0) {
+    r.error = "every fit is ill-conditioned";
+    return r;
   }
-  if (n2_choice >= 0) r.n2 = n2_choice;
-  if (fit_dispatch(static_cast<std::size_t>(n1 + r.n2), xr, v, n1, a, b, true, &r.w) < 0)
+  if (n2_choice >= 0 && !r.validated) r.n2 = n2_choice;
+  for (const auto& row : r.rows)
+    if (row.n1 == r.n1) r.ssd.emplace_back(row.n2, row.ssd);
+  if (!fit_dispatch(static_cast<std::size_t>(r.n1 + r.n2), fit, r.n1, true, r.w))
     r.error = "the fit is ill-conditioned";
   return r;
 }
