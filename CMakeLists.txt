@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.25)
 
 # A compiler named by a preset (g++, clang++) but missing from PATH: say so in one line, before
@@ -36,8 +37,8 @@ endif()
 
 # The version macros of ptp/version.hpp must match project(VERSION).
 file(STRINGS include/ptp/version.hpp ptp_version_lines REGEX "^#define PTP_VERSION_(MAJOR|MINOR|PATCH) ")
-string(REGEX REPLACE "[^;]*MAJOR ([0-9]+);[^;]*MINOR ([0-9]+);[^;]*PATCH ([0-9]+)" "\\1.\\2.\\3"
-       ptp_header_version "${ptp_version_lines}")
+set(ptp_version_regex "[^;]*MAJOR ([0-9]+)[^;]*;[^;]*MINOR ([0-9]+)[^;]*;[^;]*PATCH ([0-9]+)[^;]*")
+string(REGEX REPLACE "${ptp_version_regex}" "\\1.\\2.\\3" ptp_header_version "${ptp_version_lines}")
 if(NOT ptp_header_version STREQUAL PROJECT_VERSION)
   message(FATAL_ERROR "ptp: include/ptp/version.hpp says ${ptp_header_version}, "
                       "CMakeLists.txt ${PROJECT_VERSION}")
@@ -75,6 +76,7 @@ endif()
 set(PTP_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/ptp)   # header-only: architecture independent
 install(TARGETS ptp EXPORT ptpTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES LICENSE CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/ptp)
 install(EXPORT ptpTargets NAMESPACE ptp:: DESTINATION ${PTP_CMAKE_DIR})
 configure_package_config_file(cmake/ptpConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/ptpConfig.cmake INSTALL_DESTINATION ${PTP_CMAKE_DIR})

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The recorder of the closed-loop samples every kernel is timed on (bench/kernels.hpp); the
 # firmware counts and the host benchmarks both read bench/recorded_inputs.hpp.
 add_executable(ptp_record_inputs record_inputs.cpp)

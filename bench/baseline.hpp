@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The baseline for the ratios: the same algorithms written "the usual way" — a virtual block
 // interface, runtime-sized std::vector buffers, double everywhere, blocks owned through
 // unique_ptr in a std::vector. Host only (this is what ptp avoids).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Host loop-timing benchmarks: every block's step() and the composed controller steps, for
 // float, double, Q15 (where it applies) and Q15.16, and the same algorithms written the usual
 // way (bench/baseline.hpp) in the same run, for ratios. Run by tools/run_benchmarks.sh.

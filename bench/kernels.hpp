@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The timed kernels: every ptp block's step, the composed controllers, and the hand-written
 // peers an MCU engineer would write instead — defined once here and run by both the firmware
 // counts (examples/firmware/block_probe.cpp: exact instructions per step on the emulated cores)

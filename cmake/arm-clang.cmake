@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Toolchain file for bare-metal Cortex-M with Clang and LLD, using the C and C++ libraries of the
 # Debian gcc-arm-none-eabi packages (newlib-nano, libstdc++ headers, libgcc):
 #   cmake -DCMAKE_TOOLCHAIN_FILE=cmake/arm-clang.cmake -DPTP_FW_CPU=m4f ...

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Toolchain file for bare-metal Cortex-M with the Debian gcc-arm-none-eabi packages:
 #   cmake -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake -DPTP_FW_CPU=m4f ...
 # The core's flags are in ptp_cores.cmake (the firmware project adds them); Clang: arm-clang.cmake.

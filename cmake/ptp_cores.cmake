@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The Cortex-M cores ptp's firmware is built and tested for: the one list that the firmware
 # project (examples/firmware), both toolchain files and the host build's firmware tests
 # (tests/CMakeLists.txt) read. Adding a core is one block here.

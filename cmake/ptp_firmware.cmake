@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # ptp's target kit: turn an executable into a bare-metal Cortex-M firmware image. Installed with
 # the package next to the toolchain files (find_package(ptp) includes it), and used by ptp's own
 # firmware examples, so the walkthrough of docs/firmware.md and the examples build the same way.
@@ -24,7 +25,8 @@ set(PTP_TARGET_KIT_DIR ${CMAKE_CURRENT_LIST_DIR}/target)
 # The compile and link flags of a firmware image, by compiler (GCC or Clang + LLD).
 set(PTP_FW_COMPILE_FLAGS -O2 -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit
     -ffunction-sections -fdata-sections -ffp-contract=off
-    -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror)
+    -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror
+    -Wdouble-promotion -Wfloat-conversion -Wcast-align -Wnull-dereference)
 set(PTP_FW_LINK_FLAGS -Wl,--gc-sections
     -Wl,--wrap=malloc,--wrap=_malloc_r,--wrap=calloc,--wrap=realloc,--wrap=free
     -Wl,--wrap=_sbrk,--wrap=_sbrk_r,--wrap=_Znwj,--wrap=_Znaj)

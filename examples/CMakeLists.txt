@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Host demos. Examples may use the full standard library (include/ptp may not).
 add_executable(ptp_paper1 paper1/ptp_paper1.cpp)
 target_link_libraries(ptp_paper1 PRIVATE ptp::ptp ptp_strict)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 option(PTP_BUILD_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
 if(PTP_BUILD_FUZZ)
   add_subdirectory(fuzz)
@@ -31,6 +32,8 @@ foreach(src IN LISTS PTP_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   ptp_add_test(${name} ${src})
 endforeach()
+# the opt-in saturation counter must be on in every source of its binary (it changes inline code)
+target_compile_definitions(test_fixed_saturation_count PRIVATE PTP_FIXED_COUNT_SATURATION)
 if(PTP_BUILD_EXAMPLES)  # ptp_tune is an example target (defined after tests/: resolved at generation)
   ptp_add_test(test_tune     test_tune.cpp)
   target_compile_definitions(test_tune PRIVATE PTP_TUNE_EXE="$<TARGET_FILE:ptp_tune>"
@@ -99,8 +102,37 @@ add_test(NAME compile_time_rejects_invalid_parameters
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/compile_time
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_time_reject.cmake)
 
-# --- consumers: find_package from an install prefix, and add_subdirectory ---------------------
-foreach(mode package subdir)
+# --- static analysis of include/ptp (docs/misra.md): where the pinned tools are installed -------
+find_program(PTP_CLANG_TIDY NAMES clang-tidy-14 clang-tidy)
+find_program(PTP_CPPCHECK NAMES cppcheck)
+foreach(tool clang_tidy cppcheck misra)
+  set(exe ${PTP_CPPCHECK})
+  if(tool STREQUAL "clang_tidy")
+    set(exe ${PTP_CLANG_TIDY})
+  endif()
+  if(exe)
+    add_test(NAME static.${tool}
+             COMMAND ${CMAKE_COMMAND} -DTOOL=${tool} -DEXE=${exe} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/static-${tool}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/static_analysis.cmake)
+  else()
+    message(STATUS "ptp: static.${tool} not registered (clang-tidy-14 / cppcheck not found; Debian: "
+                   "clang-tidy-14, cppcheck)")
+  endif()
+endforeach()
+
+# --- the licence: LICENSE, and an SPDX line in every source file ------------------------------
+add_test(NAME license.spdx COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                                   -P ${CMAKE_CURRENT_SOURCE_DIR}/spdx_check.cmake)
+
+# --- the manifests firmware projects pull ptp with (PlatformIO library.json, Zephyr module) ----
+add_test(NAME ecosystem.manifests
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/ecosystem -DCXX=${CMAKE_CXX_COMPILER}
+                 -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/ecosystem/manifests.cmake)
+
+# --- consumers: find_package from an install prefix, add_subdirectory, FetchContent ------------
+foreach(mode package subdir fetch)
   add_test(NAME consumer.${mode}
            COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DPTP_SOURCE_DIR=${PROJECT_SOURCE_DIR}
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-${mode}

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # ctest: a block configured at compile time with parameters it rejects does not compile, and
 # the error names the reason (ptp/compile_time.hpp); the same code with valid parameters
 # compiles (so the failure is the rejection, not the snippet).

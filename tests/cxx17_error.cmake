@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # ctest: every public header, included by a C++17 translation unit, stops the build at one clear
 # #error from ptp/version.hpp (not the hundreds of errors <span> and concepts would give).
 # Inputs: CXX, INCLUDE (include/), HEADERS (list, relative to INCLUDE), WORK (scratch directory).

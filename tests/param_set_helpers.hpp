@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A host::ParamSet from --set lines, for the tests of the demos' key readers.
 #pragma once
 

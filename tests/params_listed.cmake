@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # ctest docs.params_every_block: every parameter struct in include/ptp (each declares
 # `static constexpr const char* block = "Name"`) has its table in the generated parameter
 # reference of docs/blocks.md, so a new block cannot be left out of examples/params/ptp_params.cpp.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The no-allocation guard itself: a negative control shows it catches allocations.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Blocks configured at compile time (constinit, ptp/compile_time.hpp): the same coefficients
 // and the same steps as blocks configured at run time, for Q15.16 and float; the constexpr math
 // against <cmath>.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // One composer for both papers: PositionLoop builds CM-NCTF and PI-D as it builds P + FIR + SMC,
 // and a block the user writes (here a disturbance observer) composes with them at no extra cost.
 #include <ptp/lookahead_queue.hpp>

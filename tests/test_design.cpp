@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Design helpers: FIR least squares (eqs. 14-15), eq. 16, ILC convergence (eqs. 8a-12), FRF.
 #include <ptp/design/fir_fit.hpp>
 #include <ptp/design/ilc_design.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp::fixed against an independent wide-integer reference (__int128 on the host).
 //
 // The reference implements each documented rule from its mathematical definition
@@ -365,3 +366,85 @@ TEST(FixedMulWide, HalvesEqualTheLongMultiply) {
   }
   static_assert(ptp::detail::mul_wide_halves(-3, 5) == -15);
 }
+
+// --- interoperation ----------------------------------------------------------------------------
+namespace interop {
+
+using Q16 = ptp::fixed<std::int32_t, 16>;
+using ptp::q31;
+
+TEST(FixedLimits, DescribeTheFormat) {
+  using L = std::numeric_limits<q15>;
+  static_assert(L::is_specialized && L::is_signed && L::is_exact && L::is_bounded);
+  static_assert(!L::is_integer && !L::is_modulo && !L::has_infinity && !L::has_quiet_NaN);
+  static_assert(L::radix == 2 && L::digits == 15);
+  EXPECT_EQ(L::max(), q15::max());
+  EXPECT_EQ(L::min(), q15::min());
+  EXPECT_EQ(L::lowest(), q15::min());
+  EXPECT_EQ(L::epsilon().raw(), 1);
+  EXPECT_EQ(std::numeric_limits<Q16>::max().to_double(), 32768.0 - 1.0 / 65536.0);
+  EXPECT_EQ(std::numeric_limits<Q16>::digits, 31);
+}
+
+// Against the reference: exact when gaining fractional bits (every Q15 value), rounded to
+// nearest with ties toward +inf when losing them (every Q15.16 raw value of a dense sweep, all
+// ties included), saturated to the target's range.
+TEST(FixedCast, Q15ToQ31AndBackIsExactForEveryValue) {
+  for (std::int32_t a = -32768; a <= 32767; ++a) {
+    const q15 x = q15::from_raw(static_cast<std::int16_t>(a));
+    const q31 y = ptp::fixed_cast<q31>(x);
+    ASSERT_EQ(std::int64_t{y.raw()}, std::int64_t{a} * 65536) << a;
+    ASSERT_EQ(ptp::fixed_cast<q15>(y), x) << a;
+  }
+}
+TEST(FixedCast, NarrowingRoundsTiesUpAndSaturates) {
+  std::size_t bad = 0;
+  for (std::int64_t r = -(std::int64_t{1} << 31); r < (std::int64_t{1} << 31); r += 9973) {
+    for (std::int64_t d : {0, 1, 2}) {  // 2 lands next to a tie for most steps
+      const std::int64_t raw = std::clamp<std::int64_t>(r + d, INT32_MIN, INT32_MAX);
+      const Q16 x = Q16::from_raw(static_cast<std::int32_t>(raw));
+      const auto got = ptp::fixed_cast<q15>(x).raw();  // 16 -> 15 fractional bits: shift by 1
+      const i128 want = Ref<q15>::sat(round_half_up(raw, 2));
+      if (i128{got} != want && ++bad <= 5) ADD_FAILURE() << raw << ": " << got;
+    }
+  }
+  EXPECT_EQ(bad, 0u);
+  EXPECT_EQ(ptp::fixed_cast<q15>(Q16::from_raw(1)).raw(), 1);   // +0.5 LSB -> up
+  EXPECT_EQ(ptp::fixed_cast<q15>(Q16::from_raw(-1)).raw(), 0);  // -0.5 LSB -> up (toward +inf)
+  EXPECT_EQ(ptp::fixed_cast<q15>(Q16(3.0)), q15::max());        // beyond [-1, 1): saturates
+  EXPECT_EQ(ptp::fixed_cast<q15>(Q16(-3.0)), q15::min());
+  EXPECT_EQ(ptp::fixed_cast<Q16>(q31::from_raw(INT32_MIN)).to_double(), -1.0);  // Q31 -> Q15.16
+  EXPECT_EQ(ptp::fixed_cast<q31>(Q16(0.75)).to_double(), 0.75);
+  static_assert(ptp::fixed_cast<q31>(q15(0.5)).raw() == (1 << 30));  // constexpr
+}
+
+// A CMSIS-style q15_t buffer (int16_t) read and written through the view: no copy, the raw
+// integers themselves change.
+TEST(FixedSpan, ReadsAndWritesARawBuffer) {
+  std::array<std::int16_t, 4> q15_t_buffer{16384, -16384, 0, 32767};
+  const ptp::fixed_span<q15> v{std::span<std::int16_t>(q15_t_buffer)};
+  ASSERT_EQ(v.size(), 4u);
+  EXPECT_EQ(static_cast<q15>(v[0]).to_double(), 0.5);
+  EXPECT_EQ(static_cast<q15>(v[1]).to_double(), -0.5);
+  v[2] = static_cast<q15>(v[0]) * static_cast<q15>(v[1]);  // -0.25
+  EXPECT_EQ(q15_t_buffer[2], -8192);
+  v[0] = v[3];
+  EXPECT_EQ(q15_t_buffer[0], 32767);
+  EXPECT_EQ(v.raw().data(), q15_t_buffer.data());
+  const std::array<std::int32_t, 2> q31_t_buffer{INT32_MIN, 1 << 30};
+  const ptp::fixed_span<q31, const std::int32_t> r{std::span<const std::int32_t>(q31_t_buffer)};
+  EXPECT_EQ(static_cast<q31>(r[0]).to_double(), -1.0);
+  EXPECT_EQ(static_cast<q31>(r[1]).to_double(), 0.5);
+  static_assert(!std::is_assignable_v<decltype(r[0]), q31>);  // a const view cannot write
+}
+
+// Without PTP_FIXED_COUNT_SATURATION (this binary): nothing is counted
+// (tests/test_fixed_saturation_count.cpp is built with it).
+TEST(FixedSaturationCount, OffByDefault) {
+  static_assert(!ptp::fixed_saturation_counting);
+  const q15 x = q15::max() + q15::max();
+  EXPECT_EQ(x, q15::max());
+  EXPECT_EQ(ptp::fixed_saturation_count(), 0u);
+}
+
+}  // namespace interop

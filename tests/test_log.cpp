@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The log recorder (ptp/log_ring.hpp), the frames (ptp/log_frame.hpp) and the host decoder
 // (examples/tune/log_decode.hpp): records in, the same records out, and a lost, flipped or merged
 // byte costs exactly the frames it touched.

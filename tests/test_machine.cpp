@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The machine description (examples/common/machine.hpp, docs/machine.md): one key = value file
 // for the plant, the loop rate and the sensors; contradictions name both keys.
 #include <gtest/gtest.h>

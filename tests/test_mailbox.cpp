@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Mailbox (interrupt-safe hand-over of a coefficient set) and the bumpless adopt() of PiFreeze
 // and PidAntiWindup, for float, double and Q15.16.
 #include <ptp/mailbox.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // NctfController: tests for float, double and Q15.16.
 #include <ptp/conditional_notch.hpp>
 #include <ptp/design/nctf_design.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Paper 1 reproduced on the simulated stage: the targets as regression tests, and the
 // float, double and fixed-point loops agreeing within one encoder count.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Paper 2 reproduced on the simulated XY ball-screw table: the targets as regression
 // tests (LuGre friction unless stated), and float, double and fixed point agreeing.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The demos' --set keys come from the parameter structs' field lists
 // (examples/common/param_keys.hpp): names, ranges and the error messages follow the code.
 #include <gtest/gtest.h>

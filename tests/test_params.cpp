@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The parameter contract: standalone structs that configure every scalar type, field lists that
 // drive validation, and diagnostics that name the block, the field and the element.
 #include <ptp/fir.hpp>

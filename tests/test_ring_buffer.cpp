@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include <ptp/mirrored_ring.hpp>
 #include <ptp/ring_buffer.hpp>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Robustness: sensor faults, divergence, parameter checks, fixed-point limits (docs/robustness.md).
 #include <ptp/design/ilc_design.hpp>
 #include <ptp/fir.hpp>

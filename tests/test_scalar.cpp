@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include <ptp/scalar.hpp>
 
 #include <gtest/gtest.h>

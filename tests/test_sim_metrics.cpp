@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include <ptp/sim/metrics.hpp>
 
 #include <gtest/gtest.h>

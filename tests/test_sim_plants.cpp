@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Host plants against closed-form results, friction behaviour, sensors, determinism, no heap.
 #include <ptp/sim/ball_screw.hpp>
 #include <ptp/sim/linear_stage.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // SlidingMode: against hand-computed values, for float, double and Q15.16.
 #include <ptp/fir.hpp>
 #include <ptp/fir_increment.hpp>

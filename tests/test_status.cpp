@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include <ptp/status.hpp>
 
 #include <gtest/gtest.h>

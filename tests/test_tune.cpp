@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp_tune on CSV logs generated from the simulated plants: the recovered parameters against the
 // known ones; malformed CSV gets a line/column message, a non-zero exit and no output file.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # ctest: ptp/ptp.hpp includes every embedded header (all of include/ptp/ but sim/, the host plant
 # models, which are included on their own). Inputs: INCLUDE (include/), HEADERS (list, relative).
 cmake_minimum_required(VERSION 3.25)

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """docs/benchmarks.md (stdout) and benchmarks.json from tools/run_benchmarks.sh's raw results.
 
     /usr/bin/python3 tools/bench_report.py RESULTS_DIR > docs/benchmarks.md

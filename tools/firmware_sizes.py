@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Flash and RAM of the firmware images, per example and per block (block = its probe image
 minus the empty probe), from the `arm-none-eabi-size -A` reports of the ctest firmware builds.
 

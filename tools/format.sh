@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Format every C++ file of the repository with the pinned clang-format (14, Debian 12).
 #   tools/format.sh          rewrite the files in place
 #   tools/format.sh --check  change nothing; exit 1 and list the files that are not formatted, or

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Regenerate the committed results: docs/paper1_results.md, docs/paper2_results.md, docs/img/*.png,
 # the parameter reference in docs/blocks.md and bench/recorded_inputs.hpp.
 #   tools/make_docs.sh            (from the repository root; needs python3-matplotlib)

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Render the ptp_paper1 CSV traces as PNG plots.
 
     /usr/bin/python3 tools/plot_paper1.py DIR [OUT]

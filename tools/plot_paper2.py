@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Render the ptp_paper2 CSV traces as PNG plots.
 
     /usr/bin/python3 tools/plot_paper2.py DIR [OUT]

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Plot the open-loop plant responses written by `ptp_plants DIR`.
 
     /usr/bin/python3 tools/plot_plants.py DIR [OUT]

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Plot ptp_paper2 --sweep's robustness table (DIR/sweep.csv) as DIR/sweep.png [or OUT/sweep.png].
 
     /usr/bin/python3 tools/plot_sweep.py DIR [OUT]

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Plot a ptp_tune report CSV (first column against the others) next to it as PNG.
 
     /usr/bin/python3 tools/plot_tune.py REPORT.md.csv

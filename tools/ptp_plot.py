@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Shared helpers of the ptp plot scripts (Debian's python3-matplotlib)."""
 import csv
 import os

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Loop-timing benchmarks, one command: the host Google Benchmark suite (with its baseline) and
 # the exact instructions of every single step of every kernel on the emulated Cortex-M0+, M3,
 # M4F, M7 and M33 with GCC, and M0+, M4F and M33 with Clang (the firmware.count ctests: QEMU

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ptp's sections for Cortex-M images (the target kit): a memory script defines the regions
    FLASH (code) and RAM (data, stack) and the symbol _min_stack (the RAM to leave free for the
    stack), then INCLUDEs this file (memory.ld.in, or the examples' mps2.ld, mps2_an505.ld,

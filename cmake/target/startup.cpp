@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp's Cortex-M startup (the target kit, installed with the package): the vector table,
 // Reset_Handler (.data copy, .bss zero, FPU enable, static constructors, main) and weak
 // handlers. No semihosting and no ptp header: it runs on a board without a debugger.

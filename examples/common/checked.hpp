@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Status checks for the host demos: their parameters are their own constants or come from a
 // design step, so a rejection means a bug or a failed design. It is reported with the block,
 // the field and the element, and the demo stops (exit 2) instead of running with a block that

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Host-only helpers for the ptp demos: key = value parameter files and --set flags, CSV traces
 // and a small JSON writer. (Examples may use the full standard library; include/ptp may not.)
 #pragma once

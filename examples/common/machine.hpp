@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The machine description: one key = value file (--config, or --set key=value) that holds the
 // plant, the loop rate and the sensors of the machine a design is for. ptp_paper1 (a linear
 // stage), ptp_paper2 (a ball-screw XY table) and ptp_tune (the loop rate and current limit its

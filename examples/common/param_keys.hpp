@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The demos' `--set prefix.field=value` keys for a block's parameter struct, taken from the
 // struct's field list (ptp/params.hpp): the same names, units and ranges as the parameter
 // reference in docs/blocks.md, so a key cannot drift from the code. Array fields (FIR taps, NCT

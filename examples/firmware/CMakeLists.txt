@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # ptp firmware examples for the QEMU MPS2 boards. A project of its own, configured with the
 # arm-none-eabi toolchain file once per core (tests/firmware/run.cmake does this):
 #   cmake -S examples/firmware -B build/fw-m4f -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake \

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // One kernel of bench/kernels.hpp (a ptp block, a composed controller or a hand-written peer)
 // in an otherwise empty image, built once per line of probes.csv with -DPTP_KERNEL=k_<name>.
 //

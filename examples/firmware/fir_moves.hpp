@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // One eq. 20 move through a P + FIR + ... PositionLoop on the simulated stage, measured online:
 // shared by fw_fir_smc and fw_learn_run. The move starts after a 20 ms pre-roll (so the
 // look-ahead acts before it) and the reference generator runs Future samples ahead.

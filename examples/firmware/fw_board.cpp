@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Firmware example 4: interrupt-driven CM-NCTF on an STM32F405 (QEMU netduinoplus2), the way it
 // runs on a machine.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Firmware example 5: learning on the board without stalling the interrupt (STM32F405, QEMU
 // netduinoplus2). P + look-ahead ILC (paper 1) runs in TIM2's interrupt at 1 kHz on the
 // simulated linear stage; the repetitive task is the base move (2 mm in 15 ms) in cycles of 160

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Firmware example 7 ("firmware 1" of the closed tuning loop, docs/tuning.md): the board runs
 // paper 2's design experiments and logs them for the tuning tools (STM32F405, QEMU
 // netduinoplus2). Every experiment runs in TIM2's interrupt at 5 kHz on the virtual axis; the
@@ -112,7 +113,8 @@ ptp::NctfControllerParams<kNct> g_params{};
 /// One P-only experiment in the interrupt; returns the current's peak-to-peak once settled.
 float experiment(bool x_axis, float step_um, double kp) noexcept {
   fw::require(g_axis.configure(!x_axis), "axis");  // at rest at 0, as the host's fresh plant
-  g_params.pi = {.kp = kp, .ki_per_s = 0.0, .output_limit = kUs, .sample_rate_hz = 1000.0 / kT};
+  g_params.pi = {
+      .kp = kp, .ki_per_s = 0.0, .output_limit = static_cast<double>(kUs), .sample_rate_hz = 1000.0 / kT};
   fw::require(g_ctl.set_params(g_params), "P-only controller");
   g_ctl.reset();
   g_run = {step_um, 0.0, 1e9f, -1e9f};

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Firmware example 8 ("firmware 2" of the closed tuning loop, docs/tuning.md): CM-NCTF built from
 // the headers that `ptp_tune nct` and `ptp_tune pi` wrote from firmware 1's logs (fw_board_log),
 // configured at compile time, contouring on the virtual XY table of the STM32F405 (QEMU

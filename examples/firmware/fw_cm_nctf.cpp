@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Firmware example 3: a Continuous Motion NCTF loop with the conditional notch (paper 2) in
 // Q15.16 fixed point on every core, closed around the simulated X ball-screw axis (LuGre
 // friction, whose update uses ptp::sim::det_exp: host and target runs are bit-comparable).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Firmware example 1: a P + FIR + SMC position loop (paper 1) closed around the simulated
 // linear-motor stage, both running on the target. float on cores with an FPU (M4F, M7),
 // Q15.16 fixed point on M0+ and M3. The FIR coefficients come from a host tuning session

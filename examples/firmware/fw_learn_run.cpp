@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Firmware example 2: learn, then run — all on the target. P + look-ahead ILC learns the base
 // move on the simulated stage for 8 cycles; the look-ahead FIR (increments, n1 10, n2 8, plus
 // the one-pole tail) is fitted to the learned signal with the allocation-free streaming least

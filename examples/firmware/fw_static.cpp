@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Firmware example 6: controllers configured at compile time. The parameters are constants
 // (static_params.hpp, as ptp_tune writes them); `constinit` blocks built by
 // ptp::make_configured hold the scalar-typed coefficients in .data, and the image contains no

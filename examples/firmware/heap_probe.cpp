@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Negative control: a firmware image that allocates must not link (the --wrap guard).
 #include <cstdlib>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The host side of platform.hpp: the same examples built for the PC print to stdout.
 #include <cstdio>
 #include <cstdlib>

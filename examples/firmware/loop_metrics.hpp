@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Online move metrics for the firmware examples (no recorded arrays: RAM is 16 KiB).
 #pragma once
 

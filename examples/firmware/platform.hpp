@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Output and exit for the firmware examples: ARM semihosting on the target (QEMU), stdio on
 // the host build of the same example. Formatting is done here with integers only: no printf,
 // so no heap and the same text on both sides.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The examples' platform on the QEMU boards: fw::write and fw::exit through ARM semihosting (the
 // output and the exit status of a test run), and the kit's handlers overridden so that a fault
 // or an unexpected exception ends the run with "FAULT" and status 3 instead of hanging. The

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Controller parameters as constants, in the form ptp_tune writes them (docs/tools.md): the
 // firmware configures its blocks from these at compile time (fw_static.cpp), so the image holds
 // only the scalar-typed coefficients. Values: the X axis design of docs/paper2.md (NCT from a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The CM-NCTF design of the firmware examples (fw_cm_nctf, fw_board): step I on the target from
 // an open-loop run of the simulated Y ball-screw axis (the free deceleration, recorded every
 // 10th sample to fit 16 KiB of RAM), and ptp_paper2's gains and notch (docs/paper2.md).

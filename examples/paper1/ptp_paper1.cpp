@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp_paper1 — reproduces Wu, Xiong, Lee, Ding on the simulated linear-motor stage:
 // P only, P + look-ahead ILC (Fig. 5), the FIR fitted to the ILC for n2 = 0..6 (Fig. 6,
 // Table 2), P + FIR + SMC on the base move and the robustness cases 1, 2, 3a, 3b, 4, and

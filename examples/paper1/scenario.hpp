@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Paper 1 scenarios on the simulated stage (host code: shared by ptp_paper1 and the tests).
 //
 // Controller units follow the paper's drive units (docs/design_notes.md): positions in encoder counts of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp_paper2 — reproduces Sato & Maeda (NCTF / Continuous Motion NCTF) on the simulated XY
 // ball-screw table: the design procedure of Sec. 3.2, circles (conventional vs CM), inputs A
 // and B (PI-D vs CM), squares C and D, 1 mm and 100 nm steps, the 5 um and 100 nm circles,

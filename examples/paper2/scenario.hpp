@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Paper 2 scenarios on the simulated XY ball-screw table (host code: ptp_paper2 and the tests).
 //
 // Controller units: position in um, time in ms, so rates are um/ms = mm/s and the current is

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp_params — print the parameter reference of every block from the structs' field lists.
 //
 //   ptp_params            Markdown tables (the section of docs/blocks.md between its markers)

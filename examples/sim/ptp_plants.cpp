@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp_plants — open-loop responses of the two simulated plants, as CSV (for docs/simulation.md).
 //
 //   ptp_plants DIR

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp_soak — long runs of both composed controllers on their plants: no drift, no state
 // growth, no NaN, no denormal slowdown (docs/robustness.md).
 //

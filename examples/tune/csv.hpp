@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A strict CSV reader for ptp_tune: a header row of column names, then numeric rows. Every
 // problem is reported with its line and column; nothing is guessed.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Host side of ptp/log_frame.hpp: split a captured byte stream at the 0x00 delimiters, undo
 // COBS, check the CRC and the sequence numbers, and collect the header's columns and the
 // records. A frame damaged by a lost or flipped byte is rejected and counted; the stream goes on

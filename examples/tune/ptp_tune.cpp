@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp_tune — from logs recorded on a machine to a ready-to-include header of constexpr
 // parameters and a short report (docs/tuning.md).
 //

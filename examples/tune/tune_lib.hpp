@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp_tune's logic, as functions (the CLI is ptp_tune.cpp; tests/test_tune.cpp calls these).
 // Every step is one of ptp's own design helpers: the tool adds CSV in, headers and reports out.
 //

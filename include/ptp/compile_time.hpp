@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/compile_time.hpp — configure blocks at compile time, so that a firmware image carries
 // only their scalar-typed coefficients and none of the design math (no soft-float double code
 // on a core without a double FPU).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/conditional_notch.hpp — the conditional notch filter of paper 2, eq. 6, active only in the
 // micro-dynamic range.
 //

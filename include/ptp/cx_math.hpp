@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/cx_math.hpp — the few <cmath> functions the parameter checks and designs use, usable in
 // constant expressions: a block can then be configured at compile time (constinit, see
 // docs/firmware.md), so that the image carries only its scalar-typed coefficients and none of
@@ -50,8 +51,11 @@ constexpr double cos_small(double r) noexcept {
 // x = q pi/2 + r with |r| <= pi/4 (q mod 4 returned); for the moderate arguments of a design
 constexpr double reduce(double x, int& quadrant) noexcept {
   const double q = x / (pi / 2.0);
+  // nearest, ties away from zero: the sign picks -0.5 or +0.5 before the truncating cast
+  // NOLINTBEGIN(bugprone-incorrect-roundings)
   const double n = q < 0.0 ? static_cast<double>(static_cast<long long>(q - 0.5))
                            : static_cast<double>(static_cast<long long>(q + 0.5));
+  // NOLINTEND(bugprone-incorrect-roundings)
   quadrant = static_cast<int>(static_cast<long long>(n) & 3);
   return x - n * (pi / 2.0);
 }
@@ -98,7 +102,10 @@ constexpr double exp(double x) noexcept {
   if (x < -745.0) return 0.0;
   constexpr double ln2 = 0.693147180559945309417232121458176568;
   const double kq = x / ln2;
+  // nearest, ties away from zero, by the sign (as reduce())
+  // NOLINTBEGIN(bugprone-incorrect-roundings)
   const long long k = kq < 0.0 ? static_cast<long long>(kq - 0.5) : static_cast<long long>(kq + 0.5);
+  // NOLINTEND(bugprone-incorrect-roundings)
   const double r = x - static_cast<double>(k) * ln2;
   double term = 1.0, sum = 1.0;
   for (int i = 1; i < 20; ++i) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/fir.hpp — look-ahead FIR feedforward of paper 1, eq. 13, on positions (the paper's form).
 //
 // Fir<T, N1, N2>:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/fir_increment.hpp — look-ahead FIR feedforward on reference increments (our form of eq. 13).
 //
 // FirIncrement<T, N1, N2>:

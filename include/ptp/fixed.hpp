@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/fixed.hpp — saturating fixed-point numbers for FPU-less cores.
 //
 // fixed<Storage, F> stores value = raw / 2^F in a signed Storage integer (int16_t or int32_t).
@@ -31,9 +32,12 @@
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
+#include <algorithm>
 #include <compare>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <type_traits>
 
 namespace ptp {
@@ -58,12 +62,29 @@ constexpr double pow2(int n) noexcept {
   return r;
 }
 
+#if defined(PTP_FIXED_COUNT_SATURATION)
+inline std::uint32_t fixed_saturations = 0;  // see ptp::fixed_saturation_count()
+#endif
+// Every saturation (and NaN conversion) passes here: a counter with PTP_FIXED_COUNT_SATURATION,
+// nothing at all without it. Not counted during constant evaluation.
+constexpr void saturated() noexcept {
+#if defined(PTP_FIXED_COUNT_SATURATION)
+  if (!std::is_constant_evaluated()) ++fixed_saturations;
+#endif
+}
+
 // Saturating int64 addition without UB (no __int128 on 32-bit targets).
 constexpr std::int64_t sat_add64(std::int64_t a, std::int64_t b) noexcept {
   constexpr std::int64_t hi = std::numeric_limits<std::int64_t>::max();
   constexpr std::int64_t lo = std::numeric_limits<std::int64_t>::min();
-  if (b > 0 && a > hi - b) return hi;
-  if (b < 0 && a < lo - b) return lo;
+  if (b > 0 && a > hi - b) {
+    saturated();
+    return hi;
+  }
+  if (b < 0 && a < lo - b) {
+    saturated();
+    return lo;
+  }
   return a + b;
 }
 // a * b exactly, from four 16 x 16 products with 32-bit multiplies (MULS): for cores without a
@@ -122,8 +143,14 @@ class fixed {
   }
   /// Saturate a wide integer (already at F fractional bits) into Storage.
   [[nodiscard]] static constexpr fixed saturate_raw(wide_type w) noexcept {
-    if (w > wide_type{raw_max}) return from_raw(raw_max);
-    if (w < wide_type{raw_min}) return from_raw(raw_min);
+    if (w > wide_type{raw_max}) {
+      detail::saturated();
+      return from_raw(raw_max);
+    }
+    if (w < wide_type{raw_min}) {
+      detail::saturated();
+      return from_raw(raw_min);
+    }
     return from_raw(static_cast<Storage>(w));
   }
   [[nodiscard]] static constexpr fixed from_double(double v) noexcept { return fixed(v); }
@@ -181,6 +208,7 @@ class fixed {
 
   friend constexpr fixed operator/(fixed a, fixed b) noexcept {
     if (b.raw_ == 0) {  // documented: saturate in the direction of the dividend
+      detail::saturated();
       if (a.raw_ > 0) return max();
       if (a.raw_ < 0) return min();
       return fixed{};
@@ -205,8 +233,12 @@ class fixed {
 
  private:
   static constexpr Storage from_floating(double v) noexcept {
-    if (!(v == v)) return Storage{0};      // NaN
+    if (!(v == v)) {  // NaN
+      detail::saturated();
+      return Storage{0};
+    }
     const double s = v * detail::pow2(F);  // exact: power-of-two scaling
+    if (s > static_cast<double>(raw_max) || s < static_cast<double>(raw_min)) detail::saturated();
     if (s >= static_cast<double>(raw_max)) return raw_max;
     if (s <= static_cast<double>(raw_min)) return raw_min;
     // |s| < 2^31 here, so the truncating cast is defined; the remainder is exact.
@@ -248,7 +280,7 @@ struct fixed_accumulator {
   constexpr void mac(fixed<S, F> a, fixed<S, F> b) noexcept {
     if constexpr (sizeof(S) == 2) {
       // int16 x int16 fits in int32: one 32-bit multiply (MULS on M0+, no 64-bit library call)
-      const std::int64_t p = std::int32_t{a.raw()} * std::int32_t{b.raw()};
+      const std::int32_t p = std::int32_t{a.raw()} * std::int32_t{b.raw()};
       // |p| <= 2^30: the int64 sum cannot overflow before 2^33 products, far beyond any block
       // (a FIR's taps are a compile-time count), so the per-product check is skipped; value()
       // still rounds and saturates.
@@ -274,13 +306,20 @@ struct fixed_accumulator {
  private:
   static constexpr std::int64_t shift_up(std::int64_t v) noexcept {
     constexpr std::int64_t lim = std::numeric_limits<std::int64_t>::max() >> F;
+    if (v > lim || v < -lim) detail::saturated();
     if (v > lim) return std::numeric_limits<std::int64_t>::max();
     if (v < -lim) return std::numeric_limits<std::int64_t>::min();
     return v * (std::int64_t{1} << F);
   }
   static constexpr fixed<S, F> clamp_to(std::int64_t r) noexcept {
-    if (r > std::int64_t{std::numeric_limits<S>::max()}) return fixed<S, F>::max();
-    if (r < std::int64_t{std::numeric_limits<S>::min()}) return fixed<S, F>::min();
+    if (r > std::int64_t{std::numeric_limits<S>::max()}) {
+      detail::saturated();
+      return fixed<S, F>::max();
+    }
+    if (r < std::int64_t{std::numeric_limits<S>::min()}) {
+      detail::saturated();
+      return fixed<S, F>::min();
+    }
     return fixed<S, F>::from_raw(static_cast<S>(r));
   }
 };
@@ -314,10 +353,143 @@ struct fixed_narrow_accumulator {
   [[nodiscard]] constexpr fixed<S, F> value() const noexcept {
     wide r = raw;
     if constexpr (F > 0) r = (r + (wide{1} << (F - 1))) >> F;
-    if (r > wide{std::numeric_limits<S>::max()}) return fixed<S, F>::max();
-    if (r < wide{std::numeric_limits<S>::min()}) return fixed<S, F>::min();
+    if (r > wide{std::numeric_limits<S>::max()}) {
+      detail::saturated();
+      return fixed<S, F>::max();
+    }
+    if (r < wide{std::numeric_limits<S>::min()}) {
+      detail::saturated();
+      return fixed<S, F>::min();
+    }
     return fixed<S, F>::from_raw(static_cast<S>(r));
   }
 };
 
+// --- interoperation --------------------------------------------------------------------------
+
+/// Saturations counted since the last reset: every operation above that saturated (or met a NaN),
+/// with PTP_FIXED_COUNT_SATURATION defined (the same in every translation unit); always 0, and
+/// no code in any operation, without it. The counter is a plain uint32_t: an interrupt that
+/// saturates while the main loop increments may lose a count, never a saturation's result.
+inline constexpr bool fixed_saturation_counting =
+#if defined(PTP_FIXED_COUNT_SATURATION)
+    true;
+[[nodiscard]] inline std::uint32_t fixed_saturation_count() noexcept { return detail::fixed_saturations; }
+inline void reset_fixed_saturation_count() noexcept { detail::fixed_saturations = 0; }
+#else
+    false;
+[[nodiscard]] inline std::uint32_t fixed_saturation_count() noexcept { return 0; }
+inline void reset_fixed_saturation_count() noexcept {}
+#endif
+
+/// One format to another (Q15 <-> Q31 <-> Q15.16 ...): exact when To has at least as many
+/// fractional bits; otherwise rounded to nearest, ties toward +inf (as a * b), and saturated
+/// to To's range either way.
+template <class To, class S, int F>
+requires is_fixed_v<To>
+[[nodiscard]] constexpr To fixed_cast(fixed<S, F> v) noexcept {
+  constexpr int F2 = To::frac_bits;
+  std::int64_t r = v.raw();  // |r| <= 2^31
+  if constexpr (F2 >= F) {
+    // |r| * 2^(F2 - F) <= 2^31 * 2^31 = 2^62: exact in int64
+    r *= std::int64_t{1} << (F2 - F);
+  } else {
+    r = (r + (std::int64_t{1} << (F - F2 - 1))) >> (F - F2);
+  }
+  constexpr auto lo = std::int64_t{To::raw_min}, hi = std::int64_t{To::raw_max};
+  if (r > hi || r < lo) detail::saturated();
+  return To::from_raw(static_cast<typename To::storage_type>(std::clamp(r, lo, hi)));
+}
+
+/// A zero-copy view of raw integers as fixed-point values: a q15_t / q31_t buffer of CMSIS-DSP
+/// (int16_t / int32_t) read and written by a ptp block without copying or reinterpreting it.
+/// Raw is Fx::storage_type or its const version (a read-only view).
+template <class Fx, class Raw = typename Fx::storage_type>
+requires is_fixed_v<Fx> && std::is_same_v < std::remove_const_t<Raw>,
+typename Fx::storage_type > class fixed_span {
+ public:
+  /// Element access: reads as Fx, and (for a mutable view) assigns an Fx's raw value.
+  class reference {
+   public:
+    constexpr explicit reference(Raw* p) noexcept : p_(p) {}
+    constexpr operator Fx() const noexcept { return Fx::from_raw(*p_); }  // implicit: a proxy converts
+    constexpr reference& operator=(Fx v) noexcept requires(!std::is_const_v<Raw>) {
+      *p_ = v.raw();
+      return *this;
+    }
+    // one element assigned to another copies the value, not the proxy (a self-assignment writes
+    // the value it has)
+    // NOLINTBEGIN(bugprone-unhandled-self-assignment,cert-oop54-cpp)
+    constexpr reference& operator=(const reference& o) noexcept requires(!std::is_const_v<Raw>) {
+      *p_ = *o.p_;
+      return *this;
+    }
+    // NOLINTEND(bugprone-unhandled-self-assignment,cert-oop54-cpp)
+    constexpr reference& operator=(reference&& o) noexcept requires(!std::is_const_v<Raw>) {
+      *p_ = *o.p_;
+      return *this;
+    }
+    constexpr reference(const reference&) noexcept = default;
+    constexpr reference(reference&&) noexcept = default;
+    constexpr ~reference() = default;
+
+   private:
+    Raw* p_;
+  };
+
+  constexpr fixed_span() noexcept = default;
+  constexpr explicit fixed_span(std::span<Raw> raw) noexcept : raw_(raw) {}
+  [[nodiscard]] constexpr std::size_t size() const noexcept { return raw_.size(); }
+  [[nodiscard]] constexpr bool empty() const noexcept { return raw_.empty(); }
+  /// Unchecked, as std::span's operator[].
+  [[nodiscard]] constexpr reference operator[](std::size_t i) const noexcept { return reference(&raw_[i]); }
+  [[nodiscard]] constexpr std::span<Raw> raw() const noexcept { return raw_; }
+
+ private:
+  std::span<Raw> raw_{};
+};
+
 }  // namespace ptp
+
+/// numeric_limits as for the fixed-point libraries ptp is used next to (fpm, cnl): exact, bounded,
+/// not modulo (ptp saturates), no infinity or NaN; lowest() = min() = the most negative value,
+/// epsilon() = one LSB.
+template <class S, int F>
+struct std::numeric_limits<ptp::fixed<S, F>> {
+ private:
+  using T = ptp::fixed<S, F>;
+
+ public:
+  static constexpr bool is_specialized = true;
+  static constexpr bool is_signed = true;
+  static constexpr bool is_integer = false;
+  static constexpr bool is_exact = true;
+  static constexpr bool has_infinity = false;
+  static constexpr bool has_quiet_NaN = false;
+  static constexpr bool has_signaling_NaN = false;
+  static constexpr bool has_denorm_loss = false;
+  static constexpr std::float_round_style round_style = std::round_to_nearest;
+  static constexpr bool is_iec559 = false;
+  static constexpr bool is_bounded = true;
+  static constexpr bool is_modulo = false;
+  static constexpr int digits = std::numeric_limits<S>::digits;  // value bits, without the sign
+  static constexpr int digits10 = std::numeric_limits<S>::digits10;
+  static constexpr int max_digits10 = 0;
+  static constexpr int radix = 2;
+  static constexpr int min_exponent = 0;
+  static constexpr int min_exponent10 = 0;
+  static constexpr int max_exponent = 0;
+  static constexpr int max_exponent10 = 0;
+  static constexpr bool traps = false;
+  static constexpr bool tinyness_before = false;
+  [[nodiscard]] static constexpr T min() noexcept { return T::min(); }
+  [[nodiscard]] static constexpr T lowest() noexcept { return T::min(); }
+  [[nodiscard]] static constexpr T max() noexcept { return T::max(); }
+  [[nodiscard]] static constexpr T epsilon() noexcept { return T::epsilon(); }
+  /// Half an LSB is not representable: one LSB bounds the error of round to nearest.
+  [[nodiscard]] static constexpr T round_error() noexcept { return T::epsilon(); }
+  [[nodiscard]] static constexpr T infinity() noexcept { return T{}; }
+  [[nodiscard]] static constexpr T quiet_NaN() noexcept { return T{}; }
+  [[nodiscard]] static constexpr T signaling_NaN() noexcept { return T{}; }
+  [[nodiscard]] static constexpr T denorm_min() noexcept { return T{}; }  // as for integers
+};

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/ilc.hpp — A-type iterative learning control with look-ahead (paper 1, eqs. 3-4).
 //
 //   v_i(t)  = v^_i(t) + Kp e_i(t)                         (eq. 3; Kp is PControl, not here)
@@ -315,7 +316,9 @@ class Ilc {
   };
   [[no_unique_address]] std::conditional_t<background, Handover, NoHandover> h_{};
   static std::uint32_t load(const std::uint32_t& w, std::memory_order o) noexcept {
-    return std::atomic_ref<std::uint32_t>(const_cast<std::uint32_t&>(w)).load(o);
+    // C++20's atomic_ref needs a non-const referent; a load does not write it
+    auto& m = const_cast<std::uint32_t&>(w);  // NOLINT(cppcoreguidelines-pro-type-const-cast)
+    return std::atomic_ref<std::uint32_t>(m).load(o);
   }
   static void store(std::uint32_t& w, std::uint32_t v, std::memory_order o) noexcept {
     std::atomic_ref<std::uint32_t>(w).store(v, o);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/log_frame.hpp — log records on a byte stream (a UART) in frames that survive a lost or
 // corrupted byte: each frame is COBS-encoded and ends with a 0x00 delimiter, so a receiver that
 // lost a byte re-synchronises at the next delimiter; a CRC-16 rejects the damaged frame, and
@@ -54,7 +55,10 @@ inline std::size_t encode_frame(std::uint8_t type, std::uint16_t seq, const std:
   raw[2] = static_cast<std::uint8_t>(seq >> 8);
   if (n > 0) std::memcpy(raw.data() + 3, body, n);
   const std::uint16_t crc = crc16(raw.data(), 3 + n);
+  // raw holds 3 + kMaxBody + 2 bytes and n <= kMaxBody: 4 + n <= 254 (cppcheck 2.10 misreads it)
+  // cppcheck-suppress containerOutOfBounds
   raw[3 + n] = static_cast<std::uint8_t>(crc & 0xFFu);
+  // cppcheck-suppress containerOutOfBounds
   raw[4 + n] = static_cast<std::uint8_t>(crc >> 8);
   const std::size_t len = 5 + n;
   // COBS: each block starts with the distance to the next zero (or 255 for 254 non-zero bytes)
@@ -92,8 +96,9 @@ std::size_t encode_record(std::uint16_t seq, const std::array<float, K>& values,
 /// The column names ("t_s,current_A,...") as an 'H' frame.
 inline std::size_t encode_header(std::uint16_t seq, const char* columns, std::uint8_t* out,
                                  std::size_t cap) noexcept {
-  return encode_frame(kHeader, seq, reinterpret_cast<const std::uint8_t*>(columns), std::strlen(columns), out,
-                      cap);
+  // a C string's bytes as unsigned bytes: char and unsigned char may alias any object
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(columns);  // NOLINT(*-reinterpret-cast)
+  return encode_frame(kHeader, seq, bytes, std::strlen(columns), out, cap);
 }
 
 #if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__)

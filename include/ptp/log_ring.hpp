@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/log_ring.hpp — an allocation-free log recorder for the control interrupt: a fixed ring of
 // fixed-size records, filled by the interrupt (one producer), drained by the main loop (one
 // consumer), for example into ptp::log::encode frames on a UART.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/lookahead_queue.hpp — the reference window of the look-ahead FIR (eq. 13).
 //
 // The reference generator runs `Future` samples ahead: each sample it pushes x_r(k + Future),

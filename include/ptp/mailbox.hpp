@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/mailbox.hpp — hand a new coefficient set from the main loop to the control interrupt.
 //
 // The main loop (the one writer) prepares a set, with any design math it needs, and publishes it;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/mirrored_ring.hpp — a ring whose every window is contiguous (FIR delay lines).
 #pragma once
 

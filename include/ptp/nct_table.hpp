@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/nct_table.hpp — the nominal characteristic trajectory (NCT) of paper 2 (Sato & Maeda), as a
 // phase-plane lookup: error e -> NCT error rate.
 //

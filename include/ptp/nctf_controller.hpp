@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/nctf_controller.hpp — NCTF and Continuous Motion NCTF controllers of paper 2 (Figs. 3-5).
 //
 //   e   = x_r - x

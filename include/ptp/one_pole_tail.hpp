@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/one_pole_tail.hpp — a one-pole feedforward regressor on reference increments.
 //
 //   q(k) = a q(k-1) + (1 - a) (x_r(k) - x_r(k-1)),   v(k) = c q(k)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/p_control.hpp — proportional position controller: v = Kp e (paper 1, eq. 3, feedback part).
 #pragma once
 

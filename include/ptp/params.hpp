@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/params.hpp — one field list per parameter struct: validation, diagnostics and docs.
 //
 // Every block's parameter struct (PControlParams, SlidingModeParams, ...) is a plain aggregate
@@ -36,10 +37,10 @@ namespace ptp {
 /// bools are not range-checked. For std::array<double, N> fields every element is checked.
 template <class P, class M>
 struct Field {
-  const char* name;
-  M P::*member;
-  const char* unit;  ///< "" for dimensionless
-  const char* what;  ///< one line for the docs
+  const char* name{nullptr};
+  M P::*member{nullptr};
+  const char* unit{nullptr};  ///< "" for dimensionless
+  const char* what{nullptr};  ///< one line for the docs
   double lo{-std::numeric_limits<double>::infinity()};
   double hi{std::numeric_limits<double>::infinity()};
   bool lo_open{false};
@@ -147,8 +148,8 @@ template <Scalar T>
 /// Convert the fields a block stores in T: the first one T cannot hold gives out_of_range,
 /// naming the field. `checks` are {name, value} pairs.
 struct Converted {
-  const char* name;
-  double value;
+  const char* name{nullptr};
+  double value{0.0};
   bool may_vanish{false};  ///< a threshold: rounding a tiny value to 0 is allowed
 };
 template <Scalar T, class P, std::size_t N>

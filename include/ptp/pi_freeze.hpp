@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/pi_freeze.hpp — parallel PI with the conditional-freeze integrator of paper 2, eq. 1.
 //
 //   u0 = KP x,  ui = KI integral(x dt),  u = sat(u0 + ui, u_s)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/pid_anti_windup.hpp — PI-D with an anti-windup integrator, the baseline of paper 2 (Fig. 7).
 //
 //   u = sat(KP e + KI integral(e dt) - KD v, u_s)

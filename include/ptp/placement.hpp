@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/placement.hpp — opt-in placement of the hot control step in RAM or a tightly coupled memory.
 //
 // Flash with wait states (and a cache that a large ISR can evict) makes the control step's time

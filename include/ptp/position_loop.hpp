@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/position_loop.hpp — composing blocks into one position loop by static polymorphism.
 //
 // Every loop block sees the same per-sample input and returns its share of the command:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/ptp.hpp — umbrella header: every embedded block and the allocation-free design helpers
 // (not the host plant models of ptp/sim/, which are included on their own).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/reference.hpp — reference trajectories, evaluated at any sample k (so they can be read
 // ahead of the current sample, as the look-ahead FIR needs).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/ring_buffer.hpp — fixed-capacity FIFO ring buffer on std::array.
 //
 // The storage behind the ILC cycle memory, the FIR delay line and the look-ahead queue.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/scalar.hpp — one algorithm, written once, for float, double and ptp::fixed.
 //
 // Blocks never touch a scalar's representation; they go through ptp::scalar_traits<T> and the
@@ -104,10 +105,12 @@ using Accumulator = typename scalar_traits<T>::accumulator;
 /// narrow register (fixed point, see fixed_narrow_accumulator); false for floating point.
 template <Scalar T>
 [[nodiscard]] constexpr bool narrow_fits(std::uint64_t l1) noexcept {
-  if constexpr (scalar_traits<T>::is_fixed)
+  if constexpr (scalar_traits<T>::is_fixed) {
     return scalar_traits<T>::narrow_accumulator::fits(l1);
-  else
-    return (void)l1, false;
+  } else {
+    (void)l1;
+    return false;
+  }
 }
 /// sum |w_i.raw| of fixed-point coefficients (the bound narrow_fits takes).
 template <Scalar T, std::size_t N>

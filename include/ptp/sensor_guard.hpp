@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/sensor_guard.hpp — reject bad position readings before they reach any block's state.
 //
 // A reading is refused (Status::sensor_fault) when it is NaN or infinite, beyond +-max_abs, or

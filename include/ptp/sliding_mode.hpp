@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/sliding_mode.hpp — saturated sliding-mode term of paper 1, eqs. 17-18.
 //
 //   p   = de + lambda e                                                             (eq. 17)

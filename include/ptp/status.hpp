@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/status.hpp — the result every parameter validation and fallible step returns.
 //
 // ptp never throws. Fallible calls return a Status; the caller decides what an error means
@@ -97,8 +98,9 @@ struct ErrorInfo {
 using ErrorHook = void (*)(const ErrorInfo&) noexcept;
 
 namespace detail {
-inline ErrorHook g_error_hook = nullptr;
-}
+// the user's hook (set_error_hook): one pointer, set at start-up, read on a rejection
+inline ErrorHook g_error_hook = nullptr;  // NOLINT(cppcoreguidelines-avoid-non-const-global-variables)
+}  // namespace detail
 
 /// Install (or, with nullptr, remove) the hook that `report()` calls for errors.
 inline void set_error_hook(ErrorHook hook) noexcept { detail::g_error_hook = hook; }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/version.hpp — the library version, and the language check every ptp header starts with.
 //
 // Every public header includes this one first, so a build with a standard older than C++20 stops
@@ -10,9 +11,10 @@
 #include <ptp_stops_here_without_cpp20>  // a missing header is fatal: nothing after the #error
 #endif
 
-#define PTP_VERSION_MAJOR 0
-#define PTP_VERSION_MINOR 1
-#define PTP_VERSION_PATCH 0
+// macros, not constants: #if comparisons in the user's code need them
+#define PTP_VERSION_MAJOR 0  // NOLINT(cppcoreguidelines-macro-usage)
+#define PTP_VERSION_MINOR 1  // NOLINT(cppcoreguidelines-macro-usage)
+#define PTP_VERSION_PATCH 0  // NOLINT(cppcoreguidelines-macro-usage)
 /// MAJOR * 10000 + MINOR * 100 + PATCH, for #if comparisons.
 #define PTP_VERSION (PTP_VERSION_MAJOR * 10000 + PTP_VERSION_MINOR * 100 + PTP_VERSION_PATCH)
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/zero_phase_lowpass.hpp — zero-phase Butterworth low-pass, forward-backward over a stored record.
 //
 // The ILC learning band (docs/design_notes.md): a causal filter inside the learning loop adds phase and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include <ptp/ptp.hpp>
 
 #include <cstdio>

@@ -1,4 +1,5 @@
-# ctest driver: builds tests/consumer against ptp one way (MODE=package|subdir) and runs it;
+# SPDX-License-Identifier: MIT
+# ctest driver: builds tests/consumer against ptp one way (MODE=package|subdir|fetch) and runs it;
 # MODE=firmware: builds tests/consumer/firmware, an out-of-tree firmware project, against the
 # installed package and its target kit with the installed toolchain file, and runs it in QEMU.
 # Inputs: MODE, PTP_SOURCE_DIR, WORK_DIR, CXX, GENERATOR; for MODE=firmware ARM_GXX, QEMU.
@@ -47,8 +48,23 @@ elseif(MODE STREQUAL "firmware")
 elseif(MODE STREQUAL "subdir")
   run(${CMAKE_COMMAND} -S ${PTP_SOURCE_DIR}/tests/consumer -B ${WORK_DIR}/consumer ${common}
       -DPTP_CONSUME=subdir -DPTP_SOURCE_DIR=${PTP_SOURCE_DIR})
+elseif(MODE STREQUAL "fetch")
+  # FetchContent as a user's project pulls ptp: a git clone of this repository at its current
+  # commit (a checkout with uncommitted changes tests what is committed); without git or a .git
+  # directory (a source tarball), FetchContent's SOURCE_DIR form on the tree itself.
+  find_package(Git QUIET)
+  set(fetch_args -DPTP_FETCH_SOURCE=${PTP_SOURCE_DIR})
+  if(GIT_FOUND AND EXISTS ${PTP_SOURCE_DIR}/.git)
+    execute_process(COMMAND ${GIT_EXECUTABLE} -C ${PTP_SOURCE_DIR} rev-parse HEAD OUTPUT_VARIABLE head
+                    OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE rc)
+    if(rc EQUAL 0)
+      set(fetch_args -DPTP_FETCH_GIT=${PTP_SOURCE_DIR} -DPTP_FETCH_TAG=${head})
+    endif()
+  endif()
+  run(${CMAKE_COMMAND} -S ${PTP_SOURCE_DIR}/tests/consumer -B ${WORK_DIR}/consumer ${common}
+      -DPTP_CONSUME=fetch ${fetch_args})
 else()
-  message(FATAL_ERROR "MODE must be package or subdir")
+  message(FATAL_ERROR "MODE must be package, subdir, fetch or firmware")
 endif()
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer)
 run(${WORK_DIR}/consumer/consumer)

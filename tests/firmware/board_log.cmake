@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # ctest: the board logs its own design experiments and the host tunes from them (the first half of
 # the closed tuning loop, docs/tuning.md). fw_board_log runs paper 2's step I and the P-only gain
 # sweep in TIM2's interrupt on the virtual axes and sends them as two tables of ptp::log frames

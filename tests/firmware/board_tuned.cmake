@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # ctest: the second half of the closed tuning loop (docs/tuning.md). The headers that ptp_tune nct
 # and pi wrote from the board's own logs (board_log.cmake, in TUNED) build firmware 2
 # (fw_board_tuned: CM-NCTF configured at compile time from them) in the firmware build BIN; it

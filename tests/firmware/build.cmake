@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # ctest fixture: configure and build examples/firmware for one core with the arm toolchain.
 # Inputs: SRC (repository root), BIN (build dir), CPU, ARM_GXX (found at configure time; without
 # it tests/CMakeLists.txt registers the firmware tests as disabled), GENERATOR (the host build's),

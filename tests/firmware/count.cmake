@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # ctest: exact instructions of every single step of one kernel on one core, and its budget.
 #
 # Runs count_<NAME>.elf and count_none.elf under QEMU with one instruction per translation block

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # ctest: negative control for the no-heap link guard. fw_heap_probe calls malloc; with the
 # --wrap flags its link must fail on the undefined __wrap_malloc (any other failure is a failure).
 # Inputs: BIN (the core's firmware build directory, configured by build.cmake).

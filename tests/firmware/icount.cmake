@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # ctest: the per-step instruction counts are deterministic — two traced runs of the same count
 # image give identical statistics (the budgets and the docs check in CI rely on this).
 # Inputs: ELF, MACHINE, QEMU, COUNTER (ptp_trace_count).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # ctest: the firmware image holds no allocator, exception or atexit machinery (toolchain.md).
 # Inputs: ELF, NM (found at configure time).
 cmake_minimum_required(VERSION 3.25)

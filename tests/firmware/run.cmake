@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # ctest: run one firmware example under QEMU and compare its metrics with the host build.
 # Inputs: ELF, MACHINE, HOST (host executable of the same example), EXACT (ON: fixed point, every
 # line identical; OFF: float, numbers within TOL of the host's), TOL.

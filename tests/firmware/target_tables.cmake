@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The target tables of docs/benchmarks.md, from the exact per-step counts that the
 # firmware.count.<kernel>.<core>[-clang] tests wrote (RESULTS/<core>-<compiler>/<kernel>.txt),
 # for every core of cmake/ptp_cores.cmake and both compilers.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp_trace_count — exact instructions of every single step from a QEMU instruction trace.
 //
 //   qemu-system-arm -accel tcg,one-insn-per-tb=on (QEMU 7.2: -singlestep) -d exec,nochain

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Included by count.cmake and icount.cmake: trace_run(ELF OUT_STATS OUT_SEMIHOST) runs a count
 # image under QEMU with one instruction per translation block and the exec trace piped into
 # ptp_trace_count (COUNTER), on MACHINE with QEMU. QEMU >= 8.1 spells the option

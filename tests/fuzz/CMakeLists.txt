@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # libFuzzer harnesses (clang): `cmake --workflow --preset fuzz` builds them with ASan + UBSan and
 # runs each for PTP_FUZZ_SECONDS.
 set(PTP_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzz harness runs under ctest")

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Byte reader for the libFuzzer harnesses: arbitrary doubles (NaN, Inf, denormals, huge values
 // included) and small integers, zero once the input runs out.
 #pragma once

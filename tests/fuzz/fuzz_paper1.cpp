@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libFuzzer: arbitrary parameter sets and sensor/reference sequences for the paper 1 blocks and
 // both composed controllers (P + ILC, P + FIR + tail + SMC), in float, double and Q15.16.
 // Properties: no crash, no UB (ASan + UBSan), no NaN out of a loop, no NaN in the ILC memory.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libFuzzer: arbitrary NCT curves, PI, notch and PI-D parameters and raw position/velocity
 // sequences for the NCTF controllers (both variants), in float, double and Q15.16.
 // Properties: no crash, no UB, no NaN out, no NaN in the integrator.

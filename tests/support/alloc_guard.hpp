@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Host no-allocation guard for tests.
 //
 // alloc_guard.cpp replaces the global operator new/delete family and (with glibc, outside

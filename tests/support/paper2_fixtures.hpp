@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Small paper 2 parameter sets shared by the block tests.
 #pragma once
 

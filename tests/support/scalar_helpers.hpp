@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Helpers for tests written once for float, double and the fixed-point types.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The board interface of fw_board: what the control interrupt needs from the hardware, and
 // nothing else. Two implementations: VirtualAxis (virtual_axis.hpp: the simulated ball-screw
 // axis stepped inside the same interrupt, so the example runs in QEMU) and Stm32Axis

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A real STM32F4 axis at register level (RM0090), as fw_board_real builds it (not run here):
 //   position: an incremental encoder on TIM3 in encoder mode 3 (PA6/PA7, AF2), 16-bit counter
 //             extended to 32 bits in software (read at least once per half a counter turn);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // STM32F405 board support for the board examples (see stm32f4_board.hpp).
 #include "stm32f4_board.hpp"
 

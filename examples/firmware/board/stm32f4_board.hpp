@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The STM32F405 board support of the board examples (fw_board, fw_board_ilc): USART1 text output
 // (fw::write), the exit by a system reset request (fw::exit), the interrupt vector table with
 // TIM2, and the control timer. The example defines TIM2_IRQHandler, its control interrupt.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The few STM32F4 registers the board example uses, from the STM32F405/415 reference manual
 // (RM0090): no vendor SDK. Addresses are the real chip's; QEMU's netduinoplus2 models USART1,
 // TIM2..5, the NVIC and the SCB, and ignores writes to the others (RCC, GPIO, DAC, TIM3 here).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The virtual boards. VirtualAxis: ptp's simulated X ball-screw axis (LuGre friction, nut mode) stepped
 // inside the control interrupt, so fw_board runs on QEMU exactly as on a board: the interrupt reads the
 // sensors, computes and writes the command, and the write advances the plant by one period.

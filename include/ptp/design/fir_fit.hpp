@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/design/fir_fit.hpp — least-squares fit of the look-ahead FIR to a learned ILC signal
 // (paper 1, eqs. 14-16), allocation-free so it can run on the MCU after a learning session.
 //

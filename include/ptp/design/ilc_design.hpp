@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/design/ilc_design.hpp — convergence of the look-ahead A-type ILC (paper 1, eqs. 8-12).
 //
 // From FRF points of the position plant G (velocity command -> position; measured or from a

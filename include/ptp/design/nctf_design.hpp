@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/design/nctf_design.hpp — the NCTF design procedure of paper 2, Sec. 3.2, as code.
 //
 //   I   NCT, alpha and K from an open-loop record: the free-deceleration curve (velocity vs
@@ -257,28 +258,30 @@ struct ModeEstimate {
   const auto t_of = [&](std::size_t k) {
     return 2.0 * static_cast<double>(k) / static_cast<double>(n - 1) - 1.0;
   };
-  double a[4][5] = {};
+  std::array<std::array<double, 5>, 4> a{};
   for (std::size_t k = 0; k < n; ++k) {
     if (!std::isfinite(s[k])) {
       r.status = Status::not_finite;
       return r;
     }
-    const double t = t_of(k), p[4] = {1.0, t, t * t, t * t * t};
-    for (int i = 0; i < 4; ++i) {
-      for (int j = 0; j < 4; ++j) a[i][j] += p[i] * p[j];
+    const double t = t_of(k);
+    const std::array<double, 4> p{1.0, t, t * t, t * t * t};
+    for (std::size_t i = 0; i < 4; ++i) {
+      for (std::size_t j = 0; j < 4; ++j) a[i][j] += p[i] * p[j];
       a[i][4] += p[i] * s[k];
     }
   }
-  for (int c = 0; c < 4; ++c) {
-    for (int i = c + 1; i < 4; ++i) {
+  for (std::size_t c = 0; c < 4; ++c) {
+    for (std::size_t i = c + 1; i < 4; ++i) {
       const double f = a[i][c] / a[c][c];
-      for (int j = c; j < 5; ++j) a[i][j] -= f * a[c][j];
+      for (std::size_t j = c; j < 5; ++j) a[i][j] -= f * a[c][j];
     }
   }
-  double coef[4] = {};
-  for (int i = 3; i >= 0; --i) {
+  std::array<double, 4> coef{};
+  for (std::size_t ii = 0; ii < 4; ++ii) {
+    const std::size_t i = 3 - ii;
     double v = a[i][4];
-    for (int j = i + 1; j < 4; ++j) v -= a[i][j] * coef[j];
+    for (std::size_t j = i + 1; j < 4; ++j) v -= a[i][j] * coef[j];
     coef[i] = v / a[i][i];
   }
   const auto res = [&](std::size_t k) {
@@ -313,7 +316,8 @@ struct ModeEstimate {
   };
   const double step = 0.25 * fs / static_cast<double>(n);
   double best_f = f_min, best_p = -1.0;
-  for (double f = f_min; f <= f_max; f += step) {
+  // a grid that the golden section below refines: its exact points do not matter
+  for (double f = f_min; f <= f_max; f += step) {  // NOLINT(cert-flp30-c)
     const double p = power(f);
     if (p > best_p) {
       best_p = p;

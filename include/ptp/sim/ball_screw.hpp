@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/sim/ball_screw.hpp — the two-mass ball-screw axis of paper 2 (Sato & Maeda, Fig. 2,
 // Table 1).
 //

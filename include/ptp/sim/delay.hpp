@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/sim/delay.hpp — the controller's computation delay in a simulated plant: the command of
 // sample k is applied from sample k + d on (d = 0..3), held over each period (zero-order hold).
 // A non-finite command is replaced by 0 before it can reach the plant's state.
@@ -20,7 +21,10 @@ class CommandDelay {
     if (delay <= 0) return c;
     const auto d = static_cast<unsigned>(delay > max_delay ? max_delay : delay);
     const double out = pending_[0];
+    // d >= 1 here (delay > 0): cppcheck 2.10 does not follow the early return above
+    // cppcheck-suppress knownConditionTrueFalse
     for (unsigned i = 0; i + 1 < d; ++i) pending_[i] = pending_[i + 1];
+    // cppcheck-suppress negativeContainerIndex
     pending_[d - 1] = c;
     return out;
   }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/sim/det_math.hpp — a deterministic exp for the plant models.
 //
 // Built from IEEE basic operations only (+ - * /, each correctly rounded on every conforming

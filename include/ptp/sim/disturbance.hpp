@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/sim/disturbance.hpp — external forces on a simulated axis.
 //
 //   cogging   -A_c sin(2 pi x / p_c + phi)        position-dependent detent force

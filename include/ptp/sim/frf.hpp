@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/sim/frf.hpp — frequency response of the linearised paper 1 stage for the ILC design
 // helpers: G(s) = X / V_r (eq. 19a) times the computation delay and the zero-order hold.
 //

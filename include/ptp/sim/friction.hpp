@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/sim/friction.hpp — friction models for the host plants (linear N or rotary N·m alike).
 //
 //   viscous   F = sigma2 v

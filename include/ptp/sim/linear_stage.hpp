@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/sim/linear_stage.hpp — the linear-motor table of paper 1 (Wu et al., eq. 19, App. C).
 //
 // The position controller outputs a velocity reference v_r; the drive closes a velocity PI

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/sim/metrics.hpp — the figures of merit both papers report, over recorded signals.
 //
 // Signals are spans of samples at a fixed period T. Paper 1: overshoot, the delta-stabilised

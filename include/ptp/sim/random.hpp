@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/sim/random.hpp — a small deterministic PRNG for simulated noise.
 //
 // splitmix64 + Box–Muller: the same seed gives the same sequence on every compiler and target

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ptp/sim/sensor.hpp — a position sensor: quantisation (encoder / laser counts) and noise.
 //
 // Quantisation rounds to the nearest count (an incremental encoder with its zero at x = 0

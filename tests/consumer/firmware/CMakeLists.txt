@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # An out-of-tree firmware project against the installed ptp package and its target kit: the
 # walkthrough of docs/firmware.md ("Your own firmware project"), built and run by the ctest
 # firmware.consumer_package.m4f (tests/consumer/run_consumer.cmake, MODE=firmware).

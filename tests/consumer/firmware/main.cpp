@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A firmware using ptp from its installed package: a PI configured at compile time, stepped in
 // a SysTick interrupt (the kit's startup has weak handlers: defining SysTick_Handler is all it
 // takes), its text on the board's UART, and a system reset at the end (QEMU -no-reboot exits).
