@@ -387,8 +387,8 @@ TEST(FixedLimits, DescribeTheFormat) {
 }
 
 // Against the reference: exact when gaining fractional bits (every Q15 value), rounded to
-// nearest with ties toward +inf when losing them (every Q15.16 raw value of a dense sweep, all
-// ties included), saturated to the target's range.
+// nearest with ties toward +inf when losing them (1.3 M Q15.16 raw values over the whole range;
+// every odd one is a tie when one fractional bit goes), saturated to the target's range.
 TEST(FixedCast, Q15ToQ31AndBackIsExactForEveryValue) {
   for (std::int32_t a = -32768; a <= 32767; ++a) {
     const q15 x = q15::from_raw(static_cast<std::int16_t>(a));

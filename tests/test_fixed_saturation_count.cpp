@@ -24,13 +24,13 @@ TEST(FixedSaturationCount, CountsEverySaturatingOperation) {
   (void)(a / b);
   (void)ptp::fixed_cast<ptp::q31>(a);
   EXPECT_EQ(ptp::fixed_saturation_count(), 0u) << "exact and in-range operations";
-  (void)(q15::max() + b);             // 1
-  (void)(q15::min() - b);             // 2
-  (void)(q15::min() * q15::min());    // 3
-  (void)(a / q15{});                  // 4: division by zero
-  (void)q15(static_cast<double>(big));  // 5
-  (void)q15(static_cast<double>(nan));  // 6
-  (void)-q15::min();                  // 7
+  (void)(q15::max() + b);                // 1
+  (void)(q15::min() - b);                // 2
+  (void)(q15::min() * q15::min());       // 3
+  (void)(a / q15{});                     // 4: division by zero
+  (void)q15(static_cast<double>(big));   // 5
+  (void)q15(static_cast<double>(nan));   // 6
+  (void)-q15::min();                     // 7
   (void)ptp::fixed_cast<q15>(Q16(3.0));  // 8 (Q16(3.0) itself is in range)
   ptp::fixed_accumulator<std::int16_t, 15> acc;
   for (int i = 0; i < 4; ++i) acc.mac(q15::max(), q15::max());

@@ -54,6 +54,8 @@ insert_table "$out/sweep/stdout.txt" docs/paper2.md ptp_sweep
 mkdir -p "$out/sweep1"
 ./build/gcc-release/examples/ptp_paper1 --sweep --csv "$out/sweep1" > "$out/sweep1/stdout.txt" 2> /dev/null \
   || true
+/usr/bin/python3 tools/plot_sweep1.py "$out/sweep1" "$out/sweep1" > /dev/null
+cp "$out/sweep1/sweep1.png" docs/img/paper1_sweep.png
 insert_table "$out/sweep1/stdout.txt" docs/paper1.md ptp_sweep1
 {
   echo "# Paper 1 — raw results of \`ptp_paper1\`"

@@ -215,7 +215,7 @@ int usage(int rc) {
       "  --json FILE     write the JSON summary\n"
       "  --quick         one noise seed instead of five (faster, less strict)\n"
       "  --sweep         the design procedure on variants of the stage (mass, friction): one robustness\n"
-      "                  table (and sweep1.csv with --csv)\n");
+      "                  table (and sweep1.csv + a plot with --csv)\n");
   return rc;
 }
 
@@ -786,6 +786,7 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
       o << ',' << (r.fails.empty() ? 1 : 0) << "\n";
     }
     std::printf("\nsweep table written to %s/sweep1.csv\n", csv_dir.c_str());
+    host::run_plot_script("ptp_paper1", PTP_SOURCE_DIR, "plot_sweep1.py", csv_dir);
   }
   return failed == 0 ? 0 : 1;
 }

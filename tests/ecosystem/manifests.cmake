@@ -17,7 +17,8 @@ string(JSON version GET "${json}" version)
 string(JSON licence GET "${json}" license)
 string(JSON include_dir GET "${json}" build includeDir)
 if(NOT name STREQUAL "ptp" OR NOT version STREQUAL VERSION OR NOT licence STREQUAL "MIT")
-  message(FATAL_ERROR "library.json: name ${name}, version ${version} (project: ${VERSION}), license ${licence}")
+  message(FATAL_ERROR "library.json: name ${name}, version ${version} (project: ${VERSION}), "
+                      "license ${licence}")
 endif()
 if(NOT EXISTS ${SOURCE_DIR}/${include_dir}/ptp/ptp.hpp)
   message(FATAL_ERROR "library.json: build.includeDir '${include_dir}' does not hold ptp/ptp.hpp")
@@ -57,8 +58,8 @@ endif()
 
 file(REMOVE_RECURSE ${WORK_DIR})
 set(stub ${CMAKE_CURRENT_LIST_DIR}/zephyr_stub)
-execute_process(COMMAND ${CMAKE_COMMAND} -S ${stub} -B ${WORK_DIR}/ok -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX}
-                        -DPTP_MODULE_DIR=${SOURCE_DIR} -DSTUB_CPP20=ON
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${stub} -B ${WORK_DIR}/ok -G ${GENERATOR}
+                        -DCMAKE_CXX_COMPILER=${CXX} -DPTP_MODULE_DIR=${SOURCE_DIR} -DSTUB_CPP20=ON
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the Zephyr glue did not configure:\n${out}\n${err}")
