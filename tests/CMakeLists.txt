@@ -103,8 +103,18 @@ add_test(NAME compile_time_rejects_invalid_parameters
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_time_reject.cmake)
 
 # --- static analysis of include/ptp (docs/misra.md): where the pinned tools are installed -------
-find_program(PTP_CLANG_TIDY NAMES clang-tidy-14 clang-tidy)
+# Pinned: the findings depend on the version, so only clang-tidy 14 and cppcheck 2.10 (Debian 12's)
+# register the tests; another version is named in one configure line and left out.
+find_program(PTP_CLANG_TIDY NAMES clang-tidy-14)
 find_program(PTP_CPPCHECK NAMES cppcheck)
+if(PTP_CPPCHECK)
+  execute_process(COMMAND ${PTP_CPPCHECK} --version OUTPUT_VARIABLE ptp_cppcheck_version
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(NOT ptp_cppcheck_version MATCHES "^Cppcheck 2\\.10")
+    message(STATUS "ptp: static.cppcheck and static.misra need cppcheck 2.10 (found ${ptp_cppcheck_version})")
+    set(PTP_CPPCHECK "")
+  endif()
+endif()
 foreach(tool clang_tidy cppcheck misra)
   set(exe ${PTP_CPPCHECK})
   if(tool STREQUAL "clang_tidy")
@@ -116,7 +126,7 @@ foreach(tool clang_tidy cppcheck misra)
                      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/static-${tool}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/static_analysis.cmake)
   else()
-    message(STATUS "ptp: static.${tool} not registered (clang-tidy-14 / cppcheck not found; Debian: "
+    message(STATUS "ptp: static.${tool} not registered (clang-tidy-14 / cppcheck 2.10 not found; Debian: "
                    "clang-tidy-14, cppcheck)")
   endif()
 endforeach()
