@@ -42,8 +42,8 @@ if(PTP_BUILD_EXAMPLES)  # ptp_tune is an example target (defined after tests/: r
 endif()
 
 # --- the demos on a user's machine (docs/machine.md): settings that must not run silently ---
-# (demo runs, not unit tests: the sanitizer presets leave them out; their code runs under ASan in
-# test_machine and test_paper2_scenario)
+# (demo runs, not unit tests: the sanitizer presets leave paper1.* and paper2.* out; their code runs
+# under ASan in test_machine, test_paper1_scenario and test_paper2_scenario)
 if(PTP_BUILD_EXAMPLES)
   # name | arguments | the output that must appear (the exit status is not what is checked)
   set(p2 $<TARGET_FILE:ptp_paper2>)
