@@ -221,10 +221,7 @@ TEST(TuneFir, ReproducesTable2FromALoggedCycle) {
 TEST(TuneFir, ChoosesN1AndN2OnAHeldOutMove) {
   paper1::Setup s;
   const auto base = paper1::run_ilc<double>(s);
-  paper1::Setup sv = s;
-  sv.distance = paper1::kHeldOutDistance;
-  sv.duration = paper1::kHeldOutDuration;
-  const auto held = paper1::run_ilc<double>(sv);
+  const auto held = paper1::run_held_out_ilc(s);
   const auto write = [](const fs::path& p, const paper1::IlcResult<double>& r) {
     std::ofstream o(p);
     o.precision(17);

@@ -4,24 +4,15 @@
 
     /usr/bin/python3 tools/plot_sweep.py DIR [OUT]
 """
-import csv
-import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
+from ptp_plot import Figures  # noqa: E402  (sets the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 
 
 def main():
-    if len(sys.argv) < 2:
-        print(__doc__)
-        return 2
-    src = sys.argv[1]
-    out = sys.argv[2] if len(sys.argv) > 2 else src
-    with open(os.path.join(src, "sweep.csv"), newline="") as f:
-        rows = list(csv.DictReader(f))
+    figs = Figures(__doc__)
+    rows = figs.rows("sweep")
     names = [r["variant"] for r in rows]
     x = range(len(rows))
     fig, axes = plt.subplots(1, 3, figsize=(13, 4))
@@ -48,12 +39,8 @@ def main():
     for k, r in enumerate(rows):
         if r["pass"] != "1":
             axes[0].annotate("FAIL", (k, 0), ha="center", color="red")
-    fig.tight_layout()
-    os.makedirs(out, exist_ok=True)
-    path = os.path.join(out, "sweep.png")
-    fig.savefig(path, dpi=100)
-    print("wrote", path)
-    return 0
+    figs.save(fig, "sweep.png")
+    return figs.done()
 
 
 if __name__ == "__main__":

@@ -4,26 +4,17 @@
 
     /usr/bin/python3 tools/plot_sweep1.py DIR [OUT]
 """
-import csv
-import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
+from ptp_plot import Figures  # noqa: E402  (sets the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 
 CASES = [("base", "base"), ("c1", "case 1"), ("c2", "case 2"), ("c3a", "case 3a"), ("c3b", "case 3b")]
 
 
 def main():
-    if len(sys.argv) < 2:
-        print(__doc__)
-        return 2
-    src = sys.argv[1]
-    out = sys.argv[2] if len(sys.argv) > 2 else src
-    with open(os.path.join(src, "sweep1.csv"), newline="") as f:
-        rows = list(csv.DictReader(f))
+    figs = Figures(__doc__)
+    rows = figs.rows("sweep1")
     names = [r["variant"] for r in rows]
     x = range(len(rows))
     fig, axes = plt.subplots(1, 3, figsize=(14, 4))
@@ -46,12 +37,8 @@ def main():
         ax.set_xticks(list(x))
         ax.set_xticklabels(names, rotation=35, ha="right", fontsize=8)
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    os.makedirs(out, exist_ok=True)
-    path = os.path.join(out, "sweep1.png")
-    fig.savefig(path, dpi=100)
-    print("wrote", path)
-    return 0
+    figs.save(fig, "sweep1.png")
+    return figs.done()
 
 
 if __name__ == "__main__":

@@ -32,6 +32,11 @@ class Figures:
     def csv(self, name):
         return read(os.path.join(self.src, name + ".csv"))
 
+    def rows(self, name):
+        """The rows of DIR/name.csv as dicts of strings (for tables with text columns)."""
+        with open(os.path.join(self.src, name + ".csv"), newline="") as f:
+            return list(csv.DictReader(f))
+
     def save(self, fig, name):
         fig.tight_layout()
         p = os.path.join(self.out, name)

@@ -333,10 +333,7 @@ Table2 print_table2(const Setup& s, const IlcResult<double>& ours) {
   const auto win = remark7_window(s, s.duration);  // not a structured binding: the lambda below uses it
   const std::size_t k1 = win.first, kl = win.second;
   // the held-out move: the ILC learns it too, and each fit to the base move is scored on it
-  Setup sv = s;
-  sv.distance = kHeldOutDistance;
-  sv.duration = kHeldOutDuration;
-  const auto held = run_ilc<double>(sv);
+  const auto held = run_held_out_ilc(s);
   const auto vwin = remark7_window(s, kHeldOutDuration);
   const std::size_t vk1 = vwin.first, vkl = vwin.second;
   std::vector<double> ssd_held(7);
@@ -438,10 +435,7 @@ FirCases print_fir_smc(const Setup& s, const IlcResult<double>& ours, const Tabl
   // our structure's n1 and n2 against a move the fit did not see (issue 16): the fit's own SSD
   // falls with every tap, the held-out one has its least where the structure generalises
   {
-    Setup sv = s;
-    sv.distance = kHeldOutDistance;
-    sv.duration = kHeldOutDuration;
-    const auto held = run_ilc<double>(sv);
+    const auto held = run_held_out_ilc(s);
     std::printf(
         "  ours, n1/n2: SSD on the fitted cycle / on the held-out %.0f mm / %.0f ms move's (1e5 U^2)\n   ",
         kHeldOutDistance * 1e3, kHeldOutDuration * 1e3);

@@ -300,6 +300,14 @@ FirFit fit_increment_fir(const std::vector<double>& xr, const std::vector<double
 /// for the fit): neither the base move nor one of the cases.
 inline constexpr double kHeldOutDistance = 0.004;  // m
 inline constexpr double kHeldOutDuration = 0.022;  // s
+/// The ILC learned on the held-out move (run_ilc with its distance and duration).
+template <class T = double>
+IlcResult<T> run_held_out_ilc(const Setup& s) {
+  Setup sv = s;
+  sv.distance = kHeldOutDistance;
+  sv.duration = kHeldOutDuration;
+  return run_ilc<T>(sv);
+}
 /// SSD of position-form coefficients w (eq. 13, n1 taps back) against another cycle's learned
 /// signal over its samples [k1, kl].
 inline double position_fir_ssd(const std::vector<double>& w, std::size_t n1, const std::vector<double>& xr,
