@@ -37,6 +37,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "recorded_inputs.hpp"
 
@@ -182,6 +183,65 @@ struct k_smc : Kernel<T, In1> {
   [[nodiscard]] unsigned regime() const { return ptp::abs(b.surface()) >= smc_delta<T> ? 1u : 0u; }
 };
 
+/// The FIR kernels' check on the target itself (block_verify.cpp runs verify() after the counts, and
+/// count.cmake fails on a mismatch): Fir<S, N1, N2> and its LookaheadQueue against a plain loop
+/// over a shift delay line, on a stimulus of pseudo-random raw values with the extremes mixed in,
+/// for weights w. Fixed point: an int64 sum of raw products, rounded ties toward +inf and
+/// saturated (fixed.hpp's rule); floating point: the products summed in tap order. Returns the
+/// number of outputs that differ. It reaches the code a core selects for itself (the dual-MAC
+/// SMLAD path on ARMv7E-M and ARMv8-M mainline) that the host tests cannot run.
+template <class S, std::size_t N1, std::size_t N2>
+unsigned fir_mismatches(const ptp::FirParams<N1 + N2>& w) {
+  constexpr std::size_t n = N1 + N2;
+  ptp::Fir<S, N1, N2> f;
+  ptp::LookaheadQueue<S, N1, N2> q;
+  if (!ptp::is_ok(f.set_params(w))) return 1;
+  std::array<S, n> line{};
+  std::uint32_t seed = 12345u;
+  unsigned bad = 0;
+  for (unsigned k = 0; k < 600; ++k) {
+    seed = seed * 1664525u + 1013904223u;
+    S x{};
+    if constexpr (ptp::scalar_traits<S>::is_fixed) {
+      using R = typename S::storage_type;
+      const unsigned pick = (seed >> 8) % 8u;  // 1 in 4 an extreme: min(), -max(), max()
+      R r = static_cast<R>(static_cast<std::int32_t>(seed) >> (32 - 8 * static_cast<int>(sizeof(R))));
+      if (pick == 0) r = std::numeric_limits<R>::min();
+      if (pick == 1) r = std::numeric_limits<R>::max();
+      x = S::from_raw(r);
+    } else {
+      x = static_cast<S>(static_cast<std::int32_t>(seed >> 8) - 8388608) / static_cast<S>(4096);
+    }
+    q.push(x);
+    const S got = f.step(q);
+    const S xin = ptp::safe_input(x);  // what the queue stores
+    for (std::size_t i = 0; i + 1 < n; ++i) line[i] = line[i + 1];
+    line[n - 1] = xin;
+    S want{};
+    if constexpr (ptp::scalar_traits<S>::is_fixed) {
+      using R = typename S::storage_type;
+      std::int64_t acc = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        acc += std::int64_t{f.coefficients()[i].raw()} * std::int64_t{line[i].raw()};
+      acc = (acc + (std::int64_t{1} << (S::frac_bits - 1))) >> S::frac_bits;
+      const std::int64_t hi = std::numeric_limits<R>::max(), lo = std::numeric_limits<R>::min();
+      want = S::from_raw(static_cast<R>(acc > hi ? hi : acc < lo ? lo : acc));
+    } else {
+      want = f.coefficients()[0] * line[0];
+      for (std::size_t i = 1; i < n; ++i) want += f.coefficients()[i] * line[i];
+    }
+    if (!(got == want)) ++bad;
+  }
+  return bad;
+}
+/// Weights whose sum of |w| is past the narrow register's bound (the wide, saturating path).
+template <std::size_t Taps>
+constexpr ptp::FirParams<Taps> heavy_fir() {
+  ptp::FirParams<Taps> p{};
+  for (std::size_t i = 0; i < Taps; ++i) p.w[i] = (i % 2 ? -0.9 : 0.95);
+  return p;
+}
+
 /// Fir<N1, N2> on the queue it reads, with the push of the new reference sample.
 template <class T, std::size_t N1, std::size_t N2>
 struct FirKernel : Kernel<T, In1> {
@@ -202,7 +262,11 @@ struct FirKernel : Kernel<T, In1> {
   }
 };
 template <class T>
-struct k_fir : FirKernel<T, 3, 4> {};
+struct k_fir : FirKernel<T, 3, 4> {
+  static unsigned verify() {
+    return fir_mismatches<T, 3, 4>(synthetic_fir<7>()) + fir_mismatches<T, 3, 4>(heavy_fir<7>());
+  }
+};
 template <class T>
 struct k_fir_10_8 : FirKernel<T, 10, 8> {};
 template <class T>
@@ -220,6 +284,10 @@ struct k_fir_q15 : Kernel<ptp::q15, In1> {
   Scalar step(const Input& in) {
     q.push(in.ref_ahead);
     return b.step(q);
+  }
+  static unsigned verify() {
+    return fir_mismatches<Scalar, 3, 4>(synthetic_fir<7>()) + fir_mismatches<Scalar, 3, 4>(heavy_fir<7>()) +
+           fir_mismatches<Scalar, 8, 8>(synthetic_fir<16>());
   }
 };
 

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include <ptp/mirrored_ring.hpp>
 #include <ptp/ring_buffer.hpp>
+#include <ptp/shift_line.hpp>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 
 #include "alloc_guard.hpp"
 
@@ -102,6 +104,37 @@ TEST(MirroredRing, WindowsAreContiguousThroughWraps) {
     EXPECT_EQ(r.newest(), i);
     EXPECT_EQ(r.from_oldest(99), i);  // clamped to the newest
   }
+}
+
+// The two delay lines LookaheadQueue chooses between are interchangeable: the same window,
+// newest and clamped reads after every push, at every capacity tried (1 has no moves at all).
+// int16_t elements take the ShiftLine's word-move path (an odd count of halfwords leaves one to
+// move alone), int the element-wise one.
+template <class E, std::size_t N>
+void expect_lines_agree() {
+  ptp::MirroredRing<E, N> ring;
+  ptp::ShiftLine<E, N> line;
+  ring.fill(E{-1});
+  line.fill(E{-1});
+  for (int k = 1; k <= 3 * static_cast<int>(N) + 2; ++k) {
+    const auto i = static_cast<E>(k * 1000 + 7);
+    ring.push(i);
+    line.push(i);
+    for (std::size_t j = 0; j < N; ++j) ASSERT_EQ(line.window()[j], ring.window()[j]) << N << " " << i;
+    EXPECT_EQ(line.newest(), i);
+    EXPECT_EQ(line.from_oldest(N + 5), ring.from_oldest(N + 5));
+  }
+}
+TEST(ShiftLine, MatchesTheMirroredRingAfterEveryPush) {
+  expect_lines_agree<int, 1>();
+  expect_lines_agree<int, 2>();
+  expect_lines_agree<int, 7>();
+  expect_lines_agree<int, 18>();
+  expect_lines_agree<std::int16_t, 1>();
+  expect_lines_agree<std::int16_t, 2>();
+  expect_lines_agree<std::int16_t, 3>();
+  expect_lines_agree<std::int16_t, 7>();
+  expect_lines_agree<std::int16_t, 8>();
 }
 
 static_assert(

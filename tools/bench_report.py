@@ -17,6 +17,63 @@ def cmd(c):
         return "?"
 
 
+# What limits the target counts: prose from reading the disassembly, kept with the tables.
+LIMITS = """\
+### What limits them (from the disassembly: `arm-none-eabi-objdump -d -C count_<kernel>.elf`)
+
+- **Multiply-accumulate on M4F.** GCC 12 never emits `vmla` for Cortex-M4: with `-ffp-contract=off`
+  (the ISO default, which keeps host and target rounding alike) each tap is `vmul` + `vadd`; with
+  contraction allowed it emits the fused `vfma`, never `vmla`. Per the Cortex-M4 TRM `vmul` and `vadd`
+  take 1 cycle each and `vfma`/`vmla` 3, so the separate pair is the faster code although it is one
+  more instruction: we keep it. A 7-tap dot product is therefore 14 loads + 7 `vmul` + 6 `vadd` = 27
+  instructions before any delay line; the float FIR goal of 30 including the window push is out of
+  reach with honest code. The hand-written peer (shift delay line, no input clamp) is in the tables.
+- **Float FIR + push.** The dot product is unrolled with constant offsets (ptp::dot). A window of at
+  most 32 bytes (the 7-tap float or Q15.16 window) is a `ShiftLine`: six moves whose loads the
+  compiler shares with the dot product, as in the hand-written peer, where the `MirroredRing` cost
+  its head arithmetic, two stores and a wrap (50 -> 41 on M4F with GCC). What remains above the peer
+  (36): the input clamp, one `vabs` + compare on the in-range path (ptp::safe_input; the clamp
+  itself is out of line), the block's stored output, and saving `lr` for the clamp's call.
+- **Q15 FIR.** When the weights' sum of |raw| values proves that an int32 sum cannot overflow (sum |w|
+  < 2 for Q15), set_params selects the int32 register and the result is the same as the int64 one;
+  otherwise the int64 sum. On the DSP cores two taps are one word load each and one `smlad`
+  (docs/fixed_point.md has why it cannot wrap), the rounding and saturation one `ssat`, and the
+  7-halfword window moves as three words and a halfword (50 -> 30 on M4F with GCC; the peer, 24,
+  has no input clamp and no choice of register). Clang 14 keeps one multiply per tap: its
+  bare-metal default forbids the unaligned word loads (`-munaligned-access` allows them).
+- **CM-NCTF.** NCT lookup (abs, scale, floor with a range check, interpolation, sign), PI with the
+  freeze rule (one product for the sign test of eq. 1, `vabs` for the limits) and the notch: off it
+  only evaluates its conditions; on, three products per sample (the Tustin notch has b2 = b0 and
+  b1 = a1). The worst step is the fade-out, which runs the filter and the cross-fade.
+- **M0+.** A Q15.16 product is a 32 x 32 -> 64-bit multiply, which the core lacks: ptp builds it from
+  four 16 x 16 `muls` on the magnitudes (about 45 instructions with the rounding and saturation,
+  against a library call), and these products dominate every M0+ figure. A version on signed
+  halves, which needs no magnitudes, came out no shorter: GCC 12 spills registers in its 64-bit
+  sums on this core.
+- **ILC.** The worst step is the one that runs `end_cycle()` (the between-cycle update, O(N) with the
+  zero-phase band) in the same step: it must not run in the control interrupt (issue 15 moves it to
+  the main loop).
+- **Clang 14 against GCC 12.** Clang addresses every global by a `movw`/`movt` pair where GCC loads
+  one base from the literal pool and uses offsets, so small kernels on globals cost it a few more;
+  it turns the hand-written shift loop into a `memmove` call unless built with `-fno-builtin` (we do);
+  it does not use the DSP halfword multiplies (`smlabb`) for the Q15 sums, so the Q15 kernels cost
+  it more; the notch and the CM-NCTF step are its largest gaps. It left the blocks' steps of a
+  `PositionLoop` in a call of their own behind `std::apply`'s invoke layers (P + Fir<3,4> + SMC:
+  124); the loop now sums them in one fold (96). On the long FIRs the two are close.
+  The tables list what each compiler does with the same source: no source is tuned for one of them.
+- **The call itself.** `kernel_step` is `noipa` for GCC: without it GCC passed the input fields in
+  registers to a specialised clone (IPA-SRA), which moved their loads out of the measured region;
+  counts published before this fix were 2-4 instructions lower for that reason.
+- **Inlining moves the counts.** A second call of a block's step in the same translation unit changes
+  the compiler's inlining of the counted one: with the on-target check of the FIR in the count
+  image's file, GCC counted Fir<10,8> on the M0+ at 842 instead of 917. The check of the FIR
+  kernels (`verify()`, run after the counts) is therefore built in a file of its own
+  (examples/firmware/block_verify.cpp).
+- **The composed CM-NCTF (PositionLoop).** It pushes the reference into its queue (with the input
+  clamp) and derives the reference rate from it: work the direct call receives precomputed.
+"""
+
+
 def main():
     d = sys.argv[1]
     host = json.load(open(os.path.join(d, "host.json")))
@@ -96,48 +153,7 @@ def main():
     P("<!-- target-counts: begin -->")
     P("<!-- target-counts: end -->")
     P()
-    P("### What limits them (from the disassembly: `arm-none-eabi-objdump -d -C count_<kernel>.elf`)")
-    P()
-    P("- **Multiply-accumulate on M4F.** GCC 12 never emits `vmla` for Cortex-M4: with `-ffp-contract=off`")
-    P("  (the ISO default, which keeps host and target rounding alike) each tap is `vmul` + `vadd`; with")
-    P("  contraction allowed it emits the fused `vfma`, never `vmla`. Per the Cortex-M4 TRM `vmul` "
-      "and `vadd`")
-    P("  take 1 cycle each and `vfma`/`vmla` 3, so the separate pair is the faster code although it is one")
-    P("  more instruction: we keep it. A 7-tap dot product is therefore 14 loads + 7 `vmul` + 6 `vadd` = 27")
-    P("  instructions before any delay line; the float FIR goal of 30 including the window push is out of")
-    P("  reach with honest code. The hand-written peer (shift delay line, no input clamp) is in the tables.")
-    P("- **Float FIR + push.** The dot product is unrolled with constant offsets (ptp::dot); the "
-      "mirrored ring")
-    P("  costs two stores and a branch-free wrap; the input clamp is one `vabs` + compare on the "
-      "in-range path")
-    P("  (ptp::safe_input; the clamp itself is out of line).")
-    P("- **Q15 FIR.** When the weights' sum of |raw| values proves that an int32 sum cannot "
-      "overflow (sum |w|")
-    P("  < 2 for Q15), set_params selects the int32 register (one `smlabb` per tap) and the result is the")
-    P("  same as the int64 one; otherwise the int64 sum. The taps are still loaded one halfword at a time:")
-    P("  the dual MAC `smlad` needs an ACLE intrinsic path (not done).")
-    P("- **CM-NCTF.** NCT lookup (abs, scale, floor with a range check, interpolation, sign), PI with the")
-    P("  freeze rule (one product for the sign test of eq. 1, `vabs` for the limits) and the notch: off it")
-    P("  only evaluates its conditions; on, three products per sample (the Tustin notch has b2 = b0 and")
-    P("  b1 = a1). The worst step is the fade-out, which runs the filter and the cross-fade.")
-    P("- **M0+.** Q15.16 products are 32 x 32 -> 64-bit multiplies, a library call on a core without a long")
-    P("  multiply; they dominate every M0+ figure.")
-    P("- **ILC.** The worst step is the one that runs `end_cycle()` (the between-cycle update, O(N) with the")
-    P("  zero-phase band) in the same step: it must not run in the control interrupt (issue 15 moves it to")
-    P("  the main loop).")
-    P("- **Clang 14 against GCC 12.** Clang addresses every global by a `movw`/`movt` pair where GCC "
-      "loads")
-    P("  one base from the literal pool and uses offsets, so small kernels on globals cost it a few more;")
-    P("  it turns the hand-written shift loop into a `memmove` call unless built with `-fno-builtin` "
-      "(we do);")
-    P("  it does not use the DSP halfword multiplies (`smlabb`) for the Q15 sums, so the Q15 kernels cost")
-    P("  it more; the notch and the CM-NCTF step are its largest gaps. On the long FIRs the two are close.")
-    P("  The tables list what each compiler does with the same source: no source is tuned for one of them.")
-    P("- **The call itself.** `kernel_step` is `noipa` for GCC: without it GCC passed the input fields in")
-    P("  registers to a specialised clone (IPA-SRA), which moved their loads out of the measured region;")
-    P("  counts published before this fix were 2-4 instructions lower for that reason.")
-    P("- **The composed CM-NCTF (PositionLoop).** It pushes the reference into its queue (with the input")
-    P("  clamp) and derives the reference rate from it: work the direct call receives precomputed.")
+    P(LIMITS.rstrip("\n"))
     return 0
 
 

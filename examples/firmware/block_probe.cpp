@@ -10,7 +10,9 @@
 // (tests/firmware/count.cmake) counts the instructions between the markers for every single
 // step, and the regime marker after each step says which branch it took. Every kernel, the
 // empty `none` included, is the same out-of-line call `kernel_step(&sample)`, so the call and
-// loop overhead cancel exactly when none's count is subtracted.
+// loop overhead cancel exactly when none's count is subtracted. A kernel with verify() is then
+// checked against a plain reference loop on the target (block_verify.cpp; count.cmake fails on
+// a mismatch).
 #include <ptp/scalar.hpp>
 
 #include <cstdint>
@@ -54,6 +56,12 @@ __attribute__((noinline, noipa)) void kernel_step(const Input* in);
 void kernel_step(const Input* in) { sink(g_k.step(*in)); }
 
 #if defined(PTP_COUNT)
+#if defined(PTP_VERIFY)
+// The kernel's check against a plain reference loop (block_verify.cpp): in a translation unit
+// of its own, so that its calls of the kernel's blocks leave the compiler's inlining of the
+// counted step in this one as it is without the check.
+unsigned ptp_kernel_verify();
+#endif
 // Markers for the trace: distinct bodies, so no identical-code folding merges them.
 extern "C" {
 volatile std::uint32_t g_mark = 0;
@@ -91,6 +99,9 @@ int main() {
   for (std::uint32_t i = 1; i <= kPaintWords; ++i)
     if (sp[-static_cast<std::int32_t>(i)] != kPaint) deepest = i;
   fw::metric("steps", static_cast<std::int64_t>(kInputs.size() * K::passes));
+#if defined(PTP_VERIFY)
+  fw::metric("verify_mismatches", static_cast<std::int64_t>(ptp_kernel_verify()));
+#endif
   fw::metric("stack_bytes", static_cast<std::int64_t>(deepest * 4u));
   for (std::size_t r = 0; r < K::regimes.size(); ++r) {  // the names behind ptp_regime_<r>
     fw::metric("regime", static_cast<std::int64_t>(r));

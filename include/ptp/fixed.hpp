@@ -353,15 +353,23 @@ struct fixed_narrow_accumulator {
   [[nodiscard]] constexpr fixed<S, F> value() const noexcept {
     wide r = raw;
     if constexpr (F > 0) r = (r + (wide{1} << (F - 1))) >> F;
-    if (r > wide{std::numeric_limits<S>::max()}) {
-      detail::saturated();
-      return fixed<S, F>::max();
+    constexpr wide hi = std::numeric_limits<S>::max(), lo = std::numeric_limits<S>::min();
+    if constexpr (sizeof(S) == 2) {
+      // One clamp expression: the form GCC turns into SSAT (with the shift) on ARMv7E-M.
+      const wide c = r > hi ? hi : (r < lo ? lo : r);
+      if (c != r) detail::saturated();
+      return fixed<S, F>::from_raw(static_cast<S>(c));
+    } else {
+      if (r > hi) {
+        detail::saturated();
+        return fixed<S, F>::max();
+      }
+      if (r < lo) {
+        detail::saturated();
+        return fixed<S, F>::min();
+      }
+      return fixed<S, F>::from_raw(static_cast<S>(r));
     }
-    if (r < wide{std::numeric_limits<S>::min()}) {
-      detail::saturated();
-      return fixed<S, F>::min();
-    }
-    return fixed<S, F>::from_raw(static_cast<S>(r));
   }
 };
 

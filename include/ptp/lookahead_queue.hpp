@@ -6,16 +6,19 @@
 // j in [-(Past - 1), Future]; current() is x_r(k). Past the end of a trajectory the generator
 // keeps pushing its final value, or calls hold(): the window then holds the final value too.
 // Underflow cannot happen: prime() fills the whole window with the start value (rest).
-// Storage: a MirroredRing, so the FIR reads its window as one contiguous array (no wrap, no
-// branch per tap); data() gives that array, oldest first.
+// Storage: a ShiftLine for a window of at most shift_line_max_bytes (32: the 7-tap window of
+// float or Q15.16), else a MirroredRing. Either way the FIR reads its window as one contiguous
+// array (no wrap, no branch per tap); data() gives that array, oldest first.
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <cstddef>
+#include <type_traits>
 
 #include "mirrored_ring.hpp"
 #include "scalar.hpp"
+#include "shift_line.hpp"
 
 namespace ptp {
 
@@ -49,7 +52,9 @@ class LookaheadQueue {
   [[nodiscard]] const T* data() const noexcept { return buf_.window(); }
 
  private:
-  MirroredRing<T, Past + Future> buf_{};
+  using Line = std::conditional_t<((Past + Future) * sizeof(T) <= shift_line_max_bytes),
+                                  ShiftLine<T, Past + Future>, MirroredRing<T, Past + Future>>;
+  Line buf_{};
 };
 
 }  // namespace ptp

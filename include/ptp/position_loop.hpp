@@ -97,7 +97,7 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
     in.velocity = velocity;
     in.u_prev = u_;
     in.queue = &queue;
-    u_ = std::apply([&in](auto&... b) { return (T{} + ... + b.step(in)); }, blocks_);
+    u_ = sum_of_steps(in, std::index_sequence_for<Blocks...>{});
     return u_;
   }
   constexpr void reset() noexcept {
@@ -151,6 +151,13 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
   }
 
  private:
+  // The blocks' outputs summed in their order, as one fold the compiler sees whole: through
+  // std::apply's invoke layers Clang 14 left the blocks' steps in a call of their own.
+  template <std::size_t... I>
+  [[gnu::always_inline]] T sum_of_steps(const LoopInput<T, Q>& in, std::index_sequence<I...>) noexcept {
+    return (T{} + ... + std::get<I>(blocks_).step(in));
+  }
+
   template <class B>
   static void resync_one(B& b) noexcept {
     if constexpr (requires { b.resync(); }) b.resync();

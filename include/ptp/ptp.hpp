@@ -33,6 +33,7 @@
 #include "ring_buffer.hpp"
 #include "scalar.hpp"
 #include "sensor_guard.hpp"
+#include "shift_line.hpp"
 #include "sliding_mode.hpp"
 #include "status.hpp"
 #include "zero_phase_lowpass.hpp"

@@ -20,6 +20,15 @@
 
 #include "fixed.hpp"
 
+// Two Q15 taps per instruction (see dot below) where the core has the DSP dual multiply and
+// word loads from halfword addresses: GCC allows those on ARMv7-M by default, Clang 14 only with
+// -munaligned-access (its bare-metal default is strict alignment). PTP_NO_DUAL_MAC turns it off.
+#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32 && defined(__ARM_FEATURE_UNALIGNED) && \
+    !defined(PTP_NO_DUAL_MAC)
+#include <arm_acle.h>  // __smuad, __smlad: the ARMv7E-M / ARMv8-M DSP dual multiply-accumulate
+#define PTP_DUAL_MAC 1
+#endif
+
 namespace ptp {
 
 template <class T>
@@ -129,6 +138,27 @@ constexpr T dot_in(const T* w, const T* x, std::index_sequence<I...>) noexcept {
   (acc.mac(w[I], x[I]), ...);  // straight-line: constant offsets, no loop, no index arithmetic
   return acc.value();
 }
+#if defined(PTP_DUAL_MAC)
+// Two int16 taps per SMLAD: w[2i] x[2i] + w[2i+1] x[2i+1] into the int32 register. Only on the
+// narrow path, where fits() has proved that no partial sum overflows int32; every partial sum of
+// pairs is one of those, so SMLAD never wraps and the sum is the narrow register's exactly. A pair
+// is one word load (memcpy: halfword alignment suffices, unaligned LDR is allowed on these cores).
+template <class T>
+inline std::int32_t pair_of(const T* p) noexcept {
+  std::int32_t v{};
+  __builtin_memcpy(&v, p, sizeof v);  // inlined even under -ffreestanding (std::memcpy is a call)
+  return v;
+}
+template <class A, std::size_t N, class T, std::size_t... I>
+inline T dot_pairs(const T* w, const T* x, std::index_sequence<I...>) noexcept {
+  static_assert(sizeof(T) == 2, "ptp::dot: pairs of int16 raw values");
+  A acc;
+  acc.raw = __smuad(pair_of(w), pair_of(x));
+  ((acc.raw = __smlad(pair_of(w + 2 * (I + 1)), pair_of(x + 2 * (I + 1)), acc.raw)), ...);
+  if constexpr (N % 2 != 0) acc.mac(w[N - 1], x[N - 1]);
+  return acc.value();
+}
+#endif
 template <class T, std::size_t... I>
 constexpr T dot_fp(const T* w, const T* x, std::index_sequence<I...>) noexcept {
   T acc = w[0] * x[0];  // from the first product: no add of a zero
@@ -144,9 +174,15 @@ template <std::size_t N, Scalar T>
 [[nodiscard]] constexpr T dot(const T* w, const T* x, bool narrow = false) noexcept {
   static_assert(N >= 1, "ptp::dot: at least one tap");
   if constexpr (scalar_traits<T>::is_fixed) {
-    if (narrow)
-      return detail::dot_in<typename scalar_traits<T>::narrow_accumulator>(w, x,
-                                                                           std::make_index_sequence<N>{});
+    using Narrow = typename scalar_traits<T>::narrow_accumulator;
+    if (narrow) {
+#if defined(PTP_DUAL_MAC)
+      if constexpr (sizeof(typename T::storage_type) == 2 && N >= 2)
+        if (!std::is_constant_evaluated())
+          return detail::dot_pairs<Narrow, N>(w, x, std::make_index_sequence<N / 2 - 1>{});
+#endif
+      return detail::dot_in<Narrow>(w, x, std::make_index_sequence<N>{});
+    }
     return detail::dot_in<Accumulator<T>>(w, x, std::make_index_sequence<N>{});
   } else {
     (void)narrow;
