@@ -204,7 +204,7 @@ unsigned fir_mismatches(const ptp::FirParams<N1 + N2>& w) {
     S x{};
     if constexpr (ptp::scalar_traits<S>::is_fixed) {
       using R = typename S::storage_type;
-      const unsigned pick = (seed >> 8) % 8u;  // 1 in 4 an extreme: min(), -max(), max()
+      const unsigned pick = (seed >> 8) % 8u;  // 1 in 4 an extreme: min() (-max() once queued), max()
       R r = static_cast<R>(static_cast<std::int32_t>(seed) >> (32 - 8 * static_cast<int>(sizeof(R))));
       if (pick == 0) r = std::numeric_limits<R>::min();
       if (pick == 1) r = std::numeric_limits<R>::max();

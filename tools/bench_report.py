@@ -31,15 +31,15 @@ LIMITS = """\
 - **Float FIR + push.** The dot product is unrolled with constant offsets (ptp::dot). A window of at
   most 32 bytes (the 7-tap float or Q15.16 window) is a `ShiftLine`: six moves whose loads the
   compiler shares with the dot product, as in the hand-written peer, where the `MirroredRing` cost
-  its head arithmetic, two stores and a wrap (50 -> 41 on M4F with GCC). What remains above the peer
-  (36): the input clamp, one `vabs` + compare on the in-range path (ptp::safe_input; the clamp
+  its head arithmetic, two stores and a wrap (9 instructions saved on M4F with GCC). What remains
+  above the peer: the input clamp, one `vabs` + compare on the in-range path (ptp::safe_input; the clamp
   itself is out of line), the block's stored output, and saving `lr` for the clamp's call.
 - **Q15 FIR.** When the weights' sum of |raw| values proves that an int32 sum cannot overflow (sum |w|
   < 2 for Q15), set_params selects the int32 register and the result is the same as the int64 one;
   otherwise the int64 sum. On the DSP cores two taps are one word load each and one `smlad`
   (docs/fixed_point.md has why it cannot wrap), the rounding and saturation one `ssat`, and the
-  7-halfword window moves as three words and a halfword (50 -> 30 on M4F with GCC; the peer, 24,
-  has no input clamp and no choice of register). Clang 14 keeps one multiply per tap: its
+  7-halfword window moves as three words and a halfword (20 instructions saved on M4F with GCC; the
+  peer has no input clamp and no choice of register). Clang 14 keeps one multiply per tap: its
   bare-metal default forbids the unaligned word loads (`-munaligned-access` allows them).
 - **CM-NCTF.** NCT lookup (abs, scale, floor with a range check, interpolation, sign), PI with the
   freeze rule (one product for the sign test of eq. 1, `vabs` for the limits) and the notch: off it
@@ -58,15 +58,15 @@ LIMITS = """\
   it turns the hand-written shift loop into a `memmove` call unless built with `-fno-builtin` (we do);
   it does not use the DSP halfword multiplies (`smlabb`) for the Q15 sums, so the Q15 kernels cost
   it more; the notch and the CM-NCTF step are its largest gaps. It left the blocks' steps of a
-  `PositionLoop` in a call of their own behind `std::apply`'s invoke layers (P + Fir<3,4> + SMC:
-  124); the loop now sums them in one fold (96). On the long FIRs the two are close.
+  `PositionLoop` in a call of their own behind `std::apply`'s invoke layers (28 more instructions
+  for P + Fir<3,4> + SMC on M4F); the loop now sums them in one fold. On the long FIRs the two are close.
   The tables list what each compiler does with the same source: no source is tuned for one of them.
 - **The call itself.** `kernel_step` is `noipa` for GCC: without it GCC passed the input fields in
   registers to a specialised clone (IPA-SRA), which moved their loads out of the measured region;
   counts published before this fix were 2-4 instructions lower for that reason.
 - **Inlining moves the counts.** A second call of a block's step in the same translation unit changes
   the compiler's inlining of the counted one: with the on-target check of the FIR in the count
-  image's file, GCC counted Fir<10,8> on the M0+ at 842 instead of 917. The check of the FIR
+  image's file, GCC once counted Fir<10,8> on the M0+ 8 % lower. The check of the FIR
   kernels (`verify()`, run after the counts) is therefore built in a file of its own
   (examples/firmware/block_verify.cpp).
 - **The composed CM-NCTF (PositionLoop).** It pushes the reference into its queue (with the input

@@ -61,6 +61,14 @@ void kernel_step(const Input* in) { sink(g_k.step(*in)); }
 // of its own, so that its calls of the kernel's blocks leave the compiler's inlining of the
 // counted step in this one as it is without the check.
 unsigned ptp_kernel_verify();
+#else
+// A kernel with a check must be listed in PTP_FW_VERIFIED (examples/firmware/CMakeLists.txt),
+// or its check would silently never run.
+template <class Kernel>
+concept HasVerify = requires {
+  Kernel::verify();
+};
+static_assert(!HasVerify<K>, "this kernel has verify(): add it to PTP_FW_VERIFIED");
 #endif
 // Markers for the trace: distinct bodies, so no identical-code folding merges them.
 extern "C" {
