@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
+#include <random>
 
 namespace {
 
@@ -57,3 +59,48 @@ TEST(ScalarTraitsFixed, OneOfPureFractionSaturates) {
 }
 
 }  // namespace
+
+// The NCT lookup's two helpers: the split of a non-negative value and the product with a
+// fraction (|frac| < 1, also the SMC's), which for Q15.16 takes two 32-bit multiplies instead of a 64-bit
+// product; both must give the plain arithmetic's bits for every d (the extremes too) and every fraction.
+template <class F>
+void expect_fraction_products_exact(std::uint64_t seed) {
+  using S = typename F::storage_type;
+  using Tr = ptp::scalar_traits<F>;
+  std::mt19937_64 g(seed);
+  std::uniform_int_distribution<long long> any(std::numeric_limits<S>::min(), std::numeric_limits<S>::max());
+  std::uniform_int_distribution<long long> fraction(-(1LL << F::frac_bits) + 1, (1LL << F::frac_bits) - 1);
+  const std::array<long long, 6> corners{
+      std::numeric_limits<S>::min(), std::numeric_limits<S>::min() + 1, -1, 0, 1,
+      std::numeric_limits<S>::max()};
+  const std::array<long long, 6> frac_corners{
+      0, 1, (1LL << F::frac_bits) - 1, -1, -(1LL << F::frac_bits) + 1, -(1LL << (F::frac_bits - 1))};
+  auto check = [](long long d, long long f) {
+    const F a = F::from_raw(static_cast<S>(d)), b = F::from_raw(static_cast<S>(f));
+    ASSERT_EQ(Tr::mul_fraction(a, b).raw(), (a * b).raw()) << "d " << d << " frac " << f;
+  };
+  for (long long d : corners)
+    for (long long f : frac_corners) check(d, f);
+  for (int n = 0; n < 200000; ++n) check(any(g), fraction(g));
+  for (int n = 0; n < 10000; ++n) {
+    const long long r = any(g) < 0 ? -any(g) / 2 : any(g);  // non-negative
+    const F v = F::from_raw(static_cast<S>(r < 0 ? 0 : r));
+    const ptp::index_split<F> s = Tr::split_nonneg(v);
+    ASSERT_EQ(s.index, static_cast<std::int32_t>(v.raw() >> F::frac_bits));
+    ASSERT_GE(s.frac.raw(), 0);
+    ASSERT_EQ((Tr::from_int(s.index) + s.frac).raw(), v.raw());
+  }
+}
+TEST(ScalarTraitsFixed, FractionProductAndSplitAreExact) {
+  expect_fraction_products_exact<Q16>(1);
+  expect_fraction_products_exact<ptp::fixed<std::int32_t, 12>>(2);
+  expect_fraction_products_exact<ptp::fixed<std::int32_t, 24>>(3);  // the plain product
+  expect_fraction_products_exact<ptp::q15>(4);
+}
+TEST(ScalarTraitsFloat, SplitGivesFloorAndFraction) {
+  for (float v : {0.0f, 0.25f, 1.0f, 254.999f, 255.0f}) {
+    const auto s = ptp::scalar_traits<float>::split_nonneg(v);
+    EXPECT_EQ(s.index, static_cast<std::int32_t>(std::floor(v)));
+    EXPECT_EQ(s.frac, v - std::floor(v));
+  }
+}

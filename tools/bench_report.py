@@ -32,8 +32,10 @@ LIMITS = """\
   most 32 bytes (the 7-tap float or Q15.16 window) is a `ShiftLine`: six moves whose loads the
   compiler shares with the dot product, as in the hand-written peer, where the `MirroredRing` cost
   its head arithmetic, two stores and a wrap (9 instructions saved on M4F with GCC). What remains
-  above the peer: the input clamp, one `vabs` + compare on the in-range path (ptp::safe_input; the clamp
-  itself is out of line), the block's stored output, and saving `lr` for the clamp's call.
+  above the peer: the input clamp, one `vabs` + compare on the in-range path (ptp::safe_input), and
+  the block's stored output. The clamp's rare path is inline: as an out-of-line call it made every
+  caller save `lr` and keep values in callee-saved registers (1 instruction on the FIR, 3 on
+  P + Fir<3,4> + SMC, 2 on CM-NCTF with GCC on M4F).
 - **Q15 FIR.** When the weights' sum of |raw| values proves that an int32 sum cannot overflow (sum |w|
   < 2 for Q15), set_params selects the int32 register and the result is the same as the int64 one;
   otherwise the int64 sum. On the DSP cores two taps are one word load each and one `smlad`
@@ -41,15 +43,28 @@ LIMITS = """\
   7-halfword window moves as three words and a halfword (20 instructions saved on M4F with GCC; the
   peer has no input clamp and no choice of register). Clang 14 keeps one multiply per tap: its
   bare-metal default forbids the unaligned word loads (`-munaligned-access` allows them).
-- **CM-NCTF.** NCT lookup (abs, scale, floor with a range check, interpolation, sign), PI with the
-  freeze rule (one product for the sign test of eq. 1, `vabs` for the limits) and the notch: off it
-  only evaluates its conditions; on, three products per sample (the Tustin notch has b2 = b0 and
-  b1 = a1). The worst step is the fade-out, which runs the filter and the cross-fade.
+- **CM-NCTF.** NCT lookup: `vabs`, one product, one compare that bounds the index (NaN lands on
+  the last point), a conversion and the interpolation. The table stores its last point twice, so
+  the top of the curve needs no branch of its own. PI: one compare of |u| serves eq. 1's freeze
+  test and the output limit. Notch: off, two compares decide (set_params folds "enabled" and "rest
+  required" into the thresholds). Its input is the PI's saturated output, so the controller skips
+  the notch's input clamp. Switching off keeps the correction y - x of that sample and ramps it to
+  zero, so a fade step costs a subtraction where it ran the filter and a cross-fade (18 instructions
+  off the worst step on M4F with GCC). NctfController keeps the members its step touches ahead of
+  the 1 KB table: `vldr` reaches +-1020 bytes from one base register (7 instructions saved on M4F
+  with GCC). The worst steps are the ones that run the filter: notch on with the PI frozen, and
+  the switch-off.
 - **M0+.** A Q15.16 product is a 32 x 32 -> 64-bit multiply, which the core lacks: ptp builds it from
   four 16 x 16 `muls` on the magnitudes (about 45 instructions with the rounding and saturation,
   against a library call), and these products dominate every M0+ figure. A version on signed
   halves, which needs no magnitudes, came out no shorter: GCC 12 spills registers in its 64-bit
-  sums on this core.
+  sums on this core. Where one factor is a fraction (|f| < 1: the NCT's interpolation, the SMC's
+  sat() inside the layer) its raw value fits 16 bits and `scalar_traits::mul_fraction` takes two
+  `muls` on the other factor's halves, bit for bit the full product (tests/test_scalar.cpp), and no
+  saturation. Outside the layer the SMC term is +-f_max with no product at all. A dot product from
+  16-bit halves in three 32-bit sums (exact mod 2^64) was tried for the FIR: unrolled, GCC hoists
+  every multiply and spills (50 instructions per tap against 45 today); as a loop, 43 per tap plus
+  the loop. Not adopted.
 - **ILC.** The worst step is the one that runs `end_cycle()` (the between-cycle update, O(N) with the
   zero-phase band) in the same step: it must not run in the control interrupt (issue 15 moves it to
   the main loop).

@@ -10,13 +10,16 @@
 // off again when |e| > d_micro (1 + hysteresis) or the reference moves; with a dwell, the
 // on-conditions must hold for dwell_samples in a row (not during a step's transient). Bumpless: switching on
 // starts the filter in its steady state for the current input (output = input, no kick);
-// switching off cross-fades from the filtered to the raw signal over `fade_samples`.
+// switching off keeps the correction y - x of that sample and ramps it to zero over
+// `fade_samples` (a filter no longer runs: the fade costs one subtraction per sample).
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "cx_math.hpp"
 #include "params.hpp"
@@ -24,6 +27,9 @@
 #include "status.hpp"
 
 namespace ptp {
+
+template <Scalar T, std::size_t M, class Variant>
+class NctfController;
 
 /// Parameters of ConditionalNotch (independent of the scalar type). Units: pos is the loop's
 /// position (error) unit, rates are pos per the velocity's time unit.
@@ -35,7 +41,7 @@ struct ConditionalNotchParams {
   double hysteresis{0.2};          ///< off above d_micro (1 + hysteresis)
   bool require_rest{true};         ///< also require |reference rate| <= rest_rate
   double rest_rate{0.0};           ///< rate threshold for "at rest", pos per time unit
-  std::uint16_t fade_samples{16};  ///< cross-fade length on switch-off; 0 = hard switch
+  std::uint16_t fade_samples{16};  ///< fade length on switch-off; 0 = hard switch
   std::uint16_t dwell_samples{0};  ///< the on-conditions must hold this many samples in a row
 
   [[nodiscard]] constexpr bool operator==(const ConditionalNotchParams&) const noexcept = default;
@@ -58,8 +64,7 @@ struct ConditionalNotchParams {
         field("rest_rate", &P::rest_rate, "pos/t", "rate threshold for \"at rest\"")
             .at_least(0)
             .at_most(max_signal),
-        field("fade_samples", &P::fade_samples, "samples",
-              "cross-fade length on switch-off; 0 = hard switch"),
+        field("fade_samples", &P::fade_samples, "samples", "fade length on switch-off; 0 = hard switch"),
         field("dwell_samples", &P::dwell_samples, "samples",
               "the on-conditions must hold this many samples")};
   }
@@ -90,6 +95,13 @@ class ConditionalNotch {
   }
 
   ConditionalNotch() = default;
+  /// A threshold |v| never exceeds: +Inf (NaN still fails it), or the fixed type's max().
+  [[nodiscard]] static constexpr T no_limit() noexcept {
+    if constexpr (std::numeric_limits<T>::has_infinity)
+      return std::numeric_limits<T>::infinity();
+    else
+      return scalar_traits<T>::max();
+  }
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
@@ -106,11 +118,10 @@ class ConditionalNotch {
     b0_ = from_double<T>(c.b0);
     a1_ = from_double<T>(c.a1);
     na2_ = from_double<T>(-c.a2);
-    on_ = from_double<T>(p.d_micro);
+    // never in range when disabled (|e| >= 0 > lowest), always at rest when rest is not required
+    on_ = p.d_micro > 0.0 ? from_double<T>(p.d_micro) : scalar_traits<T>::lowest();
     off_ = from_double<T>(p.d_micro * (1.0 + p.hysteresis));
-    rest_ = from_double<T>(p.rest_rate);
-    require_rest_ = p.require_rest;
-    enabled_ = p.d_micro > 0.0;
+    rest_ = p.require_rest ? from_double<T>(p.rest_rate) : no_limit();
     fade_len_ = p.fade_samples;
     fade_step_ = p.fade_samples > 0 ? from_double<T>(1.0 / p.fade_samples) : T{};
     dwell_ = p.dwell_samples;
@@ -125,28 +136,56 @@ class ConditionalNotch {
     s1_ = s2_ = T{};
     active_ = false;
     fade_left_ = 0;
-    fade_w_ = T{};
+    fade_corr_ = fade_dec_ = T{};
     held_ = 0;
   }
 
   /// Filter x (the command) given the loop error e and the reference rate.
   [[nodiscard]] T step(T x_in, T e, T ref_rate) noexcept {
-    const T x = safe_input(x_in);  // bounded: the filter state can never overflow to Inf
-    const bool rest_ok = !require_rest_ || abs(ref_rate) <= rest_;
+    return step_bounded(safe_input(x_in), e, ref_rate);  // bounded: the state never overflows to Inf
+  }
+  [[nodiscard]] bool active() const noexcept { return active_; }
+  /// Switched off and still cross-fading from the filtered output to the raw input.
+  [[nodiscard]] bool fading() const noexcept { return !active_ && fade_left_ > 0; }
+
+ private:
+  template <Scalar, std::size_t, class>
+  friend class NctfController;  // passes the PI's saturated output: already within safe_limit
+
+  /// step() for x within +-safe_limit<T>().
+  [[nodiscard]] T step_bounded(T x, T e, T ref_rate) noexcept {
+    // rest_ and on_ hold require_rest and enabled (set_params), so two compares decide; a NaN
+    // rate is never at rest, a NaN error never in range
     const T ae = abs(e);
-    const bool want = enabled_ && rest_ok && ae <= on_;
-    held_ = want ? (held_ < dwell_ ? static_cast<std::uint16_t>(held_ + 1) : held_) : std::uint16_t{0};
-    if (!active_ && want && held_ >= dwell_) {
-      active_ = true;          // bumpless on: steady state for the current input, y = x
-      s2_ = (b0_ + na2_) * x;  // (b2 - a2) x
-      s1_ = s2_;               // (b1 - a1) x + s2, b1 = a1
-      fade_left_ = 0;
-    } else if (active_ && (!rest_ok || ae > off_)) {
-      active_ = false;  // off: fade from the filtered output to the raw input
-      fade_left_ = fade_len_;
-      fade_w_ = one<T>();
+    const bool rest_ok = abs(ref_rate) <= rest_;
+    if (!active_) {
+      const bool want = rest_ok && ae <= on_;
+      held_ = want ? (held_ < dwell_ ? static_cast<std::uint16_t>(held_ + 1) : held_) : std::uint16_t{0};
+      if (want && held_ >= dwell_) {
+        active_ = true;          // bumpless on: steady state for the current input, y = x
+        s2_ = (b0_ + na2_) * x;  // (b2 - a2) x
+        s1_ = s2_;               // (b1 - a1) x + s2, b1 = a1
+        fade_left_ = 0;
+        return x;
+      }
+      if (fade_left_ == 0) return x;  // off: the common case costs the two compares
+      // fading out: the correction the filter made at the switch ramps down to zero
+      fade_corr_ = fade_corr_ - fade_dec_;
+      if (--fade_left_ == 0) return x;
+      return x + fade_corr_;
     }
-    if (!active_ && fade_left_ == 0) return x;
+    if (!rest_ok || ae > off_) {
+      active_ = false;  // off, bumpless: y - x of this sample, then fade_samples steps to zero
+      held_ = 0;
+      if (fade_len_ == 0) return x;
+      Accumulator<T> y = Accumulator<T>::of(b0_, x);
+      y.add(s1_);
+      const T corr = y.value() - x;
+      fade_dec_ = corr * fade_step_;
+      fade_corr_ = corr - fade_dec_;
+      fade_left_ = static_cast<std::uint16_t>(fade_len_ - 1);
+      return fade_left_ == 0 ? x : x + fade_corr_;
+    }
     // transposed direct form II of eq. 6 after Tustin, whose numerator is symmetric (b2 = b0)
     // and whose b1 equals a1: y = b0 x + s1, s1' = a1 (x - y) + s2, s2' = b0 x - a2 y —
     // three products per sample instead of five
@@ -159,26 +198,15 @@ class ConditionalNotch {
     n2.mac(na2_, out);
     s1_ = n1.value();
     s2_ = n2.value();
-    if (active_) return out;
-    // fading out: w * filtered + (1 - w) * raw, w from 1 down to 0
-    fade_w_ = fade_w_ - fade_step_;
-    if (--fade_left_ == 0 || fade_w_ < T{}) {
-      fade_left_ = 0;
-      return x;
-    }
-    return x + fade_w_ * (out - x);
+    return out;
   }
-  [[nodiscard]] bool active() const noexcept { return active_; }
-  /// Switched off and still cross-fading from the filtered output to the raw input.
-  [[nodiscard]] bool fading() const noexcept { return !active_ && fade_left_ > 0; }
 
- private:
   T b0_{}, a1_{}, na2_{};  // b0 = b2, a1 = b1, -a2
   T s1_{}, s2_{};
-  T on_{}, off_{}, rest_{};
-  T fade_step_{}, fade_w_{};
+  T on_{scalar_traits<T>::lowest()}, off_{}, rest_{};
+  T fade_step_{}, fade_corr_{}, fade_dec_{};  // 1 / fade_samples; the correction left, its decrement
   std::uint16_t fade_len_{0}, fade_left_{0}, dwell_{0}, held_{0};
-  bool require_rest_{true}, enabled_{false}, active_{false};
+  bool active_{false};
   bool ready_{false};
   ParamDiagnostics diag_{};
 };

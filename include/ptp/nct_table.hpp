@@ -66,7 +66,7 @@ struct NctTableParams {
 template <Scalar T, std::size_t M>
 class NctTable {
   static_assert(M >= 2, "ptp::NctTable: at least two points (the origin and one more)");
-  static_assert(M < 0x7fffffff, "ptp::NctTable: too many points");
+  static_assert(M <= (std::size_t{1} << 24), "ptp::NctTable: too many points (float indexes them exactly)");
 
  public:
   using Params = NctTableParams<M>;
@@ -80,6 +80,8 @@ class NctTable {
           {{"spacing", p.spacing * static_cast<double>(M - 1)}, {"spacing", 1.0 / p.spacing}}});
     if (is_error(e.status)) return diag_.reject(e);
     for (std::size_t i = 0; i < M; ++i) f_[i] = from_double<T>(p.rate[i]);
+    f_[M] = f_[M - 1];  // the last point's neighbour: the lookup needs no branch for it
+    last_ = scalar_traits<T>::from_int(static_cast<std::int32_t>(M - 1));
     inv_spacing_ = from_double<T>(1.0 / p.spacing);
     alpha_ = p.alpha;
     ready_ = true;
@@ -91,13 +93,14 @@ class NctTable {
   [[nodiscard]] double alpha() const noexcept { return alpha_; }
 
   /// f(|e|) >= 0: the NCT speed at distance |e| from the target.
+  /// Beyond the table (and for NaN) it is f(d_max).
   [[nodiscard]] T speed(T e) const noexcept {
-    const T u = abs(e) * inv_spacing_;
-    const std::int32_t i = scalar_traits<T>::floor_index(u, static_cast<std::int32_t>(M - 1));
-    if (i >= static_cast<std::int32_t>(M - 1)) return f_[M - 1];
-    const auto k = static_cast<std::size_t>(i);
-    const T frac = u - scalar_traits<T>::from_int(i);
-    return f_[k] + (f_[k + 1] - f_[k]) * frac;
+    T u = abs(e) * inv_spacing_;  // >= 0 or NaN
+    if (!(u < last_)) u = last_;  // one compare bounds the index; NaN lands on the last point
+    const index_split<T> at = scalar_traits<T>::split_nonneg(u);
+    const auto k = static_cast<std::size_t>(at.index);
+    // at k = M - 1: f_[M] = f_[M - 1] and frac = 0
+    return f_[k] + scalar_traits<T>::mul_fraction(f_[k + 1] - f_[k], at.frac);
   }
   /// The NCT error rate at error e: -sign(e) f(|e|).
   [[nodiscard]] T rate(T e) const noexcept {
@@ -106,8 +109,8 @@ class NctTable {
   }
 
  private:
-  std::array<T, M> f_{};
-  T inv_spacing_{};
+  T inv_spacing_{}, last_{};  // last_ = M - 1; before f_: one base address serves the lookup
+  std::array<T, M + 1> f_{};  // f_[M] repeats f_[M - 1]
   double alpha_{0.0};
   bool ready_{false};
   ParamDiagnostics diag_{};

@@ -125,7 +125,7 @@ class NctfController {
     const T e = x_ref - x;
     up_ = Variant::error_rate(ref_rate, velocity) - nct_.rate(e);
     const T u = pi_.step(up_);
-    out_ = use_notch_ ? notch_.step(u, e, ref_rate) : u;
+    out_ = use_notch_ ? notch_.step_bounded(u, e, ref_rate) : u;  // u: saturated to +-u_s
     return out_;
   }
 
@@ -152,14 +152,16 @@ class NctfController {
   [[nodiscard]] Pi& pi() noexcept { return pi_; }
 
  private:
-  Nct nct_{};
-  Pi pi_{};
-  Notch notch_{};
+  // what step() touches first and the table last: vldr reaches +-1020 bytes from one base, and
+  // a table of 256 floats alone is 1028
   T up_{};
   T out_{};
+  bool use_notch_{false};
+  Pi pi_{};
+  Notch notch_{};
+  Nct nct_{};
   ConditionalNotchParams notch_params_{};
   bool notch_set_{false};
-  bool use_notch_{false};
   bool ready_{false};
   ParamDiagnostics diag_{};
 };

@@ -136,9 +136,10 @@ class PiFreeze {
     const T u0 = kp_ * x;
     const T ui = ki_t_ * integral_;
     const T sum = u0 + ui;
-    frozen_ = abs(sum) > limit_ && same_sign_or_zero(x, ui);  // eq. 1: |u| > u_s and x ui >= 0
+    const bool over = !(abs(sum) <= limit_);     // one compare serves eq. 1 and the output limit
+    frozen_ = over && same_sign_or_zero(x, ui);  // eq. 1: |u| > u_s and x ui >= 0
     if (!frozen_) integral_ = saturate(integral_ + x, ilimit_);
-    out_ = saturate(sum, limit_);
+    out_ = over ? saturate(sum, limit_) : sum;
     return out_;
   }
   [[nodiscard]] bool frozen() const noexcept { return frozen_; }

@@ -152,10 +152,17 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
 
  private:
   // The blocks' outputs summed in their order, as one fold the compiler sees whole: through
-  // std::apply's invoke layers Clang 14 left the blocks' steps in a call of their own.
-  template <std::size_t... I>
-  [[gnu::always_inline]] T sum_of_steps(const LoopInput<T, Q>& in, std::index_sequence<I...>) noexcept {
-    return (T{} + ... + std::get<I>(blocks_).step(in));
+  // std::apply's invoke layers Clang 14 left the blocks' steps in a call of their own. The sum
+  // starts from the first output, not from 0: 0 + x is not x for x = -0, so the compiler keeps
+  // that add.
+  template <std::size_t I0, std::size_t... I>
+  [[gnu::always_inline]] T sum_of_steps(const LoopInput<T, Q>& in, std::index_sequence<I0, I...>) noexcept {
+    T sum = std::get<I0>(blocks_).step(in);
+    ((sum = sum + std::get<I>(blocks_).step(in)), ...);
+    return sum;
+  }
+  [[gnu::always_inline]] T sum_of_steps(const LoopInput<T, Q>&, std::index_sequence<>) noexcept {
+    return T{};
   }
 
   template <class B>

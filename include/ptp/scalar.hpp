@@ -34,6 +34,13 @@ namespace ptp {
 template <class T>
 struct scalar_traits;  // specialised below; an unsupported T fails the Scalar concept
 
+/// An index and the fraction beyond it (scalar_traits::split_nonneg).
+template <class T>
+struct index_split {
+  std::int32_t index;
+  T frac;
+};
+
 template <class T>
 requires std::is_floating_point_v<T>
 struct scalar_traits<T> {
@@ -58,12 +65,13 @@ struct scalar_traits<T> {
   [[nodiscard]] static constexpr bool is_finite(T v) noexcept {
     return v == v && v <= std::numeric_limits<T>::max() && v >= std::numeric_limits<T>::lowest();
   }
-  /// floor(v) for v >= 0 as an index, saturating at `limit`; NaN and v < 0 give 0.
-  [[nodiscard]] static constexpr std::int32_t floor_index(T v, std::int32_t limit) noexcept {
-    if (!(v >= T{0})) return 0;
-    if (!(v < static_cast<T>(limit))) return limit;
-    return static_cast<std::int32_t>(v);
+  /// floor(v) and v - floor(v) for 0 <= v < 2^31 (the caller has bounded it).
+  [[nodiscard]] static constexpr index_split<T> split_nonneg(T v) noexcept {
+    const auto i = static_cast<std::int32_t>(v);
+    return {i, v - static_cast<T>(i)};
   }
+  /// d * frac for |frac| < 1.
+  [[nodiscard]] static constexpr T mul_fraction(T d, T frac) noexcept { return d * frac; }
   [[nodiscard]] static constexpr T from_int(std::int32_t i) noexcept { return static_cast<T>(i); }
 };
 
@@ -78,11 +86,33 @@ struct scalar_traits<fixed<S, F>> {
   [[nodiscard]] static constexpr T max() noexcept { return T::max(); }
   [[nodiscard]] static constexpr T lowest() noexcept { return T::min(); }
   [[nodiscard]] static constexpr bool is_finite(T) noexcept { return true; }
-  /// floor(v) for v >= 0 as an index (an arithmetic shift of the raw value), saturating at `limit`.
-  [[nodiscard]] static constexpr std::int32_t floor_index(T v, std::int32_t limit) noexcept {
-    if (v.raw() <= 0) return 0;
-    const std::int32_t i = static_cast<std::int32_t>(v.raw() >> F);
-    return i < limit ? i : limit;
+  /// floor(v) and v - floor(v) for v >= 0: the integer bits and the fraction bits.
+  [[nodiscard]] static constexpr index_split<T> split_nonneg(T v) noexcept {
+    constexpr S mask = static_cast<S>((std::int64_t{1} << F) - 1);
+    return {static_cast<std::int32_t>(v.raw() >> F), T::from_raw(static_cast<S>(v.raw() & mask))};
+  }
+  /// d * frac for |frac| < 1, bit for bit d * frac. For int32 storage with F <= 16 |frac.raw|
+  /// fits 16 bits: two 32-bit multiplies on d's halves instead of a 64-bit product (on the M0+
+  /// four), and no saturation (|d frac| < |d|). Elsewhere the plain product.
+  [[nodiscard]] static constexpr T mul_fraction(T d, T frac) noexcept {
+    if constexpr (std::is_same_v<S, std::int32_t> && F >= 1 && F <= 16) {
+      const bool neg = frac.raw() < 0;
+      const std::uint32_t t =
+          neg ? 0u - static_cast<std::uint32_t>(frac.raw()) : static_cast<std::uint32_t>(frac.raw());
+      const std::int32_t hi = d.raw() >> 16;  // arithmetic: d = hi 2^16 + lo
+      const std::uint32_t lo = static_cast<std::uint32_t>(d.raw()) & 0xFFFFu;
+      // the product rounds to nearest, ties up: floor((d frac + 2^(F-1)) / 2^F). With frac = -t
+      // that is -floor((d t + 2^(F-1) - 1) / 2^F); hi t 2^16 is a multiple of 2^F, so
+      // floor((d t + c) / 2^F) = hi t 2^(16-F) + floor((lo t + c) / 2^F), and lo t + c < 2^32
+      const std::uint32_t c = (std::uint32_t{1} << (F - 1)) - (neg ? 1u : 0u);
+      const auto high = static_cast<std::int32_t>(
+          static_cast<std::uint32_t>(hi * static_cast<std::int32_t>(t)) << (16 - F));
+      const auto low = static_cast<std::int32_t>((lo * t + c) >> F);
+      const std::int32_t r = high + low;
+      return T::from_raw(neg ? -r : r);
+    } else {
+      return d * frac;
+    }
   }
   /// i as a fixed value, saturating; integer arithmetic only (no floating point on FPU-less cores).
   [[nodiscard]] static constexpr T from_int(std::int32_t i) noexcept {
@@ -258,16 +288,10 @@ template <Scalar T>
   else
     return static_cast<T>(1e100);
 }
-namespace detail {
-/// The rare path of safe_input: out of line, so the common path stays one compare.
-template <class T>
-[[gnu::noinline, gnu::cold]] constexpr T clamp_signal(T v) noexcept {
-  return clamp(v, -safe_limit<T>(), safe_limit<T>());
-}
-}  // namespace detail
 /// Clamp a signal into +-safe_limit<T>() (NaN maps to -limit: defined, and finite). The common
 /// case costs one compare and a branch: |v| <= limit (NaN fails it) for floating point; for
-/// fixed point only min() lies below -limit = -max().
+/// fixed point only min() lies below -limit = -max(). The rare path stays inline: as a call it
+/// made the caller save registers on every step.
 template <Scalar T>
 [[nodiscard]] constexpr T safe_input(T v) noexcept {
   if constexpr (scalar_traits<T>::is_fixed) {
@@ -282,7 +306,7 @@ template <Scalar T>
       mag = __builtin_fabsl(v);
     if (mag <= safe_limit<T>()) [[likely]]
       return v;
-    return detail::clamp_signal(v);
+    return v > T{0} ? safe_limit<T>() : -safe_limit<T>();  // beyond the limit, or NaN
   }
 }
 /// The largest coefficient (gain) magnitude a parameter struct accepts (see safe_limit).

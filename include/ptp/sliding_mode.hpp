@@ -82,12 +82,20 @@ class SlidingMode {
   /// One sample from the reference and the measurement.
   [[nodiscard]] T step(T x_ref, T x_meas) noexcept {
     const T e = x_ref - x_meas;
-    const T de = primed_ ? (x_ref - x_ref_prev_) - (x_meas - x_meas_prev_) : T{};
-    x_ref_prev_ = x_ref;
-    x_meas_prev_ = x_meas;
-    primed_ = true;
-    surface_ = de + lambda_ * e;                      // eq. 17
-    out_ = f_max_ * sat_unit(surface_ * inv_delta_);  // eq. 18
+    if (!primed_) [[unlikely]] {  // the first sample (or the first after an outage): de = 0
+      e_prev_ = e;
+      primed_ = true;
+    }
+    const T de = e - e_prev_;  // the error's difference, one stored value
+    e_prev_ = e;
+    surface_ = de + lambda_ * e;  // eq. 17
+    // eq. 18: f_max sat(s / delta). Outside the layer the term is +-f_max with no product; inside
+    // |s / delta| < 1, which makes the product cheap in fixed point (mul_fraction)
+    const T r = surface_ * inv_delta_;
+    if (!(abs(r) < one<T>()))
+      out_ = r > T{} ? f_max_ : -f_max_;  // NaN: -f_max, as sat() clamps it to -1
+    else
+      out_ = scalar_traits<T>::mul_fraction(f_max_, r);
     return out_;
   }
   template <class Q>
@@ -102,7 +110,7 @@ class SlidingMode {
   T lambda_{};
   T inv_delta_{};
   T f_max_{};
-  T x_ref_prev_{}, x_meas_prev_{}, surface_{}, out_{};
+  T e_prev_{}, surface_{}, out_{};
   bool primed_{false};
   bool ready_{false};
   ParamDiagnostics diag_{};
