@@ -7,6 +7,7 @@
 #include <ptp/fir.hpp>
 #include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
+#include <ptp/jump_gate.hpp>
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/nctf_controller.hpp>
 #include <ptp/one_pole_tail.hpp>
@@ -209,6 +210,16 @@ void BM_Notch(benchmark::State& st) {
 BENCHMARK_TEMPLATE(BM_Notch, float);
 BENCHMARK_TEMPLATE(BM_Notch, double);
 BENCHMARK_TEMPLATE(BM_Notch, Q16);
+
+template <class T>
+void BM_JumpGate(benchmark::State& st) {
+  auto g = configured<ptp::JumpGate<T>>(st, {.rest_rate = 0.0});
+  const Inputs<T> in(1.0);
+  std::size_t k = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(g.step(in[k++]));
+}
+BENCHMARK_TEMPLATE(BM_JumpGate, float);
+BENCHMARK_TEMPLATE(BM_JumpGate, Q16);
 
 // --- composed controllers ------------------------------------------------------------------
 template <class T>

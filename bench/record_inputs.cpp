@@ -9,10 +9,10 @@
 //
 // Paper 1 (counts, 1 kHz): the stage under P + FirIncrement<10,8> + tail + SMC, two moves of
 // case 2 (2 mm out, 4 mm back). Paper 2 (um, um/ms, 5 kHz): the X axis under CM-NCTF as the
-// design procedure builds it, a 100 um step (current saturated, PI frozen, then settling until
-// the notch switches on), a 1 um step (the notch fades out and comes back) and the start of the
-// 5 mm circle (tracking). The design itself (NCT, PI, notch) is written out too: the kernels run
-// the controller that produced these samples.
+// design procedure builds it, with the paper's law (no JumpGate), a 100 um step (current saturated, PI
+// frozen, then settling until the notch switches on), a 1 um step (the notch fades out and comes back) and
+// the start of the 5 mm circle (tracking). The design itself (NCT, PI, notch) is written out too: the kernels
+// run the controller that produced these samples.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -69,7 +69,11 @@ void paper1_samples(std::ostringstream& o) {
 
 void paper2_samples(std::ostringstream& o) {
   using namespace paper2;
-  const Design d = run_design(Friction::lugre);
+  // the paper's law (no JumpGate): the steps' one-sample rates reach the controller, so the 1 um
+  // step switches the notch off on the rate and the replay below feeds the same raw rates
+  DesignChoices paper_law;
+  paper_law.gate_jumps = false;
+  const Design d = run_design(Machine::paper(Friction::lugre), paper_law);
   ptp_examples::require(d.status, "paper 2 design");
   std::vector<double> xr, rate, x, v, up, u;
   const auto take = [&](const AxisRef& r, std::size_t n, double shift) {

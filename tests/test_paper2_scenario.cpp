@@ -61,14 +61,17 @@ TEST(Paper2Design, AFailedStepStopsTheProcedure) {
   EXPECT_FALSE(d.params.nct.spacing > 0.0 && d.params.pi.kp > 0.0);  // no controller came out
 }
 
-// The check in motion adapts: on the low-friction variant the design's KP = K_Pu / 4 makes the
-// 100 nm step overshoot, so the procedure lowers the gain (margin x 1.5) and the check passes.
+// The check in motion adapts: on the low-friction variant, with the paper's law (the step's
+// one-sample rate fed forward), the design's KP = K_Pu / 4 makes the 100 nm step overshoot, so
+// the procedure lowers the gain (margin x 1.5) and the check passes.
 TEST(Paper2Design, TheCheckInMotionLowersAGainThatIsTooHigh) {
   Machine m = Machine::paper(Friction::lugre);
   for (auto* p : {&m.x, &m.y}) {
     p->set_lugre(0.5 * p->friction.coulomb, p->pre_sliding());
   }
-  const Design d = run_design(m);
+  DesignChoices paper_law;
+  paper_law.gate_jumps = false;
+  const Design d = run_design(m, paper_law);
   ASSERT_TRUE(d.failure.empty()) << d.failure;
   EXPECT_GT(d.margin, 4.0);
   EXPECT_EQ(d.steps.back().status, ptp::Status::ok);
@@ -127,17 +130,34 @@ TEST(Paper2Contour, CoulombStickSlipDegradesTheNanometreResults) {
   EXPECT_GT(radial(dc, Ctrl::cm_nctf, 1.0, 0.5), 2 * radial(design_lugre(), Ctrl::cm_nctf, 1.0, 0.5));
 }
 
-TEST(Paper2Steps, OneMillimetreWithoutOvershootAnd100nmSettledIn100ms) {
+TEST(Paper2Steps, OneMillimetreWithoutOvershootAnd100nmSmooth) {
   for (bool x : {true, false}) {
     EXPECT_LE(run_step<double>(design_lugre(), Ctrl::cm_nctf, x, 1000.0, 300.0, 0.05).overshoot_um, 0.00124);
     EXPECT_GT(run_step<double>(design_lugre(), Ctrl::pid, x, 1000.0, 300.0, 0.05).overshoot_um, 10.0);
+    // CM with its rate through a JumpGate (the design's default): smooth within 5 nm, no
+    // overshoot beyond 5 % of the step (issue 16), and as fast as the conventional law, which
+    // rises monotonically (within a laser count or two)
     const auto s = run_step<double>(design_lugre(), Ctrl::cm_nctf, x, 0.1, 300.0, 0.05);
-    EXPECT_LE(s.settle_ms, 100.0);
-    EXPECT_LE(s.overshoot_um, 0.005);  // no overshoot beyond 5 % of the step
-    // conventional NCTF rises monotonically (within a laser count or two); CM's one-sample
-    // reference-rate impulse makes X ring below the target (docs/paper2.md: a shortfall)
-    EXPECT_LE(run_step<double>(design_lugre(), Ctrl::nctf, x, 0.1, 300.0, 0.05).dip_um, 0.0025);
+    const auto conv = run_step<double>(design_lugre(), Ctrl::nctf, x, 0.1, 300.0, 0.05);
+    EXPECT_LE(s.overshoot_um, 0.005);
+    EXPECT_LE(s.dip_um, 0.005);
+    EXPECT_LE(conv.dip_um, 0.0025);
+    EXPECT_LE(s.settle_ms, conv.settle_ms);
+    EXPECT_LE(s.settle_ms, 110.0);
   }
+}
+// The paper's law: the step's backward difference, a one-sample impulse, fed forward. It settles
+// sooner, but X rings below the target (the kick on the pre-sliding spring and the nut mode).
+TEST(Paper2Steps, ThePapersLawRingsOnX) {
+  DesignChoices paper_law;
+  paper_law.gate_jumps = false;
+  const Design d = run_design(Machine::paper(Friction::lugre), paper_law);
+  ASSERT_TRUE(d.failure.empty()) << d.failure;
+  const auto sx = run_step<double>(d, Ctrl::cm_nctf, true, 0.1, 300.0, 0.05);
+  EXPECT_LE(sx.settle_ms, 100.0);
+  EXPECT_LE(sx.overshoot_um, 0.005);
+  EXPECT_GT(sx.dip_um, 0.05);
+  EXPECT_LT(sx.settle_ms, run_step<double>(design_lugre(), Ctrl::cm_nctf, true, 0.1, 300.0, 0.05).settle_ms);
 }
 
 TEST(Paper2ScalarTypes, FloatDoubleAndFixedAgree) {

@@ -140,7 +140,8 @@ def main():
     P("once per sample recorded from closed-loop runs on the simulated plants "
       "(bench/recorded_inputs.hpp: the")
     P("paper 1 stage under P + FIR + SMC through two moves; the paper 2 X axis under CM-NCTF "
-      "through a 100 um")
+      "(the paper's law,")
+    P("without a JumpGate) through a 100 um")
     P("step with the current saturated and the PI frozen, a 1 um step that switches the notch off "
       "and on, and")
     P("the 5 mm circle). QEMU runs with one instruction per translation block and logs every executed")

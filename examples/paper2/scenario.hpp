@@ -8,6 +8,7 @@
 #pragma once
 
 #include <ptp/design/nctf_design.hpp>
+#include <ptp/jump_gate.hpp>
 #include <ptp/nctf_controller.hpp>
 #include <ptp/pid_anti_windup.hpp>
 #include <ptp/reference.hpp>
@@ -96,6 +97,7 @@ struct Design {
                                .output_limit = kCurrentLimit,
                                .sample_rate_hz = 1000.0 / kT};
   double pid_scale{1.0};
+  bool gate_jumps{true};  // CM-NCTF gets its reference rate through a ptp::JumpGate
 };
 
 struct DesignChoices {
@@ -111,6 +113,7 @@ struct DesignChoices {
   bool nct_from_y{true};           // the paper's NCT came from ref. [29]'s mechanism: the Y axis
   bool check{true};                // check the controller in motion after designing (and adapt the margin)
   double fastest_rate_mm_s{31.4};  // the fastest reference rate to be tracked (5 mm at 1 Hz)
+  bool gate_jumps{true};  // CM: a jump's one-sample rate is not fed forward (ptp::JumpGate; false: the paper)
 };
 
 /// A number for a message: 4 significant digits.
@@ -162,13 +165,15 @@ class AxisController {
     ptp_examples::configure(cm_, p);
     ptp_examples::configure(conv_, p);
     ptp_examples::configure(pid_, d.pid);
+    ptp_examples::configure(gate_, ptp::JumpGateParams{});
+    gated_ = d.gate_jumps && c == Ctrl::cm_nctf;
   }
   double step(double xr, double xr_rate, double x, double v) {
     const T a = ptp::from_double<T>(xr), ar = ptp::from_double<T>(xr_rate), b = ptp::from_double<T>(x),
             bv = ptp::from_double<T>(v);
     switch (c_) {
       case Ctrl::cm_nctf:
-        return ptp::to_double(cm_.step(a, ar, b, bv));
+        return ptp::to_double(cm_.step(a, gated_ ? gate_.step(ar) : ar, b, bv));
       case Ctrl::nctf:
         return ptp::to_double(conv_.step(a, ar, b, bv));
       case Ctrl::pid:
@@ -185,6 +190,8 @@ class AxisController {
   ptp::NctfController<T, kNct, ptp::nctf::ContinuousMotion> cm_;
   ptp::NctfController<T, kNct, ptp::nctf::Conventional> conv_;
   ptp::PidAntiWindup<T> pid_;
+  ptp::JumpGate<T> gate_;
+  bool gated_{false};
 };
 
 struct XYTrace {
@@ -317,6 +324,7 @@ StepResult run_step(const Design& d, Ctrl c, bool x_axis, double size, double du
 inline Design run_design(const Machine& m, const DesignChoices& c = {}) {
   Design d;
   d.machine = m;
+  d.gate_jumps = c.gate_jumps;
   const double Tm = m.T(), fs = m.loop_hz;
   const auto fail = [&](const char* step, ptp::Status st, const std::string& why) {
     d.steps.push_back({step, st, 0.0, why});

@@ -120,6 +120,7 @@ std::string reference() {
       out, "NctfControllerParams<M>",
       "Also holds `nct` (NctTableParams<M>), `pi` (PiFreezeParams) and `notch`\n"
       "(ConditionalNotchParams); the notch runs at the PI's `sample_rate_hz`.");
+  table<ptp::JumpGateParams>(out, "JumpGateParams", "");
   table<ptp::PidAntiWindupParams>(out, "PidAntiWindupParams", "");
   table<ptp::PositionLoopParams>(out, "PositionLoopParams", "Optional: the default rate_scale is 1.");
   return out.str();

@@ -15,6 +15,7 @@
 #include "fir_increment.hpp"
 #include "fixed.hpp"
 #include "ilc.hpp"
+#include "jump_gate.hpp"
 #include "log_frame.hpp"
 #include "log_ring.hpp"
 #include "lookahead_queue.hpp"
