@@ -141,10 +141,9 @@ def main():
       "(bench/recorded_inputs.hpp: the")
     P("paper 1 stage under P + FIR + SMC through two moves; the paper 2 X axis under CM-NCTF "
       "(the paper's law,")
-    P("without a JumpGate) through a 100 um")
-    P("step with the current saturated and the PI frozen, a 1 um step that switches the notch off "
-      "and on, and")
-    P("the 5 mm circle). QEMU runs with one instruction per translation block and logs every executed")
+    P("without a JumpGate) through a 100 um step with the current saturated and the PI frozen, a 1 um")
+    P("step that switches the notch off and on, and the 5 mm circle). QEMU runs with one instruction per")
+    P("translation block and logs every executed")
     P("instruction; `ptp_trace_count` counts the instructions between two marker calls around each step and")
     P("reads the regime marker after it. The empty kernel `none` (the same call, no work) is "
       "subtracted. These")
