@@ -145,7 +145,7 @@ class ConditionalNotch {
     return step_bounded(safe_input(x_in), e, ref_rate);  // bounded: the state never overflows to Inf
   }
   [[nodiscard]] bool active() const noexcept { return active_; }
-  /// Switched off and still cross-fading from the filtered output to the raw input.
+  /// Switched off and still ramping the last correction to zero.
   [[nodiscard]] bool fading() const noexcept { return !active_ && fade_left_ > 0; }
 
  private:
