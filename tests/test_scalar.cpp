@@ -82,9 +82,9 @@ void expect_fraction_products_exact(std::uint64_t seed) {
   for (long long d : corners)
     for (long long f : frac_corners) check(d, f);
   for (int n = 0; n < 200000; ++n) check(any(g), fraction(g));
+  std::uniform_int_distribution<long long> non_negative(0, std::numeric_limits<S>::max());
   for (int n = 0; n < 10000; ++n) {
-    const long long r = any(g) < 0 ? -any(g) / 2 : any(g);  // non-negative
-    const F v = F::from_raw(static_cast<S>(r < 0 ? 0 : r));
+    const F v = F::from_raw(static_cast<S>(non_negative(g)));
     const ptp::index_split<F> s = Tr::split_nonneg(v);
     ASSERT_EQ(s.index, static_cast<std::int32_t>(v.raw() >> F::frac_bits));
     ASSERT_GE(s.frac.raw(), 0);
