@@ -370,7 +370,7 @@ TEST(ReferenceJumps, QueueHoldsAndClampsAndTheFirStaysFinite) {
     }
   }
   EXPECT_EQ(q.current(), 0.0f);
-  EXPECT_LE(std::fabs(q.at(8)), 1e12f);  // safe_limit<float>: pushed values are clamped
+  EXPECT_LE(std::fabs(q.at(8)), ptp::safe_limit<float>());  // 2^40: pushed values are clamped
 }
 
 TEST(SensorFaults, GuardedStepsAllocateNothing) {

@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 namespace {
 
@@ -50,6 +52,40 @@ TEST(ScalarTraitsFloat, NonFiniteDetectedAndClampedSafely) {
   EXPECT_EQ(ptp::clamp(nan, -1.0, 1.0), -1.0);  // NaN cannot slip through a limit
   EXPECT_EQ(ptp::from_double<float>(1e300), std::numeric_limits<float>::max());
   EXPECT_EQ(ptp::from_double<float>(-1e300), std::numeric_limits<float>::lowest());
+}
+
+TEST(ScalarTraitsFloat, BitPatternTestsAgreeWithTheFloatCompare) {
+  // safe_input and abs_below_one compare float bit patterns as integers: they must give exactly
+  // what |v| <= 2^40 and |v| < 1 give, NaN and both zeros included.
+  const float lim = ptp::safe_limit<float>();
+  ASSERT_EQ(lim, std::ldexp(1.0f, 40));
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<float> probes{0.0f,
+                            -0.0f,
+                            1.0f,
+                            -1.0f,
+                            std::nextafter(1.0f, 0.0f),
+                            std::nextafter(1.0f, 2.0f),
+                            lim,
+                            -lim,
+                            std::nextafter(lim, 0.0f),
+                            std::nextafter(lim, inf),
+                            inf,
+                            -inf,
+                            nan,
+                            -nan,
+                            std::numeric_limits<float>::denorm_min(),
+                            std::numeric_limits<float>::max()};
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<std::uint32_t> bits;
+  for (int i = 0; i < 200000; ++i) probes.push_back(std::bit_cast<float>(bits(rng)));
+  for (const float v : probes) {
+    const float want = std::fabs(v) <= lim ? v : (v > 0.0f ? lim : -lim);
+    ASSERT_EQ(std::bit_cast<std::uint32_t>(ptp::safe_input(v)), std::bit_cast<std::uint32_t>(want)) << v;
+    ASSERT_EQ(ptp::abs_below_one(v), std::fabs(v) < 1.0f) << v;
+    ASSERT_EQ(ptp::abs_below_one(static_cast<double>(v)), std::fabs(v) < 1.0f) << v;
+  }
 }
 
 TEST(ScalarTraitsFixed, OneOfPureFractionSaturates) {

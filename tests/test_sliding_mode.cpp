@@ -49,6 +49,15 @@ TYPED_TEST(SlidingModeTest, SlidingModeLayerAndSaturation) {
   // saturation
   EXPECT_NEAR(d(smc.step(t<T>(100.0), t<T>(9.0))), 100.0, tol<T>(100));
   EXPECT_NEAR(d(smc.step(t<T>(-100.0), t<T>(9.0))), -100.0, tol<T>(100));
+  // output() is recomputed from the stored surface: the same bits as the step returned, in the
+  // layer, saturated either way and for NaN (-f_max, as sat() clamps it to -1)
+  for (const double x : {9.5, 12.0, 200.0, -200.0, std::nan("")}) {
+    const T u = smc.step(t<T>(x), t<T>(9.0));
+    EXPECT_EQ(smc.output(), u) << x;
+  }
+  if constexpr (!ptp::scalar_traits<T>::is_fixed) {  // (fixed point reads NaN as 0)
+    EXPECT_EQ(smc.output(), -t<T>(100.0));
+  }
   // a moving reference tracked exactly gives de = 0 and e = 0: no output (x_r differenced like x)
   smc.reset();
   for (int k = 0; k < 5; ++k) EXPECT_NEAR(d(smc.step(t<T>(50.0 * k), t<T>(50.0 * k))), 0.0, tol<T>());

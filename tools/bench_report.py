@@ -32,10 +32,14 @@ LIMITS = """\
   most 32 bytes (the 7-tap float or Q15.16 window) is a `ShiftLine`: six moves whose loads the
   compiler shares with the dot product, as in the hand-written peer, where the `MirroredRing` cost
   its head arithmetic, two stores and a wrap (9 instructions saved on M4F with GCC). What remains
-  above the peer: the input clamp, one `vabs` + compare on the in-range path (ptp::safe_input), and
-  the block's stored output. The clamp's rare path is inline: as an out-of-line call it made every
-  caller save `lr` and keep values in callee-saved registers (1 instruction on the FIR, 3 on
-  P + Fir<3,4> + SMC, 2 on CM-NCTF with GCC on M4F).
+  above the peer: the input clamp (ptp::safe_input) and the block's stored output. The clamp's
+  in-range test for float is one integer compare of the bit pattern shifted left by one against
+  the immediate of 2^40 (float's safe limit, a power of two for this reason): `vmov`, `lsls`,
+  `cmp`, branch, where `vabs` + `vcmp` needed the limit loaded and `vmrs` (1 instruction saved
+  per clamp on M4F; on a soft-float core it replaces a library call). NaN and Inf fail it. The
+  clamp's rare path is inline: as an out-of-line call it made every caller save `lr` and keep
+  values in callee-saved registers (1 instruction on the FIR, 3 on P + Fir<3,4> + SMC, 2 on
+  CM-NCTF with GCC on M4F).
 - **Q15 FIR.** When the weights' sum of |raw| values proves that an int32 sum cannot overflow (sum |w|
   < 2 for Q15), set_params selects the int32 register and the result is the same as the int64 one;
   otherwise the int64 sum. On the DSP cores two taps are one word load each and one `smlad`
@@ -43,6 +47,10 @@ LIMITS = """\
   7-halfword window moves as three words and a halfword (20 instructions saved on M4F with GCC; the
   peer has no input clamp and no choice of register). Clang 14 keeps one multiply per tap: its
   bare-metal default forbids the unaligned word loads (`-munaligned-access` allows them).
+- **P + Fir<3,4> + SMC.** The SMC stores the surface s only: `output()` recomputes f_max sat(s / δ)
+  from it, so a step stores one value where it stored two; its in-layer test |s / δ| < 1 is, for
+  float, the same integer compare against the pattern of 1.0. With the queue's clamp that is 3.7
+  instructions off the kernel on M4F with GCC (73.2 to 69.5).
 - **CM-NCTF.** NCT lookup: `vabs`, one product, one compare that bounds the index (NaN lands on
   the last point), a conversion and the interpolation. The table stores its last point twice, so
   the top of the curve needs no branch of its own. PI: one compare of |u| serves eq. 1's freeze

@@ -109,6 +109,8 @@ int main() {
   fw::metric("steps", static_cast<std::int64_t>(kInputs.size() * K::passes));
 #if defined(PTP_VERIFY)
   fw::metric("verify_mismatches", static_cast<std::int64_t>(ptp_kernel_verify()));
+#else
+  fw::metric("verify_mismatches", -1);  // no check for this kernel (count.cmake requires the line)
 #endif
   fw::metric("stack_bytes", static_cast<std::int64_t>(deepest * 4u));
   for (std::size_t r = 0; r < K::regimes.size(); ++r) {  // the names behind ptp_regime_<r>

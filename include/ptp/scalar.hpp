@@ -12,6 +12,7 @@
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <array>
+#include <bit>
 #include <concepts>
 #include <cstdint>
 #include <limits>
@@ -276,18 +277,34 @@ template <Scalar T>
   }
   return clamp(v, -limit, limit);
 }
-/// The largest magnitude a block accepts as an input signal: 1e12 for float (so sums of products
-/// with coefficients up to 1e6 stay finite: no Inf, so no Inf - Inf = NaN), 1e100 for double, the
-/// whole range for fixed point (which saturates anyway). Blocks clamp their inputs to it.
+/// The largest magnitude a block accepts as an input signal: 2^40 (about 1.1e12) for float (so
+/// sums of products with coefficients up to 1e6 stay finite: no Inf, so no Inf - Inf = NaN),
+/// 1e100 for double, the whole range for fixed point (which saturates anyway). Blocks clamp their
+/// inputs to it. float's is a power of two so that the test |v| <= limit is one integer compare
+/// against an immediate (see abs_at_most_pow2).
 template <Scalar T>
 [[nodiscard]] constexpr T safe_limit() noexcept {
   if constexpr (scalar_traits<T>::is_fixed)
     return scalar_traits<T>::max();
   else if constexpr (sizeof(T) <= 4)
-    return static_cast<T>(1e12);
+    return static_cast<T>(1099511627776.0);  // 2^40
   else
     return static_cast<T>(1e100);
 }
+namespace detail {
+/// |v| <= 2^E (Below = false) or |v| < 2^E (Below = true) for an IEEE float, false for NaN: the
+/// bits shifted left by one drop the sign, and the pattern of 2^E shifted so is an 8-bit
+/// immediate. On M4F this is vmov, lsls, cmp, branch, where vabs + vcmp needs the limit loaded
+/// into a register and vmrs to move the flags; on a soft-float core it replaces a library call.
+/// Ordered like the magnitudes, since IEEE bit patterns of non-negative floats sort as integers.
+template <int E, bool Below>
+[[nodiscard]] constexpr bool float_abs_within_pow2(float v) noexcept {
+  static_assert(E > -126 && E < 128, "a normal power of two");
+  constexpr std::uint32_t limit2 = static_cast<std::uint32_t>(E + 127) << 24;  // (2^E bits) << 1
+  const std::uint32_t mag2 = std::bit_cast<std::uint32_t>(v) << 1;
+  return Below ? mag2 < limit2 : mag2 <= limit2;
+}
+}  // namespace detail
 /// Clamp a signal into +-safe_limit<T>() (NaN maps to -limit: defined, and finite). The common
 /// case costs one compare and a branch: |v| <= limit (NaN fails it) for floating point; for
 /// fixed point only min() lies below -limit = -max(). The rare path stays inline: as a call it
@@ -297,22 +314,35 @@ template <Scalar T>
   if constexpr (scalar_traits<T>::is_fixed) {
     return v < -safe_limit<T>() ? -safe_limit<T>() : v;
   } else {
-    T mag{};
-    if constexpr (std::is_same_v<T, float>)
-      mag = __builtin_fabsf(v);  // vabs: no conversion to double (soft-float on M4F)
-    else if constexpr (std::is_same_v<T, double>)
-      mag = __builtin_fabs(v);
-    else
-      mag = __builtin_fabsl(v);
-    if (mag <= safe_limit<T>()) [[likely]]
-      return v;
+    if constexpr (std::is_same_v<T, float>) {
+      if (detail::float_abs_within_pow2<40, false>(v)) [[likely]]  // |v| <= 2^40, NaN fails
+        return v;
+    } else {
+      T mag{};
+      if constexpr (std::is_same_v<T, double>)
+        mag = __builtin_fabs(v);
+      else
+        mag = __builtin_fabsl(v);
+      if (mag <= safe_limit<T>()) [[likely]]
+        return v;
+    }
     return v > T{0} ? safe_limit<T>() : -safe_limit<T>();  // beyond the limit, or NaN
   }
 }
+/// |v| < 1, false for NaN. For float one integer compare of the bit pattern (see
+/// detail::float_abs_within_pow2), otherwise |v| against one<T>().
+template <Scalar T>
+[[nodiscard]] constexpr bool abs_below_one(T v) noexcept {
+  if constexpr (std::is_same_v<T, float>)
+    return detail::float_abs_within_pow2<0, true>(v);
+  else
+    return abs(v) < one<T>();
+}
 /// The largest coefficient (gain) magnitude a parameter struct accepts (see safe_limit).
 inline constexpr double max_coefficient = 1e6;
-/// The largest signal magnitude (a limit, a threshold) a parameter struct accepts: float's
-/// safe_limit, so one parameter set is valid for every scalar type that can represent it.
+/// The largest signal magnitude (a limit, a threshold) a parameter struct accepts: at most
+/// float's safe_limit (2^40), so one parameter set is valid for every scalar type that can
+/// represent it.
 inline constexpr double max_signal = 1e12;
 
 /// a b >= 0, without the product's rounding in fixed point (a tiny product must not read as 0).

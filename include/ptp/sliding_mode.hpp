@@ -74,7 +74,7 @@ class SlidingMode {
   /// Forget the previous sample: the next step's difference is taken as zero.
   constexpr void reset() noexcept {
     primed_ = false;
-    surface_ = out_ = T{};
+    surface_ = T{};
   }
   /// After a sensor outage: restart the difference (PositionLoop::step_guarded calls this).
   void resync() noexcept { primed_ = false; }
@@ -88,29 +88,33 @@ class SlidingMode {
     }
     const T de = e - e_prev_;  // the error's difference, one stored value
     e_prev_ = e;
-    surface_ = de + lambda_ * e;  // eq. 17
-    // eq. 18: f_max sat(s / delta). Outside the layer the term is +-f_max with no product; inside
-    // |s / delta| < 1, which makes the product cheap in fixed point (mul_fraction)
-    const T r = surface_ * inv_delta_;
-    if (!(abs(r) < one<T>()))
-      out_ = r > T{} ? f_max_ : -f_max_;  // NaN: -f_max, as sat() clamps it to -1
-    else
-      out_ = scalar_traits<T>::mul_fraction(f_max_, r);
-    return out_;
+    const T s = de + lambda_ * e;  // eq. 17
+    surface_ = s;
+    return term(s);  // eq. 18
   }
   template <class Q>
   [[nodiscard]] T step(const LoopInput<T, Q>& in) noexcept {
     return step(in.x_ref, in.x_meas);
   }
   [[nodiscard]] T surface() const noexcept { return surface_; }
-  /// The output of the last step (for logging a block's share of the command).
-  [[nodiscard]] T output() const noexcept { return out_; }
+  /// The output of the last step (for logging a block's share of the command), recomputed from
+  /// the stored surface: the step stores one value, not two. After set_params it applies the new
+  /// gains to the last surface.
+  [[nodiscard]] T output() const noexcept { return term(surface_); }
 
  private:
+  // eq. 18: f_max sat(s / delta). Outside the layer the term is +-f_max with no product; inside
+  // |s / delta| < 1, which makes the product cheap in fixed point (mul_fraction)
+  [[nodiscard]] T term(T s) const noexcept {
+    const T r = s * inv_delta_;
+    if (!abs_below_one(r)) return r > T{} ? f_max_ : -f_max_;  // NaN: -f_max, as sat() clamps it to -1
+    return scalar_traits<T>::mul_fraction(f_max_, r);
+  }
+
   T lambda_{};
   T inv_delta_{};
   T f_max_{};
-  T e_prev_{}, surface_{}, out_{};
+  T e_prev_{}, surface_{};
   bool primed_{false};
   bool ready_{false};
   ParamDiagnostics diag_{};

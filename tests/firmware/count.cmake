@@ -40,7 +40,13 @@ math(EXPR mean_i "${mean_x10} / 10")
 math(EXPR mean_f "${mean_x10} % 10")
 set(mean "${mean_i}.${mean_f}")
 
-if(out MATCHES "verify_mismatches ([0-9]+)" AND NOT CMAKE_MATCH_1 EQUAL 0)
+# every image prints the line: the mismatches of its check, or -1 for a kernel without one (a
+# kernel with verify() must have its check built in: block_probe.cpp's static_assert), so a check
+# that did not run cannot pass for one that found nothing
+if(NOT out MATCHES "verify_mismatches (-?[0-9]+)")
+  message(FATAL_ERROR "${NAME}: the image printed no verify_mismatches line:\n${out}")
+endif()
+if(NOT CMAKE_MATCH_1 EQUAL 0 AND NOT CMAKE_MATCH_1 EQUAL -1)
   message(FATAL_ERROR "${NAME}: ${CMAKE_MATCH_1} outputs differ from the plain reference loop on the target")
 endif()
 if(NOT out MATCHES "stack_bytes ([0-9]+)")
