@@ -199,11 +199,17 @@ TEST(ChooseIlc, PredictsThePOnlyError) {
   EXPECT_LT(c.move_max, 0.1 * c.p_only_max);  // ten cycles learn most of it
 }
 
-// Every candidate obeys the growth bound, and a slower stage (more lag) gets more look-ahead.
+// Every candidate obeys the growth bound, and with k and the band held, a slower stage (more
+// lag) gets more look-ahead. (With all three free the optimum may trade tau for k and the band:
+// on the default grid the slow stage takes a larger k and a lower band at the same tau.)
 TEST(ChooseIlc, RespectsTheFactorBoundAndLeadsAMoreLaggingStage) {
   const auto r = ramp_move(4000);
   IlcSearchParams sp;
   sp.max_factor = 1.1;  // the lag stages have no design below the default bound
+  sp.k_ratio_min = sp.k_ratio_max = 1.0;
+  sp.k_steps = 1;
+  sp.cutoff_min_hz = sp.cutoff_max_hz = 60.0;
+  sp.cutoff_steps = 1;
   const auto fast_frf = lag_stage(60.0, 1000.0), slow_frf = lag_stage(20.0, 1000.0);
   const auto fast = choose_ilc(std::span<const FrfPoint>(fast_frf), 3.0, 1e-3, r, 38, sp);
   const auto slow = choose_ilc(std::span<const FrfPoint>(slow_frf), 3.0, 1e-3, r, 38, sp);

@@ -117,7 +117,57 @@ TEST(Paper1IlcDesign, FromTheFrfOnAHeavierTable) {
   EXPECT_LE(safe.worst_factor, 1.0025);
   paper1::Setup h2 = heavy;
   apply(h2, safe);
-  EXPECT_LT(growth(run_ilc<double>(h2).cycles), 2.0);
+  const auto r2 = run_ilc<double>(h2);
+  EXPECT_LT(growth(r2.cycles), 2.0);
+  // the default grid finds a design that learns this table: 18 cycles (a grid half as fine chose
+  // k/Kp 0.5, tau 7, 90 Hz, which had not met the targets after 40 cycles)
+  EXPECT_GT(first_meeting(r2.cycles), 0);
+  EXPECT_LE(first_meeting(r2.cycles), 20);
+}
+
+// The check in motion of the sweep: on friction x2 (the ILC designed from that stage's FRF, our
+// FIR fitted to what it learned) the nominal SMC fails cases that a doubled amplitude passes; the
+// check keeps the better SMC and never raises the in-layer gain beyond twice the nominal.
+TEST(Paper1Check, AdaptsTheSmcWhenACaseFails) {
+  paper1::Setup s;
+  s.seeds = 2;
+  s.plant.friction.coulomb *= 2.0;
+  s.plant.friction.breakaway *= 2.0;
+  const auto c = design_ilc(s, stage_frf(s.plant));
+  ASSERT_EQ(c.status, ptp::Status::ok);
+  apply(s, c);
+  const auto ilc = run_ilc<double>(s);
+  const auto fit = fit_increment_fir<10, 8, true>(ilc.xr_counts, ilc.vhat_units, s.fir_ridge, s.tail_pole());
+  ASSERT_EQ(fit.status, ptp::Status::ok);
+  const MotionCheck mc = check_in_motion(s, fit.coeffs);
+  EXPECT_GE(mc.nominal_fails, 2);
+  EXPECT_LT(mc.fails, mc.nominal_fails);
+  int n = 0;
+  for (const auto& m : mc.cases) n += check_fails(m) ? 1 : 0;
+  EXPECT_EQ(n, mc.fails);
+  const double gain = mc.smc.f_max * mc.smc.lambda_per_sample / mc.smc.delta;
+  EXPECT_LE(gain, 2.0 * s.smc.f_max * s.smc.lambda_per_sample / s.smc.delta + 1e-12);
+  EXPECT_GT(mc.smc.f_max, s.smc.f_max);
+}
+
+// Case 3b (a stair to 12 mm) overshoots because of the force ripple: the FIR learned the base move
+// at 0-2 mm. Without the ripple every move of the stair is within a few um.
+TEST(Paper1Check, TheStairsOvershootIsTheForceRipple) {
+  paper1::Setup s;
+  s.seeds = 2;
+  const auto c = our_fir();
+  const auto with = check_cases(s, c);
+  EXPECT_GT(with[4].overshoot_um, kCheckOvershootUm);
+  paper1::Setup flat = s;
+  flat.plant.disturbance.ripple = 0.0;
+  flat.ilc_cycles = 40;
+  const auto ilc = run_ilc<double>(flat);
+  const auto fit =
+      fit_increment_fir<10, 8, true>(ilc.xr_counts, ilc.vhat_units, flat.fir_ridge, flat.tail_pole());
+  ASSERT_EQ(fit.status, ptp::Status::ok);
+  const auto without = check_cases(flat, fit.coeffs);
+  EXPECT_LE(without[4].overshoot_um, 4.0);
+  EXPECT_LE(without[4].settle_ms, kCheckSettleMs);
 }
 
 TEST(Paper1FirSmc, BaseMoveAndRobustnessCasesWithoutRetraining) {

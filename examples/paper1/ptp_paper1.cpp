@@ -55,11 +55,6 @@ void print_header(const char* title) {
               "max um");
 }
 
-Metrics worst(const Metrics& a, const Metrics& b) {
-  return {std::max(a.overshoot_um, b.overshoot_um), std::max(a.settle_ms, b.settle_ms),
-          std::max(a.max_err_um, b.max_err_um), std::max(a.steady_um, b.steady_um)};
-}
-
 double ringing_period_ms(const Trace& tr, double after) {
   std::vector<double> peaks;
   for (std::size_t k = 1; k + 1 < tr.x.size(); ++k)
@@ -383,24 +378,6 @@ Table2 print_table2(const Setup& s, const IlcResult<double>& ours) {
           .n2_held_out = n2_held};
 }
 
-struct CaseMoves {
-  Moves base, c1, c2, c3a, c3b;
-};
-/// The base move (eq. 20) and the paper's cases 1-3b; every move starts after a pre-roll, so
-/// the look-ahead acts first.
-CaseMoves case_moves(const Setup& s) {
-  const double t0 = s.pre_roll * kT;
-  CaseMoves m{Moves(0.0), Moves(0.0), Moves(0.0), Moves(0.0), Moves(0.0)};
-  ptp_examples::require(m.base.add({t0, s.distance, s.duration}), "base move");
-  ptp_examples::require(m.c1.add({t0, 0.008, 0.025}), "c1 move");
-  ptp_examples::require(m.c2.add({t0, 0.002, 0.015}), "c2 move");
-  ptp_examples::require(m.c2.add_to(-0.002, 0.2, 0.020), "c2 move");
-  for (int i = 0; i < 6; ++i) {
-    ptp_examples::require(m.c3a.add({t0 + 0.1 * i, (i % 2 == 0) ? 0.002 : -0.002, 0.015}), "c3a move");
-    ptp_examples::require(m.c3b.add({t0 + 0.1 * i, 0.002, 0.015}), "c3b move");
-  }
-  return m;
-}
 /// Our FIR (increments n1 10, n2 8, and the one-pole tail unless its corner is 0) fitted to the
 /// learned signal of the last ILC cycle.
 FirFit fit_ours_fir(const Setup& s, const IlcResult<double>& ilc) {
@@ -674,6 +651,8 @@ struct SweepRow {
   int first_designed{-1}, first_fixed{-1};  // the cycle meeting the ILC targets
   Metrics c10;                              // cycle 10 of the designed ILC
   std::array<Metrics, 5> cases{};           // base, 1, 2, 3a, 3b with P + FIR + SMC
+  ptp::SlidingModeParams smc{};             // the SMC the check in motion kept
+  int nominal_smc_fails{0};                 // cases failing with the nominal SMC
   std::vector<std::string> fails;
   double seconds{0};
 };
@@ -707,14 +686,16 @@ SweepRow sweep_one(const Setup& nominal, const Variant& v) {
     row.fails.push_back(std::string("FIR fit: ") + ptp::to_string(fit.status));
     return row;
   }
-  const auto m = case_moves(s);
-  const std::array<std::pair<const Moves*, double>, 5> runs{
-      {{&m.base, 0.2}, {&m.c1, 0.25}, {&m.c2, 0.4}, {&m.c3a, 0.7}, {&m.c3b, 0.7}}};
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    row.cases[i] = run_case<double>(Config::ours, s, fit.coeffs, *runs[i].first, runs[i].second).m;
-    if (row.cases[i].overshoot_um > 12.0 || row.cases[i].settle_ms > 5.0)
-      row.fails.push_back(std::string(kCaseNames[i]) + ": beyond 12 um or 5 ms");
-  }
+  const MotionCheck mc = check_in_motion(s, fit.coeffs);
+  row.cases = mc.cases;
+  row.smc = mc.smc;
+  row.nominal_smc_fails = mc.nominal_fails;
+  for (std::size_t i = 0; i < row.cases.size(); ++i)
+    if (check_fails(row.cases[i]))
+      row.fails.push_back(std::string(kCaseNames[i]) + ": beyond 12 um or 5 ms" +
+                          (row.cases[i].overshoot_um > kCheckOvershootUm ? " (overshoot" : " (settling") +
+                          ", SMC f_max " + std::to_string(static_cast<int>(row.smc.f_max)) + " U, delta " +
+                          std::to_string(static_cast<int>(row.smc.delta)) + " counts)");
   return row;
 }
 
@@ -734,12 +715,14 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
       },
       [&](std::size_t i) { return variants[i].name; });
   for (std::size_t i = 0; i < rows.size(); ++i) rows[i].seconds = secs[i];
-  std::printf("\n  %-14s | %5s %4s %6s %6s | %5s %5s | %-11s | %-11s | %-11s | %-11s | %-11s | %-11s | %s\n",
-              "variant", "k/Kp", "tau", "band", "|F|", "ILC", "fixed", "cycle 10", "base", "case 1", "case 2",
-              "case 3a", "case 3b", "result");
-  std::printf("  %-14s | %5s %4s %6s %6s | %5s %5s | %-11s | %-11s | %-11s | %-11s | %-11s | %-11s |\n", "",
-              "", "ms", "Hz", "", "met", "met", "max/t_s", "over/t_s", "over/t_s", "over/t_s", "over/t_s",
-              "over/t_s");
+  std::printf(
+      "\n  %-14s | %5s %4s %6s %6s | %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | %-11s | %s\n",
+      "variant", "k/Kp", "tau", "band", "|F|", "ILC", "fixed", "cycle 10", "SMC", "base", "case 1", "case 2",
+      "case 3a", "case 3b", "result");
+  std::printf(
+      "  %-14s | %5s %4s %6s %6s | %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | %-11s |\n", "",
+      "", "ms", "Hz", "", "met", "met", "max/t_s", "f_max/dlt", "over/t_s", "over/t_s", "over/t_s",
+      "over/t_s", "over/t_s");
   const auto pair = [](double a, double b) {
     static char buf[8][16];
     static int i = 0;
@@ -748,9 +731,12 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
     return buf[i];
   };
   for (const auto& r : rows) {
-    std::printf("  %-14s | %5.2f %4zu %6.1f %6.3f | %5d %5d | %s | %s | %s | %s | %s | %s | %s\n",
+    char smc[16];
+    std::snprintf(smc, sizeof smc, "%3.0f/%-2.0f %s", r.smc.f_max, r.smc.delta,
+                  r.smc.f_max != s.smc.f_max || r.smc.delta != s.smc.delta ? "*" : " ");
+    std::printf("  %-14s | %5.2f %4zu %6.1f %6.3f | %5d %5d | %s | %-9s | %s | %s | %s | %s | %s | %s\n",
                 r.name.c_str(), r.ilc.k_ratio, r.ilc.tau_samples, r.ilc.cutoff_hz, r.ilc.worst_factor,
-                r.first_designed, r.first_fixed, pair(r.c10.max_err_um, r.c10.settle_ms),
+                r.first_designed, r.first_fixed, pair(r.c10.max_err_um, r.c10.settle_ms), smc,
                 pair(r.cases[0].overshoot_um, r.cases[0].settle_ms),
                 pair(r.cases[1].overshoot_um, r.cases[1].settle_ms),
                 pair(r.cases[2].overshoot_um, r.cases[2].settle_ms),
@@ -763,19 +749,22 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
       "design\n"
       "  (k/Kp %.2f, tau %u, %.0f Hz) on the same variant. Criteria (issue 16): ILC met by cycle 10; base "
       "and\n"
-      "  cases 1-3b within 12 um overshoot and 5 ms (5 um-settling), the worst move of each case\n",
-      s.ilc_k_ratio, static_cast<unsigned>(s.ilc.tau_samples), s.ilc.cutoff_hz);
+      "  cases 1-3b within 12 um overshoot and 5 ms (5 um-settling), the worst move of each case. SMC: the\n"
+      "  check in motion's choice (U / counts; *: adapted from %.0f / %.0f because a case failed with it)\n",
+      s.ilc_k_ratio, static_cast<unsigned>(s.ilc.tau_samples), s.ilc.cutoff_hz, s.smc.f_max, s.smc.delta);
   std::printf("  %zu of %zu variants pass\n", rows.size() - failed, rows.size());
   if (!csv_dir.empty()) {
     std::filesystem::create_directories(csv_dir);
     std::ofstream o(std::filesystem::path(csv_dir) / "sweep1.csv");
-    o << "variant,k_ratio,tau_samples,cutoff_hz,worst_factor,ilc_met,fixed_met";
+    o << "variant,k_ratio,tau_samples,cutoff_hz,worst_factor,ilc_met,fixed_met,smc_f_max,smc_delta,"
+         "nominal_smc_fails";
     for (const char* c : {"base", "c1", "c2", "c3a", "c3b"})
       o << ',' << c << "_over_um," << c << "_settle_ms";
     o << ",pass\n";
     for (const auto& r : rows) {
       o << '"' << r.name << "\"," << r.ilc.k_ratio << ',' << r.ilc.tau_samples << ',' << r.ilc.cutoff_hz
-        << ',' << r.ilc.worst_factor << ',' << r.first_designed << ',' << r.first_fixed;
+        << ',' << r.ilc.worst_factor << ',' << r.first_designed << ',' << r.first_fixed << ',' << r.smc.f_max
+        << ',' << r.smc.delta << ',' << r.nominal_smc_fails;
       for (const auto& c : r.cases) o << ',' << c.overshoot_um << ',' << c.settle_ms;
       o << ',' << (r.fails.empty() ? 1 : 0) << "\n";
     }

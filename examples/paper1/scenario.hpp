@@ -438,4 +438,94 @@ inline Metrics segment_metrics(const Trace& tr, const Moves& moves, std::size_t 
   return measure(seg, start, start + m.distance, m.duration);
 }
 
+/// Worst of two metrics, field by field.
+inline Metrics worst(const Metrics& a, const Metrics& b) {
+  return {std::max(a.overshoot_um, b.overshoot_um), std::max(a.settle_ms, b.settle_ms),
+          std::max(a.max_err_um, b.max_err_um), std::max(a.steady_um, b.steady_um)};
+}
+
+struct CaseMoves {
+  Moves base, c1, c2, c3a, c3b;
+};
+/// The base move (eq. 20) and the paper's cases 1-3b; every move starts after a pre-roll, so
+/// the look-ahead acts first.
+inline CaseMoves case_moves(const Setup& s) {
+  const double t0 = s.pre_roll * kT;
+  CaseMoves m{Moves(0.0), Moves(0.0), Moves(0.0), Moves(0.0), Moves(0.0)};
+  ptp_examples::require(m.base.add({t0, s.distance, s.duration}), "base move");
+  ptp_examples::require(m.c1.add({t0, 0.008, 0.025}), "c1 move");
+  ptp_examples::require(m.c2.add({t0, 0.002, 0.015}), "c2 move");
+  ptp_examples::require(m.c2.add_to(-0.002, 0.2, 0.020), "c2 move");
+  for (int i = 0; i < 6; ++i) {
+    ptp_examples::require(m.c3a.add({t0 + 0.1 * i, (i % 2 == 0) ? 0.002 : -0.002, 0.015}), "c3a move");
+    ptp_examples::require(m.c3b.add({t0 + 0.1 * i, 0.002, 0.015}), "c3b move");
+  }
+  return m;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The check in motion (issue 16): our P + FIR + SMC on the model, on the base move and cases
+// 1-3b, against 12 um overshoot and 5 ms of 5 um settling (the worst move and noise seed).
+struct MotionCheck {
+  std::array<Metrics, 5> cases{};  ///< base, case 1, 2, 3a, 3b
+  ptp::SlidingModeParams smc{};    ///< the SMC the check kept
+  int fails{0};                    ///< cases beyond the limits with it
+  int nominal_fails{0};            ///< ... with the setup's SMC
+};
+inline constexpr double kCheckOvershootUm = 12.0, kCheckSettleMs = 5.0;
+
+inline std::array<Metrics, 5> check_cases(const Setup& s, const std::vector<double>& coeffs) {
+  const CaseMoves m = case_moves(s);
+  const std::array<std::pair<const Moves*, double>, 5> runs{
+      {{&m.base, 0.2}, {&m.c1, 0.25}, {&m.c2, 0.4}, {&m.c3a, 0.7}, {&m.c3b, 0.7}}};
+  std::array<Metrics, 5> r{};
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    for (int seed = 1; seed <= s.seeds; ++seed) {
+      const Trace tr =
+          run_our_fir<double>(s, coeffs, *runs[i].first, runs[i].second, static_cast<std::uint64_t>(seed));
+      for (std::size_t j = 0; j < runs[i].first->size(); ++j)
+        r[i] = worst(r[i], segment_metrics(tr, *runs[i].first, j, runs[i].second));
+    }
+  return r;
+}
+inline bool check_fails(const Metrics& m) {
+  return m.overshoot_um > kCheckOvershootUm || m.settle_ms > kCheckSettleMs;
+}
+
+/// The cases with the setup's SMC and, if one fails, with its amplitude doubled, its layer doubled,
+/// and both: the in-layer gain f_max lambda / delta stays at most twice the nominal (four times
+/// limit-cycles on the nominal stage). The fewest failing cases win, then the least excess over
+/// the limits, then the earlier candidate (the nominal first).
+inline MotionCheck check_in_motion(const Setup& s, const std::vector<double>& coeffs) {
+  const auto score = [](const std::array<Metrics, 5>& r) {
+    int n = 0;
+    double excess = 0.0;
+    for (const Metrics& c : r) {
+      n += check_fails(c) ? 1 : 0;
+      excess += std::max(0.0, c.overshoot_um / kCheckOvershootUm - 1.0) +
+                std::max(0.0, c.settle_ms / kCheckSettleMs - 1.0);
+    }
+    return std::pair{n, excess};
+  };
+  MotionCheck best;
+  best.smc = s.smc;
+  best.cases = check_cases(s, coeffs);
+  auto best_score = score(best.cases);
+  best.nominal_fails = best_score.first;
+  for (const auto& [amp, layer] : {std::pair{2.0, 1.0}, std::pair{1.0, 2.0}, std::pair{2.0, 2.0}}) {
+    if (best_score.first == 0) break;
+    Setup sc = s;
+    sc.smc.f_max *= amp;
+    sc.smc.delta *= layer;
+    const auto r = check_cases(sc, coeffs);
+    if (const auto sr = score(r); sr < best_score) {
+      best_score = sr;
+      best.cases = r;
+      best.smc = sc.smc;
+    }
+  }
+  best.fails = best_score.first;
+  return best;
+}
+
 }  // namespace paper1

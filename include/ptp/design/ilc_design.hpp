@@ -124,13 +124,16 @@ template <class Band>
 
 /// The search grid and the scoring of choose_ilc. The tolerances are in the FRF's position unit.
 struct IlcSearchParams {
-  double k_ratio_min{0.25};         ///< smallest k / Kp tried
-  double k_ratio_max{1.5};          ///< largest k / Kp tried
-  std::size_t k_steps{6};           ///< k / Kp values, evenly spaced
-  std::size_t tau_max_samples{10};  ///< look-ahead tau = 0 .. this, in samples
+  double k_ratio_min{0.25};  ///< smallest k / Kp tried
+  double k_ratio_max{1.5};   ///< largest k / Kp tried
+  // The default grid: k / Kp in steps of 0.125, tau 0 .. 12 samples, 19 band edges (10 per
+  // decade). A grid half as fine (6 k, 10 edges) missed the design that learns on paper 1's stage
+  // with mass x1.5 (targets from cycle 18 instead of not within 40 cycles). About 0.35 s.
+  std::size_t k_steps{11};          ///< k / Kp values, evenly spaced
+  std::size_t tau_max_samples{12};  ///< look-ahead tau = 0 .. this, in samples
   double cutoff_min_hz{25.0};       ///< lowest band edge tried
   double cutoff_max_hz{250.0};      ///< highest band edge tried (capped below Nyquist)
-  std::size_t cutoff_steps{10};     ///< band edges, geometrically spaced
+  std::size_t cutoff_steps{19};     ///< band edges, geometrically spaced
   std::size_t sections{1};          ///< the band's Butterworth sections (Ilc's Sections)
   unsigned cycles{10};              ///< the cycle whose predicted error is scored
   /// largest |F| allowed at any FRF point: the growth per cycle of whatever the move does not
