@@ -61,9 +61,26 @@ if(PTP_BUILD_EXAMPLES)
   add_test(NAME paper2.machine.design_stops COMMAND ${p2} --quick --set design.step_current=0.05)
   set_tests_properties(paper2.machine.design_stops PROPERTIES PASS_REGULAR_EXPRESSION
                        "the design procedure stopped: step I" FAIL_REGULAR_EXPRESSION "Contouring")
+  # paper 1 at another loop rate: 2 kHz runs the whole demo; a rate whose ILC cycle (160 samples)
+  # cannot hold the moves, or a move of fewer than 5 samples, is refused naming the keys
+  set(p1 $<TARGET_FILE:ptp_paper1>)
+  add_test(NAME paper1.machine.rate_2khz COMMAND ${p1} --quick --set loop.rate_hz=2000)
+  set_tests_properties(paper1.machine.rate_2khz PROPERTIES PASS_REGULAR_EXPRESSION "Scalar types")
+  add_test(NAME paper1.machine.rate_too_high COMMAND ${p1} --quick --set loop.rate_hz=5000)
+  set_tests_properties(paper1.machine.rate_too_high PROPERTIES PASS_REGULAR_EXPRESSION
+                       "loop.rate_hz = 5000 .*move.duration_ms = 15.*at most 3333 Hz"
+                       FAIL_REGULAR_EXPRESSION "Scalar types")
+  add_test(NAME paper1.machine.move_too_short COMMAND ${p1} --quick --set loop.rate_hz=250)
+  set_tests_properties(paper1.machine.move_too_short PROPERTIES PASS_REGULAR_EXPRESSION
+                       "move.duration_ms = 15 .* spans fewer than 5 samples at loop.rate_hz = 250"
+                       FAIL_REGULAR_EXPRESSION "Scalar types")
+  add_test(NAME paper1.machine.contradiction
+           COMMAND ${p1} --quick --set loop.rate_hz=2000 --set plant.period_s=1e-3)
+  set_tests_properties(paper1.machine.contradiction PROPERTIES
+                       PASS_REGULAR_EXPRESSION "plant.period_s = .* contradicts loop.rate_hz")
   # paper 1's procedure on every variant: each ILC design (choose_ilc) and FIR fit completes
   add_test(NAME paper1.sweep COMMAND $<TARGET_FILE:ptp_paper1> --sweep)
-  set_tests_properties(paper1.sweep PROPERTIES PASS_REGULAR_EXPRESSION "of 5 variants pass"
+  set_tests_properties(paper1.sweep PROPERTIES PASS_REGULAR_EXPRESSION "of 6 variants pass"
                        FAIL_REGULAR_EXPRESSION "ILC design:|FIR fit:")
   # the whole procedure on every variant: each design completes and its notch is on the nut mode
   add_test(NAME paper2.sweep COMMAND ${p2} --sweep)

@@ -170,6 +170,47 @@ TEST(Paper1Check, TheStairsOvershootIsTheForceRipple) {
   EXPECT_LE(without[4].settle_ms, kCheckSettleMs);
 }
 
+// Another loop rate is one setting (Setup::set_period): the per-sample settings keep their
+// meaning in time (the SMC's lambda in 1/s and its layer, the ILC's look-ahead), the traces and the
+// FRF follow the period, and the whole procedure runs: at 2 kHz the ILC designed from that FRF
+// meets the targets by cycle 10 and P + FIR + SMC passes the base move.
+TEST(Paper1LoopRate, TheProcedureAtTwoKilohertz) {
+  paper1::Setup s;
+  s.seeds = 2;
+  const paper1::Setup at1k = s;
+  s.set_period(0.5e-3);
+  EXPECT_DOUBLE_EQ(s.plant.period, 0.5e-3);
+  EXPECT_DOUBLE_EQ(s.smc.lambda_per_sample / s.period_s, at1k.smc.lambda_per_sample / at1k.period_s);
+  // in the layer the term is f_max (de + lambda e) / delta: the same U per count of error and per
+  // count/s of error rate (de = T de/dt) at either rate
+  EXPECT_DOUBLE_EQ(s.smc.f_max * s.smc.lambda_per_sample / s.smc.delta,
+                   at1k.smc.f_max * at1k.smc.lambda_per_sample / at1k.smc.delta);
+  EXPECT_DOUBLE_EQ(s.smc.f_max * s.period_s / s.smc.delta, at1k.smc.f_max * at1k.period_s / at1k.smc.delta);
+  EXPECT_EQ(s.ilc.tau_samples, 2 * at1k.ilc.tau_samples);
+  EXPECT_DOUBLE_EQ(s.ilc.sample_rate_hz, 2000.0);
+
+  const auto frf = stage_frf(s.plant);
+  ASSERT_FALSE(frf.empty());
+  EXPECT_GT(frf.back().freq_hz, 990.0);  // up to below the 2 kHz loop's Nyquist
+  EXPECT_LT(frf.back().freq_hz, 1000.0);
+  const auto c = design_ilc(s, frf);
+  ASSERT_EQ(c.status, ptp::Status::ok);
+  apply(s, c);
+  const auto ilc = run_ilc<double>(s, {1});
+  ASSERT_EQ(ilc.kept.size(), 1u);
+  const Trace& tr = ilc.kept.front();
+  EXPECT_DOUBLE_EQ(tr.period, 0.5e-3);
+  EXPECT_DOUBLE_EQ(tr.t[1] - tr.t[0], 0.5e-3);
+  const int met = first_meeting(ilc.cycles);
+  EXPECT_GT(met, 0);
+  EXPECT_LE(met, 10);
+
+  const auto fit = fit_increment_fir<10, 8, true>(ilc.xr_counts, ilc.vhat_units, s.fir_ridge, s.tail_pole());
+  ASSERT_EQ(fit.status, ptp::Status::ok);
+  const auto base = check_cases(s, fit.coeffs)[0];
+  EXPECT_FALSE(check_fails(base)) << base.overshoot_um << " um, " << base.settle_ms << " ms";
+}
+
 TEST(Paper1FirSmc, BaseMoveAndRobustnessCasesWithoutRetraining) {
   const paper1::Setup s;
   const auto c = our_fir();

@@ -111,12 +111,12 @@ ImpactResult run_impact(Config c, const Setup& s, const std::vector<double>& coe
     d.impulse_force = 200.0;  // N, for 2 ms: 0.4 N s, ~50 mm/s kick on 7.9 kg
     d.impulse_duration = 0.002;
     Trace tr = run_config<T>(c, s, coeffs, mv, t_end, static_cast<std::uint64_t>(seed), &d);
-    const auto k0 = static_cast<std::size_t>(std::lround(t_hit / kT));
+    const auto k0 = s.samples(t_hit);
     std::vector<double> after(tr.e.begin() + static_cast<long>(k0), tr.e.end());
     Metrics m;
     m.overshoot_um = segment_metrics(tr, mv, 0, t_hit).overshoot_um;
     m.max_err_um = ptp::sim::max_abs(after) * 1e6;
-    m.settle_ms = ptp::sim::settle_time(after, kT, 0.0, 5e-6) * 1e3;
+    m.settle_ms = ptp::sim::settle_time(after, s.period_s, 0.0, 5e-6) * 1e3;
     r.m = worst(r.m, m);
     if (seed == 1) r.trace = std::move(tr);
   }
@@ -149,17 +149,45 @@ void json_metrics(host::Json& j, const char* key, const Metrics& m) {
       .end_object();
 }
 
-bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
-  auto& p = s.plant;
-  // the machine description's loop rate (docs/machine.md): paper 1's procedure runs at 1 kHz only
-  // so far (its record lengths are samples), so any other rate is refused rather than ignored
-  double rate_hz = 1.0 / kT;
-  if (!host::read_loop_rate(ps, rate_hz, rate_hz, err)) return false;
-  if (rate_hz != 1.0 / kT) {
-    err = "loop.rate_hz = " + std::to_string(rate_hz) + " (" + ps.where("loop.rate_hz") +
-          "): ptp_paper1 runs paper 1's procedure at 1000 Hz only so far";
+/// The ILC cycle is kCycle samples: at the loop period it has to hold the pre-roll, the longest
+/// move learned (the base move or the held-out one) and 20 ms of rest, and a move has to span
+/// at least 5 samples for the look-ahead to shape it. Both limits name the keys that set them.
+bool check_timing(host::ParamSet& ps, const Setup& s, std::string& err) {
+  const double T = s.period_s, longest = std::max(s.duration, kHeldOutDuration);
+  const double pre = static_cast<double>(s.pre_roll) * T, cycle = static_cast<double>(kCycle) * T;
+  const auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return std::string(b);
+  };
+  const auto given = [&](const char* key, double v) {
+    return std::string(key) + " = " + num(v) + " (" + ps.where(key) + ")";
+  };
+  if (pre + longest + 0.020 > cycle + 1e-12) {
+    const double max_rate =
+        static_cast<double>(kCycle - static_cast<std::size_t>(s.pre_roll)) / (longest + 0.020);
+    err = given("loop.rate_hz", 1.0 / T) + ": the ILC cycle of " + std::to_string(kCycle) +
+          " samples lasts " + num(cycle * 1e3) + " ms, too short for the pre-roll (" + num(pre * 1e3) +
+          " ms), the longest move learned (" + num(longest * 1e3) +
+          " ms: " + given("move.duration_ms", s.duration * 1e3) + ", the held-out move " +
+          num(kHeldOutDuration * 1e3) + ") and 20 ms of rest; at most " + num(std::floor(max_rate)) + " Hz";
     return false;
   }
+  if (s.duration < 5.0 * T) {
+    err = given("move.duration_ms", s.duration * 1e3) + " spans fewer than 5 samples at " +
+          given("loop.rate_hz", 1.0 / T) + ": the look-ahead cannot shape it";
+    return false;
+  }
+  return true;
+}
+
+bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
+  auto& p = s.plant;
+  // the machine description's loop rate (docs/machine.md) first: the per-sample defaults (the SMC,
+  // the ILC's look-ahead) are carried to its period, then the keys given override them
+  double rate_hz = 1.0 / s.period_s;
+  if (!host::read_loop_rate(ps, rate_hz, rate_hz, err)) return false;
+  if (rate_hz != 1.0 / s.period_s) s.set_period(1.0 / rate_hz);
   double enc_um = p.encoder.resolution * 1e6, dist_mm = s.distance * 1e3, dur_ms = s.duration * 1e3;
   const bool ok =
       ps.get("plant.mass", p.mass, err) && ps.get("plant.damping", p.damping, err) &&
@@ -198,7 +226,7 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
     err = "move.distance_mm must be in [0, 15] and move.duration_ms >= 5 (counts must fit Q15.16)";
     return false;
   }
-  return true;
+  return check_timing(ps, s, err);
 }
 
 int usage(int rc) {
@@ -229,9 +257,10 @@ void print_ilc_design(const Setup& s) {
   struct Design {
     const char* name;
     double k, tau_s, fc;
-  } designs[] = {{"paper gains", 0.25 * kp, 0.004, 50.0},
-                 {"ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc.tau_samples) * kT, s.ilc.cutoff_hz},
-                 {"from the FRF", chosen.k, static_cast<double>(chosen.tau_samples) * kT, chosen.cutoff_hz}};
+  } designs[] = {
+      {"paper gains", 0.25 * kp, 0.004, 50.0},
+      {"ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc.tau_samples) * s.period_s, s.ilc.cutoff_hz},
+      {"from the FRF", chosen.k, static_cast<double>(chosen.tau_samples) * s.period_s, chosen.cutoff_hz}};
   std::printf(
       "\nILC design on the stage FRF (eqs. 9-12): Kp|G| = 1 at %.1f Hz, so eq. 10 (Kp|G| >> 1) is not the "
       "limit\n",
@@ -262,13 +291,14 @@ void print_ilc_design(const Setup& s) {
   std::printf(
       "  |G^| @1 Hz: error left per cycle at low frequency (eq. 8a); eq. 11 k at 1 Hz; |F| = |1 - Q(1 - "
       "G^)| over\n"
-      "  0.5-500 Hz with the zero-phase band Q (< 1 converges, 1 stalls where Q = 0). No band that keeps "
+      "  0.5-%.0f Hz with the zero-phase band Q (< 1 converges, 1 stalls where Q = 0). No band that keeps "
       "|F| <= 1\n"
       "  everywhere can learn the ~73 Hz closed-loop mode (they stall at 7-50 um); ours exceeds 1 there in "
       "the\n"
       "  linear model, yet 300 cycles on the simulated stage (friction, 0.5 um counts) show no growth\n"
       "  (tests/test_paper1_scenario.cpp). The divergence guard of issue 8 is the safety net on a "
-      "machine.\n");
+      "machine.\n",
+      0.5 / s.period_s);
 }
 
 struct IlcTables {
@@ -280,12 +310,12 @@ IlcTables print_p_only_and_ilc(const Setup& s) {
   const auto ours = run_ilc<double>(s, {1, 10, 40});
   Setup sp = s;
   sp.ilc_k_ratio = 0.25;
-  sp.ilc.tau_samples = 4;
+  sp.ilc.tau_samples = static_cast<std::uint32_t>(s.samples(0.004));  // 4 ms
   sp.ilc.cutoff_hz = 50.0;
   const auto paper_ilc = run_ilc<double>(sp);
   const Trace& p_only = ours.kept.front();
   const Metrics& m1 = ours.cycles.front();
-  const double move_end = (s.pre_roll * kT + s.duration);
+  const double move_end = (s.pre_roll * s.period_s + s.duration);
   const double ring = ringing_period_ms(p_only, move_end);
   std::printf("\nP only (cycle 1)                 paper    ours\n");
   std::printf("  lag at half stroke [ms]       %6.1f  %6.2f\n", 4.5, ours.lag_ms);
@@ -296,9 +326,9 @@ IlcTables print_p_only_and_ilc(const Setup& s) {
   std::printf("  steady-state error [um]       %6.0f  %6.1f\n", 5.0, m1.steady_um);
 
   std::printf(
-      "\nP + ILC per cycle (ours: k/Kp %.2f, tau %u ms, %.0f Hz zero-phase band; paper gains: k/Kp 0.25, "
+      "\nP + ILC per cycle (ours: k/Kp %.2f, tau %g ms, %.0f Hz zero-phase band; paper gains: k/Kp 0.25, "
       "tau 4 ms, 50 Hz)\n",
-      s.ilc_k_ratio, static_cast<unsigned>(s.ilc.tau_samples), s.ilc.cutoff_hz);
+      s.ilc_k_ratio, static_cast<double>(s.ilc.tau_samples) * s.period_s * 1e3, s.ilc.cutoff_hz);
   std::printf("  cycle |        ours: over um  t_s ms  max um | paper gains: over um  t_s ms  max um\n");
   for (std::size_t c = 0; c < ours.cycles.size(); ++c) {
     const auto n = c + 1;
@@ -557,7 +587,7 @@ void write_csv(const std::string& csv_dir, const IlcTables& il, const Table2& tb
   std::vector<double> t, v, f0, f4;
   const auto f0c = fit_position_fir_window<3, 0>(xr_w, v_w, k1, kl, true).coeffs;
   for (std::size_t k = 0; k < kCycle; ++k) {
-    t.push_back(static_cast<double>(k) * kT);
+    t.push_back(static_cast<double>(k) * p_only.period);
     v.push_back(ours.vhat_units[k]);
     double a = 0, b = 0;
     for (std::size_t i = 0; i < 3; ++i)
@@ -644,6 +674,7 @@ void write_json(const std::string& json_file, const Setup& s, const IlcTables& i
 struct Variant {
   const char* name;
   double mass{1}, friction{1};  // factors on the machine's mass and on Coulomb and breakaway
+  double rate_hz{0};            // another loop rate (0: the machine's)
 };
 struct SweepRow {
   std::string name;
@@ -654,6 +685,8 @@ struct SweepRow {
   ptp::SlidingModeParams smc{};             // the SMC the check in motion kept
   int nominal_smc_fails{0};                 // cases failing with the nominal SMC
   std::vector<std::string> fails;
+  double period_s{kT};  // the variant's loop period
+  bool smc_adapted{false};
   double seconds{0};
 };
 constexpr std::array<const char*, 5> kCaseNames{"base", "case 1", "case 2", "case 3a", "case 3b"};
@@ -668,6 +701,8 @@ SweepRow sweep_one(const Setup& nominal, const Variant& v) {
   s.plant.mass *= v.mass;
   s.plant.friction.coulomb *= v.friction;
   s.plant.friction.breakaway *= v.friction;
+  if (v.rate_hz > 0) s.set_period(1.0 / v.rate_hz);
+  row.period_s = s.period_s;
   s.ilc_cycles = 40;
   row.first_fixed = first_meeting(run_ilc<double>(s).cycles);  // the nominal stage's design
   row.ilc = design_ilc(s, stage_frf(s.plant));
@@ -690,6 +725,7 @@ SweepRow sweep_one(const Setup& nominal, const Variant& v) {
   row.cases = mc.cases;
   row.smc = mc.smc;
   row.nominal_smc_fails = mc.nominal_fails;
+  row.smc_adapted = mc.smc.f_max != s.smc.f_max || mc.smc.delta != s.smc.delta;
   for (std::size_t i = 0; i < row.cases.size(); ++i)
     if (check_fails(row.cases[i]))
       row.fails.push_back(std::string(kCaseNames[i]) + ": beyond 12 um or 5 ms" +
@@ -701,7 +737,8 @@ SweepRow sweep_one(const Setup& nominal, const Variant& v) {
 
 int run_sweep(const Setup& s, const std::string& csv_dir) {
   const std::vector<Variant> variants = {
-      {"nominal"}, {"mass x1.5", 1.5}, {"mass x0.7", 0.7}, {"friction x2", 1, 2}, {"friction x0.5", 1, 0.5}};
+      {"nominal"},           {"mass x1.5", 1.5},        {"mass x0.7", 0.7},
+      {"friction x2", 1, 2}, {"friction x0.5", 1, 0.5}, {"loop 2 kHz", 1, 1, 2000.0}};
   std::printf(
       "ptp_paper1 --sweep: the ILC designed from each variant's FRF (choose_ilc), learned 40 cycles, our FIR "
       "fitted\n  to it, P + FIR + SMC on the base move and cases 1-3b (%d noise seed(s), worst reported)\n",
@@ -732,11 +769,11 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
   };
   for (const auto& r : rows) {
     char smc[16];
-    std::snprintf(smc, sizeof smc, "%3.0f/%-2.0f %s", r.smc.f_max, r.smc.delta,
-                  r.smc.f_max != s.smc.f_max || r.smc.delta != s.smc.delta ? "*" : " ");
-    std::printf("  %-14s | %5.2f %4zu %6.1f %6.3f | %5d %5d | %s | %-9s | %s | %s | %s | %s | %s | %s\n",
-                r.name.c_str(), r.ilc.k_ratio, r.ilc.tau_samples, r.ilc.cutoff_hz, r.ilc.worst_factor,
-                r.first_designed, r.first_fixed, pair(r.c10.max_err_um, r.c10.settle_ms), smc,
+    std::snprintf(smc, sizeof smc, "%3.0f/%-2.0f %s", r.smc.f_max, r.smc.delta, r.smc_adapted ? "*" : " ");
+    std::printf("  %-14s | %5.2f %4.1f %6.1f %6.3f | %5d %5d | %s | %-9s | %s | %s | %s | %s | %s | %s\n",
+                r.name.c_str(), r.ilc.k_ratio, static_cast<double>(r.ilc.tau_samples) * r.period_s * 1e3,
+                r.ilc.cutoff_hz, r.ilc.worst_factor, r.first_designed, r.first_fixed,
+                pair(r.c10.max_err_um, r.c10.settle_ms), smc,
                 pair(r.cases[0].overshoot_um, r.cases[0].settle_ms),
                 pair(r.cases[1].overshoot_um, r.cases[1].settle_ms),
                 pair(r.cases[2].overshoot_um, r.cases[2].settle_ms),
@@ -747,24 +784,27 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
   std::printf(
       "  ILC met: the first cycle meeting 8 um / 3 ms / 20 um (-1: not in 40); fixed: the nominal stage's "
       "design\n"
-      "  (k/Kp %.2f, tau %u, %.0f Hz) on the same variant. Criteria (issue 16): ILC met by cycle 10; base "
+      "  (k/Kp %.2f, tau %.1f ms, %.0f Hz) on the same variant. Criteria (issue 16): ILC met by cycle 10; "
+      "base "
       "and\n"
       "  cases 1-3b within 12 um overshoot and 5 ms (5 um-settling), the worst move of each case. SMC: the\n"
-      "  check in motion's choice (U / counts; *: adapted from %.0f / %.0f because a case failed with it)\n",
-      s.ilc_k_ratio, static_cast<unsigned>(s.ilc.tau_samples), s.ilc.cutoff_hz, s.smc.f_max, s.smc.delta);
+      "  check in motion's choice (U / counts; *: adapted from %.0f / %.0f, the layer scaled with the loop\n"
+      "  period, because a case failed with it)\n",
+      s.ilc_k_ratio, static_cast<double>(s.ilc.tau_samples) * s.period_s * 1e3, s.ilc.cutoff_hz, s.smc.f_max,
+      s.smc.delta);
   std::printf("  %zu of %zu variants pass\n", rows.size() - failed, rows.size());
   if (!csv_dir.empty()) {
     std::filesystem::create_directories(csv_dir);
     std::ofstream o(std::filesystem::path(csv_dir) / "sweep1.csv");
-    o << "variant,k_ratio,tau_samples,cutoff_hz,worst_factor,ilc_met,fixed_met,smc_f_max,smc_delta,"
+    o << "variant,rate_hz,k_ratio,tau_samples,cutoff_hz,worst_factor,ilc_met,fixed_met,smc_f_max,smc_delta,"
          "nominal_smc_fails";
     for (const char* c : {"base", "c1", "c2", "c3a", "c3b"})
       o << ',' << c << "_over_um," << c << "_settle_ms";
     o << ",pass\n";
     for (const auto& r : rows) {
-      o << '"' << r.name << "\"," << r.ilc.k_ratio << ',' << r.ilc.tau_samples << ',' << r.ilc.cutoff_hz
-        << ',' << r.ilc.worst_factor << ',' << r.first_designed << ',' << r.first_fixed << ',' << r.smc.f_max
-        << ',' << r.smc.delta << ',' << r.nominal_smc_fails;
+      o << '"' << r.name << "\"," << 1.0 / r.period_s << ',' << r.ilc.k_ratio << ',' << r.ilc.tau_samples
+        << ',' << r.ilc.cutoff_hz << ',' << r.ilc.worst_factor << ',' << r.first_designed << ','
+        << r.first_fixed << ',' << r.smc.f_max << ',' << r.smc.delta << ',' << r.nominal_smc_fails;
       for (const auto& c : r.cases) o << ',' << c.overshoot_um << ',' << c.settle_ms;
       o << ',' << (r.fails.empty() ? 1 : 0) << "\n";
     }

@@ -36,13 +36,14 @@ namespace paper1 {
 
 inline constexpr double kCount = 0.5e-6;     // m per encoder count
 inline constexpr double kU = 1.0 / 32768.0;  // m/s per command unit
-inline constexpr double kT = 1e-3;           // s, 1 kHz
-inline constexpr std::size_t kCycle = 160;   // ILC cycle: pre-roll + 15 ms move + rest
+inline constexpr double kT = 1e-3;           // s, the paper's loop period (1 kHz): Setup's default
+inline constexpr std::size_t kCycle = 160;   // ILC cycle in samples: pre-roll + move + rest
 using Q16 = ptp::fixed<std::int32_t, 16>;    // Q15.16
 
 struct Setup {
-  ptp::sim::LinearStageParams plant{};
-  double kp{200.0};  // 1/s (SI); 3.2768 U/count
+  ptp::sim::LinearStageParams plant{};  // its period is set from period_s (seeded())
+  double period_s{kT};                  // s, the loop period: 1 / loop.rate_hz
+  double kp{200.0};                     // 1/s (SI); 3.2768 U/count
   // ILC (ours by default; the paper's: k_ratio 0.25, tau 4, cutoff 50)
   double ilc_k_ratio{1.0};  // k / Kp: the ILC block's k is this times Kp (ilc.k is not a key)
   // the ILC's look-ahead and band (--set ilc.tau_samples, ilc.cutoff_hz, ...); k and the sample
@@ -51,7 +52,8 @@ struct Setup {
   int ilc_cycles{40};
   int pre_roll{20};  // samples before the move starts (>= max(n2, tau))
   // SMC (per-sample reading: lambda 1/sample, delta in counts, f_max in U); in-layer gain
-  // f_max lambda / delta = 25/8 U/count ~ 190 1/s (paper: f_max 100)
+  // f_max lambda / delta = 25/8 U/count ~ 190 1/s (paper: f_max 100). These are the 1 kHz
+  // values: scale_smc_to_period() carries them to another loop period.
   ptp::SlidingModeParams smc{.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0};
   double fir_ridge{1e-6};  // relative ridge for the increment-form fit
   int seeds{5};            // noise seeds for settling statistics (worst reported)
@@ -62,7 +64,25 @@ struct Setup {
   double tail_corner{50.0};  // rad/s, the OnePoleTail corner (the drive's kvi); 0 = no tail
   [[nodiscard]] double kp_units() const { return kp * kCount / kU; }
   [[nodiscard]] double tail_pole() const {
-    return tail_corner > 0 ? ptp::OnePoleTail<double>::pole_for(tail_corner, kT) : 0.0;
+    return tail_corner > 0 ? ptp::OnePoleTail<double>::pole_for(tail_corner, period_s) : 0.0;
+  }
+  /// Samples in a time t at this loop period (rounded).
+  [[nodiscard]] std::size_t samples(double t) const {
+    return static_cast<std::size_t>(std::lround(t / period_s));
+  }
+  /// A new loop period t, with the per-sample settings keeping their meaning in time. The SMC's
+  /// surface s = de + lambda e differences once per sample, so the same lambda in 1/s is
+  /// lambda t / T per sample, and s (hence the layer delta) scales by the same factor; the ILC's
+  /// look-ahead keeps its time. ptp_paper1 calls it when the loop rate is read, before the keys
+  /// that may override these.
+  void set_period(double t) {
+    const double r = t / period_s;
+    period_s = t;
+    plant.period = t;
+    smc.lambda_per_sample *= r;
+    smc.delta *= r;
+    ilc.tau_samples = static_cast<std::uint32_t>(std::lround(static_cast<double>(ilc.tau_samples) / r));
+    ilc.sample_rate_hz = 1.0 / t;
   }
 };
 
@@ -72,16 +92,17 @@ struct Metrics {
 
 struct Trace {
   std::vector<double> t, xr, x, e, u_fb, u_ff, u_smc;
+  double period{kT};  // s, the loop period the samples are taken at
   void clear() { *this = Trace{}; }
 };
 
-/// The reference of a run: a move sequence in metres, sampled at 1 kHz.
+/// The reference of a run: a move sequence in metres, sampled at the loop period.
 using Moves = ptp::MoveSequence<16>;
 
 inline Metrics measure(const Trace& tr, double start, double target, double move_end) {
   Metrics m;
   m.overshoot_um = ptp::sim::overshoot(tr.x, start, target) * 1e6;
-  m.settle_ms = ptp::sim::settle_time(tr.e, kT, move_end, 5e-6) * 1e3;
+  m.settle_ms = ptp::sim::settle_time(tr.e, tr.period, move_end, 5e-6) * 1e3;
   m.max_err_um = ptp::sim::max_abs(tr.e) * 1e6;
   m.steady_um = ptp::sim::steady_state_error(tr.e, 20) * 1e6;
   return m;
@@ -90,6 +111,7 @@ inline Metrics measure(const Trace& tr, double start, double target, double move
 /// Plant parameters for one noise seed (random force and encoder noise re-seeded).
 inline ptp::sim::LinearStageParams seeded(const Setup& s, std::uint64_t seed) {
   auto p = s.plant;
+  p.period = s.period_s;  // the plant is sampled by the loop
   p.disturbance.seed = seed;
   p.encoder.seed = seed * 7919u + 1u;
   return p;
@@ -112,9 +134,10 @@ IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
   ptp_examples::configure(loop.template block<0>(), {.kp = s.kp_units()});
   ptp::IlcParams ip = s.ilc;
   ip.k = s.ilc_k_ratio * s.kp_units();
-  ip.sample_rate_hz = 1.0 / kT;
+  ip.sample_rate_hz = 1.0 / s.period_s;
   ptp_examples::configure(loop.template block<1>(), ip);
-  const ptp::Poly5Move move{s.pre_roll * kT, s.distance, s.duration};
+  const double dt = s.period_s;
+  const ptp::Poly5Move move{s.pre_roll * dt, s.distance, s.duration};
   IlcResult<T> r;
   ptp::sim::LinearStage plant;
   for (int c = 1; c <= s.ilc_cycles; ++c) {
@@ -124,12 +147,13 @@ IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
     ilc.begin_cycle();
     Q q;
     Trace tr;
+    tr.period = dt;
     for (std::size_t k = 0; k < kCycle; ++k) {
-      const double xr = move.at(static_cast<double>(k) * kT).x;
+      const double xr = move.at(static_cast<double>(k) * dt).x;
       q.push(ptp::from_double<T>(xr / kCount));
       const T xm = ptp::from_double<T>(plant.measured() / kCount);
       const T u = loop.step(q, xm);
-      tr.t.push_back(static_cast<double>(k) * kT);
+      tr.t.push_back(static_cast<double>(k) * dt);
       tr.xr.push_back(xr);
       tr.x.push_back(plant.measured());
       tr.e.push_back(xr - plant.measured());
@@ -149,7 +173,7 @@ IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
     }
     (void)ilc.end_cycle();  // deliberately not checked: a diverging ILC shows in the cycle metrics
     r.cycles.push_back(measure(tr, 0.0, s.distance, move.end_time()));
-    if (c == 1) r.lag_ms = ptp::sim::crossing_lag(tr.xr, tr.x, 0.5 * s.distance, kT) * 1e3;
+    if (c == 1) r.lag_ms = ptp::sim::crossing_lag(tr.xr, tr.x, 0.5 * s.distance, dt) * 1e3;
     for (int kc : keep)
       if (kc == c) r.kept.push_back(tr);
   }
@@ -168,12 +192,13 @@ inline int first_meeting(const std::vector<Metrics>& cs) {
 // ---------------------------------------------------------------------------------------------
 // The ILC designed from the stage's frequency response (ptp::design::choose_ilc)
 
-/// The stage's FRF in controller units (counts per U), 0.5 ... 499.5 Hz in 0.5 Hz steps: what a
-/// sine sweep on the machine measures; here the linear model of the simulated stage (its
-/// friction, cogging and noise are not in it).
+/// The stage's FRF in controller units (counts per U), 0.5 Hz up to below Nyquist (499.5 Hz at
+/// 1 kHz) in 0.5 Hz steps: what a sine sweep on the machine measures; here the linear model of the
+/// simulated stage (its friction, cogging and noise are not in it) at the plant's period.
 inline std::vector<ptp::design::FrfPoint> stage_frf(const ptp::sim::LinearStageParams& p) {
   std::vector<ptp::design::FrfPoint> frf;
-  for (int i = 1; i < 1000; ++i) {
+  const auto n = static_cast<int>(std::lround(1.0 / p.period));  // 0.5 Hz steps to Nyquist
+  for (int i = 1; i < n; ++i) {
     auto g = ptp::sim::linear_stage_frf(p, 0.5 * i);
     g.magnitude *= kU / kCount;
     frf.push_back(g);
@@ -182,15 +207,19 @@ inline std::vector<ptp::design::FrfPoint> stage_frf(const ptp::sim::LinearStageP
 }
 /// k, tau and the band for this stage and the base move, predicted from the FRF: the paper's
 /// targets in counts (20 um during the move, 5 um from 3 ms after its end), scored at cycle 10.
+/// The look-ahead grid spans sp.tau_max_samples at 1 kHz (12 ms by default): the same time at
+/// the setup's loop period.
 inline ptp::design::IlcChoice design_ilc(const Setup& s, const std::vector<ptp::design::FrfPoint>& frf,
                                          ptp::design::IlcSearchParams sp = {}) {
+  const double T = s.period_s;
   std::array<double, kCycle> r{};
-  const ptp::Poly5Move move{s.pre_roll * kT, s.distance, s.duration};
-  for (std::size_t k = 0; k < kCycle; ++k) r[k] = move.at(static_cast<double>(k) * kT).x / kCount;
+  const ptp::Poly5Move move{s.pre_roll * T, s.distance, s.duration};
+  for (std::size_t k = 0; k < kCycle; ++k) r[k] = move.at(static_cast<double>(k) * T).x / kCount;
   sp.move_tolerance = 20e-6 / kCount;
   sp.settle_tolerance = 5e-6 / kCount;
-  const auto settle_from = static_cast<std::size_t>(std::lround((s.pre_roll * kT + s.duration + 0.003) / kT));
-  return ptp::design::choose_ilc(std::span<const ptp::design::FrfPoint>(frf), s.kp_units(), kT, r,
+  sp.tau_max_samples = std::min(kCycle - 1, s.samples(static_cast<double>(sp.tau_max_samples) * kT));
+  const std::size_t settle_from = s.samples(s.pre_roll * T + s.duration + 0.003);
+  return ptp::design::choose_ilc(std::span<const ptp::design::FrfPoint>(frf), s.kp_units(), T, r,
                                  std::min(settle_from, kCycle - 1), sp);
 }
 /// The chosen design into the setup (k as a ratio of Kp, as Setup keeps it).
@@ -324,7 +353,7 @@ inline double position_fir_ssd(const std::vector<double>& w, std::size_t n1, con
 /// The Remark 7 window of a cycle: from the move's start to (T_f + tau) / T after it.
 inline std::pair<std::size_t, std::size_t> remark7_window(const Setup& s, double duration) {
   const auto k1 = static_cast<std::size_t>(s.pre_roll);
-  return {k1, k1 + static_cast<std::size_t>(std::lround(duration / kT)) + s.ilc.tau_samples};
+  return {k1, k1 + s.samples(duration) + s.ilc.tau_samples};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -368,20 +397,22 @@ Trace run_loop(const Setup& s, const std::vector<double>& coeffs, double tail_po
   plant.reset(moves.start_position());
   Q q;
   // the reference generator runs Future samples ahead of the loop
+  const double dt = s.period_s;
   const auto ref = [&](long k) {
-    return ptp::from_double<T>(moves.at(static_cast<double>(k) * kT).x / kCount);
+    return ptp::from_double<T>(moves.at(static_cast<double>(k) * dt).x / kCount);
   };
   q.prime(ref(0));
   for (std::size_t j = 1; j <= Future; ++j) q.push(ref(static_cast<long>(j)));
   Trace tr;
-  const auto n = static_cast<long>(std::lround(t_end / kT));
+  tr.period = dt;
+  const auto n = static_cast<long>(s.samples(t_end));
   for (long k = 0; k < n; ++k) {
     if (k > 0) q.push(ref(k + static_cast<long>(Future)));
-    const double xr = moves.at(static_cast<double>(k) * kT).x;
+    const double xr = moves.at(static_cast<double>(k) * dt).x;
     const T xm = ptp::from_double<T>(plant.measured() / kCount);
     const T u = loop.step(q, xm);
     const double ufb = ptp::to_double(loop.template block<0>().output());  // each block's share, logged
-    tr.t.push_back(static_cast<double>(k) * kT);
+    tr.t.push_back(static_cast<double>(k) * dt);
     tr.xr.push_back(xr);
     tr.x.push_back(plant.measured());
     tr.e.push_back(xr - plant.measured());
@@ -423,15 +454,17 @@ void configure_example_fir_loop(Loop& loop) {
   ptp_examples::configure(loop.template block<3>(), {.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0});
 }
 
-/// Metrics of the segment of a trace belonging to move i of a sequence: until one pre-roll
-/// (20 samples >= the look-ahead n2) before the next move, whose look-ahead acts that early.
+/// Metrics of the segment of a trace belonging to move i of a sequence: until `pre` seconds (one
+/// pre-roll at 1 kHz, at least the look-ahead n2 at any rate ptp_paper1 takes) before the next
+/// move, whose look-ahead acts that early.
 inline Metrics segment_metrics(const Trace& tr, const Moves& moves, std::size_t i, double t_end,
                                double pre = 0.02) {
   const auto& m = moves.move(i);
   const double seg_end = i + 1 < moves.size() ? moves.move(i + 1).start_time - pre : t_end;
-  const auto k0 = static_cast<std::size_t>(std::lround(m.start_time / kT));
-  const auto k1 = std::min(tr.x.size(), static_cast<std::size_t>(std::lround(seg_end / kT)));
+  const auto k0 = static_cast<std::size_t>(std::lround(m.start_time / tr.period));
+  const auto k1 = std::min(tr.x.size(), static_cast<std::size_t>(std::lround(seg_end / tr.period)));
   Trace seg;
+  seg.period = tr.period;
   seg.x.assign(tr.x.begin() + static_cast<long>(k0), tr.x.begin() + static_cast<long>(k1));
   seg.e.assign(tr.e.begin() + static_cast<long>(k0), tr.e.begin() + static_cast<long>(k1));
   const double start = moves.at(m.start_time).x;
@@ -450,7 +483,7 @@ struct CaseMoves {
 /// The base move (eq. 20) and the paper's cases 1-3b; every move starts after a pre-roll, so
 /// the look-ahead acts first.
 inline CaseMoves case_moves(const Setup& s) {
-  const double t0 = s.pre_roll * kT;
+  const double t0 = s.pre_roll * s.period_s;
   CaseMoves m{Moves(0.0), Moves(0.0), Moves(0.0), Moves(0.0), Moves(0.0)};
   ptp_examples::require(m.base.add({t0, s.distance, s.duration}), "base move");
   ptp_examples::require(m.c1.add({t0, 0.008, 0.025}), "c1 move");
