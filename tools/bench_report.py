@@ -83,7 +83,13 @@ LIMITS = """\
   it more; the notch and the CM-NCTF step are its largest gaps. It left the blocks' steps of a
   `PositionLoop` in a call of their own behind `std::apply`'s invoke layers (28 more instructions
   for P + Fir<3,4> + SMC on M4F); the loop now sums them in one fold. On the long FIRs the two are close.
-  The tables list what each compiler does with the same source: no source is tuned for one of them.
+  It also kept a hot helper with a second caller out of line (the SMC's `term()`, for `step()` and
+  `output()`; the notch's `step_bounded()`, for its own step and the controller's), where GCC
+  inlines it. `PTP_CLANG_INLINE` (ptp/scalar.hpp) forces those two for Clang only, because forcing
+  them for GCC measured worse (70.2 against 69.5 on P + Fir<3,4> + SMC on M4F). With Clang it gives
+  CM-NCTF 90.1 / 111 to 82.1 / 102 on M4F (M33: 88.9 / 107 to 80.9 / 98), and on M0+ P + Fir<3,4> +
+  SMC 603.4 to 597.4 and CM-NCTF 368.8 / 680 to 360.8 / 669, at 48 B more stack for that step
+  (92 to 140 B). Apart from that macro, the tables list what each compiler does with the same source.
 - **The call itself.** `kernel_step` is `noipa` for GCC: without it GCC passed the input fields in
   registers to a specialised clone (IPA-SRA), which moved their loads out of the measured region;
   counts published before this fix were 2-4 instructions lower for that reason.

@@ -153,7 +153,7 @@ class ConditionalNotch {
   friend class NctfController;  // passes the PI's saturated output: already within safe_limit
 
   /// step() for x within +-safe_limit<T>().
-  [[nodiscard]] T step_bounded(T x, T e, T ref_rate) noexcept {
+  PTP_CLANG_INLINE [[nodiscard]] T step_bounded(T x, T e, T ref_rate) noexcept {
     // rest_ and on_ hold require_rest and enabled (set_params), so two compares decide; a NaN
     // rate is never at rest, a NaN error never in range
     const T ae = abs(e);

@@ -105,7 +105,7 @@ class SlidingMode {
  private:
   // eq. 18: f_max sat(s / delta). Outside the layer the term is +-f_max with no product; inside
   // |s / delta| < 1, which makes the product cheap in fixed point (mul_fraction)
-  [[nodiscard]] T term(T s) const noexcept {
+  PTP_CLANG_INLINE [[nodiscard]] T term(T s) const noexcept {
     const T r = s * inv_delta_;
     if (!abs_below_one(r)) return r > T{} ? f_max_ : -f_max_;  // NaN: -f_max, as sat() clamps it to -1
     return scalar_traits<T>::mul_fraction(f_max_, r);
