@@ -150,6 +150,36 @@ TEST(Paper1Check, AdaptsTheSmcWhenACaseFails) {
   EXPECT_GT(mc.smc.f_max, s.smc.f_max);
 }
 
+// The sweep's second design step: on the lighter table (mass x0.7) the procedure with Kp 200
+// settles cases by stick-slip (tens of ms past the 5 ms limit); redone with Kp lowered by a
+// quarter it passes every case. The check in motion keeps the Kp that fails less.
+TEST(Paper1Check, ALowerKpSettlesTheLighterTable) {
+  const auto procedure = [](double kp) {
+    paper1::Setup s;
+    s.seeds = 2;
+    s.plant.mass *= 0.7;
+    s.kp = kp;
+    const auto c = design_ilc(s, stage_frf(s.plant));
+    EXPECT_EQ(c.status, ptp::Status::ok);
+    apply(s, c);
+    const auto ilc = run_ilc<double>(s);
+    const auto fit =
+        fit_increment_fir<10, 8, true>(ilc.xr_counts, ilc.vhat_units, s.fir_ridge, s.tail_pole());
+    EXPECT_EQ(fit.status, ptp::Status::ok);
+    return std::pair{first_meeting(ilc.cycles), check_in_motion(s, fit.coeffs)};
+  };
+  const auto [met200, at200] = procedure(200.0);
+  const auto [met150, at150] = procedure(150.0);
+  EXPECT_GE(at200.fails, 1);
+  double worst_settle = 0.0;
+  for (const auto& m : at200.cases) worst_settle = std::max(worst_settle, m.settle_ms);
+  EXPECT_GT(worst_settle, 4.0 * kCheckSettleMs);  // stick-slip, not a near miss
+  EXPECT_EQ(at150.fails, 0);
+  EXPECT_GT(met150, 0);
+  EXPECT_LE(met150, 10);
+  (void)met200;
+}
+
 // Case 3b (a stair to 12 mm) overshoots because of the force ripple: the FIR learned the base move
 // at 0-2 mm. Without the ripple every move of the stair is within a few um.
 TEST(Paper1Check, TheStairsOvershootIsTheForceRipple) {

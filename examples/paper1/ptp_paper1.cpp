@@ -686,25 +686,19 @@ struct SweepRow {
   int nominal_smc_fails{0};                 // cases failing with the nominal SMC
   std::vector<std::string> fails;
   double period_s{kT};  // the variant's loop period
+  double kp{0};         // 1/s, the Kp the procedure kept
   bool smc_adapted{false};
   double seconds{0};
 };
 constexpr std::array<const char*, 5> kCaseNames{"base", "case 1", "case 2", "case 3a", "case 3b"};
+constexpr double kKpLowered = 0.75;  // the check's second Kp, a factor on the machine's
 
-/// One variant: the ILC designed from its FRF, learned for 40 cycles, our FIR fitted to what it
-/// learned, and P + FIR + SMC on the base move and cases 1-3b. Fails against issue 16's goals:
-/// ILC targets by cycle 10; every case within 12 um overshoot and 5 ms 5 um-settling.
-SweepRow sweep_one(const Setup& nominal, const Variant& v) {
-  SweepRow row;
-  row.name = v.name;
-  Setup s = nominal;
-  s.plant.mass *= v.mass;
-  s.plant.friction.coulomb *= v.friction;
-  s.plant.friction.breakaway *= v.friction;
-  if (v.rate_hz > 0) s.set_period(1.0 / v.rate_hz);
-  row.period_s = s.period_s;
-  s.ilc_cycles = 40;
-  row.first_fixed = first_meeting(run_ilc<double>(s).cycles);  // the nominal stage's design
+/// The procedure on one setup: the ILC designed from its FRF, learned for 40 cycles, our FIR fitted
+/// to what it learned, and P + FIR + SMC on the base move and cases 1-3b (the check in motion,
+/// which adapts the SMC). Fails against issue 16's goals: ILC targets by cycle 10; every case
+/// within 12 um overshoot and 5 ms 5 um-settling.
+SweepRow design_and_check(Setup s, SweepRow row) {
+  row.kp = s.kp;
   row.ilc = design_ilc(s, stage_frf(s.plant));
   if (ptp::is_error(row.ilc.status)) {
     row.fails.push_back(std::string("ILC design: ") + ptp::to_string(row.ilc.status));
@@ -730,9 +724,35 @@ SweepRow sweep_one(const Setup& nominal, const Variant& v) {
     if (check_fails(row.cases[i]))
       row.fails.push_back(std::string(kCaseNames[i]) + ": beyond 12 um or 5 ms" +
                           (row.cases[i].overshoot_um > kCheckOvershootUm ? " (overshoot" : " (settling") +
-                          ", SMC f_max " + std::to_string(static_cast<int>(row.smc.f_max)) + " U, delta " +
+                          ", Kp " + std::to_string(static_cast<int>(row.kp)) + ", SMC f_max " +
+                          std::to_string(static_cast<int>(row.smc.f_max)) + " U, delta " +
                           std::to_string(static_cast<int>(row.smc.delta)) + " counts)");
   return row;
+}
+
+/// One variant: the procedure with the machine's Kp and, when anything fails, again with Kp
+/// lowered by a quarter (a design step to redo: the lighter table settles by stick-slip with
+/// the nominal Kp, and a larger Kp is worse on every variant at 1 kHz, docs/paper1.md). The fewer
+/// failures win, then the smaller excess of the cases over the limits, then the machine's Kp.
+SweepRow sweep_one(const Setup& nominal, const Variant& v) {
+  SweepRow row;
+  row.name = v.name;
+  Setup s = nominal;
+  s.plant.mass *= v.mass;
+  s.plant.friction.coulomb *= v.friction;
+  s.plant.friction.breakaway *= v.friction;
+  if (v.rate_hz > 0) s.set_period(1.0 / v.rate_hz);
+  row.period_s = s.period_s;
+  s.ilc_cycles = 40;
+  row.first_fixed = first_meeting(run_ilc<double>(s).cycles);  // the nominal stage's design
+  SweepRow best = design_and_check(s, row);
+  if (best.fails.empty()) return best;
+  Setup lower = s;
+  lower.kp = kKpLowered * s.kp;
+  SweepRow alt = design_and_check(lower, row);
+  const auto key = [](const SweepRow& r) { return std::pair{r.fails.size(), check_score(r.cases).second}; };
+  if (key(alt) < key(best)) best = std::move(alt);
+  return best;
 }
 
 int run_sweep(const Setup& s, const std::string& csv_dir) {
@@ -753,12 +773,13 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
       [&](std::size_t i) { return variants[i].name; });
   for (std::size_t i = 0; i < rows.size(); ++i) rows[i].seconds = secs[i];
   std::printf(
-      "\n  %-14s | %5s %4s %6s %6s | %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | %-11s | %s\n",
-      "variant", "k/Kp", "tau", "band", "|F|", "ILC", "fixed", "cycle 10", "SMC", "base", "case 1", "case 2",
-      "case 3a", "case 3b", "result");
+      "\n  %-14s | %-5s | %5s %4s %6s %6s | %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | %-11s | "
+      "%s\n",
+      "variant", "Kp", "k/Kp", "tau", "band", "|F|", "ILC", "fixed", "cycle 10", "SMC", "base", "case 1",
+      "case 2", "case 3a", "case 3b", "result");
   std::printf(
-      "  %-14s | %5s %4s %6s %6s | %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | %-11s |\n", "",
-      "", "ms", "Hz", "", "met", "met", "max/t_s", "f_max/dlt", "over/t_s", "over/t_s", "over/t_s",
+      "  %-14s | %-5s | %5s %4s %6s %6s | %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | %-11s |\n",
+      "", "1/s", "", "ms", "Hz", "", "met", "met", "max/t_s", "f_max/dlt", "over/t_s", "over/t_s", "over/t_s",
       "over/t_s", "over/t_s");
   const auto pair = [](double a, double b) {
     static char buf[8][16];
@@ -770,15 +791,16 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
   for (const auto& r : rows) {
     char smc[16];
     std::snprintf(smc, sizeof smc, "%3.0f/%-2.0f %s", r.smc.f_max, r.smc.delta, r.smc_adapted ? "*" : " ");
-    std::printf("  %-14s | %5.2f %4.1f %6.1f %6.3f | %5d %5d | %s | %-9s | %s | %s | %s | %s | %s | %s\n",
-                r.name.c_str(), r.ilc.k_ratio, static_cast<double>(r.ilc.tau_samples) * r.period_s * 1e3,
-                r.ilc.cutoff_hz, r.ilc.worst_factor, r.first_designed, r.first_fixed,
-                pair(r.c10.max_err_um, r.c10.settle_ms), smc,
-                pair(r.cases[0].overshoot_um, r.cases[0].settle_ms),
-                pair(r.cases[1].overshoot_um, r.cases[1].settle_ms),
-                pair(r.cases[2].overshoot_um, r.cases[2].settle_ms),
-                pair(r.cases[3].overshoot_um, r.cases[3].settle_ms),
-                pair(r.cases[4].overshoot_um, r.cases[4].settle_ms), r.fails.empty() ? "pass" : "FAIL");
+    std::printf(
+        "  %-14s | %3.0f %s | %5.2f %4.1f %6.1f %6.3f | %5d %5d | %s | %-9s | %s | %s | %s | %s | %s | %s\n",
+        r.name.c_str(), r.kp, r.kp != s.kp ? "*" : " ", r.ilc.k_ratio,
+        static_cast<double>(r.ilc.tau_samples) * r.period_s * 1e3, r.ilc.cutoff_hz, r.ilc.worst_factor,
+        r.first_designed, r.first_fixed, pair(r.c10.max_err_um, r.c10.settle_ms), smc,
+        pair(r.cases[0].overshoot_um, r.cases[0].settle_ms),
+        pair(r.cases[1].overshoot_um, r.cases[1].settle_ms),
+        pair(r.cases[2].overshoot_um, r.cases[2].settle_ms),
+        pair(r.cases[3].overshoot_um, r.cases[3].settle_ms),
+        pair(r.cases[4].overshoot_um, r.cases[4].settle_ms), r.fails.empty() ? "pass" : "FAIL");
   }
   const std::size_t failed = host::print_failures(rows);
   std::printf(
@@ -789,22 +811,24 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
       "and\n"
       "  cases 1-3b within 12 um overshoot and 5 ms (5 um-settling), the worst move of each case. SMC: the\n"
       "  check in motion's choice (U / counts; *: adapted from %.0f / %.0f, the layer scaled with the loop\n"
-      "  period, because a case failed with it)\n",
+      "  period, because a case failed with it). Kp: the procedure's (*: lowered by a quarter, which failed\n"
+      "  less)\n",
       s.ilc_k_ratio, static_cast<double>(s.ilc.tau_samples) * s.period_s * 1e3, s.ilc.cutoff_hz, s.smc.f_max,
       s.smc.delta);
   std::printf("  %zu of %zu variants pass\n", rows.size() - failed, rows.size());
   if (!csv_dir.empty()) {
     std::filesystem::create_directories(csv_dir);
     std::ofstream o(std::filesystem::path(csv_dir) / "sweep1.csv");
-    o << "variant,rate_hz,k_ratio,tau_samples,cutoff_hz,worst_factor,ilc_met,fixed_met,smc_f_max,smc_delta,"
+    o << "variant,rate_hz,kp,k_ratio,tau_samples,cutoff_hz,worst_factor,ilc_met,fixed_met,smc_f_max,smc_"
+         "delta,"
          "nominal_smc_fails";
     for (const char* c : {"base", "c1", "c2", "c3a", "c3b"})
       o << ',' << c << "_over_um," << c << "_settle_ms";
     o << ",pass\n";
     for (const auto& r : rows) {
-      o << '"' << r.name << "\"," << 1.0 / r.period_s << ',' << r.ilc.k_ratio << ',' << r.ilc.tau_samples
-        << ',' << r.ilc.cutoff_hz << ',' << r.ilc.worst_factor << ',' << r.first_designed << ','
-        << r.first_fixed << ',' << r.smc.f_max << ',' << r.smc.delta << ',' << r.nominal_smc_fails;
+      o << '"' << r.name << "\"," << 1.0 / r.period_s << ',' << r.kp << ',' << r.ilc.k_ratio << ','
+        << r.ilc.tau_samples << ',' << r.ilc.cutoff_hz << ',' << r.ilc.worst_factor << ',' << r.first_designed
+        << ',' << r.first_fixed << ',' << r.smc.f_max << ',' << r.smc.delta << ',' << r.nominal_smc_fails;
       for (const auto& c : r.cases) o << ',' << c.overshoot_um << ',' << c.settle_ms;
       o << ',' << (r.fails.empty() ? 1 : 0) << "\n";
     }

@@ -529,17 +529,19 @@ inline bool check_fails(const Metrics& m) {
 /// and both: the in-layer gain f_max lambda / delta stays at most twice the nominal (four times
 /// limit-cycles on the nominal stage). The fewest failing cases win, then the least excess over
 /// the limits, then the earlier candidate (the nominal first).
+/// The cases beyond the limits, and their summed relative excess over them (the tie-break).
+inline std::pair<int, double> check_score(const std::array<Metrics, 5>& r) {
+  int n = 0;
+  double excess = 0.0;
+  for (const Metrics& c : r) {
+    n += check_fails(c) ? 1 : 0;
+    excess += std::max(0.0, c.overshoot_um / kCheckOvershootUm - 1.0) +
+              std::max(0.0, c.settle_ms / kCheckSettleMs - 1.0);
+  }
+  return {n, excess};
+}
 inline MotionCheck check_in_motion(const Setup& s, const std::vector<double>& coeffs) {
-  const auto score = [](const std::array<Metrics, 5>& r) {
-    int n = 0;
-    double excess = 0.0;
-    for (const Metrics& c : r) {
-      n += check_fails(c) ? 1 : 0;
-      excess += std::max(0.0, c.overshoot_um / kCheckOvershootUm - 1.0) +
-                std::max(0.0, c.settle_ms / kCheckSettleMs - 1.0);
-    }
-    return std::pair{n, excess};
-  };
+  const auto score = check_score;
   MotionCheck best;
   best.smc = s.smc;
   best.cases = check_cases(s, coeffs);
