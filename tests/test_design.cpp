@@ -177,6 +177,10 @@ TEST(ChooseIlc, RejectsInvalidInput) {
   bad.max_factor = 0.9;  // below 1: no design could ever be allowed
   EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, r, 38, bad).status,
             ptp::Status::invalid_parameter);
+  IlcSearchParams no_span;
+  no_span.tau_max_s = std::nan("");
+  EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, r, 38, no_span).status,
+            ptp::Status::invalid_parameter);
   auto unsorted = frf;
   std::swap(unsorted[3], unsorted[4]);
   EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(unsorted), 3.0, 1e-3, r, 38, {}).status,
@@ -231,6 +235,29 @@ TEST(ChooseIlc, RespectsTheFactorBoundAndLeadsAMoreLaggingStage) {
   strict.max_factor = 1.0;
   EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(slow_frf), 3.0, 1e-3, r, 38, strict).status,
             ptp::Status::diverging);
+}
+
+// The look-ahead grid is a time: the same tau_max_s spans twice the samples at twice the rate.
+// The slow stage wants more look-ahead than 1 ms, so the bound is what stops it.
+TEST(ChooseIlc, TheLookAheadSpanIsATime) {
+  const auto r = ramp_move(4000);
+  const auto frf = lag_stage(20.0, 1000.0);
+  IlcSearchParams sp;
+  sp.max_factor = 1.1;
+  sp.k_ratio_min = sp.k_ratio_max = 1.0;
+  sp.k_steps = 1;
+  sp.cutoff_min_hz = sp.cutoff_max_hz = 60.0;
+  sp.cutoff_steps = 1;
+  const auto free = choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, r, 38, sp);
+  ASSERT_EQ(free.status, ptp::Status::ok);
+  ASSERT_GT(free.tau_samples, 1u);
+  sp.tau_max_s = 0.001;
+  const auto at1k = choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, r, 38, sp);
+  const auto at2k = choose_ilc(std::span<const FrfPoint>(frf), 3.0, 0.5e-3, r, 38, sp);
+  ASSERT_EQ(at1k.status, ptp::Status::ok);
+  ASSERT_EQ(at2k.status, ptp::Status::ok);
+  EXPECT_EQ(at1k.tau_samples, 1u);
+  EXPECT_EQ(at2k.tau_samples, 2u);
 }
 
 TEST(DesignNoAllocation, FitAndSolve) {

@@ -210,12 +210,13 @@ TEST(Paper1LoopRate, TheProcedureAtTwoKilohertz) {
   const paper1::Setup at1k = s;
   s.set_period(0.5e-3);
   EXPECT_DOUBLE_EQ(s.plant.period, 0.5e-3);
-  EXPECT_DOUBLE_EQ(s.smc.lambda_per_sample / s.period_s, at1k.smc.lambda_per_sample / at1k.period_s);
+  EXPECT_DOUBLE_EQ(s.smc.lambda_per_sample / s.period_s(), at1k.smc.lambda_per_sample / at1k.period_s());
   // in the layer the term is f_max (de + lambda e) / delta: the same U per count of error and per
   // count/s of error rate (de = T de/dt) at either rate
   EXPECT_DOUBLE_EQ(s.smc.f_max * s.smc.lambda_per_sample / s.smc.delta,
                    at1k.smc.f_max * at1k.smc.lambda_per_sample / at1k.smc.delta);
-  EXPECT_DOUBLE_EQ(s.smc.f_max * s.period_s / s.smc.delta, at1k.smc.f_max * at1k.period_s / at1k.smc.delta);
+  EXPECT_DOUBLE_EQ(s.smc.f_max * s.period_s() / s.smc.delta,
+                   at1k.smc.f_max * at1k.period_s() / at1k.smc.delta);
   EXPECT_EQ(s.ilc.tau_samples, 2 * at1k.ilc.tau_samples);
   EXPECT_DOUBLE_EQ(s.ilc.sample_rate_hz, 2000.0);
 

@@ -88,11 +88,9 @@ template <class T>
 CaseResult run_case(Config c, const Setup& s, const std::vector<double>& coeffs, const Moves& mv,
                     double t_end) {
   CaseResult r;
-  for (int seed = 1; seed <= s.seeds; ++seed) {
-    Trace tr = run_config<T>(c, s, coeffs, mv, t_end, static_cast<std::uint64_t>(seed));
-    for (std::size_t i = 0; i < mv.size(); ++i) r.m = worst(r.m, segment_metrics(tr, mv, i, t_end));
-    if (seed == 1) r.trace = std::move(tr);
-  }
+  r.m = worst_over_seeds(
+      s, mv, t_end, [&](std::uint64_t seed) { return run_config<T>(c, s, coeffs, mv, t_end, seed); },
+      &r.trace);
   return r;
 }
 
@@ -116,7 +114,7 @@ ImpactResult run_impact(Config c, const Setup& s, const std::vector<double>& coe
     Metrics m;
     m.overshoot_um = segment_metrics(tr, mv, 0, t_hit).overshoot_um;
     m.max_err_um = ptp::sim::max_abs(after) * 1e6;
-    m.settle_ms = ptp::sim::settle_time(after, s.period_s, 0.0, 5e-6) * 1e3;
+    m.settle_ms = ptp::sim::settle_time(after, s.period_s(), 0.0, 5e-6) * 1e3;
     r.m = worst(r.m, m);
     if (seed == 1) r.trace = std::move(tr);
   }
@@ -153,7 +151,7 @@ void json_metrics(host::Json& j, const char* key, const Metrics& m) {
 /// move learned (the base move or the held-out one) and 20 ms of rest, and a move has to span
 /// at least 5 samples for the look-ahead to shape it. Both limits name the keys that set them.
 bool check_timing(host::ParamSet& ps, const Setup& s, std::string& err) {
-  const double T = s.period_s, longest = std::max(s.duration, kHeldOutDuration);
+  const double T = s.period_s(), longest = std::max(s.duration, kHeldOutDuration);
   const double pre = static_cast<double>(s.pre_roll) * T, cycle = static_cast<double>(kCycle) * T;
   const auto num = [](double v) {
     char b[32];
@@ -185,9 +183,9 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
   auto& p = s.plant;
   // the machine description's loop rate (docs/machine.md) first: the per-sample defaults (the SMC,
   // the ILC's look-ahead) are carried to its period, then the keys given override them
-  double rate_hz = 1.0 / s.period_s;
+  double rate_hz = 1.0 / s.period_s();
   if (!host::read_loop_rate(ps, rate_hz, rate_hz, err)) return false;
-  if (rate_hz != 1.0 / s.period_s) s.set_period(1.0 / rate_hz);
+  if (rate_hz != 1.0 / s.period_s()) s.set_period(1.0 / rate_hz);
   double enc_um = p.encoder.resolution * 1e6, dist_mm = s.distance * 1e3, dur_ms = s.duration * 1e3;
   const bool ok =
       ps.get("plant.mass", p.mass, err) && ps.get("plant.damping", p.damping, err) &&
@@ -259,8 +257,8 @@ void print_ilc_design(const Setup& s) {
     double k, tau_s, fc;
   } designs[] = {
       {"paper gains", 0.25 * kp, 0.004, 50.0},
-      {"ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc.tau_samples) * s.period_s, s.ilc.cutoff_hz},
-      {"from the FRF", chosen.k, static_cast<double>(chosen.tau_samples) * s.period_s, chosen.cutoff_hz}};
+      {"ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc.tau_samples) * s.period_s(), s.ilc.cutoff_hz},
+      {"from the FRF", chosen.k, static_cast<double>(chosen.tau_samples) * s.period_s(), chosen.cutoff_hz}};
   std::printf(
       "\nILC design on the stage FRF (eqs. 9-12): Kp|G| = 1 at %.1f Hz, so eq. 10 (Kp|G| >> 1) is not the "
       "limit\n",
@@ -298,7 +296,7 @@ void print_ilc_design(const Setup& s) {
       "  linear model, yet 300 cycles on the simulated stage (friction, 0.5 um counts) show no growth\n"
       "  (tests/test_paper1_scenario.cpp). The divergence guard of issue 8 is the safety net on a "
       "machine.\n",
-      0.5 / s.period_s);
+      0.5 / s.period_s());
 }
 
 struct IlcTables {
@@ -315,7 +313,7 @@ IlcTables print_p_only_and_ilc(const Setup& s) {
   const auto paper_ilc = run_ilc<double>(sp);
   const Trace& p_only = ours.kept.front();
   const Metrics& m1 = ours.cycles.front();
-  const double move_end = (s.pre_roll * s.period_s + s.duration);
+  const double move_end = (s.pre_roll * s.period_s() + s.duration);
   const double ring = ringing_period_ms(p_only, move_end);
   std::printf("\nP only (cycle 1)                 paper    ours\n");
   std::printf("  lag at half stroke [ms]       %6.1f  %6.2f\n", 4.5, ours.lag_ms);
@@ -328,7 +326,7 @@ IlcTables print_p_only_and_ilc(const Setup& s) {
   std::printf(
       "\nP + ILC per cycle (ours: k/Kp %.2f, tau %g ms, %.0f Hz zero-phase band; paper gains: k/Kp 0.25, "
       "tau 4 ms, 50 Hz)\n",
-      s.ilc_k_ratio, static_cast<double>(s.ilc.tau_samples) * s.period_s * 1e3, s.ilc.cutoff_hz);
+      s.ilc_k_ratio, static_cast<double>(s.ilc.tau_samples) * s.period_s() * 1e3, s.ilc.cutoff_hz);
   std::printf("  cycle |        ours: over um  t_s ms  max um | paper gains: over um  t_s ms  max um\n");
   for (std::size_t c = 0; c < ours.cycles.size(); ++c) {
     const auto n = c + 1;
@@ -742,7 +740,7 @@ SweepRow sweep_one(const Setup& nominal, const Variant& v) {
   s.plant.friction.coulomb *= v.friction;
   s.plant.friction.breakaway *= v.friction;
   if (v.rate_hz > 0) s.set_period(1.0 / v.rate_hz);
-  row.period_s = s.period_s;
+  row.period_s = s.period_s();
   s.ilc_cycles = 40;
   row.first_fixed = first_meeting(run_ilc<double>(s).cycles);  // the nominal stage's design
   SweepRow best = design_and_check(s, row);
@@ -804,24 +802,20 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
   }
   const std::size_t failed = host::print_failures(rows);
   std::printf(
-      "  ILC met: the first cycle meeting 8 um / 3 ms / 20 um (-1: not in 40); fixed: the nominal stage's "
-      "design\n"
-      "  (k/Kp %.2f, tau %.1f ms, %.0f Hz) on the same variant. Criteria (issue 16): ILC met by cycle 10; "
-      "base "
-      "and\n"
-      "  cases 1-3b within 12 um overshoot and 5 ms (5 um-settling), the worst move of each case. SMC: the\n"
-      "  check in motion's choice (U / counts; *: adapted from %.0f / %.0f, the layer scaled with the loop\n"
-      "  period, because a case failed with it). Kp: the procedure's (*: lowered by a quarter, which failed\n"
-      "  less)\n",
-      s.ilc_k_ratio, static_cast<double>(s.ilc.tau_samples) * s.period_s * 1e3, s.ilc.cutoff_hz, s.smc.f_max,
-      s.smc.delta);
+      "  ILC met: the first cycle meeting 8 um / 3 ms / 20 um (-1: not in 40); fixed: the nominal\n"
+      "  stage's design (k/Kp %.2f, tau %.1f ms, %.0f Hz) on the same variant. Criteria (issue 16): ILC\n"
+      "  met by cycle 10; base and cases 1-3b within 12 um overshoot and 5 ms (5 um-settling), the worst\n"
+      "  move of each case. SMC: the check in motion's choice (U / counts; *: adapted from %.0f / %.0f,\n"
+      "  the layer scaled with the loop period, because a case failed with it). Kp: the procedure's\n"
+      "  (*: lowered by a quarter, which failed less)\n",
+      s.ilc_k_ratio, static_cast<double>(s.ilc.tau_samples) * s.period_s() * 1e3, s.ilc.cutoff_hz,
+      s.smc.f_max, s.smc.delta);
   std::printf("  %zu of %zu variants pass\n", rows.size() - failed, rows.size());
   if (!csv_dir.empty()) {
     std::filesystem::create_directories(csv_dir);
     std::ofstream o(std::filesystem::path(csv_dir) / "sweep1.csv");
-    o << "variant,rate_hz,kp,k_ratio,tau_samples,cutoff_hz,worst_factor,ilc_met,fixed_met,smc_f_max,smc_"
-         "delta,"
-         "nominal_smc_fails";
+    o << "variant,rate_hz,kp,k_ratio,tau_samples,cutoff_hz,worst_factor,ilc_met,fixed_met,"
+         "smc_f_max,smc_delta,nominal_smc_fails";
     for (const char* c : {"base", "c1", "c2", "c3a", "c3b"})
       o << ',' << c << "_over_um," << c << "_settle_ms";
     o << ",pass\n";

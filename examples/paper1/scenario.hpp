@@ -41,8 +41,7 @@ inline constexpr std::size_t kCycle = 160;   // ILC cycle in samples: pre-roll +
 using Q16 = ptp::fixed<std::int32_t, 16>;    // Q15.16
 
 struct Setup {
-  ptp::sim::LinearStageParams plant{};  // its period is set from period_s (seeded())
-  double period_s{kT};                  // s, the loop period: 1 / loop.rate_hz
+  ptp::sim::LinearStageParams plant{};  // plant.period is the loop period (set_period)
   double kp{200.0};                     // 1/s (SI); 3.2768 U/count
   // ILC (ours by default; the paper's: k_ratio 0.25, tau 4, cutoff 50)
   double ilc_k_ratio{1.0};  // k / Kp: the ILC block's k is this times Kp (ilc.k is not a key)
@@ -53,7 +52,7 @@ struct Setup {
   int pre_roll{20};  // samples before the move starts (>= max(n2, tau))
   // SMC (per-sample reading: lambda 1/sample, delta in counts, f_max in U); in-layer gain
   // f_max lambda / delta = 25/8 U/count ~ 190 1/s (paper: f_max 100). These are the 1 kHz
-  // values: scale_smc_to_period() carries them to another loop period.
+  // values: set_period() carries them to another loop period.
   ptp::SlidingModeParams smc{.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0};
   double fir_ridge{1e-6};  // relative ridge for the increment-form fit
   int seeds{5};            // noise seeds for settling statistics (worst reported)
@@ -64,11 +63,13 @@ struct Setup {
   double tail_corner{50.0};  // rad/s, the OnePoleTail corner (the drive's kvi); 0 = no tail
   [[nodiscard]] double kp_units() const { return kp * kCount / kU; }
   [[nodiscard]] double tail_pole() const {
-    return tail_corner > 0 ? ptp::OnePoleTail<double>::pole_for(tail_corner, period_s) : 0.0;
+    return tail_corner > 0 ? ptp::OnePoleTail<double>::pole_for(tail_corner, period_s()) : 0.0;
   }
+  /// s, the loop period (1 / loop.rate_hz): the plant is sampled by the loop.
+  [[nodiscard]] double period_s() const { return plant.period; }
   /// Samples in a time t at this loop period (rounded).
   [[nodiscard]] std::size_t samples(double t) const {
-    return static_cast<std::size_t>(std::lround(t / period_s));
+    return static_cast<std::size_t>(std::lround(t / period_s()));
   }
   /// A new loop period t, with the per-sample settings keeping their meaning in time. The SMC's
   /// surface s = de + lambda e differences once per sample, so the same lambda in 1/s is
@@ -76,8 +77,7 @@ struct Setup {
   /// look-ahead keeps its time. ptp_paper1 calls it when the loop rate is read, before the keys
   /// that may override these.
   void set_period(double t) {
-    const double r = t / period_s;
-    period_s = t;
+    const double r = t / plant.period;
     plant.period = t;
     smc.lambda_per_sample *= r;
     smc.delta *= r;
@@ -111,7 +111,6 @@ inline Metrics measure(const Trace& tr, double start, double target, double move
 /// Plant parameters for one noise seed (random force and encoder noise re-seeded).
 inline ptp::sim::LinearStageParams seeded(const Setup& s, std::uint64_t seed) {
   auto p = s.plant;
-  p.period = s.period_s;  // the plant is sampled by the loop
   p.disturbance.seed = seed;
   p.encoder.seed = seed * 7919u + 1u;
   return p;
@@ -134,9 +133,9 @@ IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
   ptp_examples::configure(loop.template block<0>(), {.kp = s.kp_units()});
   ptp::IlcParams ip = s.ilc;
   ip.k = s.ilc_k_ratio * s.kp_units();
-  ip.sample_rate_hz = 1.0 / s.period_s;
+  ip.sample_rate_hz = 1.0 / s.period_s();
   ptp_examples::configure(loop.template block<1>(), ip);
-  const double dt = s.period_s;
+  const double dt = s.period_s();
   const ptp::Poly5Move move{s.pre_roll * dt, s.distance, s.duration};
   IlcResult<T> r;
   ptp::sim::LinearStage plant;
@@ -207,17 +206,14 @@ inline std::vector<ptp::design::FrfPoint> stage_frf(const ptp::sim::LinearStageP
 }
 /// k, tau and the band for this stage and the base move, predicted from the FRF: the paper's
 /// targets in counts (20 um during the move, 5 um from 3 ms after its end), scored at cycle 10.
-/// The look-ahead grid spans sp.tau_max_samples at 1 kHz (12 ms by default): the same time at
-/// the setup's loop period.
 inline ptp::design::IlcChoice design_ilc(const Setup& s, const std::vector<ptp::design::FrfPoint>& frf,
                                          ptp::design::IlcSearchParams sp = {}) {
-  const double T = s.period_s;
+  const double T = s.period_s();
   std::array<double, kCycle> r{};
   const ptp::Poly5Move move{s.pre_roll * T, s.distance, s.duration};
   for (std::size_t k = 0; k < kCycle; ++k) r[k] = move.at(static_cast<double>(k) * T).x / kCount;
   sp.move_tolerance = 20e-6 / kCount;
   sp.settle_tolerance = 5e-6 / kCount;
-  sp.tau_max_samples = std::min(kCycle - 1, s.samples(static_cast<double>(sp.tau_max_samples) * kT));
   const std::size_t settle_from = s.samples(s.pre_roll * T + s.duration + 0.003);
   return ptp::design::choose_ilc(std::span<const ptp::design::FrfPoint>(frf), s.kp_units(), T, r,
                                  std::min(settle_from, kCycle - 1), sp);
@@ -397,7 +393,7 @@ Trace run_loop(const Setup& s, const std::vector<double>& coeffs, double tail_po
   plant.reset(moves.start_position());
   Q q;
   // the reference generator runs Future samples ahead of the loop
-  const double dt = s.period_s;
+  const double dt = s.period_s();
   const auto ref = [&](long k) {
     return ptp::from_double<T>(moves.at(static_cast<double>(k) * dt).x / kCount);
   };
@@ -477,13 +473,26 @@ inline Metrics worst(const Metrics& a, const Metrics& b) {
           std::max(a.max_err_um, b.max_err_um), std::max(a.steady_um, b.steady_um)};
 }
 
+/// Worst metrics over the setup's noise seeds and over the moves of a sequence: run(seed) gives
+/// one seed's trace; the trace of seed 1 goes to *first when given.
+template <class Run>
+Metrics worst_over_seeds(const Setup& s, const Moves& mv, double t_end, Run run, Trace* first = nullptr) {
+  Metrics w;
+  for (int seed = 1; seed <= s.seeds; ++seed) {
+    Trace tr = run(static_cast<std::uint64_t>(seed));
+    for (std::size_t i = 0; i < mv.size(); ++i) w = worst(w, segment_metrics(tr, mv, i, t_end));
+    if (seed == 1 && first != nullptr) *first = std::move(tr);
+  }
+  return w;
+}
+
 struct CaseMoves {
   Moves base, c1, c2, c3a, c3b;
 };
 /// The base move (eq. 20) and the paper's cases 1-3b; every move starts after a pre-roll, so
 /// the look-ahead acts first.
 inline CaseMoves case_moves(const Setup& s) {
-  const double t0 = s.pre_roll * s.period_s;
+  const double t0 = s.pre_roll * s.period_s();
   CaseMoves m{Moves(0.0), Moves(0.0), Moves(0.0), Moves(0.0), Moves(0.0)};
   ptp_examples::require(m.base.add({t0, s.distance, s.duration}), "base move");
   ptp_examples::require(m.c1.add({t0, 0.008, 0.025}), "c1 move");
@@ -512,23 +521,17 @@ inline std::array<Metrics, 5> check_cases(const Setup& s, const std::vector<doub
   const std::array<std::pair<const Moves*, double>, 5> runs{
       {{&m.base, 0.2}, {&m.c1, 0.25}, {&m.c2, 0.4}, {&m.c3a, 0.7}, {&m.c3b, 0.7}}};
   std::array<Metrics, 5> r{};
-  for (std::size_t i = 0; i < runs.size(); ++i)
-    for (int seed = 1; seed <= s.seeds; ++seed) {
-      const Trace tr =
-          run_our_fir<double>(s, coeffs, *runs[i].first, runs[i].second, static_cast<std::uint64_t>(seed));
-      for (std::size_t j = 0; j < runs[i].first->size(); ++j)
-        r[i] = worst(r[i], segment_metrics(tr, *runs[i].first, j, runs[i].second));
-    }
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto& [mv, t_end] = runs[i];
+    r[i] = worst_over_seeds(
+        s, *mv, t_end, [&](std::uint64_t seed) { return run_our_fir<double>(s, coeffs, *mv, t_end, seed); });
+  }
   return r;
 }
 inline bool check_fails(const Metrics& m) {
   return m.overshoot_um > kCheckOvershootUm || m.settle_ms > kCheckSettleMs;
 }
 
-/// The cases with the setup's SMC and, if one fails, with its amplitude doubled, its layer doubled,
-/// and both: the in-layer gain f_max lambda / delta stays at most twice the nominal (four times
-/// limit-cycles on the nominal stage). The fewest failing cases win, then the least excess over
-/// the limits, then the earlier candidate (the nominal first).
 /// The cases beyond the limits, and their summed relative excess over them (the tie-break).
 inline std::pair<int, double> check_score(const std::array<Metrics, 5>& r) {
   int n = 0;
@@ -540,12 +543,15 @@ inline std::pair<int, double> check_score(const std::array<Metrics, 5>& r) {
   }
   return {n, excess};
 }
+/// The cases with the setup's SMC and, if one fails, with its amplitude doubled, its layer doubled,
+/// and both: the in-layer gain f_max lambda / delta stays at most twice the nominal (four times
+/// limit-cycles on the nominal stage). The fewest failing cases win, then the least excess over
+/// the limits, then the earlier candidate (the nominal first).
 inline MotionCheck check_in_motion(const Setup& s, const std::vector<double>& coeffs) {
-  const auto score = check_score;
   MotionCheck best;
   best.smc = s.smc;
   best.cases = check_cases(s, coeffs);
-  auto best_score = score(best.cases);
+  auto best_score = check_score(best.cases);
   best.nominal_fails = best_score.first;
   for (const auto& [amp, layer] : {std::pair{2.0, 1.0}, std::pair{1.0, 2.0}, std::pair{2.0, 2.0}}) {
     if (best_score.first == 0) break;
@@ -553,7 +559,7 @@ inline MotionCheck check_in_motion(const Setup& s, const std::vector<double>& co
     sc.smc.f_max *= amp;
     sc.smc.delta *= layer;
     const auto r = check_cases(sc, coeffs);
-    if (const auto sr = score(r); sr < best_score) {
+    if (const auto sr = check_score(r); sr < best_score) {
       best_score = sr;
       best.cases = r;
       best.smc = sc.smc;

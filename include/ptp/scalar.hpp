@@ -291,7 +291,7 @@ template <Scalar T>
 /// sums of products with coefficients up to 1e6 stay finite: no Inf, so no Inf - Inf = NaN),
 /// 1e100 for double, the whole range for fixed point (which saturates anyway). Blocks clamp their
 /// inputs to it. float's is a power of two so that the test |v| <= limit is one integer compare
-/// against an immediate (see abs_at_most_pow2).
+/// against an immediate (see detail::float_abs_within_pow2).
 template <Scalar T>
 [[nodiscard]] constexpr T safe_limit() noexcept {
   if constexpr (scalar_traits<T>::is_fixed)

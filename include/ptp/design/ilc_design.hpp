@@ -16,6 +16,7 @@
 
 #include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
@@ -126,16 +127,16 @@ template <class Band>
 struct IlcSearchParams {
   double k_ratio_min{0.25};  ///< smallest k / Kp tried
   double k_ratio_max{1.5};   ///< largest k / Kp tried
-  // The default grid: k / Kp in steps of 0.125, tau 0 .. 12 samples, 19 band edges (10 per
+  // The default grid: k / Kp in steps of 0.125, tau 0 .. 12 ms, 19 band edges (10 per
   // decade). A grid half as fine (6 k, 10 edges) missed the design that learns on paper 1's stage
   // with mass x1.5 (targets from cycle 18 instead of not within 40 cycles). About 0.35 s.
-  std::size_t k_steps{11};          ///< k / Kp values, evenly spaced
-  std::size_t tau_max_samples{12};  ///< look-ahead tau = 0 .. this, in samples
-  double cutoff_min_hz{25.0};       ///< lowest band edge tried
-  double cutoff_max_hz{250.0};      ///< highest band edge tried (capped below Nyquist)
-  std::size_t cutoff_steps{19};     ///< band edges, geometrically spaced
-  std::size_t sections{1};          ///< the band's Butterworth sections (Ilc's Sections)
-  unsigned cycles{10};              ///< the cycle whose predicted error is scored
+  std::size_t k_steps{11};       ///< k / Kp values, evenly spaced
+  double tau_max_s{0.012};       ///< look-ahead tau = 0 .. this, in whole samples of the period
+  double cutoff_min_hz{25.0};    ///< lowest band edge tried
+  double cutoff_max_hz{250.0};   ///< highest band edge tried (capped below Nyquist)
+  std::size_t cutoff_steps{19};  ///< band edges, geometrically spaced
+  std::size_t sections{1};       ///< the band's Butterworth sections (Ilc's Sections)
+  unsigned cycles{10};           ///< the cycle whose predicted error is scored
   /// largest |F| allowed at any FRF point: the growth per cycle of whatever the move does not
   /// excite (noise, other moves). 1.0025^300 ~ 2: at most a doubling over 300 cycles. On paper
   /// 1's stage a design at 1.018 met the targets 10 cycles sooner and grew to 143 um by cycle 300.
@@ -146,8 +147,8 @@ struct IlcSearchParams {
   [[nodiscard]] constexpr Status validate() const noexcept {
     const bool ok = k_ratio_min > 0.0 && k_ratio_max >= k_ratio_min && k_steps >= 1 && cutoff_min_hz > 0.0 &&
                     cutoff_max_hz >= cutoff_min_hz && cutoff_steps >= 1 && sections >= 1 && cycles >= 1 &&
-                    max_factor >= 1.0 && move_tolerance > 0.0 && settle_tolerance > 0.0 &&
-                    tau_max_samples < 1000;
+                    max_factor >= 1.0 && move_tolerance > 0.0 && settle_tolerance > 0.0 && tau_max_s >= 0.0 &&
+                    tau_max_s <= 1.0;
     return ok ? Status::ok : Status::invalid_parameter;
   }
 };
@@ -240,13 +241,15 @@ template <std::size_t N>
   const double nyquist = 0.5 / period_s;
   const double fc_max = std::fmin(sp.cutoff_max_hz, 0.9 * nyquist);
   const double fc_min = std::fmin(sp.cutoff_min_hz, fc_max);
+  // tau below the cycle length (IlcParams' rule); the same span in time at any loop rate
+  const std::size_t tau_max = std::min(N - 1, static_cast<std::size_t>(std::lround(sp.tau_max_s / period_s)));
   for (std::size_t ik = 0; ik < sp.k_steps; ++ik) {
     const double kr = sp.k_steps == 1
                           ? sp.k_ratio_min
                           : sp.k_ratio_min + (sp.k_ratio_max - sp.k_ratio_min) * static_cast<double>(ik) /
                                                  static_cast<double>(sp.k_steps - 1);
     const double k = kr * kp;
-    for (std::size_t tau = 0; tau <= sp.tau_max_samples; ++tau) {
+    for (std::size_t tau = 0; tau <= tau_max; ++tau) {
       const double tau_s = static_cast<double>(tau) * period_s;
       for (std::size_t ic = 0; ic < sp.cutoff_steps; ++ic) {
         const double fc =
