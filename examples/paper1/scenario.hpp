@@ -522,7 +522,8 @@ inline std::array<Metrics, 5> check_cases(const Setup& s, const std::vector<doub
       {{&m.base, 0.2}, {&m.c1, 0.25}, {&m.c2, 0.4}, {&m.c3a, 0.7}, {&m.c3b, 0.7}}};
   std::array<Metrics, 5> r{};
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    const auto& [mv, t_end] = runs[i];
+    const Moves* mv = runs[i].first;  // named copies: Clang 14 does not capture structured bindings
+    const double t_end = runs[i].second;
     r[i] = worst_over_seeds(
         s, *mv, t_end, [&](std::uint64_t seed) { return run_our_fir<double>(s, coeffs, *mv, t_end, seed); });
   }
