@@ -181,6 +181,13 @@ TEST(ChooseIlc, RejectsInvalidInput) {
   no_span.tau_max_s = std::nan("");
   EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, r, 38, no_span).status,
             ptp::Status::invalid_parameter);
+  for (const auto& [lo, hi] : {std::pair<std::size_t, std::size_t>{0, 1}, {2, 1}, {1, 5}}) {
+    IlcSearchParams order;  // band sections: at least one, a range, at most four
+    order.min_sections = lo;
+    order.max_sections = hi;
+    EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, r, 38, order).status,
+              ptp::Status::invalid_parameter);
+  }
   auto unsorted = frf;
   std::swap(unsorted[3], unsorted[4]);
   EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(unsorted), 3.0, 1e-3, r, 38, {}).status,
@@ -201,6 +208,26 @@ TEST(ChooseIlc, PredictsThePOnlyError) {
   const double vmax = 4000.0 * 1.875 / 0.015;  // counts/s at the middle of the fifth-order move
   EXPECT_NEAR(c.p_only_max, vmax / (kp * 1000.0), 0.1 * vmax / (kp * 1000.0));
   EXPECT_LT(c.move_max, 0.1 * c.p_only_max);  // ten cycles learn most of it
+}
+
+// The band's order is searched with k, tau and the edge: the default range (one or two sections)
+// keeps the better of the two single-order searches, and reports its order.
+TEST(ChooseIlc, SearchesTheBandsOrder) {
+  const auto frf = lag_stage(30.0, 1000.0);
+  const auto r = ramp_move(4000);
+  std::array<IlcChoice, 2> single{};
+  for (std::size_t n = 1; n <= 2; ++n) {
+    single[n - 1] = choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, r, 38,
+                               IlcSearchParams{.min_sections = n, .max_sections = n});
+    ASSERT_EQ(single[n - 1].status, ptp::Status::ok);
+    EXPECT_EQ(single[n - 1].sections, n);
+  }
+  const auto both = choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, r, 38, {});
+  ASSERT_EQ(both.status, ptp::Status::ok);
+  const std::size_t better = single[1].score < single[0].score ? 2 : 1;
+  EXPECT_EQ(both.sections, better);
+  EXPECT_DOUBLE_EQ(both.score, single[better - 1].score);
+  EXPECT_EQ(both.candidates, single[0].candidates + single[1].candidates);
 }
 
 // Every candidate obeys the growth bound, and with k and the band held, a slower stage (more

@@ -94,10 +94,15 @@ TEST(Paper1IlcDesign, FromTheFrfOnAHeavierTable) {
   heavy.ilc_cycles = 300;
   const int fixed = first_meeting(run_ilc<double>(heavy).cycles);
   const auto frf = stage_frf(heavy.plant);
-  const auto growth = [](const std::vector<Metrics>& cs) {  // cycle 300 against the best from cycle 10
-    double best = 1e9;
-    for (std::size_t c = 9; c < cs.size(); ++c) best = std::min(best, cs[c].max_err_um);
-    return cs.back().max_err_um / best;
+  // the worst of cycles 251-300 against the worst of cycles 10-50: a window, because a single
+  // cycle wanders with its noise seed (4-15 um over 800 cycles with either band order here)
+  const auto window = [](const std::vector<Metrics>& cs, std::size_t from, std::size_t to) {
+    double w = 0.0;
+    for (std::size_t c = from - 1; c < to; ++c) w = std::max(w, cs[c].max_err_um);
+    return w;
+  };
+  const auto growth = [&](const std::vector<Metrics>& cs) {
+    return window(cs, 251, 300) / window(cs, 10, 50);
   };
   ptp::design::IlcSearchParams loose;
   loose.max_factor = 1.1;
@@ -119,10 +124,22 @@ TEST(Paper1IlcDesign, FromTheFrfOnAHeavierTable) {
   apply(h2, safe);
   const auto r2 = run_ilc<double>(h2);
   EXPECT_LT(growth(r2.cycles), 2.0);
-  // the default grid finds a design that learns this table: 18 cycles (a grid half as fine chose
-  // k/Kp 0.5, tau 7, 90 Hz, which had not met the targets after 40 cycles)
+  EXPECT_LT(window(r2.cycles, 10, 300), 20.0);  // never back beyond the move target
+  // the default grid finds a design that learns this table: 14 cycles, with a two-section band
+  // (a grid half as fine chose k/Kp 0.5, tau 7, 90 Hz, which had not met the targets after 40
+  // cycles); the best one-section design needs 18
   EXPECT_GT(first_meeting(r2.cycles), 0);
   EXPECT_LE(first_meeting(r2.cycles), 20);
+  EXPECT_EQ(safe.sections, 2u);
+  const auto one = design_ilc(heavy, frf, {.min_sections = 1, .max_sections = 1});
+  ASSERT_EQ(one.status, ptp::Status::ok);
+  EXPECT_EQ(one.sections, 1u);
+  EXPECT_GT(one.score, safe.score);
+  paper1::Setup h3 = heavy;
+  h3.ilc_cycles = 40;
+  apply(h3, one);
+  const int met_one = first_meeting(run_ilc<double>(h3).cycles);
+  EXPECT_TRUE(met_one < 0 || met_one > first_meeting(r2.cycles));
 }
 
 // The check in motion of the sweep: on friction x2 (the ILC designed from that stage's FRF, our
@@ -159,8 +176,11 @@ TEST(Paper1Check, ALowerKpSettlesTheLighterTable) {
     s.seeds = 2;
     s.plant.mass *= 0.7;
     s.kp = kp;
-    const auto c = design_ilc(s, stage_frf(s.plant));
+    // the one-section band (the sweep tries both orders; the FIR fitted to what the two-section
+    // design learns settles case 1 in 7 ms on this table at Kp 150)
+    const auto c = design_ilc(s, stage_frf(s.plant), {.min_sections = 1, .max_sections = 1});
     EXPECT_EQ(c.status, ptp::Status::ok);
+    EXPECT_EQ(c.sections, 1u);
     apply(s, c);
     const auto ilc = run_ilc<double>(s);
     const auto fit =

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -200,6 +201,7 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
       ps.get("plant.random_force", p.disturbance.random_std, err) &&
       ps.get("plant.encoder_um", enc_um, err) && ps.get("ctrl.kp", s.kp, err) &&
       ps.get("ilc.k_ratio", s.ilc_k_ratio, err) && ps.get_int("ilc.cycles", s.ilc_cycles, err) &&
+      ps.get_int("ilc.sections", s.ilc_sections, err) &&
       host::FieldKeys<ptp::IlcParams>("ilc", {"k", "sample_rate_hz"}).read_into(ps, s.ilc, err) &&
       host::FieldKeys<ptp::SlidingModeParams>("smc").read_into(ps, s.smc, err) &&
       ps.get("fir.ridge", s.fir_ridge, err) && ps.get("fir.tail_corner", s.tail_corner, err) &&
@@ -213,11 +215,11 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
     err = std::string("plant parameters rejected: ") + ptp::to_string(st);
     return false;
   }
-  if (s.ilc_cycles < 1 || s.seeds < 1 || s.ilc.tau_samples >= kCycle || !(s.kp > 0) || !(s.ilc_k_ratio > 0)) {
+  if (s.ilc_cycles < 1 || s.seeds < 1 || s.ilc.tau_samples >= kCycle || !(s.kp > 0) || !(s.ilc_k_ratio > 0) ||
+      s.ilc_sections < 1 || s.ilc_sections > 2) {
     err =
         "controller parameters out of range (ilc.cycles >= 1, run.seeds >= 1, ilc.tau_samples < 160, ctrl.kp "
-        "> 0, "
-        "ilc.k_ratio > 0)";
+        "> 0, ilc.k_ratio > 0, ilc.sections 1 or 2)";
     return false;
   }
   if (s.distance < 0 || s.distance > 0.015 || !(s.duration >= 0.005)) {
@@ -255,10 +257,12 @@ void print_ilc_design(const Setup& s) {
   struct Design {
     const char* name;
     double k, tau_s, fc;
-  } designs[] = {
-      {"paper gains", 0.25 * kp, 0.004, 50.0},
-      {"ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc.tau_samples) * s.period_s(), s.ilc.cutoff_hz},
-      {"from the FRF", chosen.k, static_cast<double>(chosen.tau_samples) * s.period_s(), chosen.cutoff_hz}};
+    std::size_t sections;
+  } designs[] = {{"paper gains", 0.25 * kp, 0.004, 50.0, 1},
+                 {"ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc.tau_samples) * s.period_s(),
+                  s.ilc.cutoff_hz, s.ilc_sections},
+                 {"from the FRF", chosen.k, static_cast<double>(chosen.tau_samples) * s.period_s(),
+                  chosen.cutoff_hz, chosen.sections}};
   std::printf(
       "\nILC design on the stage FRF (eqs. 9-12): Kp|G| = 1 at %.1f Hz, so eq. 10 (Kp|G| >> 1) is not the "
       "limit\n",
@@ -268,16 +272,19 @@ void print_ilc_design(const Setup& s) {
   for (const auto& d : designs) {
     double worst = 0, f_worst = 0;
     for (const auto& g : frf) {
-      const double F = dz::ilc_factor_filtered(g, kp, d.k, d.tau_s, dz::zero_phase_gain(g.freq_hz, d.fc, 1));
+      const double F =
+          dz::ilc_factor_filtered(g, kp, d.k, d.tau_s, dz::zero_phase_gain(g.freq_hz, d.fc, d.sections));
       if (F > worst) {
         worst = F;
         f_worst = g.freq_hz;
       }
     }
-    std::printf("  %-12s %6.2f %6.1f | %7.1f Hz %7.1f Hz | %12.3f %12.2f | %.3f at %.1f Hz (%.0f Hz band)\n",
-                d.name, d.k / kp, d.tau_s * 1e3, dz::learning_band_model_free(kp, d.k, d.tau_s),
-                dz::learning_band_exact(frf, kp, d.k, d.tau_s), dz::ilc_factor(frf[1], kp, d.k, d.tau_s),
-                dz::optimal_learning_gain(frf[1], kp, d.tau_s) / kp, worst, f_worst, d.fc);
+    std::printf(
+        "  %-12s %6.2f %6.1f | %7.1f Hz %7.1f Hz | %12.3f %12.2f | %.3f at %.1f Hz (%.0f Hz band, %zu "
+        "sect.)\n",
+        d.name, d.k / kp, d.tau_s * 1e3, dz::learning_band_model_free(kp, d.k, d.tau_s),
+        dz::learning_band_exact(frf, kp, d.k, d.tau_s), dz::ilc_factor(frf[1], kp, d.k, d.tau_s),
+        dz::optimal_learning_gain(frf[1], kp, d.tau_s) / kp, worst, f_worst, d.fc, d.sections);
   }
   std::printf(
       "  from the FRF: choose_ilc (%s, %zu candidates with |F| <= 1.0025): the P-only error of the move "
@@ -695,9 +702,9 @@ constexpr double kKpLowered = 0.75;  // the check's second Kp, a factor on the m
 /// to what it learned, and P + FIR + SMC on the base move and cases 1-3b (the check in motion,
 /// which adapts the SMC). Fails against issue 16's goals: ILC targets by cycle 10; every case
 /// within 12 um overshoot and 5 ms 5 um-settling.
-SweepRow design_and_check(Setup s, SweepRow row) {
+SweepRow design_and_check(Setup s, SweepRow row, const ptp::design::IlcChoice& design) {
   row.kp = s.kp;
-  row.ilc = design_ilc(s, stage_frf(s.plant));
+  row.ilc = design;
   if (ptp::is_error(row.ilc.status)) {
     row.fails.push_back(std::string("ILC design: ") + ptp::to_string(row.ilc.status));
     return row;
@@ -730,8 +737,12 @@ SweepRow design_and_check(Setup s, SweepRow row) {
 
 /// One variant: the procedure with the machine's Kp and, when anything fails, again with Kp
 /// lowered by a quarter (a design step to redo: the lighter table settles by stick-slip with
-/// the nominal Kp, and a larger Kp is worse on every variant at 1 kHz, docs/paper1.md). The fewer
-/// failures win, then the smaller excess of the cases over the limits, then the machine's Kp.
+/// the nominal Kp, and a larger Kp is worse on every variant at 1 kHz, docs/paper1.md). At each
+/// Kp the ILC design with the better predicted error goes first, then the best design with the
+/// other band order (one or two sections): the prediction has no friction, and the FIR fitted to
+/// what each learned generalises differently to the cases. The first candidate that passes
+/// everything ends the search; otherwise the fewer failures win, then the smaller excess of the
+/// cases over the limits, then the earlier candidate.
 SweepRow sweep_one(const Setup& nominal, const Variant& v) {
   SweepRow row;
   row.name = v.name;
@@ -743,14 +754,25 @@ SweepRow sweep_one(const Setup& nominal, const Variant& v) {
   row.period_s = s.period_s();
   s.ilc_cycles = 40;
   row.first_fixed = first_meeting(run_ilc<double>(s).cycles);  // the nominal stage's design
-  SweepRow best = design_and_check(s, row);
-  if (best.fails.empty()) return best;
-  Setup lower = s;
-  lower.kp = kKpLowered * s.kp;
-  SweepRow alt = design_and_check(lower, row);
+  const auto frf = stage_frf(s.plant);
   const auto key = [](const SweepRow& r) { return std::pair{r.fails.size(), check_score(r.cases).second}; };
-  if (key(alt) < key(best)) best = std::move(alt);
-  return best;
+  std::optional<SweepRow> best;
+  for (const double kp : {s.kp, kKpLowered * s.kp}) {
+    Setup sk = s;
+    sk.kp = kp;
+    std::array<ptp::design::IlcChoice, 2> designs{};
+    for (std::size_t n = 1; n <= 2; ++n)
+      designs[n - 1] = design_ilc(sk, frf, {.min_sections = n, .max_sections = n});
+    if (designs[1].status == ptp::Status::ok &&
+        (designs[0].status != ptp::Status::ok || designs[1].score < designs[0].score))
+      std::swap(designs[0], designs[1]);
+    for (const auto& d : designs) {
+      SweepRow r = design_and_check(sk, row, d);
+      if (!best || key(r) < key(*best)) best = std::move(r);
+      if (best->fails.empty()) return *best;
+    }
+  }
+  return *best;
 }
 
 int run_sweep(const Setup& s, const std::string& csv_dir) {
@@ -771,14 +793,16 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
       [&](std::size_t i) { return variants[i].name; });
   for (std::size_t i = 0; i < rows.size(); ++i) rows[i].seconds = secs[i];
   std::printf(
-      "\n  %-14s | %-5s | %5s %4s %6s %6s | %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | %-11s | "
+      "\n  %-14s | %-5s | %5s %4s %6s %2s %6s | %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | "
+      "%-11s | "
       "%s\n",
-      "variant", "Kp", "k/Kp", "tau", "band", "|F|", "ILC", "fixed", "cycle 10", "SMC", "base", "case 1",
+      "variant", "Kp", "k/Kp", "tau", "band", "S", "|F|", "ILC", "fixed", "cycle 10", "SMC", "base", "case 1",
       "case 2", "case 3a", "case 3b", "result");
   std::printf(
-      "  %-14s | %-5s | %5s %4s %6s %6s | %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | %-11s |\n",
-      "", "1/s", "", "ms", "Hz", "", "met", "met", "max/t_s", "f_max/dlt", "over/t_s", "over/t_s", "over/t_s",
-      "over/t_s", "over/t_s");
+      "  %-14s | %-5s | %5s %4s %6s %2s %6s | %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | %-11s "
+      "|\n",
+      "", "1/s", "", "ms", "Hz", "", "", "met", "met", "max/t_s", "f_max/dlt", "over/t_s", "over/t_s",
+      "over/t_s", "over/t_s", "over/t_s");
   const auto pair = [](double a, double b) {
     static char buf[8][16];
     static int i = 0;
@@ -790,10 +814,11 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
     char smc[16];
     std::snprintf(smc, sizeof smc, "%3.0f/%-2.0f %s", r.smc.f_max, r.smc.delta, r.smc_adapted ? "*" : " ");
     std::printf(
-        "  %-14s | %3.0f %s | %5.2f %4.1f %6.1f %6.3f | %5d %5d | %s | %-9s | %s | %s | %s | %s | %s | %s\n",
+        "  %-14s | %3.0f %s | %5.2f %4.1f %6.1f %2zu %6.3f | %5d %5d | %s | %-9s | %s | %s | %s | %s | %s | "
+        "%s\n",
         r.name.c_str(), r.kp, r.kp != s.kp ? "*" : " ", r.ilc.k_ratio,
-        static_cast<double>(r.ilc.tau_samples) * r.period_s * 1e3, r.ilc.cutoff_hz, r.ilc.worst_factor,
-        r.first_designed, r.first_fixed, pair(r.c10.max_err_um, r.c10.settle_ms), smc,
+        static_cast<double>(r.ilc.tau_samples) * r.period_s * 1e3, r.ilc.cutoff_hz, r.ilc.sections,
+        r.ilc.worst_factor, r.first_designed, r.first_fixed, pair(r.c10.max_err_um, r.c10.settle_ms), smc,
         pair(r.cases[0].overshoot_um, r.cases[0].settle_ms),
         pair(r.cases[1].overshoot_um, r.cases[1].settle_ms),
         pair(r.cases[2].overshoot_um, r.cases[2].settle_ms),
@@ -803,26 +828,27 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
   const std::size_t failed = host::print_failures(rows);
   std::printf(
       "  ILC met: the first cycle meeting 8 um / 3 ms / 20 um (-1: not in 40); fixed: the nominal\n"
-      "  stage's design (k/Kp %.2f, tau %.1f ms, %.0f Hz) on the same variant. Criteria (issue 16): ILC\n"
-      "  met by cycle 10; base and cases 1-3b within 12 um overshoot and 5 ms (5 um-settling), the worst\n"
-      "  move of each case. SMC: the check in motion's choice (U / counts; *: adapted from %.0f / %.0f,\n"
-      "  the layer scaled with the loop period, because a case failed with it). Kp: the procedure's\n"
-      "  (*: lowered by a quarter, which failed less)\n",
+      "  stage's design (k/Kp %.2f, tau %.1f ms, %.0f Hz) on the same variant; S: the band's sections.\n"
+      "  Criteria (issue 16): ILC met by cycle 10; base and cases 1-3b within 12 um overshoot and 5 ms\n"
+      "  (5 um-settling), the worst move of each case. SMC: the check in motion's choice (U / counts;\n"
+      "  *: adapted from %.0f / %.0f, the layer scaled with the loop period, because a case failed with\n"
+      "  it). Kp: the procedure's (*: lowered by a quarter, which failed less)\n",
       s.ilc_k_ratio, static_cast<double>(s.ilc.tau_samples) * s.period_s() * 1e3, s.ilc.cutoff_hz,
       s.smc.f_max, s.smc.delta);
   std::printf("  %zu of %zu variants pass\n", rows.size() - failed, rows.size());
   if (!csv_dir.empty()) {
     std::filesystem::create_directories(csv_dir);
     std::ofstream o(std::filesystem::path(csv_dir) / "sweep1.csv");
-    o << "variant,rate_hz,kp,k_ratio,tau_samples,cutoff_hz,worst_factor,ilc_met,fixed_met,"
+    o << "variant,rate_hz,kp,k_ratio,tau_samples,cutoff_hz,sections,worst_factor,ilc_met,fixed_met,"
          "smc_f_max,smc_delta,nominal_smc_fails";
     for (const char* c : {"base", "c1", "c2", "c3a", "c3b"})
       o << ',' << c << "_over_um," << c << "_settle_ms";
     o << ",pass\n";
     for (const auto& r : rows) {
       o << '"' << r.name << "\"," << 1.0 / r.period_s << ',' << r.kp << ',' << r.ilc.k_ratio << ','
-        << r.ilc.tau_samples << ',' << r.ilc.cutoff_hz << ',' << r.ilc.worst_factor << ',' << r.first_designed
-        << ',' << r.first_fixed << ',' << r.smc.f_max << ',' << r.smc.delta << ',' << r.nominal_smc_fails;
+        << r.ilc.tau_samples << ',' << r.ilc.cutoff_hz << ',' << r.ilc.sections << ',' << r.ilc.worst_factor
+        << ',' << r.first_designed << ',' << r.first_fixed << ',' << r.smc.f_max << ',' << r.smc.delta << ','
+        << r.nominal_smc_fails;
       for (const auto& c : r.cases) o << ',' << c.overshoot_um << ',' << c.settle_ms;
       o << ',' << (r.fails.empty() ? 1 : 0) << "\n";
     }

@@ -48,6 +48,8 @@ struct Setup {
   // the ILC's look-ahead and band (--set ilc.tau_samples, ilc.cutoff_hz, ...); k and the sample
   // rate are filled in from k_ratio and the loop rate when the block is configured
   ptp::IlcParams ilc{.k = 1.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1.0 / kT};
+  // the band's Butterworth sections (Ilc's FilterSections): 1 or 2, chosen by the design
+  std::size_t ilc_sections{1};
   int ilc_cycles{40};
   int pre_roll{20};  // samples before the move starts (>= max(n2, tau))
   // SMC (per-sample reading: lambda 1/sample, delta in counts, f_max in U); in-layer gain
@@ -126,8 +128,8 @@ struct IlcResult {
   double lag_ms{0};                           // cycle 1 (P only): lag at half stroke
 };
 
-template <class T, std::size_t Sections = 1>
-IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
+template <class T, std::size_t Sections>
+IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep) {
   using Q = ptp::LookaheadQueue<T, 1, 0>;
   ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Ilc<T, kCycle, Sections>> loop;
   ptp_examples::configure(loop.template block<0>(), {.kp = s.kp_units()});
@@ -179,6 +181,13 @@ IlcResult<T> run_ilc(const Setup& s, std::vector<int> keep = {}) {
   return r;
 }
 
+/// P + ILC over s.ilc_cycles cycles of the base move, with the band of s.ilc_sections sections
+/// (the Ilc's FilterSections is a compile-time size: one instance per count).
+template <class T>
+IlcResult<T> run_ilc(const Setup& s, const std::vector<int>& keep = {}) {
+  return s.ilc_sections == 2 ? run_ilc_sections<T, 2>(s, keep) : run_ilc_sections<T, 1>(s, keep);
+}
+
 /// The first cycle meeting the paper's ILC targets (overshoot <= 8 um, 5 um-settling <= 3 ms,
 /// max error <= 20 um); -1 when none does.
 inline int first_meeting(const std::vector<Metrics>& cs) {
@@ -223,6 +232,7 @@ inline void apply(Setup& s, const ptp::design::IlcChoice& c) {
   s.ilc_k_ratio = c.k_ratio;
   s.ilc.tau_samples = static_cast<std::uint32_t>(c.tau_samples);
   s.ilc.cutoff_hz = c.cutoff_hz;
+  s.ilc_sections = c.sections;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -310,14 +310,16 @@ int main(int argc, char** argv) {
           "point.");
       h.num("kIlcK", c.k)
           .num("kIlcTauSamples", static_cast<double>(c.tau_samples))
-          .num("kIlcBandHz", c.cutoff_hz, "the zero-phase band's cut-off (IlcParams::cutoff_hz)");
+          .num("kIlcBandHz", c.cutoff_hz, "the zero-phase band's cut-off (IlcParams::cutoff_hz)")
+          .line("inline constexpr unsigned kIlcSections = " + std::to_string(c.sections) +
+                ";  // the band's sections: ptp::Ilc<T, N, kIlcSections>");
       report += "Chosen for the move (" + fmt(mv.distance) + " in " + fmt(mv.duration_s) + " s, cycle of " +
                 std::to_string(r.cycle_samples) + " samples): k = " + fmt(c.k) + " (k/Kp " + fmt(c.k_ratio) +
                 "), tau = " + std::to_string(c.tau_samples) + " samples, band " + fmt(c.cutoff_hz) +
-                " Hz; worst |F| " + fmt(c.worst_factor) + " at " + fmt(c.worst_factor_hz) +
-                " Hz; predicted max error: P only " + fmt(c.p_only_max) + ", after 10 cycles " +
-                fmt(c.move_max) + " during the move and " + fmt(c.settle_max) + " from 3 ms after it (" +
-                std::to_string(c.candidates) +
+                " Hz with " + std::to_string(c.sections) + " section(s); worst |F| " + fmt(c.worst_factor) +
+                " at " + fmt(c.worst_factor_hz) + " Hz; predicted max error: P only " + fmt(c.p_only_max) +
+                ", after 10 cycles " + fmt(c.move_max) + " during the move and " + fmt(c.settle_max) +
+                " from 3 ms after it (" + std::to_string(c.candidates) +
                 " designs within the bound). The prediction is linear: check " +
                 "the cycles on the machine.\n\n";
     } else {

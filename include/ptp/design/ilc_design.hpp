@@ -113,8 +113,9 @@ template <class Band>
 //
 // eqs. 9-12 say where learning converges; they do not say which design learns a given move
 // fastest. choose_ilc predicts, from the FRF alone, the error of the P + ILC loop after n cycles
-// of one move and picks the (k, tau, band) with the smallest predicted error, among the designs
-// whose exact per-cycle factor |F| stays below a bound at every measured frequency:
+// of one move and picks the (k, tau, band, band sections) with the smallest predicted error,
+// among the designs whose exact per-cycle factor |F| stays below a bound at every measured
+// frequency:
 //   E_0 = S R,  S = 1 / (1 + Kp G)         the P-only error of the move r (cycle 1)
 //   E_n = F^n E_0,  F = 1 - Q (1 - G^)     after n learning cycles (G^: eq. 8a)
 // evaluated on the DFT of the cycle, zero-padded to twice its length (the cycle starts and ends
@@ -129,14 +130,19 @@ struct IlcSearchParams {
   double k_ratio_max{1.5};   ///< largest k / Kp tried
   // The default grid: k / Kp in steps of 0.125, tau 0 .. 12 ms, 19 band edges (10 per
   // decade). A grid half as fine (6 k, 10 edges) missed the design that learns on paper 1's stage
-  // with mass x1.5 (targets from cycle 18 instead of not within 40 cycles). About 0.35 s.
+  // with mass x1.5 (targets from cycle 18 instead of not within 40 cycles). About 0.35 s per
+  // band section count tried.
   std::size_t k_steps{11};       ///< k / Kp values, evenly spaced
   double tau_max_s{0.012};       ///< look-ahead tau = 0 .. this, in whole samples of the period
   double cutoff_min_hz{25.0};    ///< lowest band edge tried
   double cutoff_max_hz{250.0};   ///< highest band edge tried (capped below Nyquist)
   std::size_t cutoff_steps{19};  ///< band edges, geometrically spaced
-  std::size_t sections{1};       ///< the band's Butterworth sections (Ilc's Sections)
-  unsigned cycles{10};           ///< the cycle whose predicted error is scored
+  /// band sections tried, min_sections .. max_sections (the chosen count is IlcChoice::sections:
+  /// the Ilc's FilterSections). On paper 1's stage with mass x1.5 two sections meet the targets
+  /// at cycle 11 where one needs 17; the nominal stage keeps one.
+  std::size_t min_sections{1};
+  std::size_t max_sections{2};
+  unsigned cycles{10};  ///< the cycle whose predicted error is scored
   /// largest |F| allowed at any FRF point: the growth per cycle of whatever the move does not
   /// excite (noise, other moves). 1.0025^300 ~ 2: at most a doubling over 300 cycles. On paper
   /// 1's stage a design at 1.018 met the targets 10 cycles sooner and grew to 143 um by cycle 300.
@@ -146,9 +152,9 @@ struct IlcSearchParams {
 
   [[nodiscard]] constexpr Status validate() const noexcept {
     const bool ok = k_ratio_min > 0.0 && k_ratio_max >= k_ratio_min && k_steps >= 1 && cutoff_min_hz > 0.0 &&
-                    cutoff_max_hz >= cutoff_min_hz && cutoff_steps >= 1 && sections >= 1 && cycles >= 1 &&
-                    max_factor >= 1.0 && move_tolerance > 0.0 && settle_tolerance > 0.0 && tau_max_s >= 0.0 &&
-                    tau_max_s <= 1.0;
+                    cutoff_max_hz >= cutoff_min_hz && cutoff_steps >= 1 && min_sections >= 1 &&
+                    max_sections >= min_sections && max_sections <= 4 && cycles >= 1 && max_factor >= 1.0 &&
+                    move_tolerance > 0.0 && settle_tolerance > 0.0 && tau_max_s >= 0.0 && tau_max_s <= 1.0;
     return ok ? Status::ok : Status::invalid_parameter;
   }
 };
@@ -160,6 +166,7 @@ struct IlcChoice {
   double k_ratio{0.0};               ///< k / Kp
   std::size_t tau_samples{0};
   double cutoff_hz{0.0};
+  std::size_t sections{0};      ///< the band's Butterworth sections: Ilc<T, N, sections>
   double worst_factor{0.0};     ///< largest |F| over the FRF points, with the band
   double worst_factor_hz{0.0};  ///< where it is
   double p_only_max{0.0};       ///< predicted max |e| of cycle 1 (P only)
@@ -251,48 +258,50 @@ template <std::size_t N>
     const double k = kr * kp;
     for (std::size_t tau = 0; tau <= tau_max; ++tau) {
       const double tau_s = static_cast<double>(tau) * period_s;
-      for (std::size_t ic = 0; ic < sp.cutoff_steps; ++ic) {
-        const double fc =
-            sp.cutoff_steps == 1
-                ? fc_max
-                : fc_min * std::pow(fc_max / fc_min,
-                                    static_cast<double>(ic) / static_cast<double>(sp.cutoff_steps - 1));
-        // the exact factor at every measured point: the growth bound
-        double wf = 0.0, wf_hz = 0.0;
-        for (const FrfPoint& p : frf) {
-          if (p.freq_hz > nyquist) break;
-          const double f = ilc_factor_filtered(p, kp, k, tau_s, zero_phase_gain(p.freq_hz, fc, sp.sections));
-          if (f > wf) {
-            wf = f;
-            wf_hz = p.freq_hz;
+      for (std::size_t ns = sp.min_sections; ns <= sp.max_sections; ++ns)
+        for (std::size_t ic = 0; ic < sp.cutoff_steps; ++ic) {
+          const double fc =
+              sp.cutoff_steps == 1
+                  ? fc_max
+                  : fc_min * std::pow(fc_max / fc_min,
+                                      static_cast<double>(ic) / static_cast<double>(sp.cutoff_steps - 1));
+          // the exact factor at every measured point: the growth bound
+          double wf = 0.0, wf_hz = 0.0;
+          for (const FrfPoint& p : frf) {
+            if (p.freq_hz > nyquist) break;
+            const double f = ilc_factor_filtered(p, kp, k, tau_s, zero_phase_gain(p.freq_hz, fc, ns));
+            if (f > wf) {
+              wf = f;
+              wf_hz = p.freq_hz;
+            }
           }
+          if (!(wf <= sp.max_factor)) continue;
+          ++best.candidates;
+          en[0] = C{};  // Q(0) = 1 and G^(0) = 0: the mean error is learned away
+          for (std::size_t b = 1; b < B; ++b) {
+            const double w = 6.283185307179586 * df * static_cast<double>(b);
+            const C gh = (1.0 + (kp - k * std::polar(1.0, w * tau_s)) * g[b]) / (1.0 + kp * g[b]);
+            const C F = 1.0 - zero_phase_gain(df * static_cast<double>(b), fc, ns) * (1.0 - gh);
+            en[b] = e0[b] * std::pow(F, static_cast<double>(sp.cycles));
+          }
+          double mm = 0.0, sm = 0.0;
+          maxima(en, mm, sm);
+          const double score = std::fmax(mm / sp.move_tolerance, sm / sp.settle_tolerance);
+          if (best.status != Status::ok || score < best.score)
+            best = IlcChoice{.status = Status::ok,
+                             .k = k,
+                             .k_ratio = kr,
+                             .tau_samples = tau,
+                             .cutoff_hz = fc,
+                             .sections = ns,
+                             .worst_factor = wf,
+                             .worst_factor_hz = wf_hz,
+                             .p_only_max = best.p_only_max,
+                             .move_max = mm,
+                             .settle_max = sm,
+                             .score = score,
+                             .candidates = best.candidates};
         }
-        if (!(wf <= sp.max_factor)) continue;
-        ++best.candidates;
-        en[0] = C{};  // Q(0) = 1 and G^(0) = 0: the mean error is learned away
-        for (std::size_t b = 1; b < B; ++b) {
-          const double w = 6.283185307179586 * df * static_cast<double>(b);
-          const C gh = (1.0 + (kp - k * std::polar(1.0, w * tau_s)) * g[b]) / (1.0 + kp * g[b]);
-          const C F = 1.0 - zero_phase_gain(df * static_cast<double>(b), fc, sp.sections) * (1.0 - gh);
-          en[b] = e0[b] * std::pow(F, static_cast<double>(sp.cycles));
-        }
-        double mm = 0.0, sm = 0.0;
-        maxima(en, mm, sm);
-        const double score = std::fmax(mm / sp.move_tolerance, sm / sp.settle_tolerance);
-        if (best.status != Status::ok || score < best.score)
-          best = IlcChoice{.status = Status::ok,
-                           .k = k,
-                           .k_ratio = kr,
-                           .tau_samples = tau,
-                           .cutoff_hz = fc,
-                           .worst_factor = wf,
-                           .worst_factor_hz = wf_hz,
-                           .p_only_max = best.p_only_max,
-                           .move_max = mm,
-                           .settle_max = sm,
-                           .score = score,
-                           .candidates = best.candidates};
-      }
     }
   }
   return best;
