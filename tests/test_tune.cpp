@@ -178,6 +178,7 @@ TEST(TuneIlc, ChoosesTheDesignForAMove) {
   EXPECT_EQ(r.choice.tau_samples, demo.tau_samples);
   EXPECT_NEAR(r.choice.k, demo.k, 1e-9);
   EXPECT_NEAR(r.choice.cutoff_hz, demo.cutoff_hz, 1e-9);
+  EXPECT_EQ(r.choice.sections, demo.sections);
   EXPECT_NEAR(r.choice.p_only_max, demo.p_only_max, 0.01 * demo.p_only_max);  // 256- vs 160-sample cycle
   const tune::IlcMove none{.distance = 0.0, .duration_s = 0.015};
   EXPECT_FALSE(
