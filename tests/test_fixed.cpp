@@ -353,8 +353,8 @@ TEST(FixedNarrowAccumulator, FirFallsBackToTheWideSumWhenTheBoundFails) {
 TEST(FixedMulWide, HalvesEqualTheLongMultiply) {
   const std::int32_t lo = std::numeric_limits<std::int32_t>::min(),
                      hi = std::numeric_limits<std::int32_t>::max();
-  const std::int32_t corners[] = {lo, lo + 1, -65537, -65536, -65535, -1, 0,
-                                  1,  65535,  65536,  65537,  hi - 1, hi};
+  const std::int32_t corners[] = {lo, lo + 1, lo + 65535, -65537, -65536,     -65535, -1, 0,
+                                  1,  65535,  65536,      65537,  hi - 65535, hi - 1, hi};
   for (std::int32_t a : corners)
     for (std::int32_t b : corners)
       ASSERT_EQ(ptp::detail::mul_wide_halves(a, b), std::int64_t{a} * b) << a << " " << b;
