@@ -137,9 +137,9 @@ struct IlcSearchParams {
   double cutoff_min_hz{25.0};    ///< lowest band edge tried
   double cutoff_max_hz{250.0};   ///< highest band edge tried (capped below Nyquist)
   std::size_t cutoff_steps{19};  ///< band edges, geometrically spaced
-  /// band sections tried, min_sections .. max_sections (the chosen count is IlcChoice::sections:
-  /// the Ilc's FilterSections). On paper 1's stage with mass x1.5 two sections meet the targets
-  /// at cycle 11 where one needs 17; the nominal stage keeps one.
+  /// band sections tried, min_sections .. max_sections, at most 4 (the chosen count is
+  /// IlcChoice::sections: the Ilc's FilterSections). On paper 1's stage with mass x1.5 (Kp 200)
+  /// two sections meet the targets at cycle 14 where one needs 18; the nominal stage keeps one.
   std::size_t min_sections{1};
   std::size_t max_sections{2};
   unsigned cycles{10};  ///< the cycle whose predicted error is scored
