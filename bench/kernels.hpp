@@ -263,8 +263,10 @@ struct FirKernel : Kernel<T, In1> {
 };
 template <class T>
 struct k_fir : FirKernel<T, 3, 4> {
+  // 16 taps as well: on M0+ the Q15.16 narrow sum is cut into groups beyond 8 taps
   static unsigned verify() {
-    return fir_mismatches<T, 3, 4>(synthetic_fir<7>()) + fir_mismatches<T, 3, 4>(heavy_fir<7>());
+    return fir_mismatches<T, 3, 4>(synthetic_fir<7>()) + fir_mismatches<T, 3, 4>(heavy_fir<7>()) +
+           fir_mismatches<T, 8, 8>(synthetic_fir<16>());
   }
 };
 template <class T>

@@ -140,3 +140,54 @@ TEST(ScalarTraitsFloat, SplitGivesFloorAndFraction) {
     EXPECT_EQ(s.frac, v - std::floor(v));
   }
 }
+
+// The ARMv6-M narrow dot product (three sums of 16 x 16 products, combined modulo 2^64) against
+// the narrow register's plain sum of 64-bit products: random Q15.16 taps and inputs with the
+// extremes mixed in, for short sums and for sums cut into groups (more than halves_group taps).
+struct RawSum {  // the register's sum before rounding
+  std::int64_t raw{0};
+  [[nodiscard]] constexpr std::int64_t value() const { return raw; }
+};
+template <std::size_t N>
+void expect_halves_equal_the_plain_sum(std::mt19937& rng) {
+  using Q = ptp::fixed<std::int32_t, 16>;
+  using Narrow = ptp::scalar_traits<Q>::narrow_accumulator;
+  std::uniform_int_distribution<std::int32_t> any(std::numeric_limits<std::int32_t>::min(),
+                                                  std::numeric_limits<std::int32_t>::max());
+  std::uniform_int_distribution<std::int32_t> weight(-(64 << 16), 64 << 16);  // |w| <= 64: fits
+  std::uniform_int_distribution<int> pick(0, 7);
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::array<Q, N> w{}, x{};
+    for (std::size_t i = 0; i < N; ++i) {
+      const int p = pick(rng);
+      w[i] = Q::from_raw(p == 0 ? -(64 << 16) : weight(rng));
+      x[i] = Q::from_raw(p == 1   ? std::numeric_limits<std::int32_t>::min()
+                         : p == 2 ? std::numeric_limits<std::int32_t>::max()
+                                  : any(rng));
+    }
+    ASSERT_TRUE(ptp::narrow_fits<Q>(ptp::raw_l1(w)));
+    std::int64_t exact = 0;  // |sum| <= 64 taps * 2^22 * 2^31 = 2^59
+    for (std::size_t i = 0; i < N; ++i) exact += std::int64_t{w[i].raw()} * x[i].raw();
+    ASSERT_EQ(ptp::detail::dot_halves<RawSum>(w.data(), x.data(), std::make_index_sequence<N>{}), exact)
+        << "taps " << N << ", trial " << trial;
+    const Q plain = ptp::detail::dot_in<Narrow>(w.data(), x.data(), std::make_index_sequence<N>{});
+    const Q halves = ptp::detail::dot_halves<Narrow>(w.data(), x.data(), std::make_index_sequence<N>{});
+    ASSERT_EQ(halves.raw(), plain.raw()) << "taps " << N << ", trial " << trial;
+  }
+}
+TEST(ScalarDot, HalvesEqualThePlainSum) {
+  std::mt19937 rng(11);
+  expect_halves_equal_the_plain_sum<1>(rng);
+  expect_halves_equal_the_plain_sum<7>(rng);
+  expect_halves_equal_the_plain_sum<ptp::detail::halves_group>(rng);
+  expect_halves_equal_the_plain_sum<ptp::detail::halves_group + 1>(rng);
+  expect_halves_equal_the_plain_sum<19>(rng);
+  expect_halves_equal_the_plain_sum<64>(rng);
+  // constant evaluation takes the same arithmetic (no asm): -1.5 * 2 + 0.25 * -4 = -4
+  using Q = ptp::fixed<std::int32_t, 16>;
+  using Narrow = ptp::scalar_traits<Q>::narrow_accumulator;
+  constexpr std::array<Q, 9> w{Q::from_raw(-3 << 15), Q::from_raw(1 << 14)};
+  constexpr std::array<Q, 9> x{Q::from_raw(2 << 16), Q::from_raw(-4 << 16)};
+  static_assert(ptp::detail::dot_halves<Narrow>(w.data(), x.data(), std::make_index_sequence<9>{}).raw() ==
+                (-4 << 16));
+}

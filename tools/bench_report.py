@@ -69,10 +69,13 @@ LIMITS = """\
   sums on this core. Where one factor is a fraction (|f| < 1: the NCT's interpolation, the SMC's
   sat() inside the layer) its raw value fits 16 bits and `scalar_traits::mul_fraction` takes two
   `muls` on the other factor's halves, bit for bit the full product (tests/test_scalar.cpp), and no
-  saturation. Outside the layer the SMC term is +-f_max with no product at all. A dot product from
-  16-bit halves in three 32-bit sums (exact mod 2^64) was tried for the FIR: unrolled, GCC hoists
-  every multiply and spills (50 instructions per tap against 45 today); as a loop, 43 per tap plus
-  the loop. Not adopted.
+  saturation. Outside the layer the SMC term is +-f_max with no product at all. The narrow FIR sum
+  keeps three sums of 16 x 16 products apart instead (`detail::dot_halves`, exact modulo 2^64,
+  docs/fixed_point.md): no magnitudes and no sign fix-up per tap. With GCC it takes Fir<3,4> from
+  362.6 to 318.4 and P + Fir<3,4> + SMC from 641.2 to 596.8 (Clang: 597.4 to 542.5), for 80-140 B
+  more stack. GCC 12 still forms every tap's halves first and spills them; beyond 8 taps an empty
+  asm after every 8 taps bounds that (Fir<32,32>: 168 B of stack where the unbounded sum took
+  1 KB). As a loop instead of unrolled the 7-tap sum took 488.
 - **ILC.** The worst step is the one that runs `end_cycle()` (the between-cycle update, O(N) with the
   zero-phase band) in the same step: it must not run in the control interrupt (issue 15 moves it to
   the main loop).

@@ -200,6 +200,54 @@ inline T dot_pairs(const T* w, const T* x, std::index_sequence<I...>) noexcept {
   return acc.value();
 }
 #endif
+// The narrow register's sum for int32 raw values without a long multiply (ARMv6-M: Cortex-M0/
+// M0+, where mul_wide forms each product from four 16 x 16 ones and fixes its sign). With
+// a = ah 2^16 + al (ah signed, al unsigned, as mul_wide_halves takes them),
+//   sum a_i b_i = 2^32 sum ah bh + 2^16 sum (ah bl + al bh) + sum al bl,
+// and the three sums are kept apart, modulo 2^64 (ah bh modulo 2^32: it is shifted by 32). That
+// is exact for the total whenever the total fits int64, which fits() proves on the narrow path;
+// no per-product sign fix-up and no carries between the parts until the end. Defined everywhere
+// so that the host tests compare it with dot_in.
+// Up to halves_group taps the order is left to the compiler; longer sums pass the three sums
+// through an empty asm after every group of that many taps, or GCC 12 forms every tap's halves
+// first and spills them (M0+, 64 taps: 1 KB of stack instead of 216 B).
+inline constexpr std::size_t halves_group = 8;
+inline void halves_barrier(std::uint32_t& hh, std::uint64_t& mid, std::uint64_t& ll) noexcept {
+#if defined(__GNUC__)
+  __asm__ volatile("" : "+r"(hh), "+r"(mid), "+r"(ll));
+#else
+  (void)hh, (void)mid, (void)ll;
+#endif
+}
+/// The sum into A (the narrow register: its value() rounds and saturates); a test's A may
+/// return the raw sum itself.
+template <class A, class T, std::size_t... I>
+constexpr auto dot_halves(const T* w, const T* x, std::index_sequence<I...>) noexcept {
+  static_assert(sizeof(typename T::storage_type) == 4, "ptp::dot: int32 raw values");
+  std::uint32_t hh = 0;  // sum ah bh, modulo 2^32
+  std::uint64_t mid = 0, ll = 0;
+  const auto tap = [&](std::int32_t a, std::int32_t b) {
+    const std::int32_t ah = a >> 16, bh = b >> 16;  // arithmetic shift (C++20)
+    const std::uint32_t al = static_cast<std::uint32_t>(a) & 0xFFFFu;
+    const std::uint32_t bl = static_cast<std::uint32_t>(b) & 0xFFFFu;
+    const std::int32_t m1 = ah * static_cast<std::int32_t>(bl);  // |.| < 2^31
+    const std::int32_t m2 = static_cast<std::int32_t>(al) * bh;
+    const std::uint32_t l = al * bl;
+    hh += static_cast<std::uint32_t>(ah * bh);  // |.| <= 2^30
+    mid += static_cast<std::uint64_t>(std::int64_t{m1});
+    mid += static_cast<std::uint64_t>(std::int64_t{m2});
+    ll += l;
+  };
+  if constexpr (sizeof...(I) <= halves_group)
+    (tap(w[I].raw(), x[I].raw()), ...);
+  else
+    ((tap(w[I].raw(), x[I].raw()),
+      ((I + 1) % halves_group == 0 && !std::is_constant_evaluated()) ? halves_barrier(hh, mid, ll) : void()),
+     ...);
+  A acc;
+  acc.raw = static_cast<std::int64_t>((std::uint64_t{hh} << 32) + (mid << 16) + ll);  // modulo 2^64
+  return acc.value();
+}
 template <class T, std::size_t... I>
 constexpr T dot_fp(const T* w, const T* x, std::index_sequence<I...>) noexcept {
   T acc = w[0] * x[0];  // from the first product: no add of a zero
@@ -221,6 +269,10 @@ template <std::size_t N, Scalar T>
       if constexpr (sizeof(typename T::storage_type) == 2 && N >= 2)
         if (!std::is_constant_evaluated())
           return detail::dot_pairs<Narrow, N>(w, x, std::make_index_sequence<N / 2 - 1>{});
+#endif
+#if defined(__ARM_ARCH_6M__)
+      if constexpr (sizeof(typename T::storage_type) == 4)
+        return detail::dot_halves<Narrow>(w, x, std::make_index_sequence<N>{});
 #endif
       return detail::dot_in<Narrow>(w, x, std::make_index_sequence<N>{});
     }
