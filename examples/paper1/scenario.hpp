@@ -185,6 +185,10 @@ IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep) {
 /// (the Ilc's FilterSections is a compile-time size: one instance per count).
 template <class T>
 IlcResult<T> run_ilc(const Setup& s, const std::vector<int>& keep = {}) {
+  // a count without an instance here (a design searched up to 3 or 4) stops, never runs as 1
+  ptp_examples::require(
+      s.ilc_sections == 1 || s.ilc_sections == 2 ? ptp::Status::ok : ptp::Status::out_of_range,
+      "ilc_sections (1 or 2)");
   return s.ilc_sections == 2 ? run_ilc_sections<T, 2>(s, keep) : run_ilc_sections<T, 1>(s, keep);
 }
 

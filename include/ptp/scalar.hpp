@@ -210,7 +210,7 @@ inline T dot_pairs(const T* w, const T* x, std::index_sequence<I...>) noexcept {
 // so that the host tests compare it with dot_in.
 // Up to halves_group taps the order is left to the compiler; longer sums pass the three sums
 // through an empty asm after every group of that many taps, or GCC 12 forms every tap's halves
-// first and spills them (M0+, 64 taps: 1 KB of stack instead of 216 B).
+// first and spills them (M0+, 64 taps: 1 KB of stack instead of 168 B).
 inline constexpr std::size_t halves_group = 8;
 inline void halves_barrier(std::uint32_t& hh, std::uint64_t& mid, std::uint64_t& ll) noexcept {
 #if defined(__GNUC__)
