@@ -46,7 +46,7 @@ void paper1_samples(std::ostringstream& o) {
   Setup s;
   s.seeds = 1;
   Moves m(0.0);
-  ptp_examples::require(m.add({s.pre_roll * kT, 0.002, 0.015}), "move 1");
+  ptp_examples::require(m.add({s.pre_roll_s, 0.002, 0.015}), "move 1");
   ptp_examples::require(m.add_to(-0.002, 0.2, 0.020), "move 2");
   std::vector<double> c(kExampleFirCoeffs.begin(), kExampleFirCoeffs.end());
   c.push_back(1.07);  // the tail gain

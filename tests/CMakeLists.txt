@@ -61,14 +61,23 @@ if(PTP_BUILD_EXAMPLES)
   add_test(NAME paper2.machine.design_stops COMMAND ${p2} --quick --set design.step_current=0.05)
   set_tests_properties(paper2.machine.design_stops PROPERTIES PASS_REGULAR_EXPRESSION
                        "the design procedure stopped: step I" FAIL_REGULAR_EXPRESSION "Contouring")
-  # paper 1 at another loop rate: 2 kHz runs the whole demo; a rate whose ILC cycle (160 samples)
-  # cannot hold the moves, or a move of fewer than 5 samples, is refused naming the keys
+  # paper 1 at another loop rate: 2 kHz runs the whole demo; a rate whose ILC cycle (160 ms)
+  # exceeds the Ilc's capacity (640 samples), a cycle too short for the moves, a pre-roll shorter
+  # than the look-ahead, or a move of fewer than 5 samples, is refused naming the keys
   set(p1 $<TARGET_FILE:ptp_paper1>)
   add_test(NAME paper1.machine.rate_2khz COMMAND ${p1} --quick --set loop.rate_hz=2000)
   set_tests_properties(paper1.machine.rate_2khz PROPERTIES PASS_REGULAR_EXPRESSION "Scalar types")
   add_test(NAME paper1.machine.rate_too_high COMMAND ${p1} --quick --set loop.rate_hz=5000)
   set_tests_properties(paper1.machine.rate_too_high PROPERTIES PASS_REGULAR_EXPRESSION
-                       "loop.rate_hz = 5000 .*move.duration_ms = 15.*at most 3333 Hz"
+                       "ilc.cycle_ms = 160 .*loop.rate_hz = 5000 .*capacity of 640; at most 4000 Hz"
+                       FAIL_REGULAR_EXPRESSION "Scalar types")
+  add_test(NAME paper1.machine.cycle_too_short COMMAND ${p1} --quick --set ilc.cycle_ms=50)
+  set_tests_properties(paper1.machine.cycle_too_short PROPERTIES PASS_REGULAR_EXPRESSION
+                       "ilc.cycle_ms = 50 .*too short for move.pre_roll_ms = 20 .*move.duration_ms = 15"
+                       FAIL_REGULAR_EXPRESSION "Scalar types")
+  add_test(NAME paper1.machine.pre_roll_too_short COMMAND ${p1} --quick --set move.pre_roll_ms=5)
+  set_tests_properties(paper1.machine.pre_roll_too_short PROPERTIES PASS_REGULAR_EXPRESSION
+                       "move.pre_roll_ms = 5 .* fewer than the look-ahead"
                        FAIL_REGULAR_EXPRESSION "Scalar types")
   add_test(NAME paper1.machine.move_too_short COMMAND ${p1} --quick --set loop.rate_hz=250)
   set_tests_properties(paper1.machine.move_too_short PROPERTIES PASS_REGULAR_EXPRESSION

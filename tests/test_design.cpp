@@ -195,6 +195,36 @@ TEST(ChooseIlc, RejectsInvalidInput) {
   std::vector<FrfPoint> one{frf.front()};
   EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(one), 3.0, 1e-3, r, 38, {}).status,
             ptp::Status::invalid_parameter);
+  for (const std::size_t n : {std::size_t{1}, std::size_t{161}})  // the cycle: 2 .. the capacity
+    EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, r, 0, {}, n).status,
+              ptp::Status::invalid_parameter);
+  EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, r, 100, {}, 100).status,
+            ptp::Status::invalid_parameter);  // settled from beyond the cycle
+}
+
+// A cycle shorter than the array (an Ilc<T, N> with cycle_samples) is designed exactly as an
+// array of that length; the samples beyond it are not read.
+TEST(ChooseIlc, ARunTimeCycleIsTheShorterArray) {
+  const auto frf = lag_stage(30.0, 1000.0);
+  const auto r = ramp_move(4000);
+  std::array<double, 100> head{};
+  std::copy_n(r.begin(), head.size(), head.begin());
+  auto tail_junk = r;
+  for (std::size_t k = head.size(); k < tail_junk.size(); ++k) tail_junk[k] = 1e9;
+  const auto a = choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, head, 38, {});
+  const auto b = choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, tail_junk, 38, {}, head.size());
+  ASSERT_EQ(a.status, ptp::Status::ok);
+  ASSERT_EQ(b.status, ptp::Status::ok);
+  EXPECT_EQ(a.tau_samples, b.tau_samples);
+  EXPECT_EQ(a.sections, b.sections);
+  EXPECT_EQ(a.candidates, b.candidates);
+  EXPECT_DOUBLE_EQ(a.k_ratio, b.k_ratio);
+  EXPECT_DOUBLE_EQ(a.cutoff_hz, b.cutoff_hz);
+  EXPECT_DOUBLE_EQ(a.score, b.score);
+  EXPECT_DOUBLE_EQ(a.p_only_max, b.p_only_max);
+  // and the full array scores differently (its rest is longer), so the length is really used
+  const auto full = choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, r, 38, {});
+  EXPECT_NE(full.p_only_max, a.p_only_max);
 }
 
 // The predicted P-only error is the closed loop's: for an integrator behind a fast lag, the

@@ -94,6 +94,15 @@ TYPED_TEST(IlcTest, IlcPeriodicWraps) {
   ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);
   const double want[] = {2, 3, 4, 1};  // e(t + 1) with the ring wrapping to the start
   for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(d(ilc.feedforward(i)), want[i], tol<T>());
+  // a 4-sample cycle in a capacity of 9 wraps at its own end, tau 3 as well
+  ptp::Ilc<T, 9, 1> longer;
+  ASSERT_EQ(longer.set_params(
+                {.k = 1.0, .tau_samples = 3, .cycle_samples = 4, .sample_rate_hz = 1000.0, .periodic = true}),
+            ptp::Status::ok);
+  for (double e : {1.0, 2.0, 3.0, 4.0}) (void)longer.step(t<T>(e));
+  ASSERT_EQ(longer.end_cycle(), ptp::Status::ok);
+  const double want3[] = {4, 1, 2, 3, 3, 3, 3, 3, 3};
+  for (std::size_t i = 0; i < 9; ++i) EXPECT_NEAR(d(longer.feedforward(i)), want3[i], tol<T>()) << i;
 }
 
 TEST(IlcConvergence, ErrorEnergyFallsEveryCycleWhenConditionHolds) {
@@ -114,8 +123,7 @@ TEST(IlcConvergence, ErrorEnergyGrowsWhenConditionIsViolated) {
 // (here: dwell samples between the cycle's end and the update) gives exactly the in-place
 // learning, for every scalar type, when each update is adopted at the next begin_cycle().
 template <class L>
-std::vector<double> run_learning(L& ilc, bool background, int cycles) {
-  constexpr std::size_t N = L::cycle_length;
+std::vector<double> run_learning(L& ilc, bool background, int cycles, std::size_t N = L::capacity) {
   std::vector<double> ff;
   for (int c = 0; c < cycles; ++c) {
     ilc.begin_cycle();
@@ -189,6 +197,73 @@ TYPED_TEST(IlcTest, BackgroundHandOver) {
   EXPECT_EQ(ilc.update_in_background(), ptp::Status::ok);  // that cycle was recorded in full
   ilc.begin_cycle();
   EXPECT_NEAR(d(ilc.feedforward(3)), 1.25, tol<T>());
+}
+
+// A cycle shorter than the capacity, set at run time, learns exactly what an Ilc compiled for
+// that length learns (point to point and periodic, in place and in the background), and v^
+// beyond it holds the last learned value.
+TYPED_TEST(IlcTest, RunTimeCycleLearnsAsACompiledOne) {
+  using T = TypeParam;
+  for (const bool periodic : {false, true}) {
+    const ptp::IlcParams p{
+        .k = 0.6, .tau_samples = 3, .cutoff_hz = 40.0, .sample_rate_hz = 1000.0, .periodic = periodic};
+    ptp::IlcParams longer = p;
+    longer.cycle_samples = 40;
+    auto compiled = ptp::test::configured<ptp::Ilc<T, 40, 1>>(p);
+    auto run_time = ptp::test::configured<ptp::Ilc<T, 64, 1>>(longer);
+    auto bg = ptp::test::configured<ptp::Ilc<T, 64, 1, ptp::ilc::Background>>(longer);
+    EXPECT_EQ(run_time.cycle_samples(), 40u);
+    const auto a = run_learning(compiled, false, 5);
+    const auto b = run_learning(run_time, false, 5, 40);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i)
+      ASSERT_EQ(a[i], b[i]) << "periodic " << periodic << " sample " << i % 40 << " cycle " << i / 40;
+    for (std::size_t i = 40; i < 64; ++i) EXPECT_EQ(run_time.feedforward(i), run_time.feedforward(39));
+    for (int c = 0; c < 5; ++c) {
+      (void)run_learning(bg, true, 1, 40);
+      bg.begin_cycle();
+    }
+    for (std::size_t i = 0; i < 64; ++i) ASSERT_EQ(bg.feedforward(i), run_time.feedforward(i)) << i;
+    EXPECT_GT(std::fabs(d(run_time.feedforward(20))), 0.05);  // it learned something
+  }
+}
+
+// A new length waits for the next cycle start; a longer cycle starts from the held v^, so its
+// output is the shorter cycle's and then the hold; invalid lengths are refused when set.
+TYPED_TEST(IlcTest, CycleLengthChangesAtACycleStart) {
+  using T = TypeParam;
+  ptp::Ilc<T, 16, 1> ilc;
+  const ptp::IlcParams p{.k = 1.0, .tau_samples = 0, .cycle_samples = 4, .sample_rate_hz = 1000.0};
+  ASSERT_EQ(ilc.set_params(p), ptp::Status::ok);
+  EXPECT_EQ(ilc.cycle_samples(), 4u);                                  // the cycle had not begun: at once
+  for (double e : {1.0, 2.0, 3.0, 4.0, 9.0}) (void)ilc.step(t<T>(e));  // the 5th is past the end
+  ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);
+  const double want[] = {1, 2, 3, 4, 4, 4, 4, 4};
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_NEAR(d(ilc.feedforward(i)), want[i], tol<T>()) << i;
+  (void)ilc.step(t<T>(0.5));
+  ptp::IlcParams six = p;
+  six.cycle_samples = 6;
+  ASSERT_EQ(ilc.set_params(six), ptp::Status::ok);
+  EXPECT_EQ(ilc.cycle_samples(), 4u);                     // inside a cycle: not yet
+  for (int i = 0; i < 5; ++i) (void)ilc.step(t<T>(0.5));  // 3 more recorded, 2 past the end
+  ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);            // learns the 4-sample cycle
+  EXPECT_EQ(ilc.cycle_samples(), 6u);
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_NEAR(d(ilc.feedforward(i)), want[i] + 0.5, tol<T>()) << i;
+  for (int i = 0; i < 6; ++i) (void)ilc.step(t<T>(-1.0));
+  ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);  // all six samples learned
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(d(ilc.feedforward(i)), want[i] - 0.5, tol<T>()) << i;
+
+  ptp::IlcParams bad = p;
+  bad.cycle_samples = 1;
+  EXPECT_EQ(ilc.set_params(bad), ptp::Status::out_of_range);
+  bad.cycle_samples = 17;  // beyond the capacity
+  EXPECT_EQ(ilc.set_params(bad), ptp::Status::out_of_range);
+  EXPECT_STREQ(ilc.last_error().field, "cycle_samples");
+  bad.cycle_samples = 4;
+  bad.tau_samples = 4;  // tau must stay inside the cycle
+  EXPECT_EQ(ilc.set_params(bad), ptp::Status::out_of_range);
+  EXPECT_STREQ(ilc.last_error().field, "tau_samples");
+  EXPECT_EQ(ilc.cycle_samples(), 6u);  // a refused set changes nothing
 }
 
 }  // namespace

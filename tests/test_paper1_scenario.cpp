@@ -221,9 +221,10 @@ TEST(Paper1Check, TheStairsOvershootIsTheForceRipple) {
 }
 
 // Another loop rate is one setting (Setup::set_period): the per-sample settings keep their
-// meaning in time (the SMC's lambda in 1/s and its layer, the ILC's look-ahead), the traces and the
-// FRF follow the period, and the whole procedure runs: at 2 kHz the ILC designed from that FRF
-// meets the targets by cycle 10 and P + FIR + SMC passes the base move.
+// meaning in time (the SMC's lambda in 1/s and its layer, the ILC's look-ahead, its cycle and the
+// pre-roll, our FIR's window), the traces and the FRF follow the period, and the whole procedure
+// runs: at 2 kHz the ILC designed from that FRF meets the targets by cycle 10 and P + FIR + SMC
+// passes the base move.
 TEST(Paper1LoopRate, TheProcedureAtTwoKilohertz) {
   paper1::Setup s;
   s.seeds = 2;
@@ -239,6 +240,10 @@ TEST(Paper1LoopRate, TheProcedureAtTwoKilohertz) {
                    at1k.smc.f_max * at1k.period_s() / at1k.smc.delta);
   EXPECT_EQ(s.ilc.tau_samples, 2 * at1k.ilc.tau_samples);
   EXPECT_DOUBLE_EQ(s.ilc.sample_rate_hz, 2000.0);
+  EXPECT_EQ(s.cycle(), 2 * at1k.cycle());  // 160 ms
+  EXPECT_EQ(s.pre_roll(), 2 * at1k.pre_roll());
+  EXPECT_EQ(s.fir_n1, 2 * at1k.fir_n1);  // 10 ms / 8 ms
+  EXPECT_EQ(s.fir_n2, 2 * at1k.fir_n2);
 
   const auto frf = stage_frf(s.plant);
   ASSERT_FALSE(frf.empty());
@@ -256,8 +261,10 @@ TEST(Paper1LoopRate, TheProcedureAtTwoKilohertz) {
   EXPECT_GT(met, 0);
   EXPECT_LE(met, 10);
 
-  const auto fit = fit_increment_fir<10, 8, true>(ilc.xr_counts, ilc.vhat_units, s.fir_ridge, s.tail_pole());
+  ASSERT_EQ(ilc.xr_counts.size(), s.cycle());
+  const auto fit = fit_ours_fir(s, ilc);
   ASSERT_EQ(fit.status, ptp::Status::ok);
+  EXPECT_EQ(fit.coeffs.size(), s.fir_n1 + s.fir_n2 + 1);
   const auto base = check_cases(s, fit.coeffs)[0];
   EXPECT_FALSE(check_fails(base)) << base.overshoot_um << " um, " << base.settle_ms << " ms";
 }

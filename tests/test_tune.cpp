@@ -168,8 +168,9 @@ TEST(TuneIlc, ChoosesTheDesignForAMove) {
     o << "freq_hz,magnitude,phase_rad\n";
     for (const auto& g : frf) o << g.freq_hz << "," << g.magnitude << "," << g.phase_rad << "\n";
   }
-  const tune::IlcMove mv{
-      .distance = s.distance / paper1::kCount, .duration_s = s.duration, .pre_roll = s.pre_roll};
+  const tune::IlcMove mv{.distance = s.distance / paper1::kCount,
+                         .duration_s = s.duration,
+                         .pre_roll = static_cast<int>(s.pre_roll())};
   const auto r =
       tune::tune_ilc(read_ok(p, {"freq_hz", "magnitude", "phase_rad"}), s.kp_units(), 1e-3, 10, &mv);
   ASSERT_TRUE(r.error.empty()) << r.error;

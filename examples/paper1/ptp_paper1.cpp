@@ -148,12 +148,13 @@ void json_metrics(host::Json& j, const char* key, const Metrics& m) {
       .end_object();
 }
 
-/// The ILC cycle is kCycle samples: at the loop period it has to hold the pre-roll, the longest
-/// move learned (the base move or the held-out one) and 20 ms of rest, and a move has to span
-/// at least 5 samples for the look-ahead to shape it. Both limits name the keys that set them.
+/// The ILC cycle (a time) has to hold the pre-roll, the longest move learned (the base move or
+/// the held-out one) and 20 ms of rest, and fit the Ilc's capacity at the loop rate; a move has
+/// to span at least 5 samples for the look-ahead to shape it. Each limit names the keys that
+/// set it.
 bool check_timing(host::ParamSet& ps, const Setup& s, std::string& err) {
   const double T = s.period_s(), longest = std::max(s.duration, kHeldOutDuration);
-  const double pre = static_cast<double>(s.pre_roll) * T, cycle = static_cast<double>(kCycle) * T;
+  const double pre = s.pre_roll_s, cycle = s.cycle_s;
   const auto num = [](double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%g", v);
@@ -163,18 +164,29 @@ bool check_timing(host::ParamSet& ps, const Setup& s, std::string& err) {
     return std::string(key) + " = " + num(v) + " (" + ps.where(key) + ")";
   };
   if (pre + longest + 0.020 > cycle + 1e-12) {
-    const double max_rate =
-        static_cast<double>(kCycle - static_cast<std::size_t>(s.pre_roll)) / (longest + 0.020);
-    err = given("loop.rate_hz", 1.0 / T) + ": the ILC cycle of " + std::to_string(kCycle) +
-          " samples lasts " + num(cycle * 1e3) + " ms, too short for the pre-roll (" + num(pre * 1e3) +
-          " ms), the longest move learned (" + num(longest * 1e3) +
+    err = given("ilc.cycle_ms", cycle * 1e3) + " is too short for " + given("move.pre_roll_ms", pre * 1e3) +
+          ", the longest move learned (" + num(longest * 1e3) +
           " ms: " + given("move.duration_ms", s.duration * 1e3) + ", the held-out move " +
-          num(kHeldOutDuration * 1e3) + ") and 20 ms of rest; at most " + num(std::floor(max_rate)) + " Hz";
+          num(kHeldOutDuration * 1e3) + ") and 20 ms of rest";
+    return false;
+  }
+  if (s.cycle() > kIlcCapacity) {
+    err = given("ilc.cycle_ms", cycle * 1e3) + " at " + given("loop.rate_hz", 1.0 / T) + " is " +
+          std::to_string(s.cycle()) + " samples, beyond the ILC's capacity of " +
+          std::to_string(kIlcCapacity) + "; at most " +
+          num(std::floor(static_cast<double>(kIlcCapacity) / cycle)) + " Hz";
     return false;
   }
   if (s.duration < 5.0 * T) {
     err = given("move.duration_ms", s.duration * 1e3) + " spans fewer than 5 samples at " +
           given("loop.rate_hz", 1.0 / T) + ": the look-ahead cannot shape it";
+    return false;
+  }
+  if (s.pre_roll() < std::max<std::size_t>(s.ilc.tau_samples, s.fir_n2)) {
+    err = given("move.pre_roll_ms", pre * 1e3) + " is " + std::to_string(s.pre_roll()) +
+          " samples, fewer than the look-ahead (ilc.tau_samples = " + std::to_string(s.ilc.tau_samples) +
+          ", the FIR's n2 = " + std::to_string(s.fir_n2) +
+          "): the learned signal could not act before the move";
     return false;
   }
   return true;
@@ -188,6 +200,7 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
   if (!host::read_loop_rate(ps, rate_hz, rate_hz, err)) return false;
   if (rate_hz != 1.0 / s.period_s()) s.set_period(1.0 / rate_hz);
   double enc_um = p.encoder.resolution * 1e6, dist_mm = s.distance * 1e3, dur_ms = s.duration * 1e3;
+  double pre_ms = s.pre_roll_s * 1e3, cycle_ms = s.cycle_s * 1e3;
   const bool ok =
       ps.get("plant.mass", p.mass, err) && ps.get("plant.damping", p.damping, err) &&
       ps.get("plant.kv", p.kv, err) && ps.get("plant.kvi", p.kvi, err) &&
@@ -202,24 +215,28 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
       ps.get("plant.encoder_um", enc_um, err) && ps.get("ctrl.kp", s.kp, err) &&
       ps.get("ilc.k_ratio", s.ilc_k_ratio, err) && ps.get_int("ilc.cycles", s.ilc_cycles, err) &&
       ps.get_int("ilc.sections", s.ilc_sections, err) &&
-      host::FieldKeys<ptp::IlcParams>("ilc", {"k", "sample_rate_hz"}).read_into(ps, s.ilc, err) &&
+      host::FieldKeys<ptp::IlcParams>("ilc", {"k", "sample_rate_hz", "cycle_samples"})
+          .read_into(ps, s.ilc, err) &&
       host::FieldKeys<ptp::SlidingModeParams>("smc").read_into(ps, s.smc, err) &&
       ps.get("fir.ridge", s.fir_ridge, err) && ps.get("fir.tail_corner", s.tail_corner, err) &&
       ps.get_int("run.seeds", s.seeds, err) && ps.get("move.distance_mm", dist_mm, err) &&
-      ps.get("move.duration_ms", dur_ms, err);
+      ps.get("move.duration_ms", dur_ms, err) && ps.get("move.pre_roll_ms", pre_ms, err) &&
+      ps.get("ilc.cycle_ms", cycle_ms, err);
   if (!ok) return false;
   p.encoder.resolution = enc_um * 1e-6;
   s.distance = dist_mm * 1e-3;
   s.duration = dur_ms * 1e-3;
+  s.pre_roll_s = pre_ms * 1e-3;
+  s.cycle_s = cycle_ms * 1e-3;
   if (const auto st = p.validate(); ptp::is_error(st)) {
     err = std::string("plant parameters rejected: ") + ptp::to_string(st);
     return false;
   }
-  if (s.ilc_cycles < 1 || s.seeds < 1 || s.ilc.tau_samples >= kCycle || !(s.kp > 0) || !(s.ilc_k_ratio > 0) ||
-      s.ilc_sections < 1 || s.ilc_sections > 2) {
+  if (s.ilc_cycles < 1 || s.seeds < 1 || !(s.kp > 0) || !(s.ilc_k_ratio > 0) || s.ilc_sections < 1 ||
+      s.ilc_sections > 2 || !(s.pre_roll_s >= 0) || !(s.cycle_s > 0)) {
     err =
-        "controller parameters out of range (ilc.cycles >= 1, run.seeds >= 1, ilc.tau_samples < 160, ctrl.kp "
-        "> 0, ilc.k_ratio > 0, ilc.sections 1 or 2)";
+        "controller parameters out of range (ilc.cycles >= 1, run.seeds >= 1, ctrl.kp > 0, ilc.k_ratio > 0, "
+        "ilc.sections 1 or 2, move.pre_roll_ms >= 0, ilc.cycle_ms > 0)";
     return false;
   }
   if (s.distance < 0 || s.distance > 0.015 || !(s.duration >= 0.005)) {
@@ -320,7 +337,7 @@ IlcTables print_p_only_and_ilc(const Setup& s) {
   const auto paper_ilc = run_ilc<double>(sp);
   const Trace& p_only = ours.kept.front();
   const Metrics& m1 = ours.cycles.front();
-  const double move_end = (s.pre_roll * s.period_s() + s.duration);
+  const double move_end = s.pre_roll_s + s.duration;
   const double ring = ringing_period_ms(p_only, move_end);
   std::printf("\nP only (cycle 1)                 paper    ours\n");
   std::printf("  lag at half stroke [ms]       %6.1f  %6.2f\n", 4.5, ours.lag_ms);
@@ -411,16 +428,6 @@ Table2 print_table2(const Setup& s, const IlcResult<double>& ours) {
           .ssd_held_out = ssd_held,
           .n2s = n2s,
           .n2_held_out = n2_held};
-}
-
-/// Our FIR (increments n1 10, n2 8, and the one-pole tail unless its corner is 0) fitted to the
-/// learned signal of the last ILC cycle.
-FirFit fit_ours_fir(const Setup& s, const IlcResult<double>& ilc) {
-  auto f = s.tail_corner > 0
-               ? fit_increment_fir<10, 8, true>(ilc.xr_counts, ilc.vhat_units, s.fir_ridge, s.tail_pole())
-               : fit_increment_fir<10, 8, false>(ilc.xr_counts, ilc.vhat_units, s.fir_ridge);
-  if (!(s.tail_corner > 0)) f.coeffs.push_back(0.0);
-  return f;
 }
 
 struct FirCases {
@@ -591,7 +598,7 @@ void write_csv(const std::string& csv_dir, const IlcTables& il, const Table2& tb
   // Fig. 6(a): the ILC signal and the FIR outputs for n2 = 0 and 4
   std::vector<double> t, v, f0, f4;
   const auto f0c = fit_position_fir_window<3, 0>(xr_w, v_w, k1, kl, true).coeffs;
-  for (std::size_t k = 0; k < kCycle; ++k) {
+  for (std::size_t k = 0; k < ours.vhat_units.size(); ++k) {
     t.push_back(static_cast<double>(k) * p_only.period);
     v.push_back(ours.vhat_units[k]);
     double a = 0, b = 0;
@@ -897,6 +904,9 @@ int main(int argc, char** argv) {
       "noise seed(s)\n",
       s.plant.mass, s.plant.kv, s.plant.kvi, s.plant.lowpass_hz, s.plant.friction.coulomb,
       s.plant.friction.breakaway, s.kp, s.kp_units(), s.distance * 1e3, s.duration * 1e3, s.seeds);
+  std::printf(
+      "  loop %.0f Hz; ILC cycle %.0f ms (%zu samples), pre-roll %.0f ms; our FIR window n1 %zu, n2 %zu\n",
+      1.0 / s.period_s(), s.cycle_s * 1e3, s.cycle(), s.pre_roll_s * 1e3, s.fir_n1, s.fir_n2);
 
   print_ilc_design(s);
   const IlcTables il = print_p_only_and_ilc(s);

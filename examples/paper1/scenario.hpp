@@ -37,8 +37,10 @@ namespace paper1 {
 inline constexpr double kCount = 0.5e-6;     // m per encoder count
 inline constexpr double kU = 1.0 / 32768.0;  // m/s per command unit
 inline constexpr double kT = 1e-3;           // s, the paper's loop period (1 kHz): Setup's default
-inline constexpr std::size_t kCycle = 160;   // ILC cycle in samples: pre-roll + move + rest
-using Q16 = ptp::fixed<std::int32_t, 16>;    // Q15.16
+// The ILC's capacity in samples: its cycle (Setup::cycle_s, 160 ms) is set at run time, so it
+// lasts the same time at any loop rate up to 4 kHz
+inline constexpr std::size_t kIlcCapacity = 640;
+using Q16 = ptp::fixed<std::int32_t, 16>;  // Q15.16
 
 struct Setup {
   ptp::sim::LinearStageParams plant{};  // plant.period is the loop period (set_period)
@@ -51,13 +53,17 @@ struct Setup {
   // the band's Butterworth sections (Ilc's FilterSections): 1 or 2, chosen by the design
   std::size_t ilc_sections{1};
   int ilc_cycles{40};
-  int pre_roll{20};  // samples before the move starts (>= max(n2, tau))
+  double pre_roll_s{0.020};  // before the move starts (>= max(n2, tau) samples)
+  double cycle_s{0.160};     // the ILC cycle: pre-roll + move + rest
   // SMC (per-sample reading: lambda 1/sample, delta in counts, f_max in U); in-layer gain
   // f_max lambda / delta = 25/8 U/count ~ 190 1/s (paper: f_max 100). These are the 1 kHz
   // values: set_period() carries them to another loop period.
   ptp::SlidingModeParams smc{.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0};
   double fir_ridge{1e-6};  // relative ridge for the increment-form fit
-  int seeds{5};            // noise seeds for settling statistics (worst reported)
+  // our FirIncrement window in samples: 10 ms / 8 ms at 1 kHz; set_period keeps its time, the
+  // nearest compiled window (kFirWindows) is the one run
+  std::size_t fir_n1{10}, fir_n2{8};
+  int seeds{5};  // noise seeds for settling statistics (worst reported)
   // base move (eq. 20)
   double distance{0.002};
   double duration{0.015};
@@ -73,6 +79,9 @@ struct Setup {
   [[nodiscard]] std::size_t samples(double t) const {
     return static_cast<std::size_t>(std::lround(t / period_s()));
   }
+  /// The pre-roll and the ILC cycle in samples at this loop period.
+  [[nodiscard]] std::size_t pre_roll() const { return samples(pre_roll_s); }
+  [[nodiscard]] std::size_t cycle() const { return samples(cycle_s); }
   /// A new loop period t, with the per-sample settings keeping their meaning in time. The SMC's
   /// surface s = de + lambda e differences once per sample, so the same lambda in 1/s is
   /// lambda t / T per sample, and s (hence the layer delta) scales by the same factor; the ILC's
@@ -85,8 +94,40 @@ struct Setup {
     smc.delta *= r;
     ilc.tau_samples = static_cast<std::uint32_t>(std::lround(static_cast<double>(ilc.tau_samples) / r));
     ilc.sample_rate_hz = 1.0 / t;
+    set_fir_window(0.010 / t, 0.008 / t);
   }
+  /// The compiled window nearest to n1 and n2 samples (the sum of the relative differences).
+  void set_fir_window(double n1, double n2);
 };
+
+/// The FirIncrement windows (n1, n2) compiled into the demo: 10 ms / 8 ms at 0.5, 1, 2 and 4 kHz.
+inline constexpr std::array<std::array<std::size_t, 2>, 4> kFirWindows{{{5, 4}, {10, 8}, {20, 16}, {40, 32}}};
+inline void Setup::set_fir_window(double n1, double n2) {
+  double best = 1e300;
+  for (const auto& w : kFirWindows) {
+    const double d =
+        std::fabs(static_cast<double>(w[0]) / n1 - 1.0) + std::fabs(static_cast<double>(w[1]) / n2 - 1.0);
+    if (d < best) {
+      best = d;
+      fir_n1 = w[0];
+      fir_n2 = w[1];
+    }
+  }
+}
+/// f(n1, n2) with the setup's window as compile-time constants (std::integral_constant).
+template <class F>
+decltype(auto) with_fir_window(const Setup& s, F&& f) {
+  using std::integral_constant;
+  if (s.fir_n1 == 5 && s.fir_n2 == 4)
+    return f(integral_constant<std::size_t, 5>{}, integral_constant<std::size_t, 4>{});
+  if (s.fir_n1 == 20 && s.fir_n2 == 16)
+    return f(integral_constant<std::size_t, 20>{}, integral_constant<std::size_t, 16>{});
+  if (s.fir_n1 == 40 && s.fir_n2 == 32)
+    return f(integral_constant<std::size_t, 40>{}, integral_constant<std::size_t, 32>{});
+  ptp_examples::require(s.fir_n1 == 10 && s.fir_n2 == 8 ? ptp::Status::ok : ptp::Status::out_of_range,
+                        "fir.n1 / fir.n2: a compiled window (kFirWindows)");
+  return f(integral_constant<std::size_t, 10>{}, integral_constant<std::size_t, 8>{});
+}
 
 struct Metrics {
   double overshoot_um{0}, settle_ms{0}, max_err_um{0}, steady_um{0};
@@ -131,14 +172,16 @@ struct IlcResult {
 template <class T, std::size_t Sections>
 IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep) {
   using Q = ptp::LookaheadQueue<T, 1, 0>;
-  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Ilc<T, kCycle, Sections>> loop;
+  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Ilc<T, kIlcCapacity, Sections>> loop;
   ptp_examples::configure(loop.template block<0>(), {.kp = s.kp_units()});
   ptp::IlcParams ip = s.ilc;
   ip.k = s.ilc_k_ratio * s.kp_units();
   ip.sample_rate_hz = 1.0 / s.period_s();
+  const std::size_t n = s.cycle();
+  ip.cycle_samples = static_cast<std::uint32_t>(n);
   ptp_examples::configure(loop.template block<1>(), ip);
   const double dt = s.period_s();
-  const ptp::Poly5Move move{s.pre_roll * dt, s.distance, s.duration};
+  const ptp::Poly5Move move{s.pre_roll_s, s.distance, s.duration};
   IlcResult<T> r;
   ptp::sim::LinearStage plant;
   for (int c = 1; c <= s.ilc_cycles; ++c) {
@@ -149,7 +192,7 @@ IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep) {
     Q q;
     Trace tr;
     tr.period = dt;
-    for (std::size_t k = 0; k < kCycle; ++k) {
+    for (std::size_t k = 0; k < n; ++k) {
       const double xr = move.at(static_cast<double>(k) * dt).x;
       q.push(ptp::from_double<T>(xr / kCount));
       const T xm = ptp::from_double<T>(plant.measured() / kCount);
@@ -167,7 +210,7 @@ IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep) {
     if (c == s.ilc_cycles) {
       r.xr_counts.clear();
       r.vhat_units.clear();
-      for (std::size_t k = 0; k < kCycle; ++k) {
+      for (std::size_t k = 0; k < n; ++k) {
         r.xr_counts.push_back(tr.xr[k] / kCount);
         r.vhat_units.push_back(tr.u_ff[k]);
       }
@@ -222,14 +265,15 @@ inline std::vector<ptp::design::FrfPoint> stage_frf(const ptp::sim::LinearStageP
 inline ptp::design::IlcChoice design_ilc(const Setup& s, const std::vector<ptp::design::FrfPoint>& frf,
                                          ptp::design::IlcSearchParams sp = {}) {
   const double T = s.period_s();
-  std::array<double, kCycle> r{};
-  const ptp::Poly5Move move{s.pre_roll * T, s.distance, s.duration};
-  for (std::size_t k = 0; k < kCycle; ++k) r[k] = move.at(static_cast<double>(k) * T).x / kCount;
+  std::array<double, kIlcCapacity> r{};
+  const ptp::Poly5Move move{s.pre_roll_s, s.distance, s.duration};
+  const std::size_t n = std::min(s.cycle(), kIlcCapacity);
+  for (std::size_t k = 0; k < n; ++k) r[k] = move.at(static_cast<double>(k) * T).x / kCount;
   sp.move_tolerance = 20e-6 / kCount;
   sp.settle_tolerance = 5e-6 / kCount;
-  const std::size_t settle_from = s.samples(s.pre_roll * T + s.duration + 0.003);
+  const std::size_t settle_from = s.samples(s.pre_roll_s + s.duration + 0.003);
   return ptp::design::choose_ilc(std::span<const ptp::design::FrfPoint>(frf), s.kp_units(), T, r,
-                                 std::min(settle_from, kCycle - 1), sp);
+                                 std::min(settle_from, n - 1), sp, n);
 }
 /// The chosen design into the setup (k as a ratio of Kp, as Setup keeps it).
 inline void apply(Setup& s, const ptp::design::IlcChoice& c) {
@@ -362,7 +406,7 @@ inline double position_fir_ssd(const std::vector<double>& w, std::size_t n1, con
 }
 /// The Remark 7 window of a cycle: from the move's start to (T_f + tau) / T after it.
 inline std::pair<std::size_t, std::size_t> remark7_window(const Setup& s, double duration) {
-  const auto k1 = static_cast<std::size_t>(s.pre_roll);
+  const std::size_t k1 = s.pre_roll();
   return {k1, k1 + s.samples(duration) + s.ilc.tau_samples};
 }
 
@@ -441,12 +485,29 @@ Trace run_paper_fir(const Setup& s, const std::vector<double>& w, const Moves& m
                     std::uint64_t seed, const ptp::sim::DisturbanceParams* d = nullptr) {
   return run_loop<T, 3, 4, ptp::Fir<T, 3, 4>>(s, w, 0.0, m, t_end, seed, d);
 }
-/// Ours: P + FirIncrement<10, 8> + OnePoleTail + SMC.
+/// Our FIR (increments over the setup's window, n1 10 and n2 8 at 1 kHz, and the one-pole tail
+/// unless its corner is 0) fitted to the learned signal of the last ILC cycle.
+inline FirFit fit_ours_fir(const Setup& s, const IlcResult<double>& ilc) {
+  return with_fir_window(s, [&](auto n1, auto n2) {
+    auto f = s.tail_corner > 0
+                 ? fit_increment_fir<n1, n2, true>(ilc.xr_counts, ilc.vhat_units, s.fir_ridge, s.tail_pole())
+                 : fit_increment_fir<n1, n2, false>(ilc.xr_counts, ilc.vhat_units, s.fir_ridge);
+    if (!(s.tail_corner > 0)) f.coeffs.push_back(0.0);
+    return f;
+  });
+}
+
+/// Ours: P + FirIncrement<n1, n2> + OnePoleTail + SMC (n1, n2: the setup's window, 10 / 8 at 1 kHz).
 template <class T>
 Trace run_our_fir(const Setup& s, const std::vector<double>& c, const Moves& m, double t_end,
                   std::uint64_t seed, const ptp::sim::DisturbanceParams* d = nullptr) {
-  return run_loop<T, 11, 8, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>>(s, c, s.tail_pole(), m, t_end,
-                                                                              seed, d);
+  return with_fir_window(s, [&](auto n1, auto n2) {
+    // the fit's coefficients for this window and the tail gain: a fit for another window stops
+    ptp_examples::require(c.size() == n1 + n2 + 1 ? ptp::Status::ok : ptp::Status::invalid_parameter,
+                          "run_our_fir: n1 + n2 + 1 coefficients for the setup's window");
+    return run_loop<T, n1 + 1, n2, ptp::FirIncrement<T, n1, n2>, ptp::OnePoleTail<T>>(s, c, s.tail_pole(), m,
+                                                                                      t_end, seed, d);
+  });
 }
 
 /// A ready-made "ours" loop configuration (FirIncrement<10, 8> coefficients from a fit on this
@@ -506,7 +567,7 @@ struct CaseMoves {
 /// The base move (eq. 20) and the paper's cases 1-3b; every move starts after a pre-roll, so
 /// the look-ahead acts first.
 inline CaseMoves case_moves(const Setup& s) {
-  const double t0 = s.pre_roll * s.period_s();
+  const double t0 = s.pre_roll_s;
   CaseMoves m{Moves(0.0), Moves(0.0), Moves(0.0), Moves(0.0), Moves(0.0)};
   ptp_examples::require(m.base.add({t0, s.distance, s.duration}), "base move");
   ptp_examples::require(m.c1.add({t0, 0.008, 0.025}), "c1 move");

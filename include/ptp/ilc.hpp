@@ -4,7 +4,9 @@
 //   v_i(t)  = v^_i(t) + Kp e_i(t)                         (eq. 3; Kp is PControl, not here)
 //   v^_i(t) = v^_{i-1}(t) + k e_{i-1}(t + tau)            (eq. 4)
 //
-// Memory: one cycle of v^ and one of e (2N values) in ring buffers, updated in place. During
+// Memory: one cycle of v^ and one of e (2N values) in ring buffers, updated in place. N is the
+// capacity; the cycle itself is cycle_samples <= N long, set at run time (a move's duration is a
+// time: the same firmware runs it at another loop rate or for another move). During
 // cycle i, step(e) outputs v^(t) and records e_i(t). end_cycle() forms the update k e(t + tau)
 // in place in the error ring (reading e(t + tau) before it is overwritten), passes it through
 // the zero-phase learning-band filter (Remark 4; docs/design_notes.md: causal in-loop filters diverge,
@@ -19,6 +21,10 @@
 // main loop computes the next v^ into the buffer the interrupt does not read, and the interrupt's
 // next begin_cycle() switches to it (O(1)). A cycle that starts while the update still runs is
 // stepped with the old v^ and not recorded; the update then still lands at the next boundary.
+//
+// A new cycle length takes effect at the next cycle start, never inside a cycle, so a recorded
+// cycle always has one length. v^ beyond the learned length holds its last value (what step()
+// outputs past the cycle's end), so a longer cycle starts from the signal the shorter one used.
 //
 // The cycle should start a pre-roll of at least tau samples before the move (and before the
 // look-ahead FIR's n2), so the learned signal can act before the move begins.
@@ -44,13 +50,14 @@
 namespace ptp {
 
 /// Parameters of Ilc. Units: pos and cmd as the loop's position and command units; one cycle
-/// holds N samples at sample_rate_hz.
+/// holds cycle_samples (at most N) samples at sample_rate_hz.
 struct IlcParams {
-  double k{0.0};                  ///< learning gain k, cmd per pos (eq. 4)
-  std::uint32_t tau_samples{0};   ///< look-ahead tau in samples, below the cycle length N
-  double cutoff_hz{0.0};          ///< learning band (zero-phase); 0 = unfiltered
-  double sample_rate_hz{1000.0};  ///< loop rate
-  bool periodic{false};           ///< e(t + tau) wraps across the cycle end
+  double k{0.0};                   ///< learning gain k, cmd per pos (eq. 4)
+  std::uint32_t tau_samples{0};    ///< look-ahead tau in samples, below the cycle length
+  std::uint32_t cycle_samples{0};  ///< samples per cycle, 2..N; 0 = N (the capacity)
+  double cutoff_hz{0.0};           ///< learning band (zero-phase); 0 = unfiltered
+  double sample_rate_hz{1000.0};   ///< loop rate
+  bool periodic{false};            ///< e(t + tau) wraps across the cycle end
   std::uint8_t divergence_cycles{
       0};  ///< freeze learning after this many cycles of growing error energy; 0 = off
 
@@ -60,7 +67,9 @@ struct IlcParams {
         field("k", &IlcParams::k, "cmd/pos", "learning gain k (eq. 4)")
             .greater_than(0)
             .at_most(max_coefficient),
-        field("tau_samples", &IlcParams::tau_samples, "samples", "look-ahead tau, below the cycle length N"),
+        field("tau_samples", &IlcParams::tau_samples, "samples", "look-ahead tau, below the cycle length"),
+        field("cycle_samples", &IlcParams::cycle_samples, "samples",
+              "samples per cycle, 2..N; 0 = N (the capacity)"),
         field("cutoff_hz", &IlcParams::cutoff_hz, "Hz", "learning band (zero-phase); 0 = unfiltered")
             .at_least(0),
         field("sample_rate_hz", &IlcParams::sample_rate_hz, "Hz", "loop rate").greater_than(0).at_most(1e7),
@@ -71,6 +80,9 @@ struct IlcParams {
   [[nodiscard]] constexpr ErrorInfo check() const noexcept {
     const ErrorInfo e = check_fields(*this);
     if (is_error(e.status)) return e;
+    if (cycle_samples == 1) return field_error<IlcParams>(Status::out_of_range, "cycle_samples");
+    if (cycle_samples != 0 && tau_samples >= cycle_samples)
+      return field_error<IlcParams>(Status::out_of_range, "tau_samples");
     const ErrorInfo band =
         ZeroPhaseLowpassParams{.cutoff_hz = cutoff_hz, .sample_rate_hz = sample_rate_hz}.check();
     return is_error(band.status) ? field_error<IlcParams>(band.status, band.field) : e;
@@ -85,20 +97,26 @@ struct Background {};  ///< update_in_background() from the main loop, adopted a
 
 template <Scalar T, std::size_t N, std::size_t FilterSections = 2, class Update = ilc::InPlace>
 class Ilc {
-  static_assert(N >= 2, "ptp::Ilc: cycle length N must be >= 2 samples");
+  static_assert(N >= 2, "ptp::Ilc: the capacity N must be >= 2 samples");
+  static_assert(N <= 0xFFFFFFFFu, "ptp::Ilc: the capacity N must fit 32 bits");
   static_assert(std::is_same_v<Update, ilc::InPlace> || std::is_same_v<Update, ilc::Background>,
                 "ptp::Ilc: Update is ilc::InPlace or ilc::Background");
   static constexpr bool background = std::is_same_v<Update, ilc::Background>;
 
  public:
-  static constexpr std::size_t cycle_length = N;
+  static constexpr std::size_t capacity = N;      ///< the longest cycle, in samples
+  static constexpr std::size_t cycle_length = N;  ///< the same as capacity (its name before 0.2)
   using Params = IlcParams;
 
   constexpr Ilc() noexcept { reset(); }
 
-  /// Takes effect from the next end_cycle(); the learned memory is kept.
+  /// Takes effect from the next end_cycle(); the learned memory is kept. A new cycle_samples
+  /// takes effect at the next cycle start (begin_cycle(), end_cycle(), reset()), or at once
+  /// with ilc::InPlace when the current cycle has not begun.
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
+    if (is_ok(e.status) && p.cycle_samples > N)
+      e = field_error<Params>(Status::out_of_range, "cycle_samples");
     if (is_ok(e.status) && p.tau_samples >= N) e = field_error<Params>(Status::out_of_range, "tau_samples");
     if (is_ok(e.status)) e = check_representable<T, Params>(std::array<Converted, 1>{{{"k", p.k}}});
     if (is_error(e.status)) return diag_.reject(e);
@@ -110,6 +128,13 @@ class Ilc {
     periodic_ = p.periodic;
     divergence_cycles_ = p.divergence_cycles;
     filter_ = f;
+    const std::uint32_t len = p.cycle_samples == 0 ? static_cast<std::uint32_t>(N) : p.cycle_samples;
+    if constexpr (background) {
+      store(next_len_, len, std::memory_order_relaxed);  // the interrupt reads it at begin_cycle()
+    } else {
+      next_len_ = len;
+      if (t_ == 0) adopt_length();
+    }
     ready_ = true;
     diag_.accept();
     return e.status;
@@ -124,6 +149,7 @@ class Ilc {
     t_ = 0;
     cycles_ = 0;
     out_ = T{};
+    adopt_length();
     if constexpr (background) {
       active_ = 0;
       h_ = Handover{};
@@ -141,7 +167,7 @@ class Ilc {
   [[nodiscard]] std::uint32_t bad_samples() const noexcept { return bad_samples_; }
   /// A sensor fault at this sample: advance in time, learn nothing here.
   void on_sensor_fault() noexcept {
-    if (t_ < N) {
+    if (t_ < len_) {
       if (recording()) err_.ref_from_oldest(t_) = T{};
       advance();
     }
@@ -161,13 +187,14 @@ class Ilc {
       store(h_.recording, busy ? 0u : 1u, std::memory_order_seq_cst);
     }
     t_ = 0;
+    adopt_length();
   }
 
-  /// One sample: returns v^(t) and records e(t). Past the cycle's end it outputs v^(N-1) and
+  /// One sample: returns v^(t) and records e(t). Past the cycle's end it outputs its last v^ and
   /// records nothing.
   [[nodiscard]] T step(T e) noexcept {
     const RingBuffer<T, N>& vhat = live();
-    if (t_ >= N) return out_ = vhat.from_oldest(N - 1);
+    if (t_ >= len_) return out_ = vhat.from_oldest(len_ - 1);
     const T v = vhat.from_oldest(t_);
     out_ = v;
     if (recording()) {
@@ -189,8 +216,9 @@ class Ilc {
   Status end_cycle() noexcept requires(!background) {
     if (!ready_) return report(Status::not_ready, "Ilc::end_cycle");
     bad_samples_ = 0;
-    const Status s = learn(vhat_[0], vhat_[0]);
+    const Status s = learn(vhat_[0], vhat_[0], len_);
     t_ = 0;
+    adopt_length();
     return s;
   }
 
@@ -210,7 +238,9 @@ class Ilc {
       return Status::not_ready;
     }
     const std::uint32_t back = active_ ^ 1u;  // the interrupt switches only when published != adopted
-    const Status s = learn(vhat_[back], vhat_[active_]);
+    // the recorded cycle's length, stored before `recording` was cleared (seen through it)
+    const std::uint32_t len = load(h_.recorded_len, std::memory_order_relaxed);
+    const Status s = learn(vhat_[back], vhat_[active_], len);
     h_.updated_for = rec;
     if (is_ok(s)) store(h_.published, pub + 1u, std::memory_order_release);
     store(h_.updating, 0u, std::memory_order_seq_cst);
@@ -224,6 +254,8 @@ class Ilc {
   [[nodiscard]] T feedforward(std::size_t t) const noexcept { return live().from_oldest(t); }
   [[nodiscard]] T recorded_error(std::size_t t) const noexcept { return err_.from_oldest(t); }
   [[nodiscard]] std::size_t position() const noexcept { return t_; }
+  /// Samples in the current cycle (cycle_samples, or N).
+  [[nodiscard]] std::size_t cycle_samples() const noexcept { return len_; }
   [[nodiscard]] std::uint32_t cycles() const noexcept { return cycles_; }
 
  private:
@@ -239,22 +271,41 @@ class Ilc {
     else
       return true;
   }
+  constexpr void adopt_length() noexcept {
+    if constexpr (background) {
+      if (!std::is_constant_evaluated()) {
+        len_ = load(next_len_, std::memory_order_relaxed);
+        return;
+      }
+    }
+    len_ = next_len_;
+  }
   void advance() noexcept {
     ++t_;
     if constexpr (background) {
-      if (t_ == N && load(h_.recording, std::memory_order_relaxed) != 0u) {
+      if (t_ == len_ && load(h_.recording, std::memory_order_relaxed) != 0u) {
+        store(h_.recorded_len, len_, std::memory_order_relaxed);  // ordered by the next store
         store(h_.recording, 0u, std::memory_order_seq_cst);
         store(h_.recorded, h_.recorded + 1u, std::memory_order_release);
       }
     }
   }
-  /// eq. 4 with the band: out = from + filtered k e(t + tau), from the recorded error (in place in
-  /// the error ring). out and from may be the same buffer.
-  Status learn(RingBuffer<T, N>& out, const RingBuffer<T, N>& from) noexcept {
+  /// Reverses the recorded errors [a, b).
+  void reverse_errors(std::size_t a, std::size_t b) noexcept {
+    for (; a + 1 < b; ++a, --b) {
+      const T x = err_.from_oldest(a);
+      err_.ref_from_oldest(a) = err_.from_oldest(b - 1);
+      err_.ref_from_oldest(b - 1) = x;
+    }
+  }
+  /// eq. 4 with the band over a cycle of len samples: out = from + filtered k e(t + tau), from
+  /// the recorded error (in place in the error ring); out beyond len holds out(len - 1). out and
+  /// from may be the same buffer.
+  Status learn(RingBuffer<T, N>& out, const RingBuffer<T, N>& from, std::size_t len) noexcept {
     // divergence guard: error energy of this cycle against the last one (double: no overflow)
     if (divergence_cycles_ > 0) {
       double energy = 0.0;
-      for (std::size_t t = 0; t < N; ++t) {
+      for (std::size_t t = 0; t < len; ++t) {
         const double x = to_double(err_.from_oldest(t));
         energy += x * x;
       }
@@ -266,22 +317,22 @@ class Ilc {
     if (frozen_) return report(Status::diverging, "Ilc::end_cycle");  // learning frozen, v^ kept as it is
     // k e(t + tau), in place in the error ring: ascending t reads t + tau >= t before writing t
     if (periodic_) {
-      // e(t + tau) with wrap: rotating the ring left by tau is tau O(1) pop/push pairs
-      for (std::size_t r = 0; r < tau_; ++r) {
-        T first{};
-        (void)err_.pop(first);
-        (void)err_.push(first);
-      }
-      for (std::size_t t = 0; t < N; ++t) err_.ref_from_oldest(t) = k_ * err_.from_oldest(t);
+      // e(t + tau) with wrap: the cycle rotated left by tau, in place, by three reversals
+      const std::size_t tau = tau_ % len;  // tau may be from params set for a longer cycle
+      const std::array<std::array<std::size_t, 2>, 3> spans{{{0, tau}, {tau, len}, {0, len}}};
+      for (const auto& [a, b] : spans) reverse_errors(a, b);
+      for (std::size_t t = 0; t < len; ++t) err_.ref_from_oldest(t) = k_ * err_.from_oldest(t);
     } else {
-      const T e_end = err_.from_oldest(N - 1);  // at rest after a point-to-point move
-      for (std::size_t t = 0; t < N; ++t) {
-        const T e_ahead = t + tau_ < N ? err_.from_oldest(t + tau_) : e_end;
+      const T e_end = err_.from_oldest(len - 1);  // at rest after a point-to-point move
+      for (std::size_t t = 0; t < len; ++t) {
+        const T e_ahead = t + tau_ < len ? err_.from_oldest(t + tau_) : e_end;
         err_.ref_from_oldest(t) = k_ * e_ahead;
       }
     }
-    filter_.apply([this](std::size_t i) -> T& { return err_.ref_from_oldest(i); }, N);
-    for (std::size_t t = 0; t < N; ++t) out.ref_from_oldest(t) = from.from_oldest(t) + err_.from_oldest(t);
+    filter_.apply([this](std::size_t i) -> T& { return err_.ref_from_oldest(i); }, len);
+    for (std::size_t t = 0; t < len; ++t) out.ref_from_oldest(t) = from.from_oldest(t) + err_.from_oldest(t);
+    const T hold = out.from_oldest(len - 1);  // a longer cycle later continues from here
+    for (std::size_t t = len; t < N; ++t) out.ref_from_oldest(t) = hold;
     ++cycles_;
     return Status::ok;
   }
@@ -293,6 +344,8 @@ class Ilc {
   T k_{};
   std::size_t tau_{0};
   std::size_t t_{0};
+  std::uint32_t len_{static_cast<std::uint32_t>(N)};       // this cycle's length
+  std::uint32_t next_len_{static_cast<std::uint32_t>(N)};  // set_params' (main loop) for the next cycle
   std::uint32_t cycles_{0};
   std::uint32_t bad_samples_{0};
   double prev_energy_{-1.0};
@@ -307,12 +360,13 @@ class Ilc {
   // the block stays copyable
   struct NoHandover {};
   struct Handover {
-    std::uint32_t recording{1};    // I: this cycle's errors are being recorded
-    std::uint32_t recorded{0};     // I: complete recorded cycles
-    std::uint32_t adopted{0};      // I: updates switched to
-    std::uint32_t published{0};    // M: updates finished
-    std::uint32_t updating{0};     // M: an update is reading the record
-    std::uint32_t updated_for{0};  // M: the recorded count the last update used
+    std::uint32_t recording{1};                                 // I: this cycle's errors are being recorded
+    std::uint32_t recorded{0};                                  // I: complete recorded cycles
+    std::uint32_t adopted{0};                                   // I: updates switched to
+    std::uint32_t published{0};                                 // M: updates finished
+    std::uint32_t updating{0};                                  // M: an update is reading the record
+    std::uint32_t updated_for{0};                               // M: the recorded count the last update used
+    std::uint32_t recorded_len{static_cast<std::uint32_t>(N)};  // I: the recorded cycle's length
   };
   [[no_unique_address]] std::conditional_t<background, Handover, NoHandover> h_{};
   static std::uint32_t load(const std::uint32_t& w, std::memory_order o) noexcept {

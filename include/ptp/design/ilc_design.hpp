@@ -190,18 +190,22 @@ namespace detail {
 }
 }  // namespace detail
 
-/// choose_ilc over a cycle of N samples of the reference r (position units of the FRF), with
-/// the move settled from sample settle_from on. frf: sorted by frequency, > 0 Hz.
+/// choose_ilc over a cycle of the first cycle_samples (2..N) samples of the reference r
+/// (position units of the FRF), with the move settled from sample settle_from on: the cycle an
+/// Ilc<T, N> runs with IlcParams::cycle_samples. frf: sorted by frequency, > 0 Hz. The work
+/// arrays are sized by N (about 112 N bytes of stack); the cost is O(cycle_samples^2) per
+/// candidate.
 template <std::size_t N>
 [[nodiscard]] IlcChoice choose_ilc(std::span<const FrfPoint> frf, double kp, double period_s,
                                    const std::array<double, N>& r, std::size_t settle_from,
-                                   const IlcSearchParams& sp) noexcept {
+                                   const IlcSearchParams& sp, std::size_t cycle_samples = N) noexcept {
   using C = std::complex<double>;
-  constexpr std::size_t L = 2 * N;  // zero-padded length
-  constexpr std::size_t B = N + 1;  // bins 0 .. N of the real signal's spectrum
+  const std::size_t n = cycle_samples;
+  const std::size_t L = 2 * n;  // zero-padded length
+  const std::size_t B = n + 1;  // bins 0 .. n of the real signal's spectrum
   IlcChoice best;
-  if (frf.size() < 2 || !(frf.front().freq_hz > 0.0) || !(kp > 0.0) || !(period_s > 0.0) ||
-      settle_from >= N || is_error(sp.validate())) {
+  if (frf.size() < 2 || !(frf.front().freq_hz > 0.0) || !(kp > 0.0) || !(period_s > 0.0) || n < 2 || n > N ||
+      settle_from >= n || is_error(sp.validate())) {
     best.status = Status::invalid_parameter;
     return best;
   }
@@ -212,13 +216,13 @@ template <std::size_t N>
     }
   // the increments of r (zero at both ends of a cycle at rest), their spectrum, and the error's
   // transfer from them: S / (1 - z^-1); at DC its limit, from the lowest bin
-  std::array<C, L> tw{};
+  std::array<C, 2 * N> tw{};
   for (std::size_t j = 0; j < L; ++j)
     tw[j] = std::polar(1.0, -6.283185307179586 * static_cast<double>(j) / static_cast<double>(L));
-  std::array<C, B> dr{}, g{}, h{};
+  std::array<C, N + 1> dr{}, g{}, h{};
   for (std::size_t b = 0; b < B; ++b) {
     C acc{};
-    for (std::size_t t = 1; t < N; ++t) acc += (r[t] - r[t - 1]) * tw[(b * t) % L];
+    for (std::size_t t = 1; t < n; ++t) acc += (r[t] - r[t - 1]) * tw[(b * t) % L];
     dr[b] = acc;
   }
   const double df = 1.0 / (static_cast<double>(L) * period_s);
@@ -229,17 +233,17 @@ template <std::size_t N>
   }
   h[0] = C(h[1].real(), 0.0);
   // e(t) over the cycle from a spectrum (inverse real DFT), and its maxima
-  const auto maxima = [&](const std::array<C, B>& e, double& move_max, double& settle_max) {
+  const auto maxima = [&](const std::array<C, N + 1>& e, double& move_max, double& settle_max) {
     move_max = 0.0;
     settle_max = 0.0;
-    for (std::size_t t = 0; t < N; ++t) {
-      double v = e[0].real() + e[N].real() * ((t % 2 == 0) ? 1.0 : -1.0);
-      for (std::size_t b = 1; b < N; ++b) v += 2.0 * (e[b] * std::conj(tw[(b * t) % L])).real();
+    for (std::size_t t = 0; t < n; ++t) {
+      double v = e[0].real() + e[n].real() * ((t % 2 == 0) ? 1.0 : -1.0);
+      for (std::size_t b = 1; b < n; ++b) v += 2.0 * (e[b] * std::conj(tw[(b * t) % L])).real();
       v = std::fabs(v / static_cast<double>(L));
       (t < settle_from ? move_max : settle_max) = std::fmax(t < settle_from ? move_max : settle_max, v);
     }
   };
-  std::array<C, B> e0{}, en{};
+  std::array<C, N + 1> e0{}, en{};
   for (std::size_t b = 0; b < B; ++b) e0[b] = h[b] * dr[b];
   double p_move = 0.0, p_settle = 0.0;
   maxima(e0, p_move, p_settle);
@@ -249,7 +253,7 @@ template <std::size_t N>
   const double fc_max = std::fmin(sp.cutoff_max_hz, 0.9 * nyquist);
   const double fc_min = std::fmin(sp.cutoff_min_hz, fc_max);
   // tau below the cycle length (IlcParams' rule); the same span in time at any loop rate
-  const std::size_t tau_max = std::min(N - 1, static_cast<std::size_t>(std::lround(sp.tau_max_s / period_s)));
+  const std::size_t tau_max = std::min(n - 1, static_cast<std::size_t>(std::lround(sp.tau_max_s / period_s)));
   for (std::size_t ik = 0; ik < sp.k_steps; ++ik) {
     const double kr = sp.k_steps == 1
                           ? sp.k_ratio_min
