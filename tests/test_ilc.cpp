@@ -266,4 +266,30 @@ TYPED_TEST(IlcTest, CycleLengthChangesAtACycleStart) {
   EXPECT_EQ(ilc.cycle_samples(), 6u);  // a refused set changes nothing
 }
 
+// ilc::Background: the main loop sets the new length; the interrupt adopts it at begin_cycle(),
+// and the update learns each recorded cycle with the length it was recorded with.
+TYPED_TEST(IlcTest, BackgroundCycleLengthChangesAtBeginCycle) {
+  using T = TypeParam;
+  auto ilc = ptp::test::configured<ptp::Ilc<T, 16, 1, ptp::ilc::Background>>(
+      {.k = 1.0, .tau_samples = 0, .cycle_samples = 4, .sample_rate_hz = 1000.0});
+  ilc.begin_cycle();
+  EXPECT_EQ(ilc.cycle_samples(), 4u);
+  for (double e : {1.0, 2.0, 3.0, 4.0}) (void)ilc.step(t<T>(e));  // recorded: 4 samples
+  ptp::IlcParams six{.k = 1.0, .tau_samples = 0, .cycle_samples = 6, .sample_rate_hz = 1000.0};
+  ASSERT_EQ(ilc.set_params(six), ptp::Status::ok);  // from the main loop, between cycles
+  EXPECT_EQ(ilc.cycle_samples(), 4u);               // the interrupt has not begun a cycle yet
+  ASSERT_EQ(ilc.update_in_background(), ptp::Status::ok);
+  ilc.begin_cycle();  // adopts the update and the length
+  EXPECT_EQ(ilc.cycle_samples(), 6u);
+  const double want[] = {1, 2, 3, 4, 4, 4, 4};
+  for (std::size_t i = 0; i < 7; ++i) EXPECT_NEAR(d(ilc.feedforward(i)), want[i], tol<T>()) << i;
+  for (int i = 0; i < 5; ++i) (void)ilc.step(t<T>(0.5));
+  EXPECT_EQ(ilc.update_in_background(), ptp::Status::not_ready);  // 5 of 6 samples: not complete
+  (void)ilc.step(t<T>(0.5));
+  ASSERT_EQ(ilc.update_in_background(), ptp::Status::ok);
+  ilc.begin_cycle();
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(d(ilc.feedforward(i)), want[i] + 0.5, tol<T>()) << i;
+  EXPECT_NEAR(d(ilc.feedforward(6)), 4.5, tol<T>());  // held beyond the six
+}
+
 }  // namespace
