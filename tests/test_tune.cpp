@@ -170,7 +170,8 @@ TEST(TuneIlc, ChoosesTheDesignForAMove) {
   }
   const tune::IlcMove mv{.distance = s.distance / paper1::kCount,
                          .duration_s = s.duration,
-                         .pre_roll = static_cast<int>(s.pre_roll())};
+                         .pre_roll_s = s.pre_roll_s,
+                         .cycle_s = s.cycle_s};
   const auto r =
       tune::tune_ilc(read_ok(p, {"freq_hz", "magnitude", "phase_rad"}), s.kp_units(), 1e-3, 10, &mv);
   ASSERT_TRUE(r.error.empty()) << r.error;
@@ -180,11 +181,23 @@ TEST(TuneIlc, ChoosesTheDesignForAMove) {
   EXPECT_NEAR(r.choice.k, demo.k, 1e-9);
   EXPECT_NEAR(r.choice.cutoff_hz, demo.cutoff_hz, 1e-9);
   EXPECT_EQ(r.choice.sections, demo.sections);
-  EXPECT_NEAR(r.choice.p_only_max, demo.p_only_max, 0.01 * demo.p_only_max);  // 256- vs 160-sample cycle
+  EXPECT_EQ(r.cycle_samples, s.cycle());                                      // the demo's 160 ms cycle
+  EXPECT_NEAR(r.choice.p_only_max, demo.p_only_max, 1e-9 * demo.p_only_max);  // so the same prediction
+  const auto table = read_ok(p, {"freq_hz", "magnitude", "phase_rad"});
+  tune::IlcMove rest = mv;
+  rest.cycle_s = 0;  // pre-roll + move + 100 ms of rest
+  const auto d = tune::tune_ilc(table, s.kp_units(), 1e-3, 10, &rest);
+  ASSERT_TRUE(d.error.empty()) << d.error;
+  EXPECT_EQ(d.cycle_samples, 135u);
+  EXPECT_NE(d.choice.p_only_max, r.choice.p_only_max);  // a different cycle, a different prediction
   const tune::IlcMove none{.distance = 0.0, .duration_s = 0.015};
-  EXPECT_FALSE(
-      tune::tune_ilc(read_ok(p, {"freq_hz", "magnitude", "phase_rad"}), s.kp_units(), 1e-3, 10, &none)
-          .error.empty());
+  EXPECT_FALSE(tune::tune_ilc(table, s.kp_units(), 1e-3, 10, &none).error.empty());
+  tune::IlcMove short_cycle = mv;
+  short_cycle.cycle_s = 0.030;  // ends before the move has settled
+  EXPECT_FALSE(tune::tune_ilc(table, s.kp_units(), 1e-3, 10, &short_cycle).error.empty());
+  tune::IlcMove long_cycle = mv;
+  long_cycle.cycle_s = 1.1;  // 1100 samples
+  EXPECT_FALSE(tune::tune_ilc(table, s.kp_units(), 1e-3, 10, &long_cycle).error.empty());
 }
 
 TEST(TuneFir, ReproducesTable2FromALoggedCycle) {
@@ -330,6 +343,33 @@ TEST(TuneCli, WritesAnIncludableHeader) {
                          PTP_INCLUDE + " " + main_cpp.string() + " -o " + exe.string();
   ASSERT_EQ(std::system(cc.c_str()), 0);
   EXPECT_EQ(std::system(exe.string().c_str()), 0);
+}
+
+// ptp_tune ilc --move: the header names the cycle it was designed for; the old sample-count
+// --pre-roll is refused (never silently ignored) and writes nothing.
+TEST(TuneCli, TheIlcHeaderNamesItsCycle) {
+  const fs::path frf_csv = tmp("cli_frf.csv"), out = tmp("cli_ilc.hpp");
+  {
+    const paper1::Setup s;
+    std::ofstream o(frf_csv);
+    o.precision(17);
+    o << "freq_hz,magnitude,phase_rad\n";
+    for (const auto& g : paper1::stage_frf(s.plant))
+      o << g.freq_hz << "," << g.magnitude << "," << g.phase_rad << "\n";
+  }
+  const std::string base = std::string(PTP_TUNE_EXE) + " ilc --in " + frf_csv.string() + " --out " +
+                           out.string() + " --kp 3.2768 --move 4000 --move-s 0.015";
+  const auto header = [&](const std::string& extra) {
+    fs::remove(out);
+    if (std::system((base + extra + " > /dev/null 2>&1").c_str()) != 0) return std::string("(failed)");
+    std::ifstream h(out);
+    return std::string((std::istreambuf_iterator<char>(h)), {});
+  };
+  EXPECT_NE(header("").find("kIlcCycleSamples = 135;"), std::string::npos);  // 20 + 15 + 100 ms
+  EXPECT_NE(header(" --cycle-s 0.16").find("kIlcCycleSamples = 160;"), std::string::npos);
+  EXPECT_NE(header(" --pre-roll-s 0.04").find("kIlcCycleSamples = 155;"), std::string::npos);
+  EXPECT_EQ(header(" --pre-roll 20"), "(failed)");
+  EXPECT_FALSE(fs::exists(out));
 }
 
 // --machine: the machine description's loop rate must agree with the log's sample period; a

@@ -5,7 +5,7 @@
 //   ptp_tune nct --in step.csv  --out nct.hpp [--report R.md] [--chord 50]
 //   ptp_tune pi  --in sweep.csv --out pi.hpp  [--report R.md] --K k --alpha a --us A [--zeta 2] [--margin 4]
 //   ptp_tune ilc --in frf.csv   --out ilc.hpp [--report R.md] --kp kp [--period 0.001] [--max-tau 10]
-//                [--move D --move-s T [--pre-roll 20] [--move-tol E] [--settle-tol E]]
+//                [--move D --move-s T [--pre-roll-s 0.02] [--cycle-s T] [--move-tol E] [--settle-tol E]]
 //   ptp_tune fir --in cycle.csv --out fir.hpp [--report R.md] [--n1 3] [--n2max 6] [--n2 N] [--from k]
 //                [--to k] [--validate other.csv [--n1max N] [--val-from k] [--val-to k]]
 //   ptp_tune decode --in stream.bin --out log.csv [--table N]   (ptp/log_frame.hpp frames, e.g. a UART
@@ -52,7 +52,8 @@ const char* const kUsage[] = {
     "  --kp KP       the P gain in the same units;  --period T (0.001 s);  --max-tau N (10 samples)\n"
     "  --move D --move-s T   the move to learn (D in the FRF's position unit, T in s): k, tau and the band\n"
     "                chosen by the predicted error after 10 cycles (ptp::design::choose_ilc, |F| <= 1.0025)\n"
-    "  --pre-roll N (20)  --move-tol E (1 % of D)  --settle-tol E (0.25 % of D, from 3 ms after the move)",
+    "  --pre-roll-s T (0.02)  --cycle-s T (pre-roll + move + 0.1 s; IlcParams::cycle_samples, at most 1024)\n"
+    "  --move-tol E (1 % of D)  --settle-tol E (0.25 % of D, from 3 ms after the move)",
     "ptp_tune fir: one logged ILC cycle -> FIR coefficients (eq. 15), eq. 16, and the SSD-vs-n2 table (Table "
     "2)\n"
     "  --in FILE     columns xr, vhat (reference and learned signal of one cycle, one row per sample)\n"
@@ -291,7 +292,12 @@ int main(int argc, char** argv) {
     if (with_move) {
       mv.distance = num("move", 0);
       mv.duration_s = num("move-s", 0, true);
-      mv.pre_roll = static_cast<int>(num("pre-roll", 20));
+      if (opt.count("pre-roll")) {  // before 0.2 a sample count; a time now, never silently ignored
+        std::fprintf(stderr, "ptp_tune ilc: --pre-roll N (samples) is now --pre-roll-s T (seconds)\n");
+        return 2;
+      }
+      mv.pre_roll_s = num("pre-roll-s", 0.020);
+      mv.cycle_s = num("cycle-s", 0);
       mv.move_tolerance = num("move-tol", 0);
       mv.settle_tolerance = num("settle-tol", 0);
     }
@@ -312,7 +318,9 @@ int main(int argc, char** argv) {
           .num("kIlcTauSamples", static_cast<double>(c.tau_samples))
           .num("kIlcBandHz", c.cutoff_hz, "the zero-phase band's cut-off (IlcParams::cutoff_hz)")
           .line("inline constexpr unsigned kIlcSections = " + std::to_string(c.sections) +
-                ";  // the band's sections: ptp::Ilc<T, N, kIlcSections>");
+                ";  // the band's sections: ptp::Ilc<T, N, kIlcSections>")
+          .line("inline constexpr unsigned kIlcCycleSamples = " + std::to_string(r.cycle_samples) +
+                ";  // IlcParams::cycle_samples, with N >= it");
       report += "Chosen for the move (" + fmt(mv.distance) + " in " + fmt(mv.duration_s) + " s, cycle of " +
                 std::to_string(r.cycle_samples) + " samples): k = " + fmt(c.k) + " (k/Kp " + fmt(c.k_ratio) +
                 "), tau = " + std::to_string(c.tau_samples) + " samples, band " + fmt(c.cutoff_hz) +

@@ -186,14 +186,17 @@ struct IlcRow {
   double k{0}, band9{0}, band10{0}, factor_low{0};
 };
 /// The move the ILC is to learn (position units of the FRF): rest, a fifth-order move of
-/// `distance` in `duration_s` after `pre_roll` samples, rest. The tolerances are the targets
-/// the predicted error is scored against (0: 1 % of the distance during the move and 0.25 %
-/// from 3 ms after it, paper 1's 20 um and 5 um on its 2 mm move).
+/// `distance` in `duration_s` after `pre_roll_s`, rest, in a cycle of `cycle_s` (0: the
+/// pre-roll, the move and 100 ms of rest). The tolerances are the targets the predicted error
+/// is scored against (0: 1 % of the distance during the move and 0.25 % from 3 ms after it,
+/// paper 1's 20 um and 5 um on its 2 mm move).
 struct IlcMove {
   double distance{0}, duration_s{0};
-  int pre_roll{20};
+  double pre_roll_s{0.020}, cycle_s{0};
   double move_tolerance{0}, settle_tolerance{0};
 };
+/// The longest cycle ptp_tune designs for, in samples (choose_ilc's work arrays).
+inline constexpr std::size_t kTuneIlcCapacity = 1024;
 struct IlcResult {
   std::vector<IlcRow> rows;
   IlcRow best{};
@@ -203,36 +206,33 @@ struct IlcResult {
   std::size_t cycle_samples{0};
   std::string error;
 };
-/// choose_ilc on the smallest cycle (256 or 1024 samples) that holds the move and 100 ms of rest.
+/// choose_ilc on the move's cycle (IlcParams::cycle_samples of the Ilc that runs it).
 inline void choose_for_move(const std::vector<ptp::design::FrfPoint>& frf, double kp, double period_s,
                             const IlcMove& mv, IlcResult& r) {
-  const auto move_n = static_cast<std::size_t>(std::ceil(mv.duration_s / period_s));
-  const std::size_t need = static_cast<std::size_t>(std::max(mv.pre_roll, 0)) + move_n +
-                           static_cast<std::size_t>(std::ceil(0.1 / period_s));
+  const double cycle_s = mv.cycle_s > 0 ? mv.cycle_s : mv.pre_roll_s + mv.duration_s + 0.1;
+  const auto n = static_cast<std::size_t>(std::lround(std::max(cycle_s, 0.0) / period_s));
+  const auto pre = static_cast<double>(std::lround(mv.pre_roll_s / period_s));  // samples
   ptp::design::IlcSearchParams sp;
   sp.move_tolerance = mv.move_tolerance > 0 ? mv.move_tolerance : 0.01 * std::fabs(mv.distance);
   sp.settle_tolerance = mv.settle_tolerance > 0 ? mv.settle_tolerance : 0.0025 * std::fabs(mv.distance);
-  const auto settle_from = static_cast<std::size_t>(mv.pre_roll) + move_n +
-                           static_cast<std::size_t>(std::lround(0.003 / period_s));
-  const auto run = [&]<std::size_t N>(std::integral_constant<std::size_t, N>) {
-    std::array<double, N> ref{};
-    for (std::size_t k = 0; k < N; ++k) {
-      const double u =
-          std::clamp((static_cast<double>(k) - mv.pre_roll) * period_s / mv.duration_s, 0.0, 1.0);
+  const auto settle_from =
+      static_cast<std::size_t>(std::lround((mv.pre_roll_s + mv.duration_s + 0.003) / period_s));
+  if (!(mv.duration_s > 0) || !(mv.distance != 0) || !(mv.pre_roll_s >= 0) || !(mv.cycle_s >= 0)) {
+    r.error = "the move needs a distance != 0, a duration > 0, a pre-roll >= 0 and a cycle >= 0";
+  } else if (mv.pre_roll_s + mv.duration_s + 0.003 >= cycle_s) {
+    r.error = "the cycle (--cycle-s) ends before 3 ms after the move (--pre-roll-s + --move-s)";
+  } else if (n > kTuneIlcCapacity) {
+    r.error = "the cycle is " + std::to_string(n) + " samples, more than " +
+              std::to_string(kTuneIlcCapacity) + " (a shorter cycle or a lower rate)";
+  } else {
+    std::array<double, kTuneIlcCapacity> ref{};
+    for (std::size_t k = 0; k < n; ++k) {
+      const double u = std::clamp((static_cast<double>(k) - pre) * period_s / mv.duration_s, 0.0, 1.0);
       ref[k] = mv.distance * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
     }
-    r.cycle_samples = N;
+    r.cycle_samples = n;
     r.choice = ptp::design::choose_ilc(std::span<const ptp::design::FrfPoint>(frf), kp, period_s, ref,
-                                       std::min(settle_from, N - 1), sp);
-  };
-  if (!(mv.duration_s > 0) || !(mv.distance != 0) || mv.pre_roll < 0) {
-    r.error = "the move needs a distance != 0, a duration > 0 and a pre-roll >= 0";
-  } else if (need <= 256) {
-    run(std::integral_constant<std::size_t, 256>{});
-  } else if (need <= 1024) {
-    run(std::integral_constant<std::size_t, 1024>{});
-  } else {
-    r.error = "the move and 100 ms of rest need more than 1024 samples (a shorter move or a lower rate)";
+                                       std::min(settle_from, n - 1), sp, n);
   }
   if (r.error.empty() && ptp::is_error(r.choice.status))
     r.error = std::string("choose_ilc: ") + ptp::to_string(r.choice.status) +
