@@ -143,7 +143,7 @@ TEST(Paper1IlcDesign, FromTheFrfOnAHeavierTable) {
 }
 
 // The check in motion of the sweep: on friction x2 (the ILC designed from that stage's FRF, our
-// FIR fitted to what it learned) the nominal SMC fails cases that a doubled amplitude passes; the
+// FIR fitted to what it learned) the nominal SMC fails cases that a larger amplitude passes; the
 // check keeps the better SMC and never raises the in-layer gain beyond twice the nominal.
 TEST(Paper1Check, AdaptsTheSmcWhenACaseFails) {
   paper1::Setup s;
@@ -165,6 +165,31 @@ TEST(Paper1Check, AdaptsTheSmcWhenACaseFails) {
   const double gain = mc.smc.f_max * mc.smc.lambda_per_sample / mc.smc.delta;
   EXPECT_LE(gain, 2.0 * s.smc.f_max * s.smc.lambda_per_sample / s.smc.delta + 1e-12);
   EXPECT_GT(mc.smc.f_max, s.smc.f_max);
+}
+
+// The wider layers of the check: with the amplitude and the layer both four times the nominal
+// (the same in-layer gain), the saturated term pushes harder against the force ripple of the
+// stair (case 3b) than the nominal SMC or the doubled one, on the nominal stage.
+TEST(Paper1Check, AWiderLayerPushesAgainstTheRipple) {
+  paper1::Setup s;
+  s.seeds = 2;
+  const auto c = design_ilc(s, stage_frf(s.plant));
+  ASSERT_EQ(c.status, ptp::Status::ok);
+  apply(s, c);
+  const auto fit = fit_ours_fir(s, run_ilc<double>(s));
+  ASSERT_EQ(fit.status, ptp::Status::ok);
+  const auto stair = [&](double amp, double layer) {
+    paper1::Setup sc = s;
+    sc.smc.f_max *= amp;
+    sc.smc.delta *= layer;
+    return check_cases(sc, fit.coeffs)[4].overshoot_um;
+  };
+  const double nominal = stair(1, 1), doubled = stair(2, 2), wide = stair(4, 4);
+  std::printf("case 3b overshoot: nominal %.1f, x2 %.1f, x4 %.1f um\n", nominal, doubled, wide);
+  EXPECT_LT(wide, nominal - 1.0);
+  EXPECT_LT(wide, doubled);
+  EXPECT_TRUE(std::any_of(kSmcCandidates.begin(), kSmcCandidates.end(),
+                          [](const auto& f) { return f[0] == 4.0 && f[1] == 4.0; }));
 }
 
 // The sweep's second design step: on the lighter table (mass x0.7) the procedure with Kp 200

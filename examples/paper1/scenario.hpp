@@ -619,17 +619,23 @@ inline std::pair<int, double> check_score(const std::array<Metrics, 5>& r) {
   }
   return {n, excess};
 }
-/// The cases with the setup's SMC and, if one fails, with its amplitude doubled, its layer doubled,
-/// and both: the in-layer gain f_max lambda / delta stays at most twice the nominal (four times
-/// limit-cycles on the nominal stage). The fewest failing cases win, then the least excess over
-/// the limits, then the earlier candidate (the nominal first).
+/// The SMC candidates of the check, as factors on the setup's amplitude f_max and layer delta:
+/// the amplitude up to 8 times, the in-layer gain f_max lambda / delta at most twice the nominal
+/// (four times limit-cycles on the nominal stage). A wider layer with the amplitude keeps the
+/// in-layer term and lets the saturated one push harder against a large disturbance (the force
+/// ripple in case 3b).
+inline constexpr std::array<std::array<double, 2>, 7> kSmcCandidates{
+    {{2, 1}, {1, 2}, {2, 2}, {4, 2}, {4, 4}, {8, 4}, {8, 8}}};
+/// The cases with the setup's SMC and, if one fails, with each of kSmcCandidates in turn. The
+/// fewest failing cases win, then the least excess over the limits, then the earlier candidate
+/// (the nominal first).
 inline MotionCheck check_in_motion(const Setup& s, const std::vector<double>& coeffs) {
   MotionCheck best;
   best.smc = s.smc;
   best.cases = check_cases(s, coeffs);
   auto best_score = check_score(best.cases);
   best.nominal_fails = best_score.first;
-  for (const auto& [amp, layer] : {std::pair{2.0, 1.0}, std::pair{1.0, 2.0}, std::pair{2.0, 2.0}}) {
+  for (const auto& [amp, layer] : kSmcCandidates) {
     if (best_score.first == 0) break;
     Setup sc = s;
     sc.smc.f_max *= amp;
