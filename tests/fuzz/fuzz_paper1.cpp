@@ -38,6 +38,7 @@ void run(fuzz::Reader& r) {
   (void)ilc.template block<0>().set_params({.kp = r.f64(), .output_limit = r.f64()});
   (void)ilc.template block<1>().set_params({.k = r.f64(),
                                             .tau_samples = r.u8(),
+                                            .cycle_samples = r.u8() % 40u,  // 0..39 in a capacity of 32
                                             .cutoff_hz = r.f64(),
                                             .sample_rate_hz = r.f64(),
                                             .periodic = (r.u8() & 1u) != 0,
@@ -56,9 +57,13 @@ void run(fuzz::Reader& r) {
     const T v = ilc.step_guarded(q1, raw, guard, &s2);
     fuzz::check(!nan(u) && !nan(v));
     auto& learner = ilc.template block<1>();
-    if (learner.position() >= 32) {
+    fuzz::check(learner.cycle_samples() >= 2 && learner.cycle_samples() <= 32);
+    if (learner.position() >= learner.cycle_samples()) {
       (void)learner.end_cycle();
       for (std::size_t t = 0; t < 32; ++t) fuzz::check(!nan(learner.feedforward(t)));
+      // a new cycle length between cycles (a retune), valid or not
+      (void)learner.set_params(
+          {.k = 0.5, .tau_samples = 1, .cycle_samples = r.u8() % 40u, .periodic = ref > 0});
     }
   }
 }
