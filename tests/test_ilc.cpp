@@ -266,6 +266,28 @@ TYPED_TEST(IlcTest, CycleLengthChangesAtACycleStart) {
   EXPECT_EQ(ilc.cycle_samples(), 6u);  // a refused set changes nothing
 }
 
+// The divergence guard compares the error energy of cycles of one length: a longer cycle's larger
+// energy is not growth, while growth at the new length still freezes learning.
+TYPED_TEST(IlcTest, TheDivergenceGuardRestartsAtANewLength) {
+  using T = TypeParam;
+  ptp::Ilc<T, 16, 1> ilc;
+  ptp::IlcParams p{
+      .k = 0.01, .tau_samples = 0, .cycle_samples = 4, .sample_rate_hz = 1000.0, .divergence_cycles = 1};
+  ASSERT_EQ(ilc.set_params(p), ptp::Status::ok);
+  const auto cycle = [&](std::size_t n, double e) {
+    for (std::size_t i = 0; i < n; ++i) (void)ilc.step(t<T>(e));
+    return ilc.end_cycle();
+  };
+  EXPECT_EQ(cycle(4, 0.5), ptp::Status::ok);
+  EXPECT_EQ(cycle(4, 0.5), ptp::Status::ok);  // the same energy: not growing
+  p.cycle_samples = 8;
+  ASSERT_EQ(ilc.set_params(p), ptp::Status::ok);
+  EXPECT_EQ(cycle(8, 0.5), ptp::Status::ok);  // twice the energy, over twice the samples
+  EXPECT_FALSE(ilc.frozen());
+  EXPECT_EQ(cycle(8, 0.75), ptp::Status::diverging);  // growth at the new length
+  EXPECT_TRUE(ilc.frozen());
+}
+
 // ilc::Background: the main loop sets the new length; the interrupt adopts it at begin_cycle(),
 // and the update learns each recorded cycle with the length it was recorded with.
 TYPED_TEST(IlcTest, BackgroundCycleLengthChangesAtBeginCycle) {

@@ -304,6 +304,11 @@ class Ilc {
   Status learn(RingBuffer<T, N>& out, const RingBuffer<T, N>& from, std::size_t len) noexcept {
     // divergence guard: error energy of this cycle against the last one (double: no overflow)
     if (divergence_cycles_ > 0) {
+      if (len != energy_len_) {  // a new cycle length: its energy is not comparable with the last
+        prev_energy_ = -1.0;
+        growing_ = 0;
+        energy_len_ = len;
+      }
       double energy = 0.0;
       for (std::size_t t = 0; t < len; ++t) {
         const double x = to_double(err_.from_oldest(t));
@@ -349,6 +354,7 @@ class Ilc {
   std::uint32_t cycles_{0};
   std::uint32_t bad_samples_{0};
   double prev_energy_{-1.0};
+  std::size_t energy_len_{N};  // the cycle length prev_energy_ was taken over
   std::uint8_t divergence_cycles_{0}, growing_{0};
   bool periodic_{false};
   T out_{};
