@@ -6,7 +6,9 @@
 // zero-phase band: on M4F ~22 000 instructions, more than one 5 kHz period) runs in the main loop
 // (ptp::ilc::Background: a second v^ buffer) while the interrupt keeps stepping; the interrupt
 // switches to the new v^ at the next cycle's begin_cycle(). The learning is the same as
-// fw_learn_run's in-place one: the test compares the cycles' metrics with its host build.
+// fw_learn_run's in-place one: the test compares the cycles' metrics with its host build. The
+// Ilc is compiled for 192 samples and runs the 160-sample cycle set at run time
+// (IlcParams::cycle_samples), so the comparison also holds the run-time length to the compiled one.
 // The last cycle is logged on USART2 as ptp::log frames (xr in counts, the learned signal v^ in
 // command units, one record per sample) for `ptp_tune fir`, paper 1's FIR fit (docs/tuning.md).
 #include <ptp/ilc.hpp>
@@ -35,7 +37,8 @@ constexpr std::size_t kCycle = 160, kPre = 20, kRest = 40;
 constexpr std::uint32_t kCycles = 8;
 
 using IlcQueue = ptp::LookaheadQueue<T, 1, 0>;
-using Learner = ptp::Ilc<T, kCycle, 1, ptp::ilc::Background>;
+constexpr std::size_t kCapacity = 192;  // the longest cycle this image can run
+using Learner = ptp::Ilc<T, kCapacity, 1, ptp::ilc::Background>;
 using IlcLoop = ptp::PositionLoop<T, IlcQueue, ptp::PControl<T>, Learner>;
 
 board::VirtualStage g_stage{kT * 1e6};
@@ -84,8 +87,11 @@ int main() {
   fw::write("fw_board_ilc: P + ILC in TIM2's interrupt at 1 kHz, the update in main(), STM32F405\n");
   fw::require(g_stage.configure(), "virtual stage");
   fw::require(g_loop.block<0>().set_params({.kp = kKp}), "P");
-  fw::require(g_loop.block<1>().set_params(
-                  {.k = kKp, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0}),
+  fw::require(g_loop.block<1>().set_params({.k = kKp,
+                                            .tau_samples = 5,
+                                            .cycle_samples = kCycle,
+                                            .cutoff_hz = 150.0,
+                                            .sample_rate_hz = 1000.0}),
               "ILC");                // fw_learn_run's design
   board::control_timer_start(1000);  // 1 kHz
   std::uint32_t updates = 0, skipped = 0, longest = 0, reported = 0;
