@@ -67,22 +67,19 @@ if(PTP_BUILD_EXAMPLES)
   set(p1 $<TARGET_FILE:ptp_paper1>)
   add_test(NAME paper1.machine.rate_2khz COMMAND ${p1} --quick --set loop.rate_hz=2000)
   set_tests_properties(paper1.machine.rate_2khz PROPERTIES PASS_REGULAR_EXPRESSION "Scalar types")
-  add_test(NAME paper1.machine.rate_too_high COMMAND ${p1} --quick --set loop.rate_hz=5000)
-  set_tests_properties(paper1.machine.rate_too_high PROPERTIES PASS_REGULAR_EXPRESSION
-                       "ilc.cycle_ms = 160 .*loop.rate_hz = 5000 .*capacity of 640; at most 4000 Hz"
-                       FAIL_REGULAR_EXPRESSION "Scalar types")
-  add_test(NAME paper1.machine.cycle_too_short COMMAND ${p1} --quick --set ilc.cycle_ms=50)
-  set_tests_properties(paper1.machine.cycle_too_short PROPERTIES PASS_REGULAR_EXPRESSION
-                       "ilc.cycle_ms = 50 .*too short for move.pre_roll_ms = 20 .*move.duration_ms = 15"
-                       FAIL_REGULAR_EXPRESSION "Scalar types")
-  add_test(NAME paper1.machine.pre_roll_too_short COMMAND ${p1} --quick --set move.pre_roll_ms=5)
-  set_tests_properties(paper1.machine.pre_roll_too_short PROPERTIES PASS_REGULAR_EXPRESSION
-                       "move.pre_roll_ms = 5 .* fewer than the look-ahead"
-                       FAIL_REGULAR_EXPRESSION "Scalar types")
-  add_test(NAME paper1.machine.move_too_short COMMAND ${p1} --quick --set loop.rate_hz=250)
-  set_tests_properties(paper1.machine.move_too_short PROPERTIES PASS_REGULAR_EXPRESSION
-                       "move.duration_ms = 15 .* spans fewer than 5 samples at loop.rate_hz = 250"
-                       FAIL_REGULAR_EXPRESSION "Scalar types")
+  # a refused setting: the message naming the keys, and no demo run
+  function(paper1_refuses name setting message)
+    add_test(NAME paper1.machine.${name} COMMAND ${p1} --quick --set ${setting})
+    set_tests_properties(paper1.machine.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${message}"
+                         FAIL_REGULAR_EXPRESSION "Scalar types")
+  endfunction()
+  paper1_refuses(rate_too_high loop.rate_hz=5000
+                 "ilc.cycle_ms = 160 .*loop.rate_hz = 5000 .*capacity of 640; at most 4000 Hz")
+  paper1_refuses(cycle_too_short ilc.cycle_ms=50
+                 "ilc.cycle_ms = 50 .*too short for move.pre_roll_ms = 20 .*move.duration_ms = 15")
+  paper1_refuses(pre_roll_too_short move.pre_roll_ms=5 "move.pre_roll_ms = 5 .* fewer than the look-ahead")
+  paper1_refuses(move_too_short loop.rate_hz=250
+                 "move.duration_ms = 15 .* spans fewer than 5 samples at loop.rate_hz = 250")
   add_test(NAME paper1.machine.contradiction
            COMMAND ${p1} --quick --set loop.rate_hz=2000 --set plant.period_s=1e-3)
   set_tests_properties(paper1.machine.contradiction PROPERTIES

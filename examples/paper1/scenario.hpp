@@ -114,19 +114,18 @@ inline void Setup::set_fir_window(double n1, double n2) {
     }
   }
 }
-/// f(n1, n2) with the setup's window as compile-time constants (std::integral_constant).
-template <class F>
+/// f(n1, n2) with the setup's window as compile-time constants (std::integral_constant), for
+/// each window of kFirWindows; a window not in it stops.
+template <std::size_t I = 0, class F>
 decltype(auto) with_fir_window(const Setup& s, F&& f) {
-  using std::integral_constant;
-  if (s.fir_n1 == 5 && s.fir_n2 == 4)
-    return f(integral_constant<std::size_t, 5>{}, integral_constant<std::size_t, 4>{});
-  if (s.fir_n1 == 20 && s.fir_n2 == 16)
-    return f(integral_constant<std::size_t, 20>{}, integral_constant<std::size_t, 16>{});
-  if (s.fir_n1 == 40 && s.fir_n2 == 32)
-    return f(integral_constant<std::size_t, 40>{}, integral_constant<std::size_t, 32>{});
-  ptp_examples::require(s.fir_n1 == 10 && s.fir_n2 == 8 ? ptp::Status::ok : ptp::Status::out_of_range,
-                        "fir.n1 / fir.n2: a compiled window (kFirWindows)");
-  return f(integral_constant<std::size_t, 10>{}, integral_constant<std::size_t, 8>{});
+  constexpr auto w = kFirWindows[I];
+  if constexpr (I + 1 < kFirWindows.size()) {
+    if (s.fir_n1 != w[0] || s.fir_n2 != w[1]) return with_fir_window<I + 1>(s, std::forward<F>(f));
+  } else {
+    ptp_examples::require(s.fir_n1 == w[0] && s.fir_n2 == w[1] ? ptp::Status::ok : ptp::Status::out_of_range,
+                          "fir.n1 / fir.n2: a compiled window (kFirWindows)");
+  }
+  return f(std::integral_constant<std::size_t, w[0]>{}, std::integral_constant<std::size_t, w[1]>{});
 }
 
 struct Metrics {
@@ -267,8 +266,9 @@ inline ptp::design::IlcChoice design_ilc(const Setup& s, const std::vector<ptp::
   const double T = s.period_s();
   std::array<double, kIlcCapacity> r{};
   const ptp::Poly5Move move{s.pre_roll_s, s.distance, s.duration};
-  const std::size_t n = std::min(s.cycle(), kIlcCapacity);
-  for (std::size_t k = 0; k < n; ++k) r[k] = move.at(static_cast<double>(k) * T).x / kCount;
+  const std::size_t n = s.cycle();  // beyond the capacity choose_ilc returns invalid_parameter
+  for (std::size_t k = 0; k < std::min(n, kIlcCapacity); ++k)
+    r[k] = move.at(static_cast<double>(k) * T).x / kCount;
   sp.move_tolerance = 20e-6 / kCount;
   sp.settle_tolerance = 5e-6 / kCount;
   const std::size_t settle_from = s.samples(s.pre_roll_s + s.duration + 0.003);

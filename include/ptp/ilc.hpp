@@ -22,7 +22,7 @@
 // next begin_cycle() switches to it (O(1)). A cycle that starts while the update still runs is
 // stepped with the old v^ and not recorded; the update then still lands at the next boundary.
 //
-// A new cycle length takes effect at the next cycle start, never inside a cycle, so a recorded
+// A changed cycle length takes effect at the next cycle start, never inside a cycle, so a recorded
 // cycle always has one length. v^ beyond the learned length holds its last value (what step()
 // outputs past the cycle's end), so a longer cycle starts from the signal the shorter one used.
 //
@@ -110,7 +110,7 @@ class Ilc {
 
   constexpr Ilc() noexcept { reset(); }
 
-  /// Takes effect from the next end_cycle(); the learned memory is kept. A new cycle_samples
+  /// Takes effect from the next end_cycle(); the learned memory is kept. A changed cycle_samples
   /// takes effect at the next cycle start (begin_cycle(), end_cycle(), reset()), or at once
   /// with ilc::InPlace when the current cycle has not begun.
   constexpr Status set_params(const Params& p) noexcept {
@@ -304,7 +304,7 @@ class Ilc {
   Status learn(RingBuffer<T, N>& out, const RingBuffer<T, N>& from, std::size_t len) noexcept {
     // divergence guard: error energy of this cycle against the last one (double: no overflow)
     if (divergence_cycles_ > 0) {
-      if (len != energy_len_) {  // a new cycle length: its energy is not comparable with the last
+      if (len != energy_len_) {  // another cycle length: its energy is not comparable with the last
         prev_energy_ = -1.0;
         growing_ = 0;
         energy_len_ = len;
