@@ -190,10 +190,10 @@ struct k_smc : Kernel<T, In1> {
 /// saturated (fixed.hpp's rule); floating point: the products summed in tap order. Returns the
 /// number of outputs that differ. It reaches the code a core selects for itself (the dual-MAC
 /// SMLAD path on ARMv7E-M and ARMv8-M mainline) that the host tests cannot run.
-template <class S, std::size_t N1, std::size_t N2>
+template <class S, std::size_t N1, std::size_t N2, ptp::FirSum Sum = ptp::FirSum::by_weights>
 unsigned fir_mismatches(const ptp::FirParams<N1 + N2>& w) {
   constexpr std::size_t n = N1 + N2;
-  ptp::Fir<S, N1, N2> f;
+  ptp::Fir<S, N1, N2, Sum> f;
   ptp::LookaheadQueue<S, N1, N2> q;
   if (!ptp::is_ok(f.set_params(w))) return 1;
   std::array<S, n> line{};
@@ -234,6 +234,52 @@ unsigned fir_mismatches(const ptp::FirParams<N1 + N2>& w) {
   }
   return bad;
 }
+/// ptp::dot<N> against a plain loop (the same order and register as the block's rule) for
+/// 1..Max taps, and ShiftLine<S, N>::push against plain moves for 2..9 elements: on the cores
+/// with a single-precision FPU both take ptp's block loads and stores (block_moves.hpp), whose
+/// register lists differ with N. Returns the number of results that differ.
+template <class S, std::size_t Max>
+unsigned dot_and_shift_mismatches() {
+  std::array<S, Max> w{}, x{};
+  std::uint32_t seed = 777u;
+  const auto next = [&seed] {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<double>(static_cast<std::int32_t>(seed >> 8) - 8388608) / 8388608.0;  // [-1, 1)
+  };
+  unsigned bad = 0;
+  for (unsigned trial = 0; trial < 20; ++trial) {
+    for (std::size_t i = 0; i < Max; ++i)
+      w[i] = ptp::from_double<S>(0.4 * next()), x[i] = ptp::from_double<S>(next());
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+      const auto one = [&]<std::size_t N>() {
+        S want{};
+        if constexpr (ptp::scalar_traits<S>::is_fixed) {
+          using Wide = typename ptp::Accumulator<S>;
+          Wide acc;
+          for (std::size_t i = 0; i < N; ++i) acc.mac(w[i], x[i]);
+          want = acc.value();
+        } else {
+          want = w[0] * x[0];
+          for (std::size_t i = 1; i < N; ++i) want += w[i] * x[i];
+        }
+        if (!(ptp::dot<N>(w.data(), x.data()) == want)) ++bad;
+        if constexpr (N >= 2 && N <= 9) {
+          ptp::ShiftLine<S, N> line;
+          std::array<S, N> plain{};
+          for (std::size_t i = 0; i < N; ++i) line.push(x[i]), plain[i] = x[i];
+          line.push(w[0]);
+          for (std::size_t i = 0; i + 1 < N; ++i) plain[i] = plain[i + 1];
+          plain[N - 1] = w[0];
+          for (std::size_t i = 0; i < N; ++i)
+            if (!(line.window()[i] == plain[i])) ++bad;
+        }
+      };
+      (one.template operator()<I + 1>(), ...);
+    }
+    (std::make_index_sequence<Max>{});
+  }
+  return bad;
+}
 /// Weights whose sum of |w| is past the narrow register's bound (the wide, saturating path).
 template <std::size_t Taps>
 constexpr ptp::FirParams<Taps> heavy_fir() {
@@ -266,7 +312,7 @@ struct k_fir : FirKernel<T, 3, 4> {
   // 16 taps as well: on M0+ the Q15.16 narrow sum is cut into groups beyond 8 taps
   static unsigned verify() {
     return fir_mismatches<T, 3, 4>(synthetic_fir<7>()) + fir_mismatches<T, 3, 4>(heavy_fir<7>()) +
-           fir_mismatches<T, 8, 8>(synthetic_fir<16>());
+           fir_mismatches<T, 8, 8>(synthetic_fir<16>()) + dot_and_shift_mismatches<T, 22>();
   }
 };
 template <class T>
@@ -276,20 +322,37 @@ struct k_fir_16_16 : FirKernel<T, 16, 16> {};
 template <class T>
 struct k_fir_32_32 : FirKernel<T, 32, 32> {};
 
-/// The 7-tap FIR in Q15 (inputs scaled into [-1, 1): 2^-13 per count).
-template <class>
-struct k_fir_q15 : Kernel<ptp::q15, In1> {
+/// The 7-tap FIR in Q15 (inputs scaled into [-1, 1): 2^-13 per count) with the sum register Sum.
+template <ptp::FirSum Sum>
+struct FirQ15Kernel : Kernel<ptp::q15, In1> {
   static constexpr double input_scale = 1.0 / 8192.0;
-  ptp::Fir<Scalar, 3, 4> b;
+  ptp::Fir<Scalar, 3, 4, Sum> b;
   ptp::LookaheadQueue<Scalar, 3, 4> q;
   ptp::Status setup() { return b.set_params(synthetic_fir<7>()); }
   Scalar step(const Input& in) {
     q.push(in.ref_ahead);
     return b.step(q);
   }
+};
+/// The register chosen by set_params from the weights.
+template <class>
+struct k_fir_q15 : FirQ15Kernel<ptp::FirSum::by_weights> {
   static unsigned verify() {
     return fir_mismatches<Scalar, 3, 4>(synthetic_fir<7>()) + fir_mismatches<Scalar, 3, 4>(heavy_fir<7>()) +
            fir_mismatches<Scalar, 8, 8>(synthetic_fir<16>());
+  }
+};
+/// FirSum::narrow: the int32 register always, no test per step. Its check adds that weights which
+/// do not prove that register exact are refused and leave the block as it was.
+template <class>
+struct k_fir_q15_narrow : FirQ15Kernel<ptp::FirSum::narrow> {
+  static unsigned verify() {
+    ptp::Fir<Scalar, 3, 4, ptp::FirSum::narrow> f;
+    unsigned bad = f.set_params(synthetic_fir<7>()) == ptp::Status::ok ? 0u : 1u;
+    const auto before = f.coefficients();
+    bad += f.set_params(heavy_fir<7>()) == ptp::Status::out_of_range ? 0u : 1u;
+    bad += f.coefficients() == before ? 0u : 1u;
+    return bad + fir_mismatches<Scalar, 3, 4, ptp::FirSum::narrow>(synthetic_fir<7>());
   }
 };
 

@@ -25,32 +25,54 @@ LIMITS = """\
   (the ISO default, which keeps host and target rounding alike) each tap is `vmul` + `vadd`; with
   contraction allowed it emits the fused `vfma`, never `vmla`. Per the Cortex-M4 TRM `vmul` and `vadd`
   take 1 cycle each and `vfma`/`vmla` 3, so the separate pair is the faster code although it is one
-  more instruction: we keep it. A 7-tap dot product is therefore 14 loads + 7 `vmul` + 6 `vadd` = 27
-  instructions before any delay line; the float FIR goal of 30 including the window push is out of
-  reach with honest code. The hand-written peer (shift delay line, no input clamp) is in the tables.
-- **Float FIR + push.** The dot product is unrolled with constant offsets (ptp::dot). A window of at
-  most 32 bytes (the 7-tap float or Q15.16 window) is a `ShiftLine`: six moves whose loads the
-  compiler shares with the dot product, as in the hand-written peer, where the `MirroredRing` cost
-  its head arithmetic, two stores and a wrap (9 instructions saved on M4F with GCC). What remains
-  above the peer: the input clamp (ptp::safe_input) and the block's stored output. The clamp's
-  in-range test for float is one integer compare of the bit pattern shifted left by one against
-  the immediate of 2^40 (float's safe limit, a power of two for this reason): `vmov`, `lsls`,
-  `cmp`, branch, where `vabs` + `vcmp` needed the limit loaded and `vmrs` (1 instruction saved
-  per clamp on M4F; on a soft-float core it replaces a library call). NaN and Inf fail it. The
-  clamp's rare path is inline: as an out-of-line call it made every caller save `lr` and keep
-  values in callee-saved registers (1 instruction on the FIR, 3 on P + Fir<3,4> + SMC, 2 on
-  CM-NCTF with GCC on M4F).
+  more instruction: we keep it.
+- **Float loads in blocks (M4F, M7, M33).** Neither GCC 12 nor Clang 14 merges consecutive float
+  loads or stores into one `vldm`/`vstm`: a 7-tap dot product was 14 `vldr` + 7 `vmul` + 6 `vadd`.
+  On cores with a single-precision FPU, `ptp::dot` loads the weights and the samples in blocks of
+  7 taps, one `vldm` each (into s0-s6 and s8-s14: caller-saved registers, so nothing to save), and a
+  float `ShiftLine` of 4 to 8 elements pushes with one `vldm` and one `vstm`
+  (include/ptp/block_moves.hpp, the only inline assembly in ptp). Only the moves are assembly: the
+  products and sums stay C++, in tap order, so the results are bit for bit the portable code's, and
+  the count images check that on the target (every dot product from 1 to 22 taps and every
+  ShiftLine from 2 to 9 elements against plain loops, besides the FIRs; dropping one product from a
+  block's sum, as a fault, fails the check). A `vldm` of n registers takes 1 + n cycles, as n
+  pipelined `vldr` do, so this saves instructions and flash, not cycles. `PTP_NO_BLOCK_MOVES` turns
+  it off. With GCC on M4F it took the 7-tap FIR + push from 39 to 25, Fir<16,16> from 146 to 92,
+  FirIncrement<10,8> from 97 to 62 (with its fixed-point-only test now compiled out for float) and
+  P + Fir<3,4> + SMC from 69.5 to 58.5.
+- **Float FIR + push.** A window of at most 32 bytes (the 7-tap float or Q15.16 window) is a
+  `ShiftLine`; a longer one a `MirroredRing` (head arithmetic, two stores and a wrap). What remains:
+  the input clamp (ptp::safe_input) and the block's stored output, and the fir is now below the
+  hand-written peer, which loads one value per instruction. The clamp's in-range test for float is
+  one integer compare of the bit pattern shifted left by one against the immediate of 2^40
+  (float's safe limit, a power of two for this reason): `vmov`, `lsls`, `cmp`, branch, where `vabs`
+  + `vcmp` needed the limit loaded and `vmrs` (1 instruction saved per clamp on M4F; on a soft-float
+  core it replaces a library call). NaN and Inf fail it. The clamp's rare path is inline: as an
+  out-of-line call it made every caller save `lr` and keep values in callee-saved registers (1
+  instruction on the FIR, 3 on P + Fir<3,4> + SMC, 2 on CM-NCTF with GCC on M4F).
 - **Q15 FIR.** When the weights' sum of |raw| values proves that an int32 sum cannot overflow (sum |w|
   < 2 for Q15), set_params selects the int32 register and the result is the same as the int64 one;
   otherwise the int64 sum. On the DSP cores two taps are one word load each and one `smlad`
   (docs/fixed_point.md has why it cannot wrap), the rounding and saturation one `ssat`, and the
   7-halfword window moves as three words and a halfword (20 instructions saved on M4F with GCC; the
   peer has no input clamp and no choice of register). Clang 14 keeps one multiply per tap: its
-  bare-metal default forbids the unaligned word loads (`-munaligned-access` allows them).
+  bare-metal default forbids the unaligned word loads (`-munaligned-access` allows them). The
+  choice of register is one flag load and test per step (and its wide path's register pressure
+  around the narrow one); `Fir<..., FirSum::narrow>` fixes the narrow register at compile time and
+  refuses weights beyond its bound in set_params, so its step tests nothing: 25 against 30 on M4F
+  with GCC (docs/fixed_point.md). Both rows are in the tables.
 - **P + Fir<3,4> + SMC.** The SMC stores the surface s only: `output()` recomputes f_max sat(s / δ)
   from it, so a step stores one value where it stored two; its in-layer test |s / δ| < 1 is, for
   float, the same integer compare against the pattern of 1.0. With the queue's clamp that is 3.7
   instructions off the kernel on M4F with GCC (73.2 to 69.5).
+- **P + FirIncrement<10,8> + tail + SMC.** Its FIR is 19 taps on positions: 19 `vmul`, 18 `vadd`
+  and 6 block loads, about 45 instructions that no honest form shortens (`vmla` is slower, see
+  above). The tail starts its sum from a product (an add of a zero cost one instruction and a
+  literal: IEEE forbids folding 0 + x). What keeps it above the goal of 110 on M4F with GCC: GCC
+  keeps `PositionLoop::step` out of line here (the call, and returning through `s0`), the queue's
+  `MirroredRing` push (head arithmetic, two stores, a wrap: 10 instructions), P's output limit, and
+  one callee-saved register saved and restored for the position error, which lives across the
+  7-tap blocks. Forcing `PositionLoop::step` inline made P + Fir<3,4> + SMC worse (58.5 to 66.4).
 - **CM-NCTF.** NCT lookup: `vabs`, one product, one compare that bounds the index (NaN lands on
   the last point), a conversion and the interpolation. The table stores its last point twice, so
   the top of the curve needs no branch of its own. PI: one compare of |u| serves eq. 1's freeze
@@ -163,7 +185,10 @@ def main():
     P("translation block and logs every executed")
     P("instruction; `ptp_trace_count` counts the instructions between two marker calls around each step and")
     P("reads the regime marker after it. The empty kernel `none` (the same call, no work) is "
-      "subtracted. These")
+      "subtracted. Each step's")
+    P("output goes to a volatile of its own type (a float to a float: one store, as `none`'s), so "
+      "no kernel pays for")
+    P("moving its result between register files. These")
     P("are **executed instructions, not cycles**: QEMU models no pipeline, wait states or FPU latency.")
     P("Deterministic: ctest `firmware.icount_repeatable.<core>` checks two runs agree, and ctest")
     P("`docs.target_tables` regenerates the section below and fails when it differs from this file.")

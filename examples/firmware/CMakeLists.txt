@@ -90,7 +90,7 @@ endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/probes.csv)
 # The kernels with a verify() (bench/kernels.hpp): their count images also check the outputs on
 # the target against a plain reference loop (block_verify.cpp, a translation unit of its own).
-set(PTP_FW_VERIFIED fir fir_q15)
+set(PTP_FW_VERIFIED fir fir_q15 fir_q15_narrow)
 foreach(pr IN LISTS PTP_FW_PROBES)
   set(kinds count)
   if(pr IN_LIST PTP_FW_SIZED)

@@ -16,6 +16,7 @@
 #include <ptp/scalar.hpp>
 
 #include <cstdint>
+#include <type_traits>
 
 #include "../../bench/kernels.hpp"
 #include "platform.hpp"
@@ -30,16 +31,24 @@ using S = typename K::Scalar;
 using Input = typename K::Input;
 
 K g_k;
-volatile std::uint32_t g_sink = 0;
+[[maybe_unused]] volatile std::uint32_t g_sink = 0;
+[[maybe_unused]] volatile float g_sink_float = 0.0f;
 
+// A float goes to a volatile float: one store from wherever the value is (the empty kernel's
+// is a word it loaded). Through the uint32 below, GCC 12 sometimes moved a float returned in s0
+// over the stack (sub sp, vstr, ldr, add sp): four instructions of this harness, not of the kernel.
 template <class V>
 void sink(V x) {
-  std::uint32_t u = 0;
-  if constexpr (ptp::scalar_traits<V>::is_fixed)
-    u = static_cast<std::uint32_t>(x.raw());
-  else
-    __builtin_memcpy(&u, &x, sizeof(u) < sizeof(x) ? sizeof(u) : sizeof(x));
-  g_sink = u;
+  if constexpr (std::is_same_v<V, float>) {
+    g_sink_float = x;
+  } else {
+    std::uint32_t u = 0;
+    if constexpr (ptp::scalar_traits<V>::is_fixed)
+      u = static_cast<std::uint32_t>(x.raw());
+    else
+      __builtin_memcpy(&u, &x, sizeof(u) < sizeof(x) ? sizeof(u) : sizeof(x));
+    g_sink = u;
+  }
 }
 
 }  // namespace

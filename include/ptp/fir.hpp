@@ -12,7 +12,9 @@
 // set can serve several axes. Fixed point: exact products, rounded once and saturated at the
 // end (see fixed.hpp); when the weights' sum of |raw| values proves that a narrower register
 // cannot overflow (Q15: sum |w| < 2, int32 sum; Q15.16: int64 without per-product checks),
-// set_params selects it: the same result, fewer instructions.
+// set_params selects it: the same result, fewer instructions. Fir<..., FirSum::narrow> takes the
+// narrow register always and tests nothing per step; its set_params refuses weights that do not
+// prove it exact (docs/fixed_point.md has the bounds).
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -20,6 +22,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 
 #include "params.hpp"
 #include "position_loop.hpp"
@@ -43,8 +46,16 @@ struct FirParams {
   [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
+/// The sum register of a fixed-point Fir (floating point has one; there the choice changes nothing).
+enum class FirSum : std::uint8_t {
+  by_weights,  ///< set_params takes the narrow register when the weights prove it exact, else the
+               ///< wide one; one test of that choice per step
+  narrow,      ///< the narrow register always, no test per step; set_params refuses weights that do
+               ///< not prove it exact (out_of_range, field "w")
+};
+
 /// set_params replaces the weights; the FIR itself has no state (the queue holds it).
-template <Scalar T, std::size_t N1, std::size_t N2>
+template <Scalar T, std::size_t N1, std::size_t N2, FirSum Sum = FirSum::by_weights>
 class Fir {
   static_assert(N1 >= 1, "ptp::Fir: N1 (past and current samples) must be >= 1");
 
@@ -57,8 +68,13 @@ class Fir {
     ErrorInfo e = p.check();
     if (is_ok(e.status)) e = check_representable<T, Params>("w", p.w);
     if (is_error(e.status)) return diag_.reject(e);
-    for (std::size_t i = 0; i < taps; ++i) w_[i] = from_double<T>(p.w[i]);
-    narrow_ = narrow_fits<T>(raw_l1(w_));  // fixed point: the int32 (Q15) register is exact
+    std::array<T, taps> w{};
+    for (std::size_t i = 0; i < taps; ++i) w[i] = from_double<T>(p.w[i]);
+    const bool narrow = narrow_fits<T>(raw_l1(w));  // fixed point: the int32 (Q15) register is exact
+    if constexpr (Sum == FirSum::narrow && scalar_traits<T>::is_fixed)
+      if (!narrow) return diag_.reject(field_error<Params>(Status::out_of_range, "w"));
+    w_ = w;
+    narrow_ = narrow;
     ready_ = true;
     diag_.accept();
     return e.status;
@@ -72,8 +88,8 @@ class Fir {
   template <class Q>
   [[nodiscard]] T step(const Q& q) noexcept {
     static_assert(Q::past >= N1 && Q::future >= N2, "ptp::Fir: the look-ahead queue is too short");
-    const T* x = q.data() + (Q::past - N1);   // x_r(k - N1 + 1), contiguous
-    out_ = dot<taps>(w_.data(), x, narrow_);  // eq. 13, unrolled
+    const T* x = q.data() + (Q::past - N1);                            // x_r(k - N1 + 1), contiguous
+    out_ = dot<taps>(w_.data(), x, Sum == FirSum::narrow || narrow_);  // eq. 13, unrolled
     return out_;
   }
   template <class Q>

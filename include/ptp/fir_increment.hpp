@@ -79,8 +79,8 @@ class FirIncrement {
   template <class Q>
   [[nodiscard]] T step(const Q& q) noexcept {
     static_assert(Q::past >= N1 + 1 && Q::future >= N2, "ptp::FirIncrement: queue needs Past >= N1 + 1");
-    const T* prev = q.data() + (Q::past - N1 - 1);  // x_r(k - N1): Past >= N1 + 1
-    if (positions_) [[likely]] {
+    const T* prev = q.data() + (Q::past - N1 - 1);               // x_r(k - N1): Past >= N1 + 1
+    if (!scalar_traits<T>::is_fixed || positions_) [[likely]] {  // floating point: always (no test)
       out_ = dot<taps + 1>(w_.data(), prev, narrow_);
     } else {  // fixed point with weights that T cannot hold exactly: the increments themselves
       const T* x = prev + 1;

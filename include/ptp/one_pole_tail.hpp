@@ -67,8 +67,7 @@ class OnePoleTail {
 
   /// Advance with the increment x_r(k) - x_r(k-1); returns c q(k).
   [[nodiscard]] T step_increment(T dx) noexcept {
-    Accumulator<T> acc;
-    acc.mac(a_, q_);
+    Accumulator<T> acc = Accumulator<T>::of(a_, q_);  // from the product: no add of a zero
     acc.mac(b_, dx);
     q_ = acc.value();
     out_ = c_ * q_;

@@ -19,6 +19,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "block_moves.hpp"
 #include "fixed.hpp"
 
 // A hot step's helper that has a second caller (SlidingMode::term for step() and output(), the
@@ -279,6 +280,10 @@ template <std::size_t N, Scalar T>
     return detail::dot_in<Accumulator<T>>(w, x, std::make_index_sequence<N>{});
   } else {
     (void)narrow;
+#if defined(PTP_BLOCK_MOVES)
+    if constexpr (std::is_same_v<T, float>)
+      if (!std::is_constant_evaluated()) return detail::dot_blocks<N>(w, x);  // the same sums
+#endif
     return detail::dot_fp(w, x, std::make_index_sequence<N - 1>{});
   }
 }

@@ -10,6 +10,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "block_moves.hpp"
+
 namespace ptp {
 
 /// A delay line of exactly N elements kept oldest first at fixed addresses: push moves every
@@ -28,6 +30,14 @@ class ShiftLine {
   constexpr void fill(const T& v) noexcept { data_.fill(v); }
   /// Drop the oldest element, append v as the newest.
   constexpr void push(const T& v) noexcept {
+#if defined(PTP_BLOCK_MOVES)
+    if constexpr (std::is_same_v<T, float> && N >= 4 && N <= 8) {
+      if (!std::is_constant_evaluated()) {
+        detail::vfp_shift_push(&data_, v);  // one block load and one block store
+        return;
+      }
+    }
+#endif
 #if defined(__ARM_FEATURE_UNALIGNED) || defined(__x86_64__) || defined(__i386__) || defined(__aarch64__)
     // (word loads and stores at halfword addresses: not on ARMv6-M, where they fault)
     if constexpr (sizeof(T) < 4 && std::is_trivially_copyable_v<T>) {
