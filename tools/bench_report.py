@@ -35,9 +35,10 @@ LIMITS = """\
   products and sums stay C++, in tap order, so the results are bit for bit the portable code's, and
   the count images check that on the target (every dot product from 1 to 22 taps and every
   ShiftLine from 2 to 9 elements against plain loops, besides the FIRs; dropping one product from a
-  block's sum, as a fault, fails the check). A `vldm` of n registers takes 1 + n cycles, as n
-  pipelined `vldr` do, so this saves instructions and flash, not cycles. `PTP_NO_BLOCK_MOVES` turns
-  it off. With GCC on M4F it took the 7-tap FIR + push from 39 to 25, Fir<16,16> from 146 to 92,
+  block's sum, as a fault, fails the check). The Cortex-M4 TRM gives a `vldm` of n registers 1 + n
+  cycles and a `vldr` 2 (less when loads pipeline), so the block loads are no slower; what they
+  surely save is instructions and flash. `PTP_NO_BLOCK_MOVES` turns it off. With GCC on M4F it
+  took the 7-tap FIR + push from 39 to 25, Fir<16,16> from 146 to 92,
   FirIncrement<10,8> from 97 to 62 (with its fixed-point-only test now compiled out for float) and
   P + Fir<3,4> + SMC from 69.5 to 58.5.
 - **Float FIR + push.** A window of at most 32 bytes (the 7-tap float or Q15.16 window) is a
