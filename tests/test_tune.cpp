@@ -3,10 +3,12 @@
 // known ones; malformed CSV gets a line/column message, a non-zero exit and no output file.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <ptp/log_frame.hpp>
@@ -343,6 +345,46 @@ TEST(TuneCli, WritesAnIncludableHeader) {
                          PTP_INCLUDE + " " + main_cpp.string() + " -o " + exe.string();
   ASSERT_EQ(std::system(cc.c_str()), 0);
   EXPECT_EQ(std::system(exe.string().c_str()), 0);
+}
+
+// ptp_tune fir: the header gives sum |w| and whether a Q15 build can take FirSum::narrow; a
+// learned signal that is g times the reference's increment fits to weights with sum |w| = 2g.
+TEST(TuneCli, TheFirHeaderSaysWhetherQ15NarrowApplies) {
+  const auto header_for = [](double g, const std::string& name) {
+    const fs::path in = tmp(name + ".csv"), out = tmp(name + ".hpp");
+    {
+      std::ofstream o(in);
+      o.precision(17);
+      o << "xr,vhat\n";
+      const auto xr = [](int k) { return 1000.0 / (1.0 + std::exp(-0.25 * (k - 40))); };  // a smooth move
+      for (int k = 0; k < 100; ++k) o << xr(k) << "," << g * (xr(k + 1) - xr(k)) << "\n";
+    }
+    const std::string cmd = std::string(PTP_TUNE_EXE) + " fir --in " + in.string() + " --out " +
+                            out.string() + " --n1 3 --n2 4 --from 10 --to 80 > /dev/null 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
+    std::ifstream f(out);
+    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  };
+  // the printed sum against the sum of the header's own weights (kFirW, printed to 10 digits)
+  const auto expect_l1_of_weights = [](const std::string& h, double about) {
+    const std::size_t at = h.find("sum |w| = "), w = h.find("kFirW[] = {");
+    ASSERT_NE(at, std::string::npos) << h;
+    ASSERT_NE(w, std::string::npos) << h;
+    double sum = 0.0;
+    for (std::size_t i = w + 11; h[i] != '}';) {
+      std::size_t used = 0;
+      sum += std::fabs(std::stod(h.substr(i), &used));
+      i += used;
+      if (h[i] == ',') i += 2;
+    }
+    EXPECT_NEAR(std::stod(h.substr(at + 10)), sum, 1e-8 * sum);
+    EXPECT_NEAR(sum, about, 0.01 * about);  // the fit finds w = -g at x_r(k), +g at x_r(k+1)
+  };
+  const std::string light = header_for(0.25, "fir_light"), heavy = header_for(5.0, "fir_heavy");
+  expect_l1_of_weights(light, 0.5);
+  EXPECT_NE(light.find("ptp::FirSum::narrow> takes these weights"), std::string::npos) << light;
+  expect_l1_of_weights(heavy, 10.0);
+  EXPECT_NE(heavy.find("keep the default FirSum::by_weights"), std::string::npos) << heavy;
 }
 
 // ptp_tune ilc --move: the header names the cycle it was designed for; the old sample-count

@@ -378,6 +378,12 @@ int main(int argc, char** argv) {
     h.line("inline constexpr double kFirW[] = {" + w + "};");
     h.line("// the block's parameters: set_params(kFir), or at compile time (ptp/compile_time.hpp)")
         .line("//   constinit auto g_fir = ptp::make_configured<ptp::Fir<T, kFirN1, kFirN2>>(kFir);");
+    double l1 = 0.0;
+    for (const double wi : r.w) l1 += std::fabs(wi);
+    h.line("// sum |w| = " + fmt(l1) +
+           (l1 < 1.99 ? ": below 2, so in Q15 ptp::Fir<q15, kFirN1, kFirN2, ptp::FirSum::narrow> takes these"
+                        " weights (no test per step; its set_params checks exactly; docs/fixed_point.md)"
+                      : ": about 2 or more, so in Q15 keep the default FirSum::by_weights (the wide sum)"));
     h.line("inline constexpr ptp::FirParams<" + std::to_string(n1 + static_cast<int>(r.n2)) +
            "> kFir{.w = {" + w + "}};");
     if (r.validated) {
