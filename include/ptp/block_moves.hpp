@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // ptp/block_moves.hpp — float loads and stores in blocks on Arm cores with a single-precision FPU.
 //
-// On Cortex-M4F, M7 and M33 one VLDM or VSTM moves up to 16 consecutive floats in one instruction
+// On Cortex-M4F, M7 and M33 one VLDM or VSTM moves a run of consecutive floats in one instruction
 // where GCC 12 and Clang 14 emit one VLDR/VSTR per value: they never merge floating-point loads.
 // Only the moves are written here: every product and sum stays C++ in the same order, so results
 // are bit for bit those of the portable code (the firmware tests verify them on the target).
