@@ -43,8 +43,8 @@ LIMITS = """\
   P + Fir<3,4> + SMC from 69.5 to 58.5.
 - **Float FIR + push.** A window of at most 32 bytes (the 7-tap float or Q15.16 window) is a
   `ShiftLine`; a longer one a `MirroredRing` (head arithmetic, two stores and a wrap). What remains:
-  the input clamp (ptp::safe_input) and the block's stored output, and the fir is now below the
-  hand-written peer, which loads one value per instruction. The clamp's in-range test for float is
+  the input clamp (ptp::safe_input) and the block's stored output; at 25 the FIR is below the
+  hand-written peer's 36, which loads one value per instruction. The clamp's in-range test for float is
   one integer compare of the bit pattern shifted left by one against the immediate of 2^40
   (float's safe limit, a power of two for this reason): `vmov`, `lsls`, `cmp`, branch, where `vabs`
   + `vcmp` needed the limit loaded and `vmrs` (1 instruction saved per clamp on M4F; on a soft-float
@@ -73,7 +73,8 @@ LIMITS = """\
   keeps `PositionLoop::step` out of line here (the call, and returning through `s0`), the queue's
   `MirroredRing` push (head arithmetic, two stores, a wrap: 10 instructions), P's output limit, and
   one callee-saved register saved and restored for the position error, which lives across the
-  7-tap blocks. Forcing `PositionLoop::step` inline made P + Fir<3,4> + SMC worse (58.5 to 66.4).
+  7-tap blocks. Forcing `PositionLoop::step` inline made it worse (115.3 to 118.4), and P +
+  Fir<3,4> + SMC too (58.5 to 62.4).
 - **CM-NCTF.** NCT lookup: `vabs`, one product, one compare that bounds the index (NaN lands on
   the last point), a conversion and the interpolation. The table stores its last point twice, so
   the top of the curve needs no branch of its own. PI: one compare of |u| serves eq. 1's freeze
