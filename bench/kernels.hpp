@@ -254,8 +254,7 @@ unsigned dot_and_shift_mismatches() {
       const auto one = [&]<std::size_t N>() {
         S want{};
         if constexpr (ptp::scalar_traits<S>::is_fixed) {
-          using Wide = typename ptp::Accumulator<S>;
-          Wide acc;
+          ptp::Accumulator<S> acc;
           for (std::size_t i = 0; i < N; ++i) acc.mac(w[i], x[i]);
           want = acc.value();
         } else {

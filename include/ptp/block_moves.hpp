@@ -23,14 +23,6 @@
 #if defined(PTP_BLOCK_MOVES)
 namespace ptp::detail {
 
-// Clang 14 keeps the helpers out of line otherwise (a call per dot); forcing them with GCC 12 made
-// its inlining of the callers worse (P + Fir<3,4> + SMC on M4F: 67.4 instructions against 58.5).
-#if defined(__clang__)
-#define PTP_DETAIL_BLOCK_INLINE [[gnu::always_inline]]
-#else
-#define PTP_DETAIL_BLOCK_INLINE
-#endif
-
 /// Taps per block of dot_blocks: the weights go to s0..s6, the samples to s8..s14, so s7 and s15
 /// stay free for the running sum and no callee-saved register (s16..s31) has to be saved.
 inline constexpr std::size_t vfp_block = 7;
@@ -45,9 +37,9 @@ inline constexpr std::size_t vfp_block = 7;
 
 /// The block's products in tap order (constant indices: a and b stay registers).
 template <bool First, std::size_t... I>
-PTP_DETAIL_BLOCK_INLINE inline void block_sum(const std::array<float, vfp_block>& a,
-                                              const std::array<float, vfp_block>& b, float& acc,
-                                              std::index_sequence<I...>) noexcept {
+PTP_CLANG_INLINE inline void block_sum(const std::array<float, vfp_block>& a,
+                                       const std::array<float, vfp_block>& b, float& acc,
+                                       std::index_sequence<I...>) noexcept {
   if constexpr (First) {
     acc = a[0] * b[0];
     ((acc += a[I + 1] * b[I + 1]), ...);
@@ -60,7 +52,7 @@ PTP_DETAIL_BLOCK_INLINE inline void block_sum(const std::array<float, vfp_block>
 /// its first product, as the portable dot does); two loads, and both pointers advance by K.
 /// Registers a block does not load are declared written all the same (and never read).
 template <std::size_t K, bool First>
-PTP_DETAIL_BLOCK_INLINE inline void dot_block(const float*& w, const float*& x, float& acc) noexcept {
+PTP_CLANG_INLINE inline void dot_block(const float*& w, const float*& x, float& acc) noexcept {
   static_assert(K >= 1 && K <= vfp_block, "ptp::detail::dot_block: 1 to 7 taps");
   register float a0 __asm__("s0"), a1 __asm__("s1"), a2 __asm__("s2"), a3 __asm__("s3"), a4 __asm__("s4"),
       a5 __asm__("s5"), a6 __asm__("s6");
@@ -86,13 +78,13 @@ PTP_DETAIL_BLOCK_INLINE inline void dot_block(const float*& w, const float*& x, 
 #undef PTP_DETAIL_VLD2
 
 template <std::size_t N, std::size_t... B>
-PTP_DETAIL_BLOCK_INLINE inline void dot_all_blocks(const float* w, const float* x, float& acc,
-                                                   std::index_sequence<B...>) noexcept {
+PTP_CLANG_INLINE inline void dot_all_blocks(const float* w, const float* x, float& acc,
+                                            std::index_sequence<B...>) noexcept {
   (dot_block<(N - B * vfp_block < vfp_block ? N - B * vfp_block : vfp_block), B == 0>(w, x, acc), ...);
 }
 /// sum_{i < N} w[i] x[i] in tap order, loaded in blocks of 7 taps.
 template <std::size_t N>
-PTP_DETAIL_BLOCK_INLINE inline float dot_blocks(const float* w, const float* x) noexcept {
+PTP_CLANG_INLINE inline float dot_blocks(const float* w, const float* x) noexcept {
   float acc = 0.0f;
   dot_all_blocks<N>(w, x, acc, std::make_index_sequence<(N + vfp_block - 1) / vfp_block>{});
   return acc;
@@ -111,7 +103,7 @@ PTP_DETAIL_BLOCK_INLINE inline float dot_blocks(const float* w, const float* x) 
 /// The push of a float delay line of 4 to 8 elements: two instructions (ShiftLine takes it from 4
 /// on: below, its few moves share their loads with the reader and are as short).
 template <std::size_t N>
-PTP_DETAIL_BLOCK_INLINE inline void vfp_shift_push(std::array<float, N>* d, float v) noexcept {
+PTP_CLANG_INLINE inline void vfp_shift_push(std::array<float, N>* d, float v) noexcept {
   static_assert(N >= 4 && N <= 8, "ptp::detail::vfp_shift_push: 4 to 8 floats");
   if constexpr (N == 4)
     PTP_DETAIL_VSHIFT("s4", "{s0-s3}", "{s1-s4}", "s0", "s1", "s2", "s3");

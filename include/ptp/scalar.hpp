@@ -22,16 +22,6 @@
 #include "block_moves.hpp"
 #include "fixed.hpp"
 
-// A hot step's helper that has a second caller (SlidingMode::term for step() and output(), the
-// notch's step_bounded for its own step() and NctfController's) stays out of line with Clang 14,
-// where GCC 12 inlines it. Forced for Clang only: forcing it for GCC measured worse on M4F
-// (P + Fir<3,4> + SMC 70.2 instructions against 69.5; docs/benchmarks.md).
-#if defined(__clang__)
-#define PTP_CLANG_INLINE [[gnu::always_inline]]
-#else
-#define PTP_CLANG_INLINE
-#endif
-
 // Two Q15 taps per instruction (see dot below) where the core has the DSP dual multiply and
 // word loads from halfword addresses: GCC allows those on ARMv7-M by default, Clang 14 only with
 // -munaligned-access (its bare-metal default is strict alignment). PTP_NO_DUAL_MAC turns it off.

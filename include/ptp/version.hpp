@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// ptp/version.hpp — the library version, and the language check every ptp header starts with.
+// ptp/version.hpp — the library version, the language check every ptp header starts with, and
+// the one compiler-specific inlining macro.
 //
 // Every public header includes this one first, so a build with a standard older than C++20 stops
 // at one clear #error instead of hundreds of errors from <span> and concepts further down.
@@ -17,6 +18,17 @@
 #define PTP_VERSION_PATCH 0  // NOLINT(cppcoreguidelines-macro-usage)
 /// MAJOR * 10000 + MINOR * 100 + PATCH, for #if comparisons.
 #define PTP_VERSION (PTP_VERSION_MAJOR * 10000 + PTP_VERSION_MINOR * 100 + PTP_VERSION_PATCH)
+
+// A hot step's helper that stays out of line with Clang 14 where GCC 12 inlines it: one with a
+// second caller (SlidingMode::term for step() and output(), the notch's step_bounded for its own
+// step() and NctfController's), and block_moves.hpp's loads. Forced for Clang only: forcing it
+// for GCC measured worse on M4F (P + Fir<3,4> + SMC 70.2 instructions against 69.5 for the SMC,
+// 67.4 against 58.5 for the block loads; docs/benchmarks.md).
+#if defined(__clang__)
+#define PTP_CLANG_INLINE [[gnu::always_inline]]
+#else
+#define PTP_CLANG_INLINE
+#endif
 
 namespace ptp {
 inline constexpr int version_major = PTP_VERSION_MAJOR;
