@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include <ptp/log_frame.hpp>
 #include <ptp/sim/frf.hpp>
@@ -347,20 +348,29 @@ TEST(TuneCli, WritesAnIncludableHeader) {
   EXPECT_EQ(std::system(exe.string().c_str()), 0);
 }
 
-// ptp_tune fir: the header gives sum |w| and whether a Q15 build can take FirSum::narrow; a
-// learned signal that is g times the reference's increment fits to weights with sum |w| = 2g.
-TEST(TuneCli, TheFirHeaderSaysWhetherQ15NarrowApplies) {
-  const auto header_for = [](double g, const std::string& name) {
+// ptp_tune fir: the header gives sum |w| and what a Q15 build can do with the weights. The
+// learned signal is a sum of the reference's increments g_j (x_r(k+o_j+1) - x_r(k+o_j)) at
+// o = -1, 1, 3, which the fit (n1 = 2, n2 = 4) finds as weights +-g_j on all six taps:
+// sum |w| = 2 sum |g_j|. A tap the signal leaves near zero is one Q15 cannot hold (it rounds to 0).
+TEST(TuneCli, TheFirHeaderSaysWhatQ15DoesWithTheWeights) {
+  const auto header_for = [](std::vector<double> g, const std::string& name) {
     const fs::path in = tmp(name + ".csv"), out = tmp(name + ".hpp");
     {
       std::ofstream o(in);
       o.precision(17);
       o << "xr,vhat\n";
       const auto xr = [](int k) { return 1000.0 / (1.0 + std::exp(-0.25 * (k - 40))); };  // a smooth move
-      for (int k = 0; k < 100; ++k) o << xr(k) << "," << g * (xr(k + 1) - xr(k)) << "\n";
+      for (int k = 0; k < 100; ++k) {
+        double v = 0.0;
+        for (std::size_t j = 0; j < g.size(); ++j) {
+          const int at = k - 1 + 2 * static_cast<int>(j);  // increments at k - 1, k + 1, k + 3
+          v += g[j] * (xr(at + 1) - xr(at));
+        }
+        o << xr(k) << "," << v << "\n";
+      }
     }
     const std::string cmd = std::string(PTP_TUNE_EXE) + " fir --in " + in.string() + " --out " +
-                            out.string() + " --n1 3 --n2 4 --from 10 --to 80 > /dev/null 2>&1";
+                            out.string() + " --n1 2 --n2 4 --from 10 --to 80 > /dev/null 2>&1";
     EXPECT_EQ(std::system(cmd.c_str()), 0);
     std::ifstream f(out);
     return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
@@ -378,13 +388,17 @@ TEST(TuneCli, TheFirHeaderSaysWhetherQ15NarrowApplies) {
       if (h[i] == ',') i += 2;
     }
     EXPECT_NEAR(std::stod(h.substr(at + 10)), sum, 1e-8 * sum);
-    EXPECT_NEAR(sum, about, 0.01 * about);  // the fit finds w = -g at x_r(k), +g at x_r(k+1)
+    EXPECT_NEAR(sum, about, 0.01 * about);
   };
-  const std::string light = header_for(0.25, "fir_light"), heavy = header_for(5.0, "fir_heavy");
-  expect_l1_of_weights(light, 0.5);
+  const std::string light = header_for({0.1, 0.1, 0.1}, "fir_light"),
+                    heavy = header_for({0.45, 0.45, 0.45}, "fir_heavy"),
+                    beyond = header_for({2.0, 0.1, 0.1}, "fir_beyond");
+  expect_l1_of_weights(light, 0.6);
   EXPECT_NE(light.find("ptp::FirSum::narrow> takes these weights"), std::string::npos) << light;
-  expect_l1_of_weights(heavy, 10.0);
+  expect_l1_of_weights(heavy, 2.7);  // every weight within Q15, their sum past the bound
   EXPECT_NE(heavy.find("keep the default FirSum::by_weights"), std::string::npos) << heavy;
+  expect_l1_of_weights(beyond, 4.4);  // a weight of 2
+  EXPECT_NE(beyond.find("a weight Q15 cannot hold"), std::string::npos) << beyond;
 }
 
 // ptp_tune ilc --move: the header names the cycle it was designed for; the old sample-count

@@ -378,12 +378,24 @@ int main(int argc, char** argv) {
     h.line("inline constexpr double kFirW[] = {" + w + "};");
     h.line("// the block's parameters: set_params(kFir), or at compile time (ptp/compile_time.hpp)")
         .line("//   constinit auto g_fir = ptp::make_configured<ptp::Fir<T, kFirN1, kFirN2>>(kFir);");
+    // in Q15: representable, and the narrow register's bound (the test set_params makes)
     double l1 = 0.0;
-    for (const double wi : r.w) l1 += std::fabs(wi);
-    h.line("// sum |w| = " + fmt(l1) +
-           (l1 < 1.99 ? ": below 2, so in Q15 ptp::Fir<q15, kFirN1, kFirN2, ptp::FirSum::narrow> takes these"
-                        " weights (no test per step; its set_params checks exactly; docs/fixed_point.md)"
-                      : ": about 2 or more, so in Q15 keep the default FirSum::by_weights (the wide sum)"));
+    std::uint64_t raw_l1 = 0;
+    bool q15 = true;
+    for (const double wi : r.w) {
+      l1 += std::fabs(wi);
+      q15 = q15 && ptp::representable<ptp::q15>(wi);
+      const auto raw = ptp::from_double<ptp::q15>(wi).raw();
+      raw_l1 += static_cast<std::uint64_t>(raw < 0 ? -raw : raw);
+    }
+    h.line(
+        "// sum |w| = " + fmt(l1) +
+        (!q15 ? ": a weight Q15 cannot hold (beyond +-1, or rounding to 0), so a Q15 Fir refuses them"
+                " (out_of_range); use Q15.16 or float"
+         : ptp::narrow_fits<ptp::q15>(raw_l1)
+             ? ": in Q15 ptp::Fir<q15, kFirN1, kFirN2, ptp::FirSum::narrow> takes these weights (sum |w| < 2:"
+               " no test per step; docs/fixed_point.md)"
+             : ": in Q15 keep the default FirSum::by_weights (sum |w| >= 2: the wide sum)"));
     h.line("inline constexpr ptp::FirParams<" + std::to_string(n1 + static_cast<int>(r.n2)) +
            "> kFir{.w = {" + w + "}};");
     if (r.validated) {
