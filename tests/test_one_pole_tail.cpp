@@ -38,9 +38,16 @@ TYPED_TEST(OnePoleTailTest, OnePoleTail) {
   ASSERT_EQ(tail.set_params({.pole = 0.5, .gain = 2.0}), ptp::Status::ok);
   EXPECT_NEAR(d(tail.step_increment(t<T>(4.0))), 2.0 * 2.0, tol<T>(4));  // q = 0.5 * 4
   EXPECT_NEAR(d(tail.step_increment(T{})), 2.0 * 1.0, tol<T>(4));        // q = 0.5 * 2
-  EXPECT_NEAR(d(tail.step_increment(T{})), 2.0 * 0.5, tol<T>(4));
+  const T last = tail.step_increment(T{});
+  EXPECT_NEAR(d(last), 2.0 * 0.5, tol<T>(4));
+  EXPECT_EQ(tail.output(), last);  // the logged share is what the step returned
+  // output() is recomputed from the state: a new gain applies to it, the state is kept
+  ASSERT_EQ(tail.set_params({.pole = 0.5, .gain = -1.0}), ptp::Status::ok);
+  EXPECT_NEAR(d(tail.output()), -0.5, tol<T>(4));
+  EXPECT_NEAR(d(tail.state()), 0.5, tol<T>(4));
   tail.reset();
   EXPECT_EQ(tail.state(), T{});
+  EXPECT_EQ(tail.output(), T{});
 }
 
 }  // namespace

@@ -69,12 +69,18 @@ LIMITS = """\
 - **P + FirIncrement<10,8> + tail + SMC.** Its FIR is 19 taps on positions: 19 `vmul`, 18 `vadd`
   and 6 block loads, about 45 instructions that no honest form shortens (`vmla` is slower, see
   above). The tail starts its sum from a product (an add of a zero cost one instruction and a
-  literal: IEEE forbids folding 0 + x). What keeps it above the goal of 110 on M4F with GCC: GCC
-  keeps `PositionLoop::step` out of line here (the call, and returning through `s0`), the queue's
-  `MirroredRing` push (head arithmetic, two stores, a wrap: 10 instructions), P's output limit, and
-  one callee-saved register saved and restored for the position error, which lives across the
-  7-tap blocks. Forcing `PositionLoop::step` inline made it worse (115.3 to 118.4), and P +
-  Fir<3,4> + SMC too (58.5 to 62.4).
+  literal: IEEE forbids folding 0 + x), and, like the SMC, stores only its state: `output()`
+  recomputes c q from it (one store fewer: 115.3 to 114.3 on M4F with GCC). What keeps it above
+  the goal of 110 on M4F with GCC: GCC keeps `PositionLoop::step` out of line here (the call,
+  returning through `s0`, and the velocity argument 0 as a literal), the queue's `MirroredRing`
+  push (head arithmetic, two stores, a wrap: 10 instructions), P's output limit, the SMC's test
+  for its first sample, and one callee-saved register saved and restored for the position error,
+  which lives across the 7-tap blocks. Tried and not kept: forcing `PositionLoop::step` inline
+  (ours 118.4, P + Fir<3,4> + SMC 62.4 where it is 58.5); a `step(queue, x)` overload that
+  passes no velocity (ours 112.4 on M4F, but GCC then inlines the whole loop on M0+ and M3 too:
+  P + Fir<3,4> + SMC on M0+ 596.8 to 603.2, over its goal of 600, and ours on M3 598.9 to 622.9);
+  reading the ring through `window()` so that the readers share its address (113.4, 4 B more
+  stack).
 - **CM-NCTF.** NCT lookup: `vabs`, one product, one compare that bounds the index (NaN lands on
   the last point), a conversion and the interpolation. The table stores its last point twice, so
   the top of the curve needs no branch of its own. PI: one compare of |u| serves eq. 1's freeze

@@ -63,15 +63,14 @@ class OnePoleTail {
   }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
   [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
-  constexpr void reset() noexcept { q_ = out_ = T{}; }
+  constexpr void reset() noexcept { q_ = T{}; }
 
   /// Advance with the increment x_r(k) - x_r(k-1); returns c q(k).
   [[nodiscard]] T step_increment(T dx) noexcept {
     Accumulator<T> acc = Accumulator<T>::of(a_, q_);  // from the product: no add of a zero
     acc.mac(b_, dx);
     q_ = acc.value();
-    out_ = c_ * q_;
-    return out_;
+    return c_ * q_;
   }
   template <class Q>
   [[nodiscard]] T step(const Q& q) noexcept {
@@ -82,11 +81,13 @@ class OnePoleTail {
     return step(*in.queue);
   }
   [[nodiscard]] T state() const noexcept { return q_; }
-  /// The output of the last step (for logging a block's share of the command).
-  [[nodiscard]] T output() const noexcept { return out_; }
+  /// The output of the last step (for logging a block's share of the command), recomputed from
+  /// the stored state: the step stores one value, not two. After set_params it applies the new
+  /// gain to the last state.
+  [[nodiscard]] T output() const noexcept { return c_ * q_; }
 
  private:
-  T a_{}, b_{}, c_{}, q_{}, out_{};
+  T a_{}, b_{}, c_{}, q_{};
   bool ready_{false};
   ParamDiagnostics diag_{};
 };
