@@ -32,6 +32,7 @@
 #include <ptp/p_control.hpp>
 #include <ptp/pi_freeze.hpp>
 #include <ptp/position_loop.hpp>
+#include <ptp/ripple_feedforward.hpp>
 #include <ptp/sliding_mode.hpp>
 
 #include <array>
@@ -362,6 +363,29 @@ struct k_fir_inc : Kernel<T, In1> {
   ptp::Status setup() {
     ptp::FirIncrementParams<18> p{};
     for (std::size_t i = 0; i < 18; ++i) p.c[i] = rec::p1_fir_inc[i];
+    return b.set_params(p);
+  }
+  T step(const In1<T>& in) {
+    q.push(in.ref_ahead);
+    return b.step(q);
+  }
+};
+
+/// RippleFeedforward<64> over the 16 mm pitch (32000 counts) of paper 1's stage, with its queue
+/// push. The tables are a triangle of the fitted size (the shape does not change the step's cost;
+/// a triangle needs no libm on the target).
+template <class T>
+struct k_ripple : Kernel<T, In1> {
+  ptp::RippleFeedforward<T, 64, 1> b;
+  ptp::LookaheadQueue<T, 2, 2> q;
+  ptp::Status setup() {
+    ptp::RippleFeedforwardParams<64> p{};
+    p.pitch = 32000.0;
+    for (std::size_t i = 0; i < 64; ++i) {
+      const double tri = (i < 32 ? static_cast<double>(i) : static_cast<double>(64 - i)) / 32.0;  // 0..1..0
+      p.accel_gain[i] = 0.25 + 0.56 * (2.0 * tri - 1.0);
+      p.rate_gain[i] = 0.06 * (2.0 * tri - 1.0);
+    }
     return b.set_params(p);
   }
   T step(const In1<T>& in) {

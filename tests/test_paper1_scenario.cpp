@@ -170,13 +170,26 @@ TEST(Paper1Check, AdaptsTheSmcWhenACaseFails) {
 // The wider layers of the check: with the amplitude and the layer both four times the nominal
 // (the same in-layer gain), the saturated term pushes harder against the force ripple of the
 // stair (case 3b) than the nominal SMC or the doubled one, on the nominal stage.
-TEST(Paper1Check, AWiderLayerPushesAgainstTheRipple) {
+// The nominal stage with 2 seeds, the ILC designed from its FRF and learned, and our FIR fitted.
+struct Designed {
   paper1::Setup s;
-  s.seeds = 2;
-  const auto c = design_ilc(s, stage_frf(s.plant));
-  ASSERT_EQ(c.status, ptp::Status::ok);
-  apply(s, c);
-  const auto fit = fit_ours_fir(s, run_ilc<double>(s));
+  IlcResult<double> ilc;
+  FirFit fit;
+};
+Designed designed_nominal() {
+  Designed r;
+  r.s.seeds = 2;
+  const auto c = design_ilc(r.s, stage_frf(r.s.plant));
+  EXPECT_EQ(c.status, ptp::Status::ok);
+  apply(r.s, c);
+  r.ilc = run_ilc<double>(r.s);
+  r.fit = fit_ours_fir(r.s, r.ilc);
+  EXPECT_EQ(r.fit.status, ptp::Status::ok);
+  return r;
+}
+
+TEST(Paper1Check, AWiderLayerPushesAgainstTheRipple) {
+  const auto [s, ilc_unused, fit] = designed_nominal();
   ASSERT_EQ(fit.status, ptp::Status::ok);
   const auto stair = [&](double amp, double layer) {
     paper1::Setup sc = s;
@@ -190,6 +203,37 @@ TEST(Paper1Check, AWiderLayerPushesAgainstTheRipple) {
   EXPECT_LT(wide, doubled);
   EXPECT_TRUE(std::any_of(kSmcCandidates.begin(), kSmcCandidates.end(),
                           [](const auto& f) { return f[0] == 4.0 && f[1] == 4.0; }));
+}
+
+// The ripple table fitted from the base move learned at four places takes the stair (case 3b),
+// whose last moves run where the thrust differs from the base move's place, within the check's
+// 12 um; without it the overshoot is the force ripple's. A table fitted to a stage without
+// ripple is flat: the fit finds what the plant has, not a shape of its own.
+TEST(Paper1Check, TheRippleTableTakesTheStair) {
+  const auto [s, ilc, fit] = designed_nominal();
+  ASSERT_EQ(fit.status, ptp::Status::ok);
+  const RippleResult r = fit_ripple(s, ilc, fit);
+  ASSERT_EQ(r.status, ptp::Status::ok);
+  const double with = check_cases(with_ripple(s, r), fit.coeffs)[4].overshoot_um;
+  const double without = check_cases(s, fit.coeffs)[4].overshoot_um;
+  std::printf("case 3b overshoot: %.1f um without the ripple table, %.1f with it (g_a +- %.3f)\n", without,
+              with, r.accel_amplitude);
+  EXPECT_GT(without, kCheckOvershootUm);
+  EXPECT_LE(with, kCheckOvershootUm);
+  EXPECT_LT(with, 0.5 * without);
+
+  paper1::Setup flat = s;
+  flat.plant.disturbance.ripple = 0.0;
+  const auto ilc_flat = run_ilc<double>(flat);
+  const auto fit_flat = fit_ours_fir(flat, ilc_flat);
+  const RippleResult rf = fit_ripple(flat, ilc_flat, fit_flat);
+  ASSERT_EQ(rf.status, ptp::Status::ok);
+  EXPECT_LT(rf.accel_amplitude, 0.2 * r.accel_amplitude);
+
+  paper1::Setup none = s;
+  none.ripple_pitch_m = 0.0;
+  EXPECT_EQ(fit_ripple(none, ilc, fit).status, ptp::Status::not_ready);
+  EXPECT_FALSE(with_ripple(none, fit_ripple(none, ilc, fit)).ripple_on);
 }
 
 // The sweep's second design step: on the lighter table (mass x0.7) the procedure with Kp 200

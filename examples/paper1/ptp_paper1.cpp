@@ -200,7 +200,7 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
   if (!host::read_loop_rate(ps, rate_hz, rate_hz, err)) return false;
   if (rate_hz != 1.0 / s.period_s()) s.set_period(1.0 / rate_hz);
   double enc_um = p.encoder.resolution * 1e6, dist_mm = s.distance * 1e3, dur_ms = s.duration * 1e3;
-  double pre_ms = s.pre_roll_s * 1e3, cycle_ms = s.cycle_s * 1e3;
+  double pre_ms = s.pre_roll_s * 1e3, cycle_ms = s.cycle_s * 1e3, ripple_mm = s.ripple_pitch_m * 1e3;
   const bool ok =
       ps.get("plant.mass", p.mass, err) && ps.get("plant.damping", p.damping, err) &&
       ps.get("plant.kv", p.kv, err) && ps.get("plant.kvi", p.kvi, err) &&
@@ -221,13 +221,15 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
       ps.get("fir.ridge", s.fir_ridge, err) && ps.get("fir.tail_corner", s.tail_corner, err) &&
       ps.get_int("run.seeds", s.seeds, err) && ps.get("move.distance_mm", dist_mm, err) &&
       ps.get("move.duration_ms", dur_ms, err) && ps.get("move.pre_roll_ms", pre_ms, err) &&
-      ps.get("ilc.cycle_ms", cycle_ms, err);
+      ps.get("ilc.cycle_ms", cycle_ms, err) && ps.get("ripple.pitch_mm", ripple_mm, err) &&
+      ps.get_int("ripple.places", s.ripple_places, err);
   if (!ok) return false;
   p.encoder.resolution = enc_um * 1e-6;
   s.distance = dist_mm * 1e-3;
   s.duration = dur_ms * 1e-3;
   s.pre_roll_s = pre_ms * 1e-3;
   s.cycle_s = cycle_ms * 1e-3;
+  s.ripple_pitch_m = ripple_mm * 1e-3;
   if (const auto st = p.validate(); ptp::is_error(st)) {
     err = std::string("plant parameters rejected: ") + ptp::to_string(st);
     return false;
@@ -237,6 +239,10 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
     err =
         "controller parameters out of range (ilc.cycles >= 1, run.seeds >= 1, ctrl.kp > 0, ilc.k_ratio > 0, "
         "ilc.sections 1 or 2, move.pre_roll_ms >= 0, ilc.cycle_ms > 0)";
+    return false;
+  }
+  if (!(s.ripple_pitch_m >= 0.0 && s.ripple_pitch_m <= 1.0) || s.ripple_places < 2 || s.ripple_places > 16) {
+    err = "ripple.pitch_mm must be in [0, 1000] (0: no ripple feedforward) and ripple.places in [2, 16]";
     return false;
   }
   if (s.distance < 0 || s.distance > 0.015 || !(s.duration >= 0.005)) {
@@ -431,16 +437,37 @@ Table2 print_table2(const Setup& s, const IlcResult<double>& ours) {
 }
 
 struct FirCases {
+  Setup ours_setup;  // the setup with our loop's ripple table
+  RippleResult ripple;
   FirFit fit_paper, fit_ours;
   Moves base, c2;
   CaseResult base_ours, base_paper, r1, r2, r3a, r3b, p1, p3b;
   ImpactResult r4;
 };
+/// One line on the ripple table: where it was learned, what the fit found, or why there is none.
+void print_ripple(const Setup& s, const RippleResult& r) {
+  if (r.status == ptp::Status::not_ready && !(s.ripple_pitch_m > 0.0)) {
+    std::printf("  ripple feedforward: none (ripple.pitch_mm = 0)\n");
+    return;
+  }
+  if (ptp::is_error(r.status)) {
+    std::printf("  ripple feedforward: fit %s, our loop runs without it\n", ptp::to_string(r.status));
+    return;
+  }
+  std::printf(
+      "  ripple feedforward: the base move learned at %d places over the %.0f mm pitch, the FIR's prediction "
+      "subtracted -> %s; g_a %.3f +- %.3f, g_v +- %.4f U per count\n",
+      s.ripple_places, s.ripple_pitch_m * 1e3, ptp::to_string(r.status), r.accel_mean, r.accel_amplitude,
+      r.rate_amplitude);
+}
+
 /// P + FIR + SMC trained once on the base move: the base move and the paper's cases 1-4.
 FirCases print_fir_smc(const Setup& s, const IlcResult<double>& ours, const Table2& t) {
   const auto& [k1, kl, xr_w, v_w, ssd_fit_unused, ssd_eq16_unused, held_unused, n2s_unused, n2h_unused] = t;
   const auto fit_paper = fit_position_fir_window<3, 4>(xr_w, v_w, k1, kl, true);
   const auto fit_ours = fit_ours_fir(s, ours);
+  const RippleResult ripple = fit_ripple(s, ours, fit_ours);
+  const Setup so = with_ripple(s, ripple);  // our loop with the ripple table
   std::printf(
       "\nFIR fits: paper structure n1 3, n2 4, eq. 16 -> %s, sum w^ = %.2e; ours on increments n1 10, n2 8 + "
       "one-pole tail at %.0f rad/s, ridge %.0e -> %s\n",
@@ -475,14 +502,16 @@ FirCases print_fir_smc(const Setup& s, const IlcResult<double>& ours, const Tabl
   std::printf("  w^ (paper structure):");
   for (double c : fit_paper.coeffs) std::printf(" %.4f", c);
   std::printf("\n");
+  print_ripple(s, ripple);
   const auto [base, c1, c2, c3a, c3b] = case_moves(s);
-  const auto base_ours = run_case<double>(Config::ours, s, fit_ours.coeffs, base, 0.2);
+  const auto base_ours = run_case<double>(Config::ours, so, fit_ours.coeffs, base, 0.2);
   const auto base_paper = run_case<double>(Config::paper, s, fit_paper.coeffs, base, 0.2);
-  const auto r1 = run_case<double>(Config::ours, s, fit_ours.coeffs, c1, 0.25);
-  const auto r2 = run_case<double>(Config::ours, s, fit_ours.coeffs, c2, 0.4);
-  const auto r3a = run_case<double>(Config::ours, s, fit_ours.coeffs, c3a, 0.7);
-  const auto r3b = run_case<double>(Config::ours, s, fit_ours.coeffs, c3b, 0.7);
-  const auto r4 = run_impact<double>(Config::ours, s, fit_ours.coeffs, base, 0.3, 0.12);
+  const auto r1 = run_case<double>(Config::ours, so, fit_ours.coeffs, c1, 0.25);
+  const auto r2 = run_case<double>(Config::ours, so, fit_ours.coeffs, c2, 0.4);
+  const auto r3a = run_case<double>(Config::ours, so, fit_ours.coeffs, c3a, 0.7);
+  const auto r3b = run_case<double>(Config::ours, so, fit_ours.coeffs, c3b, 0.7);
+  const auto r3b_plain = run_case<double>(Config::ours, with_ripple(s, {}), fit_ours.coeffs, c3b, 0.7);
+  const auto r4 = run_impact<double>(Config::ours, so, fit_ours.coeffs, base, 0.3, 0.12);
   const auto p1 = run_case<double>(Config::paper, s, fit_paper.coeffs, c1, 0.25);
   const auto p3b = run_case<double>(Config::paper, s, fit_paper.coeffs, c3b, 0.7);
 
@@ -496,6 +525,7 @@ FirCases print_fir_smc(const Setup& s, const IlcResult<double>& ours, const Tabl
   print_row("case 2: +2 mm then to -2 mm", {10.5, 1, NAN}, r2.m);
   print_row("case 3a: reciprocating 6 x 2 mm", {10.5, 3, NAN}, r3a.m);
   print_row("case 3b: stair 6 x 2 mm", {15, 8, NAN}, r3b.m);
+  print_row("case 3b, no ripple table", {15, 8, NAN}, r3b_plain.m);
   print_row("case 3b, paper structure", {15, 8, NAN}, p3b.m);
   print_row("case 4: hammer (t_s = recovery)", {NAN, NAN, NAN}, r4.m);
   std::printf("  case 2 per move (paper: 4.5 um / ~0 ms forward, 10.5 um / 1 ms back):");
@@ -505,7 +535,9 @@ FirCases print_fir_smc(const Setup& s, const IlcResult<double>& ours, const Tabl
   }
   std::printf("\n");
 
-  return {.fit_paper = fit_paper,
+  return {.ours_setup = so,
+          .ripple = ripple,
+          .fit_paper = fit_paper,
           .fit_ours = fit_ours,
           .base = base,
           .c2 = c2,
@@ -536,8 +568,8 @@ ScalarRuns print_scalar_types(const Setup& s, const FirCases& f) {
   const auto ilc_d = run_ilc<double>(sq);
   const auto ilc_f = run_ilc<float>(sq);
   const auto ilc_q = run_ilc<Q16>(sq);
-  const auto fir_f = run_case<float>(Config::ours, s, fit_ours.coeffs, base, 0.2);
-  const auto fir_q = run_case<Q16>(Config::ours, s, fit_ours.coeffs, base, 0.2);
+  const auto fir_f = run_case<float>(Config::ours, f.ours_setup, fit_ours.coeffs, base, 0.2);
+  const auto fir_q = run_case<Q16>(Config::ours, f.ours_setup, fit_ours.coeffs, base, 0.2);
   std::printf("\nScalar types (ILC cycle 10 | P + FIR + SMC base move): over um, t_s ms, max um\n");
   const auto pr = [](const char* n, const Metrics& a, const Metrics& b) {
     std::printf("  %-22s %7.1f %6.1f %7.1f | %7.1f %6.1f %7.1f\n", n, a.overshoot_um, a.settle_ms,
@@ -556,7 +588,8 @@ void write_csv(const std::string& csv_dir, const IlcTables& il, const Table2& tb
   const auto& [ours, paper_ilc, ring] = il;
   const Trace& p_only = ours.kept.front();
   const auto& [k1, kl, xr_w, v_w, ssd_fit, ssd_eq16, ssd_held_out, n2s, n2_held_out] = tb;
-  const auto& [fit_paper, fit_ours, base, c2, base_ours, base_paper, r1, r2, r3a, r3b, p1, p3b, r4] = f;
+  const auto& [ours_setup, ripple, fit_paper, fit_ours, base, c2, base_ours, base_paper, r1, r2, r3a, r3b, p1,
+               p3b, r4] = f;
   write_trace(dir, "p_only", p_only);
   write_trace(dir, "ilc_cycle10", ours.kept[1]);
   write_trace(dir, "ilc_cycle40", ours.kept[2]);
@@ -626,7 +659,8 @@ void write_json(const std::string& json_file, const Setup& s, const IlcTables& i
   const auto& [ours, paper_ilc, ring] = il;
   const Metrics& m1 = ours.cycles.front();
   const auto& [k1, kl, xr_w, v_w, ssd_fit, ssd_eq16, ssd_held_out, n2s, n2_held_out] = t;
-  const auto& [fit_paper, fit_ours, base, c2, base_ours, base_paper, r1, r2, r3a, r3b, p1, p3b, r4] = f;
+  const auto& [ours_setup, ripple, fit_paper, fit_ours, base, c2, base_ours, base_paper, r1, r2, r3a, r3b, p1,
+               p3b, r4] = f;
   const auto& [ilc_d, ilc_f, ilc_q, fir_f, fir_q] = sr;
   host::Json j;
   j.begin_object();
@@ -706,7 +740,8 @@ constexpr std::array<const char*, 5> kCaseNames{"base", "case 1", "case 2", "cas
 constexpr double kKpLowered = 0.75;  // the check's second Kp, a factor on the machine's
 
 /// The procedure on one setup: the ILC designed from its FRF, learned for 40 cycles, our FIR fitted
-/// to what it learned, and P + FIR + SMC on the base move and cases 1-3b (the check in motion,
+/// to what it learned, the ripple table fitted from the base move learned at the setup's places
+/// (a failed fit is a failure), and P + FIR + SMC on the base move and cases 1-3b (the check in motion,
 /// which adapts the SMC). Fails against issue 16's goals: ILC targets by cycle 10; every case
 /// within 12 um overshoot and 5 ms 5 um-settling.
 SweepRow design_and_check(Setup s, SweepRow row, const ptp::design::IlcChoice& design) {
@@ -727,7 +762,10 @@ SweepRow design_and_check(Setup s, SweepRow row, const ptp::design::IlcChoice& d
     row.fails.push_back(std::string("FIR fit: ") + ptp::to_string(fit.status));
     return row;
   }
-  const MotionCheck mc = check_in_motion(s, fit.coeffs);
+  const RippleResult ripple = fit_ripple(s, ilc, fit);
+  if (s.ripple_pitch_m > 0.0 && ptp::is_error(ripple.status))
+    row.fails.push_back(std::string("ripple fit: ") + ptp::to_string(ripple.status));
+  const MotionCheck mc = check_in_motion(with_ripple(s, ripple), fit.coeffs);
   row.cases = mc.cases;
   row.smc = mc.smc;
   row.nominal_smc_fails = mc.nominal_fails;
@@ -788,8 +826,10 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
       {"friction x2", 1, 2}, {"friction x0.5", 1, 0.5}, {"loop 2 kHz", 1, 1, 2000.0}};
   std::printf(
       "ptp_paper1 --sweep: the ILC designed from each variant's FRF (choose_ilc), learned 40 cycles, our FIR "
-      "fitted\n  to it, P + FIR + SMC on the base move and cases 1-3b (%d noise seed(s), worst reported)\n",
-      s.seeds);
+      "fitted\n  to it, the ripple table fitted on the base move learned at %d places over the %.0f mm "
+      "pitch, P + "
+      "FIR + SMC\n  on the base move and cases 1-3b (%d noise seed(s), worst reported)\n",
+      s.ripple_places, s.ripple_pitch_m * 1e3, s.seeds);
   std::vector<SweepRow> rows;
   const auto secs = host::run_with_progress(
       variants.size(),

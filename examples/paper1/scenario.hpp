@@ -9,6 +9,7 @@
 
 #include <ptp/design/fir_fit.hpp>
 #include <ptp/design/ilc_design.hpp>
+#include <ptp/design/ripple_fit.hpp>
 #include <ptp/fir.hpp>
 #include <ptp/fir_increment.hpp>
 #include <ptp/ilc.hpp>
@@ -17,6 +18,7 @@
 #include <ptp/p_control.hpp>
 #include <ptp/position_loop.hpp>
 #include <ptp/reference.hpp>
+#include <ptp/ripple_feedforward.hpp>
 #include <ptp/sim/frf.hpp>
 #include <ptp/sim/linear_stage.hpp>
 #include <ptp/sim/metrics.hpp>
@@ -40,6 +42,9 @@ inline constexpr double kT = 1e-3;           // s, the paper's loop period (1 kH
 // The ILC's capacity in samples: its cycle (Setup::cycle_s, 160 ms) is set at run time, so it
 // lasts the same time at any loop rate up to 4 kHz
 inline constexpr std::size_t kIlcCapacity = 640;
+// the points of our loop's RippleFeedforward over one pitch, and its look-ahead in samples
+inline constexpr std::size_t kRipplePoints = 64;
+inline constexpr std::size_t kRippleLead = 1;
 using Q16 = ptp::fixed<std::int32_t, 16>;  // Q15.16
 
 struct Setup {
@@ -69,6 +74,13 @@ struct Setup {
   double duration{0.015};
 
   double tail_corner{50.0};  // rad/s, the OnePoleTail corner (the drive's kvi); 0 = no tail
+  // the thrust-ripple feedforward (RippleFeedforward): its pitch (the motor's magnet pitch, 0 =
+  // none) and the places over one pitch where the base move is learned for its fit; `ripple`
+  // is the fitted table (fit_ripple), used by our loop when ripple_on
+  double ripple_pitch_m{0.016};
+  int ripple_places{4};
+  ptp::RippleFeedforwardParams<kRipplePoints> ripple{};
+  bool ripple_on{false};
   [[nodiscard]] double kp_units() const { return kp * kCount / kU; }
   [[nodiscard]] double tail_pole() const {
     return tail_corner > 0 ? ptp::OnePoleTail<double>::pole_for(tail_corner, period_s()) : 0.0;
@@ -169,7 +181,7 @@ struct IlcResult {
 };
 
 template <class T, std::size_t Sections>
-IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep) {
+IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep, double offset) {
   using Q = ptp::LookaheadQueue<T, 1, 0>;
   ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Ilc<T, kIlcCapacity, Sections>> loop;
   ptp_examples::configure(loop.template block<0>(), {.kp = s.kp_units()});
@@ -185,14 +197,14 @@ IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep) {
   ptp::sim::LinearStage plant;
   for (int c = 1; c <= s.ilc_cycles; ++c) {
     ptp_examples::require(plant.set_params(seeded(s, static_cast<std::uint64_t>(c))), "plant");
-    plant.reset(0.0);
+    plant.reset(offset);
     auto& ilc = loop.template block<1>();
     ilc.begin_cycle();
     Q q;
     Trace tr;
     tr.period = dt;
     for (std::size_t k = 0; k < n; ++k) {
-      const double xr = move.at(static_cast<double>(k) * dt).x;
+      const double xr = offset + move.at(static_cast<double>(k) * dt).x;
       q.push(ptp::from_double<T>(xr / kCount));
       const T xm = ptp::from_double<T>(plant.measured() / kCount);
       const T u = loop.step(q, xm);
@@ -215,7 +227,7 @@ IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep) {
       }
     }
     (void)ilc.end_cycle();  // deliberately not checked: a diverging ILC shows in the cycle metrics
-    r.cycles.push_back(measure(tr, 0.0, s.distance, move.end_time()));
+    r.cycles.push_back(measure(tr, offset, offset + s.distance, move.end_time()));
     if (c == 1) r.lag_ms = ptp::sim::crossing_lag(tr.xr, tr.x, 0.5 * s.distance, dt) * 1e3;
     for (int kc : keep)
       if (kc == c) r.kept.push_back(tr);
@@ -224,14 +236,16 @@ IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep) {
 }
 
 /// P + ILC over s.ilc_cycles cycles of the base move, with the band of s.ilc_sections sections
-/// (the Ilc's FilterSections is a compile-time size: one instance per count).
+/// (the Ilc's FilterSections is a compile-time size: one instance per count), starting at rest at
+/// `offset` m (0: where the demo learns it).
 template <class T>
-IlcResult<T> run_ilc(const Setup& s, const std::vector<int>& keep = {}) {
+IlcResult<T> run_ilc(const Setup& s, const std::vector<int>& keep = {}, double offset = 0.0) {
   // a count without an instance here (a design searched up to 3 or 4) stops, never runs as 1
   ptp_examples::require(
       s.ilc_sections == 1 || s.ilc_sections == 2 ? ptp::Status::ok : ptp::Status::out_of_range,
       "ilc_sections (1 or 2)");
-  return s.ilc_sections == 2 ? run_ilc_sections<T, 2>(s, keep) : run_ilc_sections<T, 1>(s, keep);
+  return s.ilc_sections == 2 ? run_ilc_sections<T, 2>(s, keep, offset)
+                             : run_ilc_sections<T, 1>(s, keep, offset);
 }
 
 /// The first cycle meeting the paper's ILC targets (overshoot <= 8 um, 5 um-settling <= 3 ms,
@@ -414,20 +428,34 @@ inline std::pair<std::size_t, std::size_t> remark7_window(const Setup& s, double
 // P + feedforward blocks + SMC on any move sequence. The feedforward blocks (Fir, FirIncrement,
 // OnePoleTail) take their coefficients from `coeffs` in order; OnePoleTail uses `tail_pole`.
 template <class T, std::size_t N1, std::size_t N2>
-void configure(ptp::Fir<T, N1, N2>& b, const std::vector<double>& c, std::size_t& at, double) {
+void configure(ptp::Fir<T, N1, N2>& b, const std::vector<double>& c, std::size_t& at, double, const Setup&) {
   typename ptp::Fir<T, N1, N2>::Params p{};
   for (std::size_t i = 0; i < p.w.size() && at < c.size(); ++i) p.w[i] = c[at++];
   ptp_examples::configure(b, p);
 }
 template <class T, std::size_t N1, std::size_t N2>
-void configure(ptp::FirIncrement<T, N1, N2>& b, const std::vector<double>& c, std::size_t& at, double) {
+void configure(ptp::FirIncrement<T, N1, N2>& b, const std::vector<double>& c, std::size_t& at, double,
+               const Setup&) {
   typename ptp::FirIncrement<T, N1, N2>::Params p{};
   for (std::size_t i = 0; i < p.c.size() && at < c.size(); ++i) p.c[i] = c[at++];
   ptp_examples::configure(b, p);
 }
 template <class T>
-void configure(ptp::OnePoleTail<T>& b, const std::vector<double>& c, std::size_t& at, double pole) {
+void configure(ptp::OnePoleTail<T>& b, const std::vector<double>& c, std::size_t& at, double pole,
+               const Setup&) {
   ptp_examples::configure(b, {.pole = pole, .gain = at < c.size() ? c[at++] : 0.0});
+}
+/// The setup's fitted table, or (without one) zero gains: the block then adds nothing.
+template <class T, std::size_t M, std::size_t L>
+void configure(ptp::RippleFeedforward<T, M, L>& b, const std::vector<double>&, std::size_t&, double,
+               const Setup& s) {
+  ptp::RippleFeedforwardParams<M> p{};
+  if (s.ripple_on) {
+    p = s.ripple;
+  } else {
+    p.pitch = 1.0;
+  }
+  ptp_examples::configure(b, p);
 }
 
 template <class T, std::size_t Past, std::size_t Future, class... FF>
@@ -440,7 +468,7 @@ Trace run_loop(const Setup& s, const std::vector<double>& coeffs, double tail_po
   ptp_examples::configure(loop.template block<0>(), {.kp = s.kp_units()});
   std::size_t at = 0;
   [&]<std::size_t... I>(std::index_sequence<I...>) {
-    (configure(loop.template block<1 + I>(), coeffs, at, tail_pole), ...);
+    (configure(loop.template block<1 + I>(), coeffs, at, tail_pole, s), ...);
   }
   (std::make_index_sequence<n_ff>{});
   ptp_examples::configure(loop.template block<1 + n_ff>(), s.smc);
@@ -497,7 +525,60 @@ inline FirFit fit_ours_fir(const Setup& s, const IlcResult<double>& ilc) {
   });
 }
 
-/// Ours: P + FirIncrement<n1, n2> + OnePoleTail + SMC (n1, n2: the setup's window, 10 / 8 at 1 kHz).
+/// The thrust-ripple table of our loop (docs/paper1.md, "Force ripple"): the base move learned by
+/// the ILC at s.ripple_places places over one pitch (`at_zero` is the cycle learned at 0, the others
+/// are learned here, each from rest), our FIR's prediction subtracted from each learned signal, and
+/// what is left fitted by design::RippleFit. The status says why there is no table: not_ready when
+/// the setup has no pitch, else the fit's.
+struct RippleResult {
+  ptp::Status status{ptp::Status::not_ready};
+  ptp::RippleFeedforwardParams<kRipplePoints> params{};
+  double accel_amplitude{0};  // half the peak-to-peak of g_a, U per count/sample^2
+  double rate_amplitude{0};   // ... of g_v, U per count/sample
+  double accel_mean{0};       // g_a's mean: the fit's place against the travel's average
+};
+inline RippleResult fit_ripple(const Setup& s, const IlcResult<double>& at_zero, const FirFit& fit) {
+  RippleResult r;
+  if (!(s.ripple_pitch_m > 0.0) || s.ripple_places < 2) return r;
+  ptp::design::RippleFit<kRipplePoints> rf(s.ripple_pitch_m / kCount, 0.0);
+  ptp::Status worst_add = ptp::Status::ok;
+  const auto add_cycle = [&](const IlcResult<double>& il) {
+    with_fir_window(s, [&](auto n1, auto n2) {
+      const IncrementRows<n1, n2, true> row(il.xr_counts, s.tail_pole());
+      const auto& xr = il.xr_counts;
+      constexpr long lead = static_cast<long>(kRippleLead);
+      for (long k = 0; k < static_cast<long>(xr.size()); ++k) {
+        const auto reg = row(k);
+        double pred = 0;
+        for (std::size_t i = 0; i < reg.size() && i < fit.coeffs.size(); ++i) pred += fit.coeffs[i] * reg[i];
+        const double x = xr_at(xr, k + lead), x_prev = xr_at(xr, k + lead - 1),
+                     x_next = xr_at(xr, k + lead + 1);
+        const ptp::Status st = rf.add(x, x - x_prev, (x_next - x) - (x - x_prev),
+                                      il.vhat_units[static_cast<std::size_t>(k)] - pred);
+        worst_add = ptp::worst(worst_add, st);
+      }
+      return 0;
+    });
+  };
+  add_cycle(at_zero);
+  for (int i = 1; i < s.ripple_places; ++i)
+    add_cycle(run_ilc<double>(s, {}, s.ripple_pitch_m * static_cast<double>(i) / s.ripple_places));
+  r.status = ptp::is_error(worst_add) ? worst_add : rf.solve(r.params);
+  if (ptp::is_error(r.status)) return r;
+  r.accel_amplitude = ptp::design::RippleFit<kRipplePoints>::amplitude(r.params, true);
+  r.rate_amplitude = ptp::design::RippleFit<kRipplePoints>::amplitude(r.params, false);
+  for (double g : r.params.accel_gain) r.accel_mean += g / static_cast<double>(kRipplePoints);
+  return r;
+}
+/// The setup with the fitted table in our loop (unchanged when the fit has none).
+inline Setup with_ripple(Setup s, const RippleResult& r) {
+  s.ripple_on = ptp::is_usable(r.status);
+  if (s.ripple_on) s.ripple = r.params;
+  return s;
+}
+
+/// Ours: P + FirIncrement<n1, n2> + OnePoleTail + RippleFeedforward + SMC (n1, n2: the setup's
+/// window, 10 / 8 at 1 kHz; the ripple table only when the setup has one).
 template <class T>
 Trace run_our_fir(const Setup& s, const std::vector<double>& c, const Moves& m, double t_end,
                   std::uint64_t seed, const ptp::sim::DisturbanceParams* d = nullptr) {
@@ -505,8 +586,9 @@ Trace run_our_fir(const Setup& s, const std::vector<double>& c, const Moves& m, 
     // the fit's coefficients for this window and the tail gain: a fit for another window stops
     ptp_examples::require(c.size() == n1 + n2 + 1 ? ptp::Status::ok : ptp::Status::invalid_parameter,
                           "run_our_fir: n1 + n2 + 1 coefficients for the setup's window");
-    return run_loop<T, n1 + 1, n2, ptp::FirIncrement<T, n1, n2>, ptp::OnePoleTail<T>>(s, c, s.tail_pole(), m,
-                                                                                      t_end, seed, d);
+    return run_loop<T, n1 + 1, n2, ptp::FirIncrement<T, n1, n2>, ptp::OnePoleTail<T>,
+                    ptp::RippleFeedforward<T, kRipplePoints, kRippleLead>>(s, c, s.tail_pole(), m, t_end,
+                                                                           seed, d);
   });
 }
 
