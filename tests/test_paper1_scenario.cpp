@@ -189,7 +189,9 @@ Designed designed_nominal() {
 }
 
 TEST(Paper1Check, AWiderLayerPushesAgainstTheRipple) {
-  const auto [s, ilc_unused, fit] = designed_nominal();
+  const Designed d = designed_nominal();  // named members: Clang 14 cannot capture structured bindings
+  const paper1::Setup& s = d.s;
+  const FirFit& fit = d.fit;
   ASSERT_EQ(fit.status, ptp::Status::ok);
   const auto stair = [&](double amp, double layer) {
     paper1::Setup sc = s;
@@ -210,7 +212,10 @@ TEST(Paper1Check, AWiderLayerPushesAgainstTheRipple) {
 // 12 um; without it the overshoot is the force ripple's. A table fitted to a stage without
 // ripple is flat: the fit finds what the plant has, not a shape of its own.
 TEST(Paper1Check, TheRippleTableTakesTheStair) {
-  const auto [s, ilc, fit] = designed_nominal();
+  const Designed d = designed_nominal();
+  const paper1::Setup& s = d.s;
+  const IlcResult<double>& ilc = d.ilc;
+  const FirFit& fit = d.fit;
   ASSERT_EQ(fit.status, ptp::Status::ok);
   const RippleResult r = fit_ripple(s, ilc, fit);
   ASSERT_EQ(r.status, ptp::Status::ok);
