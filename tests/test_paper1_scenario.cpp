@@ -238,7 +238,8 @@ TEST(Paper1Check, TheRippleTableTakesTheStair) {
   paper1::Setup none = s;
   none.ripple_pitch_m = 0.0;
   EXPECT_EQ(fit_ripple(none, ilc, fit).status, ptp::Status::not_ready);
-  EXPECT_FALSE(with_ripple(none, fit_ripple(none, ilc, fit)).ripple_on);
+  EXPECT_FALSE(with_ripple(none, fit_ripple(none, ilc, fit)).has_ripple_table());
+  EXPECT_FALSE(with_ripple(with_ripple(s, r), {}).has_ripple_table());  // a failed refit clears the table
 }
 
 // The sweep's second design step: on the lighter table (mass x0.7) the procedure with Kp 200

@@ -76,11 +76,11 @@ struct Setup {
   double tail_corner{50.0};  // rad/s, the OnePoleTail corner (the drive's kvi); 0 = no tail
   // the thrust-ripple feedforward (RippleFeedforward): its pitch (the motor's magnet pitch, 0 =
   // none) and the places over one pitch where the base move is learned for its fit; `ripple`
-  // is the fitted table (fit_ripple), used by our loop when ripple_on
+  // is the fitted table (fit_ripple), used by our loop when it has one (a pitch > 0)
   double ripple_pitch_m{0.016};
   int ripple_places{4};
   ptp::RippleFeedforwardParams<kRipplePoints> ripple{};
-  bool ripple_on{false};
+  [[nodiscard]] bool has_ripple_table() const { return ripple.pitch > 0.0; }
   [[nodiscard]] double kp_units() const { return kp * kCount / kU; }
   [[nodiscard]] double tail_pole() const {
     return tail_corner > 0 ? ptp::OnePoleTail<double>::pole_for(tail_corner, period_s()) : 0.0;
@@ -363,6 +363,13 @@ struct IncrementRows {
     return r;
   }
 };
+/// The fitted FIR's output for one row of regressors (coefficients beyond the row are ignored).
+template <std::size_t N>
+double predict(const std::vector<double>& c, const std::array<double, N>& row) {
+  double v = 0;
+  for (std::size_t i = 0; i < N && i < c.size(); ++i) v += c[i] * row[i];
+  return v;
+}
 /// SSD of increment-form coefficients against a cycle's learned signal (the whole cycle).
 template <std::size_t N1, std::size_t N2, bool Tail = false>
 double increment_fir_ssd(const std::vector<double>& c, double tail_pole, const std::vector<double>& xr,
@@ -370,9 +377,7 @@ double increment_fir_ssd(const std::vector<double>& c, double tail_pole, const s
   const IncrementRows<N1, N2, Tail> row(xr, tail_pole);
   double ssd = 0;
   for (long k = 0; k < static_cast<long>(xr.size()); ++k) {
-    const auto r = row(k);
-    double v = 0;
-    for (std::size_t i = 0; i < r.size() && i < c.size(); ++i) v += c[i] * r[i];
+    const double v = predict(c, row(k));
     ssd += (v - vhat[static_cast<std::size_t>(k)]) * (v - vhat[static_cast<std::size_t>(k)]);
   }
   return ssd;
@@ -450,7 +455,7 @@ template <class T, std::size_t M, std::size_t L>
 void configure(ptp::RippleFeedforward<T, M, L>& b, const std::vector<double>&, std::size_t&, double,
                const Setup& s) {
   ptp::RippleFeedforwardParams<M> p{};
-  if (s.ripple_on) {
+  if (s.has_ripple_table()) {
     p = s.ripple;
   } else {
     p.pitch = 1.0;
@@ -548,9 +553,7 @@ inline RippleResult fit_ripple(const Setup& s, const IlcResult<double>& at_zero,
       const auto& xr = il.xr_counts;
       constexpr long lead = static_cast<long>(kRippleLead);
       for (long k = 0; k < static_cast<long>(xr.size()); ++k) {
-        const auto reg = row(k);
-        double pred = 0;
-        for (std::size_t i = 0; i < reg.size() && i < fit.coeffs.size(); ++i) pred += fit.coeffs[i] * reg[i];
+        const double pred = predict(fit.coeffs, row(k));
         const double x = xr_at(xr, k + lead), x_prev = xr_at(xr, k + lead - 1),
                      x_next = xr_at(xr, k + lead + 1);
         const ptp::Status st = rf.add(x, x - x_prev, (x_next - x) - (x - x_prev),
@@ -570,10 +573,9 @@ inline RippleResult fit_ripple(const Setup& s, const IlcResult<double>& at_zero,
   for (double g : r.params.accel_gain) r.accel_mean += g / static_cast<double>(kRipplePoints);
   return r;
 }
-/// The setup with the fitted table in our loop (unchanged when the fit has none).
+/// The setup with the fitted table in our loop, or with none when the fit has none.
 inline Setup with_ripple(Setup s, const RippleResult& r) {
-  s.ripple_on = ptp::is_usable(r.status);
-  if (s.ripple_on) s.ripple = r.params;
+  s.ripple = ptp::is_usable(r.status) ? r.params : ptp::RippleFeedforwardParams<kRipplePoints>{};
   return s;
 }
 

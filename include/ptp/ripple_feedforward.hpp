@@ -14,10 +14,10 @@
 // correction is a position-dependent gain on the reference's second difference and difference.
 // design::RippleFit fits both tables from cycles learned at several places of the travel.
 //
-// Cost: one product and a floor for the phase, an AND (M is a power of two) for the period, two
-// interpolations, two products. Fixed point: the phase saturates (it never wraps), the products
-// sum in the wide accumulator and round once; the positions are the loop's, so Q15.16 spans
-// +-32767 counts of travel (docs/fixed_point.md).
+// Cost: one product and a floor for the phase (shared by both tables), an AND (M is a power of
+// two) for the period, two interpolations, two products. Fixed point: the phase saturates (it
+// never wraps), the products sum in the wide accumulator and round once; the positions are the
+// loop's, so a Q15.16 table covers the +-32768 position units that Q15.16 holds.
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -109,9 +109,9 @@ class RippleFeedforward {
     const T x = q.at(j);
     const T d1 = x - q.at(j - 1);
     const T d2 = (q.at(j + 1) - x) - d1;
-    const T ga = gain(a_, x), gv = gain(v_, x);
-    Accumulator<T> acc = Accumulator<T>::of(ga, d2);
-    acc.mac(gv, d1);
+    const Phase ph = phase(x);  // one phase for both tables
+    Accumulator<T> acc = Accumulator<T>::of(at(a_, ph), d2);
+    acc.mac(at(v_, ph), d1);
     out_ = acc.value();
     return out_;
   }
@@ -122,12 +122,16 @@ class RippleFeedforward {
   /// The output of the last step (for logging a block's share of the command).
   [[nodiscard]] T output() const noexcept { return out_; }
   /// g_a and g_v at position x (what the step applies there).
-  [[nodiscard]] T accel_gain_at(T x) const noexcept { return gain(a_, x); }
-  [[nodiscard]] T rate_gain_at(T x) const noexcept { return gain(v_, x); }
+  [[nodiscard]] T accel_gain_at(T x) const noexcept { return at(a_, phase(x)); }
+  [[nodiscard]] T rate_gain_at(T x) const noexcept { return at(v_, phase(x)); }
 
  private:
-  // The table at x: the phase in table points, its floor taken modulo M and the fraction beyond.
-  [[nodiscard]] T gain(const std::array<T, M + 1>& g, T x) const noexcept {
+  struct Phase {
+    std::size_t k;  // table point below x, modulo M
+    T frac;         // the fraction beyond it, in [0, 1)
+  };
+  // x in table points: its floor taken modulo M and the fraction beyond.
+  [[nodiscard]] Phase phase(T x) const noexcept {
     T u = (x - origin_) * per_pos_;
     std::int32_t i = 0;
     T frac{};
@@ -144,8 +148,10 @@ class RippleFeedforward {
       if (u < static_cast<T>(i)) --i;
       frac = u - static_cast<T>(i);
     }
-    const std::size_t k = static_cast<std::uint32_t>(i) & static_cast<std::uint32_t>(M - 1);
-    return g[k] + scalar_traits<T>::mul_fraction(g[k + 1] - g[k], frac);
+    return {static_cast<std::uint32_t>(i) & static_cast<std::uint32_t>(M - 1), frac};
+  }
+  [[nodiscard]] static T at(const std::array<T, M + 1>& g, const Phase& ph) noexcept {
+    return g[ph.k] + scalar_traits<T>::mul_fraction(g[ph.k + 1] - g[ph.k], ph.frac);
   }
 
   std::array<T, M + 1> a_{}, v_{};

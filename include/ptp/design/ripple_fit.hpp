@@ -16,6 +16,7 @@
 
 #include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -36,8 +37,7 @@ class RippleFit {
   /// there, residual what the feedforward missed at sample k.
   Status add(double x, double d1, double d2, double residual) noexcept {
     if (!valid()) return Status::invalid_parameter;
-    if (!std::isfinite(x)) return Status::not_finite;
-    const double th = phase(x);
+    const double th = phase(x);  // a non-finite x makes the row non-finite: LeastSquares refuses it
     const double s = std::sin(th), c = std::cos(th);
     return ls_.add({s * d2, c * d2, d2, s * d1, c * d1, d1}, residual);
   }
@@ -65,12 +65,8 @@ class RippleFit {
   /// Half the peak-to-peak of a table (g_a when `accel`, else g_v): how much the gain varies.
   [[nodiscard]] static double amplitude(const RippleFeedforwardParams<M>& p, bool accel) noexcept {
     const auto& g = accel ? p.accel_gain : p.rate_gain;
-    double lo = g[0], hi = g[0];
-    for (double v : g) {
-      lo = v < lo ? v : lo;
-      hi = v > hi ? v : hi;
-    }
-    return 0.5 * (hi - lo);
+    const auto [lo, hi] = std::minmax_element(g.begin(), g.end());
+    return 0.5 * (*hi - *lo);
   }
 
  private:
