@@ -24,6 +24,7 @@
 #include <ptp/conditional_notch.hpp>
 #include <ptp/fir.hpp>
 #include <ptp/fir_increment.hpp>
+#include <ptp/friction_feedforward.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/nct_table.hpp>
@@ -388,6 +389,19 @@ struct k_ripple : Kernel<T, In1> {
     }
     return b.set_params(p);
   }
+  T step(const In1<T>& in) {
+    q.push(in.ref_ahead);
+    return b.step(q);
+  }
+};
+
+/// FrictionFeedforward at the drive's integral corner (kvi 50 rad/s at 1 kHz) with the gain paper 1's
+/// demo fits on the nominal stage and its 0.5 mm/s band (1 count per sample), with its queue push.
+template <class T>
+struct k_friction : Kernel<T, In1> {
+  ptp::FrictionFeedforward<T, 1> b;
+  ptp::LookaheadQueue<T, 1, 1> q;
+  ptp::Status setup() { return b.set_params({.pole = 0.951229, .gain = 23.4, .rate_band = 1.0}); }
   T step(const In1<T>& in) {
     q.push(in.ref_ahead);
     return b.step(q);

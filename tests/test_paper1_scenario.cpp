@@ -145,15 +145,19 @@ TEST(Paper1IlcDesign, FromTheFrfOnAHeavierTable) {
 // The check in motion of the sweep: on friction x2 (the ILC designed from that stage's FRF, our
 // FIR fitted to what it learned) the nominal SMC fails cases that a larger amplitude passes; the
 // check keeps the better SMC and never raises the in-layer gain beyond twice the nominal.
-TEST(Paper1Check, AdaptsTheSmcWhenACaseFails) {
-  paper1::Setup s;
-  s.seeds = 2;
+/// The stage with twice the friction, its ILC designed from its FRF into `s`, and what it learned.
+IlcResult<double> learned_on_rough_stage(paper1::Setup& s) {
   s.plant.friction.coulomb *= 2.0;
   s.plant.friction.breakaway *= 2.0;
   const auto c = design_ilc(s, stage_frf(s.plant));
-  ASSERT_EQ(c.status, ptp::Status::ok);
+  EXPECT_EQ(c.status, ptp::Status::ok);
   apply(s, c);
-  const auto ilc = run_ilc<double>(s);
+  return run_ilc<double>(s);
+}
+TEST(Paper1Check, AdaptsTheSmcWhenACaseFails) {
+  paper1::Setup s;
+  s.seeds = 2;
+  const auto ilc = learned_on_rough_stage(s);
   const auto fit = fit_increment_fir<10, 8, true>(ilc.xr_counts, ilc.vhat_units, s.fir_ridge, s.tail_pole());
   ASSERT_EQ(fit.status, ptp::Status::ok);
   const MotionCheck mc = check_in_motion(s, fit.coeffs);
@@ -242,6 +246,38 @@ TEST(Paper1Check, TheRippleTableTakesTheStair) {
   EXPECT_FALSE(with_ripple(with_ripple(s, r), {}).has_ripple_table());  // a failed refit clears the table
 }
 
+// With twice the friction, the FIR fitted to the base move alone learns the friction as part of
+// its velocity and inertia terms: case 1 (2.4 times the speed) gets too much of it after the move,
+// slips past the target and sticks there (stick-slip, far beyond 5 ms). The friction term fitted
+// with the FIR on the base move and a second move of another speed takes case 1 within 5 ms, and
+// its gain grows with the plant's friction.
+TEST(Paper1Check, TheFrictionTermTakesCaseOneOnARoughStage) {
+  const Designed nominal = designed_nominal();
+  paper1::Setup s = nominal.s;
+  const auto ilc = learned_on_rough_stage(s);
+  ASSERT_TRUE(s.has_friction_term());
+  const auto with = fit_ours_fir(s, ilc);
+  ASSERT_EQ(with.status, ptp::Status::ok);
+  paper1::Setup plain = s;
+  plain.friction_move_m = 0.0;
+  ASSERT_FALSE(plain.has_friction_term());
+  const auto without = fit_ours_fir(plain, ilc);
+  ASSERT_EQ(without.status, ptp::Status::ok);
+  EXPECT_EQ(without.coeffs.back(), 0.0);
+  const double gain = with.coeffs.back(), gain_nominal = nominal.fit.coeffs.back();
+  const auto c_with = check_cases(s, with.coeffs), c_without = check_cases(plain, without.coeffs);
+  std::printf(
+      "friction x2, case 1: %.1f um / %.0f ms without the friction term, %.1f um / %.0f ms with it "
+      "(gain %.1f U; nominal stage %.1f U; F_c / kv %.1f U)\n",
+      c_without[1].overshoot_um, c_without[1].settle_ms, c_with[1].overshoot_um, c_with[1].settle_ms, gain,
+      gain_nominal, s.plant.friction.coulomb / s.plant.kv / paper1::kU);
+  EXPECT_GT(c_without[1].settle_ms, 4.0 * kCheckSettleMs);  // stick-slip, not a near miss
+  EXPECT_LE(c_with[1].settle_ms, kCheckSettleMs);
+  EXPECT_LE(c_with[1].overshoot_um, kCheckOvershootUm);
+  EXPECT_GT(gain_nominal, 0.0);
+  EXPECT_GT(gain, 1.5 * gain_nominal);
+}
+
 // The sweep's second design step: on the lighter table (mass x0.7) the procedure with Kp 200
 // settles cases by stick-slip (tens of ms past the 5 ms limit); redone with Kp lowered by a
 // quarter it passes every case. The check in motion keeps the Kp that fails less.
@@ -319,6 +355,7 @@ TEST(Paper1LoopRate, TheProcedureAtTwoKilohertz) {
   EXPECT_EQ(s.pre_roll(), 2 * at1k.pre_roll());
   EXPECT_EQ(s.fir_n1, 2 * at1k.fir_n1);  // 10 ms / 8 ms
   EXPECT_EQ(s.fir_n2, 2 * at1k.fir_n2);
+  EXPECT_DOUBLE_EQ(s.friction_band(), at1k.friction_band() / 2);  // the same rate in m/s
 
   const auto frf = stage_frf(s.plant);
   ASSERT_FALSE(frf.empty());
@@ -339,7 +376,7 @@ TEST(Paper1LoopRate, TheProcedureAtTwoKilohertz) {
   ASSERT_EQ(ilc.xr_counts.size(), s.cycle());
   const auto fit = fit_ours_fir(s, ilc);
   ASSERT_EQ(fit.status, ptp::Status::ok);
-  EXPECT_EQ(fit.coeffs.size(), s.fir_n1 + s.fir_n2 + 1);
+  EXPECT_EQ(fit.coeffs.size(), s.fir_n1 + s.fir_n2 + 2);  // the FIR's, the tail's, the friction gain
   const auto base = check_cases(s, fit.coeffs)[0];
   EXPECT_FALSE(check_fails(base)) << base.overshoot_um << " um, " << base.settle_ms << " ms";
 }

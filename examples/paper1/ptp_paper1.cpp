@@ -153,7 +153,9 @@ void json_metrics(host::Json& j, const char* key, const Metrics& m) {
 /// to span at least 5 samples for the look-ahead to shape it. Each limit names the keys that
 /// set it.
 bool check_timing(host::ParamSet& ps, const Setup& s, std::string& err) {
-  const double T = s.period_s(), longest = std::max(s.duration, kHeldOutDuration);
+  const double T = s.period_s(),
+               longest =
+                   std::max({s.duration, kHeldOutDuration, s.has_friction_term() ? s.friction_move_s : 0.0});
   const double pre = s.pre_roll_s, cycle = s.cycle_s;
   const auto num = [](double v) {
     char b[32];
@@ -167,7 +169,8 @@ bool check_timing(host::ParamSet& ps, const Setup& s, std::string& err) {
     err = given("ilc.cycle_ms", cycle * 1e3) + " is too short for " + given("move.pre_roll_ms", pre * 1e3) +
           ", the longest move learned (" + num(longest * 1e3) +
           " ms: " + given("move.duration_ms", s.duration * 1e3) + ", the held-out move " +
-          num(kHeldOutDuration * 1e3) + ") and 20 ms of rest";
+          num(kHeldOutDuration * 1e3) + ", " + given("friction.move_ms", s.friction_move_s * 1e3) +
+          ") and 20 ms of rest";
     return false;
   }
   if (s.cycle() > kIlcCapacity) {
@@ -201,6 +204,8 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
   if (rate_hz != 1.0 / s.period_s()) s.set_period(1.0 / rate_hz);
   double enc_um = p.encoder.resolution * 1e6, dist_mm = s.distance * 1e3, dur_ms = s.duration * 1e3;
   double pre_ms = s.pre_roll_s * 1e3, cycle_ms = s.cycle_s * 1e3, ripple_mm = s.ripple_pitch_m * 1e3;
+  double fr_mm = s.friction_move_m * 1e3, fr_ms = s.friction_move_s * 1e3,
+         fr_band = s.friction_band_m_s * 1e3;
   const bool ok =
       ps.get("plant.mass", p.mass, err) && ps.get("plant.damping", p.damping, err) &&
       ps.get("plant.kv", p.kv, err) && ps.get("plant.kvi", p.kvi, err) &&
@@ -222,8 +227,12 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
       ps.get_int("run.seeds", s.seeds, err) && ps.get("move.distance_mm", dist_mm, err) &&
       ps.get("move.duration_ms", dur_ms, err) && ps.get("move.pre_roll_ms", pre_ms, err) &&
       ps.get("ilc.cycle_ms", cycle_ms, err) && ps.get("ripple.pitch_mm", ripple_mm, err) &&
-      ps.get_int("ripple.places", s.ripple_places, err);
+      ps.get_int("ripple.places", s.ripple_places, err) && ps.get("friction.move_mm", fr_mm, err) &&
+      ps.get("friction.move_ms", fr_ms, err) && ps.get("friction.band_mm_s", fr_band, err);
   if (!ok) return false;
+  s.friction_move_m = fr_mm * 1e-3;
+  s.friction_move_s = fr_ms * 1e-3;
+  s.friction_band_m_s = fr_band * 1e-3;
   p.encoder.resolution = enc_um * 1e-6;
   s.distance = dist_mm * 1e-3;
   s.duration = dur_ms * 1e-3;
@@ -243,6 +252,20 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
   }
   if (!(s.ripple_pitch_m >= 0.0 && s.ripple_pitch_m <= 1.0) || s.ripple_places < 2 || s.ripple_places > 16) {
     err = "ripple.pitch_mm must be in [0, 1000] (0: no ripple feedforward) and ripple.places in [2, 16]";
+    return false;
+  }
+  if (!(s.friction_move_m >= 0.0 && s.friction_move_m <= 0.015) || !(s.friction_move_s >= 0.005) ||
+      !(s.friction_band_m_s > 0.0 && s.friction_band_m_s <= 1.0)) {
+    err =
+        "friction.move_mm must be in [0, 15] (0: no friction feedforward), friction.move_ms >= 5 and "
+        "friction.band_mm_s in (0, 1000]";
+    return false;
+  }
+  if (s.has_friction_term() && std::fabs(s.friction_move_s / s.friction_move_m - s.duration / s.distance) <
+                                   0.1 * s.duration / s.distance) {
+    err =
+        "friction.move_mm / friction.move_ms must be a move of another speed than move.distance_mm / "
+        "move.duration_ms (10 % apart at least): the friction term is what does not grow with the speed";
     return false;
   }
   if (s.distance < 0 || s.distance > 0.015 || !(s.duration >= 0.005)) {
@@ -503,6 +526,18 @@ FirCases print_fir_smc(const Setup& s, const IlcResult<double>& ours, const Tabl
   for (double c : fit_paper.coeffs) std::printf(" %.4f", c);
   std::printf("\n");
   print_ripple(s, ripple);
+  if (s.has_friction_term())
+    std::printf(
+        "  friction feedforward: fitted with our FIR on the base move and a %.0f mm / %.0f ms move (learned "
+        "40 "
+        "cycles), sign full from %.1f mm/s -> gain %.1f U (the plant's F_c / kv: %.1f U)\n",
+        s.friction_move_m * 1e3, s.friction_move_s * 1e3, s.friction_band_m_s * 1e3, fit_ours.coeffs.back(),
+        s.plant.friction.coulomb / s.plant.kv / kU);
+  else
+    std::printf("  friction feedforward: none (friction.move_mm = 0)\n");
+  Setup plain_s = so;  // the same loop without the friction term (the FIR refitted to the base move alone)
+  plain_s.friction_move_m = 0.0;
+  const FirFit fit_plain = fit_ours_fir(plain_s, ours);
   const auto [base, c1, c2, c3a, c3b] = case_moves(s);
   const auto base_ours = run_case<double>(Config::ours, so, fit_ours.coeffs, base, 0.2);
   const auto base_paper = run_case<double>(Config::paper, s, fit_paper.coeffs, base, 0.2);
@@ -511,16 +546,18 @@ FirCases print_fir_smc(const Setup& s, const IlcResult<double>& ours, const Tabl
   const auto r3a = run_case<double>(Config::ours, so, fit_ours.coeffs, c3a, 0.7);
   const auto r3b = run_case<double>(Config::ours, so, fit_ours.coeffs, c3b, 0.7);
   const auto r3b_plain = run_case<double>(Config::ours, with_ripple(s, {}), fit_ours.coeffs, c3b, 0.7);
+  const auto r1_plain = run_case<double>(Config::ours, plain_s, fit_plain.coeffs, c1, 0.25);
   const auto r4 = run_impact<double>(Config::ours, so, fit_ours.coeffs, base, 0.3, 0.12);
   const auto p1 = run_case<double>(Config::paper, s, fit_paper.coeffs, c1, 0.25);
   const auto p3b = run_case<double>(Config::paper, s, fit_paper.coeffs, c3b, 0.7);
 
   print_header(
-      "P + FIR + SMC, trained once on the base move (worst over seeds and moves; t_s = 5 um-stabilised "
-      "time)");
+      "P + FIR + SMC, trained once on the base move (ours: and its friction term on a second move; worst "
+      "over seeds and moves; t_s = 5 um-stabilised time)");
   print_row("base, paper structure (7 taps)", {12, 2, NAN}, base_paper.m);
   print_row("base, ours (18 taps + tail)", {12, 2, NAN}, base_ours.m);
   print_row("case 1: 8 mm / 25 ms (7.5 g)", {43.5, 5, NAN}, r1.m);
+  print_row("case 1, no friction term", {43.5, 5, NAN}, r1_plain.m);
   print_row("case 1, paper structure", {43.5, 5, NAN}, p1.m);
   print_row("case 2: +2 mm then to -2 mm", {10.5, 1, NAN}, r2.m);
   print_row("case 3a: reciprocating 6 x 2 mm", {10.5, 3, NAN}, r3a.m);

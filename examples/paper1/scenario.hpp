@@ -12,6 +12,7 @@
 #include <ptp/design/ripple_fit.hpp>
 #include <ptp/fir.hpp>
 #include <ptp/fir_increment.hpp>
+#include <ptp/friction_feedforward.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/one_pole_tail.hpp>
@@ -45,6 +46,8 @@ inline constexpr std::size_t kIlcCapacity = 640;
 // the points of our loop's RippleFeedforward over one pitch, and its look-ahead in samples
 inline constexpr std::size_t kRipplePoints = 64;
 inline constexpr std::size_t kRippleLead = 1;
+// the look-ahead of our loop's FrictionFeedforward in samples (the drive's one-sample delay)
+inline constexpr std::size_t kFrictionLead = 1;
 using Q16 = ptp::fixed<std::int32_t, 16>;  // Q15.16
 
 struct Setup {
@@ -81,6 +84,15 @@ struct Setup {
   int ripple_places{4};
   ptp::RippleFeedforwardParams<kRipplePoints> ripple{};
   [[nodiscard]] bool has_ripple_table() const { return ripple.pitch > 0.0; }
+  // the friction feedforward (FrictionFeedforward, docs/paper1.md "Friction"): its gain is fitted
+  // with the FIR to the base move and to a second move of another speed (friction_move_m in
+  // friction_move_s; 0 m = no friction term), learned by the ILC; the smooth sign is full from
+  // the reference rate friction_band_m_s
+  double friction_move_m{0.006}, friction_move_s{0.025};
+  double friction_band_m_s{0.5e-3};
+  [[nodiscard]] bool has_friction_term() const { return friction_move_m > 0.0 && tail_corner > 0.0; }
+  /// The sign's band in counts per sample at this loop period.
+  [[nodiscard]] double friction_band() const { return friction_band_m_s * period_s() / kCount; }
   [[nodiscard]] double kp_units() const { return kp * kCount / kU; }
   [[nodiscard]] double tail_pole() const {
     return tail_corner > 0 ? ptp::OnePoleTail<double>::pole_for(tail_corner, period_s()) : 0.0;
@@ -343,15 +355,26 @@ FirFit fit_position_fir_window(const std::vector<double>& xr, const std::vector<
 }
 
 /// Increment form: regressors x_r(k + j) - x_r(k + j - 1), j = -(N1-1) ... N2, plus (when
-/// tail_pole > 0) the one-pole tail regressor of OnePoleTail as the last coefficient.
-template <std::size_t N1, std::size_t N2, bool Tail>
+/// Tail) the one-pole tail regressor of OnePoleTail, and (when Friction) the high-passed smooth
+/// sign of FrictionFeedforward (its s - l, with the tail's pole and `friction_band` counts per
+/// sample, at kFrictionLead) as the last coefficients.
+template <std::size_t N1, std::size_t N2, bool Tail, bool Friction = false>
 struct IncrementRows {
-  static constexpr std::size_t nf = N1 + N2, n = nf + (Tail ? 1 : 0);
+  static constexpr std::size_t nf = N1 + N2, n = nf + (Tail ? 1 : 0) + (Friction ? 1 : 0);
   const std::vector<double>& xr;
-  std::vector<double> q;  // the tail regressor
-  IncrementRows(const std::vector<double>& x, double tail_pole) : xr(x), q(x.size(), 0.0) {
+  std::vector<double> q, f;  // the tail and friction regressors
+  IncrementRows(const std::vector<double>& x, double tail_pole, double friction_band = 1.0)
+      : xr(x), q(x.size(), 0.0), f(x.size(), 0.0) {
     for (std::size_t k = 1; k < xr.size(); ++k)
       q[k] = tail_pole * q[k - 1] + (1 - tail_pole) * (xr[k] - xr[k - 1]);
+    if constexpr (Friction) {
+      // the block's own arithmetic (in double), so the fit and the loop agree
+      ptp::FrictionFeedforward<double> ff;
+      ptp_examples::configure(ff, {.pole = tail_pole, .gain = 1.0, .rate_band = friction_band});
+      constexpr auto lead = static_cast<long>(kFrictionLead);
+      for (long k = 0; k < static_cast<long>(xr.size()); ++k)
+        f[static_cast<std::size_t>(k)] = ff.step_increment(xr_at(xr, k + lead) - xr_at(xr, k + lead - 1));
+    }
   }
   [[nodiscard]] std::array<double, n> operator()(long k) const {
     std::array<double, n> r{};
@@ -360,6 +383,7 @@ struct IncrementRows {
       r[i] = xr_at(xr, j) - xr_at(xr, j - 1);
     }
     if constexpr (Tail) r[nf] = q[static_cast<std::size_t>(k)];
+    if constexpr (Friction) r[n - 1] = f[static_cast<std::size_t>(k)];
     return r;
   }
 };
@@ -395,6 +419,32 @@ FirFit fit_increment_fir(const std::vector<double>& xr, const std::vector<double
   if (ptp::is_error(f.status)) return f;
   f.coeffs.assign(c.begin(), c.end());
   f.ssd = increment_fir_ssd<N1, N2, Tail>(f.coeffs, tail_pole, xr, vhat);
+  return f;
+}
+/// The increment form with the tail and the friction column, fitted to the rows of several
+/// learned cycles at once (the SSD is over all of them).
+template <std::size_t N1, std::size_t N2>
+FirFit fit_increment_friction_fir(const std::vector<const IlcResult<double>*>& cycles, double ridge,
+                                  double tail_pole, double friction_band) {
+  using Rows = IncrementRows<N1, N2, true, true>;
+  ptp::design::LeastSquares<Rows::n> ls;
+  for (const IlcResult<double>* il : cycles) {
+    const Rows row(il->xr_counts, tail_pole, friction_band);
+    for (long k = 0; k < static_cast<long>(il->xr_counts.size()); ++k)
+      ptp_examples::require(ls.add(row(k), il->vhat_units[static_cast<std::size_t>(k)]), "fit row");
+  }
+  std::array<double, Rows::n> c{};
+  FirFit f;
+  f.status = ls.solve(c, ridge);
+  if (ptp::is_error(f.status)) return f;
+  f.coeffs.assign(c.begin(), c.end());
+  for (const IlcResult<double>* il : cycles) {
+    const Rows row(il->xr_counts, tail_pole, friction_band);
+    for (long k = 0; k < static_cast<long>(il->xr_counts.size()); ++k) {
+      const double e = predict(f.coeffs, row(k)) - il->vhat_units[static_cast<std::size_t>(k)];
+      f.ssd += e * e;
+    }
+  }
   return f;
 }
 
@@ -449,6 +499,13 @@ template <class T>
 void configure(ptp::OnePoleTail<T>& b, const std::vector<double>& c, std::size_t& at, double pole,
                const Setup&) {
   ptp_examples::configure(b, {.pole = pole, .gain = at < c.size() ? c[at++] : 0.0});
+}
+/// The friction gain from the coefficients (0 when there is none), at the tail's pole.
+template <class T, std::size_t L>
+void configure(ptp::FrictionFeedforward<T, L>& b, const std::vector<double>& c, std::size_t& at, double pole,
+               const Setup& s) {
+  ptp_examples::configure(
+      b, {.pole = pole, .gain = at < c.size() ? c[at++] : 0.0, .rate_band = s.friction_band()});
 }
 /// The setup's fitted table, or (without one) zero gains: the block then adds nothing.
 template <class T, std::size_t M, std::size_t L>
@@ -518,14 +575,36 @@ Trace run_paper_fir(const Setup& s, const std::vector<double>& w, const Moves& m
                     std::uint64_t seed, const ptp::sim::DisturbanceParams* d = nullptr) {
   return run_loop<T, 3, 4, ptp::Fir<T, 3, 4>>(s, w, 0.0, m, t_end, seed, d);
 }
-/// Our FIR (increments over the setup's window, n1 10 and n2 8 at 1 kHz, and the one-pole tail
-/// unless its corner is 0) fitted to the learned signal of the last ILC cycle.
-inline FirFit fit_ours_fir(const Setup& s, const IlcResult<double>& ilc) {
+/// The ILC learned on the setup's second move for the friction term (run_ilc with its distance
+/// and duration).
+inline IlcResult<double> run_friction_ilc(const Setup& s) {
+  Setup sv = s;
+  sv.distance = s.friction_move_m;
+  sv.duration = s.friction_move_s;
+  return run_ilc<double>(sv);
+}
+/// Our FIR (increments over the setup's window, n1 10 and n2 8 at 1 kHz, the one-pole tail unless
+/// its corner is 0, and the friction term when the setup has one) fitted to the learned signal of
+/// the last ILC cycle: with the friction term, together with the cycle the ILC learns on the
+/// setup's second move (`second`, learned here when not given). The coefficients are the FIR's,
+/// the tail's gain and the friction gain (0 without the term).
+inline FirFit fit_ours_fir(const Setup& s, const IlcResult<double>& ilc,
+                           const IlcResult<double>* second = nullptr) {
   return with_fir_window(s, [&](auto n1, auto n2) {
+    if (s.has_friction_term()) {
+      IlcResult<double> learned;
+      if (second == nullptr) {
+        learned = run_friction_ilc(s);
+        second = &learned;
+      }
+      return fit_increment_friction_fir<n1, n2>({&ilc, second}, s.fir_ridge, s.tail_pole(),
+                                                s.friction_band());
+    }
     auto f = s.tail_corner > 0
                  ? fit_increment_fir<n1, n2, true>(ilc.xr_counts, ilc.vhat_units, s.fir_ridge, s.tail_pole())
                  : fit_increment_fir<n1, n2, false>(ilc.xr_counts, ilc.vhat_units, s.fir_ridge);
     if (!(s.tail_corner > 0)) f.coeffs.push_back(0.0);
+    f.coeffs.push_back(0.0);
     return f;
   });
 }
@@ -549,7 +628,7 @@ inline RippleResult fit_ripple(const Setup& s, const IlcResult<double>& at_zero,
   ptp::Status worst_add = ptp::Status::ok;
   const auto add_cycle = [&](const IlcResult<double>& il) {
     with_fir_window(s, [&](auto n1, auto n2) {
-      const IncrementRows<n1, n2, true> row(il.xr_counts, s.tail_pole());
+      const IncrementRows<n1, n2, true, true> row(il.xr_counts, s.tail_pole(), s.friction_band());
       const auto& xr = il.xr_counts;
       constexpr long lead = static_cast<long>(kRippleLead);
       for (long k = 0; k < static_cast<long>(xr.size()); ++k) {
@@ -586,11 +665,13 @@ Trace run_our_fir(const Setup& s, const std::vector<double>& c, const Moves& m, 
                   std::uint64_t seed, const ptp::sim::DisturbanceParams* d = nullptr) {
   return with_fir_window(s, [&](auto n1, auto n2) {
     // the fit's coefficients for this window and the tail gain: a fit for another window stops
-    ptp_examples::require(c.size() == n1 + n2 + 1 ? ptp::Status::ok : ptp::Status::invalid_parameter,
-                          "run_our_fir: n1 + n2 + 1 coefficients for the setup's window");
+    // (the friction gain may be left off: then 0)
+    ptp_examples::require(
+        c.size() == n1 + n2 + 1 || c.size() == n1 + n2 + 2 ? ptp::Status::ok : ptp::Status::invalid_parameter,
+        "run_our_fir: n1 + n2 + 1 or + 2 coefficients for the setup's window");
     return run_loop<T, n1 + 1, n2, ptp::FirIncrement<T, n1, n2>, ptp::OnePoleTail<T>,
-                    ptp::RippleFeedforward<T, kRipplePoints, kRippleLead>>(s, c, s.tail_pole(), m, t_end,
-                                                                           seed, d);
+                    ptp::RippleFeedforward<T, kRipplePoints, kRippleLead>,
+                    ptp::FrictionFeedforward<T, kFrictionLead>>(s, c, s.tail_pole(), m, t_end, seed, d);
   });
 }
 

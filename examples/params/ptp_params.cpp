@@ -106,6 +106,7 @@ std::string reference() {
   table<ptp::FirIncrementParams<18>>(out, "FirIncrementParams<Taps>",
                                      "`Taps` = N1 + N2 of `FirIncrement<T, N1, N2>`.");
   table<ptp::OnePoleTailParams>(out, "OnePoleTailParams", "");
+  table<ptp::FrictionFeedforwardParams>(out, "FrictionFeedforwardParams", "");
   table<ptp::RippleFeedforwardParams<64>>(out, "RippleFeedforwardParams<M>",
                                           "`M` points of `RippleFeedforward<T, M, Lead>` over one pitch.");
   table<ptp::SlidingModeParams>(out, "SlidingModeParams", "");

@@ -16,6 +16,7 @@
 #include "fir.hpp"
 #include "fir_increment.hpp"
 #include "fixed.hpp"
+#include "friction_feedforward.hpp"
 #include "ilc.hpp"
 #include "jump_gate.hpp"
 #include "log_frame.hpp"
