@@ -3,6 +3,8 @@
 // known ones; malformed CSV gets a line/column message, a non-zero exit and no output file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -12,7 +14,12 @@
 #include <string>
 #include <vector>
 
+#include <ptp/fir_increment.hpp>
+#include <ptp/friction_feedforward.hpp>
 #include <ptp/log_frame.hpp>
+#include <ptp/lookahead_queue.hpp>
+#include <ptp/one_pole_tail.hpp>
+#include <ptp/reference.hpp>
 #include <ptp/sim/frf.hpp>
 #include "../examples/paper1/scenario.hpp"
 #include "../examples/paper2/scenario.hpp"
@@ -320,7 +327,7 @@ TEST(TuneCli, MalformedInputExitsNonZeroAndWritesNothing) {
   const std::string text((std::istreambuf_iterator<char>(log)), {});
   EXPECT_NE(text.find(":3:3:"), std::string::npos) << text;
   // and --help works for every subcommand
-  for (const char* sub : {"nct", "pi", "ilc", "fir"})
+  for (const char* sub : {"nct", "pi", "ilc", "fir", "ff"})
     EXPECT_EQ(std::system((std::string(PTP_TUNE_EXE) + " " + sub + " --help > /dev/null").c_str()), 0) << sub;
 }
 
@@ -399,6 +406,100 @@ TEST(TuneCli, TheFirHeaderSaysWhatQ15DoesWithTheWeights) {
   EXPECT_NE(heavy.find("keep the default FirSum::by_weights"), std::string::npos) << heavy;
   expect_l1_of_weights(beyond, 4.4);  // a weight of 2
   EXPECT_NE(beyond.find("a weight Q15 cannot hold"), std::string::npos) << beyond;
+}
+
+// ptp_tune ff on two cycles whose learned signal is our feedforward with known coefficients
+// (FirIncrement<10, 8> + OnePoleTail + FrictionFeedforward, run as the loop runs them): with the
+// second move of another speed the fit recovers all of them, the friction gain included; from
+// the first cycle alone the FIR absorbs the friction and misses the second move.
+struct FfTruth {
+  std::array<double, 18> c{0.4,  -1.2, 1.5, -0.8, 0.1, 0.6, 0.9,  0.5,  0.05,
+                           -0.4, -0.5, 0.3, 2.4,  3.7, 2.5, -0.6, -3.4, 1.8};
+  double pole = std::exp(-50.0 * 1e-3), tail = 1.1, friction = 23.0, band = 1.0;
+};
+tune::Table ff_cycle(const FfTruth& f, double distance, double duration_samples) {
+  tune::Table t;
+  t.names = {"xr", "vhat"};
+  t.cols.resize(2);
+  const ptp::Poly5Move mv{20.0, distance, duration_samples};  // in samples
+  const auto xr = [&](long k) { return mv.at(static_cast<double>(std::clamp(k, 0L, 159L))).x; };
+  ptp::FirIncrement<double, 10, 8> fir;
+  ptp::OnePoleTail<double> tail;
+  ptp::FrictionFeedforward<double, 1> fr;
+  ptp::FirIncrementParams<18> fp{};
+  fp.c = f.c;
+  EXPECT_EQ(fir.set_params(fp), ptp::Status::ok);
+  EXPECT_EQ(tail.set_params({.pole = f.pole, .gain = f.tail}), ptp::Status::ok);
+  EXPECT_EQ(fr.set_params({.pole = f.pole, .gain = f.friction, .rate_band = f.band}), ptp::Status::ok);
+  ptp::LookaheadQueue<double, 11, 8> q;
+  q.prime(xr(0));
+  for (long j = 1; j <= 8; ++j) q.push(xr(j));
+  for (long k = 0; k < 160; ++k) {
+    if (k > 0) q.push(xr(k + 8));
+    t.cols[0].push_back(xr(k));
+    t.cols[1].push_back(fir.step(q) + tail.step(q) + fr.step(q));
+  }
+  return t;
+}
+TEST(TuneFf, RecoversTheFrictionTermFromTwoSpeeds) {
+  const FfTruth f;
+  const tune::Table base = ff_cycle(f, 4000.0, 15.0), fast = ff_cycle(f, 12000.0, 25.0);
+  const auto both = tune::tune_ff(base, &fast, nullptr, 10, 8, f.pole, f.band, 1e-12);
+  ASSERT_TRUE(both.error.empty()) << both.error;
+  EXPECT_TRUE(both.friction);
+  // the normal equations (20 columns, two smooth moves) lose digits: 2e-6 relative at worst here
+  for (std::size_t i = 0; i < 18; ++i) EXPECT_NEAR(both.c[i], f.c[i], 1e-4) << i;
+  EXPECT_NEAR(both.tail_gain, f.tail, 1e-4);
+  EXPECT_NEAR(both.friction_gain, f.friction, 1e-3);
+  EXPECT_LT(both.ssd + both.ssd_also, 1e-8);
+
+  // one cycle: no friction term; scored on the fast move, it misses by far more
+  const auto one = tune::tune_ff(base, nullptr, &fast, 10, 8, f.pole, f.band, 1e-12);
+  ASSERT_TRUE(one.error.empty()) << one.error;
+  EXPECT_FALSE(one.friction);
+  EXPECT_EQ(one.friction_gain, 0.0);
+  const auto scored = tune::tune_ff(base, &fast, &fast, 10, 8, f.pole, f.band, 1e-12);
+  EXPECT_GT(one.held_out, 1e4 * std::max(scored.held_out, 1e-9));
+  EXPECT_GT(one.held_out, 100.0);
+
+  // a second move of the same speed cannot separate the friction from the rest; without the tail's
+  // pole there is no friction term
+  const tune::Table same = ff_cycle(f, 4000.0, 15.0);
+  EXPECT_NE(tune::tune_ff(base, &same, nullptr, 10, 8, f.pole, f.band, 1e-12).error.find("another speed"),
+            std::string::npos);
+  EXPECT_NE(tune::tune_ff(base, &fast, nullptr, 10, 8, 0.0, f.band, 1e-12).error.find("tail"),
+            std::string::npos);
+}
+
+// The CLI writes a header that a program includes to configure the three blocks.
+TEST(TuneCli, TheFfHeaderConfiguresOurFeedforward) {
+  const FfTruth f;
+  const auto write = [](const tune::Table& t, const fs::path& p) {
+    std::ofstream o(p);
+    o.precision(17);
+    o << "xr,vhat\n";
+    for (std::size_t k = 0; k < t.rows(); ++k) o << t.cols[0][k] << "," << t.cols[1][k] << "\n";
+  };
+  const fs::path a = tmp("base.csv"), b = tmp("fast.csv"), out = tmp("ff.hpp"), main_cpp = tmp("use_ff.cpp"),
+                 exe = tmp("use_ff");
+  write(ff_cycle(f, 4000.0, 15.0), a);
+  write(ff_cycle(f, 12000.0, 25.0), b);
+  const std::string cmd = std::string(PTP_TUNE_EXE) + " ff --in " + a.string() + " --also " + b.string() +
+                          " --out " + out.string() + " --ridge 1e-12 > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ofstream(main_cpp)
+      << "#include \"" << out.string() << "\"\n"
+      << "#include <cmath>\n"
+      << "int main() {\n"
+      << "  ptp::FirIncrement<float, kFfN1, kFfN2> fir; ptp::OnePoleTail<float> tail;\n"
+      << "  ptp::FrictionFeedforward<float, 1> fr;\n"
+      << "  if (!ptp::is_ok(fir.set_params(kFirInc)) || !ptp::is_ok(tail.set_params(kTail)) ||\n"
+      << "      !ptp::is_ok(fr.set_params(kFriction)) || !kFfFriction) return 1;\n"
+      << "  return std::fabs(kFriction.gain - 23.0) < 1e-3 ? 0 : 2; }\n";
+  const std::string cc = std::string(PTP_CXX) + " -std=c++20 -Wall -Wextra -Wconversion -Werror -I" +
+                         PTP_INCLUDE + " " + main_cpp.string() + " -o " + exe.string();
+  ASSERT_EQ(std::system(cc.c_str()), 0);
+  EXPECT_EQ(std::system(exe.string().c_str()), 0);
 }
 
 // ptp_tune ilc --move: the header names the cycle it was designed for; the old sample-count

@@ -8,6 +8,9 @@
 //                [--move D --move-s T [--pre-roll-s 0.02] [--cycle-s T] [--move-tol E] [--settle-tol E]]
 //   ptp_tune fir --in cycle.csv --out fir.hpp [--report R.md] [--n1 3] [--n2max 6] [--n2 N] [--from k]
 //                [--to k] [--validate other.csv [--n1max N] [--val-from k] [--val-to k]]
+//   ptp_tune ff  --in cycle.csv --out ff.hpp  [--report R.md] [--also other_speed.csv] [--n1 10] [--n2 8]
+//                [--tail-corner 50] [--period 0.001] [--friction-band 1] [--ridge 1e-6] [--validate
+//                other.csv]
 //   ptp_tune decode --in stream.bin --out log.csv [--table N]   (ptp/log_frame.hpp frames, e.g. a UART
 //   capture)
 //
@@ -33,7 +36,7 @@
 namespace {
 
 const char* const kUsage[] = {
-    "usage: ptp_tune <nct|pi|ilc|fir|decode> --in FILE --out HEADER [--report FILE.md] [--machine FILE] "
+    "usage: ptp_tune <nct|pi|ilc|fir|decode|ff> --in FILE --out HEADER [--report FILE.md] [--machine FILE] "
     "[options]\n  (ptp_tune SUB --help; --machine: the machine description of docs/machine.md)",
     "ptp_tune nct: open-loop step record -> NCT table, K, alpha (Sec. 3.2 I), notch and d_micro (IV)\n"
     "  --in FILE     columns t_s, current_A, position_um and velocity_um_s or motor_um: a constant current,\n"
@@ -64,7 +67,15 @@ const char* const kUsage[] = {
     "ptp_tune decode: a captured log stream (ptp/log_frame.hpp frames, e.g. from a UART) -> CSV\n"
     "  --in FILE     the raw bytes;  --out FILE.csv   the header's columns, one row per record\n"
     "  --table N     every header frame starts a table (one per experiment); write the N-th (1)\n"
-    "  damaged frames (a lost or flipped byte) are skipped and counted on stderr"};
+    "  damaged frames (a lost or flipped byte) are skipped and counted on stderr",
+    "ptp_tune ff: one or two logged ILC cycles -> our feedforward: FirIncrement<n1, n2> + OnePoleTail\n"
+    "  (+ FrictionFeedforward with --also), fitted together by least squares (docs/tuning.md)\n"
+    "  --in FILE     columns xr, vhat (reference and learned signal of one cycle, one row per sample)\n"
+    "  --also FILE   the same for a move of another speed: adds the friction term, fitted on both\n"
+    "  --n1 N (10)  --n2 N (8)  --tail-corner W (50 rad/s, the drive's kvi; 0: no tail, no friction term)\n"
+    "  --period T (0.001 s, or the machine's loop rate)  --friction-band B (1: the reference increment per\n"
+    "                sample from which the sign is full, the log's unit)  --ridge R (1e-6, relative)\n"
+    "  --validate FILE   another move's learned cycle: its SSD is reported (held out of the fit)"};
 
 int usage(int which, int rc) {
   std::fprintf(rc == 0 ? stdout : stderr, "%s\n", kUsage[which]);
@@ -107,6 +118,7 @@ int main(int argc, char** argv) {
                     : sub == "ilc"    ? 3
                     : sub == "fir"    ? 4
                     : sub == "decode" ? 5
+                    : sub == "ff"     ? 6
                                       : 0;
   if (which == 0) return usage(0, sub == "--help" || sub == "-h" ? 0 : 2);
   std::map<std::string, std::string> opt;
@@ -155,7 +167,7 @@ int main(int argc, char** argv) {
       if (ms.has(k) && ms.get(k, v, err) && v > 0.0)
         machine_us = machine_us > 0.0 ? std::min(machine_us, v) : v;
     }
-    if (which == 3 && !opt.count("period")) opt["period"] = fmt(1.0 / machine_hz);
+    if ((which == 3 || which == 6) && !opt.count("period")) opt["period"] = fmt(1.0 / machine_hz);
     if (which == 2 && !opt.count("us") && machine_us > 0.0) opt["us"] = fmt(machine_us);
   }
   if (!opt.count("in") || !opt.count("out")) {
@@ -211,6 +223,8 @@ int main(int argc, char** argv) {
                                                           {"t_s", "current_A", "position_um"},
                                                           {"kp", "current_pp_A"},
                                                           {"freq_hz", "magnitude", "phase_rad"},
+                                                          {"xr", "vhat"},
+                                                          {},
                                                           {"xr", "vhat"}};
   tune::Table t;
   std::string err;
@@ -351,6 +365,62 @@ int main(int argc, char** argv) {
     report += "\nRecommended: tau = " + std::to_string(r.best.tau) + " samples, k = " + fmt(r.best.k) +
               ", a zero-phase band at or below " + fmt(r.best.band9) +
               " Hz (check |1 - Q(1 - G^)| <= 1 with ptp::design::worst_factor).\n";
+  } else if (which == 6) {
+    tune::Table at, vt;
+    for (const char* k : {"also", "validate"})
+      if (opt.count(k) && !tune::read_csv(opt[k], {"xr", "vhat"}, std::string(k) == "also" ? at : vt, err)) {
+        std::fprintf(stderr, "ptp_tune ff: %s: %s\n", opt[k].c_str(), err.c_str());
+        return 2;
+      }
+    const double corner = num("tail-corner", 50.0), period = num("period", 0.001);
+    if (!(corner >= 0.0) || !(period > 0.0)) {
+      std::fprintf(stderr, "ptp_tune ff: --tail-corner must be >= 0 and --period > 0\n");
+      return 2;
+    }
+    const int n1 = static_cast<int>(num("n1", 10)), n2 = static_cast<int>(num("n2", 8));
+    const auto r = tune::tune_ff(t, opt.count("also") ? &at : nullptr, opt.count("validate") ? &vt : nullptr,
+                                 n1, n2, corner > 0.0 ? std::exp(-corner * period) : 0.0,
+                                 num("friction-band", 1.0), num("ridge", 1e-6));
+    if (!r.error.empty()) {
+      std::fprintf(stderr, "ptp_tune ff: %s: %s\n", in.c_str(), r.error.c_str());
+      return 2;
+    }
+    const std::string taps = std::to_string(n1 + n2);
+    std::string c;
+    for (std::size_t i = 0; i < r.c.size(); ++i) c += (i ? ", " : "") + fmt(r.c[i]);
+    h.line("#include <ptp/fir_increment.hpp>")
+        .line("#include <ptp/friction_feedforward.hpp>")
+        .line("#include <ptp/one_pole_tail.hpp>\n")
+        .line(
+            "// our feedforward, fitted together: FirIncrement<T, kFfN1, kFfN2> on the reference's "
+            "increments,")
+        .line(
+            "// OnePoleTail at the drive's integral corner and (when fitted: kFfFriction) "
+            "FrictionFeedforward.")
+        .line("// The loop: ptp::PositionLoop<T, ptp::LookaheadQueue<T, kFfN1 + 1, kFfN2>, ptp::PControl<T>,")
+        .line("//   ptp::FirIncrement<T, kFfN1, kFfN2>, ptp::OnePoleTail<T>, ptp::FrictionFeedforward<T, 1>,")
+        .line(
+            "//   ptp::SlidingMode<T>>; the friction block with kFriction (gain 0 when not fitted adds "
+            "nothing).");
+    h.line("inline constexpr int kFfN1 = " + std::to_string(n1) + ", kFfN2 = " + std::to_string(n2) + ";");
+    h.line(std::string("inline constexpr bool kFfFriction = ") + (r.friction ? "true" : "false") + ";");
+    h.line("inline constexpr ptp::FirIncrementParams<" + taps + "> kFirInc{.c = {" + c + "}};");
+    h.line("inline constexpr ptp::OnePoleTailParams kTail{.pole = " + fmt(r.tail_pole) +
+           ", .gain = " + fmt(r.tail_gain) + "};");
+    h.line("inline constexpr ptp::FrictionFeedforwardParams kFriction{.pole = " +
+           fmt(r.tail_pole > 0.0 ? r.tail_pole : 1.0) + ", .gain = " + fmt(r.friction_gain) +
+           ", .rate_band = " + fmt(r.band) + "};");
+    report +=
+        "| result | value |\n| --- | --- |\n| window | n1 = " + std::to_string(n1) +
+        ", n2 = " + std::to_string(n2) + " |\n| tail | pole " + fmt(r.tail_pole) + ", gain " +
+        fmt(r.tail_gain) + " |\n| friction term | " +
+        (r.friction ? "gain " + fmt(r.friction_gain) + " (fitted on " + opt["also"] +
+                          " too; peak increments " + fmt(r.peak_rate) + " and " + fmt(r.peak_rate_also) + ")"
+                    : std::string("none (give --also: a move of another speed)")) +
+        " |\n| SSD on the cycle | " + fmt(r.ssd) + " |\n";
+    if (r.friction) report += "| SSD on the second move | " + fmt(r.ssd_also) + " |\n";
+    if (r.held_out >= 0) report += "| held-out SSD (" + opt["validate"] + ") | " + fmt(r.held_out) + " |\n";
+    report += "\nCoefficients: " + c + "\n";
   } else {
     tune::Table vt;
     const bool validate = opt.count("validate") > 0;

@@ -9,6 +9,8 @@
 #include <ptp/design/fir_fit.hpp>
 #include <ptp/design/ilc_design.hpp>
 #include <ptp/design/nctf_design.hpp>
+#include <ptp/friction_feedforward.hpp>
+#include <ptp/one_pole_tail.hpp>
 
 #include <algorithm>
 #include <array>
@@ -397,6 +399,162 @@ inline FirResult tune_fir(const Table& t, int n1, int n2max, int n2_choice, long
     if (row.n1 == r.n1) r.ssd.emplace_back(row.n2, row.ssd);
   if (!fit_dispatch(static_cast<std::size_t>(r.n1 + r.n2), fit, r.n1, true, r.w))
     r.error = "the fit is ill-conditioned";
+  return r;
+}
+
+// --- ff: our feedforward on increments, its tail and the friction term -------------------------
+/// The regressors of FirIncrement<n1, n2> (x_r(k + j) - x_r(k + j - 1), j = -(n1-1) ... n2, the
+/// cycle's ends held), OnePoleTail (its state at the pole; none at pole 0) and FrictionFeedforward
+/// (its s - l at the tail's pole and the band, lead 1), computed with the blocks themselves so
+/// that the fit and the loop agree.
+struct FfRows {
+  const std::vector<double>* xr{nullptr};
+  int n1{0}, n2{0};
+  std::vector<double> tail, friction;  // empty: not a column
+  FfRows(const std::vector<double>& x, int a, int b, double pole, bool with_friction, double band)
+      : xr(&x), n1(a), n2(b) {
+    if (pole > 0.0) {
+      ptp::OnePoleTail<double> t;
+      (void)t.set_params({.pole = pole, .gain = 1.0});
+      for (std::size_t k = 0; k < x.size(); ++k)
+        tail.push_back(t.step_increment(k > 0 ? x[k] - x[k - 1] : 0.0));
+    }
+    if (with_friction) {
+      ptp::FrictionFeedforward<double, 1> f;
+      (void)f.set_params({.pole = pole, .gain = 1.0, .rate_band = band});
+      for (long k = 0; k < static_cast<long>(x.size()); ++k)
+        friction.push_back(f.step_increment(at(k + 1) - at(k)));
+    }
+  }
+  [[nodiscard]] double at(long k) const {
+    return (*xr)[static_cast<std::size_t>(std::clamp(k, 0L, static_cast<long>(xr->size()) - 1))];
+  }
+  [[nodiscard]] std::size_t size() const {
+    return static_cast<std::size_t>(n1 + n2) + (tail.empty() ? 0 : 1) + (friction.empty() ? 0 : 1);
+  }
+  [[nodiscard]] std::vector<double> operator()(long k) const {
+    std::vector<double> r;
+    for (int i = 0; i < n1 + n2; ++i) {
+      const long j = k - n1 + 1 + i;
+      r.push_back(at(j) - at(j - 1));
+    }
+    if (!tail.empty()) r.push_back(tail[static_cast<std::size_t>(k)]);
+    if (!friction.empty()) r.push_back(friction[static_cast<std::size_t>(k)]);
+    return r;
+  }
+};
+inline double ff_predict(const std::vector<double>& c, const std::vector<double>& row) {
+  double v = 0.0;
+  for (std::size_t i = 0; i < row.size() && i < c.size(); ++i) v += c[i] * row[i];
+  return v;
+}
+template <std::size_t N>
+ptp::Status ff_fit_n(const std::vector<FfRows>& rows, const std::vector<const std::vector<double>*>& v,
+                     double ridge, std::vector<double>& out) {
+  ptp::design::LeastSquares<N> ls;
+  for (std::size_t c = 0; c < rows.size(); ++c)
+    for (long k = 0; k < static_cast<long>(v[c]->size()); ++k) {
+      const auto r = rows[c](k);
+      std::array<double, N> a{};
+      std::copy(r.begin(), r.end(), a.begin());
+      if (const ptp::Status s = ls.add(a, (*v[c])[static_cast<std::size_t>(k)]); ptp::is_error(s)) return s;
+    }
+  std::array<double, N> w{};
+  const ptp::Status s = ls.solve(w, ridge);
+  out.assign(w.begin(), w.end());
+  return s;
+}
+template <std::size_t N = 1>
+ptp::Status ff_fit(std::size_t n, const std::vector<FfRows>& rows,
+                   const std::vector<const std::vector<double>*>& v, double ridge, std::vector<double>& out) {
+  if constexpr (N > 34) {
+    return ptp::Status::invalid_parameter;
+  } else {
+    if (n == N) return ff_fit_n<N>(rows, v, ridge, out);
+    return ff_fit<N + 1>(n, rows, v, ridge, out);
+  }
+}
+struct FfResult {
+  std::vector<double> c;                   ///< FirIncrement's n1 + n2 coefficients
+  double tail_pole{0}, tail_gain{0};       ///< OnePoleTail (pole 0: none)
+  bool friction{false};                    ///< fitted on a second cycle
+  double friction_gain{0}, band{1};        ///< FrictionFeedforward (with the tail's pole)
+  double ssd{0}, ssd_also{0};              ///< on the first cycle, on the second
+  double held_out{-1};                     ///< on the validation cycle (-1: none)
+  double peak_rate{0}, peak_rate_also{0};  ///< max |increment| of each cycle's reference
+  std::string error;
+};
+inline double peak_increment(const std::vector<double>& x) {
+  double m = 0.0;
+  for (std::size_t k = 1; k < x.size(); ++k) m = std::max(m, std::fabs(x[k] - x[k - 1]));
+  return m;
+}
+/// Columns xr, vhat of one learned ILC cycle (and, with `also`, of a second move of another speed:
+/// the friction term is then fitted with the rest on both). `tail_pole` = exp(-kvi T) (0: no
+/// tail, and then no friction term: it needs the pole), `band` in the log's position unit per
+/// sample, `ridge` relative (LeastSquares).
+inline FfResult tune_ff(const Table& t, const Table* also, const Table* validation, int n1, int n2,
+                        double tail_pole, double band, double ridge) {
+  FfResult r;
+  if (n1 < 1 || n2 < 0 || n1 + n2 > 32) {
+    r.error = "need 1 <= n1, 0 <= n2 and n1 + n2 <= 32";
+    return r;
+  }
+  if (!(tail_pole >= 0.0 && tail_pole < 1.0) || !(band > 0.0) || !(ridge >= 0.0)) {
+    r.error = "need a tail pole in [0, 1) (--tail-corner >= 0), --friction-band > 0 and --ridge >= 0";
+    return r;
+  }
+  r.friction = also != nullptr;
+  if (r.friction && !(tail_pole > 0.0)) {
+    r.error = "the friction term needs the tail's pole (--tail-corner > 0)";
+    return r;
+  }
+  const auto& xr = t.col("xr");
+  r.peak_rate = peak_increment(xr);
+  if (r.friction) {
+    r.peak_rate_also = peak_increment(also->col("xr"));
+    if (std::fabs(r.peak_rate_also - r.peak_rate) < 0.1 * std::max(r.peak_rate, r.peak_rate_also)) {
+      r.error = "--also must be a move of another speed (peak reference increments " +
+                std::to_string(r.peak_rate) + " and " + std::to_string(r.peak_rate_also) +
+                " are within 10 %): the friction term is what does not grow with the speed";
+      return r;
+    }
+  }
+  if (xr.size() < static_cast<std::size_t>(n1 + n2) + 2) {
+    r.error = "a cycle needs more samples than n1 + n2";
+    return r;
+  }
+  std::vector<FfRows> rows{FfRows(xr, n1, n2, tail_pole, r.friction, band)};
+  std::vector<const std::vector<double>*> v{&t.col("vhat")};
+  if (r.friction) {
+    rows.emplace_back(also->col("xr"), n1, n2, tail_pole, true, band);
+    v.push_back(&also->col("vhat"));
+  }
+  std::vector<double> w;
+  const ptp::Status s = ff_fit(rows[0].size(), rows, v, ridge, w);
+  if (ptp::is_error(s)) {
+    r.error = std::string("the fit: ") + ptp::to_string(s);
+    return r;
+  }
+  const auto n = static_cast<std::size_t>(n1 + n2);
+  r.c.assign(w.begin(), w.begin() + static_cast<long>(n));
+  r.tail_pole = tail_pole;
+  r.tail_gain = tail_pole > 0.0 ? w[n] : 0.0;
+  r.friction_gain = r.friction ? w.back() : 0.0;
+  r.band = band;
+  const auto ssd = [&](const FfRows& rw, const std::vector<double>& vh) {
+    double e2 = 0.0;
+    for (long k = 0; k < static_cast<long>(vh.size()); ++k) {
+      const double e = ff_predict(w, rw(k)) - vh[static_cast<std::size_t>(k)];
+      e2 += e * e;
+    }
+    return e2;
+  };
+  r.ssd = ssd(rows[0], *v[0]);
+  if (r.friction) r.ssd_also = ssd(rows[1], *v[1]);
+  if (validation != nullptr)
+    r.held_out =
+        ssd(FfRows(validation->col("xr"), n1, n2, tail_pole, r.friction, band), validation->col("vhat"));
   return r;
 }
 
