@@ -20,6 +20,7 @@
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/reference.hpp>
+#include <ptp/ripple_feedforward.hpp>
 #include <ptp/sim/frf.hpp>
 #include "../examples/paper1/scenario.hpp"
 #include "../examples/paper2/scenario.hpp"
@@ -417,12 +418,27 @@ struct FfTruth {
                            -0.4, -0.5, 0.3, 2.4,  3.7, 2.5, -0.6, -3.4, 1.8};
   double pole = std::exp(-50.0 * 1e-3), tail = 1.1, friction = 23.0, band = 1.0;
 };
-tune::Table ff_cycle(const FfTruth& f, double distance, double duration_samples) {
+/// A thrust ripple over a pitch of 32000 (16 mm in 0.5 um counts): g_a = 0.25 + 0.5 sin, g_v = 0.05 cos.
+ptp::RippleFeedforwardParams<64> ff_ripple() {
+  ptp::RippleFeedforwardParams<64> p{};
+  p.pitch = 32000.0;
+  for (std::size_t i = 0; i < 64; ++i) {
+    const double th = 2.0 * 3.141592653589793 * static_cast<double>(i) / 64.0;
+    p.accel_gain[i] = 0.25 + 0.5 * std::sin(th);
+    p.rate_gain[i] = 0.05 * std::cos(th);
+  }
+  return p;
+}
+tune::Table ff_cycle(const FfTruth& f, double distance, double duration_samples, double at = 0.0,
+                     bool ripple = false) {
   tune::Table t;
   t.names = {"xr", "vhat"};
   t.cols.resize(2);
   const ptp::Poly5Move mv{20.0, distance, duration_samples};  // in samples
-  const auto xr = [&](long k) { return mv.at(static_cast<double>(std::clamp(k, 0L, 159L))).x; };
+  const auto xr = [&](long k) { return at + mv.at(static_cast<double>(std::clamp(k, 0L, 159L))).x; };
+  ptp::RippleFeedforward<double, 64, 1> rf;
+  EXPECT_EQ(rf.set_params(ripple ? ff_ripple() : ptp::RippleFeedforwardParams<64>{.pitch = 1.0}),
+            ptp::Status::ok);
   ptp::FirIncrement<double, 10, 8> fir;
   ptp::OnePoleTail<double> tail;
   ptp::FrictionFeedforward<double, 1> fr;
@@ -437,7 +453,7 @@ tune::Table ff_cycle(const FfTruth& f, double distance, double duration_samples)
   for (long k = 0; k < 160; ++k) {
     if (k > 0) q.push(xr(k + 8));
     t.cols[0].push_back(xr(k));
-    t.cols[1].push_back(fir.step(q) + tail.step(q) + fr.step(q));
+    t.cols[1].push_back(fir.step(q) + tail.step(q) + fr.step(q) + rf.step(q));
   }
   return t;
 }
@@ -471,7 +487,36 @@ TEST(TuneFf, RecoversTheFrictionTermFromTwoSpeeds) {
             std::string::npos);
 }
 
-// The CLI writes a header that a program includes to configure the three blocks.
+// With the move learned at four places over the pitch (the same move, the logs' own positions),
+// the ripple table takes what the FIR misses there: its first harmonic is the stage's to 1 %, and
+// it removes most of what the FIR leaves at the four places.
+TEST(TuneFf, FitsTheRippleTableFromFourPlaces) {
+  const FfTruth f;
+  std::vector<tune::Table> at;
+  for (double x0 : {0.0, 8000.0, 16000.0, 24000.0}) at.push_back(ff_cycle(f, 4000.0, 15.0, x0, true));
+  const tune::Table fast = ff_cycle(f, 12000.0, 25.0, 0.0, true);
+  const std::vector<const tune::Table*> places{&at[1], &at[2], &at[3]};
+  const auto r = tune::tune_ff(at[0], &fast, nullptr, 10, 8, f.pole, f.band, 1e-9, places, 32000.0);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  ASSERT_TRUE(r.ripple);
+  std::printf(
+      "friction gain %.3f (true 23); ripple: g_a +- %.4f (true 0.5), g_v +- %.4f (true 0.05); SSD over the "
+      "places %.3g with the "
+      "table, %.3g without\n",
+      r.friction_gain, r.ripple_accel_amplitude, r.ripple_rate_amplitude, r.ssd_places, r.ssd_places_without);
+  EXPECT_NEAR(r.ripple_accel_amplitude, 0.5, 0.05);
+  EXPECT_NEAR(r.ripple_rate_amplitude, 0.05, 0.01);
+  // the FIR was fitted at the first place, where it took that place's ripple as a pattern in time
+  // (the gains change over the move); a table by position undoes most of it, not all (0.10 here)
+  EXPECT_LT(r.ssd_places, 0.2 * r.ssd_places_without);
+  // without places there is no table; a pitch is required with them
+  EXPECT_FALSE(tune::tune_ff(at[0], &fast, nullptr, 10, 8, f.pole, f.band, 1e-9).ripple);
+  EXPECT_NE(
+      tune::tune_ff(at[0], &fast, nullptr, 10, 8, f.pole, f.band, 1e-9, places, 0.0).error.find("pitch"),
+      std::string::npos);
+}
+
+// The CLI writes a header that a program includes to configure the four blocks.
 TEST(TuneCli, TheFfHeaderConfiguresOurFeedforward) {
   const FfTruth f;
   const auto write = [](const tune::Table& t, const fs::path& p) {
@@ -480,19 +525,25 @@ TEST(TuneCli, TheFfHeaderConfiguresOurFeedforward) {
     o << "xr,vhat\n";
     for (std::size_t k = 0; k < t.rows(); ++k) o << t.cols[0][k] << "," << t.cols[1][k] << "\n";
   };
-  const fs::path a = tmp("base.csv"), b = tmp("fast.csv"), out = tmp("ff.hpp"), main_cpp = tmp("use_ff.cpp"),
-                 exe = tmp("use_ff");
+  const fs::path a = tmp("base.csv"), b = tmp("fast.csv"), p1 = tmp("at8000.csv"), p2 = tmp("at16000.csv"),
+                 out = tmp("ff.hpp"), main_cpp = tmp("use_ff.cpp"), exe = tmp("use_ff");
   write(ff_cycle(f, 4000.0, 15.0), a);
   write(ff_cycle(f, 12000.0, 25.0), b);
+  write(ff_cycle(f, 4000.0, 15.0, 8000.0), p1);
+  write(ff_cycle(f, 4000.0, 15.0, 16000.0), p2);
   const std::string cmd = std::string(PTP_TUNE_EXE) + " ff --in " + a.string() + " --also " + b.string() +
-                          " --out " + out.string() + " --ridge 1e-12 > /dev/null 2>&1";
+                          " --places " + p1.string() + "," + p2.string() + " --ripple-pitch 32000 --out " +
+                          out.string() + " --ridge 1e-12 > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::ofstream(main_cpp)
       << "#include \"" << out.string() << "\"\n"
       << "#include <cmath>\n"
       << "int main() {\n"
       << "  ptp::FirIncrement<float, kFfN1, kFfN2> fir; ptp::OnePoleTail<float> tail;\n"
-      << "  ptp::FrictionFeedforward<float, 1> fr;\n"
+      << "  ptp::FrictionFeedforward<float, 1> fr; ptp::RippleFeedforward<float, 64, 1> rp;\n"
+      << "  // a stage without ripple: the table is flat\n"
+      << "  if (!ptp::is_ok(rp.set_params(kRipple)) || std::fabs(rp.accel_gain_at(5000.f)) > 1e-3f) return "
+         "3;\n"
       << "  if (!ptp::is_ok(fir.set_params(kFirInc)) || !ptp::is_ok(tail.set_params(kTail)) ||\n"
       << "      !ptp::is_ok(fr.set_params(kFriction)) || !kFfFriction) return 1;\n"
       << "  return std::fabs(kFriction.gain - 23.0) < 1e-3 ? 0 : 2; }\n";

@@ -10,7 +10,7 @@
 //                [--to k] [--validate other.csv [--n1max N] [--val-from k] [--val-to k]]
 //   ptp_tune ff  --in cycle.csv --out ff.hpp  [--report R.md] [--also other_speed.csv] [--n1 10] [--n2 8]
 //                [--tail-corner 50] [--period 0.001] [--friction-band 1] [--ridge 1e-6] [--validate
-//                other.csv]
+//                other.csv] [--places at4mm.csv,at8mm.csv,... --ripple-pitch P]
 //   ptp_tune decode --in stream.bin --out log.csv [--table N]   (ptp/log_frame.hpp frames, e.g. a UART
 //   capture)
 //
@@ -75,7 +75,10 @@ const char* const kUsage[] = {
     "  --n1 N (10)  --n2 N (8)  --tail-corner W (50 rad/s, the drive's kvi; 0: no tail, no friction term)\n"
     "  --period T (0.001 s, or the machine's loop rate)  --friction-band B (1: the reference increment per\n"
     "                sample from which the sign is full, the log's unit)  --ridge R (1e-6, relative)\n"
-    "  --validate FILE   another move's learned cycle: its SSD is reported (held out of the fit)"};
+    "  --validate FILE   another move's learned cycle: its SSD is reported (held out of the fit)\n"
+    "  --places F1,F2,...  the --in move learned at other places over one pitch (xr, vhat; the logs' own\n"
+    "                positions): adds RippleFeedforward's table, fitted to what the FIR misses there\n"
+    "  --ripple-pitch P  the ripple's period (a linear motor's magnet pitch) in the log's position unit"};
 
 int usage(int which, int rc) {
   std::fprintf(rc == 0 ? stdout : stderr, "%s\n", kUsage[which]);
@@ -378,9 +381,31 @@ int main(int argc, char** argv) {
       return 2;
     }
     const int n1 = static_cast<int>(num("n1", 10)), n2 = static_cast<int>(num("n2", 8));
-    const auto r = tune::tune_ff(t, opt.count("also") ? &at : nullptr, opt.count("validate") ? &vt : nullptr,
-                                 n1, n2, corner > 0.0 ? std::exp(-corner * period) : 0.0,
-                                 num("friction-band", 1.0), num("ridge", 1e-6));
+    // --places: a comma-separated list of the other places' cycles
+    std::vector<std::string> place_files;
+    for (std::string rest = opt.count("places") ? opt["places"] : ""; !rest.empty();) {
+      const std::size_t comma = rest.find(',');
+      place_files.push_back(rest.substr(0, comma));
+      rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+    }
+    std::vector<tune::Table> place_tables(place_files.size());
+    std::vector<const tune::Table*> places;
+    for (std::size_t i = 0; i < place_files.size(); ++i) {
+      if (!tune::read_csv(place_files[i], {"xr", "vhat"}, place_tables[i], err)) {
+        std::fprintf(stderr, "ptp_tune ff: %s: %s\n", place_files[i].c_str(), err.c_str());
+        return 2;
+      }
+      places.push_back(&place_tables[i]);
+    }
+    if (opt.count("places") != opt.count("ripple-pitch")) {
+      std::fprintf(stderr,
+                   "ptp_tune ff: --places and --ripple-pitch go together (the ripple table needs both)\n");
+      return 2;
+    }
+    const auto r =
+        tune::tune_ff(t, opt.count("also") ? &at : nullptr, opt.count("validate") ? &vt : nullptr, n1, n2,
+                      corner > 0.0 ? std::exp(-corner * period) : 0.0, num("friction-band", 1.0),
+                      num("ridge", 1e-6), places, num("ripple-pitch", 0.0));
     if (!r.error.empty()) {
       std::fprintf(stderr, "ptp_tune ff: %s: %s\n", in.c_str(), r.error.c_str());
       return 2;
@@ -410,6 +435,19 @@ int main(int argc, char** argv) {
     h.line("inline constexpr ptp::FrictionFeedforwardParams kFriction{.pole = " +
            fmt(r.tail_pole > 0.0 ? r.tail_pole : 1.0) + ", .gain = " + fmt(r.friction_gain) +
            ", .rate_band = " + fmt(r.band) + "};");
+    if (r.ripple) {
+      std::string ga, gv;
+      for (std::size_t i = 0; i < tune::kRipplePoints; ++i) {
+        ga += (i ? ", " : "") + fmt(r.ripple_params.accel_gain[i]);
+        gv += (i ? ", " : "") + fmt(r.ripple_params.rate_gain[i]);
+      }
+      h.line("#include <ptp/ripple_feedforward.hpp>")
+          .line("// the ripple table: ptp::RippleFeedforward<T, " + std::to_string(tune::kRipplePoints) +
+                ", 1> in the loop after the tail (its point 0 at position 0)");
+      h.line("inline constexpr ptp::RippleFeedforwardParams<" + std::to_string(tune::kRipplePoints) +
+             "> kRipple{.pitch = " + fmt(r.ripple_params.pitch) + ", .origin = 0, .accel_gain = {" + ga +
+             "}, .rate_gain = {" + gv + "}};");
+    }
     report +=
         "| result | value |\n| --- | --- |\n| window | n1 = " + std::to_string(n1) +
         ", n2 = " + std::to_string(n2) + " |\n| tail | pole " + fmt(r.tail_pole) + ", gain " +
@@ -420,6 +458,11 @@ int main(int argc, char** argv) {
         " |\n| SSD on the cycle | " + fmt(r.ssd) + " |\n";
     if (r.friction) report += "| SSD on the second move | " + fmt(r.ssd_also) + " |\n";
     if (r.held_out >= 0) report += "| held-out SSD (" + opt["validate"] + ") | " + fmt(r.held_out) + " |\n";
+    if (r.ripple)
+      report += "| ripple table | " + std::to_string(place_files.size() + 1) + " places, g_a +- " +
+                fmt(r.ripple_accel_amplitude) + ", g_v +- " + fmt(r.ripple_rate_amplitude) +
+                " |\n| SSD over the places | " + fmt(r.ssd_places) + " with the table, " +
+                fmt(r.ssd_places_without) + " without |\n";
     report += "\nCoefficients: " + c + "\n";
   } else {
     tune::Table vt;

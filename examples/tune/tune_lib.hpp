@@ -9,6 +9,7 @@
 #include <ptp/design/fir_fit.hpp>
 #include <ptp/design/ilc_design.hpp>
 #include <ptp/design/nctf_design.hpp>
+#include <ptp/design/ripple_fit.hpp>
 #include <ptp/friction_feedforward.hpp>
 #include <ptp/one_pole_tail.hpp>
 
@@ -482,8 +483,14 @@ struct FfResult {
   double ssd{0}, ssd_also{0};              ///< on the first cycle, on the second
   double held_out{-1};                     ///< on the validation cycle (-1: none)
   double peak_rate{0}, peak_rate_also{0};  ///< max |increment| of each cycle's reference
+  /// the ripple table (RippleFeedforward<T, kRipplePoints, 1>) when places were given
+  bool ripple{false};
+  ptp::RippleFeedforwardParams<64> ripple_params{};
+  double ripple_accel_amplitude{0}, ripple_rate_amplitude{0};
+  double ssd_places{0}, ssd_places_without{0};  ///< over every place, with the table and without
   std::string error;
 };
+constexpr std::size_t kRipplePoints = 64;
 inline double peak_increment(const std::vector<double>& x) {
   double m = 0.0;
   for (std::size_t k = 1; k < x.size(); ++k) m = std::max(m, std::fabs(x[k] - x[k - 1]));
@@ -493,9 +500,18 @@ inline double peak_increment(const std::vector<double>& x) {
 /// the friction term is then fitted with the rest on both). `tail_pole` = exp(-kvi T) (0: no
 /// tail, and then no friction term: it needs the pole), `band` in the log's position unit per
 /// sample, `ridge` relative (LeastSquares).
+/// With `places` (the same move learned at other places over one `pitch`, in the log's position
+/// unit; the first cycle is one place), the FIR's prediction is subtracted from each place's
+/// learned signal and design::RippleFit fits what is left into the ripple table (its point 0 at
+/// position 0; the positions are the logs' own xr).
 inline FfResult tune_ff(const Table& t, const Table* also, const Table* validation, int n1, int n2,
-                        double tail_pole, double band, double ridge) {
+                        double tail_pole, double band, double ridge,
+                        const std::vector<const Table*>& places = {}, double pitch = 0.0) {
   FfResult r;
+  if (!places.empty() && !(pitch > 0.0 && std::isfinite(pitch))) {
+    r.error = "the ripple table needs its pitch (--ripple-pitch > 0, the log's position unit)";
+    return r;
+  }
   if (n1 < 1 || n2 < 0 || n1 + n2 > 32) {
     r.error = "need 1 <= n1, 0 <= n2 and n1 + n2 <= 32";
     return r;
@@ -555,6 +571,44 @@ inline FfResult tune_ff(const Table& t, const Table* also, const Table* validati
   if (validation != nullptr)
     r.held_out =
         ssd(FfRows(validation->col("xr"), n1, n2, tail_pole, r.friction, band), validation->col("vhat"));
+  if (places.empty()) return r;
+  // the ripple table: what the FIR misses at each place, as g_a(x) d2 + g_v(x) d1 at x = x_r(k + 1)
+  ptp::design::RippleFit<kRipplePoints> fit(pitch, 0.0);
+  std::vector<const Table*> all{&t};
+  all.insert(all.end(), places.begin(), places.end());
+  // the residual the FIR leaves at each place and sample, and the table's differences there
+  const auto each = [&](auto&& f) {
+    for (const Table* p : all) {
+      const FfRows rw(p->col("xr"), n1, n2, tail_pole, r.friction, band);
+      const auto& vh = p->col("vhat");
+      for (long k = 0; k < static_cast<long>(vh.size()); ++k) {
+        const double x = rw.at(k + 1), d1 = x - rw.at(k), d2 = (rw.at(k + 2) - x) - d1;
+        if (!f(x, d1, d2, vh[static_cast<std::size_t>(k)] - ff_predict(w, rw(k)))) return false;
+      }
+    }
+    return true;
+  };
+  ptp::Status st = ptp::Status::ok;
+  each([&](double x, double d1, double d2, double res) {
+    st = fit.add(x, d1, d2, res);
+    r.ssd_places_without += res * res;
+    return !ptp::is_error(st);
+  });
+  if (!ptp::is_error(st)) st = fit.solve(r.ripple_params);
+  ptp::RippleFeedforward<double, kRipplePoints, 1> block;  // the table as the block applies it
+  if (!ptp::is_error(st)) st = block.set_params(r.ripple_params);
+  if (ptp::is_error(st)) {
+    r.error = std::string("the ripple fit: ") + ptp::to_string(st);
+    return r;
+  }
+  r.ripple = true;
+  r.ripple_accel_amplitude = ptp::design::RippleFit<kRipplePoints>::amplitude(r.ripple_params, true);
+  r.ripple_rate_amplitude = ptp::design::RippleFit<kRipplePoints>::amplitude(r.ripple_params, false);
+  each([&](double x, double d1, double d2, double res) {
+    const double e = res - (block.accel_gain_at(x) * d2 + block.rate_gain_at(x) * d1);
+    r.ssd_places += e * e;
+    return true;
+  });
   return r;
 }
 
