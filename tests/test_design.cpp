@@ -240,6 +240,36 @@ TEST(ChooseIlc, PredictsThePOnlyError) {
   EXPECT_LT(c.move_max, 0.1 * c.p_only_max);  // ten cycles learn most of it
 }
 
+// ilc_model_learned: what the design learns on the FRF's model. For an integrator behind a fast
+// lag, learning converges to the plant's inverse: in the move's constant-speed middle the
+// feedforward is the speed over the integrator's gain, v = r' / g. No cycle learns nothing; a
+// design that grows on the model is refused, not handed to the machine.
+TEST(IlcModelLearned, ConvergesToThePlantsInverseAndRefusesGrowth) {
+  const auto frf = lag_stage(200.0, 1000.0);
+  const auto r = ramp_move(4000);
+  const double kp = 3.0;
+  const auto c = choose_ilc(std::span<const FrfPoint>(frf), kp, 1e-3, r, 38, {});
+  ASSERT_EQ(c.status, ptp::Status::ok);
+  std::array<double, 160> v{};
+  ASSERT_EQ(ilc_model_learned(std::span<const FrfPoint>(frf), kp, 1e-3, r, c, 200, v), ptp::Status::ok);
+  const double vmax = 4000.0 * 1.875 / 0.015 / 1000.0;  // U at the middle of the fifth-order move
+  EXPECT_NEAR(v[27], vmax, 0.05 * vmax);
+  EXPECT_NEAR(v[100], 0.0, 0.02 * vmax);  // at rest after the move
+  std::array<double, 160> none{};
+  none.fill(1.0);
+  ASSERT_EQ(ilc_model_learned(std::span<const FrfPoint>(frf), kp, 1e-3, r, c, 0, none), ptp::Status::ok);
+  for (double x : none) EXPECT_NEAR(x, 0.0, 1e-9);
+  IlcChoice grows = c;
+  grows.k = 6.0 * kp;  // far beyond eq. 11's bound: |F| > 1 where the band passes
+  EXPECT_EQ(ilc_model_learned(std::span<const FrfPoint>(frf), kp, 1e-3, r, grows, 40, v),
+            ptp::Status::diverging);
+  for (double x : v) EXPECT_EQ(x, 0.0);
+  IlcChoice failed = c;
+  failed.status = ptp::Status::diverging;
+  EXPECT_EQ(ilc_model_learned(std::span<const FrfPoint>(frf), kp, 1e-3, r, failed, 40, v),
+            ptp::Status::invalid_parameter);
+}
+
 // The band's order is searched with k, tau and the edge: the default range (one or two sections)
 // keeps the better of the two single-order searches, and reports its order.
 TEST(ChooseIlc, SearchesTheBandsOrder) {

@@ -85,6 +85,32 @@ TYPED_TEST(IlcTest, IlcUpdateByHand) {
   EXPECT_EQ(ilc.feedforward(0), T{});
 }
 
+TYPED_TEST(IlcTest, PreloadIsAWarmStartBetweenCycles) {
+  using T = TypeParam;
+  ptp::Ilc<T, 5, 1> ilc;
+  ASSERT_EQ(ilc.set_params({.k = 0.5, .tau_samples = 0, .sample_rate_hz = 1000.0}), ptp::Status::ok);
+  const std::array<double, 3> v{1.0, -2.0, 3.5};
+  ASSERT_EQ(ilc.preload(v), ptp::Status::ok);
+  ilc.begin_cycle();
+  const double want[] = {1.0, -2.0, 3.5, 0.0, 0.0};  // the rest of the memory is 0
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_NEAR(d(ilc.step(t<T>(1.0))), want[i], tol<T>(4)) << i;
+  ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);  // learning goes on from the preloaded v^
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_NEAR(d(ilc.feedforward(i)), want[i] + 0.5, tol<T>(4)) << i;
+  EXPECT_EQ(ilc.cycles(), 1u);
+  // refused, changing nothing: mid-cycle, too long, NaN, beyond what T holds
+  ilc.begin_cycle();
+  (void)ilc.step(T{});
+  EXPECT_EQ(ilc.preload(v), ptp::Status::not_ready);
+  ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);
+  const std::array<double, 6> too_long{};
+  EXPECT_EQ(ilc.preload(too_long), ptp::Status::out_of_range);
+  const std::array<double, 2> nan{1.0, std::nan("")};
+  EXPECT_EQ(ilc.preload(nan), ptp::Status::not_finite);
+  const std::array<double, 1> huge{1e300};
+  EXPECT_EQ(ilc.preload(huge), ptp::Status::out_of_range);
+  EXPECT_NEAR(d(ilc.feedforward(0)), 1.5, tol<T>(4));  // 1 + 0.5, then + 0.5 e(0) = 0 of the second cycle
+}
+
 TYPED_TEST(IlcTest, IlcPeriodicWraps) {
   using T = TypeParam;
   ptp::Ilc<T, 4, 1> ilc;

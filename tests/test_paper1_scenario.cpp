@@ -145,6 +145,44 @@ TEST(Paper1IlcDesign, FromTheFrfOnAHeavierTable) {
 // The check in motion of the sweep: on friction x2 (the ILC designed from that stage's FRF, our
 // FIR fitted to what it learned) the nominal SMC fails cases that a larger amplitude passes; the
 // check keeps the better SMC and never raises the in-layer gain beyond twice the nominal.
+// The warm start (design::ilc_model_learned on the stage's FRF) is what the same ILC learns in the
+// time domain on the linear stage (no friction, cogging, ripple or noise, a fine encoder): within
+// 2 % of the signal's peak after 40 cycles, on the nominal and the heavier table. On the full
+// stage it meets the ILC targets by cycle 10 where the cold start needs 14 (mass x1.5).
+TEST(Paper1Ilc, TheWarmStartIsWhatTheModelLearns) {
+  for (const double mass : {1.0, 1.5}) {
+    paper1::Setup s;
+    s.plant.mass *= mass;
+    apply(s, design_ilc(s, stage_frf(s.plant)));
+    paper1::Setup lin = s;
+    lin.plant.friction.coulomb = lin.plant.friction.breakaway = 0.0;
+    lin.plant.disturbance.cogging_amplitude = lin.plant.disturbance.ripple =
+        lin.plant.disturbance.random_std = 0.0;
+    lin.plant.encoder.resolution = 1e-9;
+    const auto learned = run_ilc<double>(lin);
+    std::array<double, kIlcCapacity> v0{};
+    s.ilc_warm_cycles = 40;
+    ASSERT_EQ(ilc_warm_start(s, v0), ptp::Status::ok);
+    double diff = 0.0, peak = 0.0;
+    for (std::size_t k = 0; k < s.cycle(); ++k) {
+      diff = std::max(diff, std::fabs(v0[k] - learned.vhat_units[k]));
+      peak = std::max(peak, std::fabs(learned.vhat_units[k]));
+    }
+    std::printf("mass x%.1f: the model's v^ against the simulated linear stage's: %.1f U of %.0f U\n", mass,
+                diff, peak);
+    EXPECT_LT(diff, 0.02 * peak);
+    if (mass > 1.0) {
+      const int warm = first_meeting(run_ilc<double>(s).cycles);
+      s.ilc_warm_cycles = 0;
+      const int cold = first_meeting(run_ilc<double>(s).cycles);
+      std::printf("mass x1.5: targets met at cycle %d warm, %d cold\n", warm, cold);
+      EXPECT_GT(warm, 0);
+      EXPECT_LE(warm, 10);
+      EXPECT_GT(cold, 10);
+    }
+  }
+}
+
 /// The stage with twice the friction, its ILC designed from its FRF into `s`, and what it learned.
 IlcResult<double> learned_on_rough_stage(paper1::Setup& s) {
   s.plant.friction.coulomb *= 2.0;

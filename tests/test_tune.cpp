@@ -194,6 +194,14 @@ TEST(TuneIlc, ChoosesTheDesignForAMove) {
   EXPECT_EQ(r.choice.sections, demo.sections);
   EXPECT_EQ(r.cycle_samples, s.cycle());                                      // the demo's 160 ms cycle
   EXPECT_NEAR(r.choice.p_only_max, demo.p_only_max, 1e-9 * demo.p_only_max);  // so the same prediction
+  // the warm start (40 cycles on the FRF's model, the default) is the demo's for the same design
+  ASSERT_EQ(r.warm.size(), s.cycle());
+  paper1::Setup warm = s;
+  paper1::apply(warm, demo);
+  warm.ilc_warm_cycles = 40;
+  std::array<double, paper1::kIlcCapacity> v0{};
+  ASSERT_EQ(paper1::ilc_warm_start(warm, v0), ptp::Status::ok);
+  for (std::size_t k = 0; k < r.warm.size(); ++k) EXPECT_NEAR(r.warm[k], v0[k], 1e-6 * 6000.0) << k;
   const auto table = read_ok(p, {"freq_hz", "magnitude", "phase_rad"});
   tune::IlcMove rest = mv;
   rest.cycle_s = 0;  // pre-roll + move + 100 ms of rest

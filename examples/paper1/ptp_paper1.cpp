@@ -204,6 +204,7 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
   if (rate_hz != 1.0 / s.period_s()) s.set_period(1.0 / rate_hz);
   double enc_um = p.encoder.resolution * 1e6, dist_mm = s.distance * 1e3, dur_ms = s.duration * 1e3;
   double pre_ms = s.pre_roll_s * 1e3, cycle_ms = s.cycle_s * 1e3, ripple_mm = s.ripple_pitch_m * 1e3;
+  int warm = static_cast<int>(s.ilc_warm_cycles);
   double fr_mm = s.friction_move_m * 1e3, fr_ms = s.friction_move_s * 1e3,
          fr_band = s.friction_band_m_s * 1e3;
   const bool ok =
@@ -219,7 +220,7 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
       ps.get("plant.random_force", p.disturbance.random_std, err) &&
       ps.get("plant.encoder_um", enc_um, err) && ps.get("ctrl.kp", s.kp, err) &&
       ps.get("ilc.k_ratio", s.ilc_k_ratio, err) && ps.get_int("ilc.cycles", s.ilc_cycles, err) &&
-      ps.get_int("ilc.sections", s.ilc_sections, err) &&
+      ps.get_int("ilc.sections", s.ilc_sections, err) && ps.get_int("ilc.warm_cycles", warm, err) &&
       host::FieldKeys<ptp::IlcParams>("ilc", {"k", "sample_rate_hz", "cycle_samples"})
           .read_into(ps, s.ilc, err) &&
       host::FieldKeys<ptp::SlidingModeParams>("smc").read_into(ps, s.smc, err) &&
@@ -230,6 +231,11 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
       ps.get_int("ripple.places", s.ripple_places, err) && ps.get("friction.move_mm", fr_mm, err) &&
       ps.get("friction.move_ms", fr_ms, err) && ps.get("friction.band_mm_s", fr_band, err);
   if (!ok) return false;
+  if (warm < 0 || warm > 1000) {
+    err = "ilc.warm_cycles must be in [0, 1000] (0: a cold start)";
+    return false;
+  }
+  s.ilc_warm_cycles = static_cast<unsigned>(warm);
   s.friction_move_m = fr_mm * 1e-3;
   s.friction_move_s = fr_ms * 1e-3;
   s.friction_band_m_s = fr_band * 1e-3;
@@ -393,6 +399,22 @@ IlcTables print_p_only_and_ilc(const Setup& s) {
       "  targets (over <= 8 um, t_s <= 3 ms, max <= 20 um) first met at cycle: ours %d, paper gains %d"
       " (paper, on hardware: 30 for over/t_s, 15 for max error)\n",
       first_meeting(ours.cycles), first_meeting(paper_ilc.cycles));
+  {
+    // an extension: the FRF's design warm-started with what it learns on the FRF's linear model
+    // (ours grows there, |F| 1.07 at 73.5 Hz: a warm start from it is refused as diverging)
+    Setup warm = s;
+    warm.ilc_warm_cycles = s.ilc_warm_cycles > 0 ? s.ilc_warm_cycles : 40;
+    apply(warm, design_ilc(warm, stage_frf(warm.plant)));
+    Setup cold = warm;
+    cold.ilc_warm_cycles = 0;
+    const auto w = run_ilc<double>(warm);
+    std::printf(
+        "  warm start (the FRF's design, v^ preloaded with what %u cycles learn on the stage's FRF, "
+        "design::ilc_model_learned):\n  cycle 1 %.1f um over, %.0f ms, %.1f um max; targets first met at "
+        "cycle %d (from v^ = 0: %d)\n",
+        warm.ilc_warm_cycles, w.cycles[0].overshoot_um, w.cycles[0].settle_ms, w.cycles[0].max_err_um,
+        first_meeting(w.cycles), first_meeting(run_ilc<double>(cold).cycles));
+  }
 
   return {.ours = ours, .paper_ilc = paper_ilc, .ring = ring};
 }
@@ -762,7 +784,8 @@ struct Variant {
 struct SweepRow {
   std::string name;
   ptp::design::IlcChoice ilc;
-  int first_designed{-1}, first_fixed{-1};  // the cycle meeting the ILC targets
+  int first_designed{-1}, first_fixed{-1};  // the cycle meeting the ILC targets (warm-started, fixed design)
+  int first_cold{-1};                       // ... the designed ILC from a cold start (v^ = 0)
   Metrics c10;                              // cycle 10 of the designed ILC
   std::array<Metrics, 5> cases{};           // base, 1, 2, 3a, 3b with P + FIR + SMC
   ptp::SlidingModeParams smc{};             // the SMC the check in motion kept
@@ -775,6 +798,9 @@ struct SweepRow {
 };
 constexpr std::array<const char*, 5> kCaseNames{"base", "case 1", "case 2", "case 3a", "case 3b"};
 constexpr double kKpLowered = 0.75;  // the check's second Kp, a factor on the machine's
+// the procedure's warm start: the ILC learns this many cycles on the FRF's model first
+// (design::ilc_model_learned) unless ilc.warm_cycles gives another count
+constexpr unsigned kSweepWarmCycles = 40;
 
 /// The procedure on one setup: the ILC designed from its FRF, learned for 40 cycles, our FIR fitted
 /// to what it learned, the ripple table fitted from the base move learned at the setup's places
@@ -791,6 +817,11 @@ SweepRow design_and_check(Setup s, SweepRow row, const ptp::design::IlcChoice& d
   apply(s, row.ilc);
   const auto ilc = run_ilc<double>(s);
   row.first_designed = first_meeting(ilc.cycles);
+  {
+    Setup cold = s;
+    cold.ilc_warm_cycles = 0;
+    row.first_cold = first_meeting(run_ilc<double>(cold).cycles);
+  }
   row.c10 = ilc.cycles[9];
   if (row.first_designed < 0 || row.first_designed > 10)
     row.fails.push_back("ILC targets not met by cycle 10");
@@ -835,7 +866,12 @@ SweepRow sweep_one(const Setup& nominal, const Variant& v) {
   if (v.rate_hz > 0) s.set_period(1.0 / v.rate_hz);
   row.period_s = s.period_s();
   s.ilc_cycles = 40;
-  row.first_fixed = first_meeting(run_ilc<double>(s).cycles);  // the nominal stage's design
+  {
+    Setup fixed = s;  // the nominal stage's design, from a cold start
+    fixed.ilc_warm_cycles = 0;
+    row.first_fixed = first_meeting(run_ilc<double>(fixed).cycles);
+  }
+  if (s.ilc_warm_cycles == 0) s.ilc_warm_cycles = kSweepWarmCycles;  // the procedure warm-starts the ILC
   const auto frf = stage_frf(s.plant);
   const auto key = [](const SweepRow& r) { return std::pair{r.fails.size(), check_score(r.cases).second}; };
   std::optional<SweepRow> best;
@@ -862,8 +898,10 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
       {"nominal"},           {"mass x1.5", 1.5},        {"mass x0.7", 0.7},
       {"friction x2", 1, 2}, {"friction x0.5", 1, 0.5}, {"loop 2 kHz", 1, 1, 2000.0}};
   std::printf(
-      "ptp_paper1 --sweep: the ILC designed from each variant's FRF (choose_ilc), learned 40 cycles, our FIR "
-      "fitted\n  to it, the ripple table fitted on the base move learned at %d places over the %.0f mm "
+      "ptp_paper1 --sweep: the ILC designed from each variant's FRF (choose_ilc), warm-started from it, "
+      "learned 40 "
+      "cycles,\n  our FIR and friction term fitted to it, the ripple table fitted on the base move learned "
+      "at %d places over the %.0f mm "
       "pitch, P + "
       "FIR + SMC\n  on the base move and cases 1-3b (%d noise seed(s), worst reported)\n",
       s.ripple_places, s.ripple_pitch_m * 1e3, s.seeds);
@@ -877,15 +915,16 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
       [&](std::size_t i) { return variants[i].name; });
   for (std::size_t i = 0; i < rows.size(); ++i) rows[i].seconds = secs[i];
   std::printf(
-      "\n  %-14s | %-5s | %5s %4s %6s %2s %6s | %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | "
+      "\n  %-14s | %-5s | %5s %4s %6s %2s %6s | %5s %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | "
       "%-11s | "
       "%s\n",
-      "variant", "Kp", "k/Kp", "tau", "band", "S", "|F|", "ILC", "fixed", "cycle 10", "SMC", "base", "case 1",
-      "case 2", "case 3a", "case 3b", "result");
+      "variant", "Kp", "k/Kp", "tau", "band", "S", "|F|", "ILC", "cold", "fixed", "cycle 10", "SMC", "base",
+      "case 1", "case 2", "case 3a", "case 3b", "result");
   std::printf(
-      "  %-14s | %-5s | %5s %4s %6s %2s %6s | %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | %-11s "
+      "  %-14s | %-5s | %5s %4s %6s %2s %6s | %5s %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | "
+      "%-11s "
       "|\n",
-      "", "1/s", "", "ms", "Hz", "", "", "met", "met", "max/t_s", "f_max/dlt", "over/t_s", "over/t_s",
+      "", "1/s", "", "ms", "Hz", "", "", "met", "met", "met", "max/t_s", "f_max/dlt", "over/t_s", "over/t_s",
       "over/t_s", "over/t_s", "over/t_s");
   const auto pair = [](double a, double b) {
     static char buf[8][16];
@@ -898,12 +937,13 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
     char smc[16];
     std::snprintf(smc, sizeof smc, "%3.0f/%-2.0f %s", r.smc.f_max, r.smc.delta, r.smc_adapted ? "*" : " ");
     std::printf(
-        "  %-14s | %3.0f %s | %5.2f %4.1f %6.1f %2zu %6.3f | %5d %5d | %s | %-9s | %s | %s | %s | %s | %s | "
+        "  %-14s | %3.0f %s | %5.2f %4.1f %6.1f %2zu %6.3f | %5d %5d %5d | %s | %-9s | %s | %s | %s | %s | "
+        "%s | "
         "%s\n",
         r.name.c_str(), r.kp, r.kp != s.kp ? "*" : " ", r.ilc.k_ratio,
         static_cast<double>(r.ilc.tau_samples) * r.period_s * 1e3, r.ilc.cutoff_hz, r.ilc.sections,
-        r.ilc.worst_factor, r.first_designed, r.first_fixed, pair(r.c10.max_err_um, r.c10.settle_ms), smc,
-        pair(r.cases[0].overshoot_um, r.cases[0].settle_ms),
+        r.ilc.worst_factor, r.first_designed, r.first_cold, r.first_fixed,
+        pair(r.c10.max_err_um, r.c10.settle_ms), smc, pair(r.cases[0].overshoot_um, r.cases[0].settle_ms),
         pair(r.cases[1].overshoot_um, r.cases[1].settle_ms),
         pair(r.cases[2].overshoot_um, r.cases[2].settle_ms),
         pair(r.cases[3].overshoot_um, r.cases[3].settle_ms),
@@ -911,19 +951,23 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
   }
   const std::size_t failed = host::print_failures(rows);
   std::printf(
-      "  ILC met: the first cycle meeting 8 um / 3 ms / 20 um (-1: not in 40); fixed: the nominal\n"
-      "  stage's design (k/Kp %.2f, tau %.1f ms, %.0f Hz) on the same variant; S: the band's sections.\n"
+      "  ILC met: the first cycle meeting 8 um / 3 ms / 20 um (-1: not in 40) of the designed ILC, "
+      "warm-started\n"
+      "  with what it learns in %u cycles on the variant's FRF (design::ilc_model_learned); cold: the same\n"
+      "  design from v^ = 0; fixed: the nominal stage's design (k/Kp %.2f, tau %.1f ms, %.0f Hz) from v^ = "
+      "0\n"
+      "  on the same variant; S: the band's sections.\n"
       "  Criteria (issue 16): ILC met by cycle 10; base and cases 1-3b within 12 um overshoot and 5 ms\n"
       "  (5 um-settling), the worst move of each case. SMC: the check in motion's choice (U / counts;\n"
       "  *: adapted from %.0f / %.0f, the layer scaled with the loop period, because a case failed with\n"
       "  it). Kp: the procedure's (*: lowered by a quarter, which failed less)\n",
-      s.ilc_k_ratio, static_cast<double>(s.ilc.tau_samples) * s.period_s() * 1e3, s.ilc.cutoff_hz,
-      s.smc.f_max, s.smc.delta);
+      s.ilc_warm_cycles > 0 ? s.ilc_warm_cycles : kSweepWarmCycles, s.ilc_k_ratio,
+      static_cast<double>(s.ilc.tau_samples) * s.period_s() * 1e3, s.ilc.cutoff_hz, s.smc.f_max, s.smc.delta);
   std::printf("  %zu of %zu variants pass\n", rows.size() - failed, rows.size());
   if (!csv_dir.empty()) {
     std::filesystem::create_directories(csv_dir);
     std::ofstream o(std::filesystem::path(csv_dir) / "sweep1.csv");
-    o << "variant,rate_hz,kp,k_ratio,tau_samples,cutoff_hz,sections,worst_factor,ilc_met,fixed_met,"
+    o << "variant,rate_hz,kp,k_ratio,tau_samples,cutoff_hz,sections,worst_factor,ilc_met,cold_met,fixed_met,"
          "smc_f_max,smc_delta,nominal_smc_fails";
     for (const char* c : {"base", "c1", "c2", "c3a", "c3b"})
       o << ',' << c << "_over_um," << c << "_settle_ms";
@@ -931,8 +975,8 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
     for (const auto& r : rows) {
       o << '"' << r.name << "\"," << 1.0 / r.period_s << ',' << r.kp << ',' << r.ilc.k_ratio << ','
         << r.ilc.tau_samples << ',' << r.ilc.cutoff_hz << ',' << r.ilc.sections << ',' << r.ilc.worst_factor
-        << ',' << r.first_designed << ',' << r.first_fixed << ',' << r.smc.f_max << ',' << r.smc.delta << ','
-        << r.nominal_smc_fails;
+        << ',' << r.first_designed << ',' << r.first_cold << ',' << r.first_fixed << ',' << r.smc.f_max << ','
+        << r.smc.delta << ',' << r.nominal_smc_fails;
       for (const auto& c : r.cases) o << ',' << c.overshoot_um << ',' << c.settle_ms;
       o << ',' << (r.fails.empty() ? 1 : 0) << "\n";
     }

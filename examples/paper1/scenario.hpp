@@ -30,6 +30,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -60,6 +61,9 @@ struct Setup {
   ptp::IlcParams ilc{.k = 1.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1.0 / kT};
   // the band's Butterworth sections (Ilc's FilterSections): 1 or 2, chosen by the design
   std::size_t ilc_sections{1};
+  // the ILC's warm start (Ilc::preload): what design::ilc_model_learned predicts it learns in this
+  // many cycles on the stage's FRF (its linear model); 0 = a cold start, v^ = 0 (the paper's)
+  unsigned ilc_warm_cycles{0};
   int ilc_cycles{40};
   double pre_roll_s{0.020};  // before the move starts (>= max(n2, tau) samples)
   double cycle_s{0.160};     // the ILC cycle: pre-roll + move + rest
@@ -192,6 +196,9 @@ struct IlcResult {
   double lag_ms{0};                           // cycle 1 (P only): lag at half stroke
 };
 
+/// The ILC's warm start for the setup's move and design (ilc_warm_cycles cycles on the FRF's model).
+inline ptp::Status ilc_warm_start(const Setup& s, std::array<double, kIlcCapacity>& v0);
+
 template <class T, std::size_t Sections>
 IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep, double offset) {
   using Q = ptp::LookaheadQueue<T, 1, 0>;
@@ -205,6 +212,15 @@ IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep, doub
   ptp_examples::configure(loop.template block<1>(), ip);
   const double dt = s.period_s();
   const ptp::Poly5Move move{s.pre_roll_s, s.distance, s.duration};
+  if (s.ilc_warm_cycles > 0) {
+    std::array<double, kIlcCapacity> v0{};
+    ptp_examples::require(
+        ilc_warm_start(s, v0),
+        "ilc.warm_cycles: the warm start (ilc_model_learned; diverging: the design grows on "
+        "the FRF's model, |F| > 1: warm-start a design with |F| <= 1)");
+    ptp_examples::require(loop.template block<1>().preload(std::span<const double>(v0.data(), n)),
+                          "Ilc::preload");
+  }
   IlcResult<T> r;
   ptp::sim::LinearStage plant;
   for (int c = 1; c <= s.ilc_cycles; ++c) {
@@ -300,6 +316,22 @@ inline ptp::design::IlcChoice design_ilc(const Setup& s, const std::vector<ptp::
   const std::size_t settle_from = s.samples(s.pre_roll_s + s.duration + 0.003);
   return ptp::design::choose_ilc(std::span<const ptp::design::FrfPoint>(frf), s.kp_units(), T, r,
                                  std::min(settle_from, n - 1), sp, n);
+}
+inline ptp::Status ilc_warm_start(const Setup& s, std::array<double, kIlcCapacity>& v0) {
+  const double T = s.period_s();
+  std::array<double, kIlcCapacity> r{};
+  const ptp::Poly5Move move{s.pre_roll_s, s.distance, s.duration};
+  const std::size_t n = std::min(s.cycle(), kIlcCapacity);
+  for (std::size_t k = 0; k < n; ++k) r[k] = move.at(static_cast<double>(k) * T).x / kCount;
+  const auto frf = stage_frf(s.plant);
+  const ptp::design::IlcChoice design{.status = ptp::Status::ok,
+                                      .k = s.ilc_k_ratio * s.kp_units(),
+                                      .k_ratio = s.ilc_k_ratio,
+                                      .tau_samples = s.ilc.tau_samples,
+                                      .cutoff_hz = s.ilc.cutoff_hz,
+                                      .sections = s.ilc_sections};
+  return ptp::design::ilc_model_learned(std::span<const ptp::design::FrfPoint>(frf), s.kp_units(), T, r,
+                                        design, s.ilc_warm_cycles, v0, n);
 }
 /// The chosen design into the setup (k as a ratio of Kp, as Setup keeps it).
 inline void apply(Setup& s, const ptp::design::IlcChoice& c) {

@@ -5,7 +5,8 @@
 //   ptp_tune nct --in step.csv  --out nct.hpp [--report R.md] [--chord 50]
 //   ptp_tune pi  --in sweep.csv --out pi.hpp  [--report R.md] --K k --alpha a --us A [--zeta 2] [--margin 4]
 //   ptp_tune ilc --in frf.csv   --out ilc.hpp [--report R.md] --kp kp [--period 0.001] [--max-tau 10]
-//                [--move D --move-s T [--pre-roll-s 0.02] [--cycle-s T] [--move-tol E] [--settle-tol E]]
+//                [--move D --move-s T [--pre-roll-s 0.02] [--cycle-s T] [--move-tol E] [--settle-tol E]
+//                [--warm-cycles 40]]
 //   ptp_tune fir --in cycle.csv --out fir.hpp [--report R.md] [--n1 3] [--n2max 6] [--n2 N] [--from k]
 //                [--to k] [--validate other.csv [--n1max N] [--val-from k] [--val-to k]]
 //   ptp_tune ff  --in cycle.csv --out ff.hpp  [--report R.md] [--also other_speed.csv] [--n1 10] [--n2 8]
@@ -56,7 +57,9 @@ const char* const kUsage[] = {
     "  --move D --move-s T   the move to learn (D in the FRF's position unit, T in s): k, tau and the band\n"
     "                chosen by the predicted error after 10 cycles (ptp::design::choose_ilc, |F| <= 1.0025)\n"
     "  --pre-roll-s T (0.02)  --cycle-s T (pre-roll + move + 0.1 s; IlcParams::cycle_samples, at most 1024)\n"
-    "  --move-tol E (1 % of D)  --settle-tol E (0.25 % of D, from 3 ms after the move)",
+    "  --move-tol E (1 % of D)  --settle-tol E (0.25 % of D, from 3 ms after the move)\n"
+    "  --warm-cycles N (40)  the warm start kIlcWarmStart: what the design learns in N cycles on the FRF's\n"
+    "                model (ptp::design::ilc_model_learned, for Ilc::preload); 0: none",
     "ptp_tune fir: one logged ILC cycle -> FIR coefficients (eq. 15), eq. 16, and the SSD-vs-n2 table (Table "
     "2)\n"
     "  --in FILE     columns xr, vhat (reference and learned signal of one cycle, one row per sample)\n"
@@ -317,6 +320,12 @@ int main(int argc, char** argv) {
       mv.cycle_s = num("cycle-s", 0);
       mv.move_tolerance = num("move-tol", 0);
       mv.settle_tolerance = num("settle-tol", 0);
+      const double wc = num("warm-cycles", 40);
+      if (!(wc >= 0 && wc <= 1000) || wc != std::floor(wc)) {
+        std::fprintf(stderr, "ptp_tune ilc: --warm-cycles must be a whole number in [0, 1000]\n");
+        return 2;
+      }
+      mv.warm_cycles = static_cast<unsigned>(wc);
     }
     const auto r = tune::tune_ilc(t, num("kp", 0, true), num("period", 1e-3),
                                   static_cast<int>(num("max-tau", 10)), with_move ? &mv : nullptr);
@@ -347,6 +356,18 @@ int main(int argc, char** argv) {
                 " from 3 ms after it (" + std::to_string(c.candidates) +
                 " designs within the bound). The prediction is linear: check " +
                 "the cycles on the machine.\n\n";
+      if (!r.warm.empty()) {
+        std::string w;
+        for (std::size_t i = 0; i < r.warm.size(); ++i) w += (i ? ", " : "") + fmt(r.warm[i]);
+        h.line("// the warm start: what this design learns in " + std::to_string(mv.warm_cycles) +
+               " cycles on the logged FRF's linear model")
+            .line("// (ptp::design::ilc_model_learned); ilc.preload(kIlcWarmStart) before the first cycle")
+            .line("inline constexpr double kIlcWarmStart[" + std::to_string(r.warm.size()) + "] = {" + w +
+                  "};");
+        report += "Warm start: what the design learns in " + std::to_string(mv.warm_cycles) +
+                  " cycles on the FRF's model is in kIlcWarmStart (Ilc::preload); the machine then learns "
+                  "what the model misses.\n\n";
+      }
     } else {
       h.line(
           "// ILC (eqs. 9-12 on the logged FRF): k from eq. 11 at the lowest frequency, tau with the widest "

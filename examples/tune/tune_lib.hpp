@@ -197,6 +197,7 @@ struct IlcMove {
   double distance{0}, duration_s{0};
   double pre_roll_s{0.020}, cycle_s{0};
   double move_tolerance{0}, settle_tolerance{0};
+  unsigned warm_cycles{40};  ///< the warm start: what this many cycles learn on the FRF (0: none)
 };
 /// The longest cycle ptp_tune designs for, in samples (choose_ilc's work arrays).
 inline constexpr std::size_t kTuneIlcCapacity = 1024;
@@ -207,6 +208,7 @@ struct IlcResult {
   bool has_choice{false};  // a move was given: choose_ilc's design
   ptp::design::IlcChoice choice{};
   std::size_t cycle_samples{0};
+  std::vector<double> warm;  // ilc_model_learned of the choice (empty: none asked for)
   std::string error;
 };
 /// choose_ilc on the move's cycle (IlcParams::cycle_samples of the Ilc that runs it).
@@ -236,8 +238,17 @@ inline void choose_for_move(const std::vector<ptp::design::FrfPoint>& frf, doubl
     r.cycle_samples = n;
     r.choice = ptp::design::choose_ilc(std::span<const ptp::design::FrfPoint>(frf), kp, period_s, ref,
                                        std::min(settle_from, n - 1), sp, n);
+    if (ptp::is_ok(r.choice.status) && mv.warm_cycles > 0) {
+      std::array<double, kTuneIlcCapacity> v{};
+      const ptp::Status ws = ptp::design::ilc_model_learned(std::span<const ptp::design::FrfPoint>(frf), kp,
+                                                            period_s, ref, r.choice, mv.warm_cycles, v, n);
+      if (ptp::is_error(ws))
+        r.error = std::string("the warm start (ilc_model_learned): ") + ptp::to_string(ws);
+      else
+        r.warm.assign(v.begin(), v.begin() + static_cast<long>(n));
+    }
   }
-  if (r.error.empty() && ptp::is_error(r.choice.status))
+  if (r.error.empty() && r.cycle_samples > 0 && ptp::is_error(r.choice.status))
     r.error = std::string("choose_ilc: ") + ptp::to_string(r.choice.status) +
               (r.choice.status == ptp::Status::diverging
                    ? " (no design keeps |F| <= 1.0025 at every measured point)"

@@ -38,6 +38,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <type_traits>
 
 #include "params.hpp"
@@ -249,6 +250,25 @@ class Ilc {
   /// ilc::Background: an update is finished and waits for the next begin_cycle().
   [[nodiscard]] bool update_pending() const noexcept requires(background) {
     return load(h_.published, std::memory_order_acquire) != load(h_.adopted, std::memory_order_acquire);
+  }
+
+  /// A warm start between cycles (ilc::InPlace, at a cycle's start): v^(t) = v[t] for the given
+  /// values, 0 for the rest of the memory; for example what design::ilc_model_learned predicts
+  /// the ILC learns on the FRF's linear model, so that the machine learns only what the model
+  /// misses. The recorded errors, the cycle count and the divergence guard are kept. Refused,
+  /// changing nothing: more than N values or a value T cannot hold within the blocks' signal
+  /// limit (out_of_range), a NaN or Inf (not_finite), mid-cycle (not_ready).
+  Status preload(std::span<const double> v) noexcept requires(!background) {
+    if (t_ != 0) return report(Status::not_ready, "Ilc::preload");
+    if (v.size() > N) return report(Status::out_of_range, "Ilc::preload");
+    for (const double x : v) {
+      if (!std::isfinite(x)) return report(Status::not_finite, "Ilc::preload");
+      if (!representable<T>(x, true) || !(std::fabs(x) <= to_double(safe_limit<T>())))
+        return report(Status::out_of_range, "Ilc::preload");
+    }
+    for (std::size_t t = 0; t < N; ++t)
+      vhat_[0].ref_from_oldest(t) = t < v.size() ? from_double<T>(v[t]) : T{};
+    return Status::ok;
   }
 
   [[nodiscard]] T feedforward(std::size_t t) const noexcept { return live().from_oldest(t); }

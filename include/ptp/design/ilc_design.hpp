@@ -188,6 +188,65 @@ namespace detail {
     }
   return frf.back().value();
 }
+/// FRF points choose_ilc and ilc_model_learned take: two or more, above 0 Hz, sorted, finite.
+[[nodiscard]] inline bool usable_frf(std::span<const FrfPoint> frf) noexcept {
+  if (frf.size() < 2 || !(frf.front().freq_hz > 0.0)) return false;
+  for (std::size_t i = 1; i < frf.size(); ++i)
+    if (!(frf[i].freq_hz > frf[i - 1].freq_hz) || !std::isfinite(frf[i].magnitude)) return false;
+  return true;
+}
+/// The linear model of a P + ILC cycle from the FRF, on the DFT of the cycle zero-padded to
+/// twice its length L = 2n (bins 0 .. n): the increments of r (zero at both ends of a cycle at
+/// rest), their spectrum, and the error's transfer from them, S / (1 - z^-1) (at DC its limit,
+/// from the lowest bin). Shared by choose_ilc and ilc_model_learned.
+template <std::size_t N>
+struct CycleModel {
+  using C = std::complex<double>;
+  std::size_t n, L;
+  double kp, df;
+  std::array<C, 2 * N> tw{};
+  std::array<C, N + 1> g{}, e0{};  // G at the bins; e_0 = S R, the P-only error
+  CycleModel(std::span<const FrfPoint> frf, double kp_, double period_s, const std::array<double, N>& r,
+             std::size_t cycle) noexcept
+      : n(cycle), L(2 * cycle), kp(kp_), df(1.0 / (2.0 * static_cast<double>(cycle) * period_s)) {
+    for (std::size_t j = 0; j < L; ++j)
+      tw[j] = std::polar(1.0, -6.283185307179586 * static_cast<double>(j) / static_cast<double>(L));
+    std::array<C, N + 1> dr{}, h{};
+    for (std::size_t b = 0; b <= n; ++b) {
+      C acc{};
+      for (std::size_t t = 1; t < n; ++t) acc += (r[t] - r[t - 1]) * tw[(b * t) % L];
+      dr[b] = acc;
+    }
+    for (std::size_t b = 1; b <= n; ++b) {
+      g[b] = frf_at(frf, df * static_cast<double>(b));
+      const C s = 1.0 / (1.0 + kp * g[b]);
+      h[b] = s / (1.0 - tw[b]);
+    }
+    h[0] = C(h[1].real(), 0.0);
+    for (std::size_t b = 0; b <= n; ++b) e0[b] = h[b] * dr[b];
+  }
+  /// The signal at sample t of the cycle from its spectrum (the inverse real DFT).
+  [[nodiscard]] double at(const std::array<C, N + 1>& e, std::size_t t) const noexcept {
+    double v = e[0].real() + e[n].real() * ((t % 2 == 0) ? 1.0 : -1.0);
+    for (std::size_t b = 1; b < n; ++b) v += 2.0 * (e[b] * std::conj(tw[(b * t) % L])).real();
+    return v / static_cast<double>(L);
+  }
+  /// e_c = F^c e_0 after c cycles of the ILC (k, tau, the zero-phase band fc of ns sections);
+  /// returns the largest |F| at the bins.
+  double after(double k, double tau_s, double fc, std::size_t ns, unsigned c,
+               std::array<C, N + 1>& en) const noexcept {
+    en[0] = C{};  // Q(0) = 1 and G^(0) = 0: the mean error is learned away
+    double worst = 0.0;
+    for (std::size_t b = 1; b <= n; ++b) {
+      const double w = 6.283185307179586 * df * static_cast<double>(b);
+      const C gh = (1.0 + (kp - k * std::polar(1.0, w * tau_s)) * g[b]) / (1.0 + kp * g[b]);
+      const C F = 1.0 - zero_phase_gain(df * static_cast<double>(b), fc, ns) * (1.0 - gh);
+      worst = std::fmax(worst, std::abs(F));
+      en[b] = e0[b] * std::pow(F, static_cast<double>(c));
+    }
+    return worst;
+  }
+};
 }  // namespace detail
 
 /// choose_ilc over a cycle of the first cycle_samples (2..N) samples of the reference r
@@ -201,52 +260,25 @@ template <std::size_t N>
                                    const IlcSearchParams& sp, std::size_t cycle_samples = N) noexcept {
   using C = std::complex<double>;
   const std::size_t n = cycle_samples;
-  const std::size_t L = 2 * n;  // zero-padded length
-  const std::size_t B = n + 1;  // bins 0 .. n of the real signal's spectrum
   IlcChoice best;
-  if (frf.size() < 2 || !(frf.front().freq_hz > 0.0) || !(kp > 0.0) || !(period_s > 0.0) || n < 2 || n > N ||
-      settle_from >= n || is_error(sp.validate())) {
+  if (!detail::usable_frf(frf) || !(kp > 0.0) || !(period_s > 0.0) || n < 2 || n > N || settle_from >= n ||
+      is_error(sp.validate())) {
     best.status = Status::invalid_parameter;
     return best;
   }
-  for (std::size_t i = 1; i < frf.size(); ++i)
-    if (!(frf[i].freq_hz > frf[i - 1].freq_hz) || !std::isfinite(frf[i].magnitude)) {
-      best.status = Status::invalid_parameter;
-      return best;
-    }
-  // the increments of r (zero at both ends of a cycle at rest), their spectrum, and the error's
-  // transfer from them: S / (1 - z^-1); at DC its limit, from the lowest bin
-  std::array<C, 2 * N> tw{};
-  for (std::size_t j = 0; j < L; ++j)
-    tw[j] = std::polar(1.0, -6.283185307179586 * static_cast<double>(j) / static_cast<double>(L));
-  std::array<C, N + 1> dr{}, g{}, h{};
-  for (std::size_t b = 0; b < B; ++b) {
-    C acc{};
-    for (std::size_t t = 1; t < n; ++t) acc += (r[t] - r[t - 1]) * tw[(b * t) % L];
-    dr[b] = acc;
-  }
-  const double df = 1.0 / (static_cast<double>(L) * period_s);
-  for (std::size_t b = 1; b < B; ++b) {
-    g[b] = detail::frf_at(frf, df * static_cast<double>(b));
-    const C s = 1.0 / (1.0 + kp * g[b]);
-    h[b] = s / (1.0 - tw[b]);
-  }
-  h[0] = C(h[1].real(), 0.0);
-  // e(t) over the cycle from a spectrum (inverse real DFT), and its maxima
+  const detail::CycleModel<N> m(frf, kp, period_s, r, n);
+  // the maxima of e(t) over the cycle, before and from settle_from
   const auto maxima = [&](const std::array<C, N + 1>& e, double& move_max, double& settle_max) {
     move_max = 0.0;
     settle_max = 0.0;
     for (std::size_t t = 0; t < n; ++t) {
-      double v = e[0].real() + e[n].real() * ((t % 2 == 0) ? 1.0 : -1.0);
-      for (std::size_t b = 1; b < n; ++b) v += 2.0 * (e[b] * std::conj(tw[(b * t) % L])).real();
-      v = std::fabs(v / static_cast<double>(L));
+      const double v = std::fabs(m.at(e, t));
       (t < settle_from ? move_max : settle_max) = std::fmax(t < settle_from ? move_max : settle_max, v);
     }
   };
-  std::array<C, N + 1> e0{}, en{};
-  for (std::size_t b = 0; b < B; ++b) e0[b] = h[b] * dr[b];
+  std::array<C, N + 1> en{};
   double p_move = 0.0, p_settle = 0.0;
-  maxima(e0, p_move, p_settle);
+  maxima(m.e0, p_move, p_settle);
   best.p_only_max = std::fmax(p_move, p_settle);
   best.status = Status::diverging;
   const double nyquist = 0.5 / period_s;
@@ -281,13 +313,7 @@ template <std::size_t N>
           }
           if (!(wf <= sp.max_factor)) continue;
           ++best.candidates;
-          en[0] = C{};  // Q(0) = 1 and G^(0) = 0: the mean error is learned away
-          for (std::size_t b = 1; b < B; ++b) {
-            const double w = 6.283185307179586 * df * static_cast<double>(b);
-            const C gh = (1.0 + (kp - k * std::polar(1.0, w * tau_s)) * g[b]) / (1.0 + kp * g[b]);
-            const C F = 1.0 - zero_phase_gain(df * static_cast<double>(b), fc, ns) * (1.0 - gh);
-            en[b] = e0[b] * std::pow(F, static_cast<double>(sp.cycles));
-          }
+          (void)m.after(k, tau_s, fc, ns, sp.cycles, en);
           double mm = 0.0, sm = 0.0;
           maxima(en, mm, sm);
           const double score = std::fmax(mm / sp.move_tolerance, sm / sp.settle_tolerance);
@@ -309,6 +335,39 @@ template <std::size_t N>
     }
   }
   return best;
+}
+
+/// What the ILC of a design learns over `cycles` cycles of the move r on the linear model the FRF
+/// describes (choose_ilc's prediction): e_c = F^c e_0 and, since e = S (r - G v),
+///   v_c = (e_0 - e_c) (1 + Kp G) / G.
+/// A warm start for the machine's Ilc (Ilc::preload): learned on the model first, the machine then
+/// learns only what the model misses (friction, ripple, the FRF's own error). out: the first
+/// cycle_samples samples, in the command's unit. invalid_parameter as choose_ilc, or for a
+/// design that is not ok; diverging (out all 0) when the design grows on the model: |F|^cycles
+/// beyond 2 at a bin of the cycle (a warm start would carry that growth to the machine).
+template <std::size_t N>
+[[nodiscard]] Status ilc_model_learned(std::span<const FrfPoint> frf, double kp, double period_s,
+                                       const std::array<double, N>& r, const IlcChoice& design,
+                                       unsigned cycles, std::array<double, N>& out,
+                                       std::size_t cycle_samples = N) noexcept {
+  using C = std::complex<double>;
+  const std::size_t n = cycle_samples;
+  if (!detail::usable_frf(frf) || !(kp > 0.0) || !(period_s > 0.0) || n < 2 || n > N ||
+      design.status != Status::ok || !std::isfinite(design.k) || !(design.cutoff_hz > 0.0))
+    return Status::invalid_parameter;
+  const detail::CycleModel<N> m(frf, kp, period_s, r, n);
+  std::array<C, N + 1> v{};
+  out.fill(0.0);
+  const double worst = m.after(design.k, static_cast<double>(design.tau_samples) * period_s, design.cutoff_hz,
+                               design.sections, cycles, v);
+  if (!(std::pow(worst, static_cast<double>(cycles)) <= 2.0)) return Status::diverging;
+  // at DC G -> infinity (an integrator): (1 + Kp G) / G -> Kp, and e_c(0) = 0 from the first cycle on
+  v[0] = cycles > 0 ? kp * m.e0[0] : C{};
+  for (std::size_t b = 1; b <= n; ++b) v[b] = (m.e0[b] - v[b]) * (1.0 + kp * m.g[b]) / m.g[b];
+  for (std::size_t t = 0; t < n; ++t) out[t] = m.at(v, t);
+  for (std::size_t t = 0; t < n; ++t)
+    if (!std::isfinite(out[t])) return Status::not_finite;
+  return Status::ok;
 }
 
 }  // namespace ptp::design
