@@ -84,9 +84,10 @@ if(PTP_BUILD_EXAMPLES)
            COMMAND ${p1} --quick --set loop.rate_hz=2000 --set plant.period_s=1e-3)
   set_tests_properties(paper1.machine.contradiction PROPERTIES
                        PASS_REGULAR_EXPRESSION "plant.period_s = .* contradicts loop.rate_hz")
-  # paper 1's procedure on every variant: each ILC design (choose_ilc) and FIR fit completes
+  # paper 1's procedure on every variant: each ILC design (choose_ilc) and FIR fit completes, and
+  # every variant meets issue 16's goals (the ILC by cycle 10, every case within 12 um and 5 ms)
   add_test(NAME paper1.sweep COMMAND $<TARGET_FILE:ptp_paper1> --sweep)
-  set_tests_properties(paper1.sweep PROPERTIES PASS_REGULAR_EXPRESSION "of 6 variants pass"
+  set_tests_properties(paper1.sweep PROPERTIES PASS_REGULAR_EXPRESSION "10 of 10 variants pass"
                        FAIL_REGULAR_EXPRESSION "ILC design:|FIR fit:")
   # the whole procedure on every variant: each design completes and its notch is on the nut mode
   add_test(NAME paper2.sweep COMMAND ${p2} --sweep)
