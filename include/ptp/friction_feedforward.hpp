@@ -22,7 +22,9 @@
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
+#include <array>
 #include <cstddef>
+#include <tuple>
 
 #include "params.hpp"
 #include "position_loop.hpp"
