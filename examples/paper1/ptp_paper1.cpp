@@ -894,17 +894,16 @@ SweepRow sweep_one(const Setup& nominal, const Variant& v) {
 }
 
 int run_sweep(const Setup& s, const std::string& csv_dir) {
-  const std::vector<Variant> variants = {
-      {"nominal"},
-      {"mass x0.7", 0.7},
-      {"mass x0.85", 0.85},
-      {"mass x1.2", 1.2},
-      {"mass x1.5", 1.5},
-      {"friction x0.5", 1, 0.5},
-      {"friction x0.7", 1, 0.7},
-      {"friction x1.5", 1, 1.5},
-      {"friction x2", 1, 2},
-      {"loop 2 kHz", 1, 1, 2000.0}};
+  const std::vector<Variant> variants = {{"nominal"},
+                                         {"mass x0.7", 0.7},
+                                         {"mass x0.85", 0.85},
+                                         {"mass x1.2", 1.2},
+                                         {"mass x1.5", 1.5},
+                                         {"friction x0.5", 1, 0.5},
+                                         {"friction x0.7", 1, 0.7},
+                                         {"friction x1.5", 1, 1.5},
+                                         {"friction x2", 1, 2},
+                                         {"loop 2 kHz", 1, 1, 2000.0}};
   std::printf(
       "ptp_paper1 --sweep: the ILC designed from each variant's FRF (choose_ilc), warm-started from it, "
       "learned 40 "
