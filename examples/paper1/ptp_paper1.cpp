@@ -923,16 +923,16 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
   for (std::size_t i = 0; i < rows.size(); ++i) rows[i].seconds = secs[i];
   std::printf(
       "\n  %-14s | %-5s | %5s %4s %6s %2s %6s | %5s %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | "
-      "%-11s | "
+      "%-11s | %6s | "
       "%s\n",
       "variant", "Kp", "k/Kp", "tau", "band", "S", "|F|", "ILC", "cold", "fixed", "cycle 10", "SMC", "base",
-      "case 1", "case 2", "case 3a", "case 3b", "result");
+      "case 1", "case 2", "case 3a", "case 3b", "margin", "result");
   std::printf(
       "  %-14s | %-5s | %5s %4s %6s %2s %6s | %5s %5s %5s | %-11s | %-9s | %-11s | %-11s | %-11s | %-11s | "
-      "%-11s "
+      "%-11s | %6s "
       "|\n",
       "", "1/s", "", "ms", "Hz", "", "", "met", "met", "met", "max/t_s", "f_max/dlt", "over/t_s", "over/t_s",
-      "over/t_s", "over/t_s", "over/t_s");
+      "over/t_s", "over/t_s", "over/t_s", "");
   const auto pair = [](double a, double b) {
     static char buf[8][16];
     static int i = 0;
@@ -945,7 +945,7 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
     std::snprintf(smc, sizeof smc, "%3.0f/%-2.0f %s", r.smc.f_max, r.smc.delta, r.smc_adapted ? "*" : " ");
     std::printf(
         "  %-14s | %3.0f %s | %5.2f %4.1f %6.1f %2zu %6.3f | %5d %5d %5d | %s | %-9s | %s | %s | %s | %s | "
-        "%s | "
+        "%s | %6.2f | "
         "%s\n",
         r.name.c_str(), r.kp, r.kp != s.kp ? "*" : " ", r.ilc.k_ratio,
         static_cast<double>(r.ilc.tau_samples) * r.period_s * 1e3, r.ilc.cutoff_hz, r.ilc.sections,
@@ -954,7 +954,8 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
         pair(r.cases[1].overshoot_um, r.cases[1].settle_ms),
         pair(r.cases[2].overshoot_um, r.cases[2].settle_ms),
         pair(r.cases[3].overshoot_um, r.cases[3].settle_ms),
-        pair(r.cases[4].overshoot_um, r.cases[4].settle_ms), r.fails.empty() ? "pass" : "FAIL");
+        pair(r.cases[4].overshoot_um, r.cases[4].settle_ms), check_margin(r.cases),
+        r.fails.empty() ? "pass" : "FAIL");
   }
   const std::size_t failed = host::print_failures(rows);
   std::printf(
@@ -967,7 +968,9 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
       "  Criteria (issue 16): ILC met by cycle 10; base and cases 1-3b within 12 um overshoot and 5 ms\n"
       "  (5 um-settling), the worst move of each case. SMC: the check in motion's choice (U / counts;\n"
       "  *: adapted from %.0f / %.0f, the layer scaled with the loop period, because a case failed with\n"
-      "  it). Kp: the procedure's (*: lowered by a quarter, which failed less)\n",
+      "  it). Kp: the procedure's (*: lowered by a quarter, which failed less). margin: the smallest ratio "
+      "of\n"
+      "  a limit (12 um, 5 ms) to what a case reached (1: a case at its limit)\n",
       s.ilc_warm_cycles > 0 ? s.ilc_warm_cycles : kSweepWarmCycles, s.ilc_k_ratio,
       static_cast<double>(s.ilc.tau_samples) * s.period_s() * 1e3, s.ilc.cutoff_hz, s.smc.f_max, s.smc.delta);
   std::printf("  %zu of %zu variants pass\n", rows.size() - failed, rows.size());
@@ -978,14 +981,14 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
          "smc_f_max,smc_delta,nominal_smc_fails";
     for (const char* c : {"base", "c1", "c2", "c3a", "c3b"})
       o << ',' << c << "_over_um," << c << "_settle_ms";
-    o << ",pass\n";
+    o << ",margin,pass\n";
     for (const auto& r : rows) {
       o << '"' << r.name << "\"," << 1.0 / r.period_s << ',' << r.kp << ',' << r.ilc.k_ratio << ','
         << r.ilc.tau_samples << ',' << r.ilc.cutoff_hz << ',' << r.ilc.sections << ',' << r.ilc.worst_factor
         << ',' << r.first_designed << ',' << r.first_cold << ',' << r.first_fixed << ',' << r.smc.f_max << ','
         << r.smc.delta << ',' << r.nominal_smc_fails;
       for (const auto& c : r.cases) o << ',' << c.overshoot_um << ',' << c.settle_ms;
-      o << ',' << (r.fails.empty() ? 1 : 0) << "\n";
+      o << ',' << check_margin(r.cases) << ',' << (r.fails.empty() ? 1 : 0) << "\n";
     }
     std::printf("\nsweep table written to %s/sweep1.csv\n", csv_dir.c_str());
     host::run_plot_script("ptp_paper1", PTP_SOURCE_DIR, "plot_sweep1.py", csv_dir);

@@ -816,6 +816,17 @@ inline std::pair<int, double> check_score(const std::array<Metrics, 5>& r) {
   }
   return {n, excess};
 }
+/// The check's margin: the smallest ratio of a limit to what a case reached (12 um over the
+/// overshoot, 5 ms over the settling; a metric at 0 has no bound), over the cases. Below 1 a case
+/// fails; 1 is a case at its limit.
+inline double check_margin(const std::array<Metrics, 5>& r) {
+  double m = 1e9;
+  for (const Metrics& c : r) {
+    if (c.overshoot_um > 0.0) m = std::min(m, kCheckOvershootUm / c.overshoot_um);
+    if (c.settle_ms > 0.0) m = std::min(m, kCheckSettleMs / c.settle_ms);
+  }
+  return m;
+}
 /// The SMC candidates of the check, as factors on the setup's amplitude f_max and layer delta:
 /// the amplitude up to 8 times, the in-layer gain f_max lambda / delta at most twice the nominal
 /// (four times limit-cycles on the nominal stage). A wider layer with the amplitude keeps the
