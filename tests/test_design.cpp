@@ -227,13 +227,20 @@ TEST(ChooseIlc, ARunTimeCycleIsTheShorterArray) {
   EXPECT_NE(full.p_only_max, a.p_only_max);
 }
 
+// An integrator behind a fast lag (g = 1000 counts/(U s), 200 Hz), the 4000-count ramp move, Kp
+// 3 and the design choose_ilc makes for them.
+struct FastLag {
+  std::vector<FrfPoint> frf = lag_stage(200.0, 1000.0);
+  std::array<double, 160> r = ramp_move(4000);
+  double kp = 3.0;
+  IlcChoice c = choose_ilc(std::span<const FrfPoint>(frf), kp, 1e-3, r, 38, {});
+};
+
 // The predicted P-only error is the closed loop's: for an integrator behind a fast lag, the
 // ramp's following error e = v / (Kp g) during the move's constant-speed middle.
 TEST(ChooseIlc, PredictsThePOnlyError) {
-  const auto frf = lag_stage(200.0, 1000.0);
-  const auto r = ramp_move(4000);
-  const double kp = 3.0;
-  const auto c = choose_ilc(std::span<const FrfPoint>(frf), kp, 1e-3, r, 38, {});
+  const FastLag f;
+  const auto& [frf, r, kp, c] = f;
   ASSERT_EQ(c.status, ptp::Status::ok);
   const double vmax = 4000.0 * 1.875 / 0.015;  // counts/s at the middle of the fifth-order move
   EXPECT_NEAR(c.p_only_max, vmax / (kp * 1000.0), 0.1 * vmax / (kp * 1000.0));
@@ -245,10 +252,8 @@ TEST(ChooseIlc, PredictsThePOnlyError) {
 // feedforward is the speed over the integrator's gain, v = r' / g. No cycle learns nothing; a
 // design that grows on the model is refused, not handed to the machine.
 TEST(IlcModelLearned, ConvergesToThePlantsInverseAndRefusesGrowth) {
-  const auto frf = lag_stage(200.0, 1000.0);
-  const auto r = ramp_move(4000);
-  const double kp = 3.0;
-  const auto c = choose_ilc(std::span<const FrfPoint>(frf), kp, 1e-3, r, 38, {});
+  const FastLag f;
+  const auto& [frf, r, kp, c] = f;
   ASSERT_EQ(c.status, ptp::Status::ok);
   std::array<double, 160> v{};
   ASSERT_EQ(ilc_model_learned(std::span<const FrfPoint>(frf), kp, 1e-3, r, c, 200, v), ptp::Status::ok);

@@ -484,13 +484,18 @@ FirFit fit_increment_friction_fir(const std::vector<const IlcResult<double>*>& c
 /// for the fit): neither the base move nor one of the cases.
 inline constexpr double kHeldOutDistance = 0.004;  // m
 inline constexpr double kHeldOutDuration = 0.022;  // s
-/// The ILC learned on the held-out move (run_ilc with its distance and duration).
+/// The ILC learned on another move of the setup's cycle (run_ilc with that distance and duration).
+template <class T = double>
+IlcResult<T> run_ilc_on(const Setup& s, double distance, double duration) {
+  Setup sv = s;
+  sv.distance = distance;
+  sv.duration = duration;
+  return run_ilc<T>(sv);
+}
+/// The ILC learned on the held-out move.
 template <class T = double>
 IlcResult<T> run_held_out_ilc(const Setup& s) {
-  Setup sv = s;
-  sv.distance = kHeldOutDistance;
-  sv.duration = kHeldOutDuration;
-  return run_ilc<T>(sv);
+  return run_ilc_on<T>(s, kHeldOutDistance, kHeldOutDuration);
 }
 /// SSD of position-form coefficients w (eq. 13, n1 taps back) against another cycle's learned
 /// signal over its samples [k1, kl].
@@ -607,13 +612,9 @@ Trace run_paper_fir(const Setup& s, const std::vector<double>& w, const Moves& m
                     std::uint64_t seed, const ptp::sim::DisturbanceParams* d = nullptr) {
   return run_loop<T, 3, 4, ptp::Fir<T, 3, 4>>(s, w, 0.0, m, t_end, seed, d);
 }
-/// The ILC learned on the setup's second move for the friction term (run_ilc with its distance
-/// and duration).
+/// The ILC learned on the setup's second move for the friction term.
 inline IlcResult<double> run_friction_ilc(const Setup& s) {
-  Setup sv = s;
-  sv.distance = s.friction_move_m;
-  sv.duration = s.friction_move_s;
-  return run_ilc<double>(sv);
+  return run_ilc_on(s, s.friction_move_m, s.friction_move_s);
 }
 /// Our FIR (increments over the setup's window, n1 10 and n2 8 at 1 kHz, the one-pole tail unless
 /// its corner is 0, and the friction term when the setup has one) fitted to the learned signal of

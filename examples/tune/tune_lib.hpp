@@ -486,6 +486,8 @@ ptp::Status ff_fit(std::size_t n, const std::vector<FfRows>& rows,
     return ff_fit<N + 1>(n, rows, v, ridge, out);
   }
 }
+/// The points of the ripple table ptp_tune ff writes (RippleFeedforward<T, kRipplePoints, 1>).
+constexpr std::size_t kRipplePoints = 64;
 struct FfResult {
   std::vector<double> c;                   ///< FirIncrement's n1 + n2 coefficients
   double tail_pole{0}, tail_gain{0};       ///< OnePoleTail (pole 0: none)
@@ -496,12 +498,11 @@ struct FfResult {
   double peak_rate{0}, peak_rate_also{0};  ///< max |increment| of each cycle's reference
   /// the ripple table (RippleFeedforward<T, kRipplePoints, 1>) when places were given
   bool ripple{false};
-  ptp::RippleFeedforwardParams<64> ripple_params{};
+  ptp::RippleFeedforwardParams<kRipplePoints> ripple_params{};
   double ripple_accel_amplitude{0}, ripple_rate_amplitude{0};
   double ssd_places{0}, ssd_places_without{0};  ///< over every place, with the table and without
   std::string error;
 };
-constexpr std::size_t kRipplePoints = 64;
 inline double peak_increment(const std::vector<double>& x) {
   double m = 0.0;
   for (std::size_t k = 1; k < x.size(); ++k) m = std::max(m, std::fabs(x[k] - x[k - 1]));
