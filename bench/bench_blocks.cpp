@@ -225,8 +225,8 @@ BENCHMARK_TEMPLATE(BM_JumpGate, Q16);
 template <class T>
 void BM_PFirSmc(benchmark::State& st) {  // ours: P + FirIncrement<10, 8> + tail + SMC
   using Q = ptp::LookaheadQueue<T, 11, 8>;
-  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>,
-                    ptp::SlidingMode<T>>
+  ptp::PositionLoop<T, Q, ptp::PControl<T, ptp::PLimit::none>, ptp::FirIncrement<T, 10, 8>,
+                    ptp::OnePoleTail<T>, ptp::SlidingMode<T>>
       loop;
   (void)loop.template block<0>().set_params({.kp = 3.2768});
   typename ptp::FirIncrement<T, 10, 8>::Params p{};
@@ -250,7 +250,7 @@ BENCHMARK_TEMPLATE(BM_PFirSmc, Q16);
 template <class T>
 void BM_PFirSmcPaper(benchmark::State& st) {  // the paper's: P + Fir<3, 4> + SMC
   using Q = ptp::LookaheadQueue<T, 3, 4>;
-  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T>> loop;
+  ptp::PositionLoop<T, Q, ptp::PControl<T, ptp::PLimit::none>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T>> loop;
   (void)loop.template block<0>().set_params({.kp = 3.2768});
   (void)loop.template block<1>().set_params(
       {.w = {-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833}});

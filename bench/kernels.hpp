@@ -437,14 +437,14 @@ template <class T>
 struct k_pfirsmc_paper : Kernel<T, In1> {
   static constexpr std::array<const char*, 2> regimes{"SMC in the layer", "SMC saturated"};
   using Q = ptp::LookaheadQueue<T, 3, 4>;
-  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T>> b;
+  ptp::PositionLoop<T, Q, ptp::PControl<T, ptp::PLimit::none>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T>> b;
   Q q;
   ptp::Status setup() {
     ptp::FirParams<7> w{};
     w.w = paper_w;
     ptp::SlidingModeParams s = p1_smc;
     s.f_max = 100.0;  // the paper's
-    return ptp::worst(b.template get<ptp::PControl<T>>().set_params(p1_p),
+    return ptp::worst(b.template get<ptp::PControl<T, ptp::PLimit::none>>().set_params(p1_p),
                       ptp::worst(b.template get<ptp::Fir<T, 3, 4>>().set_params(w),
                                  b.template get<ptp::SlidingMode<T>>().set_params(s)));
   }
@@ -462,14 +462,14 @@ template <class T>
 struct k_pfirsmc_ours : Kernel<T, In1> {
   static constexpr std::array<const char*, 2> regimes{"SMC in the layer", "SMC saturated"};
   using Q = ptp::LookaheadQueue<T, 11, 8>;
-  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>,
-                    ptp::SlidingMode<T>>
+  ptp::PositionLoop<T, Q, ptp::PControl<T, ptp::PLimit::none>, ptp::FirIncrement<T, 10, 8>,
+                    ptp::OnePoleTail<T>, ptp::SlidingMode<T>>
       b;
   Q q;
   ptp::Status setup() {
     ptp::FirIncrementParams<18> c{};
     for (std::size_t i = 0; i < 18; ++i) c.c[i] = rec::p1_fir_inc[i];
-    return ptp::worst(ptp::worst(b.template get<ptp::PControl<T>>().set_params(p1_p),
+    return ptp::worst(ptp::worst(b.template get<ptp::PControl<T, ptp::PLimit::none>>().set_params(p1_p),
                                  b.template get<ptp::FirIncrement<T, 10, 8>>().set_params(c)),
                       ptp::worst(b.template get<ptp::OnePoleTail<T>>().set_params(
                                      {.pole = rec::p1_tail_pole, .gain = rec::p1_tail_gain}),

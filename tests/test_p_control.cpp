@@ -43,4 +43,21 @@ TYPED_TEST(PControlTest, PControl) {
   EXPECT_NEAR(d(p.step(t<T>(-500.0))), -1000.0, tol<T>(1000));  // output limit
 }
 
+// PLimit::none: v = Kp e with no compare per step (paper 1's P); a limit is refused, not ignored.
+TYPED_TEST(PControlTest, WithoutALimit) {
+  using T = TypeParam;
+  ptp::PControl<T, ptp::PLimit::none> p;
+  ASSERT_EQ(p.set_params({.kp = 3.2768}), ptp::Status::ok);
+  EXPECT_NEAR(d(p.step(t<T>(-500.0))), -1638.4, tol<T>(1639));  // beyond what a limit of 1000 gives
+  EXPECT_EQ(p.set_params({.kp = 1.0, .output_limit = 1000.0}), ptp::Status::invalid_parameter);
+  EXPECT_STREQ(p.last_error().field, "output_limit");
+  EXPECT_NEAR(d(p.step(t<T>(10.0))), 32.768, tol<T>(33));  // the refused call changed nothing
+  EXPECT_NEAR(d(p.output()), 32.768, tol<T>(33));
+  if constexpr (ptp::scalar_traits<T>::is_fixed) {
+    // fixed point saturates in the product: 3.2768 * 20000 is beyond Q15.16, and never wraps
+    EXPECT_EQ(p.step(t<T>(20000.0)), T::max());
+    EXPECT_EQ(p.step(t<T>(-20000.0)), T::min());
+  }
+}
+
 }  // namespace

@@ -115,7 +115,7 @@ TEST(Params, FixedPointRejectsWhatItCannotHold) {
   EXPECT_FALSE(p.ready());
   EXPECT_EQ(p.set_params({.kp = 3.2768, .output_limit = 1e5}), ptp::Status::out_of_range);
   EXPECT_STREQ(p.last_error().field, "output_limit");
-  ptp::SlidingMode<Q16> smc;  // 1/delta rounds to 0 in Q15.16: the field named is delta
+  ptp::SlidingMode<Q16> smc;  // delta = 1e6 is beyond Q15.16: the field named is delta
   EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 1e6, .f_max = 1.0}),
             ptp::Status::out_of_range);
   EXPECT_STREQ(smc.last_error().field, "delta");

@@ -252,7 +252,7 @@ TYPED_TEST(FixedLimits, PFirSmcTailAgreeWithTheSaturatedReference) {
   ASSERT_EQ(fir.set_params({.w = {0.5 * top, -0.25 * top, 0.9 * top, -0.9 * top}}), ptp::Status::ok);
   ptp::LookaheadQueue<F, 2, 2> q;
   ptp::SlidingMode<F> smc;
-  // 1/delta must be representable: Q15 (below 1) can hold no 1/delta, and says so
+  // f_max / delta (here 3) must be representable: Q15 (below 1) cannot hold it, and says so
   const bool smc_fits = F::max().to_double() > 1.0;
   ASSERT_EQ(smc.set_params({.lambda_per_sample = 0.5 * top, .delta = 0.25 * top, .f_max = 0.75 * top}),
             smc_fits ? ptp::Status::ok : ptp::Status::out_of_range);

@@ -63,4 +63,26 @@ TYPED_TEST(SlidingModeTest, SlidingModeLayerAndSaturation) {
   for (int k = 0; k < 5; ++k) EXPECT_NEAR(d(smc.step(t<T>(50.0 * k), t<T>(50.0 * k))), 0.0, tol<T>());
 }
 
+// Inside the layer the term is s f_max / delta, one product with a slope set_params computes;
+// at |s| = delta it is saturated. A slope the scalar type cannot hold is refused (naming delta).
+TYPED_TEST(SlidingModeTest, TheLayerEdgeAndTheSlope) {
+  using T = TypeParam;
+  ptp::SlidingMode<T> smc;
+  ASSERT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 100.0}), ptp::Status::ok);
+  // first sample: de = 0, s = e = 7.5 -> 100 * 7.5 / 8
+  EXPECT_NEAR(d(smc.step(t<T>(7.5), t<T>(0.0))), 93.75, tol<T>(94));
+  smc.reset();
+  EXPECT_EQ(smc.step(t<T>(8.0), t<T>(0.0)), t<T>(100.0));  // s = delta: saturated, exactly f_max
+  smc.reset();
+  EXPECT_EQ(smc.step(t<T>(-8.0), t<T>(0.0)), t<T>(-100.0));
+  if constexpr (ptp::scalar_traits<T>::is_fixed) {
+    // f_max / delta = 1e9 is beyond Q15.16: refused, and the block keeps its parameters
+    EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 1e-3, .f_max = 1e6}),
+              ptp::Status::out_of_range);
+    EXPECT_STREQ(smc.last_error().field, "delta");
+    smc.reset();
+    EXPECT_NEAR(d(smc.step(t<T>(4.0), t<T>(0.0))), 50.0, tol<T>(50));
+  }
+}
+
 }  // namespace

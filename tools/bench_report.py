@@ -63,24 +63,28 @@ LIMITS = """\
   refuses weights beyond its bound in set_params, so its step tests nothing: 25 against 30 on M4F
   with GCC (docs/fixed_point.md). Both rows are in the tables.
 - **P + Fir<3,4> + SMC.** The SMC stores the surface s only: `output()` recomputes f_max sat(s / δ)
-  from it, so a step stores one value where it stored two; its in-layer test |s / δ| < 1 is, for
-  float, the same integer compare against the pattern of 1.0. With the queue's clamp that is 3.7
-  instructions off the kernel on M4F with GCC (73.2 to 69.5).
+  from it, so a step stores one value where it stored two (with the queue's clamp, 3.7
+  instructions off the kernel on M4F with GCC: 73.2 to 69.5). Inside the layer its term is
+  s·(f_max/δ), one product with the slope set_params computes, and the layer test compares |s|
+  with δ; it was s·(1/δ), tested against 1, then multiplied by f_max. Paper 1's P sets no output
+  limit, so the kernels use `PControl<T, PLimit::none>`, whose step has no compare (v = Kp e, the
+  paper's eq. 3). Both together: 58.5 to 52.4 on M4F with GCC, 596.8 to 565.7 on M0+.
 - **P + FirIncrement<10,8> + tail + SMC.** Its FIR is 19 taps on positions: 19 `vmul`, 18 `vadd`
   and 6 block loads, about 45 instructions that no honest form shortens (`vmla` is slower, see
   above). The tail starts its sum from a product (an add of a zero cost one instruction and a
   literal: IEEE forbids folding 0 + x), and, like the SMC, stores only its state: `output()`
-  recomputes c q from it (one store fewer: 115.3 to 114.3 on M4F with GCC). What keeps it above
-  the goal of 110 on M4F with GCC: GCC keeps `PositionLoop::step` out of line here (the call,
-  returning through `s0`, and the velocity argument 0 as a literal), the queue's `MirroredRing`
-  push (head arithmetic, two stores, a wrap: 10 instructions), P's output limit, the SMC's test
-  for its first sample, and one callee-saved register saved and restored for the position error,
-  which lives across the 7-tap blocks. Tried and not kept: forcing `PositionLoop::step` inline
-  (ours 118.4, P + Fir<3,4> + SMC 62.4 where it is 58.5); a `step(queue, x)` overload that
-  passes no velocity (ours 112.4 on M4F, but GCC then inlines the whole loop on M0+ and M3 too:
-  P + Fir<3,4> + SMC on M0+ 596.8 to 603.2, over its goal of 600, and ours on M3 598.9 to 622.9);
-  reading the ring through `window()` so that the readers share its address (113.4, 4 B more
-  stack).
+  recomputes c q from it (one store fewer: 115.3 to 114.3 on M4F with GCC). The last step to the
+  goal of 110 (M4F, GCC) was the P and the SMC above: `PLimit::none` alone gave 110.3, the SMC's
+  single product alone 114.2, both 105.2, because with both GCC keeps the position error and the
+  P's share in caller-saved registers across the 7-tap blocks. What remains beyond the FIR: GCC
+  keeps `PositionLoop::step` out of line here (the call, returning through `s0`, and the
+  velocity argument 0 as a literal), the queue's `MirroredRing` push (head arithmetic, two
+  stores, a wrap: 10 instructions), the reload of the ring's head after the blocks, and the
+  SMC's test for its first sample. Tried and not kept: forcing `PositionLoop::step` inline
+  (before the change above: ours 118.4, P + Fir<3,4> + SMC 62.4 where it was 58.5); a
+  `step(queue, x)` overload that passes no velocity (with `PLimit::none`: ours 109.3 where it was
+  110.3, but GCC then stopped inlining P + Fir<3,4> + SMC on M4F: 53.5 to 57.4); reading the
+  ring through `window()` so that the readers share its address (113.4 before, 4 B more stack).
 - **CM-NCTF.** NCT lookup: `vabs`, one product, one compare that bounds the index (NaN lands on
   the last point), a conversion and the interpolation. The table stores its last point twice, so
   the top of the curve needs no branch of its own. PI: one compare of |u| serves eq. 1's freeze
@@ -96,16 +100,18 @@ LIMITS = """\
   four 16 x 16 `muls` on the magnitudes (about 45 instructions with the rounding and saturation,
   against a library call), and these products dominate every M0+ figure. A version on signed
   halves, which needs no magnitudes, came out no shorter: GCC 12 spills registers in its 64-bit
-  sums on this core. Where one factor is a fraction (|f| < 1: the NCT's interpolation, the SMC's
-  sat() inside the layer) its raw value fits 16 bits and `scalar_traits::mul_fraction` takes two
+  sums on this core. Where one factor is a fraction (|f| < 1: the NCT's and the ripple table's
+  interpolation) its raw value fits 16 bits and `scalar_traits::mul_fraction` takes two
   `muls` on the other factor's halves, bit for bit the full product (tests/test_scalar.cpp), and no
-  saturation. Outside the layer the SMC term is +-f_max with no product at all. The narrow FIR sum
+  saturation. The SMC term is one full product inside its layer (s·(f_max/δ); it was a full and a
+  fraction product) and +-f_max with no product outside it. The narrow FIR sum
   keeps three sums of 16 x 16 products apart instead (`detail::dot_halves`, exact modulo 2^64,
   docs/fixed_point.md): no magnitudes and no sign fix-up per tap. With GCC it takes Fir<3,4> from
-  362.6 to 318.4 and P + Fir<3,4> + SMC from 641.2 to 596.8 (Clang: 597.4 to 542.5), for 80-140 B
-  more stack. GCC 12 still forms every tap's halves first and spills them; beyond 8 taps an empty
-  asm after every 8 taps bounds that (Fir<32,32>: 168 B of stack where the unbounded sum took
-  1 KB). As a loop instead of unrolled the 7-tap sum took 488.
+  362.6 to 318.4 and P + Fir<3,4> + SMC from 641.2 to 596.8 (Clang: 597.4 to 542.5; 565.7 and
+  500.2 now, with the P and SMC changes above), for 80-140 B more stack. GCC 12 still forms every
+  tap's halves first and spills them; beyond 8 taps an empty asm after every 8 taps bounds that
+  (Fir<32,32>: 168 B of stack where the unbounded sum took 1 KB). As a loop instead of unrolled
+  the 7-tap sum took 488.
 - **ILC.** The worst step is the one that runs `end_cycle()` (the between-cycle update, O(N) with the
   zero-phase band) in the same step: it must not run in the control interrupt (issue 15 moves it to
   the main loop).

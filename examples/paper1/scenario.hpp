@@ -202,7 +202,7 @@ inline ptp::Status ilc_warm_start(const Setup& s, std::array<double, kIlcCapacit
 template <class T, std::size_t Sections>
 IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep, double offset) {
   using Q = ptp::LookaheadQueue<T, 1, 0>;
-  ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::Ilc<T, kIlcCapacity, Sections>> loop;
+  ptp::PositionLoop<T, Q, ptp::PControl<T, ptp::PLimit::none>, ptp::Ilc<T, kIlcCapacity, Sections>> loop;
   ptp_examples::configure(loop.template block<0>(), {.kp = s.kp_units()});
   ptp::IlcParams ip = s.ilc;
   ip.k = s.ilc_k_ratio * s.kp_units();
@@ -561,7 +561,7 @@ template <class T, std::size_t Past, std::size_t Future, class... FF>
 Trace run_loop(const Setup& s, const std::vector<double>& coeffs, double tail_pole, const Moves& moves,
                double t_end, std::uint64_t seed, const ptp::sim::DisturbanceParams* dist = nullptr) {
   using Q = ptp::LookaheadQueue<T, Past, Future>;
-  using Loop = ptp::PositionLoop<T, Q, ptp::PControl<T>, FF..., ptp::SlidingMode<T>>;
+  using Loop = ptp::PositionLoop<T, Q, ptp::PControl<T, ptp::PLimit::none>, FF..., ptp::SlidingMode<T>>;
   constexpr std::size_t n_ff = sizeof...(FF);
   Loop loop;
   ptp_examples::configure(loop.template block<0>(), {.kp = s.kp_units()});

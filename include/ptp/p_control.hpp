@@ -4,6 +4,8 @@
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
+#include <cstdint>
+
 #include "params.hpp"
 #include "position_loop.hpp"
 #include "scalar.hpp"
@@ -31,8 +33,17 @@ struct PControlParams {
   [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
+/// Whether PControl limits its output. Paper 1's P has no limit, and ptp's own loops set none:
+/// `none` takes the compare out of every step.
+enum class PLimit : std::uint8_t {
+  by_params,  ///< |v| <= output_limit (0: the scalar's range); one compare per step
+  none,       ///< v = Kp e as the scalar computes it: fixed point saturates in the product; float
+              ///< overflows only for an absurd e, which PositionLoop::step_guarded refuses.
+              ///< set_params refuses an output_limit other than 0 (invalid_parameter)
+};
+
 /// v = Kp e, saturated. set_params changes only the gains (the block has no state).
-template <Scalar T>
+template <Scalar T, PLimit Limit = PLimit::by_params>
 class PControl {
  public:
   using Params = PControlParams;
@@ -44,6 +55,9 @@ class PControl {
       e = check_representable<T, Params>(
           std::array<Converted, 2>{{{"kp", p.kp}, {"output_limit", p.output_limit}}});
     if (is_error(e.status)) return diag_.reject(e);
+    if constexpr (Limit == PLimit::none)
+      if (p.output_limit != 0.0)
+        return diag_.reject(field_error<Params>(Status::invalid_parameter, "output_limit"));
     kp_ = from_double<T>(p.kp);
     limit_ = p.output_limit > 0.0 ? from_double<T>(p.output_limit) : scalar_traits<T>::max();
     ready_ = true;
@@ -55,7 +69,10 @@ class PControl {
   [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
 
   [[nodiscard]] T step(T e) noexcept {
-    out_ = saturate(kp_ * e, limit_);
+    if constexpr (Limit == PLimit::none)
+      out_ = kp_ * e;  // eq. 3
+    else
+      out_ = saturate(kp_ * e, limit_);  // eq. 3, limited
     return out_;
   }
   template <class Q>

@@ -410,7 +410,7 @@ template <Scalar T>
   else
     return a * b >= T{};  // bounded inputs: the product is finite; a zero gives +-0 >= 0
 }
-/// sat(x) of eq. 18: sign(x) * min(|x|, 1), for x = p / delta computed as p * (1/delta).
+/// sat(x) of eq. 18: sign(x) * min(|x|, 1).
 template <Scalar T>
 [[nodiscard]] constexpr T sat_unit(T v) noexcept {
   return clamp(v, -one<T>(), one<T>());

@@ -11,7 +11,8 @@
 // Inside the boundary layer the term is a PD with gains f_max lambda / delta and
 // f_max / delta (App. B, eq. B-7); keep f_max lambda / delta moderate (~200 1/s in SI) or
 // the lightly damped mode, the one-sample delay and stick-slip make it limit-cycle.
-// 1/delta is computed once in set_params: step() has no division.
+// f_max / delta is computed once in set_params: step() has no division, and inside the layer the
+// term is one product, s (f_max / delta).
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -59,11 +60,14 @@ class SlidingMode {
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
-      e = check_representable<T, Params>(std::array<Converted, 3>{
-          {{"lambda_per_sample", p.lambda_per_sample}, {"delta", 1.0 / p.delta}, {"f_max", p.f_max}}});
+      e = check_representable<T, Params>(std::array<Converted, 4>{{{"lambda_per_sample", p.lambda_per_sample},
+                                                                   {"delta", p.delta},
+                                                                   {"delta", p.f_max / p.delta},
+                                                                   {"f_max", p.f_max}}});
     if (is_error(e.status)) return diag_.reject(e);
     lambda_ = from_double<T>(p.lambda_per_sample);
-    inv_delta_ = from_double<T>(1.0 / p.delta);
+    delta_ = from_double<T>(p.delta);
+    slope_ = from_double<T>(p.f_max / p.delta);
     f_max_ = from_double<T>(p.f_max);
     ready_ = true;
     diag_.accept();
@@ -103,16 +107,16 @@ class SlidingMode {
   [[nodiscard]] T output() const noexcept { return term(surface_); }
 
  private:
-  // eq. 18: f_max sat(s / delta). Outside the layer the term is +-f_max with no product; inside
-  // |s / delta| < 1, which makes the product cheap in fixed point (mul_fraction)
+  // eq. 18: f_max sat(s / delta). Outside the layer (|s| >= delta) the term is +-f_max with no
+  // product; inside it is s (f_max / delta): one product, rounded once
   PTP_CLANG_INLINE [[nodiscard]] T term(T s) const noexcept {
-    const T r = s * inv_delta_;
-    if (!abs_below_one(r)) return r > T{} ? f_max_ : -f_max_;  // NaN: -f_max, as sat() clamps it to -1
-    return scalar_traits<T>::mul_fraction(f_max_, r);
+    if (!(abs(s) < delta_)) return s > T{} ? f_max_ : -f_max_;  // NaN: -f_max, as sat() clamps it to -1
+    return s * slope_;
   }
 
   T lambda_{};
-  T inv_delta_{};
+  T delta_{};
+  T slope_{};  // f_max / delta
   T f_max_{};
   T e_prev_{}, surface_{};
   bool primed_{false};
