@@ -33,8 +33,8 @@ struct PControlParams {
   [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
-/// Whether PControl limits its output. Paper 1's P has no limit, and ptp's own loops set none:
-/// `none` takes the compare out of every step.
+/// Whether PControl limits its output. Paper 1's P (eq. 3) has no limit: `none` takes the compare
+/// out of every step.
 enum class PLimit : std::uint8_t {
   by_params,  ///< |v| <= output_limit (0: the scalar's range); one compare per step
   none,       ///< v = Kp e as the scalar computes it: fixed point saturates in the product; float
