@@ -496,8 +496,8 @@ TEST(TuneFf, RecoversTheFrictionTermFromTwoSpeeds) {
 }
 
 // With the move learned at four places over the pitch (the same move, the logs' own positions),
-// the ripple table takes what the FIR misses there: its first harmonic is the stage's to 1 %, and
-// it removes most of what the FIR leaves at the four places.
+// the ripple table is fitted with the FIR and the friction term: its first harmonic is the
+// stage's to 0.1 %, and the friction gain is not biased by the ripple.
 TEST(TuneFf, FitsTheRippleTableFromFourPlaces) {
   const FfTruth f;
   std::vector<tune::Table> at;
@@ -512,11 +512,14 @@ TEST(TuneFf, FitsTheRippleTableFromFourPlaces) {
       "places %.3g with the "
       "table, %.3g without\n",
       r.friction_gain, r.ripple_accel_amplitude, r.ripple_rate_amplitude, r.ssd_places, r.ssd_places_without);
-  EXPECT_NEAR(r.ripple_accel_amplitude, 0.5, 0.05);
-  EXPECT_NEAR(r.ripple_rate_amplitude, 0.05, 0.01);
-  // the FIR was fitted at the first place, where it took that place's ripple as a pattern in time
-  // (the gains change over the move); a table by position undoes most of it, not all (0.10 here)
-  EXPECT_LT(r.ssd_places, 0.2 * r.ssd_places_without);
+  EXPECT_NEAR(r.ripple_accel_amplitude, 0.5, 0.005);
+  EXPECT_NEAR(r.ripple_rate_amplitude, 0.05, 0.001);
+  // fitted together, the FIR, the friction term and the table each take their own share: the
+  // friction gain is the stage's to 0.2 % (fitted before the table, the fast move's ripple gave 16)
+  // and the table leaves a millionth of what the blocks before it leave at the places (fitted
+  // after the FIR, which had taken the first place's ripple as a pattern in time: a tenth)
+  EXPECT_NEAR(r.friction_gain, 23.0, 0.05);
+  EXPECT_LT(r.ssd_places, 1e-4 * r.ssd_places_without);
   // without places there is no table; a pitch is required with them
   EXPECT_FALSE(tune::tune_ff(at[0], &fast, nullptr, 10, 8, f.pole, f.band, 1e-9).ripple);
   EXPECT_NE(

@@ -415,16 +415,29 @@ inline FirResult tune_fir(const Table& t, int n1, int n2max, int n2_choice, long
 }
 
 // --- ff: our feedforward on increments, its tail and the friction term -------------------------
+/// The points of the ripple table ptp_tune ff writes (RippleFeedforward<T, kRipplePoints, 1>).
+constexpr std::size_t kRipplePoints = 64;
+using RippleDesign = ptp::design::RippleFit<kRipplePoints>;
+
 /// The regressors of FirIncrement<n1, n2> (x_r(k + j) - x_r(k + j - 1), j = -(n1-1) ... n2, the
 /// cycle's ends held), OnePoleTail (its state at the pole; none at pole 0) and FrictionFeedforward
 /// (its s - l at the tail's pole and the band, lead 1), computed with the blocks themselves so
-/// that the fit and the loop agree.
+/// that the fit and the loop agree. With `ripple`, also RippleFeedforward's first harmonic at
+/// x = x_r(k + 1) (RippleFit::harmonic_row), and its constants where the FIR does not span them.
 struct FfRows {
   const std::vector<double>* xr{nullptr};
   int n1{0}, n2{0};
   std::vector<double> tail, friction;  // empty: not a column
-  FfRows(const std::vector<double>& x, int a, int b, double pole, bool with_friction, double band)
-      : xr(&x), n1(a), n2(b) {
+  const RippleDesign* ripple{nullptr};
+  bool ripple_d2{false}, ripple_d1{false};  // the constants of g_a and g_v as columns
+  FfRows(const std::vector<double>& x, int a, int b, double pole, bool with_friction, double band,
+         const RippleDesign* rp = nullptr)
+      : xr(&x),
+        n1(a),
+        n2(b),
+        ripple(rp),
+        ripple_d2(rp != nullptr && b < 2),
+        ripple_d1(rp != nullptr && b < 1) {
     if (pole > 0.0) {
       ptp::OnePoleTail<double> t;
       (void)t.set_params({.pole = pole, .gain = 1.0});
@@ -442,7 +455,15 @@ struct FfRows {
     return (*xr)[static_cast<std::size_t>(std::clamp(k, 0L, static_cast<long>(xr->size()) - 1))];
   }
   [[nodiscard]] std::size_t size() const {
-    return static_cast<std::size_t>(n1 + n2) + (tail.empty() ? 0 : 1) + (friction.empty() ? 0 : 1);
+    return static_cast<std::size_t>(n1 + n2) + (tail.empty() ? 0 : 1) + (friction.empty() ? 0 : 1) +
+           (ripple != nullptr ? 4 : 0) + (ripple_d2 ? 1 : 0) + (ripple_d1 ? 1 : 0);
+  }
+  /// The reference at x = x_r(k + 1) and its difference and second difference there, as
+  /// RippleFeedforward<T, M, 1> takes them.
+  void ripple_inputs(long k, double& x, double& d1, double& d2) const {
+    x = at(k + 1);
+    d1 = x - at(k);
+    d2 = (at(k + 2) - x) - d1;
   }
   [[nodiscard]] std::vector<double> operator()(long k) const {
     std::vector<double> r;
@@ -452,6 +473,14 @@ struct FfRows {
     }
     if (!tail.empty()) r.push_back(tail[static_cast<std::size_t>(k)]);
     if (!friction.empty()) r.push_back(friction[static_cast<std::size_t>(k)]);
+    if (ripple != nullptr) {
+      double x = 0, d1 = 0, d2 = 0;
+      ripple_inputs(k, x, d1, d2);
+      const auto h = ripple->harmonic_row(x, d1, d2);
+      r.insert(r.end(), h.begin(), h.end());
+      if (ripple_d2) r.push_back(d2);
+      if (ripple_d1) r.push_back(d1);
+    }
     return r;
   }
 };
@@ -479,15 +508,13 @@ ptp::Status ff_fit_n(const std::vector<FfRows>& rows, const std::vector<const st
 template <std::size_t N = 1>
 ptp::Status ff_fit(std::size_t n, const std::vector<FfRows>& rows,
                    const std::vector<const std::vector<double>*>& v, double ridge, std::vector<double>& out) {
-  if constexpr (N > 34) {
+  if constexpr (N > 40) {  // 32 taps, the tail, the friction term and the ripple's 6
     return ptp::Status::invalid_parameter;
   } else {
     if (n == N) return ff_fit_n<N>(rows, v, ridge, out);
     return ff_fit<N + 1>(n, rows, v, ridge, out);
   }
 }
-/// The points of the ripple table ptp_tune ff writes (RippleFeedforward<T, kRipplePoints, 1>).
-constexpr std::size_t kRipplePoints = 64;
 struct FfResult {
   std::vector<double> c;                   ///< FirIncrement's n1 + n2 coefficients
   double tail_pole{0}, tail_gain{0};       ///< OnePoleTail (pole 0: none)
@@ -552,11 +579,19 @@ inline FfResult tune_ff(const Table& t, const Table* also, const Table* validati
     r.error = "a cycle needs more samples than n1 + n2";
     return r;
   }
-  std::vector<FfRows> rows{FfRows(xr, n1, n2, tail_pole, r.friction, band)};
-  std::vector<const std::vector<double>*> v{&t.col("vhat")};
-  if (r.friction) {
-    rows.emplace_back(also->col("xr"), n1, n2, tail_pole, true, band);
-    v.push_back(&also->col("vhat"));
+  // every cycle given, and with places the ripple's columns: one least-squares fit of all the
+  // blocks together (fitted apart, the FIR took the first place's ripple as a pattern in time and
+  // the friction gain a share of it)
+  const RippleDesign design(places.empty() ? 1.0 : pitch, 0.0);
+  const RippleDesign* rp = places.empty() ? nullptr : &design;
+  std::vector<const Table*> cycles{&t};
+  if (r.friction) cycles.push_back(also);
+  cycles.insert(cycles.end(), places.begin(), places.end());
+  std::vector<FfRows> rows;
+  std::vector<const std::vector<double>*> v;
+  for (const Table* c : cycles) {
+    rows.emplace_back(c->col("xr"), n1, n2, tail_pole, r.friction, band, rp);
+    v.push_back(&c->col("vhat"));
   }
   std::vector<double> w;
   const ptp::Status s = ff_fit(rows[0].size(), rows, v, ridge, w);
@@ -568,7 +603,7 @@ inline FfResult tune_ff(const Table& t, const Table* also, const Table* validati
   r.c.assign(w.begin(), w.begin() + static_cast<long>(n));
   r.tail_pole = tail_pole;
   r.tail_gain = tail_pole > 0.0 ? w[n] : 0.0;
-  r.friction_gain = r.friction ? w.back() : 0.0;
+  r.friction_gain = r.friction ? w[n + 1] : 0.0;
   r.band = band;
   const auto ssd = [&](const FfRows& rw, const std::vector<double>& vh) {
     double e2 = 0.0;
@@ -578,49 +613,49 @@ inline FfResult tune_ff(const Table& t, const Table* also, const Table* validati
     }
     return e2;
   };
+  // the whole feedforward's (with the table when there is one, at each log's own positions)
   r.ssd = ssd(rows[0], *v[0]);
   if (r.friction) r.ssd_also = ssd(rows[1], *v[1]);
   if (validation != nullptr)
     r.held_out =
-        ssd(FfRows(validation->col("xr"), n1, n2, tail_pole, r.friction, band), validation->col("vhat"));
+        ssd(FfRows(validation->col("xr"), n1, n2, tail_pole, r.friction, band, rp), validation->col("vhat"));
   if (places.empty()) return r;
-  // the ripple table: what the FIR misses at each place, as g_a(x) d2 + g_v(x) d1 at x = x_r(k + 1)
-  ptp::design::RippleFit<kRipplePoints> fit(pitch, 0.0);
-  std::vector<const Table*> all{&t};
-  all.insert(all.end(), places.begin(), places.end());
-  // the residual the FIR leaves at each place and sample, and the table's differences there
-  const auto each = [&](auto&& f) {
-    for (const Table* p : all) {
-      const FfRows rw(p->col("xr"), n1, n2, tail_pole, r.friction, band);
-      const auto& vh = p->col("vhat");
-      for (long k = 0; k < static_cast<long>(vh.size()); ++k) {
-        const double x = rw.at(k + 1), d1 = x - rw.at(k), d2 = (rw.at(k + 2) - x) - d1;
-        if (!f(x, d1, d2, vh[static_cast<std::size_t>(k)] - ff_predict(w, rw(k)))) return false;
-      }
-    }
-    return true;
-  };
-  ptp::Status st = ptp::Status::ok;
-  each([&](double x, double d1, double d2, double res) {
-    st = fit.add(x, d1, d2, res);
-    r.ssd_places_without += res * res;
-    return !ptp::is_error(st);
-  });
-  if (!ptp::is_error(st)) st = fit.solve(r.ripple_params);
+  // the table from the harmonics' weights (the constants are the FIR's where it spans them)
+  const FfRows& r0 = rows[0];
+  std::size_t at = n + (r0.tail.empty() ? 0 : 1) + (r0.friction.empty() ? 0 : 1);
+  std::array<double, 6> g{};  // {s, c, b} of g_a, then of g_v
+  g[0] = w[at++];
+  g[1] = w[at++];
+  g[3] = w[at++];
+  g[4] = w[at++];
+  if (r0.ripple_d2) g[2] = w[at++];
+  if (r0.ripple_d1) g[5] = w[at++];
   ptp::RippleFeedforward<double, kRipplePoints, 1> block;  // the table as the block applies it
+  ptp::Status st = design.table(g, r.ripple_params);
   if (!ptp::is_error(st)) st = block.set_params(r.ripple_params);
   if (ptp::is_error(st)) {
-    r.error = std::string("the ripple fit: ") + ptp::to_string(st);
+    r.error = std::string("the ripple table: ") + ptp::to_string(st);
     return r;
   }
   r.ripple = true;
-  r.ripple_accel_amplitude = ptp::design::RippleFit<kRipplePoints>::amplitude(r.ripple_params, true);
-  r.ripple_rate_amplitude = ptp::design::RippleFit<kRipplePoints>::amplitude(r.ripple_params, false);
-  each([&](double x, double d1, double d2, double res) {
-    const double e = res - (block.accel_gain_at(x) * d2 + block.rate_gain_at(x) * d1);
-    r.ssd_places += e * e;
-    return true;
-  });
+  r.ripple_accel_amplitude = RippleDesign::amplitude(r.ripple_params, true);
+  r.ripple_rate_amplitude = RippleDesign::amplitude(r.ripple_params, false);
+  // over the first place and the others: what the blocks before the table leave, and what the
+  // table as the block applies it leaves of that
+  std::vector<const Table*> all{&t};
+  all.insert(all.end(), places.begin(), places.end());
+  for (const Table* p : all) {
+    const FfRows rw(p->col("xr"), n1, n2, tail_pole, r.friction, band);  // without the table
+    const auto& vh = p->col("vhat");
+    for (long k = 0; k < static_cast<long>(vh.size()); ++k) {
+      double x = 0, d1 = 0, d2 = 0;
+      rw.ripple_inputs(k, x, d1, d2);
+      const double res = vh[static_cast<std::size_t>(k)] - ff_predict(w, rw(k));
+      const double e = res - (block.accel_gain_at(x) * d2 + block.rate_gain_at(x) * d1);
+      r.ssd_places_without += res * res;
+      r.ssd_places += e * e;
+    }
+  }
   return r;
 }
 

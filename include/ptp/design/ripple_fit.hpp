@@ -49,6 +49,23 @@ class RippleFit {
     std::array<double, 6> w{};
     const Status st = ls_.solve(w, ridge);
     if (is_error(st)) return st;
+    const Status v = table(w, out);
+    return is_error(v) ? v : st;
+  }
+
+  /// For a fit of the ripple together with another feedforward (ptp_tune ff fits it with the
+  /// FIR): the row's harmonic columns {sin d2, cos d2, sin d1, cos d1} at x. The constants d2
+  /// and d1 are left to the other feedforward when it spans them (a FIR on increments with two
+  /// future samples does), or the joint system is singular.
+  [[nodiscard]] std::array<double, 4> harmonic_row(double x, double d1, double d2) const noexcept {
+    const double th = phase(x);
+    const double sn = std::sin(th), cs = std::cos(th);
+    return {sn * d2, cs * d2, sn * d1, cs * d1};
+  }
+  /// The tables from the six weights {s, c, b} of g_a then of g_v (in add()'s column order);
+  /// `out` is untouched unless the status is ok.
+  Status table(const std::array<double, 6>& w, RippleFeedforwardParams<M>& out) const noexcept {
+    if (!valid()) return Status::invalid_parameter;
     RippleFeedforwardParams<M> p;
     p.pitch = pitch_;
     p.origin = origin_;
@@ -60,7 +77,7 @@ class RippleFit {
     const Status v = p.validate();
     if (is_error(v)) return v;
     out = p;
-    return st;
+    return Status::ok;
   }
   /// Half the peak-to-peak of a table (g_a when `accel`, else g_v): how much the gain varies.
   [[nodiscard]] static double amplitude(const RippleFeedforwardParams<M>& p, bool accel) noexcept {
