@@ -80,7 +80,7 @@ const char* const kUsage[] = {
     "                sample from which the sign is full, the log's unit)  --ridge R (1e-6, relative)\n"
     "  --validate FILE   another move's learned cycle: its SSD is reported (held out of the fit)\n"
     "  --places F1,F2,...  the --in move learned at other places over one pitch (xr, vhat; the logs' own\n"
-    "                positions): adds RippleFeedforward's table, fitted to what the FIR misses there\n"
+    "                positions): adds RippleFeedforward's table, fitted together with the FIR\n"
     "  --ripple-pitch P  the ripple's period (a linear motor's magnet pitch) in the log's position unit"};
 
 int usage(int which, int rc) {
