@@ -75,16 +75,17 @@ LIMITS = """\
   literal: IEEE forbids folding 0 + x), and, like the SMC, stores only its state: `output()`
   recomputes c q from it (one store fewer: 115.3 to 114.3 on M4F with GCC). The last step to the
   goal of 110 (M4F, GCC) was the P and the SMC above: `PLimit::none` alone gave 110.3, the SMC's
-  single product alone 114.2, both 105.2, because with both GCC keeps the position error and the
-  P's share in caller-saved registers across the 7-tap blocks. What remains beyond the FIR: GCC
-  keeps `PositionLoop::step` out of line here (the call, returning through `s0`, and the
-  velocity argument 0 as a literal), the queue's `MirroredRing` push (head arithmetic, two
-  stores, a wrap: 10 instructions), the reload of the ring's head after the blocks, and the
-  SMC's test for its first sample. Tried and not kept: forcing `PositionLoop::step` inline
-  (before the change above: ours 118.4, P + Fir<3,4> + SMC 62.4 where it was 58.5); a
-  `step(queue, x)` overload that passes no velocity (with `PLimit::none`: ours 109.3 where it was
-  110.3, but GCC then stopped inlining P + Fir<3,4> + SMC on M4F: 53.5 to 57.4); reading the
-  ring through `window()` so that the readers share its address (113.4 before, 4 B more stack).
+  single product alone 114.2, both 105.2. With both, the loop's step is small enough that GCC
+  inlines it into its caller: no call, no velocity argument 0 as a literal, no reload of the
+  ring's head (before, GCC kept `PositionLoop::step` out of line here). What remains beyond the
+  FIR: the queue's `MirroredRing` push (head arithmetic, two stores, a wrap: 10 instructions),
+  the SMC's layer test (`vabs`, `vcmpe`, `vmrs`) and its test for its first sample, and one
+  callee-saved FPU register (`vpush`/`vpop` of d8) for the position error, which lives across the
+  7-tap blocks. Tried and not kept: forcing `PositionLoop::step` inline (before the change above:
+  ours 117.4, P + Fir<3,4> + SMC 62.4 where it was 58.5); a `step(queue, x)` overload that passes
+  no velocity (with `PLimit::none` alone: ours 109.3 where it was 110.3, but GCC then stopped
+  inlining P + Fir<3,4> + SMC on M4F: 53.5 to 57.4); reading the ring through `window()` so that
+  the readers share its address (113.4 before, 4 B more stack).
 - **CM-NCTF.** NCT lookup: `vabs`, one product, one compare that bounds the index (NaN lands on
   the last point), a conversion and the interpolation. The table stores its last point twice, so
   the top of the curve needs no branch of its own. PI: one compare of |u| serves eq. 1's freeze
