@@ -76,8 +76,9 @@ TYPED_TEST(SlidingModeTest, TheLayerEdgeAndTheSlope) {
   smc.reset();
   EXPECT_EQ(smc.step(t<T>(-8.0), t<T>(0.0)), t<T>(-100.0));
   if constexpr (ptp::scalar_traits<T>::is_fixed) {
-    // f_max / delta = 1e9 is beyond Q15.16: refused, and the block keeps its parameters
-    EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 1e-3, .f_max = 1e6}),
+    // f_max and delta fit Q15.16, f_max / delta = 60000 does not: refused, and the block keeps
+    // its parameters
+    EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 0.5, .f_max = 30000.0}),
               ptp::Status::out_of_range);
     EXPECT_STREQ(smc.last_error().field, "delta");
     smc.reset();

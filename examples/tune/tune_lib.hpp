@@ -520,7 +520,7 @@ struct FfResult {
   double tail_pole{0}, tail_gain{0};       ///< OnePoleTail (pole 0: none)
   bool friction{false};                    ///< fitted on a second cycle
   double friction_gain{0}, band{1};        ///< FrictionFeedforward (with the tail's pole)
-  double ssd{0}, ssd_also{0};              ///< on the first cycle, on the second
+  double ssd{0}, ssd_also{0};              ///< on the first cycle, on the second (with the table)
   double held_out{-1};                     ///< on the validation cycle (-1: none)
   double peak_rate{0}, peak_rate_also{0};  ///< max |increment| of each cycle's reference
   /// the ripple table (RippleFeedforward<T, kRipplePoints, 1>) when places were given
@@ -540,9 +540,8 @@ inline double peak_increment(const std::vector<double>& x) {
 /// tail, and then no friction term: it needs the pole), `band` in the log's position unit per
 /// sample, `ridge` relative (LeastSquares).
 /// With `places` (the same move learned at other places over one `pitch`, in the log's position
-/// unit; the first cycle is one place), the FIR's prediction is subtracted from each place's
-/// learned signal and design::RippleFit fits what is left into the ripple table (its point 0 at
-/// position 0; the positions are the logs' own xr).
+/// unit; the first cycle is one place), the ripple table's first harmonic is fitted together
+/// with the rest over every cycle (its point 0 at position 0; the positions are the logs' own xr).
 inline FfResult tune_ff(const Table& t, const Table* also, const Table* validation, int n1, int n2,
                         double tail_pole, double band, double ridge,
                         const std::vector<const Table*>& places = {}, double pitch = 0.0) {
