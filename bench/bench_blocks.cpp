@@ -39,6 +39,15 @@ struct Inputs {
   }
   T operator[](std::size_t i) const { return v[i & 1023u]; }
 };
+// Absolute positions in counts that change every sample, far from the origin (1e9 counts).
+struct Positions {
+  std::array<ptp::Position, 1024> v{};
+  explicit Positions(double scale) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      v[i] = ptp::Position::from_double(1e9 + scale * std::sin(0.01 * static_cast<double>(i)));
+  }
+  ptp::Position operator[](std::size_t i) const { return v[i & 1023u]; }
+};
 
 /// A block configured from its parameters; a rejected set marks the benchmark as an error.
 template <class B>
@@ -55,10 +64,11 @@ void BM_Fir(benchmark::State& st) {
   for (std::size_t i = 0; i < N1 + N2; ++i) p.w[i] = 0.5 / static_cast<double>(i + 1) * ((i % 2) ? -1 : 1);
   (void)fir.set_params(p);
   ptp::LookaheadQueue<T, N1, N2> q;
-  const Inputs<T> in(0.5);
+  const Positions in(0.5);
+  q.prime(in[0]);
   std::size_t k = 0;
   for (auto _ : st) {
-    q.push(in[k++]);
+    (void)q.push(in[k++]);
     benchmark::DoNotOptimize(fir.step(q));
   }
   st.counters["taps"] = static_cast<double>(N1 + N2);
@@ -81,10 +91,11 @@ void BM_FirIncrement(benchmark::State& st) {
   for (std::size_t i = 0; i < 18; ++i) p.c[i] = 0.1 * static_cast<double>(i) - 0.9;
   (void)fir.set_params(p);
   ptp::LookaheadQueue<T, 11, 8> q;
-  const Inputs<T> in(100.0);
+  const Positions in(100.0);
+  q.prime(in[0]);
   std::size_t k = 0;
   for (auto _ : st) {
-    q.push(in[k++]);
+    (void)q.push(in[k++]);
     benchmark::DoNotOptimize(fir.step(q));
   }
 }
@@ -112,7 +123,7 @@ void BM_Smc(benchmark::State& st) {
   const Inputs<T> in(100.0);
   std::size_t k = 0;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(s.step(in[k], in[k + 7]));
+    benchmark::DoNotOptimize(s.step(in[k] - in[k + 7]));
     ++k;
   }
 }
@@ -235,10 +246,11 @@ void BM_PFirSmc(benchmark::State& st) {  // ours: P + FirIncrement<10, 8> + tail
   (void)loop.template block<2>().set_params({.pole = 0.95, .gain = 1.0});
   (void)loop.template block<3>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0});
   Q q;
-  const Inputs<T> in(1000.0);
+  const Positions in(1000.0);
+  q.prime(in[0]);
   std::size_t k = 0;
   for (auto _ : st) {
-    q.push(in[k + 8]);
+    (void)q.push(in[k + 8]);
     benchmark::DoNotOptimize(loop.step(q, in[k]));
     ++k;
   }
@@ -256,10 +268,11 @@ void BM_PFirSmcPaper(benchmark::State& st) {  // the paper's: P + Fir<3, 4> + SM
       {.w = {-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833}});
   (void)loop.template block<2>().set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 100.0});
   Q q;
-  const Inputs<T> in(1000.0);
+  const Positions in(1000.0);
+  q.prime(in[0]);
   std::size_t k = 0;
   for (auto _ : st) {
-    q.push(in[k + 4]);
+    (void)q.push(in[k + 4]);
     benchmark::DoNotOptimize(loop.step(q, in[k]));
     ++k;
   }
@@ -288,7 +301,7 @@ void BM_CmNctf(benchmark::State& st) {
   const Inputs<T> in(1.0);
   std::size_t k = 0;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(c.step(in[k], in[k + 1], in[k + 3], in[k + 5]));
+    benchmark::DoNotOptimize(c.step(in[k] - in[k + 3], in[k + 1], in[k + 5]));
     ++k;
   }
 }

@@ -31,7 +31,10 @@
 #include <ptp/nctf_controller.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
+#include <ptp/path_generator.hpp>
+#include <ptp/periodic_generator.hpp>
 #include <ptp/pi_freeze.hpp>
+#include <ptp/position.hpp>
 #include <ptp/position_loop.hpp>
 #include <ptp/ripple_feedforward.hpp>
 #include <ptp/sliding_mode.hpp>
@@ -47,37 +50,45 @@ namespace ptp_bench {
 
 namespace rec = recorded;
 
-/// Paper 1 samples (counts): the reference `Future` samples ahead (what the generator pushes),
-/// the reference now, the measured position.
+/// Paper 1 samples: the reference `Future` samples ahead (what the generator pushes, an absolute
+/// position), the encoder's reading (a whole count) and the error e = x_r - x in the kernel's
+/// unit (what a block on its own gets from the loop).
 template <class T>
 struct In1 {
-  T ref_ahead{}, ref{}, x{};
+  ptp::Position ref_ahead{};
+  std::int32_t x{};
+  T e{};
 };
-/// Paper 2 samples (um, um/ms): reference, its rate, position, velocity, and the signals inside
-/// the CM-NCTF that ran them: the PI input u_p and the PI output u (the notch's input).
+/// Paper 2 samples: the reference and the laser's reading in its counts, and what the CM-NCTF
+/// that ran them got (the error in um, the reference rate and the velocity in um/ms) and its inner
+/// signals: the PI input u_p and the PI output u (the notch's input).
 template <class T>
 struct In2 {
-  T ref{}, ref_rate{}, x{}, v{}, up{}, u{};
+  ptp::Position ref{};
+  std::int32_t x{};
+  T e{}, ref_rate{}, v{}, up{}, u{};
 };
 
 inline constexpr std::size_t p1_samples = rec::p1_ref.size();
-inline constexpr std::size_t p2_samples = rec::p2_ref.size();
+inline constexpr std::size_t p2_samples = rec::p2_ref_counts.size();
 
 template <class T>
 constexpr std::array<In1<T>, p1_samples> p1_inputs(double scale) {
   std::array<In1<T>, p1_samples> a{};
   for (std::size_t k = 0; k < p1_samples; ++k)
-    a[k] = {ptp::from_double<T>(rec::p1_ref_ahead[k] * scale), ptp::from_double<T>(rec::p1_ref[k] * scale),
-            ptp::from_double<T>(rec::p1_x[k] * scale)};
+    a[k] = {ptp::Position::from_double(rec::p1_ref_ahead[k]), static_cast<std::int32_t>(rec::p1_x[k]),
+            ptp::from_double<T>((rec::p1_ref[k] - rec::p1_x[k]) * scale)};
   return a;
 }
 template <class T>
 constexpr std::array<In2<T>, p2_samples> p2_inputs(double scale) {
   std::array<In2<T>, p2_samples> a{};
   for (std::size_t k = 0; k < p2_samples; ++k)
-    a[k] = {ptp::from_double<T>(rec::p2_ref[k] * scale), ptp::from_double<T>(rec::p2_ref_rate[k] * scale),
-            ptp::from_double<T>(rec::p2_x[k] * scale),   ptp::from_double<T>(rec::p2_v[k] * scale),
-            ptp::from_double<T>(rec::p2_up[k] * scale),  ptp::from_double<T>(rec::p2_u[k] * scale)};
+    a[k] = {
+        ptp::Position::from_double(rec::p2_ref_counts[k]), static_cast<std::int32_t>(rec::p2_x_counts[k]),
+        ptp::from_double<T>(rec::p2_e[k] * scale),         ptp::from_double<T>(rec::p2_ref_rate[k] * scale),
+        ptp::from_double<T>(rec::p2_v[k] * scale),         ptp::from_double<T>(rec::p2_up[k] * scale),
+        ptp::from_double<T>(rec::p2_u[k] * scale)};
   return a;
 }
 /// The recorded samples of a kernel, in its own type.
@@ -102,11 +113,16 @@ template <class T>
 inline constexpr T pi_limit = ptp::from_double<T>(rec::p2_pi.output_limit);
 /// The paper's FIR (n1 = 3, n2 = 4) of its Table 3.
 inline constexpr std::array<double, 7> paper_w{-1.4118, 3.8596, -5.5755, -0.146, -2.0807, -0.8289, 6.1833};
-/// Weights for the long FIRs: alternating, decaying (the count does not depend on their values).
+/// Weights for the long FIRs: alternating, decaying, the last one making sum w = 0 (eq. 16; the
+/// count does not depend on their values, but for Q15 their coefficients on the increments stay
+/// within the narrow register's sum |c| < 2).
 template <std::size_t Taps>
 constexpr ptp::FirParams<Taps> synthetic_fir() {
   ptp::FirParams<Taps> p{};
-  for (std::size_t i = 0; i < Taps; ++i) p.w[i] = (i % 2 ? -0.5 : 0.5) / static_cast<double>(i + 1);
+  double sum = 0.0;
+  for (std::size_t i = 0; i + 1 < Taps; ++i)
+    sum += p.w[i] = (i % 2 ? -0.25 : 0.25) / static_cast<double>(i + 1);
+  p.w[Taps - 1] = -sum;
   return p;
 }
 /// The recorded CM-NCTF design resampled to M points (the same curve on another grid).
@@ -165,7 +181,7 @@ struct Kernel {
 template <class T>
 struct k_none : Kernel<T, In1> {
   ptp::Status setup() { return ptp::Status::ok; }
-  T step(const In1<T>& in) { return in.x; }
+  T step(const In1<T>& in) { return in.e; }
 };
 
 // --- paper 1 blocks --------------------------------------------------------------------------
@@ -173,7 +189,22 @@ template <class T>
 struct k_p : Kernel<T, In1> {
   ptp::PControl<T> b;
   ptp::Status setup() { return b.set_params(p1_p); }
-  T step(const In1<T>& in) { return b.step(in.ref - in.x); }
+  T step(const In1<T>& in) { return b.step(in.e); }
+};
+
+/// The same P in a PositionLoop: the error e = x_r - x formed from the absolute positions (the
+/// reference pushed, the encoder's count), exactly in integers, then converted: against k_p,
+/// what the integer error costs per step.
+template <class T>
+struct k_p_loop : Kernel<T, In1> {
+  using Q = ptp::LookaheadQueue<T, 1, 0>;
+  ptp::PositionLoop<T, Q, ptp::PControl<T>> b;
+  Q q;
+  ptp::Status setup() { return b.template block<0>().set_params(p1_p); }
+  T step(const In1<T>& in) {
+    (void)q.push(in.ref_ahead);
+    return b.step(q, ptp::Position::from_counts(in.x));
+  }
 };
 
 template <class T>
@@ -181,44 +212,46 @@ struct k_smc : Kernel<T, In1> {
   static constexpr std::array<const char*, 2> regimes{"in the layer", "saturated"};
   ptp::SlidingMode<T> b;
   ptp::Status setup() { return b.set_params(p1_smc); }
-  T step(const In1<T>& in) { return b.step(in.ref, in.x); }
+  T step(const In1<T>& in) { return b.step(in.e); }
   [[nodiscard]] unsigned regime() const { return ptp::abs(b.surface()) >= smc_delta<T> ? 1u : 0u; }
 };
 
 /// The FIR kernels' check on the target itself (block_verify.cpp runs verify() after the counts, and
 /// count.cmake fails on a mismatch): Fir<S, N1, N2> and its LookaheadQueue against a plain loop
-/// over a shift delay line, on a stimulus of pseudo-random raw values with the extremes mixed in,
-/// for weights w. Fixed point: an int64 sum of raw products, rounded ties toward +inf and
-/// saturated (fixed.hpp's rule); floating point: the products summed in tap order. Returns the
-/// number of outputs that differ. It reaches the code a core selects for itself (the dual-MAC
-/// SMLAD path on ARMv7E-M and ARMv8-M mainline) that the host tests cannot run.
+/// over a shift delay line of the queue's increments, on a stimulus of pseudo-random increments
+/// with the extremes mixed in, for weights w. Fixed point: an int64 sum of raw products, rounded
+/// ties toward +inf and saturated (fixed.hpp's rule); floating point: the products summed in tap
+/// order. Returns the number of outputs that differ. It reaches the code a core selects for itself
+/// (the dual-MAC SMLAD path on ARMv7E-M and ARMv8-M mainline) that the host tests cannot run.
 template <class S, std::size_t N1, std::size_t N2, ptp::FirSum Sum = ptp::FirSum::by_weights>
 unsigned fir_mismatches(const ptp::FirParams<N1 + N2>& w) {
-  constexpr std::size_t n = N1 + N2;
+  constexpr std::size_t n = N1 + N2 - 1;  // taps on the increments
   ptp::Fir<S, N1, N2, Sum> f;
   ptp::LookaheadQueue<S, N1, N2> q;
-  if (!ptp::is_ok(f.set_params(w))) return 1;
+  if (ptp::is_error(f.set_params(w))) return 1;
   std::array<S, n> line{};
   std::uint32_t seed = 12345u;
+  ptp::Position x{};
   unsigned bad = 0;
   for (unsigned k = 0; k < 600; ++k) {
     seed = seed * 1664525u + 1013904223u;
-    S x{};
+    std::int64_t d = 0;  // the increment, Q32.32 counts
     if constexpr (ptp::scalar_traits<S>::is_fixed) {
       using R = typename S::storage_type;
       const unsigned pick = (seed >> 8) % 8u;  // 1 in 4 an extreme: min() (-max() once queued), max()
       R r = static_cast<R>(static_cast<std::int32_t>(seed) >> (32 - 8 * static_cast<int>(sizeof(R))));
       if (pick == 0) r = std::numeric_limits<R>::min();
       if (pick == 1) r = std::numeric_limits<R>::max();
-      x = S::from_raw(r);
+      d = static_cast<std::int64_t>(r) * (std::int64_t{1} << (32 - S::frac_bits));
     } else {
-      x = static_cast<S>(static_cast<std::int32_t>(seed >> 8) - 8388608) / static_cast<S>(4096);
+      d = static_cast<std::int64_t>(static_cast<std::int32_t>(seed >> 8) - 8388608) * (std::int64_t{1} << 20);
     }
-    q.push(x);
+    x = x + ptp::Displacement::from_raw(d);
+    (void)q.push(x);
     const S got = f.step(q);
-    const S xin = ptp::safe_input(x);  // what the queue stores
+    const S din = q.increment(static_cast<int>(N2));  // what the queue stores
     for (std::size_t i = 0; i + 1 < n; ++i) line[i] = line[i + 1];
-    line[n - 1] = xin;
+    line[n - 1] = din;
     S want{};
     if constexpr (ptp::scalar_traits<S>::is_fixed) {
       using R = typename S::storage_type;
@@ -232,7 +265,7 @@ unsigned fir_mismatches(const ptp::FirParams<N1 + N2>& w) {
       want = f.coefficients()[0] * line[0];
       for (std::size_t i = 1; i < n; ++i) want += f.coefficients()[i] * line[i];
     }
-    if (!(got == want)) ++bad;
+    if (k >= n && !(got == want)) ++bad;  // from the first full window
   }
   return bad;
 }
@@ -281,11 +314,17 @@ unsigned dot_and_shift_mismatches() {
   }
   return bad;
 }
-/// Weights whose sum of |w| is past the narrow register's bound (the wide, saturating path).
+/// Weights whose coefficients on the increments sum |c| past the narrow register's bound (the
+/// wide, saturating path): c alternates 0.95, -0.9, ...
 template <std::size_t Taps>
 constexpr ptp::FirParams<Taps> heavy_fir() {
   ptp::FirParams<Taps> p{};
-  for (std::size_t i = 0; i < Taps; ++i) p.w[i] = (i % 2 ? -0.9 : 0.95);
+  std::array<double, Taps - 1> c{};
+  for (std::size_t i = 0; i + 1 < Taps; ++i) c[i] = (i % 2 ? -0.9 : 0.95);
+  // w_0 = -c_0, w_i = c_{i-1} - c_i, w_last = c_last: sum w = 0, and c back from it
+  p.w[0] = -c[0];
+  for (std::size_t i = 1; i + 1 < Taps; ++i) p.w[i] = c[i - 1] - c[i];
+  p.w[Taps - 1] = c[Taps - 2];
   return p;
 }
 
@@ -304,7 +343,7 @@ struct FirKernel : Kernel<T, In1> {
     }
   }
   T step(const In1<T>& in) {
-    q.push(in.ref_ahead);
+    (void)q.push(in.ref_ahead);
     return b.step(q);
   }
 };
@@ -323,15 +362,18 @@ struct k_fir_16_16 : FirKernel<T, 16, 16> {};
 template <class T>
 struct k_fir_32_32 : FirKernel<T, 32, 32> {};
 
-/// The 7-tap FIR in Q15 (inputs scaled into [-1, 1): 2^-13 per count) with the sum register Sum.
+/// The 7-tap FIR in Q15 (the queue scales counts into [-1, 1): 2^-13 per count) with the sum
+/// register Sum.
 template <ptp::FirSum Sum>
 struct FirQ15Kernel : Kernel<ptp::q15, In1> {
   static constexpr double input_scale = 1.0 / 8192.0;
   ptp::Fir<Scalar, 3, 4, Sum> b;
-  ptp::LookaheadQueue<Scalar, 3, 4> q;
-  ptp::Status setup() { return b.set_params(synthetic_fir<7>()); }
+  ptp::LookaheadQueue<Scalar, 3, 4, ptp::Units::scaled> q;
+  ptp::Status setup() {
+    return ptp::worst(b.set_params(synthetic_fir<7>()), q.set_params({.units_per_count = input_scale}));
+  }
   Scalar step(const Input& in) {
-    q.push(in.ref_ahead);
+    (void)q.push(in.ref_ahead);
     return b.step(q);
   }
 };
@@ -367,7 +409,7 @@ struct k_fir_inc : Kernel<T, In1> {
     return b.set_params(p);
   }
   T step(const In1<T>& in) {
-    q.push(in.ref_ahead);
+    (void)q.push(in.ref_ahead);
     return b.step(q);
   }
 };
@@ -381,7 +423,7 @@ struct k_ripple : Kernel<T, In1> {
   ptp::LookaheadQueue<T, 2, 2> q;
   ptp::Status setup() {
     ptp::RippleFeedforwardParams<64> p{};
-    p.pitch = 32000.0;
+    p.pitch_counts = 32000.0;
     for (std::size_t i = 0; i < 64; ++i) {
       const double tri = (i < 32 ? static_cast<double>(i) : static_cast<double>(64 - i)) / 32.0;  // 0..1..0
       p.accel_gain[i] = 0.25 + 0.56 * (2.0 * tri - 1.0);
@@ -390,7 +432,7 @@ struct k_ripple : Kernel<T, In1> {
     return b.set_params(p);
   }
   T step(const In1<T>& in) {
-    q.push(in.ref_ahead);
+    (void)q.push(in.ref_ahead);
     return b.step(q);
   }
 };
@@ -403,7 +445,7 @@ struct k_friction : Kernel<T, In1> {
   ptp::LookaheadQueue<T, 1, 1> q;
   ptp::Status setup() { return b.set_params({.pole = 0.951229, .gain = 23.4, .rate_band = 1.0}); }
   T step(const In1<T>& in) {
-    q.push(in.ref_ahead);
+    (void)q.push(in.ref_ahead);
     return b.step(q);
   }
 };
@@ -420,7 +462,7 @@ struct IlcKernel : Kernel<T, In1> {
     return b.set_params({.k = 3.2768, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0});
   }
   T step(const In1<T>& in) {
-    const T v = b.step(in.ref - in.x);
+    const T v = b.step(in.e);
     ended = b.position() >= N;
     if (ended) (void)b.end_cycle();
     return v;
@@ -449,8 +491,8 @@ struct k_pfirsmc_paper : Kernel<T, In1> {
                                  b.template get<ptp::SlidingMode<T>>().set_params(s)));
   }
   T step(const In1<T>& in) {
-    q.push(in.ref_ahead);
-    return b.step(q, in.x);
+    (void)q.push(in.ref_ahead);
+    return b.step(q, ptp::Position::from_counts(in.x));  // an encoder's whole count
   }
   [[nodiscard]] unsigned regime() const {
     return ptp::abs(b.template get<ptp::SlidingMode<T>>().surface()) >= smc_delta<T> ? 1u : 0u;
@@ -476,8 +518,8 @@ struct k_pfirsmc_ours : Kernel<T, In1> {
                                  b.template get<ptp::SlidingMode<T>>().set_params(p1_smc)));
   }
   T step(const In1<T>& in) {
-    q.push(in.ref_ahead);
-    return b.step(q, in.x);
+    (void)q.push(in.ref_ahead);
+    return b.step(q, ptp::Position::from_counts(in.x));  // an encoder's whole count
   }
   [[nodiscard]] unsigned regime() const {
     return ptp::abs(b.template get<ptp::SlidingMode<T>>().surface()) >= smc_delta<T> ? 1u : 0u;
@@ -496,7 +538,7 @@ struct NctKernel : Kernel<T, In2> {
     return configure_block<&p2_nct<M>>(b);
   }
   T step(const In2<T>& in) {
-    last_e = in.ref - in.x;
+    last_e = in.e;
     return b.rate(last_e);
   }
   [[nodiscard]] unsigned regime() const { return ptp::abs(last_e) >= end ? 1u : 0u; }
@@ -525,7 +567,7 @@ struct k_notch : Kernel<T, In2> {
   static constexpr std::array<const char*, 3> regimes{"off", "on", "fading out"};
   ptp::ConditionalNotch<T> b;
   ptp::Status setup() { return b.set_params(rec::p2_notch); }
-  T step(const In2<T>& in) { return b.step(in.u, in.ref - in.x, in.ref_rate); }
+  T step(const In2<T>& in) { return b.step(in.u, in.e, in.ref_rate); }
   [[nodiscard]] unsigned regime() const { return b.active() ? 1u : b.fading() ? 2u : 0u; }
 };
 
@@ -545,82 +587,141 @@ struct k_cm_nctf : Kernel<T, In2> {
   using Nctf = ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion>;
   Nctf b;
   ptp::Status setup() { return configure_block<&p2_nctf>(b); }
-  T step(const In2<T>& in) { return b.step(in.ref, in.ref_rate, in.x, in.v); }
+  T step(const In2<T>& in) { return b.step(in.e, in.ref_rate, in.v); }
   [[nodiscard]] unsigned regime() const { return nctf_regime(b); }
 };
 
-/// The same CM-NCTF composed in a PositionLoop: the reference rate from the queue.
+/// The same CM-NCTF composed in a PositionLoop: the error and the reference rate from the
+/// positions in the laser's counts (the queue scales them to um).
 template <class T>
 struct k_cm_nctf_loop : Kernel<T, In2> {
   static constexpr auto regimes = nctf_regimes;
   using Nctf = ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion>;
-  using Q = ptp::LookaheadQueue<T, 2, 0>;
+  using Q = ptp::LookaheadQueue<T, 2, 0, ptp::Units::scaled>;
   ptp::PositionLoop<T, Q, Nctf> b;
   Q q;
   ptp::Status setup() {
-    return ptp::worst(configure_block<&p2_nctf>(b.template get<Nctf>()),
-                      b.set_params({.rate_scale = rec::p2_pi.sample_rate_hz * 1e-3}));  // per ms
+    return ptp::worst(ptp::worst(configure_block<&p2_nctf>(b.template get<Nctf>()),
+                                 b.set_params({.rate_scale = rec::p2_pi.sample_rate_hz * 1e-3})),  // per ms
+                      q.set_params({.units_per_count = rec::p2_laser_count_um}));
   }
   T step(const In2<T>& in) {
-    q.push(in.ref);
-    return b.step(q, in.x, in.v);
+    (void)q.push(in.ref);
+    return b.step(q, ptp::Position::from_counts(in.x), in.v);  // the laser's whole count
   }
   [[nodiscard]] unsigned regime() const { return nctf_regime(b.template get<Nctf>()); }
 };
 
+// --- the reference generators --------------------------------------------------------------
+/// A generator's step: the reference of the next sample (the input is not used). Planned at
+/// thread level (double math) in setup(); every step is in motion (the move spans the samples).
+template <class T, class G>
+struct GeneratorKernel : Kernel<T, In1> {
+  G g;
+  ptp::Position step(const In1<T>&) { return g.step(); }
+};
+/// 1 m in 0.4 s at 1 kHz in 1 nm counts, from a count near the int32 wrap: eq. 20 (a quintic).
+inline constexpr ptp::SamplingParams gen_sampling{.counts_per_unit = 1e9, .period = 1e-3};
+inline constexpr ptp::Position gen_origin = ptp::Position::from_counts(std::int32_t{2147000000});
+template <class T>
+struct k_gen_poly5 : GeneratorKernel<T, ptp::PathGenerator<3>> {
+  ptp::Status setup() { return this->g.plan(ptp::Poly5Move{0.0, 1.0, 0.4}, gen_origin, gen_sampling); }
+};
+/// 1 m jerk-limited (2.5 m/s, 20 m/s^2, 400 m/s^3: seven phases, cubics), the same counts.
+template <class T>
+struct k_gen_limited : GeneratorKernel<T, ptp::PathGenerator<9>> {
+  ptp::Status setup() {
+    return this->g.plan(ptp::LimitedMove{0.0, 1.0, 2.5, 20.0, 400.0}, gen_origin, gen_sampling);
+  }
+};
+/// Two overlapping eq. 20 moves (their sum a quintic on each piece), the same counts.
+template <class T>
+struct k_gen_sequence : GeneratorKernel<T, ptp::PathGenerator<6>> {
+  ptp::Status setup() {
+    ptp::MoveSequence<2> m(0.0);
+    const ptp::Status s = ptp::worst(m.add({0.0, 0.5, 0.3}), m.add({0.1, -0.25, 0.3}));
+    return ptp::worst(s, this->g.plan(m, gen_origin, gen_sampling));
+  }
+};
+/// A 0.25 m sine at 2 Hz (1 kHz, 1 nm counts).
+template <class T>
+struct k_gen_sine : GeneratorKernel<T, ptp::PeriodicGenerator> {
+  ptp::Status setup() { return this->g.plan(ptp::Sine{0.25, 2.0, 0.3, 0.0}, gen_origin, gen_sampling); }
+};
+/// A 0.25 m triangle, 0.5 s period (1 kHz, 1 nm counts).
+template <class T>
+struct k_gen_triangle : GeneratorKernel<T, ptp::PeriodicGenerator> {
+  ptp::Status setup() { return this->g.plan(ptp::Triangle{0.25, 0.5, 0.1, 0.0}, gen_origin, gen_sampling); }
+};
+
 // --- hand-written peers (what an engineer writes without a library) --------------------------
-/// A 7-tap FIR on a shift delay line, fully unrolled; float, or Q15.16 raw integers with an
-/// int64 sum on the FPU-less cores. No input clamp, no saturation: the plain version.
+/// A 7-tap FIR on the window relative to the current reference, as an engineer writes it for an
+/// absolute count: the increment formed from the last count (a 64-bit difference), six
+/// increments on a shift delay line, fully unrolled; float, or Q15.16 raw integers with an int64
+/// sum on the FPU-less cores. No saturation, no check: the plain version.
 template <class T>
 struct k_hand_fir : Kernel<T, In1> {
   static constexpr bool fixed = ptp::scalar_traits<T>::is_fixed;
   using Raw = std::conditional_t<fixed, std::int32_t, T>;
-  std::array<Raw, 7> w{}, x{};
+  std::array<Raw, 6> c{}, x{};
+  std::uint64_t last{0};
   ptp::Status setup() {
-    for (std::size_t i = 0; i < 7; ++i) {
+    ptp::Fir<T, 3, 4> f;  // the same coefficients on the increments as the block's
+    ptp::FirParams<7> w{};
+    w.w = paper_w;
+    const ptp::Status s = f.set_params(w);
+    for (std::size_t i = 0; i < 6; ++i) {
       if constexpr (fixed)
-        w[i] = ptp::from_double<T>(paper_w[i]).raw();
+        c[i] = f.coefficients()[i].raw();
       else
-        w[i] = static_cast<T>(paper_w[i]);
+        c[i] = f.coefficients()[i];
     }
-    return ptp::Status::ok;
+    return s;
   }
   T step(const In1<T>& in) {
+    const auto d = static_cast<std::int64_t>(in.ref_ahead.raw() - last);
+    last = in.ref_ahead.raw();
 #pragma GCC unroll 8
-    for (std::size_t i = 0; i + 1 < 7; ++i) x[i] = x[i + 1];
+    for (std::size_t i = 0; i + 1 < 6; ++i) x[i] = x[i + 1];
     if constexpr (fixed) {
-      x[6] = in.ref_ahead.raw();
+      x[5] = static_cast<std::int32_t>(d >> 16);
       std::int64_t acc = 0;
 #pragma GCC unroll 8
-      for (std::size_t i = 0; i < 7; ++i) acc += static_cast<std::int64_t>(w[i]) * x[i];
+      for (std::size_t i = 0; i < 6; ++i) acc += static_cast<std::int64_t>(c[i]) * x[i];
       return T::from_raw(static_cast<std::int32_t>(acc >> 16));
     } else {
-      x[6] = in.ref_ahead;
+      x[5] = static_cast<T>(static_cast<std::int32_t>(d >> 32)) +
+             static_cast<T>(static_cast<std::uint32_t>(d)) * static_cast<T>(0x1p-32);
       T acc = 0;
 #pragma GCC unroll 8
-      for (std::size_t i = 0; i < 7; ++i) acc += w[i] * x[i];
+      for (std::size_t i = 0; i < 6; ++i) acc += c[i] * x[i];
       return acc;
     }
   }
 };
 
-/// A 7-tap Q15 FIR with an int32 accumulator (CMSIS-style q15 arithmetic, one sample).
+/// The same 7-tap FIR in Q15 with an int32 accumulator (CMSIS-style q15 arithmetic, one sample),
+/// counts scaled by 2^-13 (the increment's raw value is the Q32.32 difference shifted by 30).
 template <class>
 struct k_hand_fir_q15 : Kernel<ptp::q15, In1> {
   static constexpr double input_scale = 1.0 / 8192.0;
-  std::array<std::int16_t, 7> w{}, x{};
+  std::array<std::int16_t, 6> c{}, x{};
+  std::uint64_t last{0};
   ptp::Status setup() {
-    const auto p = synthetic_fir<7>();
-    for (std::size_t i = 0; i < 7; ++i) w[i] = ptp::from_double<Scalar>(p.w[i]).raw();
-    return ptp::Status::ok;
+    ptp::Fir<Scalar, 3, 4> f;
+    const ptp::Status s = f.set_params(synthetic_fir<7>());
+    for (std::size_t i = 0; i < 6; ++i) c[i] = f.coefficients()[i].raw();
+    return s;
   }
   Scalar step(const Input& in) {
+    const auto d = static_cast<std::int64_t>(in.ref_ahead.raw() - last);
+    last = in.ref_ahead.raw();
 #pragma GCC unroll 8
-    for (std::size_t i = 0; i + 1 < 7; ++i) x[i] = x[i + 1];
-    x[6] = in.ref_ahead.raw();
+    for (std::size_t i = 0; i + 1 < 6; ++i) x[i] = x[i + 1];
+    x[5] = static_cast<std::int16_t>(d >> 30);
     std::int32_t acc = 0;
 #pragma GCC unroll 8
-    for (std::size_t i = 0; i < 7; ++i) acc += static_cast<std::int32_t>(w[i]) * x[i];
+    for (std::size_t i = 0; i < 6; ++i) acc += static_cast<std::int32_t>(c[i]) * x[i];
     acc = (acc + (1 << 14)) >> 15;
     acc = acc > 32767 ? 32767 : acc < -32768 ? -32768 : acc;
     return Scalar::from_raw(static_cast<std::int16_t>(acc));

@@ -8,7 +8,8 @@
 //   ptp_record_inputs --check F  exit 1 when F differs from what the simulation gives now
 //
 // Paper 1 (counts, 1 kHz): the stage under P + FirIncrement<10,8> + tail + SMC, two moves of
-// case 2 (2 mm out, 4 mm back). Paper 2 (um, um/ms, 5 kHz): the X axis under CM-NCTF as the
+// case 2 (2 mm out, 4 mm back). Paper 2 (the laser's and the motor encoder's counts, and what
+// the controller got from them in um and um/ms, 5 kHz): the X axis under CM-NCTF as the
 // design procedure builds it, with the paper's law (no JumpGate), a 100 um step (current saturated, PI
 // frozen, then settling until the notch switches on), a 1 um step (the notch fades out and comes back) and
 // the start of the 5 mm circle (tracking). The design itself (NCT, PI, notch) is written out too: the kernels
@@ -75,34 +76,40 @@ void paper2_samples(std::ostringstream& o) {
   paper_law.gate_jumps = false;
   const Design d = run_design(Machine::paper(Friction::lugre), paper_law);
   ptp_examples::require(d.status, "paper 2 design");
-  std::vector<double> xr, rate, x, v, up, u;
-  const auto take = [&](const AxisRef& r, std::size_t n, double shift) {
+  std::vector<double> xr, x, e, rate, v, up, u;
+  const auto take = [&](const AxisRef& r, std::size_t n, double shift_counts) {
     const AxisRef hold{};
     const XYTrace tr = run_xy<double>(d, Ctrl::cm_nctf, r, hold, static_cast<double>(n) * kT);
     // the same controller replayed on its own inputs gives its inner signals exactly
     ptp::NctfController<double, kNct, ptp::nctf::ContinuousMotion> c;
     ptp_examples::configure(c, d.params);
     for (std::size_t k = 0; k < n; ++k) {
-      const double rk = k > 0 ? (tr.xr[k] - tr.xr[k - 1]) / kT : 0.0;
-      if (c.step(tr.xr[k], rk, tr.x[k], tr.vx[k]) != tr.ux[k]) {
+      if (c.step(tr.ex[k], tr.rate_x[k], tr.vx[k]) != tr.ux[k]) {
         std::fprintf(stderr, "ptp_record_inputs: the replayed controller differs from the run at %zu\n", k);
         std::exit(1);
       }
-      xr.push_back(tr.xr[k] + shift);
-      rate.push_back(rk);
-      x.push_back(tr.x[k] + shift);
+      xr.push_back(tr.xr_counts[k] + shift_counts);
+      x.push_back(tr.x_counts[k] + shift_counts);
+      e.push_back(tr.ex[k]);
+      rate.push_back(tr.rate_x[k]);
       v.push_back(tr.vx[k]);
       up.push_back(c.nct_deviation());
       u.push_back(c.pi().output());
     }
   };
+  const double shift = std::nearbyint(100.0 / d.machine.laser_count_um(true));  // 100 um in counts
   take(AxisRef{AxisRef::step, {}, {}, 0.0, 100.0, 2.0}, 700, 0.0);  // saturation, freeze, notch on
-  take(AxisRef{AxisRef::step, {}, {}, 0.0, 1.0, 1.0}, 300, 100.0);  // fade out, back on
+  take(AxisRef{AxisRef::step, {}, {}, 0.0, 1.0, 1.0}, 300, shift);  // fade out, back on
   take(circle_axis(5000.0, 0.5, false), 300, 0.0);                  // tracking
-  o << "// paper 2: " << xr.size() << " samples at 5 kHz, um and um/ms (the X axis)\n";
-  array(o, "p2_ref", xr);
+  o << "// paper 2: " << xr.size()
+    << " samples at 5 kHz on the X axis: the reference and the laser in its\n"
+       "// counts (from the axis's origin), and what the controller got: the error in um, the\n"
+       "// reference rate and the velocity in um/ms; its inner signals\n";
+  o << "inline constexpr double p2_laser_count_um = " << num(d.machine.laser_count_um(true)) << ";\n";
+  array(o, "p2_ref_counts", xr);
+  array(o, "p2_x_counts", x);
+  array(o, "p2_e", e);
   array(o, "p2_ref_rate", rate);
-  array(o, "p2_x", x);
   array(o, "p2_v", v);
   array(o, "p2_up", up);
   array(o, "p2_u", u);

@@ -204,13 +204,14 @@ endforeach()
 # machine without the packages: .ci/run checks that path on every run.
 find_program(PTP_ARM_GXX NAMES arm-none-eabi-g++ NO_CMAKE_SYSTEM_PATH)
 find_program(PTP_ARM_NM NAMES arm-none-eabi-nm NO_CMAKE_SYSTEM_PATH)
+find_program(PTP_ARM_OBJDUMP NAMES arm-none-eabi-objdump NO_CMAKE_SYSTEM_PATH)
 find_program(PTP_QEMU NAMES qemu-system-arm NO_CMAKE_SYSTEM_PATH)
 # The second firmware compiler: Clang with LLD (cmake/arm-clang.cmake), on the same newlib.
 find_program(PTP_FW_CLANGXX NAMES clang++ clang++-14 NO_CMAKE_SYSTEM_PATH)
 find_program(PTP_FW_LLD NAMES ld.lld ld.lld-14 NO_CMAKE_SYSTEM_PATH)
 set(fw_missing "")
 set(fw_packages "")
-if(NOT PTP_ARM_GXX OR NOT PTP_ARM_NM)
+if(NOT PTP_ARM_GXX OR NOT PTP_ARM_NM OR NOT PTP_ARM_OBJDUMP)
   list(APPEND fw_missing arm-none-eabi-g++)
   list(APPEND fw_packages gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi
                           binutils-arm-none-eabi)
@@ -245,6 +246,10 @@ set(fw_tools -DQEMU=${PTP_QEMU} -DNM=${PTP_ARM_NM})
 # The counted kernels (examples/firmware/probes.csv) and the trace counter.
 add_executable(ptp_trace_count firmware/trace_count.cpp)
 target_link_libraries(ptp_trace_count PRIVATE ptp_strict)
+# The call graph of a board example's control interrupt, from its disassembly (no soft-double).
+add_executable(ptp_no_double firmware/no_double.cpp)
+target_link_libraries(ptp_no_double PRIVATE ptp_strict)
+target_compile_features(ptp_no_double PRIVATE cxx_std_20)
 file(STRINGS ${PTP_FW_DIR}/probes.csv fw_probe_rows REGEX "^[a-z0-9_]+,(yes|no),")
 set(fw_kernels "")
 foreach(row IN LISTS fw_probe_rows)
@@ -304,6 +309,30 @@ foreach(core IN LISTS PTP_CORES)
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
       list(APPEND fw_tests firmware.${ex}.${tag} firmware.noheap.${ex}.${tag})
     endforeach()
+    # the board examples' control interrupts reach no soft-double routine: on the M4F (both
+    # compilers) and on the M0+ (GCC: its board images, docs/firmware.md)
+    if(core STREQUAL "m4f" OR (core STREQUAL "m0plus" AND cc STREQUAL "gcc"))
+      set(roots_fw_board "TIM2_IRQHandler;.*on_error.*")  # fw_board's error hook: called through a pointer
+      set(roots_fw_board_ilc "TIM2_IRQHandler")
+      foreach(ex fw_board fw_board_ilc)
+        add_test(NAME firmware.no_double.${ex}.${tag}
+                 COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf -DOBJDUMP=${PTP_ARM_OBJDUMP}
+                         "-DROOTS=${roots_${ex}}" -DCHECKER=$<TARGET_FILE:ptp_no_double>
+                         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/no-double-${tag}
+                         -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/no_double.cmake)
+        list(APPEND fw_tests firmware.no_double.${ex}.${tag})
+      endforeach()
+    endif()
+    if(core STREQUAL "m0plus" AND cc STREQUAL "gcc")  # the board examples in Q15.16, run on the M4 board
+      add_test(NAME firmware.board_mailbox.${tag}
+               COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_board.elf -DMODE=mailbox -DQEMU=${PTP_QEMU}
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board.cmake)
+      add_test(NAME firmware.board_ilc.${tag}
+               COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_board_ilc.elf -DMODE=ilc -DQEMU=${PTP_QEMU}
+                       -DHOST=$<TARGET_FILE:fw_learn_run_host_fixed>
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board.cmake)
+      list(APPEND fw_tests firmware.board_mailbox.${tag} firmware.board_ilc.${tag})
+    endif()
     if(core STREQUAL "m4f")  # the STM32F405 board example and its negative control
       foreach(mode mailbox torn)
         set(elf fw_board)

@@ -50,7 +50,7 @@ constinit Nctf<float> g_nctf_float = ptp::make_configured<Nctf<float>>(kNctf);
 template <class T>
 using FirLoop = ptp::PositionLoop<T, ptp::LookaheadQueue<T, 3, 4>, ptp::PControl<T>, ptp::Fir<T, 3, 4>,
                                   ptp::SlidingMode<T>>;
-constexpr ptp::FirParams<7> kFir{.w = {0.02, -0.11, 0.5, 0.9, -0.6, 0.3, -0.05}};
+constexpr ptp::FirParams<7> kFir{.w = {0.02, -0.11, 0.5, 0.9, -0.6, 0.3, -1.01}};  // sum w = 0
 template <class T>
 consteval FirLoop<T> make_fir_loop() {
   FirLoop<T> l;
@@ -78,9 +78,9 @@ void same_steps(Nctf<T>& at_compile_time, double tol) {
     const double x = 0.5 * std::sin(0.003 * k) + (k > 2000 ? 0.1 : 0.0);  // moves, then rests near 0.1
     const double r = k > 2000 ? 0.1 : 0.5 * std::sin(0.003 * k + 0.01);
     const double rate = k > 2000 ? 0.0 : 0.5 * 0.003 * 5.0 * std::cos(0.003 * k);
-    const T a = at_compile_time.step(ptp::from_double<T>(r), ptp::from_double<T>(rate),
-                                     ptp::from_double<T>(x), ptp::from_double<T>(rate * 0.9));
-    const T b = at_run_time.step(ptp::from_double<T>(r), ptp::from_double<T>(rate), ptp::from_double<T>(x),
+    const T a = at_compile_time.step(ptp::from_double<T>(r - x), ptp::from_double<T>(rate),
+                                     ptp::from_double<T>(rate * 0.9));
+    const T b = at_run_time.step(ptp::from_double<T>(r - x), ptp::from_double<T>(rate),
                                  ptp::from_double<T>(rate * 0.9));
     ASSERT_NEAR(d(a), d(b), tol) << "step " << k;
   }
@@ -99,10 +99,10 @@ void same_fir_loop(FirLoop<T>& at_compile_time) {
       ptp::Status::ok);
   ptp::LookaheadQueue<T, 3, 4> qa, qb;
   for (int k = 0; k < 500; ++k) {
-    const T ref = ptp::from_double<T>(20.0 * std::sin(0.02 * k));
-    qa.push(ref);
-    qb.push(ref);
-    const T x = ptp::from_double<T>(19.0 * std::sin(0.02 * k - 0.05));
+    const ptp::Position ref = ptp::Position::from_double(20.0 * std::sin(0.02 * k));
+    (void)qa.push(ref);
+    (void)qb.push(ref);
+    const ptp::Position x = ptp::Position::from_double(19.0 * std::sin(0.02 * k - 0.05));
     ASSERT_EQ(d(at_compile_time.step(qa, x)), d(at_run_time.step(qb, x))) << "step " << k;
   }
 }

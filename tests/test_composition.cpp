@@ -98,17 +98,16 @@ TYPED_TEST(CompositionAllTypes, ComposedNctfEqualsTheHandWiredController) {
   ptp::test::configure(loop.template get<ptp::NctfController<T, kM>>(), p);
   auto hand = configured<ptp::NctfController<T, kM>>(p);
   Q q;
-  q.prime(T{});
-  T prev_ref{};
+  q.prime(ptp::Position{});
   const T scale = ptp::from_double<T>(1.0 / paper2::kT);
   for (int k = 0; k < 2000; ++k) {
-    const T xr = ptp::from_double<T>(5.0 * std::sin(0.003 * k));
-    const T x = ptp::from_double<T>(5.0 * std::sin(0.003 * k - 0.01) + 0.001 * (k % 7));
+    const auto xr = ptp::Position::from_double(5.0 * std::sin(0.003 * k));
+    const auto x = ptp::Position::from_double(5.0 * std::sin(0.003 * k - 0.01) + 0.001 * (k % 7));
     const T v = ptp::from_double<T>(0.015 * std::cos(0.003 * k));
-    if (k > 0) q.push(xr);
+    if (k > 0) (void)q.push(xr);
     const T u = loop.step(q, x, v);
-    const T want = hand.step(q.current(), (q.current() - prev_ref) * scale, x, v);
-    prev_ref = q.current();
+    bool sat = false;
+    const T want = hand.step(q.error(x, sat), q.increment(0) * scale, v);
     ASSERT_EQ(u, want) << k;
     ASSERT_EQ(loop.output(), u);
   }
@@ -121,8 +120,8 @@ TEST(Composition, PidIsABlockToo) {
   ptp::test::configure(loop.get<ptp::PidAntiWindup<double>>(),
                        {.kp = 2.0, .ki_per_s = 1.0, .kd = 0.5, .output_limit = 10.0, .sample_rate_hz = 10.0});
   Q q;
-  q.prime(1.0);
-  EXPECT_DOUBLE_EQ(loop.step(q, 0.0, 2.0), 2.0 * 1.0 - 0.5 * 2.0);  // KP e - KD v, integral 0
+  q.prime(ptp::test::pos(1.0));
+  EXPECT_DOUBLE_EQ(loop.step(q, ptp::test::pos(0.0), 2.0), 2.0 * 1.0 - 0.5 * 2.0);  // KP e - KD v, integral 0
   EXPECT_DOUBLE_EQ(loop.output(), 1.0);
 }
 
@@ -133,13 +132,13 @@ TEST(Composition, BlocksSeeThePreviousCommand) {
   ptp::test::configure(loop.get<ptp::PControl<double>>(), {.kp = 2.0});
   ptp::test::configure(loop.get<DisturbanceObserver<double>>(), {.inertia = 0.0, .gain = 0.5});
   Q q;
-  q.prime(1.0);
-  const double u0 = loop.step(q, 0.0);
+  q.prime(ptp::test::pos(1.0));
+  const double u0 = loop.step(q, ptp::test::pos(0.0));
   EXPECT_DOUBLE_EQ(loop.get<DisturbanceObserver<double>>().u_prev_seen(), 0.0);  // after reset: 0
-  (void)loop.step(q, 0.0);
+  (void)loop.step(q, ptp::test::pos(0.0));
   EXPECT_DOUBLE_EQ(loop.get<DisturbanceObserver<double>>().u_prev_seen(), u0);
   loop.reset();
-  (void)loop.step(q, 0.0);
+  (void)loop.step(q, ptp::test::pos(0.0));
   EXPECT_DOUBLE_EQ(loop.get<DisturbanceObserver<double>>().u_prev_seen(), 0.0);
 }
 
@@ -149,7 +148,7 @@ TEST(Composition, BlocksSeeThePreviousCommand) {
 template <bool WithDob>
 double error_under_load() {
   using T = double;
-  using Q = ptp::LookaheadQueue<T, 2, 0>;
+  using Q = ptp::LookaheadQueue<T, 2, 0, ptp::Units::scaled>;  // um from the laser's 1.24 nm counts
   using Nctf = ptp::NctfController<T, kM>;
   using Dob = DisturbanceObserver<T>;
   using Loop = std::conditional_t<WithDob, ptp::PositionLoop<T, Q, Nctf, Dob>, ptp::PositionLoop<T, Q, Nctf>>;
@@ -172,11 +171,14 @@ double error_under_load() {
   EXPECT_EQ(axis.set_params(bp), ptp::Status::ok);
   paper2::EncoderVelocity enc;
   Q q;
-  q.prime(0.0);
+  EXPECT_EQ(q.set_params({.units_per_count = 1.24e-3}), ptp::Status::ok);
+  q.prime(ptp::Position{});
   double peak = 0;
   for (int k = 0; k < 1500; ++k) {  // 300 ms at rest at 0: only the load acts
     const double v = enc.step(paper2::um(axis.motor_position_measured()));
-    const double u = loop.step(q, paper2::um(axis.laser()), v);
+    const auto x =
+        ptp::Position::from_counts(static_cast<std::int64_t>(std::llround(axis.laser() / 1.24e-9)));
+    const double u = loop.step(q, x, v);
     if (k >= 1000) peak = std::max(peak, std::fabs(paper2::um(axis.laser())));  // the last 100 ms
     (void)axis.step(u);
   }

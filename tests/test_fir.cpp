@@ -1,21 +1,16 @@
 // SPDX-License-Identifier: MIT
-// Fir: against hand-computed values, for float, double and Q15.16.
+// Fir: eq. 13 against hand-computed values, for float, double and Q15.16; the window relative
+// to the current reference (the same output at any place of the travel); what a FIR without
+// eq. 16 does; the narrow register.
 #include <ptp/fir.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/ilc.hpp>
 #include <ptp/lookahead_queue.hpp>
-#include <ptp/one_pole_tail.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/sliding_mode.hpp>
-#include <ptp/zero_phase_lowpass.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
-#include "alloc_guard.hpp"
 #include "scalar_helpers.hpp"
 
 namespace {
@@ -28,27 +23,47 @@ using Types = ::testing::Types<double, float, Q16>;
 TYPED_TEST_SUITE(FirTest, Types);
 
 using ptp::test::d;
-using ptp::test::t;
+using ptp::test::pos;
 using ptp::test::tol;
 
 TYPED_TEST(FirTest, FirEq13HandComputed) {
   using T = TypeParam;
   ptp::Fir<T, 3, 2> fir;
-  ASSERT_EQ(fir.set_params({.w = {1.0, -2.0, 0.5, 3.0, -1.5}}), ptp::Status::ok);
+  ASSERT_EQ(fir.set_params({.w = {1.0, -2.0, 0.5, 3.0, -2.5}}), ptp::Status::ok);  // sum w = 0 (eq. 16)
   ptp::LookaheadQueue<T, 3, 2> q;
-  q.prime(T{});
-  for (double x : {1.0, 2.0, 4.0, 8.0, 16.0}) q.push(t<T>(x));
-  // w1 x(k-2) + w2 x(k-1) + w3 x(k) + w4 x(k+1) + w5 x(k+2) = 1 - 4 + 2 + 24 - 24 = -1
-  EXPECT_NEAR(d(fir.step(q)), -1.0, tol<T>());
-  // at rest at x0 the output is x0 * sum(w) (eq. 16 removes it)
-  q.prime(t<T>(100.0));
-  EXPECT_NEAR(d(fir.step(q)), 100.0 * 1.0, tol<T>(100));
+  for (double base : {0.0, 1.5e9, 4294967296.0 - 7.0}) {  // at the origin, far away, across the wrap
+    q.prime(pos(base));
+    for (double x : {1.0, 2.0, 4.0, 8.0, 16.0}) (void)q.push(pos(base + x));
+    // w1 x(k-2) + w2 x(k-1) + w3 x(k) + w4 x(k+1) + w5 x(k+2) = 1 - 4 + 2 + 24 - 40 = -17
+    EXPECT_NEAR(d(fir.step(q)), -17.0, tol<T>(17)) << base;
+    q.prime(pos(base + 100.0));  // at rest the output vanishes wherever the axis is
+    EXPECT_EQ(fir.step(q), T{});
+  }
   const ptp::FirParams<5> bad{.w = {1.0, std::nan(""), 0, 0, 0}};
   EXPECT_EQ(fir.set_params(bad), ptp::Status::not_finite);
-  EXPECT_NEAR(d(fir.coefficients()[1]), -2.0, tol<T>());  // unchanged
+  EXPECT_NEAR(d(fir.coefficients()[0]), -1.0, tol<T>());  // unchanged: c_1 = -w_1
   if constexpr (ptp::scalar_traits<T>::is_fixed) {
-    EXPECT_EQ(fir.set_params({.w = {1e6, 0, 0, 0, 0}}), ptp::Status::out_of_range);  // beyond Q15.16
+    EXPECT_EQ(fir.set_params({.w = {1e6, 0, 0, 0, -1e6}}), ptp::Status::out_of_range);  // beyond Q15.16
   }
+}
+
+// A FIR without eq. 16 (sum w = 1 here) would command x_r(k) sum w at rest, a value that
+// depends on where the axis is. The block drops that term, as if the current tap's weight were
+// w_3 - sum w, and says so with a warning.
+TYPED_TEST(FirTest, WithoutEq16TheDcTermIsDroppedAndReported) {
+  using T = TypeParam;
+  ptp::Fir<T, 3, 2> fir;
+  ASSERT_EQ(fir.set_params({.w = {1.0, -2.0, 0.5, 3.0, -1.5}}), ptp::Status::warn_dc_removed);
+  ptp::Fir<T, 3, 2> moved;
+  ASSERT_EQ(moved.set_params({.w = {1.0, -2.0, 0.5 - 1.0, 3.0, -1.5}}), ptp::Status::ok);
+  ptp::LookaheadQueue<T, 3, 2> q;
+  q.prime(pos(0.0));
+  for (double x : {1.0, 2.0, 4.0, 8.0, 16.0}) (void)q.push(pos(x));
+  // eq. 13: 1 - 4 + 2 + 24 - 24 = -1; without x_r(k) sum w = 4: -5
+  EXPECT_NEAR(d(fir.step(q)), -5.0, tol<T>(5));
+  EXPECT_NEAR(d(fir.step(q)), d(moved.step(q)), tol<T>(5));
+  q.prime(pos(250.0));
+  EXPECT_EQ(fir.step(q), T{});
 }
 
 // FirSum::narrow: the narrow register without a test per step. Weights that prove it exact give
@@ -59,19 +74,21 @@ void expect_narrow_policy() {
   using Q = ptp::LookaheadQueue<T, 3, 4>;
   ptp::Fir<T, 3, 4> chosen;
   ptp::Fir<T, 3, 4, ptp::FirSum::narrow> narrow;
-  const ptp::FirParams<7> light{.w = {0.05, -0.2, 0.6, 0.3, -0.25, 0.1, 0.2}};  // sum |w| = 1.7
-  // beyond the narrow bound: Q15 sum |w| >= 2 (int32), Q15.16 sum |w| >= 2^16 (int64)
-  const double h = sizeof(T) == 2 ? 0.95 : 15000.0;
-  const ptp::FirParams<7> heavy{.w = {h, -h, h, -h, h, -h, h}};
-  ASSERT_EQ(chosen.set_params(light), ptp::Status::ok);
-  ASSERT_EQ(narrow.set_params(light), ptp::Status::ok);
+  // on the increments: c = {-0.05, 0.15, 0.35, 0.05, 0.3, 0.2}, sum |c| = 1.1
+  const ptp::FirParams<7> light{.w = {0.05, -0.2, -0.2, 0.3, -0.25, 0.1, 0.2}};
+  // beyond the narrow bound: Q15 sum |c| >= 2 (int32), Q15.16 sum |c| >= 2^16 (int64)
+  const double h = sizeof(T) == 2 ? 0.95 : 30000.0;
+  const ptp::FirParams<7> heavy{.w = {h, -h, h, -h, h, -h, 0.0}};  // c = {-h, 0, 0, h, 0, h}
+  ASSERT_TRUE(ptp::is_usable(chosen.set_params(light)));
+  ASSERT_TRUE(ptp::is_usable(narrow.set_params(light)));
   Q qc, qn;
   std::uint32_t seed = 99u;
+  double x = 0.0;
   for (int k = 0; k < 300; ++k) {
     seed = seed * 1664525u + 1013904223u;
-    const double x = static_cast<double>(static_cast<std::int32_t>(seed)) / 2147483648.0;  // [-1, 1)
-    qc.push(ptp::from_double<T>(x));
-    qn.push(ptp::from_double<T>(x));
+    x += 0.8 * static_cast<double>(static_cast<std::int32_t>(seed)) / 2147483648.0;  // steps in [-0.8, 0.8)
+    (void)qc.push(pos(x));
+    (void)qn.push(pos(x));
     ASSERT_EQ(chosen.step(qc), narrow.step(qn)) << "sample " << k;
   }
   const auto before = narrow.coefficients();

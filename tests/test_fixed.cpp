@@ -4,6 +4,7 @@
 // The reference implements each documented rule from its mathematical definition
 // (floor division of exact rationals), not by re-running the implementation's shifts.
 #include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
 #include <ptp/fixed.hpp>
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/scalar.hpp>
@@ -338,14 +339,15 @@ TEST(FixedNarrowAccumulator, SameResultAsTheWideOneAtTheBound) {
 }
 
 TEST(FixedNarrowAccumulator, FirFallsBackToTheWideSumWhenTheBoundFails) {
-  // sum |w| = 3.5 > 2 in Q15: the int32 sum could wrap; the FIR must saturate instead
+  // sum |c| = 3.5 > 2 in Q15: the int32 sum could wrap; the FIR must saturate instead
   using Q15 = ptp::q15;
-  ptp::Fir<Q15, 4, 0> fir;
-  ASSERT_TRUE(ptp::is_ok(fir.set_params({.w = {0.9, 0.9, 0.9, 0.8}})));
-  ptp::LookaheadQueue<Q15, 4, 0> q;
-  for (int i = 0; i < 4; ++i) q.push(Q15::max());
+  ptp::FirIncrement<Q15, 4, 0> fir;
+  ASSERT_TRUE(ptp::is_ok(fir.set_params({.c = {0.9, 0.9, 0.9, 0.8}})));
+  ptp::LookaheadQueue<Q15, 5, 0> q;
+  double x = 0.0;
+  for (int i = 0; i < 4; ++i) (void)q.push(ptp::Position::from_double(x += 0.999));  // increments 0.999
   EXPECT_EQ(fir.step(q).raw(), Q15::max().raw());  // 3.5 saturates to max, no wrap to a negative
-  for (int i = 0; i < 4; ++i) q.push(Q15::min());
+  for (int i = 0; i < 4; ++i) (void)q.push(ptp::Position::from_double(x -= 0.999));
   EXPECT_EQ(fir.step(q).raw(), Q15::min().raw());
 }
 

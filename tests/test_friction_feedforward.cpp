@@ -104,8 +104,9 @@ TYPED_TEST(FrictionFeedforwardTest, StepTakesTheIncrementAtTheLead) {
   using T = TypeParam;
   using Q = ptp::LookaheadQueue<T, 2, 2>;  // x_r(k - 1) ... x_r(k + 2)
   Q q;
-  q.prime(t<T>(0.0));
-  for (double x : {0.0, 1.0, 3.0, 6.0}) q.push(t<T>(x));  // x_r(k-1) 0, x_r(k) 1, x_r(k+1) 3, x_r(k+2) 6
+  q.prime(ptp::test::pos(0.0));
+  for (double x : {0.0, 1.0, 3.0, 6.0})
+    (void)q.push(ptp::test::pos(x));  // x_r(k-1) 0, x_r(k) 1, x_r(k+1) 3, x_r(k+2) 6
   auto lead1 = ptp::test::configured<ptp::FrictionFeedforward<T, 1>>(kHand);
   auto lead2 = ptp::test::configured<ptp::FrictionFeedforward<T, 2>>(kHand);
   T u{};
@@ -117,7 +118,7 @@ TYPED_TEST(FrictionFeedforwardTest, StepTakesTheIncrementAtTheLead) {
   ptp::PositionLoop<T, Q, ptp::PControl<T>, ptp::FrictionFeedforward<T, 1>> loop;
   ptp::test::configure(loop.template block<0>(), {.kp = 1.0});  // e = x_r(k) - x = 0
   ptp::test::configure(loop.template block<1>(), kHand);
-  EXPECT_NEAR(d(loop.step(q, t<T>(1.0))), 0.5, tol<T>(4));
+  EXPECT_NEAR(d(loop.step(q, ptp::test::pos(1.0))), 0.5, tol<T>(4));
 }
 
 TYPED_TEST(FrictionFeedforwardTest, RefusedParametersChangeNothing) {

@@ -48,12 +48,11 @@ TYPED_TEST(NctfControllerTest, NctfVariantsAndComposition) {
   ASSERT_EQ(cm.set_params(p), ptp::Status::ok);
   ASSERT_EQ(cv.set_params(p), ptp::Status::ok);
   // e = 3 -> NCT rate -1.25; velocity 0.5: conventional u_p = -0.5 + 1.25 = 0.75 -> u = 1.5
-  EXPECT_NEAR(d(cv.step(t<T>(3.0), t<T>(0.4), T{}, t<T>(0.5))), 1.5, tol<T>(2));
+  EXPECT_NEAR(d(cv.step(t<T>(3.0), t<T>(0.4), t<T>(0.5))), 1.5, tol<T>(2));
   // CM adds the reference rate: u_p = 0.4 - 0.5 + 1.25 = 1.15 -> 2.3
-  EXPECT_NEAR(d(cm.step(t<T>(3.0), t<T>(0.4), T{}, t<T>(0.5))), 2.3, tol<T>(2));
+  EXPECT_NEAR(d(cm.step(t<T>(3.0), t<T>(0.4), t<T>(0.5))), 2.3, tol<T>(2));
   // with the reference at rest they are the same law (paper: identical for PTP positioning)
-  EXPECT_NEAR(d(cm.step(t<T>(3.0), T{}, T{}, t<T>(0.5))), d(cv.step(t<T>(3.0), T{}, T{}, t<T>(0.5))),
-              tol<T>());
+  EXPECT_NEAR(d(cm.step(t<T>(3.0), T{}, t<T>(0.5))), d(cv.step(t<T>(3.0), T{}, t<T>(0.5))), tol<T>());
   auto pn = p;
   pn.use_notch = true;
   pn.notch = {.freq_hz = 255,
@@ -73,8 +72,8 @@ TYPED_TEST(NctfControllerTest, NctfVariantsAndComposition) {
       ptp::Status::ok);
   const auto n = ptp::test::count_allocations([&] {
     for (int k = 0; k < 1000; ++k) {
-      (void)cm.step(t<T>(k * 0.01), t<T>(0.1), t<T>(k * 0.009), t<T>(0.09));
-      (void)with_notch.step(t<T>(1.0), T{}, t<T>(1.0 - 0.001 * (k % 7)), T{});
+      (void)cm.step(t<T>(k * 0.01 - k * 0.009), t<T>(0.1), t<T>(0.09));
+      (void)with_notch.step(t<T>(0.001 * (k % 7)), T{}, T{});
       (void)pid.step(t<T>(0.01 * (k % 5)), t<T>(0.1));
     }
     cm.reset();

@@ -28,7 +28,7 @@ std::string describe(const ptp::ErrorInfo& e) {
 // One constexpr parameter set configures float, double and the fixed types alike.
 constexpr ptp::PControlParams kP{.kp = 3.2768, .output_limit = 1000.0};
 constexpr ptp::SlidingModeParams kSmc{.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 25.0};
-constexpr ptp::FirParams<5> kFir{.w = {1.0, -2.0, 0.5, 3.0, -1.5}};
+constexpr ptp::FirParams<5> kFir{.w = {1.0, -2.0, 0.5, 3.0, -2.5}};  // sum w = 0 (eq. 16)
 static_assert(ptp::is_ok(kP.validate()) && ptp::is_ok(kSmc.validate()) && ptp::is_ok(kFir.validate()),
               "validation runs at compile time");
 
@@ -119,10 +119,10 @@ TEST(Params, FixedPointRejectsWhatItCannotHold) {
   EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 1e6, .f_max = 1.0}),
             ptp::Status::out_of_range);
   EXPECT_STREQ(smc.last_error().field, "delta");
-  ptp::Fir<Q15, 2, 1> fir;  // Q15 holds [-1, 1)
-  EXPECT_EQ(fir.set_params({.w = {0.5, 1.5, 0.0}}), ptp::Status::out_of_range);
-  EXPECT_EQ(fir.last_error().index, 1);
-  ptp::PControl<float> pf;  // float holds it
+  ptp::Fir<Q15, 2, 1> fir;  // Q15 holds [-1, 1): c = {-0.5, 1.0} on the increments
+  EXPECT_EQ(fir.set_params({.w = {0.5, -1.5, 1.0}}), ptp::Status::out_of_range);
+  EXPECT_EQ(fir.last_error().index, 1);  // the coefficient on the increment d(k + 1)
+  ptp::PControl<float> pf;               // float holds it
   EXPECT_EQ(pf.set_params({.kp = 1e6}), ptp::Status::ok);
 }
 

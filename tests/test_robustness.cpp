@@ -16,6 +16,8 @@
 #include <ptp/sim/linear_stage.hpp>
 #include <ptp/sliding_mode.hpp>
 
+#include <ptp/position_rate.hpp>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -33,30 +35,53 @@ namespace {
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-TEST(SensorGuard, RejectsNonFiniteAbsurdAndJumpsThenRearms) {
+using ptp::test::pos;
+
+TEST(SensorGuard, RejectsInvalidOutOfTravelAndJumpsThenRearms) {
   ptp::SensorGuard g;
-  EXPECT_EQ(g.set_params({.max_jump = 0.0, .max_abs = 0.0, .rearm_samples = 3}),
+  EXPECT_EQ(g.set_params({.max_jump_counts = 0.0}), ptp::Status::invalid_parameter);
+  EXPECT_EQ(g.set_params({.max_jump_counts = 10.0, .travel_span_counts = -1.0}),
             ptp::Status::invalid_parameter);
-  ASSERT_EQ(g.set_params({.max_jump = 10.0, .max_abs = 1000.0, .rearm_samples = 3}), ptp::Status::ok);
-  EXPECT_EQ(g.check(5.0), ptp::Status::ok);
-  EXPECT_EQ(g.check(kNan), ptp::Status::sensor_fault);
-  EXPECT_EQ(g.check(kInf), ptp::Status::sensor_fault);
-  EXPECT_EQ(g.check(-kInf), ptp::Status::sensor_fault);
-  EXPECT_EQ(g.check(5000.0), ptp::Status::sensor_fault);  // beyond max_abs
-  EXPECT_EQ(g.last(), 5.0);
-  EXPECT_EQ(g.check(12.0), ptp::Status::ok);             // within max_jump of 5
-  EXPECT_EQ(g.check(300.0), ptp::Status::sensor_fault);  // a single-sample glitch
-  EXPECT_EQ(g.check(14.0), ptp::Status::ok);             // back: accepted at once
+  ASSERT_EQ(g.set_params({.max_jump_counts = 10.0,
+                          .travel_min_counts = -1000.0,
+                          .travel_span_counts = 2000.0,
+                          .rearm_samples = 3}),
+            ptp::Status::ok);
+  EXPECT_EQ(g.check(pos(5.0)), ptp::Status::ok);
+  EXPECT_EQ(g.check(pos(6.0), false), ptp::Status::sensor_fault);  // the sensor flags it (a lost beam)
+  EXPECT_EQ(g.check(pos(6.0), false), ptp::Status::sensor_fault);
+  EXPECT_EQ(g.check(pos(6.0), false), ptp::Status::sensor_fault);
+  EXPECT_EQ(g.check(pos(5000.0)), ptp::Status::sensor_fault);  // outside the travel
+  EXPECT_EQ(g.last(), pos(5.0));
+  EXPECT_EQ(g.check(pos(12.0)), ptp::Status::ok);             // within max_jump of 5 (after 4 missed)
+  EXPECT_EQ(g.check(pos(300.0)), ptp::Status::sensor_fault);  // a single-sample glitch
+  EXPECT_EQ(g.check(pos(14.0)), ptp::Status::ok);             // back: accepted at once
   // a real offset: consistent readings far away are accepted after rearm_samples
-  EXPECT_EQ(g.check(500.0), ptp::Status::sensor_fault);
-  EXPECT_EQ(g.check(502.0), ptp::Status::sensor_fault);
-  EXPECT_EQ(g.check(503.0), ptp::Status::ok);
-  EXPECT_EQ(g.last(), 503.0);
+  EXPECT_EQ(g.check(pos(500.0)), ptp::Status::sensor_fault);
+  EXPECT_EQ(g.check(pos(502.0)), ptp::Status::sensor_fault);
+  EXPECT_EQ(g.check(pos(503.0)), ptp::Status::ok);
+  EXPECT_EQ(g.last(), pos(503.0));
   EXPECT_EQ(g.faults(), 7u);
   // after an outage the plausible change grows with the samples missed
-  EXPECT_EQ(g.check(kNan), ptp::Status::sensor_fault);
-  EXPECT_EQ(g.check(kNan), ptp::Status::sensor_fault);
-  EXPECT_EQ(g.check(528.0), ptp::Status::ok);  // 25 after 2 missed samples: within 3 x 10
+  EXPECT_EQ(g.check(pos(0.0), false), ptp::Status::sensor_fault);
+  EXPECT_EQ(g.check(pos(0.0), false), ptp::Status::sensor_fault);
+  EXPECT_EQ(g.check(pos(528.0)), ptp::Status::ok);  // 25 after 2 missed samples: within 3 x 10
+}
+
+// The checks are integer differences: the same verdicts across the 2^31 wrap of the count, and
+// with a travel that itself crosses it.
+TEST(SensorGuard, TheSameVerdictsAcrossTheWrap) {
+  ptp::SensorGuard g;
+  const double w = 2147483648.0;  // 2^31: where an int32 count wraps
+  ASSERT_EQ(
+      g.set_params({.max_jump_counts = 10.0, .travel_min_counts = w - 500.0, .travel_span_counts = 1000.0}),
+      ptp::Status::ok);
+  EXPECT_EQ(g.check(pos(w - 4.0)), ptp::Status::ok);
+  EXPECT_EQ(g.check(pos(w + 4.0)), ptp::Status::ok);              // 8 counts on, across the wrap
+  EXPECT_EQ(g.check(pos(w + 40.0)), ptp::Status::sensor_fault);   // a jump
+  EXPECT_EQ(g.check(pos(w + 600.0)), ptp::Status::sensor_fault);  // outside the travel
+  EXPECT_EQ(g.check(pos(w - 600.0)), ptp::Status::sensor_fault);
+  EXPECT_EQ(g.check(pos(w + 10.0)), ptp::Status::ok);
 }
 
 // --- P + FIR + SMC on the paper 1 stage, faults injected during a move ------------------------
@@ -77,21 +102,27 @@ struct FirRun {
 FirRun run_fir(const std::vector<std::pair<int, double>>& faults) {
   FirLoop loop;
   paper1::configure_example_fir_loop(loop);
-  auto guard = ptp::test::configured<ptp::SensorGuard>(
-      {.max_jump = 1200.0, .max_abs = 40000.0, .rearm_samples = 3});  // counts: 0.6 mm per sample, +-20 mm
+  auto guard = ptp::test::configured<ptp::SensorGuard>({.max_jump_counts = 1200.0,
+                                                        .travel_min_counts = -40000.0,
+                                                        .travel_span_counts = 80000.0,
+                                                        .rearm_samples = 3});  // 0.6 mm per sample, +-20 mm
   ptp::sim::LinearStage plant;
   const ptp::Poly5Move m{0.02, 0.002, 0.015};
   Q q;
-  q.prime(0.0f);
-  for (int j = 1; j <= 8; ++j) q.push(static_cast<T>(m.at(j * 1e-3).x / kCount));
+  q.prime(pos(0.0));
+  for (int j = 1; j <= 8; ++j) (void)q.push(pos(m.at(j * 1e-3).x / kCount));
   FirRun r;
   for (int k = 0; k < 200; ++k) {
-    if (k > 0) q.push(static_cast<T>(m.at((k + 8) * 1e-3).x / kCount));
-    double reading = plant.measured() / kCount;
+    if (k > 0) (void)q.push(pos(m.at((k + 8) * 1e-3).x / kCount));
+    ptp::Position reading = pos(plant.measured() / kCount);
+    bool valid = true;
     for (const auto& [at, value] : faults)
-      if (at == k) reading = value;
+      if (at == k) {
+        valid = std::isfinite(value);  // a NaN or Inf: what the sensor flags as invalid
+        if (valid) reading = pos(value);
+      }
     ptp::Status st = ptp::Status::ok;
-    const T u = loop.step_guarded(q, reading, guard, &st, T{0});
+    const T u = loop.step_guarded(q, reading, guard, &st, T{0}, T{}, valid);
     if (ptp::is_error(st)) {
       ++r.faults;
       r.safe_when_faulted = r.safe_when_faulted && u == 0.0f;
@@ -179,34 +210,48 @@ TEST(ParameterChecks, Eq10WarningAndLookahead) {
   EXPECT_EQ(ptp::design::check_learning_gain(200, -1, 0.004, 1.0), ptp::Status::invalid_parameter);
 }
 
-// --- CM-NCTF on the ball screw: bad laser and velocity readings -----------------------------
+// --- CM-NCTF on the ball screw: bad laser and motor encoder readings ------------------------
+// The laser through the loop's guard; the motor encoder (the velocity) through a second guard: a
+// reading it refuses makes the sample a fault_step (no block moves, zero current).
 TEST(SensorFaults, CmNctfRefusesBadReadingsHoldsItsStateAndRecovers) {
-  const auto p = paper2::example_nctf_params<16>(100.0);
-  ptp::NctfController<double, 16> c;
-  ASSERT_EQ(c.set_params(p), ptp::Status::ok);
+  using Nctf = ptp::NctfController<double, 16>;
+  using Q2 = ptp::LookaheadQueue<double, 2, 0, ptp::Units::scaled>;
+  ptp::PositionLoop<double, Q2, Nctf> loop;
+  ASSERT_EQ(loop.get<Nctf>().set_params(paper2::example_nctf_params<16>(100.0)), ptp::Status::ok);
+  ASSERT_EQ(loop.set_params({.rate_scale = 5.0}), ptp::Status::ok);
+  const double laser_um = 1.24e-3, motor_um = 2000.0 / 1048576.0;  // um per count
+  Q2 q;
+  ASSERT_EQ(q.set_params({.units_per_count = laser_um}), ptp::Status::ok);
+  q.prime(pos(10.0 / laser_um));  // a 10 um step
   auto guard = ptp::test::configured<ptp::SensorGuard>(
-      {.max_jump = 50.0, .max_abs = 30000.0, .rearm_samples = 3});  // um per sample, um
+      {.max_jump_counts = 50.0 / laser_um, .travel_min_counts = -3e7, .travel_span_counts = 6e7});
+  auto motor_guard = ptp::test::configured<ptp::SensorGuard>({.max_jump_counts = 200.0 / motor_um});
+  ptp::PositionRate<double> vel;
+  ASSERT_EQ(vel.set_params({.rate_per_count = motor_um / 0.2}), ptp::Status::ok);
   ptp::sim::BallScrew axis;
-  double prev_enc = axis.motor_position_measured() * 1e6;
   int faults = 0;
   for (int k = 0; k < 2500; ++k) {
-    const double xr = 10.0;  // a 10 um step
-    const double enc = axis.motor_position_measured() * 1e6;
-    double x = axis.laser() * 1e6, v = (enc - prev_enc) / 0.2;
-    prev_enc = enc;
-    if (k >= 300 && k < 305) x = kNan;
-    if (k == 400) v = kInf;
-    if (k == 500) x = 1e9;
-    const double integral_before = c.pi().integral();
+    ptp::Position x = pos(std::nearbyint(axis.laser() * 1e6 / laser_um));
+    ptp::Position motor = pos(std::nearbyint(axis.motor_position_measured() * 1e6 / motor_um));
+    const bool valid = !(k >= 300 && k < 305);                                // the beam lost for 5 samples
+    if (k == 400) motor = motor + ptp::Displacement::from_counts(100000000);  // an absurd velocity
+    if (k == 500) x = pos(1e9);                                               // an absurd position
+    const double integral_before = loop.get<Nctf>().pi().integral();
     ptp::Status st = ptp::Status::ok;
-    const double u = c.step_guarded(xr, 0.0, x, v, guard, 1000.0, &st);
+    double u = 0.0;
+    if (ptp::is_error(motor_guard.check(motor))) {
+      st = ptp::Status::sensor_fault;
+      u = loop.fault_step(0.0);
+    } else {
+      u = loop.step_guarded(q, x, guard, &st, 0.0, vel.step(motor), valid);
+    }
     if (ptp::is_error(st)) {
       ++faults;
-      EXPECT_EQ(u, 0.0);                              // safe: current off
-      EXPECT_EQ(c.pi().integral(), integral_before);  // the integrator did not move
+      EXPECT_EQ(u, 0.0);                                             // safe: current off
+      EXPECT_EQ(loop.get<Nctf>().pi().integral(), integral_before);  // the integrator did not move
     }
     ASSERT_TRUE(std::isfinite(u));
-    ASSERT_TRUE(std::isfinite(c.pi().integral()));
+    ASSERT_TRUE(std::isfinite(loop.get<Nctf>().pi().integral()));
     (void)axis.step(u);
   }
   EXPECT_EQ(faults, 7);
@@ -248,9 +293,10 @@ TYPED_TEST(FixedLimits, PFirSmcTailAgreeWithTheSaturatedReference) {
   std::mt19937_64 g(2024);
   ptp::PControl<F> p;
   ASSERT_EQ(p.set_params({.kp = 0.75 * top}), ptp::Status::ok);
-  ptp::Fir<F, 2, 2> fir;
-  ASSERT_EQ(fir.set_params({.w = {0.5 * top, -0.25 * top, 0.9 * top, -0.9 * top}}), ptp::Status::ok);
+  ptp::Fir<F, 2, 2> fir;  // sum w = 0; on the increments c = {-0.5, -0.25, -0.9} top
+  ASSERT_EQ(fir.set_params({.w = {0.5 * top, -0.25 * top, 0.65 * top, -0.9 * top}}), ptp::Status::ok);
   ptp::LookaheadQueue<F, 2, 2> q;
+  ptp::Position x{};
   ptp::SlidingMode<F> smc;
   // f_max / delta (here 3) must be representable: Q15 (below 1) cannot hold it, and says so
   const bool smc_fits = F::max().to_double() > 1.0;
@@ -263,15 +309,17 @@ TYPED_TEST(FixedLimits, PFirSmcTailAgreeWithTheSaturatedReference) {
     const F a = draw_extreme<F>(g), b = draw_extreme<F>(g);
     // P: sat(kp * e), the product rounded once
     EXPECT_NEAR(p.step(a).to_double(), sat<F>(sat<F>(0.75 * top) * a.to_double()), eps + 1e-12);
-    // FIR: the exact sum of products, saturated once at the end
-    q.push(a);
+    // FIR: the exact sum of products over the increments, saturated once at the end (an increment
+    // of min() saturates to -max() and is reported)
+    x = x + ptp::Displacement::from_double(a.to_double());
+    (void)q.push(x);
     double ref = 0;
-    const auto& w = fir.coefficients();
-    for (std::size_t k = 0; k < 4; ++k) ref += w[k].to_double() * q.window(k).to_double();
+    const auto& c = fir.coefficients();
+    for (std::size_t k = 0; k < 3; ++k) ref += c[k].to_double() * q.increments()[k].to_double();
     EXPECT_NEAR(fir.step(q).to_double(), sat<F>(ref), eps);
     // SMC and tail: outputs stay within the limits and the sign of a saturated result is right
     if (smc_fits) {
-      const F s = smc.step(a, b);
+      const F s = smc.step(a - b);
       EXPECT_LE(std::fabs(s.to_double()), 0.75 * top + eps);
     }
     const F t = tail.step_increment(a);  // c > 0: no wrap means the output keeps the state's sign
@@ -350,8 +398,9 @@ TYPED_TEST(FixedLimits, NctPiNotchIlcStayBoundedWithoutWrapping) {
   EXPECT_NEAR(pi2.step(F::max()).to_double(), sat<F>(0.8 * top), 4 * F::epsilon().to_double());
 }
 
-TEST(ReferenceJumps, QueueHoldsAndClampsAndTheFirStaysFinite) {
-  // a 20 mm reference jump, an absurd 1e30 and a NaN from the generator: defined, finite outputs
+TEST(ReferenceJumps, QueueHoldsAndTheFirStaysFinite) {
+  // a 20 mm reference jump, the largest difference a Position holds (2^31 - 1 counts) and back:
+  // defined, finite outputs
   ptp::FirIncrement<float, 10, 8> fir;
   typename ptp::FirIncrement<float, 10, 8>::Params fp{};
   for (auto& c : fp.c) c = 1e6;  // the largest accepted coefficient
@@ -360,29 +409,28 @@ TEST(ReferenceJumps, QueueHoldsAndClampsAndTheFirStaysFinite) {
   EXPECT_EQ(fir.set_params(fp),
             ptp::Status::invalid_parameter);  // beyond max_coefficient: invalid for every type
   Q q;
-  q.prime(0.0f);
-  for (const double x : {0.0, 40000.0, 1e30, kNan, -1e30, 0.0}) {
-    q.push(static_cast<float>(x));
+  q.prime(pos(0.0));
+  for (const double x : {0.0, 40000.0, 2147483647.0, -2147483647.0, 0.0}) {
+    (void)q.push(pos(x));
     for (int k = 0; k < 20; ++k) {
       const float v = fir.step(q);
       ASSERT_TRUE(std::isfinite(v)) << x;
       q.hold();  // past the trajectory's end: hold the final value
     }
   }
-  EXPECT_EQ(q.current(), 0.0f);
-  EXPECT_LE(std::fabs(q.at(8)), ptp::safe_limit<float>());  // 2^40: pushed values are clamped
+  EXPECT_EQ(q.current(), pos(0.0));
+  EXPECT_EQ(q.saturations(), 0u);  // float holds every increment
 }
 
 TEST(SensorFaults, GuardedStepsAllocateNothing) {
   FirLoop loop;
   (void)loop.block<0>().set_params({.kp = 3.2768});
-  auto guard =
-      ptp::test::configured<ptp::SensorGuard>({.max_jump = 1200.0, .max_abs = 0.0, .rearm_samples = 3});
+  auto guard = ptp::test::configured<ptp::SensorGuard>({.max_jump_counts = 1200.0, .rearm_samples = 3});
   Q q;
   const auto n = ptp::test::count_allocations([&] {
     for (int k = 0; k < 1000; ++k) {
       ptp::Status st = ptp::Status::ok;
-      (void)loop.step_guarded(q, k % 100 == 0 ? kNan : static_cast<double>(k), guard, &st);
+      (void)loop.step_guarded(q, pos(k), guard, &st, T{}, T{}, k % 100 != 0);
     }
   });
   EXPECT_EQ(n, 0u);

@@ -41,26 +41,27 @@ TYPED_TEST(SlidingModeTest, SlidingModeLayerAndSaturation) {
   EXPECT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = -1.0}),
             ptp::Status::invalid_parameter);
   ASSERT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 100.0}), ptp::Status::ok);
+  // the block takes the error e = x_r - x (the loop forms it in integers)
   // first sample: de = 0, p = lambda e = 2 -> 100 * 2/8 = 25
-  EXPECT_NEAR(d(smc.step(t<T>(10.0), t<T>(8.0))), 25.0, tol<T>(25));
-  // next: reference +3, measurement +1 -> de = 2, e = 4, p = 6 -> 75
-  EXPECT_NEAR(d(smc.step(t<T>(13.0), t<T>(9.0))), 75.0, tol<T>(75));
+  EXPECT_NEAR(d(smc.step(t<T>(2.0))), 25.0, tol<T>(25));
+  // next: e = 4 (reference +3, measurement +1) -> de = 2, p = 6 -> 75
+  EXPECT_NEAR(d(smc.step(t<T>(4.0))), 75.0, tol<T>(75));
   EXPECT_NEAR(d(smc.surface()), 6.0, tol<T>(6));
   // saturation
-  EXPECT_NEAR(d(smc.step(t<T>(100.0), t<T>(9.0))), 100.0, tol<T>(100));
-  EXPECT_NEAR(d(smc.step(t<T>(-100.0), t<T>(9.0))), -100.0, tol<T>(100));
+  EXPECT_NEAR(d(smc.step(t<T>(91.0))), 100.0, tol<T>(100));
+  EXPECT_NEAR(d(smc.step(t<T>(-109.0))), -100.0, tol<T>(100));
   // output() is recomputed from the stored surface: the same bits as the step returned, in the
   // layer, saturated either way and for NaN (-f_max, as sat() clamps it to -1)
   for (const double x : {9.5, 12.0, 200.0, -200.0, std::nan("")}) {
-    const T u = smc.step(t<T>(x), t<T>(9.0));
+    const T u = smc.step(t<T>(x - 9.0));
     EXPECT_EQ(smc.output(), u) << x;
   }
   if constexpr (!ptp::scalar_traits<T>::is_fixed) {  // (fixed point reads NaN as 0)
     EXPECT_EQ(smc.output(), -t<T>(100.0));
   }
-  // a moving reference tracked exactly gives de = 0 and e = 0: no output (x_r differenced like x)
+  // a moving reference tracked exactly gives e = 0 and de = 0: no output (x_r differenced like x)
   smc.reset();
-  for (int k = 0; k < 5; ++k) EXPECT_NEAR(d(smc.step(t<T>(50.0 * k), t<T>(50.0 * k))), 0.0, tol<T>());
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(d(smc.step(T{})), 0.0, tol<T>());
 }
 
 // Inside the layer the term is s f_max / delta, one product with a slope set_params computes;
@@ -70,11 +71,11 @@ TYPED_TEST(SlidingModeTest, TheLayerEdgeAndTheSlope) {
   ptp::SlidingMode<T> smc;
   ASSERT_EQ(smc.set_params({.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 100.0}), ptp::Status::ok);
   // first sample: de = 0, s = e = 7.5 -> 100 * 7.5 / 8
-  EXPECT_NEAR(d(smc.step(t<T>(7.5), t<T>(0.0))), 93.75, tol<T>(94));
+  EXPECT_NEAR(d(smc.step(t<T>(7.5))), 93.75, tol<T>(94));
   smc.reset();
-  EXPECT_EQ(smc.step(t<T>(8.0), t<T>(0.0)), t<T>(100.0));  // s = delta: saturated, exactly f_max
+  EXPECT_EQ(smc.step(t<T>(8.0)), t<T>(100.0));  // s = delta: saturated, exactly f_max
   smc.reset();
-  EXPECT_EQ(smc.step(t<T>(-8.0), t<T>(0.0)), t<T>(-100.0));
+  EXPECT_EQ(smc.step(t<T>(-8.0)), t<T>(-100.0));
   if constexpr (ptp::scalar_traits<T>::is_fixed) {
     // f_max and delta fit Q15.16, f_max / delta = 60000 does not: refused, and the block keeps
     // its parameters
@@ -82,7 +83,7 @@ TYPED_TEST(SlidingModeTest, TheLayerEdgeAndTheSlope) {
               ptp::Status::out_of_range);
     EXPECT_STREQ(smc.last_error().field, "delta");
     smc.reset();
-    EXPECT_NEAR(d(smc.step(t<T>(4.0), t<T>(0.0))), 50.0, tol<T>(50));
+    EXPECT_NEAR(d(smc.step(t<T>(4.0))), 50.0, tol<T>(50));
   }
 }
 

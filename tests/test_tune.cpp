@@ -101,7 +101,7 @@ TEST(TunePi, UltimateGainFromASweepMatchesTheBisection) {
       paper2::EncoderVelocity ev;
       double lo = 1e9, hi = -1e9;
       for (int k = 0; k < 5000; ++k) {
-        const double u = c.step(20.0, 0.0, b.laser() * 1e6, ev.step(b.motor_position_measured() * 1e6));
+        const double u = c.step(20.0 - b.laser() * 1e6, 0.0, ev.step(b.motor_position_measured() * 1e6));
         (void)b.step(u);
         if (k >= 4500) {
           lo = std::min(lo, u);
@@ -429,7 +429,7 @@ struct FfTruth {
 /// A thrust ripple over a pitch of 32000 (16 mm in 0.5 um counts): g_a = 0.25 + 0.5 sin, g_v = 0.05 cos.
 ptp::RippleFeedforwardParams<64> ff_ripple() {
   ptp::RippleFeedforwardParams<64> p{};
-  p.pitch = 32000.0;
+  p.pitch_counts = 32000.0;
   for (std::size_t i = 0; i < 64; ++i) {
     const double th = 2.0 * 3.141592653589793 * static_cast<double>(i) / 64.0;
     p.accel_gain[i] = 0.25 + 0.5 * std::sin(th);
@@ -445,7 +445,7 @@ tune::Table ff_cycle(const FfTruth& f, double distance, double duration_samples,
   const ptp::Poly5Move mv{20.0, distance, duration_samples};  // in samples
   const auto xr = [&](long k) { return at + mv.at(static_cast<double>(std::clamp(k, 0L, 159L))).x; };
   ptp::RippleFeedforward<double, 64, 1> rf;
-  EXPECT_EQ(rf.set_params(ripple ? ff_ripple() : ptp::RippleFeedforwardParams<64>{.pitch = 1.0}),
+  EXPECT_EQ(rf.set_params(ripple ? ff_ripple() : ptp::RippleFeedforwardParams<64>{.pitch_counts = 65536.0}),
             ptp::Status::ok);
   ptp::FirIncrement<double, 10, 8> fir;
   ptp::OnePoleTail<double> tail;
@@ -456,10 +456,11 @@ tune::Table ff_cycle(const FfTruth& f, double distance, double duration_samples,
   EXPECT_EQ(tail.set_params({.pole = f.pole, .gain = f.tail}), ptp::Status::ok);
   EXPECT_EQ(fr.set_params({.pole = f.pole, .gain = f.friction, .rate_band = f.band}), ptp::Status::ok);
   ptp::LookaheadQueue<double, 11, 8> q;
-  q.prime(xr(0));
-  for (long j = 1; j <= 8; ++j) q.push(xr(j));
+  const auto at_k = [&](long k) { return ptp::Position::from_double(xr(k)); };
+  q.prime(at_k(0));
+  for (long j = 1; j <= 8; ++j) (void)q.push(at_k(j));
   for (long k = 0; k < 160; ++k) {
-    if (k > 0) q.push(xr(k + 8));
+    if (k > 0) (void)q.push(at_k(k + 8));
     t.cols[0].push_back(xr(k));
     t.cols[1].push_back(fir.step(q) + tail.step(q) + fr.step(q) + rf.step(q));
   }
@@ -553,7 +554,8 @@ TEST(TuneCli, TheFfHeaderConfiguresOurFeedforward) {
       << "  ptp::FirIncrement<float, kFfN1, kFfN2> fir; ptp::OnePoleTail<float> tail;\n"
       << "  ptp::FrictionFeedforward<float, 1> fr; ptp::RippleFeedforward<float, 64, 1> rp;\n"
       << "  // a stage without ripple: the table is flat\n"
-      << "  if (!ptp::is_ok(rp.set_params(kRipple)) || std::fabs(rp.accel_gain_at(5000.f)) > 1e-3f) return "
+      << "  if (!ptp::is_ok(rp.set_params(kRipple)) || "
+         "std::fabs(rp.accel_gain_at(ptp::Position::from_counts(5000))) > 1e-3f) return "
          "3;\n"
       << "  if (!ptp::is_ok(fir.set_params(kFirInc)) || !ptp::is_ok(tail.set_params(kTail)) ||\n"
       << "      !ptp::is_ok(fr.set_params(kFriction)) || !kFfFriction) return 1;\n"

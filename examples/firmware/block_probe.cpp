@@ -13,6 +13,7 @@
 // loop overhead cancel exactly when none's count is subtracted. A kernel with verify() is then
 // checked against a plain reference loop on the target (block_verify.cpp; count.cmake fails on
 // a mismatch).
+#include <ptp/position.hpp>
 #include <ptp/scalar.hpp>
 
 #include <cstdint>
@@ -41,6 +42,8 @@ template <class V>
 void sink(V x) {
   if constexpr (std::is_same_v<V, float>) {
     g_sink_float = x;
+  } else if constexpr (std::is_same_v<V, ptp::Position>) {  // a generator's: both words matter
+    g_sink = static_cast<std::uint32_t>(x.raw()) ^ static_cast<std::uint32_t>(x.raw() >> 32);
   } else {
     std::uint32_t u = 0;
     if constexpr (ptp::scalar_traits<V>::is_fixed)
@@ -137,12 +140,16 @@ S next() {  // a value that changes every call and cannot be folded
   g_seed = g_seed * 1664525u + 1013904223u;
   return ptp::from_double<S>(static_cast<double>(static_cast<std::int32_t>(g_seed >> 20) - 2048) / 4096.0);
 }
+ptp::Position next_position() {  // counts with a fraction, from integers only
+  g_seed = g_seed * 1664525u + 1013904223u;
+  return ptp::Position::from_raw(static_cast<std::uint64_t>(static_cast<std::int32_t>(g_seed)) << 12);
+}
 template <class I>
 I make_input() {
   if constexpr (std::is_same_v<I, ptp_bench::In1<S> >)
-    return {next(), next(), next()};
+    return {next_position(), next_position().counts(), next()};
   else
-    return {next(), next(), next(), next(), next(), next()};
+    return {next_position(), next_position().counts(), next(), next(), next(), next(), next()};
 }
 }  // namespace
 

@@ -5,17 +5,26 @@
 // samples, each followed by 40 samples at rest. The ILC's between-cycle update (O(N) with the
 // zero-phase band: on M4F ~22 000 instructions, more than one 5 kHz period) runs in the main loop
 // (ptp::ilc::Background: a second v^ buffer) while the interrupt keeps stepping; the interrupt
-// switches to the new v^ at the next cycle's begin_cycle(). The learning is the same as
-// fw_learn_run's in-place one: the test compares the cycles' metrics with its host build. The
-// Ilc is compiled for 192 samples and runs the 160-sample cycle set at run time
-// (IlcParams::cycle_samples), so the comparison also holds the run-time length to the compiled one.
-// The last cycle is logged on USART2 as ptp::log frames (xr in counts, the learned signal v^ in
-// command units, one record per sample) for `ptp_tune fir`, paper 1's FIR fit (docs/tuning.md).
+// switches to the new v^ at the next cycle's begin_cycle().
+//
+// The axis as a machine has it: its encoder is a 16-bit counter register that the interrupt
+// extends (ptp::EncoderCounter) into an absolute position in counts, and the axis works far
+// from the count's origin: the move crosses a wrap of the 16-bit counter and the int32 wrap of
+// the extended count (2^31 counts). The reference is generated in the interrupt
+// (ptp::PathGenerator, integer counts), the error formed in integers, the command written as the
+// drive's integer code: no double in the interrupt (ctest firmware.no_double.fw_board_ilc). The
+// learning is the same as fw_learn_run's in-place one at the origin, bit for bit: the test
+// compares the cycles' metrics with its host build. The Ilc is compiled for 192 samples and runs
+// the 160-sample cycle set at run time (IlcParams::cycle_samples). The last cycle is logged on
+// USART2 as ptp::log frames (xr in counts from the move's start, the learned signal v^ in command
+// units, one record per sample) for `ptp_tune fir`, paper 1's FIR fit (docs/tuning.md).
+#include <ptp/encoder_counter.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/log_frame.hpp>
 #include <ptp/log_ring.hpp>
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/p_control.hpp>
+#include <ptp/path_generator.hpp>
 #include <ptp/position_loop.hpp>
 #include <ptp/reference.hpp>
 
@@ -30,11 +39,14 @@
 
 namespace {
 
-using T = float;
-constexpr double kCount = 0.5e-6, kU = board::VirtualStage::command_unit, kT = 1e-3,
-                 kKp = 200.0 * kCount / kU;
+using T = fw::Scalar;  // float on the M4F, Q15.16 on the M0+
+constexpr double kCount = board::VirtualStage::count_m, kT = 1e-3,
+                 kKp = 200.0 * kCount / board::VirtualStage::command_unit;
 constexpr std::size_t kCycle = 160, kPre = 20, kRest = 40;
 constexpr std::uint32_t kCycles = 8;
+// the encoder's count at the stage's zero: 2000 counts below 2^31, so the 2 mm move (4000 counts)
+// crosses the int32 wrap of the extended count and a wrap of the 16-bit register
+constexpr std::int64_t kOrigin = (std::int64_t{1} << 31) - 2000;
 
 using IlcQueue = ptp::LookaheadQueue<T, 1, 0>;
 constexpr std::size_t kCapacity = 192;  // the longest cycle this image can run
@@ -42,16 +54,25 @@ using Learner = ptp::Ilc<T, kCapacity, 1, ptp::ilc::Background>;
 using IlcLoop = ptp::PositionLoop<T, IlcQueue, ptp::PControl<T>, Learner>;
 
 board::VirtualStage g_stage{kT * 1e6};
+ptp::EncoderCounter<std::uint16_t> g_encoder;
+ptp::PathGenerator<3> g_move;  // planned in main(), stepped in the interrupt
 IlcLoop g_loop;
 IlcQueue g_queue;
-fw::MoveMetrics g_mm;
+fw::CountMetrics g_mm;
 volatile std::uint32_t g_sample = 0, g_cycle = 0;  // g_cycle: cycles begun
+volatile std::uint32_t g_int32_wraps = 0;          // samples in which counts() changed sign by wrapping
 volatile bool g_report = false;                    // a cycle's metrics wait for main()
-fw::MoveMetrics g_done;                            // those metrics (valid while g_report)
+fw::CountMetrics g_done;                           // those metrics (valid while g_report)
 ptp::LogRing<std::array<float, 2>, 256> g_log;     // the last cycle: xr [counts], v^ [U]
+std::int32_t g_last_counts = 0;
 
-double base_ref(std::size_t k) {
-  return ptp::Poly5Move{kPre * kT, 0.002, 0.015}.at(static_cast<double>(k) * kT).x;
+/// v^ for the log, as a float (the log's records are floats): exact for Q15.16 within 2^24 raw.
+template <class S>
+float to_float(S v) noexcept {
+  if constexpr (ptp::scalar_traits<S>::is_fixed)
+    return static_cast<float>(v.raw()) * (1.0f / 65536.0f);
+  else
+    return v;
 }
 
 }  // namespace
@@ -59,26 +80,35 @@ double base_ref(std::size_t k) {
 extern "C" void TIM2_IRQHandler() {
   stm32f4::TIM2.SR() = ~stm32f4::TIM_SR_UIF;
   const std::uint32_t k = g_sample % (kCycle + kRest);
-  if (k == 0) {  // a cycle boundary: back to the start, adopt the finished update (O(1))
+  if (k == 0) {  // a cycle boundary: adopt the finished update (O(1)), the reference from its start
     if (g_cycle >= kCycles) return;
-    g_stage.return_to(0.0);
     g_loop.block<1>().begin_cycle();
-    g_queue = IlcQueue{};
-    g_mm = fw::MoveMetrics{0.0, 0.002, static_cast<std::int32_t>(kPre + 15)};
+    g_move.restart();
+    g_queue.prime(g_move.final_position() - ptp::Displacement::from_counts(4000));
+    g_mm = fw::CountMetrics{};
+    g_mm.start = g_move.final_position() - ptp::Displacement::from_counts(4000);
+    g_mm.target = g_move.final_position();
+    g_mm.end_sample = static_cast<std::int32_t>(kPre + 15);
+    g_mm.band = ptp::Displacement::from_counts(10).raw();  // 5 um
     g_cycle = g_cycle + 1;
   }
-  const double ref = base_ref(k < kCycle ? k : kCycle - 1);
-  g_queue.push(ptp::from_double<T>(ref / kCount));
-  const double x = g_stage.read_positions().table_um * 1e-6;
+  const ptp::Position ref = g_move.step();  // past the cycle's move it holds the end
+  (void)g_queue.push(ref);
+  const ptp::Position x = g_encoder.update(g_stage.read_counters().table);
+  if (x.counts() < 0 && g_last_counts >= 0) g_int32_wraps = g_int32_wraps + 1;
+  g_last_counts = x.counts();
   if (k < kCycle) g_mm.sample(static_cast<std::int32_t>(k), ref, x);
   if (k == kCycle) {  // the cycle is recorded: hand its metrics to main()
     g_done = g_mm;
     g_report = true;
   }
-  const T u = g_loop.step(g_queue, ptp::from_double<T>(x / kCount));
+  const T u = g_loop.step(g_queue, x);
   if (g_cycle == kCycles && k < kCycle)  // v^: the command less the P loop's share
-    (void)g_log.push({static_cast<float>(ref / kCount), u - g_loop.block<0>().output()});
-  g_stage.write_command(u);
+    (void)g_log.push(
+        {static_cast<float>(static_cast<std::int32_t>((ref - g_mm.start).raw() >> 16)) * (1.0f / 65536.0f),
+         to_float(u - g_loop.block<0>().output())});
+  g_stage.write_command(fw::rounded(u));                               // the drive's 16-bit DAC code
+  if (k + 1 == kCycle + kRest) g_stage.return_after_this_sample(0.0);  // the next repetition
   g_sample = g_sample + 1;
 }
 
@@ -86,6 +116,12 @@ int main() {
   board::usart_init();
   fw::write("fw_board_ilc: P + ILC in TIM2's interrupt at 1 kHz, the update in main(), STM32F405\n");
   fw::require(g_stage.configure(), "virtual stage");
+  g_stage.set_origin(kOrigin);
+  g_encoder.reset(g_stage.read_counters().table, kOrigin);  // homed: the register read at the origin
+  g_last_counts = g_encoder.position().counts();
+  fw::require(g_move.plan(ptp::Poly5Move{kPre * kT, 0.002, 0.015}, ptp::Position::from_counts(kOrigin),
+                          {.counts_per_unit = 1.0 / kCount, .period = kT}),
+              "the move's generator");
   fw::require(g_loop.block<0>().set_params({.kp = kKp}), "P");
   fw::require(g_loop.block<1>().set_params({.k = kKp,
                                             .tau_samples = 5,
@@ -98,7 +134,7 @@ int main() {
   auto& ilc = g_loop.block<1>();
   while (g_cycle < kCycles || g_sample % (kCycle + kRest) != 0) {
     if (g_report) {  // a cycle finished: its metrics (copied by the interrupt), then learn from it
-      const fw::MoveMetrics mm = g_done;
+      const fw::CountMetrics mm = g_done;
       g_report = false;
       ++reported;
       const std::uint32_t t0 = board::clock();
@@ -113,7 +149,7 @@ int main() {
       if (reported == 1 || reported == 4 || reported == kCycles) {
         char name[] = "ilc_cycle0";
         name[9] = static_cast<char>('0' + reported);
-        mm.print(name);
+        mm.print(name, kCount);
       }
     }
   }
@@ -133,6 +169,7 @@ int main() {
   fw::metric("cycles", reported);
   fw::metric("updates", updates);
   fw::metric("skipped", skipped);
+  fw::metric("int32_wraps", g_int32_wraps);  // the extended count crossed 2^31 in every cycle
   // virtual ns of the longest update, interrupts included (with -icount shift=0: instructions)
   fw::metric("update_ns", longest);
   return 0;

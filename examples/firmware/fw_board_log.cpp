@@ -73,17 +73,17 @@ extern "C" void TIM2_IRQHandler() {
   const std::uint32_t phase = g_phase.load(std::memory_order_acquire);
   if (phase == kIdle) return;
   const std::uint32_t k = g_k;
-  const board::Positions pos = g_axis.read_positions();
+  const double table_um = g_axis.table_um(), motor_um = g_axis.motor_um();  // the logged unit
   if (phase == kStepI) {
     const float amps = k < kCut ? 2.0f : 0.0f;
-    (void)g_log.push({static_cast<float>(k) * 2e-4f, amps, static_cast<float>(pos.table_um),
-                      static_cast<float>(pos.motor_um)});  // a full ring drops the record, counted
-    g_axis.write_command(amps);
+    (void)g_log.push({static_cast<float>(k) * 2e-4f, amps, static_cast<float>(table_um),
+                      static_cast<float>(motor_um)});  // a full ring drops the record, counted
+    g_axis.write_command(fw::rounded(amps * 1e6f));
   } else {  // one sample of a P-only experiment (the host demo's step II, the same loop)
-    const double v = k == 0 ? 0.0 : (pos.motor_um - g_run.prev_motor_um) / kT;
-    g_run.prev_motor_um = pos.motor_um;
-    const float u = g_ctl.step(g_run.step_um, 0.0f, static_cast<float>(pos.table_um), static_cast<float>(v));
-    g_axis.write_command(u);
+    const double v = k == 0 ? 0.0 : (motor_um - g_run.prev_motor_um) / kT;
+    g_run.prev_motor_um = motor_um;
+    const float u = g_ctl.step(g_run.step_um - static_cast<float>(table_um), 0.0f, static_cast<float>(v));
+    g_axis.write_command(fw::rounded(u * 1e6f));
     if (k >= kWatchFrom) {
       g_run.lo = u < g_run.lo ? u : g_run.lo;
       g_run.hi = u > g_run.hi ? u : g_run.hi;

@@ -84,21 +84,20 @@ extern "C" void TIM2_IRQHandler() {
   Contour& c = g_c;
   const double t = static_cast<double>(c.k) * kT;
   const double xr = circle(c.a_um, c.f_per_ms, t, false), yr = circle(c.a_um, c.f_per_ms, t, true);
-  const board::Positions px = g_ax.read_positions(), py = g_ay.read_positions();
-  const double vx = (px.motor_um - c.prev_mx) / kT, vy = (py.motor_um - c.prev_my) / kT;
-  const T ux = g_x.step(static_cast<T>(xr), static_cast<T>((xr - c.prev_xr) / kT),
-                        static_cast<T>(px.table_um), static_cast<T>(vx));
-  const T uy = g_y.step(static_cast<T>(yr), static_cast<T>((yr - c.prev_yr) / kT),
-                        static_cast<T>(py.table_um), static_cast<T>(vy));
-  g_ax.write_command(ux);
-  g_ay.write_command(uy);
+  // (this example logs and compares in um, as the host demo does; fw_board shows the counters)
+  const double tx = g_ax.table_um(), ty = g_ay.table_um(), mx = g_ax.motor_um(), my = g_ay.motor_um();
+  const double vx = (mx - c.prev_mx) / kT, vy = (my - c.prev_my) / kT;
+  const T ux = g_x.step(static_cast<T>(xr - tx), static_cast<T>((xr - c.prev_xr) / kT), static_cast<T>(vx));
+  const T uy = g_y.step(static_cast<T>(yr - ty), static_cast<T>((yr - c.prev_yr) / kT), static_cast<T>(vy));
+  g_ax.write_command(fw::rounded(ux * 1e6f));
+  g_ay.write_command(fw::rounded(uy * 1e6f));
   c.prev_xr = xr;
   c.prev_yr = yr;
-  c.prev_mx = px.motor_um;
-  c.prev_my = py.motor_um;
+  c.prev_mx = mx;
+  c.prev_my = my;
   if (c.k >= c.measure_from) {  // e = x_r - x as the controller sees it; radial about the centre
-    const double ex = std::fabs(xr - px.table_um), ey = std::fabs(yr - py.table_um);
-    const double er = std::fabs(std::sqrt(px.table_um * px.table_um + py.table_um * py.table_um) - c.a_um);
+    const double ex = std::fabs(xr - tx), ey = std::fabs(yr - ty);
+    const double er = std::fabs(std::sqrt(tx * tx + ty * ty) - c.a_um);
     c.max_ex = ex > c.max_ex ? ex : c.max_ex;
     c.max_ey = ey > c.max_ey ? ey : c.max_ey;
     c.max_radial = er > c.max_radial ? er : c.max_radial;
@@ -123,8 +122,8 @@ void contour(const char* name, double a_um, double f_hz) {
   g_c.measure_from = period;
   g_c.prev_xr = circle(a_um, g_c.f_per_ms, 0.0, false);
   g_c.prev_yr = circle(a_um, g_c.f_per_ms, 0.0, true);
-  g_c.prev_mx = g_ax.read_positions().motor_um;
-  g_c.prev_my = g_ay.read_positions().motor_um;
+  g_c.prev_mx = g_ax.motor_um();
+  g_c.prev_my = g_ay.motor_um();
   g_running.store(true, std::memory_order_release);
   while (g_running.load(std::memory_order_acquire)) __asm volatile("wfi");  // QEMU skips the idle time
   fw::write(name);

@@ -10,12 +10,14 @@
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
+#include <ptp/path_generator.hpp>
 #include <ptp/position_loop.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sim/linear_stage.hpp>
 #include <ptp/sliding_mode.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include "fir_moves.hpp"
@@ -47,24 +49,32 @@ double base_ref(std::size_t k) {
 }
 
 void learn() {
+  ptp::PathGenerator<3> gen;  // the base move in counts, stepped on the target
+  fw::require(gen.plan(ptp::Poly5Move{kPre * kT, 0.002, 0.015}, ptp::Position{},
+                       {.counts_per_unit = 1.0 / kCount, .period = kT}),
+              "the move's generator");
   for (int c = 1; c <= kCycles; ++c) {
     g_plant.reset(0.0);
     auto& ilc = g_ilc.block<1>();
     ilc.begin_cycle();
+    gen.restart();
     IlcQueue q;
-    fw::MoveMetrics mm{0.0, 0.002, static_cast<std::int32_t>(kPre + 15)};
+    // the metrics from the positions in counts, as fw_board_ilc keeps them in its interrupt
+    fw::CountMetrics mm{gen.final_position() - ptp::Displacement::from_counts(4000), gen.final_position(),
+                        static_cast<std::int32_t>(kPre + 15), 5e-6 / kCount};
     for (std::size_t k = 0; k < kCycle; ++k) {
-      q.push(ptp::from_double<T>(base_ref(k) / kCount));
-      const double x = g_plant.measured();
-      mm.sample(static_cast<std::int32_t>(k), base_ref(k), x);
-      const T u = g_ilc.step(q, ptp::from_double<T>(x / kCount));
-      (void)g_plant.step(ptp::to_double(u) * kU);
+      const ptp::Position xr = gen.step();
+      (void)q.push(xr);
+      const auto x = ptp::Position::from_counts(std::llround(g_plant.measured() / kCount));  // the encoder
+      mm.sample(static_cast<std::int32_t>(k), xr, x);
+      const T u = g_ilc.step(q, x);
+      (void)g_plant.step(fw::rounded(u) * kU);  // the drive's integer code, as fw_board_ilc writes it
     }
     (void)ilc.end_cycle();  // deliberately not checked: a diverging ILC shows in the cycle metrics
     if (c == 1 || c == 4 || c == kCycles) {
       char name[] = "ilc_cycle0";
       name[9] = static_cast<char>('0' + c);
-      mm.print(name);
+      mm.print(name, kCount);
     }
   }
 }

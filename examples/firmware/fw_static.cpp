@@ -8,7 +8,7 @@
 //   -DPTP_STATIC_FIR:  P + Fir<3,4> + SMC in a PositionLoop
 //   neither:           the empty image (the same startup, loop and output)
 // The loop steps the controller on inputs made from integers (as an encoder and a DAC give them),
-// so nothing at run time converts from double either.
+// so nothing at run time converts from double either: the FIR loop takes ptp::Position counts.
 #include <ptp/compile_time.hpp>
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/position_loop.hpp>
@@ -47,8 +47,8 @@ using Ctl = ptp::NctfController<T, fw::tuned::kNctPoints, ptp::nctf::ContinuousM
 constinit Ctl g_ctl = ptp::make_configured<Ctl>(fw::tuned::kNctf);
 std::int32_t step(std::int32_t k, std::int32_t noise) noexcept {
   const std::int32_t ref = (k & 1023) < 512 ? 1024 : 0;  // a 1 um square wave, in counts
-  return to_counts<T>(
-      g_ctl.step(from_counts<T>(ref), T{}, from_counts<T>(ref - 40 + noise), from_counts<T>(noise)));
+  const std::int32_t x = ref - 40 + noise;               // the measured position
+  return to_counts<T>(g_ctl.step(from_counts<T>(ref - x), T{}, from_counts<T>(noise)));
 }
 #elif defined(PTP_STATIC_FIR)
 using Queue = ptp::LookaheadQueue<T, 3, 4>;
@@ -63,8 +63,8 @@ consteval Loop make_loop() {
 constinit Loop g_loop = make_loop();
 constinit Queue g_queue{};
 std::int32_t step(std::int32_t k, std::int32_t noise) noexcept {
-  g_queue.push(from_counts<T>((k & 1023) < 512 ? 4096 : 0));
-  return to_counts<T>(g_loop.step(g_queue, from_counts<T>(noise)));
+  (void)g_queue.push(ptp::Position::from_counts((k & 1023) < 512 ? std::int32_t{4} : std::int32_t{0}));
+  return to_counts<T>(g_loop.step(g_queue, ptp::Position::from_counts(noise / 4)));
 }
 #else
 std::int32_t step(std::int32_t k, std::int32_t noise) noexcept { return k + noise; }

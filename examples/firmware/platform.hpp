@@ -5,6 +5,7 @@
 #pragma once
 
 #include <ptp/fixed.hpp>
+#include <ptp/scalar.hpp>
 #include <ptp/status.hpp>
 
 #include <cstdint>
@@ -44,6 +45,20 @@ inline void metric(const char* name, std::int64_t v) noexcept {
 inline void metric_nm(const char* name, double metres) noexcept {
   const double nm = metres * 1e9;
   metric(name, static_cast<std::int64_t>(nm < 0 ? nm - 0.5 : nm + 0.5));
+}
+
+/// v rounded to the nearest integer (half away from zero), in integers or on the FPU: a command
+/// as a DAC code or in uA, in an interrupt without double arithmetic.
+template <class T>
+std::int32_t rounded(T v) noexcept {
+  if constexpr (ptp::scalar_traits<T>::is_fixed) {
+    constexpr int F = T::frac_bits;
+    const std::int32_t r = v.raw();
+    const std::int32_t half = std::int32_t{1} << (F - 1);
+    return r >= 0 ? (r + half) >> F : -((-r + half) >> F);
+  } else {
+    return static_cast<std::int32_t>(v < T{} ? v - static_cast<T>(0.5) : v + static_cast<T>(0.5));
+  }
 }
 
 /// A firmware's own constant parameters were rejected: print which and stop with exit code 2.

@@ -284,13 +284,16 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
 int usage(int rc) {
   std::printf(
       "usage: ptp_paper1 [--config FILE] [--set key=value]... [--csv DIR] [--json FILE] [--quick] [--sweep]\n"
+      "                  [--offsets]\n"
       "  --config FILE   key = value lines (see docs/paper1.md, 'Parameters')\n"
       "  --set k=v       one parameter (after --config; may repeat)\n"
       "  --csv DIR       write CSV traces into DIR (plots: tools/plot_paper1.py DIR)\n"
       "  --json FILE     write the JSON summary\n"
       "  --quick         one noise seed instead of five (faster, less strict)\n"
       "  --sweep         the design procedure on variants of the stage (mass, friction): one robustness\n"
-      "                  table (and sweep1.csv + a plot with --csv)\n");
+      "                  table (and sweep1.csv + a plot with --csv)\n"
+      "  --offsets       P + ILC at places of the travel (0 .. +-1 m, the int32 wrap of the count), each\n"
+      "                  scalar: the same figures as at the origin (docs/blocks.md, 'Positions')\n");
   return rc;
 }
 
@@ -996,15 +999,65 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
   return failed == 0 ? 0 : 1;
 }
 
+/// P + ILC (10 cycles) at places of the travel, for each scalar type. The encoder's count at
+/// the stage's zero moves (Setup::origin_counts: the same physics, only the counts change): every
+/// figure must equal the origin's, the learned signal sample for sample. Then the stage itself
+/// at the place (its cogging and ripple there): the same quality of result. Exit 0 when every
+/// encoder offset gives the origin's result exactly.
+template <class T>
+IlcResult<T> ilc_at(Setup s, std::int64_t origin_counts, double physical_m) {
+  s.ilc_cycles = 10;
+  s.origin_counts = origin_counts;
+  return run_ilc<T>(s, {}, physical_m);
+}
+template <class T>
+int print_offsets_of(const Setup& s, const char* name) {
+  const auto at0 = ilc_at<T>(s, 0, 0.0);
+  int differ = 0;
+  const auto row = [&](const char* kind, double mm, const IlcResult<T>& r, bool compare) {
+    const Metrics& c10 = r.cycles.back();
+    bool same = true;
+    for (std::size_t c = 0; c < r.cycles.size(); ++c)
+      same = same && r.cycles[c].max_err_um == at0.cycles[c].max_err_um &&
+             r.cycles[c].overshoot_um == at0.cycles[c].overshoot_um &&
+             r.cycles[c].settle_ms == at0.cycles[c].settle_ms;
+    same = same && r.vhat_units == at0.vhat_units;
+    if (compare && !same) ++differ;
+    std::printf(
+        "  %-7s %-8s %10.0f mm | cycle 1 max %7.1f um | cycle 10 max %5.1f um, overshoot %4.1f um, "
+        "settle %4.1f ms | targets by cycle %2d | %s\n",
+        name, kind, mm, r.cycles.front().max_err_um, c10.max_err_um, c10.overshoot_um, c10.settle_ms,
+        first_meeting(r.cycles), compare ? (same ? "= origin, bit for bit" : "DIFFERS") : "");
+  };
+  row("counts", 0.0, at0, false);
+  for (const std::int64_t o : {std::int64_t{40000}, std::int64_t{200000}, std::int64_t{-200000},
+                               std::int64_t{2000000}, std::int64_t{-2000000}, (std::int64_t{1} << 31) - 2000})
+    row("counts", static_cast<double>(o) * kCount * 1e3, ilc_at<T>(s, o, 0.0), true);
+  for (const double m : {0.02, 0.1, -0.1, 1.0, -1.0}) row("stage", m * 1e3, ilc_at<T>(s, 0, m), false);
+  return differ;
+}
+int print_offsets(const Setup& s) {
+  std::printf(
+      "P + ILC, the base move, 10 cycles, at places of the travel. 'counts': the encoder's count at the\n"
+      "stage's zero moves, the physics do not (2^31 - 2000 counts: the move crosses the int32 wrap);\n"
+      "'stage': the stage itself is there (its cogging and ripple at that place)\n");
+  const int differ = print_offsets_of<Q16>(s, "Q15.16") + print_offsets_of<float>(s, "float") +
+                     print_offsets_of<double>(s, "double");
+  std::printf("%s\n", differ == 0 ? "every place of the travel: the origin's result, bit for bit"
+                                  : "FAILED: a place of the travel gives another result");
+  return differ == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Setup s;
   host::DemoArgs args;
-  bool sweep = false;
+  bool sweep = false, offsets = false;
   const int rc = host::parse_demo_args(
       "ptp_paper1", argc, argv, args,
       [&](const std::string& a, auto, std::string&) {
+        if (a == "--offsets") return offsets = true;
         if (a != "--sweep") return false;
         sweep = true;
         return true;
@@ -1026,6 +1079,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (sweep) return run_sweep(s, csv_dir);
+  if (offsets) return print_offsets(s);
   if (!csv_dir.empty()) std::filesystem::create_directories(csv_dir);
 
   std::printf(

@@ -4,7 +4,10 @@
 // Controller units follow the paper's drive units (docs/design_notes.md): positions in encoder counts of
 // 0.5 um, velocity commands in U = 2^-15 m/s (the 16-bit DAC). With these, Table 1's W, f_max
 // = 100 and delta = 4 um = 8 counts read directly, and one scalar type (float, double or the
-// 32-bit fixed point Q15.16) holds every signal: +-32768 counts = +-16 mm, +-32768 U = +-1 m/s.
+// 32-bit fixed point Q15.16) holds every signal the blocks see: errors and increments of up to
+// +-32768 counts = +-16 mm, +-32768 U = +-1 m/s. Absolute positions are ptp::Position counts: the
+// encoder reads Setup::origin_counts at the plant's zero (the axis's place on its travel), the
+// reference comes from a ptp::PathGenerator, and every block sees the same numbers at any place.
 #pragma once
 
 #include <ptp/design/fir_fit.hpp>
@@ -17,6 +20,8 @@
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
+#include <ptp/path_generator.hpp>
+#include <ptp/position.hpp>
 #include <ptp/position_loop.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/ripple_feedforward.hpp>
@@ -87,7 +92,19 @@ struct Setup {
   double ripple_pitch_m{0.016};
   int ripple_places{4};
   ptp::RippleFeedforwardParams<kRipplePoints> ripple{};
-  [[nodiscard]] bool has_ripple_table() const { return ripple.pitch > 0.0; }
+  [[nodiscard]] bool has_ripple_table() const { return ripple.pitch_counts > 0.0; }
+  // the encoder's count at the plant's zero: where on its travel the axis works (0: near the
+  // count's origin; 2e6: 1 m away). The plant's physics do not change, only the counts do
+  std::int64_t origin_counts{0};
+  [[nodiscard]] ptp::Position origin() const { return ptp::Position::from_counts(origin_counts); }
+  /// A plant reading (m from the plant's zero) as the encoder's absolute position.
+  [[nodiscard]] ptp::Position position_of(double m) const {
+    return origin() + ptp::Displacement::from_double(m / kCount);
+  }
+  /// How a description in m and s becomes counts and samples.
+  [[nodiscard]] ptp::SamplingParams sampling() const {
+    return {.counts_per_unit = 1.0 / kCount, .period = period_s()};
+  }
   // the friction feedforward (FrictionFeedforward, docs/paper1.md "Friction"): its gain is fitted
   // with the FIR to the base move and to a second move of another speed (friction_move_m in
   // friction_move_s; 0 m = no friction term), learned by the ILC; the smooth sign is full from
@@ -166,8 +183,10 @@ struct Trace {
   void clear() { *this = Trace{}; }
 };
 
-/// The reference of a run: a move sequence in metres, sampled at the loop period.
+/// The reference of a run: a move sequence in metres, sampled at the loop period, and the
+/// generator that steps it in counts (every move's start and end a segment, and two holds).
 using Moves = ptp::MoveSequence<16>;
+using MovesGenerator = ptp::PathGenerator<2 * 16 + 2>;
 
 inline Metrics measure(const Trace& tr, double start, double target, double move_end) {
   Metrics m;
@@ -223,19 +242,23 @@ IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep, doub
   }
   IlcResult<T> r;
   ptp::sim::LinearStage plant;
+  ptp::PathGenerator<3> gen;  // the reference in counts, as the firmware steps it
+  ptp_examples::require(gen.plan(move, s.position_of(offset), s.sampling()), "the move's generator");
   for (int c = 1; c <= s.ilc_cycles; ++c) {
     ptp_examples::require(plant.set_params(seeded(s, static_cast<std::uint64_t>(c))), "plant");
     plant.reset(offset);
     auto& ilc = loop.template block<1>();
     ilc.begin_cycle();
+    gen.restart();
     Q q;
+    q.prime(s.position_of(offset));
     Trace tr;
     tr.period = dt;
     for (std::size_t k = 0; k < n; ++k) {
-      const double xr = offset + move.at(static_cast<double>(k) * dt).x;
-      q.push(ptp::from_double<T>(xr / kCount));
-      const T xm = ptp::from_double<T>(plant.measured() / kCount);
-      const T u = loop.step(q, xm);
+      const ptp::Position ref = gen.step();
+      const double xr = (ref - s.origin()).to_double() * kCount;  // m from the plant's zero
+      (void)q.push(ref);
+      const T u = loop.step(q, s.position_of(plant.measured()));
       tr.t.push_back(static_cast<double>(k) * dt);
       tr.xr.push_back(xr);
       tr.x.push_back(plant.measured());
@@ -551,8 +574,9 @@ void configure(ptp::RippleFeedforward<T, M, L>& b, const std::vector<double>&, s
   ptp::RippleFeedforwardParams<M> p{};
   if (s.has_ripple_table()) {
     p = s.ripple;
+    p.origin_counts += static_cast<double>(s.origin_counts);  // the table's place in the encoder's counts
   } else {
-    p.pitch = 1.0;
+    p.pitch_counts = 65536.0;  // any valid pitch: the gains are zero
   }
   ptp_examples::configure(b, p);
 }
@@ -579,19 +603,17 @@ Trace run_loop(const Setup& s, const std::vector<double>& coeffs, double tail_po
   Q q;
   // the reference generator runs Future samples ahead of the loop
   const double dt = s.period_s();
-  const auto ref = [&](long k) {
-    return ptp::from_double<T>(moves.at(static_cast<double>(k) * dt).x / kCount);
-  };
-  q.prime(ref(0));
-  for (std::size_t j = 1; j <= Future; ++j) q.push(ref(static_cast<long>(j)));
+  MovesGenerator gen;
+  ptp_examples::require(gen.plan(moves, s.origin(), s.sampling()), "the moves' generator");
+  q.prime(gen.step());
+  for (std::size_t j = 1; j <= Future; ++j) (void)q.push(gen.step());
   Trace tr;
   tr.period = dt;
   const auto n = static_cast<long>(s.samples(t_end));
   for (long k = 0; k < n; ++k) {
-    if (k > 0) q.push(ref(k + static_cast<long>(Future)));
-    const double xr = moves.at(static_cast<double>(k) * dt).x;
-    const T xm = ptp::from_double<T>(plant.measured() / kCount);
-    const T u = loop.step(q, xm);
+    if (k > 0) (void)q.push(gen.step());
+    const double xr = (q.current() - s.origin()).to_double() * kCount;  // m from the plant's zero
+    const T u = loop.step(q, s.position_of(plant.measured()));
     const double ufb = ptp::to_double(loop.template block<0>().output());  // each block's share, logged
     tr.t.push_back(static_cast<double>(k) * dt);
     tr.xr.push_back(xr);

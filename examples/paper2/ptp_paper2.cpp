@@ -219,7 +219,7 @@ void write_json(const std::string& file, const Design& d, const Results& R, cons
 int usage(int rc) {
   std::printf(
       "usage: ptp_paper2 [--friction lugre|coulomb] [--config FILE] [--set key=value]... [--csv DIR] [--json "
-      "FILE] [--quick] [--sweep]\n"
+      "FILE] [--quick] [--sweep] [--offsets]\n"
       "  --friction M    plant friction for the main results (default lugre); the other model is reported "
       "too\n"
       "  --config FILE   the machine and the design choices as key = value lines (docs/machine.md);\n"
@@ -228,7 +228,9 @@ int usage(int rc) {
       "  --json FILE     JSON summary\n"
       "  --quick         skip the 20 s circle at 0.1 Hz and the second friction model\n"
       "  --sweep         the whole procedure on plant variants of the machine (mass, friction, stiffness,\n"
-      "                  loop rate): one robustness table (and sweep.csv + a plot with --csv)\n");
+      "                  loop rate): one robustness table (and sweep.csv + a plot with --csv)\n"
+      "  --offsets       circle B and the 100 nm circle at places of the travel (0 .. +-1 m, the int32\n"
+      "                  wrap of a 1 nm count), each scalar: the origin's figures (docs/blocks.md)\n");
   return rc;
 }
 
@@ -498,12 +500,89 @@ int run_sweep(const Machine& m, const DesignChoices& dc, const std::string& csv_
   return failed == 0 ? 0 : 1;
 }
 
+/// Circle B (1 um, 0.5 Hz) and the 100 nm circle (0.25 Hz) at places of the travel, each scalar:
+/// the radial error over the second period. 'counts': the sensors' counts at the axes' zero move
+/// (Machine::origin_m), the physics do not: every figure must equal the origin's, every current
+/// sample for sample. 'table': the circles centred there, the tables themselves at that place.
+/// Exit 0 when every counts offset gives the origin's currents exactly.
+template <class T>
+struct CircleFigures {
+  double b_nm, b_ey_nm, c_nm, c_ey_nm;
+  std::vector<double> ux;
+};
+template <class T>
+CircleFigures<T> circles_at(Design d, double origin_m, double centre_um, double laser_m = 0.0) {
+  d.machine.origin_m = origin_m;
+  if (laser_m > 0.0) d.machine.x.laser.resolution = d.machine.y.laser.resolution = laser_m;
+  const auto circ = [&](double a, double f, bool cosine) {
+    AxisRef r = circle_axis(a, f, cosine);
+    r.s.offset = centre_um;
+    return r;
+  };
+  const auto run = [&](double a, double f) {
+    const double period = 1000.0 / f;
+    XYTrace t = run_xy<T>(d, Ctrl::cm_nctf, circ(a, f, false), circ(a, f, true), 2 * period);
+    for (auto* v : {&t.x, &t.y, &t.xr, &t.yr})
+      for (double& e : *v) e -= centre_um;
+    return std::pair{contour(t, period, 2 * period, a), t.ux};
+  };
+  const auto [b, ub] = run(1.0, 0.5);
+  const auto [c, uc] = run(0.1, 0.25);
+  CircleFigures<T> r{b.radial_um * 1e3, b.max_y_um * 1e3, c.radial_um * 1e3, c.max_y_um * 1e3, ub};
+  r.ux.insert(r.ux.end(), uc.begin(), uc.end());
+  return r;
+}
+template <class T>
+int print_offsets_of(const Design& d, const char* name) {
+  const auto at0 = circles_at<T>(d, 0.0, 0.0);
+  int differ = 0;
+  const auto row = [&](const char* kind, double mm, const CircleFigures<T>& r, const CircleFigures<T>* ref) {
+    const bool same = ref == nullptr || r.ux == ref->ux;
+    if (!same) ++differ;
+    std::printf(
+        "  %-7s %-16s %9.1f mm | circle B radial %5.1f nm, max|ey| %5.1f nm | 100 nm circle radial %4.1f nm, "
+        "max|ey| %4.1f nm | %s\n",
+        name, kind, mm, r.b_nm, r.b_ey_nm, r.c_nm, r.c_ey_nm,
+        ref == nullptr ? ""
+        : same         ? "= origin, bit for bit"
+                       : "DIFFERS");
+  };
+  row("counts", 0.0, at0, nullptr);
+  for (const double o : {0.033, 0.1, -0.1, 0.3, 1.0, -1.0}) {
+    const auto r = circles_at<T>(d, o, 0.0);
+    row("counts", o * 1e3, r, &at0);
+  }
+  // a 1 nm laser, its count 0.5 um below the int32 wrap (2^31 nm): the circles cross it
+  const auto nm0 = circles_at<T>(d, 0.0, 0.0, 1e-9);
+  row("counts, 1 nm laser", 0.0, nm0, nullptr);
+  row("counts, 1 nm laser", 2147.483648 - 0.5e-3, circles_at<T>(d, 2.147483648 - 0.5e-6, 0.0, 1e-9), &nm0);
+  for (const double m : {0.033, 0.3, -0.3, 1.0})
+    row("table", m * 1e3, circles_at<T>(d, 0.0, m * 1e6), nullptr);
+  return differ;
+}
+int print_offsets(const Machine& m, const DesignChoices& dc) {
+  const Design d = run_design(m, dc);
+  if (!d.failure.empty()) {
+    std::fprintf(stderr, "ptp_paper2: the design procedure stopped: %s\n", d.failure.c_str());
+    return 3;
+  }
+  std::printf(
+      "CM-NCTF on circle B and the 100 nm circle at places of the travel. 'counts': the sensors' counts at\n"
+      "the axes' zero move, the physics do not; 'table': the circles centred there, the tables at that "
+      "place\n");
+  const int differ = print_offsets_of<Q16>(d, "Q15.16") + print_offsets_of<float>(d, "float") +
+                     print_offsets_of<double>(d, "double");
+  std::printf("%s\n", differ == 0 ? "every place of the travel: the origin's currents, bit for bit"
+                                  : "FAILED: a place of the travel gives another result");
+  return differ == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   host::DemoArgs args;
   Friction fr = Friction::lugre;
-  bool sweep = false;
+  bool sweep = false, offsets = false;
   const int rc = host::parse_demo_args(
       "ptp_paper2", argc, argv, args,
       [&](const std::string& a, auto next, std::string& err) {
@@ -511,6 +590,7 @@ int main(int argc, char** argv) {
           sweep = true;
           return true;
         }
+        if (a == "--offsets") return offsets = true;
         if (a != "--friction") return false;
         const std::string m = next();
         if (m == "lugre")
@@ -548,6 +628,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (sweep) return run_sweep(machine, dc, csv_dir);
+  if (offsets) return print_offsets(machine, dc);
 
   std::printf(
       "ptp_paper2: Sato & Maeda on the simulated XY ball-screw table (Table 1 X and Y axes unless --set, "

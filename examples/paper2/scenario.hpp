@@ -2,15 +2,25 @@
 // Paper 2 scenarios on the simulated XY ball-screw table (host code: ptp_paper2 and the tests).
 //
 // Controller units: position in um, time in ms, so rates are um/ms = mm/s and the current is
-// in A. Q15.16 then holds +-32 mm with 1.5e-5 um (0.015 nm) resolution. The X and Y axes are
-// stacked as an XY table, each on its own BallScrew model, both run by the SAME parameter set
-// (paper 2). The conditional notch is used on X only (paper: Y is stiff enough).
+// in A. Q15.16 then holds errors and increments of +-32 mm with 1.5e-5 um (0.015 nm) resolution.
+// Absolute positions are ptp::Position counts of each sensor (the laser's 1.24 nm on the table,
+// the motor encoder's lead / 2^20 for the velocity): the queue scales them to um
+// (Units::scaled), the references come from ptp::PeriodicGenerator and ptp::PathGenerator, and
+// Machine::origin_m puts the axes anywhere on their travel without changing a number the blocks
+// see. The X and Y axes are stacked as an XY table, each on its own BallScrew model, both run by
+// the SAME parameter set (paper 2). The conditional notch is used on X only (paper: Y is stiff
+// enough).
 #pragma once
 
 #include <ptp/design/nctf_design.hpp>
 #include <ptp/jump_gate.hpp>
+#include <ptp/lookahead_queue.hpp>
 #include <ptp/nctf_controller.hpp>
+#include <ptp/path_generator.hpp>
+#include <ptp/periodic_generator.hpp>
 #include <ptp/pid_anti_windup.hpp>
+#include <ptp/position.hpp>
+#include <ptp/position_rate.hpp>
 #include <ptp/reference.hpp>
 #include <ptp/sim/ball_screw.hpp>
 #include <ptp/sim/metrics.hpp>
@@ -47,7 +57,36 @@ inline constexpr double kCurrentLimit = 6.0;
 struct Machine {
   double loop_hz{1000.0 / kT};
   ptp::sim::BallScrewParams x{}, y{};
+  // where on their travel both axes work: the sensors' counts at the plants' zero are this
+  // length in their counts (the plants' physics do not change, only the counts do)
+  double origin_m{0.0};
   [[nodiscard]] double T() const { return 1000.0 / loop_hz; }  // ms
+  /// The laser's count and the motor encoder's count of an axis, in um (an ideal sensor: 1e-6 um).
+  [[nodiscard]] double laser_count_um(bool x_axis) const {
+    const double r = (x_axis ? x : y).laser.resolution;
+    return r > 0.0 ? r * 1e6 : 1e-6;
+  }
+  [[nodiscard]] double motor_count_um(bool x_axis) const {
+    const auto& p = x_axis ? x : y;
+    return p.encoder_counts_per_rev > 0.0 ? p.lead / p.encoder_counts_per_rev * 1e6 : 1e-6;
+  }
+  /// A reading in m from the plant's zero as that sensor's absolute position.
+  [[nodiscard]] ptp::Position laser_position(bool x_axis, double m) const {
+    return counts_at(origin_m * 1e6, laser_count_um(x_axis)) + counts(m * 1e6, laser_count_um(x_axis));
+  }
+  [[nodiscard]] ptp::Position motor_position(bool x_axis, double m) const {
+    return counts_at(origin_m * 1e6, motor_count_um(x_axis)) + counts(m * 1e6, motor_count_um(x_axis));
+  }
+  /// The laser's origin: where the reference's 0 lies.
+  [[nodiscard]] ptp::Position laser_origin(bool x_axis) const {
+    return counts_at(origin_m * 1e6, laser_count_um(x_axis));
+  }
+  static ptp::Position counts_at(double um_, double count_um) {
+    return ptp::Position::from_counts(static_cast<std::int64_t>(std::llround(um_ / count_um)));
+  }
+  static ptp::Displacement counts(double um_, double count_um) {
+    return ptp::Displacement::from_double(std::nearbyint(um_ / count_um));  // a quantised reading
+  }
   [[nodiscard]] ptp::sim::BallScrewParams axis(bool x_axis) const {
     auto p = x_axis ? x : y;
     p.period = 1e-3 * T();
@@ -155,35 +194,61 @@ inline void pid_for(const Machine& m, Design& d) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// One axis under one controller, any scalar type
+// One axis under one controller, any scalar type: what the firmware of one axis does. The
+// reference and the sensors are absolute positions in counts; the queue forms the error and the
+// reference rate in integers, the motor encoder's difference gives the velocity.
 template <class T>
 class AxisController {
  public:
-  AxisController(Ctrl c, const Design& d, bool notch) : c_(c) {
+  using Queue = ptp::LookaheadQueue<T, 2, 0, ptp::Units::scaled>;
+  AxisController(Ctrl c, const Design& d, bool x_axis) : c_(c) {
     auto p = d.params;
-    p.use_notch = notch && d.params.use_notch;
+    p.use_notch = x_axis && d.params.use_notch;
     ptp_examples::configure(cm_, p);
     ptp_examples::configure(conv_, p);
     ptp_examples::configure(pid_, d.pid);
     ptp_examples::configure(gate_, ptp::JumpGateParams{});
     gated_ = d.gate_jumps && c == Ctrl::cm_nctf;
+    const double Tm = d.machine.T();
+    ptp_examples::require(q_.set_params({.units_per_count = d.machine.laser_count_um(x_axis)}),
+                          "the laser's counts");
+    ptp_examples::configure(vel_, {.rate_per_count = d.machine.motor_count_um(x_axis) / Tm});
+    rate_scale_ = ptp::from_double<T>(1.0 / Tm);
   }
-  double step(double xr, double xr_rate, double x, double v) {
-    const T a = ptp::from_double<T>(xr), ar = ptp::from_double<T>(xr_rate), b = ptp::from_double<T>(x),
-            bv = ptp::from_double<T>(v);
+  /// At rest: the reference at x_r(0), the motor encoder at `motor`.
+  void prime(ptp::Position xr0, ptp::Position motor) {
+    q_.prime(xr0);
+    vel_.reset();
+    (void)vel_.step(motor);
+  }
+  /// x_r(k), the laser's reading, the motor encoder's reading -> the current [A].
+  double step(ptp::Position xr, ptp::Position x, ptp::Position motor) {
+    (void)q_.push(xr);
+    bool sat = false;
+    const T e = q_.error(x, sat);
+    const T rate = q_.increment(0) * rate_scale_;
+    const T v = vel_.step(motor);
+    e_ = ptp::to_double(e);
+    rate_ = ptp::to_double(rate);
+    v_ = ptp::to_double(v);
     switch (c_) {
       case Ctrl::cm_nctf:
-        return ptp::to_double(cm_.step(a, gated_ ? gate_.step(ar) : ar, b, bv));
+        return ptp::to_double(cm_.step(e, gated_ ? gate_.step(rate) : rate, v));
       case Ctrl::nctf:
-        return ptp::to_double(conv_.step(a, ar, b, bv));
+        return ptp::to_double(conv_.step(e, rate, v));
       case Ctrl::pid:
-        return ptp::to_double(pid_.step(a - b, bv));
+        return ptp::to_double(pid_.step(e, v));
     }
     return 0.0;
   }
   [[nodiscard]] bool notch_active() const {
     return c_ == Ctrl::cm_nctf ? cm_.notch().active() : conv_.notch().active();
   }
+  /// What the last step gave the controller: the error [um], the reference rate and the
+  /// velocity [um/ms] (the JumpGate, for CM-NCTF, comes after the rate).
+  [[nodiscard]] double error() const { return e_; }
+  [[nodiscard]] double rate() const { return rate_; }
+  [[nodiscard]] double velocity() const { return v_; }
 
  private:
   Ctrl c_;
@@ -191,15 +256,22 @@ class AxisController {
   ptp::NctfController<T, kNct, ptp::nctf::Conventional> conv_;
   ptp::PidAntiWindup<T> pid_;
   ptp::JumpGate<T> gate_;
+  Queue q_;
+  ptp::PositionRate<T> vel_;
+  T rate_scale_{};
+  double e_{0.0}, rate_{0.0}, v_{0.0};
   bool gated_{false};
 };
 
 struct XYTrace {
   std::vector<double> t, xr, yr, x, y, ux, uy;  // ms, um, A
   std::vector<double> vx;                       // the X controller's velocity input, um/ms
+  std::vector<double> ex, rate_x;               // its error [um] and reference rate [um/ms] inputs
+  std::vector<double> xr_counts, x_counts;      // X's reference and laser in counts from its origin
 };
 
-/// Reference of one axis: position at time t [ms].
+/// Reference of one axis: position at time t [ms] (um from the axis's origin), and the same
+/// stepped in counts by the generators the firmware uses.
 struct AxisRef {
   enum Kind { sine, triangle, step, hold } kind{hold};
   ptp::Sine s{};
@@ -219,6 +291,30 @@ struct AxisRef {
     return 0;
   }
 };
+/// An AxisRef in counts from `origin`, one sample per next(): a PeriodicGenerator for the sine
+/// and the triangle; a step jumps between two exact positions.
+class AxisSource {
+ public:
+  AxisSource(const AxisRef& r, ptp::Position origin, double count_um, double Tm)
+      : r_(r), origin_(origin), count_um_(count_um), Tm_(Tm) {
+    const ptp::SamplingParams smp{.counts_per_unit = 1.0 / count_um, .period = Tm};
+    if (r.kind == AxisRef::sine) ptp_examples::require(gen_.plan(r.s, origin, smp), "the sine's generator");
+    if (r.kind == AxisRef::triangle)
+      ptp_examples::require(gen_.plan(r.tri, origin, smp), "the triangle's generator");
+  }
+  ptp::Position next() {
+    const double t = static_cast<double>(k_++) * Tm_;
+    if (r_.kind == AxisRef::sine || r_.kind == AxisRef::triangle) return gen_.step();
+    return origin_ + ptp::Displacement::from_double(r_.at(t) / count_um_);
+  }
+
+ private:
+  AxisRef r_;
+  ptp::Position origin_;
+  double count_um_, Tm_;
+  ptp::PeriodicGenerator gen_;
+  std::size_t k_{0};
+};
 
 /// Run the XY table of the design's machine for `duration` ms; the reference rate is the
 /// backward difference of the reference, like the measured velocity (so a step gives the
@@ -226,35 +322,40 @@ struct AxisRef {
 template <class T>
 XYTrace run_xy(const Design& d, Ctrl c, const AxisRef& rx, const AxisRef& ry, double duration,
                double* notch_on_fraction = nullptr) {
-  const double Tm = d.machine.T();
+  const Machine& m = d.machine;
+  const double Tm = m.T();
   ptp::sim::BallScrew bx, by;
-  ptp_examples::require(bx.set_params(d.machine.axis(true)), "X axis plant");
-  ptp_examples::require(by.set_params(d.machine.axis(false)), "Y axis plant");
+  ptp_examples::require(bx.set_params(m.axis(true)), "X axis plant");
+  ptp_examples::require(by.set_params(m.axis(false)), "Y axis plant");
   bx.reset(rx.at(0.0) * 1e-6);
   by.reset(ry.at(0.0) * 1e-6);
   AxisController<T> cx(c, d, true), cy(c, d, false);
-  EncoderVelocity ex{Tm}, ey{Tm};
-  (void)ex.step(um(bx.motor_position_measured()));
-  (void)ey.step(um(by.motor_position_measured()));
+  AxisSource sx(rx, m.laser_origin(true), m.laser_count_um(true), Tm),
+      sy(ry, m.laser_origin(false), m.laser_count_um(false), Tm);
+  const ptp::Position px0 = sx.next(), py0 = sy.next();  // x_r(0): the axes start at rest there
+  cx.prime(px0, m.motor_position(true, bx.motor_position_measured()));
+  cy.prime(py0, m.motor_position(false, by.motor_position_measured()));
   XYTrace tr;
-  double px = rx.at(0.0), py = ry.at(0.0);
   std::size_t on = 0;
-  const std::size_t n = d.machine.samples(duration);
+  const std::size_t n = m.samples(duration);
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * Tm;
-    const double xr = rx.at(t), yr = ry.at(t);
-    const double vx = ex.step(um(bx.motor_position_measured()));
-    const double ux = cx.step(xr, (xr - px) / Tm, um(bx.laser()), vx);
-    const double uy = cy.step(yr, (yr - py) / Tm, um(by.laser()), ey.step(um(by.motor_position_measured())));
-    px = xr;
-    py = yr;
+    const ptp::Position px = k == 0 ? px0 : sx.next(), py = k == 0 ? py0 : sy.next();
+    const double ux =
+        cx.step(px, m.laser_position(true, bx.laser()), m.motor_position(true, bx.motor_position_measured()));
+    const double uy = cy.step(py, m.laser_position(false, by.laser()),
+                              m.motor_position(false, by.motor_position_measured()));
     on += cx.notch_active() ? 1u : 0u;
     tr.t.push_back(t);
-    tr.xr.push_back(xr);
-    tr.yr.push_back(yr);
+    tr.xr.push_back((px - m.laser_origin(true)).to_double() * m.laser_count_um(true));
+    tr.yr.push_back((py - m.laser_origin(false)).to_double() * m.laser_count_um(false));
     tr.x.push_back(um(bx.laser()));
     tr.y.push_back(um(by.laser()));
-    tr.vx.push_back(vx);
+    tr.vx.push_back(cx.velocity());
+    tr.ex.push_back(cx.error());
+    tr.rate_x.push_back(cx.rate());
+    tr.xr_counts.push_back((px - m.laser_origin(true)).to_double());
+    tr.x_counts.push_back((m.laser_position(true, bx.laser()) - m.laser_origin(true)).to_double());
     tr.ux.push_back(ux);
     tr.uy.push_back(uy);
     (void)bx.step(ux);
@@ -385,7 +486,7 @@ inline Design run_design(const Machine& m, const DesignChoices& c = {}) {
     EncoderVelocity e{Tm};
     double lo = 1e9, hi = -1e9;
     for (std::size_t k = 0; k < n_run; ++k) {
-      const double u = ctl.step(step_um, 0.0, um(b.laser()), e.step(um(b.motor_position_measured())));
+      const double u = ctl.step(step_um - um(b.laser()), 0.0, e.step(um(b.motor_position_measured())));
       (void)b.step(u);
       if (k >= n_watch) {
         lo = std::min(lo, u);

@@ -102,10 +102,11 @@ bool soak_fir(long long steps) {
     const double t = static_cast<double>(k % 400) * 1e-3;
     return ptp::Poly5Move{0.02, 0.002, 0.015}.at(t).x + ptp::Poly5Move{0.22, -0.002, 0.015}.at(t).x;
   };
+  const auto counts = [](double m) { return ptp::Position::from_double(m / kCount); };
   Recorder rec;
   for (long long k = 0; k < steps; ++k) {
-    q.push(static_cast<T>(ref(k + 8) / kCount));
-    const T u = loop.step(q, static_cast<T>(plant.measured() / kCount));
+    (void)q.push(counts(ref(k + 8)));
+    const T u = loop.step(q, counts(plant.measured()));
     (void)plant.step(static_cast<double>(u) * kU);
     rec.state(static_cast<double>(loop.block<2>().state()));
     rec.state(static_cast<double>(u));
@@ -131,8 +132,8 @@ bool soak_nctf(long long steps) {
     const double t = static_cast<double>(k % 10000) * 0.2;  // exact period: 10000 samples
     const double xr = tri.at(t).x;
     const double enc = axis.motor_position_measured() * 1e6;
-    const T u = ctl.step(static_cast<T>(xr), static_cast<T>((xr - prev_ref) / 0.2),
-                         static_cast<T>(axis.laser() * 1e6), static_cast<T>((enc - prev_enc) / 0.2));
+    const T u = ctl.step(static_cast<T>(xr - axis.laser() * 1e6), static_cast<T>((xr - prev_ref) / 0.2),
+                         static_cast<T>((enc - prev_enc) / 0.2));
     prev_enc = enc;
     prev_ref = xr;
     (void)axis.step(static_cast<double>(u));

@@ -466,8 +466,8 @@ int main(int argc, char** argv) {
           .line("// the ripple table: ptp::RippleFeedforward<T, " + std::to_string(tune::kRipplePoints) +
                 ", 1> in the loop after the tail (its point 0 at position 0)");
       h.line("inline constexpr ptp::RippleFeedforwardParams<" + std::to_string(tune::kRipplePoints) +
-             "> kRipple{.pitch = " + fmt(r.ripple_params.pitch) + ", .origin = 0, .accel_gain = {" + ga +
-             "}, .rate_gain = {" + gv + "}};");
+             "> kRipple{.pitch_counts = " + fmt(r.ripple_params.pitch_counts) +
+             ", .origin_counts = 0, .accel_gain = {" + ga + "}, .rate_gain = {" + gv + "}};");
     }
     report +=
         "| result | value |\n| --- | --- |\n| window | n1 = " + std::to_string(n1) +

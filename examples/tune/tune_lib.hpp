@@ -581,7 +581,7 @@ inline FfResult tune_ff(const Table& t, const Table* also, const Table* validati
   // every cycle given, and with places the ripple's columns: one least-squares fit of all the
   // blocks together (fitted apart, the FIR took the first place's ripple as a pattern in time and
   // the friction gain a share of it)
-  const RippleDesign design(places.empty() ? 1.0 : pitch, 0.0);
+  const RippleDesign design(places.empty() ? 65536.0 : pitch, 0.0);
   const RippleDesign* rp = places.empty() ? nullptr : &design;
   std::vector<const Table*> cycles{&t};
   if (r.friction) cycles.push_back(also);
@@ -650,7 +650,8 @@ inline FfResult tune_ff(const Table& t, const Table* also, const Table* validati
       double x = 0, d1 = 0, d2 = 0;
       rw.ripple_inputs(k, x, d1, d2);
       const double res = vh[static_cast<std::size_t>(k)] - ff_predict(w, rw(k));
-      const double e = res - (block.accel_gain_at(x) * d2 + block.rate_gain_at(x) * d1);
+      const ptp::Position xp = ptp::Position::from_double(x);  // the log's xr: counts
+      const double e = res - (block.accel_gain_at(xp) * d2 + block.rate_gain_at(xp) * d1);
       r.ssd_places_without += res * res;
       r.ssd_places += e * e;
     }

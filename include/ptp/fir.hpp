@@ -4,17 +4,29 @@
 // Fir<T, N1, N2>:
 //   v_fir(k) = sum_{i=1..N1+N2} w_i x_r(k - N1 + i)                                  (eq. 13)
 //   N1 past-and-current samples, N2 future ones; read from a LookaheadQueue<T, >=N1, >=N2>.
-//   A non-zero sum(w) gives v = x sum(w) at rest: remove it with eq. 16 (design/fir_fit.hpp).
 //
-// The form on reference increments is FirIncrement (fir_increment.hpp).
+// The window relative to the current reference. With eq. 16's sum w = 0, eq. 13 does not change
+// when the whole reference shifts: v = sum_i w_i (x_r(k - N1 + i) - x_r(k)). That is what the
+// block evaluates, on the queue's increments (formed exactly in integers), as
+//   v = sum_m c_m d(k - N1 + 1 + m),  m = 1 .. N1 + N2 - 1,
+//   c_m = sum_{i > m} w_i (= -sum_{i <= m} w_i when sum w = 0),
+// one tap fewer than eq. 13 and independent of where the axis is. A FIR without eq. 16 (sum w !=
+// 0) would command x_r(k) sum w at rest, a constant that depends on the place of the travel and
+// that the paper itself removes (Remark 9); here that term is dropped: the block runs eq. 13
+// with the current tap's weight w_{N1} replaced by w_{N1} - sum w, and set_params says so
+// (Status::warn_dc_removed). Apply eq. 16 (design/fir_fit.hpp) to choose how the sum is removed.
+//
+// The form on reference increments with its own coefficients is FirIncrement (fir_increment.hpp).
 //
 // Coefficients are kept apart from the state (the queue), as CMSIS-DSP does: one coefficient
 // set can serve several axes. Fixed point: exact products, rounded once and saturated at the
-// end (see fixed.hpp); when the weights' sum of |raw| values proves that a narrower register
-// cannot overflow (Q15: sum |w| < 2, int32 sum; Q15.16: int64 without per-product checks),
+// end (see fixed.hpp); when the coefficients' sum of |raw| values proves that a narrower register
+// cannot overflow (Q15: sum |c| < 2, int32 sum; Q15.16: int64 without per-product checks),
 // set_params selects it: the same result, fewer instructions. Fir<..., FirSum::narrow> takes the
 // narrow register always and tests nothing per step; its set_params refuses weights that do not
 // prove it exact (docs/fixed_point.md has the bounds).
+//
+// Interrupt: step(), reset(), the accessors. set_params: thread level.
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -66,30 +78,51 @@ class Fir {
   Fir() = default;
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
-    if (is_ok(e.status)) e = check_representable<T, Params>("w", p.w);
     if (is_error(e.status)) return diag_.reject(e);
-    std::array<T, taps> w{};
-    for (std::size_t i = 0; i < taps; ++i) w[i] = from_double<T>(p.w[i]);
-    const bool narrow = narrow_fits<T>(raw_l1(w));  // fixed point: the int32 (Q15) register is exact
+    // c_m = sum_{i > m} w_i over the increments (see above); the DC term sum w is dropped
+    std::array<double, (inc_taps > 0 ? inc_taps : 1)> c{};
+    double sum = 0.0, l1 = 0.0;
+    for (std::size_t i = 0; i < taps; ++i) sum += p.w[i], l1 += cx::fabs(p.w[i]);
+    double tail = 0.0;
+    for (std::size_t m = inc_taps; m-- > 0;) {
+      tail += p.w[m + 1];
+      c[m] = m + 1 >= N1 ? tail : tail - sum;  // the past side: -sum_{i <= m} w_i
+    }
+    std::array<T, (inc_taps > 0 ? inc_taps : 1)> ct{};
+    for (std::size_t m = 0; m < inc_taps; ++m) {
+      if (!representable<T>(c[m]))  // index: the increment tap m whose coefficient T cannot hold
+        return diag_.reject(field_error<Params>(Status::out_of_range, "w", static_cast<int>(m)));
+      ct[m] = from_double<T>(c[m]);
+    }
+    const bool narrow = narrow_fits<T>(raw_l1(ct));  // fixed point: the int32 (Q15) register is exact
     if constexpr (Sum == FirSum::narrow && scalar_traits<T>::is_fixed)
       if (!narrow) return diag_.reject(field_error<Params>(Status::out_of_range, "w"));
-    w_ = w;
+    c_ = ct;
     narrow_ = narrow;
     ready_ = true;
     diag_.accept();
-    return e.status;
+    // sum w beyond the rounding of eq. 16: the output at rest would have depended on the place
+    return cx::fabs(sum) > 1e-9 * l1 ? Status::warn_dc_removed : e.status;
   }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
   [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   constexpr void reset() noexcept { out_ = T{}; }
-  [[nodiscard]] const std::array<T, taps>& coefficients() const noexcept { return w_; }
+  /// What the step multiplies: c_1 ... c_{N1+N2-1} on the increments d(k - N1 + 2) ... d(k + N2).
+  [[nodiscard]] constexpr const std::array<T, (taps > 1 ? taps - 1 : 1)>& coefficients() const noexcept {
+    return c_;
+  }
 
-  /// eq. 13 over a queue holding x_r(k - Past + 1) ... x_r(k + Future).
+  /// eq. 13 on the window relative to x_r(k), over the queue's increments. Interrupt.
   template <class Q>
   [[nodiscard]] T step(const Q& q) noexcept {
-    static_assert(Q::past >= N1 && Q::future >= N2, "ptp::Fir: the look-ahead queue is too short");
-    const T* x = q.data() + (Q::past - N1);                            // x_r(k - N1 + 1), contiguous
-    out_ = dot<taps>(w_.data(), x, Sum == FirSum::narrow || narrow_);  // eq. 13, unrolled
+    static_assert(Q::past >= N1, "ptp::Fir: the queue needs Past >= N1 (x_r(k - N1 + 1))");
+    static_assert(Q::future >= N2, "ptp::Fir: the queue needs Future >= N2 (x_r(k + N2))");
+    if constexpr (inc_taps == 0) {
+      out_ = T{};  // one tap: all of it is the DC term
+    } else {
+      const T* d = q.increments() + (Q::past - N1);                          // d(k - N1 + 2), contiguous
+      out_ = dot<inc_taps>(c_.data(), d, Sum == FirSum::narrow || narrow_);  // eq. 13, unrolled
+    }
     return out_;
   }
   template <class Q>
@@ -100,7 +133,8 @@ class Fir {
   [[nodiscard]] T output() const noexcept { return out_; }
 
  private:
-  std::array<T, taps> w_{};
+  static constexpr std::size_t inc_taps = taps - 1;
+  std::array<T, (taps > 1 ? taps - 1 : 1)> c_{};
   T out_{};
   bool narrow_{false};
   bool ready_{false};

@@ -7,9 +7,14 @@
 //   needed, and the increments are small numbers: the least-squares fit is far better
 //   conditioned than on absolute positions. Needs a queue with Past >= N1 + 1.
 //   Equivalent to eq. 13 with N1 + 1 past taps w_i = c_i - c_{i+1} (sum w = 0).
+//   The increments are the queue's, formed exactly in integers (LookaheadQueue): the output does
+//   not depend on where the axis is.
 //
 // Coefficients are kept apart from the state (the queue); fixed point sums in the wide
-// accumulator and rounds once at the end (see fixed.hpp).
+// accumulator and rounds once at the end (see fixed.hpp); when the coefficients' sum of |raw|
+// values proves that the narrow register cannot overflow, set_params selects it.
+//
+// Interrupt: step(), reset(), the accessors. set_params: thread level.
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -54,19 +59,7 @@ class FirIncrement {
     if (is_ok(e.status)) e = check_representable<T, Params>("c", p.c);
     if (is_error(e.status)) return diag_.reject(e);
     for (std::size_t i = 0; i < taps; ++i) c_[i] = from_double<T>(p.c[i]);
-    // the same sum on positions: w_0 = -c_0, w_i = c_{i-1} - c_i, w_N = c_{N-1} (sum w = 0), so
-    // a step is one dot product over N + 1 samples instead of N differences and a dot product.
-    // Fixed point: w is exact in T unless a difference saturates, then the increments are kept.
-    bool exact = true;
-    for (std::size_t i = 0; i <= taps; ++i) {
-      const double wi = (i < taps ? p.c[i] : 0.0) * -1.0 + (i > 0 ? p.c[i - 1] : 0.0);
-      w_[i] = from_double<T>(wi);
-      if constexpr (scalar_traits<T>::is_fixed)
-        exact = exact && w_[i] == (i > 0 ? c_[i - 1] : T{}) - (i < taps ? c_[i] : T{}) &&
-                representable<T>(wi, true);
-    }
-    positions_ = exact;
-    narrow_ = narrow_fits<T>(raw_l1(w_));
+    narrow_ = narrow_fits<T>(raw_l1(c_));
     ready_ = true;
     diag_.accept();
     return e.status;
@@ -76,18 +69,13 @@ class FirIncrement {
   constexpr void reset() noexcept { out_ = T{}; }
   [[nodiscard]] const std::array<T, taps>& coefficients() const noexcept { return c_; }
 
+  /// sum_j c_j d(k + j) over the queue's increments.
   template <class Q>
   [[nodiscard]] T step(const Q& q) noexcept {
-    static_assert(Q::past >= N1 + 1 && Q::future >= N2, "ptp::FirIncrement: queue needs Past >= N1 + 1");
-    const T* prev = q.data() + (Q::past - N1 - 1);               // x_r(k - N1): Past >= N1 + 1
-    if (!scalar_traits<T>::is_fixed || positions_) [[likely]] {  // floating point: always (no test)
-      out_ = dot<taps + 1>(w_.data(), prev, narrow_);
-    } else {  // fixed point with weights that T cannot hold exactly: the increments themselves
-      const T* x = prev + 1;
-      Accumulator<T> acc;
-      for (std::size_t i = 0; i < taps; ++i) acc.mac(c_[i], x[i] - prev[i]);
-      out_ = acc.value();
-    }
+    static_assert(Q::past >= N1 + 1, "ptp::FirIncrement: the queue needs Past >= N1 + 1 (d(k - N1 + 1))");
+    static_assert(Q::future >= N2, "ptp::FirIncrement: the queue needs Future >= N2 (d(k + N2))");
+    const T* d = q.increments() + (Q::past - N1 - 1);  // d(k - N1 + 1), contiguous
+    out_ = dot<taps>(c_.data(), d, narrow_);
     return out_;
   }
   template <class Q>
@@ -99,9 +87,8 @@ class FirIncrement {
 
  private:
   std::array<T, taps> c_{};
-  std::array<T, taps + 1> w_{};  // the same filter on positions
   T out_{};
-  bool positions_{false}, narrow_{false};
+  bool narrow_{false};
   bool ready_{false};
   ParamDiagnostics diag_{};
 };

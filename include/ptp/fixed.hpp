@@ -87,20 +87,24 @@ constexpr std::int64_t sat_add64(std::int64_t a, std::int64_t b) noexcept {
   }
   return a + b;
 }
-// a * b exactly, from four 16 x 16 products with 32-bit multiplies (MULS): for cores without a
-// long multiply (ARMv6-M: Cortex-M0/M0+), where int64 * int64 is a library call that multiplies
-// three 32-bit pairs. Defined everywhere so that the host tests check it.
-constexpr std::int64_t mul_wide_halves(std::int32_t a, std::int32_t b) noexcept {
-  const bool neg = (a < 0) != (b < 0);
-  const std::uint32_t ua = a < 0 ? 0u - static_cast<std::uint32_t>(a) : static_cast<std::uint32_t>(a);
-  const std::uint32_t ub = b < 0 ? 0u - static_cast<std::uint32_t>(b) : static_cast<std::uint32_t>(b);
-  const std::uint32_t al = ua & 0xFFFFu, ah = ua >> 16, bl = ub & 0xFFFFu, bh = ub >> 16;
+// a * b exactly for unsigned a and b, from four 16 x 16 products with 32-bit multiplies (MULS):
+// for cores without a long multiply (ARMv6-M: Cortex-M0/M0+), where a 64-bit product is a library
+// call that multiplies three 32-bit pairs. Defined everywhere so that the host tests check it.
+constexpr std::uint64_t mul_u32_halves(std::uint32_t a, std::uint32_t b) noexcept {
+  const std::uint32_t al = a & 0xFFFFu, ah = a >> 16, bl = b & 0xFFFFu, bh = b >> 16;
   const std::uint32_t ll = al * bl, lh = al * bh, hl = ah * bl, hh = ah * bh;
   const std::uint32_t mid = lh + hl;
   const std::uint32_t mid_carry = mid < lh ? 0x10000u : 0u;
   const std::uint32_t lo = ll + (mid << 16);
   const std::uint32_t hi = hh + (mid >> 16) + mid_carry + (lo < ll ? 1u : 0u);
-  const std::uint64_t m = (std::uint64_t{hi} << 32) | lo;  // |a b| <= 2^62: no sign overflow
+  return (std::uint64_t{hi} << 32) | lo;
+}
+// The same for signed a and b, from their magnitudes.
+constexpr std::int64_t mul_wide_halves(std::int32_t a, std::int32_t b) noexcept {
+  const bool neg = (a < 0) != (b < 0);
+  const std::uint32_t ua = a < 0 ? 0u - static_cast<std::uint32_t>(a) : static_cast<std::uint32_t>(a);
+  const std::uint32_t ub = b < 0 ? 0u - static_cast<std::uint32_t>(b) : static_cast<std::uint32_t>(b);
+  const std::uint64_t m = mul_u32_halves(ua, ub);  // |a b| <= 2^62: no sign overflow
   return neg ? -static_cast<std::int64_t>(m) : static_cast<std::int64_t>(m);
 }
 constexpr std::int64_t mul_wide(std::int32_t a, std::int32_t b) noexcept {

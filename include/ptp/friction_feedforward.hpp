@@ -97,8 +97,7 @@ class FrictionFeedforward {
   [[nodiscard]] T step(const Q& q) noexcept {
     static_assert(Q::future >= Lead, "ptp::FrictionFeedforward: the queue needs Lead future samples");
     static_assert(Q::past + Lead >= 2, "ptp::FrictionFeedforward: the queue needs x_r(k + Lead - 1)");
-    constexpr int j = static_cast<int>(Lead);
-    return step_increment(q.at(j) - q.at(j - 1));
+    return step_increment(q.increment(static_cast<int>(Lead)));
   }
   template <class Q>
   [[nodiscard]] T step(const LoopInput<T, Q>& in) noexcept {

@@ -1,60 +1,169 @@
 // SPDX-License-Identifier: MIT
-// ptp/lookahead_queue.hpp — the reference window of the look-ahead FIR (eq. 13).
+// ptp/lookahead_queue.hpp — the reference around the current sample, as the blocks see it.
 //
-// The reference generator runs `Future` samples ahead: each sample it pushes x_r(k + Future),
-// and the window holds x_r(k - Past + 1) ... x_r(k + Future). at(j) reads x_r(k + j) for
-// j in [-(Past - 1), Future]; current() is x_r(k). Past the end of a trajectory the generator
-// keeps pushing its final value, or calls hold(): the window then holds the final value too.
-// Underflow cannot happen: prime() fills the whole window with the start value (rest).
-// Storage: a ShiftLine for a window of at most shift_line_max_bytes (32: the 7-tap window of
-// float or Q15.16), else a MirroredRing. Either way the FIR reads its window as one contiguous
-// array (no wrap, no branch per tap); data() gives that array, oldest first.
+// The reference generator runs `Future` samples ahead: each sample it pushes the absolute
+// position x_r(k + Future) (ptp::Position, integer counts). The queue keeps
+//   - the reference's increments d(k + j) = x_r(k + j) - x_r(k + j - 1) in the loop's scalar T,
+//     for j in [-(Past - 2), Future]: Past + Future - 1 of them, formed exactly in integers and
+//     converted once (CountScale), contiguous, oldest first (increments()): what the look-ahead
+//     FIRs, the tail, the friction and ripple terms and the reference rate read;
+//   - the absolute positions x_r(k) ... x_r(k + Future) (position(j)): the error's reference
+//     (error(x) = x_r(k) - x, exact, then converted) and the ripple table's phase.
+// Nothing the blocks read depends on where the axis is. The window spans Past + Future
+// positions x_r(k - Past + 1) ... x_r(k + Future), as eq. 13 reads them.
+//
+// An increment that T cannot hold (a fixed-point T: more than max() units per sample) saturates
+// and is reported: push() returns out_of_range, the error hook hears it, saturations() counts it.
+// Storage: a ShiftLine for at most shift_line_max_bytes of increments (the 7-tap window of float
+// or Q15.16), else a MirroredRing; a ring of the Future + 1 newest positions.
+//
+// Interrupt: prime(), push(), hold() and every accessor. set_params: thread level, at rest.
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
+#include <array>
+#include <bit>
 #include <cstddef>
+#include <cstdint>
 #include <type_traits>
 
 #include "mirrored_ring.hpp"
+#include "position.hpp"
 #include "scalar.hpp"
 #include "shift_line.hpp"
+#include "status.hpp"
 
 namespace ptp {
 
-template <Scalar T, std::size_t Past, std::size_t Future>
+namespace detail {
+struct NoIncrements {  // a window of one position (Past 1, Future 0) has no increment
+  static constexpr void fill(int) noexcept {}
+};
+}  // namespace detail
+
+template <Scalar T, std::size_t Past, std::size_t Future, Units U = Units::counts>
 class LookaheadQueue {
   static_assert(Past >= 1, "ptp::LookaheadQueue: Past must be >= 1 (it includes the current sample)");
+  static_assert(Future <= 1024, "ptp::LookaheadQueue: a look-ahead of at most 1024 samples");
 
  public:
   static constexpr std::size_t past = Past;
   static constexpr std::size_t future = Future;
-  static constexpr std::size_t size = Past + Future;
+  static constexpr std::size_t size = Past + Future;        ///< positions in the window
+  static constexpr std::size_t increment_count = size - 1;  ///< increments in the window
+  static constexpr Units units = U;
+  using Scale = CountScale<T, U>;
+  using Params = CountScaleParams;
 
-  constexpr LookaheadQueue() noexcept { prime(T{}); }
-  /// Fill the whole window with x0: the axis at rest at x0.
-  constexpr void prime(T x0) noexcept { buf_.fill(safe_input(x0)); }
-  constexpr void reset() noexcept { prime(T{}); }
-  /// Push x_r(k + Future) for the new sample k (the oldest sample drops out).
-  void push(T x_ahead) noexcept { buf_.push(safe_input(x_ahead)); }  // bounded: see safe_limit
-  /// No new reference this sample: repeat the newest value (hold at the trajectory's end).
-  void hold() noexcept { buf_.push(buf_.newest()); }
-
-  /// x_r(k + j) for j in [-(Past-1), Future]; out-of-range j clamps to the window's ends.
-  [[nodiscard]] T at(int j) const noexcept {
-    const int i = j + static_cast<int>(Past) - 1;  // index from the oldest
-    return buf_.from_oldest(i < 0 ? 0u : static_cast<std::size_t>(i));
+  constexpr LookaheadQueue() noexcept { prime(Position{}); }
+  /// The count-to-unit scale (Units::scaled; Units::counts takes 1 only). Thread level; the queue
+  /// is re-primed at its current reference x_r(k): call it at rest.
+  constexpr Status set_params(const Params& p) noexcept {
+    const Status s = scale_.set_params(p);
+    if (is_usable(s)) prime(current());
+    return s;
   }
-  [[nodiscard]] T current() const noexcept { return at(0); }
-  /// Window element i from the oldest: x_r(k - Past + 1 + i), i in [0, size); clamped.
-  [[nodiscard]] T window(std::size_t i) const noexcept { return buf_.from_oldest(i); }
-  /// The whole window, oldest first, contiguous (size elements).
-  [[nodiscard]] const T* data() const noexcept { return buf_.window(); }
+  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return scale_.last_error(); }
+  [[nodiscard]] constexpr const Scale& scale() const noexcept { return scale_; }
+
+  /// The axis at rest at x0: every position x0, every increment 0.
+  constexpr void prime(Position x0) noexcept {
+    if constexpr (increment_count > 0) inc_.fill(T{});
+    newest_ = current_ = x0;
+    ring_.fill(x0);
+    head_ = 0;
+  }
+  constexpr void reset() noexcept { prime(Position{}); }
+  /// Push x_r(k + Future) for the new sample k (the oldest sample drops out). out_of_range when T
+  /// cannot hold the increment (stored saturated, reported).
+  constexpr Status push(Position x_ahead) noexcept {
+    bool sat = false;
+    if constexpr (increment_count > 0) inc_.push(scale_.to_units(x_ahead - newest_, sat));
+    newest_ = x_ahead;
+    if constexpr (Future > 0) {
+      const std::uint32_t h = (head_ + 1) & mask;
+      head_ = h;
+      ring_[h] = x_ahead;
+      current_ = ring_[(h - Future) & mask];  // x_r(k), at a fixed address for error()
+    }
+    if (sat) [[unlikely]] {
+      ++saturations_;
+      return report(ErrorInfo{Status::out_of_range, "LookaheadQueue::push", "increment", -1});
+    }
+    return Status::ok;
+  }
+  /// No new reference this sample: repeat the newest position (hold at the trajectory's end).
+  constexpr void hold() noexcept {
+    if constexpr (increment_count > 0) inc_.push(T{});
+    if constexpr (Future > 0) {
+      const std::uint32_t h = (head_ + 1) & mask;
+      head_ = h;
+      ring_[h] = newest_;
+      current_ = ring_[(h - Future) & mask];
+    }
+  }
+
+  /// d(k + j) = x_r(k + j) - x_r(k + j - 1) for j in [-(Past - 2), Future]; clamped to the window.
+  [[nodiscard]] constexpr T increment(int j) const noexcept {
+    if constexpr (increment_count == 0) {
+      (void)j;
+      return T{};
+    } else {
+      const int i = j + static_cast<int>(Past) - 2;  // index from the oldest
+      return inc_.from_oldest(i < 0 ? 0u : static_cast<std::size_t>(i));
+    }
+  }
+  /// The increments oldest first, contiguous: d(k - Past + 2) ... d(k + Future).
+  [[nodiscard]] constexpr const T* increments() const noexcept requires(increment_count > 0) {
+    return inc_.window();
+  }
+  /// x_r(k + j) for j in [0, Future] (clamped).
+  [[nodiscard]] constexpr Position position(std::size_t j) const noexcept {
+    if constexpr (Future == 0) {
+      (void)j;
+      return newest_;
+    } else {
+      const std::size_t back = Future - (j < Future ? j : Future);
+      return ring_[(head_ - back) & mask];
+    }
+  }
+  /// x_r(k).
+  [[nodiscard]] constexpr Position current() const noexcept {
+    if constexpr (Future == 0)
+      return newest_;
+    else
+      return current_;
+  }
+  /// x_r(k + Future), the last pushed.
+  [[nodiscard]] constexpr Position newest() const noexcept { return newest_; }
+  /// e = x_r(k) - x in the loop's position unit; `saturated` is set when T cannot hold it.
+  [[nodiscard]] constexpr T error(Position x, bool& saturated) const noexcept {
+    return scale_.to_units(current() - x, saturated);
+  }
+  /// Any displacement in the loop's position unit, by this queue's scale.
+  [[nodiscard]] constexpr T to_units(Displacement d, bool& saturated) const noexcept {
+    return scale_.to_units(d, saturated);
+  }
+  /// Pushes whose increment T could not hold.
+  [[nodiscard]] constexpr std::uint32_t saturations() const noexcept { return saturations_; }
 
  private:
-  using Line = std::conditional_t<((Past + Future) * sizeof(T) <= shift_line_max_bytes),
-                                  ShiftLine<T, Past + Future>, MirroredRing<T, Past + Future>>;
-  Line buf_{};
+  // the positions x_r(k) ... x_r(k + Future) for Future > 0, the newest also on its own (the next
+  // increment's base, at a fixed address)
+  static constexpr std::size_t ring = Future > 0 ? std::bit_ceil(Future + 1) : 1;
+  static constexpr std::size_t mask = ring - 1;
+  using Line =
+      std::conditional_t<increment_count == 0, detail::NoIncrements,
+                         std::conditional_t<(increment_count * sizeof(T) <= shift_line_max_bytes),
+                                            ShiftLine<T, (increment_count > 0 ? increment_count : 1)>,
+                                            MirroredRing<T, (increment_count > 0 ? increment_count : 1)>>>;
+  [[no_unique_address]] Line inc_{};
+  Position newest_{}, current_{};
+  std::array<Position, ring> ring_{};
+  std::uint32_t head_{0};
+  Scale scale_{};
+  std::uint32_t saturations_{0};
 };
 
 }  // namespace ptp

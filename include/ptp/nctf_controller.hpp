@@ -9,7 +9,11 @@
 //
 // One template, the variant a policy: NctfController<T, M, nctf::ContinuousMotion>. With
 // dx_r = 0 both are the same law (paper: identical for PTP positioning). dx is the measured
-// velocity (paper 2: from the motor encoder), dx_r the reference rate.
+// velocity (paper 2: from the motor encoder, see PositionRate), dx_r the reference rate. The
+// block takes the error e, not the positions: in a PositionLoop the queue forms it in integers
+// (LookaheadQueue::error), as it forms the rate from the reference's increment.
+//
+// Interrupt: step(), reset(), the accessors. set_params: thread level.
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -23,7 +27,6 @@
 #include "pi_freeze.hpp"
 #include "position_loop.hpp"
 #include "scalar.hpp"
-#include "sensor_guard.hpp"
 #include "status.hpp"
 
 namespace ptp {
@@ -118,29 +121,14 @@ class NctfController {
   /// As a block of a PositionLoop: the reference rate and the velocity come with the input.
   template <class Q>
   [[nodiscard]] T step(const LoopInput<T, Q>& in) noexcept {
-    return step(in.x_ref, in.ref_rate, in.x_meas, in.velocity);
+    return step(in.error, in.ref_rate, in.velocity);
   }
-  /// One sample: reference x_r and its rate, measured position and velocity -> current.
-  [[nodiscard]] T step(T x_ref, T ref_rate, T x, T velocity) noexcept {
-    const T e = x_ref - x;
+  /// One sample: the error e = x_r - x, the reference rate, the measured velocity -> current.
+  [[nodiscard]] T step(T e, T ref_rate, T velocity) noexcept {
     up_ = Variant::error_rate(ref_rate, velocity) - nct_.rate(e);
     const T u = pi_.step(up_);
     out_ = use_notch_ ? notch_.step_bounded(u, e, ref_rate) : u;  // u: saturated to +-u_s
     return out_;
-  }
-
-  /// One sample from raw readings: the position through `guard` (NaN, Inf, absurd values,
-  /// jumps), the velocity must be finite and within +-v_max. On a fault neither the integrator
-  /// nor the notch moves; the step returns `safe` (default: zero current) and *status is
-  /// sensor_fault.
-  [[nodiscard]] T step_guarded(T x_ref, T ref_rate, double x_raw, double v_raw, SensorGuard& guard,
-                               double v_max, Status* status, T safe = T{}) noexcept {
-    Status s = guard.check(x_raw);
-    if (is_ok(s) && !(std::fabs(v_raw) <= v_max))
-      s = report(Status::sensor_fault, "NctfController::step_guarded");
-    if (status != nullptr) *status = s;
-    if (is_error(s)) return safe;
-    return step(x_ref, ref_rate, from_double<T>(x_raw), from_double<T>(v_raw));
   }
 
   [[nodiscard]] T nct_deviation() const noexcept { return up_; }

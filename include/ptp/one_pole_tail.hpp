@@ -74,7 +74,8 @@ class OnePoleTail {
   }
   template <class Q>
   [[nodiscard]] T step(const Q& q) noexcept {
-    return step_increment(q.at(0) - q.at(-1));
+    static_assert(Q::past >= 2, "ptp::OnePoleTail: the queue needs Past >= 2 (the increment d(k))");
+    return step_increment(q.increment(0));
   }
   template <class Q>
   [[nodiscard]] T step(const LoopInput<T, Q>& in) noexcept {

@@ -13,6 +13,16 @@
 //   CM-NCTF:        PositionLoop<T, Q, NctfController<T, M>>            (+ a user block, e.g. a DOB)
 //   PI-D:           PositionLoop<T, Q, PidAntiWindup<T>>
 // Blocks are reached by type (loop.get<PControl<T>>()) or by position (loop.block<0>()).
+//
+// Positions: step() takes the measured position as a ptp::Position (integer counts). The error
+// e = x_r(k) - x is formed exactly in integers by the queue and converted once to T; the
+// reference rate is the queue's increment d(k) times rate_scale. No block sees where the axis is
+// (docs/blocks.md, "Positions"). An error T cannot hold (a fixed-point T) saturates and is
+// reported: the error hook hears out_of_range, saturations() counts it, step_guarded's status
+// says it.
+//
+// Interrupt: step(), step_guarded(), fault_step(), resync(), reset(), output(), get<>()/block<>().
+// set_params: thread level.
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -24,20 +34,20 @@
 #include <utility>
 
 #include "params.hpp"
+#include "position.hpp"
 #include "scalar.hpp"
 #include "sensor_guard.hpp"
 #include "status.hpp"
 
 namespace ptp {
 
-/// What one control sample offers every block. `queue` holds the reference around the current
-/// sample (x_r(k - past + 1) ... x_r(k + future)), see LookaheadQueue.
+/// What one control sample offers every block: nothing that depends on where the axis is.
+/// `queue` holds the reference around the current sample (its increments and positions), see
+/// LookaheadQueue.
 template <Scalar T, class Q>
 struct LoopInput {
-  T x_ref{};     ///< x_r(k)
-  T ref_rate{};  ///< (x_r(k) - x_r(k-1)) * rate_scale: the reference rate in the velocity's unit
-  T x_meas{};    ///< x(k), measured
-  T error{};     ///< e(k) = x_r(k) - x(k)
+  T error{};     ///< e(k) = x_r(k) - x(k), formed in integers, in the loop's position unit
+  T ref_rate{};  ///< d(k) * rate_scale = (x_r(k) - x_r(k-1)) * rate_scale, the velocity's unit
   T velocity{};  ///< measured velocity (0 when the loop is stepped without one)
   T u_prev{};    ///< the loop's command of the previous sample (0 after reset)
   const Q* queue{nullptr};
@@ -84,19 +94,21 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
   }
   [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
 
-  /// One control sample: e = x_r - x, u = sum of the blocks' outputs. `velocity` is the measured
-  /// velocity for the blocks that use one (NCTF, PI-D, a disturbance observer).
-  T step(const Q& queue, T x_meas, T velocity = T{}) noexcept {
+  /// One control sample: e = x_r(k) - x, u = sum of the blocks' outputs. `velocity` is the
+  /// measured velocity for the blocks that use one (NCTF, PI-D, a disturbance observer), in the
+  /// rate's unit (see PositionRate).
+  T step(const Q& queue, Position x_meas, T velocity = T{}) noexcept {
     // a local input: after inlining, whatever no block reads (the rate for paper 1's blocks, the
     // queue pointer for NCTF) is never computed
     LoopInput<T, Q> in;
-    in.x_ref = queue.current();
-    if constexpr (Q::past >= 2) in.ref_rate = (in.x_ref - queue.at(-1)) * rate_scale_;
-    in.x_meas = x_meas;
-    in.error = in.x_ref - x_meas;
+    bool saturated = false;
+    in.error = queue.error(x_meas, saturated);
+    if constexpr (Q::past >= 2) in.ref_rate = queue.increment(0) * rate_scale_;
     in.velocity = velocity;
     in.u_prev = u_;
     in.queue = &queue;
+    if (saturated) [[unlikely]]
+      on_saturated();
     u_ = sum_of_steps(in, std::index_sequence_for<Blocks...>{});
     return u_;
   }
@@ -105,28 +117,40 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
     faulted_ = false;
     u_ = T{};
   }
+  /// Samples whose error T could not hold (saturated and reported).
+  [[nodiscard]] constexpr std::uint32_t saturations() const noexcept { return saturations_; }
   /// The command of the last step.
   [[nodiscard]] T output() const noexcept { return u_; }
 
-  /// A sample from a raw sensor reading, checked by `guard` first (NaN, Inf, absurd values,
-  /// jumps). On a fault no block is stepped — every stored state stays as it was — the step
-  /// returns `safe` and *status is sensor_fault. The first good sample after a fault resyncs the
-  /// blocks that difference their inputs (they would otherwise see the whole outage as one step).
-  T step_guarded(const Q& queue, double raw, SensorGuard& guard, Status* status, T safe = T{},
-                 T velocity = T{}) noexcept {
-    const Status s = guard.check(raw);
-    if (status != nullptr) *status = s;
+  /// A sample from a sensor reading checked by `guard` first (a reading the sensor flags as
+  /// invalid, a jump, a position outside the travel). On a fault no block is stepped — every
+  /// stored state stays as it was — the step returns `safe` and *status is sensor_fault (see
+  /// fault_step). The first good sample after a fault resyncs the blocks that difference their
+  /// inputs (they would otherwise see the whole outage as one step). *status is out_of_range for
+  /// a sample whose error T could not hold (the step ran on the saturated error).
+  T step_guarded(const Q& queue, Position x, SensorGuard& guard, Status* status, T safe = T{},
+                 T velocity = T{}, bool valid = true) noexcept {
+    const Status s = guard.check(x, valid);
     if (is_error(s)) {
-      faulted_ = true;
-      std::apply([](auto&... b) { (fault_one(b), ...); }, blocks_);  // time-indexed blocks advance
-      u_ = safe;  // what the axis got: the next sample's u_prev
-      return safe;
+      if (status != nullptr) *status = s;
+      return fault_step(safe);
     }
     if (faulted_) {
       resync();
       faulted_ = false;
     }
-    return step(queue, from_double<T>(raw), velocity);
+    const std::uint32_t before = saturations_;
+    const T u = step(queue, x, velocity);
+    if (status != nullptr) *status = saturations_ != before ? Status::out_of_range : Status::ok;
+    return u;
+  }
+  /// A sample without a usable measurement: no block is stepped (the time-indexed ones, the ILC,
+  /// advance), the axis gets `safe`, and the next step resyncs the differencing blocks.
+  T fault_step(T safe = T{}) noexcept {
+    faulted_ = true;
+    std::apply([](auto&... b) { (fault_one(b), ...); }, blocks_);
+    u_ = safe;  // what the axis got: the next sample's u_prev
+    return safe;
   }
   /// Let differencing blocks restart their differences (blocks without resync() are untouched).
   void resync() noexcept {
@@ -165,6 +189,12 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
     return T{};
   }
 
+  // rare: out of line, so that the step saves no registers for it
+  [[gnu::noinline, gnu::cold]] void on_saturated() noexcept {
+    ++saturations_;
+    (void)report(ErrorInfo{Status::out_of_range, "PositionLoop::step", "error", -1});
+  }
+
   template <class B>
   static void resync_one(B& b) noexcept {
     if constexpr (requires { b.resync(); }) b.resync();
@@ -177,6 +207,7 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
   std::tuple<Blocks...> blocks_{};
   T rate_scale_{one<T>()};
   T u_{};
+  std::uint32_t saturations_{0};
   bool faulted_{false};
   ParamDiagnostics diag_{};
 };

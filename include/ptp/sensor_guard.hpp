@@ -1,50 +1,58 @@
 // SPDX-License-Identifier: MIT
 // ptp/sensor_guard.hpp — reject bad position readings before they reach any block's state.
 //
-// A reading is refused (Status::sensor_fault) when it is NaN or infinite, beyond +-max_abs, or
-// more than max_jump per elapsed sample away from the last accepted reading (after an outage of
-// n samples the axis may have moved n + 1 times max_jump). A real jump (re-homing, a glitch-free
-// step of the encoder offset) is accepted again once `rearm_samples` consecutive readings agree
-// with each other within max_jump: the guard re-anchors there. The raw reading is checked in
-// double, before conversion to the loop's scalar (a fixed-point conversion would turn NaN into
-// 0, which looks like a valid position).
+// A reading (a ptp::Position in counts) is refused (Status::sensor_fault) when the sensor flags
+// it as invalid (a laser's lost beam, an encoder's error line), when it lies outside the axis'
+// travel, or when it is more than max_jump_counts per elapsed sample away from the last accepted
+// reading (after an outage of n samples the axis may have moved n + 1 times max_jump_counts). A
+// real jump (re-homing, a glitch-free step of the encoder offset) is accepted again once
+// `rearm_samples` consecutive readings agree with each other within max_jump_counts: the guard
+// re-anchors there. Every check is an exact integer difference, so the guard works the same at
+// any place of the travel, across the 2^32 wrap of the count included.
+//
+// Interrupt: check(), reset(), the accessors. set_params: thread level.
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
-#include <cmath>
 #include <cstdint>
 
 #include "params.hpp"
-#include "scalar.hpp"
+#include "position.hpp"
 #include "status.hpp"
 
 namespace ptp {
 
-/// Parameters of SensorGuard. Units: pos, the raw reading's position unit.
+/// Parameters of SensorGuard. Units: sensor counts.
 struct SensorGuardParams {
-  double max_jump{0.0};            ///< largest plausible change per sample, pos
-  double max_abs{0.0};             ///< largest plausible |position|, pos; 0 = no limit
+  double max_jump_counts{0.0};     ///< largest plausible change per sample, counts
+  double travel_min_counts{0.0};   ///< the travel's low end, counts (with travel_span_counts)
+  double travel_span_counts{0.0};  ///< the travel's length from travel_min_counts; 0 = no limit
   std::uint16_t rearm_samples{3};  ///< consistent readings needed to accept a jump
 
   static constexpr const char* block = "SensorGuard";
   static constexpr auto fields() noexcept {
-    return std::tuple{
-        field("max_jump", &SensorGuardParams::max_jump, "pos/sample", "largest plausible change per sample")
-            .greater_than(0)
-            .at_most(1e300),
-        field("max_abs", &SensorGuardParams::max_abs, "pos", "largest plausible |position|; 0 = no limit")
-            .at_least(0)
-            .at_most(1e300),
-        field("rearm_samples", &SensorGuardParams::rearm_samples, "samples",
-              "consistent readings needed to accept a jump")
-            .at_least(1)};
+    return std::tuple{field("max_jump_counts", &SensorGuardParams::max_jump_counts, "counts/sample",
+                            "largest plausible change per sample")
+                          .greater_than(0)
+                          .less_than(2147483648.0),
+                      field("travel_min_counts", &SensorGuardParams::travel_min_counts, "counts",
+                            "low end of the plausible travel (modulo 2^32 counts)")
+                          .greater_than(-4.6e18)
+                          .less_than(4.6e18),
+                      field("travel_span_counts", &SensorGuardParams::travel_span_counts, "counts",
+                            "length of the plausible travel; 0 = no travel check")
+                          .at_least(0)
+                          .less_than(2147483648.0),
+                      field("rearm_samples", &SensorGuardParams::rearm_samples, "samples",
+                            "consistent readings needed to accept a jump")
+                          .at_least(1)};
   }
   [[nodiscard]] constexpr ErrorInfo check() const noexcept { return check_fields(*this); }
   [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
-/// set_params re-arms the guard: the next finite, in-range reading is accepted.
+/// set_params re-arms the guard: the next valid reading inside the travel is accepted.
 class SensorGuard {
  public:
   using Params = SensorGuardParams;
@@ -52,7 +60,10 @@ class SensorGuard {
   constexpr Status set_params(const Params& p) noexcept {
     const ErrorInfo e = p.check();
     if (is_error(e.status)) return diag_.reject(e);
-    p_ = p;
+    jump_ = Displacement::from_double(p.max_jump_counts).raw();
+    low_ = Position::from_double(p.travel_min_counts);
+    span_ = static_cast<std::uint64_t>(Displacement::from_double(p.travel_span_counts).raw());
+    rearm_ = p.rearm_samples;
     ready_ = true;
     reset();
     diag_.accept();
@@ -60,7 +71,7 @@ class SensorGuard {
   }
   [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
-  /// Forget the last accepted reading: the next finite, in-range reading is accepted.
+  /// Forget the last accepted reading: the next valid reading inside the travel is accepted.
   constexpr void reset() noexcept {
     primed_ = false;
     agree_ = 0;
@@ -68,45 +79,57 @@ class SensorGuard {
     faults_ = 0;
   }
 
-  /// ok (accepted; `last()` is the reading) or sensor_fault (refused; nothing changes but the
-  /// re-arm bookkeeping). Without parameters every finite reading is accepted.
-  [[nodiscard]] Status check(double raw) noexcept {
-    if (!std::isfinite(raw) || (p_.max_abs > 0.0 && std::fabs(raw) > p_.max_abs)) return fault(false, raw);
-    if (!ready_ || !primed_ || std::fabs(raw - last_) <= p_.max_jump * (1.0 + static_cast<double>(missed_)))
-      return accept(raw);
+  /// ok (accepted; last() is the reading) or sensor_fault (refused; nothing changes but the
+  /// re-arm bookkeeping). Without parameters every valid reading is accepted.
+  [[nodiscard]] constexpr Status check(Position x, bool valid = true) noexcept {
+    if (!valid || (span_ != 0 && static_cast<std::uint64_t>((x - low_).raw()) > span_)) return fault(false);
+    if (!ready_ || !primed_ || within(x - last_, 1 + static_cast<std::int64_t>(missed_))) return accept(x);
     // a jump: accept it only after rearm_samples readings that agree with each other
-    if (agree_ > 0 && std::fabs(raw - candidate_) <= p_.max_jump) {
-      if (++agree_ >= p_.rearm_samples) return accept(raw);
+    if (agree_ > 0 && within(x - candidate_, 1)) {
+      if (++agree_ >= rearm_) return accept(x);
     } else {
       agree_ = 1;
     }
-    candidate_ = raw;
-    return fault(true, raw);
+    candidate_ = x;
+    return fault(true);
   }
-  [[nodiscard]] double last() const noexcept { return last_; }
-  [[nodiscard]] std::uint32_t faults() const noexcept { return faults_; }
+  [[nodiscard]] constexpr Position last() const noexcept { return last_; }
+  [[nodiscard]] constexpr std::uint32_t faults() const noexcept { return faults_; }
 
  private:
-  Status accept(double raw) noexcept {
-    last_ = raw;
+  // |d| <= n max_jump in integers. n = 1 (every sample but the first after an outage): one
+  // compare. Otherwise in 2^-16 counts, where max_jump (< 2^31 counts) times n (<= 2^16 + 1)
+  // stays below 2^64; no division.
+  [[nodiscard]] constexpr bool within(Displacement d, std::int64_t n) const noexcept {
+    const std::int64_t r = d.raw();
+    const std::uint64_t mag = r < 0 ? 0u - static_cast<std::uint64_t>(r) : static_cast<std::uint64_t>(r);
+    const auto lim = static_cast<std::uint64_t>(jump_);
+    if (n == 1) [[likely]]
+      return mag <= lim;
+    return (mag >> 16) <= (lim >> 16) * static_cast<std::uint64_t>(n);
+  }
+  constexpr Status accept(Position x) noexcept {
+    last_ = x;
     primed_ = true;
     agree_ = 0;
     missed_ = 0;
     return Status::ok;
   }
-  Status fault(bool jump, double) noexcept {
+  constexpr Status fault(bool jump) noexcept {
     if (!jump) agree_ = 0;
     if (missed_ < 0xFFFFu) ++missed_;
     ++faults_;
     return report(Status::sensor_fault, "SensorGuard::check");
   }
 
-  Params p_{};
-  ParamDiagnostics diag_{};
-  double last_{0.0}, candidate_{0.0};
+  std::int64_t jump_{0};
+  Position low_{};
+  std::uint64_t span_{0};
+  Position last_{}, candidate_{};
   std::uint32_t faults_{0};
-  std::uint16_t agree_{0}, missed_{0};
+  std::uint16_t rearm_{3}, agree_{0}, missed_{0};
   bool primed_{false}, ready_{false};
+  ParamDiagnostics diag_{};
 };
 
 }  // namespace ptp

@@ -6,8 +6,10 @@
 //
 // Per-sample reading (docs/design_notes.md): e in position units, de = e(k) - e(k-1) in position units
 // per sample, lambda per sample (paper: 1), delta in position units (paper: 4 um = 8 counts).
-// The reference rate is differenced exactly like the measurement (de = dx_r - dx, both
-// backward differences): the analytic dx_r is skewed by a T / 2 and keeps the SMC saturated.
+// The error's backward difference differences the reference exactly like the measurement
+// (de = dx_r - dx): the analytic dx_r is skewed by a T / 2 and keeps the SMC saturated. The
+// error comes from the loop, formed in integers (LoopInput::error): the block never sees where
+// the axis is.
 // Inside the boundary layer the term is a PD with gains f_max lambda / delta and
 // f_max / delta (App. B, eq. B-7); keep f_max lambda / delta moderate (~200 1/s in SI) or
 // the lightly damped mode, the one-sample delay and stick-slip make it limit-cycle.
@@ -83,9 +85,8 @@ class SlidingMode {
   /// After a sensor outage: restart the difference (PositionLoop::step_guarded calls this).
   void resync() noexcept { primed_ = false; }
 
-  /// One sample from the reference and the measurement.
-  [[nodiscard]] T step(T x_ref, T x_meas) noexcept {
-    const T e = x_ref - x_meas;
+  /// One sample from the error e = x_r - x. Interrupt.
+  [[nodiscard]] T step(T e) noexcept {
     if (!primed_) [[unlikely]] {  // the first sample (or the first after an outage): de = 0
       e_prev_ = e;
       primed_ = true;
@@ -98,7 +99,7 @@ class SlidingMode {
   }
   template <class Q>
   [[nodiscard]] T step(const LoopInput<T, Q>& in) noexcept {
-    return step(in.x_ref, in.x_meas);
+    return step(in.error);
   }
   [[nodiscard]] T surface() const noexcept { return surface_; }
   /// The output of the last step (for logging a block's share of the command), recomputed from

@@ -3,12 +3,15 @@
 # its text read from USART1. The control step runs in TIM2's interrupt at 5 kHz while main()
 # publishes new PI gains without pause; then the table sensor fails.
 # MODE=mailbox (fw_board): every adopted set complete (torn 0), the newest one adopted, the loop
-#   tracking while retuned, and the axis safe in the very sample the fault appears, no current after.
+#   tracking while retuned, the 2 mm move tracked and settled far from the count's origin (the
+#   16-bit registers wrapped at least 24 times, the extended count crossed its int32 wrap once),
+#   and the axis safe in the very sample the fault appears, no current after.
 # MODE=torn (fw_board_torn, the same hand-over without the mailbox): torn sets are seen, which
 #   shows that the checksum test of MODE=mailbox can fail.
 # MODE=ilc (fw_board_ilc): P + ILC in the interrupt, the ILC update in the main loop: every cycle
-#   updated and adopted, and the cycles' metrics equal to fw_learn_run's in-place learning (HOST:
-#   its host build, float). With TUNE (ptp_tune) the last cycle's log from USART2 is decoded
+#   updated and adopted, the extended count through its int32 wrap in every cycle, and the cycles'
+#   metrics equal to fw_learn_run's in-place learning at the count's origin (HOST: its host
+#   build, of the image's scalar type). With TUNE (ptp_tune) the last cycle's log from USART2 is decoded
 #   and fitted by `ptp_tune fir` (paper 1's Table 2 from the board): every frame arrives, the
 #   eq. 16 fit is made, and the SSD has the paper's shape: n2 = 2 cuts it by more than 10x
 #   against n2 = 0 (the look-ahead is what the learned signal needs), and n2 = 3..6 stay within 2x
@@ -48,8 +51,12 @@ if(MODE STREQUAL "ilc")
   value(cycles cycles)
   value(updates updates)
   value(skipped skipped)
+  value(int32_wraps wraps)
   if(NOT cycles EQUAL 8 OR NOT updates EQUAL 8 OR NOT skipped EQUAL 0)
     string(APPEND fail " ${cycles} cycles, ${updates} updates, ${skipped} skipped (want 8, 8, 0);")
+  endif()
+  if(NOT wraps EQUAL 8)
+    string(APPEND fail " the extended count crossed its int32 wrap ${wraps} times (want once per cycle, 8);")
   endif()
   execute_process(COMMAND ${HOST} RESULT_VARIABLE hrc OUTPUT_VARIABLE host_text)
   string(REGEX MATCHALL "ilc_cycle[0-9]\\.[a-z_]+ -?[0-9]+" want "${host_text}")
@@ -120,8 +127,8 @@ value(samples samples)
 value(published published)
 value(adopted adopted)
 value(torn torn)
-if(NOT samples EQUAL 2800)
-  string(APPEND fail " ${samples} samples, not 2800 (the interrupt did not run at its rate);")
+if(NOT samples EQUAL 4000)
+  string(APPEND fail " ${samples} samples, not 4000 (the interrupt did not run at its rate);")
 endif()
 if(published LESS 10000)
   string(APPEND fail " only ${published} sets published;")
@@ -133,6 +140,11 @@ if(MODE STREQUAL "torn")
 else()
   value(last_adopted_serial_behind behind)
   value(max_err_nm err)
+  value(move_max_err_nm move_err)
+  value(settled_err_nm settled)
+  value(wraps16 wraps16)
+  value(int32_wraps wraps32)
+  value(isr_max_ns isr)
   value(fault_sample fault)
   value(safe_sample safe)
   value(cmd_at_fault_uA cmd)
@@ -149,6 +161,15 @@ else()
   if(err GREATER 500)
     string(APPEND fail " tracking error ${err} nm while retuning;")
   endif()
+  if(move_err GREATER 2000 OR settled GREATER 50)
+    string(APPEND fail " the 2 mm move: ${move_err} nm while moving (at most 2000), "
+                       "${settled} nm settled (at most 50);")
+  endif()
+  if(wraps16 LESS 24 OR NOT wraps32 EQUAL 1)
+    string(APPEND fail " ${wraps16} wraps of the 16-bit register (at least 24), "
+                       "${wraps32} of the int32 count (1);")
+  endif()
+  message("fw_board: the longest control interrupt took ${isr} instructions")
   if(NOT safe EQUAL fault)
     string(APPEND fail " safe state in sample ${safe}, the fault in ${fault};")
   endif()

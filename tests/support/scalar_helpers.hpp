@@ -2,6 +2,7 @@
 // Helpers for tests written once for float, double and the fixed-point types.
 #pragma once
 
+#include <ptp/position.hpp>
 #include <ptp/scalar.hpp>
 #include <ptp/status.hpp>
 
@@ -19,6 +20,9 @@ template <class T>
 T t(double v) {
   return ptp::from_double<T>(v);
 }
+/// An absolute position of `counts` (with a fraction), modulo 2^32 counts.
+inline ptp::Position pos(double counts) { return ptp::Position::from_double(counts); }
+
 /// Tolerance for a value of magnitude ~scale: `lsb` least-significant bits of a fixed-point
 /// format (its resolution scaled by the magnitude), or float rounding otherwise.
 template <class T>

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // A real STM32F4 axis at register level (RM0090), as fw_board_real builds it (not run here):
-//   position: an incremental encoder on TIM3 in encoder mode 3 (PA6/PA7, AF2), 16-bit counter
-//             extended to 32 bits in software (read at least once per half a counter turn);
-//   command:  DAC channel 1 on PA4 into a current amplifier, +-amps_full_scale over 0..4095;
+//   position: an incremental encoder on TIM3 in encoder mode 3 (PA6/PA7, AF2), its 16-bit counter
+//             register as it is (the firmware's ptp::EncoderCounter extends it: read it at least
+//             once per half a counter turn);
+//   command:  DAC channel 1 on PA4 into a current amplifier, +-6 A over 0..4095 (in integers);
 //   time:     TIM5, 32-bit, counting microseconds (84 MHz APB1 timer clock, prescaler 83).
 // The table sensor of paper 2 (a laser interferometer) has no standard interface; this sketch
 // reads the same encoder for both positions. Scale factors are the machine's: set them here.
@@ -17,8 +18,8 @@ namespace board {
 
 class Stm32Axis {
  public:
-  static constexpr double um_per_count = 0.5;     // encoder resolution (paper 2: 0.5 um)
-  static constexpr float amps_full_scale = 6.0f;  // the amplifier's current at DAC code 4095 / 0
+  static constexpr std::int32_t microamps_full_scale =
+      6000000;  // the amplifier's current at DAC code 4095 / 0
 
   void configure() noexcept {
     using namespace stm32f4;
@@ -41,21 +42,18 @@ class Stm32Axis {
     // DAC channel 1 at mid-scale (0 A)
     reg(DAC_CR) = 1u;
     reg(DAC_DHR12R1) = 2048u;
-    last_cnt_ = static_cast<std::uint16_t>(TIM3.CNT());
   }
-  [[nodiscard]] Positions read_positions() noexcept {
+  /// The encoder's counter for both positions (the table sensor of paper 2 is not wired here).
+  [[nodiscard]] Counters read_counters() const noexcept {
     const auto cnt = static_cast<std::uint16_t>(stm32f4::TIM3.CNT());
-    count_ += static_cast<std::int16_t>(static_cast<std::uint16_t>(cnt - last_cnt_));  // wrap-safe
-    last_cnt_ = cnt;
-    const double x = static_cast<double>(count_) * um_per_count;
-    return {x, x};
+    return {cnt, cnt, true};
   }
-  void write_command(float amps) noexcept {
-    const float a = disabled_ ? 0.0f : amps;
-    const float code = 2048.0f + a / amps_full_scale * 2047.0f;
-    stm32f4::reg(stm32f4::DAC_DHR12R1) = code <= 0.0f      ? 0u
-                                         : code >= 4095.0f ? 4095u
-                                                           : static_cast<std::uint32_t>(code + 0.5f);
+  void write_command(std::int32_t microamps) noexcept {
+    const std::int32_t ma = (disabled_ ? 0 : microamps) / 1000;  // mA: the product below fits 32 bits
+    const std::int32_t code = 2048 + ma * 2047 / (microamps_full_scale / 1000);
+    stm32f4::reg(stm32f4::DAC_DHR12R1) = code <= 0      ? 0u
+                                         : code >= 4095 ? 4095u
+                                                        : static_cast<std::uint32_t>(code);
   }
   void disable() noexcept {
     disabled_ = true;
@@ -64,8 +62,6 @@ class Stm32Axis {
   [[nodiscard]] std::uint32_t now_us() const noexcept { return stm32f4::TIM5.CNT(); }
 
  private:
-  std::int32_t count_{0};
-  std::uint16_t last_cnt_{0};
   bool disabled_{false};
 };
 static_assert(Board<Stm32Axis>);

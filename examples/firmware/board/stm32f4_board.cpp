@@ -84,6 +84,23 @@ void board::control_timer_stop() noexcept {
 
 std::uint32_t board::clock() noexcept { return stm32f4::TIM5.CNT(); }
 
+namespace {
+struct Deferred {
+  void (*fn)(void*);
+  void* ctx;
+};
+std::array<Deferred, 4> g_deferred{};
+std::size_t g_deferred_n = 0;
+}  // namespace
+
+void board::on_each_sample(void (*fn)(void*), void* ctx) noexcept {
+  if (g_deferred_n < g_deferred.size()) g_deferred[g_deferred_n++] = {fn, ctx};
+}
+void board::request_deferred() noexcept { stm32f4::reg(stm32f4::SCB_ICSR) = stm32f4::ICSR_PENDSVSET; }
+extern "C" void PendSV_Handler() {
+  for (std::size_t i = 0; i < g_deferred_n; ++i) g_deferred[i].fn(g_deferred[i].ctx);
+}
+
 // Text over USART1; exit by a system reset request (QEMU with -no-reboot then quits).
 void fw::write(const char* s) noexcept {
   using namespace stm32f4;

@@ -24,4 +24,11 @@ void control_timer_stop() noexcept;
 /// microseconds on the real chip (prescaler 83).
 [[nodiscard]] std::uint32_t clock() noexcept;
 
+/// The virtual boards' plants (virtual_axis.hpp) advance after each sample, in PendSV: at the
+/// priority of TIM2, so the plant's period ends before the next control sample reads it, and
+/// outside the control interrupt's code. `fn(ctx)` is called once per PendSV (up to 4 plants).
+void on_each_sample(void (*fn)(void*), void* ctx) noexcept;
+/// Pend PendSV (one store to the SCB's ICSR): the registered plants advance after the interrupt.
+void request_deferred() noexcept;
+
 }  // namespace board

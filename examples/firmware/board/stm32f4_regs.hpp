@@ -69,6 +69,8 @@ inline constexpr std::uint32_t USART2_CR1 = USART2 + 0x0Cu;
 // Cortex-M4 core (ARMv7-M ARM B3.4): NVIC enable and priority, SCB reset
 inline constexpr std::uint32_t NVIC_ISER0 = 0xE000E100u;
 inline constexpr std::uint32_t SCB_AIRCR = 0xE000ED0Cu;
+inline constexpr std::uint32_t SCB_ICSR = 0xE000ED04u;
+inline constexpr std::uint32_t ICSR_PENDSVSET = 1u << 28;
 inline constexpr std::uint32_t AIRCR_SYSRESETREQ = 0x05FA0004u;
 
 }  // namespace stm32f4

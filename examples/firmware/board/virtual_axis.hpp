@@ -1,98 +1,179 @@
 // SPDX-License-Identifier: MIT
-// The virtual boards. VirtualAxis: ptp's simulated X ball-screw axis (LuGre friction, nut mode) stepped
-// inside the control interrupt, so fw_board runs on QEMU exactly as on a board: the interrupt reads the
-// sensors, computes and writes the command, and the write advances the plant by one period.
-// A sensor fault can be injected: from a chosen sample on the table sensor reads NaN.
+// The virtual boards: ptp's simulated plants behind the hardware a controller sees, so the board
+// examples run on QEMU as on a machine. The control interrupt reads counter registers that wrap
+// (16 bits) and writes an integer command; the plant then advances one period outside that
+// interrupt, in PendSV (board::request_deferred), as the real mechanism moves on its own while
+// the controller waits for the next sample. The plants' double math is thus never in the control
+// interrupt's code, which ctest firmware.no_double.<example>.<core> proves from the disassembly.
+//
+//   VirtualAxis   paper 2's X (or Y) ball-screw axis: the laser's counter (1.24 nm) on the table,
+//                 the motor encoder's (lead / 2^20) on the drive side, both 16 bits, the current
+//                 in uA. A sensor fault can be injected: from a chosen sample on the laser
+//                 reports a lost signal (its status bit) and its counter stops.
+//   VirtualStage  paper 1's linear stage: one encoder (0.5 um) of 16 bits, the command in the
+//                 drive's unit (paper 1: 1/32768 of full scale per count, the 16-bit DAC's code).
+// The counters read `origin` counts at the plant's zero: the axis anywhere on its travel.
 #pragma once
 
 #include <ptp/sim/ball_screw.hpp>
 #include <ptp/sim/linear_stage.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
 #include "board.hpp"
+#include "stm32f4_board.hpp"
 
 namespace board {
 
 class VirtualAxis {
  public:
-  explicit VirtualAxis(double period_us) noexcept : period_us_(period_us) {}
-  /// The X axis of paper 2 (or, with y_axis, the Y axis its step I runs on).
+  static constexpr double laser_count_m = 1.24e-9;
+  static constexpr double motor_count_m = 2e-3 / 1048576.0;  // lead / 2^20
+
+  explicit VirtualAxis(double period_us) noexcept : period_us_(period_us) {
+    on_each_sample(&VirtualAxis::advance_thunk, this);
+  }
+  /// The X axis of paper 2 (or, with y_axis, the Y axis its step I runs on), at rest at 0.
   ptp::Status configure(bool y_axis = false) noexcept {
     auto p = y_axis ? ptp::sim::BallScrewParams::y_axis() : ptp::sim::BallScrewParams::x_axis();
     p.current_limit = 6.0;
-    return plant_.set_params(p);
+    const ptp::Status s = plant_.set_params(p);
+    read_sensors();
+    return s;
   }
-  [[nodiscard]] Positions read_positions() const noexcept {
-    const double table =
-        samples_ >= fault_at_ ? std::numeric_limits<double>::quiet_NaN() : plant_.laser() * 1e6;
-    return {table, plant_.motor_position_measured() * 1e6};
+  /// The counters' values at the plant's zero (the axis's place on its travel).
+  void set_origin(std::int64_t laser_counts, std::int64_t motor_counts) noexcept {
+    laser_origin_ = laser_counts;
+    motor_origin_ = motor_counts;
+    read_sensors();
   }
-  void write_command(float amps) noexcept {
-    command_ = disabled_ ? 0.0f : amps;
-    (void)plant_.step(static_cast<double>(command_));
-    ++samples_;
+  [[nodiscard]] Counters read_counters() const noexcept {
+    return {static_cast<std::uint16_t>(static_cast<std::uint64_t>(laser_)),
+            static_cast<std::uint16_t>(static_cast<std::uint64_t>(motor_)), laser_valid_};
+  }
+  /// Latched; the plant advances one period with it after the interrupt (PendSV).
+  void write_command(std::int32_t microamps) noexcept {
+    command_ua_ = disabled_ ? 0 : microamps;
+    pending_ = true;
+    request_deferred();
   }
   void disable() noexcept {
     disabled_ = true;
-    command_ = 0.0f;
+    command_ua_ = 0;
   }
-  /// At rest with the table at x_um (the start of a contour).
-  void reset_to(double x_um) noexcept { plant_.reset(x_um * 1e-6); }
+  /// At rest with the table at x_um (the start of a contour). Thread level, timer stopped.
+  void reset_to(double x_um) noexcept {
+    plant_.reset(x_um * 1e-6);
+    read_sensors();
+  }
   [[nodiscard]] std::uint32_t now_us() const noexcept {
     return static_cast<std::uint32_t>(static_cast<double>(samples_) * period_us_);
   }
+  /// The readings in um from the plant's zero (the logging examples, which record them).
+  [[nodiscard]] double table_um() const noexcept { return plant_.laser() * 1e6; }
+  [[nodiscard]] double motor_um() const noexcept { return plant_.motor_position_measured() * 1e6; }
 
   // --- for the test ---
   void inject_sensor_fault_at(std::uint32_t sample) noexcept { fault_at_ = sample; }
   [[nodiscard]] std::uint32_t samples() const noexcept { return samples_; }
   [[nodiscard]] bool disabled() const noexcept { return disabled_; }
-  [[nodiscard]] float last_command() const noexcept { return command_; }
-  [[nodiscard]] double table_um() const noexcept { return plant_.laser() * 1e6; }
+  [[nodiscard]] std::int32_t last_command_ua() const noexcept { return command_ua_; }
 
  private:
+  static void advance_thunk(void* self) noexcept { static_cast<VirtualAxis*>(self)->advance(); }
+  // one period of the plant with the latched command, then the sensors (PendSV)
+  void advance() noexcept {
+    if (!pending_) return;
+    pending_ = false;
+    (void)plant_.step(static_cast<double>(command_ua_) * 1e-6);
+    ++samples_;
+    read_sensors();
+  }
+  void read_sensors() noexcept {
+    if (samples_ >= fault_at_) {  // the laser's signal is lost: its counter stops
+      laser_valid_ = false;
+    } else {
+      laser_ = laser_origin_ + std::llround(plant_.laser() / laser_count_m);
+    }
+    motor_ = motor_origin_ + std::llround(plant_.motor_position_measured() / motor_count_m);
+  }
+
   ptp::sim::BallScrew plant_;
   double period_us_;
+  std::int64_t laser_origin_{0}, motor_origin_{0}, laser_{0}, motor_{0};
   std::uint32_t samples_{0};
   std::uint32_t fault_at_{std::numeric_limits<std::uint32_t>::max()};
-  float command_{0.0f};
-  bool disabled_{false};
+  std::int32_t command_ua_{0};
+  bool pending_{false}, laser_valid_{true}, disabled_{false};
 };
 static_assert(Board<VirtualAxis>);
 
-/// Paper 1's linear stage as a board (fw_board_ilc): positions in um (one encoder for both),
-/// the command in the drive's unit (paper 1: 1/32768 of full scale per count). A repetitive
-/// point-to-point task: return_to(x0) puts the stage back at the start of each repetition.
+/// Paper 1's linear stage as a board (fw_board_ilc): one encoder for both counters, the command
+/// in the drive's unit. A repetitive point-to-point task: return_after_this_sample(x0) puts the
+/// stage back at rest at x0 once this sample's period has run, for the next repetition.
 class VirtualStage {
  public:
-  static constexpr double command_unit = 1.0 / 32768.0;
-  explicit VirtualStage(double period_us) noexcept : period_us_(period_us) {}
+  static constexpr double count_m = 0.5e-6;
+  static constexpr double command_unit = 1.0 / 32768.0;  // m/s per count of the command
+  explicit VirtualStage(double period_us) noexcept : period_us_(period_us) {
+    on_each_sample(&VirtualStage::advance_thunk, this);
+  }
   /// The libm-free plant (no random force) of the firmware examples: comparable with the host.
   ptp::Status configure() noexcept {
     ptp::sim::LinearStageParams p;
     p.disturbance = ptp::sim::DisturbanceParams{};
-    return plant_.set_params(p);
+    const ptp::Status s = plant_.set_params(p);
+    read_sensor();
+    return s;
   }
-  [[nodiscard]] Positions read_positions() const noexcept {
-    const double x = plant_.measured() * 1e6;
-    return {x, x};
+  void set_origin(std::int64_t counts) noexcept {
+    origin_ = counts;
+    read_sensor();
   }
-  void write_command(float u) noexcept {
-    (void)plant_.step(disabled_ ? 0.0 : static_cast<double>(u) * command_unit);
-    ++samples_;
+  [[nodiscard]] Counters read_counters() const noexcept {
+    const auto c = static_cast<std::uint16_t>(static_cast<std::uint64_t>(count_));
+    return {c, c, true};
+  }
+  /// The command in the drive's unit (here its 16-bit DAC code), latched as VirtualAxis's.
+  void write_command(std::int32_t code) noexcept {
+    command_ = disabled_ ? 0 : code;
+    pending_ = true;
+    request_deferred();
   }
   void disable() noexcept { disabled_ = true; }
   [[nodiscard]] std::uint32_t now_us() const noexcept {
     return static_cast<std::uint32_t>(static_cast<double>(samples_) * period_us_);
   }
-  void return_to(double x0_m) noexcept { plant_.reset(x0_m); }
+  /// After this sample's period the stage is back at rest at x0_m (the next repetition's start).
+  void return_after_this_sample(double x0_m) noexcept {
+    return_to_ = x0_m;
+    returning_ = true;
+  }
 
  private:
+  static void advance_thunk(void* self) noexcept { static_cast<VirtualStage*>(self)->advance(); }
+  void advance() noexcept {
+    if (!pending_) return;
+    pending_ = false;
+    (void)plant_.step(static_cast<double>(command_) * command_unit);
+    ++samples_;
+    if (returning_) {
+      plant_.reset(return_to_);
+      returning_ = false;
+    }
+    read_sensor();
+  }
+  void read_sensor() noexcept { count_ = origin_ + std::llround(plant_.measured() / count_m); }
+
   ptp::sim::LinearStage plant_;
   double period_us_;
+  double return_to_{0.0};
+  std::int64_t origin_{0}, count_{0};
   std::uint32_t samples_{0};
-  bool disabled_{false};
+  std::int32_t command_{0};
+  bool pending_{false}, returning_{false}, disabled_{false};
 };
 static_assert(Board<VirtualStage>);
 

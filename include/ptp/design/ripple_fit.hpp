@@ -30,11 +30,12 @@ namespace ptp::design {
 template <std::size_t M>
 class RippleFit {
  public:
-  /// The ripple's pitch and the table's origin, in the loop's position unit.
-  explicit constexpr RippleFit(double pitch, double origin = 0.0) noexcept : pitch_(pitch), origin_(origin) {}
+  /// The ripple's pitch and the table's origin, in sensor counts (as the block takes them).
+  explicit constexpr RippleFit(double pitch_counts, double origin_counts = 0.0) noexcept
+      : pitch_(pitch_counts), origin_(origin_counts) {}
 
-  /// One sample: x = x_r(k + Lead), d1 and d2 the reference's difference and second difference
-  /// there, residual what the feedforward missed at sample k.
+  /// One sample: x = x_r(k + Lead) in counts, d1 and d2 the reference's difference and second
+  /// difference there in the loop's position unit, residual what the feedforward missed at k.
   Status add(double x, double d1, double d2, double residual) noexcept {
     if (!valid()) return Status::invalid_parameter;
     const double th = phase(x);  // a non-finite x makes the row non-finite: LeastSquares refuses it
@@ -67,8 +68,8 @@ class RippleFit {
   Status table(const std::array<double, 6>& w, RippleFeedforwardParams<M>& out) const noexcept {
     if (!valid()) return Status::invalid_parameter;
     RippleFeedforwardParams<M> p;
-    p.pitch = pitch_;
-    p.origin = origin_;
+    p.pitch_counts = pitch_;
+    p.origin_counts = origin_;
     for (std::size_t i = 0; i < M; ++i) {
       const double th = 2.0 * kPi * static_cast<double>(i) / static_cast<double>(M);
       p.accel_gain[i] = w[0] * std::sin(th) + w[1] * std::cos(th) + w[2];

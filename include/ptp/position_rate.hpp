@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: MIT
+// ptp/position_rate.hpp — a measured velocity from a position sensor's counts.
+//
+//   v(k) = (x(k) - x(k-1)) rate_per_count          (a backward difference, 0 at the first sample)
+//
+// The difference is formed exactly in integers (ptp::Position, wrap-safe) and converted once:
+// the velocity is the same at any place of the travel. Paper 2 takes the velocity from the motor
+// encoder this way (its counts of lead / 2^20, in um/ms: rate_per_count = count size in um times
+// samples per ms). A difference T cannot hold saturates and is reported (the error hook hears
+// out_of_range, saturations() counts it).
+//
+// Interrupt: step(), reset(), the accessors. set_params: thread level.
+#pragma once
+
+#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+
+#include <cstdint>
+#include <tuple>
+
+#include "params.hpp"
+#include "position.hpp"
+#include "scalar.hpp"
+#include "status.hpp"
+
+namespace ptp {
+
+/// Parameters of PositionRate.
+struct PositionRateParams {
+  double rate_per_count{1.0};  ///< the velocity unit per count per sample (Units::counts: 1)
+
+  static constexpr const char* block = "PositionRate";
+  static constexpr auto fields() noexcept {
+    return std::tuple{field("rate_per_count", &PositionRateParams::rate_per_count, "vel/(count/sample)",
+                            "velocity per count of change in one sample")
+                          .greater_than(0)
+                          .at_most(max_coefficient)};
+  }
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept { return check_fields(*this); }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
+};
+
+template <Scalar T, Units U = Units::scaled>
+class PositionRate {
+ public:
+  using Params = PositionRateParams;
+
+  PositionRate() = default;
+  /// Keeps the last position (no jump in the next difference).
+  constexpr Status set_params(const Params& p) noexcept {
+    const ErrorInfo e = p.check();
+    if (is_error(e.status)) return diag_.reject(e);
+    CountScale<T, U> s;
+    const Status ss = s.set_params({.units_per_count = p.rate_per_count});
+    if (is_error(ss)) return diag_.reject(field_error<Params>(ss, "rate_per_count"));
+    scale_ = s;
+    ready_ = true;
+    diag_.accept();
+    return Status::ok;
+  }
+  [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
+  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  /// The next step's difference is taken as zero.
+  constexpr void reset() noexcept { primed_ = false; }
+
+  /// The velocity from this sample's position. Interrupt.
+  [[nodiscard]] constexpr T step(Position x) noexcept {
+    if (!primed_) [[unlikely]] {
+      last_ = x;
+      primed_ = true;
+    }
+    bool sat = false;
+    out_ = scale_.to_units(x - last_, sat);
+    last_ = x;
+    if (sat) [[unlikely]] {
+      ++saturations_;
+      (void)report(ErrorInfo{Status::out_of_range, "PositionRate::step", "rate", -1});
+    }
+    return out_;
+  }
+  [[nodiscard]] constexpr T output() const noexcept { return out_; }
+  [[nodiscard]] constexpr std::uint32_t saturations() const noexcept { return saturations_; }
+
+ private:
+  CountScale<T, U> scale_{};
+  Position last_{};
+  T out_{};
+  std::uint32_t saturations_{0};
+  bool primed_{false}, ready_{false};
+  ParamDiagnostics diag_{};
+};
+
+}  // namespace ptp
