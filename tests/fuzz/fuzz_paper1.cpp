@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // libFuzzer: arbitrary parameter sets and sensor/reference sequences for the paper 1 blocks and
-// both composed controllers (P + ILC, P + FIR + tail + SMC), in float, double and Q15.16.
+// both composed controllers (P + ILC, P + FIR + tail + SMC), in float, double and Q15.16, with the
+// positions anywhere (absurd values, NaN, Inf and the sensor's invalid flag among them), and the
+// reference generators planned from arbitrary descriptions.
 // Properties: no crash, no UB (ASan + UBSan), no NaN out of a loop, no NaN in the ILC memory.
 #include <ptp/fir.hpp>
 #include <ptp/fir_increment.hpp>
@@ -8,6 +10,8 @@
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
+#include <ptp/path_generator.hpp>
+#include <ptp/periodic_generator.hpp>
 #include <ptp/position_loop.hpp>
 #include <ptp/sensor_guard.hpp>
 #include <ptp/sliding_mode.hpp>
@@ -44,18 +48,39 @@ void run(fuzz::Reader& r) {
                                             .periodic = (r.u8() & 1u) != 0,
                                             .divergence_cycles = r.u8()});
   ptp::SensorGuard guard;
-  (void)guard.set_params(
-      {.max_jump = r.f64(), .max_abs = r.f64(), .rearm_samples = static_cast<std::uint16_t>(r.u8())});
+  (void)guard.set_params({.max_jump_counts = r.f64(),
+                          .travel_min_counts = r.f64(),
+                          .travel_span_counts = r.f64(),
+                          .rearm_samples = static_cast<std::uint16_t>(r.u8())});
+  // the generators: any description, then steps; a refused plan leaves a defined path
+  ptp::PathGenerator<6> path;
+  (void)path.plan(ptp::LimitedMove{r.f64(), r.f64(), r.f64(), r.f64(), r.f64()},
+                  ptp::Position::from_double(r.f64()), {.counts_per_unit = r.f64(), .period = r.f64()});
+  ptp::MoveSequence<2> seq(r.f64());
+  (void)seq.add({r.f64(), r.f64(), r.f64()});
+  (void)seq.add({r.f64(), r.f64(), r.f64()});
+  ptp::PathGenerator<6> path2;
+  (void)path2.plan(seq, ptp::Position{}, {.counts_per_unit = r.f64(), .period = r.f64()});
+  ptp::PeriodicGenerator wave;
+  (void)wave.plan(ptp::Sine{r.f64(), r.f64(), r.f64(), r.f64()}, ptp::Position{},
+                  {.counts_per_unit = r.f64(), .period = r.f64()});
   Q q;
   ptp::LookaheadQueue<T, 1, 0> q1;
+  ptp::LookaheadQueue<T, 2, 1, ptp::Units::scaled> qs;
+  (void)qs.set_params({.units_per_count = r.f64()});
   while (!r.empty()) {
     const double ref = r.value(), raw = r.value();
-    q.push(ptp::from_double<T>(ref));
-    q1.push(ptp::from_double<T>(ref));
+    // NaN, Inf and values beyond 2^62 counts are a defined 0; a reading the sensor flags is invalid
+    const ptp::Position xr = ptp::Position::from_double(ref), x = ptp::Position::from_double(raw);
+    const bool valid = std::isfinite(raw);
+    (void)q.push(xr);
+    (void)q1.push(xr);
+    (void)qs.push(xr + (path.step() - path2.step()) + (wave.step() - ptp::Position{}));
     ptp::Status s1 = ptp::Status::ok, s2 = ptp::Status::ok;
-    const T u = fir.step_guarded(q, raw, guard, &s1);
-    const T v = ilc.step_guarded(q1, raw, guard, &s2);
-    fuzz::check(!nan(u) && !nan(v));
+    const T u = fir.step_guarded(q, x, guard, &s1, T{}, T{}, valid);
+    const T v = ilc.step_guarded(q1, x, guard, &s2, T{}, T{}, valid);
+    bool sat = false;
+    fuzz::check(!nan(u) && !nan(v) && !nan(qs.error(x, sat)) && !nan(qs.increment(1)));
     auto& learner = ilc.template block<1>();
     fuzz::check(learner.cycle_samples() >= 2 && learner.cycle_samples() <= 32);
     if (learner.position() >= learner.cycle_samples()) {

@@ -2,8 +2,11 @@
 // libFuzzer: arbitrary NCT curves, PI, notch and PI-D parameters and raw position/velocity
 // sequences for the NCTF controllers (both variants), in float, double and Q15.16.
 // Properties: no crash, no UB, no NaN out, no NaN in the integrator.
+#include <ptp/lookahead_queue.hpp>
 #include <ptp/nctf_controller.hpp>
 #include <ptp/pid_anti_windup.hpp>
+#include <ptp/position_loop.hpp>
+#include <ptp/position_rate.hpp>
 #include <ptp/sensor_guard.hpp>
 
 #include <cmath>
@@ -36,10 +39,16 @@ void run(fuzz::Reader& r) {
              .fade_samples = r.u8(),
              .dwell_samples = r.u8()};
   p.use_notch = (r.u8() & 1u) != 0;
-  ptp::NctfController<T, 16, ptp::nctf::ContinuousMotion> cm;
+  using Q = ptp::LookaheadQueue<T, 2, 0, ptp::Units::scaled>;
+  ptp::PositionLoop<T, Q, ptp::NctfController<T, 16, ptp::nctf::ContinuousMotion>> cm;
   ptp::NctfController<T, 16, ptp::nctf::Conventional> cv;
-  (void)cm.set_params(p);
+  (void)cm.template block<0>().set_params(p);
+  (void)cm.set_params({.rate_scale = r.f64()});
   (void)cv.set_params(p);
+  Q q;
+  (void)q.set_params({.units_per_count = r.f64()});
+  ptp::PositionRate<T> vel;
+  (void)vel.set_params({.rate_per_count = r.f64()});
   ptp::PidAntiWindup<T> pid;
   (void)pid.set_params({.kp = r.f64(),
                         .ki_per_s = r.f64(),
@@ -47,19 +56,24 @@ void run(fuzz::Reader& r) {
                         .output_limit = r.f64(),
                         .sample_rate_hz = r.f64()});
   ptp::SensorGuard guard;
-  (void)guard.set_params(
-      {.max_jump = r.f64(), .max_abs = r.f64(), .rearm_samples = static_cast<std::uint16_t>(r.u8())});
-  const double vmax = std::fabs(r.value());
+  (void)guard.set_params({.max_jump_counts = r.f64(),
+                          .travel_min_counts = r.f64(),
+                          .travel_span_counts = r.f64(),
+                          .rearm_samples = static_cast<std::uint16_t>(r.u8())});
   while (!r.empty()) {
-    const T xr = ptp::from_double<T>(r.value()), rate = ptp::from_double<T>(r.value());
-    const double x = r.value(), v = r.value();
+    const double ref = r.value(), x = r.value(), motor = r.value();
+    const ptp::Position pr = ptp::Position::from_double(ref), px = ptp::Position::from_double(x);
+    (void)q.push(pr);
     ptp::Status s = ptp::Status::ok;
-    const T a = cm.step_guarded(xr, rate, x, v, guard, vmax, &s);
-    const T b = cv.step_guarded(xr, rate, x, v, guard, vmax, &s);
-    fuzz::check(!nan(a) && !nan(b) && !nan(cm.pi().integral()) && !nan(cv.pi().integral()));
-    if (std::isfinite(x) && std::isfinite(v)) {
-      const T c =
-          pid.step(ptp::safe_input(xr - ptp::from_double<T>(x)), ptp::safe_input(ptp::from_double<T>(v)));
+    const T a =
+        cm.step_guarded(q, px, guard, &s, T{}, vel.step(ptp::Position::from_double(motor)), std::isfinite(x));
+    const T rate = ptp::from_double<T>(r.value());
+    const T b = cv.step(ptp::safe_input(ptp::from_double<T>(ref - x)), rate, ptp::from_double<T>(r.value()));
+    const auto& nctf = cm.template block<0>();
+    fuzz::check(!nan(a) && !nan(b) && !nan(nctf.pi().integral()) && !nan(cv.pi().integral()));
+    if (std::isfinite(x) && std::isfinite(motor)) {
+      bool sat = false;
+      const T c = pid.step(q.error(px, sat), ptp::safe_input(ptp::from_double<T>(motor)));
       fuzz::check(!nan(c) && !nan(pid.integral()));
     }
   }
