@@ -20,6 +20,11 @@
 //   };
 #pragma once
 
+// A kernel's step stands for the body of the control interrupt (a push, a loop's step): it is
+// inlined into the measured call as that body is into the handler, so the compiler's view of a
+// wrapper with one caller does not decide the figure.
+#define PTP_KERNEL_STEP [[gnu::always_inline]]
+
 #include <ptp/compile_time.hpp>
 #include <ptp/conditional_notch.hpp>
 #include <ptp/fir.hpp>
@@ -181,7 +186,7 @@ struct Kernel {
 template <class T>
 struct k_none : Kernel<T, In1> {
   ptp::Status setup() { return ptp::Status::ok; }
-  T step(const In1<T>& in) { return in.e; }
+  PTP_KERNEL_STEP T step(const In1<T>& in) { return in.e; }
 };
 
 // --- paper 1 blocks --------------------------------------------------------------------------
@@ -189,7 +194,7 @@ template <class T>
 struct k_p : Kernel<T, In1> {
   ptp::PControl<T> b;
   ptp::Status setup() { return b.set_params(p1_p); }
-  T step(const In1<T>& in) { return b.step(in.e); }
+  PTP_KERNEL_STEP T step(const In1<T>& in) { return b.step(in.e); }
 };
 
 /// The same P in a PositionLoop: the error e = x_r - x formed from the absolute positions (the
@@ -201,7 +206,7 @@ struct k_p_loop : Kernel<T, In1> {
   ptp::PositionLoop<T, Q, ptp::PControl<T>> b;
   Q q;
   ptp::Status setup() { return b.template block<0>().set_params(p1_p); }
-  T step(const In1<T>& in) {
+  PTP_KERNEL_STEP T step(const In1<T>& in) {
     (void)q.push(in.ref_ahead);
     return b.step(q, ptp::Position::from_counts(in.x));
   }
@@ -212,7 +217,7 @@ struct k_smc : Kernel<T, In1> {
   static constexpr std::array<const char*, 2> regimes{"in the layer", "saturated"};
   ptp::SlidingMode<T> b;
   ptp::Status setup() { return b.set_params(p1_smc); }
-  T step(const In1<T>& in) { return b.step(in.e); }
+  PTP_KERNEL_STEP T step(const In1<T>& in) { return b.step(in.e); }
   [[nodiscard]] unsigned regime() const { return ptp::abs(b.surface()) >= smc_delta<T> ? 1u : 0u; }
 };
 
@@ -342,7 +347,7 @@ struct FirKernel : Kernel<T, In1> {
       return b.set_params(synthetic_fir<N1 + N2>());
     }
   }
-  T step(const In1<T>& in) {
+  PTP_KERNEL_STEP T step(const In1<T>& in) {
     (void)q.push(in.ref_ahead);
     return b.step(q);
   }
@@ -372,7 +377,7 @@ struct FirQ15Kernel : Kernel<ptp::q15, In1> {
   ptp::Status setup() {
     return ptp::worst(b.set_params(synthetic_fir<7>()), q.set_params({.units_per_count = input_scale}));
   }
-  Scalar step(const Input& in) {
+  PTP_KERNEL_STEP Scalar step(const Input& in) {
     (void)q.push(in.ref_ahead);
     return b.step(q);
   }
@@ -408,7 +413,7 @@ struct k_fir_inc : Kernel<T, In1> {
     for (std::size_t i = 0; i < 18; ++i) p.c[i] = rec::p1_fir_inc[i];
     return b.set_params(p);
   }
-  T step(const In1<T>& in) {
+  PTP_KERNEL_STEP T step(const In1<T>& in) {
     (void)q.push(in.ref_ahead);
     return b.step(q);
   }
@@ -431,7 +436,7 @@ struct k_ripple : Kernel<T, In1> {
     }
     return b.set_params(p);
   }
-  T step(const In1<T>& in) {
+  PTP_KERNEL_STEP T step(const In1<T>& in) {
     (void)q.push(in.ref_ahead);
     return b.step(q);
   }
@@ -444,7 +449,7 @@ struct k_friction : Kernel<T, In1> {
   ptp::FrictionFeedforward<T, 1> b;
   ptp::LookaheadQueue<T, 1, 1> q;
   ptp::Status setup() { return b.set_params({.pole = 0.951229, .gain = 23.4, .rate_band = 1.0}); }
-  T step(const In1<T>& in) {
+  PTP_KERNEL_STEP T step(const In1<T>& in) {
     (void)q.push(in.ref_ahead);
     return b.step(q);
   }
@@ -461,7 +466,7 @@ struct IlcKernel : Kernel<T, In1> {
   ptp::Status setup() {
     return b.set_params({.k = 3.2768, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0});
   }
-  T step(const In1<T>& in) {
+  PTP_KERNEL_STEP T step(const In1<T>& in) {
     const T v = b.step(in.e);
     ended = b.position() >= N;
     if (ended) (void)b.end_cycle();
@@ -490,7 +495,7 @@ struct k_pfirsmc_paper : Kernel<T, In1> {
                       ptp::worst(b.template get<ptp::Fir<T, 3, 4>>().set_params(w),
                                  b.template get<ptp::SlidingMode<T>>().set_params(s)));
   }
-  T step(const In1<T>& in) {
+  PTP_KERNEL_STEP T step(const In1<T>& in) {
     (void)q.push(in.ref_ahead);
     return b.step(q, ptp::Position::from_counts(in.x));  // an encoder's whole count
   }
@@ -517,7 +522,7 @@ struct k_pfirsmc_ours : Kernel<T, In1> {
                                      {.pole = rec::p1_tail_pole, .gain = rec::p1_tail_gain}),
                                  b.template get<ptp::SlidingMode<T>>().set_params(p1_smc)));
   }
-  T step(const In1<T>& in) {
+  PTP_KERNEL_STEP T step(const In1<T>& in) {
     (void)q.push(in.ref_ahead);
     return b.step(q, ptp::Position::from_counts(in.x));  // an encoder's whole count
   }
@@ -537,7 +542,7 @@ struct NctKernel : Kernel<T, In2> {
     end = ptp::from_double<T>(kEnd);
     return configure_block<&p2_nct<M>>(b);
   }
-  T step(const In2<T>& in) {
+  PTP_KERNEL_STEP T step(const In2<T>& in) {
     last_e = in.e;
     return b.rate(last_e);
   }
@@ -555,7 +560,7 @@ struct k_pi : Kernel<T, In2> {
   static constexpr std::array<const char*, 3> regimes{"linear", "saturated", "frozen"};
   ptp::PiFreeze<T> b;
   ptp::Status setup() { return b.set_params(rec::p2_pi); }
-  T step(const In2<T>& in) { return b.step(in.up); }
+  PTP_KERNEL_STEP T step(const In2<T>& in) { return b.step(in.up); }
   [[nodiscard]] unsigned regime() const {
     if (b.frozen()) return 2;
     return ptp::abs(b.output()) >= pi_limit<T> ? 1u : 0u;
@@ -567,7 +572,7 @@ struct k_notch : Kernel<T, In2> {
   static constexpr std::array<const char*, 3> regimes{"off", "on", "fading out"};
   ptp::ConditionalNotch<T> b;
   ptp::Status setup() { return b.set_params(rec::p2_notch); }
-  T step(const In2<T>& in) { return b.step(in.u, in.e, in.ref_rate); }
+  PTP_KERNEL_STEP T step(const In2<T>& in) { return b.step(in.u, in.e, in.ref_rate); }
   [[nodiscard]] unsigned regime() const { return b.active() ? 1u : b.fading() ? 2u : 0u; }
 };
 
@@ -587,7 +592,7 @@ struct k_cm_nctf : Kernel<T, In2> {
   using Nctf = ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion>;
   Nctf b;
   ptp::Status setup() { return configure_block<&p2_nctf>(b); }
-  T step(const In2<T>& in) { return b.step(in.e, in.ref_rate, in.v); }
+  PTP_KERNEL_STEP T step(const In2<T>& in) { return b.step(in.e, in.ref_rate, in.v); }
   [[nodiscard]] unsigned regime() const { return nctf_regime(b); }
 };
 
@@ -605,7 +610,7 @@ struct k_cm_nctf_loop : Kernel<T, In2> {
                                  b.set_params({.rate_scale = rec::p2_pi.sample_rate_hz * 1e-3})),  // per ms
                       q.set_params({.units_per_count = rec::p2_laser_count_um}));
   }
-  T step(const In2<T>& in) {
+  PTP_KERNEL_STEP T step(const In2<T>& in) {
     (void)q.push(in.ref);
     return b.step(q, ptp::Position::from_counts(in.x), in.v);  // the laser's whole count
   }
@@ -618,7 +623,7 @@ struct k_cm_nctf_loop : Kernel<T, In2> {
 template <class T, class G>
 struct GeneratorKernel : Kernel<T, In1> {
   G g;
-  ptp::Position step(const In1<T>&) { return g.step(); }
+  PTP_KERNEL_STEP ptp::Position step(const In1<T>&) { return g.step(); }
 };
 /// 1 m in 0.4 s at 1 kHz in 1 nm counts, from a count near the int32 wrap: eq. 20 (a quintic).
 inline constexpr ptp::SamplingParams gen_sampling{.counts_per_unit = 1e9, .period = 1e-3};
@@ -678,7 +683,7 @@ struct k_hand_fir : Kernel<T, In1> {
     }
     return s;
   }
-  T step(const In1<T>& in) {
+  PTP_KERNEL_STEP T step(const In1<T>& in) {
     const auto d = static_cast<std::int64_t>(in.ref_ahead.raw() - last);
     last = in.ref_ahead.raw();
 #pragma GCC unroll 8
@@ -713,7 +718,7 @@ struct k_hand_fir_q15 : Kernel<ptp::q15, In1> {
     for (std::size_t i = 0; i < 6; ++i) c[i] = f.coefficients()[i].raw();
     return s;
   }
-  Scalar step(const Input& in) {
+  PTP_KERNEL_STEP Scalar step(const Input& in) {
     const auto d = static_cast<std::int64_t>(in.ref_ahead.raw() - last);
     last = in.ref_ahead.raw();
 #pragma GCC unroll 8

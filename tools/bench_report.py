@@ -21,6 +21,32 @@ def cmd(c):
 LIMITS = """\
 ### What limits them (from the disassembly: `arm-none-eabi-objdump -d -C count_<kernel>.elf`)
 
+- **Integer positions: what a position costs.** A kernel fed by the queue pushes an absolute
+  position (`ptp::Position`, counts in Q32.32) and forms its error from the encoder's count. The
+  push takes the exact 64-bit increment (`ldrd`, `subs`, `sbc`), converts it to float in four
+  instructions (one `vmov` of both words into a register pair, `vcvt.f32.s32` of the counts,
+  `vcvt.f32.u32 #32` of the fraction, `vadd`: `detail::q32_32_to_float`, where GCC and Clang emit
+  six), and moves the line of the Future + 1 positions with one `vmov`, `vldm` and `vstm`
+  (block_moves.hpp; as a ring it took 13). The error is one `subs` of the counts and the same
+  conversion. P in a `PositionLoop` (`p_loop`) is 20.0 on M4F with GCC against 17.0 for the loop
+  on float positions before (whose push clamped its input), and 91.6 against 83.9 on M0+. The
+  composed loops against the code before (M4F, GCC): P + Fir<3,4> + SMC 52.4 to 62.4,
+  P + FirIncrement<10,8> + tail + SMC 105.2 to 114.2, CM-NCTF in its loop 91.3 to 102.3 (two
+  conversions, each scaled to um: one `vmul` more each), the 7-tap FIR + push 25 to 34. On M0+
+  (Q15.16, GCC): P + Fir<3,4> + SMC 565.7 to 588.4, ours 1464.8 to 1231.1 (FirIncrement now sums
+  its coefficients over the queue's increments, and their bound selects the int32 sum), CM-NCTF
+  463.9 to 604.1: a scaled conversion (0.00124 um per count) takes a 32 x 32 -> 64-bit product,
+  four `muls` and their sums on this core, twice per step; with `Units::counts` (the gains in
+  per-count units) a conversion is shifts. Fixed point below 2^15 counts runs in 32-bit
+  arithmetic (Q16.16: one `smull` on M3/M4F, a shift on M0+ when the scale is a power of two) and
+  tests its saturation in 32 bits; a saturation's report is out of line
+  (`detail::report_saturated`), so no step saves registers for it. `PositionLoop::step` is
+  always inlined (GCC had left it out of line once the push grew: ours 124.2, inlined 118.2), and
+  so is every kernel's wrapper into the measured call, as an interrupt handler's body would be
+  (`PTP_KERNEL_STEP` in bench/kernels.hpp: 114.2). The ripple table's phase is kept in integer
+  counts (a 64-bit advance and compare with the pitch, two `umull` to table points): 49.1 to 70.1;
+  its worst step is the first after a reset, which takes the phase modulo the pitch (a 64-bit
+  division, 80 B of stack).
 - **Multiply-accumulate on M4F.** GCC 12 never emits `vmla` for Cortex-M4: with `-ffp-contract=off`
   (the ISO default, which keeps host and target rounding alike) each tap is `vmul` + `vadd`; with
   contraction allowed it emits the fused `vfma`, never `vmla`. Per the Cortex-M4 TRM `vmul` and `vadd`
@@ -38,13 +64,16 @@ LIMITS = """\
   block's sum, as a fault, fails the check). The Cortex-M4 TRM gives a `vldm` of n registers 1 + n
   cycles and a `vldr` 2 (less when loads pipeline), so the block loads are no slower; what they
   surely save is instructions and flash. `PTP_NO_BLOCK_MOVES` turns it off. With GCC on M4F it
-  took the 7-tap FIR + push from 39 to 25, Fir<16,16> from 146 to 92,
+  took (on float positions, before the integer ones) the 7-tap FIR + push from 39 to 25,
+  Fir<16,16> from 146 to 92,
   FirIncrement<10,8> from 97 to 62 (with its fixed-point-only test now compiled out for float) and
   P + Fir<3,4> + SMC from 69.5 to 58.5.
 - **Float FIR + push.** A window of at most 32 bytes (the 7-tap float or Q15.16 window) is a
-  `ShiftLine`; a longer one a `MirroredRing` (head arithmetic, two stores and a wrap). What remains:
-  the input clamp (ptp::safe_input) and the block's stored output; at 25 the FIR is below the
-  hand-written peer's 36, which loads one value per instruction. The clamp's in-range test for float is
+  `ShiftLine`; a longer one a `MirroredRing` (head arithmetic, two stores and a wrap). What remains
+  beyond the taps: the push from a position (above) and the block's stored output; at 34 the FIR
+  is below the hand-written peer's 46, which forms the same increment from the counts and loads one
+  value per instruction. The blocks that take a T input (PI, notch, ILC, JumpGate) clamp it
+  (ptp::safe_input); the queue's push did too, before positions. The clamp's in-range test for float is
   one integer compare of the bit pattern shifted left by one against the immediate of 2^40
   (float's safe limit, a power of two for this reason): `vmov`, `lsls`, `cmp`, branch, where `vabs`
   + `vcmp` needed the limit loaded and `vmrs` (1 instruction saved per clamp on M4F; on a soft-float
@@ -55,12 +84,14 @@ LIMITS = """\
   < 2 for Q15), set_params selects the int32 register and the result is the same as the int64 one;
   otherwise the int64 sum. On the DSP cores two taps are one word load each and one `smlad`
   (docs/fixed_point.md has why it cannot wrap), the rounding and saturation one `ssat`, and the
-  7-halfword window moves as three words and a halfword (20 instructions saved on M4F with GCC; the
-  peer has no input clamp and no choice of register). Clang 14 keeps one multiply per tap: its
+  7-halfword window moves as three words and a halfword (20 instructions saved on M4F with GCC).
+  The push converts the increment with a saturation test (49 on M4F with GCC); the peer shifts the
+  raw difference into Q15 unchecked (it wraps beyond 4 counts per sample) and has no choice of
+  register: 32. Clang 14 keeps one multiply per tap: its
   bare-metal default forbids the unaligned word loads (`-munaligned-access` allows them). The
   choice of register is one flag load and test per step (and its wide path's register pressure
   around the narrow one); `Fir<..., FirSum::narrow>` fixes the narrow register at compile time and
-  refuses weights beyond its bound in set_params, so its step tests nothing: 25 against 30 on M4F
+  refuses weights beyond its bound in set_params, so its step tests nothing: 44 against 49 on M4F
   with GCC (docs/fixed_point.md). Both rows are in the tables.
 - **P + Fir<3,4> + SMC.** The SMC stores the surface s only: `output()` recomputes f_max sat(s / δ)
   from it, so a step stores one value where it stored two (with the queue's clamp, 3.7
@@ -68,24 +99,22 @@ LIMITS = """\
   s·(f_max/δ), one product with the slope set_params computes, and the layer test compares |s|
   with δ; it was s·(1/δ), tested against 1, then multiplied by f_max. Paper 1's P sets no output
   limit, so the kernels use `PControl<T, PLimit::none>`, whose step has no compare (v = Kp e, the
-  paper's eq. 3). Both together: 58.5 to 52.4 on M4F with GCC, 596.8 to 565.7 on M0+.
-- **P + FirIncrement<10,8> + tail + SMC.** Its FIR is 19 taps on positions: 19 `vmul`, 18 `vadd`
-  and 6 block loads, about 45 instructions that no honest form shortens (`vmla` is slower, see
-  above). The tail starts its sum from a product (an add of a zero cost one instruction and a
-  literal: IEEE forbids folding 0 + x), and, like the SMC, stores only its state: `output()`
-  recomputes c q from it (one store fewer: 115.3 to 114.3 on M4F with GCC). The last step to the
-  goal of 110 (M4F, GCC) was the P and the SMC above: `PLimit::none` alone gave 110.3, the SMC's
-  single product alone 114.2, both 105.2. With both, the loop's step is small enough that GCC
-  inlines it into its caller: no call, no velocity argument 0 as a literal, no reload of the
-  ring's head (before, GCC kept `PositionLoop::step` out of line here). What remains beyond the
-  FIR: the queue's `MirroredRing` push (head arithmetic, two stores, a wrap: 10 instructions),
-  the SMC's layer test (`vabs`, `vcmpe`, `vmrs`) and its test for its first sample, and one
-  callee-saved FPU register (`vpush`/`vpop` of d8) for the position error, which lives across the
-  7-tap blocks. Tried and not kept: forcing `PositionLoop::step` inline (before the change above:
-  ours 117.4, P + Fir<3,4> + SMC 62.4 where it was 58.5); a `step(queue, x)` overload that passes
-  no velocity (with `PLimit::none` alone: ours 109.3 where it was 110.3, but GCC then stopped
-  inlining P + Fir<3,4> + SMC on M4F: 53.5 to 57.4); reading the ring through `window()` so that
-  the readers share its address (113.4 before, 4 B more stack).
+  paper's eq. 3). Both together, before integer positions: 58.5 to 52.4 on M4F with GCC, 596.8 to
+  565.7 on M0+ (62.4 and 588.4 now, with the push from positions).
+- **P + FirIncrement<10,8> + tail + SMC.** Its FIR is 18 taps on the queue's increments: 18 `vmul`,
+  17 `vadd` and 6 block loads, about 41 instructions that no honest form shortens (`vmla` is
+  slower, see above). The tail starts its sum from a product (an add of a zero cost one instruction
+  and a literal: IEEE forbids folding 0 + x), and, like the SMC, stores only its state: `output()`
+  recomputes c q from it (one store fewer: 115.3 to 114.3 on M4F with GCC). On float positions the
+  P without a limit and the SMC's single product took it to 105.2, under the goal of 110 (M4F,
+  GCC); with the push from positions (above) it is 114.2, over that goal by 4. What remains beyond
+  the FIR: the increments' `MirroredRing` push (head arithmetic, two stores, a wrap: 10
+  instructions), the push from a position and the error (9 more than on float positions), the
+  SMC's layer test (`vabs`,
+  `vcmpe`, `vmrs`) and its test for its first sample. Tried and not kept (on float positions): a
+  `step(queue, x)` overload that passes no velocity (ours 109.3 where it was 110.3, but GCC then
+  stopped inlining P + Fir<3,4> + SMC on M4F: 53.5 to 57.4); reading the ring through `window()` so
+  that the readers share its address (113.4 before, 4 B more stack).
 - **CM-NCTF.** NCT lookup: `vabs`, one product, one compare that bounds the index (NaN lands on
   the last point), a conversion and the interpolation. The table stores its last point twice, so
   the top of the curve needs no branch of its own. PI: one compare of |u| serves eq. 1's freeze
@@ -109,7 +138,8 @@ LIMITS = """\
   keeps three sums of 16 x 16 products apart instead (`detail::dot_halves`, exact modulo 2^64,
   docs/fixed_point.md): no magnitudes and no sign fix-up per tap. With GCC it takes Fir<3,4> from
   362.6 to 318.4 and P + Fir<3,4> + SMC from 641.2 to 596.8 (Clang: 597.4 to 542.5; 565.7 and
-  500.2 now, with the P and SMC changes above), for 80-140 B more stack. GCC 12 still forms every
+  500.2 with the P and SMC changes above; 588.4 and 521.2 now, with the push from positions), for
+  80-140 B more stack. GCC 12 still forms every
   tap's halves first and spills them; beyond 8 taps an empty asm after every 8 taps bounds that
   (Fir<32,32>: 168 B of stack where the unbounded sum took 1 KB). As a loop instead of unrolled
   the 7-tap sum took 488.
@@ -125,11 +155,13 @@ LIMITS = """\
   for P + Fir<3,4> + SMC on M4F); the loop now sums them in one fold. On the long FIRs the two are close.
   It also kept a hot helper with a second caller out of line (the SMC's `term()`, for `step()` and
   `output()`; the notch's `step_bounded()`, for its own step and the controller's), where GCC
-  inlines it. `PTP_CLANG_INLINE` (ptp/scalar.hpp) forces those two for Clang only, because forcing
+  inlines it. `PTP_CLANG_INLINE` (ptp/version.hpp) forces those two for Clang only, because forcing
   them for GCC measured worse (70.2 against 69.5 on P + Fir<3,4> + SMC on M4F). With Clang it gives
   CM-NCTF 90.1 / 111 to 82.1 / 102 on M4F (M33: 88.9 / 107 to 80.9 / 98), and on M0+ P + Fir<3,4> +
   SMC 603.4 to 597.4 and CM-NCTF 368.8 / 680 to 360.8 / 669, at 48 B more stack for that step
-  (92 to 140 B). Apart from that macro, the tables list what each compiler does with the same source.
+  (92 to 140 B). It forces the queue's push and the position's conversion too, which Clang left out
+  of line (the Q15 FIR + push: 76 to 70 on M4F). Apart from that macro, the tables list what each
+  compiler does with the same source.
 - **The call itself.** `kernel_step` is `noipa` for GCC: without it GCC passed the input fields in
   registers to a specialised clone (IPA-SRA), which moved their loads out of the measured region;
   counts published before this fix were 2-4 instructions lower for that reason.
@@ -138,8 +170,9 @@ LIMITS = """\
   image's file, GCC once counted Fir<10,8> on the M0+ 8 % lower. The check of the FIR
   kernels (`verify()`, run after the counts) is therefore built in a file of its own
   (examples/firmware/block_verify.cpp).
-- **The composed CM-NCTF (PositionLoop).** It pushes the reference into its queue (with the input
-  clamp) and derives the reference rate from it: work the direct call receives precomputed.
+- **The composed CM-NCTF (PositionLoop).** It pushes the absolute reference into its queue (the
+  exact increment, scaled to um: the reference rate) and forms the error from the laser's count,
+  scaled: work the direct call receives precomputed.
 """
 
 
@@ -190,7 +223,8 @@ def main():
     P()
     P("Every kernel (examples/firmware/probes.csv, defined once in bench/kernels.hpp: the ptp blocks, the")
     P("composed controllers and the hand-written peers) is one out-of-line call "
-      "`kernel_step(&sample)`, stepped")
+      "`kernel_step(&sample)`")
+    P("(the kernel's own step inlined into it, as an interrupt handler's body is), stepped")
     P("once per sample recorded from closed-loop runs on the simulated plants "
       "(bench/recorded_inputs.hpp: the")
     P("paper 1 stage under P + FIR + SMC through two moves; the paper 2 X axis under CM-NCTF "

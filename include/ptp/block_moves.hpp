@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <utility>
 
 #if defined(__GNUC__) && defined(__ARM_FP) && (__ARM_FP & 4) && defined(__thumb2__) && \
@@ -117,6 +118,58 @@ PTP_CLANG_INLINE inline void vfp_shift_push(std::array<float, N>* d, float v) no
     PTP_DETAIL_VSHIFT("s8", "{s0-s7}", "{s1-s8}", "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7");
 }
 #undef PTP_DETAIL_VSHIFT
+// a[i] = a[i + 1] for i < N, a[N] = the 64-bit word (lo, hi): the words go through d0..dN, the
+// new one in d(N + 1), all at one address (the VSHIFT pattern on 64-bit elements)
+#define PTP_DETAIL_DPUSH(MOV, LL, LS, ...)                                     \
+  __asm__(MOV "\n\tvldmia %[p], " LL "\n\tvstmia %[p], " LS                    \
+          : "+m"(*a)                                                           \
+          : [p] "r"(static_cast<void*>(a->data())), [lo] "r"(lo), [hi] "r"(hi) \
+          : __VA_ARGS__)
+// a[i] = a[i + 1] for i < N through d0..d(N-1), two addresses (the caller stores a[N])
+#define PTP_DETAIL_DMOVE(LIST, ...)                                                            \
+  __asm__("vldmia %[s], " LIST "\n\tvstmia %[d], " LIST                                        \
+          : "+m"(*a)                                                                           \
+          : [s] "r"(static_cast<void*>(a->data() + 1)), [d] "r"(static_cast<void*>(a->data())) \
+          : __VA_ARGS__)
+/// The push of a line of N + 1 64-bit elements (LookaheadQueue's positions, oldest first): every
+/// element moves down by one and the newest, lo + 2^32 hi, is stored last. Three instructions for
+/// N in [1, 6] (VMOV, VLDM, VSTM at one address), four for 7 and 8 (the newest by STRD), where the
+/// compiler emits an LDRD and an STRD per element.
+template <class T, std::size_t M>
+PTP_CLANG_INLINE inline void vfp_push_u64(std::array<T, M>* a, std::uint32_t lo, std::uint32_t hi) noexcept {
+  constexpr std::size_t N = M - 1;
+  static_assert(sizeof(T) == 8 && N >= 1 && N <= 8, "ptp::detail::vfp_push_u64: 2 to 9 64-bit elements");
+  if constexpr (N == 1)
+    PTP_DETAIL_DPUSH("vmov s4, s5, %[lo], %[hi]", "{d0}", "{d1-d2}", "s0", "s1", "s2", "s3", "s4", "s5");
+  else if constexpr (N == 2)
+    PTP_DETAIL_DPUSH("vmov s6, s7, %[lo], %[hi]", "{d0-d2}", "{d1-d3}", "s0", "s1", "s2", "s3", "s4", "s5",
+                     "s6", "s7");
+  else if constexpr (N == 3)
+    PTP_DETAIL_DPUSH("vmov s8, s9, %[lo], %[hi]", "{d0-d3}", "{d1-d4}", "s0", "s1", "s2", "s3", "s4", "s5",
+                     "s6", "s7", "s8", "s9");
+  else if constexpr (N == 4)
+    PTP_DETAIL_DPUSH("vmov s10, s11, %[lo], %[hi]", "{d0-d4}", "{d1-d5}", "s0", "s1", "s2", "s3", "s4", "s5",
+                     "s6", "s7", "s8", "s9", "s10", "s11");
+  else if constexpr (N == 5)
+    PTP_DETAIL_DPUSH("vmov s12, s13, %[lo], %[hi]", "{d0-d5}", "{d1-d6}", "s0", "s1", "s2", "s3", "s4", "s5",
+                     "s6", "s7", "s8", "s9", "s10", "s11", "s12", "s13");
+  else if constexpr (N == 6)
+    PTP_DETAIL_DPUSH("vmov s14, s15, %[lo], %[hi]", "{d0-d6}", "{d1-d7}", "s0", "s1", "s2", "s3", "s4", "s5",
+                     "s6", "s7", "s8", "s9", "s10", "s11", "s12", "s13", "s14", "s15");
+  else if constexpr (N == 7) {
+    PTP_DETAIL_DMOVE("{d0-d6}", "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7", "s8", "s9", "s10", "s11",
+                     "s12", "s13");
+    __builtin_memcpy(static_cast<void*>(a->data() + N), &lo, 4);
+    __builtin_memcpy(static_cast<unsigned char*>(static_cast<void*>(a->data() + N)) + 4, &hi, 4);
+  } else if constexpr (N == 8) {
+    PTP_DETAIL_DMOVE("{d0-d7}", "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7", "s8", "s9", "s10", "s11",
+                     "s12", "s13", "s14", "s15");
+    __builtin_memcpy(static_cast<void*>(a->data() + N), &lo, 4);
+    __builtin_memcpy(static_cast<unsigned char*>(static_cast<void*>(a->data() + N)) + 4, &hi, 4);
+  }
+}
+#undef PTP_DETAIL_DPUSH
+#undef PTP_DETAIL_DMOVE
 
 }  // namespace ptp::detail
 #endif

@@ -15,7 +15,9 @@
 // An increment that T cannot hold (a fixed-point T: more than max() units per sample) saturates
 // and is reported: push() returns out_of_range, the error hook hears it, saturations() counts it.
 // Storage: a ShiftLine for at most shift_line_max_bytes of increments (the 7-tap window of float
-// or Q15.16), else a MirroredRing; a ring of the Future + 1 newest positions.
+// or Q15.16), else a MirroredRing. The Future + 1 positions: a line shifted on each push for a
+// look-ahead of at most 8 samples with an FPU's block moves (two instructions: VLDM and VSTM of
+// the 64-bit words through d0..d7), of 4 without, else a ring.
 //
 // Interrupt: prime(), push(), hold() and every accessor. set_params: thread level, at rest.
 #pragma once
@@ -27,7 +29,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 
+#include "block_moves.hpp"
 #include "mirrored_ring.hpp"
 #include "position.hpp"
 #include "scalar.hpp"
@@ -70,38 +74,25 @@ class LookaheadQueue {
   /// The axis at rest at x0: every position x0, every increment 0.
   constexpr void prime(Position x0) noexcept {
     if constexpr (increment_count > 0) inc_.fill(T{});
-    newest_ = current_ = x0;
-    ring_.fill(x0);
+    pos_.fill(x0);
     head_ = 0;
   }
   constexpr void reset() noexcept { prime(Position{}); }
   /// Push x_r(k + Future) for the new sample k (the oldest sample drops out). out_of_range when T
   /// cannot hold the increment (stored saturated, reported).
-  constexpr Status push(Position x_ahead) noexcept {
+  PTP_CLANG_INLINE constexpr Status push(Position x_ahead) noexcept {
     bool sat = false;
-    if constexpr (increment_count > 0) inc_.push(scale_.to_units(x_ahead - newest_, sat));
-    newest_ = x_ahead;
-    if constexpr (Future > 0) {
-      const std::uint32_t h = (head_ + 1) & mask;
-      head_ = h;
-      ring_[h] = x_ahead;
-      current_ = ring_[(h - Future) & mask];  // x_r(k), at a fixed address for error()
-    }
-    if (sat) [[unlikely]] {
-      ++saturations_;
-      return report(ErrorInfo{Status::out_of_range, "LookaheadQueue::push", "increment", -1});
-    }
+    const Position before = newest();  // loaded before the positions move
+    store(x_ahead);
+    if constexpr (increment_count > 0) inc_.push(scale_.to_units(x_ahead - before, sat));
+    if (sat) [[unlikely]]
+      return detail::report_saturated(saturations_, "LookaheadQueue::push", "increment");
     return Status::ok;
   }
   /// No new reference this sample: repeat the newest position (hold at the trajectory's end).
   constexpr void hold() noexcept {
+    store(newest());
     if constexpr (increment_count > 0) inc_.push(T{});
-    if constexpr (Future > 0) {
-      const std::uint32_t h = (head_ + 1) & mask;
-      head_ = h;
-      ring_[h] = newest_;
-      current_ = ring_[(h - Future) & mask];
-    }
   }
 
   /// d(k + j) = x_r(k + j) - x_r(k + j - 1) for j in [-(Past - 2), Future]; clamped to the window.
@@ -120,23 +111,26 @@ class LookaheadQueue {
   }
   /// x_r(k + j) for j in [0, Future] (clamped).
   [[nodiscard]] constexpr Position position(std::size_t j) const noexcept {
-    if constexpr (Future == 0) {
-      (void)j;
-      return newest_;
-    } else {
-      const std::size_t back = Future - (j < Future ? j : Future);
-      return ring_[(head_ - back) & mask];
-    }
+    const std::size_t i = j < Future ? j : Future;
+    if constexpr (shifted)
+      return pos_[i];
+    else
+      return pos_[(head_ - (Future - i)) & mask];
   }
   /// x_r(k).
   [[nodiscard]] constexpr Position current() const noexcept {
-    if constexpr (Future == 0)
-      return newest_;
+    if constexpr (shifted)
+      return pos_[0];
     else
-      return current_;
+      return pos_[(head_ - Future) & mask];
   }
   /// x_r(k + Future), the last pushed.
-  [[nodiscard]] constexpr Position newest() const noexcept { return newest_; }
+  [[nodiscard]] constexpr Position newest() const noexcept {
+    if constexpr (shifted)
+      return pos_[Future];
+    else
+      return pos_[head_];
+  }
   /// e = x_r(k) - x in the loop's position unit; `saturated` is set when T cannot hold it.
   [[nodiscard]] constexpr T error(Position x, bool& saturated) const noexcept {
     return scale_.to_units(current() - x, saturated);
@@ -149,19 +143,42 @@ class LookaheadQueue {
   [[nodiscard]] constexpr std::uint32_t saturations() const noexcept { return saturations_; }
 
  private:
-  // the positions x_r(k) ... x_r(k + Future) for Future > 0, the newest also on its own (the next
-  // increment's base, at a fixed address)
-  static constexpr std::size_t ring = Future > 0 ? std::bit_ceil(Future + 1) : 1;
+  // the positions x_r(k) ... x_r(k + Future): oldest first at fixed addresses (shifted), or a
+  // ring of a power of two whose head is the newest
+#if defined(PTP_BLOCK_MOVES)
+  static constexpr bool shifted = Future <= 8;
+#else
+  static constexpr bool shifted = Future <= 4;
+#endif
+  static constexpr std::size_t ring = shifted ? Future + 1 : std::bit_ceil(Future + 1);
   static constexpr std::size_t mask = ring - 1;
+  constexpr void store(Position x) noexcept {
+    if constexpr (!shifted) {
+      head_ = (head_ + 1) & mask;
+      pos_[head_] = x;
+    } else {
+      if constexpr (Future > 0) {
+#if defined(PTP_BLOCK_MOVES)
+        if (!std::is_constant_evaluated()) {
+          detail::vfp_push_u64(&pos_, static_cast<std::uint32_t>(x.raw()),
+                               static_cast<std::uint32_t>(x.raw() >> 32));
+          return;
+        }
+#endif
+        [this]<std::size_t... I>(std::index_sequence<I...>) { ((pos_[I] = pos_[I + 1]), ...); }
+        (std::make_index_sequence<Future>{});
+      }
+      pos_[Future] = x;
+    }
+  }
   using Line =
       std::conditional_t<increment_count == 0, detail::NoIncrements,
                          std::conditional_t<(increment_count * sizeof(T) <= shift_line_max_bytes),
                                             ShiftLine<T, (increment_count > 0 ? increment_count : 1)>,
                                             MirroredRing<T, (increment_count > 0 ? increment_count : 1)>>>;
   [[no_unique_address]] Line inc_{};
-  Position newest_{}, current_{};
-  std::array<Position, ring> ring_{};
-  std::uint32_t head_{0};
+  std::array<Position, ring> pos_{};
+  std::uint32_t head_{0};  // the ring's newest (a ring only)
   Scale scale_{};
   std::uint32_t saturations_{0};
 };

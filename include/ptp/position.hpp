@@ -160,6 +160,12 @@ constexpr Position Position::from_double(double counts) noexcept {
 
 namespace detail {
 /// A positive scale s as m 2^-e with m in [2^30, 2^31) (31 significant bits).
+/// true where a 32 x 32 -> 64-bit product takes a sequence of 16-bit products (ARMv6-M).
+#if defined(__ARM_ARCH_6M__)
+inline constexpr bool slow_long_multiply = true;
+#else
+inline constexpr bool slow_long_multiply = false;
+#endif
 struct ScaleFactor {
   std::int32_t m{1073741824};
   int e{30};
@@ -191,17 +197,22 @@ struct ScaleFactor {
   const auto lo = static_cast<std::uint32_t>(static_cast<std::uint64_t>(r));
   return mul_wide(hi, f.m) + static_cast<std::int64_t>(mul_hi_u32(lo, static_cast<std::uint32_t>(f.m)));
 }
-/// v 2^-16 as a float: on an Arm single-precision FPU one VCVT with 16 fraction bits (GCC 12
-/// merges the multiply into it only sometimes), the same value as the product everywhere else.
-[[nodiscard]] constexpr float q16_to_float(std::int32_t v) noexcept {
+/// hi + lo 2^-32 as a float (a Q32.32 displacement): float(hi) + float(lo) 2^-32, each converted
+/// with one rounding, then added. On an Arm single-precision FPU one VMOV moves both words and
+/// VCVT takes lo as an unsigned Q0.32 directly: four instructions where GCC and Clang emit six
+/// (they never merge the 2^-32 into the conversion). Bit for bit the portable expression.
+[[nodiscard]] constexpr float q32_32_to_float(std::int32_t hi, std::uint32_t lo) noexcept {
 #if defined(PTP_BLOCK_MOVES)
   if (!std::is_constant_evaluated()) {
-    float f;
-    __asm__("vmov %0, %1\n\tvcvt.f32.s32 %0, %0, #16" : "=t"(f) : "r"(v));
-    return f;
+    register float a __asm__("s14");  // VMOV to two single registers takes a consecutive pair
+    register float b __asm__("s15");
+    __asm__("vmov %0, %1, %2, %3\n\tvcvt.f32.s32 %0, %0\n\tvcvt.f32.u32 %1, %1, #32"
+            : "=&t"(a), "=&t"(b)
+            : "r"(hi), "r"(lo));
+    return a + b;
   }
 #endif
-  return static_cast<float>(v) * 0x1p-16f;
+  return static_cast<float>(hi) + static_cast<float>(lo) * 0x1p-32f;
 }
 /// a 2^-e rounded half up, e in [0, 62].
 [[nodiscard]] constexpr std::int64_t round_shift(std::int64_t a, int e) noexcept {
@@ -235,14 +246,15 @@ struct CountScaleParams {
 
 /// Displacement -> T, in the loop's position unit.
 ///
-/// Floating point: T(whole counts) + T(fraction), times units_per_count for Units::scaled: the
-/// rounding of T (float takes the fraction to 2^-16 counts, below its resolution of any count
-/// but the smallest: one VCVT with fraction bits on an FPU). Fixed point fixed<S, F>:
+/// Floating point: T(whole counts) + T(fraction 2^-32), times units_per_count for Units::scaled:
+/// each term rounded once to T, then the sum (float: four instructions on an FPU). Fixed point fixed<S, F>:
 /// Units::counts takes the whole counts and the fraction's top F bits (rounded down, in 32-bit
 /// arithmetic); Units::scaled multiplies by M 2^-e (M a 31-bit integer, units_per_count 2^F to 1
-/// part in 2^30) in exact products and rounds down once (below 2^15 counts from the difference
-/// in Q16.16: one 32 x 32-bit product). Beyond +-max() the result saturates to +-max() and
-/// `saturated` is set: the caller reports it.
+/// part in 2^30) in exact products and rounds down once. Below 2^15 counts (an increment, a
+/// tracking error) the difference is taken in Q16.16 first, its fraction below 2^-16 count
+/// dropped (so the result may be 1 LSB below the exact floor): one 32 x 32-bit product, or a
+/// shift when units_per_count 2^F is a power of two. Beyond +-max() the result saturates to
+/// +-max() and `saturated` is set: the caller reports it.
 template <Scalar T, Units U = Units::counts>
 class CountScale {
  public:
@@ -264,6 +276,12 @@ class CountScale {
       if (!detail::scale_factor(p.units_per_count * detail::pow2(T::frac_bits), f))
         return diag_.reject(field_error<Params>(Status::out_of_range, "units_per_count"));
       factor_ = f;
+      // the Q16.16 path's shift e - 16 must be in [0, 32)
+      // (a power of two as a shift only where a 32 x 32 -> 64-bit product is a routine: ARMv6-M)
+      fast_ = f.e < 16 || f.e >= 48                                          ? Fast::none
+              : detail::slow_long_multiply && f.m == (std::int32_t{1} << 30) ? Fast::shift
+                                                                             : Fast::product;
+      shift_ = fast_ == Fast::none ? 0 : f.e - 16;
     } else {
       per_count_ = static_cast<T>(p.units_per_count);
     }
@@ -275,21 +293,17 @@ class CountScale {
   [[nodiscard]] constexpr const Params& params() const noexcept { return p_; }
 
   /// d in the loop's position unit. Interrupt.
-  [[nodiscard]] constexpr T to_units(Displacement d, bool& saturated) const noexcept {
+  [[nodiscard]] PTP_CLANG_INLINE constexpr T to_units(Displacement d, bool& saturated) const noexcept {
     const std::int64_t r = d.raw();
     if constexpr (!scalar_traits<T>::is_fixed) {
-      // whole counts and the fraction's top 16 bits (2^-16 counts: below float's resolution of
-      // any count but the smallest): two int-to-float conversions, the second with 16 fraction
-      // bits (one VCVT on an FPU), and an add
+      // whole counts and fraction, each converted once and added (float: four instructions on
+      // an FPU, q32_32_to_float)
       const auto hi = static_cast<std::int32_t>(r >> 32);
       const auto lo = static_cast<std::uint32_t>(static_cast<std::uint64_t>(r));
       T v{};
       if constexpr (std::is_same_v<T, float>)
-        v = static_cast<T>(hi) + detail::q16_to_float(static_cast<std::int32_t>(lo >> 16));
-      else if constexpr (sizeof(T) <= 4)
-        v = static_cast<T>(hi) +
-            static_cast<T>(static_cast<std::int32_t>(lo >> 16)) * static_cast<T>(0x1p-16);
-      else  // double and wider: the whole fraction
+        v = detail::q32_32_to_float(hi, lo);
+      else
         v = static_cast<T>(hi) + static_cast<T>(lo) * static_cast<T>(0x1p-32);
       if constexpr (U == Units::counts)
         return v;
@@ -320,14 +334,28 @@ class CountScale {
         return T::from_raw(static_cast<S>(v));
       } else {
         const auto hi = static_cast<std::int32_t>(r >> 32);
-        if (hi >= -32768 && hi < 32768 && factor_.e >= 16 && factor_.e < 48) [[likely]] {
-          // the common case, |d| < 2^15 counts: d in Q16.16 times M, one 32 x 32-bit product,
-          // the high word shifted: floor(d16 M 2^-(e + 16))
+        if (fast_ != Fast::none && hi >= -32768 && hi < 32768) [[likely]] {
+          // the common case, |d| < 2^15 counts: d in Q16.16 (the fraction below 2^-16 count
+          // dropped) times M 2^-32, one 32 x 32-bit product (a shift for M = 2^30), then
+          // floor(. 2^-(e - 16)); all 32-bit, the saturation test too
           const auto d16 =
               static_cast<std::int32_t>((static_cast<std::uint32_t>(hi) << 16) |
                                         (static_cast<std::uint32_t>(static_cast<std::uint64_t>(r)) >> 16));
-          const auto ph = static_cast<std::int32_t>(detail::mul_wide(d16, factor_.m) >> 32);
-          v = ph >> (factor_.e - 16);
+          std::int32_t v32 = 0;
+          if (detail::slow_long_multiply && fast_ == Fast::shift)
+            v32 = d16 >> (shift_ + 2);
+          else
+            v32 = static_cast<std::int32_t>(detail::mul_wide(d16, factor_.m) >> 32) >> shift_;
+          if constexpr (sizeof(S) < 4) {
+            if (v32 > static_cast<std::int32_t>(top) || v32 < -static_cast<std::int32_t>(top)) [[unlikely]] {
+              saturated = true;
+              return v32 > 0 ? T::max() : -T::max();
+            }
+          } else if (v32 == std::numeric_limits<std::int32_t>::min()) [[unlikely]] {
+            saturated = true;
+            return -T::max();
+          }
+          return T::from_raw(static_cast<S>(v32));
         } else {
           // (hi 2^32 + lo) M 2^-(32 + e): both products exact, |P| < 2^62, floor(P 2^-e)
           v = detail::scale_product(r, factor_) >> factor_.e;
@@ -345,6 +373,9 @@ class CountScale {
   Params p_{};
   T per_count_{};                 // floating point
   detail::ScaleFactor factor_{};  // fixed point
+  enum class Fast : std::uint8_t { none, product, shift };
+  Fast fast_{Fast::none};  // fixed point, Units::scaled: the Q16.16 path, and how
+  int shift_{0};
   ParamDiagnostics diag_{};
 };
 

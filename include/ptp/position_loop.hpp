@@ -97,7 +97,7 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
   /// One control sample: e = x_r(k) - x, u = sum of the blocks' outputs. `velocity` is the
   /// measured velocity for the blocks that use one (NCTF, PI-D, a disturbance observer), in the
   /// rate's unit (see PositionRate).
-  T step(const Q& queue, Position x_meas, T velocity = T{}) noexcept {
+  [[gnu::always_inline]] T step(const Q& queue, Position x_meas, T velocity = T{}) noexcept {
     // a local input: after inlining, whatever no block reads (the rate for paper 1's blocks, the
     // queue pointer for NCTF) is never computed
     LoopInput<T, Q> in;
@@ -108,7 +108,7 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
     in.u_prev = u_;
     in.queue = &queue;
     if (saturated) [[unlikely]]
-      on_saturated();
+      (void)detail::report_saturated(saturations_, "PositionLoop::step", "error");
     u_ = sum_of_steps(in, std::index_sequence_for<Blocks...>{});
     return u_;
   }
@@ -187,12 +187,6 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
   }
   [[gnu::always_inline]] T sum_of_steps(const LoopInput<T, Q>&, std::index_sequence<>) noexcept {
     return T{};
-  }
-
-  // rare: out of line, so that the step saves no registers for it
-  [[gnu::noinline, gnu::cold]] void on_saturated() noexcept {
-    ++saturations_;
-    (void)report(ErrorInfo{Status::out_of_range, "PositionLoop::step", "error", -1});
   }
 
   template <class B>

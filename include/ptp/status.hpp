@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "placement.hpp"
+
 namespace ptp {
 
 /// Numeric values are fixed (they go into logs and over the wire) and grouped in ranges:
@@ -118,5 +120,16 @@ constexpr Status report(const ErrorInfo& e) noexcept {
   return e.status;
 }
 constexpr Status report(Status s, const char* where) noexcept { return report(ErrorInfo{s, where, "", -1}); }
+
+namespace detail {
+/// A step's report of a value its scalar could not hold: counts it in `count` and reports
+/// out_of_range from `where` for `what`. Out of line and not a template (PTP_COLD): the steps
+/// that call it save no registers and build no report for the rare case, and with a hot section
+/// it is placed there (GCC ignores a section on a template's member).
+PTP_COLD inline Status report_saturated(std::uint32_t& count, const char* where, const char* what) noexcept {
+  ++count;
+  return report(ErrorInfo{Status::out_of_range, where, what, -1});
+}
+}  // namespace detail
 
 }  // namespace ptp
