@@ -93,6 +93,12 @@ if(PTP_BUILD_EXAMPLES)
   add_test(NAME paper2.sweep COMMAND ${p2} --sweep)
   set_tests_properties(paper2.sweep PROPERTIES PASS_REGULAR_EXPRESSION "of 7 variants pass"
                        FAIL_REGULAR_EXPRESSION "stopped:|notch not within|no notch")
+  # both papers at places of the travel: with only the sensors' counts moved, every scalar's
+  # result is the origin's bit for bit (exit 0; docs/blocks.md, "Positions")
+  add_test(NAME paper1.offsets COMMAND $<TARGET_FILE:ptp_paper1> --offsets)
+  set_tests_properties(paper1.offsets PROPERTIES PASS_REGULAR_EXPRESSION "the origin's result, bit for bit")
+  add_test(NAME paper2.offsets COMMAND ${p2} --offsets)
+  set_tests_properties(paper2.offsets PROPERTIES PASS_REGULAR_EXPRESSION "the origin's currents, bit for bit")
 endif()
 
 # --- every public header compiles on its own (included twice) with the strict embedded flags ---

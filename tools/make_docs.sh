@@ -57,6 +57,11 @@ mkdir -p "$out/sweep1"
 /usr/bin/python3 tools/plot_sweep1.py "$out/sweep1" "$out/sweep1" > /dev/null
 cp "$out/sweep1/sweep1.png" docs/img/paper1_sweep.png
 insert_table "$out/sweep1/stdout.txt" docs/paper1.md ptp_sweep1
+# both papers at places of the travel (ptp_paper1/2 --offsets): into docs/blocks.md ("Positions")
+./build/gcc-release/examples/ptp_paper1 --offsets > "$out/offsets.txt"
+echo >> "$out/offsets.txt"
+./build/gcc-release/examples/ptp_paper2 --offsets >> "$out/offsets.txt"
+insert_table "$out/offsets.txt" docs/blocks.md ptp_offsets
 {
   echo "# Paper 1 — raw results of \`ptp_paper1\`"
   echo

@@ -65,8 +65,8 @@ constexpr std::uint32_t kFaultAt = 3800, kSamples = 4000;
 // TIM2's period in (QEMU's virtual) microseconds: the 5 kHz loop's 200, except on an FPU-less core,
 // where the virtual axis's plant (a two-mass model in soft-float double, advanced in PendSV after
 // each sample) needs about 0.3 ms of emulated time by itself: there the timer ticks every 1 ms
-// and the plant still advances 0.2 ms per sample. The control interrupt itself takes about 2300
-// instructions on the M0+ (isr_max_ns), about 50 us on a 48 MHz part: the 5 kHz loop fits.
+// and the plant still advances 0.2 ms per sample. The control interrupt itself takes about 2900
+// instructions on the M0+ (isr_max_ns), about 60 us on a 48 MHz part: the 5 kHz loop fits.
 #if defined(__ARM_ARCH_6M__)
 constexpr std::uint32_t kTimerUs = 1000;
 #else

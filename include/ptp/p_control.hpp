@@ -38,7 +38,8 @@ struct PControlParams {
 enum class PLimit : std::uint8_t {
   by_params,  ///< |v| <= output_limit (0: the scalar's range); one compare per step
   none,       ///< v = Kp e as the scalar computes it: fixed point saturates in the product; float
-              ///< overflows only for an absurd e, which PositionLoop::step_guarded refuses.
+              ///< cannot overflow (an error is a difference of positions, below 2^31 counts, and
+              ///< a gain at most 1e6).
               ///< set_params refuses an output_limit other than 0 (invalid_parameter)
 };
 

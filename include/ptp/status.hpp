@@ -94,7 +94,7 @@ inline constexpr std::uint8_t status_error_last = 0x7F;
 /// the field and, in an array field, the element. All strings are static (no allocation).
 struct ErrorInfo {
   Status status{Status::ok};
-  const char* where{""};  ///< block or function, e.g. "PControl" or "NctfController::step_guarded"
+  const char* where{""};  ///< block or function, e.g. "PControl" or "PositionLoop::step"
   const char* field{""};  ///< parameter field, e.g. "kp"; "" when not about a parameter
   int index{-1};          ///< element of an array field; -1 for a scalar field
 };
