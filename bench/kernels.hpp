@@ -275,7 +275,7 @@ unsigned fir_mismatches(const ptp::FirParams<N1 + N2>& w) {
   return bad;
 }
 /// ptp::dot<N> against a plain loop (the same order and register as the block's rule) for
-/// 1..Max taps, and ShiftLine<S, N>::push against plain moves for 2..9 elements: on the cores
+/// 1..Max taps, and ShiftLine<S, N>::push against plain moves for 2..Max elements: on the cores
 /// with a single-precision FPU both take ptp's block loads and stores (block_moves.hpp), whose
 /// register lists differ with N. Returns the number of results that differ.
 template <class S, std::size_t Max>
@@ -302,7 +302,7 @@ unsigned dot_and_shift_mismatches() {
           for (std::size_t i = 1; i < N; ++i) want += w[i] * x[i];
         }
         if (!(ptp::dot<N>(w.data(), x.data()) == want)) ++bad;
-        if constexpr (N >= 2 && N <= 9) {
+        if constexpr (N >= 2) {
           ptp::ShiftLine<S, N> line;
           std::array<S, N> plain{};
           for (std::size_t i = 0; i < N; ++i) line.push(x[i]), plain[i] = x[i];
@@ -317,6 +317,39 @@ unsigned dot_and_shift_mismatches() {
     }
     (std::make_index_sequence<Max>{});
   }
+  return bad;
+}
+/// LookaheadQueue's positions and increments against a plain history, for look-aheads of 0 to 10
+/// samples: the positions move as a line (block moves through d registers on an FPU, up to 8) or
+/// a ring beyond. Pseudo-random positions over the whole count, the 2^32 wrap included.
+template <class S>
+unsigned queue_mismatches() {
+  unsigned bad = 0;
+  [&]<std::size_t... F>(std::index_sequence<F...>) {
+    const auto one = [&]<std::size_t Fut>() {
+      ptp::LookaheadQueue<S, 2, Fut> q;
+      std::array<ptp::Position, 64> hist{};
+      std::uint32_t seed = 4242u + static_cast<std::uint32_t>(Fut);
+      ptp::Position x = ptp::Position::from_counts(std::int32_t{2147483000});
+      q.prime(x);
+      hist.fill(x);
+      for (std::size_t k = 0; k < 40; ++k) {
+        seed = seed * 1664525u + 1013904223u;
+        x = x + ptp::Displacement::from_raw(static_cast<std::int64_t>(static_cast<std::int32_t>(seed)) << 8);
+        (void)q.push(x);
+        hist[k % 64] = x;
+        const auto at = [&](std::size_t back) { return hist[(k + 64 - back) % 64]; };  // back <= k
+        if (k < Fut + 1) continue;
+        if (!(q.newest() == x) || !(q.current() == at(Fut))) ++bad;
+        for (std::size_t j = 0; j <= Fut; ++j)
+          if (!(q.position(j) == at(Fut - j))) ++bad;
+        bool sat = false;
+        if (!(q.increment(0) == q.to_units(at(Fut) - at(Fut + 1), sat))) ++bad;
+      }
+    };
+    (one.template operator()<F>(), ...);
+  }
+  (std::make_index_sequence<11>{});
   return bad;
 }
 /// Weights whose coefficients on the increments sum |c| past the narrow register's bound (the
@@ -357,7 +390,8 @@ struct k_fir : FirKernel<T, 3, 4> {
   // 16 taps as well: on M0+ the Q15.16 narrow sum is cut into groups beyond 8 taps
   static unsigned verify() {
     return fir_mismatches<T, 3, 4>(synthetic_fir<7>()) + fir_mismatches<T, 3, 4>(heavy_fir<7>()) +
-           fir_mismatches<T, 8, 8>(synthetic_fir<16>()) + dot_and_shift_mismatches<T, 22>();
+           fir_mismatches<T, 8, 8>(synthetic_fir<16>()) + dot_and_shift_mismatches<T, 33>() +
+           queue_mismatches<T>();
   }
 };
 template <class T>

@@ -27,11 +27,14 @@ LIMITS = """\
   instructions (one `vmov` of both words into a register pair, `vcvt.f32.s32` of the counts,
   `vcvt.f32.u32 #32` of the fraction, `vadd`: `detail::q32_32_to_float`, where GCC and Clang emit
   six), and moves the line of the Future + 1 positions with one `vmov`, `vldm` and `vstm`
-  (block_moves.hpp; as a ring it took 13). The error is one `subs` of the counts and the same
-  conversion. P in a `PositionLoop` (`p_loop`) is 20.0 on M4F with GCC against 17.0 for the loop
-  on float positions before (whose push clamped its input), and 91.6 against 83.9 on M0+. The
+  (block_moves.hpp; as a ring it took 13). The increments' line of a float queue is a `ShiftLine`
+  up to 33 floats on these cores, moved in blocks of 8 (two instructions each, no head arithmetic
+  or wrap; the 18 increments of Q<11,8> were a `MirroredRing`). The error is one `subs` of the
+  counts and the same conversion. P in a `PositionLoop` (`p_loop`) is 20.0 on M4F with GCC
+  against 17.0 for the loop on float positions before (whose push clamped its input), and 91.6
+  against 83.9 on M0+. The
   composed loops against the code before (M4F, GCC): P + Fir<3,4> + SMC 52.4 to 62.4,
-  P + FirIncrement<10,8> + tail + SMC 105.2 to 114.2, CM-NCTF in its loop 91.3 to 102.3 (two
+  P + FirIncrement<10,8> + tail + SMC 105.2 to 109.2, CM-NCTF in its loop 91.3 to 102.3 (two
   conversions, each scaled to um: one `vmul` more each), the 7-tap FIR + push 25 to 34. On M0+
   (Q15.16, GCC): P + Fir<3,4> + SMC 565.7 to 588.4, ours 1464.8 to 1231.1 (FirIncrement now sums
   its coefficients over the queue's increments, and their bound selects the int32 sum), CM-NCTF
@@ -43,7 +46,8 @@ LIMITS = """\
   (`detail::report_saturated`), so no step saves registers for it. `PositionLoop::step` is
   always inlined (GCC had left it out of line once the push grew: ours 124.2, inlined 118.2), and
   so is every kernel's wrapper into the measured call, as an interrupt handler's body would be
-  (`PTP_KERNEL_STEP` in bench/kernels.hpp: 114.2). The ripple table's phase is kept in integer
+  (`PTP_KERNEL_STEP` in bench/kernels.hpp: 114.2); the increments' `ShiftLine` and the positions
+  through d0..d9 took it to 109.2. The ripple table's phase is kept in integer
   counts (a 64-bit advance and compare with the pitch, two `umull` to table points): 49.1 to 70.1;
   its worst step is the first after a reset, which takes the phase modulo the pitch (a 64-bit
   division, 80 B of stack).
@@ -59,8 +63,9 @@ LIMITS = """\
   float `ShiftLine` of 4 to 8 elements pushes with one `vldm` and one `vstm`
   (include/ptp/block_moves.hpp, the only inline assembly in ptp). Only the moves are assembly: the
   products and sums stay C++, in tap order, so the results are bit for bit the portable code's, and
-  the count images check that on the target (every dot product from 1 to 22 taps and every
-  ShiftLine from 2 to 9 elements against plain loops, besides the FIRs; dropping one product from a
+  the count images check that on the target (every dot product from 1 to 33 taps and every
+  ShiftLine from 2 to 33 elements against plain loops, and the queue's positions for look-aheads of
+  0 to 10, besides the FIRs; dropping one product from a
   block's sum, as a fault, fails the check). The Cortex-M4 TRM gives a `vldm` of n registers 1 + n
   cycles and a `vldr` 2 (less when loads pipeline), so the block loads are no slower; what they
   surely save is instructions and flash. `PTP_NO_BLOCK_MOVES` turns it off. With GCC on M4F it
@@ -107,10 +112,9 @@ LIMITS = """\
   and a literal: IEEE forbids folding 0 + x), and, like the SMC, stores only its state: `output()`
   recomputes c q from it (one store fewer: 115.3 to 114.3 on M4F with GCC). On float positions the
   P without a limit and the SMC's single product took it to 105.2, under the goal of 110 (M4F,
-  GCC); with the push from positions (above) it is 114.2, over that goal by 4. What remains beyond
-  the FIR: the increments' `MirroredRing` push (head arithmetic, two stores, a wrap: 10
-  instructions), the push from a position and the error (9 more than on float positions), the
-  SMC's layer test (`vabs`,
+  GCC); with the push from positions (above) it is 109.2, under it still. What remains beyond the
+  FIR: the increments' `ShiftLine` push (three blocks: 6 instructions and the store), the push
+  from a position and the error (4 more than on float positions), the SMC's layer test (`vabs`,
   `vcmpe`, `vmrs`) and its test for its first sample. Tried and not kept (on float positions): a
   `step(queue, x)` overload that passes no velocity (ours 109.3 where it was 110.3, but GCC then
   stopped inlining P + Fir<3,4> + SMC on M4F: 53.5 to 57.4); reading the ring through `window()` so

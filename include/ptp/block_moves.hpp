@@ -118,6 +118,98 @@ PTP_CLANG_INLINE inline void vfp_shift_push(std::array<float, N>* d, float v) no
     PTP_DETAIL_VSHIFT("s8", "{s0-s7}", "{s1-s8}", "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7");
 }
 #undef PTP_DETAIL_VSHIFT
+/// K floats from src to dst, both advanced by K (one VLDM and one VSTM through s0..s(K-1)).
+template <std::size_t K, std::size_t N>
+PTP_CLANG_INLINE inline void vfp_move_chunk(std::array<float, N>* a, float*& src, float*& dst) noexcept {
+  static_assert(K >= 1 && K <= 8, "ptp::detail::vfp_move_chunk: 1 to 8 floats");
+  if constexpr (K == 1)
+    __asm__(
+        "vldmia %[s]!, "
+        "{s0}"
+        "\n\tvstmia %[d]!, "
+        "{s0}"
+        : [s] "+r"(src), [d] "+r"(dst), "+m"(*a)
+        :
+        : "s0");
+  else if constexpr (K == 2)
+    __asm__(
+        "vldmia %[s]!, "
+        "{s0-s1}"
+        "\n\tvstmia %[d]!, "
+        "{s0-s1}"
+        : [s] "+r"(src), [d] "+r"(dst), "+m"(*a)
+        :
+        : "s0", "s1");
+  else if constexpr (K == 3)
+    __asm__(
+        "vldmia %[s]!, "
+        "{s0-s2}"
+        "\n\tvstmia %[d]!, "
+        "{s0-s2}"
+        : [s] "+r"(src), [d] "+r"(dst), "+m"(*a)
+        :
+        : "s0", "s1", "s2");
+  else if constexpr (K == 4)
+    __asm__(
+        "vldmia %[s]!, "
+        "{s0-s3}"
+        "\n\tvstmia %[d]!, "
+        "{s0-s3}"
+        : [s] "+r"(src), [d] "+r"(dst), "+m"(*a)
+        :
+        : "s0", "s1", "s2", "s3");
+  else if constexpr (K == 5)
+    __asm__(
+        "vldmia %[s]!, "
+        "{s0-s4}"
+        "\n\tvstmia %[d]!, "
+        "{s0-s4}"
+        : [s] "+r"(src), [d] "+r"(dst), "+m"(*a)
+        :
+        : "s0", "s1", "s2", "s3", "s4");
+  else if constexpr (K == 6)
+    __asm__(
+        "vldmia %[s]!, "
+        "{s0-s5}"
+        "\n\tvstmia %[d]!, "
+        "{s0-s5}"
+        : [s] "+r"(src), [d] "+r"(dst), "+m"(*a)
+        :
+        : "s0", "s1", "s2", "s3", "s4", "s5");
+  else if constexpr (K == 7)
+    __asm__(
+        "vldmia %[s]!, "
+        "{s0-s6}"
+        "\n\tvstmia %[d]!, "
+        "{s0-s6}"
+        : [s] "+r"(src), [d] "+r"(dst), "+m"(*a)
+        :
+        : "s0", "s1", "s2", "s3", "s4", "s5", "s6");
+  else if constexpr (K == 8)
+    __asm__(
+        "vldmia %[s]!, "
+        "{s0-s7}"
+        "\n\tvstmia %[d]!, "
+        "{s0-s7}"
+        : [s] "+r"(src), [d] "+r"(dst), "+m"(*a)
+        :
+        : "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7");
+}
+template <std::size_t N, std::size_t... C>
+PTP_CLANG_INLINE inline void vfp_move_chunks(std::array<float, N>* a, float* src, float* dst,
+                                             std::index_sequence<C...>) noexcept {
+  constexpr std::size_t moved = N - 1;
+  (vfp_move_chunk<(moved - C * 8 < 8 ? moved - C * 8 : 8)>(a, src, dst), ...);
+}
+/// The push of a long float delay line (9 to 33 elements): the N - 1 older elements move down in
+/// blocks of 8 (two instructions each, both pointers advancing), then v is stored. Against a
+/// ring: no head arithmetic or wrap, and the readers' window is at a constant address.
+template <std::size_t N>
+PTP_CLANG_INLINE inline void vfp_shift_push_long(std::array<float, N>* a, float v) noexcept {
+  static_assert(N >= 9 && N <= 33, "ptp::detail::vfp_shift_push_long: 9 to 33 floats");
+  vfp_move_chunks(a, a->data() + 1, a->data(), std::make_index_sequence<(N - 1 + 7) / 8>{});
+  (*a)[N - 1] = v;
+}
 // a[i] = a[i + 1] for i < N, a[N] = the 64-bit word (lo, hi): the words go through d0..dN, the
 // new one in d(N + 1), all at one address (the VSHIFT pattern on 64-bit elements)
 #define PTP_DETAIL_DPUSH(MOV, LL, LS, ...)                                     \
@@ -125,22 +217,18 @@ PTP_CLANG_INLINE inline void vfp_shift_push(std::array<float, N>* d, float v) no
           : "+m"(*a)                                                           \
           : [p] "r"(static_cast<void*>(a->data())), [lo] "r"(lo), [hi] "r"(hi) \
           : __VA_ARGS__)
-// a[i] = a[i + 1] for i < N through d0..d(N-1), two addresses (the caller stores a[N])
-#define PTP_DETAIL_DMOVE(LIST, ...)                                                            \
-  __asm__("vldmia %[s], " LIST "\n\tvstmia %[d], " LIST                                        \
-          : "+m"(*a)                                                                           \
-          : [s] "r"(static_cast<void*>(a->data() + 1)), [d] "r"(static_cast<void*>(a->data())) \
-          : __VA_ARGS__)
 /// The push of a line of N + 1 64-bit elements (LookaheadQueue's positions, oldest first): every
-/// element moves down by one and the newest, lo + 2^32 hi, is stored last. Three instructions for
-/// N in [1, 6] (VMOV, VLDM, VSTM at one address), four for 7 and 8 (the newest by STRD), where the
-/// compiler emits an LDRD and an STRD per element.
+/// element moves down by one and the newest, lo + 2^32 hi, is stored last: three instructions
+/// (VMOV, VLDM, VSTM at one address) where the compiler emits an LDRD and an STRD per element. For
+/// N of 7 and 8 the registers reach d8/d9, which the caller must save (one VPUSH/VPOP, shared with
+/// a step that saves d8 already: P + FirIncrement<10,8> + tail + SMC, 111.2 to 109.2 on M4F with
+/// GCC against two addresses and an STRD).
 template <class T, std::size_t M>
 PTP_CLANG_INLINE inline void vfp_push_u64(std::array<T, M>* a, std::uint32_t lo, std::uint32_t hi) noexcept {
   constexpr std::size_t N = M - 1;
   static_assert(sizeof(T) == 8 && N >= 1 && N <= 8, "ptp::detail::vfp_push_u64: 2 to 9 64-bit elements");
   if constexpr (N == 1)
-    PTP_DETAIL_DPUSH("vmov s4, s5, %[lo], %[hi]", "{d0}", "{d1-d2}", "s0", "s1", "s2", "s3", "s4", "s5");
+    PTP_DETAIL_DPUSH("vmov s4, s5, %[lo], %[hi]", "{d0-d1}", "{d1-d2}", "s0", "s1", "s2", "s3", "s4", "s5");
   else if constexpr (N == 2)
     PTP_DETAIL_DPUSH("vmov s6, s7, %[lo], %[hi]", "{d0-d2}", "{d1-d3}", "s0", "s1", "s2", "s3", "s4", "s5",
                      "s6", "s7");
@@ -156,20 +244,15 @@ PTP_CLANG_INLINE inline void vfp_push_u64(std::array<T, M>* a, std::uint32_t lo,
   else if constexpr (N == 6)
     PTP_DETAIL_DPUSH("vmov s14, s15, %[lo], %[hi]", "{d0-d6}", "{d1-d7}", "s0", "s1", "s2", "s3", "s4", "s5",
                      "s6", "s7", "s8", "s9", "s10", "s11", "s12", "s13", "s14", "s15");
-  else if constexpr (N == 7) {
-    PTP_DETAIL_DMOVE("{d0-d6}", "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7", "s8", "s9", "s10", "s11",
-                     "s12", "s13");
-    __builtin_memcpy(static_cast<void*>(a->data() + N), &lo, 4);
-    __builtin_memcpy(static_cast<unsigned char*>(static_cast<void*>(a->data() + N)) + 4, &hi, 4);
-  } else if constexpr (N == 8) {
-    PTP_DETAIL_DMOVE("{d0-d7}", "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7", "s8", "s9", "s10", "s11",
-                     "s12", "s13", "s14", "s15");
-    __builtin_memcpy(static_cast<void*>(a->data() + N), &lo, 4);
-    __builtin_memcpy(static_cast<unsigned char*>(static_cast<void*>(a->data() + N)) + 4, &hi, 4);
-  }
+  else if constexpr (N == 7)
+    PTP_DETAIL_DPUSH("vmov s16, s17, %[lo], %[hi]", "{d0-d7}", "{d1-d8}", "s0", "s1", "s2", "s3", "s4", "s5",
+                     "s6", "s7", "s8", "s9", "s10", "s11", "s12", "s13", "s14", "s15", "s16", "s17");
+  else
+    PTP_DETAIL_DPUSH("vmov s18, s19, %[lo], %[hi]", "{d0-d8}", "{d1-d9}", "s0", "s1", "s2", "s3", "s4", "s5",
+                     "s6", "s7", "s8", "s9", "s10", "s11", "s12", "s13", "s14", "s15", "s16", "s17", "s18",
+                     "s19");
 }
 #undef PTP_DETAIL_DPUSH
-#undef PTP_DETAIL_DMOVE
 
 }  // namespace ptp::detail
 #endif

@@ -15,9 +15,9 @@
 // An increment that T cannot hold (a fixed-point T: more than max() units per sample) saturates
 // and is reported: push() returns out_of_range, the error hook hears it, saturations() counts it.
 // Storage: a ShiftLine for at most shift_line_max_bytes of increments (the 7-tap window of float
-// or Q15.16), else a MirroredRing. The Future + 1 positions: a line shifted on each push for a
-// look-ahead of at most 8 samples with an FPU's block moves (two instructions: VLDM and VSTM of
-// the 64-bit words through d0..d7), of 4 without, else a ring.
+// or Q15.16; a float window of up to 33 on an FPU with block moves), else a MirroredRing. The Future + 1
+// positions: a line shifted on each push for a look-ahead of at most 8 samples with an FPU's block moves (two
+// instructions: VLDM and VSTM of the 64-bit words through d0..d7), of 4 without, else a ring.
 //
 // Interrupt: prime(), push(), hold() and every accessor. set_params: thread level, at rest.
 #pragma once
@@ -173,7 +173,7 @@ class LookaheadQueue {
   }
   using Line =
       std::conditional_t<increment_count == 0, detail::NoIncrements,
-                         std::conditional_t<(increment_count * sizeof(T) <= shift_line_max_bytes),
+                         std::conditional_t<use_shift_line<T, increment_count>,
                                             ShiftLine<T, (increment_count > 0 ? increment_count : 1)>,
                                             MirroredRing<T, (increment_count > 0 ? increment_count : 1)>>>;
   [[no_unique_address]] Line inc_{};

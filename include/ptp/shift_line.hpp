@@ -14,6 +14,22 @@
 
 namespace ptp {
 
+/// Windows up to this many bytes are stored as a ShiftLine, longer ones as a MirroredRing: on
+/// the Cortex-M cores a 7-tap float window moves in fewer instructions than the ring's
+/// bookkeeping, an 18-tap one does not (docs/benchmarks.md) ...
+inline constexpr std::size_t shift_line_max_bytes = 32;
+/// ... except a float window on a core with an FPU's block moves (block_moves.hpp), which moves
+/// in blocks of 8 floats, two instructions each: up to this many floats it is a ShiftLine too.
+#if defined(PTP_BLOCK_MOVES)
+inline constexpr std::size_t shift_line_max_floats = 33;
+#else
+inline constexpr std::size_t shift_line_max_floats = 0;
+#endif
+/// Whether a window of N elements of T is a ShiftLine (else a MirroredRing).
+template <class T, std::size_t N>
+inline constexpr bool use_shift_line = N * sizeof(T) <= shift_line_max_bytes ||
+                                       (std::is_same_v<T, float> && N <= shift_line_max_floats);
+
 /// A delay line of exactly N elements kept oldest first at fixed addresses: push moves every
 /// element down by one. The same interface as MirroredRing. For a short window this is the
 /// cheaper store: N - 1 moves whose loads the compiler shares with the FIR that reads the window
@@ -34,6 +50,11 @@ class ShiftLine {
     if constexpr (std::is_same_v<T, float> && N >= 4 && N <= 8) {
       if (!std::is_constant_evaluated()) {
         detail::vfp_shift_push(&data_, v);  // one block load and one block store
+        return;
+      }
+    } else if constexpr (std::is_same_v<T, float> && N >= 9 && N <= shift_line_max_floats) {
+      if (!std::is_constant_evaluated()) {
+        detail::vfp_shift_push_long(&data_, v);  // blocks of 8: two instructions each
         return;
       }
     }
@@ -74,10 +95,5 @@ class ShiftLine {
  private:
   std::array<T, N> data_{};
 };
-
-/// Windows up to this many bytes are stored as a ShiftLine, longer ones as a MirroredRing: on
-/// the Cortex-M cores a 7-tap float window moves in fewer instructions than the ring's
-/// bookkeeping, an 18-tap one does not (docs/benchmarks.md).
-inline constexpr std::size_t shift_line_max_bytes = 32;
 
 }  // namespace ptp

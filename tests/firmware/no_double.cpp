@@ -19,6 +19,12 @@
 // in "df" with an optional digit, or starts with __aeabi_d) fails the check, with the path that
 // reaches it. A root that is not in the listing fails too (a renamed handler must not pass).
 // Exit 0: none reachable; 1: found (or a root missing); 2: bad usage or input.
+// GCC 12 reports a -Wmaybe-uninitialized inside libstdc++'s <regex> at -O1 with the sanitizers
+// (GCC bug 105616, a false positive: std::regex of any pattern at -O1 -fsanitize=address); this
+// host tool is not ptp's code.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <cstdio>
 #include <fstream>
 #include <map>
