@@ -23,7 +23,7 @@ macro(ptp_core core out)
     set(${out}_NAME "M0+")
     set(${out}_FLAGS -mcpu=cortex-m0plus -mfloat-abi=soft -mthumb)
     set(${out}_TRIPLE thumbv6m-none-eabi)
-    set(${out}_MACHINE mps2-an385)  # the M3 board runs M0+ code: the same Thumb subset
+    set(${out}_MACHINE microbit)  # a Cortex-M0 (ARMv6-M): a v7-M instruction in an M0+ image faults
   elseif("${core}" STREQUAL "m3")
     set(${out}_NAME "M3")
     set(${out}_FLAGS -mcpu=cortex-m3 -mfloat-abi=soft -mthumb)

@@ -315,6 +315,16 @@ foreach(core IN LISTS PTP_CORES)
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
       list(APPEND fw_tests firmware.${ex}.${tag} firmware.noheap.${ex}.${tag})
     endforeach()
+    # the M0+'s board is an ARMv6-M core: a v7-M instruction faults there, and runs on the M3's
+    if(core STREQUAL "m0plus" AND cc STREQUAL "gcc" AND "m3" IN_LIST PTP_CORES)
+      ptp_core(m3 fwv7)
+      add_test(NAME firmware.v6m_model.${tag}
+               COMMAND ${CMAKE_COMMAND} -DV6_ELF=${bin}/fw_v7m_probe.elf -DV6_MACHINE=${machine}
+                       -DV7_ELF=${CMAKE_CURRENT_BINARY_DIR}/firmware-m3/fw_v7m_probe.elf
+                       -DV7_MACHINE=${fwv7_MACHINE} ${fw_tools}
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/v6m_model.cmake)
+      list(APPEND fw_tests firmware.v6m_model.${tag})
+    endif()
     # the board examples' control interrupts reach no soft-double routine: on the M4F (both
     # compilers) and on the M0+ (GCC: its board images, docs/firmware.md)
     if(core STREQUAL "m4f" OR (core STREQUAL "m0plus" AND cc STREQUAL "gcc"))
@@ -411,6 +421,9 @@ foreach(core IN LISTS PTP_CORES)
       list(APPEND fw_tests firmware.count.${k}.${tag})
     endforeach()
     set_tests_properties(${fw_tests} PROPERTIES FIXTURES_REQUIRED fw_${tag} TIMEOUT 300)
+    if(TEST firmware.v6m_model.${tag})  # it also runs the M3's probe
+      set_property(TEST firmware.v6m_model.${tag} APPEND PROPERTY FIXTURES_REQUIRED fw_m3)
+    endif()
     if(TEST firmware.board_tuned.${tag})  # after the board's own logs have been tuned
       set_tests_properties(firmware.board_tuned.${tag}
                            PROPERTIES FIXTURES_REQUIRED "fw_${tag};board_tuned_${tag}")

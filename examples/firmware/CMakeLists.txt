@@ -123,6 +123,10 @@ foreach(pr IN LISTS PTP_FW_PROBES)
 endforeach()
 add_custom_target(fw_sizes DEPENDS ${fw_size_images} ${PTP_FW_EXAMPLES})
 
+# Negative control for the M0+'s board model: an ARMv7-M instruction must fault there
+# (tests/firmware/v6m_model.cmake; built on every core, run on the M0+'s and the M3's boards).
+fw_image(fw_v7m_probe ${core_LD} v7m_probe.cpp)
+
 # Negative control for the no-heap link guard: this probe calls malloc and must fail to link
 # (tests/firmware/heap_probe.cmake builds it on request and expects that link error).
 add_executable(fw_heap_probe heap_probe.cpp $<TARGET_OBJECTS:fw_startup>)
