@@ -325,9 +325,9 @@ foreach(core IN LISTS PTP_CORES)
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/v6m_model.cmake)
       list(APPEND fw_tests firmware.v6m_model.${tag})
     endif()
-    # the board examples' control interrupts reach no soft-double routine: on the M4F (both
-    # compilers) and on the M0+ (GCC: its board images, docs/firmware.md)
-    if(core STREQUAL "m4f" OR (core STREQUAL "m0plus" AND cc STREQUAL "gcc"))
+    # the board examples' control interrupts reach no soft-double routine: on the M4F and the M0+
+    # (their board images, docs/firmware.md), with both compilers
+    if(core STREQUAL "m4f" OR core STREQUAL "m0plus")
       set(roots_fw_board "TIM2_IRQHandler;.*on_error.*")  # fw_board's error hook: called through a pointer
       set(roots_fw_board_ilc "TIM2_IRQHandler")
       foreach(ex fw_board fw_board_ilc)
@@ -339,7 +339,7 @@ foreach(core IN LISTS PTP_CORES)
         list(APPEND fw_tests firmware.no_double.${ex}.${tag})
       endforeach()
     endif()
-    if(core STREQUAL "m0plus" AND cc STREQUAL "gcc")  # the board examples in Q15.16, run on the M4 board
+    if(core STREQUAL "m0plus")  # the board examples in Q15.16, run on the M4 board (both compilers)
       add_test(NAME firmware.board_mailbox.${tag}
                COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_board.elf -DMODE=mailbox -DQEMU=${PTP_QEMU}
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board.cmake)

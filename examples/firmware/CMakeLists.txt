@@ -63,10 +63,12 @@ if(PTP_FW_CPU STREQUAL "m4f")
   fw_image(fw_board_tuned stm32f405.ld fw_board_tuned.cpp board/stm32f4_board.cpp)
   set_target_properties(fw_board_tuned PROPERTIES EXCLUDE_FROM_ALL ON)
   target_include_directories(fw_board_tuned PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-elseif(PTP_FW_CPU STREQUAL "m0plus" AND ptp_compiler STREQUAL "gcc")
+elseif(PTP_FW_CPU STREQUAL "m0plus")
   # the same two board examples in Q15.16 for an FPU-less core: ARMv6-M code, which the
   # netduinoplus2's Cortex-M4 runs (tests/firmware/board.cmake), and whose control interrupt
-  # must reach no soft-double routine (tests/firmware/no_double.cmake)
+  # must reach no soft-double routine (tests/firmware/no_double.cmake). Built with both
+  # compilers: their Mailbox, LogRing and ILC hand-over must link on ARMv6-M with Clang too
+  # (no __atomic_* call: ptp/atomic_word.hpp)
   fw_image(fw_board stm32f405.ld fw_board.cpp board/stm32f4_board.cpp)
   fw_image(fw_board_ilc stm32f405.ld fw_board_ilc.cpp board/stm32f4_board.cpp)
 endif()

@@ -41,6 +41,7 @@
 #include <span>
 #include <type_traits>
 
+#include "atomic_word.hpp"
 #include "params.hpp"
 #include "position_loop.hpp"
 #include "ring_buffer.hpp"
@@ -382,7 +383,8 @@ class Ilc {
   bool frozen_{false};
   ParamDiagnostics diag_{};
   // ilc::Background hand-over: each word has one writer (I: interrupt, M: main loop), accessed
-  // through std::atomic_ref (32-bit loads and stores only: lock-free on every Cortex-M) so that
+  // through detail::atomic_load/store (32-bit loads and stores only: lock-free on every Cortex-M
+  // and compiler, atomic_word.hpp) so that
   // the block stays copyable
   struct NoHandover {};
   struct Handover {
@@ -396,12 +398,10 @@ class Ilc {
   };
   [[no_unique_address]] std::conditional_t<background, Handover, NoHandover> h_{};
   static std::uint32_t load(const std::uint32_t& w, std::memory_order o) noexcept {
-    // C++20's atomic_ref needs a non-const referent; a load does not write it
-    auto& m = const_cast<std::uint32_t&>(w);  // NOLINT(cppcoreguidelines-pro-type-const-cast)
-    return std::atomic_ref<std::uint32_t>(m).load(o);
+    return detail::atomic_load(w, o);
   }
   static void store(std::uint32_t& w, std::uint32_t v, std::memory_order o) noexcept {
-    std::atomic_ref<std::uint32_t>(w).store(v, o);
+    detail::atomic_store(w, v, o);
   }
 };
 

@@ -21,6 +21,8 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "atomic_word.hpp"
+
 namespace ptp {
 
 template <class Record, std::size_t N>
@@ -33,35 +35,39 @@ class LogRing {
 
   /// The producer (interrupt): false when the ring is full (the record is dropped and counted).
   bool push(const Record& r) noexcept {
-    const std::uint32_t head = head_.load(std::memory_order_relaxed);
-    if (head - tail_.load(std::memory_order_acquire) >= N) {
-      dropped_.store(dropped_.load(std::memory_order_relaxed) + 1u, std::memory_order_relaxed);
+    const std::uint32_t head = detail::atomic_load(head_, std::memory_order_relaxed);
+    if (head - detail::atomic_load(tail_, std::memory_order_acquire) >= N) {
+      detail::atomic_store(dropped_, detail::atomic_load(dropped_, std::memory_order_relaxed) + 1u,
+                           std::memory_order_relaxed);
       return false;
     }
     slots_[head % N] = r;
-    head_.store(head + 1u, std::memory_order_release);
+    detail::atomic_store(head_, head + 1u, std::memory_order_release);
     return true;
   }
   /// The consumer (main loop): false when empty.
   bool pop(Record& out) noexcept {
-    const std::uint32_t tail = tail_.load(std::memory_order_relaxed);
-    if (head_.load(std::memory_order_acquire) == tail) return false;
+    const std::uint32_t tail = detail::atomic_load(tail_, std::memory_order_relaxed);
+    if (detail::atomic_load(head_, std::memory_order_acquire) == tail) return false;
     out = slots_[tail % N];
-    tail_.store(tail + 1u, std::memory_order_release);
+    detail::atomic_store(tail_, tail + 1u, std::memory_order_release);
     return true;
   }
   [[nodiscard]] std::size_t size() const noexcept {
-    return static_cast<std::size_t>(head_.load(std::memory_order_acquire) -
-                                    tail_.load(std::memory_order_acquire));
+    return static_cast<std::size_t>(detail::atomic_load(head_, std::memory_order_acquire) -
+                                    detail::atomic_load(tail_, std::memory_order_acquire));
   }
   /// Records refused because the ring was full (written by the producer).
-  [[nodiscard]] std::uint32_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
+  [[nodiscard]] std::uint32_t dropped() const noexcept {
+    return detail::atomic_load(dropped_, std::memory_order_relaxed);
+  }
 
  private:
   std::array<Record, N> slots_{};
-  std::atomic<std::uint32_t> head_{0};     // producer: records written
-  std::atomic<std::uint32_t> tail_{0};     // consumer: records read
-  std::atomic<std::uint32_t> dropped_{0};  // producer
+  // each written by one side, read atomically by both (atomic_word.hpp)
+  std::uint32_t head_{0};     // producer: records written
+  std::uint32_t tail_{0};     // consumer: records read
+  std::uint32_t dropped_{0};  // producer
 };
 
 }  // namespace ptp

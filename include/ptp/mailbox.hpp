@@ -18,10 +18,9 @@
 // so the check never fails; with a reader that the writer can preempt (an RTOS task, a second
 // core) a copy that overlapped two publishes is discarded and retried at the next sample.
 //
-// Only 32-bit atomic loads and stores are used, no read-modify-write: on every Cortex-M they are a
-// plain ldr/str with a dmb, ARMv6-M included (which has no LDREX/STREX: its
-// atomic<uint32_t>::is_always_lock_free is false because of the read-modify-writes, which would
-// need libatomic; loads and stores do not). take() is O(sizeof(V)): one copy.
+// Only 32-bit atomic loads and stores are used, no read-modify-write: on every Cortex-M and with
+// GCC and Clang they are a plain ldr/str with a dmb, ARMv6-M included (atomic_word.hpp: Clang 14
+// would call libatomic there, which bare metal does not have). take() is O(sizeof(V)): one copy.
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -30,6 +29,8 @@
 #include <atomic>
 #include <cstdint>
 #include <type_traits>
+
+#include "atomic_word.hpp"
 
 namespace ptp {
 
@@ -42,10 +43,13 @@ class Mailbox {
 
   // --- the writer (main loop) ---
   /// The slot to fill before publish(): not the one the reader takes from.
-  [[nodiscard]] V& stage() noexcept { return slot_[(published_.load(std::memory_order_relaxed) + 1u) & 1u]; }
+  [[nodiscard]] V& stage() noexcept {
+    return slot_[(detail::atomic_load(published_, std::memory_order_relaxed) + 1u) & 1u];
+  }
   /// Makes the staged set the current one (one atomic store).
   void publish() noexcept {
-    published_.store(published_.load(std::memory_order_relaxed) + 1u, std::memory_order_release);
+    detail::atomic_store(published_, detail::atomic_load(published_, std::memory_order_relaxed) + 1u,
+                         std::memory_order_release);
   }
   void publish(const V& v) noexcept {
     stage() = v;
@@ -53,29 +57,31 @@ class Mailbox {
   }
   /// How many sets were published (wraps at 2^32; differences stay right).
   [[nodiscard]] std::uint32_t published() const noexcept {
-    return published_.load(std::memory_order_acquire);
+    return detail::atomic_load(published_, std::memory_order_acquire);
   }
 
   // --- the reader (control interrupt) ---
   /// True when a set newer than the last one taken was copied, complete, into `out`; false (and
   /// `out` untouched) when there is none, or when a copy overlapped two publishes (try again).
   [[nodiscard]] bool take(V& out) noexcept {
-    const std::uint32_t g = published_.load(std::memory_order_acquire);
+    const std::uint32_t g = detail::atomic_load(published_, std::memory_order_acquire);
     if (g == taken_) return false;
     const V copy = slot_[g & 1u];
-    const std::uint32_t g2 = published_.load(std::memory_order_acquire);
+    const std::uint32_t g2 = detail::atomic_load(published_, std::memory_order_acquire);
     if (g2 - g >= 2u) return false;  // the writer reused this slot during the copy
     out = copy;
     taken_ = g;
     return true;
   }
   /// True when a published set has not been taken yet.
-  [[nodiscard]] bool pending() const noexcept { return published_.load(std::memory_order_acquire) != taken_; }
+  [[nodiscard]] bool pending() const noexcept {
+    return detail::atomic_load(published_, std::memory_order_acquire) != taken_;
+  }
 
  private:
   std::array<V, 2> slot_{};
-  std::atomic<std::uint32_t> published_{0};
-  std::uint32_t taken_{0};  // the reader's own
+  std::uint32_t published_{0};  // the writer's; read atomically (atomic_word.hpp)
+  std::uint32_t taken_{0};      // the reader's own
 };
 
 }  // namespace ptp

@@ -5,6 +5,7 @@
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
+#include "atomic_word.hpp"
 #include "block_moves.hpp"
 #include "compile_time.hpp"
 #include "conditional_notch.hpp"
