@@ -262,13 +262,13 @@ unsigned fir_mismatches(const ptp::FirParams<N1 + N2>& w) {
       using R = typename S::storage_type;
       std::int64_t acc = 0;
       for (std::size_t i = 0; i < n; ++i)
-        acc += std::int64_t{f.coefficients()[i].raw()} * std::int64_t{line[i].raw()};
+        acc += std::int64_t{f.increment_weights()[i].raw()} * std::int64_t{line[i].raw()};
       acc = (acc + (std::int64_t{1} << (S::frac_bits - 1))) >> S::frac_bits;
       const std::int64_t hi = std::numeric_limits<R>::max(), lo = std::numeric_limits<R>::min();
       want = S::from_raw(static_cast<R>(acc > hi ? hi : acc < lo ? lo : acc));
     } else {
-      want = f.coefficients()[0] * line[0];
-      for (std::size_t i = 1; i < n; ++i) want += f.coefficients()[i] * line[i];
+      want = f.increment_weights()[0] * line[0];
+      for (std::size_t i = 1; i < n; ++i) want += f.increment_weights()[i] * line[i];
     }
     if (k >= n && !(got == want)) ++bad;  // from the first full window
   }
@@ -431,9 +431,9 @@ struct k_fir_q15_narrow : FirQ15Kernel<ptp::FirSum::narrow> {
   static unsigned verify() {
     ptp::Fir<Scalar, 3, 4, ptp::FirSum::narrow> f;
     unsigned bad = f.set_params(synthetic_fir<7>()) == ptp::Status::ok ? 0u : 1u;
-    const auto before = f.coefficients();
+    const auto before = f.increment_weights();
     bad += f.set_params(heavy_fir<7>()) == ptp::Status::out_of_range ? 0u : 1u;
-    bad += f.coefficients() == before ? 0u : 1u;
+    bad += f.increment_weights() == before ? 0u : 1u;
     return bad + fir_mismatches<Scalar, 3, 4, ptp::FirSum::narrow>(synthetic_fir<7>());
   }
 };
@@ -565,6 +565,28 @@ struct k_pfirsmc_ours : Kernel<T, In1> {
   }
 };
 
+/// The run-time retune of that whole loop (coefficients.hpp): each step adopts the other of two
+/// sets (the design and its gains x1.25) at the sample boundary, as the interrupt does with a set
+/// from a Mailbox; the loop's own step is not in it (k_pfirsmc_ours has that).
+template <class T>
+struct k_adopt_ours : Kernel<T, In1> {
+  k_pfirsmc_ours<T> live, other;
+  std::array<typename decltype(live.b)::Coefficients, 2> sets{};
+  unsigned next{0};
+  ptp::Status setup() {
+    ptp::Status s = ptp::worst(live.setup(), other.setup());
+    s = ptp::worst(
+        s, other.b.template get<ptp::PControl<T, ptp::PLimit::none>>().set_params({.kp = 1.25 * p1_p.kp}));
+    sets = {live.b.coefficients(), other.b.coefficients()};
+    return s;
+  }
+  PTP_KERNEL_STEP T step(const In1<T>&) {
+    (void)live.b.adopt(sets[next]);
+    next ^= 1u;
+    return live.b.output();
+  }
+};
+
 // --- paper 2 blocks --------------------------------------------------------------------------
 template <class T, std::size_t M>
 struct NctKernel : Kernel<T, In2> {
@@ -651,6 +673,30 @@ struct k_cm_nctf_loop : Kernel<T, In2> {
   [[nodiscard]] unsigned regime() const { return nctf_regime(b.template get<Nctf>()); }
 };
 
+/// The run-time retune of that loop: each step adopts the other of two whole sets (the NCT table
+/// of 256 points, the PI, the notch, the rate scale; the second with KP x1.25), as fw_board's
+/// interrupt does; the loop's own step is not in it.
+template <class T>
+struct k_adopt_cm_nctf : Kernel<T, In2> {
+  using Nctf = ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion>;
+  k_cm_nctf_loop<T> live, other;
+  std::array<typename decltype(live.b)::Coefficients, 2> sets{};
+  unsigned next{0};
+  ptp::Status setup() {
+    ptp::Status s = ptp::worst(live.setup(), other.setup());
+    ptp::PiFreezeParams pi = rec::p2_pi;
+    pi.kp *= 1.25;
+    s = ptp::worst(s, other.b.template get<Nctf>().pi().set_params(pi));
+    sets = {live.b.coefficients(), other.b.coefficients()};
+    return s;
+  }
+  PTP_KERNEL_STEP T step(const In2<T>&) {
+    (void)live.b.adopt(sets[next]);
+    next ^= 1u;
+    return live.b.output();
+  }
+};
+
 // --- the reference generators --------------------------------------------------------------
 /// A generator's step: the reference of the next sample (the input is not used). Planned at
 /// thread level (double math) in setup(); every step is in motion (the move spans the samples).
@@ -711,9 +757,9 @@ struct k_hand_fir : Kernel<T, In1> {
     const ptp::Status s = f.set_params(w);
     for (std::size_t i = 0; i < 6; ++i) {
       if constexpr (fixed)
-        c[i] = f.coefficients()[i].raw();
+        c[i] = f.increment_weights()[i].raw();
       else
-        c[i] = f.coefficients()[i];
+        c[i] = f.increment_weights()[i];
     }
     return s;
   }
@@ -749,7 +795,7 @@ struct k_hand_fir_q15 : Kernel<ptp::q15, In1> {
   ptp::Status setup() {
     ptp::Fir<Scalar, 3, 4> f;
     const ptp::Status s = f.set_params(synthetic_fir<7>());
-    for (std::size_t i = 0; i < 6; ++i) c[i] = f.coefficients()[i].raw();
+    for (std::size_t i = 0; i < 6; ++i) c[i] = f.increment_weights()[i].raw();
     return s;
   }
   PTP_KERNEL_STEP Scalar step(const Input& in) {

@@ -41,7 +41,7 @@ TYPED_TEST(FirTest, FirEq13HandComputed) {
   }
   const ptp::FirParams<5> bad{.w = {1.0, std::nan(""), 0, 0, 0}};
   EXPECT_EQ(fir.set_params(bad), ptp::Status::not_finite);
-  EXPECT_NEAR(d(fir.coefficients()[0]), -1.0, tol<T>());  // unchanged: c_1 = -w_1
+  EXPECT_NEAR(d(fir.increment_weights()[0]), -1.0, tol<T>());  // unchanged: c_1 = -w_1
   if constexpr (ptp::scalar_traits<T>::is_fixed) {
     EXPECT_EQ(fir.set_params({.w = {1e6, 0, 0, 0, -1e6}}), ptp::Status::out_of_range);  // beyond Q15.16
   }
@@ -91,15 +91,15 @@ void expect_narrow_policy() {
     (void)qn.push(pos(x));
     ASSERT_EQ(chosen.step(qc), narrow.step(qn)) << "sample " << k;
   }
-  const auto before = narrow.coefficients();
+  const auto before = narrow.increment_weights();
   if constexpr (ptp::scalar_traits<T>::is_fixed) {
     EXPECT_EQ(narrow.set_params(heavy), ptp::Status::out_of_range);
     EXPECT_STREQ(narrow.last_error().field, "w");
-    EXPECT_EQ(narrow.coefficients(), before);
+    EXPECT_EQ(narrow.increment_weights(), before);
     EXPECT_EQ(chosen.set_params(heavy), ptp::Status::ok);  // by_weights takes the wide register
   } else {
     EXPECT_EQ(narrow.set_params(heavy), ptp::Status::ok);
-    EXPECT_NE(narrow.coefficients(), before);
+    EXPECT_NE(narrow.increment_weights(), before);
   }
 }
 TEST(FirSum, NarrowEqualsByWeightsAndRefusesHeavyWeights) {

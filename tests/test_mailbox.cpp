@@ -140,7 +140,7 @@ TYPED_TEST(AdoptTest, PiFreezeAdoptKeepsTheCommand) {
       EXPECT_NEAR(after - before, one_sample, ptp::test::tol<T>(4.0, 64.0)) << "command jumped";
     else
       EXPECT_NEAR(after - before, (2.0 - 0.5) * 0.8 + one_sample, ptp::test::tol<T>(4.0, 64.0));
-    EXPECT_NEAR(d(pi.coefficients().kp()), 2.0, ptp::test::tol<T>());  // the new gains are in use
+    EXPECT_NEAR(d(pi.coefficients().data().kp), 2.0, ptp::test::tol<T>());  // the new gains are in use
   }
 }
 
@@ -151,7 +151,7 @@ TYPED_TEST(AdoptTest, PiFreezeRefusesASetNoBlockMade) {
   const typename ptp::PiFreeze<T>::Coefficients none{};
   EXPECT_FALSE(none.valid());
   EXPECT_EQ(pi.adopt(none), ptp::Status::not_ready);
-  EXPECT_NEAR(d(pi.coefficients().kp()), 1.0, ptp::test::tol<T>());  // unchanged
+  EXPECT_NEAR(d(pi.coefficients().data().kp), 1.0, ptp::test::tol<T>());  // unchanged
   const ptp::PiFreeze<T> unconfigured;
   EXPECT_EQ(pi.adopt(unconfigured.coefficients()), ptp::Status::not_ready);
 }
@@ -204,7 +204,7 @@ TYPED_TEST(AdoptTest, ThroughTheMailbox) {
     }
     last = u;
   }
-  EXPECT_NEAR(d(live.coefficients().kp()), 0.5 + 0.001 * 2750, ptp::test::tol<T>(4.0));
+  EXPECT_NEAR(d(live.coefficients().data().kp), 0.5 + 0.001 * 2750, ptp::test::tol<T>(4.0));
 }
 
 }  // namespace

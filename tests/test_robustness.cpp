@@ -314,7 +314,7 @@ TYPED_TEST(FixedLimits, PFirSmcTailAgreeWithTheSaturatedReference) {
     x = x + ptp::Displacement::from_double(a.to_double());
     (void)q.push(x);
     double ref = 0;
-    const auto& c = fir.coefficients();
+    const auto& c = fir.increment_weights();
     for (std::size_t k = 0; k < 3; ++k) ref += c[k].to_double() * q.increments()[k].to_double();
     EXPECT_NEAR(fir.step(q).to_double(), sat<F>(ref), eps);
     // SMC and tail: outputs stay within the limits and the sign of a saturated result is right

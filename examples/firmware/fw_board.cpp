@@ -19,9 +19,10 @@
 //   that puts the axis into its safe state (no current, latched) in the sample in which the fault
 //   is seen.
 // - Retuning while it runs: the main loop designs new PI gains (double math, set_params on a
-//   staging block) as fast as it can and publishes each set through a ptp::Mailbox; the
-//   interrupt takes the newest at the next sample boundary, checks the writer's checksum and
-//   adopts it bumplessly (PiFreeze::adopt). Every adopted set must be complete.
+//   staging loop) as fast as it can and publishes the whole loop's coefficients (the NCT table,
+//   the PI, the notch, the rate scale) through a ptp::Mailbox; the interrupt takes the newest
+//   at the next sample boundary, checks the writer's checksum and adopts it (PositionLoop::adopt:
+//   every block at once, the PI bumpless). Every adopted set must be complete.
 //
 // Phases: 0.2 s holding position while retuning, 0.3 s of a 1 um triangle while retuning, 20 ms
 // at rest, a 2 mm jerk-limited move (140 ms) and 100 ms to settle, then the table sensor fails
@@ -65,8 +66,9 @@ constexpr std::uint32_t kFaultAt = 3800, kSamples = 4000;
 // TIM2's period in (QEMU's virtual) microseconds: the 5 kHz loop's 200, except on an FPU-less core,
 // where the virtual axis's plant (a two-mass model in soft-float double, advanced in PendSV after
 // each sample) needs about 0.3 ms of emulated time by itself: there the timer ticks every 1 ms
-// and the plant still advances 0.2 ms per sample. The control interrupt itself takes about 2900
-// instructions on the M0+ (isr_max_ns), about 60 us on a 48 MHz part: the 5 kHz loop fits.
+// and the plant still advances 0.2 ms per sample. The control interrupt itself takes at most about
+// 8500 instructions on the M0+ (isr_max_ns), in the samples that take a whole retuned set of the
+// loop (about 2900 when only the PI was retuned): on a 48 MHz part, retune at a lower rate.
 #if defined(__ARM_ARCH_6M__)
 constexpr std::uint32_t kTimerUs = 1000;
 #else
@@ -97,9 +99,9 @@ const ptp::Triangle kTriangle{1.0, 300.0, 0.75, 0.0};  // um, ms: 0 at its start
 // 2 mm at up to 25 mm/s, 0.5 m/s^2 and 50 m/s^3 (um, ms), 20 ms after the triangle: 140 ms
 const ptp::LimitedMove kMove{(kMoveAt - kRetuneEnd) * kT, 2000.0, 25.0, 0.5, 0.05};
 
-// One published gain set, with the writer's serial number and checksum.
+// One published set of the whole loop's coefficients, with the writer's serial number and checksum.
 struct GainSet {
-  ptp::PiFreeze<T>::Coefficients pi;
+  Loop::Coefficients loop;
   std::uint32_t serial;
   std::uint32_t checksum;
 };
@@ -119,13 +121,18 @@ struct SharedSet {
   }
 } g_gains;
 #endif
-std::uint32_t checksum_of(const GainSet& g) noexcept {  // FNV-1a over the set and its serial
-  std::array<unsigned char, sizeof(g.pi) + sizeof(g.serial)> bytes{};
-  std::memcpy(bytes.data(), &g.pi, sizeof(g.pi));
-  std::memcpy(bytes.data() + sizeof(g.pi), &g.serial, sizeof(g.serial));
+// FNV-1a over the set's 32-bit words and its serial: a word at a time, so that checking a set in
+// the interrupt costs a few hundred instructions
+std::uint32_t checksum_of(const GainSet& g) noexcept {
+  static_assert(sizeof(g.loop) % 4 == 0, "whole words");
   std::uint32_t h = 2166136261u;
-  for (const unsigned char b : bytes) h = (h ^ b) * 16777619u;
-  return h;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(&g.loop);
+  for (std::size_t i = 0; i < sizeof(g.loop); i += 4) {
+    std::uint32_t w = 0;
+    std::memcpy(&w, bytes + i, 4);
+    h = (h ^ w) * 16777619u;
+  }
+  return (h ^ g.serial) * 16777619u;
 }
 
 // What the interrupt records for main() (volatile: written in the interrupt).
@@ -170,9 +177,9 @@ extern "C" void TIM2_IRQHandler() {
   GainSet set;
   bool adopted = false;
   if (g_gains.take(set)) {  // a sample boundary: adopt the newest complete set
-    if (checksum_of(set) != set.checksum || !set.pi.valid()) {
+    if (checksum_of(set) != set.checksum || !set.loop.valid()) {
       g_torn = g_torn + 1;
-    } else if (ptp::is_ok(g_loop.get<Nctf>().pi().adopt(set.pi))) {
+    } else if (ptp::is_ok(g_loop.adopt(set.loop))) {
       adopted = true;
       g_adopted = g_adopted + 1;
       g_last_serial = set.serial;
@@ -267,19 +274,21 @@ int main() {
   board::control_timer_start(kTimerUs);  // 5 kHz: one sample of 0.2 ms per interrupt
 
   // Retune as fast as the main loop can: every set is designed in double (set_params on a
-  // staging block), filled into the mailbox's free slot field by field and published. The
+  // staging loop's PI), filled into the mailbox's free slot field by field and published. The
   // interrupt preempts this loop at arbitrary points of it.
-  ptp::PiFreeze<T> staging;
+  Loop staging;
+  fw::require(staging.get<Nctf>().set_params(p), "the staging controller");
+  fw::require(staging.set_params({.rate_scale = 1.0 / kT}), "the staging loop's rate scale");
   std::uint32_t serial = 0;
   while (g_sample < kRetuneEnd) {
     const double f = 0.8 + 0.04 * static_cast<double>(serial % 11u);  // 0.8 ... 1.2 of the design
-    const ptp::Status s = staging.set_params({.kp = p.pi.kp * f,
-                                              .ki_per_s = p.pi.ki_per_s * (2.0 - f),
-                                              .output_limit = 6.0,
-                                              .sample_rate_hz = 5000.0});
+    const ptp::Status s = staging.get<Nctf>().pi().set_params({.kp = p.pi.kp * f,
+                                                               .ki_per_s = p.pi.ki_per_s * (2.0 - f),
+                                                               .output_limit = 6.0,
+                                                               .sample_rate_hz = 5000.0});
     if (ptp::is_error(s)) break;
     GainSet& slot = g_gains.stage();
-    slot.pi = staging.coefficients();
+    slot.loop = staging.coefficients();
     std::atomic_signal_fence(std::memory_order_seq_cst);  // the stores in this order (torn control)
     slot.serial = serial;
     slot.checksum = checksum_of(slot);
@@ -287,9 +296,9 @@ int main() {
     ++serial;
   }
   // the last set published: the design's own, for the move
-  (void)staging.set_params(p.pi);
+  (void)staging.get<Nctf>().pi().set_params(p.pi);
   GainSet& slot = g_gains.stage();
-  slot.pi = staging.coefficients();
+  slot.loop = staging.coefficients();
   slot.serial = serial;
   slot.checksum = checksum_of(slot);
   g_gains.publish();

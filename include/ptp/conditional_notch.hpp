@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "coefficients.hpp"
 #include "cx_math.hpp"
 #include "params.hpp"
 #include "scalar.hpp"
@@ -82,11 +83,21 @@ template <Scalar T>
 class ConditionalNotch {
  public:
   using Params = ConditionalNotchParams;
-  struct Coefficients {
+  /// The filter in double, as designed (thread level).
+  struct Design {
     double b0, b1, b2, a1, a2;  ///< normalised (a0 = 1)
   };
+  /// What set_params computes (coefficients.hpp).
+  struct Values {
+    T b0{}, a1{}, na2{};        ///< b0 = b2, a1 = b1, -a2
+    T on{}, off{}, rest{};      ///< thresholds: on at |e| <= on, off above off; rest rate
+    T fade_step{};              ///< 1 / fade_samples
+    std::uint16_t fade_len{0};  ///< fade_samples
+    std::uint16_t dwell{0};     ///< dwell_samples
+  };
+  using Coefficients = CoefficientSet<Values>;
   /// eq. 6 by Tustin with pre-warp.
-  [[nodiscard]] static constexpr Coefficients design(double freq_hz, double zeta, double fs) noexcept {
+  [[nodiscard]] static constexpr Design design(double freq_hz, double zeta, double fs) noexcept {
     const double w = 6.283185307179586 * freq_hz, period = 1.0 / fs;
     const double c = w / cx::tan(w * period / 2.0);
     const double c2 = c * c, w2 = w * w, a0 = c2 + 2.0 * zeta * w * c + w2;
@@ -102,13 +113,14 @@ class ConditionalNotch {
     else
       return scalar_traits<T>::max();
   }
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
       e = check_representable<T, Params>(std::array<Converted, 2>{
           {{"d_micro", p.d_micro * (1.0 + p.hysteresis), true}, {"rest_rate", p.rest_rate, true}}});
     if (is_error(e.status)) return diag_.reject(e);
-    const Coefficients c = design(p.freq_hz, p.zeta, p.sample_rate_hz);
+    const Design c = design(p.freq_hz, p.zeta, p.sample_rate_hz);
     // extreme but individually valid parameters (zeta ~ 1e300, f ~ 1e-300) can design Inf/NaN
     for (double v : {c.b0, c.b1, c.b2, c.a1, c.a2})
       if (!cx::isfinite(v) || cx::fabs(v) > 4.0)
@@ -122,6 +134,8 @@ class ConditionalNotch {
     on_ = p.d_micro > 0.0 ? from_double<T>(p.d_micro) : scalar_traits<T>::lowest();
     off_ = from_double<T>(p.d_micro * (1.0 + p.hysteresis));
     rest_ = p.require_rest ? from_double<T>(p.rest_rate) : no_limit();
+    b0_next_ = b0_;
+    rest_next_ = rest_;
     fade_len_ = p.fade_samples;
     fade_step_ = p.fade_samples > 0 ? from_double<T>(1.0 / p.fade_samples) : T{};
     dwell_ = p.dwell_samples;
@@ -138,6 +152,46 @@ class ConditionalNotch {
     fade_left_ = 0;
     fade_corr_ = fade_dec_ = T{};
     held_ = 0;
+    b0_ = b0_next_;  // an adopt() left waiting for a fade's end takes effect
+    rest_ = rest_next_;
+  }
+
+  /// This block's coefficients, for a live block's adopt() (not valid until set_params succeeded).
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept {
+    return detail::stamp(Values{b0_next_, a1_, na2_, on_, off_, rest_next_, fade_step_, fade_len_, dwell_},
+                         ready_);
+  }
+  /// Switch to `c` between two samples, O(1), bumpless. Off or fading: the new filter and
+  /// thresholds apply from the next step (a running fade goes on as it was). Active: the next
+  /// step switches the filter off as when its conditions end (its last output, y - x of the old
+  /// filter, then fade_samples steps to zero: the old b0 and state serve that one step), and the
+  /// new filter comes on once the fade is over and its on-conditions hold for dwell_samples.
+  /// A set with the same filter (another block's retune) leaves an active filter running.
+  /// Costs the steps nothing: the hand-over lives in the rare fade-end path. Status::not_ready
+  /// for a set no configured block produced (nothing changes). Interrupt.
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    if (!c.valid()) return report(Status::not_ready, "ConditionalNotch::adopt");
+    const Values& k = c.data();
+    b0_next_ = k.b0;
+    rest_next_ = k.rest;
+    const bool same_filter = k.b0 == b0_ && k.a1 == a1_ && k.na2 == na2_;
+    if (active_ && same_filter) {
+      rest_ = k.rest;  // the running filter is the new one: it goes on
+    } else if (active_) {
+      rest_ = forced_off();       // the next step takes the switch-off path with the old b0_ and s1_
+    } else if (!(rest_ < T{})) {  // not in a forced fade: nothing waits for the fade's end
+      b0_ = k.b0;
+      rest_ = k.rest;
+    }
+    a1_ = k.a1;
+    na2_ = k.na2;
+    on_ = k.on;
+    off_ = k.off;
+    fade_step_ = k.fade_step;
+    fade_len_ = k.fade_len;
+    dwell_ = k.dwell;
+    ready_ = true;
+    return Status::ok;
   }
 
   /// Filter x (the command) given the loop error e and the reference rate.
@@ -171,20 +225,20 @@ class ConditionalNotch {
       if (fade_left_ == 0) return x;  // off: the common case costs the two compares
       // fading out: the correction the filter made at the switch ramps down to zero
       fade_corr_ = fade_corr_ - fade_dec_;
-      if (--fade_left_ == 0) return x;
+      if (--fade_left_ == 0) return end_fade(x);
       return x + fade_corr_;
     }
     if (!rest_ok || ae > off_) {
       active_ = false;  // off, bumpless: y - x of this sample, then fade_samples steps to zero
       held_ = 0;
-      if (fade_len_ == 0) return x;
+      if (fade_len_ == 0) return end_fade(x);
       Accumulator<T> y = Accumulator<T>::of(b0_, x);
       y.add(s1_);
       const T corr = y.value() - x;
       fade_dec_ = corr * fade_step_;
       fade_corr_ = corr - fade_dec_;
       fade_left_ = static_cast<std::uint16_t>(fade_len_ - 1);
-      return fade_left_ == 0 ? x : x + fade_corr_;
+      return fade_left_ == 0 ? end_fade(x) : x + fade_corr_;
     }
     // transposed direct form II of eq. 6 after Tustin, whose numerator is symmetric (b2 = b0)
     // and whose b1 equals a1: y = b0 x + s1, s1' = a1 (x - y) + s2, s2' = b0 x - a2 y —
@@ -200,10 +254,20 @@ class ConditionalNotch {
     s2_ = n2.value();
     return out;
   }
+  // A rest threshold no rate meets (NaN neither): the notch stays off until end_fade().
+  [[nodiscard]] static constexpr T forced_off() noexcept { return scalar_traits<T>::lowest(); }
+  // The fade is over: what an adopt() while active left waiting takes effect (otherwise these
+  // are the values already in use)
+  constexpr T end_fade(T x) noexcept {
+    b0_ = b0_next_;
+    rest_ = rest_next_;
+    return x;
+  }
 
   T b0_{}, a1_{}, na2_{};  // b0 = b2, a1 = b1, -a2
   T s1_{}, s2_{};
   T on_{scalar_traits<T>::lowest()}, off_{}, rest_{};
+  T b0_next_{}, rest_next_{};                 // adopt(): b0 and rest from the end of the current fade on
   T fade_step_{}, fade_corr_{}, fade_dec_{};  // 1 / fade_samples; the correction left, its decrement
   std::uint16_t fade_len_{0}, fade_left_{0}, dwell_{0}, held_{0};
   bool active_{false};

@@ -36,6 +36,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "coefficients.hpp"
 #include "params.hpp"
 #include "position_loop.hpp"
 #include "scalar.hpp"
@@ -74,8 +75,15 @@ class Fir {
  public:
   static constexpr std::size_t taps = N1 + N2;
   using Params = FirParams<taps>;
+  /// What set_params computes (coefficients.hpp).
+  struct Values {
+    std::array<T, (taps > 1 ? taps - 1 : 1)> c{};  ///< c_1 ... c_{N1+N2-1} on the increments
+    bool narrow{false};                            ///< fixed point: the int32 (Q15) register is exact
+  };
+  using Coefficients = CoefficientSet<Values>;
 
   Fir() = default;
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_error(e.status)) return diag_.reject(e);
@@ -97,8 +105,8 @@ class Fir {
     const bool narrow = narrow_fits<T>(raw_l1(ct));  // fixed point: the int32 (Q15) register is exact
     if constexpr (Sum == FirSum::narrow && scalar_traits<T>::is_fixed)
       if (!narrow) return diag_.reject(field_error<Params>(Status::out_of_range, "w"));
-    c_ = ct;
-    narrow_ = narrow;
+    k_.c = ct;
+    k_.narrow = narrow;
     ready_ = true;
     diag_.accept();
     // sum w beyond the rounding of eq. 16: the output at rest would have depended on the place
@@ -108,8 +116,17 @@ class Fir {
   [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   constexpr void reset() noexcept { out_ = T{}; }
   /// What the step multiplies: c_1 ... c_{N1+N2-1} on the increments d(k - N1 + 2) ... d(k + N2).
-  [[nodiscard]] constexpr const std::array<T, (taps > 1 ? taps - 1 : 1)>& coefficients() const noexcept {
-    return c_;
+  [[nodiscard]] constexpr const std::array<T, (taps > 1 ? taps - 1 : 1)>& increment_weights() const noexcept {
+    return k_.c;
+  }
+  /// This block's coefficients, for a live block's adopt() (not valid until set_params succeeded).
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept { return detail::stamp(k_, ready_); }
+  /// Switch to `c` between two samples, O(taps). The block has no state (its window is the
+  /// queue's), so the next output is the new FIR's: not bumpless, by the change of the weights
+  /// times the window's increments (zero at rest: eq. 16 keeps the output at rest zero for both).
+  /// Status::not_ready for a set no configured block produced (nothing changes). Interrupt.
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    return detail::adopt_values(k_, ready_, c, "Fir::adopt");
   }
 
   /// eq. 13 on the window relative to x_r(k), over the queue's increments. Interrupt.
@@ -120,8 +137,8 @@ class Fir {
     if constexpr (inc_taps == 0) {
       out_ = T{};  // one tap: all of it is the DC term
     } else {
-      const T* d = q.increments() + (Q::past - N1);                          // d(k - N1 + 2), contiguous
-      out_ = dot<inc_taps>(c_.data(), d, Sum == FirSum::narrow || narrow_);  // eq. 13, unrolled
+      const T* d = q.increments() + (Q::past - N1);                              // d(k - N1 + 2), contiguous
+      out_ = dot<inc_taps>(k_.c.data(), d, Sum == FirSum::narrow || k_.narrow);  // eq. 13, unrolled
     }
     return out_;
   }
@@ -134,9 +151,8 @@ class Fir {
 
  private:
   static constexpr std::size_t inc_taps = taps - 1;
-  std::array<T, (taps > 1 ? taps - 1 : 1)> c_{};
+  Values k_{};
   T out_{};
-  bool narrow_{false};
   bool ready_{false};
   ParamDiagnostics diag_{};
 };

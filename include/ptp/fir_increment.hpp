@@ -22,6 +22,7 @@
 #include <array>
 #include <cstddef>
 
+#include "coefficients.hpp"
 #include "params.hpp"
 #include "position_loop.hpp"
 #include "scalar.hpp"
@@ -52,14 +53,21 @@ class FirIncrement {
  public:
   static constexpr std::size_t taps = N1 + N2;
   using Params = FirIncrementParams<taps>;
+  /// What set_params computes (coefficients.hpp).
+  struct Values {
+    std::array<T, taps> c{};  ///< c_j on d(k - N1 + 1) ... d(k + N2)
+    bool narrow{false};       ///< fixed point: the int32 (Q15) register is exact for these c
+  };
+  using Coefficients = CoefficientSet<Values>;
 
   FirIncrement() = default;
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status)) e = check_representable<T, Params>("c", p.c);
     if (is_error(e.status)) return diag_.reject(e);
-    for (std::size_t i = 0; i < taps; ++i) c_[i] = from_double<T>(p.c[i]);
-    narrow_ = narrow_fits<T>(raw_l1(c_));
+    for (std::size_t i = 0; i < taps; ++i) k_.c[i] = from_double<T>(p.c[i]);
+    k_.narrow = narrow_fits<T>(raw_l1(k_.c));
     ready_ = true;
     diag_.accept();
     return e.status;
@@ -67,7 +75,17 @@ class FirIncrement {
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
   [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   constexpr void reset() noexcept { out_ = T{}; }
-  [[nodiscard]] const std::array<T, taps>& coefficients() const noexcept { return c_; }
+  /// What the step multiplies: c_j on the increments d(k - N1 + 1) ... d(k + N2).
+  [[nodiscard]] const std::array<T, taps>& increment_weights() const noexcept { return k_.c; }
+  /// This block's coefficients, for a live block's adopt() (not valid until set_params succeeded).
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept { return detail::stamp(k_, ready_); }
+  /// Switch to `c` between two samples, O(taps). The block has no state (its window is the
+  /// queue's), so the next output is the new FIR's: not bumpless, by the change of the weights
+  /// times the window's increments (zero at rest). Status::not_ready for a set no configured block
+  /// produced (nothing changes). Interrupt.
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    return detail::adopt_values(k_, ready_, c, "FirIncrement::adopt");
+  }
 
   /// sum_j c_j d(k + j) over the queue's increments.
   template <class Q>
@@ -75,7 +93,7 @@ class FirIncrement {
     static_assert(Q::past >= N1 + 1, "ptp::FirIncrement: the queue needs Past >= N1 + 1 (d(k - N1 + 1))");
     static_assert(Q::future >= N2, "ptp::FirIncrement: the queue needs Future >= N2 (d(k + N2))");
     const T* d = q.increments() + (Q::past - N1 - 1);  // d(k - N1 + 1), contiguous
-    out_ = dot<taps>(c_.data(), d, narrow_);
+    out_ = dot<taps>(k_.c.data(), d, k_.narrow);
     return out_;
   }
   template <class Q>
@@ -86,9 +104,8 @@ class FirIncrement {
   [[nodiscard]] T output() const noexcept { return out_; }
 
  private:
-  std::array<T, taps> c_{};
+  Values k_{};
   T out_{};
-  bool narrow_{false};
   bool ready_{false};
   ParamDiagnostics diag_{};
 };

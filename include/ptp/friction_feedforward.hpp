@@ -26,6 +26,7 @@
 #include <cstddef>
 #include <tuple>
 
+#include "coefficients.hpp"
 #include "params.hpp"
 #include "position_loop.hpp"
 #include "scalar.hpp"
@@ -65,18 +66,27 @@ class FrictionFeedforward {
  public:
   using Params = FrictionFeedforwardParams;
   static constexpr std::size_t lead = Lead;
+  /// What set_params computes (coefficients.hpp).
+  struct Values {
+    T a{};         ///< pole of the drive's integrator
+    T b{};         ///< 1 - pole
+    T c{};         ///< gain, cmd
+    T per_rate{};  ///< 1 / rate_band, sample/pos
+  };
+  using Coefficients = CoefficientSet<Values>;
 
   FrictionFeedforward() = default;
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
       e = check_representable<T, Params>(
           std::array<Converted, 3>{{{"pole", p.pole}, {"gain", p.gain}, {"rate_band", 1.0 / p.rate_band}}});
     if (is_error(e.status)) return diag_.reject(e);
-    a_ = from_double<T>(p.pole);
-    b_ = from_double<T>(1.0 - p.pole);
-    c_ = from_double<T>(p.gain);
-    per_rate_ = from_double<T>(1.0 / p.rate_band);
+    k_.a = from_double<T>(p.pole);
+    k_.b = from_double<T>(1.0 - p.pole);
+    k_.c = from_double<T>(p.gain);
+    k_.per_rate = from_double<T>(1.0 / p.rate_band);
     ready_ = true;
     diag_.accept();
     return e.status;
@@ -85,18 +95,30 @@ class FrictionFeedforward {
   [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   constexpr void reset() noexcept { s_ = l_ = T{}; }
 
+  /// This block's coefficients, for a live block's adopt() (not valid until set_params succeeded).
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept { return detail::stamp(k_, ready_); }
+  /// Switch to `c` between two samples, O(1). Keeps the sign s and the integrator's share l: the
+  /// next output is c' (s - l) with the new pole and band, a change of (c' - c)(s - l), zero at
+  /// rest once l has followed s. Status::not_ready for a set no configured block produced
+  /// (nothing changes). Interrupt.
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    return detail::adopt_values(k_, ready_, c, "FrictionFeedforward::adopt");
+  }
+
   /// Advance with the reference's increment x_r(k + Lead) - x_r(k + Lead - 1); returns v(k).
   [[nodiscard]] T step_increment(T dx) noexcept {
-    s_ = sat_unit(dx * per_rate_);
-    Accumulator<T> acc = Accumulator<T>::of(a_, l_);
-    acc.mac(b_, s_);
+    s_ = sat_unit(dx * k_.per_rate);
+    Accumulator<T> acc = Accumulator<T>::of(k_.a, l_);
+    acc.mac(k_.b, s_);
     l_ = acc.value();
     return output();
   }
   template <class Q>
   [[nodiscard]] T step(const Q& q) noexcept {
-    static_assert(Q::future >= Lead, "ptp::FrictionFeedforward: the queue needs Lead future samples");
-    static_assert(Q::past + Lead >= 2, "ptp::FrictionFeedforward: the queue needs x_r(k + Lead - 1)");
+    static_assert(Q::future >= Lead,
+                  "ptp::FrictionFeedforward: the queue needs Future >= Lead (d(k + Lead))");
+    static_assert(Q::past + Lead >= 2,
+                  "ptp::FrictionFeedforward: the queue needs Past + Lead >= 2 (x_r(k + Lead - 1))");
     return step_increment(q.increment(static_cast<int>(Lead)));
   }
   template <class Q>
@@ -108,10 +130,11 @@ class FrictionFeedforward {
   [[nodiscard]] T state() const noexcept { return l_; }
   /// The output of the last step, recomputed from the stored state (after set_params with the
   /// new gain).
-  [[nodiscard]] T output() const noexcept { return c_ * (s_ - l_); }
+  [[nodiscard]] T output() const noexcept { return k_.c * (s_ - l_); }
 
  private:
-  T a_{}, b_{}, c_{}, per_rate_{}, s_{}, l_{};
+  Values k_{};
+  T s_{}, l_{};
   bool ready_{false};
   ParamDiagnostics diag_{};
 };

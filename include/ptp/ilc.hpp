@@ -42,6 +42,7 @@
 #include <type_traits>
 
 #include "atomic_word.hpp"
+#include "coefficients.hpp"
 #include "params.hpp"
 #include "position_loop.hpp"
 #include "ring_buffer.hpp"
@@ -109,12 +110,26 @@ class Ilc {
   static constexpr std::size_t capacity = N;      ///< the longest cycle, in samples
   static constexpr std::size_t cycle_length = N;  ///< the same as capacity (its name before 0.2)
   using Params = IlcParams;
+  /// What set_params computes (coefficients.hpp): the learning law, not the memory.
+  struct Values {
+    ZeroPhaseLowpass<T, FilterSections> filter{};  ///< the zero-phase band, designed
+    T k{};                                         ///< learning gain
+    std::size_t tau{0};                            ///< look-ahead, samples
+    std::uint32_t cycle_samples{0};                ///< the cycle's length
+    std::uint8_t divergence_cycles{0};             ///< the divergence guard
+    bool periodic{false};                          ///< periodic extension at the ends
+  };
+  using Coefficients = CoefficientSet<Values>;
+  /// ilc::Background learns in the main loop, so its law is adopted there: PositionLoop::adopt()
+  /// (the interrupt) leaves it alone, and the main loop calls this block's adopt() or set_params.
+  static constexpr bool adopt_at_thread_level = background;
 
   constexpr Ilc() noexcept { reset(); }
 
   /// Takes effect from the next end_cycle(); the learned memory is kept. A changed cycle_samples
   /// takes effect at the next cycle start (begin_cycle(), end_cycle(), reset()), or at once
   /// with ilc::InPlace when the current cycle has not begun.
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status) && p.cycle_samples > N)
@@ -143,6 +158,37 @@ class Ilc {
   }
   [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   [[nodiscard]] bool ready() const noexcept { return ready_; }
+
+  /// This block's learning law, for a live block's adopt() (not valid until set_params succeeded).
+  [[nodiscard]] Coefficients coefficients() const noexcept {
+    return detail::stamp(
+        Values{filter_, k_, tau_, load(next_len_, std::memory_order_relaxed), divergence_cycles_, periodic_},
+        ready_);
+  }
+  /// Switch to the learning law `c` (O(FilterSections)), keeping the memory: the learned v^, the
+  /// recorded errors, the cycle count and the divergence guard. The output does not move: v^ is
+  /// only changed by the next learning update, which uses the new law. The cycle's length as
+  /// set_params. With ilc::InPlace call it where end_cycle() is called (the interrupt, between
+  /// cycles or within one); with ilc::Background from the thread that calls
+  /// update_in_background() (set_params there does the same). Status::not_ready for a set no
+  /// configured block produced (nothing changes).
+  Status adopt(const Coefficients& c) noexcept {
+    if (!c.valid()) return report(Status::not_ready, "Ilc::adopt");
+    const Values& k = c.data();
+    filter_ = k.filter;
+    k_ = k.k;
+    tau_ = k.tau;
+    periodic_ = k.periodic;
+    divergence_cycles_ = k.divergence_cycles;
+    if constexpr (background) {
+      store(next_len_, k.cycle_samples, std::memory_order_relaxed);
+    } else {
+      next_len_ = k.cycle_samples;
+      if (t_ == 0) adopt_length();
+    }
+    ready_ = true;
+    return Status::ok;
+  }
 
   /// Forget everything learned: v^ = 0, e = 0, cycle count 0, the divergence guard re-armed.
   constexpr void reset() noexcept {

@@ -16,6 +16,7 @@
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
+#include "coefficients.hpp"
 #include "params.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
@@ -44,14 +45,20 @@ template <Scalar T>
 class JumpGate {
  public:
   using Params = JumpGateParams;
+  /// What set_params computes (coefficients.hpp).
+  struct Values {
+    T rest{};  ///< rest rate, pos/t
+  };
+  using Coefficients = CoefficientSet<Values>;
 
   JumpGate() = default;
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
       e = check_representable<T, Params>(std::array<Converted, 1>{{{"rest_rate", p.rest_rate, true}}});
     if (is_error(e.status)) return diag_.reject(e);
-    rest_ = from_double<T>(p.rest_rate);
+    k_.rest = from_double<T>(p.rest_rate);
     ready_ = true;
     diag_.accept();
     return e.status;
@@ -64,10 +71,18 @@ class JumpGate {
     dropped_ = false;
   }
 
+  /// This block's coefficients, for a live block's adopt() (not valid until set_params succeeded).
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept { return detail::stamp(k_, ready_); }
+  /// Switch to `c` between two samples, O(1); keeps whether the reference is at rest (bumpless).
+  /// Status::not_ready for a set no configured block produced (nothing changes). Interrupt.
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    return detail::adopt_values(k_, ready_, c, "JumpGate::adopt");
+  }
+
   /// The rate to feed forward this sample (bounded: see safe_limit; NaN is not rest).
   [[nodiscard]] T step(T rate_in) noexcept {
     const T rate = safe_input(rate_in);
-    const bool rest = abs(rate) <= rest_;
+    const bool rest = abs(rate) <= k_.rest;
     dropped_ = at_rest_ && !rest;
     at_rest_ = rest;
     return dropped_ ? T{} : rate;
@@ -76,7 +91,7 @@ class JumpGate {
   [[nodiscard]] bool dropped() const noexcept { return dropped_; }
 
  private:
-  T rest_{};
+  Values k_{};
   bool at_rest_{true};
   bool dropped_{false};
   bool ready_{false};

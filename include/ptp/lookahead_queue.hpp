@@ -63,6 +63,7 @@ class LookaheadQueue {
   constexpr LookaheadQueue() noexcept { prime(Position{}); }
   /// The count-to-unit scale (Units::scaled; Units::counts takes 1 only). Thread level; the queue
   /// is re-primed at its current reference x_r(k): call it at rest.
+  /// Thread level only: validation and conversions in double.
   constexpr Status set_params(const Params& p) noexcept {
     const Status s = scale_.set_params(p);
     if (is_usable(s)) prime(current());

@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "coefficients.hpp"
 #include "params.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
@@ -70,8 +71,16 @@ class NctTable {
 
  public:
   using Params = NctTableParams<M>;
+  /// What set_params computes (coefficients.hpp).
+  struct Values {
+    T inv_spacing{};           ///< 1 / spacing, per pos
+    std::array<T, M + 1> f{};  ///< the speeds, the last repeated
+    double alpha{0.0};         ///< the fit's alpha (reported, not used by the step)
+  };
+  using Coefficients = CoefficientSet<Values>;
 
   NctTable() = default;
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status)) e = check_representable<T, Params>("rate", p.rate);
@@ -91,6 +100,23 @@ class NctTable {
   [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
   [[nodiscard]] double alpha() const noexcept { return alpha_; }
+
+  /// This block's coefficients, for a live block's adopt() (not valid until set_params succeeded).
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept {
+    return detail::stamp(Values{inv_spacing_, f_, alpha_}, ready_);
+  }
+  /// Switch to `c` between two samples, O(M) (a copy; alpha is copied, not computed). The table
+  /// has no state. Status::not_ready for a set no configured block produced (nothing changes).
+  /// Interrupt.
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    if (!c.valid()) return report(Status::not_ready, "NctTable::adopt");
+    inv_spacing_ = c.data().inv_spacing;
+    f_ = c.data().f;
+    alpha_ = c.data().alpha;
+    last_ = scalar_traits<T>::from_int(static_cast<std::int32_t>(M - 1));
+    ready_ = true;
+    return Status::ok;
+  }
 
   /// f(|e|) >= 0: the NCT speed at distance |e| from the target.
   /// Beyond the table (and for NaN) it is f(d_max).

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "coefficients.hpp"
 #include "conditional_notch.hpp"
 #include "nct_table.hpp"
 #include "params.hpp"
@@ -81,7 +82,17 @@ class NctfController {
   using Pi = PiFreeze<T>;
   using Notch = ConditionalNotch<T>;
   using Params = NctfControllerParams<M>;
+  /// What set_params computes: its parts' sets (coefficients.hpp). The notch's is not valid
+  /// when no notch was configured.
+  struct Values {
+    typename Pi::Coefficients pi{};
+    typename Nct::Coefficients nct{};
+    typename Notch::Coefficients notch{};
+    bool use_notch{false};
+  };
+  using Coefficients = CoefficientSet<Values>;
 
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_error(e.status)) return diag_.reject(e);
@@ -116,6 +127,31 @@ class NctfController {
     pi_.reset();
     notch_.reset();
     up_ = out_ = T{};
+  }
+
+  /// This block's coefficients, for a live block's adopt() (not valid until set_params succeeded).
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept {
+    return detail::stamp(Values{pi_.coefficients(), nct_.coefficients(), notch_.coefficients(), use_notch_},
+                         ready_);
+  }
+  /// Switch to `c` between two samples, O(M): the PI bumplessly (its integral is preloaded so the
+  /// last command is kept, PiFreeze::adopt), the table, and the notch as ConditionalNotch::adopt
+  /// does (an active notch fades out and comes back with the new filter). A set that turns the
+  /// notch off while it is active or fading ends its correction at once. Status::not_ready for a
+  /// set no configured controller produced (nothing changes). Interrupt.
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    if (!c.valid()) return report(Status::not_ready, "NctfController::adopt");
+    const Values& k = c.data();
+    (void)pi_.adopt(k.pi);  // valid: a configured controller's parts are
+    (void)nct_.adopt(k.nct);
+    if (k.notch.valid()) {
+      (void)notch_.adopt(k.notch);
+      notch_set_ = false;  // a later set_params designs its notch again
+    }
+    if (use_notch_ && !k.use_notch) notch_.reset();
+    use_notch_ = k.use_notch;
+    ready_ = true;
+    return Status::ok;
   }
 
   /// As a block of a PositionLoop: the reference rate and the velocity come with the input.

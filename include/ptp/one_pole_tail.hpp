@@ -14,6 +14,7 @@
 
 #include <cmath>
 
+#include "coefficients.hpp"
 #include "params.hpp"
 #include "position_loop.hpp"
 #include "scalar.hpp"
@@ -43,20 +44,28 @@ template <Scalar T>
 class OnePoleTail {
  public:
   using Params = OnePoleTailParams;
+  /// What set_params computes (coefficients.hpp).
+  struct Values {
+    T a{};  ///< pole
+    T b{};  ///< 1 - pole
+    T c{};  ///< gain, cmd per pos
+  };
+  using Coefficients = CoefficientSet<Values>;
   /// The pole for a corner of `rad_per_s` at sample period `period_s`.
   [[nodiscard]] static double pole_for(double rad_per_s, double period_s) noexcept {
     return std::exp(-rad_per_s * period_s);
   }
 
   OnePoleTail() = default;
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
       e = check_representable<T, Params>(std::array<Converted, 2>{{{"pole", p.pole}, {"gain", p.gain}}});
     if (is_error(e.status)) return diag_.reject(e);
-    a_ = from_double<T>(p.pole);
-    b_ = from_double<T>(1.0 - p.pole);
-    c_ = from_double<T>(p.gain);
+    k_.a = from_double<T>(p.pole);
+    k_.b = from_double<T>(1.0 - p.pole);
+    k_.c = from_double<T>(p.gain);
     ready_ = true;
     diag_.accept();
     return e.status;
@@ -65,12 +74,22 @@ class OnePoleTail {
   [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
   constexpr void reset() noexcept { q_ = T{}; }
 
+  /// This block's coefficients, for a live block's adopt() (not valid until set_params succeeded).
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept { return detail::stamp(k_, ready_); }
+  /// Switch to `c` between two samples, O(1). Keeps the state q (the filtered increments): the
+  /// next output is the new model on the same history, c' q, a change of (c' - c) q, which is
+  /// zero at rest (q decays to 0). Status::not_ready for a set no configured block produced
+  /// (nothing changes). Interrupt.
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    return detail::adopt_values(k_, ready_, c, "OnePoleTail::adopt");
+  }
+
   /// Advance with the increment x_r(k) - x_r(k-1); returns c q(k).
   [[nodiscard]] T step_increment(T dx) noexcept {
-    Accumulator<T> acc = Accumulator<T>::of(a_, q_);  // from the product: no add of a zero
-    acc.mac(b_, dx);
+    Accumulator<T> acc = Accumulator<T>::of(k_.a, q_);  // from the product: no add of a zero
+    acc.mac(k_.b, dx);
     q_ = acc.value();
-    return c_ * q_;
+    return k_.c * q_;
   }
   template <class Q>
   [[nodiscard]] T step(const Q& q) noexcept {
@@ -85,10 +104,11 @@ class OnePoleTail {
   /// The output of the last step (for logging a block's share of the command), recomputed from
   /// the stored state: the step stores one value, not two. After set_params it applies the new
   /// gain to the last state.
-  [[nodiscard]] T output() const noexcept { return c_ * q_; }
+  [[nodiscard]] T output() const noexcept { return k_.c * q_; }
 
  private:
-  T a_{}, b_{}, c_{}, q_{};
+  Values k_{};
+  T q_{};
   bool ready_{false};
   ParamDiagnostics diag_{};
 };

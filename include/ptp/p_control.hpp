@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "coefficients.hpp"
 #include "params.hpp"
 #include "position_loop.hpp"
 #include "scalar.hpp"
@@ -44,12 +45,20 @@ enum class PLimit : std::uint8_t {
 };
 
 /// v = Kp e, saturated. set_params changes only the gains (the block has no state).
+/// Interrupt: step(), reset(), output(), coefficients(), adopt(). Thread level: set_params().
 template <Scalar T, PLimit Limit = PLimit::by_params>
 class PControl {
  public:
   using Params = PControlParams;
+  /// What set_params computes (coefficients.hpp).
+  struct Values {
+    T kp{};     ///< Kp, cmd per pos
+    T limit{};  ///< |v| limit, cmd
+  };
+  using Coefficients = CoefficientSet<Values>;
 
   PControl() = default;
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
@@ -59,8 +68,8 @@ class PControl {
     if constexpr (Limit == PLimit::none)
       if (p.output_limit != 0.0)
         return diag_.reject(field_error<Params>(Status::invalid_parameter, "output_limit"));
-    kp_ = from_double<T>(p.kp);
-    limit_ = p.output_limit > 0.0 ? from_double<T>(p.output_limit) : scalar_traits<T>::max();
+    k_.kp = from_double<T>(p.kp);
+    k_.limit = p.output_limit > 0.0 ? from_double<T>(p.output_limit) : scalar_traits<T>::max();
     ready_ = true;
     diag_.accept();
     return e.status;
@@ -69,11 +78,20 @@ class PControl {
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
   [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
 
+  /// This block's coefficients, for a live block's adopt() (not valid until set_params succeeded).
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept { return detail::stamp(k_, ready_); }
+  /// Switch to `c` between two samples, O(1). Not bumpless: P has no state to absorb the change,
+  /// so the next command moves by (Kp' - Kp) e. Status::not_ready for a set no configured block
+  /// produced (nothing changes).
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    return detail::adopt_values(k_, ready_, c, "PControl::adopt");
+  }
+
   [[nodiscard]] T step(T e) noexcept {
     if constexpr (Limit == PLimit::none)
-      out_ = kp_ * e;  // eq. 3
+      out_ = k_.kp * e;  // eq. 3
     else
-      out_ = saturate(kp_ * e, limit_);  // eq. 3, limited
+      out_ = saturate(k_.kp * e, k_.limit);  // eq. 3, limited
     return out_;
   }
   template <class Q>
@@ -84,8 +102,7 @@ class PControl {
   [[nodiscard]] T output() const noexcept { return out_; }
 
  private:
-  T kp_{};
-  T limit_{};
+  Values k_{};
   T out_{};
   bool ready_{false};
   ParamDiagnostics diag_{};

@@ -14,6 +14,7 @@
 
 #include <cmath>
 
+#include "coefficients.hpp"
 #include "params.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
@@ -59,22 +60,18 @@ template <Scalar T>
 class PiFreeze {
  public:
   using Params = PiFreezeParams;
-  /// The scalar-typed gains of one parameter set, as set_params computed them. Only a
-  /// configured block hands out a valid one (coefficients()); adopt() refuses any other.
-  class Coefficients {
-   public:
-    [[nodiscard]] bool valid() const noexcept { return valid_; }
-    [[nodiscard]] T kp() const noexcept { return kp_; }
-    [[nodiscard]] T ki_per_sample() const noexcept { return ki_t_; }
-    [[nodiscard]] T output_limit() const noexcept { return limit_; }
-
-   private:
-    friend class PiFreeze;
-    T kp_{}, ki_t_{}, limit_{}, ilimit_{};
-    bool valid_{false};
+  /// What set_params computes (coefficients.hpp). Only a configured block hands out a valid
+  /// set (coefficients()); adopt() refuses any other.
+  struct Values {
+    T kp{};             ///< KP
+    T ki_per_sample{};  ///< KI / f_s
+    T limit{};          ///< u_s
+    T ilimit{};         ///< the integrator's bound
   };
+  using Coefficients = CoefficientSet<Values>;
 
   PiFreeze() = default;
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     const double ki_t = p.ki_per_s / p.sample_rate_hz;
@@ -104,27 +101,22 @@ class PiFreeze {
   constexpr void preload(T u) noexcept { integral_ = ki_t_ > T{} ? saturate(u / ki_t_, ilimit_) : T{}; }
 
   /// This block's gains, for another instance's adopt() (invalid until set_params succeeded).
-  [[nodiscard]] Coefficients coefficients() const noexcept {
-    Coefficients c;
-    c.kp_ = kp_;
-    c.ki_t_ = ki_t_;
-    c.limit_ = limit_;
-    c.ilimit_ = ilimit_;
-    c.valid_ = ready_;
-    return c;
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept {
+    return detail::stamp(Values{kp_, ki_t_, limit_, ilimit_}, ready_);
   }
   /// Switch to `c` between two samples, bumpless: the integrator is preloaded so that the last
   /// input gives the same unsaturated command KP x + ui with the new gains as with the old ones
   /// (exact up to the scalar type's rounding; not possible with KI = 0, where the command moves
   /// by the change of KP x). Status::not_ready for a set that no configured block produced
   /// (nothing changes).
-  Status adopt(const Coefficients& c) noexcept {
-    if (!c.valid_) return report(Status::not_ready, "PiFreeze::adopt");
+  /// Interrupt, O(1).
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    if (!c.valid()) return report(Status::not_ready, "PiFreeze::adopt");
     const T sum = kp_ * x_last_ + ki_t_ * integral_;
-    kp_ = c.kp_;
-    ki_t_ = c.ki_t_;
-    limit_ = c.limit_;
-    ilimit_ = c.ilimit_;
+    kp_ = c.data().kp;
+    ki_t_ = c.data().ki_per_sample;
+    limit_ = c.data().limit;
+    ilimit_ = c.data().ilimit;
     preload(sum - kp_ * x_last_);
     ready_ = true;
     return Status::ok;

@@ -14,6 +14,7 @@
 
 #include <cmath>
 
+#include "coefficients.hpp"
 #include "params.hpp"
 #include "position_loop.hpp"
 #include "scalar.hpp"
@@ -60,20 +61,17 @@ template <Scalar T>
 class PidAntiWindup {
  public:
   using Params = PidAntiWindupParams;
-  /// The scalar-typed gains of one parameter set; valid only from a configured block.
-  class Coefficients {
-   public:
-    [[nodiscard]] bool valid() const noexcept { return valid_; }
-    [[nodiscard]] T kp() const noexcept { return kp_; }
-    [[nodiscard]] T ki_per_sample() const noexcept { return ki_t_; }
-    [[nodiscard]] T kd() const noexcept { return kd_; }
-
-   private:
-    friend class PidAntiWindup;
-    T kp_{}, ki_t_{}, kd_{}, limit_{}, ilimit_{};
-    bool valid_{false};
+  /// What set_params computes (coefficients.hpp).
+  struct Values {
+    T kp{};             ///< KP
+    T ki_per_sample{};  ///< KI / f_s
+    T kd{};             ///< KD
+    T limit{};          ///< u_s
+    T ilimit{};         ///< the integrator's bound
   };
+  using Coefficients = CoefficientSet<Values>;
   PidAntiWindup() = default;
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     const double ki_t = p.ki_per_s / p.sample_rate_hz;
@@ -99,27 +97,21 @@ class PidAntiWindup {
   constexpr void reset() noexcept { integral_ = out_ = e_last_ = v_last_ = T{}; }
 
   /// This block's gains, for another instance's adopt() (invalid until set_params succeeded).
-  [[nodiscard]] Coefficients coefficients() const noexcept {
-    Coefficients c;
-    c.kp_ = kp_;
-    c.ki_t_ = ki_t_;
-    c.kd_ = kd_;
-    c.limit_ = limit_;
-    c.ilimit_ = ilimit_;
-    c.valid_ = ready_;
-    return c;
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept {
+    return detail::stamp(Values{kp_, ki_t_, kd_, limit_, ilimit_}, ready_);
   }
   /// Switch to `c` between two samples, bumpless: the integrator is preloaded so that the last
   /// inputs give the same unsaturated command KP e + ui - KD v as before (not possible with
   /// KI = 0). Status::not_ready for a set that no configured block produced (nothing changes).
-  Status adopt(const Coefficients& c) noexcept {
-    if (!c.valid_) return report(Status::not_ready, "PidAntiWindup::adopt");
+  /// Interrupt, O(1).
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    if (!c.valid()) return report(Status::not_ready, "PidAntiWindup::adopt");
     const T sum = kp_ * e_last_ + ki_t_ * integral_ - kd_ * v_last_;
-    kp_ = c.kp_;
-    ki_t_ = c.ki_t_;
-    kd_ = c.kd_;
-    limit_ = c.limit_;
-    ilimit_ = c.ilimit_;
+    kp_ = c.data().kp;
+    ki_t_ = c.data().ki_per_sample;
+    kd_ = c.data().kd;
+    limit_ = c.data().limit;
+    ilimit_ = c.data().ilimit;
     const T ui = sum - kp_ * e_last_ + kd_ * v_last_;
     integral_ = ki_t_ > T{} ? saturate(ui / ki_t_, ilimit_) : T{};
     ready_ = true;

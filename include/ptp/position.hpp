@@ -265,6 +265,7 @@ class CountScale {
   /// Thread level. Units::counts takes units_per_count = 1 only (invalid_parameter otherwise);
   /// a fixed-point T refuses a scale it cannot apply (out_of_range: a count of 2^(31-F) units or
   /// more, or below 2^-(62-F) units).
+  /// Thread level only: validation and conversions in double.
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status) && U == Units::counts && p.units_per_count != 1.0)

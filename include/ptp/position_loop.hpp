@@ -21,8 +21,8 @@
 // reported: the error hook hears out_of_range, saturations() counts it, step_guarded's status
 // says it.
 //
-// Interrupt: step(), step_guarded(), fault_step(), resync(), reset(), output(), get<>()/block<>().
-// set_params: thread level.
+// Interrupt: step(), step_guarded(), fault_step(), resync(), reset(), output(), get<>()/block<>(),
+// ready(), adopt(). Thread level: set_params(), coefficients() (a copy of every block's set).
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -33,6 +33,7 @@
 #include <tuple>
 #include <utility>
 
+#include "coefficients.hpp"
 #include "params.hpp"
 #include "position.hpp"
 #include "scalar.hpp"
@@ -68,6 +69,22 @@ struct PositionLoopParams {
   [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
+namespace detail {
+/// A block without run-time coefficients (a user's block): nothing to hand over.
+struct NoCoefficients {
+  [[nodiscard]] constexpr bool valid() const noexcept { return true; }
+};
+template <class B>
+struct block_coefficients {
+  using type = NoCoefficients;
+};
+template <class B>
+requires requires { typename B::Coefficients; }
+struct block_coefficients<B> {
+  using type = typename B::Coefficients;
+};
+}  // namespace detail
+
 template <class B, class T, class Q>
 concept LoopBlock = requires(B b, const LoopInput<T, Q>& in) {
   { b.step(in) } -> std::same_as<T>;
@@ -78,11 +95,19 @@ template <Scalar T, class Q, class... Blocks>
 requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
  public:
   using Params = PositionLoopParams;
+  /// The whole loop's coefficients: its rate scale and each block's set, in the blocks' order
+  /// (coefficients.hpp). A block without Coefficients (a user's) contributes nothing.
+  struct Values {
+    T rate_scale{one<T>()};
+    CoefficientSets<typename detail::block_coefficients<Blocks>::type...> blocks{};
+  };
+  using Coefficients = CoefficientSet<Values>;
 
   PositionLoop() = default;
   explicit PositionLoop(Blocks... b) : blocks_(std::move(b)...) {}
 
   /// The loop's own parameters (the blocks have theirs). Optional: the default rate_scale is 1.
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
@@ -93,6 +118,32 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
     return e.status;
   }
   [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  /// True when every block that can be configured is (each block's ready()): a loop with a block
+  /// left unconfigured steps that block's zero coefficients. Interrupt or thread level.
+  [[nodiscard]] constexpr bool ready() const noexcept {
+    return std::apply([](const auto&... b) { return (ready_one(b) && ...); }, blocks_);
+  }
+
+  /// Every block's coefficients, for a live loop's adopt(): valid when the loop is ready().
+  /// Thread level (a copy of every block's set; O(size)).
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept {
+    Values v;
+    v.rate_scale = rate_scale_;
+    fill_sets(v.blocks, std::index_sequence_for<Blocks...>{});
+    return detail::stamp(v, ready());
+  }
+  /// Switch every block to its set in `c` at one sample boundary (never a mix of old and new:
+  /// a valid set holds a valid set for every block, so each block's adopt() succeeds), keeping
+  /// every block's state; each block's adopt() says what is bumpless. O(size), no double math.
+  /// A block whose law is adopted at thread level (Ilc<..., ilc::Background>: its learning runs
+  /// in the main loop) is left alone: adopt its set, c.data().blocks.get<I>(), from there.
+  /// Status::not_ready for a set that no ready loop produced (nothing changes). Interrupt.
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    if (!c.valid()) return report(Status::not_ready, "PositionLoop::adopt");
+    rate_scale_ = c.data().rate_scale;
+    adopt_all(c.data().blocks, std::index_sequence_for<Blocks...>{});
+    return Status::ok;
+  }
 
   /// One control sample: e = x_r(k) - x, u = sum of the blocks' outputs. `velocity` is the
   /// measured velocity for the blocks that use one (NCTF, PI-D, a disturbance observer), in the
@@ -189,6 +240,40 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
     return T{};
   }
 
+  template <class B>
+  static constexpr bool ready_one(const B& b) noexcept {
+    if constexpr (requires { b.ready(); })
+      return b.ready();
+    else
+      return true;
+  }
+  template <class B>
+  static constexpr auto coefficients_of(const B& b) noexcept {
+    if constexpr (requires { typename B::Coefficients; })
+      return b.coefficients();
+    else
+      return detail::NoCoefficients{};
+  }
+  using Sets = CoefficientSets<typename detail::block_coefficients<Blocks>::type...>;
+  template <std::size_t... I>
+  constexpr void fill_sets(Sets& sets, std::index_sequence<I...>) const noexcept {
+    ((sets.template get<I>() = coefficients_of(std::get<I>(blocks_))), ...);
+  }
+  template <std::size_t... I>
+  constexpr void adopt_all(const Sets& sets, std::index_sequence<I...>) noexcept {
+    (adopt_one(std::get<I>(blocks_), sets.template get<I>()), ...);
+  }
+  template <class B, class C>
+  static constexpr void adopt_one(B& b, const C& c) noexcept {
+    if constexpr (requires { b.adopt(c); } && !thread_level_adopt<B>) (void)b.adopt(c);
+  }
+  template <class B>
+  static constexpr bool thread_level_adopt = [] {
+    if constexpr (requires { B::adopt_at_thread_level; })
+      return B::adopt_at_thread_level;
+    else
+      return false;
+  }();
   template <class B>
   static void resync_one(B& b) noexcept {
     if constexpr (requires { b.resync(); }) b.resync();

@@ -46,6 +46,7 @@ class PositionRate {
 
   PositionRate() = default;
   /// Keeps the last position (no jump in the next difference).
+  /// Thread level only: validation and conversions in double.
   constexpr Status set_params(const Params& p) noexcept {
     const ErrorInfo e = p.check();
     if (is_error(e.status)) return diag_.reject(e);

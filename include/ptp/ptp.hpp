@@ -7,6 +7,7 @@
 
 #include "atomic_word.hpp"
 #include "block_moves.hpp"
+#include "coefficients.hpp"
 #include "compile_time.hpp"
 #include "conditional_notch.hpp"
 #include "cx_math.hpp"

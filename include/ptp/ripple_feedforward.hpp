@@ -32,6 +32,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "coefficients.hpp"
 #include "params.hpp"
 #include "position.hpp"
 #include "position_loop.hpp"
@@ -85,8 +86,17 @@ class RippleFeedforward {
   using Params = RippleFeedforwardParams<M>;
   static constexpr std::size_t points = M;
   static constexpr std::size_t lead = Lead;
+  /// What set_params computes (coefficients.hpp).
+  struct Values {
+    std::array<T, M + 1> a{}, v{};  ///< g_a and g_v at the points, the first repeated at M
+    std::uint32_t to_points{0};     ///< table points per count, Q0.32
+    std::int64_t pitch{0};          ///< the pitch, counts in Q32.32
+    Position origin{};              ///< where the table's point 0 is
+  };
+  using Coefficients = CoefficientSet<Values>;
 
   RippleFeedforward() = default;
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status)) e = check_representable<T, Params>("accel_gain", p.accel_gain);
@@ -120,12 +130,35 @@ class RippleFeedforward {
     primed_ = false;
   }
 
+  /// This block's coefficients, for a live block's adopt() (not valid until set_params succeeded).
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept {
+    return detail::stamp(Values{a_, v_, to_points_, pitch_, origin_}, ready_);
+  }
+  /// Switch to `c` between two samples, O(M). The block has no dynamic state: the next output is
+  /// the new tables' (zero at rest: the increments are). The phase is kept when the pitch and
+  /// origin are the same, otherwise taken again from the next position (one 64-bit modulo).
+  /// Status::not_ready for a set no configured block produced (nothing changes). Interrupt.
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    if (!c.valid()) return report(Status::not_ready, "RippleFeedforward::adopt");
+    const Values& k = c.data();
+    if (k.pitch != pitch_ || k.origin != origin_) primed_ = false;
+    a_ = k.a;
+    v_ = k.v;
+    to_points_ = k.to_points;
+    pitch_ = k.pitch;
+    origin_ = k.origin;
+    ready_ = true;
+    return Status::ok;
+  }
+
   /// The feedforward from the queue: the increments d(k + Lead) and d(k + Lead + 1), and the
   /// phase of x_r(k + Lead). Interrupt.
   template <class Q>
   [[nodiscard]] T step(const Q& q) noexcept {
-    static_assert(Q::future >= Lead + 1, "ptp::RippleFeedforward: the queue needs Lead + 1 future samples");
-    static_assert(Q::past + Lead >= 2, "ptp::RippleFeedforward: the queue needs x_r(k + Lead - 1)");
+    static_assert(Q::future >= Lead + 1,
+                  "ptp::RippleFeedforward: the queue needs Future >= Lead + 1 (d(k + Lead + 1))");
+    static_assert(Q::past + Lead >= 2,
+                  "ptp::RippleFeedforward: the queue needs Past + Lead >= 2 (x_r(k + Lead - 1))");
     constexpr int j = static_cast<int>(Lead);
     const T d1 = q.increment(j);
     const T d2 = q.increment(j + 1) - d1;

@@ -356,7 +356,7 @@ namespace detail {
 /// Ordered like the magnitudes, since IEEE bit patterns of non-negative floats sort as integers.
 template <int E, bool Below>
 [[nodiscard]] constexpr bool float_abs_within_pow2(float v) noexcept {
-  static_assert(E > -126 && E < 128, "a normal power of two");
+  static_assert(E > -126 && E < 128, "ptp: -126 < E < 128 (a normal float power of two)");
   constexpr std::uint32_t limit2 = static_cast<std::uint32_t>(E + 127) << 24;  // (2^E bits) << 1
   const std::uint32_t mag2 = std::bit_cast<std::uint32_t>(v) << 1;
   return Below ? mag2 < limit2 : mag2 <= limit2;

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 
+#include "coefficients.hpp"
 #include "params.hpp"
 #include "position.hpp"
 #include "status.hpp"
@@ -56,7 +57,16 @@ struct SensorGuardParams {
 class SensorGuard {
  public:
   using Params = SensorGuardParams;
+  /// What set_params computes (coefficients.hpp), in counts.
+  struct Values {
+    std::int64_t max_jump{0};      ///< Q32.32 counts
+    Position travel_min{};         ///< the travel's low end
+    std::uint64_t travel_span{0};  ///< Q32.32 counts; 0 = no travel check
+    std::uint16_t rearm{3};        ///< readings that agree before a jump is accepted
+  };
+  using Coefficients = CoefficientSet<Values>;
   SensorGuard() = default;
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     const ErrorInfo e = p.check();
     if (is_error(e.status)) return diag_.reject(e);
@@ -77,6 +87,24 @@ class SensorGuard {
     agree_ = 0;
     missed_ = 0;
     faults_ = 0;
+  }
+
+  /// This guard's limits, for a live guard's adopt() (not valid until set_params succeeded).
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept {
+    return detail::stamp(Values{jump_, low_, span_, rearm_}, ready_);
+  }
+  /// Switch to the limits `c` between two samples, O(1). Keeps the last accepted reading (unlike
+  /// set_params, which forgets it), so the next reading is judged against it with the new
+  /// limits. Status::not_ready for a set no configured guard produced (nothing changes).
+  /// Interrupt.
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    if (!c.valid()) return report(Status::not_ready, "SensorGuard::adopt");
+    jump_ = c.data().max_jump;
+    low_ = c.data().travel_min;
+    span_ = c.data().travel_span;
+    rearm_ = c.data().rearm;
+    ready_ = true;
+    return Status::ok;
   }
 
   /// ok (accepted; last() is the reading) or sensor_fault (refused; nothing changes but the

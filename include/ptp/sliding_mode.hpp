@@ -21,6 +21,7 @@
 
 #include <cmath>
 
+#include "coefficients.hpp"
 #include "params.hpp"
 #include "position_loop.hpp"
 #include "scalar.hpp"
@@ -57,8 +58,17 @@ template <Scalar T>
 class SlidingMode {
  public:
   using Params = SlidingModeParams;
+  /// What set_params computes (coefficients.hpp).
+  struct Values {
+    T lambda{};  ///< lambda, per sample
+    T delta{};   ///< boundary layer, pos
+    T slope{};   ///< f_max / delta, cmd per pos
+    T f_max{};   ///< cmd
+  };
+  using Coefficients = CoefficientSet<Values>;
 
   SlidingMode() = default;
+  /// Thread level only: validation and design math in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
@@ -67,10 +77,10 @@ class SlidingMode {
                                                                    {"delta", p.f_max / p.delta},
                                                                    {"f_max", p.f_max}}});
     if (is_error(e.status)) return diag_.reject(e);
-    lambda_ = from_double<T>(p.lambda_per_sample);
-    delta_ = from_double<T>(p.delta);
-    slope_ = from_double<T>(p.f_max / p.delta);
-    f_max_ = from_double<T>(p.f_max);
+    k_.lambda = from_double<T>(p.lambda_per_sample);
+    k_.delta = from_double<T>(p.delta);
+    k_.slope = from_double<T>(p.f_max / p.delta);
+    k_.f_max = from_double<T>(p.f_max);
     ready_ = true;
     diag_.accept();
     return e.status;
@@ -85,6 +95,16 @@ class SlidingMode {
   /// After a sensor outage: restart the difference (PositionLoop::step_guarded calls this).
   void resync() noexcept { primed_ = false; }
 
+  /// This block's coefficients, for a live block's adopt() (not valid until set_params succeeded).
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept { return detail::stamp(k_, ready_); }
+  /// Switch to `c` between two samples, O(1). Keeps the previous sample and the surface, so the
+  /// next difference is a true one (copying a staged block would reset it: a step of de = 0).
+  /// The term follows eq. 18 with the new gains from the next sample on. Status::not_ready for a
+  /// set no configured block produced (nothing changes). Interrupt.
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    return detail::adopt_values(k_, ready_, c, "SlidingMode::adopt");
+  }
+
   /// One sample from the error e = x_r - x. Interrupt.
   [[nodiscard]] T step(T e) noexcept {
     if (!primed_) [[unlikely]] {  // the first sample (or the first after an outage): de = 0
@@ -93,7 +113,7 @@ class SlidingMode {
     }
     const T de = e - e_prev_;  // the error's difference, one stored value
     e_prev_ = e;
-    const T s = de + lambda_ * e;  // eq. 17
+    const T s = de + k_.lambda * e;  // eq. 17
     surface_ = s;
     return term(s);  // eq. 18
   }
@@ -111,14 +131,11 @@ class SlidingMode {
   // eq. 18: f_max sat(s / delta). Outside the layer (|s| >= delta) the term is +-f_max with no
   // product; inside it is s (f_max / delta): one product, rounded once
   PTP_CLANG_INLINE [[nodiscard]] T term(T s) const noexcept {
-    if (!(abs(s) < delta_)) return s > T{} ? f_max_ : -f_max_;  // NaN: -f_max, as sat() clamps it to -1
-    return s * slope_;
+    if (!(abs(s) < k_.delta)) return s > T{} ? k_.f_max : -k_.f_max;  // NaN: -f_max, as sat() clamps it to -1
+    return s * k_.slope;
   }
 
-  T lambda_{};
-  T delta_{};
-  T slope_{};  // f_max / delta
-  T f_max_{};
+  Values k_{};
   T e_prev_{}, surface_{};
   bool primed_{false};
   bool ready_{false};

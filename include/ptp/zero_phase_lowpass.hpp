@@ -60,6 +60,7 @@ class ZeroPhaseLowpass {
     T b0{}, b1{}, b2{}, a1{}, a2{};  // y = b0 x + s1; s1 = b1 x - a1 y + s2; s2 = b2 x - a2 y
   };
 
+  /// Thread level only: validation and conversions in double.
   constexpr Status set_params(const Params& p) noexcept {
     const ErrorInfo e = p.check();
     if (is_error(e.status)) return diag_.reject(e);
