@@ -64,6 +64,7 @@ endif()
 option(PTP_BUILD_TESTS    "Build the ptp tests"          ${ptp_host_default})
 option(PTP_BUILD_EXAMPLES "Build the ptp examples/demos" ${ptp_host_default})
 option(PTP_BUILD_BENCH    "Build the ptp benchmarks"     ${ptp_host_default})
+option(PTP_INSTALL_TUNE   "Install ptp_tune with the package (component ptp_tune; with the examples)" ON)
 
 # Strict warnings for every target of this project (never exported to consumers).
 add_library(ptp_strict INTERFACE)

@@ -16,14 +16,19 @@
 #   that INCLUDEs sections.ld (the kit directory is on the linker's search path). STACK: the
 #   RAM the link must leave free for the stack (default 4K). The kit's startup (target/startup.cpp:
 #   vector table, weak handlers, no semihosting) is added unless NO_STARTUP.
-# Also: the firmware flags (-O2, no exceptions/RTTI, sections for --gc-sections, the strict
-# warnings as errors) and the heap guard (-Wl,--wrap=malloc,...: any allocation fails to link).
+# Also: the firmware flags (no exceptions/RTTI, sections for --gc-sections, the strict warnings as
+# errors) and the heap guard (-Wl,--wrap=malloc,...: any allocation fails to link). The
+# optimisation is the build type's: -O2 without one and for Release (CMake's -O3 grows the
+# unrolled steps for little), -Os for MinSizeRel, -O0 -g for Debug, -O2 -g for RelWithDebInfo.
+# With Clang a build directory serves the one core its toolchain file was configured for
+# (PTP_FW_CPU: its libraries); a target for another core is a configure error.
 include_guard(GLOBAL)
 include(${CMAKE_CURRENT_LIST_DIR}/ptp_cores.cmake)
 set(PTP_TARGET_KIT_DIR ${CMAKE_CURRENT_LIST_DIR}/target)
 
 # The compile and link flags of a firmware image, by compiler (GCC or Clang + LLD).
-set(PTP_FW_COMPILE_FLAGS -O2 -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit
+set(PTP_FW_COMPILE_FLAGS $<$<OR:$<STREQUAL:$<CONFIG>,>,$<CONFIG:Release>>:-O2>
+    -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit
     -ffunction-sections -fdata-sections -ffp-contract=off
     -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror
     -Wdouble-promotion -Wfloat-conversion -Wcast-align -Wnull-dereference)
@@ -31,7 +36,9 @@ set(PTP_FW_LINK_FLAGS -Wl,--gc-sections
     -Wl,--wrap=malloc,--wrap=_malloc_r,--wrap=calloc,--wrap=realloc,--wrap=free
     -Wl,--wrap=_sbrk,--wrap=_sbrk_r,--wrap=_Znwj,--wrap=_Znaj)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  list(APPEND PTP_FW_COMPILE_FLAGS -ffreestanding)
+  # -Wno-psabi: GCC notes that passing a small struct (a ptp::fixed) by value changed ABI in
+  # GCC 9 on every such call; ptp is header-only and built with one compiler, so it cannot matter
+  list(APPEND PTP_FW_COMPILE_FLAGS -ffreestanding -Wno-psabi)
   # newlib-nano by specs; GNU ld 2.39+ warns about the RWX RAM segment that holds .ramfunc
   list(APPEND PTP_FW_LINK_FLAGS -nostartfiles --specs=nano.specs -Wl,--no-warn-rwx-segments)
   set(PTP_FW_LIBS m)
@@ -53,6 +60,11 @@ function(ptp_firmware target)
     message(FATAL_ERROR "ptp_firmware(${target}): CORE is required (${PTP_CORES})")
   endif()
   ptp_core(${a_CORE} c)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND DEFINED PTP_FW_CPU AND NOT a_CORE STREQUAL PTP_FW_CPU)
+    message(FATAL_ERROR "ptp_firmware(${target}): CORE ${a_CORE}, but this Clang build directory "
+                        "links the libraries of PTP_FW_CPU=${PTP_FW_CPU} (arm-clang.cmake): configure "
+                        "a build directory with -DPTP_FW_CPU=${a_CORE} for it")
+  endif()
   if(NOT a_STACK)
     set(a_STACK 4K)
   endif()

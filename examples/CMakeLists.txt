@@ -23,7 +23,15 @@ target_link_libraries(ptp_soak PRIVATE ptp::ptp ptp_strict)
 
 add_executable(ptp_tune tune/ptp_tune.cpp)
 target_link_libraries(ptp_tune PRIVATE ptp::ptp ptp_strict)
-target_compile_definitions(ptp_tune PRIVATE PTP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(ptp_tune PRIVATE PTP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           PTP_DATA_SUBDIR="${CMAKE_INSTALL_DATADIR}/ptp")
+# Installed with the package (cmake --install, or only it: --component ptp_tune): the tuning
+# tool a firmware engineer runs on the board's logs, with its plot script (docs/tuning.md)
+if(PTP_INSTALL_TUNE)
+  install(TARGETS ptp_tune RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ptp_tune)
+  install(FILES ${PROJECT_SOURCE_DIR}/tools/plot_tune.py DESTINATION ${CMAKE_INSTALL_DATADIR}/ptp/tools
+          COMPONENT ptp_tune)
+endif()
 
 # The parameter reference of docs/blocks.md, generated from the field lists (tests: --check).
 add_executable(ptp_params params/ptp_params.cpp)

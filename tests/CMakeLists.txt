@@ -171,6 +171,14 @@ add_test(NAME ecosystem.manifests
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/ecosystem -DCXX=${CMAKE_CXX_COMPILER}
                  -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/ecosystem/manifests.cmake)
 
+# --- the installed ptp_tune (component ptp_tune) runs outside the source tree ----------------
+if(PTP_BUILD_EXAMPLES AND PTP_INSTALL_TUNE)
+  add_test(NAME install.ptp_tune
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-tune
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install_tune.cmake)
+endif()
+
 # --- consumers: find_package from an install prefix, add_subdirectory, FetchContent ------------
 foreach(mode package subdir fetch)
   add_test(NAME consumer.${mode}
@@ -350,10 +358,10 @@ foreach(core IN LISTS PTP_CORES)
       list(APPEND fw_tests firmware.board_mailbox.${tag} firmware.board_ilc.${tag})
     endif()
     if(core STREQUAL "m4f")  # the STM32F405 board example and its negative control
-      foreach(mode mailbox torn)
+      foreach(mode mailbox torn slow)
         set(elf fw_board)
-        if(mode STREQUAL "torn")
-          set(elf fw_board_torn)
+        if(NOT mode STREQUAL "mailbox")
+          set(elf fw_board_${mode})
         endif()
         add_test(NAME firmware.board_${mode}.${tag}
                  COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${elf}.elf -DMODE=${mode} -DQEMU=${PTP_QEMU}
@@ -405,6 +413,14 @@ foreach(core IN LISTS PTP_CORES)
                        -DQEMU=${PTP_QEMU}
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
       list(APPEND fw_tests firmware.consumer_package.${tag})
+    endif()
+    if(core STREQUAL "m4f" AND cc STREQUAL "clang")  # a Clang directory serves one core
+      add_test(NAME firmware.core_mismatch
+               COMMAND ${CMAKE_COMMAND} -DMODE=core_mismatch -DPTP_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-mismatch
+                       "-DGENERATOR=${CMAKE_GENERATOR}" -DCXX=${CMAKE_CXX_COMPILER} -DARM_GXX=${PTP_ARM_GXX}
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+      list(APPEND fw_tests firmware.core_mismatch)
     endif()
     add_test(NAME firmware.ramfunc.${tag}
              COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_cm_nctf.elf -DCOMPILER=${cc} ${fw_tools}

@@ -49,10 +49,12 @@ endforeach()
 # STM32F4 axis (board/stm32f4_axis.hpp) and the real chip's timer values: built, not run;
 # fw_board_torn hands the gains over without the mailbox, and its test expects torn sets.
 if(PTP_FW_CPU STREQUAL "m4f")
-  foreach(t fw_board fw_board_real fw_board_torn)  # _torn: the negative control of the hand-over
+  # _torn: the negative control of the hand-over; _slow: ten samples overrun the timer's period
+  foreach(t fw_board fw_board_real fw_board_torn fw_board_slow)
     fw_image(${t} stm32f405.ld fw_board.cpp board/stm32f4_board.cpp)
     target_compile_definitions(${t} PRIVATE $<$<STREQUAL:${t},fw_board_real>:PTP_BOARD_REAL=1>
-                                            $<$<STREQUAL:${t},fw_board_torn>:PTP_BOARD_TORN_CONTROL=1>)
+                                            $<$<STREQUAL:${t},fw_board_torn>:PTP_BOARD_TORN_CONTROL=1>
+                                            $<$<STREQUAL:${t},fw_board_slow>:PTP_BOARD_SLOW_STEP=1>)
   endforeach()
   # the ILC's between-cycle update in the main loop while the interrupt keeps stepping
   fw_image(fw_board_ilc stm32f405.ld fw_board_ilc.cpp board/stm32f4_board.cpp)

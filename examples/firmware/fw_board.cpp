@@ -142,7 +142,12 @@ volatile std::uint32_t g_safe_sample = kNone, g_nonzero_after_safe = 0, g_wraps1
 volatile bool g_safe = false;
 volatile std::int32_t g_max_jump_rest_ua = 0, g_cmd_at_fault_ua = -1;
 volatile std::int64_t g_max_err_track = 0, g_max_err_move = 0, g_err_settled = 0;  // Q32.32 counts
-volatile std::uint32_t g_isr_max = 0;  // the longest interrupt, TIM5 ticks
+volatile std::uint32_t g_isr_max = 0;   // the longest interrupt, TIM5 ticks
+volatile std::uint32_t g_overruns = 0;  // samples still running when the timer's next update came
+#if defined(PTP_BOARD_SLOW_STEP)
+// fw_board_slow: these samples take 1.5 timer periods (a step that overruns), its test counts them
+constexpr std::uint32_t kSlowFrom = 1200, kSlowSamples = 10;
+#endif
 std::int32_t g_last_ua = 0;
 std::int64_t g_last_turn = 0;
 std::int32_t g_last_counts = 0;
@@ -225,8 +230,16 @@ extern "C" void TIM2_IRQHandler() {
   if (k == kFaultAt - 1) g_err_settled = err;
   g_last_ua = ua;
   g_sample = k + 1;
+#if defined(PTP_BOARD_SLOW_STEP)
+  if (k >= kSlowFrom && k < kSlowFrom + kSlowSamples)
+    while (board::clock() - t0 < kTimerUs * 1500u) {
+    }
+#endif
   const std::uint32_t took = board::clock() - t0;  // QEMU: virtual ns = instructions
   if (took > g_isr_max) g_isr_max = took;
+  // an overrun: the timer's next update is pending already (its flag was cleared at the top).
+  // The interrupt then runs again at once, late; two or more periods count once.
+  if ((stm32f4::TIM2.SR() & stm32f4::TIM_SR_UIF) != 0u) g_overruns = g_overruns + 1;
 }
 
 namespace {
@@ -324,5 +337,6 @@ int main() {
   fw::metric("cmd_at_fault_uA", g_cmd_at_fault_ua);
   fw::metric("nonzero_after_safe", g_nonzero_after_safe);
   fw::metric("isr_max_ns", g_isr_max);
+  fw::metric("overruns", g_overruns);
   return 0;
 }

@@ -60,6 +60,7 @@ IlcLoop g_loop;
 IlcQueue g_queue;
 fw::CountMetrics g_mm;
 volatile std::uint32_t g_sample = 0, g_cycle = 0;  // g_cycle: cycles begun
+volatile std::uint32_t g_overruns = 0;             // samples still running when the next update came
 volatile std::uint32_t g_int32_wraps = 0;          // samples in which counts() changed sign by wrapping
 volatile bool g_report = false;                    // a cycle's metrics wait for main()
 fw::CountMetrics g_done;                           // those metrics (valid while g_report)
@@ -110,6 +111,8 @@ extern "C" void TIM2_IRQHandler() {
   g_stage.write_command(fw::rounded(u));                               // the drive's 16-bit DAC code
   if (k + 1 == kCycle + kRest) g_stage.return_after_this_sample(0.0);  // the next repetition
   g_sample = g_sample + 1;
+  // an overrun: the timer's next update is pending already (its flag was cleared at the top)
+  if ((stm32f4::TIM2.SR() & stm32f4::TIM_SR_UIF) != 0u) g_overruns = g_overruns + 1;
 }
 
 int main() {
@@ -172,5 +175,6 @@ int main() {
   fw::metric("int32_wraps", g_int32_wraps);  // the extended count crossed 2^31 in every cycle
   // virtual ns of the longest update, interrupts included (with -icount shift=0: instructions)
   fw::metric("update_ns", longest);
+  fw::metric("overruns", g_overruns);
   return 0;
 }

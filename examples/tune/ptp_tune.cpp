@@ -94,6 +94,18 @@ std::string fmt(double v) {
   return b;
 }
 
+// Where tools/plot_tune.py is: next to an installed ptp_tune (<prefix>/bin/../share/ptp), else
+// the source tree it was built from.
+std::string data_dir() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed = exe.parent_path().parent_path() / PTP_DATA_SUBDIR;
+    if (std::filesystem::exists(installed / "tools" / "plot_tune.py", ec)) return installed.string();
+  }
+  return PTP_SOURCE_DIR;
+}
+
 bool write_all(const tune::Header& h, const std::string& out, const std::string& report_path,
                const std::string& report, const std::string& plot_csv) {
   std::string err;
@@ -108,7 +120,7 @@ bool write_all(const tune::Header& h, const std::string& out, const std::string&
     if (!plot_csv.empty()) {
       const std::string csv = report_path + ".csv";
       std::ofstream(csv) << plot_csv;
-      host::run_plot_script("ptp_tune", PTP_SOURCE_DIR, "plot_tune.py", csv);
+      host::run_plot_script("ptp_tune", data_dir(), "plot_tune.py", csv);
     }
   }
   return true;

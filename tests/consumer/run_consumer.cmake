@@ -44,6 +44,46 @@ elseif(MODE STREQUAL "firmware")
     message(FATAL_ERROR "the firmware printed: ${last_output}")
   endif()
   message(STATUS "firmware consumer ok: ${last_output}")
+  # the kit takes the build type's optimisation: MinSizeRel (-Os) must give a smaller image than
+  # Release (-O2), and it must still run
+  run(${CMAKE_COMMAND} -S ${PTP_SOURCE_DIR}/tests/consumer/firmware -B ${WORK_DIR}/consumer-os -G ${GENERATOR}
+      -DCMAKE_BUILD_TYPE=MinSizeRel -DCMAKE_TOOLCHAIN_FILE=${tc} -DPTP_FW_CPU=m4f
+      -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
+  run(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer-os)
+  run(timeout -s KILL 60 ${QEMU} -M mps2-an386 -nographic -no-reboot -kernel ${WORK_DIR}/consumer-os/app.elf)
+  if(NOT last_output MATCHES "ptp firmware consumer: ok [0-9]+")
+    message(FATAL_ERROR "the MinSizeRel firmware printed: ${last_output}")
+  endif()
+  foreach(cfg consumer consumer-os)
+    file(STRINGS ${WORK_DIR}/${cfg}/app.elf.size.txt text REGEX "^\\.text ")
+    string(REGEX MATCH "[0-9]+" text_${cfg} "${text}")
+  endforeach()
+  if(NOT text_consumer-os LESS text_consumer)
+    message(FATAL_ERROR "MinSizeRel's .text (${text_consumer-os} B) is not below Release's "
+                        "(${text_consumer} B): the kit did not take the build type's optimisation")
+  endif()
+  message(STATUS "MinSizeRel ${text_consumer-os} B of .text, Release ${text_consumer} B")
+  return()
+elseif(MODE STREQUAL "core_mismatch")
+  # A Clang build directory is configured for one core (its libraries: arm-clang.cmake); a
+  # ptp_firmware() target for another core must stop the configure with a message that says so.
+  run(${CMAKE_COMMAND} -S ${PTP_SOURCE_DIR} -B ${WORK_DIR}/ptp-build ${common}
+      -DPTP_BUILD_TESTS=OFF -DPTP_BUILD_EXAMPLES=OFF -DPTP_BUILD_BENCH=OFF)
+  run(${CMAKE_COMMAND} --install ${WORK_DIR}/ptp-build --prefix ${WORK_DIR}/prefix)
+  get_filename_component(arm_bin "${ARM_GXX}" DIRECTORY)
+  set(ENV{PATH} "${arm_bin}:$ENV{PATH}")
+  set(clang_tc ${WORK_DIR}/prefix/share/cmake/ptp/arm-clang.cmake)
+  execute_process(COMMAND ${CMAKE_COMMAND} -S ${PTP_SOURCE_DIR}/tests/consumer/firmware
+                          -B ${WORK_DIR}/consumer -G ${GENERATOR} -DCMAKE_TOOLCHAIN_FILE=${clang_tc}
+                          -DPTP_FW_CPU=m4f -DPTP_APP_CORE=m0plus -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc EQUAL 0)
+    message(FATAL_ERROR "a CORE m0plus target configured in a Clang build directory for m4f")
+  endif()
+  if(NOT err MATCHES "CORE m0plus" OR NOT err MATCHES "PTP_FW_CPU=m4f")
+    message(FATAL_ERROR "the configure failed, but not with the mismatch's message:\n${out}\n${err}")
+  endif()
+  message(STATUS "core mismatch refused at configure time")
   return()
 elseif(MODE STREQUAL "subdir")
   run(${CMAKE_COMMAND} -S ${PTP_SOURCE_DIR}/tests/consumer -B ${WORK_DIR}/consumer ${common}

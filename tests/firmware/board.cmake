@@ -16,6 +16,9 @@
 #   eq. 16 fit is made, and the SSD has the paper's shape: n2 = 2 cuts it by more than 10x
 #   against n2 = 0 (the look-ahead is what the learned signal needs), and n2 = 3..6 stay within 2x
 #   of each other (it levels off).
+# MODE=slow (fw_board_slow): ten samples take 1.5 timer periods, and the overrun counter says 10;
+#   every other mode has no overrun (the counter: the timer's update flag set again when a sample
+#   ends).
 # Inputs: ELF, QEMU, MODE, HOST (MODE=ilc), TUNE and WORK (optional, MODE=ilc).
 cmake_minimum_required(VERSION 3.25)
 if(NOT EXISTS "${QEMU}" OR NOT EXISTS "${ELF}")
@@ -46,6 +49,14 @@ value(exit code)
 set(fail "")
 if(NOT code EQUAL 0)
   string(APPEND fail " exit ${code};")
+endif()
+value(overruns overruns)
+if(MODE STREQUAL "slow")
+  if(NOT overruns EQUAL 10)
+    string(APPEND fail " ${overruns} overruns counted for the 10 slow samples;")
+  endif()
+elseif(NOT overruns EQUAL 0)
+  string(APPEND fail " ${overruns} samples overran the timer's period;")
 endif()
 if(MODE STREQUAL "ilc")
   value(cycles cycles)
@@ -133,7 +144,9 @@ endif()
 if(published LESS 10000)
   string(APPEND fail " only ${published} sets published;")
 endif()
-if(MODE STREQUAL "torn")
+if(MODE STREQUAL "slow")
+  # its test is the overrun count above; the late samples spoil the tracking figures
+elseif(MODE STREQUAL "torn")
   if(torn EQUAL 0)
     string(APPEND fail " no torn set without the mailbox: the checksum test proves nothing;")
   endif()

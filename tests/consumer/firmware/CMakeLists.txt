@@ -12,4 +12,9 @@ find_package(ptp 0.1 REQUIRED)
 
 add_executable(app main.cpp)
 # QEMU's mps2-an386 (Cortex-M4F): 4 MiB of code memory at 0, RAM at 0x20000000
-ptp_firmware(app CORE ${PTP_FW_CPU} FLASH 0x00000000 256K RAM 0x20000000 64K STACK 8K)
+# PTP_APP_CORE: another core than the build directory's (the ctest firmware.core_mismatch: with
+# Clang that must be a configure error, not an image linked against the other core's libraries)
+if(NOT DEFINED PTP_APP_CORE)
+  set(PTP_APP_CORE ${PTP_FW_CPU})
+endif()
+ptp_firmware(app CORE ${PTP_APP_CORE} FLASH 0x00000000 256K RAM 0x20000000 64K STACK 8K)
