@@ -414,6 +414,13 @@ foreach(core IN LISTS PTP_CORES)
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
       list(APPEND fw_tests firmware.consumer_package.${tag})
     endif()
+    if(core STREQUAL "m4f" AND cc STREQUAL "gcc")  # no double block without a double FPU
+      add_test(NAME firmware.soft_double
+               COMMAND ${CMAKE_COMMAND} -DARM_GXX=${PTP_ARM_GXX} -DINCLUDE=${PROJECT_SOURCE_DIR}/include
+                       -DWORK=${CMAKE_CURRENT_BINARY_DIR}/soft-double
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/soft_double.cmake)
+      list(APPEND fw_tests firmware.soft_double)
+    endif()
     if(core STREQUAL "m4f" AND cc STREQUAL "clang")  # a Clang directory serves one core
       add_test(NAME firmware.core_mismatch
                COMMAND ${CMAKE_COMMAND} -DMODE=core_mismatch -DPTP_SOURCE_DIR=${PROJECT_SOURCE_DIR}

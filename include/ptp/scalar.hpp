@@ -279,8 +279,25 @@ template <std::size_t N, Scalar T>
 }
 
 // --- helpers -----------------------------------------------------------------------------------
+namespace detail {
+/// A block in double on an Arm core without a double-precision FPU (M0+, M3, M4F, M33) runs every
+/// operation of its step as a soft-float call. Every block's set_params converts through
+/// from_double<T>, so this stops such a build, unless PTP_ALLOW_SOFT_DOUBLE is defined. An error,
+/// not a warning: an installed package's headers are system headers, where GCC and Clang drop
+/// warnings.
+template <class T>
+inline constexpr bool soft_double_block = false;
+#if defined(__arm__) && !(defined(__ARM_FP) && (__ARM_FP & 8)) && !defined(PTP_ALLOW_SOFT_DOUBLE)
+template <>
+inline constexpr bool soft_double_block<double> = true;
+#endif
+}  // namespace detail
+
 template <Scalar T>
 [[nodiscard]] constexpr T from_double(double v) noexcept {
+  static_assert(!detail::soft_double_block<T>,
+                "ptp: a block in double on a core without a double-precision FPU: its step would be "
+                "soft-float calls. Use float or a fixed type, or define PTP_ALLOW_SOFT_DOUBLE");
   return scalar_traits<T>::from_double(v);
 }
 template <Scalar T>
