@@ -11,7 +11,8 @@ set(m7 -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb)
 function(try name scalar want)  # want: ok or refused; ARGN: the core's flags and defines
   file(WRITE ${WORK}/${name}.cpp "#include <ptp/pi_freeze.hpp>\n"
              "int main() {\n  ptp::PiFreeze<${scalar}> pi;\n"
-             "  return pi.set_params({.kp = 1.0, .ki_per_s = 10.0, .output_limit = 1.0}) == ptp::Status::ok ? 0 : 1;\n}\n")
+             "  const ptp::Status s = pi.set_params({.kp = 1.0, .ki_per_s = 10.0, .output_limit = 1.0});\n"
+             "  return s == ptp::Status::ok ? 0 : 1;\n}\n")
   execute_process(COMMAND ${ARM_GXX} -std=c++20 -fsyntax-only -fno-exceptions -fno-rtti ${ARGN}
                           -I${INCLUDE} ${WORK}/${name}.cpp
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
