@@ -176,7 +176,7 @@ class ConditionalNotch {
     rest_next_ = k.rest;
     const bool same_filter = k.b0 == b0_ && k.a1 == a1_ && k.na2 == na2_;
     if (active_ && same_filter) {
-      rest_ = k.rest;  // the running filter is the new one: it goes on
+      rest_ = k.rest;  // the running filter already is the adopted one: it keeps running
     } else if (active_) {
       rest_ = forced_off();       // the next step takes the switch-off path with the old b0_ and s1_
     } else if (!(rest_ < T{})) {  // not in a forced fade: nothing waits for the fade's end
