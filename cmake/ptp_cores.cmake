@@ -13,7 +13,8 @@
 set(PTP_CORES m0plus m3 m4f m7 m33)
 # The cores whose Clang build the test suite builds, runs and counts: one per architecture
 # (ARMv6-M, ARMv7E-M with FPU, ARMv8-M mainline). All five build with Clang (presets
-# fw-<core>-clang); the other two are left out of the suite for its run time on a 2-core CI.
+# fw-<core>-clang); on the other two the suite builds and runs the three examples only, not the
+# count images, for its run time on a 2-core CI.
 set(PTP_CORES_CLANG m0plus m4f m33)
 
 macro(ptp_core core out)

@@ -203,7 +203,7 @@ foreach(ex IN LISTS PTP_FW_EXAMPLES)
     endif()
   endforeach()
 endforeach()
-foreach(v nctf fir)  # compile-time configuration (fw_static.cpp), host side
+foreach(v nctf fir ours)  # compile-time configuration (fw_static.cpp), host side
   foreach(sc fixed float)
     add_executable(fw_static_${v}_host_${sc} ${PTP_FW_DIR}/fw_static.cpp ${PTP_FW_DIR}/host_platform.cpp)
     target_link_libraries(fw_static_${v}_host_${sc} PRIVATE ptp::ptp ptp_strict)
@@ -253,7 +253,11 @@ else()
     message(STATUS "ptp: firmware tests with Clang disabled (not run): clang++ and ld.lld not both "
                    "on PATH (Debian: apt-get install clang lld)")
   else()
-    message(STATUS "ptp: firmware tests run on ${fw_clang_cores_text} with Clang + LLD")
+    set(fw_clang_run_only ${PTP_CORES})
+    list(REMOVE_ITEM fw_clang_run_only ${PTP_CORES_CLANG})
+    list(JOIN fw_clang_run_only " " fw_clang_run_text)
+    message(STATUS "ptp: firmware tests run on ${fw_clang_cores_text} with Clang + LLD "
+                   "(and the examples on ${fw_clang_run_text})")
   endif()
 endif()
 set(fw_tools -DQEMU=${PTP_QEMU} -DNM=${PTP_ARM_NM})
@@ -273,6 +277,25 @@ endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PTP_FW_DIR}/probes.csv
                                                                ${PROJECT_SOURCE_DIR}/cmake/ptp_cores.cmake)
 set(PTP_FW_COUNTS ${CMAKE_BINARY_DIR}/fw-counts)
+# The examples of one build (bin, tag, machine, variant): each run against its host build
+# (bit-exact in Q15.16) and checked for heap use; appended to fw_tests.
+macro(ptp_fw_example_tests)
+  foreach(ex IN LISTS PTP_FW_EXAMPLES)
+    set(exact OFF)
+    if(variant STREQUAL "fixed")
+      set(exact ON)
+    endif()
+    add_test(NAME firmware.${ex}.${tag}
+             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf -DMACHINE=${machine}
+                     -DHOST=$<TARGET_FILE:${ex}_host_${variant}>
+                     -DEXACT=${exact} -DTOL=500 ${fw_tools}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/run.cmake)
+    add_test(NAME firmware.noheap.${ex}.${tag}
+             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf ${fw_tools}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
+    list(APPEND fw_tests firmware.${ex}.${tag} firmware.noheap.${ex}.${tag})
+  endforeach()
+endmacro()
 # One firmware build per core and compiler; the tests of the GCC build are named by the core
 # (firmware.count.fir.m4f), those of the Clang build by core-clang (firmware.count.fir.m4f-clang).
 foreach(core IN LISTS PTP_CORES)
@@ -283,9 +306,6 @@ foreach(core IN LISTS PTP_CORES)
     set(variant float)
   endif()
   foreach(cc IN LISTS fw_compilers)
-    if(cc STREQUAL "clang" AND NOT core IN_LIST PTP_CORES_CLANG)
-      continue()
-    endif()
     if(cc STREQUAL "gcc")
       set(tag ${core})
       set(toolchain arm-none-eabi.cmake)
@@ -294,35 +314,40 @@ foreach(core IN LISTS PTP_CORES)
       set(toolchain arm-clang.cmake)
     endif()
     set(bin ${CMAKE_CURRENT_BINARY_DIR}/firmware-${tag})
+    # A Clang core outside PTP_CORES_CLANG (M3, M7): its three examples built and run against
+    # their host builds, and checked for heap use; not counted (the Clang tables have one core
+    # per architecture), which keeps CI's time.
+    if(cc STREQUAL "clang" AND NOT core IN_LIST PTP_CORES_CLANG)
+      add_test(NAME firmware.build.${tag}
+               COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${bin} -DCPU=${core}
+                       -DARM_GXX=${PTP_ARM_GXX} -DTOOLCHAIN=${toolchain} "-DTARGETS=${PTP_FW_EXAMPLES}"
+                       "-DGENERATOR=${CMAKE_GENERATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/build.cmake)
+      set_tests_properties(firmware.build.${tag} PROPERTIES FIXTURES_SETUP fw_${tag} TIMEOUT 900)
+      set(fw_tests "")
+      ptp_fw_example_tests()
+      set_tests_properties(${fw_tests} PROPERTIES FIXTURES_REQUIRED fw_${tag} TIMEOUT 300)
+      if(fw_missing OR fw_clang_missing)
+        set_tests_properties(firmware.build.${tag} ${fw_tests} PROPERTIES DISABLED TRUE)
+      endif()
+      continue()
+    endif()
     set(fw_tests firmware.icount_repeatable.${tag} firmware.heap_probe_fails_to_link.${tag})
     add_test(NAME firmware.build.${tag}
              COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${bin} -DCPU=${core}
                      -DARM_GXX=${PTP_ARM_GXX} -DTOOLCHAIN=${toolchain}
                      "-DGENERATOR=${CMAKE_GENERATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/build.cmake)
     set_tests_properties(firmware.build.${tag} PROPERTIES FIXTURES_SETUP fw_${tag} TIMEOUT 900)
+    # two traced runs of one count image agree: P + FirIncrement + tail + SMC, two regimes and
+    # 1200 instructions a step on the M0+ (count_fir's on-target check made this test 12 s there)
     add_test(NAME firmware.icount_repeatable.${tag}
-             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/count_fir.elf -DMACHINE=${machine} ${fw_tools}
+             COMMAND ${CMAKE_COMMAND} -DELF=${bin}/count_pfirsmc_ours.elf -DMACHINE=${machine} ${fw_tools}
                      -DCOUNTER=$<TARGET_FILE:ptp_trace_count>
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/icount.cmake)
     # The --wrap guard turns a heap use into a link error: the probe must fail to link, and for
     # that reason (the undefined __wrap_malloc), not for any other.
     add_test(NAME firmware.heap_probe_fails_to_link.${tag}
              COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/heap_probe.cmake)
-    foreach(ex IN LISTS PTP_FW_EXAMPLES)
-      set(exact OFF)
-      if(variant STREQUAL "fixed")
-        set(exact ON)
-      endif()
-      add_test(NAME firmware.${ex}.${tag}
-               COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf -DMACHINE=${machine}
-                       -DHOST=$<TARGET_FILE:${ex}_host_${variant}>
-                       -DEXACT=${exact} -DTOL=500 ${fw_tools}
-                       -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/run.cmake)
-      add_test(NAME firmware.noheap.${ex}.${tag}
-               COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf ${fw_tools}
-                       -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
-      list(APPEND fw_tests firmware.${ex}.${tag} firmware.noheap.${ex}.${tag})
-    endforeach()
+    ptp_fw_example_tests()
     # the M0+'s board is an ARMv6-M core: a v7-M instruction faults there, and runs on the M3's
     if(core STREQUAL "m0plus" AND cc STREQUAL "gcc" AND "m3" IN_LIST PTP_CORES)
       ptp_core(m3 fwv7)
@@ -332,6 +357,19 @@ foreach(core IN LISTS PTP_CORES)
                        -DV7_MACHINE=${fwv7_MACHINE} ${fw_tools}
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/v6m_model.cmake)
       list(APPEND fw_tests firmware.v6m_model.${tag})
+    endif()
+    # the size-lean path (MinSizeRel) of P + FirIncrement<10,8> + tail + SMC on the M0+: at most
+    # 2 KB of flash at no more than 1.3x the -O2 instructions per step
+    if(core STREQUAL "m0plus" AND cc STREQUAL "gcc")
+      add_test(NAME firmware.lean.${tag}
+               COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DRELEASE_BIN=${bin}
+                       -DLEAN_BIN=${CMAKE_CURRENT_BINARY_DIR}/firmware-${tag}-lean -DARM_GXX=${PTP_ARM_GXX}
+                       "-DGENERATOR=${CMAKE_GENERATOR}" -DMACHINE=${machine} -DQEMU=${PTP_QEMU}
+                       -DCOUNTER=$<TARGET_FILE:ptp_trace_count>
+                       -DBUDGETS=${PROJECT_SOURCE_DIR}/bench/budgets.csv
+                       -DRESULTS=${PTP_FW_COUNTS} -DHOST=$<TARGET_FILE:fw_static_ours_host_fixed>
+                       -DLIMIT=2048 -DRATIO_X100=130 -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/lean.cmake)
+      list(APPEND fw_tests firmware.lean.${tag})
     endif()
     # the board examples' control interrupts reach no soft-double routine: on the M4F and the M0+
     # (their board images, docs/firmware.md), with both compilers
@@ -398,9 +436,15 @@ foreach(core IN LISTS PTP_CORES)
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/noheap.cmake)
       list(APPEND fw_tests firmware.noheap.fw_board.${tag})
     endif()
-    foreach(v nctf fir)  # configured at compile time: no design math in the image
+    # configured at compile time: no design math in the image, and a bound on its flash (the
+    # unrolled 18-tap MAC of `ours` takes 8.4 KB at -O2 on the M0+; firmware.lean.m0plus: -Os)
+    set(static_limit_nctf 8192)
+    set(static_limit_fir 8192)
+    set(static_limit_ours 12288)
+    foreach(v nctf fir ours)
       add_test(NAME firmware.static_config.${v}.${tag}
-               COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -DVARIANT=${v} -DLIMIT=8192 -DMACHINE=${machine}
+               COMMAND ${CMAKE_COMMAND} -DBIN=${bin} -DVARIANT=${v} -DLIMIT=${static_limit_${v}}
+                       -DMACHINE=${machine}
                        -DHOST=$<TARGET_FILE:fw_static_${v}_host_${variant}> ${fw_tools}
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/static_config.cmake)
       list(APPEND fw_tests firmware.static_config.${v}.${tag})
@@ -444,6 +488,10 @@ foreach(core IN LISTS PTP_CORES)
       list(APPEND fw_tests firmware.count.${k}.${tag})
     endforeach()
     set_tests_properties(${fw_tests} PROPERTIES FIXTURES_REQUIRED fw_${tag} TIMEOUT 300)
+    if(TEST firmware.lean.${tag})  # after the Release build's count; the lean table's figures
+      set_tests_properties(firmware.lean.${tag} PROPERTIES DEPENDS firmware.count.pfirsmc_ours.${tag}
+                                                           FIXTURES_SETUP fw_counts)
+    endif()
     if(TEST firmware.v6m_model.${tag})  # it also runs the M3's probe
       set_property(TEST firmware.v6m_model.${tag} APPEND PROPERTY FIXTURES_REQUIRED fw_m3)
     endif()

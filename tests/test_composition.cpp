@@ -55,7 +55,7 @@ class DisturbanceObserver {
     return e.status;
   }
   [[nodiscard]] bool ready() const noexcept { return ready_; }
-  [[nodiscard]] const ptp::ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] ptp::ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   void reset() noexcept { d_ = v_prev_ = out_ = T{}, primed_ = false; }
 
   template <class Q>

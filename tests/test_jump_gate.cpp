@@ -60,7 +60,8 @@ TEST(JumpGate, RejectsBadParametersAndKeepsBadInputBounded) {
   EXPECT_FALSE(g.ready());
   ASSERT_EQ(g.set_params({.rest_rate = 0.0}), ptp::Status::ok);
   const double inf = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(g.step(std::nan("")), 0.0);  // leaves rest: dropped
+  EXPECT_EQ(g.step(std::nan("")), 0.0);  // not a number: no rate, still at rest
+  EXPECT_EQ(g.step(inf), 0.0);           // leaves rest: dropped
   const double next = g.step(inf);       // in motion: passed on, clamped
   EXPECT_TRUE(std::isfinite(next));
   EXPECT_EQ(next, ptp::safe_limit<double>());

@@ -9,8 +9,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <complex>
+#include <limits>
+#include <random>
 #include <vector>
 
 #include "alloc_guard.hpp"
@@ -81,6 +84,61 @@ TYPED_TEST(NctfControllerTest, NctfVariantsAndComposition) {
     pid.reset();
   });
   EXPECT_EQ(n, 0u);
+}
+
+// A NaN velocity makes the NCT deviation NaN, and the PI takes a NaN input as absent
+// (safe_input: NaN -> 0): the command is the integral part and the integrator does not move.
+// Inf and absurd values are clamped; no input takes the command beyond the output limit.
+template <class T>
+class NctfFloatTest : public ::testing::Test {};
+using FloatTypes = ::testing::Types<double, float>;
+TYPED_TEST_SUITE(NctfFloatTest, FloatTypes);
+
+TYPED_TEST(NctfFloatTest, ANonFiniteVelocityHoldsTheIntegralAndNoInputPassesTheLimit) {
+  using T = TypeParam;
+  ptp::NctfControllerParams<5> p;
+  p.nct = small_nct();
+  p.pi = {.kp = 2.0, .ki_per_s = 50.0, .output_limit = 5.0, .sample_rate_hz = 5000.0};
+  ptp::NctfController<T, 5, ptp::nctf::ContinuousMotion> cm;
+  ASSERT_EQ(cm.set_params(p), ptp::Status::ok);
+  for (int k = 0; k < 20; ++k) (void)cm.step(T(3), T(0.1), T(0.2));
+  const T held = cm.pi().integral();
+  const T ui = cm.pi().integral_output();
+  ASSERT_NE(ui, T{});
+  const T nan = std::numeric_limits<T>::quiet_NaN();
+  const T inf = std::numeric_limits<T>::infinity();
+  EXPECT_EQ(cm.step(T(3), T(0.1), nan), ui);     // the PI's integral part: as if the deviation were 0
+  EXPECT_EQ(cm.pi().integral(), held);           // the integrator holds
+  EXPECT_EQ(cm.step(T(3), T(0.1), inf), T(-5));  // an infinite velocity: clamped, then saturated
+  EXPECT_EQ(cm.step(T(3), T(0.1), -inf), T(5));
+  EXPECT_TRUE(std::isfinite(static_cast<double>(cm.pi().integral())));
+
+  ptp::PidAntiWindup<T> pid, twin;
+  const ptp::PidAntiWindupParams pp{
+      .kp = 2.0, .ki_per_s = 1.0, .kd = 0.5, .output_limit = 10.0, .sample_rate_hz = 10.0};
+  ASSERT_EQ(pid.set_params(pp), ptp::Status::ok);
+  ASSERT_EQ(twin.set_params(pp), ptp::Status::ok);
+  for (int k = 0; k < 5; ++k) {
+    // a NaN velocity: the D term drops out, the same command as with velocity 0
+    EXPECT_EQ(pid.step(T(1.5), nan), twin.step(T(1.5), T{}));
+    EXPECT_EQ(pid.integral(), twin.integral());
+  }
+
+  // anything at all: the command stays finite and within the limit of the PI
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  const std::array<T, 7> odd{nan, inf, -inf, T(1e30), T(-1e30), std::numeric_limits<T>::max(), T{}};
+  for (int k = 0; k < 20000; ++k) {
+    const auto pick = [&](double scale) {
+      return k % 3 == 0 ? odd[static_cast<std::size_t>(rng() % odd.size())] : T(scale * uni(rng));
+    };
+    const T u = cm.step(pick(1e3), pick(10.0), pick(10.0));
+    ASSERT_TRUE(std::abs(static_cast<double>(u)) <= 5.0) << k << " " << u;
+    const T v = pid.step(pick(1e3), pick(10.0));
+    ASSERT_TRUE(std::abs(static_cast<double>(v)) <= 10.0) << k << " " << v;
+  }
+  EXPECT_TRUE(std::isfinite(static_cast<double>(cm.pi().integral())));
+  EXPECT_TRUE(std::isfinite(static_cast<double>(pid.integral())));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -50,6 +50,8 @@ TEST(ScalarTraitsFloat, NonFiniteDetectedAndClampedSafely) {
   EXPECT_FALSE(ptp::is_finite(-inf));
   EXPECT_FALSE(ptp::is_finite(static_cast<float>(inf)));
   EXPECT_EQ(ptp::clamp(nan, -1.0, 1.0), -1.0);  // NaN cannot slip through a limit
+  EXPECT_EQ(ptp::safe_input(nan), 0.0);         // a signal that is not a number counts as absent
+  EXPECT_EQ(ptp::safe_input(-inf), -ptp::safe_limit<double>());
   EXPECT_EQ(ptp::from_double<float>(1e300), std::numeric_limits<float>::max());
   EXPECT_EQ(ptp::from_double<float>(-1e300), std::numeric_limits<float>::lowest());
 }
@@ -81,7 +83,7 @@ TEST(ScalarTraitsFloat, BitPatternTestsAgreeWithTheFloatCompare) {
   std::uniform_int_distribution<std::uint32_t> bits;
   for (int i = 0; i < 200000; ++i) probes.push_back(std::bit_cast<float>(bits(rng)));
   for (const float v : probes) {
-    const float want = std::fabs(v) <= lim ? v : (v > 0.0f ? lim : -lim);
+    const float want = std::fabs(v) <= lim ? v : (v > 0.0f ? lim : (v < 0.0f ? -lim : 0.0f));
     ASSERT_EQ(std::bit_cast<std::uint32_t>(ptp::safe_input(v)), std::bit_cast<std::uint32_t>(want)) << v;
     ASSERT_EQ(ptp::abs_below_one(v), std::fabs(v) < 1.0f) << v;
     ASSERT_EQ(ptp::abs_below_one(static_cast<double>(v)), std::fabs(v) < 1.0f) << v;
@@ -143,7 +145,8 @@ TEST(ScalarTraitsFloat, SplitGivesFloorAndFraction) {
 
 // The ARMv6-M narrow dot product (three sums of 16 x 16 products, combined modulo 2^64) against
 // the narrow register's plain sum of 64-bit products: random Q15.16 taps and inputs with the
-// extremes mixed in, for short sums and for sums cut into groups (more than halves_group taps).
+// extremes mixed in, for short sums and for sums cut into groups (more than halves_group taps);
+// unrolled (-O2) and looped (-Os), odd and even tap counts.
 struct RawSum {  // the register's sum before rounding
   std::int64_t raw{0};
   [[nodiscard]] constexpr std::int64_t value() const { return raw; }
@@ -173,6 +176,10 @@ void expect_halves_equal_the_plain_sum(std::mt19937& rng) {
     const Q plain = ptp::detail::dot_in<Narrow>(w.data(), x.data(), std::make_index_sequence<N>{});
     const Q halves = ptp::detail::dot_halves<Narrow>(w.data(), x.data(), std::make_index_sequence<N>{});
     ASSERT_EQ(halves.raw(), plain.raw()) << "taps " << N << ", trial " << trial;
+    // the size-lean build's loop (-Os): the same sums
+    ASSERT_EQ((ptp::detail::dot_halves_looped<RawSum, N>(w.data(), x.data())), exact) << "taps " << N;
+    ASSERT_EQ((ptp::detail::dot_halves_looped<Narrow, N>(w.data(), x.data())).raw(), plain.raw())
+        << "taps " << N;
   }
 }
 TEST(ScalarDot, HalvesEqualThePlainSum) {
@@ -190,4 +197,5 @@ TEST(ScalarDot, HalvesEqualThePlainSum) {
   constexpr std::array<Q, 9> x{Q::from_raw(2 << 16), Q::from_raw(-4 << 16)};
   static_assert(ptp::detail::dot_halves<Narrow>(w.data(), x.data(), std::make_index_sequence<9>{}).raw() ==
                 (-4 << 16));
+  static_assert(ptp::detail::dot_halves_looped<Narrow, 9>(w.data(), x.data()).raw() == (-4 << 16));
 }

@@ -13,6 +13,8 @@ EXAMPLES = ["fw_fir_smc", "fw_learn_run", "fw_cm_nctf"]
 with open(os.path.join(os.path.dirname(__file__), "..", "examples", "firmware", "probes.csv")) as _f:
     _rows = [line.rstrip("\n").split(",", 2) for line in _f if line.strip() and not line.startswith("#")][1:]
 BLOCKS = [(p, label) for p, size, label in _rows if size == "yes"]  # the probe list of the firmware build
+STATIC = [("nctf", "CM-NCTF + notch (NCT 64)"), ("fir", "P + Fir<3,4> + SMC"),
+          ("ours", "P + FirIncrement<10,8> + tail + SMC")]
 
 
 def size(path):
@@ -51,6 +53,29 @@ def main():
         for c in CORES:
             f, r = size(rep(c, "probe_" + key))
             cells.append(f"{f - base[c][0]} / {r - base[c][1]}")
+        print(f"| {label} | " + " | ".join(cells) + " |")
+    print()
+    # the loops configured at compile time (fw_static.cpp: no set_params, no design math), and
+    # the M0+'s MinSizeRel build of firmware.lean.m0plus where it has run
+    lean = os.path.join(d, "firmware-m0plus-lean")
+    have_lean = os.path.exists(os.path.join(lean, "fw_static_ours.elf.size.txt"))
+    lean_head = " | m0plus MinSizeRel flash / RAM |" if have_lean else " |"
+    print("| configured at compile time (fw_static_*, minus fw_static_none) | " +
+          " | ".join(f"{c} flash / RAM" for c in CORES) + lean_head)
+    print("| --- |" + " --- |" * (len(CORES) + (1 if have_lean else 0)))
+    for key, label in STATIC:
+        cells = []
+        for c in CORES:
+            f, r = size(rep(c, "fw_static_" + key))
+            f0, r0 = size(rep(c, "fw_static_none"))
+            cells.append(f"{f - f0} / {r - r0}")
+        if have_lean:
+            if os.path.exists(os.path.join(lean, f"fw_static_{key}.elf.size.txt")):
+                f, r = size(os.path.join(lean, f"fw_static_{key}.elf.size.txt"))
+                f0, r0 = size(os.path.join(lean, "fw_static_none.elf.size.txt"))
+                cells.append(f"{f - f0} / {r - r0}")
+            else:
+                cells.append("-")
         print(f"| {label} | " + " | ".join(cells) + " |")
     print()
     print("empty image (vectors, startup, semihosting, the loop): " +

@@ -99,6 +99,8 @@ insert_table "$out/offsets.txt" docs/blocks.md ptp_offsets
 # firmware sizes: the ctest firmware builds (needs the arm toolchain)
 if command -v arm-none-eabi-g++ > /dev/null; then
   ctest --preset gcc-release -R 'firmware\.build\.[a-z0-9]+$' > /dev/null
+  # the M0+'s MinSizeRel build (firmware-m0plus-lean) of the size-lean path
+  ctest --preset gcc-release -R 'firmware\.count\.pfirsmc_ours\.m0plus$|firmware\.lean\.m0plus$' > /dev/null
   for d in build/gcc-release/tests/firmware-m0plus build/gcc-release/tests/firmware-m3 \
            build/gcc-release/tests/firmware-m4f build/gcc-release/tests/firmware-m7 \
            build/gcc-release/tests/firmware-m33; do
@@ -120,6 +122,8 @@ if command -v arm-none-eabi-g++ > /dev/null; then
     echo "kernel's resampling of the recorded NCT, which a firmware with a fixed table would not carry."
     echo "fw_cm_nctf runs its control step from RAM (PTP_HOT, docs/firmware.md): its RAM includes that code"
     echo "(2.1 KB on M3/M4F/M7, 4.4 KB on M0+, where flatten inlines more), and its flash holds the copy."
+    echo "The compile-time loops' last column is the M0+'s MinSizeRel (-Os) build, the size-lean path"
+    echo "(docs/firmware.md, \"The size-lean path\"; its instructions per step are in docs/benchmarks.md)."
     echo
     /usr/bin/python3 tools/firmware_sizes.py build/gcc-release/tests
   } > docs/firmware_sizes.md

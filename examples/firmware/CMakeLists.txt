@@ -77,7 +77,7 @@ endif()
 
 # Compile-time configuration (fw_static.cpp): CM-NCTF + notch, P + FIR + SMC, and the empty image
 # they are measured against (tests/firmware/static_config.cmake).
-foreach(v none nctf fir)
+foreach(v none nctf fir ours)
   fw_image(fw_static_${v} ${core_LD} fw_static.cpp)
   string(TOUPPER ${v} V)
   target_compile_definitions(fw_static_${v} PRIVATE $<$<NOT:$<STREQUAL:${v},none>>:PTP_STATIC_${V}=1>)

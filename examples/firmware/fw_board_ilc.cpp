@@ -5,7 +5,11 @@
 // samples, each followed by 40 samples at rest. The ILC's between-cycle update (O(N) with the
 // zero-phase band: on M4F ~22 000 instructions, more than one 5 kHz period) runs in the main loop
 // (ptp::ilc::Background: a second v^ buffer) while the interrupt keeps stepping; the interrupt
-// switches to the new v^ at the next cycle's begin_cycle().
+// switches to the new v^ at the next cycle's begin_cycle(). After cycle 4 the main loop retunes
+// the whole loop live (coefficients.hpp): it designs the P gain x1.25 in a staging loop and
+// publishes the loop's set through a ptp::Mailbox; the interrupt adopts it at cycle 5's start
+// (PositionLoop::adopt; the Background ILC's law stays with the main loop) and the ILC keeps its
+// memory. fw_learn_run does the same retune in place, so the cycles still compare bit for bit.
 //
 // The axis as a machine has it: its encoder is a 16-bit counter register that the interrupt
 // extends (ptp::EncoderCounter) into an absolute position in counts, and the axis works far
@@ -23,6 +27,7 @@
 #include <ptp/log_frame.hpp>
 #include <ptp/log_ring.hpp>
 #include <ptp/lookahead_queue.hpp>
+#include <ptp/mailbox.hpp>
 #include <ptp/p_control.hpp>
 #include <ptp/path_generator.hpp>
 #include <ptp/position_loop.hpp>
@@ -30,6 +35,7 @@
 
 #include <array>
 #include <cstdint>
+#include <initializer_list>
 
 #include "board/stm32f4_board.hpp"
 #include "board/stm32f4_regs.hpp"
@@ -44,6 +50,8 @@ constexpr double kCount = board::VirtualStage::count_m, kT = 1e-3,
                  kKp = 200.0 * kCount / board::VirtualStage::command_unit;
 constexpr std::size_t kCycle = 160, kPre = 20, kRest = 40;
 constexpr std::uint32_t kCycles = 8;
+constexpr std::uint32_t kRetuneCycle = 5;  // as fw_learn_run: P x1.25 from cycle 5 on
+constexpr double kRetuneGain = 1.25;
 // the encoder's count at the stage's zero: 2000 counts below 2^31, so the 2 mm move (4000 counts)
 // crosses the int32 wrap of the extended count and a wrap of the 16-bit register
 constexpr std::int64_t kOrigin = (std::int64_t{1} << 31) - 2000;
@@ -58,6 +66,9 @@ ptp::EncoderCounter<std::uint16_t> g_encoder;
 ptp::PathGenerator<3> g_move;  // planned in main(), stepped in the interrupt
 IlcLoop g_loop;
 IlcQueue g_queue;
+IlcLoop g_staging;                             // main(): the retune is designed here
+ptp::Mailbox<IlcLoop::Coefficients> g_retune;  // main() -> the interrupt, taken at a cycle's start
+volatile std::uint32_t g_retuned_cycle = 0;    // the cycle that began with the retuned loop
 fw::CountMetrics g_mm;
 volatile std::uint32_t g_sample = 0, g_cycle = 0;  // g_cycle: cycles begun
 volatile std::uint32_t g_overruns = 0;             // samples still running when the next update came
@@ -84,6 +95,8 @@ extern "C" void TIM2_IRQHandler() {
   if (k == 0) {  // a cycle boundary: adopt the finished update (O(1)), the reference from its start
     if (g_cycle >= kCycles) return;
     g_loop.block<1>().begin_cycle();
+    IlcLoop::Coefficients retuned;
+    if (g_retune.take(retuned) && ptp::is_ok(g_loop.adopt(retuned))) g_retuned_cycle = g_cycle + 1;
     g_move.restart();
     g_queue.prime(g_move.final_position() - ptp::Displacement::from_counts(4000));
     g_mm = fw::CountMetrics{};
@@ -125,13 +138,15 @@ int main() {
   fw::require(g_move.plan(ptp::Poly5Move{kPre * kT, 0.002, 0.015}, ptp::Position::from_counts(kOrigin),
                           {.counts_per_unit = 1.0 / kCount, .period = kT}),
               "the move's generator");
-  fw::require(g_loop.block<0>().set_params({.kp = kKp}), "P");
-  fw::require(g_loop.block<1>().set_params({.k = kKp,
-                                            .tau_samples = 5,
-                                            .cycle_samples = kCycle,
-                                            .cutoff_hz = 150.0,
-                                            .sample_rate_hz = 1000.0}),
-              "ILC");                // fw_learn_run's design
+  for (IlcLoop* l : {&g_loop, &g_staging}) {  // the live loop, and the staging copy for the retune
+    fw::require(l->block<0>().set_params({.kp = kKp}), "P");
+    fw::require(l->block<1>().set_params({.k = kKp,
+                                          .tau_samples = 5,
+                                          .cycle_samples = kCycle,
+                                          .cutoff_hz = 150.0,
+                                          .sample_rate_hz = 1000.0}),
+                "ILC");  // fw_learn_run's design
+  }
   board::control_timer_start(1000);  // 1 kHz
   std::uint32_t updates = 0, skipped = 0, longest = 0, reported = 0;
   auto& ilc = g_loop.block<1>();
@@ -148,6 +163,11 @@ int main() {
         longest = took > longest ? took : longest;
       } else {
         ++skipped;
+      }
+      if (reported + 1 == kRetuneCycle) {  // before the next cycle begins: publish the retune
+        fw::require(g_staging.block<0>().set_params({.kp = kKp * kRetuneGain}), "the retuned P");
+        g_retune.stage() = g_staging.coefficients();
+        g_retune.publish();
       }
       if (reported == 1 || reported == 4 || reported == kCycles) {
         char name[] = "ilc_cycle0";
@@ -170,6 +190,7 @@ int main() {
   }
   fw::metric("logged", logged);
   fw::metric("cycles", reported);
+  fw::metric("retuned_at_cycle", g_retuned_cycle);
   fw::metric("updates", updates);
   fw::metric("skipped", skipped);
   fw::metric("int32_wraps", g_int32_wraps);  // the extended count crossed 2^31 in every cycle

@@ -31,6 +31,11 @@ using T = fw::Scalar;
 constexpr double kCount = 0.5e-6, kU = 1.0 / 32768.0, kT = 1e-3, kKp = 200.0 * kCount / kU;
 constexpr std::size_t kCycle = 160, kPre = 20, kN1 = 10, kN2 = 8, kTaps = kN1 + kN2 + 1;
 constexpr int kCycles = 8;
+// the live retune of the whole learning loop (coefficients.hpp): from cycle 5 on the P gain is
+// 1.25 times the design's and the ILC keeps its memory; fw_board_ilc hands the same set to its
+// interrupt through a Mailbox, and its cycles must equal these
+constexpr int kRetuneCycle = 5;
+constexpr double kRetuneGain = 1.25;
 
 using IlcQueue = ptp::LookaheadQueue<T, 1, 0>;
 using IlcLoop = ptp::PositionLoop<T, IlcQueue, ptp::PControl<T>, ptp::Ilc<T, kCycle, 1>>;
@@ -57,6 +62,12 @@ void learn() {
     g_plant.reset(0.0);
     auto& ilc = g_ilc.block<1>();
     ilc.begin_cycle();
+    if (c == kRetuneCycle) {  // the retuned loop, designed in a staging copy, adopted whole
+      IlcLoop staging = g_ilc;
+      fw::require(staging.block<0>().set_params({.kp = kKp * kRetuneGain}), "the retuned P");
+      fw::require(g_ilc.adopt(staging.coefficients()), "the retune");
+      fw::metric("retuned_at_cycle", c);
+    }
     gen.restart();
     IlcQueue q;
     // the metrics from the positions in counts, as fw_board_ilc keeps them in its interrupt

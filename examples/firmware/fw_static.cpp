@@ -6,6 +6,8 @@
 // firmware.static_config.<core> checks nm for __aeabi_d* and the flash over the empty image).
 //   -DPTP_STATIC_NCTF: CM-NCTF with the conditional notch (NCT 64, PI, notch)
 //   -DPTP_STATIC_FIR:  P + Fir<3,4> + SMC in a PositionLoop
+//   -DPTP_STATIC_OURS: P + FirIncrement<10,8> + tail + SMC in a PositionLoop (the M0+'s
+//                      size-lean figure: tests/firmware/lean.cmake)
 //   neither:           the empty image (the same startup, loop and output)
 // The loop steps the controller on inputs made from integers (as an encoder and a DAC give them),
 // so nothing at run time converts from double either: the FIR loop takes ptp::Position counts.
@@ -14,6 +16,8 @@
 #include <ptp/position_loop.hpp>
 
 #include <cstdint>
+#include <tuple>
+#include <utility>
 
 #include "platform.hpp"
 #include "static_params.hpp"
@@ -24,7 +28,7 @@ using T = fw::Scalar;
 volatile std::int32_t g_source = 1;  // stands for the sensors: not foldable
 volatile std::int32_t g_sink = 0;
 
-#if defined(PTP_STATIC_NCTF) || defined(PTP_STATIC_FIR)
+#if defined(PTP_STATIC_NCTF) || defined(PTP_STATIC_FIR) || defined(PTP_STATIC_OURS)
 // a count of 1/1024 of the unit, in T without any double
 template <class S>
 S from_counts(std::int32_t c) noexcept {
@@ -50,17 +54,29 @@ std::int32_t step(std::int32_t k, std::int32_t noise) noexcept {
   const std::int32_t x = ref - 40 + noise;               // the measured position
   return to_counts<T>(g_ctl.step(from_counts<T>(ref - x), T{}, from_counts<T>(noise)));
 }
-#elif defined(PTP_STATIC_FIR)
+#elif defined(PTP_STATIC_FIR) || defined(PTP_STATIC_OURS)
+#if defined(PTP_STATIC_FIR)
 using Queue = ptp::LookaheadQueue<T, 3, 4>;
 using Loop = ptp::PositionLoop<T, Queue, ptp::PControl<T>, ptp::Fir<T, 3, 4>, ptp::SlidingMode<T> >;
-consteval Loop make_loop() {
+#define PTP_STATIC_LOOP_PARAMS fw::tuned::kP, fw::tuned::kFir, fw::tuned::kSmc
+#else
+using Queue = ptp::LookaheadQueue<T, 11, 8>;
+using Loop = ptp::PositionLoop<T, Queue, ptp::PControl<T>, ptp::FirIncrement<T, 10, 8>, ptp::OnePoleTail<T>,
+                               ptp::SlidingMode<T> >;
+#define PTP_STATIC_LOOP_PARAMS fw::tuned::kP, fw::tuned::kFirInc, fw::tuned::kTail, fw::tuned::kSmc
+#endif
+// block I of the loop from the I-th parameter set, at compile time (an invalid one does not compile)
+template <class Tuple, std::size_t... I>
+consteval Loop make_loop_from(const Tuple& p, std::index_sequence<I...>) {
   Loop l;
-  ptp::require_configured(l.block<0>().set_params(fw::tuned::kP));
-  ptp::require_configured(l.block<1>().set_params(fw::tuned::kFir));
-  ptp::require_configured(l.block<2>().set_params(fw::tuned::kSmc));
+  (ptp::require_configured(l.template block<I>().set_params(std::get<I>(p))), ...);
   return l;
 }
-constinit Loop g_loop = make_loop();
+template <class... P>
+consteval Loop make_loop(const P&... p) {
+  return make_loop_from(std::tuple<P...>(p...), std::index_sequence_for<P...>{});
+}
+constinit Loop g_loop = make_loop(PTP_STATIC_LOOP_PARAMS);
 constinit Queue g_queue{};
 std::int32_t step(std::int32_t k, std::int32_t noise) noexcept {
   (void)g_queue.push(ptp::Position::from_counts((k & 1023) < 512 ? std::int32_t{4} : std::int32_t{0}));

@@ -7,7 +7,9 @@
 #pragma once
 
 #include <ptp/fir.hpp>
+#include <ptp/fir_increment.hpp>
 #include <ptp/nctf_controller.hpp>
+#include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
 #include <ptp/sliding_mode.hpp>
 
@@ -50,5 +52,11 @@ inline constexpr ptp::NctfControllerParams<kNctPoints> kNctf{
 inline constexpr ptp::PControlParams kP{.kp = 200.0 * 0.5e-6 * 32768.0};
 inline constexpr ptp::FirParams<7> kFir{.w = {0.0213, -0.1182, 0.4031, 0.8813, -0.6274, 0.3109, -0.0539}};
 inline constexpr ptp::SlidingModeParams kSmc{.lambda_per_sample = 1.0, .delta = 8.0, .f_max = 0.05};
+// ours: FirIncrement<10,8> on the reference's increments and its one-pole tail (the fit of
+// docs/paper1.md, in command per count of increment)
+inline constexpr ptp::FirIncrementParams<18> kFirInc{
+    .c = {1.47e-3, -3.86e-3, 4.27e-3, -2.24e-3, 0.37e-3, 1.25e-3, 1.62e-3, 1.0e-3, 0.1e-3, -0.87e-3, -1.12e-3,
+          0.63e-3, 4.76e-3, 7.4e-3, 5.0e-3, -1.14e-3, -6.76e-3, 3.57e-3}};
+inline constexpr ptp::OnePoleTailParams kTail{.pole = 0.951229425, .gain = 1.07e-3};
 
 }  // namespace fw::tuned

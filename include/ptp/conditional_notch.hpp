@@ -145,7 +145,7 @@ class ConditionalNotch {
     return e.status;
   }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   constexpr void reset() noexcept {
     s1_ = s2_ = T{};
     active_ = false;

@@ -113,7 +113,7 @@ class Fir {
     return cx::fabs(sum) > 1e-9 * l1 ? Status::warn_dc_removed : e.status;
   }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   constexpr void reset() noexcept { out_ = T{}; }
   /// What the step multiplies: c_1 ... c_{N1+N2-1} on the increments d(k - N1 + 2) ... d(k + N2).
   [[nodiscard]] constexpr const std::array<T, (taps > 1 ? taps - 1 : 1)>& increment_weights() const noexcept {

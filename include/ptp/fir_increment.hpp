@@ -73,7 +73,7 @@ class FirIncrement {
     return e.status;
   }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   constexpr void reset() noexcept { out_ = T{}; }
   /// What the step multiplies: c_j on the increments d(k - N1 + 1) ... d(k + N2).
   [[nodiscard]] const std::array<T, taps>& increment_weights() const noexcept { return k_.c; }

@@ -156,7 +156,7 @@ class Ilc {
     diag_.accept();
     return e.status;
   }
-  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   [[nodiscard]] bool ready() const noexcept { return ready_; }
 
   /// This block's learning law, for a live block's adopt() (not valid until set_params succeeded).

@@ -64,7 +64,7 @@ class JumpGate {
     return e.status;
   }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   /// At rest: the next rate that is not rest is dropped.
   constexpr void reset() noexcept {
     at_rest_ = true;

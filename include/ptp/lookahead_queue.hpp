@@ -69,7 +69,7 @@ class LookaheadQueue {
     if (is_usable(s)) prime(current());
     return s;
   }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return scale_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return scale_.last_error(); }
   [[nodiscard]] constexpr const Scale& scale() const noexcept { return scale_; }
 
   /// The axis at rest at x0: every position x0, every increment 0.

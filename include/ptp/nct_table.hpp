@@ -97,7 +97,7 @@ class NctTable {
     diag_.accept();
     return e.status;
   }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
   [[nodiscard]] double alpha() const noexcept { return alpha_; }
 

@@ -121,7 +121,7 @@ class NctfController {
     diag_.accept();
     return s;
   }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
   constexpr void reset() noexcept {
     pi_.reset();

@@ -71,7 +71,7 @@ class OnePoleTail {
     return e.status;
   }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   constexpr void reset() noexcept { q_ = T{}; }
 
   /// This block's coefficients, for a live block's adopt() (not valid until set_params succeeded).

@@ -76,7 +76,7 @@ class PControl {
   }
   constexpr void reset() noexcept { out_ = T{}; }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
 
   /// This block's coefficients, for a live block's adopt() (not valid until set_params succeeded).
   [[nodiscard]] constexpr Coefficients coefficients() const noexcept { return detail::stamp(k_, ready_); }

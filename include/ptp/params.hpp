@@ -168,20 +168,31 @@ template <Scalar T, class P, std::size_t N>
 }
 
 /// The diagnostic state every block keeps: the last rejected parameter (status ok when none).
+/// All zero while there is none, so a constinit block's diagnostics add nothing to the flash
+/// image (its state can sit in .bss; ErrorInfo's own defaults are "" and -1).
 class ParamDiagnostics {
  public:
   /// Record a rejection, forward it to the error hook and return its status.
   constexpr Status reject(const ErrorInfo& e) noexcept {
-    last_ = e;
+    status_ = e.status;
+    where_ = e.where;
+    field_ = e.field;
+    index_plus_1_ = e.index + 1;
     return report(e);
   }
-  constexpr void accept() noexcept { last_ = ErrorInfo{}; }
+  constexpr void accept() noexcept { *this = ParamDiagnostics{}; }
   /// The last rejected parameter: block, field, element and status (status ok: none since the
   /// last accepted set).
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return last_; }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept {
+    return ErrorInfo{status_, where_ != nullptr ? where_ : "", field_ != nullptr ? field_ : "",
+                     index_plus_1_ - 1};
+  }
 
  private:
-  ErrorInfo last_{};
+  Status status_{Status::ok};
+  const char* where_{nullptr};
+  const char* field_{nullptr};
+  int index_plus_1_{0};
 };
 
 }  // namespace ptp

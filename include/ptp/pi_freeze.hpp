@@ -90,7 +90,7 @@ class PiFreeze {
     diag_.accept();
     return e.status;
   }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
   constexpr void reset() noexcept {
     integral_ = x_last_ = T{};

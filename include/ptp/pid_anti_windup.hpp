@@ -93,7 +93,7 @@ class PidAntiWindup {
     return e.status;
   }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   constexpr void reset() noexcept { integral_ = out_ = e_last_ = v_last_ = T{}; }
 
   /// This block's gains, for another instance's adopt() (invalid until set_params succeeded).

@@ -261,7 +261,11 @@ class CountScale {
   using Params = CountScaleParams;
   static constexpr Units units = U;
 
-  constexpr CountScale() noexcept { (void)set_params(Params{}); }
+  /// Units::counts keeps no scale at all: its default state is zero (a constinit queue sits in
+  /// .bss, not in the flash image's .data).
+  constexpr CountScale() noexcept {
+    if constexpr (U == Units::scaled) (void)set_params(Params{});
+  }
   /// Thread level. Units::counts takes units_per_count = 1 only (invalid_parameter otherwise);
   /// a fixed-point T refuses a scale it cannot apply (out_of_range: a count of 2^(31-F) units or
   /// more, or below 2^-(62-F) units).
@@ -271,7 +275,9 @@ class CountScale {
     if (is_ok(e.status) && U == Units::counts && p.units_per_count != 1.0)
       e = field_error<Params>(Status::invalid_parameter, "units_per_count");
     if (is_error(e.status)) return diag_.reject(e);
-    if constexpr (scalar_traits<T>::is_fixed) {
+    if constexpr (U == Units::counts) {
+      // nothing to keep: the conversion is fixed
+    } else if constexpr (scalar_traits<T>::is_fixed) {
       // units_per_count 2^F = M 2^-e with M in [2^30, 2^31)
       detail::ScaleFactor f;
       if (!detail::scale_factor(p.units_per_count * detail::pow2(T::frac_bits), f))
@@ -286,12 +292,14 @@ class CountScale {
     } else {
       per_count_ = static_cast<T>(p.units_per_count);
     }
-    p_ = p;
+    if constexpr (U == Units::scaled) units_per_count_ = p.units_per_count;
     diag_.accept();
     return Status::ok;
   }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
-  [[nodiscard]] constexpr const Params& params() const noexcept { return p_; }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr Params params() const noexcept {
+    return U == Units::counts ? Params{} : Params{.units_per_count = units_per_count_};
+  }
 
   /// d in the loop's position unit. Interrupt.
   [[nodiscard]] PTP_CLANG_INLINE constexpr T to_units(Displacement d, bool& saturated) const noexcept {
@@ -371,9 +379,9 @@ class CountScale {
   }
 
  private:
-  Params p_{};
-  T per_count_{};                 // floating point
-  detail::ScaleFactor factor_{};  // fixed point
+  double units_per_count_{0.0};       // Units::scaled
+  T per_count_{};                     // floating point, Units::scaled
+  detail::ScaleFactor factor_{0, 0};  // fixed point, Units::scaled
   enum class Fast : std::uint8_t { none, product, shift };
   Fast fast_{Fast::none};  // fixed point, Units::scaled: the Q16.16 path, and how
   int shift_{0};

@@ -117,7 +117,7 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
     diag_.accept();
     return e.status;
   }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   /// True when every block that can be configured is (each block's ready()): a loop with a block
   /// left unconfigured steps that block's zero coefficients. Interrupt or thread level.
   [[nodiscard]] constexpr bool ready() const noexcept {

@@ -59,7 +59,7 @@ class PositionRate {
     return Status::ok;
   }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   /// The next step's difference is taken as zero.
   constexpr void reset() noexcept { primed_ = false; }
 

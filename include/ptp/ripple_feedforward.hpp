@@ -123,7 +123,7 @@ class RippleFeedforward {
     return e.status;
   }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   /// The phase is taken again from the next step's position.
   constexpr void reset() noexcept {
     out_ = T{};

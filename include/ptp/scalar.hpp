@@ -210,34 +210,65 @@ inline void halves_barrier(std::uint32_t& hh, std::uint64_t& mid, std::uint64_t&
   (void)hh, (void)mid, (void)ll;
 #endif
 }
-/// The sum into A (the narrow register: its value() rounds and saturates); a test's A may
-/// return the raw sum itself.
-template <class A, class T, std::size_t... I>
-constexpr auto dot_halves(const T* w, const T* x, std::index_sequence<I...>) noexcept {
-  static_assert(sizeof(typename T::storage_type) == 4, "ptp::dot: int32 raw values");
-  std::uint32_t hh = 0;  // sum ah bh, modulo 2^32
-  std::uint64_t mid = 0, ll = 0;
-  const auto tap = [&](std::int32_t a, std::int32_t b) {
+/// The three sums and one tap's contribution to them.
+struct HalvesSum {
+  std::uint32_t hh{0};  // sum ah bh, modulo 2^32
+  std::uint64_t mid{0}, ll{0};
+  constexpr void tap(std::int32_t a, std::int32_t b) noexcept { add_tap(hh, mid, ll, a, b); }
+  // always inlined: as a call GCC 12 kept it out of line in the 18-tap -O2 step (M0+: 6 more
+  // instructions per step)
+  [[gnu::always_inline]] static constexpr void add_tap(std::uint32_t& s_hh, std::uint64_t& s_mid,
+                                                       std::uint64_t& s_ll, std::int32_t a,
+                                                       std::int32_t b) noexcept {
     const std::int32_t ah = a >> 16, bh = b >> 16;  // arithmetic shift (C++20)
     const std::uint32_t al = static_cast<std::uint32_t>(a) & 0xFFFFu;
     const std::uint32_t bl = static_cast<std::uint32_t>(b) & 0xFFFFu;
     const std::int32_t m1 = ah * static_cast<std::int32_t>(bl);  // |.| < 2^31
     const std::int32_t m2 = static_cast<std::int32_t>(al) * bh;
     const std::uint32_t l = al * bl;
-    hh += static_cast<std::uint32_t>(ah * bh);  // |.| <= 2^30
-    mid += static_cast<std::uint64_t>(std::int64_t{m1});
-    mid += static_cast<std::uint64_t>(std::int64_t{m2});
-    ll += l;
-  };
+    s_hh += static_cast<std::uint32_t>(ah * bh);  // |.| <= 2^30
+    s_mid += static_cast<std::uint64_t>(std::int64_t{m1});
+    s_mid += static_cast<std::uint64_t>(std::int64_t{m2});
+    s_ll += l;
+  }
+  /// The sum into A (the narrow register: its value() rounds and saturates); a test's A may
+  /// return the raw sum itself.
+  template <class A>
+  [[nodiscard]] constexpr auto value() const noexcept {
+    A acc;
+    acc.raw = static_cast<std::int64_t>((std::uint64_t{hh} << 32) + (mid << 16) + ll);  // modulo 2^64
+    return acc.value();
+  }
+};
+/// Unrolled: straight-line code for every tap (-O2).
+template <class A, class T, std::size_t... I>
+constexpr auto dot_halves(const T* w, const T* x, std::index_sequence<I...>) noexcept {
+  static_assert(sizeof(typename T::storage_type) == 4, "ptp::dot: int32 raw values");
+  // the three sums as locals: a HalvesSum object here cost GCC 12 22 more instructions per
+  // 18-tap step on the M0+ (its fields kept in memory across the barriers)
+  std::uint32_t hh = 0;
+  std::uint64_t mid = 0, ll = 0;
+  const auto tap = [&](std::int32_t a, std::int32_t b) { HalvesSum::add_tap(hh, mid, ll, a, b); };
   if constexpr (sizeof...(I) <= halves_group)
     (tap(w[I].raw(), x[I].raw()), ...);
   else
     ((tap(w[I].raw(), x[I].raw()),
       ((I + 1) % halves_group == 0 && !std::is_constant_evaluated()) ? halves_barrier(hh, mid, ll) : void()),
      ...);
-  A acc;
-  acc.raw = static_cast<std::int64_t>((std::uint64_t{hh} << 32) + (mid << 16) + ll);  // modulo 2^64
-  return acc.value();
+  return HalvesSum{hh, mid, ll}.template value<A>();
+}
+/// The same sums in a loop of two taps per pass: what dot() takes under -Os (the size-lean
+/// build, docs/firmware.md), where the unrolled taps would be N calls or N copies.
+template <class A, std::size_t N, class T>
+constexpr auto dot_halves_looped(const T* w, const T* x) noexcept {
+  static_assert(sizeof(typename T::storage_type) == 4, "ptp::dot: int32 raw values");
+  HalvesSum s;
+  for (std::size_t i = 0; i + 1 < N; i += 2) {  // two taps per pass: half the loop's overhead
+    s.tap(w[i].raw(), x[i].raw());
+    s.tap(w[i + 1].raw(), x[i + 1].raw());
+  }
+  if constexpr (N % 2 != 0) s.tap(w[N - 1].raw(), x[N - 1].raw());
+  return s.template value<A>();
 }
 template <class T, std::size_t... I>
 constexpr T dot_fp(const T* w, const T* x, std::index_sequence<I...>) noexcept {
@@ -262,8 +293,13 @@ template <std::size_t N, Scalar T>
           return detail::dot_pairs<Narrow, N>(w, x, std::make_index_sequence<N / 2 - 1>{});
 #endif
 #if defined(__ARM_ARCH_6M__)
-      if constexpr (sizeof(typename T::storage_type) == 4)
+      if constexpr (sizeof(typename T::storage_type) == 4) {
+#if defined(__OPTIMIZE_SIZE__)
+        return detail::dot_halves_looped<Narrow, N>(w, x);
+#else
         return detail::dot_halves<Narrow>(w, x, std::make_index_sequence<N>{});
+#endif
+      }
 #endif
       return detail::dot_in<Narrow>(w, x, std::make_index_sequence<N>{});
     }
@@ -379,7 +415,9 @@ template <int E, bool Below>
   return Below ? mag2 < limit2 : mag2 <= limit2;
 }
 }  // namespace detail
-/// Clamp a signal into +-safe_limit<T>() (NaN maps to -limit: defined, and finite). The common
+/// Clamp a signal into +-safe_limit<T>(). NaN maps to 0: a measurement that is not a number
+/// counts as absent, so a PI holds its integral and a D term drops out, where -limit would
+/// command full scale. The common
 /// case costs one compare and a branch: |v| <= limit (NaN fails it) for floating point; for
 /// fixed point only min() lies below -limit = -max(). The rare path stays inline: as a call it
 /// made the caller save registers on every step.
@@ -400,7 +438,8 @@ template <Scalar T>
       if (mag <= safe_limit<T>()) [[likely]]
         return v;
     }
-    return v > T{0} ? safe_limit<T>() : -safe_limit<T>();  // beyond the limit, or NaN
+    // beyond the limit; NaN fails both compares (the rare path only: no cost in the common one)
+    return v > T{0} ? safe_limit<T>() : (v < T{0} ? -safe_limit<T>() : T{});
   }
 }
 /// |v| < 1, false for NaN. For float one integer compare of the bit pattern (see

@@ -79,7 +79,7 @@ class SensorGuard {
     diag_.accept();
     return e.status;
   }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
   /// Forget the last accepted reading: the next valid reading inside the travel is accepted.
   constexpr void reset() noexcept {

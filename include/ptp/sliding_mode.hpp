@@ -86,7 +86,7 @@ class SlidingMode {
     return e.status;
   }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
-  [[nodiscard]] constexpr const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   /// Forget the previous sample: the next step's difference is taken as zero.
   constexpr void reset() noexcept {
     primed_ = false;

@@ -88,7 +88,7 @@ class ZeroPhaseLowpass {
     return e.status;
   }
   [[nodiscard]] bool ready() const noexcept { return ready_; }
-  [[nodiscard]] const ErrorInfo& last_error() const noexcept { return diag_.last_error(); }
+  [[nodiscard]] ErrorInfo last_error() const noexcept { return diag_.last_error(); }
   [[nodiscard]] bool enabled() const noexcept { return enabled_; }
 
   /// Filter n samples in place, forward then backward; `at(i)` returns a T& to sample i.

@@ -9,7 +9,9 @@
 # MODE=torn (fw_board_torn, the same hand-over without the mailbox): torn sets are seen, which
 #   shows that the checksum test of MODE=mailbox can fail.
 # MODE=ilc (fw_board_ilc): P + ILC in the interrupt, the ILC update in the main loop: every cycle
-#   updated and adopted, the extended count through its int32 wrap in every cycle, and the cycles'
+#   updated and adopted, the extended count through its int32 wrap in every cycle, the whole loop
+#   retuned live at cycle 5 (P x1.25 through a Mailbox, the ILC's memory kept: cycle 8's error
+#   below cycle 4's), and the cycles'
 #   metrics equal to fw_learn_run's in-place learning at the count's origin (HOST: its host
 #   build, of the image's scalar type). With TUNE (ptp_tune) the last cycle's log from USART2 is decoded
 #   and fitted by `ptp_tune fir` (paper 1's Table 2 from the board): every frame arrives, the
@@ -69,7 +71,20 @@ if(MODE STREQUAL "ilc")
   if(NOT wraps EQUAL 8)
     string(APPEND fail " the extended count crossed its int32 wrap ${wraps} times (want once per cycle, 8);")
   endif()
+  value(retuned_at_cycle retuned)
+  if(NOT retuned EQUAL 5)
+    string(APPEND fail " the live retune (P x1.25 through the mailbox) began cycle ${retuned} (want 5);")
+  endif()
+  # the ILC kept its memory through the retune: the last cycle's error is below cycle 4's
+  value(ilc_cycle4.max_err_nm err4)
+  value(ilc_cycle8.max_err_nm err8)
+  if(NOT err8 LESS err4)
+    string(APPEND fail " cycle 8's error ${err8} nm not below cycle 4's ${err4} nm after the retune;")
+  endif()
   execute_process(COMMAND ${HOST} RESULT_VARIABLE hrc OUTPUT_VARIABLE host_text)
+  if(NOT host_text MATCHES "retuned_at_cycle 5\n")
+    string(APPEND fail " the host build did not retune at cycle 5;")
+  endif()
   string(REGEX MATCHALL "ilc_cycle[0-9]\\.[a-z_]+ -?[0-9]+" want "${host_text}")
   string(REGEX MATCHALL "ilc_cycle[0-9]\\.[a-z_]+ -?[0-9]+" got "${out}")
   if(NOT hrc EQUAL 0 OR NOT want)
