@@ -11,8 +11,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <string>
 #include <vector>
+
+#include <sys/wait.h>
 
 #include <ptp/fir_increment.hpp>
 #include <ptp/friction_feedforward.hpp>
@@ -649,6 +652,130 @@ TEST(TuneCli, DecodesALogStream) {
   std::ifstream log(err);
   const std::string text((std::istreambuf_iterator<char>(log)), {});
   EXPECT_NE(text.find("1 damaged, 1 missing, 49 rows"), std::string::npos) << text;
+}
+
+// Issue 35's silent cases, one row each: the malformed input, the exit code it must get (2: bad
+// input, 3: a result no block would accept, never written), and the words of its message. All but
+// two rows (the 1e300 gains and the table number, refused before too) exited 0 before, ran into
+// UB (--from 1e30) or wrote a file.
+struct BadRun {
+  std::string name;     // the case
+  std::string args;     // after "ptp_tune"; IN, OUT and DIR are replaced by paths
+  int rc;               // the exit status it must get
+  std::string message;  // a part of its stderr
+};
+TEST(TuneCli, EveryMalformedInputFailsNamingItAndWritesNothing) {
+  const fs::path dir = tmp("x").parent_path();
+  const auto put = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const paper1::Setup s;
+  const auto frf = [&](double f_lo, double f_hi, int n, double mag_sign) {
+    std::string text = "freq_hz,magnitude,phase_rad\n";
+    for (int i = 0; i < n; ++i) {
+      const double f = f_lo + (f_hi - f_lo) * i / std::max(1, n - 1);
+      const auto g = ptp::sim::linear_stage_frf(s.plant, f);
+      text += std::to_string(f) + "," + std::to_string(mag_sign * g.magnitude * paper1::kU / paper1::kCount) +
+              "," + std::to_string(g.phase_rad) + "\n";
+    }
+    return text;
+  };
+  put("frf3.csv", frf(0.5, 1.5, 3, 1.0));
+  put("frf_neg.csv", frf(1.0, 400.0, 50, -1.0));
+  put("frf_nyq.csv", frf(1.0, 900.0, 50, 1.0));  // 900 Hz beyond 500 Hz at 1 kHz
+  put("frf_ok.csv", frf(1.0, 400.0, 50, 1.0));
+  put("sweep_all_osc.csv", "kp,current_pp_A\n0.1,9\n0.2,9\n0.4,9\n");
+  put("sweep_huge.csv", "kp,current_pp_A\n1e299,0.1\n1e300,9\n");
+  {
+    std::string cycle = "xr,vhat\n";
+    for (int k = 0; k < 200; ++k)
+      cycle += std::to_string(k < 50 ? 0.0 : (k < 150 ? (k - 50) * 40.0 : 4000.0)) + "," +
+               (k % 7 == 3 ? "1e300" : "-1e300") + "\n";
+    put("cycle_huge.csv", cycle);
+  }
+  // log streams: a header naming a column twice, and a record holding NaN
+  const auto stream = [&](const std::string& name, const char* columns, float v) {
+    std::vector<std::uint8_t> bytes;
+    std::array<std::uint8_t, ptp::log::max_frame_size(64)> buf{};
+    std::uint16_t seq = 0;
+    const auto add = [&](std::size_t n) {
+      bytes.insert(bytes.end(), buf.begin(), buf.begin() + static_cast<long>(n));
+    };
+    add(ptp::log::encode_header(seq++, columns, buf.data(), buf.size()));
+    for (int k = 0; k < 5; ++k)
+      add(ptp::log::encode_record<2>(seq++, {1.0f, k == 2 ? v : 2.0f}, buf.data(), buf.size()));
+    std::ofstream(dir / name, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    return (dir / name).string();
+  };
+  stream("dup.bin", "a,a", 2.0f);
+  stream("nan.bin", "a,b", std::numeric_limits<float>::quiet_NaN());
+  stream("ok.bin", "a,b", 2.0f);
+  const fs::path step = write_step_record();
+  put("twice.machine", "loop.rate_hz = 5000\nloop.rate_hz = 1000\n");
+  put("neg.machine", "loop.rate_hz = 5000\nplant.current_limit = -6\n");
+
+  const std::vector<BadRun> runs = {
+      {"a mistyped option", "nct --in STEP --out OUT --chrod 50", 2, "unknown option --chrod"},
+      {"an option given twice", "nct --in STEP --out OUT --chord 50 --chord 60", 2, "--chord given twice"},
+      {"a window start beyond any count (was UB)", "fir --in DIR/cycle_huge.csv --out OUT --from 1e30", 2,
+       "--from 1e30: must be a whole number"},
+      {"a fractional tap count", "fir --in DIR/cycle_huge.csv --out OUT --n1 2.5", 2, "--n1 2.5"},
+      {"a learned signal near 1e300", "fir --in DIR/cycle_huge.csv --out OUT", 3, "nothing written"},
+      {"every gain of the sweep oscillates",
+       "pi --in DIR/sweep_all_osc.csv --out OUT --K 1 --alpha 50 --us 6", 2,
+       "oscillates at every gain tried"},
+      {"gains near 1e300", "pi --in DIR/sweep_huge.csv --out OUT --K 1 --alpha 50 --us 6", 2,
+       "gains: inconsistent"},
+      {"a 3-point FRF at 0.5-1.5 Hz", "ilc --in DIR/frf3.csv --out OUT --kp 1", 2, "at least 8 points"},
+      {"negative magnitudes", "ilc --in DIR/frf_neg.csv --out OUT --kp 1", 2, "magnitude > 0"},
+      {"frequencies beyond Nyquist", "ilc --in DIR/frf_nyq.csv --out OUT --kp 1", 2, "Nyquist"},
+      {"a sample period of 0", "ilc --in DIR/frf_ok.csv --out OUT --kp 1 --period 0", 2, "--period 0"},
+      {"a table number beyond the stream", "decode --in DIR/ok.bin --out OUT --table 1e30", 2,
+       "--table 1e30"},
+      {"an output in a missing directory", "decode --in DIR/ok.bin --out DIR/missing/x.csv", 2,
+       "cannot write"},
+      {"a column named twice", "decode --in DIR/dup.bin --out OUT", 2, "names column 'a' twice"},
+      {"a NaN in the log", "decode --in DIR/nan.bin --out OUT", 2, "column 'b' is nan"},
+      {"a report in a missing directory", "nct --in STEP --out OUT --report DIR/missing/r.md", 2,
+       "cannot write"},
+      {"a machine file with a key twice", "nct --in STEP --out OUT --machine DIR/twice.machine", 2,
+       "given twice"},
+      {"a negative current limit",
+       "pi --in DIR/sweep_all_osc.csv --out OUT --K 1 --alpha 50 --machine DIR/neg.machine", 2,
+       "plant.current_limit must be > 0 A"},
+  };
+  const auto replace = [](std::string text, const std::string& from, const std::string& to) {
+    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+      text.replace(at, from.size(), to);
+    return text;
+  };
+  for (const BadRun& r : runs) {
+    const fs::path out = dir / "out.hpp", err = dir / "err.txt";
+    fs::remove(out);
+    std::string args =
+        replace(replace(replace(r.args, "OUT", out.string()), "STEP", step.string()), "DIR", dir.string());
+    const int status =
+        std::system((std::string(PTP_TUNE_EXE) + " " + args + " > /dev/null 2> " + err.string()).c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << r.name;
+    std::ifstream e(err);
+    const std::string text((std::istreambuf_iterator<char>(e)), {});
+    EXPECT_EQ(WEXITSTATUS(status), r.rc) << r.name << ": " << text;
+    EXPECT_NE(text.find(r.message), std::string::npos) << r.name << ": " << text;
+    EXPECT_FALSE(fs::exists(out)) << r.name << ": a file was written";
+  }
+  // the well-formed inputs of the same kind pass (the checks refuse only what they name)
+  const fs::path out = dir / "good.hpp";
+  EXPECT_EQ(std::system((std::string(PTP_TUNE_EXE) + " decode --in " + (dir / "ok.bin").string() + " --out " +
+                         out.string() + " > /dev/null 2>&1")
+                            .c_str()),
+            0);
+  EXPECT_EQ(
+      std::system((std::string(PTP_TUNE_EXE) + " ilc --in " + (dir / "frf_ok.csv").string() + " --out " +
+                   out.string() + " --kp " + std::to_string(s.kp_units()) + " > /dev/null 2>&1")
+                      .c_str()),
+      0);
 }
 
 }  // namespace

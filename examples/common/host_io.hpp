@@ -43,6 +43,14 @@ class ParamSet {
       err = where + ": empty key or value in '" + s + "'";
       return false;
     }
+    // a key twice in one file is a mistake, never a silent "the last one wins"; --set (and the
+    // demos' own overrides) may replace a file's value
+    const auto source = [](const std::string& w) { return w.substr(0, w.rfind(':')); };
+    if (const auto it = values_.find(k); it != values_.end() && where.find(':') != std::string::npos &&
+                                         source(it->second.second) == source(where)) {
+      err = where + ": '" + k + "' given twice (first at " + it->second.second + ")";
+      return false;
+    }
     values_[k] = {v, where};
     return true;
   }

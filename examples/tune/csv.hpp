@@ -3,6 +3,7 @@
 // problem is reported with its line and column; nothing is guessed.
 #pragma once
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -118,6 +119,7 @@ class Header {
     return *this;
   }
   Header& num(const std::string& type_name, double v, const std::string& comment = "") {
+    if (!std::isfinite(v) && bad_.empty()) bad_ = type_name;
     char b[64];
     std::snprintf(b, sizeof b, "%.17g", v);
     s_ << "inline constexpr double " << type_name << " = " << b << ";"
@@ -125,7 +127,32 @@ class Header {
     return *this;
   }
   [[nodiscard]] std::string text() const { return s_.str(); }
+  /// The first constant or line whose value is not finite ("" when every one is): a header
+  /// that holds one does not compile, or configures nothing usable, so write() refuses it.
+  [[nodiscard]] std::string non_finite() const {
+    if (!bad_.empty()) return bad_;
+    std::istringstream in(s_.str());
+    std::string l;
+    while (std::getline(in, l)) {
+      const std::string code = l.substr(0, l.find("//"));
+      for (const char* tok : {"nan", "inf"}) {
+        for (std::size_t at = code.find(tok); at != std::string::npos; at = code.find(tok, at + 1)) {
+          const bool left =
+              at == 0 || !(std::isalnum(static_cast<unsigned char>(code[at - 1])) || code[at - 1] == '_');
+          const std::size_t e = at + 3;
+          const bool right =
+              e >= code.size() || !(std::isalnum(static_cast<unsigned char>(code[e])) || code[e] == '_');
+          if (left && right) return l;
+        }
+      }
+    }
+    return "";
+  }
   bool write(const std::string& path, std::string& err) const {
+    if (const std::string bad = non_finite(); !bad.empty()) {
+      err = path + ": not written: the result is not finite (" + bad + ")";
+      return false;
+    }
     const std::string tmp = path + ".tmp";
     {
       std::ofstream o(tmp);
@@ -144,6 +171,7 @@ class Header {
 
  private:
   std::ostringstream s_;
+  std::string bad_;
 };
 
 }  // namespace tune

@@ -106,20 +106,46 @@ std::string data_dir() {
   return PTP_SOURCE_DIR;
 }
 
+/// Write a whole file and check that every byte arrived (a missing directory, a full disk).
+bool write_text(const std::string& path, const std::string& text, std::string& err) {
+  std::ofstream o(path, std::ios::binary);
+  if (!o || !(o << text) || !o.flush()) {
+    err = path + ": cannot write";
+    return false;
+  }
+  return true;
+}
+
 bool write_all(const tune::Header& h, const std::string& out, const std::string& report_path,
                const std::string& report, const std::string& plot_csv) {
   std::string err;
+  // every output's directory first: a report that cannot be written leaves no header behind
+  for (const std::string& p : {out, report_path}) {
+    const std::filesystem::path parent = std::filesystem::path(p).parent_path();
+    std::error_code ec;
+    if (!p.empty() && !parent.empty() && !std::filesystem::is_directory(parent, ec)) {
+      std::fprintf(stderr, "ptp_tune: %s: cannot write (no directory %s): nothing written\n", p.c_str(),
+                   parent.string().c_str());
+      return false;
+    }
+  }
   if (!h.write(out, err)) {
     std::fprintf(stderr, "ptp_tune: %s\n", err.c_str());
     return false;
   }
   std::printf("wrote %s\n", out.c_str());
   if (!report_path.empty()) {
-    std::ofstream(report_path) << report;
+    if (!write_text(report_path, report, err)) {
+      std::fprintf(stderr, "ptp_tune: %s\n", err.c_str());
+      return false;
+    }
     std::printf("wrote %s\n", report_path.c_str());
     if (!plot_csv.empty()) {
       const std::string csv = report_path + ".csv";
-      std::ofstream(csv) << plot_csv;
+      if (!write_text(csv, plot_csv, err)) {
+        std::fprintf(stderr, "ptp_tune: %s\n", err.c_str());
+        return false;
+      }
       host::run_plot_script("ptp_tune", data_dir(), "plot_tune.py", csv);
     }
   }
@@ -148,7 +174,33 @@ int main(int argc, char** argv) {
                    a.c_str());
       return usage(which, 2);
     }
+    if (opt.count(a.substr(2))) {
+      std::fprintf(stderr, "ptp_tune %s: %s given twice\n", sub.c_str(), a.c_str());
+      return 2;
+    }
     opt[a.substr(2)] = argv[++i];
+  }
+  // every option a subcommand takes: a mistyped one is an error, never silently ignored
+  const std::vector<std::vector<std::string>> known = {
+      {},
+      {"chord"},
+      {"K", "alpha", "us", "zeta", "margin"},
+      {"kp", "period", "max-tau", "move", "move-s", "pre-roll-s", "pre-roll", "cycle-s", "move-tol",
+       "settle-tol", "warm-cycles"},
+      {"n1", "n2max", "n2", "from", "to", "validate", "n1max", "val-from", "val-to"},
+      {"table"},
+      {"also", "n1", "n2", "tail-corner", "period", "friction-band", "ridge", "validate", "places",
+       "ripple-pitch"}};
+  for (const auto& [k, v] : opt) {
+    const auto& mine = known[static_cast<std::size_t>(which)];
+    if (k == "in" || k == "out" || k == "report" || k == "machine" ||
+        std::find(mine.begin(), mine.end(), k) != mine.end())
+      continue;
+    std::string list = "--in --out --report --machine";
+    for (const auto& m : mine) list += " --" + m;
+    std::fprintf(stderr, "ptp_tune %s: unknown option --%s (it takes %s)\n", sub.c_str(), k.c_str(),
+                 list.c_str());
+    return 2;
   }
   const auto num = [&](const char* k, double def, bool required = false) {
     const auto it = opt.find(k);
@@ -168,6 +220,22 @@ int main(int argc, char** argv) {
     }
     return v;
   };
+  // a number within [lo, hi], checked before any conversion (a whole number where `whole`)
+  const auto ranged = [&](const char* k, double def, double lo, double hi, bool whole = false,
+                          bool required = false) {
+    const double v = num(k, def, required);
+    if (!opt.count(k)) return v;
+    if (!(v >= lo && v <= hi) || (whole && v != std::floor(v))) {
+      std::fprintf(stderr, "ptp_tune %s: --%s %s: must be %s in [%g, %g]\n", sub.c_str(), k, opt[k].c_str(),
+                   whole ? "a whole number" : "a number", lo, hi);
+      std::exit(2);
+    }
+    return v;
+  };
+  const auto whole = [&](const char* k, long def, long lo, long hi) {
+    return static_cast<long>(
+        ranged(k, static_cast<double>(def), static_cast<double>(lo), static_cast<double>(hi), true));
+  };
   // the machine description, when given: defaults and a cross-check of the logs
   double machine_hz = 0.0, machine_us = 0.0;
   std::string machine_where;
@@ -182,8 +250,13 @@ int main(int argc, char** argv) {
     machine_where = ms.where("loop.rate_hz");
     for (const char* k : {"plant.current_limit", "plant.x.current_limit", "plant.y.current_limit"}) {
       double v = 0.0;
-      if (ms.has(k) && ms.get(k, v, err) && v > 0.0)
-        machine_us = machine_us > 0.0 ? std::min(machine_us, v) : v;
+      if (!ms.has(k)) continue;
+      if (!ms.get(k, v, err) || !(v > 0.0)) {
+        std::fprintf(stderr, "ptp_tune %s: %s\n", sub.c_str(),
+                     err.empty() ? (ms.where(k) + ": " + k + " must be > 0 A").c_str() : err.c_str());
+        return 2;
+      }
+      machine_us = machine_us > 0.0 ? std::min(machine_us, v) : v;
     }
     if ((which == 3 || which == 6) && !opt.count("period")) opt["period"] = fmt(1.0 / machine_hz);
     if (which == 2 && !opt.count("us") && machine_us > 0.0) opt["us"] = fmt(machine_us);
@@ -218,14 +291,28 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "ptp_tune decode: %s: no header frame (no column names)\n", in.c_str());
       return 2;
     }
-    const double which_table = num("table", 1.0);
-    if (which_table < 1.0 || which_table > static_cast<double>(log.tables.size()) ||
-        which_table != static_cast<double>(static_cast<std::size_t>(which_table))) {
+    const double which_table = ranged("table", 1.0, 1.0, 1e9, true);
+    if (which_table > static_cast<double>(log.tables.size())) {
       std::fprintf(stderr, "ptp_tune decode: --table %g: the stream holds %zu table(s)\n", which_table,
                    log.tables.size());
       return 2;
     }
     const tune::LogTable& tab = log.tables[static_cast<std::size_t>(which_table) - 1];
+    for (std::size_t c = 0; c < tab.columns.size(); ++c)
+      for (std::size_t d = 0; d < c; ++d)
+        if (tab.columns[c] == tab.columns[d]) {
+          std::fprintf(stderr, "ptp_tune decode: table %g names column '%s' twice: not written\n",
+                       which_table, tab.columns[c].c_str());
+          return 2;
+        }
+    for (std::size_t r = 0; r < tab.rows.size(); ++r)
+      for (std::size_t c = 0; c < tab.rows[r].size(); ++c)
+        if (!std::isfinite(tab.rows[r][c])) {
+          std::fprintf(stderr, "ptp_tune decode: table %g, row %zu, column '%s' is %g: not written\n",
+                       which_table, r + 1, c < tab.columns.size() ? tab.columns[c].c_str() : "?",
+                       tab.rows[r][c]);
+          return 2;
+        }
     std::string csv;
     for (std::size_t c = 0; c < tab.columns.size(); ++c) csv += (c ? "," : "") + tab.columns[c];
     csv += "\n";
@@ -233,7 +320,11 @@ int main(int argc, char** argv) {
       for (std::size_t c = 0; c < row.size(); ++c) csv += (c ? "," : "") + fmt(row[c]);
       csv += "\n";
     }
-    std::ofstream(out) << csv;
+    std::string werr;
+    if (!write_text(out, csv, werr)) {
+      std::fprintf(stderr, "ptp_tune decode: %s\n", werr.c_str());
+      return 2;
+    }
     std::printf("wrote %s\n", out.c_str());
     return 0;
   }
@@ -250,17 +341,30 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ptp_tune %s: %s\n", sub.c_str(), err.c_str());
     return 2;
   }
+  // a result the block would refuse, or not a number: nothing is written, exit 3
+  const auto untrusted = [&](const char* what, const ptp::ErrorInfo& e) {
+    std::fprintf(stderr, "ptp_tune %s: %s: %s.%s%s is %s: nothing written\n", sub.c_str(), what, e.where,
+                 e.field, e.index >= 0 ? ("[" + std::to_string(e.index) + "]").c_str() : "",
+                 ptp::to_string(e.status));
+    return 3;
+  };
+  const auto untrusted_value = [&](const char* what, double a, double b) {
+    std::fprintf(stderr, "ptp_tune %s: %s %g, %g: beyond what a block accepts (|v| <= %g): nothing written\n",
+                 sub.c_str(), what, a, b, ptp::max_coefficient);
+    return 3;
+  };
   tune::Header h(sub + " from " + std::filesystem::path(in).filename().string());
   std::string report = "# ptp_tune " + sub + "\n\nInput: `" + in + "` (" + std::to_string(t.rows()) +
                        " rows).\n\n",
               plot;
 
   if (which == 1) {
-    const auto r = tune::tune_nct(t, num("chord", 50.0));
+    const auto r = tune::tune_nct(t, ranged("chord", 50.0, 1e-3, 1e6));
     if (!r.error.empty()) {
       std::fprintf(stderr, "ptp_tune nct: %s: %s\n", in.c_str(), r.error.c_str());
       return 2;
     }
+    if (const ptp::ErrorInfo e = r.nct.check(); ptp::is_error(e.status)) return untrusted("the NCT table", e);
     if (machine_hz > 0.0 && std::fabs(r.period_ms * 1e-3 * machine_hz - 1.0) > 0.01) {
       std::fprintf(
           stderr,
@@ -294,12 +398,16 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < tune::kNctPoints; ++i)
       plot += fmt(r.nct.spacing * static_cast<double>(i)) + "," + fmt(r.nct.rate[i]) + "\n";
   } else if (which == 2) {
-    const auto r = tune::tune_pi(t, num("K", 0, true), num("alpha", 0, true), num("zeta", 2.0),
-                                 num("margin", 4.0), num("us", 0, true));
+    const auto r = tune::tune_pi(t, ranged("K", 0, 1e-9, 1e9, false, true),
+                                 ranged("alpha", 0, 1e-6, 1e6, false, true), ranged("zeta", 2.0, 1e-3, 100.0),
+                                 ranged("margin", 4.0, 1.0, 1e3), ranged("us", 0, 1e-6, 1e6, false, true));
     if (!r.error.empty()) {
       std::fprintf(stderr, "ptp_tune pi: %s: %s\n", in.c_str(), r.error.c_str());
       return 2;
     }
+    if (!(r.gains.kp > 0.0 && r.gains.kp <= ptp::max_coefficient) ||
+        !(r.gains.ki >= 0.0 && r.gains.ki <= ptp::max_coefficient))
+      return untrusted_value("PI gains kp, ki", r.gains.kp, r.gains.ki);
     h.line("// PI gains (eq. 3), controller units um, ms, A; eq. 5 holds.");
     h.num("kPiKp", r.gains.kp)
         .num("kPiKi", r.gains.ki)
@@ -332,17 +440,44 @@ int main(int argc, char** argv) {
       mv.cycle_s = num("cycle-s", 0);
       mv.move_tolerance = num("move-tol", 0);
       mv.settle_tolerance = num("settle-tol", 0);
-      const double wc = num("warm-cycles", 40);
-      if (!(wc >= 0 && wc <= 1000) || wc != std::floor(wc)) {
-        std::fprintf(stderr, "ptp_tune ilc: --warm-cycles must be a whole number in [0, 1000]\n");
+      mv.warm_cycles = static_cast<unsigned>(whole("warm-cycles", 40, 0, 1000));
+    }
+    const double period = ranged("period", 1e-3, 1e-6, 1.0);
+    // the FRF must be one the design can use: positive magnitudes, frequencies below Nyquist,
+    // enough points over the band (the design's band is checked against its end below)
+    const auto& fq = t.col("freq_hz");
+    const auto& mag = t.col("magnitude");
+    double f_lo = 0.0, f_hi = 0.0;
+    for (std::size_t i = 0; i < t.rows(); ++i) {
+      if (!(fq[i] > 0.0) || !(fq[i] < 0.5 / period) || !(mag[i] > 0.0)) {
+        std::fprintf(stderr,
+                     "ptp_tune ilc: %s, row %zu: freq_hz %g, magnitude %g: a point needs 0 < freq_hz < "
+                     "%g (Nyquist at --period %g s) and magnitude > 0\n",
+                     in.c_str(), i + 1, fq[i], mag[i], 0.5 / period, period);
         return 2;
       }
-      mv.warm_cycles = static_cast<unsigned>(wc);
+      f_lo = i == 0 ? fq[i] : std::min(f_lo, fq[i]);
+      f_hi = std::max(f_hi, fq[i]);
     }
-    const auto r = tune::tune_ilc(t, num("kp", 0, true), num("period", 1e-3),
-                                  static_cast<int>(num("max-tau", 10)), with_move ? &mv : nullptr);
+    if (t.rows() < 8 || f_hi < 10.0 * f_lo) {
+      std::fprintf(stderr,
+                   "ptp_tune ilc: %s: %zu FRF points over %g-%g Hz: the design needs at least 8 points over "
+                   "a decade or more (measure from well below the loop's bandwidth to near Nyquist)\n",
+                   in.c_str(), t.rows(), f_lo, f_hi);
+      return 2;
+    }
+    const auto r = tune::tune_ilc(t, ranged("kp", 0, 1e-12, 1e12, false, true), period,
+                                  static_cast<int>(whole("max-tau", 10, 0, 1000)), with_move ? &mv : nullptr);
     if (!r.error.empty()) {
       std::fprintf(stderr, "ptp_tune ilc: %s: %s\n", in.c_str(), r.error.c_str());
+      return 2;
+    }
+    if (const double band = r.has_choice ? r.choice.cutoff_hz : r.best.band9;
+        std::isfinite(band) && band > f_hi) {
+      std::fprintf(stderr,
+                   "ptp_tune ilc: %s: the design's learning band reaches %g Hz, beyond the FRF's last point "
+                   "at %g Hz: measure the FRF up to the band\n",
+                   in.c_str(), band, f_hi);
       return 2;
     }
     if (r.has_choice) {
@@ -413,7 +548,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "ptp_tune ff: --tail-corner must be >= 0 and --period > 0\n");
       return 2;
     }
-    const int n1 = static_cast<int>(num("n1", 10)), n2 = static_cast<int>(num("n2", 8));
+    const int n1 = static_cast<int>(whole("n1", 10, 1, 64)), n2 = static_cast<int>(whole("n2", 8, 0, 64));
     // --places: a comma-separated list of the other places' cycles
     std::vector<std::string> place_files;
     for (std::string rest = opt.count("places") ? opt["places"] : ""; !rest.empty();) {
@@ -443,6 +578,14 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "ptp_tune ff: %s: %s\n", in.c_str(), r.error.c_str());
       return 2;
     }
+    for (const double w : r.c)
+      if (!(std::fabs(w) <= ptp::max_coefficient)) return untrusted_value("FirIncrement coefficient", w, w);
+    if (!(std::fabs(r.tail_gain) <= ptp::max_coefficient) ||
+        !(std::fabs(r.friction_gain) <= ptp::max_coefficient))
+      return untrusted_value("tail or friction gain", r.tail_gain, r.friction_gain);
+    if (r.ripple)
+      if (const ptp::ErrorInfo e = r.ripple_params.check(); ptp::is_error(e.status))
+        return untrusted("the ripple table", e);
     const std::string taps = std::to_string(n1 + n2);
     std::string c;
     for (std::size_t i = 0; i < r.c.size(); ++i) c += (i ? ", " : "") + fmt(r.c[i]);
@@ -504,15 +647,17 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "ptp_tune fir: %s: %s\n", opt["validate"].c_str(), err.c_str());
       return 2;
     }
-    const auto r = tune::tune_fir(t, static_cast<int>(num("n1", 3)), static_cast<int>(num("n2max", 6)),
-                                  static_cast<int>(num("n2", -1)), static_cast<long>(num("from", 0)),
-                                  static_cast<long>(num("to", -1)), validate ? &vt : nullptr,
-                                  static_cast<long>(num("val-from", 0)), static_cast<long>(num("val-to", -1)),
-                                  static_cast<int>(num("n1max", 0)));
+    const auto r = tune::tune_fir(
+        t, static_cast<int>(whole("n1", 3, 1, 64)), static_cast<int>(whole("n2max", 6, 0, 64)),
+        static_cast<int>(whole("n2", -1, -1, 64)), whole("from", 0, 0, 100000000),
+        whole("to", -1, -1, 100000000), validate ? &vt : nullptr, whole("val-from", 0, 0, 100000000),
+        whole("val-to", -1, -1, 100000000), static_cast<int>(whole("n1max", 0, 0, 64)));
     if (!r.error.empty()) {
       std::fprintf(stderr, "ptp_tune fir: %s: %s\n", in.c_str(), r.error.c_str());
       return 2;
     }
+    for (const double w : r.w)
+      if (!(std::fabs(w) <= ptp::max_coefficient)) return untrusted_value("FIR weight", w, w);
     const int n1 = r.n1;
     h.line("#include <ptp/fir.hpp>\n")
         .line("// eq. 13 coefficients w_1..w_{n1+n2} after eq. 16 (sum = 0): ptp::FirParams<" +
@@ -565,6 +710,11 @@ int main(int argc, char** argv) {
       }
       report += "\nChosen n2 = " + std::to_string(r.n2) + "; coefficients after eq. 16: " + w + "\n";
     }
+  }
+  if (const std::string bad = h.non_finite(); !bad.empty()) {  // no header that would not compile
+    std::fprintf(stderr, "ptp_tune %s: the result is not finite (%s): nothing written\n", sub.c_str(),
+                 bad.c_str());
+    return 3;
   }
   return write_all(h, out, rep, report, plot) ? 0 : 2;
 }

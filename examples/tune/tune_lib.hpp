@@ -164,7 +164,12 @@ inline PiResult tune_pi(const Table& t, double K, double alpha_per_s, double zet
     double last_stable = 0;
     for (const auto& [kp, pp] : rows)
       if (!(pp > 0.5 * u_s) && kp < first_osc && kp > last_stable) last_stable = kp;
-    if (first_osc > 0) run.kpu = last_stable > 0 ? std::sqrt(last_stable * first_osc) : first_osc;
+    if (first_osc > 0 && !(last_stable > 0)) {  // K_Pu lies below the sweep: nothing to bracket it
+      r.error = "run " + std::to_string(static_cast<long>(id)) + " oscillates at every gain tried (from kp " +
+                std::to_string(first_osc) + "): its ultimate gain is below the sweep (lower the smallest kp)";
+      return r;
+    }
+    if (first_osc > 0) run.kpu = std::sqrt(last_stable * first_osc);
     r.runs.push_back(run);
     if (run.kpu > 0 && (r.kpu == 0 || run.kpu < r.kpu)) r.kpu = run.kpu;
   }
