@@ -84,6 +84,36 @@ if(PTP_BUILD_EXAMPLES)
            COMMAND ${p1} --quick --set loop.rate_hz=2000 --set plant.period_s=1e-3)
   set_tests_properties(paper1.machine.contradiction PROPERTIES
                        PASS_REGULAR_EXPRESSION "plant.period_s = .* contradicts loop.rate_hz")
+  # bad arguments and outputs: the message, and no demo run (issue 35)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/twice.machine "loop.rate_hz = 5000\nloop.rate_hz = 1000\n")
+  function(demo_refuses name message)
+    add_test(NAME ${name} COMMAND ${ARGN})
+    set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${message}"
+                         FAIL_REGULAR_EXPRESSION "Scalar types|Contouring|written to")
+  endfunction()
+  demo_refuses(paper2.cli.config_is_a_directory "is a directory, not a machine file" ${p2} --quick --config .)
+  demo_refuses(paper2.cli.key_twice "'loop.rate_hz' given twice" ${p2} --quick
+               --config ${CMAKE_CURRENT_BINARY_DIR}/twice.machine)
+  demo_refuses(paper2.cli.json_in_a_missing_directory "--json /nonexistent/x.json: cannot write there" ${p2}
+               --quick --json /nonexistent/x.json)
+  demo_refuses(paper2.cli.csv_where_no_directory_can_be "--csv /proc/x: cannot create the output directory"
+               ${p2} --quick --csv /proc/x)
+  demo_refuses(paper1.cli.json_in_a_missing_directory "--json /nonexistent/x.json: cannot write there"
+               ${p1} --quick --json /nonexistent/x.json)
+  demo_refuses(paper1.cli.a_mass_the_model_cannot_simulate "plant.mass" ${p1} --quick --set plant.mass=1e-300)
+  demo_refuses(paper2.cli.a_mass_the_model_cannot_simulate "table_mass" ${p2} --quick
+               --set plant.table_mass=1e-300)
+  # no printed claim the run contradicts: on a table half as heavy ours grows, and the demo says so
+  # (it printed "300 cycles ... show no growth" while the error grew to 1.2 mm)
+  add_test(NAME paper1.machine.growth_is_reported COMMAND ${p1} --quick --set plant.mass=3.95)
+  set_tests_properties(paper1.machine.growth_is_reported PROPERTIES PASS_REGULAR_EXPRESSION
+                       "growth \\(ours, 40 cycles\\): GROWS")
+  add_test(NAME paper1.machine.no_growth_on_the_nominal_stage COMMAND ${p1} --quick)
+  set_tests_properties(paper1.machine.no_growth_on_the_nominal_stage PROPERTIES PASS_REGULAR_EXPRESSION
+                       "growth \\(ours, 40 cycles\\): none")
+  # ptp_plants --help prints its usage (it made a directory named --help)
+  add_test(NAME plants.cli.help COMMAND $<TARGET_FILE:ptp_plants> --help)
+  set_tests_properties(plants.cli.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: ptp_plants DIR")
   # paper 1's procedure on every variant: each ILC design (choose_ilc) and FIR fit completes, and
   # every variant meets issue 16's goals (the ILC by cycle 10, every case within 12 um and 5 ms)
   add_test(NAME paper1.sweep COMMAND $<TARGET_FILE:ptp_paper1> --sweep)

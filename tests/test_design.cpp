@@ -309,12 +309,23 @@ TEST(ChooseIlc, RespectsTheFactorBoundAndLeadsAMoreLaggingStage) {
   const auto fast_frf = lag_stage(60.0, 1000.0), slow_frf = lag_stage(20.0, 1000.0);
   const auto fast = choose_ilc(std::span<const FrfPoint>(fast_frf), 3.0, 1e-3, r, 38, sp);
   const auto slow = choose_ilc(std::span<const FrfPoint>(slow_frf), 3.0, 1e-3, r, 38, sp);
-  ASSERT_EQ(fast.status, ptp::Status::ok);
-  ASSERT_EQ(slow.status, ptp::Status::ok);
+  ASSERT_TRUE(ptp::is_usable(fast.status)) << ptp::to_string(fast.status);
+  ASSERT_TRUE(ptp::is_usable(slow.status)) << ptp::to_string(slow.status);
   std::printf("fast: tau %zu k/Kp %.2f band %.0f Hz; slow: tau %zu k/Kp %.2f band %.0f Hz\n",
               fast.tau_samples, fast.k_ratio, fast.cutoff_hz, slow.tau_samples, slow.k_ratio, slow.cutoff_hz);
   EXPECT_LE(fast.worst_factor, sp.max_factor);
   EXPECT_LE(slow.worst_factor, sp.max_factor);
+  // the status is the design's own verdict on its targets: a warning exactly when it misses one
+  for (const auto* c : {&fast, &slow})
+    EXPECT_EQ(c->status, c->score > 1.0 ? ptp::Status::warn_targets_missed : ptp::Status::ok) << c->score;
+  IlcSearchParams lax = sp;  // tolerances the slow stage's prediction meets: ok
+  lax.move_tolerance = lax.settle_tolerance = 1e9;
+  EXPECT_EQ(choose_ilc(std::span<const FrfPoint>(slow_frf), 3.0, 1e-3, r, 38, lax).status, ptp::Status::ok);
+  IlcSearchParams tight = sp;  // and tolerances no design meets: the warning, the design still given
+  tight.move_tolerance = tight.settle_tolerance = 1e-9;
+  const auto missed = choose_ilc(std::span<const FrfPoint>(slow_frf), 3.0, 1e-3, r, 38, tight);
+  EXPECT_EQ(missed.status, ptp::Status::warn_targets_missed);
+  EXPECT_GT(missed.k, 0.0);
   EXPECT_GT(slow.tau_samples, fast.tau_samples);
   // recompute the worst factor of the choice from the public formula: the same figure
   double wf = 0;
@@ -341,13 +352,13 @@ TEST(ChooseIlc, TheLookAheadSpanIsATime) {
   sp.cutoff_min_hz = sp.cutoff_max_hz = 60.0;
   sp.cutoff_steps = 1;
   const auto free = choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, r, 38, sp);
-  ASSERT_EQ(free.status, ptp::Status::ok);
+  ASSERT_TRUE(ptp::is_usable(free.status)) << ptp::to_string(free.status);
   ASSERT_GT(free.tau_samples, 1u);
   sp.tau_max_s = 0.001;
   const auto at1k = choose_ilc(std::span<const FrfPoint>(frf), 3.0, 1e-3, r, 38, sp);
   const auto at2k = choose_ilc(std::span<const FrfPoint>(frf), 3.0, 0.5e-3, r, 38, sp);
-  ASSERT_EQ(at1k.status, ptp::Status::ok);
-  ASSERT_EQ(at2k.status, ptp::Status::ok);
+  ASSERT_TRUE(ptp::is_usable(at1k.status)) << ptp::to_string(at1k.status);
+  ASSERT_TRUE(ptp::is_usable(at2k.status)) << ptp::to_string(at2k.status);
   EXPECT_EQ(at1k.tau_samples, 1u);
   EXPECT_EQ(at2k.tau_samples, 2u);
 }

@@ -107,7 +107,7 @@ TEST(Paper1IlcDesign, FromTheFrfOnAHeavierTable) {
   ptp::design::IlcSearchParams loose;
   loose.max_factor = 1.1;
   const auto fast = design_ilc(heavy, frf, loose);
-  ASSERT_EQ(fast.status, ptp::Status::ok);
+  ASSERT_TRUE(ptp::is_usable(fast.status)) << ptp::to_string(fast.status);
   EXPECT_GT(fast.tau_samples, nominal.tau_samples);
   EXPECT_GT(fast.worst_factor, 1.0025);
   paper1::Setup h1 = heavy;
@@ -118,7 +118,10 @@ TEST(Paper1IlcDesign, FromTheFrfOnAHeavierTable) {
   EXPECT_GT(growth(r1.cycles), 5.0);
 
   const auto safe = design_ilc(heavy, frf);
-  ASSERT_EQ(safe.status, ptp::Status::ok);
+  // its own verdict: the linear model predicts the targets missed at cycle 10 (the simulation
+  // meets them at cycle 14), so the design comes with the warning, and is still the best found
+  ASSERT_EQ(safe.status, ptp::Status::warn_targets_missed);
+  EXPECT_GT(safe.score, 1.0);
   EXPECT_LE(safe.worst_factor, 1.0025);
   paper1::Setup h2 = heavy;
   apply(h2, safe);
@@ -132,7 +135,7 @@ TEST(Paper1IlcDesign, FromTheFrfOnAHeavierTable) {
   EXPECT_LE(first_meeting(r2.cycles), 20);
   EXPECT_EQ(safe.sections, 2u);
   const auto one = design_ilc(heavy, frf, {.min_sections = 1, .max_sections = 1});
-  ASSERT_EQ(one.status, ptp::Status::ok);
+  ASSERT_TRUE(ptp::is_usable(one.status)) << ptp::to_string(one.status);
   EXPECT_EQ(one.sections, 1u);
   EXPECT_GT(one.score, safe.score);
   paper1::Setup h3 = heavy;

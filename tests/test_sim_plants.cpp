@@ -69,6 +69,22 @@ void expect_first_order_convergence(bool ramp) {
 TEST(LinearStage, MassDamperStepMatchesClosedForm) { expect_first_order_convergence(false); }
 TEST(LinearStage, MassDamperRampMatchesClosedForm) { expect_first_order_convergence(true); }
 
+// A plant the integration cannot follow is refused when set (a demo's plant.mass = 1e-300 printed
+// figures near 1e300 um): the drive's velocity pole (kv + b) / m within one substep.
+TEST(LinearStage, RefusesWhatTheModelCannotSimulate) {
+  LinearStage st;
+  auto p = st.params();
+  p.mass = 1e-300;
+  EXPECT_EQ(st.set_params(p), ptp::Status::out_of_range);
+  EXPECT_EQ(st.params().mass, 7.9);
+  p.mass = 0.4;  // (4000 + 87) N s/m * 1e-3 s / 20 / 0.4 kg = 0.51
+  EXPECT_EQ(st.set_params(p), ptp::Status::ok);
+  p.mass = 0.1;  // 2.04: one substep no longer resolves it
+  EXPECT_EQ(st.set_params(p), ptp::Status::out_of_range);
+  p.substeps = 50;  // 0.82: a finer integration does
+  EXPECT_EQ(st.set_params(p), ptp::Status::ok);
+}
+
 TEST(LinearStage, ComputationDelayShiftsResponseByOneSample) {
   auto p = bare_stage(20);
   LinearStage a, b;
@@ -171,6 +187,18 @@ TEST(BallScrew, XAxisNutModeMatchesEigenvalues) {
   EXPECT_NEAR(s.freq_hz, e.freq_hz, 0.01 * e.freq_hz);
   EXPECT_NEAR(s.zeta, e.zeta, 0.1 * e.zeta);  // lightly damped, zeta ~ 0.04
   EXPECT_LT(e.zeta, 0.06);
+}
+
+TEST(BallScrew, RefusesANutModeTheIntegrationCannotFollow) {
+  BallScrew b;
+  auto p = BallScrewParams::x_axis();
+  p.table_mass = 1e-300;
+  EXPECT_EQ(b.set_params(p), ptp::Status::out_of_range);
+  p = BallScrewParams::x_axis();
+  p.stiffness *= 1e6;  // a mode 1000 times higher: omega dt > 1
+  EXPECT_EQ(b.set_params(p), ptp::Status::out_of_range);
+  p.stiffness = BallScrewParams::x_axis().stiffness * 5.0;  // the sweep's stiffer nut still runs
+  EXPECT_EQ(b.set_params(p), ptp::Status::ok);
 }
 
 TEST(BallScrew, YAxisIsSoftAndWellDamped) {

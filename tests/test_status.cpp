@@ -41,6 +41,11 @@ TEST(Status, FixedValuesInRanges) {
     EXPECT_EQ(ptp::is_warning(s), v >= 0x10 && v < 0x40) << v;
     EXPECT_EQ(ptp::is_error(s), v != 0 && !(v >= 0x10 && v < 0x40)) << v;  // unknown values are errors
   }
+  for (auto s : {Status::warn_convergence_bound, Status::warn_dc_removed, Status::warn_targets_missed}) {
+    EXPECT_TRUE(ptp::is_warning(s));
+    EXPECT_STRNE(ptp::to_string(s), "unknown");
+  }
+  static_assert(static_cast<int>(Status::warn_targets_missed) == 0x12);
   for (auto s : {Status::invalid_parameter, Status::inconsistent, Status::not_finite, Status::out_of_range,
                  Status::ill_conditioned, Status::not_ready, Status::sensor_fault, Status::diverging,
                  Status::buffer_full}) {

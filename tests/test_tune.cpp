@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -685,6 +686,16 @@ TEST(TuneCli, EveryMalformedInputFailsNamingItAndWritesNothing) {
   put("frf_neg.csv", frf(1.0, 400.0, 50, -1.0));
   put("frf_nyq.csv", frf(1.0, 900.0, 50, 1.0));  // 900 Hz beyond 500 Hz at 1 kHz
   put("frf_ok.csv", frf(1.0, 400.0, 50, 1.0));
+  {  // paper 1's stage with its velocity filter's corner halved: no design learns it by cycle 10
+    paper1::Setup slow;
+    slow.plant.lowpass_hz *= 0.5;
+    std::ostringstream o;
+    o.precision(17);
+    o << "freq_hz,magnitude,phase_rad\n";
+    for (const auto& g : paper1::stage_frf(slow.plant))
+      o << g.freq_hz << "," << g.magnitude << "," << g.phase_rad << "\n";
+    put("frf_lowpass_half.csv", o.str());
+  }
   put("sweep_all_osc.csv", "kp,current_pp_A\n0.1,9\n0.2,9\n0.4,9\n");
   put("sweep_huge.csv", "kp,current_pp_A\n1e299,0.1\n1e300,9\n");
   {
@@ -713,6 +724,23 @@ TEST(TuneCli, EveryMalformedInputFailsNamingItAndWritesNothing) {
   stream("nan.bin", "a,b", std::numeric_limits<float>::quiet_NaN());
   stream("ok.bin", "a,b", 2.0f);
   const fs::path step = write_step_record();
+  {  // the step record with its time in ms, and with its positions in mm
+    std::ifstream f(step);
+    std::string line, ms = "", mm = "";
+    std::getline(f, line);
+    ms = mm = line + "\n";
+    while (std::getline(f, line)) {
+      double t = 0, i = 0, x = 0, m = 0;
+      if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &t, &i, &x, &m) != 4) continue;
+      char b[200];
+      std::snprintf(b, sizeof b, "%.6f,%.1f,%.6f,%.6f\n", t * 1e3, i, x, m);
+      ms += b;
+      std::snprintf(b, sizeof b, "%.6f,%.1f,%.9f,%.9f\n", t, i, x * 1e-3, m * 1e-3);
+      mm += b;
+    }
+    put("step_ms.csv", ms);
+    put("step_mm.csv", mm);
+  }
   put("twice.machine", "loop.rate_hz = 5000\nloop.rate_hz = 1000\n");
   put("neg.machine", "loop.rate_hz = 5000\nplant.current_limit = -6\n");
 
@@ -731,6 +759,9 @@ TEST(TuneCli, EveryMalformedInputFailsNamingItAndWritesNothing) {
       {"a 3-point FRF at 0.5-1.5 Hz", "ilc --in DIR/frf3.csv --out OUT --kp 1", 2, "at least 8 points"},
       {"negative magnitudes", "ilc --in DIR/frf_neg.csv --out OUT --kp 1", 2, "magnitude > 0"},
       {"frequencies beyond Nyquist", "ilc --in DIR/frf_nyq.csv --out OUT --kp 1", 2, "Nyquist"},
+      {"a design predicted to miss the targets (lowpass halved)",
+       "ilc --in DIR/frf_lowpass_half.csv --out OUT --kp 3.2768 --move 4000 --move-s 0.015", 3,
+       "is predicted to miss the targets"},
       {"a sample period of 0", "ilc --in DIR/frf_ok.csv --out OUT --kp 1 --period 0", 2, "--period 0"},
       {"a table number beyond the stream", "decode --in DIR/ok.bin --out OUT --table 1e30", 2,
        "--table 1e30"},
@@ -740,6 +771,8 @@ TEST(TuneCli, EveryMalformedInputFailsNamingItAndWritesNothing) {
       {"a NaN in the log", "decode --in DIR/nan.bin --out OUT", 2, "column 'b' is nan"},
       {"a report in a missing directory", "nct --in STEP --out OUT --report DIR/missing/r.md", 2,
        "cannot write"},
+      {"time in ms, not s", "nct --in DIR/step_ms.csv --out OUT", 2, "is t_s in seconds?"},
+      {"positions in mm, not um", "nct --in DIR/step_mm.csv --out OUT", 2, "is position_um in um?"},
       {"a machine file with a key twice", "nct --in STEP --out OUT --machine DIR/twice.machine", 2,
        "given twice"},
       {"a negative current limit",

@@ -100,6 +100,7 @@ insert_table "$out/offsets.txt" docs/blocks.md ptp_offsets
 if command -v arm-none-eabi-g++ > /dev/null; then
   ctest --preset gcc-release -R 'firmware\.build\.[a-z0-9]+$' > /dev/null
   # the M0+'s MinSizeRel build (firmware-m0plus-lean) of the size-lean path
+  cmake --build --preset gcc-release --target ptp_trace_count fw_static_ours_host_fixed > /dev/null
   ctest --preset gcc-release -R 'firmware\.count\.pfirsmc_ours\.m0plus$|firmware\.lean\.m0plus$' > /dev/null
   for d in build/gcc-release/tests/firmware-m0plus build/gcc-release/tests/firmware-m3 \
            build/gcc-release/tests/firmware-m4f build/gcc-release/tests/firmware-m7 \

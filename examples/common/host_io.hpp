@@ -55,6 +55,11 @@ class ParamSet {
     return true;
   }
   bool load_file(const std::string& path, std::string& err) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {  // an ifstream opens one, and reads nothing
+      err = path + ": is a directory, not a machine file";
+      return false;
+    }
     std::ifstream in(path);
     if (!in) {
       err = path + ": cannot open";
@@ -127,6 +132,30 @@ class ParamSet {
   std::map<std::string, bool> used_;
 };
 
+/// Write a whole file and check that every byte arrived.
+inline bool write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream o(path, std::ios::binary);
+  return o && (o << text) && o.flush();
+}
+/// The same, or the program ends with exit status 2 and the path named: a demo never says
+/// "written" about a file it could not write.
+inline void write_or_exit(const char* prog, const std::filesystem::path& path, const std::string& text) {
+  if (!write_text(path, text)) {
+    std::fprintf(stderr, "%s: cannot write %s\n", prog, path.string().c_str());
+    std::exit(2);
+  }
+}
+/// A directory for output files, created if missing; false (with err) when it cannot be.
+inline bool output_dir(const std::string& dir, std::string& err) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir, ec)) {
+    err = dir + ": cannot create the output directory" + (ec ? " (" + ec.message() + ")" : std::string());
+    return false;
+  }
+  return true;
+}
+
 /// Columns of equal length written as one CSV file.
 class Csv {
  public:
@@ -134,9 +163,13 @@ class Csv {
     cols_.emplace_back(std::move(name), &v);
     return *this;
   }
+  /// Write the file; a file that cannot be written ends the program (exit status 2, the path named).
   bool write(const std::filesystem::path& file) const {
     std::ofstream out(file);
-    if (!out) return false;
+    if (!out) {
+      std::fprintf(stderr, "cannot write %s\n", file.string().c_str());
+      std::exit(2);
+    }
     for (std::size_t i = 0; i < cols_.size(); ++i) out << (i ? "," : "") << cols_[i].first;
     out << '\n';
     std::size_t n = 0;
@@ -150,7 +183,11 @@ class Csv {
       }
       out << '\n';
     }
-    return static_cast<bool>(out);
+    if (!out.flush()) {
+      std::fprintf(stderr, "cannot write %s\n", file.string().c_str());
+      std::exit(2);
+    }
+    return true;
   }
 
  private:
@@ -252,6 +289,21 @@ int parse_demo_args(const char* prog, int argc, char** argv, DemoArgs& out, Extr
     if (!ok || missing || !err.empty()) {
       std::fprintf(stderr, "%s: %s\n", prog, err.c_str());
       usage();
+      return 2;
+    }
+  }
+  // the outputs, before any work: a directory that cannot be made, a file in a missing directory
+  if (!out.csv_dir.empty() && !output_dir(out.csv_dir, err)) {
+    std::fprintf(stderr, "%s: --csv %s\n", prog, err.c_str());
+    return 2;
+  }
+  if (!out.json_file.empty()) {
+    const std::filesystem::path parent = std::filesystem::path(out.json_file).parent_path();
+    std::error_code ec;
+    if (std::filesystem::is_directory(out.json_file, ec) ||
+        (!parent.empty() && !std::filesystem::is_directory(parent, ec))) {
+      std::fprintf(stderr, "%s: --json %s: cannot write there (no such directory, or a directory)\n", prog,
+                   out.json_file.c_str());
       return 2;
     }
   }

@@ -75,9 +75,13 @@ inline bool read_ball_screw(ParamSet& ps, const std::string& prefix, ptp::sim::B
     if (p.friction.breakaway < coulomb) p.friction.breakaway = coulomb;
   }
   p.laser.resolution = laser_nm * 1e-9;
-  if (ptp::is_error(p.validate())) {
-    err = "the " + prefix + "* parameters are rejected by the plant model (" + ptp::to_string(p.validate()) +
-          "): check signs and ranges";
+  if (const ptp::Status st = p.validate(); ptp::is_error(st)) {
+    err = st == ptp::Status::out_of_range
+              ? "the " + prefix + "* parameters cannot be simulated: the nut mode (" + prefix +
+                    "stiffness, " + prefix + "table_mass, " + prefix +
+                    "inertia) is not resolved by one integration substep (" + prefix + "substeps)"
+              : "the " + prefix + "* parameters are rejected by the plant model (" + ptp::to_string(st) +
+                    "): check signs and ranges";
     return false;
   }
   return true;

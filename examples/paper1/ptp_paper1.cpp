@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -246,7 +247,12 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
   s.cycle_s = cycle_ms * 1e-3;
   s.ripple_pitch_m = ripple_mm * 1e-3;
   if (const auto st = p.validate(); ptp::is_error(st)) {
-    err = std::string("plant parameters rejected: ") + ptp::to_string(st);
+    err = st == ptp::Status::out_of_range
+              ? "the plant cannot be simulated: (plant.kv + plant.damping) / plant.mass = " +
+                    std::to_string((p.kv + p.damping) / p.mass) +
+                    " 1/s is not resolved by one integration substep: check plant.mass and plant.kv, or "
+                    "raise plant.substeps"
+              : std::string("plant parameters rejected: ") + ptp::to_string(st);
     return false;
   }
   if (s.ilc_cycles < 1 || s.seeds < 1 || !(s.kp > 0) || !(s.ilc_k_ratio > 0) || s.ilc_sections < 1 ||
@@ -355,9 +361,9 @@ void print_ilc_design(const Setup& s) {
       "|F| <= 1\n"
       "  everywhere can learn the ~73 Hz closed-loop mode (they stall at 7-50 um); ours exceeds 1 there in "
       "the\n"
-      "  linear model, yet 300 cycles on the simulated stage (friction, 0.5 um counts) show no growth\n"
-      "  (tests/test_paper1_scenario.cpp). The divergence guard of issue 8 is the safety net on a "
-      "machine.\n",
+      "  linear model. On the nominal stage 300 cycles (friction, 0.5 um counts) show no growth\n"
+      "  (tests/test_paper1_scenario.cpp); this run's own cycles are judged below. The divergence guard\n"
+      "  (IlcParams::divergence_cycles) is the safety net on a machine.\n",
       0.5 / s.period_s());
 }
 
@@ -402,6 +408,18 @@ IlcTables print_p_only_and_ilc(const Setup& s) {
       "  targets (over <= 8 um, t_s <= 3 ms, max <= 20 um) first met at cycle: ours %d, paper gains %d"
       " (paper, on hardware: 30 for over/t_s, 15 for max error)\n",
       first_meeting(ours.cycles), first_meeting(paper_ilc.cycles));
+  {
+    // what this run shows, not what the nominal stage showed: the last cycle against the best one
+    std::size_t best = 0;
+    for (std::size_t c = 1; c < ours.cycles.size(); ++c)
+      if (ours.cycles[c].max_err_um < ours.cycles[best].max_err_um) best = c;
+    const double last = ours.cycles.back().max_err_um, low = ours.cycles[best].max_err_um;
+    const bool grows = last > 2.0 * low && last > low + 1.0;
+    std::printf(
+        "  growth (ours, %zu cycles): %s: cycle %zu %.1f um max error, the lowest %.1f um at cycle %zu%s\n",
+        ours.cycles.size(), grows ? "GROWS" : "none", ours.cycles.size(), last, low, best + 1,
+        grows ? " (learning diverges on this stage: lower k, or enable the divergence guard)" : "");
+  }
   {
     // an extension: the FRF's design warm-started with what it learns on the FRF's linear model
     // (ours grows there, |F| 1.07 at 73.5 Hz: a warm start from it is refused as diverging)
@@ -774,7 +792,7 @@ void write_json(const std::string& json_file, const Setup& s, const IlcTables& i
   j.end_object();
   j.num("seeds", s.seeds);
   j.end_object();
-  std::ofstream(json_file) << j.text();
+  host::write_or_exit("ptp_paper1", json_file, j.text());
   std::printf("JSON summary written to %s\n", json_file.c_str());
 }
 
@@ -884,8 +902,8 @@ SweepRow sweep_one(const Setup& nominal, const Variant& v) {
     std::array<ptp::design::IlcChoice, 2> designs{};
     for (std::size_t n = 1; n <= 2; ++n)
       designs[n - 1] = design_ilc(sk, frf, {.min_sections = n, .max_sections = n});
-    if (designs[1].status == ptp::Status::ok &&
-        (designs[0].status != ptp::Status::ok || designs[1].score < designs[0].score))
+    if (ptp::is_usable(designs[1].status) &&
+        (!ptp::is_usable(designs[0].status) || designs[1].score < designs[0].score))
       std::swap(designs[0], designs[1]);
     for (const auto& d : designs) {
       SweepRow r = design_and_check(sk, row, d);
@@ -978,8 +996,7 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
       static_cast<double>(s.ilc.tau_samples) * s.period_s() * 1e3, s.ilc.cutoff_hz, s.smc.f_max, s.smc.delta);
   std::printf("  %zu of %zu variants pass\n", rows.size() - failed, rows.size());
   if (!csv_dir.empty()) {
-    std::filesystem::create_directories(csv_dir);
-    std::ofstream o(std::filesystem::path(csv_dir) / "sweep1.csv");
+    std::ostringstream o;  // written whole and checked below
     o << "variant,rate_hz,kp,k_ratio,tau_samples,cutoff_hz,sections,worst_factor,ilc_met,cold_met,fixed_met,"
          "smc_f_max,smc_delta,nominal_smc_fails";
     for (const char* c : {"base", "c1", "c2", "c3a", "c3b"})
@@ -993,6 +1010,7 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
       for (const auto& c : r.cases) o << ',' << c.overshoot_um << ',' << c.settle_ms;
       o << ',' << check_margin(r.cases) << ',' << (r.fails.empty() ? 1 : 0) << "\n";
     }
+    host::write_or_exit("ptp_paper1", std::filesystem::path(csv_dir) / "sweep1.csv", o.str());
     std::printf("\nsweep table written to %s/sweep1.csv\n", csv_dir.c_str());
     host::run_plot_script("ptp_paper1", PTP_SOURCE_DIR, "plot_sweep1.py", csv_dir);
   }
@@ -1080,7 +1098,6 @@ int main(int argc, char** argv) {
   }
   if (sweep) return run_sweep(s, csv_dir);
   if (offsets) return print_offsets(s);
-  if (!csv_dir.empty()) std::filesystem::create_directories(csv_dir);
 
   std::printf(
       "ptp_paper1: Wu, Xiong, Lee, Ding on the simulated stage (m %.1f kg, kv %.0f N s/m, kvi %.0f 1/s, %.0f "

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -212,7 +213,7 @@ void write_json(const std::string& file, const Design& d, const Results& R, cons
   dump(fr == Friction::lugre ? "contours_coulomb" : "contours_lugre", other);
   dump_steps(fr == Friction::lugre ? "steps_coulomb" : "steps_lugre", other);
   j.end_object();
-  std::ofstream(file) << j.text();
+  host::write_or_exit("ptp_paper2", file, j.text());
   std::printf("JSON summary written to %s\n", file.c_str());
 }
 
@@ -340,7 +341,6 @@ void print_design(const Design& d, const DesignChoices& dc, const char* frn) {
 /// CSV traces for the plots (tools/plot_paper2.py), and the PNGs when matplotlib is there.
 void write_csv(const std::string& csv_dir, const Results& R) {
   const std::filesystem::path dir = csv_dir;
-  std::filesystem::create_directories(dir);
   for (const auto& [n, tr] : R.traces) {
     std::vector<double> ex, ey;
     for (std::size_t k = 0; k < tr.t.size(); ++k) {
@@ -484,8 +484,7 @@ int run_sweep(const Machine& m, const DesignChoices& dc, const std::string& csv_
       "and Y)\n");
   std::printf("  %zu of %zu variants pass\n", rows.size() - failed, rows.size());
   if (!csv_dir.empty()) {
-    std::filesystem::create_directories(csv_dir);
-    std::ofstream o(std::filesystem::path(csv_dir) / "sweep.csv");
+    std::ostringstream o;  // written whole and checked below
     o << "variant,mode_hz,notch_hz,kpu,kp,circle_cm_um,circle_conv_um,a_cm_um,a_pid_um,b_cm_um,b_pid_um,"
          "step100_overshoot_nm,step100_dip_nm,pass\n";
     for (const auto& r : rows)
@@ -494,6 +493,7 @@ int run_sweep(const Machine& m, const DesignChoices& dc, const std::string& csv_
         << ',' << r.b_cm << ',' << r.b_pid << ','
         << std::max(r.s100x.overshoot_um, r.s100y.overshoot_um) * 1e3 << ','
         << std::max(r.s100x.dip_um, r.s100y.dip_um) * 1e3 << ',' << (r.fails.empty() ? 1 : 0) << "\n";
+    host::write_or_exit("ptp_paper2", std::filesystem::path(csv_dir) / "sweep.csv", o.str());
     std::printf("\nsweep table written to %s/sweep.csv\n", csv_dir.c_str());
     host::run_plot_script("ptp_paper2", PTP_SOURCE_DIR, "plot_sweep.py", csv_dir);
   }

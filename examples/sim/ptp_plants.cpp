@@ -12,18 +12,28 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "../common/checked.hpp"
 #include "../common/host_io.hpp"
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
+  const std::string arg = argc == 2 ? argv[1] : "";
+  if (arg == "--help" || arg == "-h") {
+    std::printf("usage: ptp_plants DIR   (the open-loop responses of both papers' plants, as CSV)\n");
+    return 0;
+  }
+  if (argc != 2 || arg.empty() || arg[0] == '-') {  // an option is not a directory name
     std::fprintf(stderr, "usage: ptp_plants DIR\n");
     return 2;
   }
-  const std::filesystem::path dir = argv[1];
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = arg;
+  std::string err;
+  if (!host::output_dir(arg, err)) {
+    std::fprintf(stderr, "ptp_plants: %s\n", err.c_str());
+    return 2;
+  }
 
   ptp::sim::LinearStage st;
   std::vector<double> t, x_mm, v;

@@ -364,6 +364,23 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "ptp_tune nct: %s: %s\n", in.c_str(), r.error.c_str());
       return 2;
     }
+    // the stated units (t_s in s, positions in um): a log in ms or mm gives K 1000x off, so a
+    // sample period or a top speed no control loop has is refused, naming the unit to check
+    if (!(r.period_ms >= 1e-3 && r.period_ms <= 10.0)) {
+      std::fprintf(
+          stderr,
+          "ptp_tune nct: %s: a sample period of %g ms (t_s) is not a control loop's (1 us .. 10 ms): "
+          "is t_s in seconds?\n",
+          in.c_str(), r.period_ms);
+      return 2;
+    }
+    if (!(r.top_speed >= 0.5 && r.top_speed <= 1e4)) {
+      std::fprintf(stderr,
+                   "ptp_tune nct: %s: the free deceleration starts at %g mm/s (0.5 .. 10000 expected): is "
+                   "position_um in um?\n",
+                   in.c_str(), r.top_speed);
+      return 2;
+    }
     if (const ptp::ErrorInfo e = r.nct.check(); ptp::is_error(e.status)) return untrusted("the NCT table", e);
     if (machine_hz > 0.0 && std::fabs(r.period_ms * 1e-3 * machine_hz - 1.0) > 0.01) {
       std::fprintf(
@@ -479,6 +496,18 @@ int main(int argc, char** argv) {
                    "at %g Hz: measure the FRF up to the band\n",
                    in.c_str(), band, f_hi);
       return 2;
+    }
+    if (r.has_choice && r.choice.status == ptp::Status::warn_targets_missed) {  // its own verdict
+      std::fprintf(stderr,
+                   "ptp_tune ilc: %s: the best design (k %g, tau %zu, band %g Hz) is predicted to miss the "
+                   "targets after 10 cycles: %g during the move (--move-tol %g), %g after it (--settle-tol "
+                   "%g): nothing written. Raise --kp (the P loop's bandwidth), lengthen the move, or "
+                   "relax the tolerances\n",
+                   in.c_str(), r.choice.k, r.choice.tau_samples, r.choice.cutoff_hz, r.choice.move_max,
+                   mv.move_tolerance > 0 ? mv.move_tolerance : 0.01 * std::fabs(mv.distance),
+                   r.choice.settle_max,
+                   mv.settle_tolerance > 0 ? mv.settle_tolerance : 0.0025 * std::fabs(mv.distance));
+      return 3;
     }
     if (r.has_choice) {
       const auto& c = r.choice;

@@ -243,7 +243,7 @@ inline void choose_for_move(const std::vector<ptp::design::FrfPoint>& frf, doubl
     r.cycle_samples = n;
     r.choice = ptp::design::choose_ilc(std::span<const ptp::design::FrfPoint>(frf), kp, period_s, ref,
                                        std::min(settle_from, n - 1), sp, n);
-    if (ptp::is_ok(r.choice.status) && mv.warm_cycles > 0) {
+    if (ptp::is_usable(r.choice.status) && mv.warm_cycles > 0) {
       std::array<double, kTuneIlcCapacity> v{};
       const ptp::Status ws = ptp::design::ilc_model_learned(std::span<const ptp::design::FrfPoint>(frf), kp,
                                                             period_s, ref, r.choice, mv.warm_cycles, v, n);

@@ -23,7 +23,8 @@ enum class Status : std::uint8_t {
 
   // Warnings: the call succeeded and the values are used, but something deserves a look.
   warn_convergence_bound = 0x10,  ///< ILC gain beyond the model-free eq. 10 bound (may still converge)
-  warn_dc_removed = 0x11,  ///< FIR weights with sum w != 0: the DC term x_r sum w is not applied (eq. 16)
+  warn_dc_removed = 0x11,      ///< FIR weights with sum w != 0: the DC term x_r sum w is not applied (eq. 16)
+  warn_targets_missed = 0x12,  ///< a design's own prediction misses its targets (the best one found)
 
   // Errors: nothing was changed (parameters) or a defined safe value was used (steps).
   invalid_parameter = 0x40,  ///< a parameter is outside its valid range (sign, zero, NaN, ...)
@@ -68,6 +69,8 @@ inline constexpr std::uint8_t status_error_last = 0x7F;
       return "warn_convergence_bound";
     case Status::warn_dc_removed:
       return "warn_dc_removed";
+    case Status::warn_targets_missed:
+      return "warn_targets_missed";
     case Status::invalid_parameter:
       return "invalid_parameter";
     case Status::inconsistent:

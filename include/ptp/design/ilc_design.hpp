@@ -161,9 +161,13 @@ struct IlcSearchParams {
 
 /// The chosen design and what the FRF predicts for it.
 struct IlcChoice {
-  Status status{Status::not_ready};  ///< ok; invalid_parameter; diverging: no candidate met max_factor
-  double k{0.0};                     ///< learning gain, in the units of Kp
-  double k_ratio{0.0};               ///< k / Kp
+  /// ok; warn_targets_missed: the best design's predicted error after `cycles` cycles misses a
+  /// tolerance (score > 1: a warning, the design is usable, but it will not meet the targets on
+  /// this FRF; raise Kp or shorten the cycle); invalid_parameter; diverging: no candidate met
+  /// max_factor
+  Status status{Status::not_ready};
+  double k{0.0};        ///< learning gain, in the units of Kp
+  double k_ratio{0.0};  ///< k / Kp
   std::size_t tau_samples{0};
   double cutoff_hz{0.0};
   std::size_t sections{0};      ///< the band's Butterworth sections: Ilc<T, N, sections>
@@ -334,6 +338,7 @@ template <std::size_t N>
         }
     }
   }
+  if (best.status == Status::ok && best.score > 1.0) best.status = Status::warn_targets_missed;
   return best;
 }
 
@@ -353,7 +358,7 @@ template <std::size_t N>
   using C = std::complex<double>;
   const std::size_t n = cycle_samples;
   if (!detail::usable_frf(frf) || !(kp > 0.0) || !(period_s > 0.0) || n < 2 || n > N ||
-      design.status != Status::ok || !std::isfinite(design.k) || !(design.cutoff_hz > 0.0))
+      !is_usable(design.status) || !std::isfinite(design.k) || !(design.cutoff_hz > 0.0))
     return Status::invalid_parameter;
   const detail::CycleModel<N> m(frf, kp, period_s, r, n);
   std::array<C, N + 1> v{};

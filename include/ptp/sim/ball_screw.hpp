@@ -114,6 +114,11 @@ struct BallScrewParams {
       return Status::invalid_parameter;
     if (substeps < 1 || substeps > 10000 || delay_samples < 0 || delay_samples > 3)
       return Status::invalid_parameter;
+    // what the model can simulate: the nut mode resolved by one integration step (omega dt <= 1)
+    {
+      const double r = screw_radius(), m = 1.0 / (1.0 / table_mass + r * r / inertia);
+      if (!(std::sqrt(stiffness / m) * period / substeps <= 1.0)) return Status::out_of_range;
+    }
     return worst(worst(friction.validate(), disturbance.validate()), laser.validate());
   }
 };

@@ -54,6 +54,9 @@ struct LinearStageParams {
       return Status::invalid_parameter;
     if (substeps < 1 || substeps > 10000 || delay_samples < 0 || delay_samples > 3)
       return Status::invalid_parameter;
+    // what the model can simulate: the drive's velocity pole (kv + b) / m resolved by one
+    // integration step (explicit in the force; 0.026 at the defaults): a tiny mass would diverge
+    if (!((kv + damping) * period / substeps / mass <= 1.0)) return Status::out_of_range;
     return worst(worst(friction.validate(), disturbance.validate()), encoder.validate());
   }
 };
