@@ -86,10 +86,14 @@ if(PTP_BUILD_EXAMPLES)
                        PASS_REGULAR_EXPRESSION "plant.period_s = .* contradicts loop.rate_hz")
   # bad arguments and outputs: the message, and no demo run (issue 35)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/twice.machine "loop.rate_hz = 5000\nloop.rate_hz = 1000\n")
-  function(demo_refuses name message)
-    add_test(NAME ${name} COMMAND ${ARGN})
-    set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${message}"
-                         FAIL_REGULAR_EXPRESSION "Scalar types|Contouring|written to")
+  # expect_exit(name status message command...): the exit status and the message (tests/expect_exit.cmake)
+  function(expect_exit name rc message)
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DRC=${rc} "-DMATCH=${message}"
+                                  "-DNOT_MATCH=Scalar types|Contouring|written to"
+                                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake -- ${ARGN})
+  endfunction()
+  function(demo_refuses name message)  # bad input: exit status 2, the message, no demo run
+    expect_exit(${name} 2 "${message}" ${ARGN})
   endfunction()
   demo_refuses(paper2.cli.config_is_a_directory "is a directory, not a machine file" ${p2} --quick --config .)
   demo_refuses(paper2.cli.key_twice "'loop.rate_hz' given twice" ${p2} --quick
@@ -103,6 +107,19 @@ if(PTP_BUILD_EXAMPLES)
   demo_refuses(paper1.cli.a_mass_the_model_cannot_simulate "plant.mass" ${p1} --quick --set plant.mass=1e-300)
   demo_refuses(paper2.cli.a_mass_the_model_cannot_simulate "table_mass" ${p2} --quick
                --set plant.table_mass=1e-300)
+  # one verdict per run, with the sweep's criteria (exit 1 when one is missed): at 2 kHz PI-D / CM
+  # on B falls below 2; with the nut 10x softer step IV finds no mode and the notch criterion
+  # fails; a heavier X table limit-cycles on the 5 mm circle until the check lowers the gain
+  function(verdict name rc message)
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DRC=${rc} "-DMATCH=${message}"
+                                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake -- ${p2} --quick ${ARGN})
+  endfunction()
+  verdict(paper2.verdict.nominal 0 "verdict: pass")
+  verdict(paper2.verdict.loop_2khz 1 "FAIL  PI-D / CM on B >= 2" --set loop.rate_hz=2000)
+  verdict(paper2.verdict.soft_nut 1 "FAIL  the notch within 3 % of the X nut mode"
+          --set plant.stiffness=4.5e6)
+  verdict(paper2.verdict.heavy_table_adapted 0 "5 mm circle: CM .* lowering the gain.*verdict: pass"
+          --set plant.x.table_mass=43.75)
   # no printed claim the run contradicts: on a table half as heavy ours grows, and the demo says so
   # (it printed "300 cycles ... show no growth" while the error grew to 1.2 mm)
   add_test(NAME paper1.machine.growth_is_reported COMMAND ${p1} --quick --set plant.mass=3.95)

@@ -82,6 +82,27 @@ TEST(Paper2Design, TheCheckInMotionLowersAGainThatIsTooHigh) {
     EXPECT_LE(run_step<double>(d, Ctrl::cm_nctf, x, 0.1, 300.0, 0.05).overshoot_um, 0.005);
 }
 
+// A heavier X table (mass x2.5): the design's KP = K_Pu / 4 limit-cycles at the nut mode on the
+// 5 mm circle (22 um against 0.4 um nominal; the check ran steps and circle B only and said ok).
+// The check now runs the sweep's criteria too: it sees the circle, lowers the gain (margin 6,
+// the documented remedy) and the circle comes back below 1 um.
+TEST(Paper2Design, TheCheckInMotionSeesALimitCycleOnTheFiveMillimetreCircle) {
+  Machine m = Machine::paper(Friction::lugre);
+  m.x.table_mass *= 2.5;
+  const Design d = run_design(m, DesignChoices{});
+  ASSERT_TRUE(d.failure.empty()) << d.failure;
+  bool saw_circle = false;
+  for (const auto& r : d.steps)
+    saw_circle = saw_circle || (r.message.find("5 mm circle") != std::string::npos &&
+                                r.message.find("lowering the gain") != std::string::npos);
+  EXPECT_TRUE(saw_circle);
+  EXPECT_NEAR(d.margin, 6.0, 1e-9);
+  EXPECT_LT(radial(d, Ctrl::cm_nctf, 5000, 0.5), 1.0);
+  DesignChoices unchecked;  // the same design without the check: the limit cycle
+  unchecked.check = false;
+  EXPECT_GT(radial(run_design(m, unchecked), Ctrl::cm_nctf, 5000, 0.5), 10.0);
+}
+
 // The PI-D baseline follows the machine by its stated rule: gains x (J + M r^2) / Km.
 TEST(Paper2Design, PidBaselineScalesWithTheMachine) {
   EXPECT_DOUBLE_EQ(design_lugre().pid_scale, 1.0);

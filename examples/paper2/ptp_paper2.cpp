@@ -164,6 +164,64 @@ void print_results(const Results& R, const char* fr) {
               100 * R.notch_on_circle);
 }
 
+/// The run's verdict: the sweep's criteria (sweep_one) on this machine's results, one line each.
+/// Returns the number of criteria missed.
+std::size_t print_verdict(const Design& d, const Results& R, bool gate_jumps) {
+  const auto find = [&](const char* in, Ctrl c) {
+    for (const auto& r : R.contours)
+      if (r.input == in && r.ctrl == c) return r.c.radial_um;
+    return static_cast<double>(NAN);
+  };
+  std::vector<std::pair<bool, std::string>> rows;
+  const auto add = [&](bool pass, const std::string& what) { rows.emplace_back(pass, what); };
+  char b[200];
+  const double mode = d.machine.axis(true).nut_mode_hz();
+  std::snprintf(b, sizeof b, "the notch within 3 %% of the X nut mode (%.1f Hz; the notch %.1f Hz)", mode,
+                d.params.use_notch ? d.notch_hz : 0.0);
+  add(d.params.use_notch && std::fabs(d.notch_hz - mode) <= 0.03 * mode, b);
+  const double cv = find("circle_5mm_0.5Hz", Ctrl::nctf) / find("circle_5mm_0.5Hz", Ctrl::cm_nctf);
+  std::snprintf(b, sizeof b, "conventional / CM on the 5 mm circle >= 50 (%.1f)", cv);
+  add(cv >= 50.0, b);
+  for (const char* in : {"A", "B"}) {
+    const double r = find(in, Ctrl::pid) / find(in, Ctrl::cm_nctf);
+    std::snprintf(b, sizeof b, "PI-D / CM on %s >= 2 (%.2f)", in, r);
+    add(r >= 2.0, b);
+  }
+  double over1 = 0, over100 = 0, settle100 = 0, dip100 = 0;
+  for (const auto& st : R.steps) {
+    if (st.ctrl != Ctrl::cm_nctf) continue;
+    if (st.size_um > 1.0) {
+      over1 = std::max(over1, st.r.overshoot_um / st.size_um);
+    } else {
+      over100 = std::max(over100, st.r.overshoot_um);
+      settle100 = std::max(settle100, st.r.settle_ms);
+      dip100 = std::max(dip100, st.r.dip_um);
+    }
+  }
+  std::snprintf(b, sizeof b, "CM's 1 mm steps overshoot <= 1 %% (%.3f %%)", 100.0 * over1);
+  add(over1 <= 0.01, b);
+  std::snprintf(b, sizeof b,
+                "CM's 100 nm steps overshoot <= 5 nm and settle within 300 ms (%.2f nm, %.1f ms)",
+                over100 * 1e3, settle100);
+  add(over100 <= 0.005 && settle100 <= 300.0, b);
+  if (gate_jumps) {
+    std::snprintf(b, sizeof b, "CM's 100 nm steps fall back <= 5 nm (smooth, Fig. 14) (%.2f nm)",
+                  dip100 * 1e3);
+    add(dip100 <= 0.005, b);
+  }
+  std::size_t missed = 0;
+  std::printf("\nVerdict (the criteria of --sweep, docs/paper2.md):\n");
+  for (const auto& [pass, what] : rows) {
+    std::printf("  %s  %s\n", pass ? "pass" : "FAIL", what.c_str());
+    missed += pass ? 0u : 1u;
+  }
+  if (missed == 0)
+    std::printf("  verdict: pass (%zu criteria)\n", rows.size());
+  else
+    std::printf("  verdict: FAIL (%zu of %zu criteria missed): exit 1\n", missed, rows.size());
+  return missed;
+}
+
 void write_json(const std::string& file, const Design& d, const Results& R, const Results& other,
                 Friction fr) {
   host::Json j;
@@ -680,5 +738,7 @@ int main(int argc, char** argv) {
   }
   if (!csv_dir.empty()) write_csv(csv_dir, R);
   if (!json_file.empty()) write_json(json_file, d, R, O, fr);
-  return 0;
+  // one verdict per run, on the machine as given: 0 pass, 1 a criterion missed, 2 bad input,
+  // 3 the design procedure stopped
+  return print_verdict(d, R, dc.gate_jumps) == 0 ? 0 : 1;
 }

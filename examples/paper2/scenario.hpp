@@ -567,24 +567,44 @@ inline Design run_design(const Machine& m, const DesignChoices& c = {}) {
   // spring reaches ~40 %; Coulomb stick-slip gives 11 %). If a step fails, the gain was too
   // high for this machine: KP = K_Pu / margin is lowered (margin x 1.5, at most twice) and III
   // and the check are redone; if it still fails, the procedure stops and says so.
+  // The sweep's criteria are checked too (one verdict for a single run and --sweep): the 100 nm
+  // step's fall-back (at most 5 nm: smooth, Fig. 14; our law's) and the 5 mm circle at 0.5 Hz, where
+  // CM-NCTF must beat conventional NCTF 50 times over. A limit cycle at the nut mode (a heavier
+  // table) shows there first; like a failed step it lowers the gain.
   for (int attempt = 0;; ++attempt) {
     std::string worst_what;
     double worst_margin = 1e9;  // criterion / measured: >= 1 passes
+    const auto judge = [&](double ratio, const std::string& what) {
+      if (ratio < worst_margin) {
+        worst_margin = ratio;
+        worst_what = what;
+      }
+    };
     for (const double size : {0.1, 1000.0})
       for (const bool ax : {true, false}) {
         const StepResult r = run_step<double>(d, Ctrl::cm_nctf, ax, size, 310.0, 0.05);
-        const double over = (0.05 * size) / std::max(r.overshoot_um, 1e-12);
-        const double settle = 300.0 / std::max(r.settle_ms, 1e-9);
         const std::string what = std::string(size < 1.0 ? "100 nm" : "1 mm") + " step on " + (ax ? "X" : "Y");
-        if (over < worst_margin) {
-          worst_margin = over;
-          worst_what = what + ": overshoot " + num(r.overshoot_um * 1e3) + " nm";
-        }
-        if (settle < worst_margin) {
-          worst_margin = settle;
-          worst_what = what + ": settles in " + num(r.settle_ms) + " ms";
-        }
+        judge((0.05 * size) / std::max(r.overshoot_um, 1e-12),
+              what + ": overshoot " + num(r.overshoot_um * 1e3) + " nm");
+        judge(300.0 / std::max(r.settle_ms, 1e-9), what + ": settles in " + num(r.settle_ms) + " ms");
+        // the fall-back is our law's criterion: the paper's law (gate_jumps off) rings on the
+        // 100 nm step by design (Paper2Steps.ThePapersLawRingsOnX)
+        if (size < 1.0 && c.gate_jumps)
+          judge(0.005 / std::max(r.dip_um, 1e-12), what + ": falls back " + num(r.dip_um * 1e3) + " nm");
       }
+    {
+      const auto circle5 = [&](Ctrl ctrl) {
+        return contour(run_xy<double>(
+                           d, ctrl, AxisRef{AxisRef::sine, {5000.0, 0.5e-3, 0.0, 0.0}, {}, 0, 0, 0},
+                           AxisRef{AxisRef::sine, {5000.0, 0.5e-3, 1.5707963267948966, 0.0}, {}, 0, 0, 0},
+                           4000.0),
+                       2000.0, 4000.0, 5000.0)
+            .radial_um;
+      };
+      const double cm = circle5(Ctrl::cm_nctf), conv = circle5(Ctrl::nctf);
+      judge(conv / std::max(cm, 1e-12) / 50.0,
+            "5 mm circle: CM " + num(cm) + " um, conventional / CM " + num(conv / std::max(cm, 1e-12)));
+    }
     const XYTrace b =
         run_xy<double>(d, Ctrl::cm_nctf, AxisRef{AxisRef::sine, {1.0, 0.5e-3, 0.0, 0.0}, {}, 0, 0, 0},
                        AxisRef{AxisRef::sine, {1.0, 0.5e-3, 1.5707963267948966, 0.0}, {}, 0, 0, 0}, 4000.0);
@@ -610,7 +630,10 @@ inline Design run_design(const Machine& m, const DesignChoices& c = {}) {
         "check", ptp::Status::inconsistent,
         std::string(msg) +
             (steps_ok ? ": the contour is outside 25 % of circle B: redo step I (the NCT) on the machine"
-                      : ": the steps still fail with the gain lowered twice: redo step II on the machine"));
+             : worst_what.find("falls back") != std::string::npos
+                 ? ": the 100 nm step still falls back with the gain lowered twice: a fall-back of one count "
+                   "of the table sensor (plant.laser_nm) is quantisation, not gain: a finer sensor"
+                 : ": the steps still fail with the gain lowered twice: redo step II on the machine"));
   }
 }
 
