@@ -120,6 +120,14 @@ if(PTP_BUILD_EXAMPLES)
           --set plant.stiffness=4.5e6)
   verdict(paper2.verdict.heavy_table_adapted 0 "5 mm circle: CM .* lowering the gain.*verdict: pass"
           --set plant.x.table_mass=43.75)
+  # paper 1's verdict: the procedure of --sweep on the machine as given (exit 1 when it misses)
+  function(verdict1 name rc message)
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DRC=${rc} "-DMATCH=${message}"
+                                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake -- ${p1} --quick ${ARGN})
+  endfunction()
+  verdict1(paper1.verdict.nominal 0 "verdict: pass")
+  verdict1(paper1.verdict.lowpass_halved 1 "FAIL  the ILC targets .* met by cycle 10"
+           --set plant.lowpass_hz=40)
   # no printed claim the run contradicts: on a table half as heavy ours grows, and the demo says so
   # (it printed "300 cycles ... show no growth" while the error grew to 1.2 mm)
   add_test(NAME paper1.machine.growth_is_reported COMMAND ${p1} --quick --set plant.mass=3.95)

@@ -1068,6 +1068,45 @@ int print_offsets(const Setup& s) {
 
 }  // namespace
 
+/// The run's verdict: the procedure of --sweep (sweep_one) on the machine as given, one line per
+/// criterion, and what it adapted. Returns the number of criteria missed.
+std::size_t print_verdict(const Setup& s) {
+  const SweepRow v = sweep_one(s, Variant{"this machine"});
+  std::vector<std::pair<bool, std::string>> rows;
+  char b[240];
+  std::snprintf(b, sizeof b, "the ILC designed from the FRF (choose_ilc: %s)", ptp::to_string(v.ilc.status));
+  rows.emplace_back(!ptp::is_error(v.ilc.status), b);
+  std::snprintf(b, sizeof b,
+                "the ILC targets (over <= 8 um, t_s <= 3 ms, max <= 20 um) met by cycle 10 (cycle %d)",
+                v.first_designed);
+  rows.emplace_back(v.first_designed > 0 && v.first_designed <= 10, b);
+  for (std::size_t i = 0; i < v.cases.size(); ++i) {
+    std::snprintf(b, sizeof b, "P + FIR + SMC, %s: within %.0f um and %.0f ms (%.1f um, %.1f ms)",
+                  kCaseNames[i], kCheckOvershootUm, kCheckSettleMs, v.cases[i].overshoot_um,
+                  v.cases[i].settle_ms);
+    rows.emplace_back(!check_fails(v.cases[i]), b);
+  }
+  std::size_t missed = 0;
+  std::printf("\nVerdict (the procedure of --sweep on this machine, docs/paper1.md):\n");
+  for (const auto& [pass, what] : rows) {
+    std::printf("  %s  %s\n", pass ? "pass" : "FAIL", what.c_str());
+    missed += pass ? 0u : 1u;
+  }
+  for (const auto& f : v.fails)  // anything else the procedure reported (a failed fit)
+    if (f.rfind("ILC", 0) != 0 && f.find("beyond 12 um") == std::string::npos) {
+      std::printf("  FAIL  %s\n", f.c_str());
+      ++missed;
+    }
+  if (v.kp != s.kp || v.smc_adapted)
+    std::printf("  adapted: Kp %.0f 1/s (the machine's %.0f), SMC f_max %.0f U, delta %.0f counts\n", v.kp,
+                s.kp, v.smc.f_max, v.smc.delta);
+  if (missed == 0)
+    std::printf("  verdict: pass (%zu criteria)\n", rows.size());
+  else
+    std::printf("  verdict: FAIL (%zu criteria missed): exit 1\n", missed);
+  return missed;
+}
+
 int main(int argc, char** argv) {
   Setup s;
   host::DemoArgs args;
@@ -1117,5 +1156,6 @@ int main(int argc, char** argv) {
   const ScalarRuns sr = print_scalar_types(s, f);
   if (!csv_dir.empty()) write_csv(csv_dir, il, t, f);
   if (!json_file.empty()) write_json(json_file, s, il, t, f, sr);
-  return 0;
+  // one verdict per run: 0 pass, 1 a criterion missed, 2 bad input
+  return print_verdict(s) == 0 ? 0 : 1;
 }
