@@ -141,7 +141,8 @@ inline bool write_text(const std::filesystem::path& path, const std::string& tex
 /// "written" about a file it could not write.
 inline void write_or_exit(const char* prog, const std::filesystem::path& path, const std::string& text) {
   if (!write_text(path, text)) {
-    std::fprintf(stderr, "%s: cannot write %s\n", prog, path.string().c_str());
+    std::fprintf(stderr, "%s%scannot write %s\n", prog != nullptr ? prog : "", prog != nullptr ? ": " : "",
+                 path.string().c_str());
     std::exit(2);
   }
 }
@@ -165,11 +166,7 @@ class Csv {
   }
   /// Write the file; a file that cannot be written ends the program (exit status 2, the path named).
   bool write(const std::filesystem::path& file) const {
-    std::ofstream out(file);
-    if (!out) {
-      std::fprintf(stderr, "cannot write %s\n", file.string().c_str());
-      std::exit(2);
-    }
+    std::ostringstream out;
     for (std::size_t i = 0; i < cols_.size(); ++i) out << (i ? "," : "") << cols_[i].first;
     out << '\n';
     std::size_t n = 0;
@@ -183,10 +180,7 @@ class Csv {
       }
       out << '\n';
     }
-    if (!out.flush()) {
-      std::fprintf(stderr, "cannot write %s\n", file.string().c_str());
-      std::exit(2);
-    }
+    write_or_exit(nullptr, file, out.str());
     return true;
   }
 

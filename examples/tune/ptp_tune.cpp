@@ -108,12 +108,9 @@ std::string data_dir() {
 
 /// Write a whole file and check that every byte arrived (a missing directory, a full disk).
 bool write_text(const std::string& path, const std::string& text, std::string& err) {
-  std::ofstream o(path, std::ios::binary);
-  if (!o || !(o << text) || !o.flush()) {
-    err = path + ": cannot write";
-    return false;
-  }
-  return true;
+  if (host::write_text(path, text)) return true;
+  err = path + ": cannot write";
+  return false;
 }
 
 bool write_all(const tune::Header& h, const std::string& out, const std::string& report_path,
