@@ -116,8 +116,12 @@ if(PTP_BUILD_EXAMPLES)
   endfunction()
   verdict(paper2.verdict.nominal 0 "verdict: pass")
   verdict(paper2.verdict.loop_2khz 1 "FAIL  PI-D / CM on B >= 2" --set loop.rate_hz=2000)
-  verdict(paper2.verdict.soft_nut 1 "FAIL  the notch within 3 % of the X nut mode"
+  # a nut 10x softer (an 80 Hz mode, damping 0.13): step IV sees the swing, cannot confirm the
+  # mode (the ringing dies before three zero crossings) and stops; with the mode given it passes
+  verdict(paper2.verdict.soft_nut 3 "step IV: the step's deflection swings .* a mode, yet none was estimated"
           --set plant.stiffness=4.5e6)
+  verdict(paper2.verdict.soft_nut_given 0 "nut mode 80.4 Hz .notch.freq_hz.*verdict: pass"
+          --set plant.stiffness=4.5e6 --set notch.freq_hz=80.4)
   verdict(paper2.verdict.heavy_table_adapted 0 "5 mm circle: CM .* lowering the gain.*verdict: pass"
           --set plant.x.table_mass=43.75)
   # paper 1's verdict: the procedure of --sweep on the machine as given (exit 1 when it misses)

@@ -12,7 +12,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "alloc_guard.hpp"
@@ -37,7 +39,8 @@ std::vector<double> ilc_energy(double kp, double k, std::size_t tau, double cuto
   EXPECT_EQ(ilc.set_params({.k = k,
                             .tau_samples = static_cast<std::uint32_t>(tau),
                             .cutoff_hz = cutoff,
-                            .sample_rate_hz = 1000.0}),
+                            .sample_rate_hz = 1000.0,
+                            .divergence_cycles = 0}),  // the learning law itself, unguarded
             ptp::Status::ok);
   std::vector<double> energy;
   for (int c = 0; c < cycles; ++c) {
@@ -292,8 +295,8 @@ TYPED_TEST(IlcTest, CycleLengthChangesAtACycleStart) {
   EXPECT_EQ(ilc.cycle_samples(), 6u);  // a refused set changes nothing
 }
 
-// The divergence guard compares the error energy of cycles of one length: a longer cycle's larger
-// energy is not growth, while growth at the new length still freezes learning.
+// The divergence guard compares the peaks |e| of cycles of one length: a new length re-arms it,
+// growth counts only 4x above the least peak (Ilc::divergence_ratio), and then freezes learning.
 TYPED_TEST(IlcTest, TheDivergenceGuardRestartsAtANewLength) {
   using T = TypeParam;
   ptp::Ilc<T, 16, 1> ilc;
@@ -301,16 +304,63 @@ TYPED_TEST(IlcTest, TheDivergenceGuardRestartsAtANewLength) {
       .k = 0.01, .tau_samples = 0, .cycle_samples = 4, .sample_rate_hz = 1000.0, .divergence_cycles = 1};
   ASSERT_EQ(ilc.set_params(p), ptp::Status::ok);
   const auto cycle = [&](std::size_t n, double e) {
-    for (std::size_t i = 0; i < n; ++i) (void)ilc.step(t<T>(e));
+    for (std::size_t i = 0; i < n; ++i) (void)ilc.step(t<T>(i == n / 2 ? e : 0.5 * e));
     return ilc.end_cycle();
   };
-  EXPECT_EQ(cycle(4, 0.5), ptp::Status::ok);
-  EXPECT_EQ(cycle(4, 0.5), ptp::Status::ok);  // the same energy: not growing
+  EXPECT_EQ(cycle(4, 0.1), ptp::Status::ok);
+  EXPECT_EQ(cycle(4, 0.1), ptp::Status::ok);  // the same peak: not growing
   p.cycle_samples = 8;
   ASSERT_EQ(ilc.set_params(p), ptp::Status::ok);
-  EXPECT_EQ(cycle(8, 0.5), ptp::Status::ok);  // twice the energy, over twice the samples
+  EXPECT_EQ(cycle(8, 0.5), ptp::Status::ok);  // 5x the old length's peak: re-armed, not growth
+  EXPECT_EQ(cycle(8, 1.5), ptp::Status::ok);  // grew, but only 3x the least peak
   EXPECT_FALSE(ilc.frozen());
-  EXPECT_EQ(cycle(8, 0.75), ptp::Status::diverging);  // growth at the new length
+  EXPECT_EQ(cycle(8, 2.5), ptp::Status::diverging);  // grew, 5x the least peak
+  EXPECT_TRUE(ilc.frozen());
+  ilc.unfreeze();
+  EXPECT_EQ(cycle(8, 2.5), ptp::Status::ok);  // re-armed: the first peak again
+}
+
+// The default guard (3 cycles, 4x) never trips on an error at its noise floor, whose peak goes
+// up and down from cycle to cycle (a rule of "n cycles of growth" alone trips there: four
+// rising peaks in a row come once in 24 cycles), and trips within a few cycles of real growth.
+TYPED_TEST(IlcTest, TheDefaultGuardIgnoresNoiseAndCatchesGrowth) {
+  using T = TypeParam;
+  ptp::Ilc<T, 64, 1> ilc;
+  ASSERT_EQ(ilc.set_params({.k = 0.001, .tau_samples = 1, .sample_rate_hz = 1000.0}), ptp::Status::ok);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  int rising_runs = 0, rising = 0;
+  double last = 0.0, least = 1.0;
+  for (int c = 0; c < 2000; ++c) {
+    double peak = 0.0;
+    for (std::size_t i = 0; i < 64; ++i) {
+      const double e = noise(rng);
+      peak = std::max(peak, std::abs(e));
+      (void)ilc.step(t<T>(e));
+    }
+    rising = peak > last ? rising + 1 : 0;
+    if (rising == 3) ++rising_runs;
+    last = peak;
+    least = std::min(least, peak);
+    ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok) << "cycle " << c;
+  }
+  EXPECT_GT(rising_runs, 20);  // the noise did rise for three cycles in a row, many times
+  // then an error growing 1.5x per cycle: the guard counts from its first peak above 4x the least
+  int frozen_at = -1, first_above = -1;
+  double amplitude = 0.01;
+  for (int c = 0; c < 40 && frozen_at < 0; ++c, amplitude *= 1.5) {
+    double peak = 0.0;
+    for (std::size_t i = 0; i < 64; ++i) {
+      const double e = amplitude * std::sin(0.3 * static_cast<double>(i));
+      peak = std::max(peak, std::abs(e));
+      (void)ilc.step(t<T>(e));
+    }
+    if (first_above < 0 && peak > 4.0 * least) first_above = c;
+    least = std::min(least, peak);  // the growth starts below the noise's peaks
+    if (ilc.end_cycle() == ptp::Status::diverging) frozen_at = c;
+  }
+  ASSERT_GE(first_above, 1);
+  EXPECT_EQ(frozen_at, first_above + 2);  // the third growing cycle above 4x the least
   EXPECT_TRUE(ilc.frozen());
 }
 

@@ -52,10 +52,10 @@ std::vector<std::uint8_t> stream_of(int records, std::vector<std::size_t>& start
     starts.push_back(s.size());
     s.insert(s.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n));
   };
-  add(ptp::log::encode_header(seq++, "t_s,current_A,position_um", buf.data(), buf.size()));
+  add(ptp::log::encode_header(seq++, 1, "t_s,current_A,position_um", buf.data(), buf.size()));
   for (int k = 0; k < records; ++k)
     add(ptp::log::encode_record<3>(
-        seq++, {static_cast<float>(k) * 2e-4f, k % 7 == 0 ? 0.0f : 1.5f, -0.25f * static_cast<float>(k)},
+        seq++, 1, {static_cast<float>(k) * 2e-4f, k % 7 == 0 ? 0.0f : 1.5f, -0.25f * static_cast<float>(k)},
         buf.data(), buf.size()));
   return s;
 }
@@ -92,38 +92,92 @@ TEST(LogFrame, ALostByteCostsItsFrameOnly) {
   EXPECT_EQ(rows[40][2], -0.25 * 41);  // record 40 is gone, 41 follows
 }
 
-// Two experiments in one stream, each with its own header (fw_board_log: step I, then the gain
-// sweep): two tables; a record whose width is not its header's is refused, and records after a
-// lost header are counted, never filed under the previous table's columns.
-TEST(LogFrame, EachHeaderStartsATable) {
+// Two experiments in one stream, each with its own table number (fw_board_log: step I is table
+// 1, the gain sweep table 2): a record whose width is not its table's is refused; a lost header
+// leaves its table without columns (its rows are never filed under another table's, and the
+// other tables keep their numbers); a repeated header fills the columns in late.
+struct TwoTables {
   std::vector<std::uint8_t> s;
+  std::size_t first_header = 0, second_header = 0;
+};
+TwoTables two_tables(bool repeat_headers) {
+  TwoTables t;
   std::array<std::uint8_t, ptp::log::max_frame_size(64)> buf{};
   std::uint16_t seq = 0;
-  std::size_t second_header = 0;
-  const auto add = [&](std::size_t n) { s.insert(s.end(), buf.begin(), buf.begin() + static_cast<long>(n)); };
-  add(ptp::log::encode_header(seq++, "a,b", buf.data(), buf.size()));
+  const auto add = [&](std::size_t n) {
+    EXPECT_GT(n, 0u);
+    t.s.insert(t.s.end(), buf.begin(), buf.begin() + static_cast<long>(n));
+  };
+  add(ptp::log::encode_header(seq++, 1, "a,b,c", buf.data(), buf.size()));
   for (int k = 0; k < 5; ++k)
-    add(ptp::log::encode_record<2>(seq++, {1.0f * static_cast<float>(k), 2.0f}, buf.data(), buf.size()));
-  add(ptp::log::encode_record<3>(seq++, {1.0f, 2.0f, 3.0f}, buf.data(), buf.size()));  // wrong width
-  second_header = s.size();
-  add(ptp::log::encode_header(seq++, "kp,pp,run", buf.data(), buf.size()));
-  for (int k = 0; k < 3; ++k)
-    add(ptp::log::encode_record<3>(seq++, {0.5f, 0.1f, 2.0f}, buf.data(), buf.size()));
-  const tune::DecodedLog log = tune::decode_log(s);
-  ASSERT_EQ(log.tables.size(), 2u);
-  EXPECT_EQ(log.tables[0].columns, (std::vector<std::string>{"a", "b"}));
-  EXPECT_EQ(log.tables[0].rows.size(), 5u);
-  EXPECT_EQ(log.tables[1].columns, (std::vector<std::string>{"kp", "pp", "run"}));
-  EXPECT_EQ(log.tables[1].rows.size(), 3u);
-  EXPECT_EQ(log.rows_wrong_width, 1u);
+    add(ptp::log::encode_record<3>(seq++, 1, {1.0f * static_cast<float>(k), 2.0f, 3.0f}, buf.data(),
+                                   buf.size()));
+  add(ptp::log::encode_record<2>(seq++, 1, {1.0f, 2.0f}, buf.data(), buf.size()));  // wrong width
+  if (repeat_headers) add(ptp::log::encode_header(seq++, 1, "a,b,c", buf.data(), buf.size()));
+  t.second_header = t.s.size();
+  add(ptp::log::encode_header(seq++, 2, "kp,pp,run", buf.data(), buf.size()));  // the same width
+  for (int k = 0; k < 3; ++k) {
+    add(ptp::log::encode_record<3>(seq++, 2, {0.5f, 0.1f, static_cast<float>(k)}, buf.data(), buf.size()));
+    if (repeat_headers && k == 0) add(ptp::log::encode_header(seq++, 2, "kp,pp,run", buf.data(), buf.size()));
+  }
+  return t;
+}
 
-  auto lost = s;
-  lost.erase(lost.begin() + static_cast<long>(second_header + 3));  // the second header is damaged
-  const tune::DecodedLog l = tune::decode_log(lost);
-  ASSERT_EQ(l.tables.size(), 1u);
-  EXPECT_EQ(l.tables[0].rows.size(), 5u);
-  EXPECT_EQ(l.rows_wrong_width, 4u);  // the 3-wide rows do not join the 2-wide table
+TEST(LogFrame, EachTableIsItsNumber) {
+  const auto t = two_tables(false);
+  const tune::DecodedLog log = tune::decode_log(t.s);
+  ASSERT_EQ(log.tables.size(), 2u);
+  ASSERT_NE(log.find(1), nullptr);
+  ASSERT_NE(log.find(2), nullptr);
+  EXPECT_EQ(log.find(3), nullptr);
+  EXPECT_EQ(log.find(1)->columns, (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(log.find(1)->rows.size(), 5u);
+  EXPECT_EQ(log.find(1)->rows_wrong_width, 1u);
+  EXPECT_EQ(log.find(2)->columns, (std::vector<std::string>{"kp", "pp", "run"}));
+  EXPECT_EQ(log.find(2)->rows.size(), 3u);
+  EXPECT_EQ(log.rows_refused(), 1u);
+}
+
+TEST(LogFrame, ALostHeaderIsReportedNeverMergedOrRenumbered) {
+  auto t = two_tables(false);
+  auto second = t.s;
+  second.erase(second.begin() + static_cast<long>(t.second_header + 3));  // table 2's header damaged
+  const tune::DecodedLog l = tune::decode_log(second);
   EXPECT_EQ(l.frames_bad, 1u);
+  ASSERT_EQ(l.tables.size(), 2u);
+  EXPECT_EQ(l.find(1)->rows.size(), 5u);  // the same width, yet not merged into table 1
+  ASSERT_NE(l.find(2), nullptr);
+  EXPECT_TRUE(l.find(2)->header_lost());
+  EXPECT_EQ(l.find(2)->rows.size(), 3u);
+  EXPECT_EQ(l.rows_refused(), 4u);  // table 1's wrong-width row and table 2's three
+
+  auto first = t.s;
+  first.erase(first.begin() + 3);  // table 1's header damaged: table 2 is still table 2
+  const tune::DecodedLog f = tune::decode_log(first);
+  ASSERT_NE(f.find(1), nullptr);
+  EXPECT_TRUE(f.find(1)->header_lost());
+  ASSERT_NE(f.find(2), nullptr);
+  EXPECT_EQ(f.find(2)->columns, (std::vector<std::string>{"kp", "pp", "run"}));
+  EXPECT_EQ(f.find(2)->rows.size(), 3u);
+}
+
+TEST(LogFrame, ARepeatedHeaderNamesTheRowsBeforeIt) {
+  auto t = two_tables(true);
+  t.s.erase(t.s.begin() + static_cast<long>(t.second_header + 3));  // table 2's first header
+  const tune::DecodedLog l = tune::decode_log(t.s);
+  ASSERT_NE(l.find(2), nullptr);
+  EXPECT_FALSE(l.find(2)->header_lost());
+  ASSERT_EQ(l.find(2)->rows.size(), 3u);  // the row before the repeat joins the table
+  EXPECT_EQ(l.find(2)->rows[0][2], 0.0);
+  EXPECT_EQ(l.find(2)->rows[2][2], 2.0);
+  EXPECT_EQ(l.find(1)->rows.size(), 5u);  // table 1's repeat is the same header: nothing changes
+  EXPECT_EQ(l.find(1)->headers_conflicting, 0u);
+}
+
+TEST(LogFrame, TableNumberZeroIsRefused) {
+  std::array<std::uint8_t, ptp::log::max_frame_size(64)> buf{};
+  EXPECT_EQ(ptp::log::encode_header(0, 0, "a", buf.data(), buf.size()), 0u);
+  EXPECT_EQ(ptp::log::encode_record<1>(0, 0, {1.0f}, buf.data(), buf.size()), 0u);
 }
 
 TEST(LogFrame, AFlippedBitOrALostDelimiterIsCaught) {
@@ -144,17 +198,17 @@ TEST(LogFrame, AFlippedBitOrALostDelimiterIsCaught) {
 TEST(LogFrame, LongFramesAndLimits) {
   const std::string name(ptp::log::kMaxBody, 'a');  // over 254 non-zero bytes: COBS's 0xFF blocks
   std::array<std::uint8_t, ptp::log::max_frame_size(ptp::log::kMaxBody)> buf{};
-  const std::size_t n = ptp::log::encode_header(7, name.c_str(), buf.data(), buf.size());
+  const std::size_t n = ptp::log::encode_header(7, 1, name.c_str(), buf.data(), buf.size());
   ASSERT_GT(n, 0u);
   const tune::DecodedLog log =
       tune::decode_log(std::vector<std::uint8_t>(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n)));
   ASSERT_EQ(log.tables.size(), 1u);
   ASSERT_EQ(log.tables[0].columns.size(), 1u);
   EXPECT_EQ(log.tables[0].columns[0], name);
-  EXPECT_EQ(ptp::log::encode_header(7, name.c_str(), buf.data(), buf.size() - 1), 0u);  // too small
+  EXPECT_EQ(ptp::log::encode_header(7, 1, name.c_str(), buf.data(), buf.size() - 1), 0u);  // too small
   const std::string too_long(ptp::log::kMaxBody + 1, 'b');
   std::array<std::uint8_t, 400> big{};
-  EXPECT_EQ(ptp::log::encode_header(0, too_long.c_str(), big.data(), big.size()), 0u);
+  EXPECT_EQ(ptp::log::encode_header(0, 1, too_long.c_str(), big.data(), big.size()), 0u);
 }
 
 }  // namespace

@@ -38,7 +38,9 @@ TEST(Paper1Ilc, TargetsMetByCycle10) {
 TEST(Paper1Ilc, OurBandStaysConvergedOver300Cycles) {
   paper1::Setup s;
   s.ilc_cycles = 300;
+  ASSERT_EQ(s.ilc.divergence_cycles, 3u);  // the default guard is on, and never trips here
   const auto r = run_ilc<double>(s);
+  EXPECT_EQ(r.frozen_at, 0);
   for (std::size_t c = 9; c < r.cycles.size(); ++c) {
     ASSERT_LE(r.cycles[c].max_err_um, 8.0) << "cycle " << c + 1;
     ASSERT_LE(r.cycles[c].settle_ms, 3.0) << "cycle " << c + 1;
@@ -112,10 +114,18 @@ TEST(Paper1IlcDesign, FromTheFrfOnAHeavierTable) {
   EXPECT_GT(fast.worst_factor, 1.0025);
   paper1::Setup h1 = heavy;
   apply(h1, fast);
+  h1.ilc.divergence_cycles = 0;  // unguarded: the design itself grows
   const auto r1 = run_ilc<double>(h1);
   ASSERT_GT(first_meeting(r1.cycles), 0);
   EXPECT_LT(first_meeting(r1.cycles), fixed < 0 ? 301 : fixed);
   EXPECT_GT(growth(r1.cycles), 5.0);
+  EXPECT_EQ(r1.frozen_at, 0);
+  // with the default guard the growth is caught: learning freezes, and the error stays below
+  // what the unguarded learning reaches
+  h1.ilc.divergence_cycles = paper1::Setup{}.ilc.divergence_cycles;
+  const auto g1 = run_ilc<double>(h1);
+  EXPECT_GT(g1.frozen_at, first_meeting(r1.cycles));
+  EXPECT_LT(window(g1.cycles, 251, 300), 0.5 * window(r1.cycles, 251, 300));
 
   const auto safe = design_ilc(heavy, frf);
   // its own verdict: the linear model predicts the targets missed at cycle 10 (the simulation
@@ -126,6 +136,7 @@ TEST(Paper1IlcDesign, FromTheFrfOnAHeavierTable) {
   paper1::Setup h2 = heavy;
   apply(h2, safe);
   const auto r2 = run_ilc<double>(h2);
+  EXPECT_EQ(r2.frozen_at, 0);  // the guard does not trip on a design that does not grow
   EXPECT_LT(growth(r2.cycles), 2.0);
   EXPECT_LT(window(r2.cycles, 10, 300), 20.0);  // never back beyond the move target
   // the default grid finds a design that learns this table: 14 cycles, with a two-section band

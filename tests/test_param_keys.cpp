@@ -57,7 +57,7 @@ TEST(ParamKeys, IntegerAndFlagValuesAreChecked) {
   EXPECT_NE(err.find("255"), std::string::npos) << err;
   auto flag = keys({"ilc.periodic = maybe"});
   EXPECT_FALSE(host::FieldKeys<ptp::IlcParams>("ilc").read_into(flag, p, err));
-  EXPECT_EQ(p.divergence_cycles, 0u);
+  EXPECT_EQ(p.divergence_cycles, ptp::IlcParams{}.divergence_cycles);  // refused: unchanged
 }
 
 }  // namespace

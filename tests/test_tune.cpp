@@ -629,11 +629,11 @@ TEST(TuneCli, DecodesALogStream) {
   auto add = [&](std::size_t n) {
     bytes.insert(bytes.end(), buf.begin(), buf.begin() + static_cast<long>(n));
   };
-  add(ptp::log::encode_header(seq++, "t_s,current_A,position_um", buf.data(), buf.size()));
+  add(ptp::log::encode_header(seq++, 1, "t_s,current_A,position_um", buf.data(), buf.size()));
   std::size_t damaged_at = 0;
   for (int k = 0; k < 50; ++k) {
     if (k == 20) damaged_at = bytes.size() + 4;
-    add(ptp::log::encode_record<3>(seq++, {static_cast<float>(k) * 0.5f, 2.0f, static_cast<float>(k * k)},
+    add(ptp::log::encode_record<3>(seq++, 1, {static_cast<float>(k) * 0.5f, 2.0f, static_cast<float>(k * k)},
                                    buf.data(), buf.size()));
   }
   bytes.erase(bytes.begin() + static_cast<long>(damaged_at));
@@ -713,13 +713,30 @@ TEST(TuneCli, EveryMalformedInputFailsNamingItAndWritesNothing) {
     const auto add = [&](std::size_t n) {
       bytes.insert(bytes.end(), buf.begin(), buf.begin() + static_cast<long>(n));
     };
-    add(ptp::log::encode_header(seq++, columns, buf.data(), buf.size()));
+    add(ptp::log::encode_header(seq++, 1, columns, buf.data(), buf.size()));
     for (int k = 0; k < 5; ++k)
-      add(ptp::log::encode_record<2>(seq++, {1.0f, k == 2 ? v : 2.0f}, buf.data(), buf.size()));
+      add(ptp::log::encode_record<2>(seq++, 1, {1.0f, k == 2 ? v : 2.0f}, buf.data(), buf.size()));
     std::ofstream(dir / name, std::ios::binary)
         .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
     return (dir / name).string();
   };
+  {  // two tables, table 1's header damaged in transit: table 2 keeps its number
+    std::vector<std::uint8_t> bytes;
+    std::array<std::uint8_t, ptp::log::max_frame_size(64)> buf{};
+    std::uint16_t seq = 0;
+    const auto add = [&](std::size_t n) {
+      bytes.insert(bytes.end(), buf.begin(), buf.begin() + static_cast<long>(n));
+    };
+    add(ptp::log::encode_header(seq++, 1, "a,b", buf.data(), buf.size()));
+    for (int k = 0; k < 5; ++k)
+      add(ptp::log::encode_record<2>(seq++, 1, {1.0f, 2.0f}, buf.data(), buf.size()));
+    add(ptp::log::encode_header(seq++, 2, "kp,pp", buf.data(), buf.size()));
+    for (int k = 0; k < 3; ++k)
+      add(ptp::log::encode_record<2>(seq++, 2, {0.5f, 0.1f}, buf.data(), buf.size()));
+    bytes.erase(bytes.begin() + 3);
+    std::ofstream(dir / "lost1.bin", std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  }
   stream("dup.bin", "a,a", 2.0f);
   stream("nan.bin", "a,b", std::numeric_limits<float>::quiet_NaN());
   stream("ok.bin", "a,b", 2.0f);
@@ -743,6 +760,10 @@ TEST(TuneCli, EveryMalformedInputFailsNamingItAndWritesNothing) {
   }
   put("twice.machine", "loop.rate_hz = 5000\nloop.rate_hz = 1000\n");
   put("neg.machine", "loop.rate_hz = 5000\nplant.current_limit = -6\n");
+  put("typo.machine", "loop.rate_hz = 5000\nplant.tabel_mass = 20\n");
+  put("prefix.machine", "loop.rate_hz = 5000\nplnat.mass = 20\n");
+  put("axis.machine", "loop.rate_hz = 5000\nplant.x.mass = 20\n");  // a paper-1 key has no axes
+  put("both.machine", "loop.rate_hz = 5000\nplant.mass = 7.9\nplant.y.table_mass = 5.4\ndesign.zeta = 2\n");
 
   const std::vector<BadRun> runs = {
       {"a mistyped option", "nct --in STEP --out OUT --chrod 50", 2, "unknown option --chrod"},
@@ -767,6 +788,10 @@ TEST(TuneCli, EveryMalformedInputFailsNamingItAndWritesNothing) {
        "--table 1e30"},
       {"an output in a missing directory", "decode --in DIR/ok.bin --out DIR/missing/x.csv", 2,
        "cannot write"},
+      {"a table whose header frame was lost", "decode --in DIR/lost1.bin --out OUT", 2,
+       "table 1: its header frame was lost, so its 5 rows have no column names"},
+      {"a table number the stream does not hold", "decode --in DIR/lost1.bin --out OUT --table 3", 2,
+       "--table 3: no such table in the stream (it holds 1, 2)"},
       {"a column named twice", "decode --in DIR/dup.bin --out OUT", 2, "names column 'a' twice"},
       {"a NaN in the log", "decode --in DIR/nan.bin --out OUT", 2, "column 'b' is nan"},
       {"a report in a missing directory", "nct --in STEP --out OUT --report DIR/missing/r.md", 2,
@@ -775,6 +800,12 @@ TEST(TuneCli, EveryMalformedInputFailsNamingItAndWritesNothing) {
       {"positions in mm, not um", "nct --in DIR/step_mm.csv --out OUT", 2, "is position_um in um?"},
       {"a machine file with a key twice", "nct --in STEP --out OUT --machine DIR/twice.machine", 2,
        "given twice"},
+      {"a machine file with a mistyped plant key", "nct --in STEP --out OUT --machine DIR/typo.machine", 2,
+       "unknown key plant.tabel_mass is not a plant key"},
+      {"a machine file with a mistyped prefix", "nct --in STEP --out OUT --machine DIR/prefix.machine", 2,
+       "unknown key plnat.mass"},
+      {"a machine file with a per-axis paper-1 key", "nct --in STEP --out OUT --machine DIR/axis.machine", 2,
+       "unknown key plant.x.mass"},
       {"a negative current limit",
        "pi --in DIR/sweep_all_osc.csv --out OUT --K 1 --alpha 50 --machine DIR/neg.machine", 2,
        "plant.current_limit must be > 0 A"},
@@ -798,6 +829,23 @@ TEST(TuneCli, EveryMalformedInputFailsNamingItAndWritesNothing) {
     EXPECT_NE(text.find(r.message), std::string::npos) << r.name << ": " << text;
     EXPECT_FALSE(fs::exists(out)) << r.name << ": a file was written";
   }
+  // what must pass: table 2 of the damaged stream by its number; a machine file of both papers' keys
+  const fs::path csv = dir / "t2.csv", err = dir / "err.txt";
+  ASSERT_EQ(std::system((std::string(PTP_TUNE_EXE) + " decode --in " + (dir / "lost1.bin").string() +
+                         " --out " + csv.string() + " --table 2 > /dev/null 2> " + err.string())
+                            .c_str()),
+            0);
+  tune::Table t2;
+  std::string e2;
+  ASSERT_TRUE(tune::read_csv(csv.string(), {"kp", "pp"}, t2, e2)) << e2;
+  EXPECT_EQ(t2.rows(), 3u);
+  (void)std::system((std::string(PTP_TUNE_EXE) + " nct --in " + step.string() + " --out " +
+                     (dir / "n.hpp").string() + " --machine " + (dir / "both.machine").string() +
+                     " > /dev/null 2> " + err.string())
+                        .c_str());
+  std::ifstream ef(err);
+  const std::string etext((std::istreambuf_iterator<char>(ef)), {});
+  EXPECT_EQ(etext.find("unknown key"), std::string::npos) << etext;
   // the well-formed inputs of the same kind pass (the checks refuse only what they name)
   const fs::path out = dir / "good.hpp";
   EXPECT_EQ(std::system((std::string(PTP_TUNE_EXE) + " decode --in " + (dir / "ok.bin").string() + " --out " +

@@ -119,6 +119,12 @@ class ParamSet {
     const auto it = values_.find(key);
     return it == values_.end() ? std::string("default") : it->second.second;
   }
+  /// Every key given, in order.
+  [[nodiscard]] std::vector<std::string> keys() const {
+    std::vector<std::string> k;
+    for (const auto& kv : values_) k.push_back(kv.first);
+    return k;
+  }
   /// Keys given but never read: most likely typos.
   [[nodiscard]] std::vector<std::string> unused() const {
     std::vector<std::string> u;

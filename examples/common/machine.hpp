@@ -95,4 +95,38 @@ inline std::vector<std::string> ball_screw_keys() {
       "laser_nm",      "encoder_counts_per_rev"};
 }
 
+/// Paper 1's plant keys (ptp_paper1 reads them as plant.<key>; docs/paper1.md lists them).
+inline std::vector<std::string> linear_stage_keys() {
+  return {"mass",        "damping",       "kv",       "kvi",          "lowpass_hz",
+          "force_limit", "delay",         "substeps", "coulomb",      "breakaway",
+          "cogging",     "cogging_pitch", "ripple",   "random_force", "encoder_um"};
+}
+
+/// For a reader that takes only some keys of a machine file (ptp_tune --machine): whether `key` is
+/// one the machine description defines. The loop and plant keys are checked by name (either
+/// paper's plant, a ball-screw key also per axis); the design choices (design.*, pi.*, notch.*,
+/// ilc.*, smc.*, fir.*, ctrl.*, move.*, friction.*, ripple.*, run.*) by their prefix, since the
+/// demos read and check them. Empty when known, else why not.
+inline std::string unknown_machine_key(const std::string& key) {
+  if (key == "loop.rate_hz" || key == "plant.period_s") return "";
+  for (const char* pre :
+       {"design.", "pi.", "notch.", "ilc.", "smc.", "fir.", "ctrl.", "move.", "friction.", "ripple.", "run."})
+    if (key.rfind(pre, 0) == 0) return "";
+  if (key.rfind("plant.", 0) == 0) {
+    std::string field = key.substr(6);
+    bool per_axis = false;
+    if (field.rfind("x.", 0) == 0 || field.rfind("y.", 0) == 0) {
+      field = field.substr(2);
+      per_axis = true;
+    }
+    for (const auto& k : ball_screw_keys())
+      if (field == k) return "";
+    if (!per_axis)
+      for (const auto& k : linear_stage_keys())
+        if (field == k) return "";
+    return key + " is not a plant key (docs/machine.md, docs/paper1.md)";
+  }
+  return key + " is no key of a machine description (loop.*, plant.* or a design choice: docs/machine.md)";
+}
+
 }  // namespace host

@@ -181,11 +181,11 @@ int main() {
   board::log_usart_init();
   std::array<std::uint8_t, ptp::log::max_frame_size(16)> frame{};
   std::uint16_t seq = 0;
-  board::log_send(frame.data(), ptp::log::encode_header(seq++, "xr,vhat", frame.data(), frame.size()));
+  board::log_send(frame.data(), ptp::log::encode_header(seq++, 1, "xr,vhat", frame.data(), frame.size()));
   std::array<float, 2> rec{};
   std::uint32_t logged = 0;
   while (g_log.pop(rec)) {
-    board::log_send(frame.data(), ptp::log::encode_record<2>(seq++, rec, frame.data(), frame.size()));
+    board::log_send(frame.data(), ptp::log::encode_record<2>(seq++, 1, rec, frame.data(), frame.size()));
     ++logged;
   }
   fw::metric("logged", logged);

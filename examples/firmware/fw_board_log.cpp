@@ -98,12 +98,15 @@ namespace {
 
 std::array<std::uint8_t, ptp::log::max_frame_size(64)> g_frame{};
 std::uint16_t g_seq = 0;
-void send_header(const char* columns) noexcept {
-  send(g_frame.data(), ptp::log::encode_header(g_seq++, columns, g_frame.data(), g_frame.size()));
+// the log's tables: every frame carries its table's number (ptp_tune decode --table N)
+constexpr std::uint8_t kStepTable = 1, kSweepTable = 2;
+constexpr const char* kStepColumns = "t_s,current_A,position_um,motor_um";
+void send_header(std::uint8_t table, const char* columns) noexcept {
+  send(g_frame.data(), ptp::log::encode_header(g_seq++, table, columns, g_frame.data(), g_frame.size()));
 }
 template <std::size_t N>
-void send_record(const std::array<float, N>& r) noexcept {
-  send(g_frame.data(), ptp::log::encode_record<N>(g_seq++, r, g_frame.data(), g_frame.size()));
+void send_record(std::uint8_t table, const std::array<float, N>& r) noexcept {
+  send(g_frame.data(), ptp::log::encode_record<N>(g_seq++, table, r, g_frame.data(), g_frame.size()));
 }
 
 // Step I's records as sent (float), kept for the board's own NCT: 2 x 20 KB of RAM.
@@ -129,18 +132,19 @@ float experiment(bool x_axis, float step_um, double kp) noexcept {
 int main() {
   board::usart_init();
   fw::require(g_axis.configure(true), "Y axis");
-  send_header("t_s,current_A,position_um,motor_um");
+  send_header(kStepTable, kStepColumns);
   board::control_timer_start(200);  // 5 kHz
 
   // --- step I: drain the interrupt's records over the USART, keep them for the NCT ---
   Record r{};
-  std::uint32_t n = 0;
+  std::uint32_t n = 0, sent = 0;
   for (;;) {
     // read "done" before trying the ring: a record pushed after a failed pop() but before the
     // check would otherwise be left behind
     const bool done = g_phase.load(std::memory_order_acquire) != kStepI;
     if (g_log.pop(r)) {
-      send_record<4>(r);
+      send_record<4>(kStepTable, r);
+      if (++sent % 1000 == 0) send_header(kStepTable, kStepColumns);  // again: a lost header is not fatal
       if (n < kSamples) {
         g_pos[n] = static_cast<double>(r[2]);
         g_vel[n] = static_cast<double>(r[3]);  // the motor position; its difference below
@@ -160,7 +164,7 @@ int main() {
               "NCT from step I");
 
   // --- step II: the P-only sweep, four runs ---
-  send_header("run,kp,current_pp_A");
+  send_header(kSweepTable, "run,kp,current_pp_A");
   struct Sweep {
     bool x_axis;
     float step_um;
@@ -169,7 +173,7 @@ int main() {
   for (std::size_t run = 0; run < kRuns.size(); ++run) {
     const auto tried = [&](double kp) {
       const float pp = experiment(kRuns[run].x_axis, kRuns[run].step_um, kp);
-      send_record<3>({static_cast<float>(run), static_cast<float>(kp), pp});
+      send_record<3>(kSweepTable, {static_cast<float>(run), static_cast<float>(kp), pp});
       return pp > 0.5f * kUs;
     };
     double lo = 0.0, hi = 0.0;

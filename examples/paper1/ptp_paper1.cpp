@@ -418,7 +418,16 @@ IlcTables print_p_only_and_ilc(const Setup& s) {
     std::printf(
         "  growth (ours, %zu cycles): %s: cycle %zu %.1f um max error, the lowest %.1f um at cycle %zu%s\n",
         ours.cycles.size(), grows ? "GROWS" : "none", ours.cycles.size(), last, low, best + 1,
-        grows ? " (learning diverges on this stage: lower k, or enable the divergence guard)" : "");
+        grows ? " (learning diverges on this stage: lower k)" : "");
+    if (ours.frozen_at > 0)
+      std::printf(
+          "  divergence guard (ilc.divergence_cycles %u, peak error 4x above the least): TRIPPED at cycle %d:"
+          " learning frozen, v^ kept (the cycles after it run on the frozen v^)\n",
+          static_cast<unsigned>(s.ilc.divergence_cycles), ours.frozen_at);
+    else
+      std::printf("  divergence guard (ilc.divergence_cycles %u): %s\n",
+                  static_cast<unsigned>(s.ilc.divergence_cycles),
+                  s.ilc.divergence_cycles > 0 ? "not tripped" : "off");
   }
   {
     // an extension: the FRF's design warm-started with what it learns on the FRF's linear model
@@ -807,10 +816,11 @@ struct SweepRow {
   ptp::design::IlcChoice ilc;
   int first_designed{-1}, first_fixed{-1};  // the cycle meeting the ILC targets (warm-started, fixed design)
   int first_cold{-1};                       // ... the designed ILC from a cold start (v^ = 0)
-  Metrics c10;                              // cycle 10 of the designed ILC
-  std::array<Metrics, 5> cases{};           // base, 1, 2, 3a, 3b with P + FIR + SMC
-  ptp::SlidingModeParams smc{};             // the SMC the check in motion kept
-  int nominal_smc_fails{0};                 // cases failing with the nominal SMC
+  int frozen_at{0};  // the cycle at which the designed ILC's divergence guard froze learning; 0 = never
+  Metrics c10;       // cycle 10 of the designed ILC
+  std::array<Metrics, 5> cases{};  // base, 1, 2, 3a, 3b with P + FIR + SMC
+  ptp::SlidingModeParams smc{};    // the SMC the check in motion kept
+  int nominal_smc_fails{0};        // cases failing with the nominal SMC
   std::vector<std::string> fails;
   double period_s{kT};  // the variant's loop period
   double kp{0};         // 1/s, the Kp the procedure kept
@@ -822,6 +832,7 @@ constexpr double kKpLowered = 0.75;  // the check's second Kp, a factor on the m
 // the procedure's warm start: the ILC learns this many cycles on the FRF's model first
 // (design::ilc_model_learned) unless ilc.warm_cycles gives another count
 constexpr unsigned kSweepWarmCycles = 40;
+constexpr int kProcedureCycles = 40;  // the cycles the procedure learns on the stage
 
 /// The procedure on one setup: the ILC designed from its FRF, learned for 40 cycles, our FIR fitted
 /// to what it learned, the ripple table fitted from the base move learned at the setup's places
@@ -846,6 +857,9 @@ SweepRow design_and_check(Setup s, SweepRow row, const ptp::design::IlcChoice& d
   row.c10 = ilc.cycles[9];
   if (row.first_designed < 0 || row.first_designed > 10)
     row.fails.push_back("ILC targets not met by cycle 10");
+  row.frozen_at = ilc.frozen_at;
+  if (row.frozen_at > 0)
+    row.fails.push_back("ILC divergence guard tripped at cycle " + std::to_string(row.frozen_at));
   const FirFit fit = fit_ours_fir(s, ilc);
   if (ptp::is_error(fit.status)) {
     row.fails.push_back(std::string("FIR fit: ") + ptp::to_string(fit.status));
@@ -886,7 +900,7 @@ SweepRow sweep_one(const Setup& nominal, const Variant& v) {
   s.plant.friction.breakaway *= v.friction;
   if (v.rate_hz > 0) s.set_period(1.0 / v.rate_hz);
   row.period_s = s.period_s();
-  s.ilc_cycles = 40;
+  s.ilc_cycles = kProcedureCycles;
   {
     Setup fixed = s;  // the nominal stage's design, from a cold start
     fixed.ilc_warm_cycles = 0;
@@ -1080,6 +1094,14 @@ std::size_t print_verdict(const Setup& s) {
                 "the ILC targets (over <= 8 um, t_s <= 3 ms, max <= 20 um) met by cycle 10 (cycle %d)",
                 v.first_designed);
   rows.emplace_back(v.first_designed > 0 && v.first_designed <= 10, b);
+  if (v.frozen_at > 0)
+    std::snprintf(b, sizeof b,
+                  "the ILC's learning stable over %d cycles (the divergence guard TRIPPED at cycle %d)",
+                  kProcedureCycles, v.frozen_at);
+  else
+    std::snprintf(b, sizeof b, "the ILC's learning stable over %d cycles (the divergence guard not tripped)",
+                  kProcedureCycles);
+  rows.emplace_back(v.frozen_at == 0, b);
   for (std::size_t i = 0; i < v.cases.size(); ++i) {
     std::snprintf(b, sizeof b, "P + FIR + SMC, %s: within %.0f um and %.0f ms (%.1f um, %.1f ms)",
                   kCaseNames[i], kCheckOvershootUm, kCheckSettleMs, v.cases[i].overshoot_um,

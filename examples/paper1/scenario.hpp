@@ -213,6 +213,7 @@ struct IlcResult {
   std::vector<double> xr_counts, vhat_units;  // the learned signal after the last cycle
   std::vector<Trace> kept;                    // traces of the cycles asked for
   double lag_ms{0};                           // cycle 1 (P only): lag at half stroke
+  int frozen_at{0};  // the cycle whose end_cycle() froze learning (the divergence guard); 0 = never
 };
 
 /// The ILC's warm start for the setup's move and design (ilc_warm_cycles cycles on the FRF's model).
@@ -277,7 +278,8 @@ IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep, doub
         r.vhat_units.push_back(tr.u_ff[k]);
       }
     }
-    (void)ilc.end_cycle();  // deliberately not checked: a diverging ILC shows in the cycle metrics
+    // diverging: the guard froze learning (v^ kept, the loop runs on); reported, not fatal
+    if (ilc.end_cycle() == ptp::Status::diverging && r.frozen_at == 0) r.frozen_at = c;
     r.cycles.push_back(measure(tr, offset, offset + s.distance, move.end_time()));
     if (c == 1) r.lag_ms = ptp::sim::crossing_lag(tr.xr, tr.x, 0.5 * s.distance, dt) * 1e3;
     for (int kc : keep)

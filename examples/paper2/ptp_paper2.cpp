@@ -386,7 +386,8 @@ void print_design(const Design& d, const DesignChoices& dc, const char* frn) {
         d.notch_hz, d.mode.crossings_hz, d.mode.spectral_hz, d.machine.axis(true).nut_mode_hz(), d.d_micro,
         dc.zeta_notch);
   else
-    std::printf("  IV  no measurable nut mode on X: no notch\n");
+    std::printf("  IV  no nut mode in the X open-loop step's deflection (its swing %.4f um): no notch\n",
+                d.mode.amplitude);
   std::printf(
       "  PI-D baseline (Fig. 7), scaled by (J + M r^2) / Km x %.3f: KP %.0f A/mm, KI %.4g A/(mm s), KD %.3g "
       "A "
@@ -679,6 +680,12 @@ int main(int argc, char** argv) {
   if (std::string err; !pi_keys.read(ps, err) || !notch_keys.read(ps, err)) {
     std::fprintf(stderr, "ptp_paper2: %s\n", err.c_str());
     return 2;
+  }
+  {  // a nut mode the user knows: step IV takes it (and sizes d_micro from the step's swing)
+    ptp::ConditionalNotchParams given{};
+    notch_keys.apply(given);
+    for (const auto& k : notch_keys.given())
+      if (k == "notch.freq_hz") dc.notch_hz = given.freq_hz;
   }
   if (const auto unknown = ps.unused(); !unknown.empty()) {  // a typo must not run the nominal plant
     for (const auto& u : unknown) std::fprintf(stderr, "ptp_paper2: unknown parameter %s\n", u.c_str());

@@ -153,6 +153,8 @@ struct DesignChoices {
   bool check{true};                // check the controller in motion after designing (and adapt the margin)
   double fastest_rate_mm_s{31.4};  // the fastest reference rate to be tracked (5 mm at 1 Hz)
   bool gate_jumps{true};  // CM: a jump's one-sample rate is not fed forward (ptp::JumpGate; false: the paper)
+  double notch_hz{
+      0.0};  // Hz, the nut mode when the user knows it (notch.freq_hz): step IV takes it; 0: measure
 };
 
 /// A number for a message: 4 significant digits.
@@ -533,13 +535,30 @@ inline Design run_design(const Machine& m, const DesignChoices& c = {}) {
     (void)ox.step(k >= k_on ? c.step_current : 0.0);
     if (k > k_on) defl.push_back(um(ox.laser() - ox.motor_position_measured()));
   }
-  d.mode = ptp::design::estimate_mode(defl.data(), defl.size(), fs, 50.0, 0.45 * fs);
-  if (d.mode.status == ptp::Status::inconsistent)
-    return fail(
-        "IV", ptp::Status::inconsistent,
-        "the nut mode's two estimates disagree (" + num(d.mode.crossings_hz) + " Hz by zero crossings, " +
-            num(d.mode.spectral_hz) +
-            " Hz by the spectrum): redo the open-loop step (longer, larger current) or set notch.freq_hz");
+  constexpr double kFMin = 50.0;  // Hz, the search band's lower edge (0.45 fs its upper)
+  d.mode = ptp::design::estimate_mode(defl.data(), defl.size(), fs, kFMin, 0.45 * fs);
+  const std::string found = " (" + num(d.mode.crossings_hz) + " Hz by zero crossings, " +
+                            num(d.mode.spectral_hz) + " Hz by the spectrum, searched " + num(kFMin) + "-" +
+                            num(0.45 * fs) + " Hz)";
+  // a swing of many sensor counts is a mode the step shows: "no notch" would be a silent miss
+  const double count_um = std::max(m.laser_count_um(true), m.motor_count_um(true));
+  const bool shows_mode = d.mode.amplitude > 20.0 * count_um;
+  if (c.notch_hz > 0.0) {  // given: the estimate is reported, not used
+    d.mode.freq_hz = c.notch_hz;
+    d.mode.status = ptp::Status::ok;
+    d.mode.confidence = 1.0;
+  } else if (d.mode.status == ptp::Status::inconsistent) {
+    return fail("IV", ptp::Status::inconsistent,
+                "the nut mode's two estimates disagree" + found +
+                    ": redo the open-loop step (longer, larger current) or give the mode as notch.freq_hz");
+  } else if (!ptp::is_ok(d.mode.status) && shows_mode) {
+    return fail("IV", ptp::Status::not_ready,
+                "the step's deflection swings " + num(d.mode.amplitude) + " um (" +
+                    num(d.mode.amplitude / count_um) + " sensor counts), a mode, yet none was estimated" +
+                    found +
+                    ": redo the open-loop step (a longer record, a larger current) or give the mode as "
+                    "notch.freq_hz");
+  }
   d.params.use_notch = ptp::is_ok(d.mode.status);
   d.notch_hz = d.mode.freq_hz;
   d.d_micro = 2.0 * d.mode.amplitude;
@@ -555,8 +574,11 @@ inline Design run_design(const Machine& m, const DesignChoices& c = {}) {
       .dwell_samples = static_cast<std::uint16_t>(std::min<std::size_t>(m.samples(c.notch_dwell_ms), 65535))};
   d.steps.push_back({"IV", d.mode.status, d.mode.confidence,
                      d.params.use_notch
-                         ? "nut mode " + num(d.notch_hz) + " Hz, d_micro " + num(d.d_micro) + " um"
-                         : std::string("no measurable mode: no notch")});
+                         ? "nut mode " + num(d.notch_hz) + " Hz" +
+                               (c.notch_hz > 0.0 ? " (notch.freq_hz)" : "") + ", d_micro " + num(d.d_micro) +
+                               " um"
+                         : "no mode in the step's deflection (a swing of " +
+                               num(d.mode.amplitude / count_um) + " sensor counts): no notch"});
   pid_for(m, d);
   d.pid.output_limit = c.u_s;
   d.status = ptp::Status::ok;

@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 // Host side of ptp/log_frame.hpp: split a captured byte stream at the 0x00 delimiters, undo
-// COBS, check the CRC and the sequence numbers, and collect the header's columns and the
-// records. A frame damaged by a lost or flipped byte is rejected and counted; the stream goes on
-// at the next delimiter. Every header frame starts a new table (a board may log several
-// experiments one after the other, each with its own columns). Used by `ptp_tune decode`.
+// COBS, check the CRC and the sequence numbers, and collect each table's columns and records. A
+// frame damaged by a lost or flipped byte is rejected and counted; the stream goes on at the next
+// delimiter. Every frame carries its table's number (a board may log several experiments one
+// after the other, each with its own columns), so a table is found by that number, never by the
+// order of its headers: a lost header leaves its table without column names (reported, its rows
+// never filed under another table's columns), and a repeated header fills them in. Used by
+// `ptp_tune decode`.
 #pragma once
 
 #include <ptp/log_frame.hpp>
@@ -16,14 +19,27 @@
 namespace tune {
 
 struct LogTable {
-  std::vector<std::string> columns;       // from its header frame
+  unsigned id = 0;                        // the number its frames carry (1..255)
+  std::vector<std::string> columns;       // from its header frame; empty: no header arrived
   std::vector<std::vector<double>> rows;  // one per data frame, in order
+  std::size_t rows_wrong_width = 0;       // data frames whose width is not the table's
+  std::size_t headers_conflicting = 0;    // header frames with its number naming other columns
+  [[nodiscard]] bool header_lost() const { return columns.empty(); }
 };
 struct DecodedLog {
-  std::vector<LogTable> tables;  // one per header frame, in the order they arrived
+  std::vector<LogTable> tables;  // one per table number, in the order of their first frame
   std::size_t frames_ok = 0, frames_bad = 0, frames_missing = 0;  // bad: COBS or CRC; missing: seq gaps
-  std::size_t rows_wrong_width = 0;    // data frames whose width is not their header's
-  std::size_t rows_before_header = 0;  // data frames before any header (the header was lost)
+  std::size_t frames_unknown = 0;  // a sound frame of an unknown type or with table number 0
+  [[nodiscard]] const LogTable* find(unsigned id) const {
+    for (const auto& t : tables)
+      if (t.id == id) return &t;
+    return nullptr;
+  }
+  [[nodiscard]] std::size_t rows_refused() const {
+    std::size_t n = 0;
+    for (const auto& t : tables) n += t.rows_wrong_width + (t.header_lost() ? t.rows.size() : 0u);
+    return n;
+  }
 };
 
 /// COBS-decode one frame (without its delimiter); false when malformed.
@@ -48,9 +64,16 @@ inline DecodedLog decode_log(const std::vector<std::uint8_t>& stream) {
   std::vector<std::uint8_t> frame, raw;
   bool have_seq = false;
   std::uint16_t next_seq = 0;
+  const auto table = [&](unsigned id) -> LogTable& {
+    for (auto& t : log.tables)
+      if (t.id == id) return t;
+    auto& t = log.tables.emplace_back();
+    t.id = id;
+    return t;
+  };
   auto finish = [&]() {
     if (frame.empty()) return;  // two delimiters in a row, or the stream's start
-    if (!cobs_decode(frame, raw) || raw.size() < 5) {
+    if (!cobs_decode(frame, raw) || raw.size() < 6) {
       ++log.frames_bad;
       return;
     }
@@ -65,10 +88,16 @@ inline DecodedLog decode_log(const std::vector<std::uint8_t>& stream) {
     have_seq = true;
     next_seq = static_cast<std::uint16_t>(seq + 1);
     ++log.frames_ok;
-    const std::uint8_t* body = raw.data() + 3;
-    const std::size_t len = n - 3;
+    const unsigned id = raw[3];
+    const std::uint8_t* body = raw.data() + 4;
+    const std::size_t len = n - 4;
+    if (id == 0 || (raw[0] != ptp::log::kHeader && raw[0] != ptp::log::kData)) {
+      ++log.frames_unknown;
+      return;
+    }
+    LogTable& t = table(id);
     if (raw[0] == ptp::log::kHeader) {
-      auto& columns = log.tables.emplace_back().columns;
+      std::vector<std::string> columns;
       std::string name;
       for (std::size_t i = 0; i <= len; ++i) {
         if (i == len || body[i] == ',') {
@@ -78,23 +107,35 @@ inline DecodedLog decode_log(const std::vector<std::uint8_t>& stream) {
           name.push_back(static_cast<char>(body[i]));
         }
       }
-    } else if (raw[0] == ptp::log::kData) {
-      if (log.tables.empty()) {
-        ++log.rows_before_header;
-        return;
+      if (t.header_lost()) {  // the first header (or a repeat after a lost one): rows of another width go
+        t.columns = std::move(columns);
+        std::vector<std::vector<double>> kept;
+        for (auto& r : t.rows) {
+          if (r.size() == t.columns.size())
+            kept.push_back(std::move(r));
+          else
+            ++t.rows_wrong_width;
+        }
+        t.rows = std::move(kept);
+      } else if (columns != t.columns) {
+        ++t.headers_conflicting;
       }
-      if (len % 4 != 0 || len / 4 != log.tables.back().columns.size()) {
-        ++log.rows_wrong_width;
-        return;
-      }
-      std::vector<double> row(len / 4);
-      for (std::size_t k = 0; k < row.size(); ++k) {
-        float f = 0;
-        std::memcpy(&f, body + 4 * k, 4);
-        row[k] = static_cast<double>(f);
-      }
-      log.tables.back().rows.push_back(std::move(row));
+      return;
     }
+    // a record: before its header it waits in its table; its width is the header's (or the first row's)
+    const std::size_t width =
+        t.header_lost() ? (t.rows.empty() ? len / 4 : t.rows.front().size()) : t.columns.size();
+    if (len % 4 != 0 || len / 4 != width || width == 0) {
+      ++t.rows_wrong_width;
+      return;
+    }
+    std::vector<double> row(len / 4);
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      float f = 0;
+      std::memcpy(&f, body + 4 * k, 4);
+      row[k] = static_cast<double>(f);
+    }
+    t.rows.push_back(std::move(row));
   };
   for (const std::uint8_t b : stream) {
     if (b == 0) {

@@ -69,7 +69,7 @@ const char* const kUsage[] = {
     "                chosen by the SSD on it (held out of the fit);  --n1max N (n1)  --val-from K --val-to K",
     "ptp_tune decode: a captured log stream (ptp/log_frame.hpp frames, e.g. from a UART) -> CSV\n"
     "  --in FILE     the raw bytes;  --out FILE.csv   the header's columns, one row per record\n"
-    "  --table N     every header frame starts a table (one per experiment); write the N-th (1)\n"
+    "  --table N     the table whose frames carry number N (1..255, one per experiment; 1)\n"
     "  damaged frames (a lost or flipped byte) are skipped and counted on stderr",
     "ptp_tune ff: one or two logged ILC cycles -> our feedforward: FirIncrement<n1, n2> + OnePoleTail\n"
     "  (+ FrictionFeedforward with --also), fitted together by least squares (docs/tuning.md)\n"
@@ -245,6 +245,12 @@ int main(int argc, char** argv) {
       return 2;
     }
     machine_where = ms.where("loop.rate_hz");
+    for (const auto& k : ms.keys())
+      if (const std::string why = host::unknown_machine_key(k); !why.empty()) {
+        std::fprintf(stderr, "ptp_tune %s: %s: unknown key %s\n", sub.c_str(), ms.where(k).c_str(),
+                     why.c_str());
+        return 2;
+      }
     for (const char* k : {"plant.current_limit", "plant.x.current_limit", "plant.y.current_limit"}) {
       double v = 0.0;
       if (!ms.has(k)) continue;
@@ -272,42 +278,64 @@ int main(int argc, char** argv) {
     const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)), {});
     const tune::DecodedLog log = tune::decode_log(bytes);
     std::size_t rows = 0;
-    for (const auto& tab : log.tables) rows += tab.rows.size();
+    for (const auto& tab : log.tables) rows += tab.header_lost() ? 0u : tab.rows.size();
     std::fprintf(stderr, "ptp_tune decode: %zu frames, %zu damaged, %zu missing, %zu rows", log.frames_ok,
                  log.frames_bad, log.frames_missing, rows);
-    if (log.rows_wrong_width + log.rows_before_header > 0)
-      std::fprintf(stderr, " (%zu refused: not their header's width or before any header)",
-                   log.rows_wrong_width + log.rows_before_header);
+    if (log.rows_refused() > 0)
+      std::fprintf(stderr, " (%zu refused: not their table's width, or their table's header lost)",
+                   log.rows_refused());
+    if (log.frames_unknown > 0) std::fprintf(stderr, " (%zu frames of no table)", log.frames_unknown);
     std::fprintf(stderr, "\n");
-    for (std::size_t i = 0; i < log.tables.size(); ++i) {
+    for (const auto& tab : log.tables) {
+      if (tab.header_lost()) {
+        std::fprintf(stderr, "  table %u: header lost (%zu rows, their columns unknown)\n", tab.id,
+                     tab.rows.size());
+        continue;
+      }
       std::string cols;
-      for (const auto& c : log.tables[i].columns) cols += (cols.empty() ? "" : ",") + c;
-      std::fprintf(stderr, "  table %zu: %s (%zu rows)\n", i + 1, cols.c_str(), log.tables[i].rows.size());
+      for (const auto& c : tab.columns) cols += (cols.empty() ? "" : ",") + c;
+      std::fprintf(stderr, "  table %u: %s (%zu rows)", tab.id, cols.c_str(), tab.rows.size());
+      if (tab.rows_wrong_width > 0)
+        std::fprintf(stderr, " (%zu of another width refused)", tab.rows_wrong_width);
+      if (tab.headers_conflicting > 0)
+        std::fprintf(stderr, " (%zu header frames naming other columns ignored)", tab.headers_conflicting);
+      std::fprintf(stderr, "\n");
     }
     if (log.tables.empty()) {
-      std::fprintf(stderr, "ptp_tune decode: %s: no header frame (no column names)\n", in.c_str());
+      std::fprintf(stderr, "ptp_tune decode: %s: no frame of any table\n", in.c_str());
       return 2;
     }
-    const double which_table = ranged("table", 1.0, 1.0, 1e9, true);
-    if (which_table > static_cast<double>(log.tables.size())) {
-      std::fprintf(stderr, "ptp_tune decode: --table %g: the stream holds %zu table(s)\n", which_table,
-                   log.tables.size());
+    // a table is the number its frames carry, never its place in the stream
+    const double which_table = ranged("table", 1.0, 1.0, 255.0, true);
+    const auto id = static_cast<unsigned>(which_table);
+    const tune::LogTable* found = log.find(id);
+    if (found == nullptr) {
+      std::string ids;
+      for (const auto& tab : log.tables) ids += (ids.empty() ? "" : ", ") + std::to_string(tab.id);
+      std::fprintf(stderr, "ptp_tune decode: --table %u: no such table in the stream (it holds %s)\n", id,
+                   ids.c_str());
       return 2;
     }
-    const tune::LogTable& tab = log.tables[static_cast<std::size_t>(which_table) - 1];
+    const tune::LogTable& tab = *found;
+    if (tab.header_lost()) {
+      std::fprintf(stderr,
+                   "ptp_tune decode: table %u: its header frame was lost, so its %zu rows have no column "
+                   "names: not written (capture again, or send the header more than once)\n",
+                   id, tab.rows.size());
+      return 2;
+    }
     for (std::size_t c = 0; c < tab.columns.size(); ++c)
       for (std::size_t d = 0; d < c; ++d)
         if (tab.columns[c] == tab.columns[d]) {
-          std::fprintf(stderr, "ptp_tune decode: table %g names column '%s' twice: not written\n",
-                       which_table, tab.columns[c].c_str());
+          std::fprintf(stderr, "ptp_tune decode: table %u names column '%s' twice: not written\n", id,
+                       tab.columns[c].c_str());
           return 2;
         }
     for (std::size_t r = 0; r < tab.rows.size(); ++r)
       for (std::size_t c = 0; c < tab.rows[r].size(); ++c)
         if (!std::isfinite(tab.rows[r][c])) {
-          std::fprintf(stderr, "ptp_tune decode: table %g, row %zu, column '%s' is %g: not written\n",
-                       which_table, r + 1, c < tab.columns.size() ? tab.columns[c].c_str() : "?",
-                       tab.rows[r][c]);
+          std::fprintf(stderr, "ptp_tune decode: table %u, row %zu, column '%s' is %g: not written\n", id,
+                       r + 1, c < tab.columns.size() ? tab.columns[c].c_str() : "?", tab.rows[r][c]);
           return 2;
         }
     std::string csv;

@@ -61,8 +61,10 @@ struct IlcParams {
   double cutoff_hz{0.0};           ///< learning band (zero-phase); 0 = unfiltered
   double sample_rate_hz{1000.0};   ///< loop rate
   bool periodic{false};            ///< e(t + tau) wraps across the cycle end
-  std::uint8_t divergence_cycles{
-      0};  ///< freeze learning after this many cycles of growing error energy; 0 = off
+  /// The divergence guard (on by default): learning freezes after this many consecutive cycles
+  /// whose peak |e| grew over the last cycle's and exceeds 4x the smallest peak since the guard
+  /// was armed (Ilc::divergence_ratio); 0 = off.
+  std::uint8_t divergence_cycles{3};
 
   static constexpr const char* block = "Ilc";
   static constexpr auto fields() noexcept {
@@ -78,7 +80,7 @@ struct IlcParams {
         field("sample_rate_hz", &IlcParams::sample_rate_hz, "Hz", "loop rate").greater_than(0).at_most(1e7),
         field("periodic", &IlcParams::periodic, "", "e(t + tau) wraps across the cycle end"),
         field("divergence_cycles", &IlcParams::divergence_cycles, "cycles",
-              "freeze learning after this many cycles of growing error energy; 0 = off")};
+              "freeze learning after this many cycles of growing peak error, 4x above the least; 0 = off")};
   }
   [[nodiscard]] constexpr ErrorInfo check() const noexcept {
     const ErrorInfo e = check_fields(*this);
@@ -109,6 +111,9 @@ class Ilc {
  public:
   static constexpr std::size_t capacity = N;      ///< the longest cycle, in samples
   static constexpr std::size_t cycle_length = N;  ///< the same as capacity (its name before 0.2)
+  /// The divergence guard's threshold: a growing peak |e| counts once it exceeds this many times
+  /// the least peak since the guard was armed (set_params, a new length, reset(), unfreeze()).
+  static constexpr double divergence_ratio = 4.0;
   using Params = IlcParams;
   /// What set_params computes (coefficients.hpp): the learning law, not the memory.
   struct Values {
@@ -116,7 +121,7 @@ class Ilc {
     T k{};                                         ///< learning gain
     std::size_t tau{0};                            ///< look-ahead, samples
     std::uint32_t cycle_samples{0};                ///< the cycle's length
-    std::uint8_t divergence_cycles{0};             ///< the divergence guard
+    std::uint8_t divergence_cycles{3};             ///< the divergence guard
     bool periodic{false};                          ///< periodic extension at the ends
   };
   using Coefficients = CoefficientSet<Values>;
@@ -196,6 +201,7 @@ class Ilc {
     err_.fill(T{});
     t_ = 0;
     cycles_ = 0;
+    cycle_peak_ = T{};
     out_ = T{};
     adopt_length();
     if constexpr (background) {
@@ -208,7 +214,7 @@ class Ilc {
   constexpr void unfreeze() noexcept {
     frozen_ = false;
     growing_ = 0;
-    prev_energy_ = -1.0;
+    armed_ = false;
   }
   [[nodiscard]] bool frozen() const noexcept { return frozen_; }
   /// Samples of this cycle whose error was not finite (recorded as 0: no learning there).
@@ -235,6 +241,7 @@ class Ilc {
       store(h_.recording, busy ? 0u : 1u, std::memory_order_seq_cst);
     }
     t_ = 0;
+    cycle_peak_ = T{};
     adopt_length();
   }
 
@@ -247,7 +254,12 @@ class Ilc {
     out_ = v;
     if (recording()) {
       if (!is_finite(e)) ++bad_samples_;  // NaN/Inf never enters the memory
-      err_.ref_from_oldest(t_) = is_finite(e) ? safe_input(e) : T{};
+      const T x = is_finite(e) ? safe_input(e) : T{};
+      err_.ref_from_oldest(t_) = x;
+      if constexpr (!background) {  // the divergence guard's peak, kept here: no scan in end_cycle()
+        const T a = abs(x);
+        if (cycle_peak_ < a) cycle_peak_ = a;
+      }
     }
     advance();
     return v;
@@ -264,8 +276,9 @@ class Ilc {
   Status end_cycle() noexcept requires(!background) {
     if (!ready_) return report(Status::not_ready, "Ilc::end_cycle");
     bad_samples_ = 0;
-    const Status s = learn(vhat_[0], vhat_[0], len_);
+    const Status s = learn(vhat_[0], vhat_[0], len_, cycle_peak_);
     t_ = 0;
+    cycle_peak_ = T{};
     adopt_length();
     return s;
   }
@@ -288,7 +301,12 @@ class Ilc {
     const std::uint32_t back = active_ ^ 1u;  // the interrupt switches only when published != adopted
     // the recorded cycle's length, stored before `recording` was cleared (seen through it)
     const std::uint32_t len = load(h_.recorded_len, std::memory_order_relaxed);
-    const Status s = learn(vhat_[back], vhat_[active_], len);
+    T peak{};  // the divergence guard's peak |e|, from the record (the main loop's time)
+    for (std::size_t t = 0; t < len; ++t) {
+      const T a = abs(err_.from_oldest(t));
+      if (peak < a) peak = a;
+    }
+    const Status s = learn(vhat_[back], vhat_[active_], len, peak);
     h_.updated_for = rec;
     if (is_ok(s)) store(h_.published, pub + 1u, std::memory_order_release);
     store(h_.updating, 0u, std::memory_order_seq_cst);
@@ -368,22 +386,24 @@ class Ilc {
   /// eq. 4 with the band over a cycle of len samples: out = from + filtered k e(t + tau), from
   /// the recorded error (in place in the error ring); out beyond len holds out(len - 1). out and
   /// from may be the same buffer.
-  Status learn(RingBuffer<T, N>& out, const RingBuffer<T, N>& from, std::size_t len) noexcept {
-    // divergence guard: error energy of this cycle against the last one (double: no overflow)
+  Status learn(RingBuffer<T, N>& out, const RingBuffer<T, N>& from, std::size_t len, T peak) noexcept {
+    // divergence guard on the cycle's peak |e| in T (no squares: no overflow in fixed point, no
+    // double in the interrupt); growth is over the last cycle's peak and 4x above the least one
     if (divergence_cycles_ > 0) {
-      if (len != energy_len_) {  // another cycle length: its energy is not comparable with the last
-        prev_energy_ = -1.0;
+      if (len != peak_len_) {  // another cycle length: another move, its peaks are not comparable
+        armed_ = false;
+        peak_len_ = len;
+      }
+      if (!armed_) {
+        armed_ = true;
         growing_ = 0;
-        energy_len_ = len;
+        least_peak_ = peak;
+      } else {
+        const bool grew = last_peak_ < peak && least_peak_ < peak * kRatioInverse;
+        growing_ = grew ? static_cast<std::uint8_t>(growing_ + 1) : std::uint8_t{0};
+        if (peak < least_peak_) least_peak_ = peak;
       }
-      double energy = 0.0;
-      for (std::size_t t = 0; t < len; ++t) {
-        const double x = to_double(err_.from_oldest(t));
-        energy += x * x;
-      }
-      growing_ = (prev_energy_ >= 0.0 && energy > prev_energy_) ? static_cast<std::uint8_t>(growing_ + 1)
-                                                                : std::uint8_t{0};
-      prev_energy_ = energy;
+      last_peak_ = peak;
       if (growing_ >= divergence_cycles_) frozen_ = true;
     }
     if (frozen_) return report(Status::diverging, "Ilc::end_cycle");  // learning frozen, v^ kept as it is
@@ -420,9 +440,12 @@ class Ilc {
   std::uint32_t next_len_{static_cast<std::uint32_t>(N)};  // set_params' (main loop) for the next cycle
   std::uint32_t cycles_{0};
   std::uint32_t bad_samples_{0};
-  double prev_energy_{-1.0};
-  std::size_t energy_len_{N};  // the cycle length prev_energy_ was taken over
-  std::uint8_t divergence_cycles_{0}, growing_{0};
+  static constexpr T kRatioInverse = from_double<T>(1.0 / divergence_ratio);
+  T cycle_peak_{};                // ilc::InPlace: this cycle's peak |e| so far
+  T last_peak_{}, least_peak_{};  // the divergence guard's peaks |e|
+  std::size_t peak_len_{N};       // the cycle length they were taken over
+  std::uint8_t divergence_cycles_{3}, growing_{0};
+  bool armed_{false};  // the guard has a first peak
   bool periodic_{false};
   T out_{};
   bool ready_{false};
