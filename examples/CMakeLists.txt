@@ -1,5 +1,24 @@
 # SPDX-License-Identifier: MIT
 # Host demos. Examples may use the full standard library (include/ptp may not).
+
+# The numbered examples, one idea each (examples/NN_name.cpp): every one is built and run by
+# ctest (example.NN_name), which checks its exit status (0) and its output against the regular
+# expression on the file's `// expect:` line. A new one needs no list.
+file(GLOB PTP_NUMBERED_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*.cpp)
+foreach(src IN LISTS PTP_NUMBERED_EXAMPLES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(example_${name} ${src})
+  target_link_libraries(example_${name} PRIVATE ptp::ptp ptp_strict)
+  target_include_directories(example_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # tune/, the host tools
+  file(STRINGS ${src} expect REGEX "^// expect: ")
+  if(NOT expect)
+    message(FATAL_ERROR "${src}: no `// expect: <regex>` line (what ctest checks in its output)")
+  endif()
+  string(REPLACE "// expect: " "" expect "${expect}")
+  add_test(NAME example.${name}
+           COMMAND ${CMAKE_COMMAND} -DRC=0 "-DMATCH=${expect}"
+                   -P ${PROJECT_SOURCE_DIR}/tests/expect_exit.cmake -- $<TARGET_FILE:example_${name}>)
+endforeach()
 add_executable(ptp_paper1 paper1/ptp_paper1.cpp)
 target_link_libraries(ptp_paper1 PRIVATE ptp::ptp ptp_strict)
 target_compile_definitions(ptp_paper1 PRIVATE PTP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

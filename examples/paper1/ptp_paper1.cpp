@@ -247,9 +247,11 @@ bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
   s.cycle_s = cycle_ms * 1e-3;
   s.ripple_pitch_m = ripple_mm * 1e-3;
   if (const auto st = p.validate(); ptp::is_error(st)) {
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%.4g", (p.kv + p.damping) / p.mass);
     err = st == ptp::Status::out_of_range
               ? "the plant cannot be simulated: (plant.kv + plant.damping) / plant.mass = " +
-                    std::to_string((p.kv + p.damping) / p.mass) +
+                    std::string(rate) +
                     " 1/s is not resolved by one integration substep: check plant.mass and plant.kv, or "
                     "raise plant.substeps"
               : std::string("plant parameters rejected: ") + ptp::to_string(st);

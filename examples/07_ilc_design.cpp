@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: MIT
+// 07: designing paper 1's ILC from a frequency response. choose_ilc searches the learning gain k,
+// the look-ahead tau and the zero-phase learning band on the FRF's linear model and predicts each
+// cycle's error for the move; it returns the design, its prediction and a status that says whether
+// the prediction meets the targets (warn_targets_missed when not). The FRF here is the simulated
+// stage's model; on a machine it is a measured one (CSV points: ptp_tune ilc).
+// expect: choose_ilc: ok: k/Kp [0-9.]+, tau [0-9]+ ms, band [0-9]+ Hz.*lowpass halved: warn_targets_missed
+#include <ptp/design/ilc_design.hpp>
+#include <ptp/reference.hpp>
+#include <ptp/sim/frf.hpp>
+
+#include <array>
+#include <cstdio>
+#include <vector>
+
+constexpr double kCount = 0.5e-6, kU = 1.0 / 32768, kT = 1e-3;  // m/count, (m/s)/U, s
+constexpr std::size_t kCycle = 160;                             // samples: pre-roll, move, rest
+
+ptp::design::IlcChoice design(const ptp::sim::LinearStageParams& stage) {
+  std::vector<ptp::design::FrfPoint> frf;  // counts per U, 0.5 Hz steps to below Nyquist
+  for (int i = 1; i < 1000; ++i) {
+    ptp::design::FrfPoint g = ptp::sim::linear_stage_frf(stage, 0.5 * i);
+    g.magnitude *= kU / kCount;
+    frf.push_back(g);
+  }
+  std::array<double, kCycle> r{};  // the reference in counts: 2 mm in 15 ms after 20 ms at rest
+  const ptp::Poly5Move move{.start_time = 0.02, .distance = 0.002, .duration = 0.015};
+  for (std::size_t k = 0; k < kCycle; ++k) r[k] = move.at(static_cast<double>(k) * kT).x / kCount;
+  ptp::design::IlcSearchParams sp;
+  sp.move_tolerance = 20e-6 / kCount;   // paper 1's targets: 20 um during the move,
+  sp.settle_tolerance = 5e-6 / kCount;  // 5 um from 3 ms after its end, scored at cycle 10
+  const std::size_t settle_from = static_cast<std::size_t>((0.02 + 0.015 + 0.003) / kT);
+  return ptp::design::choose_ilc(std::span<const ptp::design::FrfPoint>(frf), 3.2768, kT, r, settle_from, sp);
+}
+
+void print(const char* what, const ptp::design::IlcChoice& c) {
+  std::printf(
+      "%s: %s: k/Kp %.3f, tau %zu ms, band %.0f Hz (%zu section(s)); predicted at cycle 10: "
+      "%.1f um in the move, %.1f um after it (P only: %.0f um)\n",
+      what, ptp::to_string(c.status), c.k_ratio, c.tau_samples, c.cutoff_hz, c.sections,
+      c.move_max * kCount * 1e6, c.settle_max * kCount * 1e6, c.p_only_max * kCount * 1e6);
+}
+
+int main() {
+  ptp::sim::LinearStageParams stage;  // paper 1's stage (Kp 200 1/s = 3.2768 U per count)
+  const auto nominal = design(stage);
+  print("choose_ilc", nominal);
+  stage.lowpass_hz *= 0.5;  // a slower drive: no design meets the targets by cycle 10
+  const auto slow = design(stage);
+  print("lowpass halved", slow);
+  // the Ilc block takes the design: {.k = c.k, .tau_samples = c.tau_samples, .cutoff_hz = c.cutoff_hz}
+  return nominal.status == ptp::Status::ok && slow.status == ptp::Status::warn_targets_missed ? 0 : 1;
+}
