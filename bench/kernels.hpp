@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The timed kernels: every ptp block's step, the composed controllers, and the hand-written
 // peers an MCU engineer would write instead — defined once here and run by both the firmware
-// counts (examples/firmware/block_probe.cpp: exact instructions per step on the emulated cores)
-// and the host benchmark (bench/bench_blocks.cpp). examples/firmware/probes.csv lists them;
+// counts (examples/firmware/probes/block_probe.cpp: exact instructions per step on the emulated cores)
+// and the host benchmark (bench/bench_blocks.cpp). examples/firmware/probes/probes.csv lists them;
 // kernel `k_<name>` belongs to its line `<name>`.
 //
 // A kernel is configured once by setup() (not timed) and then stepped on the recorded
@@ -221,7 +221,7 @@ struct k_smc : Kernel<T, In1> {
   [[nodiscard]] unsigned regime() const { return ptp::abs(b.surface()) >= smc_delta<T> ? 1u : 0u; }
 };
 
-/// The FIR kernels' check on the target itself (block_verify.cpp runs verify() after the counts, and
+/// The FIR kernels' check on the target itself (probes/block_verify.cpp runs verify() after the counts, and
 /// count.cmake fails on a mismatch): Fir<S, N1, N2> and its LookaheadQueue against a plain loop
 /// over a shift delay line of the queue's increments, on a stimulus of pseudo-random increments
 /// with the extremes mixed in, for weights w. Fixed point: an int64 sum of raw products, rounded

@@ -252,9 +252,12 @@ endforeach()
 # The host builds of the same sources (fixed point and float), always built.
 set(PTP_FW_EXAMPLES fw_fir_smc fw_learn_run fw_cm_nctf)
 set(PTP_FW_DIR ${PROJECT_SOURCE_DIR}/examples/firmware)
+set(fw_fir_smc_SRC 01_fir_smc.cpp)  # the numbered sources of examples/firmware/
+set(fw_learn_run_SRC 02_learn_run.cpp)
+set(fw_cm_nctf_SRC 03_cm_nctf.cpp)
 foreach(ex IN LISTS PTP_FW_EXAMPLES)
   foreach(v fixed float)
-    add_executable(${ex}_host_${v} ${PTP_FW_DIR}/${ex}.cpp ${PTP_FW_DIR}/host_platform.cpp)
+    add_executable(${ex}_host_${v} ${PTP_FW_DIR}/${${ex}_SRC} ${PTP_FW_DIR}/support/host_platform.cpp)
     target_link_libraries(${ex}_host_${v} PRIVATE ptp::ptp ptp_strict)
     target_compile_options(${ex}_host_${v} PRIVATE -ffp-contract=off)
     if(v STREQUAL "float")
@@ -262,9 +265,10 @@ foreach(ex IN LISTS PTP_FW_EXAMPLES)
     endif()
   endforeach()
 endforeach()
-foreach(v nctf fir ours)  # compile-time configuration (fw_static.cpp), host side
+foreach(v nctf fir ours)  # compile-time configuration (06_static.cpp), host side
   foreach(sc fixed float)
-    add_executable(fw_static_${v}_host_${sc} ${PTP_FW_DIR}/fw_static.cpp ${PTP_FW_DIR}/host_platform.cpp)
+    add_executable(fw_static_${v}_host_${sc} ${PTP_FW_DIR}/06_static.cpp
+                   ${PTP_FW_DIR}/support/host_platform.cpp)
     target_link_libraries(fw_static_${v}_host_${sc} PRIVATE ptp::ptp ptp_strict)
     target_compile_options(fw_static_${v}_host_${sc} PRIVATE -ffp-contract=off)
     string(TOUPPER ${v} V)
@@ -320,20 +324,20 @@ else()
   endif()
 endif()
 set(fw_tools -DQEMU=${PTP_QEMU} -DNM=${PTP_ARM_NM})
-# The counted kernels (examples/firmware/probes.csv) and the trace counter.
+# The counted kernels (examples/firmware/probes/probes.csv) and the trace counter.
 add_executable(ptp_trace_count firmware/trace_count.cpp)
 target_link_libraries(ptp_trace_count PRIVATE ptp_strict)
 # The call graph of a board example's control interrupt, from its disassembly (no soft-double).
 add_executable(ptp_no_double firmware/no_double.cpp)
 target_link_libraries(ptp_no_double PRIVATE ptp_strict)
 target_compile_features(ptp_no_double PRIVATE cxx_std_20)
-file(STRINGS ${PTP_FW_DIR}/probes.csv fw_probe_rows REGEX "^[a-z0-9_]+,(yes|no),")
+file(STRINGS ${PTP_FW_DIR}/probes/probes.csv fw_probe_rows REGEX "^[a-z0-9_]+,(yes|no),")
 set(fw_kernels "")
 foreach(row IN LISTS fw_probe_rows)
   string(REGEX REPLACE ",.*" "" k "${row}")
   list(APPEND fw_kernels ${k})
 endforeach()
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PTP_FW_DIR}/probes.csv
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PTP_FW_DIR}/probes/probes.csv
                                                                ${PROJECT_SOURCE_DIR}/cmake/ptp_cores.cmake)
 set(PTP_FW_COUNTS ${CMAKE_BINARY_DIR}/fw-counts)
 # The examples of one build (bin, tag, machine, variant): each run against its host build
@@ -570,7 +574,7 @@ if(NOT fw_clang_missing)
   set(fw_clang_arg -DCLANG=${PTP_FW_CLANGXX})
 endif()
 add_test(NAME docs.target_tables
-         COMMAND ${CMAKE_COMMAND} -DRESULTS=${PTP_FW_COUNTS} -DPROBES=${PTP_FW_DIR}/probes.csv
+         COMMAND ${CMAKE_COMMAND} -DRESULTS=${PTP_FW_COUNTS} -DPROBES=${PTP_FW_DIR}/probes/probes.csv
                  -DDOC=${PROJECT_SOURCE_DIR}/docs/benchmarks.md -DMODE=check -DARM_GXX=${PTP_ARM_GXX}
                  ${fw_clang_arg} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/target_tables.cmake)
 set_tests_properties(docs.target_tables PROPERTIES FIXTURES_REQUIRED fw_counts

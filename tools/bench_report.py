@@ -173,7 +173,7 @@ LIMITS = """\
   the compiler's inlining of the counted one: with the on-target check of the FIR in the count
   image's file, GCC once counted Fir<10,8> on the M0+ 8 % lower. The check of the FIR
   kernels (`verify()`, run after the counts) is therefore built in a file of its own
-  (examples/firmware/block_verify.cpp).
+  (examples/firmware/probes/block_verify.cpp).
 - **The composed CM-NCTF (PositionLoop).** It pushes the absolute reference into its queue (the
   exact increment, scaled to um: the reference rate) and forms the error from the laser's count,
   scaled: work the direct call receives precomputed.
@@ -225,7 +225,8 @@ def main():
     P()
     P("## Targets: executed instructions of every single step")
     P()
-    P("Every kernel (examples/firmware/probes.csv, defined once in bench/kernels.hpp: the ptp blocks, the")
+    P("Every kernel (examples/firmware/probes/probes.csv, defined once in bench/kernels.hpp: "
+      "the ptp blocks, the")
     P("composed controllers and the hand-written peers) is one out-of-line call "
       "`kernel_step(&sample)`")
     P("(the kernel's own step inlined into it, as an interrupt handler's body is), stepped")

@@ -10,7 +10,8 @@ import sys
 
 CORES = ["m0plus", "m3", "m4f", "m7", "m33"]
 EXAMPLES = ["fw_fir_smc", "fw_learn_run", "fw_cm_nctf"]
-with open(os.path.join(os.path.dirname(__file__), "..", "examples", "firmware", "probes.csv")) as _f:
+_PROBES = os.path.join(os.path.dirname(__file__), "..", "examples", "firmware", "probes", "probes.csv")
+with open(_PROBES) as _f:
     _rows = [line.rstrip("\n").split(",", 2) for line in _f if line.strip() and not line.startswith("#")][1:]
 BLOCKS = [(p, label) for p, size, label in _rows if size == "yes"]  # the probe list of the firmware build
 STATIC = [("nctf", "CM-NCTF + notch (NCT 64)"), ("fir", "P + Fir<3,4> + SMC"),
@@ -55,7 +56,7 @@ def main():
             cells.append(f"{f - base[c][0]} / {r - base[c][1]}")
         print(f"| {label} | " + " | ".join(cells) + " |")
     print()
-    # the loops configured at compile time (fw_static.cpp: no set_params, no design math), and
+    # the loops configured at compile time (06_static.cpp: no set_params, no design math), and
     # the M0+'s MinSizeRel build of firmware.lean.m0plus where it has run
     lean = os.path.join(d, "firmware-m0plus-lean")
     have_lean = os.path.exists(os.path.join(lean, "fw_static_ours.elf.size.txt"))

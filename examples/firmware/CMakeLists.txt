@@ -12,7 +12,12 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 set(PTP_FW_CPU "m4f" CACHE STRING "target core (cmake/ptp_cores.cmake: m0plus, m3, m4f, m7, m33)")
 set(PTP_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+# The numbered examples (NN_name.cpp) build the targets fw_<name>; support/ holds what they share
+# (the platform layer, the linker scripts), probes/ the measurement images, board/ the STM32F405.
 set(PTP_FW_EXAMPLES fw_fir_smc fw_learn_run fw_cm_nctf)
+set(fw_fir_smc_SRC 01_fir_smc.cpp)
+set(fw_learn_run_SRC 02_learn_run.cpp)
+set(fw_cm_nctf_SRC 03_cm_nctf.cpp)
 
 # The target kit (cmake/ptp_firmware.cmake, installed with the package): the core's flags, the
 # firmware flags of both compilers, the startup, sections.ld and the heap guard.
@@ -27,18 +32,18 @@ endif()
 set(compile_flags ${core_FLAGS} ${PTP_FW_COMPILE_FLAGS})
 
 # The kit's startup and the examples' semihosting platform, compiled once for every image.
-add_library(fw_startup OBJECT ${PTP_TARGET_KIT_DIR}/startup.cpp semihosting.cpp)
+add_library(fw_startup OBJECT ${PTP_TARGET_KIT_DIR}/startup.cpp support/semihosting.cpp)
 target_include_directories(fw_startup PRIVATE ${PTP_ROOT}/include)
 target_compile_options(fw_startup PRIVATE ${compile_flags})
 # fw_image(<target> <linker script> <sources>...): an image of this project on the kit
 function(fw_image t script)
   add_executable(${t} ${ARGN} $<TARGET_OBJECTS:fw_startup>)
   target_include_directories(${t} PRIVATE ${PTP_ROOT}/include)
-  ptp_firmware(${t} CORE ${PTP_FW_CPU} LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/${script} NO_STARTUP)
+  ptp_firmware(${t} CORE ${PTP_FW_CPU} LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/support/${script} NO_STARTUP)
 endfunction()
 
 foreach(ex IN LISTS PTP_FW_EXAMPLES)
-  fw_image(${ex} ${core_LD} ${ex}.cpp)
+  fw_image(${ex} ${core_LD} ${${ex}_SRC})
   if(ex STREQUAL "fw_cm_nctf")  # its control step runs from RAM (ptp/placement.hpp)
     target_compile_definitions(${ex} PRIVATE "PTP_HOT_SECTION=\".ramfunc\"")
   endif()
@@ -51,18 +56,18 @@ endforeach()
 if(PTP_FW_CPU STREQUAL "m4f")
   # _torn: the negative control of the hand-over; _slow: ten samples overrun the timer's period
   foreach(t fw_board fw_board_real fw_board_torn fw_board_slow)
-    fw_image(${t} stm32f405.ld fw_board.cpp board/stm32f4_board.cpp)
+    fw_image(${t} stm32f405.ld 04_board.cpp board/stm32f4_board.cpp)
     target_compile_definitions(${t} PRIVATE $<$<STREQUAL:${t},fw_board_real>:PTP_BOARD_REAL=1>
                                             $<$<STREQUAL:${t},fw_board_torn>:PTP_BOARD_TORN_CONTROL=1>
                                             $<$<STREQUAL:${t},fw_board_slow>:PTP_BOARD_SLOW_STEP=1>)
   endforeach()
   # the ILC's between-cycle update in the main loop while the interrupt keeps stepping
-  fw_image(fw_board_ilc stm32f405.ld fw_board_ilc.cpp board/stm32f4_board.cpp)
+  fw_image(fw_board_ilc stm32f405.ld 05_board_ilc.cpp board/stm32f4_board.cpp)
   # the closed tuning loop (docs/tuning.md): firmware 1 logs step I and the P-only sweep
   # (LogRing + ptp::log frames over USART1); firmware 2 runs CM-NCTF from the headers ptp_tune
   # wrote from those logs into <this build>/tuned/, so it is built on demand, not by default
-  fw_image(fw_board_log stm32f405.ld fw_board_log.cpp board/stm32f4_board.cpp)
-  fw_image(fw_board_tuned stm32f405.ld fw_board_tuned.cpp board/stm32f4_board.cpp)
+  fw_image(fw_board_log stm32f405.ld 07_board_log.cpp board/stm32f4_board.cpp)
+  fw_image(fw_board_tuned stm32f405.ld 08_board_tuned.cpp board/stm32f4_board.cpp)
   set_target_properties(fw_board_tuned PROPERTIES EXCLUDE_FROM_ALL ON)
   target_include_directories(fw_board_tuned PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 elseif(PTP_FW_CPU STREQUAL "m0plus")
@@ -71,14 +76,14 @@ elseif(PTP_FW_CPU STREQUAL "m0plus")
   # must reach no soft-double routine (tests/firmware/no_double.cmake). Built with both
   # compilers: their Mailbox, LogRing and ILC hand-over must link on ARMv6-M with Clang too
   # (no __atomic_* call: ptp/atomic_word.hpp)
-  fw_image(fw_board stm32f405.ld fw_board.cpp board/stm32f4_board.cpp)
-  fw_image(fw_board_ilc stm32f405.ld fw_board_ilc.cpp board/stm32f4_board.cpp)
+  fw_image(fw_board stm32f405.ld 04_board.cpp board/stm32f4_board.cpp)
+  fw_image(fw_board_ilc stm32f405.ld 05_board_ilc.cpp board/stm32f4_board.cpp)
 endif()
 
-# Compile-time configuration (fw_static.cpp): CM-NCTF + notch, P + FIR + SMC, and the empty image
+# Compile-time configuration (06_static.cpp): CM-NCTF + notch, P + FIR + SMC, and the empty image
 # they are measured against (tests/firmware/static_config.cmake).
 foreach(v none nctf fir ours)
-  fw_image(fw_static_${v} ${core_LD} fw_static.cpp)
+  fw_image(fw_static_${v} ${core_LD} 06_static.cpp)
   string(TOUPPER ${v} V)
   target_compile_definitions(fw_static_${v} PRIVATE $<$<NOT:$<STREQUAL:${v},none>>:PTP_STATIC_${V}=1>)
 endforeach()
@@ -86,7 +91,7 @@ endforeach()
 # Per kernel of probes.csv (bench/kernels.hpp, k_<name>): count_<name>, which steps the kernel on
 # the recorded closed-loop samples between trace markers (tests/firmware/count.cmake), and for the
 # rows with size = yes probe_<name> for the size report (size(probe) - size(probe_none)).
-file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/probes.csv probe_rows REGEX "^[a-z0-9_]+,(yes|no),")
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/probes/probes.csv probe_rows REGEX "^[a-z0-9_]+,(yes|no),")
 set(PTP_FW_PROBES none)
 set(PTP_FW_SIZED none)  # size images only where the size report uses them (size = yes)
 set(fw_size_images "")
@@ -97,9 +102,9 @@ foreach(row IN LISTS probe_rows)
     list(APPEND PTP_FW_SIZED ${probe})
   endif()
 endforeach()
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/probes.csv)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/probes/probes.csv)
 # The kernels with a verify() (bench/kernels.hpp): their count images also check the outputs on
-# the target against a plain reference loop (block_verify.cpp, a translation unit of its own).
+# the target against a plain reference loop (probes/block_verify.cpp, a translation unit of its own).
 set(PTP_FW_VERIFIED fir fir_q15 fir_q15_narrow)
 foreach(pr IN LISTS PTP_FW_PROBES)
   set(kinds count)
@@ -108,7 +113,7 @@ foreach(pr IN LISTS PTP_FW_PROBES)
   endif()
   foreach(kind IN LISTS kinds)
     set(t ${kind}_${pr})
-    fw_image(${t} ${core_LD} block_probe.cpp)
+    fw_image(${t} ${core_LD} probes/block_probe.cpp)
     target_compile_definitions(${t} PRIVATE PTP_KERNEL=k_${pr} $<$<STREQUAL:${kind},count>:PTP_COUNT=1>)
     if(kind STREQUAL "probe")
       # only the size report needs them (tools/make_docs.sh builds fw_sizes): not in the default
@@ -119,7 +124,7 @@ foreach(pr IN LISTS PTP_FW_PROBES)
       # the step's own frame, from the compiler (the stack high-water mark is measured at run time)
       target_compile_options(${t} PRIVATE -fstack-usage)
       if(pr IN_LIST PTP_FW_VERIFIED)
-        target_sources(${t} PRIVATE block_verify.cpp)
+        target_sources(${t} PRIVATE probes/block_verify.cpp)
         target_compile_definitions(${t} PRIVATE PTP_VERIFY=1)
       endif()
     endif()
@@ -129,11 +134,12 @@ add_custom_target(fw_sizes DEPENDS ${fw_size_images} ${PTP_FW_EXAMPLES})
 
 # Negative control for the M0+'s board model: an ARMv7-M instruction must fault there
 # (tests/firmware/v6m_model.cmake; built on every core, run on the M0+'s and the M3's boards).
-fw_image(fw_v7m_probe ${core_LD} v7m_probe.cpp)
+fw_image(fw_v7m_probe ${core_LD} probes/v7m_probe.cpp)
 
 # Negative control for the no-heap link guard: this probe calls malloc and must fail to link
 # (tests/firmware/heap_probe.cmake builds it on request and expects that link error).
-add_executable(fw_heap_probe heap_probe.cpp $<TARGET_OBJECTS:fw_startup>)
+add_executable(fw_heap_probe probes/heap_probe.cpp $<TARGET_OBJECTS:fw_startup>)
 target_include_directories(fw_heap_probe PRIVATE ${PTP_ROOT}/include)
-ptp_firmware(fw_heap_probe CORE ${PTP_FW_CPU} LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/${core_LD} NO_STARTUP)
+ptp_firmware(fw_heap_probe CORE ${PTP_FW_CPU} LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/support/${core_LD}
+             NO_STARTUP)
 set_target_properties(fw_heap_probe PROPERTIES EXCLUDE_FROM_ALL ON)

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# ctest: the STM32F405 board example (examples/firmware/fw_board.cpp) on QEMU's netduinoplus2,
+# ctest: the STM32F405 board example (examples/firmware/04_board.cpp) on QEMU's netduinoplus2,
 # its text read from USART1. The control step runs in TIM2's interrupt at 5 kHz while main()
 # publishes new PI gains without pause; then the table sensor fails.
 # MODE=mailbox (fw_board): every adopted set complete (torn 0), the newest one adopted, the loop

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# ctest: controllers configured at compile time (examples/firmware/fw_static.cpp) carry no design
+# ctest: controllers configured at compile time (examples/firmware/06_static.cpp) carry no design
 # math: the image has no soft-float double routine (no __aeabi_d* symbol: on M0+/M3 every double
 # operation is one; with an FPU they would show the same way) and adds at most LIMIT bytes of
 # flash over the empty image (fw_static_none); it runs and gives the host build's checksum.

@@ -6,7 +6,7 @@
 //
 // With one instruction per translation block and no chaining, QEMU logs one "Trace" line per
 // executed instruction, ending with the name of the function it belongs to. The count image
-// (examples/firmware/block_probe.cpp) calls ptp_mark_begin, the step, ptp_mark_end, then
+// (examples/firmware/probes/block_probe.cpp) calls ptp_mark_begin, the step, ptp_mark_end, then
 // ptp_regime_<r>: the instructions logged between the two markers are that step's, and <r> is
 // the branch it took. Prints the statistics over all steps and per regime:
 //   steps N

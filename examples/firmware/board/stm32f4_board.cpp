@@ -4,7 +4,7 @@
 
 #include <array>
 
-#include "../platform.hpp"
+#include "../support/platform.hpp"
 #include "stm32f4_regs.hpp"
 
 extern "C" void Default_IRQHandler() {

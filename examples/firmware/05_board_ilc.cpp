@@ -40,8 +40,8 @@
 #include "board/stm32f4_board.hpp"
 #include "board/stm32f4_regs.hpp"
 #include "board/virtual_axis.hpp"
-#include "loop_metrics.hpp"
-#include "platform.hpp"
+#include "support/loop_metrics.hpp"
+#include "support/platform.hpp"
 
 namespace {
 

@@ -47,8 +47,8 @@
 #include "board/board.hpp"
 #include "board/stm32f4_board.hpp"
 #include "board/stm32f4_regs.hpp"
-#include "platform.hpp"
-#include "x_axis_design.hpp"
+#include "support/platform.hpp"
+#include "support/x_axis_design.hpp"
 #if defined(PTP_BOARD_REAL)
 #include "board/stm32f4_axis.hpp"
 #else

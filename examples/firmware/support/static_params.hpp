@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Controller parameters as constants, in the form ptp_tune writes them (docs/tools.md): the
-// firmware configures its blocks from these at compile time (fw_static.cpp), so the image holds
+// firmware configures its blocks from these at compile time (06_static.cpp), so the image holds
 // only the scalar-typed coefficients. Values: the X axis design of docs/paper2.md (NCT from a
 // free deceleration of 6.4 m/s^2 up to 100 mm/s, PI from step III, the notch from step IV) and
 // the paper 1 FIR of docs/paper1.md (7 taps), SMC as in the paper.

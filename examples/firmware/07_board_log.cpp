@@ -29,7 +29,7 @@
 #include "board/stm32f4_board.hpp"
 #include "board/stm32f4_regs.hpp"
 #include "board/virtual_axis.hpp"
-#include "platform.hpp"
+#include "support/platform.hpp"
 
 namespace {
 

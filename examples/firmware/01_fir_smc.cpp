@@ -17,8 +17,8 @@
 #include <array>
 #include <cstdint>
 
-#include "fir_moves.hpp"
-#include "platform.hpp"
+#include "support/fir_moves.hpp"
+#include "support/platform.hpp"
 
 namespace {
 

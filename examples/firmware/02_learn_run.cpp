@@ -20,9 +20,9 @@
 #include <cmath>
 #include <cstdint>
 
-#include "fir_moves.hpp"
-#include "loop_metrics.hpp"
-#include "platform.hpp"
+#include "support/fir_moves.hpp"
+#include "support/loop_metrics.hpp"
+#include "support/platform.hpp"
 
 namespace {
 

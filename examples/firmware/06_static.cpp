@@ -19,8 +19,8 @@
 #include <tuple>
 #include <utility>
 
-#include "platform.hpp"
-#include "static_params.hpp"
+#include "support/platform.hpp"
+#include "support/static_params.hpp"
 
 namespace {
 

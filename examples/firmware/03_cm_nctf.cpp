@@ -18,8 +18,8 @@
 #include <cmath>
 #include <cstdint>
 
-#include "platform.hpp"
-#include "x_axis_design.hpp"
+#include "support/platform.hpp"
+#include "support/x_axis_design.hpp"
 
 namespace {
 

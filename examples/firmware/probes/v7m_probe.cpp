@@ -6,7 +6,7 @@
 // code (as the M3 board that the M0+ images once ran on does) cannot pass for an ARMv6-M one.
 #include <cstdint>
 
-#include "platform.hpp"
+#include "../support/platform.hpp"
 
 namespace {
 std::int32_t sdiv(std::int32_t a, std::int32_t b) noexcept {

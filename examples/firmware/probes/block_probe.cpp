@@ -19,8 +19,8 @@
 #include <cstdint>
 #include <type_traits>
 
-#include "../../bench/kernels.hpp"
-#include "platform.hpp"
+#include "../../../bench/kernels.hpp"
+#include "../support/platform.hpp"
 
 #if !defined(PTP_KERNEL)
 #error "build with -DPTP_KERNEL=k_<name> (examples/firmware/CMakeLists.txt does)"

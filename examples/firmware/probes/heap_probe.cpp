@@ -2,7 +2,7 @@
 // Negative control: a firmware image that allocates must not link (the --wrap guard).
 #include <cstdlib>
 
-#include "platform.hpp"
+#include "../support/platform.hpp"
 
 int main() {
   void* volatile p = std::malloc(16);
