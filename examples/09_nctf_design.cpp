@@ -8,9 +8,9 @@
 // expect: step I: ok, NCT top speed [0-9.]+ mm/s, K [0-9.]+ \(mm/s\)/A.*step IV: ok, nut mode [0-9.]+ Hz
 // \(the model's [0-9.]+ Hz\)
 #include <ptp/design/nctf_design.hpp>
-#include <ptp/nct_table.hpp>
 #include <ptp/sim/ball_screw.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -27,23 +27,22 @@ int main() {
     x_um.push_back(axis.laser() * 1e6);
     v_um_ms.push_back(k == 0 ? 0.0 : (motor - motor_prev) / kT_ms);  // backward difference
     motor_prev = motor;
-    if (k >= 1 && k <= 300) defl_um.push_back((axis.laser() - axis.motor_position_measured()) * 1e6);
+    if (k >= 1) defl_um.push_back((axis.laser() - axis.motor_position_measured()) * 1e6);
   }
-  // I: the free deceleration after the cut -> the NCT (256 points, chord slope 0.05 1/ms)
-  std::size_t first = 0;
-  const std::size_t n = ptp::design::free_deceleration(v_um_ms.data(), v_um_ms.size(), kOn, first);
-  const double span = std::fabs(x_um[first + n - 1] - x_um[first]);
-  ptp::NctTableParams<256> nct{};
-  const ptp::Status s1 = ptp::design::build_nct<256>(x_um.data() + first, v_um_ms.data() + first, n,
-                                                     span / 255 * 1.02, 0.05, nct);
-  const auto fit = ptp::design::fit_first_order(v_um_ms.data() + 1, kOn - 1, kT_ms, kAmps);  // eq. 1
-  std::printf("step I: %s, NCT top speed %.1f mm/s, K %.2f (mm/s)/A, alpha %.3f 1/ms\n", ptp::to_string(s1),
-              nct.rate[255], fit.K, fit.alpha);
-  // IV: the deflection ringing in the first 60 ms of the step, searched from 50 Hz to 0.45 fs
-  const auto mode = ptp::design::estimate_mode(defl_um.data(), defl_um.size(), 5000.0, 50.0, 2250.0);
-  std::printf("step IV: %s, nut mode %.1f Hz (the model's %.1f Hz), swing %.3f um\n",
-              ptp::to_string(mode.status), mode.freq_hz, axis.params().nut_mode_hz(), mode.amplitude);
-  const bool ok = ptp::is_ok(s1) && fit.K > 0 && ptp::is_ok(mode.status) &&
-                  std::fabs(mode.freq_hz - axis.params().nut_mode_hz()) < 0.03 * axis.params().nut_mode_hz();
+  // I: the NCT from the free deceleration after the cut (chord slope 0.05 1/ms), K from eq. 1
+  const auto s1 =
+      ptp::design::nct_from_step<256>(x_um.data(), v_um_ms.data(), x_um.size(), 0, kOn, kT_ms, kAmps, 0.05);
+  std::printf("step I: %s, NCT top speed %.1f mm/s, K %.2f (mm/s)/A, alpha %.3f 1/ms\n",
+              ptp::to_string(s1.status), s1.top_speed, s1.K, s1.alpha_fit);
+  // IV: the deflection's ringing after the step's onset; the sensors' count decides what a swing is
+  const double count_um =
+      std::max(axis.params().laser.resolution, axis.params().lead / axis.params().encoder_counts_per_rev) *
+      1e6;
+  const auto s4 = ptp::design::nut_mode_from_step(defl_um.data(), defl_um.size(), 5000.0, count_um);
+  const double model_hz = axis.params().nut_mode_hz();
+  std::printf("step IV: %s, nut mode %.1f Hz (the model's %.1f Hz), d_micro %.3f um\n",
+              ptp::to_string(s4.status), s4.notch_hz, model_hz, s4.d_micro);
+  const bool ok =
+      ptp::is_ok(s1.status) && ptp::is_ok(s4.status) && std::fabs(s4.notch_hz - model_hz) < 0.03 * model_hz;
   return ok ? 0 : 1;
 }

@@ -160,7 +160,8 @@ int main() {
   const std::size_t nd = ptp::design::free_deceleration(g_vel.data(), n, kCut, first);
   const double span = nd > 1 ? std::fabs(g_pos[first + nd - 1] - g_pos[first]) : 0.0;
   fw::require(ptp::design::build_nct<kNct>(g_pos.data() + first, g_vel.data() + first, nd,
-                                           span / (kNct - 1) * 1.02, 0.05, g_params.nct),
+                                           span / (kNct - 1) * ptp::design::NctfProcedure::nct_span_margin,
+                                           0.05, g_params.nct),
               "NCT from step I");
 
   // --- step II: the P-only sweep, four runs ---

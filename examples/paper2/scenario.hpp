@@ -450,21 +450,17 @@ inline Design run_design(const Machine& m, const DesignChoices& c = {}) {
     x.push_back(um(ol.laser()));
     v.push_back(ev.step(um(ol.motor_position_measured())));
   }
-  std::size_t first = 0;
-  const std::size_t nd = ptp::design::free_deceleration(v.data(), v.size(), n_on, first);
-  if (nd < 10)
-    return fail("I", ptp::Status::not_ready,
-                "no free deceleration after the drive was cut (raise design.step_current or design.step_ms)");
-  const double span = std::fabs(x[first + nd - 1] - x[first]);
-  const ptp::Status nct_st = ptp::design::build_nct<kNct>(
-      x.data() + first, v.data() + first, nd, span / (kNct - 1) * 1.02, c.chord_slope, d.params.nct);
-  if (ptp::is_error(nct_st))
-    return fail("I", nct_st, "the NCT could not be built from the free deceleration");
-  const auto fit = ptp::design::fit_first_order(v.data() + 1, n_on - 1, Tm, c.step_current);
-  d.K = fit.K;
-  d.alpha_fit = fit.alpha;
-  const double top = d.params.nct.rate[kNct - 1];
-  if (!(d.K > 0.0)) return fail("I", ptp::Status::ill_conditioned, "the eq. 1 fit gave no K > 0");
+  const auto step1 = ptp::design::nct_from_step<kNct>(x.data(), v.data(), x.size(), 0, n_on, Tm,
+                                                      c.step_current, c.chord_slope);
+  if (ptp::is_error(step1.status))
+    return fail("I", step1.status,
+                step1.status == ptp::Status::not_ready
+                    ? std::string(step1.why) + " (raise design.step_current or design.step_ms)"
+                    : std::string(step1.why));
+  d.params.nct = step1.nct;
+  d.K = step1.K;
+  d.alpha_fit = step1.alpha_fit;
+  const double top = step1.top_speed;
   d.steps.push_back(
       {"I", top >= c.fastest_rate_mm_s ? ptp::Status::ok : ptp::Status::warn_convergence_bound,
        std::min(1.0, top / c.fastest_rate_mm_s),
@@ -524,44 +520,41 @@ inline Design run_design(const Machine& m, const DesignChoices& c = {}) {
     return fail("III", g, "eq. 3 / eq. 5: the PI gains are not valid for this K_Pu, K and chord");
   d.steps.push_back({"III", ptp::Status::ok, 1.0, "KP = K_Pu / " + num(c.margin)});
   // IV: the nut mode from the X axis's open-loop step: the deflection (laser minus motor side)
-  // over 60 ms, two estimators cross-checked (ptp::design::estimate_mode); d_micro = twice the
-  // step's elastic swing. No measurable mode: no notch (the paper designs one only then).
+  // after the onset, ptp::design::nut_mode_from_step (its choices: NctfProcedure).
   ptp::sim::BallScrew ox;
   if (!plant_ok(m.axis(true), ox))
     return fail("IV", ptp::Status::invalid_parameter, "the X plant is rejected");
   std::vector<double> defl;
-  const std::size_t k_on = m.samples(2.0), n_rec = m.samples(60.0);
+  const std::size_t k_on = m.samples(2.0), n_rec = m.samples(ptp::design::NctfProcedure::mode_window_ms);
   for (std::size_t k = 0; k <= k_on + n_rec; ++k) {
     (void)ox.step(k >= k_on ? c.step_current : 0.0);
     if (k > k_on) defl.push_back(um(ox.laser() - ox.motor_position_measured()));
   }
-  constexpr double kFMin = 50.0;  // Hz, the search band's lower edge (0.45 fs its upper)
-  d.mode = ptp::design::estimate_mode(defl.data(), defl.size(), fs, kFMin, 0.45 * fs);
-  const std::string found = " (" + num(d.mode.crossings_hz) + " Hz by zero crossings, " +
-                            num(d.mode.spectral_hz) + " Hz by the spectrum, searched " + num(kFMin) + "-" +
-                            num(0.45 * fs) + " Hz)";
-  // a swing of many sensor counts is a mode the step shows: "no notch" would be a silent miss
   const double count_um = std::max(m.laser_count_um(true), m.motor_count_um(true));
-  const bool shows_mode = d.mode.amplitude > 20.0 * count_um;
+  const auto step4 = ptp::design::nut_mode_from_step(defl.data(), defl.size(), fs, count_um);
+  d.mode = step4.mode;
+  using Proc = ptp::design::NctfProcedure;
+  const std::string found = " (" + num(d.mode.crossings_hz) + " Hz by zero crossings, " +
+                            num(d.mode.spectral_hz) + " Hz by the spectrum, searched " +
+                            num(Proc::mode_f_min_hz) + "-" + num(Proc::mode_f_max_fraction * fs) + " Hz)";
   if (c.notch_hz > 0.0) {  // given: the estimate is reported, not used
     d.mode.freq_hz = c.notch_hz;
     d.mode.status = ptp::Status::ok;
     d.mode.confidence = 1.0;
   } else if (d.mode.status == ptp::Status::inconsistent) {
     return fail("IV", ptp::Status::inconsistent,
-                "the nut mode's two estimates disagree" + found +
+                std::string(step4.why) + found +
                     ": redo the open-loop step (longer, larger current) or give the mode as notch.freq_hz");
-  } else if (!ptp::is_ok(d.mode.status) && shows_mode) {
-    return fail("IV", ptp::Status::not_ready,
-                "the step's deflection swings " + num(d.mode.amplitude) + " um (" +
-                    num(d.mode.amplitude / count_um) + " sensor counts), a mode, yet none was estimated" +
-                    found +
+  } else if (ptp::is_error(step4.status)) {
+    return fail("IV", step4.status,
+                "the step's deflection swings " + num(d.mode.amplitude) + " um (" + num(step4.swing_counts) +
+                    " sensor counts), a mode, yet none was estimated" + found +
                     ": redo the open-loop step (a longer record, a larger current) or give the mode as "
                     "notch.freq_hz");
   }
   d.params.use_notch = ptp::is_ok(d.mode.status);
   d.notch_hz = d.mode.freq_hz;
-  d.d_micro = 2.0 * d.mode.amplitude;
+  d.d_micro = Proc::d_micro_per_swing * d.mode.amplitude;
   d.params.notch = {
       .freq_hz = d.params.use_notch ? d.notch_hz : 0.25 * fs,
       .zeta = c.zeta_notch,
@@ -573,12 +566,11 @@ inline Design run_design(const Machine& m, const DesignChoices& c = {}) {
       .fade_samples = 16,
       .dwell_samples = static_cast<std::uint16_t>(std::min<std::size_t>(m.samples(c.notch_dwell_ms), 65535))};
   d.steps.push_back({"IV", d.mode.status, d.mode.confidence,
-                     d.params.use_notch
-                         ? "nut mode " + num(d.notch_hz) + " Hz" +
-                               (c.notch_hz > 0.0 ? " (notch.freq_hz)" : "") + ", d_micro " + num(d.d_micro) +
-                               " um"
-                         : "no mode in the step's deflection (a swing of " +
-                               num(d.mode.amplitude / count_um) + " sensor counts): no notch"});
+                     d.params.use_notch ? "nut mode " + num(d.notch_hz) + " Hz" +
+                                              (c.notch_hz > 0.0 ? " (notch.freq_hz)" : "") + ", d_micro " +
+                                              num(d.d_micro) + " um"
+                                        : "no mode in the step's deflection (a swing of " +
+                                              num(step4.swing_counts) + " sensor counts): no notch"});
   pid_for(m, d);
   d.pid.output_limit = c.u_s;
   d.status = ptp::Status::ok;

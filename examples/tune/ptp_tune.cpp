@@ -414,6 +414,12 @@ int main(int argc, char** argv) {
           r.period_ms, in.c_str(), machine_hz, machine_where.c_str());
       return 2;
     }
+    // step IV failed: the NCT is still good; no notch comes out, and that is said, not implied
+    if (!r.mode_error.empty())
+      std::fprintf(stderr,
+                   "ptp_tune nct: warning: %s: %s; kNotchHz = 0 (no notch): if the machine has a nut mode, "
+                   "give the notch by hand (paper 2 takes step IV from the X axis's step)\n",
+                   in.c_str(), r.mode_error.c_str());
     h.line("#include <ptp/nct_table.hpp>\n")
         .line("// Controller units: um, ms, A (docs/paper2.md). Configure at run time with set_params(kNct),")
         .line("// or at compile time (no design math in the image, ptp/compile_time.hpp):")
@@ -425,7 +431,9 @@ int main(int argc, char** argv) {
            fmt(r.nct.spacing) + ", .rate = {" + rates + "}, .alpha = " + fmt(r.nct.alpha) + "};");
     h.num("kNctK", r.K, "eq. 1 K, (um/ms)/A")
         .num("kNctAlphaFit", r.alpha_fit, "eq. 1 alpha of the step, 1/ms");
-    h.num("kNotchHz", r.notch_hz, "step IV: the nut mode (0: none found, or its estimates disagreed)")
+    h.num("kNotchHz", r.notch_hz,
+          r.mode_error.empty() ? "step IV: the nut mode (0: none in the step's deflection)"
+                               : "step IV FAILED (see the report): no notch")
         .num("kDMicroUm", r.d_micro_um, "micro-dynamic range, um");
     report += "| result | value |\n| --- | --- |\n| sample period | " + fmt(r.period_ms) +
               " ms |\n| NCT top speed | " + fmt(r.top_speed) + " mm/s |\n| grid | " + fmt(r.nct.spacing) +
@@ -436,6 +444,7 @@ int main(int argc, char** argv) {
               ptp::to_string(r.mode.status) + ", confidence " + fmt(r.mode.confidence) + " (" +
               r.mode_method + "; crossings " + fmt(r.mode.crossings_hz) + " Hz, spectrum " +
               fmt(r.mode.spectral_hz) + " Hz) |\n";
+    if (!r.mode_error.empty()) report += "\n**Warning.** " + r.mode_error + "; no notch.\n";
     plot = "distance_um,nct_speed_mm_s\n";
     for (std::size_t i = 0; i < tune::kNctPoints; ++i)
       plot += fmt(r.nct.spacing * static_cast<double>(i)) + "," + fmt(r.nct.rate[i]) + "\n";

@@ -40,10 +40,26 @@ inline double sample_period(const std::vector<double>& t) {
 struct NctResult {
   ptp::NctTableParams<kNctPoints> nct{};
   double K{0}, alpha_fit{0}, top_speed{0}, notch_hz{0}, d_micro_um{0}, period_ms{0};
-  ptp::design::ModeEstimate mode{};  // step IV (notch_hz = 0: no mode found, or the estimates disagreed)
+  ptp::design::ModeEstimate mode{};  // step IV (notch_hz = 0: no mode in the step)
   std::string mode_method;
-  std::string error;
+  std::string error;       // the record cannot be used
+  std::string mode_error;  // step IV failed: a mode it could not estimate, or estimates that disagree
 };
+/// A number for a message: 4 significant digits.
+inline std::string num4(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+/// The smallest nonzero change between successive samples: the sensor's count, as logged.
+inline double smallest_step(const std::vector<double>& x) {
+  double c = 0.0;
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    const double d = std::fabs(x[i] - x[i - 1]);
+    if (d > 0.0 && (c == 0.0 || d < c)) c = d;
+  }
+  return c;
+}
 /// Columns: t_s, current_A, position_um, and velocity_um_s or motor_um (motor-side position).
 /// The record: the drive at a constant current, then cut to zero; the NCT is the free deceleration.
 inline NctResult tune_nct(const Table& t, double chord_per_s) {
@@ -84,39 +100,36 @@ inline NctResult tune_nct(const Table& t, double chord_per_s) {
     r.error = "no step found: current_A must go from 0 to a constant and back to 0";
     return r;
   }
-  std::size_t first = 0;
-  const std::size_t nd = ptp::design::free_deceleration(v.data(), n, cut, first);
-  if (nd < 5) {
-    r.error = "no free deceleration after the drive was cut";
+  const auto step1 = ptp::design::nct_from_step<kNctPoints>(pos.data(), v.data(), n, on, cut, T, cur[on],
+                                                            chord_per_s * 1e-3);
+  if (ptp::is_error(step1.status) && step1.status != ptp::Status::ill_conditioned) {
+    r.error = std::string("step I: ") + step1.why;
     return r;
   }
-  const double span = std::fabs(pos[first + nd - 1] - pos[first]);
-  const ptp::Status s = ptp::design::build_nct<kNctPoints>(
-      pos.data() + first, v.data() + first, nd, span / (kNctPoints - 1) * 1.02, chord_per_s * 1e-3, r.nct);
-  if (ptp::is_error(s)) {
-    r.error = std::string("NCT: ") + ptp::to_string(s);
-    return r;
-  }
-  r.top_speed = r.nct.rate[kNctPoints - 1];
-  const auto fit = ptp::design::fit_first_order(v.data() + on + 1, cut - on - 1, T, cur[on]);
-  r.K = fit.K;
-  r.alpha_fit = fit.alpha;
-  // IV: the nut mode. With a motor-side position, from the deflection (position - motor) over
-  // 60 ms after the step, two estimates cross-checked (ptp::design::estimate_mode); with only a
-  // velocity, from the ringing of the position's second difference (less reliable: a few
-  // counts of ringing on a trend), reported as such.
+  r.nct = step1.nct;
+  r.top_speed = step1.top_speed;
+  r.K = step1.K;
+  r.alpha_fit = step1.alpha_fit;
+  // IV: the nut mode. With a motor-side position, from the deflection (position - motor) after the
+  // step (ptp::design::nut_mode_from_step: two estimates cross-checked); with only a velocity,
+  // from the ringing of the position's second difference (less reliable: a few counts of ringing
+  // on a trend), reported as such.
   const double fs = 1000.0 / T;
   if (t.index("motor_um") >= 0) {
     const auto& m = t.col("motor_um");
     std::vector<double> defl;
-    for (std::size_t k = on + 1; k < std::min(n, on + 1 + static_cast<std::size_t>(60.0 / T)); ++k)
-      defl.push_back(pos[k] - m[k]);
-    r.mode = ptp::design::estimate_mode(defl.data(), defl.size(), fs, 50.0, 0.45 * fs);
+    for (std::size_t k = on + 1; k < n; ++k) defl.push_back(pos[k] - m[k]);
+    const double count = std::max(smallest_step(pos), smallest_step(m));
+    const auto step4 = ptp::design::nut_mode_from_step(defl.data(), defl.size(), fs, count);
+    r.mode = step4.mode;
     r.mode_method = "deflection (position - motor), zero crossings and spectrum cross-checked";
-    if (ptp::is_ok(r.mode.status)) {
-      r.notch_hz = r.mode.freq_hz;
-      r.d_micro_um = 2.0 * r.mode.amplitude;
-    }
+    r.notch_hz = step4.notch_hz;
+    r.d_micro_um = step4.d_micro;
+    if (ptp::is_error(step4.status))
+      r.mode_error = std::string("step IV: ") + step4.why + " (a swing of " + num4(step4.swing_counts) +
+                     " counts; " + num4(r.mode.crossings_hz) + " Hz by zero crossings, " +
+                     num4(r.mode.spectral_hz) +
+                     " Hz by the spectrum): record a longer or larger open-loop step";
   } else {
     std::vector<double> acc;
     for (std::size_t k = on + 1; k + 1 < std::min(n, on + 400); ++k)

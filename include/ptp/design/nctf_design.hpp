@@ -359,4 +359,122 @@ struct ModeEstimate {
   return r;
 }
 
+// --- the procedure: steps I and IV on a record, the one place their choices are made --------------
+// Used by ptp_paper2's design (the simulated record), ptp_tune nct (a logged one) and the examples.
+
+/// The procedure's own choices, named once.
+struct NctfProcedure {
+  /// The NCT grid spans the free deceleration's distance and this much more (the last point's
+  /// rate is the record's top speed).
+  static constexpr double nct_span_margin = 1.02;
+  /// Fewer samples of free deceleration than this is no record of one.
+  static constexpr std::size_t min_deceleration_samples = 10;
+  /// IV: the nut's deflection over this long after the step's onset (its elastic swing and ringing).
+  static constexpr double mode_window_ms = 60.0;
+  /// IV: the mode is searched from this frequency to mode_f_max_fraction of the sample rate.
+  static constexpr double mode_f_min_hz = 50.0;
+  static constexpr double mode_f_max_fraction = 0.45;
+  /// IV: d_micro, the micro-dynamic range, is this times the step's elastic swing.
+  static constexpr double d_micro_per_swing = 2.0;
+  /// IV: a swing of more than this many sensor counts is a mode the step shows: if none is
+  /// estimated, the step fails, where "no notch" would be a silent miss.
+  static constexpr double mode_shown_counts = 20.0;
+};
+
+/// Step I's result.
+template <std::size_t M>
+struct NctFromStep {
+  Status status{Status::not_ready};  ///< ok, or the reason (`why`) it failed
+  const char* why{""};
+  NctTableParams<M> nct{};
+  double K{0.0};          ///< eq. 1: steady rate per unit current (the record's units)
+  double alpha_fit{0.0};  ///< eq. 1's fitted pole, 1/ms
+  double top_speed{0.0};  ///< the NCT's last rate: the fastest reference rate it can follow
+};
+/// I: from an open-loop record sampled every period_ms: x[k] (position, pos) and v[k] (rate,
+/// pos/ms), the drive at `current` from sample `on` and cut at sample `cut` (on < cut <= n). The NCT
+/// from the free deceleration after the cut with chord slope `chord_per_ms` (alpha), and K from
+/// eq. 1 fitted to the driven part.
+template <std::size_t M>
+[[nodiscard]] NctFromStep<M> nct_from_step(const double* x, const double* v, std::size_t n, std::size_t on,
+                                           std::size_t cut, double period_ms, double current,
+                                           double chord_per_ms) noexcept {
+  NctFromStep<M> r;
+  if (x == nullptr || v == nullptr || !(on < cut) || cut > n || !(period_ms > 0.0) || current == 0.0) {
+    r.status = Status::invalid_parameter;
+    r.why = "the record: the drive on at one sample and cut at a later one, a period > 0, a current != 0";
+    return r;
+  }
+  std::size_t first = 0;
+  const std::size_t nd = free_deceleration(v, n, cut, first);
+  if (nd < NctfProcedure::min_deceleration_samples) {
+    r.status = Status::not_ready;
+    r.why = "no free deceleration after the drive was cut";
+    return r;
+  }
+  const double span = std::fabs(x[first + nd - 1] - x[first]);
+  r.status =
+      build_nct<M>(x + first, v + first, nd,
+                   span / static_cast<double>(M - 1) * NctfProcedure::nct_span_margin, chord_per_ms, r.nct);
+  if (is_error(r.status)) {
+    r.why = "the NCT could not be built from the free deceleration";
+    return r;
+  }
+  r.top_speed = r.nct.rate[M - 1];
+  const FirstOrderFit fit = fit_first_order(v + on + 1, cut - on - 1, period_ms, current);
+  r.K = fit.K;
+  r.alpha_fit = fit.alpha;
+  if (!(r.K > 0.0)) {
+    r.status = Status::ill_conditioned;
+    r.why = "the eq. 1 fit gave no K > 0";
+  }
+  return r;
+}
+
+/// Step IV's result.
+struct NutModeFromStep {
+  Status status{Status::not_ready};  ///< ok (a mode, or none shown: notch_hz 0), or why it failed
+  const char* why{""};
+  ModeEstimate mode{};
+  double notch_hz{0.0};      ///< 0: no mode in the step (no notch)
+  double d_micro{0.0};       ///< the micro-dynamic range, the deflection's unit
+  double swing_counts{0.0};  ///< the deflection's swing in sensor counts
+};
+/// IV: the nut mode from the deflection (table minus motor side) after an open-loop step's
+/// onset, n samples at sample_rate_hz (at most the first mode_window_ms are used), with the
+/// coarser of the two sensors' counts `count` (the deflection's unit). A mode found: notch_hz and
+/// d_micro. No swing beyond mode_shown_counts: ok, no notch. A swing but no confirmed mode, or two
+/// estimates that disagree: failed (inconsistent or not_ready), never "no notch".
+[[nodiscard]] inline NutModeFromStep nut_mode_from_step(const double* deflection, std::size_t n,
+                                                        double sample_rate_hz, double count) noexcept {
+  NutModeFromStep r;
+  if (!(sample_rate_hz > 0.0) || !(sample_rate_hz <= 1e7)) {
+    r.status = Status::invalid_parameter;
+    r.why = "the deflection record: at least 32 finite samples, a sample rate > 0";
+    return r;
+  }
+  const auto window =
+      static_cast<std::size_t>(std::lround(NctfProcedure::mode_window_ms * 1e-3 * sample_rate_hz));
+  r.mode = estimate_mode(deflection, n < window ? n : window, sample_rate_hz, NctfProcedure::mode_f_min_hz,
+                         NctfProcedure::mode_f_max_fraction * sample_rate_hz);
+  r.swing_counts = count > 0.0 ? r.mode.amplitude / count : 0.0;
+  if (r.mode.status == Status::invalid_parameter || r.mode.status == Status::not_finite) {
+    r.status = r.mode.status;
+    r.why = "the deflection record: at least 32 finite samples, a sample rate > 0";
+  } else if (r.mode.status == Status::inconsistent) {
+    r.status = Status::inconsistent;
+    r.why = "the nut mode's two estimates disagree";
+  } else if (is_ok(r.mode.status)) {
+    r.status = Status::ok;
+    r.notch_hz = r.mode.freq_hz;
+    r.d_micro = NctfProcedure::d_micro_per_swing * r.mode.amplitude;
+  } else if (r.swing_counts > NctfProcedure::mode_shown_counts) {
+    r.status = Status::not_ready;
+    r.why = "the step's deflection swings, a mode, yet none was estimated";
+  } else {
+    r.status = Status::ok;  // no mode in the step: no notch (the paper designs one only for a vibration)
+  }
+  return r;
+}
+
 }  // namespace ptp::design
