@@ -37,8 +37,8 @@
 #include <cstdint>
 
 #include "coefficients.hpp"
+#include "loop_input.hpp"
 #include "params.hpp"
-#include "position_loop.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 

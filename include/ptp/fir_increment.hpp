@@ -23,8 +23,8 @@
 #include <cstddef>
 
 #include "coefficients.hpp"
+#include "loop_input.hpp"
 #include "params.hpp"
-#include "position_loop.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 

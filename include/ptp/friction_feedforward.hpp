@@ -27,8 +27,8 @@
 #include <tuple>
 
 #include "coefficients.hpp"
+#include "loop_input.hpp"
 #include "params.hpp"
-#include "position_loop.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 

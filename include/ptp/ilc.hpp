@@ -43,8 +43,8 @@
 
 #include "atomic_word.hpp"
 #include "coefficients.hpp"
+#include "loop_input.hpp"
 #include "params.hpp"
-#include "position_loop.hpp"
 #include "ring_buffer.hpp"
 #include "scalar.hpp"
 #include "status.hpp"

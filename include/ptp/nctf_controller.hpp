@@ -23,10 +23,10 @@
 
 #include "coefficients.hpp"
 #include "conditional_notch.hpp"
+#include "loop_input.hpp"
 #include "nct_table.hpp"
 #include "params.hpp"
 #include "pi_freeze.hpp"
-#include "position_loop.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 

@@ -15,8 +15,8 @@
 #include <cmath>
 
 #include "coefficients.hpp"
+#include "loop_input.hpp"
 #include "params.hpp"
-#include "position_loop.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 

@@ -34,6 +34,7 @@
 #include <utility>
 
 #include "coefficients.hpp"
+#include "loop_input.hpp"
 #include "params.hpp"
 #include "position.hpp"
 #include "scalar.hpp"
@@ -41,18 +42,6 @@
 #include "status.hpp"
 
 namespace ptp {
-
-/// What one control sample offers every block: nothing that depends on where the axis is.
-/// `queue` holds the reference around the current sample (its increments and positions), see
-/// LookaheadQueue.
-template <Scalar T, class Q>
-struct LoopInput {
-  T error{};     ///< e(k) = x_r(k) - x(k), formed in integers, in the loop's position unit
-  T ref_rate{};  ///< d(k) * rate_scale = (x_r(k) - x_r(k-1)) * rate_scale, the velocity's unit
-  T velocity{};  ///< measured velocity (0 when the loop is stepped without one)
-  T u_prev{};    ///< the loop's command of the previous sample (0 after reset)
-  const Q* queue{nullptr};
-};
 
 /// Parameters of PositionLoop.
 struct PositionLoopParams {
@@ -84,12 +73,6 @@ struct block_coefficients<B> {
   using type = typename B::Coefficients;
 };
 }  // namespace detail
-
-template <class B, class T, class Q>
-concept LoopBlock = requires(B b, const LoopInput<T, Q>& in) {
-  { b.step(in) } -> std::same_as<T>;
-  b.reset();
-};
 
 template <Scalar T, class Q, class... Blocks>
 requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {

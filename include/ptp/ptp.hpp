@@ -25,6 +25,7 @@
 #include "log_frame.hpp"
 #include "log_ring.hpp"
 #include "lookahead_queue.hpp"
+#include "loop_input.hpp"
 #include "mailbox.hpp"
 #include "mirrored_ring.hpp"
 #include "nct_table.hpp"

@@ -33,9 +33,9 @@
 #include <cstdint>
 
 #include "coefficients.hpp"
+#include "loop_input.hpp"
 #include "params.hpp"
 #include "position.hpp"
-#include "position_loop.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 #include "wide_int.hpp"
