@@ -276,7 +276,7 @@ unsigned fir_mismatches(const ptp::FirParams<N1 + N2>& w) {
 }
 /// ptp::dot<N> against a plain loop (the same order and register as the block's rule) for
 /// 1..Max taps, and ShiftLine<S, N>::push against plain moves for 2..Max elements: on the cores
-/// with a single-precision FPU both take ptp's block loads and stores (block_moves.hpp), whose
+/// with a single-precision FPU both take ptp's block loads and stores (detail/block_moves.hpp), whose
 /// register lists differ with N. Returns the number of results that differ.
 template <class S, std::size_t Max>
 unsigned dot_and_shift_mismatches() {

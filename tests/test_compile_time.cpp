@@ -3,7 +3,7 @@
 // and the same steps as blocks configured at run time, for Q15.16 and float; the constexpr math
 // against <cmath>.
 #include <ptp/compile_time.hpp>
-#include <ptp/cx_math.hpp>
+#include <ptp/detail/cx_math.hpp>
 #include <ptp/fir.hpp>
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/nctf_controller.hpp>

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 # ctest: ptp/ptp.hpp includes every embedded header (all of include/ptp/ but sim/, the host plant
-# models, which are included on their own). Inputs: INCLUDE (include/), HEADERS (list, relative).
+# models, which are included on their own, and detail/, the internals the public headers include).
+# Inputs: INCLUDE (include/), HEADERS (list, relative).
 cmake_minimum_required(VERSION 3.25)
 file(STRINGS ${INCLUDE}/ptp/ptp.hpp lines REGEX "^#include \"")
 set(included "")
@@ -10,7 +11,7 @@ foreach(l IN LISTS lines)
 endforeach()
 set(missing "")
 foreach(h IN LISTS HEADERS)
-  if(h MATCHES "^ptp/sim/" OR h STREQUAL "ptp/ptp.hpp")
+  if(h MATCHES "^ptp/(sim|detail)/" OR h STREQUAL "ptp/ptp.hpp")
     continue()
   endif()
   if(NOT h IN_LIST included)

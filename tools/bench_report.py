@@ -27,7 +27,7 @@ LIMITS = """\
   instructions (one `vmov` of both words into a register pair, `vcvt.f32.s32` of the counts,
   `vcvt.f32.u32 #32` of the fraction, `vadd`: `detail::q32_32_to_float`, where GCC and Clang emit
   six), and moves the line of the Future + 1 positions with one `vmov`, `vldm` and `vstm`
-  (block_moves.hpp; as a ring it took 13). The increments' line of a float queue is a `ShiftLine`
+  (detail/block_moves.hpp; as a ring it took 13). The increments' line of a float queue is a `ShiftLine`
   up to 33 floats on these cores, moved in blocks of 8 (two instructions each, no head arithmetic
   or wrap; the 18 increments of Q<11,8> were a `MirroredRing`). The error is one `subs` of the
   counts and the same conversion. P in a `PositionLoop` (`p_loop`) is 20.0 on M4F with GCC
@@ -61,7 +61,7 @@ LIMITS = """\
   On cores with a single-precision FPU, `ptp::dot` loads the weights and the samples in blocks of
   7 taps, one `vldm` each (into s0-s6 and s8-s14: caller-saved registers, so nothing to save), and a
   float `ShiftLine` of 4 to 8 elements pushes with one `vldm` and one `vstm`
-  (include/ptp/block_moves.hpp, the only inline assembly in ptp). Only the moves are assembly: the
+  (include/ptp/detail/block_moves.hpp, the only inline assembly in ptp). Only the moves are assembly: the
   products and sums stay C++, in tap order, so the results are bit for bit the portable code's, and
   the count images check that on the target (every dot product from 1 to 33 taps and every
   ShiftLine from 2 to 33 elements against plain loops, and the queue's positions for look-aheads of

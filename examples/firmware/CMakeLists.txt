@@ -75,7 +75,7 @@ elseif(PTP_FW_CPU STREQUAL "m0plus")
   # netduinoplus2's Cortex-M4 runs (tests/firmware/board.cmake), and whose control interrupt
   # must reach no soft-double routine (tests/firmware/no_double.cmake). Built with both
   # compilers: their Mailbox, LogRing and ILC hand-over must link on ARMv6-M with Clang too
-  # (no __atomic_* call: ptp/atomic_word.hpp)
+  # (no __atomic_* call: ptp/detail/atomic_word.hpp)
   fw_image(fw_board stm32f405.ld 04_board.cpp board/stm32f4_board.cpp)
   fw_image(fw_board_ilc stm32f405.ld 05_board_ilc.cpp board/stm32f4_board.cpp)
 endif()

@@ -7,7 +7,7 @@
 //                                           .sample_rate_hz = 5000};
 //   constinit ptp::PiFreeze<float> g_pi = ptp::make_configured<ptp::PiFreeze<float>>(kPi);
 //
-// Every block's set_params is constexpr (the checks and designs use ptp/cx_math.hpp), so the
+// Every block's set_params is constexpr (the checks and designs use ptp/detail/cx_math.hpp), so the
 // compiler runs it and stores the result; `constinit` guarantees that nothing of it runs at
 // start-up. A set the block rejects is a compile error ("call to non-constexpr function
 // parameters_rejected_at_compile_time"), never a silently unconfigured block. Several blocks (a
@@ -22,7 +22,7 @@
 //   constinit Loop g_loop = make_loop();
 //
 // At compile time the few transcendental functions (the notch's and the band filter's pre-warp
-// tan) are series (cx_math.hpp): the stored coefficients can differ from a run-time set_params
+// tan) are series (detail/cx_math.hpp): the stored coefficients can differ from a run-time set_params
 // by an ulp of double before the conversion to the block's scalar type.
 #pragma once
 

@@ -22,7 +22,7 @@
 #include <limits>
 
 #include "coefficients.hpp"
-#include "cx_math.hpp"
+#include "detail/cx_math.hpp"
 #include "params.hpp"
 #include "scalar.hpp"
 #include "status.hpp"

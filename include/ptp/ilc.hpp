@@ -41,8 +41,8 @@
 #include <span>
 #include <type_traits>
 
-#include "atomic_word.hpp"
 #include "coefficients.hpp"
+#include "detail/atomic_word.hpp"
 #include "loop_input.hpp"
 #include "params.hpp"
 #include "ring_buffer.hpp"
@@ -453,7 +453,7 @@ class Ilc {
   ParamDiagnostics diag_{};
   // ilc::Background hand-over: each word has one writer (I: interrupt, M: main loop), accessed
   // through detail::atomic_load/store (32-bit loads and stores only: lock-free on every Cortex-M
-  // and compiler, atomic_word.hpp) so that
+  // and compiler, detail/atomic_word.hpp) so that
   // the block stays copyable
   struct NoHandover {};
   struct Handover {

@@ -21,7 +21,7 @@
 #include <cstdint>
 #include <type_traits>
 
-#include "atomic_word.hpp"
+#include "detail/atomic_word.hpp"
 
 namespace ptp {
 
@@ -64,7 +64,7 @@ class LogRing {
 
  private:
   std::array<Record, N> slots_{};
-  // each written by one side, read atomically by both (atomic_word.hpp)
+  // each written by one side, read atomically by both (detail/atomic_word.hpp)
   std::uint32_t head_{0};     // producer: records written
   std::uint32_t tail_{0};     // consumer: records read
   std::uint32_t dropped_{0};  // producer

@@ -31,11 +31,11 @@
 #include <type_traits>
 #include <utility>
 
-#include "block_moves.hpp"
-#include "mirrored_ring.hpp"
+#include "detail/block_moves.hpp"
+#include "detail/mirrored_ring.hpp"
+#include "detail/shift_line.hpp"
 #include "position.hpp"
 #include "scalar.hpp"
-#include "shift_line.hpp"
 #include "status.hpp"
 
 namespace ptp {

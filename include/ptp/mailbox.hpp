@@ -19,7 +19,7 @@
 // core) a copy that overlapped two publishes is discarded and retried at the next sample.
 //
 // Only 32-bit atomic loads and stores are used, no read-modify-write: on every Cortex-M and with
-// GCC and Clang they are a plain ldr/str with a dmb, ARMv6-M included (atomic_word.hpp: Clang 14
+// GCC and Clang they are a plain ldr/str with a dmb, ARMv6-M included (detail/atomic_word.hpp: Clang 14
 // would call libatomic there, which bare metal does not have). take() is O(sizeof(V)): one copy.
 #pragma once
 
@@ -30,7 +30,7 @@
 #include <cstdint>
 #include <type_traits>
 
-#include "atomic_word.hpp"
+#include "detail/atomic_word.hpp"
 
 namespace ptp {
 
@@ -80,7 +80,7 @@ class Mailbox {
 
  private:
   std::array<V, 2> slot_{};
-  std::uint32_t published_{0};  // the writer's; read atomically (atomic_word.hpp)
+  std::uint32_t published_{0};  // the writer's; read atomically (detail/atomic_word.hpp)
   std::uint32_t taken_{0};      // the reader's own
 };
 

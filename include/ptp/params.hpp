@@ -26,7 +26,7 @@
 #include <tuple>
 #include <type_traits>
 
-#include "cx_math.hpp"
+#include "detail/cx_math.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 

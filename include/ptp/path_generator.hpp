@@ -11,7 +11,7 @@
 // quintic): planning turns every piece into a segment of samples with its polynomial in the
 // piece's normalised time u in [0, 1), coefficients in counts as 64-bit fixed point with as many
 // fraction bits as the piece's size leaves (26 or more for a piece of 2^31 counts). A step
-// evaluates the current segment by Horner's rule in 64 x 64-bit products (wide_int.hpp), adds
+// evaluates the current segment by Horner's rule in 64 x 64-bit products (detail/wide_int.hpp), adds
 // the segment's start and the origin (a ptp::Position) exactly, and advances u by its per-sample
 // increment. Every sample is computed afresh from u: no error accumulates along the move.
 //
@@ -36,11 +36,11 @@
 #include <limits>
 #include <tuple>
 
+#include "detail/wide_int.hpp"
 #include "params.hpp"
 #include "position.hpp"
 #include "reference.hpp"
 #include "status.hpp"
-#include "wide_int.hpp"
 
 namespace ptp {
 

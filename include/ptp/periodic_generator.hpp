@@ -25,11 +25,11 @@
 #include <cmath>
 #include <cstdint>
 
+#include "detail/wide_int.hpp"
 #include "path_generator.hpp"
 #include "position.hpp"
 #include "reference.hpp"
 #include "status.hpp"
-#include "wide_int.hpp"
 
 namespace ptp {
 

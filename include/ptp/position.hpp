@@ -27,7 +27,7 @@
 #include <tuple>
 #include <type_traits>
 
-#include "block_moves.hpp"
+#include "detail/block_moves.hpp"
 #include "params.hpp"
 #include "scalar.hpp"
 #include "status.hpp"

@@ -5,12 +5,9 @@
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
 
-#include "atomic_word.hpp"
-#include "block_moves.hpp"
 #include "coefficients.hpp"
 #include "compile_time.hpp"
 #include "conditional_notch.hpp"
-#include "cx_math.hpp"
 #include "design/fir_fit.hpp"
 #include "design/ilc_design.hpp"
 #include "design/nctf_design.hpp"
@@ -27,7 +24,6 @@
 #include "lookahead_queue.hpp"
 #include "loop_input.hpp"
 #include "mailbox.hpp"
-#include "mirrored_ring.hpp"
 #include "nct_table.hpp"
 #include "nctf_controller.hpp"
 #include "one_pole_tail.hpp"
@@ -46,8 +42,6 @@
 #include "ripple_feedforward.hpp"
 #include "scalar.hpp"
 #include "sensor_guard.hpp"
-#include "shift_line.hpp"
 #include "sliding_mode.hpp"
 #include "status.hpp"
-#include "wide_int.hpp"
 #include "zero_phase_lowpass.hpp"

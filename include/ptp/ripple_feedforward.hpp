@@ -33,12 +33,12 @@
 #include <cstdint>
 
 #include "coefficients.hpp"
+#include "detail/wide_int.hpp"
 #include "loop_input.hpp"
 #include "params.hpp"
 #include "position.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
-#include "wide_int.hpp"
 
 namespace ptp {
 

@@ -19,7 +19,7 @@
 #include <type_traits>
 #include <utility>
 
-#include "block_moves.hpp"
+#include "detail/block_moves.hpp"
 #include "fixed.hpp"
 
 // Two Q15 taps per instruction (see dot below) where the core has the DSP dual multiply and

@@ -21,7 +21,7 @@
 
 // A hot step's helper that stays out of line with Clang 14 where GCC 12 inlines it: one with a
 // second caller (SlidingMode::term for step() and output(), the notch's step_bounded for its own
-// step() and NctfController's), and block_moves.hpp's loads. Forced for Clang only: forcing it
+// step() and NctfController's), and detail/block_moves.hpp's loads. Forced for Clang only: forcing it
 // for GCC measured worse on M4F (P + Fir<3,4> + SMC 70.2 instructions against 69.5 for the SMC,
 // 67.4 against 58.5 for the block loads; docs/benchmarks.md).
 #if defined(__clang__)

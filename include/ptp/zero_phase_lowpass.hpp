@@ -19,7 +19,7 @@
 #include <cmath>
 #include <cstddef>
 
-#include "cx_math.hpp"
+#include "detail/cx_math.hpp"
 #include "params.hpp"
 #include "scalar.hpp"
 #include "status.hpp"

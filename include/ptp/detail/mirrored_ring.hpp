@@ -2,7 +2,7 @@
 // ptp/mirrored_ring.hpp — a ring whose every window is contiguous (FIR delay lines).
 #pragma once
 
-#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <array>
 #include <cstddef>

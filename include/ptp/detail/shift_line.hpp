@@ -2,7 +2,7 @@
 // ptp/shift_line.hpp — a short delay line that moves its elements on every push.
 #pragma once
 
-#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <array>
 #include <cstddef>

@@ -17,7 +17,7 @@
 // Interrupt and thread level alike (these are the primitives the hand-overs are made of).
 #pragma once
 
-#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <atomic>
 #include <cstdint>

@@ -9,11 +9,11 @@
 // what the compiler inlines. Every function is exact up to the one documented rounding.
 #pragma once
 
-#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <cstdint>
 
-#include "fixed.hpp"
+#include "../fixed.hpp"
 
 namespace ptp::detail {
 

@@ -9,7 +9,7 @@
 // PTP_NO_BLOCK_MOVES turns it off.
 #pragma once
 
-#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <array>
 #include <cstddef>

@@ -10,7 +10,7 @@
 // libm for the arguments the designs use), exp is 2^k e^r with |r| <= ln2/2.
 #pragma once
 
-#include "version.hpp"  // first: stops a pre-C++20 build with one clear error
+#include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
 
 #include <cmath>
 #include <limits>
