@@ -248,6 +248,11 @@ foreach(mode package subdir fetch)
   set_tests_properties(consumer.${mode} PROPERTIES TIMEOUT 300)
 endforeach()
 
+# The firmware tests and what they compare against (the host builds of the firmware sources, the
+# trace counter), and the target tables they feed. OFF in the presets that exclude those tests
+# (test-clang, asan): they need not build what they do not run.
+option(PTP_FIRMWARE_TESTS "Register the firmware tests (cross builds, QEMU runs) when the tools are there" ON)
+if(PTP_FIRMWARE_TESTS)
 # --- firmware: cross-built examples run under QEMU, compared with the host build --------------
 # The host builds of the same sources (fixed point and float), always built.
 set(PTP_FW_EXAMPLES fw_fir_smc fw_learn_run fw_cm_nctf)
@@ -582,6 +587,7 @@ set_tests_properties(docs.target_tables PROPERTIES FIXTURES_REQUIRED fw_counts
 if(fw_missing)
   set_tests_properties(docs.target_tables PROPERTIES DISABLED TRUE)
 endif()
+endif()  # PTP_FIRMWARE_TESTS
 
 # --- docs: the parameter reference in docs/blocks.md is what the field lists say --------------
 if(PTP_BUILD_EXAMPLES)

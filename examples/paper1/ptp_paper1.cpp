@@ -555,7 +555,7 @@ FirCases print_fir_smc(const Setup& s, const IlcResult<double>& ours, const Tabl
         return a;
       }(),
       s.tail_corner, s.fir_ridge, ptp::to_string(fit_ours.status));
-  // our structure's n1 and n2 against a move the fit did not see (issue 16): the fit's own SSD
+  // our structure's n1 and n2 against a move the fit did not see: the fit's own SSD
   // falls with every tap, the held-out one has its least where the structure generalises
   {
     const auto held = run_held_out_ilc(s);
@@ -839,7 +839,7 @@ constexpr int kProcedureCycles = 40;  // the cycles the procedure learns on the 
 /// The procedure on one setup: the ILC designed from its FRF, learned for 40 cycles, our FIR fitted
 /// to what it learned, the ripple table fitted from the base move learned at the setup's places
 /// (a failed fit is a failure), and P + FIR + SMC on the base move and cases 1-3b (the check in motion,
-/// which adapts the SMC). Fails against issue 16's goals: ILC targets by cycle 10; every case
+/// which adapts the SMC). Fails against the procedure's goals: ILC targets by cycle 10; every case
 /// within 12 um overshoot and 5 ms 5 um-settling.
 SweepRow design_and_check(Setup s, SweepRow row, const ptp::design::IlcChoice& design) {
   row.kp = s.kp;
@@ -1002,7 +1002,8 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
       "  design from v^ = 0; fixed: the nominal stage's design (k/Kp %.2f, tau %.1f ms, %.0f Hz) from v^ = "
       "0\n"
       "  on the same variant; S: the band's sections.\n"
-      "  Criteria (issue 16): ILC met by cycle 10; base and cases 1-3b within 12 um overshoot and 5 ms\n"
+      "  Criteria (the procedure's goals): ILC met by cycle 10; base and cases 1-3b within 12 um overshoot "
+      "and 5 ms\n"
       "  (5 um-settling), the worst move of each case. SMC: the check in motion's choice (U / counts;\n"
       "  *: adapted from %.0f / %.0f, the layer scaled with the loop period, because a case failed with\n"
       "  it). Kp: the procedure's (*: lowered by a quarter, which failed less). margin: the smallest ratio "

@@ -505,7 +505,7 @@ FirFit fit_increment_friction_fir(const std::vector<const IlcResult<double>*>& c
   return f;
 }
 
-/// The move the FIR's structure is validated on (issue 16: choose n1 and n2 on a move not used
+/// The move the FIR's structure is validated on (n1 and n2 are chosen on a move not used
 /// for the fit): neither the base move nor one of the cases.
 inline constexpr double kHeldOutDistance = 0.004;  // m
 inline constexpr double kHeldOutDuration = 0.022;  // s
@@ -803,7 +803,7 @@ inline CaseMoves case_moves(const Setup& s) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The check in motion (issue 16): our P + FIR + SMC on the model, on the base move and cases
+// The check in motion: our P + FIR + SMC on the model, on the base move and cases
 // 1-3b, against 12 um overshoot and 5 ms of 5 um settling (the worst move and noise seed).
 struct MotionCheck {
   std::array<Metrics, 5> cases{};  ///< base, case 1, 2, 3a, 3b

@@ -488,7 +488,7 @@ SweepRow sweep_one(const Machine& m, const DesignChoices& dc, const Variant& v) 
   for (const auto* st : {&row.s100x, &row.s100y})
     if (st->overshoot_um > 0.005 || st->settle_ms > 300.0)
       row.fails.push_back("100 nm step: overshoot or settling");
-  // the paper's Fig. 14: smooth (issue 16's goal: no fall back beyond 5 nm)
+  // the paper's Fig. 14: smooth (the goal: no fall back beyond 5 nm)
   if (std::max(row.s100x.dip_um, row.s100y.dip_um) > 0.005)
     row.fails.push_back("100 nm step not smooth (falls back > 5 nm)");
   return row;
