@@ -6,6 +6,9 @@
 //
 //   ptp_paper2 [--friction lugre|coulomb] [--config FILE] [--set key=value]... [--csv DIR]
 //              [--json FILE] [--quick]
+//
+// The experiments are computed in experiments.hpp, the procedure of --sweep in procedure.hpp, the
+// keys read in settings.hpp: this file prints.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,86 +20,14 @@
 #include <vector>
 
 #include "../common/host_io.hpp"
-#include "../common/machine.hpp"
 #include "../common/param_keys.hpp"
-#include "scenario.hpp"
+#include "experiments.hpp"
+#include "procedure.hpp"
+#include "settings.hpp"
 
 using namespace paper2;
 
 namespace {
-
-struct ContourRow {
-  std::string input;
-  Ctrl ctrl;
-  Contour c;
-  double paper;  // paper's radial error (circles) or trajectory overshoot (squares), um; NaN if none
-};
-struct StepRow {
-  double size_um;
-  bool x_axis;
-  Ctrl ctrl;
-  StepResult r;
-};
-
-struct Results {
-  std::vector<ContourRow> contours;
-  std::vector<StepRow> steps;
-  double notch_on_circle{0}, notch_on_step{0};
-  std::vector<std::pair<std::string, XYTrace>> traces;
-};
-
-Results run_all(const Design& d, bool quick, bool keep_traces) {
-  Results R;
-  struct C {
-    const char* name;
-    double a, f;
-    bool square;
-    std::vector<std::pair<Ctrl, double>> ctrls;  // controller, paper figure
-  };
-  const double nan = NAN;
-  const std::vector<C> cs = {
-      {"circle_5mm_0.5Hz",
-       5000.0,
-       0.5,
-       false,
-       {{Ctrl::nctf, 206.0}, {Ctrl::cm_nctf, 3.891}, {Ctrl::pid, nan}}},
-      {"A", 5000.0, 1.0, false, {{Ctrl::pid, 25.1}, {Ctrl::cm_nctf, 3.81}}},
-      {"B", 1.0, 0.5, false, {{Ctrl::pid, 0.1267}, {Ctrl::cm_nctf, 0.0436}}},
-      {"C", 5000.0, 1.0 / 0.9, true, {{Ctrl::pid, 540.0}, {Ctrl::cm_nctf, 549.0}}},
-      {"D", 1.0, 1.0 / 1.801, true, {{Ctrl::pid, 0.238}, {Ctrl::cm_nctf, 0.0877}}},
-      {"circle_5um_0.1Hz", 5.0, 0.1, false, {{Ctrl::cm_nctf, 0.0201}}},
-      {"circle_100nm_0.25Hz", 0.1, 0.25, false, {{Ctrl::cm_nctf, 0.0100}}},
-  };
-  for (const auto& c : cs) {
-    const double period = 1000.0 / c.f;  // ms
-    // one period to settle, then measure one period (the 0.1 Hz circle: quick mode skips it)
-    if (quick && c.f < 0.2) continue;
-    for (const auto& [ctrl, paper] : c.ctrls) {
-      const AxisRef rx = c.square ? square_axis(c.a, period * 1e-3, false) : circle_axis(c.a, c.f, false);
-      const AxisRef ry = c.square ? square_axis(c.a, period * 1e-3, true) : circle_axis(c.a, c.f, true);
-      double on = 0;
-      const XYTrace tr = run_xy<double>(d, ctrl, rx, ry, 2 * period, &on);
-      const Contour m = contour(tr, period, 2 * period, c.square ? 0.0 : c.a, c.square ? c.a : 0.0);
-      R.contours.push_back({c.name, ctrl, m, paper});
-      if (std::string(c.name) == "circle_5mm_0.5Hz" && ctrl == Ctrl::cm_nctf) R.notch_on_circle = on;
-      if (keep_traces) R.traces.emplace_back(std::string(c.name) + "_" + name(ctrl), tr);
-    }
-  }
-  for (double size : {1000.0, 0.1}) {
-    for (bool x : {true, false}) {
-      for (Ctrl c : {Ctrl::nctf, Ctrl::cm_nctf, Ctrl::pid}) {
-        if (size > 1.0 && c == Ctrl::nctf) continue;  // Fig. 15: PI-D vs CM; Fig. 14: both NCTFs
-        XYTrace tr;
-        const StepResult r = run_step<double>(d, c, x, size, 300.0, 0.05, &tr);
-        R.steps.push_back({size, x, c, r});
-        if (keep_traces)
-          R.traces.emplace_back(
-              std::string("step_") + (size > 1 ? "1mm_" : "100nm_") + (x ? "x_" : "y_") + name(c), tr);
-      }
-    }
-  }
-  return R;
-}
 
 const char* ctrl_label(Ctrl c) {
   return c == Ctrl::nctf ? "conventional NCTF" : c == Ctrl::cm_nctf ? "CM-NCTF" : "PI-D";
@@ -293,56 +224,6 @@ int usage(int rc) {
   return rc;
 }
 
-/// The machine from --config/--set: Table 1 at 5 kHz with friction `fr`, then the loop.* and
-/// plant.* keys (examples/common/machine.hpp, docs/machine.md).
-bool read_machine(host::ParamSet& ps, Friction fr, Machine& m, std::string& err) {
-  m = Machine::paper(fr);
-  return host::read_loop_rate(ps, m.loop_hz, m.loop_hz, err) &&
-         host::read_ball_screw(ps, "plant.", m.x, err) && host::read_ball_screw(ps, "plant.", m.y, err) &&
-         host::read_ball_screw(ps, "plant.x.", m.x, err) && host::read_ball_screw(ps, "plant.y.", m.y, err);
-}
-
-/// The design choices from --config/--set (design.*); false, with the reason printed, on an error.
-/// design.u_s defaults to the amplifier's limit (the smaller plant current_limit); above it, it
-/// contradicts the machine.
-bool read_design_choices(host::ParamSet& ps, const Machine& m, DesignChoices& dc) {
-  std::string err;
-  bool nct_y = dc.nct_from_y, check = dc.check, gate = dc.gate_jumps;
-  dc.u_s = std::min(m.x.current_limit, m.y.current_limit);
-  if (!(ps.get("design.chord_slope", dc.chord_slope, err) && ps.get("design.zeta", dc.zeta, err) &&
-        ps.get("design.margin", dc.margin, err) && ps.get("design.step_current", dc.step_current, err) &&
-        ps.get("design.step_ms", dc.step_ms, err) && ps.get("design.zeta_notch", dc.zeta_notch, err) &&
-        ps.get("design.notch_dwell_ms", dc.notch_dwell_ms, err) && ps.get("design.u_s", dc.u_s, err) &&
-        ps.get_bool("design.nct_from_y", nct_y, err) && ps.get_bool("design.check", check, err) &&
-        ps.get_bool("design.gate_jumps", gate, err) &&
-        ps.get("design.fastest_rate_mm_s", dc.fastest_rate_mm_s, err))) {
-    std::fprintf(stderr, "ptp_paper2: %s\n", err.c_str());
-    return false;
-  }
-  dc.nct_from_y = nct_y;
-  dc.check = check;
-  dc.gate_jumps = gate;
-  if (!(dc.chord_slope > 0) || !(dc.zeta > 0) || !(dc.margin > 1) || !(dc.step_current > 0) ||
-      !(dc.step_ms > 0) || !(dc.zeta_notch > 0) || !(dc.u_s > 0) || !(dc.notch_dwell_ms >= 0)) {
-    std::fprintf(stderr, "ptp_paper2: design parameters out of range (all > 0, design.margin > 1)\n");
-    return false;
-  }
-  const double amp = std::min(m.x.current_limit, m.y.current_limit);
-  if (dc.u_s > amp) {
-    const char* k = m.x.current_limit <= m.y.current_limit ? "x" : "y";
-    std::fprintf(
-        stderr,
-        "ptp_paper2: design.u_s = %g A (%s) contradicts the %s axis's plant current_limit = %g A (%s): the "
-        "controller's limit cannot exceed the amplifier's\n",
-        dc.u_s, ps.where("design.u_s").c_str(), k, amp,
-        ps.has(std::string("plant.") + k + ".current_limit")
-            ? ps.where(std::string("plant.") + k + ".current_limit").c_str()
-            : ps.where("plant.current_limit").c_str());
-    return false;
-  }
-  return true;
-}
-
 /// Each step's status, confidence and message, as run_design reported them.
 void print_steps(const Design& d) {
   for (const auto& r : d.steps)
@@ -422,78 +303,6 @@ void write_csv(const std::string& csv_dir, const Results& R) {
   host::run_plot_script("ptp_paper2", PTP_SOURCE_DIR, "plot_paper2.py", csv_dir);
 }
 
-// --- --sweep: the procedure on variants of the machine ---------------------------------------
-struct Variant {
-  const char* name;
-  double mass{1}, friction{1}, stiffness{1}, rate{1};  // factors on the machine's values
-};
-struct SweepRow {
-  std::string name;
-  Design d;
-  double mode_hz{0}, circle_cm{0}, circle_conv{0}, a_cm{0}, a_pid{0}, b_cm{0}, b_pid{0};
-  StepResult s100x{}, s100y{}, s1mx{}, s1my{};
-  std::vector<std::string> fails;
-  double seconds{0};
-};
-
-Machine variant_of(const Machine& m, const Variant& v) {
-  Machine r = m;
-  r.loop_hz = m.loop_hz * v.rate;
-  for (auto* p : {&r.x, &r.y}) {
-    p->table_mass *= v.mass;
-    p->stiffness *= v.stiffness;
-    if (p->friction.model == ptp::sim::FrictionModel::lugre) {
-      p->set_lugre(p->friction.coulomb * v.friction, p->pre_sliding());
-    } else {
-      p->set_coulomb(p->friction.coulomb * v.friction);
-    }
-  }
-  return r;
-}
-
-SweepRow sweep_one(const Machine& m, const DesignChoices& dc, const Variant& v) {
-  SweepRow row;
-  row.name = v.name;
-  row.d = run_design(variant_of(m, v), dc);
-  row.mode_hz = row.d.machine.axis(true).nut_mode_hz();
-  if (!row.d.failure.empty()) {
-    row.fails.push_back("design: " + row.d.failure);
-    return row;
-  }
-  const auto radial = [&](Ctrl c, double a, double f) {
-    const double period = 1000.0 / f;
-    return contour(run_xy<double>(row.d, c, circle_axis(a, f, false), circle_axis(a, f, true), 2 * period),
-                   period, 2 * period, a)
-        .radial_um;
-  };
-  row.circle_cm = radial(Ctrl::cm_nctf, 5000, 0.5);
-  row.circle_conv = radial(Ctrl::nctf, 5000, 0.5);
-  row.a_cm = radial(Ctrl::cm_nctf, 5000, 1.0);
-  row.a_pid = radial(Ctrl::pid, 5000, 1.0);
-  row.b_cm = radial(Ctrl::cm_nctf, 1.0, 0.5);
-  row.b_pid = radial(Ctrl::pid, 1.0, 0.5);
-  row.s100x = run_step<double>(row.d, Ctrl::cm_nctf, true, 0.1, 300.0, 0.05);
-  row.s100y = run_step<double>(row.d, Ctrl::cm_nctf, false, 0.1, 300.0, 0.05);
-  row.s1mx = run_step<double>(row.d, Ctrl::cm_nctf, true, 1000.0, 300.0, 0.05);
-  row.s1my = run_step<double>(row.d, Ctrl::cm_nctf, false, 1000.0, 300.0, 0.05);
-  // the paper's criteria (docs/paper2.md), and step IV against the model's nut mode
-  if (row.d.params.use_notch && std::fabs(row.d.notch_hz - row.mode_hz) > 0.03 * row.mode_hz)
-    row.fails.push_back("notch not within 3 % of the nut mode");
-  if (!row.d.params.use_notch) row.fails.push_back("no notch");
-  if (row.circle_conv / row.circle_cm < 50) row.fails.push_back("conventional / CM < 50 on the 5 mm circle");
-  if (row.a_pid / row.a_cm < 2) row.fails.push_back("PI-D / CM < 2 on A");
-  if (row.b_pid / row.b_cm < 2) row.fails.push_back("PI-D / CM < 2 on B");
-  for (const auto* st : {&row.s1mx, &row.s1my})
-    if (st->overshoot_um > 0.01 * 1000.0) row.fails.push_back("1 mm step overshoots by more than 1 %");
-  for (const auto* st : {&row.s100x, &row.s100y})
-    if (st->overshoot_um > 0.005 || st->settle_ms > 300.0)
-      row.fails.push_back("100 nm step: overshoot or settling");
-  // the paper's Fig. 14: smooth (the goal: no fall back beyond 5 nm)
-  if (std::max(row.s100x.dip_um, row.s100y.dip_um) > 0.005)
-    row.fails.push_back("100 nm step not smooth (falls back > 5 nm)");
-  return row;
-}
-
 int run_sweep(const Machine& m, const DesignChoices& dc, const std::string& csv_dir) {
   const std::vector<Variant> variants = {{"nominal"},
                                          {"mass x1.5", 1.5},
@@ -559,38 +368,6 @@ int run_sweep(const Machine& m, const DesignChoices& dc, const std::string& csv_
   return failed == 0 ? 0 : 1;
 }
 
-/// Circle B (1 um, 0.5 Hz) and the 100 nm circle (0.25 Hz) at places of the travel, each scalar:
-/// the radial error over the second period. 'counts': the sensors' counts at the axes' zero move
-/// (Machine::origin_m), the physics do not: every figure must equal the origin's, every current
-/// sample for sample. 'table': the circles centred there, the tables themselves at that place.
-/// Exit 0 when every counts offset gives the origin's currents exactly.
-template <class T>
-struct CircleFigures {
-  double b_nm, b_ey_nm, c_nm, c_ey_nm;
-  std::vector<double> ux;
-};
-template <class T>
-CircleFigures<T> circles_at(Design d, double origin_m, double centre_um, double laser_m = 0.0) {
-  d.machine.origin_m = origin_m;
-  if (laser_m > 0.0) d.machine.x.laser.resolution = d.machine.y.laser.resolution = laser_m;
-  const auto circ = [&](double a, double f, bool cosine) {
-    AxisRef r = circle_axis(a, f, cosine);
-    r.s.offset = centre_um;
-    return r;
-  };
-  const auto run = [&](double a, double f) {
-    const double period = 1000.0 / f;
-    XYTrace t = run_xy<T>(d, Ctrl::cm_nctf, circ(a, f, false), circ(a, f, true), 2 * period);
-    for (auto* v : {&t.x, &t.y, &t.xr, &t.yr})
-      for (double& e : *v) e -= centre_um;
-    return std::pair{contour(t, period, 2 * period, a), t.ux};
-  };
-  const auto [b, ub] = run(1.0, 0.5);
-  const auto [c, uc] = run(0.1, 0.25);
-  CircleFigures<T> r{b.radial_um * 1e3, b.max_y_um * 1e3, c.radial_um * 1e3, c.max_y_um * 1e3, ub};
-  r.ux.insert(r.ux.end(), uc.begin(), uc.end());
-  return r;
-}
 template <class T>
 int print_offsets_of(const Design& d, const char* name) {
   const auto at0 = circles_at<T>(d, 0.0, 0.0);

@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: MIT
+// Paper 1's design procedure on one machine (what --sweep runs on each variant of the stage and what
+// every run's verdict runs on the machine as given): the ILC designed from the FRF, learned, our FIR
+// fitted to it, and the check in motion. Computation only: ptp_paper1 prints the rows.
+#pragma once
+
+#include <ptp/design/ilc_design.hpp>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "scenario.hpp"
+
+namespace paper1 {
+
+struct Variant {
+  const char* name;
+  double mass{1}, friction{1};  // factors on the machine's mass and on Coulomb and breakaway
+  double rate_hz{0};            // another loop rate (0: the machine's)
+};
+struct SweepRow {
+  std::string name;
+  ptp::design::IlcChoice ilc;
+  int first_designed{-1}, first_fixed{-1};  // the cycle meeting the ILC targets (warm-started, fixed design)
+  int first_cold{-1};                       // ... the designed ILC from a cold start (v^ = 0)
+  int frozen_at{0};  // the cycle at which the designed ILC's divergence guard froze learning; 0 = never
+  Metrics c10;       // cycle 10 of the designed ILC
+  std::array<Metrics, 5> cases{};  // base, 1, 2, 3a, 3b with P + FIR + SMC
+  ptp::SlidingModeParams smc{};    // the SMC the check in motion kept
+  int nominal_smc_fails{0};        // cases failing with the nominal SMC
+  std::vector<std::string> fails;
+  double period_s{kT};  // the variant's loop period
+  double kp{0};         // 1/s, the Kp the procedure kept
+  bool smc_adapted{false};
+  double seconds{0};
+};
+inline constexpr std::array<const char*, 5> kCaseNames{"base", "case 1", "case 2", "case 3a", "case 3b"};
+inline constexpr double kKpLowered = 0.75;  // the check's second Kp, a factor on the machine's
+// the procedure's warm start: the ILC learns this many cycles on the FRF's model first
+// (design::ilc_model_learned) unless ilc.warm_cycles gives another count
+inline constexpr unsigned kSweepWarmCycles = 40;
+inline constexpr int kProcedureCycles = 40;  // the cycles the procedure learns on the stage
+
+/// The procedure on one setup: the ILC designed from its FRF, learned for 40 cycles, our FIR fitted
+/// to what it learned, the ripple table fitted from the base move learned at the setup's places
+/// (a failed fit is a failure), and P + FIR + SMC on the base move and cases 1-3b (the check in motion,
+/// which adapts the SMC). Fails against the procedure's goals: ILC targets by cycle 10; every case
+/// within 12 um overshoot and 5 ms 5 um-settling.
+inline SweepRow design_and_check(Setup s, SweepRow row, const ptp::design::IlcChoice& design) {
+  row.kp = s.kp;
+  row.ilc = design;
+  if (ptp::is_error(row.ilc.status)) {
+    row.fails.push_back(std::string("ILC design: ") + ptp::to_string(row.ilc.status));
+    return row;
+  }
+  apply(s, row.ilc);
+  const auto ilc = run_ilc<double>(s);
+  row.first_designed = first_meeting(ilc.cycles);
+  {
+    Setup cold = s;
+    cold.ilc_warm_cycles = 0;
+    row.first_cold = first_meeting(run_ilc<double>(cold).cycles);
+  }
+  row.c10 = ilc.cycles[9];
+  if (row.first_designed < 0 || row.first_designed > 10)
+    row.fails.push_back("ILC targets not met by cycle 10");
+  row.frozen_at = ilc.frozen_at;
+  if (row.frozen_at > 0)
+    row.fails.push_back("ILC divergence guard tripped at cycle " + std::to_string(row.frozen_at));
+  const FirFit fit = fit_ours_fir(s, ilc);
+  if (ptp::is_error(fit.status)) {
+    row.fails.push_back(std::string("FIR fit: ") + ptp::to_string(fit.status));
+    return row;
+  }
+  const RippleResult ripple = fit_ripple(s, ilc, fit);
+  if (s.ripple_pitch_m > 0.0 && ptp::is_error(ripple.status))
+    row.fails.push_back(std::string("ripple fit: ") + ptp::to_string(ripple.status));
+  const MotionCheck mc = check_in_motion(with_ripple(s, ripple), fit.coeffs);
+  row.cases = mc.cases;
+  row.smc = mc.smc;
+  row.nominal_smc_fails = mc.nominal_fails;
+  row.smc_adapted = mc.smc.f_max != s.smc.f_max || mc.smc.delta != s.smc.delta;
+  for (std::size_t i = 0; i < row.cases.size(); ++i)
+    if (check_fails(row.cases[i]))
+      row.fails.push_back(std::string(kCaseNames[i]) + ": beyond 12 um or 5 ms" +
+                          (row.cases[i].overshoot_um > kCheckOvershootUm ? " (overshoot" : " (settling") +
+                          ", Kp " + std::to_string(static_cast<int>(row.kp)) + ", SMC f_max " +
+                          std::to_string(static_cast<int>(row.smc.f_max)) + " U, delta " +
+                          std::to_string(static_cast<int>(row.smc.delta)) + " counts)");
+  return row;
+}
+
+/// One variant: the procedure with the machine's Kp and, when anything fails, again with Kp
+/// lowered by a quarter (a design step to redo: the lighter table settles by stick-slip with
+/// the nominal Kp, and a larger Kp is worse on every variant at 1 kHz, docs/paper1.md). At each
+/// Kp the ILC design with the better predicted error goes first, then the best design with the
+/// other band order (one or two sections): the prediction has no friction, and the FIR fitted to
+/// what each learned generalises differently to the cases. The first candidate that passes
+/// everything ends the search; otherwise the fewer failures win, then the smaller excess of the
+/// cases over the limits, then the earlier candidate.
+inline SweepRow sweep_one(const Setup& nominal, const Variant& v) {
+  SweepRow row;
+  row.name = v.name;
+  Setup s = nominal;
+  s.plant.mass *= v.mass;
+  s.plant.friction.coulomb *= v.friction;
+  s.plant.friction.breakaway *= v.friction;
+  if (v.rate_hz > 0) s.set_period(1.0 / v.rate_hz);
+  row.period_s = s.period_s();
+  s.ilc_cycles = kProcedureCycles;
+  {
+    Setup fixed = s;  // the nominal stage's design, from a cold start
+    fixed.ilc_warm_cycles = 0;
+    row.first_fixed = first_meeting(run_ilc<double>(fixed).cycles);
+  }
+  if (s.ilc_warm_cycles == 0) s.ilc_warm_cycles = kSweepWarmCycles;  // the procedure warm-starts the ILC
+  const auto frf = stage_frf(s.plant);
+  const auto key = [](const SweepRow& r) { return std::pair{r.fails.size(), check_score(r.cases).second}; };
+  std::optional<SweepRow> best;
+  for (const double kp : {s.kp, kKpLowered * s.kp}) {
+    Setup sk = s;
+    sk.kp = kp;
+    std::array<ptp::design::IlcChoice, 2> designs{};
+    for (std::size_t n = 1; n <= 2; ++n)
+      designs[n - 1] = design_ilc(sk, frf, {.min_sections = n, .max_sections = n});
+    if (ptp::is_usable(designs[1].status) &&
+        (!ptp::is_usable(designs[0].status) || designs[1].score < designs[0].score))
+      std::swap(designs[0], designs[1]);
+    for (const auto& d : designs) {
+      SweepRow r = design_and_check(sk, row, d);
+      if (!best || key(r) < key(*best)) best = std::move(r);
+      if (best->fails.empty()) return *best;
+    }
+  }
+  return *best;
+}
+
+}  // namespace paper1
