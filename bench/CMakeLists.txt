@@ -15,9 +15,10 @@ if(NOT benchmark_FOUND)
   message(STATUS "ptp: Google Benchmark not found (Debian: libbenchmark-dev); bench/ is skipped")
   return()
 endif()
-# every kernel of examples/firmware/probes/probes.csv, the list the firmware counts follow too
-file(STRINGS ${PROJECT_SOURCE_DIR}/examples/firmware/probes/probes.csv rows REGEX "^[a-z0-9_]+,(yes|no),")
-set(list_text "// Generated from examples/firmware/probes/probes.csv by bench/CMakeLists.txt\n")
+# every kernel of the list in kernels.hpp, the list the firmware counts follow too
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/kernels.hpp rows REGEX "^//@ [a-z0-9_]+,(yes|no),")
+list(TRANSFORM rows REPLACE "^//@ " "")
+set(list_text "// Generated from the kernel list of bench/kernels.hpp by bench/CMakeLists.txt\n")
 foreach(row IN LISTS rows)
   string(REGEX REPLACE ",.*" "" k "${row}")
   string(APPEND list_text "PTP_KERNEL(${k})\n")

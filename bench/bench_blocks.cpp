@@ -369,7 +369,7 @@ BENCHMARK(BM_Baseline_CmNctf);
 
 }  // namespace
 
-// --- every kernel of the list (examples/firmware/probes/probes.csv), on its recorded samples ---------
+// --- every kernel of the list (bench/kernels.hpp), on its recorded samples ----------------------------
 namespace {
 template <class K>
 void BM_Kernel(benchmark::State& st) {

@@ -2,8 +2,51 @@
 // The timed kernels: every ptp block's step, the composed controllers, and the hand-written
 // peers an MCU engineer would write instead — defined once here and run by both the firmware
 // counts (examples/firmware/probes/block_probe.cpp: exact instructions per step on the emulated cores)
-// and the host benchmark (bench/bench_blocks.cpp). examples/firmware/probes/probes.csv lists them;
-// kernel `k_<name>` belongs to its line `<name>`.
+// and the host benchmark (bench/bench_blocks.cpp). The list below names them; kernel `k_<name>`
+// belongs to its line `<name>`.
+//
+// The kernel list, one `//@ probe,size,label` line each (CMake and the tools read these lines): it
+// drives the firmware images (block_probe.cpp: a size image and a count image each, measured
+// against the empty kernel `none`), the instruction tables, the budgets (bench/budgets.csv,
+// tools/set_budgets.py), the host benchmark and tools/firmware_sizes.py (the lines with size =
+// yes). Adding a kernel: its k_<probe> below and a line here, in the order of the tables.
+//@ probe,size,label
+//@ p,yes,PControl
+//@ p_loop,no,PControl in a PositionLoop (the error from integer positions)
+//@ smc,yes,SlidingMode
+//@ fir,yes,Fir<3,4> (7 taps) + queue push
+//@ fir_q15,no,Fir<3,4> in Q15 + queue push
+//@ fir_q15_narrow,no,Fir<3,4> in Q15 with FirSum::narrow + queue push
+//@ fir_10_8,no,Fir<10,8> (18 taps)
+//@ fir_16_16,no,Fir<16,16> (32 taps)
+//@ fir_32_32,no,Fir<32,32> (64 taps)
+//@ fir_inc,yes,FirIncrement<10,8> + queue
+//@ ripple,yes,RippleFeedforward<64> + queue
+//@ friction,yes,FrictionFeedforward + queue
+//@ ilc,yes,Ilc<160> (end_cycle in the last step of each cycle)
+//@ ilc_1000,no,Ilc<1000> (end_cycle in the last step of each cycle)
+//@ nct_64,no,NctTable<64>
+//@ nct,yes,NctTable<256>
+//@ nct_1024,no,NctTable<1024>
+//@ pi,yes,PiFreeze
+//@ notch,yes,ConditionalNotch
+//@ pid,no,PidAntiWindup (the PI-D baseline of paper 2)
+//@ jump_gate,no,JumpGate on the reference rate
+//@ guard,no,SensorGuard: a reading checked (jump and travel)
+//@ position_rate,no,PositionRate: the velocity from two counts
+//@ cm_nctf,yes,CM-NCTF step (NCT 256 + PI + notch)
+//@ cm_nctf_loop,yes,the same CM-NCTF in a PositionLoop (rate from the queue)
+//@ adopt_cm_nctf,no,adopt() of that loop's whole set (NCT 256 + PI + notch)
+//@ pfirsmc_paper,no,P + Fir<3,4> + SMC (paper)
+//@ pfirsmc_ours,no,P + FirIncrement<10,8> + tail + SMC (ours)
+//@ adopt_ours,no,adopt() of that loop's whole set (a retune)
+//@ hand_fir,no,peer: hand-written 7-tap FIR (shift delay line, unrolled)
+//@ hand_fir_q15,no,peer: hand-written 7-tap Q15 FIR (int32 accumulator)
+//@ gen_poly5,yes,PathGenerator: Poly5Move (1 m, 1 nm counts)
+//@ gen_limited,yes,PathGenerator: LimitedMove (jerk-limited, 1 m)
+//@ gen_sequence,no,PathGenerator: MoveSequence (two overlapping moves)
+//@ gen_sine,yes,PeriodicGenerator: Sine (0.25 m)
+//@ gen_triangle,no,PeriodicGenerator: Triangle (0.25 m)
 //
 // A kernel is configured once by setup() (not timed) and then stepped on the recorded
 // closed-loop samples of bench/recorded_inputs.hpp, converted to its scalar type at compile
@@ -31,6 +74,7 @@
 #include <ptp/fir_increment.hpp>
 #include <ptp/friction_feedforward.hpp>
 #include <ptp/ilc.hpp>
+#include <ptp/jump_gate.hpp>
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/nct_table.hpp>
 #include <ptp/nctf_controller.hpp>
@@ -39,9 +83,12 @@
 #include <ptp/path_generator.hpp>
 #include <ptp/periodic_generator.hpp>
 #include <ptp/pi_freeze.hpp>
+#include <ptp/pid_anti_windup.hpp>
 #include <ptp/position.hpp>
 #include <ptp/position_loop.hpp>
+#include <ptp/position_rate.hpp>
 #include <ptp/ripple_feedforward.hpp>
+#include <ptp/sensor_guard.hpp>
 #include <ptp/sliding_mode.hpp>
 
 #include <array>
@@ -630,6 +677,59 @@ struct k_notch : Kernel<T, In2> {
   ptp::Status setup() { return b.set_params(rec::p2_notch); }
   PTP_KERNEL_STEP T step(const In2<T>& in) { return b.step(in.u, in.e, in.ref_rate); }
   [[nodiscard]] unsigned regime() const { return b.active() ? 1u : b.fading() ? 2u : 0u; }
+};
+
+/// The PI-D baseline of paper 2's comparisons on its samples: the PI's gains, KD on the velocity.
+inline constexpr ptp::PidAntiWindupParams p2_pid{.kp = rec::p2_pi.kp,
+                                                 .ki_per_s = rec::p2_pi.ki_per_s,
+                                                 .kd = 0.01,
+                                                 .output_limit = rec::p2_pi.output_limit,
+                                                 .sample_rate_hz = rec::p2_pi.sample_rate_hz};
+template <class T>
+struct k_pid : Kernel<T, In2> {
+  static constexpr std::array<const char*, 2> regimes{"linear", "saturated"};
+  ptp::PidAntiWindup<T> b;
+  T u{};
+  ptp::Status setup() { return b.set_params(p2_pid); }
+  PTP_KERNEL_STEP T step(const In2<T>& in) { return u = b.step(in.e, in.v); }
+  [[nodiscard]] unsigned regime() const { return ptp::abs(u) >= pi_limit<T> ? 1u : 0u; }
+};
+
+/// JumpGate on the reference rate: drops the first rate after rest (paper 2's jump from rest).
+template <class T>
+struct k_jump_gate : Kernel<T, In2> {
+  static constexpr std::array<const char*, 2> regimes{"passed", "dropped"};
+  ptp::JumpGate<T> b;
+  ptp::Status setup() { return b.set_params({.rest_rate = 0.0}); }
+  PTP_KERNEL_STEP T step(const In2<T>& in) { return b.step(in.ref_rate); }
+  [[nodiscard]] unsigned regime() const { return b.dropped() ? 1u : 0u; }
+};
+
+/// SensorGuard on the laser's counts, with both checks armed: the jump per sample and the travel
+/// (every recorded reading is plausible, so every step is an accepted one).
+template <class T>
+struct k_guard : Kernel<T, In2> {
+  static constexpr std::array<const char*, 2> regimes{"accepted", "refused"};
+  ptp::SensorGuard b;
+  ptp::Status st{};
+  ptp::Status setup() {
+    return b.set_params({.max_jump_counts = 1e6, .travel_min_counts = -1e9, .travel_span_counts = 2e9});
+  }
+  PTP_KERNEL_STEP ptp::Position step(const In2<T>& in) {
+    st = b.check(ptp::Position::from_counts(in.x));
+    return b.last();
+  }
+  [[nodiscard]] unsigned regime() const { return st == ptp::Status::ok ? 0u : 1u; }
+};
+
+/// PositionRate on the laser's counts: the velocity in um/ms from two readings (5 kHz).
+template <class T>
+struct k_position_rate : Kernel<T, In2> {
+  ptp::PositionRate<T> b;
+  ptp::Status setup() {
+    return b.set_params({.rate_per_count = rec::p2_laser_count_um * rec::p2_pi.sample_rate_hz * 1e-3});
+  }
+  PTP_KERNEL_STEP T step(const In2<T>& in) { return b.step(ptp::Position::from_counts(in.x)); }
 };
 
 /// The regime of a CM-NCTF step, the costliest part first.

@@ -329,20 +329,21 @@ else()
   endif()
 endif()
 set(fw_tools -DQEMU=${PTP_QEMU} -DNM=${PTP_ARM_NM})
-# The counted kernels (examples/firmware/probes/probes.csv) and the trace counter.
+# The counted kernels (the list in bench/kernels.hpp) and the trace counter.
 add_executable(ptp_trace_count firmware/trace_count.cpp)
 target_link_libraries(ptp_trace_count PRIVATE ptp_strict)
 # The call graph of a board example's control interrupt, from its disassembly (no soft-double).
 add_executable(ptp_no_double firmware/no_double.cpp)
 target_link_libraries(ptp_no_double PRIVATE ptp_strict)
 target_compile_features(ptp_no_double PRIVATE cxx_std_20)
-file(STRINGS ${PTP_FW_DIR}/probes/probes.csv fw_probe_rows REGEX "^[a-z0-9_]+,(yes|no),")
+file(STRINGS ${PROJECT_SOURCE_DIR}/bench/kernels.hpp fw_probe_rows REGEX "^//@ [a-z0-9_]+,(yes|no),")
+list(TRANSFORM fw_probe_rows REPLACE "^//@ " "")
 set(fw_kernels "")
 foreach(row IN LISTS fw_probe_rows)
   string(REGEX REPLACE ",.*" "" k "${row}")
   list(APPEND fw_kernels ${k})
 endforeach()
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PTP_FW_DIR}/probes/probes.csv
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/kernels.hpp
                                                                ${PROJECT_SOURCE_DIR}/cmake/ptp_cores.cmake)
 set(PTP_FW_COUNTS ${CMAKE_BINARY_DIR}/fw-counts)
 # The examples of one build (bin, tag, machine, variant): each run against its host build
@@ -579,7 +580,7 @@ if(NOT fw_clang_missing)
   set(fw_clang_arg -DCLANG=${PTP_FW_CLANGXX})
 endif()
 add_test(NAME docs.target_tables
-         COMMAND ${CMAKE_COMMAND} -DRESULTS=${PTP_FW_COUNTS} -DPROBES=${PTP_FW_DIR}/probes/probes.csv
+         COMMAND ${CMAKE_COMMAND} -DRESULTS=${PTP_FW_COUNTS} -DKERNELS=${PROJECT_SOURCE_DIR}/bench/kernels.hpp
                  -DDOC=${PROJECT_SOURCE_DIR}/docs/benchmarks.md -DMODE=check -DARM_GXX=${PTP_ARM_GXX}
                  ${fw_clang_arg} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/target_tables.cmake)
 set_tests_properties(docs.target_tables PROPERTIES FIXTURES_REQUIRED fw_counts
@@ -593,9 +594,10 @@ endif()  # PTP_FIRMWARE_TESTS
 if(PTP_BUILD_EXAMPLES)
   add_test(NAME docs.params_reference COMMAND ptp_params --check ${PROJECT_SOURCE_DIR}/docs/blocks.md)
 endif()
-add_test(NAME docs.params_every_block
+# every block has the places of docs/blocks.md's "Adding a block" (and its parameter table)
+add_test(NAME docs.adding_a_block
          COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/params_listed.cmake)
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/adding_a_block.cmake)
 
 # --- soak: the short version (the documented 1e8-step run: docs/robustness.md) ----------------
 if(PTP_BUILD_EXAMPLES)  # ptp_soak is an example target (defined after tests/: resolved at generation)

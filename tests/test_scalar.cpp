@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+#include <ptp/dot.hpp>
 #include <ptp/scalar.hpp>
 
 #include <gtest/gtest.h>

@@ -64,7 +64,7 @@ def main():
     P()
     P("## Targets: executed instructions of every single step")
     P()
-    P("Every kernel (examples/firmware/probes/probes.csv, defined once in bench/kernels.hpp: "
+    P("Every kernel (listed and defined once in bench/kernels.hpp: "
       "the ptp blocks, the")
     P("composed controllers and the hand-written peers) is one out-of-line call "
       "`kernel_step(&sample)`")

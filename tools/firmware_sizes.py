@@ -10,9 +10,9 @@ import sys
 
 CORES = ["m0plus", "m3", "m4f", "m7", "m33"]
 EXAMPLES = ["fw_fir_smc", "fw_learn_run", "fw_cm_nctf"]
-_PROBES = os.path.join(os.path.dirname(__file__), "..", "examples", "firmware", "probes", "probes.csv")
-with open(_PROBES) as _f:
-    _rows = [line.rstrip("\n").split(",", 2) for line in _f if line.strip() and not line.startswith("#")][1:]
+_KERNELS = os.path.join(os.path.dirname(__file__), "..", "bench", "kernels.hpp")
+with open(_KERNELS) as _f:  # the kernel list: its "//@ probe,size,label" lines, after the title line
+    _rows = [line[4:].rstrip("\n").split(",", 2) for line in _f if line.startswith("//@ ")][1:]
 BLOCKS = [(p, label) for p, size, label in _rows if size == "yes"]  # the probe list of the firmware build
 STATIC = [("nctf", "CM-NCTF + notch (NCT 64)"), ("fir", "P + Fir<3,4> + SMC"),
           ("ours", "P + FirIncrement<10,8> + tail + SMC")]

@@ -21,6 +21,6 @@ ctest --preset gcc-release -R 'firmware\.(build|count)' > /dev/null || {
   exit 1
 }
 /usr/bin/python3 tools/bench_report.py "$out" > docs/benchmarks.md
-cmake -DRESULTS=build/gcc-release/fw-counts -DPROBES=examples/firmware/probes/probes.csv \
+cmake -DRESULTS=build/gcc-release/fw-counts -DKERNELS=bench/kernels.hpp \
   -DDOC=docs/benchmarks.md -DMODE=write -P tests/firmware/target_tables.cmake > /dev/null
 echo "wrote docs/benchmarks.md and $out/benchmarks.json"

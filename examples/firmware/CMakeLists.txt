@@ -88,10 +88,11 @@ foreach(v none nctf fir ours)
   target_compile_definitions(fw_static_${v} PRIVATE $<$<NOT:$<STREQUAL:${v},none>>:PTP_STATIC_${V}=1>)
 endforeach()
 
-# Per kernel of probes.csv (bench/kernels.hpp, k_<name>): count_<name>, which steps the kernel on
+# Per kernel of the list in bench/kernels.hpp (k_<name>): count_<name>, which steps the kernel on
 # the recorded closed-loop samples between trace markers (tests/firmware/count.cmake), and for the
 # rows with size = yes probe_<name> for the size report (size(probe) - size(probe_none)).
-file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/probes/probes.csv probe_rows REGEX "^[a-z0-9_]+,(yes|no),")
+file(STRINGS ${PTP_ROOT}/bench/kernels.hpp probe_rows REGEX "^//@ [a-z0-9_]+,(yes|no),")
+list(TRANSFORM probe_rows REPLACE "^//@ " "")
 set(PTP_FW_PROBES none)
 set(PTP_FW_SIZED none)  # size images only where the size report uses them (size = yes)
 set(fw_size_images "")
@@ -102,7 +103,7 @@ foreach(row IN LISTS probe_rows)
     list(APPEND PTP_FW_SIZED ${probe})
   endif()
 endforeach()
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/probes/probes.csv)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PTP_ROOT}/bench/kernels.hpp)
 # The kernels with a verify() (bench/kernels.hpp): their count images also check the outputs on
 # the target against a plain reference loop (probes/block_verify.cpp, a translation unit of its own).
 set(PTP_FW_VERIFIED fir fir_q15 fir_q15_narrow)

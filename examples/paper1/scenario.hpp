@@ -10,6 +10,7 @@
 // reference comes from a ptp::PathGenerator, and every block sees the same numbers at any place.
 #pragma once
 
+#include <ptp/design/feedforward_rows.hpp>
 #include <ptp/design/fir_fit.hpp>
 #include <ptp/design/ilc_design.hpp>
 #include <ptp/design/ripple_fit.hpp>
@@ -418,29 +419,24 @@ FirFit fit_position_fir_window(const std::vector<double>& xr, const std::vector<
 template <std::size_t N1, std::size_t N2, bool Tail, bool Friction = false>
 struct IncrementRows {
   static constexpr std::size_t nf = N1 + N2, n = nf + (Tail ? 1 : 0) + (Friction ? 1 : 0);
-  const std::vector<double>& xr;
-  std::vector<double> q, f;  // the tail and friction regressors
-  IncrementRows(const std::vector<double>& x, double tail_pole, double friction_band = 1.0)
-      : xr(x), q(x.size(), 0.0), f(x.size(), 0.0) {
-    for (std::size_t k = 1; k < xr.size(); ++k)
-      q[k] = tail_pole * q[k - 1] + (1 - tail_pole) * (xr[k] - xr[k - 1]);
-    if constexpr (Friction) {
-      // the block's own arithmetic (in double), so the fit and the loop agree
-      ptp::FrictionFeedforward<double> ff;
-      ptp_examples::configure(ff, {.pole = tail_pole, .gain = 1.0, .rate_band = friction_band});
-      constexpr auto lead = static_cast<long>(kFrictionLead);
-      for (long k = 0; k < static_cast<long>(xr.size()); ++k)
-        f[static_cast<std::size_t>(k)] = ff.step_increment(xr_at(xr, k + lead) - xr_at(xr, k + lead - 1));
-    }
+  ptp::design::FeedforwardRows rows;  // the library's rows (ptp_tune ff fits with them too)
+  std::vector<double> work;
+  IncrementRows(const std::vector<double>& x, double tail_pole, double friction_band = 1.0) {
+    const ptp::design::FeedforwardColumns c{.n1 = N1,
+                                            .n2 = N2,
+                                            .tail = Tail,
+                                            .tail_pole = tail_pole,
+                                            .friction = Friction,
+                                            .friction_band = friction_band,
+                                            .friction_lead = kFrictionLead};
+    work.resize(ptp::design::FeedforwardRows::work_size(x.size(), c));
+    ptp_examples::require(rows.set(x, c, work), "feedforward rows");
   }
+  IncrementRows(const IncrementRows&) = delete;  // the rows point at this object's work
+  IncrementRows& operator=(const IncrementRows&) = delete;
   [[nodiscard]] std::array<double, n> operator()(long k) const {
     std::array<double, n> r{};
-    for (std::size_t i = 0; i < nf; ++i) {
-      const long j = k - static_cast<long>(N1) + 1 + static_cast<long>(i);
-      r[i] = xr_at(xr, j) - xr_at(xr, j - 1);
-    }
-    if constexpr (Tail) r[nf] = q[static_cast<std::size_t>(k)];
-    if constexpr (Friction) r[n - 1] = f[static_cast<std::size_t>(k)];
+    rows.row(k, r);
     return r;
   }
 };

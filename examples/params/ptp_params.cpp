@@ -77,10 +77,14 @@ std::string default_of(const ptp::Field<P, M>& f) {
   }
 }
 
+/// One struct's table: its title (`block` + "Params" + `reference_args`), `reference_note`, and a
+/// row per field of its field list.
 template <class P>
-void table(std::ostringstream& out, const char* title, const char* note) {
-  out << "### `" << title << "`\n\n";
-  if (note[0] != '\0') out << note << "\n\n";
+void table(std::ostringstream& out) {
+  out << "### `" << P::block << "Params";
+  if constexpr (requires { P::reference_args; }) out << P::reference_args;
+  out << "`\n\n";
+  if constexpr (requires { P::reference_note; }) out << P::reference_note << "\n\n";
   out << "| field | unit | valid | default | meaning |\n| --- | --- | --- | --- | --- |\n";
   std::apply(
       [&](const auto&... f) {
@@ -90,6 +94,11 @@ void table(std::ostringstream& out, const char* title, const char* note) {
       },
       P::fields());
   out << "\n";
+}
+
+template <class... P>
+void tables(std::ostringstream& out, ptp::TypeList<P...>) {
+  (table<P>(out), ...);
 }
 
 std::string reference() {
@@ -102,36 +111,7 @@ std::string reference() {
          "outside its range is `invalid_parameter` (`not_finite` for NaN/Inf), a relation between fields\n"
          "`inconsistent`, a value the scalar type cannot hold `out_of_range`; `last_error()` names the\n"
          "block, the field and the element.\n\n";
-  table<ptp::CountScaleParams>(out, "CountScaleParams",
-                               "Held by `LookaheadQueue<T, Past, Future, Units>` (its `set_params`).");
-  table<ptp::PositionRateParams>(out, "PositionRateParams", "");
-  table<ptp::SamplingParams>(out, "SamplingParams",
-                             "How `PathGenerator` and `PeriodicGenerator` sample a move description.");
-  table<ptp::PControlParams>(out, "PControlParams", "");
-  table<ptp::FirParams<7>>(out, "FirParams<Taps>", "`Taps` = N1 + N2 of `Fir<T, N1, N2>`.");
-  table<ptp::FirIncrementParams<18>>(out, "FirIncrementParams<Taps>",
-                                     "`Taps` = N1 + N2 of `FirIncrement<T, N1, N2>`.");
-  table<ptp::OnePoleTailParams>(out, "OnePoleTailParams", "");
-  table<ptp::FrictionFeedforwardParams>(out, "FrictionFeedforwardParams", "");
-  table<ptp::RippleFeedforwardParams<64>>(out, "RippleFeedforwardParams<M>",
-                                          "`M` points of `RippleFeedforward<T, M, Lead>` over one pitch.");
-  table<ptp::SlidingModeParams>(out, "SlidingModeParams", "");
-  table<ptp::IlcParams>(
-      out, "IlcParams",
-      "`tau_samples` must also be below the cycle length N of `Ilc<T, N>` (`out_of_range`).");
-  table<ptp::ZeroPhaseLowpassParams>(out, "ZeroPhaseLowpassParams", "");
-  table<ptp::SensorGuardParams>(out, "SensorGuardParams", "");
-  table<ptp::NctTableParams<256>>(out, "NctTableParams<M>",
-                                  "`rate` has M elements: `rate[0]` = 0, non-decreasing.");
-  table<ptp::PiFreezeParams>(out, "PiFreezeParams", "At least one of `kp`, `ki_per_s` is non-zero.");
-  table<ptp::ConditionalNotchParams>(out, "ConditionalNotchParams", "");
-  table<ptp::NctfControllerParams<256>>(
-      out, "NctfControllerParams<M>",
-      "Also holds `nct` (NctTableParams<M>), `pi` (PiFreezeParams) and `notch`\n"
-      "(ConditionalNotchParams); the notch runs at the PI's `sample_rate_hz`.");
-  table<ptp::JumpGateParams>(out, "JumpGateParams", "");
-  table<ptp::PidAntiWindupParams>(out, "PidAntiWindupParams", "");
-  table<ptp::PositionLoopParams>(out, "PositionLoopParams", "Optional: the default rate_scale is 1.");
+  tables(out, ptp::AllParams{});  // the list of ptp.hpp
   return out.str();
 }
 

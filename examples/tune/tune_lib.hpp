@@ -6,6 +6,7 @@
 // controller units of docs/paper2.md (um, ms, A), the ILC/FIR results in the units of the log.
 #pragma once
 
+#include <ptp/design/feedforward_rows.hpp>
 #include <ptp/design/fir_fit.hpp>
 #include <ptp/design/ilc_design.hpp>
 #include <ptp/design/nctf_design.hpp>
@@ -443,38 +444,32 @@ using RippleDesign = ptp::design::RippleFit<kRipplePoints>;
 /// that the fit and the loop agree. With `ripple`, also RippleFeedforward's first harmonic at
 /// x = x_r(k + 1) (RippleFit::harmonic_row), and its constants where the FIR does not span them.
 struct FfRows {
-  const std::vector<double>* xr{nullptr};
   int n1{0}, n2{0};
-  std::vector<double> tail, friction;  // empty: not a column
+  ptp::design::FeedforwardRows base;  // the library's rows (ptp_paper1 fits with them too)
+  std::vector<double> work;           // their tail and friction columns
   const RippleDesign* ripple{nullptr};
   bool ripple_d2{false}, ripple_d1{false};  // the constants of g_a and g_v as columns
   FfRows(const std::vector<double>& x, int a, int b, double pole, bool with_friction, double band,
          const RippleDesign* rp = nullptr)
-      : xr(&x),
-        n1(a),
-        n2(b),
-        ripple(rp),
-        ripple_d2(rp != nullptr && b < 2),
-        ripple_d1(rp != nullptr && b < 1) {
-    if (pole > 0.0) {
-      ptp::OnePoleTail<double> t;
-      (void)t.set_params({.pole = pole, .gain = 1.0});
-      for (std::size_t k = 0; k < x.size(); ++k)
-        tail.push_back(t.step_increment(k > 0 ? x[k] - x[k - 1] : 0.0));
-    }
-    if (with_friction) {
-      ptp::FrictionFeedforward<double, 1> f;
-      (void)f.set_params({.pole = pole, .gain = 1.0, .rate_band = band});
-      for (long k = 0; k < static_cast<long>(x.size()); ++k)
-        friction.push_back(f.step_increment(at(k + 1) - at(k)));
-    }
+      : n1(a), n2(b), ripple(rp), ripple_d2(rp != nullptr && b < 2), ripple_d1(rp != nullptr && b < 1) {
+    const ptp::design::FeedforwardColumns c{.n1 = static_cast<std::size_t>(a),
+                                            .n2 = static_cast<std::size_t>(b),
+                                            .tail = pole > 0.0,
+                                            .tail_pole = pole,
+                                            .friction = with_friction,
+                                            .friction_band = band,
+                                            .friction_lead = 1};
+    work.resize(ptp::design::FeedforwardRows::work_size(x.size(), c));
+    status = base.set(x, c, work);
   }
-  [[nodiscard]] double at(long k) const {
-    return (*xr)[static_cast<std::size_t>(std::clamp(k, 0L, static_cast<long>(xr->size()) - 1))];
-  }
+  ptp::Status status{ptp::Status::not_ready};  // the rows' (tune_ff stops on an error)
+  FfRows(FfRows&&) noexcept = default;         // the rows keep pointing at work's buffer, which moves along
+  FfRows(const FfRows&) = delete;
+  FfRows& operator=(const FfRows&) = delete;
+  FfRows& operator=(FfRows&&) = delete;
+  [[nodiscard]] double at(long k) const { return base.at(k); }
   [[nodiscard]] std::size_t size() const {
-    return static_cast<std::size_t>(n1 + n2) + (tail.empty() ? 0 : 1) + (friction.empty() ? 0 : 1) +
-           (ripple != nullptr ? 4 : 0) + (ripple_d2 ? 1 : 0) + (ripple_d1 ? 1 : 0);
+    return base.columns() + (ripple != nullptr ? 4 : 0) + (ripple_d2 ? 1 : 0) + (ripple_d1 ? 1 : 0);
   }
   /// The reference at x = x_r(k + 1) and its difference and second difference there, as
   /// RippleFeedforward<T, M, 1> takes them.
@@ -484,13 +479,8 @@ struct FfRows {
     d2 = (at(k + 2) - x) - d1;
   }
   [[nodiscard]] std::vector<double> operator()(long k) const {
-    std::vector<double> r;
-    for (int i = 0; i < n1 + n2; ++i) {
-      const long j = k - n1 + 1 + i;
-      r.push_back(at(j) - at(j - 1));
-    }
-    if (!tail.empty()) r.push_back(tail[static_cast<std::size_t>(k)]);
-    if (!friction.empty()) r.push_back(friction[static_cast<std::size_t>(k)]);
+    std::vector<double> r(base.columns());
+    base.row(k, r);
     if (ripple != nullptr) {
       double x = 0, d1 = 0, d2 = 0;
       ripple_inputs(k, x, d1, d2);
@@ -608,6 +598,11 @@ inline FfResult tune_ff(const Table& t, const Table* also, const Table* validati
   std::vector<const std::vector<double>*> v;
   for (const Table* c : cycles) {
     rows.emplace_back(c->col("xr"), n1, n2, tail_pole, r.friction, band, rp);
+    if (ptp::is_error(rows.back().status)) {
+      r.error =
+          std::string("the fit's rows (design::FeedforwardRows): ") + ptp::to_string(rows.back().status);
+      return r;
+    }
     v.push_back(&c->col("vhat"));
   }
   std::vector<double> w;
@@ -639,8 +634,8 @@ inline FfResult tune_ff(const Table& t, const Table* also, const Table* validati
   if (places.empty()) return r;
   // the table from the harmonics' weights (the constants are the FIR's where it spans them)
   const FfRows& r0 = rows[0];
-  std::size_t at = n + (r0.tail.empty() ? 0 : 1) + (r0.friction.empty() ? 0 : 1);
-  std::array<double, 6> g{};  // {s, c, b} of g_a, then of g_v
+  std::size_t at = r0.base.columns();  // the FIR, the tail and the friction term come first
+  std::array<double, 6> g{};           // {s, c, b} of g_a, then of g_v
   g[0] = w[at++];
   g[1] = w[at++];
   g[3] = w[at++];

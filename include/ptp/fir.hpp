@@ -37,6 +37,7 @@
 #include <cstdint>
 
 #include "coefficients.hpp"
+#include "dot.hpp"
 #include "loop_input.hpp"
 #include "params.hpp"
 #include "scalar.hpp"
@@ -50,6 +51,9 @@ struct FirParams {
   std::array<double, Taps> w{};  ///< w_1 ... w_{N1+N2} of eq. 13, cmd per pos
 
   static constexpr const char* block = "Fir";
+  static constexpr const char* reference_args = "<Taps>";  // docs/blocks.md's table title
+  static constexpr const char* reference_note =            // docs/blocks.md, under the table's title
+      "`Taps` = N1 + N2 of `Fir<T, N1, N2>`.";
   static constexpr auto fields() noexcept {
     return std::tuple{field("w", &FirParams::w, "cmd/pos", "weights w_1 ... w_{N1+N2} (eq. 13)")
                           .at_least(-max_coefficient)

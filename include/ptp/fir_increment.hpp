@@ -23,6 +23,7 @@
 #include <cstddef>
 
 #include "coefficients.hpp"
+#include "dot.hpp"
 #include "loop_input.hpp"
 #include "params.hpp"
 #include "scalar.hpp"
@@ -36,6 +37,9 @@ struct FirIncrementParams {
   std::array<double, Taps> c{};  ///< c_{-(N1-1)} ... c_{N2}, cmd per pos
 
   static constexpr const char* block = "FirIncrement";
+  static constexpr const char* reference_args = "<Taps>";  // docs/blocks.md's table title
+  static constexpr const char* reference_note =            // docs/blocks.md, under the table's title
+      "`Taps` = N1 + N2 of `FirIncrement<T, N1, N2>`.";
   static constexpr auto fields() noexcept {
     return std::tuple{field("c", &FirIncrementParams::c, "cmd/pos", "coefficients c_{-(N1-1)} ... c_{N2}")
                           .at_least(-max_coefficient)

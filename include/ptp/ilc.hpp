@@ -67,6 +67,8 @@ struct IlcParams {
   std::uint8_t divergence_cycles{3};
 
   static constexpr const char* block = "Ilc";
+  static constexpr const char* reference_note =  // docs/blocks.md, under the table's title
+      "`tau_samples` must also be below the cycle length N of `Ilc<T, N>` (`out_of_range`).";
   static constexpr auto fields() noexcept {
     return std::tuple{
         field("k", &IlcParams::k, "cmd/pos", "learning gain k (eq. 4)")

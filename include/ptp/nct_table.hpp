@@ -39,6 +39,9 @@ struct NctTableParams {
   double alpha{0.0};             ///< slope of the linear part near the origin, 1 per time unit
 
   static constexpr const char* block = "NctTable";
+  static constexpr const char* reference_args = "<M>";  // docs/blocks.md's table title
+  static constexpr const char* reference_note =         // docs/blocks.md, under the table's title
+      "`rate` has M elements: `rate[0]` = 0, non-decreasing.";
   static constexpr auto fields() noexcept {
     return std::tuple{
         field("spacing", &NctTableParams::spacing, "pos", "grid step of the table")

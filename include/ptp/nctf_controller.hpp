@@ -57,6 +57,10 @@ struct NctfControllerParams {
   bool use_notch{false};
 
   static constexpr const char* block = "NctfController";
+  static constexpr const char* reference_args = "<M>";  // docs/blocks.md's table title
+  static constexpr const char* reference_note =         // docs/blocks.md, under the table's title
+      "Also holds `nct` (NctTableParams<M>), `pi` (PiFreezeParams) and `notch`\n"
+      "(ConditionalNotchParams); the notch runs at the PI's `sample_rate_hz`.";
   static constexpr auto fields() noexcept {
     return std::tuple{
         field("use_notch", &NctfControllerParams::use_notch, "", "run the conditional notch (eq. 6)")};

@@ -15,6 +15,9 @@
 // the field and the array element (check_fields); the demos' `--set block.field=value` keys; and
 // the parameter reference in docs/blocks.md (tools/ptp_params prints it). The default shown there
 // is the value of a default-constructed struct, so docs, validation and code cannot drift.
+// Optional, for that reference only: `reference_note` (a line under the table's title) and
+// `reference_args` (a template struct's parameters in the title, "<Taps>"). ptp.hpp's
+// `ptp::AllParams` lists the structs in the reference's order.
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -31,6 +34,10 @@
 #include "status.hpp"
 
 namespace ptp {
+
+/// A list of types (ptp.hpp's `AllParams`: every block's parameter struct).
+template <class... P>
+struct TypeList {};
 
 /// One field of a parameter struct P: its name, the member, its unit, its valid range.
 /// Floating fields must be finite and inside the range; integer fields inside the range;

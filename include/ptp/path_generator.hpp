@@ -50,6 +50,8 @@ struct SamplingParams {
   double period{1e-3};          ///< the sample period, in the description's time unit (paper 1: s)
 
   static constexpr const char* block = "Sampling";
+  static constexpr const char* reference_note =  // docs/blocks.md, under the table's title
+      "How `PathGenerator` and `PeriodicGenerator` sample a move description.";
   static constexpr auto fields() noexcept {
     return std::tuple{
         field("counts_per_unit", &SamplingParams::counts_per_unit, "counts/unit",

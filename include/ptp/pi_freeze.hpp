@@ -30,6 +30,8 @@ struct PiFreezeParams {
   double sample_rate_hz{5000.0};  ///< loop rate
 
   static constexpr const char* block = "PiFreeze";
+  static constexpr const char* reference_note =  // docs/blocks.md, under the table's title
+      "At least one of `kp`, `ki_per_s` is non-zero.";
   static constexpr auto fields() noexcept {
     using P = PiFreezeParams;
     return std::tuple{

@@ -234,6 +234,8 @@ struct CountScaleParams {
   [[nodiscard]] constexpr bool operator==(const CountScaleParams&) const noexcept = default;
 
   static constexpr const char* block = "CountScale";
+  static constexpr const char* reference_note =  // docs/blocks.md, under the table's title
+      "Held by `LookaheadQueue<T, Past, Future, Units>` (its `set_params`).";
   static constexpr auto fields() noexcept {
     return std::tuple{field("units_per_count", &CountScaleParams::units_per_count, "pos/count",
                             "the loop's position unit per sensor count (Units::counts: 1)")

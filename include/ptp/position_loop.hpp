@@ -48,6 +48,8 @@ struct PositionLoopParams {
   double rate_scale{1.0};  ///< samples per velocity time unit: ref_rate = dx_r per sample * rate_scale
 
   static constexpr const char* block = "PositionLoop";
+  static constexpr const char* reference_note =  // docs/blocks.md, under the table's title
+      "Optional: the default rate_scale is 1.";
   static constexpr auto fields() noexcept {
     return std::tuple{field("rate_scale", &PositionLoopParams::rate_scale, "samples/t",
                             "reference rate = dx_r per sample times this (paper 2: 5 per ms at 5 kHz)")

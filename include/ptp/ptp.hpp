@@ -8,10 +8,12 @@
 #include "coefficients.hpp"
 #include "compile_time.hpp"
 #include "conditional_notch.hpp"
+#include "design/feedforward_rows.hpp"
 #include "design/fir_fit.hpp"
 #include "design/ilc_design.hpp"
 #include "design/nctf_design.hpp"
 #include "design/ripple_fit.hpp"
+#include "dot.hpp"
 #include "encoder_counter.hpp"
 #include "fir.hpp"
 #include "fir_increment.hpp"
@@ -45,3 +47,17 @@
 #include "sliding_mode.hpp"
 #include "status.hpp"
 #include "zero_phase_lowpass.hpp"
+
+namespace ptp {
+
+/// Every block's parameter struct, in the order of the parameter reference in docs/blocks.md
+/// (ptp_params prints a table each; a template struct at a representative size). Adding a block:
+/// its header above and its parameter struct here (docs/blocks.md, "Adding a block").
+using AllParams =
+    TypeList<CountScaleParams, PositionRateParams, SamplingParams, PControlParams, FirParams<7>,
+             FirIncrementParams<18>, OnePoleTailParams, FrictionFeedforwardParams,
+             RippleFeedforwardParams<64>, SlidingModeParams, IlcParams, ZeroPhaseLowpassParams,
+             SensorGuardParams, NctTableParams<256>, PiFreezeParams, ConditionalNotchParams,
+             NctfControllerParams<256>, JumpGateParams, PidAntiWindupParams, PositionLoopParams>;
+
+}  // namespace ptp

@@ -52,6 +52,9 @@ struct RippleFeedforwardParams {
   std::array<double, M> rate_gain{};   ///< g_v at the same points, cmd per pos/sample
 
   static constexpr const char* block = "RippleFeedforward";
+  static constexpr const char* reference_args = "<M>";  // docs/blocks.md's table title
+  static constexpr const char* reference_note =         // docs/blocks.md, under the table's title
+      "`M` points of `RippleFeedforward<T, M, Lead>` over one pitch.";
   static constexpr auto fields() noexcept {
     return std::tuple{field("pitch_counts", &RippleFeedforwardParams::pitch_counts, "counts",
                             "period of the ripple (magnet pitch)")

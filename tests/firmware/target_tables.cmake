@@ -3,7 +3,8 @@
 # firmware.count.<kernel>.<core>[-clang] tests wrote (RESULTS/<core>-<compiler>/<kernel>.txt),
 # for every core of cmake/ptp_cores.cmake and both compilers.
 #
-#   cmake -DRESULTS=... -DPROBES=probes.csv -DDOC=docs/benchmarks.md -DMODE=check -P target_tables.cmake
+#   cmake -DRESULTS=... -DKERNELS=bench/kernels.hpp -DDOC=docs/benchmarks.md -DMODE=check \
+#         -P target_tables.cmake
 #   MODE=check: fail when the section between the markers differs (ctest docs.target_tables);
 #   MODE=write: rewrite that section (tools/run_benchmarks.sh).
 # Instruction counts are deterministic for a given compiler, so the committed doc can always be
@@ -17,7 +18,8 @@ set(clang_cores ${PTP_CORES_CLANG})
 set(gcc_name GCC)
 set(clang_name Clang)
 
-file(STRINGS ${PROBES} rows REGEX "^[a-z0-9_]+,(yes|no),")
+file(STRINGS ${KERNELS} rows REGEX "^//@ [a-z0-9_]+,(yes|no),")  # the kernel list
+list(TRANSFORM rows REPLACE "^//@ " "")
 set(kernels "")
 foreach(r IN LISTS rows)
   string(REGEX MATCH "^([a-z0-9_]+),[a-z]+,(.*)$" m "${r}")

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // One kernel of bench/kernels.hpp (a ptp block, a composed controller or a hand-written peer)
-// in an otherwise empty image, built once per line of probes.csv with -DPTP_KERNEL=k_<name>.
+// in an otherwise empty image, built once per line of the kernel list (bench/kernels.hpp) with
+// -DPTP_KERNEL=k_<name>.
 //
 // Size image (default): the step runs on volatile inputs; its flash and RAM cost is this
 // image's size minus the `none` image's (docs/firmware.md).

@@ -1,0 +1,73 @@
+# SPDX-License-Identifier: MIT
+# ctest docs.adding_a_block: every block has the places docs/blocks.md ("Adding a block") lists.
+# A block is a parameter struct in include/ptp that declares `static constexpr const char* block =
+# "Name"`; in its header <h>.hpp it must have:
+#   1. its header included by ptp/ptp.hpp and its NameParams in ptp.hpp's ptp::AllParams (and so its
+#      table in the generated parameter reference of docs/blocks.md);
+#   2. its test file tests/test_<h>.cpp;
+#   3. an entry in docs/blocks.md: a heading naming it, or a bullet or table row that starts with it;
+#   4. a counted kernel: bench/kernels.hpp steps ptp::Name (the kernel list drives the counts, and a
+#      count without a budget line in bench/budgets.csv fails: tools/set_budgets.py writes it).
+# The exceptions are listed below with their reasons; anything else missing fails, named.
+# Inputs: SRC (repository root).
+cmake_minimum_required(VERSION 3.25)
+# not blocks of their own (1 still holds): the queue's scale, the generators' sampling, the composer
+set(not_a_block CountScale Sampling PositionLoop)
+set(why_CountScale "LookaheadQueue's unit (counted in every '+ queue' kernel, documented in Positions)")
+set(why_Sampling "how PathGenerator and PeriodicGenerator sample (the gen_* kernels)")
+set(why_PositionLoop "the composer (docs/blocks.md, Composition; the *_loop and pfirsmc_* kernels)")
+# blocks without a kernel of their own, and where their cost is counted
+set(no_kernel ZeroPhaseLowpass)
+set(why_ZeroPhaseLowpass "Ilc's learning band, run on the cycle by Ilc::end_cycle (the ilc kernels)")
+
+file(GLOB headers ${SRC}/include/ptp/*.hpp)
+file(READ ${SRC}/include/ptp/ptp.hpp umbrella)
+string(FIND "${umbrella}" "using AllParams" at)
+string(SUBSTRING "${umbrella}" ${at} -1 all_params)
+file(READ ${SRC}/docs/blocks.md doc)
+string(FIND "${doc}" "<!-- ptp_params: begin -->" ref_at)
+string(SUBSTRING "${doc}" 0 ${ref_at} prose)  # the hand-written part, not the generated reference
+file(READ ${SRC}/bench/kernels.hpp kernels)
+set(missing "")
+set(blocks "")
+foreach(path IN LISTS headers)
+  get_filename_component(h ${path} NAME_WE)
+  file(STRINGS ${path} lines REGEX "static constexpr const char\\* block = \"[A-Za-z0-9_]+\"")
+  foreach(l IN LISTS lines)
+    string(REGEX MATCH "block = \"([A-Za-z0-9_]+)\"" m "${l}")
+    set(b ${CMAKE_MATCH_1})
+    if(NOT umbrella MATCHES "#include \"${h}.hpp\"")
+      list(APPEND missing "${b}: ptp/ptp.hpp does not include ${h}.hpp")
+    endif()
+    if(NOT all_params MATCHES "[ <,]${b}Params[<,>]")
+      list(APPEND missing "${b}: ${b}Params is not in ptp::AllParams (ptp/ptp.hpp)")
+    endif()
+    if(NOT doc MATCHES "### `${b}Params")
+      list(APPEND missing "${b}: no table in the parameter reference (run tools/make_docs.sh)")
+    endif()
+    if(b IN_LIST not_a_block)
+      message("${b} (${h}.hpp): not a block of its own: ${why_${b}}")
+      continue()
+    endif()
+    list(APPEND blocks ${b})
+    if(NOT EXISTS ${SRC}/tests/test_${h}.cpp)
+      list(APPEND missing "${b}: no test file tests/test_${h}.cpp")
+    endif()
+    if(NOT prose MATCHES "\n#+ [^\n]*${b}[^A-Za-z0-9_]" AND NOT prose MATCHES "\n(- |\\| )`${b}[<`]")
+      list(APPEND missing "${b}: no entry in docs/blocks.md (a heading naming it, or a bullet or row "
+                          "starting with `${b}`)")
+    endif()
+    if(b IN_LIST no_kernel)
+      message("${b} (${h}.hpp): no kernel of its own: ${why_${b}}")
+    elseif(NOT kernels MATCHES "ptp::${b}[< ]")
+      list(APPEND missing "${b}: no kernel in bench/kernels.hpp steps ptp::${b}")
+    endif()
+  endforeach()
+endforeach()
+if(missing)
+  list(JOIN missing "\n  " text)
+  message(FATAL_ERROR "a block lacks a place of docs/blocks.md's 'Adding a block':\n  ${text}")
+endif()
+list(LENGTH blocks n)
+message("each of the ${n} blocks has its header in ptp.hpp, its parameters in ptp::AllParams and the "
+        "reference, its test file, its entry in docs/blocks.md and a counted kernel")
