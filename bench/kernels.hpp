@@ -689,10 +689,9 @@ template <class T>
 struct k_pid : Kernel<T, In2> {
   static constexpr std::array<const char*, 2> regimes{"linear", "saturated"};
   ptp::PidAntiWindup<T> b;
-  T u{};
   ptp::Status setup() { return b.set_params(p2_pid); }
-  PTP_KERNEL_STEP T step(const In2<T>& in) { return u = b.step(in.e, in.v); }
-  [[nodiscard]] unsigned regime() const { return ptp::abs(u) >= pi_limit<T> ? 1u : 0u; }
+  PTP_KERNEL_STEP T step(const In2<T>& in) { return b.step(in.e, in.v); }
+  [[nodiscard]] unsigned regime() const { return ptp::abs(b.output()) >= pi_limit<T> ? 1u : 0u; }
 };
 
 /// JumpGate on the reference rate: drops the first rate after rest (paper 2's jump from rest).

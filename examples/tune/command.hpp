@@ -60,7 +60,7 @@ struct Output {
 
 /// One run: its options, the machine, the --in table (read with the command's columns) and output.
 struct Run {
-  std::string sub, in;
+  std::string in;
   Options& opt;
   const Machine& machine;
   const Table& table;

@@ -146,7 +146,7 @@ int run(const tune::Command& cmd, tune::Options& opt) {
   tune::Output o(std::string(cmd.name) + " from " + std::filesystem::path(in).filename().string());
   o.report = std::string("# ptp_tune ") + cmd.name + "\n\nInput: `" + in + "` (" + std::to_string(t.rows()) +
              " rows).\n\n";
-  tune::Run r{cmd.name, in, opt, machine, t, o};
+  tune::Run r{in, opt, machine, t, o};
   cmd.run(r);
   if (!o.text.empty()) {  // decode: the text as it is
     write_text(out, o.text);

@@ -72,8 +72,6 @@ class FeedforwardRows {
   [[nodiscard]] std::size_t columns() const noexcept {
     return c_.n1 + c_.n2 + (c_.tail ? 1u : 0u) + (c_.friction ? 1u : 0u);
   }
-  /// The samples of the cycle.
-  [[nodiscard]] std::size_t samples() const noexcept { return xr_.size(); }
   /// The reference at sample k, held at its ends (before the cycle: its first value; after: its last).
   [[nodiscard]] double at(long k) const noexcept {
     return xr_[static_cast<std::size_t>(std::clamp(k, 0L, static_cast<long>(xr_.size()) - 1))];
