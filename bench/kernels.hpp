@@ -40,6 +40,22 @@
 //@ pfirsmc_paper,no,P + Fir<3,4> + SMC (paper)
 //@ pfirsmc_ours,no,P + FirIncrement<10,8> + tail + SMC (ours)
 //@ adopt_ours,no,adopt() of that loop's whole set (a retune)
+//@ adopt_p,no,adopt(): PControl
+//@ adopt_smc,no,adopt(): SlidingMode
+//@ adopt_fir,no,adopt(): Fir<3,4>
+//@ adopt_fir_inc,no,adopt(): FirIncrement<10,8>
+//@ adopt_tail,no,adopt(): OnePoleTail
+//@ adopt_friction,no,adopt(): FrictionFeedforward
+//@ adopt_ripple,no,adopt(): RippleFeedforward<64>
+//@ adopt_ilc,no,adopt(): Ilc<160>
+//@ adopt_nct,no,adopt(): NctTable<256>
+//@ adopt_pi,no,adopt(): PiFreeze
+//@ adopt_notch,no,adopt(): ConditionalNotch (off)
+//@ adopt_pid,no,adopt(): PidAntiWindup
+//@ adopt_jump_gate,no,adopt(): JumpGate
+//@ adopt_guard,no,adopt(): SensorGuard
+//@ adopt_position_rate,no,adopt(): PositionRate
+//@ adopt_nctf,no,adopt(): NctfController<256> (NCT + PI + notch)
 //@ hand_fir,no,peer: hand-written 7-tap FIR (shift delay line, unrolled)
 //@ hand_fir_q15,no,peer: hand-written 7-tap Q15 FIR (int32 accumulator)
 //@ gen_poly5,yes,PathGenerator: Poly5Move (1 m, 1 nm counts)
@@ -503,20 +519,21 @@ struct k_fir_inc : Kernel<T, In1> {
 /// RippleFeedforward<64> over the 16 mm pitch (32000 counts) of paper 1's stage, with its queue
 /// push. The tables are a triangle of the fitted size (the shape does not change the step's cost;
 /// a triangle needs no libm on the target).
+inline ptp::RippleFeedforwardParams<64> ripple_params(double scale) {
+  ptp::RippleFeedforwardParams<64> p{};
+  p.pitch_counts = 32000.0;
+  for (std::size_t i = 0; i < 64; ++i) {
+    const double tri = (i < 32 ? static_cast<double>(i) : static_cast<double>(64 - i)) / 32.0;  // 0..1..0
+    p.accel_gain[i] = scale * (0.25 + 0.56 * (2.0 * tri - 1.0));
+    p.rate_gain[i] = scale * 0.06 * (2.0 * tri - 1.0);
+  }
+  return p;
+}
 template <class T>
 struct k_ripple : Kernel<T, In1> {
   ptp::RippleFeedforward<T, 64, 1> b;
   ptp::LookaheadQueue<T, 2, 2> q;
-  ptp::Status setup() {
-    ptp::RippleFeedforwardParams<64> p{};
-    p.pitch_counts = 32000.0;
-    for (std::size_t i = 0; i < 64; ++i) {
-      const double tri = (i < 32 ? static_cast<double>(i) : static_cast<double>(64 - i)) / 32.0;  // 0..1..0
-      p.accel_gain[i] = 0.25 + 0.56 * (2.0 * tri - 1.0);
-      p.rate_gain[i] = 0.06 * (2.0 * tri - 1.0);
-    }
-    return b.set_params(p);
-  }
+  ptp::Status setup() { return b.set_params(ripple_params(1.0)); }
   PTP_KERNEL_STEP T step(const In1<T>& in) {
     (void)q.push(in.ref_ahead);
     return b.step(q);
@@ -793,6 +810,147 @@ struct k_adopt_cm_nctf : Kernel<T, In2> {
     (void)live.b.adopt(sets[next]);
     next ^= 1u;
     return live.b.output();
+  }
+};
+
+// --- adopt() of each block on its own ---------------------------------------------------------
+/// A block's run-time retune (coefficients.hpp): each step adopts the other of two sets, the
+/// block as its kernel `Live` configures it and the same with one parameter changed by
+/// `Self::change(block)`, at the sample boundary as an interrupt does with a set from a Mailbox.
+/// The block's step is not in it (Live's own kernel has that); the block was never stepped, so a
+/// notch adopts while off. The empty asm tells the compiler the adopted block is read afterwards.
+template <class Live, class Self>
+struct AdoptKernel {
+  using Scalar = typename Live::Scalar;
+  using Input = typename Live::Input;
+  using Block = decltype(Live::b);
+  static constexpr double input_scale = Live::input_scale;
+  static constexpr unsigned passes = 1;
+  static constexpr std::array<const char*, 1> regimes{"-"};
+  [[nodiscard]] unsigned regime() const { return 0; }
+  Live live, other;
+  std::array<typename Block::Coefficients, 2> sets{};
+  unsigned next{0};
+  ptp::Status setup() {
+    const ptp::Status s = ptp::worst(ptp::worst(live.setup(), other.setup()), Self::change(other.b));
+    sets = {live.b.coefficients(), other.b.coefficients()};
+    return s;
+  }
+  PTP_KERNEL_STEP Scalar step(const Input& in) {
+    (void)live.b.adopt(sets[next]);
+    next ^= 1u;
+    __asm__ volatile("" : : "r"(&live.b) : "memory");
+    return in.e;
+  }
+};
+/// OnePoleTail has no kernel of its own (k_pfirsmc_ours steps it): paper 1's tail.
+template <class T>
+struct TailBlock : Kernel<T, In1> {
+  ptp::OnePoleTail<T> b;
+  ptp::Status setup() { return b.set_params({.pole = rec::p1_tail_pole, .gain = rec::p1_tail_gain}); }
+};
+/// The recorded NCT with a gentler approach (alpha x0.8): configured at compile time as p2_nct.
+constexpr ptp::NctTableParams<256> p2_nct_other() {
+  ptp::NctTableParams<256> p = p2_nct<256>();
+  p.alpha *= 0.8;
+  return p;
+}
+template <class T>
+struct k_adopt_p : AdoptKernel<k_p<T>, k_adopt_p<T>> {
+  static ptp::Status change(ptp::PControl<T>& b) { return b.set_params({.kp = 1.25 * p1_p.kp}); }
+};
+template <class T>
+struct k_adopt_smc : AdoptKernel<k_smc<T>, k_adopt_smc<T>> {
+  static ptp::Status change(ptp::SlidingMode<T>& b) {
+    ptp::SlidingModeParams p = p1_smc;
+    p.f_max = 20.0;
+    return b.set_params(p);
+  }
+};
+template <class T>
+struct k_adopt_fir : AdoptKernel<k_fir<T>, k_adopt_fir<T>> {
+  static ptp::Status change(ptp::Fir<T, 3, 4>& b) { return b.set_params(synthetic_fir<7>()); }
+};
+template <class T>
+struct k_adopt_fir_inc : AdoptKernel<k_fir_inc<T>, k_adopt_fir_inc<T>> {
+  static ptp::Status change(ptp::FirIncrement<T, 10, 8>& b) {
+    ptp::FirIncrementParams<18> p{};
+    for (std::size_t i = 0; i < 18; ++i) p.c[i] = 1.1 * rec::p1_fir_inc[i];
+    return b.set_params(p);
+  }
+};
+template <class T>
+struct k_adopt_tail : AdoptKernel<TailBlock<T>, k_adopt_tail<T>> {
+  static ptp::Status change(ptp::OnePoleTail<T>& b) {
+    return b.set_params({.pole = rec::p1_tail_pole, .gain = 1.1 * rec::p1_tail_gain});
+  }
+};
+template <class T>
+struct k_adopt_friction : AdoptKernel<k_friction<T>, k_adopt_friction<T>> {
+  static ptp::Status change(ptp::FrictionFeedforward<T, 1>& b) {
+    return b.set_params({.pole = 0.951229, .gain = 20.0, .rate_band = 1.0});
+  }
+};
+template <class T>
+struct k_adopt_ripple : AdoptKernel<k_ripple<T>, k_adopt_ripple<T>> {
+  static ptp::Status change(ptp::RippleFeedforward<T, 64, 1>& b) { return b.set_params(ripple_params(0.9)); }
+};
+template <class T>
+struct k_adopt_ilc : AdoptKernel<k_ilc<T>, k_adopt_ilc<T>> {
+  static ptp::Status change(ptp::Ilc<T, 160, 1>& b) {
+    return b.set_params({.k = 2.0, .tau_samples = 5, .cutoff_hz = 150.0, .sample_rate_hz = 1000.0});
+  }
+};
+template <class T>
+struct k_adopt_nct : AdoptKernel<k_nct<T>, k_adopt_nct<T>> {
+  static ptp::Status change(ptp::NctTable<T, 256>& b) { return configure_block<&p2_nct_other>(b); }
+};
+template <class T>
+struct k_adopt_pi : AdoptKernel<k_pi<T>, k_adopt_pi<T>> {
+  static ptp::Status change(ptp::PiFreeze<T>& b) {
+    ptp::PiFreezeParams p = rec::p2_pi;
+    p.kp *= 1.25;
+    return b.set_params(p);
+  }
+};
+template <class T>
+struct k_adopt_notch : AdoptKernel<k_notch<T>, k_adopt_notch<T>> {
+  static ptp::Status change(ptp::ConditionalNotch<T>& b) {
+    ptp::ConditionalNotchParams p = rec::p2_notch;
+    p.freq_hz = 300.0;
+    return b.set_params(p);
+  }
+};
+template <class T>
+struct k_adopt_pid : AdoptKernel<k_pid<T>, k_adopt_pid<T>> {
+  static ptp::Status change(ptp::PidAntiWindup<T>& b) {
+    ptp::PidAntiWindupParams p = p2_pid;
+    p.kd = 0.02;
+    return b.set_params(p);
+  }
+};
+template <class T>
+struct k_adopt_jump_gate : AdoptKernel<k_jump_gate<T>, k_adopt_jump_gate<T>> {
+  static ptp::Status change(ptp::JumpGate<T>& b) { return b.set_params({.rest_rate = 0.5}); }
+};
+template <class T>
+struct k_adopt_guard : AdoptKernel<k_guard<T>, k_adopt_guard<T>> {
+  static ptp::Status change(ptp::SensorGuard& b) {
+    return b.set_params({.max_jump_counts = 5e5, .travel_min_counts = -1e9, .travel_span_counts = 2e9});
+  }
+};
+template <class T>
+struct k_adopt_position_rate : AdoptKernel<k_position_rate<T>, k_adopt_position_rate<T>> {
+  static ptp::Status change(ptp::PositionRate<T>& b) {
+    return b.set_params({.rate_per_count = 2.0 * rec::p2_laser_count_um * rec::p2_pi.sample_rate_hz * 1e-3});
+  }
+};
+template <class T>
+struct k_adopt_nctf : AdoptKernel<k_cm_nctf<T>, k_adopt_nctf<T>> {
+  static ptp::Status change(typename k_cm_nctf<T>::Nctf& b) {
+    ptp::PiFreezeParams p = rec::p2_pi;
+    p.kp *= 1.25;
+    return b.pi().set_params(p);
   }
 };
 

@@ -427,11 +427,11 @@ foreach(core IN LISTS PTP_CORES)
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/v6m_model.cmake)
       list(APPEND fw_tests firmware.v6m_model.${tag})
     endif()
-    # the size-lean path (MinSizeRel) of P + FirIncrement<10,8> + tail + SMC on the M0+: at most
-    # 2 KB of flash at no more than 1.3x the -O2 instructions per step
-    if(core STREQUAL "m0plus" AND cc STREQUAL "gcc")
+    # the size-lean path (MinSizeRel) of P + FirIncrement<10,8> + tail + SMC on the M0+, with each
+    # compiler: at most 2 KB of flash at no more than 1.3x the -O2 instructions per step
+    if(core STREQUAL "m0plus")
       add_test(NAME firmware.lean.${tag}
-               COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DRELEASE_BIN=${bin}
+               COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DRELEASE_BIN=${bin} -DCOMPILER=${cc}
                        -DLEAN_BIN=${CMAKE_CURRENT_BINARY_DIR}/firmware-${tag}-lean -DARM_GXX=${PTP_ARM_GXX}
                        "-DGENERATOR=${CMAKE_GENERATOR}" -DMACHINE=${machine} -DQEMU=${PTP_QEMU}
                        -DCOUNTER=$<TARGET_FILE:ptp_trace_count>

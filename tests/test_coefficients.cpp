@@ -17,6 +17,7 @@
 #include <ptp/one_pole_tail.hpp>
 #include <ptp/p_control.hpp>
 #include <ptp/position_loop.hpp>
+#include <ptp/position_rate.hpp>
 #include <ptp/ripple_feedforward.hpp>
 #include <ptp/sensor_guard.hpp>
 #include <ptp/sliding_mode.hpp>
@@ -188,6 +189,15 @@ TYPED_TEST(RetuneTest, IlcKeepsItsMemory) {
         return v;
       },
       100, 240, 70);
+}
+
+// The last position is kept: the first difference after the change is this sample's (a staged
+// block copied in would start from its own last position, zero, and command a huge rate)
+TYPED_TEST(RetuneTest, PositionRateKeepsTheLastPosition) {
+  using T = TypeParam;
+  using B = ptp::PositionRate<T>;
+  expect_adopt_is_set_params<B, T>({.rate_per_count = 0.01}, {.rate_per_count = 0.025},
+                                   [](auto& b, int k, const auto&) { return d(b.step(reference(k))); });
 }
 
 TYPED_TEST(RetuneTest, SensorGuardKeepsTheLastReading) {

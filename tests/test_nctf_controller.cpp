@@ -36,6 +36,18 @@ double tol(double scale = 1.0) {
 }
 
 using ptp::test::small_nct;
+// A notch at 5 kHz, active at rest within 10 of the target.
+ptp::ConditionalNotchParams micro_notch(double freq_hz, double zeta) {
+  return {.freq_hz = freq_hz,
+          .zeta = zeta,
+          .sample_rate_hz = 5000.0,
+          .d_micro = 10.0,
+          .hysteresis = 0.5,
+          .require_rest = true,
+          .rest_rate = 0.5,
+          .fade_samples = 16,
+          .dwell_samples = 3};
+}
 
 TYPED_TEST(NctfControllerTest, NctfVariantsAndComposition) {
   using T = TypeParam;
@@ -58,15 +70,7 @@ TYPED_TEST(NctfControllerTest, NctfVariantsAndComposition) {
   EXPECT_NEAR(d(cm.step(t<T>(3.0), T{}, t<T>(0.5))), d(cv.step(t<T>(3.0), T{}, t<T>(0.5))), tol<T>());
   auto pn = p;
   pn.use_notch = true;
-  pn.notch = {.freq_hz = 255,
-              .zeta = 1.0,
-              .sample_rate_hz = p.pi.sample_rate_hz,
-              .d_micro = 10.0,
-              .hysteresis = 0.5,
-              .require_rest = true,
-              .rest_rate = 0.5,
-              .fade_samples = 16,
-              .dwell_samples = 3};
+  pn.notch = micro_notch(255, 1.0);
   ptp::NctfController<T, 5, ptp::nctf::ContinuousMotion> with_notch;
   ASSERT_EQ(with_notch.set_params(pn), ptp::Status::ok);
   ptp::PidAntiWindup<T> pid;
@@ -84,6 +88,40 @@ TYPED_TEST(NctfControllerTest, NctfVariantsAndComposition) {
     pid.reset();
   });
   EXPECT_EQ(n, 0u);
+}
+
+// An active notch filters the PI's saturated output, and a filter overshoots: the command is
+// that filter's output saturated to the PI's limit, never beyond it. A twin notch fed the same PI
+// outputs shows the overshoot the saturation removes (its state is the controller's notch's).
+TYPED_TEST(NctfControllerTest, AnActiveNotchNeverCommandsPastThePiLimit) {
+  using T = TypeParam;
+  ptp::NctfControllerParams<5> p;
+  p.nct = small_nct();
+  p.pi = {.kp = 50.0, .ki_per_s = 0.0, .output_limit = 2.0, .sample_rate_hz = 5000.0};
+  p.use_notch = true;
+  p.notch = micro_notch(300, 0.3);
+  ptp::NctfController<T, 5, ptp::nctf::ContinuousMotion> cm;
+  ASSERT_EQ(cm.set_params(p), ptp::Status::ok);
+  ptp::ConditionalNotch<T> twin;
+  ASSERT_EQ(twin.set_params(p.notch), ptp::Status::ok);
+  const T limit = t<T>(p.pi.output_limit);
+  int over = 0, active = 0, fading = 0;
+  for (int k = 0; k < 2000; ++k) {
+    // at rest within the micro range, then out of it (the fade); the velocity a square wave
+    // that drives the PI from one limit to the other
+    const T e = t<T>(k < 1500 ? 0.5 : 20.0);
+    const T v = t<T>((k / 40) % 2 == 0 ? 1.0 : -1.0);
+    const T u = cm.step(e, T{}, v);
+    const T unbounded = twin.step(cm.pi().output(), e, T{});
+    ASSERT_EQ(u, ptp::saturate(unbounded, limit)) << "sample " << k;
+    ASSERT_LE(std::abs(d(u)), p.pi.output_limit) << "sample " << k;
+    over += std::abs(d(unbounded)) > p.pi.output_limit ? 1 : 0;
+    active += cm.notch().active() ? 1 : 0;
+    fading += cm.notch().fading() ? 1 : 0;
+  }
+  EXPECT_GT(active, 1000);
+  EXPECT_GT(fading, 5);
+  EXPECT_GT(over, 50) << "the unsaturated notch must overshoot (or the test would see nothing)";
 }
 
 // A NaN velocity makes the NCT deviation NaN, and the PI takes a NaN input as absent

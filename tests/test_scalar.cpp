@@ -181,6 +181,10 @@ void expect_halves_equal_the_plain_sum(std::mt19937& rng) {
     ASSERT_EQ((ptp::detail::dot_halves_looped<RawSum, N>(w.data(), x.data())), exact) << "taps " << N;
     ASSERT_EQ((ptp::detail::dot_halves_looped<Narrow, N>(w.data(), x.data())).raw(), plain.raw())
         << "taps " << N;
+    using Wide = ptp::Accumulator<Q>;  // and the wide register's loop: the unrolled sum's result
+    ASSERT_EQ((ptp::detail::dot_looped<Wide, N>(w.data(), x.data())).raw(),
+              (ptp::detail::dot_in<Wide>(w.data(), x.data(), std::make_index_sequence<N>{})).raw())
+        << "taps " << N;
   }
 }
 TEST(ScalarDot, HalvesEqualThePlainSum) {

@@ -206,8 +206,19 @@ class ConditionalNotch {
   template <Scalar, std::size_t, class>
   friend class NctfController;  // passes the PI's saturated output: already within safe_limit
 
-  /// step() for x within +-safe_limit<T>().
-  PTP_CLANG_INLINE [[nodiscard]] T step_bounded(T x, T e, T ref_rate) noexcept {
+  /// A filtered or fading output, saturated to +-limit when Limited (x itself is within it).
+  template <bool Limited>
+  [[nodiscard]] static constexpr T bound(T y, [[maybe_unused]] T limit) noexcept {
+    if constexpr (Limited)
+      return saturate(y, limit);
+    else
+      return y;
+  }
+  /// step() for x within +-safe_limit<T>(). Limited: the output stays within +-limit
+  /// (NctfController passes the PI's output limit, which x is already within): only the
+  /// filtered and the fading samples pay for the saturation, the common "off" sample does not.
+  template <bool Limited = false>
+  PTP_CLANG_INLINE [[nodiscard]] T step_bounded(T x, T e, T ref_rate, T limit = T{}) noexcept {
     // rest_ and on_ hold require_rest and enabled (set_params), so two compares decide; a NaN
     // rate is never at rest, a NaN error never in range
     const T ae = abs(e);
@@ -226,7 +237,7 @@ class ConditionalNotch {
       // fading out: the correction the filter made at the switch ramps down to zero
       fade_corr_ = fade_corr_ - fade_dec_;
       if (--fade_left_ == 0) return end_fade(x);
-      return x + fade_corr_;
+      return bound<Limited>(x + fade_corr_, limit);
     }
     if (!rest_ok || ae > off_) {
       active_ = false;  // off, bumpless: y - x of this sample, then fade_samples steps to zero
@@ -238,7 +249,7 @@ class ConditionalNotch {
       fade_dec_ = corr * fade_step_;
       fade_corr_ = corr - fade_dec_;
       fade_left_ = static_cast<std::uint16_t>(fade_len_ - 1);
-      return fade_left_ == 0 ? end_fade(x) : x + fade_corr_;
+      return fade_left_ == 0 ? end_fade(x) : bound<Limited>(x + fade_corr_, limit);
     }
     // transposed direct form II of eq. 6 after Tustin, whose numerator is symmetric (b2 = b0)
     // and whose b1 equals a1: y = b0 x + s1, s1' = a1 (x - y) + s2, s2' = b0 x - a2 y —
@@ -252,7 +263,7 @@ class ConditionalNotch {
     n2.mac(na2_, out);
     s1_ = n1.value();
     s2_ = n2.value();
-    return out;
+    return bound<Limited>(out, limit);  // the filter state keeps the unsaturated y
   }
   // A rest threshold no rate meets (NaN neither): the notch stays off until end_fade().
   [[nodiscard]] static constexpr T forced_off() noexcept { return scalar_traits<T>::lowest(); }

@@ -3,6 +3,7 @@
 // with the kernels a core selects for itself: two Q15 taps per instruction on the ARMv7E-M and
 // ARMv8-M DSP extension (PTP_DUAL_MAC), the narrow Q15.16 sum without a long multiply on ARMv6-M
 // (looped under -Os), and float in register blocks on a single-precision FPU (PTP_BLOCK_MOVES).
+// Under -Os (__OPTIMIZE_SIZE__) the wide fixed-point sum is a loop too: the same sum, in less flash.
 // Every kernel gives the same sum as the plain one (tests/test_scalar.cpp; on the targets,
 // probes/block_verify.cpp). Interrupt: constant time, no division.
 #pragma once
@@ -34,6 +35,13 @@ template <class A, class T, std::size_t... I>
 constexpr T dot_in(const T* w, const T* x, std::index_sequence<I...>) noexcept {
   A acc;
   (acc.mac(w[I], x[I]), ...);  // straight-line: constant offsets, no loop, no index arithmetic
+  return acc.value();
+}
+/// The same sum in a loop (-Os: N copies of a multiply-accumulate are what a size build avoids).
+template <class A, std::size_t N, class T>
+constexpr T dot_looped(const T* w, const T* x) noexcept {
+  A acc;
+  for (std::size_t i = 0; i < N; ++i) acc.mac(w[i], x[i]);
   return acc.value();
 }
 #if defined(PTP_DUAL_MAC)
@@ -169,7 +177,11 @@ template <std::size_t N, Scalar T>
 #endif
       return detail::dot_in<Narrow>(w, x, std::make_index_sequence<N>{});
     }
-    return detail::dot_in<Accumulator<T>>(w, x, std::make_index_sequence<N>{});
+#if defined(__OPTIMIZE_SIZE__)
+    return detail::dot_looped<Accumulator<T>, N>(w, x);
+#else
+    return detail::dot_in<Accumulator<T> >(w, x, std::make_index_sequence<N>{});
+#endif
   } else {
     (void)narrow;
 #if defined(PTP_BLOCK_MOVES)

@@ -107,7 +107,14 @@ constexpr std::int64_t mul_wide_halves(std::int32_t a, std::int32_t b) noexcept 
   const std::uint64_t m = mul_u32_halves(ua, ub);  // |a b| <= 2^62: no sign overflow
   return neg ? -static_cast<std::int64_t>(m) : static_cast<std::int64_t>(m);
 }
-constexpr std::int64_t mul_wide(std::int32_t a, std::int32_t b) noexcept {
+// A size build (-Os) on ARMv6-M keeps the 16 x 16 products in one place: inlined, they are
+// about 100 bytes at every multiply (Clang 14 inlines them at -Os).
+#if defined(__ARM_ARCH_6M__) && defined(__OPTIMIZE_SIZE__)
+#define PTP_DETAIL_SIZE_OUTLINE [[gnu::noinline]]
+#else
+#define PTP_DETAIL_SIZE_OUTLINE
+#endif
+PTP_DETAIL_SIZE_OUTLINE constexpr std::int64_t mul_wide(std::int32_t a, std::int32_t b) noexcept {
 #if defined(__ARM_ARCH_6M__)
   return mul_wide_halves(a, b);
 #else

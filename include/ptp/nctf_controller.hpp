@@ -167,7 +167,8 @@ class NctfController {
   [[nodiscard]] T step(T e, T ref_rate, T velocity) noexcept {
     up_ = Variant::error_rate(ref_rate, velocity) - nct_.rate(e);
     const T u = pi_.step(up_);
-    out_ = use_notch_ ? notch_.step_bounded(u, e, ref_rate) : u;  // u: saturated to +-u_s
+    // u is saturated to +-u_s; so is what an active notch makes of it (a filter overshoots)
+    out_ = use_notch_ ? notch_.template step_bounded<true>(u, e, ref_rate, pi_.output_limit()) : u;
     return out_;
   }
 

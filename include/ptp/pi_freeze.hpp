@@ -137,6 +137,8 @@ class PiFreeze {
     return out_;
   }
   [[nodiscard]] bool frozen() const noexcept { return frozen_; }
+  /// |u| limit u_s (the output never passes it).
+  [[nodiscard]] T output_limit() const noexcept { return limit_; }
   /// The integrator state: the sum of x over the unfrozen samples (integral x dt times f_s).
   [[nodiscard]] T integral() const noexcept { return integral_; }
   /// ui = KI integral(x dt), the integral part of the output.

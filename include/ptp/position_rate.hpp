@@ -9,7 +9,7 @@
 // samples per ms). A difference T cannot hold saturates and is reported (the error hook hears
 // out_of_range, saturations() counts it).
 //
-// Interrupt: step(), reset(), the accessors. set_params: thread level.
+// Interrupt: step(), reset(), the accessors, coefficients(), adopt(). set_params: thread level.
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <tuple>
 
+#include "coefficients.hpp"
 #include "params.hpp"
 #include "position.hpp"
 #include "scalar.hpp"
@@ -43,20 +44,33 @@ template <Scalar T, Units U = Units::scaled>
 class PositionRate {
  public:
   using Params = PositionRateParams;
+  /// What set_params computes (coefficients.hpp): the count-to-velocity scale.
+  struct Values {
+    CountScale<T, U> scale{};
+  };
+  using Coefficients = CoefficientSet<Values>;
 
   PositionRate() = default;
   /// Keeps the last position (no jump in the next difference).
-  /// Thread level only: validation and conversions in double.
+  /// Thread level only: validation and conversions in double. The interrupt retunes with adopt().
   constexpr Status set_params(const Params& p) noexcept {
     const ErrorInfo e = p.check();
     if (is_error(e.status)) return diag_.reject(e);
     CountScale<T, U> s;
     const Status ss = s.set_params({.units_per_count = p.rate_per_count});
     if (is_error(ss)) return diag_.reject(field_error<Params>(ss, "rate_per_count"));
-    scale_ = s;
+    k_.scale = s;
     ready_ = true;
     diag_.accept();
     return Status::ok;
+  }
+  /// This block's coefficients, for a live block's adopt() (not valid until set_params succeeded).
+  [[nodiscard]] constexpr Coefficients coefficients() const noexcept { return detail::stamp(k_, ready_); }
+  /// Switch to `c` between two samples, O(1). Keeps the last position, so the next difference is
+  /// this sample's, in the new scale (a velocity has no state to make bumpless). Status::not_ready
+  /// for a set no configured block produced (nothing changes).
+  constexpr Status adopt(const Coefficients& c) noexcept {
+    return detail::adopt_values(k_, ready_, c, "PositionRate::adopt");
   }
   [[nodiscard]] constexpr bool ready() const noexcept { return ready_; }
   [[nodiscard]] constexpr ErrorInfo last_error() const noexcept { return diag_.last_error(); }
@@ -70,7 +84,7 @@ class PositionRate {
       primed_ = true;
     }
     bool sat = false;
-    out_ = scale_.to_units(x - last_, sat);
+    out_ = k_.scale.to_units(x - last_, sat);
     last_ = x;
     if (sat) [[unlikely]] {
       ++saturations_;
@@ -82,7 +96,7 @@ class PositionRate {
   [[nodiscard]] constexpr std::uint32_t saturations() const noexcept { return saturations_; }
 
  private:
-  CountScale<T, U> scale_{};
+  Values k_{};
   Position last_{};
   T out_{};
   std::uint32_t saturations_{0};

@@ -1,20 +1,21 @@
 # SPDX-License-Identifier: MIT
-# ctest firmware.lean.m0plus: the size-lean path on ARMv6-M. The M0+ firmware built with
+# ctest firmware.lean.m0plus and firmware.lean.m0plus-clang: the size-lean path on ARMv6-M, with
+# GCC or Clang (COMPILER gcc or clang, the Release build's compiler). The M0+ firmware built with
 # CMAKE_BUILD_TYPE=MinSizeRel (the kit's -Os, and the looped MAC that -Os selects in ptp::dot)
 # against the Release (-O2) build, for P + FirIncrement<10,8> + tail + SMC:
 #   flash: fw_static_ours (the loop configured at compile time) minus fw_static_none, at most
 #          LIMIT bytes in the lean build;
-#   instructions per step: count_pfirsmc_ours (count.cmake, budget line COMPILER gcc-os), mean
+#   instructions per step: count_pfirsmc_ours (count.cmake, budget line <COMPILER>-os), mean
 #          and worst at most RATIO_X100 / 100 times the Release build's (its count, written by
 #          firmware.count.pfirsmc_ours.m0plus);
 #   and the lean image computes what the host computes (the checksum of fw_static_ours).
-# Writes RESULTS/m0plus-gcc/lean.txt (docs/benchmarks.md's lean table, docs/firmware_sizes.md):
+# Writes RESULTS/m0plus-<COMPILER>/lean.txt (docs/benchmarks.md's lean table, docs/firmware_sizes.md):
 #   lean,<O2 flash>,<O2 mean>,<O2 worst>,<lean flash>,<lean mean>,<lean worst>
 # Inputs: SRC, RELEASE_BIN, LEAN_BIN, ARM_GXX, GENERATOR, QEMU, MACHINE, COUNTER, BUDGETS,
-# RESULTS, HOST (fw_static_ours's host build), LIMIT, RATIO_X100.
+# RESULTS, HOST (fw_static_ours's host build), LIMIT, RATIO_X100, COMPILER.
 cmake_minimum_required(VERSION 3.25)
 foreach(v SRC RELEASE_BIN LEAN_BIN ARM_GXX GENERATOR QEMU MACHINE COUNTER BUDGETS RESULTS HOST LIMIT
-          RATIO_X100)
+          RATIO_X100 COMPILER)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "lean.cmake: ${v} not set")
   endif()
@@ -24,7 +25,15 @@ include(${CMAKE_CURRENT_LIST_DIR}/image_size.cmake)
 # 1. the MinSizeRel build of the four images
 set(BIN ${LEAN_BIN})
 set(CPU m0plus)
-set(TOOLCHAIN arm-none-eabi.cmake)
+if(COMPILER STREQUAL "gcc")
+  set(TOOLCHAIN arm-none-eabi.cmake)
+  set(cc_name GCC)
+elseif(COMPILER STREQUAL "clang")
+  set(TOOLCHAIN arm-clang.cmake)
+  set(cc_name Clang)
+else()
+  message(FATAL_ERROR "lean.cmake: COMPILER is gcc or clang, not '${COMPILER}'")
+endif()
 set(BUILD_TYPE MinSizeRel)
 set(TARGETS count_none count_pfirsmc_ours fw_static_none fw_static_ours)
 include(${CMAKE_CURRENT_LIST_DIR}/build.cmake)
@@ -42,7 +51,7 @@ endforeach()
 
 # 3. instructions per step: the lean build counted here, the Release build's count read back
 execute_process(COMMAND ${CMAKE_COMMAND} -DBIN=${LEAN_BIN} -DNAME=pfirsmc_ours -DCORE=m0plus
-                        -DCOMPILER=gcc-os -DMACHINE=${MACHINE} -DQEMU=${QEMU} -DCOUNTER=${COUNTER}
+                        -DCOMPILER=${COMPILER}-os -DMACHINE=${MACHINE} -DQEMU=${QEMU} -DCOUNTER=${COUNTER}
                         -DBUDGETS=${BUDGETS} -DRESULTS=${RESULTS} -P ${CMAKE_CURRENT_LIST_DIR}/count.cmake
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("${out}${err}")
@@ -61,8 +70,8 @@ function(read_count compiler out_mean out_max)
   set(${out_mean} ${mean} PARENT_SCOPE)
   set(${out_max} ${max} PARENT_SCOPE)
 endfunction()
-read_count(gcc mean_RELEASE max_RELEASE)
-read_count(gcc-os mean_LEAN max_LEAN)
+read_count(${COMPILER} mean_RELEASE max_RELEASE)
+read_count(${COMPILER}-os mean_LEAN max_LEAN)
 # ratios in hundredths, rounded up (1.301 is over 1.30), in integers: the means have one decimal
 foreach(b RELEASE LEAN)
   string(REPLACE "." "" mean_x10_${b} "${mean_${b}}")
@@ -73,9 +82,9 @@ math(EXPR max_ratio "(${max_LEAN} * 100 + ${max_RELEASE} - 1) / ${max_RELEASE}")
 # 4. the lean image computes what the host computes
 checksum_as_host(${LEAN_BIN}/fw_static_ours.elf ${MACHINE} ${QEMU} ${HOST} target_sum)
 
-file(WRITE ${RESULTS}/m0plus-gcc/lean.txt
+file(WRITE ${RESULTS}/m0plus-${COMPILER}/lean.txt
      "lean,${flash_RELEASE},${mean_RELEASE},${max_RELEASE},${flash_LEAN},${mean_LEAN},${max_LEAN}\n")
-message("P + FirIncrement<10,8> + tail + SMC on the M0+ (GCC): -O2 ${flash_RELEASE} B, "
+message("P + FirIncrement<10,8> + tail + SMC on the M0+ (${cc_name}): -O2 ${flash_RELEASE} B, "
         "${mean_RELEASE} / ${max_RELEASE} instructions per step; MinSizeRel ${flash_LEAN} B, "
         "${mean_LEAN} / ${max_LEAN} (x${mean_ratio}/100 mean, x${max_ratio}/100 worst); "
         "checksum ${target_sum} as on the host")

@@ -124,46 +124,57 @@ goal("M4F: CM-NCTF" cm_nctf m4f worst 100)
 goal("M0+ (Q15.16): CM-NCTF" cm_nctf m0plus mean 400)
 goal("M0+ (Q15.16): P + Fir<3,4> + SMC" pfirsmc_paper m0plus mean 600)
 
-# the size-lean path on the M0+ (firmware.lean.m0plus)
-set(lean_file ${RESULTS}/m0plus-gcc/lean.txt)
-if(NOT EXISTS ${lean_file})
-  message(FATAL_ERROR "no ${lean_file}: run ctest -R firmware.lean first")
-endif()
-file(STRINGS ${lean_file} lean LIMIT_COUNT 1)
-string(REPLACE "," ";" lean "${lean}")
-list(GET lean 1 o2_flash)
-list(GET lean 2 o2_mean)
-list(GET lean 3 o2_max)
-list(GET lean 4 os_flash)
-list(GET lean 5 os_mean)
-list(GET lean 6 os_max)
-string(REPLACE "." "" o2_mean_x10 "${o2_mean}")
-string(REPLACE "." "" os_mean_x10 "${os_mean}")
-math(EXPR r_mean "(${os_mean_x10} * 100 + ${o2_mean_x10} - 1) / ${o2_mean_x10}")  # rounded up
-math(EXPR r_max "(${os_max} * 100 + ${o2_max} - 1) / ${o2_max}")
-foreach(r r_mean r_max)
-  math(EXPR i "${${r}} / 100")
-  math(EXPR f "${${r}} % 100")
-  if(f LESS 10)
-    set(f "0${f}")
-  endif()
-  set(${r} "${i}.${f}")
-endforeach()
+# the size-lean path on the M0+ (firmware.lean.m0plus, firmware.lean.m0plus-clang)
+set(lean_rows "")
 set(lean_verdict "met")
-if(os_flash GREATER 2048 OR r_mean VERSION_GREATER 1.30 OR r_max VERSION_GREATER 1.30)
-  set(lean_verdict "**not met**")
-endif()
-string(APPEND md "\nThe size-lean path on the M0+ (GCC, Q15.16; `firmware.lean.m0plus`): "
+foreach(cc IN LISTS compilers)
+  set(lean_file ${RESULTS}/m0plus-${cc}/lean.txt)
+  if(NOT EXISTS ${lean_file})
+    message(FATAL_ERROR "no ${lean_file}: run ctest -R firmware.lean first")
+  endif()
+  file(STRINGS ${lean_file} lean LIMIT_COUNT 1)
+  string(REPLACE "," ";" lean "${lean}")
+  list(GET lean 1 o2_flash)
+  list(GET lean 2 o2_mean)
+  list(GET lean 3 o2_max)
+  list(GET lean 4 os_flash)
+  list(GET lean 5 os_mean)
+  list(GET lean 6 os_max)
+  string(REPLACE "." "" o2_mean_x10 "${o2_mean}")
+  string(REPLACE "." "" os_mean_x10 "${os_mean}")
+  math(EXPR r_mean "(${os_mean_x10} * 100 + ${o2_mean_x10} - 1) / ${o2_mean_x10}")  # rounded up
+  math(EXPR r_max "(${os_max} * 100 + ${o2_max} - 1) / ${o2_max}")
+  foreach(r r_mean r_max)
+    math(EXPR i "${${r}} / 100")
+    math(EXPR f "${${r}} % 100")
+    if(f LESS 10)
+      set(f "0${f}")
+    endif()
+    set(${r} "${i}.${f}")
+  endforeach()
+  if(os_flash GREATER 2048 OR r_mean VERSION_GREATER 1.30 OR r_max VERSION_GREATER 1.30)
+    set(lean_verdict "**not met**")
+  endif()
+  if(cc STREQUAL "gcc")
+    set(name GCC)
+  else()
+    set(name Clang)
+  endif()
+  string(APPEND lean_rows "| ${name} | Release (`-O2`) | ${o2_flash} | ${o2_mean} / ${o2_max} | 1 / 1 |\n"
+                          "| ${name} | MinSizeRel (`-Os`, the looped MACs) | ${os_flash} "
+                          "| ${os_mean} / ${os_max} | ${r_mean} / ${r_max} |\n")
+endforeach()
+string(APPEND md "\nThe size-lean path on the M0+ (Q15.16; `firmware.lean.m0plus`, "
+                 "`firmware.lean.m0plus-clang`): "
                  "P + FirIncrement<10,8> + tail + SMC configured at compile time "
                  "(`fw_static_ours` minus `fw_static_none`, flash bytes) and counted per step "
-                 "(`count_pfirsmc_ours`), in the Release and the MinSizeRel build. Goal: at most 2 KB "
-                 "at no more than 1.3x the -O2 instructions: ${lean_verdict}.\n\n"
-                 "| build | flash of the loop | instructions per step, mean / worst "
+                 "(`count_pfirsmc_ours`), in the Release and the MinSizeRel build of each compiler. "
+                 "Goal: at most 2 KB at no more than 1.3x the -O2 instructions, with each compiler: "
+                 "${lean_verdict}.\n\n"
+                 "| compiler | build | flash of the loop | instructions per step, mean / worst "
                  "| x of -O2, mean / worst |\n"
-                 "| --- | --- | --- | --- |\n"
-                 "| Release (`-O2`) | ${o2_flash} | ${o2_mean} / ${o2_max} | 1 / 1 |\n"
-                 "| MinSizeRel (`-Os`, the looped MAC) | ${os_flash} | ${os_mean} / ${os_max} "
-                 "| ${r_mean} / ${r_max} |\n")
+                 "| --- | --- | --- | --- | --- |\n"
+                 "${lean_rows}")
 
 # loop rates from the worst step: 168 MHz M4F, 1.25 cycles per instruction assumed, 10 % CPU
 string(APPEND md "\nHighest loop rate from the **worst** step on a 168 MHz M4F (1.25 cycles per instruction ")
