@@ -61,6 +61,9 @@
 //@ gen_poly5,yes,PathGenerator: Poly5Move (1 m, 1 nm counts)
 //@ gen_limited,yes,PathGenerator: LimitedMove (jerk-limited, 1 m)
 //@ gen_sequence,no,PathGenerator: MoveSequence (two overlapping moves)
+//@ excite_prbs,no,Excitation: PRBS (10 bits, each held 2 samples)
+//@ excite_multisine,no,Excitation: Multisine<64> (24 lines, 20-400 Hz at 1 kHz)
+//@ excite_chirp,yes,Excitation: LogChirp<256> (20-400 Hz in 2 s)
 //@ gen_sine,yes,PeriodicGenerator: Sine (0.25 m)
 //@ gen_triangle,no,PeriodicGenerator: Triangle (0.25 m)
 //
@@ -86,6 +89,7 @@
 
 #include <ptp/compile_time.hpp>
 #include <ptp/conditional_notch.hpp>
+#include <ptp/excitation.hpp>
 #include <ptp/fir.hpp>
 #include <ptp/fir_increment.hpp>
 #include <ptp/friction_feedforward.hpp>
@@ -812,6 +816,33 @@ struct k_adopt_cm_nctf : Kernel<T, In2> {
     return live.b.output();
   }
 };
+
+// --- the excitation of a frequency-response measurement --------------------------------------
+/// 20-400 Hz at 1 kHz, half a unit of command; the chirp sweeps in 2 s, the PRBS holds its bits 2 samples.
+constexpr ptp::ExcitationParams excite_params() {
+  return {.amplitude = 0.5,
+          .sample_rate_hz = 1000.0,
+          .f_min_hz = 20.0,
+          .f_max_hz = 400.0,
+          .sweep_samples = 2000,
+          .prbs_order = 10,
+          .prbs_hold_samples = 2,
+          .repeats = 0};
+}
+/// One sample of the test signal (the input is not used): configured at compile time in the count
+/// images (configure_block), so the trace does not run the tables' design in soft double.
+template <class T, class Signal>
+struct ExciteKernel : Kernel<T, In1> {
+  ptp::Excitation<T, Signal> b;
+  ptp::Status setup() { return configure_block<&excite_params>(b); }
+  PTP_KERNEL_STEP T step(const In1<T>&) { return b.step(); }
+};
+template <class T>
+struct k_excite_prbs : ExciteKernel<T, ptp::excite::Prbs> {};
+template <class T>
+struct k_excite_multisine : ExciteKernel<T, ptp::excite::Multisine<64>> {};
+template <class T>
+struct k_excite_chirp : ExciteKernel<T, ptp::excite::LogChirp<256>> {};
 
 // --- adopt() of each block on its own ---------------------------------------------------------
 /// A block's run-time retune (coefficients.hpp): each step adopts the other of two sets, the

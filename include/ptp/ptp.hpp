@@ -15,6 +15,7 @@
 #include "design/ripple_fit.hpp"
 #include "dot.hpp"
 #include "encoder_counter.hpp"
+#include "excitation.hpp"
 #include "fir.hpp"
 #include "fir_increment.hpp"
 #include "fixed.hpp"
@@ -53,11 +54,11 @@ namespace ptp {
 /// Every block's parameter struct, in the order of the parameter reference in docs/blocks.md
 /// (ptp_params prints a table each; a template struct at a representative size). Adding a block:
 /// its header above and its parameter struct here (docs/blocks.md, "Adding a block").
-using AllParams =
-    TypeList<CountScaleParams, PositionRateParams, SamplingParams, PControlParams, FirParams<7>,
-             FirIncrementParams<18>, OnePoleTailParams, FrictionFeedforwardParams,
-             RippleFeedforwardParams<64>, SlidingModeParams, IlcParams, ZeroPhaseLowpassParams,
-             SensorGuardParams, NctTableParams<256>, PiFreezeParams, ConditionalNotchParams,
-             NctfControllerParams<256>, JumpGateParams, PidAntiWindupParams, PositionLoopParams>;
+using AllParams = TypeList<CountScaleParams, PositionRateParams, SamplingParams, PControlParams, FirParams<7>,
+                           FirIncrementParams<18>, OnePoleTailParams, FrictionFeedforwardParams,
+                           RippleFeedforwardParams<64>, SlidingModeParams, IlcParams, ZeroPhaseLowpassParams,
+                           SensorGuardParams, NctTableParams<256>, PiFreezeParams, ConditionalNotchParams,
+                           NctfControllerParams<256>, JumpGateParams, PidAntiWindupParams, ExcitationParams,
+                           PositionLoopParams>;
 
 }  // namespace ptp
