@@ -380,8 +380,9 @@ class Excitation<T, excite::LogChirp<L>>
  public:
   using typename Base::Params;
   Excitation() = default;
-  /// Thread level only. `inconsistent` unless f_min < f_max < fs / 2 and the growth per sample is
-  /// below 1 (a sweep of more than one octave per sample). Restarts the sweep.
+  /// Thread level only. `inconsistent` unless f_min < f_max < fs / 2, the growth r - 1 per sample
+  /// is below 1 (less than an octave per sample) and f_min is at least one phase unit per sample.
+  /// Restarts the sweep.
   constexpr Status set_params(const Params& p) noexcept {
     ErrorInfo e = Base::check_common(p);
     if (is_ok(e.status) && !(p.f_min_hz < p.f_max_hz && p.f_max_hz < 0.5 * p.sample_rate_hz))
