@@ -42,7 +42,7 @@ target_link_libraries(ptp_soak PRIVATE ptp::ptp ptp_strict)
 
 # ptp_tune: the driver, its shared parts, and one file per subcommand (examples/tune/cmd_<name>.cpp)
 add_executable(ptp_tune tune/ptp_tune.cpp tune/command.cpp tune/cmd_nct.cpp tune/cmd_pi.cpp tune/cmd_ilc.cpp
-                        tune/cmd_fir.cpp tune/cmd_ff.cpp tune/cmd_decode.cpp)
+                        tune/cmd_fir.cpp tune/cmd_ff.cpp tune/cmd_decode.cpp tune/cmd_frf.cpp)
 target_link_libraries(ptp_tune PRIVATE ptp::ptp ptp_strict)
 target_compile_definitions(ptp_tune PRIVATE PTP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            PTP_DATA_SUBDIR="${CMAKE_INSTALL_DATADIR}/ptp")

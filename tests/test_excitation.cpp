@@ -171,6 +171,43 @@ TYPED_TEST(ExcitationTest, RefusesWhatItCannotPlayAndChangesNothing) {
   EXPECT_EQ(p.set_params({.amplitude = 0.0}), ptp::Status::invalid_parameter);
 }
 
+// The slow motion: a constant step per sample, exact in integers (a million samples add up to the
+// double product within one 2^-32 count per sample), positive or negative, zero once stopped or
+// played out; a step of 2^30 counts per sample or more is refused.
+TYPED_TEST(ExcitationTest, SlowMotionStepsTheReferenceUntilTheExcitationStops) {
+  using T = TypeParam;
+  auto x = configured<ptp::Excitation<T, ptp::excite::Prbs>>(
+      {.amplitude = 0.5,
+       .sample_rate_hz = 5000.0,
+       .prbs_order = 4,
+       .repeats = 0,
+       .motion_counts_per_s = -1612.9});                       // 2 mm/s in 1.24 nm counts
+  ptp::Position ref = ptp::Position::from_counts(2147483000);  // through the int32 wrap
+  const ptp::Position start = ref;
+  const int n = 1000000;
+  for (int k = 0; k < n; ++k) {
+    (void)x.step();
+    ref = ref + x.motion();
+  }
+  const double moved = (ref - start).to_double(), want = -1612.9 / 5000.0 * n;
+  EXPECT_NEAR(moved, want, n * 0x1p-32);
+  EXPECT_NE(moved, 0.0);
+  x.stop();
+  EXPECT_EQ(x.motion(), ptp::Displacement{});
+  auto once = configured<ptp::Excitation<T, ptp::excite::Prbs>>(
+      {.amplitude = 0.5, .prbs_order = 3, .repeats = 1, .motion_counts_per_s = 100.0});
+  EXPECT_EQ(once.motion(), ptp::Displacement::from_double(0.1));
+  for (int k = 0; k < 8; ++k) (void)once.step();  // 7 samples, then played out
+  EXPECT_TRUE(once.done());
+  EXPECT_EQ(once.motion(), ptp::Displacement{});
+  ptp::Excitation<T, ptp::excite::Prbs> bad;
+  EXPECT_EQ(bad.set_params({.amplitude = 0.5, .sample_rate_hz = 1.0, .motion_counts_per_s = 2e9}),
+            ptp::Status::invalid_parameter);  // beyond the field's range
+  EXPECT_EQ(bad.set_params({.amplitude = 0.5, .sample_rate_hz = 0.5, .motion_counts_per_s = 6e8}),
+            ptp::Status::inconsistent);  // 1.2e9 counts per sample
+  EXPECT_FALSE(bad.ready());
+}
+
 // adopt() switches to another signal between two samples and starts it from its beginning.
 TYPED_TEST(ExcitationTest, AdoptStartsTheNewSignal) {
   using T = TypeParam;

@@ -26,6 +26,8 @@
 #include <ptp/reference.hpp>
 #include <ptp/ripple_feedforward.hpp>
 #include <ptp/sim/frf.hpp>
+#include <ptp/sim/random.hpp>
+#include "../examples/common/frf_experiment.hpp"
 #include "../examples/paper1/scenario.hpp"
 #include "../examples/paper2/scenario.hpp"
 #include "../examples/tune/tune_lib.hpp"
@@ -655,6 +657,77 @@ TEST(TuneCli, DecodesALogStream) {
   EXPECT_NE(text.find("1 damaged, 1 missing, 49 rows"), std::string::npos) << text;
 }
 
+// An excitation record of paper 1's stage (its linear part, the encoder and the random force) in
+// the columns ptp_tune frf reads.
+fs::path write_stage_record(const std::string& name, double seconds) {
+  ptp::sim::LinearStageParams stage;
+  stage.substeps = 200;
+  stage.friction = {};
+  stage.friction.model = ptp::sim::FrictionModel::none;
+  stage.disturbance.cogging_amplitude = stage.disturbance.ripple = 0.0;
+  const auto rec =
+      host::stage_experiment(stage, 150.0, {.amplitude = 0.02, .prbs_order = 17, .repeats = 0}, seconds);
+  const fs::path p = tmp(name);
+  std::ofstream o(p);
+  o.precision(10);
+  o << "t_s,excitation,command,position\n";
+  for (std::size_t k = 0; k < rec.excitation.size(); ++k)
+    o << static_cast<double>(k) * 1e-3 << "," << rec.excitation[k] << "," << rec.command[k] << ","
+      << rec.position[k] << "\n";
+  return p;
+}
+
+// frf on the record: the table ptp_tune ilc reads, each trusted point within 1 dB and 5 degrees of
+// the sampled model, a report and its plot; then ilc designs from it, leaving out the points the
+// estimate does not trust.
+TEST(TuneFrf, MeasuresTheStageAndIlcDesignsFromIt) {
+  const fs::path in = write_stage_record("stage.csv", 60.0), out = tmp("frf.csv"), rep = tmp("frf.md");
+  const std::string cmd = std::string(PTP_TUNE_EXE) + " frf --in " + in.string() + " --out " + out.string() +
+                          " --report " + rep.string() +
+                          " --period 0.001 --f-min 1 --f-max 500 > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const auto t =
+      read_ok(out, {"freq_hz", "magnitude", "phase_rad", "coherence", "magnitude_error", "trusted"});
+  ASSERT_GT(t.rows(), 40u);
+  ptp::sim::LinearStageParams stage;
+  stage.substeps = 200;
+  std::size_t trusted = 0;
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    EXPECT_EQ(t.col("trusted")[i] > 0.5, t.col("coherence")[i] >= 0.9);
+    if (t.col("trusted")[i] < 0.5) continue;
+    ++trusted;
+    const auto m = ptp::sim::linear_stage_frf_sampled(stage, t.col("freq_hz")[i]);
+    EXPECT_NEAR(20.0 * std::log10(t.col("magnitude")[i] / m.magnitude), 0.0, 1.0) << t.col("freq_hz")[i];
+    EXPECT_NEAR(
+        std::remainder(t.col("phase_rad")[i] - m.phase_rad, 2.0 * 3.141592653589793) * 57.29577951308232, 0.0,
+        5.0)
+        << t.col("freq_hz")[i];
+  }
+  EXPECT_GT(trusted, t.rows() - 3);
+  std::ifstream r(rep);
+  const std::string report((std::istreambuf_iterator<char>(r)), {});
+  EXPECT_NE(report.find("Closed loop: G = S(excitation,position) / S(excitation,command)"),
+            std::string::npos);
+  EXPECT_NE(report.find(std::to_string(trusted) + " of " + std::to_string(t.rows()) + " points trusted"),
+            std::string::npos)
+      << report;
+  EXPECT_TRUE(fs::exists(rep.string() + ".csv"));
+  // the design steps read it: ilc with the P gain of the experiment (m per m/s: Kp in 1/s)
+  const fs::path hdr = tmp("ilc.hpp"), irep = tmp("ilc.md");
+  ASSERT_EQ(std::system((std::string(PTP_TUNE_EXE) + " ilc --in " + out.string() + " --out " + hdr.string() +
+                         " --report " + irep.string() + " --kp 150 > /dev/null 2>&1")
+                            .c_str()),
+            0);
+  std::ifstream ir(irep);
+  const std::string ireport((std::istreambuf_iterator<char>(ir)), {});
+  if (trusted < t.rows()) {
+    EXPECT_NE(ireport.find(std::to_string(t.rows() - trusted) + " of " + std::to_string(t.rows()) +
+                           " FRF points left out (coherence below 0.9)"),
+              std::string::npos)
+        << ireport;
+  }
+}
+
 // Issue 35's silent cases, one row each: the malformed input, the exit code it must get (2: bad
 // input, 3: a result no block would accept, never written), and the words of its message. All but
 // two rows (the 1e300 gains and the table number, refused before too) exited 0 before, ran into
@@ -758,7 +831,28 @@ TEST(TuneCli, EveryMalformedInputFailsNamingItAndWritesNothing) {
     put("step_ms.csv", ms);
     put("step_mm.csv", mm);
   }
+  {  // excitation records: one too short for 4 segments, one whose 'excitation' is not what moved it
+    std::string shortrec = "excitation,command,position\n", unrelated = shortrec;
+    ptp::sim::Random rnd(5);
+    for (int k = 0; k < 20000; ++k) {
+      const double a = rnd.gaussian(), b = rnd.gaussian();
+      if (k < 6000) shortrec += std::to_string(a) + "," + std::to_string(a) + "," + std::to_string(b) + "\n";
+      unrelated += std::to_string(a) + "," + std::to_string(b) + "," + std::to_string(b) + "\n";
+    }
+    put("frf_short.csv", shortrec);
+    put("frf_unrelated.csv", unrelated);
+  }
+  {  // a measured FRF whose 20-100 Hz points did not reach the coherence threshold
+    std::string text = "freq_hz,magnitude,phase_rad,coherence\n";
+    for (double f = 1.0; f < 450.0; f *= 1.12) {
+      const auto g = ptp::sim::linear_stage_frf(s.plant, f);
+      text += std::to_string(f) + "," + std::to_string(g.magnitude * paper1::kU / paper1::kCount) + "," +
+              std::to_string(g.phase_rad) + "," + (f > 20.0 && f < 100.0 ? "0.5" : "0.99") + "\n";
+    }
+    put("frf_hole.csv", text);
+  }
   put("twice.machine", "loop.rate_hz = 5000\nloop.rate_hz = 1000\n");
+  put("twice5k.machine", "loop.rate_hz = 5000\n");
   put("neg.machine", "loop.rate_hz = 5000\nplant.current_limit = -6\n");
   put("typo.machine", "loop.rate_hz = 5000\nplant.tabel_mass = 20\n");
   put("prefix.machine", "loop.rate_hz = 5000\nplnat.mass = 20\n");
@@ -789,6 +883,21 @@ TEST(TuneCli, EveryMalformedInputFailsNamingItAndWritesNothing) {
        "ilc --in DIR/frf_lowpass_half.csv --out OUT --kp 3.2768 --move 4000 --move-s 0.015", 3,
        "is predicted to miss the targets"},
       {"a sample period of 0", "ilc --in DIR/frf_ok.csv --out OUT --kp 1 --period 0", 2, "--period 0"},
+      {"ilc: a learning band over untrusted FRF points", "ilc --in DIR/frf_hole.csv --out OUT --kp 3.2768", 3,
+       "needs the FRF between"},
+      {"frf: no sample period", "frf --in DIR/frf_short.csv --out OUT", 2, "--period is required"},
+      {"frf: a log too short for its segments", "frf --in DIR/frf_short.csv --out OUT --period 0.001", 2,
+       "give fewer than 4 segments of 4096"},
+      {"frf: an excitation the response does not follow",
+       "frf --in DIR/frf_unrelated.csv --out OUT --period 0.001 --segment 1024", 3,
+       "no point reaches coherence"},
+      {"frf: an unknown window", "frf --in DIR/frf_unrelated.csv --out OUT --period 0.001 --window flat", 2,
+       "--window flat"},
+      {"frf: a column the log does not have",
+       "frf --in DIR/frf_unrelated.csv --out OUT --period 0.001 --output pos", 2, "missing column 'pos'"},
+      {"frf: a period that contradicts the machine",
+       "frf --in DIR/frf_unrelated.csv --out OUT --period 0.001 --machine DIR/twice5k.machine", 2,
+       "contradicts loop.rate_hz = 5000"},
       {"a table number beyond the stream", "decode --in DIR/ok.bin --out OUT --table 1e30", 2,
        "--table 1e30"},
       {"an output in a missing directory", "decode --in DIR/ok.bin --out DIR/missing/x.csv", 2,

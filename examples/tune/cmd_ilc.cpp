@@ -5,12 +5,32 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
 #include "tune_lib.hpp"
 
 namespace tune {
 namespace {
+
+/// The FRF rows to design from: all of them for a model's FRF; for a measured one (a `trusted` or a
+/// `coherence` column, as ptp_tune frf writes) those trusted at `coherence_min`.
+Table trusted_rows(const Table& in, double coherence_min, std::vector<double>& left_out) {
+  const int ci = in.index("coherence");
+  if (ci < 0) return in;
+  Table t;
+  t.names = in.names;
+  t.cols.resize(in.cols.size());
+  const auto& coh = in.cols[static_cast<std::size_t>(ci)];
+  for (std::size_t i = 0; i < in.rows(); ++i) {
+    if (!(coh[i] >= coherence_min)) {
+      left_out.push_back(in.col("freq_hz")[i]);
+      continue;
+    }
+    for (std::size_t c = 0; c < in.cols.size(); ++c) t.cols[c].push_back(in.cols[c][i]);
+  }
+  return t;
+}
 
 void header(const IlcResult& r, const IlcMove& mv, Header& h) {
   if (!r.has_choice) {
@@ -95,9 +115,16 @@ void run(Run& run) {
     mv.warm_cycles = static_cast<unsigned>(o.whole("warm-cycles", 40, 0, 1000));
   }
   const double period = o.ranged("period", 1e-3, 1e-6, 1.0);
+  // a measured FRF (ptp_tune frf) says which points to trust: the others are left out here
+  const double coherence_min = o.ranged("coherence", 0.9, 0.01, 0.999);
+  std::vector<double> left_out;  // their frequencies
+  const Table t = trusted_rows(run.table, coherence_min, left_out);
+  if (!left_out.empty())
+    run.out.report += std::to_string(left_out.size()) + " of " + std::to_string(run.table.rows()) +
+                      " FRF points left out (coherence below " + fmt_g(coherence_min) +
+                      "): " + join(left_out) + " Hz.\n\n";
   // the FRF must be one the design can use: positive magnitudes, frequencies below Nyquist,
   // enough points over the band (the design's band is checked against its end below)
-  const Table& t = run.table;
   const auto& fq = t.col("freq_hz");
   const auto& mag = t.col("magnitude");
   double f_lo = 0.0, f_hi = 0.0;
@@ -132,6 +159,27 @@ void run(Run& run) {
                   "the FRF up to the band",
                   band, f_hi);
     throw Stop{2, run.in + b};
+  }
+  // a design whose learning band covers points left out for their coherence interpolates there: a
+  // hole wider than a third of an octave inside the band is refused, a narrower one said
+  if (const double band = r.has_choice ? r.choice.cutoff_hz : r.best.band9; !left_out.empty()) {
+    const auto& fq2 = t.col("freq_hz");
+    double widest = 1.0, from = 0.0, to = 0.0;
+    for (std::size_t i = 1; i < fq2.size() && fq2[i - 1] < band; ++i)
+      if (fq2[i] / fq2[i - 1] > widest) widest = fq2[i] / fq2[i - 1], from = fq2[i - 1], to = fq2[i];
+    std::size_t inside = 0;
+    for (double f : left_out) inside += f < band ? 1u : 0u;
+    if (inside > 0 && widest > 1.26) {
+      std::snprintf(b, sizeof b,
+                    ": the design's learning band (up to %g Hz) needs the FRF between %g and %g Hz, where no "
+                    "point reaches coherence %g: nothing written. Measure again there (more amplitude, a "
+                    "longer log, a slow motion against friction)",
+                    band, from, to, coherence_min);
+      throw Stop{3, run.in + b};
+    }
+    if (inside > 0)
+      run.out.report += "The learning band (up to " + fmt(band) + " Hz) holds " + std::to_string(inside) +
+                        " point(s) left out; the design interpolates between their trusted neighbours.\n\n";
   }
   if (r.has_choice && r.choice.status == ptp::Status::warn_targets_missed) {  // its own verdict
     std::snprintf(b, sizeof b,
@@ -168,9 +216,11 @@ const Command& ilc_command() {
       "  --move-tol E (1 % of D)  --settle-tol E (0.25 % of D, from 3 ms after the move)\n"
       "  --warm-cycles N (40)  the warm start kIlcWarmStart: what the design learns in N cycles on the "
       "FRF's\n"
-      "                model (ptp::design::ilc_model_learned, for Ilc::preload); 0: none",
+      "                model (ptp::design::ilc_model_learned, for Ilc::preload); 0: none\n"
+      "  --coherence G (0.9)  a measured FRF (ptp_tune frf, a coherence column): points below G are left "
+      "out",
       {"kp", "period", "max-tau", "move", "move-s", "pre-roll-s", "pre-roll", "cycle-s", "move-tol",
-       "settle-tol", "warm-cycles"},
+       "settle-tol", "warm-cycles", "coherence"},
       {"freq_hz", "magnitude", "phase_rad"},
       run};
   return c;

@@ -55,7 +55,7 @@ struct Output {
   explicit Output(const std::string& title) : header(title) {}
   Header header;
   std::string report, plot;
-  std::string text;  // when not empty: written to --out as it is (decode's CSV), no header
+  std::string text;  // when not empty: written to --out as it is (decode's CSV, frf's table), no header
 };
 
 /// One run: its options, the machine, the --in table (read with the command's columns) and output.
@@ -83,6 +83,7 @@ const Command& ilc_command();
 const Command& fir_command();
 const Command& decode_command();
 const Command& ff_command();
+const Command& frf_command();
 
 /// "%.10g": the figures of reports and CSV files.
 std::string fmt(double v);

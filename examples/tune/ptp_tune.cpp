@@ -38,7 +38,8 @@ namespace {
 
 // The table of subcommands, in the order the usage line names them.
 const tune::Command* const kCommands[] = {&tune::nct_command(), &tune::pi_command(),     &tune::ilc_command(),
-                                          &tune::fir_command(), &tune::decode_command(), &tune::ff_command()};
+                                          &tune::fir_command(), &tune::decode_command(), &tune::ff_command(),
+                                          &tune::frf_command()};
 
 int usage(const tune::Command* c, int rc) {
   FILE* to = rc == 0 ? stdout : stderr;
@@ -84,7 +85,11 @@ void write_all(const tune::Output& o, const std::string& out, const std::string&
     if (!p.empty() && !parent.empty() && !std::filesystem::is_directory(parent, ec))
       throw tune::Stop{2, p + ": cannot write (no directory " + parent.string() + "): nothing written"};
   }
-  if (std::string err; !o.header.write(out, err)) throw tune::Stop{2, err};
+  if (o.text.empty()) {
+    if (std::string err; !o.header.write(out, err)) throw tune::Stop{2, err};
+  } else {  // decode's CSV, frf's table: the text as it is, no header
+    write_text(out, o.text);
+  }
   std::printf("wrote %s\n", out.c_str());
   if (report_path.empty()) return;
   write_text(report_path, o.report);
@@ -144,15 +149,10 @@ int run(const tune::Command& cmd, tune::Options& opt) {
   if (std::string err; !cmd.columns.empty() && !tune::read_csv(in, cmd.columns, t, err))
     throw tune::Stop{2, err};
   tune::Output o(std::string(cmd.name) + " from " + std::filesystem::path(in).filename().string());
-  o.report = std::string("# ptp_tune ") + cmd.name + "\n\nInput: `" + in + "` (" + std::to_string(t.rows()) +
-             " rows).\n\n";
+  o.report = std::string("# ptp_tune ") + cmd.name + "\n\nInput: `" + in + "`" +
+             (cmd.columns.empty() ? std::string() : " (" + std::to_string(t.rows()) + " rows)") + ".\n\n";
   tune::Run r{in, opt, machine, t, o};
   cmd.run(r);
-  if (!o.text.empty()) {  // decode: the text as it is
-    write_text(out, o.text);
-    std::printf("wrote %s\n", out.c_str());
-    return 0;
-  }
   if (const std::string bad = o.header.non_finite(); !bad.empty())  // no header that would not compile
     throw tune::Stop{3, "the result is not finite (" + bad + "): nothing written"};
   write_all(o, out, opt.str("report"));

@@ -16,6 +16,11 @@
 // true; repeats = 0 plays until stop(). |output| <= amplitude always (the tables are saturated to
 // it when they are built). stop() silences it from the next sample on, as a fault must.
 //
+// Slow motion (motion_counts_per_s): friction sticks an axis that only dithers about one point, and
+// its response at low frequencies is then the friction's, not the machine's. motion() is a constant
+// step per sample for the reference, so the axis slides through the measurement; it stops with the
+// excitation. Detrend the record linearly (design::Detrend::linear) before estimating the FRF.
+//
 // Integer state only in the interrupt: the PRBS is a Galois LFSR, the chirp a 32-bit phase
 // accumulator whose increment grows by an exact 32 x 32 -> 64 product per sample, read from a
 // sine table of L points with linear interpolation. The tables are computed by set_params (double
@@ -36,6 +41,7 @@
 #include "detail/cx_math.hpp"
 #include "detail/wide_int.hpp"
 #include "params.hpp"
+#include "position.hpp"
 #include "scalar.hpp"
 #include "status.hpp"
 
@@ -52,6 +58,7 @@ struct ExcitationParams {
   std::uint16_t prbs_order{10};        ///< PRBS: register bits n, period 2^n - 1 bits
   std::uint16_t prbs_hold_samples{1};  ///< PRBS: samples per bit
   std::uint32_t repeats{1};            ///< periods or sweeps to play; 0 = until stop()
+  double motion_counts_per_s{0.0};     ///< the slow motion under the excitation; 0 = none
 
   [[nodiscard]] constexpr bool operator==(const ExcitationParams&) const noexcept = default;
 
@@ -75,7 +82,11 @@ struct ExcitationParams {
             .at_least(2)
             .at_most(24),
         field("prbs_hold_samples", &P::prbs_hold_samples, "samples", "PRBS: samples per bit").at_least(1),
-        field("repeats", &P::repeats, "", "periods (sweeps) to play, then 0; 0 = until stop()")};
+        field("repeats", &P::repeats, "", "periods (sweeps) to play, then 0; 0 = until stop()"),
+        field("motion_counts_per_s", &P::motion_counts_per_s, "counts/s",
+              "slow motion under the excitation (motion()); 0 = none")
+            .at_least(-1e9)
+            .at_most(1e9)};
   }
   [[nodiscard]] constexpr ErrorInfo check() const noexcept { return check_fields(*this); }
   [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
@@ -173,6 +184,12 @@ class ExcitationCommon {
   /// Stopped or played out: the output is 0.
   [[nodiscard]] constexpr bool done() const noexcept { return stopped_; }
   [[nodiscard]] constexpr T output() const noexcept { return out_; }
+  /// The slow motion's step for this sample, to add to the reference (`ref = ref + ex.motion()`):
+  /// motion_counts_per_s / sample_rate_hz in counts with a 32-bit fraction, exact in integers. Zero
+  /// once done(): a stop() halts the motion with the excitation. Interrupt.
+  [[nodiscard]] constexpr Displacement motion() const noexcept {
+    return ready_ && !stopped_ ? Displacement::from_raw(k_.motion) : Displacement{};
+  }
 
  protected:
   /// set_params' checks that every signal makes.
@@ -180,7 +197,15 @@ class ExcitationCommon {
     ErrorInfo e = p.check();
     if (is_ok(e.status))
       e = check_representable<T, Params>(std::array<Converted, 1>{{{"amplitude", p.amplitude}}});
+    // a motion step of 2^30 counts per sample or more is no slow motion (and would near the wrap)
+    if (is_ok(e.status) && !((p.motion_counts_per_s < 0.0 ? -p.motion_counts_per_s : p.motion_counts_per_s) <
+                             1073741824.0 * p.sample_rate_hz))
+      e = field_error<Params>(Status::inconsistent, "motion_counts_per_s");
     return e;
+  }
+  /// set_params' common values: the motion step in 2^-32 counts.
+  static constexpr void take_common(const Params& p, Values& k) noexcept {
+    k.motion = Displacement::from_double(p.motion_counts_per_s / p.sample_rate_hz).raw();
   }
   /// The end of a successful set_params: ready, and the signal from its beginning.
   constexpr Status accept(Status s) noexcept {
@@ -225,12 +250,14 @@ struct PrbsValues {
   std::uint32_t mask{0}, start{1}, period{1};  ///< feedback mask, first state, bits per period
   std::uint32_t repeats{0};
   std::uint16_t hold{1};
+  std::int64_t motion{0};  ///< the slow motion per sample, 2^-32 counts
 };
 template <Scalar T, std::size_t L>
 struct MultisineValues {
   std::array<T, L> table{};
   std::uint32_t repeats{0};
   std::uint16_t first{0}, lines{0};  ///< the harmonics k f_s / L excited: first .. first + lines - 1
+  std::int64_t motion{0};            ///< the slow motion per sample, 2^-32 counts
 };
 template <Scalar T, std::size_t L>
 struct LogChirpValues {
@@ -238,6 +265,7 @@ struct LogChirpValues {
   std::uint32_t inc0{0};        ///< phase increment at f_min, 2^32 per turn
   std::uint32_t growth{0};      ///< (r - 1) 2^32: inc += inc growth / 2^32 per sample
   std::uint32_t sweep{2}, repeats{0};
+  std::int64_t motion{0};  ///< the slow motion per sample, 2^-32 counts
 };
 }  // namespace detail
 
@@ -263,6 +291,7 @@ class Excitation<T, excite::Prbs>
     this->k_.period = (std::uint32_t{1} << p.prbs_order) - 1u;
     this->k_.repeats = p.repeats;
     this->k_.hold = p.prbs_hold_samples;
+    Base::take_common(p, this->k_);
     return this->accept(e.status);
   }
   /// From the start of the sequence; a stop() is undone.
@@ -344,6 +373,7 @@ class Excitation<T, excite::Multisine<L>>
     this->k_.repeats = p.repeats;
     this->k_.first = static_cast<std::uint16_t>(k0);
     this->k_.lines = static_cast<std::uint16_t>(k1 - k0 + 1);
+    Base::take_common(p, this->k_);
     return this->accept(e.status);
   }
   /// From the start of the period; a stop() is undone.
@@ -404,6 +434,7 @@ class Excitation<T, excite::LogChirp<L>>
     this->k_.growth = static_cast<std::uint32_t>(r1 * turn + 0.5);  // NOLINT(bugprone-incorrect-roundings)
     this->k_.sweep = p.sweep_samples;
     this->k_.repeats = p.repeats;
+    Base::take_common(p, this->k_);
     return this->accept(e.status);
   }
   /// From the start of the sweep; a stop() is undone.

@@ -6,6 +6,13 @@
 //   H(s) = 1 / (1 + s / (2 pi f_lp)),  ZOH(s) = (1 - e^{-sT}) / (s T)
 // Friction, cogging and the force limit are left out (they are not linear). Valid below the
 // Nyquist frequency; a measured FRF can replace it point for point.
+//
+// linear_stage_frf treats the ZOH as a continuous filter, which is close to the sampled loop
+// far below Nyquist only (-0.8 dB at 317 Hz, -6 dB at 447 Hz on the defaults). The *_sampled
+// functions give the exact response of the sampled loop from the command u[k] to the reading
+// y[k] that a measured FRF estimates: the aliases of the held command summed,
+//   G(e^{jwT}) = (1 - e^{-jwT}) e^{-jwdT} sum_n P(j w_n) / (j w_n T),  w_n = w + n 2 pi / T
+// (P: the plant without hold and delay), to a relative 1e-5 with 400 aliases each side.
 #pragma once
 
 #include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -13,6 +20,7 @@
 #include <complex>
 
 #include "../design/ilc_design.hpp"
+#include "ball_screw.hpp"
 #include "linear_stage.hpp"
 
 namespace ptp::sim {
@@ -27,6 +35,55 @@ namespace ptp::sim {
   const C zoh = w > 0.0 ? (1.0 - std::exp(-s * p.period)) / (s * p.period) : C(1.0);
   const C g = vel / s * delay * zoh;
   return {freq_hz, std::abs(g), std::arg(g)};
+}
+
+namespace detail {
+/// The sampled loop's response at f for a plant `plant(s)` held over `period` and delayed by
+/// `delay` samples.
+template <class Plant>
+[[nodiscard]] design::FrfPoint sampled_frf(Plant plant, double period, int delay, double freq_hz) noexcept {
+  using C = std::complex<double>;
+  const double ws = 6.283185307179586 / period, w = 6.283185307179586 * freq_hz;
+  C sum{};
+  for (int n = -400; n <= 400; ++n) {
+    const C s(0.0, w + n * ws);
+    sum += plant(s) / (s * period);
+  }
+  const C z1 = std::polar(1.0, -w * period);
+  const C g = sum * (1.0 - z1) * std::polar(1.0, -w * period * delay);
+  return {freq_hz, std::abs(g), std::arg(g)};
+}
+}  // namespace detail
+
+/// The sampled loop's FRF of the paper 1 stage: velocity command u[k] -> encoder reading y[k].
+/// 0 < freq_hz < 1 / (2 period).
+[[nodiscard]] inline design::FrfPoint linear_stage_frf_sampled(const LinearStageParams& p,
+                                                               double freq_hz) noexcept {
+  using C = std::complex<double>;
+  return detail::sampled_frf(
+      [&p](C s) {
+        const C h = p.lowpass_hz > 0.0 ? 1.0 / (1.0 + s / (6.283185307179586 * p.lowpass_hz)) : C(1.0);
+        return p.kv * (s + p.kvi) / (p.mass * s * s + p.damping * s + p.kv * (s + p.kvi) * h) / s;
+      },
+      p.period, p.delay_samples, freq_hz);
+}
+
+/// The sampled loop's FRF of the paper 2 ball screw, linearised with the motor sliding (the
+/// friction adds no stiffness, as BallScrewParams::nut_mode_hz): current command i[k] -> table
+/// position y[k] [m/A]. With q = r theta, J_r = J / r^2, k(s) = Kn + Cn s:
+///   X / I = (Km / r) k / ((J_r s^2 + (Csd / r^2) s + k)(M s^2 + k) - k^2)
+/// The current limit is left out.
+[[nodiscard]] inline design::FrfPoint ball_screw_frf_sampled(const BallScrewParams& p,
+                                                             double freq_hz) noexcept {
+  using C = std::complex<double>;
+  const double r = p.screw_radius();
+  return detail::sampled_frf(
+      [&p, r](C s) {
+        const C k = p.stiffness + p.nut_damping * s;
+        const C motor = p.inertia / (r * r) * s * s + p.motor_viscous / (r * r) * s + k;
+        return p.torque_constant / r * k / (motor * (p.table_mass * s * s + k) - k * k);
+      },
+      p.period, p.delay_samples, freq_hz);
 }
 
 }  // namespace ptp::sim
