@@ -78,6 +78,43 @@ Metrics worst_case(const paper1::Setup& s, const std::vector<double>& c, const M
   return w;
 }
 
+// The ILC designed from an FRF measured on the simulated stage (an excitation with the P loop
+// closed and a slow motion, design::estimate_frf) meets the paper's targets by the same cycle
+// (+-1) as the design from the stage's model, cold and warm-started.
+TEST(Paper1IlcDesign, FromAMeasuredFrfAsFromTheModel) {
+  paper1::Setup s;
+  s.seeds = 1;
+  const auto measured = measured_stage_frf(s, 60.0);
+  ASSERT_GT(measured.size(), 20u);
+  std::printf("measured: %zu trusted points, %g-%g Hz\n", measured.size(), measured.front().freq_hz,
+              measured.back().freq_hz);
+  const auto from_model = design_ilc(s, stage_frf(s.plant));
+  const auto from_measured = design_ilc(s, measured);
+  ASSERT_EQ(from_model.status, ptp::Status::ok);
+  ASSERT_EQ(from_measured.status, ptp::Status::ok);
+  int first[2][2] = {};  // [model, measured][cold, warm]
+  for (int m = 0; m < 2; ++m)
+    for (int warm = 0; warm < 2; ++warm) {
+      paper1::Setup r = s;
+      r.measured_frf_s = m == 1 ? 60.0 : 0.0;
+      apply(r, m == 1 ? from_measured : from_model);
+      r.ilc_warm_cycles = warm == 1 ? 40u : 0u;
+      r.ilc_cycles = 15;
+      first[m][warm] = first_meeting(run_ilc<double>(r).cycles);
+    }
+  for (int warm = 0; warm < 2; ++warm) {
+    ASSERT_GT(first[0][warm], 0) << warm;
+    ASSERT_GT(first[1][warm], 0) << warm;
+    EXPECT_LE(std::abs(first[1][warm] - first[0][warm]), 1)
+        << (warm ? "warm" : "cold") << ": model " << first[0][warm] << ", measured " << first[1][warm];
+  }
+  std::printf(
+      "model: k/Kp %g tau %zu band %g Hz, cycle %d cold / %d warm; measured: k/Kp %g tau %zu band %g Hz, "
+      "cycle %d cold / %d warm\n",
+      from_model.k_ratio, from_model.tau_samples, from_model.cutoff_hz, first[0][0], first[0][1],
+      from_measured.k_ratio, from_measured.tau_samples, from_measured.cutoff_hz, first[1][0], first[1][1]);
+}
+
 // The ILC designed from the stage's FRF (choose_ilc): it predicts the P-only error the
 // simulation measures and leads the heavier (more lagging) table of issue 16 (mass x1.5) more.
 // Its growth bound is what keeps learning converged over hundreds of cycles: with |F| allowed

@@ -53,13 +53,15 @@ tune::Table read_ok(const fs::path& p, const std::vector<std::string>& req) {
   return t;
 }
 
-// An open-loop record of the X ball screw: 2 A for 150 ms, then the drive cut.
-fs::path write_step_record() {
-  const fs::path p = tmp("step.csv");
+// An open-loop record of the X ball screw (or another): 2 A for 150 ms, then the drive cut.
+fs::path write_step_record(
+    const ptp::sim::BallScrewParams& screw = paper2::axis_params(true, paper2::Friction::lugre),
+    const std::string& name = "step.csv") {
+  const fs::path p = tmp(name);
   std::ofstream o(p);
   o << "t_s,current_A,position_um,motor_um\n";
   ptp::sim::BallScrew b;
-  (void)b.set_params(paper2::axis_params(true, paper2::Friction::lugre));
+  EXPECT_EQ(b.set_params(screw), ptp::Status::ok);
   for (int k = 0; k < 5000; ++k) {
     const double i = (k >= 10 && k < 760) ? 2.0 : 0.0;
     char line[160];
@@ -69,6 +71,61 @@ fs::path write_step_record() {
     (void)b.step(i);
   }
   return p;
+}
+
+// On the softer nut (stiffness x0.1: an 80 Hz mode, damping 0.13) the step's deflection shows no
+// mode, so step IV gives no notch; with the FRF measured on the axis (ptp_tune frf on a PD loop's
+// excitation log with a slow motion) the notch is its resonance, within 3 % of the true mode.
+TEST(TuneNct, TheNotchFromAMeasuredFrfWhereTheStepSeesNone) {
+  auto screw = paper2::axis_params(true, paper2::Friction::lugre);
+  screw.stiffness *= 0.1;
+  const fs::path step = write_step_record(screw, "soft_step.csv");
+  const auto plain = tune::tune_nct(read_ok(step, {"t_s", "current_A", "position_um"}), 50.0);
+  ASSERT_TRUE(plain.error.empty()) << plain.error;
+  EXPECT_FALSE(plain.mode_error.empty() && plain.notch_hz > 0.0 &&
+               std::fabs(plain.notch_hz / screw.nut_mode_hz() - 1.0) < 0.03)
+      << "step IV found the mode itself (" << plain.notch_hz
+      << " Hz): this test needs a stage where it does not";
+  const auto rec = host::screw_experiment(screw, 13000.0, 300.0,
+                                          {.amplitude = 0.2,
+                                           .sample_rate_hz = 5000.0,
+                                           .prbs_order = 17,
+                                           .repeats = 0,
+                                           .motion_counts_per_s = 0.002 / 1.24e-9},
+                                          20.0);
+  const fs::path log = tmp("soft_frf_log.csv"), frf = tmp("soft_frf.csv"), hdr = tmp("soft_nct.hpp"),
+                 err = tmp("e.txt");
+  {
+    std::ofstream o(log);
+    o.precision(10);
+    o << "excitation,command,position\n";
+    for (std::size_t k = 0; k < rec.excitation.size(); ++k)
+      o << rec.excitation[k] << "," << rec.command[k] << "," << rec.position[k] * 1e6 << "\n";
+  }
+  fs::remove(hdr);  // a run before this one left it
+  const std::string tune = std::string(PTP_TUNE_EXE);
+  ASSERT_EQ(std::system((tune + " frf --in " + log.string() + " --out " + frf.string() +
+                         " --period 0.0002 --segment 8192 --skip-s 1 --f-min 20 --f-max 2000 --per-decade 100"
+                         " > /dev/null 2>&1")
+                            .c_str()),
+            0);
+  // the notch from the FRF needs the micro-dynamic range given (the step has no swing to size it)
+  const std::string nct =
+      tune + " nct --in " + step.string() + " --out " + hdr.string() + " --frf " + frf.string();
+  const int without = std::system((nct + " > /dev/null 2> " + err.string()).c_str());
+  EXPECT_EQ(WEXITSTATUS(without), 2);
+  EXPECT_FALSE(fs::exists(hdr));
+  ASSERT_EQ(std::system((nct + " --d-micro-um 0.5 > /dev/null 2>&1").c_str()), 0);
+  std::ifstream h(hdr);
+  const std::string text((std::istreambuf_iterator<char>(h)), {});
+  const auto at = text.find("kNotchHz = ");
+  ASSERT_NE(at, std::string::npos) << text;
+  const double notch = std::atof(text.c_str() + at + 11);
+  EXPECT_NEAR(notch / screw.nut_mode_hz(), 1.0, 0.03) << notch << " Hz against " << screw.nut_mode_hz();
+  EXPECT_NE(text.find("the measured FRF's resonance"), std::string::npos);
+  EXPECT_NE(text.find("kDMicroUm = 0.5"), std::string::npos) << text;
+  std::printf("soft nut: step IV %g Hz (%s), the measured FRF's %g Hz, true %g Hz\n", plain.notch_hz,
+              plain.mode_error.c_str(), notch, screw.nut_mode_hz());
 }
 
 TEST(TuneNct, RecoversTheNctKAndTheNutMode) {

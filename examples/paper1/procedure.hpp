@@ -117,7 +117,7 @@ inline SweepRow sweep_one(const Setup& nominal, const Variant& v) {
     row.first_fixed = first_meeting(run_ilc<double>(fixed).cycles);
   }
   if (s.ilc_warm_cycles == 0) s.ilc_warm_cycles = kSweepWarmCycles;  // the procedure warm-starts the ILC
-  const auto frf = stage_frf(s.plant);
+  const auto frf = design_frf(s);
   const auto key = [](const SweepRow& r) { return std::pair{r.fails.size(), check_score(r.cases).second}; };
   std::optional<SweepRow> best;
   for (const double kp : {s.kp, kKpLowered * s.kp}) {

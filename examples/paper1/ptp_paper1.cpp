@@ -267,14 +267,18 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
                                          {"friction x1.5", 1, 1.5},
                                          {"friction x2", 1, 2},
                                          {"loop 2 kHz", 1, 1, 2000.0}};
+  const std::string frf = s.measured_frf_s > 0.0 ? "FRF measured on it (an excitation of " +
+                                                       std::to_string(std::lround(s.measured_frf_s)) +
+                                                       " s, design::estimate_frf)"
+                                                 : std::string("FRF");
   std::printf(
-      "ptp_paper1 --sweep: the ILC designed from each variant's FRF (choose_ilc), warm-started from it, "
+      "ptp_paper1 --sweep: the ILC designed from each variant's %s (choose_ilc), warm-started from it, "
       "learned 40 "
       "cycles,\n  our FIR and friction term fitted to it, the ripple table fitted on the base move learned "
       "at %d places over the %.0f mm "
       "pitch, P + "
       "FIR + SMC\n  on the base move and cases 1-3b (%d noise seed(s), worst reported)\n",
-      s.ripple_places, s.ripple_pitch_m * 1e3, s.seeds);
+      frf.c_str(), s.ripple_places, s.ripple_pitch_m * 1e3, s.seeds);
   std::vector<SweepRow> rows;
   const auto secs = host::run_with_progress(
       variants.size(),

@@ -12,6 +12,7 @@
 
 #include <ptp/design/feedforward_rows.hpp>
 #include <ptp/design/fir_fit.hpp>
+#include <ptp/design/frf_estimate.hpp>
 #include <ptp/design/ilc_design.hpp>
 #include <ptp/design/ripple_fit.hpp>
 #include <ptp/fir.hpp>
@@ -41,6 +42,7 @@
 #include <utility>
 #include <vector>
 #include "../common/checked.hpp"
+#include "../common/frf_experiment.hpp"
 
 namespace paper1 {
 
@@ -70,6 +72,9 @@ struct Setup {
   // the ILC's warm start (Ilc::preload): what design::ilc_model_learned predicts it learns in this
   // many cycles on the stage's FRF (its linear model); 0 = a cold start, v^ = 0 (the paper's)
   unsigned ilc_warm_cycles{0};
+  // the FRF the ILC's design and warm start come from: 0, the stage's linear model (stage_frf);
+  // > 0, an excitation experiment of this many seconds on the simulated stage (measured_stage_frf)
+  double measured_frf_s{0.0};
   int ilc_cycles{40};
   double pre_roll_s{0.020};  // before the move starts (>= max(n2, tau) samples)
   double cycle_s{0.160};     // the ILC cycle: pre-roll + move + rest
@@ -327,6 +332,39 @@ inline std::vector<ptp::design::FrfPoint> stage_frf(const ptp::sim::LinearStageP
   }
   return frf;
 }
+/// What an excitation experiment measures on the simulated stage, as `ptp_tune frf` does on the
+/// machine: the P loop closed with Kp, a PRBS of 0.005 m/s (order 17) added to its output and a
+/// 10 mm/s slow motion (so friction slides, not sticks) for `seconds`, estimated by
+/// design::estimate_frf (4096-sample Hann segments, linearly detrended) at 20 points per decade
+/// from 1 Hz to 0.45 fs. Only the trusted points (coherence >= 0.9), in controller units.
+inline std::vector<ptp::design::FrfPoint> measured_stage_frf(const Setup& s, double seconds) {
+  const double rate = 1.0 / s.period_s();
+  const auto rec = host::stage_experiment(s.plant, s.kp,
+                                          {.amplitude = 0.005,
+                                           .sample_rate_hz = rate,
+                                           .prbs_order = 17,
+                                           .repeats = 0,
+                                           .motion_counts_per_s = 0.010 / kCount},
+                                          seconds);
+  const ptp::design::FrfEstimateParams p{.sample_rate_hz = rate,
+                                         .segment_samples = 4096,
+                                         .detrend = ptp::design::Detrend::linear,
+                                         .skip_samples = static_cast<std::size_t>(rate)};
+  std::vector<double> f(400);
+  f.resize(ptp::design::frf_frequencies(p, 1.0, 0.45 * rate, 20.0, f));
+  std::vector<ptp::design::FrfEstimate> pts(f.size());
+  for (std::size_t i = 0; i < f.size(); ++i) pts[i].freq_hz = f[i];
+  std::vector<ptp::design::FrfPoint> out;
+  if (!ptp::is_usable(ptp::design::estimate_frf(rec.excitation, rec.command, rec.position, p, pts).status))
+    return out;
+  for (const auto& q : pts)
+    if (q.trusted) out.push_back({q.freq_hz, q.magnitude * kU / kCount, q.phase_rad});
+  return out;
+}
+/// The FRF the setup designs from (Setup::measured_frf_s).
+inline std::vector<ptp::design::FrfPoint> design_frf(const Setup& s) {
+  return s.measured_frf_s > 0.0 ? measured_stage_frf(s, s.measured_frf_s) : stage_frf(s.plant);
+}
 /// k, tau and the band for this stage and the base move, predicted from the FRF: the paper's
 /// targets in counts (20 um during the move, 5 um from 3 ms after its end), scored at cycle 10.
 inline ptp::design::IlcChoice design_ilc(const Setup& s, const std::vector<ptp::design::FrfPoint>& frf,
@@ -349,7 +387,7 @@ inline ptp::Status ilc_warm_start(const Setup& s, std::array<double, kIlcCapacit
   const ptp::Poly5Move move{s.pre_roll_s, s.distance, s.duration};
   const std::size_t n = std::min(s.cycle(), kIlcCapacity);
   for (std::size_t k = 0; k < n; ++k) r[k] = move.at(static_cast<double>(k) * T).x / kCount;
-  const auto frf = stage_frf(s.plant);
+  const auto frf = design_frf(s);
   const ptp::design::IlcChoice design{.status = ptp::Status::ok,
                                       .k = s.ilc_k_ratio * s.kp_units(),
                                       .k_ratio = s.ilc_k_ratio,

@@ -88,6 +88,7 @@ inline bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
       ps.get("plant.encoder_um", enc_um, err) && ps.get("ctrl.kp", s.kp, err) &&
       ps.get("ilc.k_ratio", s.ilc_k_ratio, err) && ps.get_int("ilc.cycles", s.ilc_cycles, err) &&
       ps.get_int("ilc.sections", s.ilc_sections, err) && ps.get_int("ilc.warm_cycles", warm, err) &&
+      ps.get("ilc.measured_frf_s", s.measured_frf_s, err) &&
       host::FieldKeys<ptp::IlcParams>("ilc", {"k", "sample_rate_hz", "cycle_samples"})
           .read_into(ps, s.ilc, err) &&
       host::FieldKeys<ptp::SlidingModeParams>("smc").read_into(ps, s.smc, err) &&
@@ -103,6 +104,13 @@ inline bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
     return false;
   }
   s.ilc_warm_cycles = static_cast<unsigned>(warm);
+  if (!(s.measured_frf_s == 0.0 || (s.measured_frf_s >= 20.0 && s.measured_frf_s <= 600.0))) {
+    err =
+        ps.where("ilc.measured_frf_s") +
+        ": ilc.measured_frf_s must be 0 (the model's FRF) or 20-600 s (a measured one: at 1 kHz, 20 s gives "
+        "the 4 segments of 4096 samples the estimate needs)";
+    return false;
+  }
   s.friction_move_m = fr_mm * 1e-3;
   s.friction_move_s = fr_ms * 1e-3;
   s.friction_band_m_s = fr_band * 1e-3;

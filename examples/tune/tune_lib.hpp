@@ -42,6 +42,7 @@ struct NctResult {
   ptp::NctTableParams<kNctPoints> nct{};
   double K{0}, alpha_fit{0}, top_speed{0}, notch_hz{0}, d_micro_um{0}, period_ms{0};
   ptp::design::ModeEstimate mode{};  // step IV (notch_hz = 0: no mode in the step)
+  bool notch_from_frf{false};        // notch_hz is a measured FRF's resonance (ptp_tune nct --frf)
   std::string mode_method;
   std::string error;       // the record cannot be used
   std::string mode_error;  // step IV failed: a mode it could not estimate, or estimates that disagree

@@ -237,10 +237,11 @@ class ExcitationCommon {
     return false;
   }
 
-  Values k_{};
+  // the per-sample state first: the M0+'s byte and word loads reach it with their short offsets
+  bool stopped_{false}, ready_{false};
   std::uint32_t played_{0};
   T out_{};
-  bool stopped_{false}, ready_{false};
+  Values k_{};
   ParamDiagnostics diag_{};
 };
 
