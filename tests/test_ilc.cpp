@@ -134,6 +134,74 @@ TYPED_TEST(IlcTest, IlcPeriodicWraps) {
   for (std::size_t i = 0; i < 9; ++i) EXPECT_NEAR(d(longer.feedforward(i)), want3[i], tol<T>()) << i;
 }
 
+// The learning filter: k sum_i shape[i] e(t + tau - i), by hand at the cycle's end (held) and in
+// a periodic cycle (wrapped); a shape of zeros is eq. 4 bit for bit; one tap on LearningTaps 1 is
+// folded into k; taps behind t or beyond the block's are refused.
+TYPED_TEST(IlcTest, LearningFilterByHand) {
+  using T = TypeParam;
+  const double e1[] = {1, 2, 4, 8, 16, 32};
+  const auto learned = [&](auto& ilc, const ptp::IlcParams& p) {
+    EXPECT_EQ(ilc.set_params(p), ptp::Status::ok);
+    ilc.begin_cycle();
+    for (double e : e1) (void)ilc.step(t<T>(e));
+    EXPECT_EQ(ilc.end_cycle(), ptp::Status::ok);
+    std::vector<double> v;
+    for (std::size_t i = 0; i < 6; ++i) v.push_back(d(ilc.feedforward(i)));
+    return v;
+  };
+  ptp::IlcParams p{.k = 0.5, .tau_samples = 2, .sample_rate_hz = 1000.0};
+  p.learning_shape[0] = 1.0;
+  p.learning_shape[1] = -0.5;
+  p.learning_shape[2] = 0.25;
+  ptp::Ilc<T, 6, 1, ptp::ilc::InPlace, 4> ilc;
+  const auto v = learned(ilc, p);
+  for (std::size_t tt = 0; tt < 6; ++tt) {  // e beyond the cycle held at e(5) = 32
+    const auto e = [&](std::size_t i) { return i < 6 ? e1[i] : 32.0; };
+    const double want = 0.5 * (e(tt + 2) - 0.5 * e(tt + 1) + 0.25 * e(tt));
+    EXPECT_NEAR(v[tt], want, tol<T>(4)) << tt;
+  }
+  p.periodic = true;
+  ptp::Ilc<T, 6, 1, ptp::ilc::InPlace, 4> ring;
+  const auto w = learned(ring, p);
+  for (std::size_t tt = 0; tt < 6; ++tt) {
+    const auto e = [&](std::size_t i) { return e1[i % 6]; };
+    EXPECT_NEAR(w[tt], 0.5 * (e(tt + 2) - 0.5 * e(tt + 1) + 0.25 * e(tt)), tol<T>(4)) << tt;
+  }
+  // zeros: eq. 4, the same bits as the block without a filter
+  ptp::IlcParams eq4{.k = 0.5, .tau_samples = 2, .cutoff_hz = 100.0, .sample_rate_hz = 1000.0};
+  ptp::Ilc<T, 6, 1, ptp::ilc::InPlace, 4> with;
+  ptp::Ilc<T, 6, 1> without;
+  EXPECT_EQ(learned(with, eq4), learned(without, eq4));
+  // one tap on a block without a filter: the gain folded into k
+  ptp::IlcParams one = eq4;
+  one.learning_shape[0] = 2.0;
+  ptp::Ilc<T, 6, 1> folded;
+  ptp::IlcParams twice = eq4;
+  twice.k = 1.0;
+  ptp::Ilc<T, 6, 1> plain;
+  EXPECT_EQ(learned(folded, one), learned(plain, twice));
+  // refused, naming the tap: behind t (i > tau), beyond the block's LearningTaps
+  ptp::IlcParams behind = p;
+  behind.learning_shape[3] = 0.1;
+  EXPECT_EQ(with.set_params(behind), ptp::Status::inconsistent);
+  EXPECT_EQ(with.last_error().index, 3);
+  ptp::IlcParams many = p;
+  many.tau_samples = 5;
+  many.learning_shape[4] = 0.1;
+  EXPECT_EQ(with.set_params(many), ptp::Status::out_of_range);
+  EXPECT_STREQ(with.last_error().field, "learning_shape");
+  EXPECT_EQ(with.last_error().index, 4);
+  // a retune keeps the filter: adopt() carries the taps
+  ptp::Ilc<T, 6, 1, ptp::ilc::InPlace, 4> staged, live;
+  ASSERT_EQ(staged.set_params(p), ptp::Status::ok);
+  ASSERT_EQ(live.set_params(eq4), ptp::Status::ok);
+  ASSERT_EQ(live.adopt(staged.coefficients()), ptp::Status::ok);
+  live.begin_cycle();
+  for (double e : e1) (void)live.step(t<T>(e));
+  ASSERT_EQ(live.end_cycle(), ptp::Status::ok);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(d(live.feedforward(i)), w[i]) << i;
+}
+
 TEST(IlcConvergence, ErrorEnergyFallsEveryCycleWhenConditionHolds) {
   const auto e = ilc_energy(50.0, 50.0, 2, 100.0, 12);
   for (std::size_t i = 1; i < e.size(); ++i) EXPECT_LT(e[i], e[i - 1]) << "cycle " << i + 1;

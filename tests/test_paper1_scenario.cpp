@@ -115,6 +115,62 @@ TEST(Paper1IlcDesign, FromAMeasuredFrfAsFromTheModel) {
       from_measured.k_ratio, from_measured.tau_samples, from_measured.cutoff_hz, first[1][0], first[1][1]);
 }
 
+// The harder stages of issue 37, from FRFs measured on them: with mass x2 and with plant.kv halved
+// eq. 4's best design is predicted to miss the targets and does (not met by cycle 10 from a cold
+// start); the learning filter choose_ilc fits to the measured FRF meets them by cycle 10, cold
+// and warm-started. With plant.lowpass_hz halved the P loop itself is unstable at Kp 200 (gain
+// margin 0.76 on the model's FRF; the measurement sees no coherent point): no design is given.
+TEST(Paper1IlcDesign, ALearningFilterLearnsTheHarderStages) {
+  struct Variant {
+    const char* name;
+    double mass, kv;
+  };
+  for (const Variant v : {Variant{"mass x2", 2.0, 1.0}, Variant{"kv x0.5", 1.0, 0.5}}) {
+    paper1::Setup s;
+    s.seeds = 1;
+    s.plant.mass *= v.mass;
+    s.plant.kv *= v.kv;
+    s.measured_frf_s = 60.0;
+    const auto frf = design_frf(s);
+    ASSERT_GT(frf.size(), 20u) << v.name;
+    const auto eq4 = design_ilc(s, frf);
+    EXPECT_EQ(eq4.status, ptp::Status::warn_targets_missed) << v.name;
+    s.ilc_learning_taps = paper1::kLearningTaps;
+    const auto lf = design_ilc(s, frf);
+    ASSERT_EQ(lf.status, ptp::Status::ok) << v.name;
+    EXPECT_GT(lf.taps, 1u) << v.name;
+    EXPECT_LE(lf.worst_factor, 1.0025) << v.name;
+    int first[2][2] = {};  // [eq. 4, filter][cold, warm]
+    for (int f = 0; f < 2; ++f)
+      for (int warm = 0; warm < 2; ++warm) {
+        paper1::Setup r = s;
+        apply(r, f == 1 ? lf : eq4);
+        r.ilc_warm_cycles = warm == 1 ? 40u : 0u;
+        r.ilc_cycles = 12;
+        first[f][warm] = first_meeting(run_ilc<double>(r).cycles);
+      }
+    EXPECT_TRUE(first[0][0] < 0 || first[0][0] > 10) << v.name << ": eq. 4 cold met at " << first[0][0];
+    for (int warm = 0; warm < 2; ++warm) {
+      EXPECT_GT(first[1][warm], 0) << v.name << (warm ? " warm" : " cold");
+      EXPECT_LE(first[1][warm], 10) << v.name << (warm ? " warm" : " cold");
+    }
+    std::printf(
+        "%s: eq. 4 (k/Kp %g, tau %zu, %g Hz) cycle %d cold / %d warm; filter of %zu taps (alpha %g, tau %zu, "
+        "%g Hz, |F| %.4f) cycle %d cold / %d warm\n",
+        v.name, eq4.k_ratio, eq4.tau_samples, eq4.cutoff_hz, first[0][0], first[0][1], lf.taps, lf.alpha,
+        lf.tau_samples, lf.cutoff_hz, lf.worst_factor, first[1][0], first[1][1]);
+  }
+  paper1::Setup lp;
+  lp.plant.lowpass_hz *= 0.5;
+  lp.ilc_learning_taps = paper1::kLearningTaps;
+  const auto d = design_ilc(lp, stage_frf(lp.plant));
+  EXPECT_EQ(d.status, ptp::Status::inconsistent);
+  EXPECT_LT(d.gain_margin, 1.0);
+  EXPECT_TRUE(measured_stage_frf(lp, 60.0).empty());  // a limit cycle, not a response to the excitation
+  paper1::Setup nominal;
+  EXPECT_GT(design_ilc(nominal, stage_frf(nominal.plant)).gain_margin, 1.5);
+}
+
 // The ILC designed from the stage's FRF (choose_ilc): it predicts the P-only error the
 // simulation measures and leads the heavier (more lagging) table of issue 16 (mass x1.5) more.
 // Its growth bound is what keeps learning converged over hundreds of cycles: with |F| allowed

@@ -816,16 +816,21 @@ TEST(TuneCli, EveryMalformedInputFailsNamingItAndWritesNothing) {
   put("frf_neg.csv", frf(1.0, 400.0, 50, -1.0));
   put("frf_nyq.csv", frf(1.0, 900.0, 50, 1.0));  // 900 Hz beyond 500 Hz at 1 kHz
   put("frf_ok.csv", frf(1.0, 400.0, 50, 1.0));
-  {  // paper 1's stage with its velocity filter's corner halved: no design learns it by cycle 10
-    paper1::Setup slow;
-    slow.plant.lowpass_hz *= 0.5;
+  // paper 1's stage with its velocity filter's corner halved (the P loop unstable at Kp 200), and
+  // with twice the mass (eq. 4's best design predicted to miss the targets)
+  const auto stage_table = [&](const char* name, double mass, double lowpass) {
+    paper1::Setup v;
+    v.plant.mass *= mass;
+    v.plant.lowpass_hz *= lowpass;
     std::ostringstream o;
     o.precision(17);
     o << "freq_hz,magnitude,phase_rad\n";
-    for (const auto& g : paper1::stage_frf(slow.plant))
+    for (const auto& g : paper1::stage_frf(v.plant))
       o << g.freq_hz << "," << g.magnitude << "," << g.phase_rad << "\n";
-    put("frf_lowpass_half.csv", o.str());
-  }
+    put(name, o.str());
+  };
+  stage_table("frf_lowpass_half.csv", 1.0, 0.5);
+  stage_table("frf_mass2.csv", 2.0, 1.0);
   put("sweep_all_osc.csv", "kp,current_pp_A\n0.1,9\n0.2,9\n0.4,9\n");
   put("sweep_huge.csv", "kp,current_pp_A\n1e299,0.1\n1e300,9\n");
   {
@@ -936,8 +941,11 @@ TEST(TuneCli, EveryMalformedInputFailsNamingItAndWritesNothing) {
       {"a 3-point FRF at 0.5-1.5 Hz", "ilc --in DIR/frf3.csv --out OUT --kp 1", 2, "at least 8 points"},
       {"negative magnitudes", "ilc --in DIR/frf_neg.csv --out OUT --kp 1", 2, "magnitude > 0"},
       {"frequencies beyond Nyquist", "ilc --in DIR/frf_nyq.csv --out OUT --kp 1", 2, "Nyquist"},
-      {"a design predicted to miss the targets (lowpass halved)",
-       "ilc --in DIR/frf_lowpass_half.csv --out OUT --kp 3.2768 --move 4000 --move-s 0.015", 3,
+      {"an unstable P loop (lowpass halved, Kp 200 1/s)",
+       "ilc --in DIR/frf_lowpass_half.csv --out OUT --kp 3.2768 --move 4000 --move-s 0.015", 2,
+       "the P loop is unstable with this Kp on the FRF: gain margin 0.75"},
+      {"a design predicted to miss the targets (mass x2, eq. 4 only)",
+       "ilc --in DIR/frf_mass2.csv --out OUT --kp 3.2768 --move 4000 --move-s 0.015", 3,
        "is predicted to miss the targets"},
       {"a sample period of 0", "ilc --in DIR/frf_ok.csv --out OUT --kp 1 --period 0", 2, "--period 0"},
       {"ilc: a learning band over untrusted FRF points", "ilc --in DIR/frf_hole.csv --out OUT --kp 3.2768", 3,

@@ -121,9 +121,11 @@ inline IlcDesign ilc_design(const Setup& s) {
   };
   d.rows = {gains("paper gains", 0.25 * kp, 0.004, 50.0, 1),
             gains("ours", s.ilc_k_ratio * kp, static_cast<double>(s.ilc.tau_samples) * s.period_s(),
-                  s.ilc.cutoff_hz, s.ilc_sections),
-            gains("from the FRF", d.chosen.k, static_cast<double>(d.chosen.tau_samples) * s.period_s(),
-                  d.chosen.cutoff_hz, d.chosen.sections)};
+                  s.ilc.cutoff_hz, s.ilc_sections)};
+  if (ptp::is_usable(d.chosen.status))  // none for an unstable P loop
+    d.rows.push_back(gains("from the FRF", d.chosen.k,
+                           static_cast<double>(d.chosen.tau_samples) * s.period_s(), d.chosen.cutoff_hz,
+                           d.chosen.sections));
   for (auto& r : d.rows) {
     r.worst = 0;
     r.f_worst = 0;
@@ -153,6 +155,7 @@ struct IlcTables {
   unsigned warm_cycles{0};
   Metrics warm_cycle1{};
   int warm_first{-1}, cold_first{-1};
+  ptp::Status warm_design{ptp::Status::ok};  // choose_ilc's status for the warm start's design
 };
 inline IlcTables ilc_tables(const Setup& s) {
   IlcTables r;
@@ -172,7 +175,10 @@ inline IlcTables ilc_tables(const Setup& s) {
   // ours grows there, |F| 1.07 at 73.5 Hz: a warm start from it is refused as diverging
   Setup warm = s;
   warm.ilc_warm_cycles = s.ilc_warm_cycles > 0 ? s.ilc_warm_cycles : 40;
-  apply(warm, design_ilc(warm, stage_frf(warm.plant)));
+  const auto chosen = design_ilc(warm, design_frf(warm));
+  r.warm_design = chosen.status;
+  if (!ptp::is_usable(chosen.status)) return r;  // no design to warm-start (the P loop unstable)
+  apply(warm, chosen);
   Setup cold = warm;
   cold.ilc_warm_cycles = 0;
   const auto w = run_ilc<double>(warm);

@@ -35,6 +35,7 @@ struct SweepRow {
   double period_s{kT};  // the variant's loop period
   double kp{0};         // 1/s, the Kp the procedure kept
   bool smc_adapted{false};
+  bool cases_run{false};  // the check in motion ran (not when there was no ILC design or FIR fit)
   double seconds{0};
 };
 inline constexpr std::array<const char*, 5> kCaseNames{"base", "case 1", "case 2", "case 3a", "case 3b"};
@@ -52,8 +53,10 @@ inline constexpr int kProcedureCycles = 40;  // the cycles the procedure learns 
 inline SweepRow design_and_check(Setup s, SweepRow row, const ptp::design::IlcChoice& design) {
   row.kp = s.kp;
   row.ilc = design;
-  if (ptp::is_error(row.ilc.status)) {
+  if (ptp::is_error(row.ilc.status)) {  // nothing runs: every criterion missed, none passed unrun
     row.fails.push_back(std::string("ILC design: ") + ptp::to_string(row.ilc.status));
+    row.fails.push_back("ILC targets not met by cycle 10");
+    for (const char* c : kCaseNames) row.fails.push_back(std::string(c) + ": not run (no ILC design)");
     return row;
   }
   apply(s, row.ilc);
@@ -80,6 +83,7 @@ inline SweepRow design_and_check(Setup s, SweepRow row, const ptp::design::IlcCh
     row.fails.push_back(std::string("ripple fit: ") + ptp::to_string(ripple.status));
   const MotionCheck mc = check_in_motion(with_ripple(s, ripple), fit.coeffs);
   row.cases = mc.cases;
+  row.cases_run = true;
   row.smc = mc.smc;
   row.nominal_smc_fails = mc.nominal_fails;
   row.smc_adapted = mc.smc.f_max != s.smc.f_max || mc.smc.delta != s.smc.delta;

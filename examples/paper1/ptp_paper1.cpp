@@ -84,13 +84,21 @@ void print_ilc_design(const Setup& s, const IlcDesign& d) {
         "sect.)\n",
         r.name, r.k / kp, r.tau_s * 1e3, r.band10, r.band9, r.factor_1hz, r.k11_ratio, r.worst, r.f_worst,
         r.fc, r.sections);
-  std::printf(
-      "  from the FRF: choose_ilc (%s, %zu candidates with |F| <= 1.0025): the P-only error of the move "
-      "predicted "
-      "%.0f um,\n  after 10 cycles %.1f um during the move and %.1f um from 3 ms after it (linear model, no "
-      "friction)\n",
-      ptp::to_string(chosen.status), chosen.candidates, chosen.p_only_max * kCount * 1e6,
-      chosen.move_max * kCount * 1e6, chosen.settle_max * kCount * 1e6);
+  if (chosen.status == ptp::Status::inconsistent)
+    std::printf(
+        "  from the FRF: no design (choose_ilc: inconsistent): the P loop itself is unstable with Kp %.0f "
+        "1/s on "
+        "this\n  FRF (gain margin %.2f at %.1f Hz, Kp G crossing the negative real axis): lower ctrl.kp\n",
+        s.kp, chosen.gain_margin, chosen.gain_margin_hz);
+  else
+    std::printf(
+        "  from the FRF: choose_ilc (%s, %zu candidates with |F| <= 1.0025): the P-only error of the move "
+        "predicted "
+        "%.0f um,\n  after 10 cycles %.1f um during the move and %.1f um from 3 ms after it (linear model, "
+        "no "
+        "friction)\n",
+        ptp::to_string(chosen.status), chosen.candidates, chosen.p_only_max * kCount * 1e6,
+        chosen.move_max * kCount * 1e6, chosen.settle_max * kCount * 1e6);
   std::printf(
       "  |G^| @1 Hz: error left per cycle at low frequency (eq. 8a); eq. 11 k at 1 Hz; |F| = |1 - Q(1 - "
       "G^)| over\n"
@@ -148,6 +156,10 @@ void print_p_only_and_ilc(const Setup& s, const IlcTables& il) {
     std::printf("  divergence guard (ilc.divergence_cycles %u): %s\n",
                 static_cast<unsigned>(s.ilc.divergence_cycles),
                 s.ilc.divergence_cycles > 0 ? "not tripped" : "off");
+  if (!ptp::is_usable(il.warm_design)) {
+    std::printf("  warm start: none (choose_ilc on the stage's FRF: %s)\n", ptp::to_string(il.warm_design));
+    return;
+  }
   std::printf(
       "  warm start (the FRF's design, v^ preloaded with what %u cycles learn on the stage's FRF, "
       "design::ilc_model_learned):\n  cycle 1 %.1f um over, %.0f ms, %.1f um max; targets first met at "
@@ -430,6 +442,11 @@ std::size_t print_verdict(const Setup& s) {
                   kProcedureCycles);
   rows.emplace_back(v.frozen_at == 0, b);
   for (std::size_t i = 0; i < v.cases.size(); ++i) {
+    if (!v.cases_run) {
+      std::snprintf(b, sizeof b, "P + FIR + SMC, %s: not run (no ILC design to learn from)", kCaseNames[i]);
+      rows.emplace_back(false, b);
+      continue;
+    }
     std::snprintf(b, sizeof b, "P + FIR + SMC, %s: within %.0f um and %.0f ms (%.1f um, %.1f ms)",
                   kCaseNames[i], kCheckOvershootUm, kCheckSettleMs, v.cases[i].overshoot_um,
                   v.cases[i].settle_ms);
@@ -442,7 +459,8 @@ std::size_t print_verdict(const Setup& s) {
     missed += pass ? 0u : 1u;
   }
   for (const auto& f : v.fails)  // anything else the procedure reported (a failed fit)
-    if (f.rfind("ILC", 0) != 0 && f.find("beyond 12 um") == std::string::npos) {
+    if (f.rfind("ILC", 0) != 0 && f.find("beyond 12 um") == std::string::npos &&
+        f.find("not run") == std::string::npos) {
       std::printf("  FAIL  %s\n", f.c_str());
       ++missed;
     }

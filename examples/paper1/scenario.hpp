@@ -52,6 +52,7 @@ inline constexpr double kT = 1e-3;           // s, the paper's loop period (1 kH
 // The ILC's capacity in samples: its cycle (Setup::cycle_s, 160 ms) is set at run time, so it
 // lasts the same time at any loop rate up to 4 kHz
 inline constexpr std::size_t kIlcCapacity = 640;
+inline constexpr std::size_t kLearningTaps = 8;  // the Ilc's learning filter (ilc.learning_taps <= it)
 // the points of our loop's RippleFeedforward over one pitch, and its look-ahead in samples
 inline constexpr std::size_t kRipplePoints = 64;
 inline constexpr std::size_t kRippleLead = 1;
@@ -75,6 +76,9 @@ struct Setup {
   // the FRF the ILC's design and warm start come from: 0, the stage's linear model (stage_frf);
   // > 0, an excitation experiment of this many seconds on the simulated stage (measured_stage_frf)
   double measured_frf_s{0.0};
+  // the learning filter design::choose_ilc may fit where eq. 4 cannot meet the targets: 1, eq. 4
+  // only (the paper's law); up to kLearningTaps taps (IlcParams::learning_shape)
+  std::size_t ilc_learning_taps{1};
   int ilc_cycles{40};
   double pre_roll_s{0.020};  // before the move starts (>= max(n2, tau) samples)
   double cycle_s{0.160};     // the ILC cycle: pre-roll + move + rest
@@ -228,7 +232,9 @@ inline ptp::Status ilc_warm_start(const Setup& s, std::array<double, kIlcCapacit
 template <class T, std::size_t Sections>
 IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep, double offset) {
   using Q = ptp::LookaheadQueue<T, 1, 0>;
-  ptp::PositionLoop<T, Q, ptp::PControl<T, ptp::PLimit::none>, ptp::Ilc<T, kIlcCapacity, Sections>> loop;
+  ptp::PositionLoop<T, Q, ptp::PControl<T, ptp::PLimit::none>,
+                    ptp::Ilc<T, kIlcCapacity, Sections, ptp::ilc::InPlace, kLearningTaps>>
+      loop;
   ptp_examples::configure(loop.template block<0>(), {.kp = s.kp_units()});
   ptp::IlcParams ip = s.ilc;
   ip.k = s.ilc_k_ratio * s.kp_units();
@@ -377,6 +383,7 @@ inline ptp::design::IlcChoice design_ilc(const Setup& s, const std::vector<ptp::
     r[k] = move.at(static_cast<double>(k) * T).x / kCount;
   sp.move_tolerance = 20e-6 / kCount;
   sp.settle_tolerance = 5e-6 / kCount;
+  sp.learning_taps = s.ilc_learning_taps;
   const std::size_t settle_from = s.samples(s.pre_roll_s + s.duration + 0.003);
   return ptp::design::choose_ilc(std::span<const ptp::design::FrfPoint>(frf), s.kp_units(), T, r,
                                  std::min(settle_from, n - 1), sp, n);
@@ -388,12 +395,15 @@ inline ptp::Status ilc_warm_start(const Setup& s, std::array<double, kIlcCapacit
   const std::size_t n = std::min(s.cycle(), kIlcCapacity);
   for (std::size_t k = 0; k < n; ++k) r[k] = move.at(static_cast<double>(k) * T).x / kCount;
   const auto frf = design_frf(s);
-  const ptp::design::IlcChoice design{.status = ptp::Status::ok,
-                                      .k = s.ilc_k_ratio * s.kp_units(),
-                                      .k_ratio = s.ilc_k_ratio,
-                                      .tau_samples = s.ilc.tau_samples,
-                                      .cutoff_hz = s.ilc.cutoff_hz,
-                                      .sections = s.ilc_sections};
+  ptp::design::IlcChoice design{.status = ptp::Status::ok,
+                                .k = s.ilc_k_ratio * s.kp_units(),
+                                .k_ratio = s.ilc_k_ratio,
+                                .tau_samples = s.ilc.tau_samples,
+                                .cutoff_hz = s.ilc.cutoff_hz,
+                                .sections = s.ilc_sections};
+  for (std::size_t i = 0; i < s.ilc.learning_shape.size(); ++i)  // the learning filter, if any
+    if (s.ilc.learning_shape[i] != 0.0) design.taps = i + 1;
+  if (s.ilc.learning_shape[design.taps - 1] != 0.0) design.shape = s.ilc.learning_shape;
   return ptp::design::ilc_model_learned(std::span<const ptp::design::FrfPoint>(frf), s.kp_units(), T, r,
                                         design, s.ilc_warm_cycles, v0, n);
 }
@@ -403,6 +413,8 @@ inline void apply(Setup& s, const ptp::design::IlcChoice& c) {
   s.ilc.tau_samples = static_cast<std::uint32_t>(c.tau_samples);
   s.ilc.cutoff_hz = c.cutoff_hz;
   s.ilc_sections = c.sections;
+  s.ilc.learning_shape = {};  // eq. 4
+  if (c.taps > 1) s.ilc.learning_shape = c.shape;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -89,6 +89,7 @@ inline bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
       ps.get("ilc.k_ratio", s.ilc_k_ratio, err) && ps.get_int("ilc.cycles", s.ilc_cycles, err) &&
       ps.get_int("ilc.sections", s.ilc_sections, err) && ps.get_int("ilc.warm_cycles", warm, err) &&
       ps.get("ilc.measured_frf_s", s.measured_frf_s, err) &&
+      ps.get_int("ilc.learning_taps", s.ilc_learning_taps, err) &&
       host::FieldKeys<ptp::IlcParams>("ilc", {"k", "sample_rate_hz", "cycle_samples"})
           .read_into(ps, s.ilc, err) &&
       host::FieldKeys<ptp::SlidingModeParams>("smc").read_into(ps, s.smc, err) &&
@@ -104,6 +105,11 @@ inline bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
     return false;
   }
   s.ilc_warm_cycles = static_cast<unsigned>(warm);
+  if (s.ilc_learning_taps < 1 || s.ilc_learning_taps > kLearningTaps) {
+    err = ps.where("ilc.learning_taps") + ": ilc.learning_taps must be 1 (eq. 4) .. " +
+          std::to_string(kLearningTaps);
+    return false;
+  }
   if (!(s.measured_frf_s == 0.0 || (s.measured_frf_s >= 20.0 && s.measured_frf_s <= 600.0))) {
     err =
         ps.where("ilc.measured_frf_s") +

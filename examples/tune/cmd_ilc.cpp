@@ -55,6 +55,13 @@ void header(const IlcResult& r, const IlcMove& mv, Header& h) {
             ";  // the band's sections: ptp::Ilc<T, N, kIlcSections>")
       .line("inline constexpr unsigned kIlcCycleSamples = " + std::to_string(r.cycle_samples) +
             ";  // IlcParams::cycle_samples, with N >= it");
+  if (c.taps > 1)
+    h.line("// the learning filter (a model-inverse FIR fitted to the FRF, alpha " + fmt(c.alpha) +
+           "): copy into IlcParams::learning_shape\n// (the rest 0), with ptp::Ilc<T, N, kIlcSections, "
+           "ptp::ilc::InPlace, kIlcLearningTaps>")
+        .line("inline constexpr unsigned kIlcLearningTaps = " + std::to_string(c.taps) + ";")
+        .line("inline constexpr double kIlcLearningShape[" + std::to_string(c.taps) + "] = {" +
+              join(std::vector<double>(c.shape.begin(), c.shape.begin() + static_cast<long>(c.taps))) + "};");
   if (r.warm.empty()) return;
   const std::string w = join(r.warm);
   h.line("// the warm start: what this design learns in " + std::to_string(mv.warm_cycles) +
@@ -67,6 +74,10 @@ std::string report(const IlcResult& r, const IlcMove& mv) {
   std::string s;
   if (r.has_choice) {
     const auto& c = r.choice;
+    if (c.taps > 1)
+      s += "Eq. 4's best design is predicted to miss the targets, so the design is a learning filter of " +
+           std::to_string(c.taps) + " taps (k sum_i shape[i] e(t + tau - i), fitted to " + fmt(c.alpha) +
+           " / P on the FRF: kIlcLearningShape).\n\n";
     s += "Chosen for the move (" + fmt(mv.distance) + " in " + fmt(mv.duration_s) + " s, cycle of " +
          std::to_string(r.cycle_samples) + " samples): k = " + fmt(c.k) + " (k/Kp " + fmt(c.k_ratio) +
          "), tau = " + std::to_string(c.tau_samples) + " samples, band " + fmt(c.cutoff_hz) + " Hz with " +
@@ -113,6 +124,7 @@ void run(Run& run) {
     mv.move_tolerance = o.num("move-tol", 0);
     mv.settle_tolerance = o.num("settle-tol", 0);
     mv.warm_cycles = static_cast<unsigned>(o.whole("warm-cycles", 40, 0, 1000));
+    mv.learning_taps = static_cast<std::size_t>(o.whole("learning-taps", 1, 1, 16));
   }
   const double period = o.ranged("period", 1e-3, 1e-6, 1.0);
   // a measured FRF (ptp_tune frf) says which points to trust: the others are left out here
@@ -218,9 +230,12 @@ const Command& ilc_command() {
       "FRF's\n"
       "                model (ptp::design::ilc_model_learned, for Ilc::preload); 0: none\n"
       "  --coherence G (0.9)  a measured FRF (ptp_tune frf, a coherence column): points below G are left "
-      "out",
+      "out\n"
+      "  --learning-taps M (1)  where eq. 4's best misses the targets, try learning filters of up to M "
+      "taps\n"
+      "                (a model-inverse FIR fitted to the FRF; header kIlcLearningShape)",
       {"kp", "period", "max-tau", "move", "move-s", "pre-roll-s", "pre-roll", "cycle-s", "move-tol",
-       "settle-tol", "warm-cycles", "coherence"},
+       "settle-tol", "warm-cycles", "coherence", "learning-taps"},
       {"freq_hz", "magnitude", "phase_rad"},
       run};
   return c;

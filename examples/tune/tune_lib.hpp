@@ -217,7 +217,8 @@ struct IlcMove {
   double distance{0}, duration_s{0};
   double pre_roll_s{0.020}, cycle_s{0};
   double move_tolerance{0}, settle_tolerance{0};
-  unsigned warm_cycles{40};  ///< the warm start: what this many cycles learn on the FRF (0: none)
+  unsigned warm_cycles{40};      ///< the warm start: what this many cycles learn on the FRF (0: none)
+  std::size_t learning_taps{1};  ///< the learning filter's taps tried where eq. 4 misses (1: eq. 4 only)
 };
 /// The longest cycle ptp_tune designs for, in samples (choose_ilc's work arrays).
 inline constexpr std::size_t kTuneIlcCapacity = 1024;
@@ -240,6 +241,7 @@ inline void choose_for_move(const std::vector<ptp::design::FrfPoint>& frf, doubl
   ptp::design::IlcSearchParams sp;
   sp.move_tolerance = mv.move_tolerance > 0 ? mv.move_tolerance : 0.01 * std::fabs(mv.distance);
   sp.settle_tolerance = mv.settle_tolerance > 0 ? mv.settle_tolerance : 0.0025 * std::fabs(mv.distance);
+  sp.learning_taps = mv.learning_taps;
   const auto settle_from =
       static_cast<std::size_t>(std::lround((mv.pre_roll_s + mv.duration_s + 0.003) / period_s));
   if (!(mv.duration_s > 0) || !(mv.distance != 0) || !(mv.pre_roll_s >= 0) || !(mv.cycle_s >= 0)) {
@@ -272,6 +274,10 @@ inline void choose_for_move(const std::vector<ptp::design::FrfPoint>& frf, doubl
     r.error = std::string("choose_ilc: ") + ptp::to_string(r.choice.status) +
               (r.choice.status == ptp::Status::diverging
                    ? " (no design keeps |F| <= 1.0025 at every measured point)"
+               : r.choice.status == ptp::Status::inconsistent
+                   ? " (the P loop is unstable with this Kp on the FRF: gain margin " +
+                         std::to_string(r.choice.gain_margin) + " at " +
+                         std::to_string(r.choice.gain_margin_hz) + " Hz; lower --kp)"
                    : "");
   r.has_choice = r.error.empty();
 }

@@ -29,6 +29,13 @@
 // The cycle should start a pre-roll of at least tau samples before the move (and before the
 // look-ahead FIR's n2), so the learned signal can act before the move begins.
 // Convergence: eq. 9 exactly (design/ilc_design.hpp), eq. 10 where Kp |G| >> 1.
+//
+// A learning filter (Ilc<T, N, S, U, LearningTaps> with LearningTaps > 1): eq. 4's k e(t + tau)
+// becomes k sum_i shape[i] e(t + tau - i), an FIR over the look-ahead window whose taps all read
+// the cycle at or ahead of t (i <= tau), so the in-place update still reads before it writes.
+// design::choose_ilc fits the shape to the inverse of the loop's FRF (a model-inverse learning
+// filter: Bristow, Tharayil and Alleyne 2006), where one look-ahead cannot match the loop's phase
+// over the whole band. A shape of all zeros is eq. 4 itself, bit for bit.
 #pragma once
 
 #include "version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -65,6 +72,10 @@ struct IlcParams {
   /// whose peak |e| grew over the last cycle's and exceeds 4x the smallest peak since the guard
   /// was armed (Ilc::divergence_ratio); 0 = off.
   std::uint8_t divergence_cycles{3};
+  /// The learning filter's taps (see the header; the Ilc holds LearningTaps of them): the update
+  /// is k sum_i learning_shape[i] e(t + tau - i) with i <= tau. All 0: eq. 4, k e(t + tau).
+  static constexpr std::size_t max_learning_taps = 16;
+  std::array<double, max_learning_taps> learning_shape{};
 
   static constexpr const char* block = "Ilc";
   static constexpr const char* reference_note =  // docs/blocks.md, under the table's title
@@ -82,7 +93,11 @@ struct IlcParams {
         field("sample_rate_hz", &IlcParams::sample_rate_hz, "Hz", "loop rate").greater_than(0).at_most(1e7),
         field("periodic", &IlcParams::periodic, "", "e(t + tau) wraps across the cycle end"),
         field("divergence_cycles", &IlcParams::divergence_cycles, "cycles",
-              "freeze learning after this many cycles of growing peak error, 4x above the least; 0 = off")};
+              "freeze learning after this many cycles of growing peak error, 4x above the least; 0 = off"),
+        field("learning_shape", &IlcParams::learning_shape, "",
+              "learning filter k sum_i shape[i] e(t + tau - i), i <= tau; all 0 = eq. 4")
+            .at_least(-max_coefficient)
+            .at_most(max_coefficient)};
   }
   [[nodiscard]] constexpr ErrorInfo check() const noexcept {
     const ErrorInfo e = check_fields(*this);
@@ -90,6 +105,9 @@ struct IlcParams {
     if (cycle_samples == 1) return field_error<IlcParams>(Status::out_of_range, "cycle_samples");
     if (cycle_samples != 0 && tau_samples >= cycle_samples)
       return field_error<IlcParams>(Status::out_of_range, "tau_samples");
+    for (std::size_t i = tau_samples + 1u; i < max_learning_taps; ++i)  // a tap behind t: read after written
+      if (learning_shape[i] != 0.0)
+        return field_error<IlcParams>(Status::inconsistent, "learning_shape", static_cast<int>(i));
     const ErrorInfo band =
         ZeroPhaseLowpassParams{.cutoff_hz = cutoff_hz, .sample_rate_hz = sample_rate_hz}.check();
     return is_error(band.status) ? field_error<IlcParams>(band.status, band.field) : e;
@@ -97,14 +115,28 @@ struct IlcParams {
   [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
+namespace detail {
+/// The learning filter an Ilc with LearningTaps > 1 holds: its taps in T and how many are in use.
+template <Scalar T, std::size_t L>
+struct LearningFilter {
+  std::array<T, L> shape{};
+  std::size_t taps{0};  ///< 0: eq. 4
+};
+/// Eq. 4 alone (LearningTaps = 1): nothing to hold; a single tap is folded into k.
+struct NoLearningFilter {};
+}  // namespace detail
+
 namespace ilc {
 struct InPlace {};     ///< end_cycle() updates v^ in place, in the calling context
 struct Background {};  ///< update_in_background() from the main loop, adopted at begin_cycle()
 }  // namespace ilc
 
-template <Scalar T, std::size_t N, std::size_t FilterSections = 2, class Update = ilc::InPlace>
+template <Scalar T, std::size_t N, std::size_t FilterSections = 2, class Update = ilc::InPlace,
+          std::size_t LearningTaps = 1>
 class Ilc {
   static_assert(N >= 2, "ptp::Ilc: the capacity N must be >= 2 samples");
+  static_assert(LearningTaps >= 1 && LearningTaps <= IlcParams::max_learning_taps,
+                "ptp::Ilc: LearningTaps is 1 (eq. 4) .. IlcParams::max_learning_taps");
   static_assert(N <= 0xFFFFFFFFu, "ptp::Ilc: the capacity N must fit 32 bits");
   static_assert(std::is_same_v<Update, ilc::InPlace> || std::is_same_v<Update, ilc::Background>,
                 "ptp::Ilc: Update is ilc::InPlace or ilc::Background");
@@ -116,15 +148,19 @@ class Ilc {
   /// The divergence guard's threshold: a growing peak |e| counts once it exceeds this many times
   /// the least peak since the guard was armed (set_params, a new length, reset(), unfreeze()).
   static constexpr double divergence_ratio = 4.0;
+  static constexpr std::size_t learning_taps = LearningTaps;  ///< the learning filter's taps held
   using Params = IlcParams;
+  using LearningFilter = std::conditional_t<(LearningTaps > 1), detail::LearningFilter<T, LearningTaps>,
+                                            detail::NoLearningFilter>;
   /// What set_params computes (coefficients.hpp): the learning law, not the memory.
   struct Values {
-    ZeroPhaseLowpass<T, FilterSections> filter{};  ///< the zero-phase band, designed
-    T k{};                                         ///< learning gain
-    std::size_t tau{0};                            ///< look-ahead, samples
-    std::uint32_t cycle_samples{0};                ///< the cycle's length
-    std::uint8_t divergence_cycles{3};             ///< the divergence guard
-    bool periodic{false};                          ///< periodic extension at the ends
+    ZeroPhaseLowpass<T, FilterSections> filter{};     ///< the zero-phase band, designed
+    T k{};                                            ///< learning gain
+    std::size_t tau{0};                               ///< look-ahead, samples
+    std::uint32_t cycle_samples{0};                   ///< the cycle's length
+    std::uint8_t divergence_cycles{3};                ///< the divergence guard
+    bool periodic{false};                             ///< periodic extension at the ends
+    [[no_unique_address]] LearningFilter learning{};  ///< the learning filter (LearningTaps > 1)
   };
   using Coefficients = CoefficientSet<Values>;
   /// ilc::Background learns in the main loop, so its law is adopted there: PositionLoop::adopt()
@@ -143,12 +179,26 @@ class Ilc {
       e = field_error<Params>(Status::out_of_range, "cycle_samples");
     if (is_ok(e.status) && p.tau_samples >= N) e = field_error<Params>(Status::out_of_range, "tau_samples");
     if (is_ok(e.status)) e = check_representable<T, Params>(std::array<Converted, 1>{{{"k", p.k}}});
+    std::size_t taps = 0;  // the highest nonzero tap + 1 (0: eq. 4)
+    for (std::size_t i = 0; i < Params::max_learning_taps; ++i)
+      if (p.learning_shape[i] != 0.0) taps = i + 1;
+    if (is_ok(e.status) && taps > LearningTaps)  // the block holds fewer taps
+      e = field_error<Params>(Status::out_of_range, "learning_shape", static_cast<int>(taps - 1));
+    if (is_ok(e.status)) e = check_representable<T, Params>("learning_shape", p.learning_shape);
+    // one tap (eq. 4 with a gain on it): folded into k, which T must then hold
+    const double k = LearningTaps == 1 && taps == 1 ? p.k * p.learning_shape[0] : p.k;
+    if (is_ok(e.status) && k != p.k) e = check_representable<T, Params>(std::array<Converted, 1>{{{"k", k}}});
     if (is_error(e.status)) return diag_.reject(e);
     ZeroPhaseLowpass<T, FilterSections> f;
     const Status fs = f.set_params({.cutoff_hz = p.cutoff_hz, .sample_rate_hz = p.sample_rate_hz});
     if (is_error(fs)) return diag_.reject(field_error<Params>(fs, "cutoff_hz"));
-    k_ = from_double<T>(p.k);
+    k_ = from_double<T>(k);
     tau_ = p.tau_samples;
+    if constexpr (LearningTaps > 1) {
+      learning_ = {};
+      for (std::size_t i = 0; i < taps; ++i) learning_.shape[i] = from_double<T>(p.learning_shape[i]);
+      learning_.taps = taps;
+    }
     periodic_ = p.periodic;
     divergence_cycles_ = p.divergence_cycles;
     filter_ = f;
@@ -168,9 +218,9 @@ class Ilc {
 
   /// This block's learning law, for a live block's adopt() (not valid until set_params succeeded).
   [[nodiscard]] Coefficients coefficients() const noexcept {
-    return detail::stamp(
-        Values{filter_, k_, tau_, load(next_len_, std::memory_order_relaxed), divergence_cycles_, periodic_},
-        ready_);
+    return detail::stamp(Values{filter_, k_, tau_, load(next_len_, std::memory_order_relaxed),
+                                divergence_cycles_, periodic_, learning_},
+                         ready_);
   }
   /// Switch to the learning law `c` (O(FilterSections)), keeping the memory: the learned v^, the
   /// recorded errors, the cycle count and the divergence guard. The output does not move: v^ is
@@ -185,6 +235,7 @@ class Ilc {
     filter_ = k.filter;
     k_ = k.k;
     tau_ = k.tau;
+    learning_ = k.learning;
     periodic_ = k.periodic;
     divergence_cycles_ = k.divergence_cycles;
     if constexpr (background) {
@@ -415,12 +466,35 @@ class Ilc {
       const std::size_t tau = tau_ % len;  // tau may be from params set for a longer cycle
       const std::array<std::array<std::size_t, 2>, 3> spans{{{0, tau}, {tau, len}, {0, len}}};
       for (const auto& [a, b] : spans) reverse_errors(a, b);
-      for (std::size_t t = 0; t < len; ++t) err_.ref_from_oldest(t) = k_ * err_.from_oldest(t);
+      if (learning_taps_in_use() == 0) {
+        for (std::size_t t = 0; t < len; ++t) err_.ref_from_oldest(t) = k_ * err_.from_oldest(t);
+      } else {
+        // sum_i shape[i] e(t + tau - i) = sum_i shape[i] e'(t - i) on the rotated cycle e', descending
+        // (t - i is read before it is written); the cycle's last taps - 1 values kept for the wrap
+        const std::size_t taps = learning_taps_in_use();
+        std::array<T, LearningTaps> tail{};
+        for (std::size_t j = 0; j + 1 < taps && j < len; ++j) tail[j] = err_.from_oldest(len - 1 - j);
+        for (std::size_t t = len; t-- > 0;) {
+          T acc{};
+          for (std::size_t i = 0; i < taps; ++i)
+            acc += shape(i) * (i <= t ? err_.from_oldest(t - i) : tail[(i - t - 1) % LearningTaps]);
+          err_.ref_from_oldest(t) = k_ * acc;
+        }
+      }
     } else {
       const T e_end = err_.from_oldest(len - 1);  // at rest after a point-to-point move
       for (std::size_t t = 0; t < len; ++t) {
-        const T e_ahead = t + tau_ < len ? err_.from_oldest(t + tau_) : e_end;
-        err_.ref_from_oldest(t) = k_ * e_ahead;
+        if (learning_taps_in_use() == 0) {
+          const T e_ahead = t + tau_ < len ? err_.from_oldest(t + tau_) : e_end;
+          err_.ref_from_oldest(t) = k_ * e_ahead;
+        } else {  // every tap at or ahead of t (i <= tau): read before it is written
+          T acc{};
+          for (std::size_t i = 0; i < learning_taps_in_use(); ++i) {
+            const std::size_t at = t + tau_ - i;
+            acc += shape(i) * (at < len ? err_.from_oldest(at) : e_end);
+          }
+          err_.ref_from_oldest(t) = k_ * acc;
+        }
       }
     }
     filter_.apply([this](std::size_t i) -> T& { return err_.ref_from_oldest(i); }, len);
@@ -437,6 +511,20 @@ class Ilc {
   ZeroPhaseLowpass<T, FilterSections> filter_{};
   T k_{};
   std::size_t tau_{0};
+  [[no_unique_address]] LearningFilter learning_{};
+  /// The learning filter's taps in use; 0: eq. 4 (k e(t + tau)).
+  [[nodiscard]] constexpr std::size_t learning_taps_in_use() const noexcept {
+    if constexpr (LearningTaps > 1)
+      return learning_.taps;
+    else
+      return 0;
+  }
+  [[nodiscard]] constexpr T shape(std::size_t i) const noexcept {
+    if constexpr (LearningTaps > 1)
+      return learning_.shape[i];
+    else
+      return (void)i, T{};
+  }
   std::size_t t_{0};
   std::uint32_t len_{static_cast<std::uint32_t>(N)};       // this cycle's length
   std::uint32_t next_len_{static_cast<std::uint32_t>(N)};  // set_params' (main loop) for the next cycle

@@ -22,7 +22,10 @@
 #include <complex>
 #include <cstddef>
 #include <span>
+#include <tuple>
+#include <utility>
 
+#include "../ilc.hpp"
 #include "../status.hpp"
 
 namespace ptp::design {
@@ -123,6 +126,16 @@ template <class Band>
 // the lowest point the plant is taken as an integrator (G ~ 1/f: position from a velocity
 // command). The prediction is linear: friction, quantisation and noise are not in it, so the
 // chosen design is to be checked on the machine (or its simulation) over the cycles.
+//
+// A learning filter (IlcSearchParams::learning_taps > 1) where eq. 4 cannot meet the targets: the
+// update k e(t + tau) becomes L e with L = sum_i l_i z^(tau - i), i < M <= tau + 1, fitted by least
+// squares to alpha / P over the band (P = G / (1 + Kp G), what the update passes to the error), so
+//   F = 1 - Q L P ~ 1 - alpha Q
+// learns every frequency of the band at the same rate where one look-ahead matches the loop's
+// phase only near one frequency (a model-inverse learning filter, Bristow, Tharayil and Alleyne,
+// IEEE Control Systems 2006). The Ilc takes it as k = sum l_i and the shape l / k
+// (IlcParams::learning_shape). Only used when the best eq. 4 design misses the targets, and then
+// the first filter (fewest taps, lowest alpha, narrowest band) predicted within a quarter of them.
 
 /// The search grid and the scoring of choose_ilc. The tolerances are in the FRF's position unit.
 struct IlcSearchParams {
@@ -149,12 +162,16 @@ struct IlcSearchParams {
   double max_factor{1.0025};
   double move_tolerance{40.0};    ///< error allowed before settle_from (paper 1: 20 um in counts)
   double settle_tolerance{10.0};  ///< error allowed from settle_from on (paper 1: 5 um in counts)
+  /// The learning filter's largest tap count (the Ilc's LearningTaps); 1: eq. 4 only. Filters of
+  /// 2, 4, 8 ... up to this many taps are tried when eq. 4's best misses the targets.
+  std::size_t learning_taps{1};
 
   [[nodiscard]] constexpr Status validate() const noexcept {
     const bool ok = k_ratio_min > 0.0 && k_ratio_max >= k_ratio_min && k_steps >= 1 && cutoff_min_hz > 0.0 &&
                     cutoff_max_hz >= cutoff_min_hz && cutoff_steps >= 1 && min_sections >= 1 &&
                     max_sections >= min_sections && max_sections <= 4 && cycles >= 1 && max_factor >= 1.0 &&
-                    move_tolerance > 0.0 && settle_tolerance > 0.0 && tau_max_s >= 0.0 && tau_max_s <= 1.0;
+                    move_tolerance > 0.0 && settle_tolerance > 0.0 && tau_max_s >= 0.0 && tau_max_s <= 1.0 &&
+                    learning_taps >= 1 && learning_taps <= IlcParams::max_learning_taps;
     return ok ? Status::ok : Status::invalid_parameter;
   }
 };
@@ -178,7 +195,100 @@ struct IlcChoice {
   double settle_max{0.0};       ///< the same from settle_from on
   double score{0.0};            ///< max(move_max / move_tolerance, settle_max / settle_tolerance)
   std::size_t candidates{0};    ///< designs that met max_factor
+  /// The learning filter (IlcParams::learning_shape: the Ilc needs LearningTaps >= taps); taps 1
+  /// with shape {1}: eq. 4. alpha: the fraction of the error its fit learns per cycle.
+  std::size_t taps{1};
+  std::array<double, IlcParams::max_learning_taps> shape{1.0};
+  double alpha{0.0};
+  /// The P loop's gain margin on the FRF (1 / |Kp G| where Kp G crosses the negative real axis;
+  /// infinite when it never does). Below 1 the loop itself is unstable: no ILC design is chosen
+  /// (status inconsistent), since the linear prediction assumes a stable loop.
+  double gain_margin{INFINITY};
+  double gain_margin_hz{0.0};  ///< where
 };
+
+/// The P loop's gain margin on FRF points sorted by frequency: the smallest 1 / |Kp G| where
+/// Kp G crosses the negative real axis (interpolated between two points), with its frequency.
+[[nodiscard]] inline std::pair<double, double> p_loop_gain_margin(std::span<const FrfPoint> frf,
+                                                                  double kp) noexcept {
+  std::pair<double, double> m{INFINITY, 0.0};
+  for (std::size_t i = 1; i < frf.size(); ++i) {
+    const std::complex<double> a = kp * frf[i - 1].value(), b = kp * frf[i].value();
+    if ((a.imag() < 0.0) == (b.imag() < 0.0)) continue;
+    const double w = a.imag() / (a.imag() - b.imag());  // where the imaginary part is 0
+    const std::complex<double> c = a + w * (b - a);
+    if (!(c.real() < 0.0)) continue;
+    if (1.0 / std::abs(c) < m.first)
+      m = {1.0 / std::abs(c), frf[i - 1].freq_hz + w * (frf[i].freq_hz - frf[i - 1].freq_hz)};
+  }
+  return m;
+}
+
+/// The learning filter's response at w T (rad per sample): sum_i shape[i] e^{j w T (tau - i)}.
+[[nodiscard]] inline std::complex<double> learning_response(const IlcChoice& d, double w_t) noexcept {
+  std::complex<double> l{};
+  for (std::size_t i = 0; i < d.taps; ++i)
+    l += d.shape[i] * std::polar(1.0, w_t * (static_cast<double>(d.tau_samples) - static_cast<double>(i)));
+  return l;
+}
+/// |1 - Q k L P| of a design at an FRF point (eq. 8a's factor with the band and the filter).
+[[nodiscard]] inline double design_factor(const IlcChoice& d, const FrfPoint& g, double kp, double period_s,
+                                          double q) noexcept {
+  const std::complex<double> G = g.value();
+  return std::abs(1.0 - q * d.k * learning_response(d, g.omega() * period_s) * G / (1.0 + kp * G));
+}
+/// The learning filter of `taps` taps ending at look-ahead tau (taps <= tau + 1) fitted to alpha / P
+/// over the FRF points up to f_fit (least squares, a 1e-9 relative ridge): k and shape into d.
+/// ill_conditioned when the fit fails or its DC gain k = sum l_i is not positive.
+[[nodiscard]] inline Status fit_learning_filter(std::span<const FrfPoint> frf, double kp, double period_s,
+                                                std::size_t tau, std::size_t taps, double alpha, double f_fit,
+                                                IlcChoice& d) noexcept {
+  constexpr std::size_t M = IlcParams::max_learning_taps;
+  if (taps < 1 || taps > M || taps > tau + 1 || !(alpha > 0.0) || !(f_fit > 0.0))
+    return Status::invalid_parameter;
+  std::array<double, M * M> a{};
+  std::array<double, M> b{};
+  for (const FrfPoint& g : frf) {
+    if (g.freq_hz > f_fit) break;
+    const std::complex<double> G = g.value(), P = G / (1.0 + kp * G);
+    std::array<std::complex<double>, M> row{};
+    for (std::size_t i = 0; i < taps; ++i)
+      row[i] =
+          P * std::polar(1.0, g.omega() * period_s * (static_cast<double>(tau) - static_cast<double>(i)));
+    for (std::size_t i = 0; i < taps; ++i) {
+      for (std::size_t j = 0; j < taps; ++j) a[i * M + j] += (std::conj(row[i]) * row[j]).real();
+      b[i] += (std::conj(row[i]) * alpha).real();
+    }
+  }
+  double trace = 0.0;
+  for (std::size_t i = 0; i < taps; ++i) trace += a[i * M + i];
+  if (!(trace > 0.0)) return Status::ill_conditioned;
+  for (std::size_t i = 0; i < taps; ++i) a[i * M + i] += 1e-9 * trace / static_cast<double>(taps);
+  for (std::size_t c = 0; c < taps; ++c) {  // Gauss without pivoting: the matrix is positive definite
+    if (!(a[c * M + c] > 0.0)) return Status::ill_conditioned;
+    for (std::size_t r = c + 1; r < taps; ++r) {
+      const double f = a[r * M + c] / a[c * M + c];
+      for (std::size_t j = c; j < taps; ++j) a[r * M + j] -= f * a[c * M + j];
+      b[r] -= f * b[c];
+    }
+  }
+  std::array<double, M> l{};
+  for (std::size_t c = taps; c-- > 0;) {
+    double v = b[c];
+    for (std::size_t j = c + 1; j < taps; ++j) v -= a[c * M + j] * l[j];
+    l[c] = v / a[c * M + c];
+  }
+  double k = 0.0;
+  for (std::size_t i = 0; i < taps; ++i) k += l[i];
+  if (!(k > 0.0) || !std::isfinite(k)) return Status::ill_conditioned;
+  d.k = k;
+  d.tau_samples = tau;
+  d.taps = taps;
+  d.alpha = alpha;
+  d.shape.fill(0.0);
+  for (std::size_t i = 0; i < taps; ++i) d.shape[i] = l[i] / k;
+  return Status::ok;
+}
 
 namespace detail {
 /// G at f from FRF points sorted by frequency (linear interpolation of the complex value; an
@@ -250,6 +360,19 @@ struct CycleModel {
     }
     return worst;
   }
+  /// The same for a design with its learning filter (F = 1 - Q k L P).
+  double after(const IlcChoice& d, double period_s, unsigned c, std::array<C, N + 1>& en) const noexcept {
+    en[0] = C{};
+    double worst = 0.0;
+    for (std::size_t b = 1; b <= n; ++b) {
+      const double f = df * static_cast<double>(b);
+      const C l = learning_response(d, 6.283185307179586 * f * period_s);
+      const C F = 1.0 - zero_phase_gain(f, d.cutoff_hz, d.sections) * d.k * l * g[b] / (1.0 + kp * g[b]);
+      worst = std::fmax(worst, std::abs(F));
+      en[b] = e0[b] * std::pow(F, static_cast<double>(c));
+    }
+    return worst;
+  }
 };
 }  // namespace detail
 
@@ -268,6 +391,12 @@ template <std::size_t N>
   if (!detail::usable_frf(frf) || !(kp > 0.0) || !(period_s > 0.0) || n < 2 || n > N || settle_from >= n ||
       is_error(sp.validate())) {
     best.status = Status::invalid_parameter;
+    return best;
+  }
+  // an unstable P loop has no cycle-to-cycle prediction: said, not scored
+  std::tie(best.gain_margin, best.gain_margin_hz) = p_loop_gain_margin(frf, kp);
+  if (!(best.gain_margin > 1.0)) {
+    best.status = Status::inconsistent;
     return best;
   }
   const detail::CycleModel<N> m(frf, kp, period_s, r, n);
@@ -334,8 +463,60 @@ template <std::size_t N>
                              .move_max = mm,
                              .settle_max = sm,
                              .score = score,
-                             .candidates = best.candidates};
+                             .candidates = best.candidates,
+                             .gain_margin = best.gain_margin,
+                             .gain_margin_hz = best.gain_margin_hz};
         }
+    }
+  }
+  // the learning filters, where eq. 4's best misses the targets: the first predicted within a quarter
+  // of them (fewest taps, then lowest alpha, then the narrowest band), else the best score
+  if (sp.learning_taps > 1 && !(best.status == Status::ok && best.score <= 1.0)) {
+    IlcChoice lf = best;
+    bool found = false;
+    for (std::size_t taps = 2; taps <= sp.learning_taps && !found;
+         taps = taps * 2 > sp.learning_taps && taps < sp.learning_taps ? sp.learning_taps : taps * 2)
+      for (const double alpha : {0.5, 0.75, 1.0})
+        for (std::size_t ns = sp.min_sections; ns <= sp.max_sections && !found; ++ns)
+          for (std::size_t ic = 0; ic < sp.cutoff_steps && !found; ++ic) {
+            const double fc =
+                sp.cutoff_steps == 1
+                    ? fc_max
+                    : fc_min * std::pow(fc_max / fc_min,
+                                        static_cast<double>(ic) / static_cast<double>(sp.cutoff_steps - 1));
+            for (std::size_t tau = taps - 1; tau <= tau_max && !found; ++tau) {
+              IlcChoice d{.status = Status::ok, .cutoff_hz = fc, .sections = ns};
+              if (is_error(fit_learning_filter(frf, kp, period_s, tau, taps, alpha,
+                                               std::fmin(1.5 * fc, 0.95 * nyquist), d)))
+                continue;
+              double wf = 0.0, wf_hz = 0.0;
+              for (const FrfPoint& p : frf) {
+                if (p.freq_hz > nyquist) break;
+                const double f = design_factor(d, p, kp, period_s, zero_phase_gain(p.freq_hz, fc, ns));
+                if (f > wf) wf = f, wf_hz = p.freq_hz;
+              }
+              if (!(wf <= sp.max_factor)) continue;
+              ++best.candidates;
+              (void)m.after(d, period_s, sp.cycles, en);
+              double mm = 0.0, sm = 0.0;
+              maxima(en, mm, sm);
+              d.score = std::fmax(mm / sp.move_tolerance, sm / sp.settle_tolerance);
+              if (lf.status == Status::ok && !(d.score < lf.score)) continue;
+              d.k_ratio = d.k / kp;
+              d.worst_factor = wf;
+              d.worst_factor_hz = wf_hz;
+              d.p_only_max = best.p_only_max;
+              d.move_max = mm;
+              d.settle_max = sm;
+              lf = d;
+              found = d.score <= 0.25;
+            }
+          }
+    if (lf.status == Status::ok && (best.status != Status::ok || lf.score < best.score)) {
+      lf.candidates = best.candidates;
+      lf.gain_margin = best.gain_margin;
+      lf.gain_margin_hz = best.gain_margin_hz;
+      best = lf;
     }
   }
   if (best.status == Status::ok && best.score > 1.0) best.status = Status::warn_targets_missed;
@@ -363,8 +544,10 @@ template <std::size_t N>
   const detail::CycleModel<N> m(frf, kp, period_s, r, n);
   std::array<C, N + 1> v{};
   out.fill(0.0);
-  const double worst = m.after(design.k, static_cast<double>(design.tau_samples) * period_s, design.cutoff_hz,
-                               design.sections, cycles, v);
+  const double worst = design.taps > 1 || design.shape[0] != 1.0
+                           ? m.after(design, period_s, cycles, v)
+                           : m.after(design.k, static_cast<double>(design.tau_samples) * period_s,
+                                     design.cutoff_hz, design.sections, cycles, v);
   if (!(std::pow(worst, static_cast<double>(cycles)) <= 2.0)) return Status::diverging;
   // at DC G -> infinity (an integrator): (1 + Kp G) / G -> Kp, and e_c(0) = 0 from the first cycle on
   v[0] = cycles > 0 ? kp * m.e0[0] : C{};
