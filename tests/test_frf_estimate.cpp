@@ -13,6 +13,7 @@
 #include <cmath>
 #include <complex>
 #include <cstddef>
+#include <cstdio>
 #include <vector>
 
 #include "../examples/common/frf_experiment.hpp"
@@ -148,6 +149,8 @@ TEST(FrfEstimate, TheSlowMotionKeepsFrictionOutOfTheEstimate) {
   }
   EXPECT_GT(worst[0], 2.0);  // trusted, yet the friction's
   EXPECT_LT(worst[1], 1.0);
+  std::printf("worst trusted magnitude error: %.2f dB in place, %.2f dB with the slow motion\n", worst[0],
+              worst[1]);
 }
 
 // Paper 2's ball screw under a PD loop with a 2 mm/s slow motion: the measured FRF matches the
@@ -186,6 +189,8 @@ TEST(FrfEstimate, FindsTheNutModeWithinThreePercent) {
     ASSERT_EQ(res.status, ptp::Status::ok) << mode;
     EXPECT_NEAR(res.freq_hz / mode, 1.0, 0.03) << res.freq_hz << " Hz against " << mode;
     EXPECT_GT(res.peak_db, 6.0);
+    std::printf("nut mode %.2f Hz: %.2f Hz from the measured FRF (%+.2f %%), %zu points compared\n", mode,
+                res.freq_hz, 100.0 * (res.freq_hz / mode - 1.0), compared);
   }
 }
 

@@ -39,6 +39,12 @@ mkdir -p "$out/plants" "$out/paper1" "$out/paper2" "$out/sweep"
 ./build/gcc-release/examples/ptp_paper1 --csv "$out/paper1" \
   --json "$out/paper1/summary.json" > "$out/paper1/stdout.txt"
 /usr/bin/python3 tools/plot_plants.py "$out/plants" docs/img
+# the measured FRF of docs/tuning.md (step 1): example 11's excitation log through ptp_tune frf
+cmake --build --preset gcc-release --target example_11_measure_frf ptp_tune > /dev/null
+./build/gcc-release/examples/example_11_measure_frf "$out/frf_log.csv" > /dev/null
+./build/gcc-release/examples/ptp_tune frf --in "$out/frf_log.csv" --out "$out/frf.csv" \
+  --report "$out/frf.md" --period 0.001 --f-min 1 --f-max 450 > /dev/null 2>&1
+cp "$out/frf.md.png" docs/img/tune_frf.png
 /usr/bin/python3 tools/plot_paper1.py "$out/paper1" docs/img
 ./build/gcc-release/examples/ptp_paper2 --csv "$out/paper2" \
   --json "$out/paper2/summary.json" > "$out/paper2/stdout.txt"
