@@ -10,6 +10,7 @@
 #include "conditional_notch.hpp"
 #include "design/feedforward_rows.hpp"
 #include "design/fir_fit.hpp"
+#include "design/frf_estimate.hpp"
 #include "design/ilc_design.hpp"
 #include "design/nctf_design.hpp"
 #include "design/ripple_fit.hpp"

@@ -212,10 +212,11 @@ struct Trend {
     return 0;
   const double df = p.sample_rate_hz / static_cast<double>(p.segment_samples);
   const double top = std::fmin(f_hi, 0.5 * p.sample_rate_hz - 0.5 * df);
-  const double ratio = std::pow(10.0, 1.0 / per_decade);
   std::size_t n = 0;
   double last_bin = 0.0;
-  for (double f = f_lo; f <= top * (1.0 + 1e-12) && n < out.size(); f *= ratio) {
+  for (std::size_t i = 0; n < out.size(); ++i) {
+    const double f = f_lo * std::pow(10.0, static_cast<double>(i) / per_decade);
+    if (!(f <= top * (1.0 + 1e-12))) break;
     double bin = std::round(f / df);
     if (bin < 1.0) bin = 1.0;
     if (bin <= last_bin) continue;
