@@ -107,6 +107,17 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PTP_ROOT}/bench
 # The kernels with a verify() (bench/kernels.hpp): their count images also check the outputs on
 # the target against a plain reference loop (probes/block_verify.cpp, a translation unit of its own).
 set(PTP_FW_VERIFIED fir fir_q15 fir_q15_narrow)
+# The count images differ only in -DPTP_KERNEL, and parsing what block_probe.cpp includes was 70 %
+# of each one's compile: they share one precompiled header of it (made by fw_count_pch, with the
+# count images' flags and no kernel), which halves the firmware build. The code is the same with or
+# without it (the disassembly compared); the size images, built only for docs, do without.
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fw_count_pch.cpp CONTENT "// the PCH's anchor\n")
+add_library(fw_count_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/fw_count_pch.cpp)
+target_include_directories(fw_count_pch PRIVATE ${PTP_ROOT}/include)
+target_compile_options(fw_count_pch PRIVATE ${compile_flags} -fstack-usage)
+target_compile_definitions(fw_count_pch PRIVATE PTP_COUNT=1 $<$<BOOL:${core_FPU}>:PTP_FW_FLOAT=1>)
+target_precompile_headers(fw_count_pch PRIVATE <ptp/position.hpp> <ptp/scalar.hpp> <cstdint> <type_traits>
+                          ${PTP_ROOT}/bench/kernels.hpp ${CMAKE_CURRENT_SOURCE_DIR}/support/platform.hpp)
 foreach(pr IN LISTS PTP_FW_PROBES)
   set(kinds count)
   if(pr IN_LIST PTP_FW_SIZED)
@@ -124,8 +135,10 @@ foreach(pr IN LISTS PTP_FW_PROBES)
     else()
       # the step's own frame, from the compiler (the stack high-water mark is measured at run time)
       target_compile_options(${t} PRIVATE -fstack-usage)
+      target_precompile_headers(${t} REUSE_FROM fw_count_pch)
       if(pr IN_LIST PTP_FW_VERIFIED)
         target_sources(${t} PRIVATE probes/block_verify.cpp)
+        set_source_files_properties(probes/block_verify.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
         target_compile_definitions(${t} PRIVATE PTP_VERIFY=1)
       endif()
     endif()
