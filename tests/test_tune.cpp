@@ -231,6 +231,35 @@ TEST(TuneIlc, FindsTheDesignOfDocsPaper1FromTheStageFrf) {
   for (const auto& row : r.rows) EXPECT_LE(row.band9, r.best.band9);  // the widest exact band
 }
 
+// A measured FRF on a sine sweep's linear grid (0.5 Hz steps, as the paper 1 demo's) with two points
+// left out: 1 Hz, below the cycle's lowest frequency (7.4 Hz for 135 ms), which the design does not
+// need, and 100 Hz inside the learning band, a hole of 1 % between its neighbours. Neither is a hole
+// that stops the design: the grid's own low-frequency spacing (0.5 -> 1.5 Hz) is not one either.
+TEST(TuneIlc, HolesOnlyWhereTheCycleNeedsTheFrf) {
+  const fs::path p = tmp("frf_gaps.csv"), h = tmp("gaps.hpp"), rep = tmp("gaps.md");
+  fs::remove(h);
+  const paper1::Setup s;
+  {
+    std::ofstream o(p);
+    o.precision(17);
+    o << "freq_hz,magnitude,phase_rad,coherence\n";
+    for (const auto& g : paper1::stage_frf(s.plant))
+      o << g.freq_hz << "," << g.magnitude << "," << g.phase_rad << ","
+        << (g.freq_hz == 1.0 || g.freq_hz == 100.0 ? 0.5 : 0.99) << "\n";
+  }
+  ASSERT_EQ(
+      std::system((std::string(PTP_TUNE_EXE) + " ilc --in " + p.string() + " --out " + h.string() +
+                   " --report " + rep.string() + " --kp 3.2768 --move 4000 --move-s 0.015 > /dev/null 2>&1")
+                      .c_str()),
+      0);
+  EXPECT_TRUE(fs::exists(h));
+  std::ifstream r(rep);
+  const std::string report((std::istreambuf_iterator<char>(r)), {});
+  EXPECT_NE(report.find("1 point(s) left out lie below the cycle's lowest frequency"), std::string::npos)
+      << report;
+  EXPECT_NE(report.find("holds 1 point(s) left out; the design interpolates"), std::string::npos) << report;
+}
+
 // With the move: choose_ilc's design, the same as ptp_paper1's "from the FRF" row (design_ilc).
 TEST(TuneIlc, ChoosesTheDesignForAMove) {
   const fs::path p = tmp("frf.csv");

@@ -173,14 +173,29 @@ void run(Run& run) {
     throw Stop{2, run.in + b};
   }
   // a design whose learning band covers points left out for their coherence interpolates there: a
-  // hole wider than a third of an octave inside the band is refused, a narrower one said
+  // hole wider than a third of an octave inside the band is refused, a narrower one said. For a
+  // move, the band starts at its cycle's lowest frequency 1 / cycle: a cycle holds nothing slower.
   if (const double band = r.has_choice ? r.choice.cutoff_hz : r.best.band9; !left_out.empty()) {
+    const double f_cycle =
+        with_move && r.cycle_samples > 0 ? 1.0 / (static_cast<double>(r.cycle_samples) * period) : 0.0;
     const auto& fq2 = t.col("freq_hz");
     double widest = 1.0, from = 0.0, to = 0.0;
-    for (std::size_t i = 1; i < fq2.size() && fq2[i - 1] < band; ++i)
-      if (fq2[i] / fq2[i - 1] > widest) widest = fq2[i] / fq2[i - 1], from = fq2[i - 1], to = fq2[i];
-    std::size_t inside = 0;
-    for (double f : left_out) inside += f < band ? 1u : 0u;
+    for (std::size_t i = 1; i < fq2.size() && fq2[i - 1] < band; ++i) {
+      // a hole: trusted neighbours with a point left out between them (not the grid's own spacing)
+      const bool hole = std::any_of(left_out.begin(), left_out.end(),
+                                    [&](double f) { return f > fq2[i - 1] && f < fq2[i]; });
+      if (hole && fq2[i] > f_cycle && fq2[i] / fq2[i - 1] > widest)
+        widest = fq2[i] / fq2[i - 1], from = fq2[i - 1], to = fq2[i];
+    }
+    std::size_t inside = 0, below = 0;
+    for (double f : left_out) {
+      inside += f >= f_cycle && f < band ? 1u : 0u;
+      below += f < f_cycle ? 1u : 0u;
+    }
+    if (below > 0)
+      run.out.report += std::to_string(below) +
+                        " point(s) left out lie below the cycle's lowest frequency (" + fmt(f_cycle) +
+                        " Hz): the design does not need them.\n\n";
     if (inside > 0 && widest > 1.26) {
       std::snprintf(b, sizeof b,
                     ": the design's learning band (up to %g Hz) needs the FRF between %g and %g Hz, where no "

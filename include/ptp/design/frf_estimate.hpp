@@ -231,12 +231,14 @@ struct Trend {
 /// [f_lo, f_hi], where `order` removes the rigid body's roll-off (2 for current -> position, 1 for
 /// velocity -> position). Found when the peak stands min_peak_db above the band's lowest trusted
 /// level (a mass line is flat, a mode is not) and is not at the band's edge; the frequency is refined
-/// by a parabola through the peak and its neighbours on a log scale.
+/// by a parabola through the peak and its nearest trusted neighbours on a log scale. A sharp mode
+/// often costs a point beside its peak its coherence (the window's leakage): that point is passed
+/// over, unless it stands above the peak (then the peak may be there: not_ready).
 struct FrfResonance {
   Status status{Status::not_ready};  ///< ok, not_ready (no peak), invalid_parameter
   double freq_hz{0.0};
   double peak_db{0.0};            ///< the peak over the band's low-frequency level
-  std::size_t untrusted_near{0};  ///< points next to the peak left out for their coherence
+  std::size_t untrusted_near{0};  ///< untrusted points between the peak and its neighbours
 };
 
 [[nodiscard]] inline FrfResonance frf_resonance(std::span<const FrfEstimate> pts, int order, double f_lo,
@@ -266,16 +268,19 @@ struct FrfResonance {
     if (best == pts.size() || level(i) > level(best)) best = i;
   }
   if (best == pts.size() || best == first || best == last) return r;  // none, or a rising/falling edge
-  if (!pts[best - 1].trusted || !pts[best + 1].trusted) {
-    r.untrusted_near = (pts[best - 1].trusted ? 0u : 1u) + (pts[best + 1].trusted ? 0u : 1u);
-    return r;
-  }
+  // the nearest trusted neighbours (first and last are trusted, so both exist)
+  std::size_t lo = best - 1, hi = best + 1;
+  while (!pts[lo].trusted || !(pts[lo].magnitude > 0.0)) --lo;
+  while (!pts[hi].trusted || !(pts[hi].magnitude > 0.0)) ++hi;
+  r.untrusted_near = hi - lo - 2;
+  for (std::size_t i = lo + 1; i < hi; ++i)
+    if (i != best && pts[i].magnitude > 0.0 && level(i) > level(best)) return r;  // the peak may be there
   r.peak_db = level(best) - low;
   if (r.peak_db < min_peak_db) return r;
   // parabola in (log f, dB) through the three points: the vertex
-  const double x0 = std::log(pts[best - 1].freq_hz), x1 = std::log(pts[best].freq_hz),
-               x2 = std::log(pts[best + 1].freq_hz);
-  const double y0 = level(best - 1), y1 = level(best), y2 = level(best + 1);
+  const double x0 = std::log(pts[lo].freq_hz), x1 = std::log(pts[best].freq_hz),
+               x2 = std::log(pts[hi].freq_hz);
+  const double y0 = level(lo), y1 = level(best), y2 = level(hi);
   const double d01 = (y1 - y0) / (x1 - x0), d12 = (y2 - y1) / (x2 - x1), a = (d12 - d01) / (x2 - x0);
   const double xv = a < 0.0 ? 0.5 * (x0 + x1) - d01 / (2.0 * a) : x1;
   r.freq_hz = std::exp(xv > x0 && xv < x2 ? xv : x1);
