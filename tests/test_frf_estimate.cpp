@@ -125,6 +125,48 @@ TEST(FrfEstimate, PaperOneStageMatchesTheSampledModel) {
   }
 }
 
+// linear_stage_frf_simulated is what LinearStage does: a sine command's steady response (its
+// Fourier coefficient over whole periods, friction and disturbance off) agrees within 0.01 dB and
+// 0.05 degrees at 20 substeps, where the continuous model is more than 10 degrees off at 447 Hz;
+// at 2000 substeps it is the sampled model's.
+TEST(FrfEstimate, TheSimulatedStagesResponseIsTheSimulators) {
+  ptp::sim::LinearStageParams stage;
+  stage.friction = {};
+  stage.friction.model = ptp::sim::FrictionModel::none;
+  stage.disturbance = {};
+  for (const double f : {5.0, 50.0, 200.0, 447.0}) {
+    ptp::sim::LinearStage plant;
+    ASSERT_EQ(plant.set_params(stage), ptp::Status::ok);
+    std::complex<double> y{}, u{};
+    double mean = 0.0;
+    std::vector<double> xs;
+    for (int k = 0; k < 4000; ++k) {  // 2 s to settle, then 2 s (whole periods of every f)
+      const double c = 0.01 * std::sin(2.0 * kPi * f * k * stage.period);
+      plant.step(c);
+      if (k < 2000) continue;
+      xs.push_back(plant.position());
+      mean += plant.position() / 2000.0;
+      u += c * std::polar(1.0, -2.0 * kPi * f * k * stage.period);
+    }
+    for (std::size_t i = 0; i < xs.size(); ++i)  // y[k + 1], the reading after the command c[k]
+      y += (xs[i] - mean) * std::polar(1.0, -2.0 * kPi * f * static_cast<double>(2001 + i) * stage.period);
+    const auto g = y / u;
+    const auto m = ptp::sim::linear_stage_frf_simulated(stage, f);
+    EXPECT_NEAR(db(std::abs(g), m.magnitude), 0.0, 0.01) << f << " Hz";
+    EXPECT_NEAR(deg(std::arg(g), m.phase_rad), 0.0, 0.05) << f << " Hz";
+    if (f > 400.0) {
+      EXPECT_GT(std::fabs(deg(m.phase_rad, ptp::sim::linear_stage_frf_sampled(stage, f).phase_rad)), 10.0);
+    }
+  }
+  stage.substeps = 2000;
+  for (const double f : {5.0, 200.0, 447.0}) {
+    const auto a = ptp::sim::linear_stage_frf_simulated(stage, f),
+               b = ptp::sim::linear_stage_frf_sampled(stage, f);
+    EXPECT_NEAR(db(a.magnitude, b.magnitude), 0.0, 0.05) << f << " Hz";
+    EXPECT_NEAR(deg(a.phase_rad, b.phase_rad), 0.0, 0.5) << f << " Hz";
+  }
+}
+
 // The same stage with its friction, cogging and ripple: dithering in place the friction's share
 // of the low band is coherent (a periodic-looking nonlinearity, not noise) and biases points the
 // coherence trusts; the slow motion (Excitation's motion(), 10 mm/s) keeps the axis sliding and
@@ -206,6 +248,37 @@ TEST(FrfEstimate, NoResonanceOnARigidBody) {
   }
   EXPECT_EQ(ptp::design::frf_resonance(pts, 2, 10.0, 1000.0).status, ptp::Status::not_ready);
   EXPECT_EQ(ptp::design::frf_resonance(pts, 5, 10.0, 1000.0).status, ptp::Status::invalid_parameter);
+}
+
+// A mass-spring mode (100 Hz, damping 0.05) on a grid of 2 %: the point beside the peak left
+// untrusted (as a sharp mode's leakage leaves it on the board) is passed over, within 1 % still;
+// an untrusted point standing above the trusted peak stops it (the peak may be there).
+TEST(FrfEstimate, AResonanceBesideAnUntrustedPoint) {
+  std::vector<FrfEstimate> pts;
+  for (double f = 20.0; f < 400.0; f *= 1.02) {
+    const double r = f / 100.0;
+    FrfEstimate q;
+    q.freq_hz = f;
+    q.magnitude = 1.0 / std::pow(2.0 * kPi * f, 2.0) / std::hypot(1.0 - r * r, 0.1 * r);
+    q.trusted = true;
+    pts.push_back(q);
+  }
+  std::size_t peak = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (pts[i].magnitude * std::pow(pts[i].freq_hz, 2.0) >
+        pts[peak].magnitude * std::pow(pts[peak].freq_hz, 2.0))
+      peak = i;
+  const auto all = ptp::design::frf_resonance(pts, 2, 20.0, 400.0);
+  ASSERT_EQ(all.status, ptp::Status::ok);
+  EXPECT_EQ(all.untrusted_near, 0u);
+  pts[peak - 1].trusted = false;
+  const auto beside = ptp::design::frf_resonance(pts, 2, 20.0, 400.0);
+  ASSERT_EQ(beside.status, ptp::Status::ok);
+  EXPECT_EQ(beside.untrusted_near, 1u);
+  EXPECT_NEAR(beside.freq_hz / 100.0, 1.0, 0.01) << beside.freq_hz;
+  pts[peak - 1].trusted = true;
+  pts[peak].trusted = false;  // the highest point untrusted: the trusted maximum is a neighbour
+  EXPECT_EQ(ptp::design::frf_resonance(pts, 2, 20.0, 400.0).status, ptp::Status::not_ready);
 }
 
 TEST(FrfEstimate, BadInputGetsAStatus) {

@@ -17,7 +17,11 @@
 
 #include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
 
+#include <array>
+#include <cmath>
 #include <complex>
+#include <cstddef>
+#include <utility>
 
 #include "../design/ilc_design.hpp"
 #include "ball_screw.hpp"
@@ -66,6 +70,71 @@ template <class Plant>
         return p.kv * (s + p.kvi) / (p.mass * s * s + p.damping * s + p.kv * (s + p.kvi) * h) / s;
       },
       p.period, p.delay_samples, freq_hz);
+}
+
+/// The FRF of what LinearStage simulates, its `substeps` semi-implicit Euler steps per period
+/// included: the virtual machine's own response (a board example's, whose plant runs 20 substeps),
+/// which leads the continuous model's at high frequencies (16 degrees at 447 Hz with 20, 1.7 with
+/// 200). Exact for the linear part (no friction, force limit or disturbance): the period's
+/// transition s(k+1) = A s(k) + B u(k - d) of the state (v_f, integral, v, x), composed from the
+/// substeps, and G(z) = C (zI - A)^-1 B z^-d. 0 < freq_hz < 1 / (2 period).
+[[nodiscard]] inline design::FrfPoint linear_stage_frf_simulated(const LinearStageParams& p,
+                                                                 double freq_hz) noexcept {
+  using C = std::complex<double>;
+  using M = std::array<std::array<double, 5>, 4>;  // [A | B], the state (vf, integ, v, x)
+  const double dt = p.period / p.substeps;
+  const double a = p.lowpass_hz > 0.0 ? 1.0 - std::exp(-6.283185307179586 * p.lowpass_hz * dt) : 1.0;
+  // one substep, in LinearStage::step's order, as rows over (vf, integ, v, x, u)
+  M step{};
+  const std::array<double, 5> vf{1.0 - a, 0.0, a, 0.0, 0.0};  // vf += a (v - vf)
+  std::array<double, 5> ev{};                                 // ev = u - vf (the new vf)
+  for (std::size_t j = 0; j < 5; ++j) ev[j] = -vf[j];
+  ev[4] += 1.0;
+  std::array<double, 5> integ = ev, v{}, x{};
+  for (double& c : integ) c *= dt;
+  integ[1] += 1.0;                                                        // integ += ev dt
+  for (std::size_t j = 0; j < 5; ++j) v[j] = dt / p.mass * p.kv * ev[j];  // force kv (ev + kvi integ)
+  v[1] += dt / p.mass * p.kv * p.kvi;
+  v[2] += 1.0 - dt / p.mass * p.damping;  // v += (force - b v) dt / m
+  for (std::size_t j = 0; j < 5; ++j) x[j] = dt * v[j];
+  x[3] += 1.0;  // x += v dt, with the new v
+  step = {vf, integ, v, x};
+  M per = {{{1, 0, 0, 0, 0}, {0, 1, 0, 0, 0}, {0, 0, 1, 0, 0}, {0, 0, 0, 1, 0}}};  // identity, B = 0
+  for (int n = 0; n < p.substeps; ++n) {                                           // per = step o per
+    M next{};
+    for (std::size_t i = 0; i < 4; ++i)
+      for (std::size_t j = 0; j < 5; ++j) {
+        double sum = j == 4 ? step[i][4] : 0.0;
+        for (std::size_t l = 0; l < 4; ++l) sum += step[i][l] * per[l][j];
+        next[i][j] = sum;
+      }
+    per = next;
+  }
+  // (zI - A) s = B, by Gaussian elimination with partial pivoting; y = x = s[3]
+  const C z = std::polar(1.0, 6.283185307179586 * freq_hz * p.period);
+  std::array<std::array<C, 5>, 4> m{};
+  for (std::size_t i = 0; i < 4; ++i) {
+    for (std::size_t j = 0; j < 4; ++j) m[i][j] = (i == j ? z : C(0.0)) - per[i][j];
+    m[i][4] = per[i][4];
+  }
+  for (std::size_t c = 0; c < 4; ++c) {
+    std::size_t piv = c;
+    for (std::size_t r = c + 1; r < 4; ++r)
+      if (std::abs(m[r][c]) > std::abs(m[piv][c])) piv = r;
+    std::swap(m[c], m[piv]);
+    for (std::size_t r = c + 1; r < 4; ++r) {
+      const C f = m[r][c] / m[c][c];
+      for (std::size_t j = c; j < 5; ++j) m[r][j] -= f * m[c][j];
+    }
+  }
+  std::array<C, 4> s{};
+  for (std::size_t i = 4; i-- > 0;) {
+    C sum = m[i][4];
+    for (std::size_t j = i + 1; j < 4; ++j) sum -= m[i][j] * s[j];
+    s[i] = sum / m[i][i];
+  }
+  const C g = s[3] * std::pow(z, -p.delay_samples);
+  return {freq_hz, std::abs(g), std::arg(g)};
 }
 
 /// The sampled loop's FRF of the paper 2 ball screw, linearised with the motor sliding (the
