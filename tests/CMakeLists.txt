@@ -332,6 +332,9 @@ set(fw_tools -DQEMU=${PTP_QEMU} -DNM=${PTP_ARM_NM})
 # The counted kernels (the list in bench/kernels.hpp) and the trace counter.
 add_executable(ptp_trace_count firmware/trace_count.cpp)
 target_link_libraries(ptp_trace_count PRIVATE ptp_strict)
+# The board's virtual plants' models for firmware.board_frf (the measured FRF against them).
+add_executable(ptp_frf_check firmware/frf_check.cpp)
+target_link_libraries(ptp_frf_check PRIVATE ptp::ptp ptp_strict)
 # The call graph of a board example's control interrupt, from its disassembly (no soft-double).
 add_executable(ptp_no_double firmware/no_double.cpp)
 target_link_libraries(ptp_no_double PRIVATE ptp_strict)
@@ -445,7 +448,12 @@ foreach(core IN LISTS PTP_CORES)
     if(core STREQUAL "m4f" OR core STREQUAL "m0plus")
       set(roots_fw_board "TIM2_IRQHandler;.*on_error.*")  # fw_board's error hook: called through a pointer
       set(roots_fw_board_ilc "TIM2_IRQHandler")
-      foreach(ex fw_board fw_board_ilc)
+      set(roots_fw_board_frf "TIM2_IRQHandler")
+      set(no_double_examples fw_board fw_board_ilc)
+      if(core STREQUAL "m4f")
+        list(APPEND no_double_examples fw_board_frf)
+      endif()
+      foreach(ex IN LISTS no_double_examples)
         add_test(NAME firmware.no_double.${ex}.${tag}
                  COMMAND ${CMAKE_COMMAND} -DELF=${bin}/${ex}.elf -DOBJDUMP=${PTP_ARM_OBJDUMP}
                          "-DROOTS=${roots_${ex}}" -DCHECKER=$<TARGET_FILE:ptp_no_double>
@@ -499,6 +507,14 @@ foreach(core IN LISTS PTP_CORES)
                          -DRESULTS=${PROJECT_SOURCE_DIR}/docs/paper2_results.md
                          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board_tuned.cmake)
         list(APPEND fw_tests firmware.board_log.${tag} firmware.board_tuned.${tag})
+        # identifying the machine: firmware 1 excites and logs, ptp_tune frf / nct / ilc, and the ILC
+        # designed from the measured FRF built into the next image and run (34 s of QEMU, then 2 x 3 s)
+        add_test(NAME firmware.board_frf.${tag}
+                 COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_board_frf.elf -DBIN=${bin} -DQEMU=${PTP_QEMU}
+                         -DTUNE=$<TARGET_FILE:ptp_tune> -DCHECK=$<TARGET_FILE:ptp_frf_check>
+                         -DSTEP=${tuned}/step.csv -DWORK=${CMAKE_CURRENT_BINARY_DIR}/board-frf-${tag}
+                         -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/board_frf.cmake)
+        list(APPEND fw_tests firmware.board_frf.${tag})
       endif()
       add_test(NAME firmware.noheap.fw_board.${tag}
                COMMAND ${CMAKE_COMMAND} -DELF=${bin}/fw_board_real.elf ${fw_tools}
@@ -564,10 +580,11 @@ foreach(core IN LISTS PTP_CORES)
     if(TEST firmware.v6m_model.${tag})  # it also runs the M3's probe
       set_property(TEST firmware.v6m_model.${tag} APPEND PROPERTY FIXTURES_REQUIRED fw_m3)
     endif()
-    if(TEST firmware.board_tuned.${tag})  # after the board's own logs have been tuned
-      set_tests_properties(firmware.board_tuned.${tag}
-                           PROPERTIES FIXTURES_REQUIRED "fw_${tag};board_tuned_${tag}")
-    endif()
+    foreach(t board_tuned board_frf)  # after the board's own logs have been tuned (board_frf: its step I)
+      if(TEST firmware.${t}.${tag})
+        set_tests_properties(firmware.${t}.${tag} PROPERTIES FIXTURES_REQUIRED "fw_${tag};board_tuned_${tag}")
+      endif()
+    endforeach()
     if(fw_missing OR (cc STREQUAL "clang" AND fw_clang_missing))
       set_tests_properties(firmware.build.${tag} ${fw_tests} PROPERTIES DISABLED TRUE)
     endif()

@@ -22,6 +22,10 @@
 // the 160-sample cycle set at run time (IlcParams::cycle_samples). The last cycle is logged on
 // USART2 as ptp::log frames (xr in counts from the move's start, the learned signal v^ in command
 // units, one record per sample) for `ptp_tune fir`, paper 1's FIR fit (docs/tuning.md).
+//
+// fw_board_ilc_designed is this firmware with the ILC that `ptp_tune ilc` designed from an FRF
+// (fw_board_frf's measured one, or the model's) in <build>/tuned/ilc.hpp: 12 cycles, each one
+// reported, and no retune (ctest firmware.board_frf.m4f compares the two designs' cycles).
 #include <ptp/encoder_counter.hpp>
 #include <ptp/ilc.hpp>
 #include <ptp/log_frame.hpp>
@@ -42,6 +46,9 @@
 #include "board/virtual_axis.hpp"
 #include "support/loop_metrics.hpp"
 #include "support/platform.hpp"
+#if defined(PTP_BOARD_ILC_DESIGNED)
+#include "tuned/ilc.hpp"
+#endif
 
 namespace {
 
@@ -49,16 +56,30 @@ using T = fw::Scalar;  // float on the M4F, Q15.16 on the M0+
 constexpr double kCount = board::VirtualStage::count_m, kT = 1e-3,
                  kKp = 200.0 * kCount / board::VirtualStage::command_unit;
 constexpr std::size_t kCycle = 160, kPre = 20, kRest = 40;
-constexpr std::uint32_t kCycles = 8;
-constexpr std::uint32_t kRetuneCycle = 5;  // as fw_learn_run: P x1.25 from cycle 5 on
 constexpr double kRetuneGain = 1.25;
+struct IlcDesign {
+  double k;
+  std::uint32_t tau_samples;
+  double band_hz;
+};
+#if defined(PTP_BOARD_ILC_DESIGNED)
+constexpr std::uint32_t kCycles = 12, kRetuneCycle = 0;  // no retune: the design's loop throughout
+constexpr IlcDesign kDesign{kIlcK, static_cast<std::uint32_t>(kIlcTauSamples), kIlcBandHz};
+constexpr unsigned kSections = kIlcSections;
+static_assert(kIlcCycleSamples == kCycle, "tuned/ilc.hpp: designed for another cycle");
+#else
+constexpr std::uint32_t kCycles = 8;
+constexpr std::uint32_t kRetuneCycle = 5;    // as fw_learn_run: P x1.25 from cycle 5 on
+constexpr IlcDesign kDesign{kKp, 5, 150.0};  // fw_learn_run's design
+constexpr unsigned kSections = 1;
+#endif
 // the encoder's count at the stage's zero: 2000 counts below 2^31, so the 2 mm move (4000 counts)
 // crosses the int32 wrap of the extended count and a wrap of the 16-bit register
 constexpr std::int64_t kOrigin = (std::int64_t{1} << 31) - 2000;
 
 using IlcQueue = ptp::LookaheadQueue<T, 1, 0>;
 constexpr std::size_t kCapacity = 192;  // the longest cycle this image can run
-using Learner = ptp::Ilc<T, kCapacity, 1, ptp::ilc::Background>;
+using Learner = ptp::Ilc<T, kCapacity, kSections, ptp::ilc::Background>;
 using IlcLoop = ptp::PositionLoop<T, IlcQueue, ptp::PControl<T>, Learner>;
 
 board::VirtualStage g_stage{kT * 1e6};
@@ -140,12 +161,12 @@ int main() {
               "the move's generator");
   for (IlcLoop* l : {&g_loop, &g_staging}) {  // the live loop, and the staging copy for the retune
     fw::require(l->block<0>().set_params({.kp = kKp}), "P");
-    fw::require(l->block<1>().set_params({.k = kKp,
-                                          .tau_samples = 5,
+    fw::require(l->block<1>().set_params({.k = kDesign.k,
+                                          .tau_samples = kDesign.tau_samples,
                                           .cycle_samples = kCycle,
-                                          .cutoff_hz = 150.0,
+                                          .cutoff_hz = kDesign.band_hz,
                                           .sample_rate_hz = 1000.0}),
-                "ILC");  // fw_learn_run's design
+                "ILC");
   }
   board::control_timer_start(1000);  // 1 kHz
   std::uint32_t updates = 0, skipped = 0, longest = 0, reported = 0;
@@ -169,9 +190,14 @@ int main() {
         g_retune.stage() = g_staging.coefficients();
         g_retune.publish();
       }
+#if defined(PTP_BOARD_ILC_DESIGNED)
+      if (reported > 0) {  // every cycle
+#else
       if (reported == 1 || reported == 4 || reported == kCycles) {
-        char name[] = "ilc_cycle0";
-        name[9] = static_cast<char>('0' + reported);
+#endif
+        char name[] = "ilc_cycle00";
+        name[9] = static_cast<char>('0' + (reported < 10 ? reported : reported / 10));
+        name[10] = reported < 10 ? '\0' : static_cast<char>('0' + reported % 10);
         mm.print(name, kCount);
       }
     }

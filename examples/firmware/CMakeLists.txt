@@ -68,6 +68,14 @@ if(PTP_FW_CPU STREQUAL "m4f")
   # wrote from those logs into <this build>/tuned/, so it is built on demand, not by default
   fw_image(fw_board_log stm32f405.ld 07_board_log.cpp board/stm32f4_board.cpp)
   fw_image(fw_board_tuned stm32f405.ld 08_board_tuned.cpp board/stm32f4_board.cpp)
+  # identifying the machine (docs/tuning.md step 1): firmware 1 excites the virtual stage and ball
+  # screws and logs them; the ILC that ptp_tune designed from the stage's measured FRF (in
+  # <this build>/tuned/ilc.hpp) runs in fw_board_ilc_designed, built on demand
+  fw_image(fw_board_frf stm32f405.ld 09_board_frf.cpp board/stm32f4_board.cpp)
+  fw_image(fw_board_ilc_designed stm32f405.ld 05_board_ilc.cpp board/stm32f4_board.cpp)
+  target_compile_definitions(fw_board_ilc_designed PRIVATE PTP_BOARD_ILC_DESIGNED=1)
+  target_include_directories(fw_board_ilc_designed PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+  set_target_properties(fw_board_ilc_designed PROPERTIES EXCLUDE_FROM_ALL ON)
   set_target_properties(fw_board_tuned PROPERTIES EXCLUDE_FROM_ALL ON)
   target_include_directories(fw_board_tuned PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 elseif(PTP_FW_CPU STREQUAL "m0plus")

@@ -7,6 +7,7 @@
 # LuGre friction).
 # Inputs: BIN, TUNED, QEMU, RESULTS.
 cmake_minimum_required(VERSION 3.25)
+include(${CMAKE_CURRENT_LIST_DIR}/decimal.cmake)
 foreach(h nct pi)
   if(NOT EXISTS ${TUNED}/${h}.hpp)
     message(FATAL_ERROR "${TUNED}/${h}.hpp is missing: firmware.board_log must run first")
@@ -45,12 +46,8 @@ foreach(input circle_5mm_0.5Hz B)
       foreach(m radial max_x max_y)
         string(JSON host GET "${json}" contours ${i} ${m}_um)
         # host um -> pm, rounded; |board - host| <= 25 % of host
-        if(NOT host MATCHES "^([0-9]+)(\\.([0-9]+))?$")
-          message(FATAL_ERROR "${input} ${m}: '${host}' in ${RESULTS} is not a plain decimal")
-        endif()
-        set(int ${CMAKE_MATCH_1})
-        string(SUBSTRING "${CMAKE_MATCH_3}0000000" 0 7 frac)
-        math(EXPR host_pm "(${int} * 10000000 + 1${frac} - 10000000 + 5) / 10")
+        ptp_decimal(host_pm7 "${host}" 7)  # tenths of a pm
+        math(EXPR host_pm "(${host_pm7} + 5) / 10")
         math(EXPR diff "${board_${m}} - ${host_pm}")
         if(diff LESS 0)
           math(EXPR diff "-${diff}")

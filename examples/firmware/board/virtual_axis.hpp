@@ -37,7 +37,10 @@ class VirtualAxis {
   }
   /// The X axis of paper 2 (or, with y_axis, the Y axis its step I runs on), at rest at 0.
   ptp::Status configure(bool y_axis = false) noexcept {
-    auto p = y_axis ? ptp::sim::BallScrewParams::y_axis() : ptp::sim::BallScrewParams::x_axis();
+    return configure(y_axis ? ptp::sim::BallScrewParams::y_axis() : ptp::sim::BallScrewParams::x_axis());
+  }
+  /// Any ball screw (fw_board_frf: the X axis with a softer nut or a heavier table), at rest at 0.
+  ptp::Status configure(ptp::sim::BallScrewParams p) noexcept {
     p.current_limit = 6.0;
     const ptp::Status s = plant_.set_params(p);
     read_sensors();
@@ -121,10 +124,13 @@ class VirtualStage {
     on_each_sample(&VirtualStage::advance_thunk, this);
   }
   /// The libm-free plant (no random force) of the firmware examples: comparable with the host.
-  ptp::Status configure() noexcept {
+  [[nodiscard]] static ptp::sim::LinearStageParams params() noexcept {
     ptp::sim::LinearStageParams p;
     p.disturbance = ptp::sim::DisturbanceParams{};
-    const ptp::Status s = plant_.set_params(p);
+    return p;
+  }
+  ptp::Status configure() noexcept {
+    const ptp::Status s = plant_.set_params(params());
     read_sensor();
     return s;
   }
