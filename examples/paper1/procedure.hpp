@@ -6,6 +6,7 @@
 
 #include <ptp/design/ilc_design.hpp>
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <string>
@@ -140,6 +141,77 @@ inline SweepRow sweep_one(const Setup& nominal, const Variant& v) {
     }
   }
   return *best;
+}
+
+/// The harder stages (the stage's drive, not its load or friction, changed): the ILC alone, designed
+/// from the variant's FRF with eq. 4's zero-phase band and with a learning filter fitted to the FRF
+/// (IlcSearchParams::learning_taps), each learned cold and warm-started; the goal is the targets by
+/// cycle 10. A P loop the FRF shows unstable at the machine's Kp (its gain margin below 1, or no
+/// response to measure: a limit cycle, then measured again at half the gain) gets the Kp of a 6 dB
+/// gain margin from the FRF, as a user must lower it before any design.
+struct HarderVariant {
+  const char* name;
+  double mass{1}, kv{1}, lowpass{1};  // factors on the machine's mass, drive gain and filter cut-off
+};
+struct HarderRow {
+  std::string name;
+  double kp{0};           // 1/s, the Kp the designs ran with
+  double gain_margin{0};  // the P loop's at that Kp (from the FRF)
+  ptp::design::IlcChoice eq4, filter;
+  int eq4_cold{-1}, eq4_warm{-1}, filter_cold{-1}, filter_warm{-1};  // the first cycle meeting the targets
+  [[nodiscard]] bool met() const noexcept {
+    const auto in10 = [](int c) { return c > 0 && c <= 10; };
+    return (in10(eq4_cold) && in10(eq4_warm)) || (in10(filter_cold) && in10(filter_warm));
+  }
+};
+inline HarderRow harder_one(const Setup& nominal, const HarderVariant& v, unsigned cycles = 12) {
+  HarderRow row;
+  row.name = v.name;
+  Setup s = nominal;
+  s.plant.mass *= v.mass;
+  s.plant.kv *= v.kv;
+  s.plant.lowpass_hz *= v.lowpass;
+  const auto margin = [&](const std::vector<ptp::design::FrfPoint>& g) {
+    return g.empty()
+               ? 0.0
+               : ptp::design::p_loop_gain_margin(std::span<const ptp::design::FrfPoint>(g), s.kp_units())
+                     .first;
+  };
+  auto frf = design_frf(s);
+  bool lowered = false;
+  for (int halvings = 0; frf.empty() && halvings < 4; ++halvings, lowered = true) {  // a limit cycle
+    s.kp *= 0.5;
+    frf = design_frf(s);
+  }
+  row.gain_margin = margin(frf);
+  if (!frf.empty() && (lowered || row.gain_margin < 1.0)) {  // the Kp of a 6 dB margin
+    s.kp *= std::min(row.gain_margin / 2.0, 1.0);
+    frf = design_frf(s);
+    row.gain_margin = margin(frf);
+  }
+  row.kp = s.kp;
+  s.ilc_learning_taps = 1;
+  row.eq4 = design_ilc(s, frf);
+  s.ilc_learning_taps = kLearningTaps;
+  row.filter = design_ilc(s, frf);
+  const auto first = [&](const ptp::design::IlcChoice& d, unsigned warm) {
+    if (!ptp::is_usable(d.status) && d.status != ptp::Status::warn_targets_missed) return -1;
+    Setup r = s;
+    apply(r, d);
+    r.ilc_warm_cycles = warm;
+    r.ilc_cycles = static_cast<int>(cycles);
+    return first_meeting(run_ilc<double>(r).cycles);
+  };
+  row.eq4_cold = first(row.eq4, 0);
+  row.eq4_warm = first(row.eq4, kSweepWarmCycles);
+  if (row.filter.taps > 1) {
+    row.filter_cold = first(row.filter, 0);
+    row.filter_warm = first(row.filter, kSweepWarmCycles);
+  } else {  // eq. 4's own design met the targets' prediction: no filter was fitted
+    row.filter_cold = row.eq4_cold;
+    row.filter_warm = row.eq4_warm;
+  }
+  return row;
 }
 
 }  // namespace paper1

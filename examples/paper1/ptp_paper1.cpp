@@ -268,6 +268,44 @@ void print_scalar_types(const ScalarRuns& r, const FirCases& f) {
   pr("fixed Q15.16 (int32)", r.ilc_q.cycles.back(), r.fir_q.m);
 }
 
+/// The harder stages' table: the ILC alone, eq. 4's band against the learning filter (harder_one).
+void print_harder(const Setup& s) {
+  const std::vector<HarderVariant> variants = {
+      {"nominal"}, {"mass x2", 2.0}, {"kv x0.5", 1, 0.5}, {"lowpass x0.5", 1, 1, 0.5}};
+  std::printf(
+      "\nHarder stages (the drive, not the load or friction): the ILC alone, designed from each stage's FRF\n"
+      "  with eq. 4's zero-phase band and with a learning filter fitted to the FRF (up to %zu taps), "
+      "learned\n"
+      "  cold (v^ = 0) and warm-started (%u cycles on the FRF's model); the first cycle meeting 8 um / 3 ms "
+      "/\n"
+      "  20 um (-1: not in 12)\n",
+      kLearningTaps, kSweepWarmCycles);
+  std::printf("  %-13s | %-4s %4s | %-31s %4s %4s | %-24s %4s %4s | %s\n", "stage", "Kp", "GM",
+              "eq. 4 (k/Kp, tau ms, band)", "cold", "warm", "filter (taps, alpha)", "cold", "warm",
+              "by cycle 10");
+  std::size_t met = 0;
+  for (const auto& v : variants) {
+    const HarderRow r = harder_one(s, v);
+    met += r.met() ? 1u : 0u;
+    char eq4[40], filter[32];
+    std::snprintf(eq4, sizeof eq4, "%.2f, %.0f, %.0f Hz%s", r.eq4.k_ratio,
+                  static_cast<double>(r.eq4.tau_samples) * s.period_s() * 1e3, r.eq4.cutoff_hz,
+                  r.eq4.status == ptp::Status::warn_targets_missed ? " (misses)" : "");
+    if (r.filter.taps > 1)
+      std::snprintf(filter, sizeof filter, "%zu, %.2f", r.filter.taps, r.filter.alpha);
+    else
+      std::snprintf(filter, sizeof filter, "none (eq. 4 suffices)");
+    std::printf("  %-13s | %3.0f%s %4.2f | %-31s %4d %4d | %-24s %4d %4d | %s\n", r.name.c_str(), r.kp,
+                r.kp != s.kp ? "*" : " ", r.gain_margin, eq4, r.eq4_cold, r.eq4_warm, filter, r.filter_cold,
+                r.filter_warm, r.met() ? "met" : "NOT met");
+  }
+  std::printf(
+      "  GM: the P loop's gain margin on the FRF; Kp*: the P loop was unstable at the machine's Kp, lowered\n"
+      "  to a 6 dB margin. By cycle 10: cold and warm-started, with the better design. %zu of %zu stages "
+      "meet it\n",
+      met, variants.size());
+}
+
 int run_sweep(const Setup& s, const std::string& csv_dir) {
   const std::vector<Variant> variants = {{"nominal"},
                                          {"mass x0.7", 0.7},
@@ -354,6 +392,7 @@ int run_sweep(const Setup& s, const std::string& csv_dir) {
       s.ilc_warm_cycles > 0 ? s.ilc_warm_cycles : kSweepWarmCycles, s.ilc_k_ratio,
       static_cast<double>(s.ilc.tau_samples) * s.period_s() * 1e3, s.ilc.cutoff_hz, s.smc.f_max, s.smc.delta);
   std::printf("  %zu of %zu variants pass\n", rows.size() - failed, rows.size());
+  print_harder(s);
   if (!csv_dir.empty()) {
     std::ostringstream o;  // written whole and checked below
     o << "variant,rate_hz,kp,k_ratio,tau_samples,cutoff_hz,sections,worst_factor,ilc_met,cold_met,fixed_met,"
