@@ -136,7 +136,7 @@ TYPED_TEST(IlcTest, IlcPeriodicWraps) {
 
 // The learning filter: k sum_i shape[i] e(t + tau - i), by hand at the cycle's end (held) and in
 // a periodic cycle (wrapped); a shape of zeros is eq. 4 bit for bit; one tap on LearningTaps 1 is
-// folded into k; taps behind t or beyond the block's are refused.
+// folded into k; taps behind t or beyond the block's, and a negative DC gain, are refused.
 TYPED_TEST(IlcTest, LearningFilterByHand) {
   using T = TypeParam;
   const double e1[] = {1, 2, 4, 8, 16, 32};
@@ -191,6 +191,18 @@ TYPED_TEST(IlcTest, LearningFilterByHand) {
   EXPECT_EQ(with.set_params(many), ptp::Status::out_of_range);
   EXPECT_STREQ(with.last_error().field, "learning_shape");
   EXPECT_EQ(with.last_error().index, 4);
+  // a negative DC gain (the taps' sum) would grow a constant error each cycle: refused, with one
+  // tap folded into k as well; a sum of 0 (D-type) is allowed
+  ptp::IlcParams negative = eq4;
+  negative.learning_shape[0] = -1.0;
+  EXPECT_EQ(folded.set_params(negative), ptp::Status::inconsistent);
+  EXPECT_STREQ(folded.last_error().field, "learning_shape");
+  negative.learning_shape[1] = 0.5;
+  EXPECT_EQ(with.set_params(negative), ptp::Status::inconsistent);
+  ptp::IlcParams d_type = eq4;
+  d_type.learning_shape[0] = 1.0;
+  d_type.learning_shape[1] = -1.0;
+  EXPECT_EQ(with.set_params(d_type), ptp::Status::ok);
   // a retune keeps the filter: adopt() carries the taps
   ptp::Ilc<T, 6, 1, ptp::ilc::InPlace, 4> staged, live;
   ASSERT_EQ(staged.set_params(p), ptp::Status::ok);

@@ -175,7 +175,7 @@ inline HarderRow harder_one(const Setup& nominal, const HarderVariant& v, unsign
     return g.empty()
                ? 0.0
                : ptp::design::p_loop_gain_margin(std::span<const ptp::design::FrfPoint>(g), s.kp_units())
-                     .first;
+                     .value;
   };
   auto frf = design_frf(s);
   bool lowered = false;

@@ -79,7 +79,8 @@ struct IlcParams {
 
   static constexpr const char* block = "Ilc";
   static constexpr const char* reference_note =  // docs/blocks.md, under the table's title
-      "`tau_samples` must also be below the cycle length N of `Ilc<T, N>` (`out_of_range`).";
+      "`tau_samples` must also be below the cycle length N of `Ilc<T, N>` (`out_of_range`); `learning_shape` "
+      "must not sum below 0 (its DC gain: `inconsistent`).";
   static constexpr auto fields() noexcept {
     return std::tuple{
         field("k", &IlcParams::k, "cmd/pos", "learning gain k (eq. 4)")
@@ -108,6 +109,11 @@ struct IlcParams {
     for (std::size_t i = tau_samples + 1u; i < max_learning_taps; ++i)  // a tap behind t: read after written
       if (learning_shape[i] != 0.0)
         return field_error<IlcParams>(Status::inconsistent, "learning_shape", static_cast<int>(i));
+    // the filter's DC gain: negative, a constant error grows each cycle (a single negative tap too,
+    // which LearningTaps 1 folds into k); 0 (a D-type filter) learns no constant and is allowed
+    double dc = 0.0;
+    for (const double w : learning_shape) dc += w;
+    if (dc < 0.0) return field_error<IlcParams>(Status::inconsistent, "learning_shape");
     const ErrorInfo band =
         ZeroPhaseLowpassParams{.cutoff_hz = cutoff_hz, .sample_rate_hz = sample_rate_hz}.check();
     return is_error(band.status) ? field_error<IlcParams>(band.status, band.field) : e;

@@ -22,8 +22,6 @@
 #include <complex>
 #include <cstddef>
 #include <span>
-#include <tuple>
-#include <utility>
 
 #include "../ilc.hpp"
 #include "../status.hpp"
@@ -207,18 +205,22 @@ struct IlcChoice {
   double gain_margin_hz{0.0};  ///< where
 };
 
+/// A loop's gain margin and where it is.
+struct GainMargin {
+  double value{INFINITY};  ///< the factor on the gain that puts the loop at its stability limit
+  double freq_hz{0.0};     ///< where Kp G crosses the negative real axis (0: nowhere)
+};
 /// The P loop's gain margin on FRF points sorted by frequency: the smallest 1 / |Kp G| where
 /// Kp G crosses the negative real axis (interpolated between two points), with its frequency.
-[[nodiscard]] inline std::pair<double, double> p_loop_gain_margin(std::span<const FrfPoint> frf,
-                                                                  double kp) noexcept {
-  std::pair<double, double> m{INFINITY, 0.0};
+[[nodiscard]] inline GainMargin p_loop_gain_margin(std::span<const FrfPoint> frf, double kp) noexcept {
+  GainMargin m;
   for (std::size_t i = 1; i < frf.size(); ++i) {
     const std::complex<double> a = kp * frf[i - 1].value(), b = kp * frf[i].value();
     if ((a.imag() < 0.0) == (b.imag() < 0.0)) continue;
     const double w = a.imag() / (a.imag() - b.imag());  // where the imaginary part is 0
     const std::complex<double> c = a + w * (b - a);
     if (!(c.real() < 0.0)) continue;
-    if (1.0 / std::abs(c) < m.first)
+    if (1.0 / std::abs(c) < m.value)
       m = {1.0 / std::abs(c), frf[i - 1].freq_hz + w * (frf[i].freq_hz - frf[i - 1].freq_hz)};
   }
   return m;
@@ -394,7 +396,9 @@ template <std::size_t N>
     return best;
   }
   // an unstable P loop has no cycle-to-cycle prediction: said, not scored
-  std::tie(best.gain_margin, best.gain_margin_hz) = p_loop_gain_margin(frf, kp);
+  const GainMargin margin = p_loop_gain_margin(frf, kp);
+  best.gain_margin = margin.value;
+  best.gain_margin_hz = margin.freq_hz;
   if (!(best.gain_margin > 1.0)) {
     best.status = Status::inconsistent;
     return best;
