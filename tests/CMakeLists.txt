@@ -130,7 +130,8 @@ if(PTP_BUILD_EXAMPLES)
                                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake -- ${p1} --quick ${ARGN})
   endfunction()
   verdict1(paper1.verdict.nominal 0 "verdict: pass")
-  verdict1(paper1.verdict.lowpass_halved 1 "FAIL  the ILC targets .* met by cycle 10"
+  # its P loop unstable at Kp 200: designed at the Kp of a 6 dB margin, where the cases still miss
+  verdict1(paper1.verdict.lowpass_halved 1 "FAIL  P \\+ FIR \\+ SMC, base.*adapted: Kp 76 1/s"
            --set plant.lowpass_hz=40)
   # no printed claim the run contradicts: on a table half as heavy ours grows, and the demo says so
   # (it printed "300 cycles ... show no growth" while the error grew to 1.2 mm)

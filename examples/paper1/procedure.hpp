@@ -46,6 +46,31 @@ inline constexpr double kKpLowered = 0.75;  // the check's second Kp, a factor o
 inline constexpr unsigned kSweepWarmCycles = 40;
 inline constexpr int kProcedureCycles = 40;  // the cycles the procedure learns on the stage
 
+/// The FRF the setup designs from (design_frf), with Kp lowered where the P loop is unstable on it:
+/// a gain margin below 1, or no response to measure (a limit cycle: measured again at half the
+/// gain, up to four times), gets the Kp of a 6 dB margin from the FRF, as a user must lower it
+/// before any design. Returns whether Kp was lowered; `margin` is the P loop's at the Kp kept.
+inline bool stabilise_kp(Setup& s, std::vector<ptp::design::FrfPoint>& frf, double& margin) {
+  const auto gm = [&] {
+    return frf.empty()
+               ? 0.0
+               : ptp::design::p_loop_gain_margin(std::span<const ptp::design::FrfPoint>(frf), s.kp_units())
+                     .value;
+  };
+  frf = design_frf(s);
+  bool lowered = false;
+  for (int halvings = 0; frf.empty() && halvings < 4; ++halvings, lowered = true) {
+    s.kp *= 0.5;
+    frf = design_frf(s);
+  }
+  margin = gm();
+  if (frf.empty() || (!lowered && margin >= 1.0)) return lowered;
+  s.kp *= std::min(margin / 2.0, 1.0);  // the Kp of a 6 dB margin
+  frf = design_frf(s);
+  margin = gm();
+  return true;
+}
+
 /// The procedure on one setup: the ILC designed from its FRF, learned for 40 cycles, our FIR fitted
 /// to what it learned, the ripple table fitted from the base move learned at the setup's places
 /// (a failed fit is a failure), and P + FIR + SMC on the base move and cases 1-3b (the check in motion,
@@ -122,10 +147,15 @@ inline SweepRow sweep_one(const Setup& nominal, const Variant& v) {
     row.first_fixed = first_meeting(run_ilc<double>(fixed).cycles);
   }
   if (s.ilc_warm_cycles == 0) s.ilc_warm_cycles = kSweepWarmCycles;  // the procedure warm-starts the ILC
-  const auto frf = design_frf(s);
+  std::vector<ptp::design::FrfPoint> frf;
+  double margin = 0.0;
+  // an unstable P loop: the Kp of a 6 dB margin is the one to try (a lower one has no reason)
+  const bool unstable = stabilise_kp(s, frf, margin);
   const auto key = [](const SweepRow& r) { return std::pair{r.fails.size(), check_score(r.cases).second}; };
   std::optional<SweepRow> best;
-  for (const double kp : {s.kp, kKpLowered * s.kp}) {
+  const std::array<double, 2> kps{s.kp, kKpLowered * s.kp};
+  for (std::size_t ki = 0; ki < (unstable ? 1u : 2u); ++ki) {
+    const double kp = kps[ki];
     Setup sk = s;
     sk.kp = kp;
     std::array<ptp::design::IlcChoice, 2> designs{};
@@ -171,24 +201,8 @@ inline HarderRow harder_one(const Setup& nominal, const HarderVariant& v, unsign
   s.plant.mass *= v.mass;
   s.plant.kv *= v.kv;
   s.plant.lowpass_hz *= v.lowpass;
-  const auto margin = [&](const std::vector<ptp::design::FrfPoint>& g) {
-    return g.empty()
-               ? 0.0
-               : ptp::design::p_loop_gain_margin(std::span<const ptp::design::FrfPoint>(g), s.kp_units())
-                     .value;
-  };
-  auto frf = design_frf(s);
-  bool lowered = false;
-  for (int halvings = 0; frf.empty() && halvings < 4; ++halvings, lowered = true) {  // a limit cycle
-    s.kp *= 0.5;
-    frf = design_frf(s);
-  }
-  row.gain_margin = margin(frf);
-  if (!frf.empty() && (lowered || row.gain_margin < 1.0)) {  // the Kp of a 6 dB margin
-    s.kp *= std::min(row.gain_margin / 2.0, 1.0);
-    frf = design_frf(s);
-    row.gain_margin = margin(frf);
-  }
+  std::vector<ptp::design::FrfPoint> frf;
+  (void)stabilise_kp(s, frf, row.gain_margin);
   row.kp = s.kp;
   s.ilc_learning_taps = 1;
   row.eq4 = design_ilc(s, frf);
