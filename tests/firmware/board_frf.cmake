@@ -119,8 +119,10 @@ foreach(src model stage)
   step("ptp_tune ilc (${src})" ${TUNE} ilc --in frf_${src}.csv --out ilc_${src}.hpp --report ilc_${src}.md
        --kp 3.2768 --move 4000 --move-s 0.015 --cycle-s 0.16 --warm-cycles 0)
   configure_file(${WORK}/ilc_${src}.hpp ${BIN}/tuned/ilc.hpp COPYONLY)
+  file(LOCK ${BIN}/ptp-build.lock GUARD PROCESS TIMEOUT 600)  # one build at a time in BIN (board_tuned)
   step("building fw_board_ilc_designed from ilc_${src}.hpp"
        ${CMAKE_COMMAND} --build ${BIN} --target fw_board_ilc_designed)
+  file(LOCK ${BIN}/ptp-build.lock RELEASE)
   step("fw_board_ilc_designed (${src})" timeout -s KILL 300 ${QEMU} -M netduinoplus2 -display none
        -monitor none -serial stdio -serial null -icount shift=0,sleep=off -no-reboot
        -kernel ${BIN}/fw_board_ilc_designed.elf)
