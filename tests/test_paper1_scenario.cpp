@@ -3,6 +3,7 @@
 // float, double and fixed-point loops agreeing within one encoder count.
 #include <gtest/gtest.h>
 
+#include "../examples/paper1/procedure.hpp"
 #include "../examples/paper1/scenario.hpp"
 
 namespace {
@@ -120,6 +121,32 @@ TEST(Paper1IlcDesign, FromAMeasuredFrfAsFromTheModel) {
 // start); the learning filter choose_ilc fits to the measured FRF meets them by cycle 10, cold
 // and warm-started. With plant.lowpass_hz halved the P loop itself is unstable at Kp 200 (gain
 // margin 0.76 on the model's FRF; the measurement sees no coherent point): no design is given.
+// The harder stages' table of --sweep (harder_one, the model's FRF), as docs/paper1.md states it:
+// the nominal stage keeps cycle 7 cold / 2 warm with eq. 4; the learning filter brings mass x2 and
+// kv x0.5 to the targets by cycle 10 both ways; lowpass x0.5's unstable P loop is run at the Kp
+// of a 6 dB margin (76 1/s), where the warm start meets them and a cold start does not in 12.
+TEST(Paper1IlcDesign, TheHarderStagesTable) {
+  paper1::Setup s;
+  s.seeds = 1;
+  const auto nominal = harder_one(s, {"nominal"});
+  EXPECT_EQ(nominal.kp, s.kp);
+  EXPECT_EQ(nominal.eq4_cold, 7);
+  EXPECT_EQ(nominal.eq4_warm, 2);
+  EXPECT_TRUE(nominal.met());
+  for (const HarderVariant v : {HarderVariant{"mass x2", 2.0}, HarderVariant{"kv x0.5", 1, 0.5}}) {
+    const auto r = harder_one(s, v);
+    EXPECT_EQ(r.eq4.status, ptp::Status::warn_targets_missed) << v.name;
+    EXPECT_GT(r.filter.taps, 1u) << v.name;
+    EXPECT_TRUE(r.met()) << v.name << ": filter cold " << r.filter_cold << ", warm " << r.filter_warm;
+  }
+  const auto lp = harder_one(s, {"lowpass x0.5", 1, 1, 0.5});
+  EXPECT_NEAR(lp.kp, 200.0 * 0.76 / 2.0, 1.0);  // the Kp of a 6 dB margin
+  EXPECT_NEAR(lp.gain_margin, 2.0, 0.05);
+  EXPECT_GT(lp.filter_warm, 0);
+  EXPECT_LE(lp.filter_warm, 10);
+  EXPECT_FALSE(lp.met());  // docs/paper1.md says it is not met: this fails when that changes
+}
+
 TEST(Paper1IlcDesign, ALearningFilterLearnsTheHarderStages) {
   struct Variant {
     const char* name;
