@@ -87,7 +87,7 @@ template <class Plant>
   // one substep, in LinearStage::step's order, as rows over (vf, integ, v, x, u)
   M step{};
   const std::array<double, 5> vf{1.0 - a, 0.0, a, 0.0, 0.0};  // vf += a (v - vf)
-  std::array<double, 5> ev{};                                 // ev = u - vf (the new vf)
+  std::array<double, 5> ev{};                                 // ev = u - vf (vf as just updated)
   for (std::size_t j = 0; j < 5; ++j) ev[j] = -vf[j];
   ev[4] += 1.0;
   std::array<double, 5> integ = ev, v{}, x{};
@@ -97,7 +97,7 @@ template <class Plant>
   v[1] += dt / p.mass * p.kv * p.kvi;
   v[2] += 1.0 - dt / p.mass * p.damping;  // v += (force - b v) dt / m
   for (std::size_t j = 0; j < 5; ++j) x[j] = dt * v[j];
-  x[3] += 1.0;  // x += v dt, with the new v
+  x[3] += 1.0;  // x += v dt, with v as just updated
   step = {vf, integ, v, x};
   M per = {{{1, 0, 0, 0, 0}, {0, 1, 0, 0, 0}, {0, 0, 1, 0, 0}, {0, 0, 0, 1, 0}}};  // identity, B = 0
   for (int n = 0; n < p.substeps; ++n) {                                           // per = step o per
