@@ -55,15 +55,6 @@ struct Run {
   float lo, hi;  // the current in the watched window
 } g_run{};
 
-void send(const std::uint8_t* p, std::size_t n) noexcept {
-  using namespace stm32f4;
-  for (std::size_t i = 0; i < n; ++i) {
-    while ((reg(USART1_SR) & USART_SR_TXE) == 0u) {
-    }
-    reg(USART1_DR) = p[i];
-  }
-}
-
 void wait_for_interrupt() noexcept { __asm volatile("wfi"); }  // QEMU skips the idle time
 
 }  // namespace
@@ -102,11 +93,13 @@ std::uint16_t g_seq = 0;
 constexpr std::uint8_t kStepTable = 1, kSweepTable = 2;
 constexpr const char* kStepColumns = "t_s,current_A,position_um,motor_um";
 void send_header(std::uint8_t table, const char* columns) noexcept {
-  send(g_frame.data(), ptp::log::encode_header(g_seq++, table, columns, g_frame.data(), g_frame.size()));
+  board::usart_send(g_frame.data(),
+                    ptp::log::encode_header(g_seq++, table, columns, g_frame.data(), g_frame.size()));
 }
 template <std::size_t N>
 void send_record(std::uint8_t table, const std::array<float, N>& r) noexcept {
-  send(g_frame.data(), ptp::log::encode_record<N>(g_seq++, table, r, g_frame.data(), g_frame.size()));
+  board::usart_send(g_frame.data(),
+                    ptp::log::encode_record<N>(g_seq++, table, r, g_frame.data(), g_frame.size()));
 }
 
 // Step I's records as sent (float), kept for the board's own NCT: 2 x 20 KB of RAM.

@@ -104,16 +104,9 @@ std::array<std::uint8_t, ptp::log::max_frame_size(64)> g_frame{};
 std::uint16_t g_seq = 0;
 constexpr const char* kColumns = "excitation,command,position";
 
-void send(const std::uint8_t* p, std::size_t n) noexcept {
-  using namespace stm32f4;
-  for (std::size_t i = 0; i < n; ++i) {
-    while ((reg(USART1_SR) & USART_SR_TXE) == 0u) {
-    }
-    reg(USART1_DR) = p[i];
-  }
-}
 void send_header(std::uint8_t table) noexcept {
-  send(g_frame.data(), ptp::log::encode_header(g_seq++, table, kColumns, g_frame.data(), g_frame.size()));
+  board::usart_send(g_frame.data(),
+                    ptp::log::encode_header(g_seq++, table, kColumns, g_frame.data(), g_frame.size()));
 }
 
 /// One experiment in the interrupt, its records sent as `table` while it runs.
@@ -127,7 +120,8 @@ void run(std::uint8_t table, Phase phase, std::uint32_t samples, std::uint32_t p
   for (std::uint32_t sent = 0;;) {
     const bool done = g_phase.load(std::memory_order_acquire) == kIdle;  // before the pop (fw_board_log)
     if (g_log.pop(r)) {
-      send(g_frame.data(), ptp::log::encode_record<3>(g_seq++, table, r, g_frame.data(), g_frame.size()));
+      board::usart_send(g_frame.data(),
+                        ptp::log::encode_record<3>(g_seq++, table, r, g_frame.data(), g_frame.size()));
       if (++sent % 1000 == 0) send_header(table);  // again: a lost header is not fatal
     } else if (done) {
       break;

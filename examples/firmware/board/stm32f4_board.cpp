@@ -101,14 +101,20 @@ extern "C" void PendSV_Handler() {
   for (std::size_t i = 0; i < g_deferred_n; ++i) g_deferred[i].fn(g_deferred[i].ctx);
 }
 
-// Text over USART1; exit by a system reset request (QEMU with -no-reboot then quits).
-void fw::write(const char* s) noexcept {
+void board::usart_send(const std::uint8_t* bytes, std::size_t n) noexcept {
   using namespace stm32f4;
-  for (; *s != '\0'; ++s) {
+  for (std::size_t i = 0; i < n; ++i) {
     while ((reg(USART1_SR) & USART_SR_TXE) == 0u) {
     }
-    reg(USART1_DR) = static_cast<unsigned char>(*s);
+    reg(USART1_DR) = bytes[i];
   }
+}
+
+// Text over USART1; exit by a system reset request (QEMU with -no-reboot then quits).
+void fw::write(const char* s) noexcept {
+  std::size_t n = 0;
+  while (s[n] != '\0') ++n;
+  board::usart_send(reinterpret_cast<const std::uint8_t*>(s), n);
 }
 void fw::exit(int code) noexcept {
   fw::metric("exit", code);
