@@ -83,7 +83,8 @@ template <class Plant>
   using C = std::complex<double>;
   using M = std::array<std::array<double, 5>, 4>;  // [A | B], the state (vf, integ, v, x)
   const double dt = p.period / p.substeps;
-  const double a = p.lowpass_hz > 0.0 ? 1.0 - std::exp(-6.283185307179586 * p.lowpass_hz * dt) : 1.0;
+  const double a =
+      p.lowpass_hz > 0.0 ? 1.0 - det_exp(-6.283185307179586 * p.lowpass_hz * dt) : 1.0;  // as the stage
   // one substep, in LinearStage::step's order, as rows over (vf, integ, v, x, u)
   M step{};
   const std::array<double, 5> vf{1.0 - a, 0.0, a, 0.0, 0.0};  // vf += a (v - vf)
