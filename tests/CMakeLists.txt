@@ -608,9 +608,12 @@ if(fw_missing)
 endif()
 endif()  # PTP_FIRMWARE_TESTS
 
-# --- docs: the parameter reference in docs/blocks.md is what the field lists say --------------
+# --- docs: the parameter references are what the field lists say ------------------------------
 if(PTP_BUILD_EXAMPLES)
   add_test(NAME docs.params_reference COMMAND ptp_params --check ${PROJECT_SOURCE_DIR}/docs/blocks.md)
+  # and the plants' reference in docs/simulation.md what theirs say
+  add_test(NAME docs.sim_params_reference
+           COMMAND ptp_params --sim --check ${PROJECT_SOURCE_DIR}/docs/simulation.md)
 endif()
 # every block has the places of docs/blocks.md's "Adding a block" (and its parameter table)
 add_test(NAME docs.adding_a_block

@@ -115,7 +115,7 @@ TEST(IlcDesign, FilteredFactorStallsAboveTheBand) {
 // The analytic stage FRF against a sine experiment on the (linear) simulated stage.
 TEST(StageFrf, MatchesSimulatedSineResponse) {
   ptp::sim::LinearStageParams p;
-  p.friction = ptp::sim::FrictionParams{ptp::sim::FrictionModel::none, 0, 0, 0, 0, 0, 0};
+  p.friction = ptp::sim::FrictionParams{.model = ptp::sim::FrictionModel::none};
   p.disturbance = ptp::sim::DisturbanceParams{};
   p.encoder = ptp::sim::SensorParams{};
   p.force_limit = 1e9;

@@ -3,6 +3,7 @@
 // for the plant, the loop rate and the sensors; contradictions name both keys.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "../examples/common/machine.hpp"
@@ -38,8 +39,8 @@ TEST(Machine, AContradictionNamesBothKeys) {
 }
 
 TEST(Machine, BothAxesThenOneAxis) {
-  auto ps = keys(
-      {"plant.table_mass = 20", "plant.y.table_mass = 4", "plant.stiffness = 2e7", "plant.laser_nm = 5"});
+  auto ps = keys({"plant.table_mass = 20", "plant.y.table_mass = 4", "plant.stiffness = 2e7",
+                  "plant.laser.resolution = 5e-9"});
   auto x = ptp::sim::BallScrewParams::x_axis(), y = ptp::sim::BallScrewParams::y_axis();
   std::string err;
   ASSERT_TRUE(host::read_ball_screw(ps, "plant.", x, err)) << err;
@@ -77,12 +78,46 @@ TEST(Machine, RejectedValuesSayWhich) {
   auto neg = keys({"plant.x.table_mass = -1"});
   auto x = ptp::sim::BallScrewParams::x_axis();
   EXPECT_FALSE(host::read_ball_screw(neg, "plant.x.", x, err));
-  EXPECT_NE(err.find("plant.x."), std::string::npos) << err;
+  EXPECT_NE(err.find("plant.x.table_mass"), std::string::npos) << err;
   auto text = keys({"plant.inertia = heavy"});
   EXPECT_FALSE(host::read_ball_screw(text, "plant.", x, err));
   EXPECT_NE(err.find("plant.inertia"), std::string::npos) << err;
   auto pre = keys({"plant.pre_sliding_um = 0"});
   EXPECT_FALSE(host::read_ball_screw(pre, "plant.", x, err));
+  auto laser = keys({"plant.y.laser.noise_std = -1e-9"});  // a nested struct's field, by its key
+  EXPECT_FALSE(host::read_ball_screw(laser, "plant.y.", x, err));
+  EXPECT_NE(err.find("plant.y.laser.noise_std"), std::string::npos) << err;
+}
+
+// Paper 1's plant keys are the field names of LinearStageParams and of the structs it holds.
+TEST(Machine, LinearStageKeysAreTheFieldNames) {
+  auto ps = keys({"plant.mass = 9.5", "plant.delay_samples = 2", "plant.friction.coulomb = 6",
+                  "plant.disturbance.random_std = 0", "plant.encoder.resolution = 1e-7"});
+  ptp::sim::LinearStageParams p;
+  std::string err;
+  ASSERT_TRUE(host::read_linear_stage(ps, p, err)) << err;
+  EXPECT_EQ(p.mass, 9.5);
+  EXPECT_EQ(p.delay_samples, 2);
+  EXPECT_EQ(p.friction.coulomb, 6.0);
+  EXPECT_EQ(p.friction.breakaway, 10.0);  // unchanged: the default
+  EXPECT_EQ(p.disturbance.random_std, 0.0);
+  EXPECT_EQ(p.encoder.resolution, 1e-7);
+  EXPECT_TRUE(ps.unused().empty());
+  const auto k = host::linear_stage_keys();
+  for (const char* name :
+       {"mass", "lowpass_hz", "friction.model", "disturbance.cogging_amplitude", "encoder.seed"})
+    EXPECT_NE(std::find(k.begin(), k.end(), name), k.end()) << name;
+  EXPECT_EQ(std::find(k.begin(), k.end(), "period"), k.end());  // from loop.rate_hz
+
+  auto bad = keys({"plant.friction.breakaway = 2"});  // below the Coulomb level
+  ptp::sim::LinearStageParams q;
+  EXPECT_FALSE(host::read_linear_stage(bad, q, err));
+  EXPECT_NE(err.find("plant.friction.breakaway"), std::string::npos) << err;
+  EXPECT_NE(err.find("inconsistent"), std::string::npos) << err;
+  EXPECT_EQ(q.friction.breakaway, 10.0) << "a refused key changes nothing the caller keeps";
+  auto model = keys({"plant.friction.model = 9"});
+  EXPECT_FALSE(host::read_linear_stage(model, q, err));
+  EXPECT_NE(err.find("plant.friction.model"), std::string::npos) << err;
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "alloc_guard.hpp"
@@ -23,7 +25,7 @@ LinearStageParams bare_stage(int substeps) {
   p.kvi = 0.0;
   p.lowpass_hz = 0.0;
   p.force_limit = 1e9;
-  p.friction = FrictionParams{FrictionModel::none, 0, 0, 0, 0, 0, 0};
+  p.friction = FrictionParams{.model = FrictionModel::none};
   p.disturbance = DisturbanceParams{};
   p.encoder = SensorParams{};
   return p;
@@ -111,6 +113,50 @@ TEST(LinearStage, ForceLimitHolds) {
   EXPECT_EQ(peak, st.params().force_limit);
 }
 
+// The plants' parameters are checked by their field lists, as the blocks' are: the error names the
+// struct and the field, in the nested friction, disturbance and sensor too.
+TEST(SimParams, AnErrorNamesTheStructAndTheField) {
+  const auto named = [](const ptp::ErrorInfo& e, ptp::Status s, const char* where, const char* field) {
+    return e.status == s && std::string(e.where) == where && std::string(e.field) == field;
+  };
+  LinearStageParams p;
+  EXPECT_TRUE(ptp::is_ok(p.check().status));
+  p.lowpass_hz = -1;
+  EXPECT_TRUE(named(p.check(), ptp::Status::invalid_parameter, "LinearStage", "lowpass_hz"));
+  p = LinearStageParams{};
+  p.kvi = std::nan("");
+  EXPECT_TRUE(named(p.check(), ptp::Status::not_finite, "LinearStage", "kvi"));
+  p = LinearStageParams{};
+  p.mass = 1e-6;  // the drive's pole beyond one substep: the model cannot simulate it
+  EXPECT_TRUE(named(p.check(), ptp::Status::out_of_range, "LinearStage", "mass"));
+  p = LinearStageParams{};
+  p.friction.breakaway = 1.0;  // below coulomb
+  EXPECT_TRUE(named(p.check(), ptp::Status::inconsistent, "Friction", "breakaway"));
+  p = LinearStageParams{};
+  p.disturbance.ripple = 1.0;
+  EXPECT_TRUE(named(p.check(), ptp::Status::invalid_parameter, "Disturbance", "ripple"));
+  p = LinearStageParams{};
+  p.encoder.noise_std = -1e-9;
+  EXPECT_TRUE(named(p.check(), ptp::Status::invalid_parameter, "Sensor", "noise_std"));
+  p = LinearStageParams{};
+  p.friction.model = static_cast<FrictionModel>(7);  // no such model
+  EXPECT_TRUE(named(p.check(), ptp::Status::invalid_parameter, "Friction", "model"));
+
+  BallScrewParams b = BallScrewParams::x_axis();
+  EXPECT_TRUE(ptp::is_ok(b.check().status));
+  b.stiffness *= 1e6;
+  EXPECT_TRUE(named(b.check(), ptp::Status::out_of_range, "BallScrew", "stiffness"));
+  b = BallScrewParams::x_axis();
+  b.friction.sigma0 = 0.0;  // LuGre without bristles
+  EXPECT_TRUE(named(b.check(), ptp::Status::invalid_parameter, "Friction", "sigma0"));
+  b = BallScrewParams::x_axis();
+  b.laser.resolution = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(named(b.check(), ptp::Status::not_finite, "Sensor", "resolution"));
+  b = BallScrewParams::x_axis();
+  b.delay_samples = 4;
+  EXPECT_TRUE(named(b.check(), ptp::Status::invalid_parameter, "BallScrew", "delay_samples"));
+}
+
 TEST(LinearStage, RejectsBadParamsAndKeepsOld) {
   LinearStage st;
   auto p = st.params();
@@ -149,7 +195,7 @@ Mode eigen_mode(const BallScrewParams& p) {
 }
 
 Mode simulated_mode(BallScrewParams p) {
-  p.friction = FrictionParams{FrictionModel::none, 0, 0, 0, 0, 0, 0};
+  p.friction = FrictionParams{.model = FrictionModel::none};
   p.delay_samples = 0;
   p.substeps = 40;
   p.laser = SensorParams{};
@@ -211,7 +257,7 @@ TEST(BallScrew, YAxisIsSoftAndWellDamped) {
 TEST(BallScrew, TorqueToTableStaticGain) {
   // No friction: a constant current accelerates the whole axis at Km i / (J + M r^2) (rigid).
   auto p = BallScrewParams::y_axis();
-  p.friction = FrictionParams{FrictionModel::none, 0, 0, 0, 0, 0, 0};
+  p.friction = FrictionParams{.model = FrictionModel::none};
   p.motor_viscous = 0;
   p.delay_samples = 0;
   BallScrew b;
@@ -232,7 +278,8 @@ TEST(BallScrew, CurrentLimitHolds) {
 // ---------------------------------------------------------------------------------------------
 TEST(Friction, CoulombSticksBelowBreakawayAndSlidesAbove) {
   Friction f;
-  ASSERT_EQ(f.set_params({FrictionModel::coulomb, 8.0, 10.0, 0, 0, 0, 0}), ptp::Status::ok);
+  ASSERT_EQ(f.set_params({.model = FrictionModel::coulomb, .coulomb = 8.0, .breakaway = 10.0}),
+            ptp::Status::ok);
   double v = 0;
   for (int k = 0; k < 10000; ++k) {
     const auto r = f.advance(v, 9.9, 7.9, 1e-4);
@@ -258,7 +305,10 @@ TEST(Friction, CoulombSticksBelowBreakawayAndSlidesAbove) {
 
 TEST(Friction, BreakawayFoundByForceRamp) {
   Friction f;
-  ASSERT_EQ(f.set_params({FrictionModel::stribeck, 8.0, 10.0, 0.001, 0, 0, 0}), ptp::Status::ok);
+  ASSERT_EQ(
+      f.set_params(
+          {.model = FrictionModel::stribeck, .coulomb = 8.0, .breakaway = 10.0, .stribeck_velocity = 0.001}),
+      ptp::Status::ok);
   double v = 0, force = 0;
   while (v == 0.0 && force < 20) {
     force += 0.001;
@@ -274,7 +324,11 @@ TEST(Friction, BreakawayFoundByForceRamp) {
 TEST(Friction, LuGrePreSlidingIsElasticBelowCoulomb) {
   const double fc = 0.09, sigma0 = 286.0, J = 1.81e-4;
   Friction f;
-  ASSERT_EQ(f.set_params({FrictionModel::lugre, fc, fc, 0, 0, sigma0, 2 * std::sqrt(sigma0 * J)}),
+  ASSERT_EQ(f.set_params({.model = FrictionModel::lugre,
+                          .coulomb = fc,
+                          .breakaway = fc,
+                          .sigma0 = sigma0,
+                          .sigma1 = 2 * std::sqrt(sigma0 * J)}),
             ptp::Status::ok);
   double v = 0, th = 0;
   const double dt = 2e-5;
@@ -297,10 +351,11 @@ TEST(Friction, LuGrePreSlidingIsElasticBelowCoulomb) {
 
 TEST(Friction, InvalidParamsRejected) {
   Friction f;
-  EXPECT_EQ(f.set_params({FrictionModel::lugre, 0.1, 0.1, 0, 0, 0.0, 0}), ptp::Status::invalid_parameter);
-  EXPECT_EQ(f.set_params({FrictionModel::coulomb, -1, 0, 0, 0, 0, 0}), ptp::Status::invalid_parameter);
-  EXPECT_EQ(f.set_params({FrictionModel::coulomb, std::nan(""), 0, 0, 0, 0, 0}),
+  EXPECT_EQ(f.set_params({.model = FrictionModel::lugre, .coulomb = 0.1, .breakaway = 0.1}),
             ptp::Status::invalid_parameter);
+  EXPECT_EQ(f.set_params({.model = FrictionModel::coulomb, .coulomb = -1}), ptp::Status::invalid_parameter);
+  EXPECT_EQ(f.set_params({.model = FrictionModel::coulomb, .coulomb = std::nan("")}),
+            ptp::Status::not_finite);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -310,19 +365,19 @@ TEST(Sensor, QuantisesToNearestCount) {
   EXPECT_DOUBLE_EQ(quantize(-0.26e-6, 0.5e-6), -0.5e-6);
   EXPECT_DOUBLE_EQ(quantize(3.3, 0.0), 3.3);
   Sensor s;
-  ASSERT_EQ(s.set_params({1.24e-9, 0.0, 1}), ptp::Status::ok);
+  ASSERT_EQ(s.set_params({.resolution = 1.24e-9}), ptp::Status::ok);
   for (double x = -1e-6; x < 1e-6; x += 3.7e-10) {
     const double m = s.measure(x);
     EXPECT_LE(std::fabs(m - x), 0.62e-9 + 1e-18);
     EXPECT_NEAR(std::remainder(m, 1.24e-9), 0.0, 1e-18);
   }
-  EXPECT_EQ(s.set_params({-1.0, 0.0, 1}), ptp::Status::invalid_parameter);
+  EXPECT_EQ(s.set_params({.resolution = -1.0}), ptp::Status::invalid_parameter);
 }
 
 TEST(Sensor, NoiseIsSeededAndHasTheRightSpread) {
   Sensor a, b;
-  ASSERT_EQ(a.set_params({0.0, 1e-6, 42}), ptp::Status::ok);
-  ASSERT_EQ(b.set_params({0.0, 1e-6, 42}), ptp::Status::ok);
+  ASSERT_EQ(a.set_params({.noise_std = 1e-6, .seed = 42}), ptp::Status::ok);
+  ASSERT_EQ(b.set_params({.noise_std = 1e-6, .seed = 42}), ptp::Status::ok);
   double s2 = 0;
   for (int i = 0; i < 20000; ++i) {
     const double m = a.measure(0.0);

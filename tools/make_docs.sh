@@ -1,23 +1,27 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # Regenerate the committed results: docs/paper1_results.md, docs/paper2_results.md, docs/img/*.png,
-# the parameter reference in docs/blocks.md and bench/recorded_inputs.hpp.
+# the parameter references in docs/blocks.md and docs/simulation.md, bench/recorded_inputs.hpp.
 #   tools/make_docs.sh            (from the repository root; needs python3-matplotlib)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake --preset gcc-release > /dev/null
 cmake --build --preset gcc-release --target ptp_paper1 ptp_paper2 ptp_plants ptp_params > /dev/null
 out=build/gcc-release/results
-# the parameter reference of docs/blocks.md, from the field lists
-./build/gcc-release/examples/ptp_params > build/gcc-release/params_reference.md
-/usr/bin/python3 - build/gcc-release/params_reference.md docs/blocks.md <<'PY'
+# the parameter references of docs/blocks.md (the blocks) and docs/simulation.md (the plants)
+splice_reference() {  # splice_reference FLAGS DOC MARKER
+  ./build/gcc-release/examples/ptp_params $1 > build/gcc-release/params_reference.md
+  /usr/bin/python3 - build/gcc-release/params_reference.md "$2" "$3" <<'PY'
 import sys
 ref = open(sys.argv[1]).read()
 doc = open(sys.argv[2]).read()
-b, e = "<!-- ptp_params: begin -->\n", "<!-- ptp_params: end -->"
+b, e = "<!-- %s: begin -->\n" % sys.argv[3], "<!-- %s: end -->" % sys.argv[3]
 i, j = doc.index(b) + len(b), doc.index(e)
 open(sys.argv[2], "w").write(doc[:i] + ref + doc[j:])
 PY
+}
+splice_reference "" docs/blocks.md ptp_params
+splice_reference --sim docs/simulation.md "ptp_params --sim"
 # insert_table OUTPUT DOC MARKER: a demo's printed table into DOC between the MARKER comments
 insert_table() {
   /usr/bin/python3 - "$1" "$2" "$3" <<'PY'

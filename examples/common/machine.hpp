@@ -5,20 +5,25 @@
 // logs are checked against) read the same keys; docs/machine.md lists them.
 //
 //   loop.rate_hz            the control loop's rate; every plant's period is 1 / rate
-//   plant.<field>           a ball-screw parameter for both axes (paper 2), e.g. plant.table_mass
-//   plant.x.<field>, plant.y.<field>   one axis only (after plant.<field>)
+//   plant.<field>           a plant parameter (docs/simulation.md's reference): paper 2's ball
+//                           screw for both axes, e.g. plant.table_mass; paper 1's linear stage
+//   plant.x.<field>, plant.y.<field>   one axis of the ball screw only (after plant.<field>)
 //
 // Contradictory settings are an error that names both keys (where they were given), never a
 // silent choice: plant.period_s against loop.rate_hz, a controller limit above the amplifier's.
 #pragma once
 
 #include <ptp/sim/ball_screw.hpp>
+#include <ptp/sim/linear_stage.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "host_io.hpp"
+#include "param_keys.hpp"
 
 namespace host {
 
@@ -43,30 +48,40 @@ inline bool read_loop_rate(ParamSet& ps, double def, double& rate_hz, std::strin
   return true;
 }
 
+/// The struct an error of a plant's check() is in, as its key prefix (`plant`, `plant.friction`, ...).
+inline std::string key_prefix_of(const ptp::ErrorInfo& e, const std::string& plant,
+                                 const std::vector<std::pair<std::string, std::string>>& nested) {
+  for (const auto& [where, member] : nested)
+    if (where == e.where) return plant + "." + member;
+  return plant;
+}
+
 /// The ball-screw keys of one axis: `prefix` is "plant." (both axes) or "plant.x." / "plant.y.".
-/// Friction: plant.coulomb_Nm (the Coulomb torque at the motor) keeps the model (LuGre's
-/// bristle stiffness follows it for the same pre-sliding distance), plant.pre_sliding_um the
-/// LuGre pre-sliding distance. Sensors: plant.laser_nm (the table sensor's count),
-/// plant.encoder_counts_per_rev.
-inline bool read_ball_screw(ParamSet& ps, const std::string& prefix, ptp::sim::BallScrewParams& p,
+/// Every `BallScrewParams` field but `period` (from loop.rate_hz) by its name, the laser's and the
+/// disturbance's as `laser.<field>` and `disturbance.<field>` (docs/simulation.md's reference).
+/// Friction at the motor is set by two keys that keep LuGre consistent: plant.coulomb_Nm (the
+/// Coulomb torque; LuGre's bristle stiffness follows it for the same pre-sliding distance) and
+/// plant.pre_sliding_um (the LuGre pre-sliding distance, table side). On an error `out` is
+/// unchanged.
+inline bool read_ball_screw(ParamSet& ps, const std::string& prefix, ptp::sim::BallScrewParams& out,
                             std::string& err) {
-  const auto key = [&](const char* f) { return prefix + f; };
-  double coulomb = p.friction.coulomb, pre_um = p.pre_sliding() * 1e6, laser_nm = p.laser.resolution * 1e9;
+  ptp::sim::BallScrewParams p = out;
+  const std::string axis = prefix.substr(0, prefix.size() - 1);  // "plant" or "plant.x"
+  FieldKeys<ptp::sim::BallScrewParams> screw(axis, {"period"});
+  FieldKeys<ptp::sim::SensorParams> laser(axis + ".laser");
+  FieldKeys<ptp::sim::DisturbanceParams> dist(axis + ".disturbance");
+  double coulomb = p.friction.coulomb, pre_um = p.pre_sliding() * 1e6;
   const bool lugre = p.friction.model == ptp::sim::FrictionModel::lugre;
-  const bool ok =
-      ps.get(key("inertia"), p.inertia, err) && ps.get(key("torque_constant"), p.torque_constant, err) &&
-      ps.get(key("lead"), p.lead, err) && ps.get(key("table_mass"), p.table_mass, err) &&
-      ps.get(key("stiffness"), p.stiffness, err) && ps.get(key("nut_damping"), p.nut_damping, err) &&
-      ps.get(key("motor_viscous"), p.motor_viscous, err) &&
-      ps.get(key("current_limit"), p.current_limit, err) &&
-      ps.get_int(key("delay_samples"), p.delay_samples, err) &&
-      ps.get_int(key("substeps"), p.substeps, err) && ps.get(key("coulomb_Nm"), coulomb, err) &&
-      ps.get(key("pre_sliding_um"), pre_um, err) && ps.get(key("laser_nm"), laser_nm, err) &&
-      ps.get(key("encoder_counts_per_rev"), p.encoder_counts_per_rev, err);
+  const bool ok = screw.read(ps, err) && laser.read(ps, err) && dist.read(ps, err) &&
+                  ps.get(prefix + "coulomb_Nm", coulomb, err) &&
+                  ps.get(prefix + "pre_sliding_um", pre_um, err);
   if (!ok) return false;
+  screw.apply(p);
+  laser.apply(p.laser);
+  dist.apply(p.disturbance);
   if (lugre) {
     if (!(pre_um > 0.0)) {
-      err = key("pre_sliding_um") + ": the LuGre pre-sliding distance must be > 0";
+      err = prefix + "pre_sliding_um: the LuGre pre-sliding distance must be > 0";
       return false;
     }
     p.set_lugre(coulomb, pre_um * 1e-6);
@@ -74,32 +89,85 @@ inline bool read_ball_screw(ParamSet& ps, const std::string& prefix, ptp::sim::B
     p.friction.coulomb = coulomb;
     if (p.friction.breakaway < coulomb) p.friction.breakaway = coulomb;
   }
-  p.laser.resolution = laser_nm * 1e-9;
-  if (const ptp::Status st = p.validate(); ptp::is_error(st)) {
-    err = st == ptp::Status::out_of_range
-              ? "the " + prefix + "* parameters cannot be simulated: the nut mode (" + prefix +
-                    "stiffness, " + prefix + "table_mass, " + prefix +
-                    "inertia) is not resolved by one integration substep (" + prefix + "substeps)"
-              : "the " + prefix + "* parameters are rejected by the plant model (" + ptp::to_string(st) +
-                    "): check signs and ranges";
+  if (const ptp::ErrorInfo e = p.check(); ptp::is_error(e.status)) {
+    if (std::string(e.where) == "Friction") {
+      err = prefix + "coulomb_Nm / " + prefix + "pre_sliding_um: the friction is rejected (" +
+            ptp::to_string(e.status) + ", Friction." + e.field + ")";
+    } else if (e.status == ptp::Status::out_of_range) {
+      err = "the " + prefix + "* parameters cannot be simulated: the nut mode (" + prefix + "stiffness, " +
+            prefix + "table_mass, " + prefix + "inertia) is not resolved by one integration substep (" +
+            prefix + "substeps)";
+    } else {
+      err = key_prefix_of(e, axis, {{"Sensor", "laser"}, {"Disturbance", "disturbance"}}) + "." + e.field +
+            ": " + ptp::to_string(e.status) + " (docs/simulation.md, the parameter reference)";
+    }
     return false;
   }
+  out = p;
   return true;
 }
 
-/// The keys read_ball_screw takes, for --help and the docs.
-inline std::vector<std::string> ball_screw_keys() {
-  return {
-      "inertia",       "torque_constant",       "lead",          "table_mass", "stiffness",  "nut_damping",
-      "motor_viscous", "current_limit",         "delay_samples", "substeps",   "coulomb_Nm", "pre_sliding_um",
-      "laser_nm",      "encoder_counts_per_rev"};
+/// `prefix.<name>` for each name.
+inline std::vector<std::string> prefixed(const std::string& prefix, const std::vector<std::string>& names) {
+  std::vector<std::string> k;
+  for (const auto& n : names) k.push_back(prefix + "." + n);
+  return k;
 }
 
-/// Paper 1's plant keys (ptp_paper1 reads them as plant.<key>; docs/paper1.md lists them).
+/// The keys read_ball_screw takes (after `plant.`), for --help and the docs.
+inline std::vector<std::string> ball_screw_keys() {
+  std::vector<std::string> k = FieldKeys<ptp::sim::BallScrewParams>("plant", {"period"}).names();
+  for (const auto& n : prefixed("laser", FieldKeys<ptp::sim::SensorParams>("x").names())) k.push_back(n);
+  for (const auto& n : prefixed("disturbance", FieldKeys<ptp::sim::DisturbanceParams>("x").names()))
+    k.push_back(n);
+  k.emplace_back("coulomb_Nm");
+  k.emplace_back("pre_sliding_um");
+  return k;
+}
+
+/// Paper 1's plant keys (ptp_paper1 reads them as plant.<key>): every `LinearStageParams` field but
+/// `period` (from loop.rate_hz), and its friction's, disturbance's and encoder's as
+/// `friction.<field>`, `disturbance.<field>`, `encoder.<field>` (docs/simulation.md's reference).
 inline std::vector<std::string> linear_stage_keys() {
-  return {"mass",        "damping",       "kv",       "kvi",          "lowpass_hz",
-          "force_limit", "delay",         "substeps", "coulomb",      "breakaway",
-          "cogging",     "cogging_pitch", "ripple",   "random_force", "encoder_um"};
+  std::vector<std::string> k = FieldKeys<ptp::sim::LinearStageParams>("plant", {"period"}).names();
+  for (const auto& n : prefixed("friction", FieldKeys<ptp::sim::FrictionParams>("x").names())) k.push_back(n);
+  for (const auto& n : prefixed("disturbance", FieldKeys<ptp::sim::DisturbanceParams>("x").names()))
+    k.push_back(n);
+  for (const auto& n : prefixed("encoder", FieldKeys<ptp::sim::SensorParams>("x").names())) k.push_back(n);
+  return k;
+}
+
+/// Read paper 1's plant keys into `out` and check it; err names the key of the first field the plant
+/// model refuses, and `out` is then unchanged.
+inline bool read_linear_stage(ParamSet& ps, ptp::sim::LinearStageParams& out, std::string& err) {
+  ptp::sim::LinearStageParams p = out;
+  FieldKeys<ptp::sim::LinearStageParams> stage("plant", {"period"});
+  FieldKeys<ptp::sim::FrictionParams> friction("plant.friction");
+  FieldKeys<ptp::sim::DisturbanceParams> dist("plant.disturbance");
+  FieldKeys<ptp::sim::SensorParams> encoder("plant.encoder");
+  if (!(stage.read(ps, err) && friction.read(ps, err) && dist.read(ps, err) && encoder.read(ps, err)))
+    return false;
+  stage.apply(p);
+  friction.apply(p.friction);
+  dist.apply(p.disturbance);
+  encoder.apply(p.encoder);
+  const ptp::ErrorInfo e = p.check();
+  if (!ptp::is_error(e.status)) {
+    out = p;
+    return true;
+  }
+  if (e.status == ptp::Status::out_of_range) {
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%.4g", (p.kv + p.damping) / p.mass);
+    err = "the plant cannot be simulated: (plant.kv + plant.damping) / plant.mass = " + std::string(rate) +
+          " 1/s is not resolved by one integration substep: check plant.mass and plant.kv, or raise "
+          "plant.substeps";
+  } else {
+    err = key_prefix_of(e, "plant",
+                        {{"Friction", "friction"}, {"Disturbance", "disturbance"}, {"Sensor", "encoder"}}) +
+          "." + e.field + ": " + ptp::to_string(e.status) + " (docs/simulation.md, the parameter reference)";
+  }
+  return false;
 }
 
 /// For a reader that takes only some keys of a machine file (ptp_tune --machine): whether `key` is

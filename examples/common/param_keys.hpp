@@ -62,6 +62,12 @@ class FieldKeys {
     std::apply([&](const auto&... f) { (add_key(k, f), ...); }, P::fields());
     return k;
   }
+  /// The same without the prefix: the field names this reader takes.
+  [[nodiscard]] std::vector<std::string> names() const {
+    std::vector<std::string> k = keys();
+    for (auto& n : k) n.erase(0, prefix_.size() + 1);
+    return k;
+  }
 
  private:
   template <class M>
@@ -86,6 +92,10 @@ class FieldKeys {
       ok = ps.get_bool(key, v, err);
     } else if constexpr (std::is_integral_v<M>) {
       ok = ps.get_int(key, v, err);
+    } else if constexpr (std::is_enum_v<M>) {  // as its underlying integer; the range check names it
+      auto u = static_cast<std::underlying_type_t<M>>(v);
+      ok = ps.get_int(key, u, err);
+      v = static_cast<M>(u);
     } else if constexpr (std::is_floating_point_v<M>) {
       double d = 0;
       ok = ps.get(key, d, err);

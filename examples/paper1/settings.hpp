@@ -69,26 +69,16 @@ inline bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
   double rate_hz = 1.0 / s.period_s();
   if (!host::read_loop_rate(ps, rate_hz, rate_hz, err)) return false;
   if (rate_hz != 1.0 / s.period_s()) s.set_period(1.0 / rate_hz);
-  double enc_um = p.encoder.resolution * 1e6, dist_mm = s.distance * 1e3, dur_ms = s.duration * 1e3;
+  if (!host::read_linear_stage(ps, p, err)) return false;
+  double dist_mm = s.distance * 1e3, dur_ms = s.duration * 1e3;
   double pre_ms = s.pre_roll_s * 1e3, cycle_ms = s.cycle_s * 1e3, ripple_mm = s.ripple_pitch_m * 1e3;
   int warm = static_cast<int>(s.ilc_warm_cycles);
   double fr_mm = s.friction_move_m * 1e3, fr_ms = s.friction_move_s * 1e3,
          fr_band = s.friction_band_m_s * 1e3;
   const bool ok =
-      ps.get("plant.mass", p.mass, err) && ps.get("plant.damping", p.damping, err) &&
-      ps.get("plant.kv", p.kv, err) && ps.get("plant.kvi", p.kvi, err) &&
-      ps.get("plant.lowpass_hz", p.lowpass_hz, err) && ps.get("plant.force_limit", p.force_limit, err) &&
-      ps.get_int("plant.delay", p.delay_samples, err) && ps.get_int("plant.substeps", p.substeps, err) &&
-      ps.get("plant.coulomb", p.friction.coulomb, err) &&
-      ps.get("plant.breakaway", p.friction.breakaway, err) &&
-      ps.get("plant.cogging", p.disturbance.cogging_amplitude, err) &&
-      ps.get("plant.cogging_pitch", p.disturbance.cogging_pitch, err) &&
-      ps.get("plant.ripple", p.disturbance.ripple, err) &&
-      ps.get("plant.random_force", p.disturbance.random_std, err) &&
-      ps.get("plant.encoder_um", enc_um, err) && ps.get("ctrl.kp", s.kp, err) &&
-      ps.get("ilc.k_ratio", s.ilc_k_ratio, err) && ps.get_int("ilc.cycles", s.ilc_cycles, err) &&
-      ps.get_int("ilc.sections", s.ilc_sections, err) && ps.get_int("ilc.warm_cycles", warm, err) &&
-      ps.get("ilc.measured_frf_s", s.measured_frf_s, err) &&
+      ps.get("ctrl.kp", s.kp, err) && ps.get("ilc.k_ratio", s.ilc_k_ratio, err) &&
+      ps.get_int("ilc.cycles", s.ilc_cycles, err) && ps.get_int("ilc.sections", s.ilc_sections, err) &&
+      ps.get_int("ilc.warm_cycles", warm, err) && ps.get("ilc.measured_frf_s", s.measured_frf_s, err) &&
       ps.get_int("ilc.learning_taps", s.ilc_learning_taps, err) &&
       host::FieldKeys<ptp::IlcParams>("ilc", {"k", "sample_rate_hz", "cycle_samples"})
           .read_into(ps, s.ilc, err) &&
@@ -120,23 +110,11 @@ inline bool apply_params(host::ParamSet& ps, Setup& s, std::string& err) {
   s.friction_move_m = fr_mm * 1e-3;
   s.friction_move_s = fr_ms * 1e-3;
   s.friction_band_m_s = fr_band * 1e-3;
-  p.encoder.resolution = enc_um * 1e-6;
   s.distance = dist_mm * 1e-3;
   s.duration = dur_ms * 1e-3;
   s.pre_roll_s = pre_ms * 1e-3;
   s.cycle_s = cycle_ms * 1e-3;
   s.ripple_pitch_m = ripple_mm * 1e-3;
-  if (const auto st = p.validate(); ptp::is_error(st)) {
-    char rate[32];
-    std::snprintf(rate, sizeof rate, "%.4g", (p.kv + p.damping) / p.mass);
-    err = st == ptp::Status::out_of_range
-              ? "the plant cannot be simulated: (plant.kv + plant.damping) / plant.mass = " +
-                    std::string(rate) +
-                    " 1/s is not resolved by one integration substep: check plant.mass and plant.kv, or "
-                    "raise plant.substeps"
-              : std::string("plant parameters rejected: ") + ptp::to_string(st);
-    return false;
-  }
   if (s.ilc_cycles < 1 || s.seeds < 1 || !(s.kp > 0) || !(s.ilc_k_ratio > 0) || s.ilc_sections < 1 ||
       s.ilc_sections > 2 || !(s.pre_roll_s >= 0) || !(s.cycle_s > 0)) {
     err =

@@ -646,7 +646,7 @@ inline Design run_design(const Machine& m, const DesignChoices& c = {}) {
             (steps_ok ? ": the contour is outside 25 % of circle B: redo step I (the NCT) on the machine"
              : worst_what.find("falls back") != std::string::npos
                  ? ": the 100 nm step still falls back with the gain lowered twice: a fall-back of one count "
-                   "of the table sensor (plant.laser_nm) is quantisation, not gain: a finer sensor"
+                   "of the table sensor (plant.laser.resolution) is quantisation, not gain: a finer sensor"
                  : ": the steps still fail with the gain lowered twice: redo step II on the machine"));
   }
 }

@@ -40,8 +40,9 @@ template <class... P>
 struct TypeList {};
 
 /// One field of a parameter struct P: its name, the member, its unit, its valid range.
-/// Floating fields must be finite and inside the range; integer fields inside the range;
-/// bools are not range-checked. For std::array<double, N> fields every element is checked.
+/// Floating fields must be finite and inside the range; integer fields inside the range (an
+/// enumeration as its underlying integer, its values listed in `what`); bools are not
+/// range-checked. For std::array<double, N> fields every element is checked.
 template <class P, class M>
 struct Field {
   const char* name{nullptr};
@@ -92,6 +93,15 @@ struct is_std_array : std::false_type {};
 template <class E, std::size_t N>
 struct is_std_array<std::array<E, N>> : std::true_type {};
 
+/// A field's value as the double its range is checked in (an enumeration: its underlying integer).
+template <class M>
+[[nodiscard]] constexpr double field_value(const M& v) noexcept {
+  if constexpr (std::is_enum_v<M>)
+    return static_cast<double>(static_cast<std::underlying_type_t<M>>(v));
+  else
+    return static_cast<double>(v);
+}
+
 template <class P, class M>
 constexpr bool check_field(const P& p, const Field<P, M>& f, ErrorInfo& e) noexcept {
   const M& v = p.*(f.member);
@@ -108,7 +118,7 @@ constexpr bool check_field(const P& p, const Field<P, M>& f, ErrorInfo& e) noexc
     }
     return true;
   } else {
-    const double x = static_cast<double>(v);
+    const double x = field_value(v);
     if constexpr (std::is_floating_point_v<M>) {
       if (!cx::isfinite(x)) {
         e = ErrorInfo{Status::not_finite, P::block, f.name, -1};

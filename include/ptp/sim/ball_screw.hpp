@@ -23,6 +23,7 @@
 #include <array>
 #include <cmath>
 
+#include "../params.hpp"
 #include "../status.hpp"
 #include "delay.hpp"
 #include "disturbance.hpp"
@@ -33,8 +34,8 @@ namespace ptp::sim {
 
 struct BallScrewParams {
   double period{2e-4};            ///< T [s] (5 kHz)
-  int substeps{10};               ///< integration steps per period, >= 1
-  int delay_samples{1};           ///< computation delay in periods, 0..3
+  int substeps{10};               ///< integration steps per period
+  int delay_samples{1};           ///< computation delay in periods
   double inertia{1.81e-4};        ///< J [kg m^2]
   double torque_constant{0.172};  ///< Km [N m/A]
   double lead{2e-3};              ///< screw lead [m/rev]
@@ -44,10 +45,44 @@ struct BallScrewParams {
   double motor_viscous{0.001};    ///< Csd [N m s/rad]
   double current_limit{3.0};      ///< u_s [A] (not stated in the paper; 3 A is plausible)
   /// X-axis LuGre: sigma0 = Tc / (0.1 um / r) for 0.1 um pre-sliding, sigma1 = 2 sqrt(sigma0 J).
-  FrictionParams friction{FrictionModel::lugre, 0.090, 0.090, 0.0, 0.0, 286.479, 0.45541};
+  FrictionParams friction{.model = FrictionModel::lugre,
+                          .coulomb = 0.090,
+                          .breakaway = 0.090,
+                          .sigma0 = 286.479,
+                          .sigma1 = 0.45541};
   DisturbanceParams disturbance{};  ///< forces on the table [N]
-  SensorParams laser{1.24e-9, 0.0, 11};
+  SensorParams laser{.resolution = 1.24e-9, .seed = 11};
   double encoder_counts_per_rev{1048576.0};  ///< motor encoder (2^20; 0 = ideal)
+
+  static constexpr const char* block = "BallScrew";
+  static constexpr const char* reference_note =
+      "Paper 2's two-mass ball-screw axis (`sim::BallScrew`); its `friction` acts at the motor (N m), its "
+      "`disturbance` on the table and its `laser` measures the table.";
+  static constexpr auto fields() noexcept {
+    return std::tuple{
+        field("period", &BallScrewParams::period, "s", "control period T (the loop's)")
+            .greater_than(0)
+            .at_most(1),
+        field("substeps", &BallScrewParams::substeps, "", "integration steps per period")
+            .at_least(1)
+            .at_most(10000),
+        field("delay_samples", &BallScrewParams::delay_samples, "samples", "computation delay")
+            .at_least(0)
+            .at_most(3),
+        field("inertia", &BallScrewParams::inertia, "kg m^2", "motor and screw inertia J").greater_than(0),
+        field("torque_constant", &BallScrewParams::torque_constant, "N m/A", "motor torque constant Km")
+            .greater_than(0),
+        field("lead", &BallScrewParams::lead, "m/rev", "screw lead l").greater_than(0),
+        field("table_mass", &BallScrewParams::table_mass, "kg", "table mass M").greater_than(0),
+        field("stiffness", &BallScrewParams::stiffness, "N/m", "nut stiffness Kn").greater_than(0),
+        field("nut_damping", &BallScrewParams::nut_damping, "N s/m", "nut damping Cn").at_least(0),
+        field("motor_viscous", &BallScrewParams::motor_viscous, "N m s/rad", "motor viscous friction Csd")
+            .at_least(0),
+        field("current_limit", &BallScrewParams::current_limit, "A", "amplifier limit u_s").greater_than(0),
+        field("encoder_counts_per_rev", &BallScrewParams::encoder_counts_per_rev, "counts/rev",
+              "motor encoder; 0 = ideal")
+            .at_least(0)};
+  }
 
   [[nodiscard]] double screw_radius() const noexcept { return lead / 6.283185307179586; }
   /// The nut mode of the linearised two-mass model (the motor sliding, so the friction adds no
@@ -98,29 +133,27 @@ struct BallScrewParams {
   }
   /// Coulomb stick-slip at the motor (the pessimistic case of docs/design_notes.md).
   void set_coulomb(double tc) noexcept {
-    friction = FrictionParams{FrictionModel::coulomb, tc, tc, 0.0, 0.0, 0.0, 0.0};
+    friction = FrictionParams{.model = FrictionModel::coulomb, .coulomb = tc, .breakaway = tc};
   }
   /// LuGre sigma0 [N m/rad] giving a pre-sliding table displacement `pre` [m] at torque Tc.
   [[nodiscard]] static double pre_sliding_stiffness(double tc, double pre, double lead_m) noexcept {
     return tc / (pre / (lead_m / 6.283185307179586));
   }
 
-  [[nodiscard]] Status validate() const noexcept {
-    const auto pos = [](double v) { return v > 0.0 && std::isfinite(v); };
-    const auto nonneg = [](double v) { return v >= 0.0 && std::isfinite(v); };
-    if (!pos(period) || !pos(inertia) || !pos(torque_constant) || !pos(lead) || !pos(table_mass) ||
-        !pos(stiffness) || !nonneg(nut_damping) || !nonneg(motor_viscous) || !pos(current_limit) ||
-        !nonneg(encoder_counts_per_rev))
-      return Status::invalid_parameter;
-    if (substeps < 1 || substeps > 10000 || delay_samples < 0 || delay_samples > 3)
-      return Status::invalid_parameter;
+  /// The fields, what the model can simulate, then friction, disturbance and laser (an error there
+  /// names that struct).
+  [[nodiscard]] ErrorInfo check() const noexcept {
+    ErrorInfo e = check_fields(*this);
+    if (is_error(e.status)) return e;
     // what the model can simulate: the nut mode resolved by one integration step (omega dt <= 1)
-    {
-      const double r = screw_radius(), m = 1.0 / (1.0 / table_mass + r * r / inertia);
-      if (!(std::sqrt(stiffness / m) * period / substeps <= 1.0)) return Status::out_of_range;
-    }
-    return worst(worst(friction.validate(), disturbance.validate()), laser.validate());
+    const double r = screw_radius(), m = 1.0 / (1.0 / table_mass + r * r / inertia);
+    if (!(std::sqrt(stiffness / m) * period / substeps <= 1.0))
+      return field_error<BallScrewParams>(Status::out_of_range, "stiffness");
+    if (e = friction.check(); is_error(e.status)) return e;
+    if (e = disturbance.check(); is_error(e.status)) return e;
+    return laser.check();
   }
+  [[nodiscard]] Status validate() const noexcept { return check().status; }
 };
 
 class BallScrew {

@@ -12,34 +12,48 @@
 #include <cmath>
 #include <cstdint>
 
+#include "../params.hpp"
 #include "../status.hpp"
 #include "random.hpp"
 
 namespace ptp::sim {
 
+/// External forces on the moving part (the table) of a plant: N, at positions in m.
 struct DisturbanceParams {
-  double cogging_amplitude{0.0};  ///< A_c [N or N·m]
-  double cogging_pitch{0.016};    ///< p_c [m or rad], > 0
+  double cogging_amplitude{0.0};  ///< A_c [N]
+  double cogging_pitch{0.016};    ///< p_c [m]
   double cogging_phase{0.0};      ///< phi [rad]
-  double ripple{0.0};             ///< r, fraction of the thrust (0.02 = 2 %), in [0, 1)
-  double ripple_pitch{0.016};     ///< p_r > 0
-  double random_std{0.0};         ///< random force standard deviation (>= 0)
+  double ripple{0.0};             ///< r, fraction of the thrust (0.02 = 2 %)
+  double ripple_pitch{0.016};     ///< p_r [m]
+  double random_std{0.0};         ///< random force standard deviation [N]
   std::uint64_t seed{1};
   double impulse_time{-1.0};     ///< start of the pulse [s]; negative = none
-  double impulse_force{0.0};     ///< pulse force
-  double impulse_duration{0.0};  ///< pulse length [s] (>= 0)
+  double impulse_force{0.0};     ///< pulse force [N]
+  double impulse_duration{0.0};  ///< pulse length [s]
 
-  [[nodiscard]] Status validate() const noexcept {
-    const auto fin = [](double v) { return std::isfinite(v); };
-    if (!fin(cogging_amplitude) || !fin(cogging_phase) || !fin(impulse_time) || !fin(impulse_force))
-      return Status::invalid_parameter;
-    if (!(cogging_pitch > 0.0) || !(ripple_pitch > 0.0) || !fin(cogging_pitch) || !fin(ripple_pitch))
-      return Status::invalid_parameter;
-    if (!(ripple >= 0.0 && ripple < 1.0)) return Status::invalid_parameter;
-    if (!(random_std >= 0.0) || !fin(random_std)) return Status::invalid_parameter;
-    if (!(impulse_duration >= 0.0) || !fin(impulse_duration)) return Status::invalid_parameter;
-    return Status::ok;
+  static constexpr const char* block = "Disturbance";
+  static constexpr const char* reference_note = "External forces on a plant's table (`disturbance`).";
+  static constexpr auto fields() noexcept {
+    return std::tuple{
+        field("cogging_amplitude", &DisturbanceParams::cogging_amplitude, "N",
+              "cogging A_c: -A_c sin(2 pi x / p_c + phi)"),
+        field("cogging_pitch", &DisturbanceParams::cogging_pitch, "m", "cogging pitch p_c").greater_than(0),
+        field("cogging_phase", &DisturbanceParams::cogging_phase, "rad", "cogging phase phi"),
+        field("ripple", &DisturbanceParams::ripple, "", "force ripple r: thrust (1 + r sin(2 pi x / p_r))")
+            .at_least(0)
+            .less_than(1),
+        field("ripple_pitch", &DisturbanceParams::ripple_pitch, "m", "ripple pitch p_r").greater_than(0),
+        field("random_std", &DisturbanceParams::random_std, "N", "Gaussian force, held over a period")
+            .at_least(0),
+        field("seed", &DisturbanceParams::seed, "", "the random force's seed"),
+        field("impulse_time", &DisturbanceParams::impulse_time, "s",
+              "start of a force pulse; negative = none"),
+        field("impulse_force", &DisturbanceParams::impulse_force, "N", "the pulse's force"),
+        field("impulse_duration", &DisturbanceParams::impulse_duration, "s", "the pulse's length")
+            .at_least(0)};
   }
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept { return check_fields(*this); }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
 class Disturbance {

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "../params.hpp"
 #include "../status.hpp"
 #include "det_math.hpp"
 
@@ -27,25 +28,50 @@ namespace ptp::sim {
 
 enum class FrictionModel : std::uint8_t { none, viscous, coulomb, stribeck, lugre };
 
+/// A friction model and its levels. Units follow the axis it acts on: N and m/s on a linear one,
+/// N m and rad/s at a motor (paper 2's ball screw).
 struct FrictionParams {
   FrictionModel model{FrictionModel::coulomb};
-  double coulomb{0.0};            ///< F_c, sliding friction level (>= 0)
+  double coulomb{0.0};            ///< F_c, sliding friction level
   double breakaway{0.0};          ///< F_s >= F_c, static (breakaway) level; 0 means = F_c
-  double stribeck_velocity{0.0};  ///< v_s > 0 for stribeck/lugre curves; 0: no Stribeck dip
-  double viscous{0.0};            ///< sigma2 >= 0
+  double stribeck_velocity{0.0};  ///< v_s for stribeck/lugre curves; 0: no Stribeck dip
+  double viscous{0.0};            ///< sigma2
   double sigma0{0.0};             ///< LuGre bristle stiffness (> 0 for lugre)
-  double sigma1{0.0};             ///< LuGre bristle damping (>= 0)
+  double sigma1{0.0};             ///< LuGre bristle damping
+
+  static constexpr const char* block = "Friction";
+  static constexpr const char* reference_note =
+      "A plant's friction (`friction`). Units follow the axis: N and m/s on paper 1's linear stage, N m "
+      "and rad/s at paper 2's motor.";
+  static constexpr auto fields() noexcept {
+    return std::tuple{
+        field("model", &FrictionParams::model, "",
+              "0 none, 1 viscous, 2 coulomb (Karnopp stick-slip), 3 stribeck, 4 lugre")
+            .at_least(0)
+            .at_most(4),
+        field("coulomb", &FrictionParams::coulomb, "N or N m", "sliding level F_c").at_least(0),
+        field("breakaway", &FrictionParams::breakaway, "N or N m", "static level F_s >= F_c; 0: = F_c")
+            .at_least(0),
+        field("stribeck_velocity", &FrictionParams::stribeck_velocity, "m/s or rad/s",
+              "Stribeck velocity v_s; 0: no dip")
+            .at_least(0),
+        field("viscous", &FrictionParams::viscous, "N s/m or N m s/rad", "viscous sigma2").at_least(0),
+        field("sigma0", &FrictionParams::sigma0, "N/m or N m/rad", "LuGre bristle stiffness; > 0 for lugre")
+            .at_least(0),
+        field("sigma1", &FrictionParams::sigma1, "N s/m or N m s/rad", "LuGre bristle damping").at_least(0)};
+  }
 
   [[nodiscard]] constexpr double fs() const noexcept { return breakaway > coulomb ? breakaway : coulomb; }
-  [[nodiscard]] Status validate() const noexcept {
-    const auto bad = [](double v) { return !(v >= 0.0) || !std::isfinite(v); };
-    if (bad(coulomb) || bad(breakaway) || bad(stribeck_velocity) || bad(viscous) || bad(sigma0) ||
-        bad(sigma1))
-      return Status::invalid_parameter;
-    if (breakaway != 0.0 && breakaway < coulomb) return Status::inconsistent;
-    if (model == FrictionModel::lugre && !(sigma0 > 0.0)) return Status::invalid_parameter;
-    return Status::ok;
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept {
+    const ErrorInfo e = check_fields(*this);
+    if (is_error(e.status)) return e;
+    if (breakaway != 0.0 && breakaway < coulomb)
+      return field_error<FrictionParams>(Status::inconsistent, "breakaway");
+    if (model == FrictionModel::lugre && !(sigma0 > 0.0))
+      return field_error<FrictionParams>(Status::invalid_parameter, "sigma0");
+    return e;
   }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
 class Friction {

@@ -23,6 +23,7 @@
 #include <array>
 #include <cmath>
 
+#include "../params.hpp"
 #include "../status.hpp"
 #include "delay.hpp"
 #include "det_math.hpp"
@@ -34,31 +35,55 @@ namespace ptp::sim {
 
 struct LinearStageParams {
   double period{1e-3};         ///< T [s] (paper 1: 1 kHz)
-  int substeps{20};            ///< integration steps per period, >= 1
-  int delay_samples{1};        ///< computation delay in periods, 0..3
+  int substeps{20};            ///< integration steps per period
+  int delay_samples{1};        ///< computation delay in periods
   double mass{7.9};            ///< m [kg]
   double damping{87.0};        ///< b [N s/m]
   double kv{4000.0};           ///< drive velocity gain kvp*kf [N s/m]
   double kvi{50.0};            ///< drive integral corner [rad/s] (0: P-only drive)
   double lowpass_hz{80.0};     ///< velocity feedback filter H(s) cut-off [Hz] (0: none)
   double force_limit{1200.0};  ///< peak force [N]
-  FrictionParams friction{FrictionModel::coulomb, 8.0, 10.0, 0.0, 0.0, 0.0, 0.0};
-  DisturbanceParams disturbance{3.0, 0.016, 0.0, 0.02, 0.016, 0.3, 1, -1.0, 0.0, 0.0};
-  SensorParams encoder{0.5e-6, 0.0, 7};
+  FrictionParams friction{.model = FrictionModel::coulomb, .coulomb = 8.0, .breakaway = 10.0};
+  DisturbanceParams disturbance{.cogging_amplitude = 3.0, .ripple = 0.02, .random_std = 0.3};
+  SensorParams encoder{.resolution = 0.5e-6, .seed = 7};
 
-  [[nodiscard]] Status validate() const noexcept {
-    const auto pos = [](double v) { return v > 0.0 && std::isfinite(v); };
-    const auto nonneg = [](double v) { return v >= 0.0 && std::isfinite(v); };
-    if (!pos(period) || !pos(mass) || !nonneg(damping) || !pos(kv) || !nonneg(kvi) || !nonneg(lowpass_hz) ||
-        !pos(force_limit))
-      return Status::invalid_parameter;
-    if (substeps < 1 || substeps > 10000 || delay_samples < 0 || delay_samples > 3)
-      return Status::invalid_parameter;
-    // what the model can simulate: the drive's velocity pole (kv + b) / m resolved by one
-    // integration step (explicit in the force; 0.026 at the defaults): a tiny mass would diverge
-    if (!((kv + damping) * period / substeps / mass <= 1.0)) return Status::out_of_range;
-    return worst(worst(friction.validate(), disturbance.validate()), encoder.validate());
+  static constexpr const char* block = "LinearStage";
+  static constexpr const char* reference_note =
+      "Paper 1's linear-motor stage (`sim::LinearStage`); its `friction`, `disturbance` and `encoder` are "
+      "the structs of those names.";
+  static constexpr auto fields() noexcept {
+    return std::tuple{
+        field("period", &LinearStageParams::period, "s", "control period T (the loop's)")
+            .greater_than(0)
+            .at_most(1),
+        field("substeps", &LinearStageParams::substeps, "", "integration steps per period")
+            .at_least(1)
+            .at_most(10000),
+        field("delay_samples", &LinearStageParams::delay_samples, "samples", "computation delay")
+            .at_least(0)
+            .at_most(3),
+        field("mass", &LinearStageParams::mass, "kg", "moving mass m").greater_than(0),
+        field("damping", &LinearStageParams::damping, "N s/m", "viscous damping b").at_least(0),
+        field("kv", &LinearStageParams::kv, "N s/m", "drive velocity gain kvp kf (eq. 19a)").greater_than(0),
+        field("kvi", &LinearStageParams::kvi, "rad/s", "drive integral corner; 0: P-only drive").at_least(0),
+        field("lowpass_hz", &LinearStageParams::lowpass_hz, "Hz", "velocity feedback filter H(s); 0: none")
+            .at_least(0),
+        field("force_limit", &LinearStageParams::force_limit, "N", "peak drive force").greater_than(0)};
   }
+  /// The fields, what the model can simulate, then friction, disturbance and encoder (an error there
+  /// names that struct).
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept {
+    ErrorInfo e = check_fields(*this);
+    if (is_error(e.status)) return e;
+    // the drive's velocity pole (kv + b) / m resolved by one integration step (explicit in the
+    // force; 0.026 at the defaults): a tiny mass would diverge
+    if (!((kv + damping) * period / substeps / mass <= 1.0))
+      return field_error<LinearStageParams>(Status::out_of_range, "mass");
+    if (e = friction.check(); is_error(e.status)) return e;
+    if (e = disturbance.check(); is_error(e.status)) return e;
+    return encoder.check();
+  }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
 class LinearStage {

@@ -11,21 +11,30 @@
 #include <cmath>
 #include <cstdint>
 
+#include "../params.hpp"
 #include "../status.hpp"
 #include "random.hpp"
 
 namespace ptp::sim {
 
+/// A position sensor: quantisation to its count, optional Gaussian noise before it.
 struct SensorParams {
-  double resolution{0.0};  ///< count size (> 0), e.g. 0.5e-6 m encoder, 1.24e-9 m laser; 0 = ideal
-  double noise_std{0.0};   ///< Gaussian noise before quantisation (>= 0)
+  double resolution{0.0};  ///< count size [m] (0.5e-6 encoder, 1.24e-9 laser); 0 = ideal
+  double noise_std{0.0};   ///< Gaussian noise before quantisation [m]
   std::uint64_t seed{1};
 
-  [[nodiscard]] Status validate() const noexcept {
-    if (!(resolution >= 0.0) || !std::isfinite(resolution)) return Status::invalid_parameter;
-    if (!(noise_std >= 0.0) || !std::isfinite(noise_std)) return Status::invalid_parameter;
-    return Status::ok;
+  static constexpr const char* block = "Sensor";
+  static constexpr const char* reference_note = "The position sensor of a plant (`encoder`, `laser`).";
+  static constexpr auto fields() noexcept {
+    return std::tuple{
+        field("resolution", &SensorParams::resolution, "m", "count size; 0 = ideal (no quantisation)")
+            .at_least(0),
+        field("noise_std", &SensorParams::noise_std, "m", "Gaussian noise added before quantisation")
+            .at_least(0),
+        field("seed", &SensorParams::seed, "", "the noise's seed (runs are deterministic)")};
   }
+  [[nodiscard]] constexpr ErrorInfo check() const noexcept { return check_fields(*this); }
+  [[nodiscard]] constexpr Status validate() const noexcept { return check().status; }
 };
 
 /// Round to the nearest multiple of q (q <= 0: unchanged).
