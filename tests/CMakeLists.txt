@@ -614,6 +614,13 @@ if(PTP_BUILD_EXAMPLES)
   # and the plants' reference in docs/simulation.md what theirs say
   add_test(NAME docs.sim_params_reference
            COMMAND ptp_params --sim --check ${PROJECT_SOURCE_DIR}/docs/simulation.md)
+  # and the demos' key tables what their settings' field lists say
+  foreach(n 1 2)
+    add_test(NAME docs.paper${n}_keys
+             COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:ptp_paper${n}>;--keys"
+                     -DDOC=${PROJECT_SOURCE_DIR}/docs/paper${n}.md "-DMARKER=ptp_paper${n} --keys"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/doc_section.cmake)
+  endforeach()
 endif()
 # every block has the places of docs/blocks.md's "Adding a block" (and its parameter table)
 add_test(NAME docs.adding_a_block

@@ -8,10 +8,12 @@ cd "$(dirname "$0")/.."
 cmake --preset gcc-release > /dev/null
 cmake --build --preset gcc-release --target ptp_paper1 ptp_paper2 ptp_plants ptp_params > /dev/null
 out=build/gcc-release/results
-# the parameter references of docs/blocks.md (the blocks) and docs/simulation.md (the plants)
-splice_reference() {  # splice_reference FLAGS DOC MARKER
-  ./build/gcc-release/examples/ptp_params $1 > build/gcc-release/params_reference.md
-  /usr/bin/python3 - build/gcc-release/params_reference.md "$2" "$3" <<'PY'
+# generated sections: what a command prints, between a doc's MARKER comments (the parameter
+# references from the field lists, the demos' key tables from their settings' field lists)
+splice() {  # splice DOC MARKER CMD...
+  local doc=$1 marker=$2; shift 2
+  "$@" > build/gcc-release/section.md
+  /usr/bin/python3 - build/gcc-release/section.md "$doc" "$marker" <<'PY'
 import sys
 ref = open(sys.argv[1]).read()
 doc = open(sys.argv[2]).read()
@@ -20,8 +22,11 @@ i, j = doc.index(b) + len(b), doc.index(e)
 open(sys.argv[2], "w").write(doc[:i] + ref + doc[j:])
 PY
 }
-splice_reference "" docs/blocks.md ptp_params
-splice_reference --sim docs/simulation.md "ptp_params --sim"
+bin=./build/gcc-release/examples
+splice docs/blocks.md ptp_params $bin/ptp_params
+splice docs/simulation.md "ptp_params --sim" $bin/ptp_params --sim
+splice docs/paper1.md "ptp_paper1 --keys" $bin/ptp_paper1 --keys
+splice docs/paper2.md "ptp_paper2 --keys" $bin/ptp_paper2 --keys
 # insert_table OUTPUT DOC MARKER: a demo's printed table into DOC between the MARKER comments
 insert_table() {
   /usr/bin/python3 - "$1" "$2" "$3" <<'PY'

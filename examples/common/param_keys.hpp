@@ -16,9 +16,9 @@
 
 namespace host {
 
-/// Values for some fields of P read from `prefix.<field>` keys, applied to a struct later (after
-/// a design step has filled it in, say). Fields in `owned` belong to the scenario (the loop rate,
-/// a gain given as a ratio) and are not read: a key for one of them is reported as unknown.
+/// Values for some fields of P read from `prefix.<field>` keys (`<field>` for an empty prefix), applied to a
+/// struct later (after a design step has filled it in, say). Fields in `owned` belong to the scenario (the
+/// loop rate, a gain given as a ratio) and are not read: a key for one of them is reported as unknown.
 template <class P>
 class FieldKeys {
  public:
@@ -38,20 +38,21 @@ class FieldKeys {
     std::apply([&](const auto&... f) { (copy_one(p, f, i++), ...); }, P::fields());
   }
   /// Read and apply at once, then check the whole struct: err names the key of the first field
-  /// the block would reject.
+  /// the block would reject, and the page that lists it (docs/blocks.md, or P::reference_doc).
   bool read_into(ParamSet& ps, P& p, std::string& err) {
     if (!read(ps, err)) return false;
     apply(p);
     const ptp::ErrorInfo e = ptp::check_fields(p);
     if (!ptp::is_error(e.status)) return true;
-    err =
-        prefix_ + "." + e.field + ": " + ptp::to_string(e.status) + " (see docs/blocks.md, " + P::block + ")";
+    std::string doc = std::string("docs/blocks.md, ") + P::block;
+    if constexpr (requires { P::reference_doc; }) doc = P::reference_doc;
+    err = key_of(e.field) + ": " + ptp::to_string(e.status) + " (see " + doc + ")";
     return false;
   }
   /// The keys that were given (read and applied), for a demo to print what it overrode.
   [[nodiscard]] std::vector<std::string> given() const {
     std::vector<std::string> k, all;
-    std::apply([&](const auto&... f) { (all.push_back(prefix_ + "." + f.name), ...); }, P::fields());
+    std::apply([&](const auto&... f) { (all.push_back(key_of(f.name)), ...); }, P::fields());
     for (std::size_t i = 0; i < all.size() && i < given_.size(); ++i)
       if (given_[i]) k.push_back(all[i]);
     return k;
@@ -65,7 +66,7 @@ class FieldKeys {
   /// The same without the prefix: the field names this reader takes.
   [[nodiscard]] std::vector<std::string> names() const {
     std::vector<std::string> k = keys();
-    for (auto& n : k) n.erase(0, prefix_.size() + 1);
+    for (auto& n : k) n.erase(0, prefix_.empty() ? 0 : prefix_.size() + 1);
     return k;
   }
 
@@ -84,7 +85,7 @@ class FieldKeys {
   bool read_one(ParamSet& ps, const ptp::Field<P, M>& f, std::size_t i, std::string& err) {
     if (given_.size() <= i) given_.resize(i + 1, false);
     if (!settable(f)) return true;
-    const std::string key = prefix_ + "." + f.name;
+    const std::string key = key_of(f.name);
     if (!ps.has(key)) return true;
     M& v = values_.*(f.member);
     bool ok = false;
@@ -110,7 +111,12 @@ class FieldKeys {
   }
   template <class M>
   void add_key(std::vector<std::string>& k, const ptp::Field<P, M>& f) const {
-    if (settable(f)) k.push_back(prefix_ + "." + f.name);
+    if (settable(f)) k.push_back(key_of(f.name));
+  }
+
+  /// `prefix.name`, or the name alone for an empty prefix (field names that carry their own).
+  [[nodiscard]] std::string key_of(const char* name) const {
+    return prefix_.empty() ? std::string(name) : prefix_ + "." + name;
   }
 
   std::string prefix_;

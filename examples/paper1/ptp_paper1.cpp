@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/field_table.hpp"
 #include "../common/host_io.hpp"
 #include "experiments.hpp"
 #include "outputs.hpp"
@@ -55,7 +56,7 @@ void print_header(const char* title) {
 int usage(int rc) {
   std::printf(
       "usage: ptp_paper1 [--config FILE] [--set key=value]... [--csv DIR] [--json FILE] [--quick] [--sweep]\n"
-      "                  [--offsets]\n"
+      "                  [--offsets] [--keys]\n"
       "  --config FILE   key = value lines (see docs/paper1.md, 'Parameters')\n"
       "  --set k=v       one parameter (after --config; may repeat)\n"
       "  --csv DIR       write CSV traces into DIR (plots: tools/plot_paper1.py DIR)\n"
@@ -64,7 +65,8 @@ int usage(int rc) {
       "  --sweep         the design procedure on variants of the stage (mass, friction): one robustness\n"
       "                  table (and sweep1.csv + a plot with --csv)\n"
       "  --offsets       P + ILC at places of the travel (0 .. +-1 m, the int32 wrap of the count), each\n"
-      "                  scalar: the same figures as at the origin (docs/blocks.md, 'Positions')\n");
+      "                  scalar: the same figures as at the origin (docs/blocks.md, 'Positions')\n"
+      "  --keys          the demo's own keys: unit, valid range, default, meaning (Markdown)\n");
   return rc;
 }
 
@@ -516,17 +518,24 @@ std::size_t print_verdict(const Setup& s) {
 int main(int argc, char** argv) {
   Setup s;
   host::DemoArgs args;
-  bool sweep = false, offsets = false;
+  bool sweep = false, offsets = false, print_keys = false;
   const int rc = host::parse_demo_args(
       "ptp_paper1", argc, argv, args,
       [&](const std::string& a, auto, std::string&) {
         if (a == "--offsets") return offsets = true;
+        if (a == "--keys") return print_keys = true;
         if (a != "--sweep") return false;
         sweep = true;
         return true;
       },
       [] { (void)usage(0); });
   if (rc >= 0) return rc;
+  if (print_keys) {  // the keys' table of docs/paper1.md, from DemoKeys' field list
+    std::ostringstream out;
+    host::field_rows<DemoKeys>(out);
+    std::fputs(out.str().c_str(), stdout);
+    return 0;
+  }
   host::ParamSet& ps = args.params;
   std::string err;
   if (args.quick) (void)ps.parse_line("run.seeds = 1", "--quick", err);

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/field_table.hpp"
 #include "../common/host_io.hpp"
 #include "../common/param_keys.hpp"
 #include "experiments.hpp"
@@ -209,7 +210,7 @@ void write_json(const std::string& file, const Design& d, const Results& R, cons
 int usage(int rc) {
   std::printf(
       "usage: ptp_paper2 [--friction lugre|coulomb] [--config FILE] [--set key=value]... [--csv DIR] [--json "
-      "FILE] [--quick] [--sweep] [--offsets]\n"
+      "FILE] [--quick] [--sweep] [--offsets] [--keys]\n"
       "  --friction M    plant friction for the main results (default lugre); the other model is reported "
       "too\n"
       "  --config FILE   the machine and the design choices as key = value lines (docs/machine.md);\n"
@@ -220,7 +221,8 @@ int usage(int rc) {
       "  --sweep         the whole procedure on plant variants of the machine (mass, friction, stiffness,\n"
       "                  loop rate): one robustness table (and sweep.csv + a plot with --csv)\n"
       "  --offsets       circle B and the 100 nm circle at places of the travel (0 .. +-1 m, the int32\n"
-      "                  wrap of a 1 nm count), each scalar: the origin's figures (docs/blocks.md)\n");
+      "                  wrap of a 1 nm count), each scalar: the origin's figures (docs/blocks.md)\n"
+      "  --keys          the design.* keys: unit, valid range, default, meaning (Markdown)\n");
   return rc;
 }
 
@@ -418,10 +420,11 @@ int print_offsets(const Machine& m, const DesignChoices& dc) {
 int main(int argc, char** argv) {
   host::DemoArgs args;
   Friction fr = Friction::lugre;
-  bool sweep = false, offsets = false;
+  bool sweep = false, offsets = false, print_keys = false;
   const int rc = host::parse_demo_args(
       "ptp_paper2", argc, argv, args,
       [&](const std::string& a, auto next, std::string& err) {
+        if (a == "--keys") return print_keys = true;
         if (a == "--sweep") {
           sweep = true;
           return true;
@@ -439,6 +442,12 @@ int main(int argc, char** argv) {
       },
       [] { (void)usage(0); });
   if (rc >= 0) return rc;
+  if (print_keys) {  // the design.* keys' table of docs/paper2.md, from DesignChoices' field list
+    std::ostringstream out;
+    host::field_rows<DesignChoices>(out, "design");
+    std::fputs(out.str().c_str(), stdout);
+    return 0;
+  }
   host::ParamSet& ps = args.params;
   const bool quick = args.quick;
   const std::string& csv_dir = args.csv_dir;

@@ -16,6 +16,7 @@
 #include <ptp/jump_gate.hpp>
 #include <ptp/lookahead_queue.hpp>
 #include <ptp/nctf_controller.hpp>
+#include <ptp/params.hpp>
 #include <ptp/path_generator.hpp>
 #include <ptp/periodic_generator.hpp>
 #include <ptp/pid_anti_windup.hpp>
@@ -32,6 +33,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <tuple>
 #include <vector>
 #include "../common/checked.hpp"
 
@@ -155,6 +157,44 @@ struct DesignChoices {
   bool gate_jumps{true};  // CM: a jump's one-sample rate is not fed forward (ptp::JumpGate; false: the paper)
   double notch_hz{
       0.0};  // Hz, the nut mode when the user knows it (notch.freq_hz): step IV takes it; 0: measure
+
+  // The `design.*` keys of ptp_paper2 and their table in docs/paper2.md ("Parameters",
+  // `ptp_paper2 --keys`). notch_hz is set by notch.freq_hz, not a key of its own.
+  static constexpr const char* block = "DesignChoices";
+  static constexpr const char* reference_doc = "docs/paper2.md, Parameters";
+  static constexpr auto fields() noexcept {
+    using ptp::field;
+    using D = DesignChoices;
+    return std::tuple{
+        field("chord_slope", &D::chord_slope, "1/ms",
+              "the NCT's slope m = alpha near the origin (0.05: 50 1/s)")
+            .greater_than(0)
+            .at_most(1000),
+        field("zeta", &D::zeta, "", "eq. 3 damping").greater_than(0).at_most(100),
+        field("margin", &D::margin, "", "gain margin: KP = K_Pu / margin").greater_than(1).at_most(1000),
+        field("step_current", &D::step_current, "A", "the open-loop step of step I").greater_than(0),
+        field("step_ms", &D::step_ms, "ms", "how long the step drives before the drive is cut")
+            .greater_than(0)
+            .at_most(60000),
+        field("zeta_notch", &D::zeta_notch, "", "the notch's damping").greater_than(0).at_most(100),
+        field("notch_dwell_ms", &D::notch_dwell_ms, "ms", "how long the notch's on-conditions must hold")
+            .at_least(0)
+            .at_most(60000),
+        field(
+            "u_s", &D::u_s, "A",
+            "controller output limit; default: the plant's current_limit, above which it is an error naming "
+            "both keys")
+            .greater_than(0),
+        field("nct_from_y", &D::nct_from_y, "", "build the NCT from the Y axis (false: from X)"),
+        field("check", &D::check, "",
+              "check the controller in motion after designing; lower the gain when a step fails"),
+        field("gate_jumps", &D::gate_jumps, "",
+              "CM-NCTF takes its reference rate through a ptp::JumpGate: a jump's one-sample rate is not fed "
+              "forward (false: the paper's law)"),
+        field("fastest_rate_mm_s", &D::fastest_rate_mm_s, "mm/s",
+              "the fastest reference rate: step I warns when the NCT's top speed is below it")
+            .greater_than(0)};
+  }
 };
 
 /// A number for a message: 4 significant digits.

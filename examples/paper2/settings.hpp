@@ -9,6 +9,7 @@
 
 #include "../common/host_io.hpp"
 #include "../common/machine.hpp"
+#include "../common/param_keys.hpp"
 #include "scenario.hpp"
 
 namespace paper2 {
@@ -27,24 +28,9 @@ inline bool read_machine(host::ParamSet& ps, Friction fr, Machine& m, std::strin
 /// contradicts the machine.
 inline bool read_design_choices(host::ParamSet& ps, const Machine& m, DesignChoices& dc) {
   std::string err;
-  bool nct_y = dc.nct_from_y, check = dc.check, gate = dc.gate_jumps;
   dc.u_s = std::min(m.x.current_limit, m.y.current_limit);
-  if (!(ps.get("design.chord_slope", dc.chord_slope, err) && ps.get("design.zeta", dc.zeta, err) &&
-        ps.get("design.margin", dc.margin, err) && ps.get("design.step_current", dc.step_current, err) &&
-        ps.get("design.step_ms", dc.step_ms, err) && ps.get("design.zeta_notch", dc.zeta_notch, err) &&
-        ps.get("design.notch_dwell_ms", dc.notch_dwell_ms, err) && ps.get("design.u_s", dc.u_s, err) &&
-        ps.get_bool("design.nct_from_y", nct_y, err) && ps.get_bool("design.check", check, err) &&
-        ps.get_bool("design.gate_jumps", gate, err) &&
-        ps.get("design.fastest_rate_mm_s", dc.fastest_rate_mm_s, err))) {
+  if (!host::FieldKeys<DesignChoices>("design", {}).read_into(ps, dc, err)) {
     std::fprintf(stderr, "ptp_paper2: %s\n", err.c_str());
-    return false;
-  }
-  dc.nct_from_y = nct_y;
-  dc.check = check;
-  dc.gate_jumps = gate;
-  if (!(dc.chord_slope > 0) || !(dc.zeta > 0) || !(dc.margin > 1) || !(dc.step_current > 0) ||
-      !(dc.step_ms > 0) || !(dc.zeta_notch > 0) || !(dc.u_s > 0) || !(dc.notch_dwell_ms >= 0)) {
-    std::fprintf(stderr, "ptp_paper2: design parameters out of range (all > 0, design.margin > 1)\n");
     return false;
   }
   const double amp = std::min(m.x.current_limit, m.y.current_limit);

@@ -13,6 +13,8 @@
 #include <ptp/sim/ball_screw.hpp>
 #include <ptp/sim/linear_stage.hpp>
 
+#include "../common/field_table.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -23,85 +25,7 @@
 
 namespace {
 
-std::string num(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  std::string s;  // 1e+06 -> 1e6
-  for (const char* c = buf; *c != '\0'; ++c) {
-    if (*c == '+' || (*c == '0' && c > buf && (c[-1] == '+' || c[-1] == 'e' || c[-1] == '-') &&
-                      c[-1] != '.' && std::string(buf).find('e') < static_cast<std::size_t>(c - buf)))
-      continue;
-    s += *c;
-  }
-  return s;
-}
-
-std::string cell(const char* text) {  // a '|' would end the Markdown table cell
-  std::string s;
-  for (const char* c = text; *c != '\0'; ++c) s += *c == '|' ? std::string("\\|") : std::string(1, *c);
-  return s;
-}
-
-template <class M>
-struct value_type {
-  using type = M;
-};
-template <class E, std::size_t N>
-struct value_type<std::array<E, N>> {
-  using type = E;
-};
-
-template <class P, class M>
-std::string range(const ptp::Field<P, M>& f) {
-  using V = typename value_type<M>::type;
-  if constexpr (std::is_same_v<V, bool>) {
-    return "true / false";
-  } else {
-    double lo = f.lo, hi = f.hi;
-    if constexpr (std::is_integral_v<V>) {  // an integer field's own type bounds it
-      lo = std::max(lo, static_cast<double>(std::numeric_limits<V>::min()));
-      hi = std::min(hi, static_cast<double>(std::numeric_limits<V>::max()));
-    }
-    return std::string(f.lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (f.hi_open ? ")" : "]");
-  }
-}
-
-template <class P, class M>
-std::string default_of(const ptp::Field<P, M>& f) {
-  const P defaults{};
-  const M& v = defaults.*(f.member);
-  if constexpr (std::is_same_v<M, bool>) {
-    return v ? "true" : "false";
-  } else if constexpr (std::is_enum_v<M>) {
-    return num(ptp::detail::field_value(v));
-  } else if constexpr (std::is_arithmetic_v<M>) {
-    return num(static_cast<double>(v));
-  } else {
-    bool same = true;
-    for (auto x : v) same = same && x == v[0];
-    return same ? num(static_cast<double>(v[0])) + " (each)" : "(per element)";
-  }
-}
-
-/// One struct's table: its title (`block` + "Params" + `reference_args`), `reference_note`, and a
-/// row per field of its field list.
-template <class P>
-void table(std::ostringstream& out) {
-  out << "### `" << P::block << "Params";
-  if constexpr (requires { P::reference_args; }) out << P::reference_args;
-  out << "`\n\n";
-  if constexpr (requires { P::reference_note; }) out << P::reference_note << "\n\n";
-  out << "| field | unit | valid | default | meaning |\n| --- | --- | --- | --- | --- |\n";
-  std::apply(
-      [&](const auto&... f) {
-        ((out << "| `" << f.name << "` | " << (f.unit[0] != '\0' ? f.unit : "—") << " | " << range(f) << " | "
-              << default_of(f) << " | " << cell(f.what) << " |\n"),
-         ...);
-      },
-      P::fields());
-  out << "\n";
-}
+using host::table;
 
 template <class... P>
 void tables(std::ostringstream& out, ptp::TypeList<P...>) {
