@@ -58,7 +58,8 @@ inline std::string range(const ptp::Field<P, M>& f) {
       lo = std::max(lo, static_cast<double>(std::numeric_limits<V>::min()));
       hi = std::min(hi, static_cast<double>(std::numeric_limits<V>::max()));
     }
-    return std::string(f.lo_open ? "(" : "[") + table_num(lo) + ", " + table_num(hi) + (f.hi_open ? ")" : "]");
+    return std::string(f.lo_open ? "(" : "[") + table_num(lo) + ", " + table_num(hi) +
+           (f.hi_open ? ")" : "]");
   }
 }
 
@@ -85,8 +86,9 @@ template <class P>
 void field_rows(std::ostringstream& out, const std::string& prefix = "", const char* heading = "key") {
   out << "| " << heading << " | unit | valid | default | meaning |\n| --- | --- | --- | --- | --- |\n";
   const auto row = [&](const auto& f) {
-    out << "| `" << (prefix.empty() ? "" : prefix + ".") << f.name << "` | " << (f.unit[0] != '\0' ? f.unit : "—")
-        << " | " << range(f) << " | " << default_of(f) << " | " << cell(f.what) << " |\n";
+    out << "| `" << (prefix.empty() ? "" : prefix + ".") << f.name << "` | "
+        << (f.unit[0] != '\0' ? f.unit : "—") << " | " << range(f) << " | " << default_of(f) << " | "
+        << cell(f.what) << " |\n";
   };
   std::apply([&](const auto&... f) { (row(f), ...); }, P::fields());
 }
