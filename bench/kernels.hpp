@@ -87,29 +87,29 @@
 // wrapper with one caller does not decide the figure.
 #define PTP_KERNEL_STEP [[gnu::always_inline]]
 
-#include <ptp/compile_time.hpp>
-#include <ptp/conditional_notch.hpp>
-#include <ptp/excitation.hpp>
-#include <ptp/fir.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/friction_feedforward.hpp>
-#include <ptp/ilc.hpp>
-#include <ptp/jump_gate.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/nct_table.hpp>
-#include <ptp/nctf_controller.hpp>
-#include <ptp/one_pole_tail.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/path_generator.hpp>
-#include <ptp/periodic_generator.hpp>
-#include <ptp/pi_freeze.hpp>
-#include <ptp/pid_anti_windup.hpp>
-#include <ptp/position.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/position_rate.hpp>
-#include <ptp/ripple_feedforward.hpp>
-#include <ptp/sensor_guard.hpp>
-#include <ptp/sliding_mode.hpp>
+#include <ptp/axis/path_generator.hpp>
+#include <ptp/axis/periodic_generator.hpp>
+#include <ptp/axis/position.hpp>
+#include <ptp/axis/position_rate.hpp>
+#include <ptp/core/compile_time.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/machine/excitation.hpp>
+#include <ptp/machine/sensor_guard.hpp>
+#include <ptp/paper1/fir.hpp>
+#include <ptp/paper1/fir_increment.hpp>
+#include <ptp/paper1/friction_feedforward.hpp>
+#include <ptp/paper1/ilc.hpp>
+#include <ptp/paper1/one_pole_tail.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/ripple_feedforward.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
+#include <ptp/paper2/conditional_notch.hpp>
+#include <ptp/paper2/jump_gate.hpp>
+#include <ptp/paper2/nct_table.hpp>
+#include <ptp/paper2/nctf_controller.hpp>
+#include <ptp/paper2/pi_freeze.hpp>
+#include <ptp/paper2/pid_anti_windup.hpp>
 
 #include <array>
 #include <cstddef>

@@ -4,8 +4,8 @@
 // clang-format off
 #pragma once
 
-#include <ptp/conditional_notch.hpp>
-#include <ptp/pi_freeze.hpp>
+#include <ptp/paper2/conditional_notch.hpp>
+#include <ptp/paper2/pi_freeze.hpp>
 
 #include <array>
 

@@ -3,7 +3,7 @@
 // it into a Status, and then steps cheaply. Here paper 1's saturated sliding-mode term (eq. 17-18):
 // a command that grows with the error inside the boundary layer and saturates at f_max outside.
 // expect: delta = -8: invalid_parameter \(SlidingMode.delta\).*e   20.0 ->  25.00
-#include <ptp/sliding_mode.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
 
 #include <cstdio>
 

@@ -4,12 +4,12 @@
 // sample in integer counts (PathGenerator), and the plant is the tiny simulated linear stage of
 // paper 1 (ptp::sim, for host tests). Positions stay integer counts: the loop sees only errors.
 // expect: configured: ok, ready: yes.*2 mm in 15 ms at 200 m: max error
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/path_generator.hpp>
-#include <ptp/position_loop.hpp>
+#include <ptp/axis/path_generator.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
 #include <ptp/sim/linear_stage.hpp>
-#include <ptp/sliding_mode.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -6,13 +6,13 @@
 // along the travel.
 // expect: Q15.16 kp = 1e6: out_of_range \(PControl.kp\).*float +at 0 m: max error [0-9]+ um.*Q15.16 at 200 m:
 // the same as at 0 m
-#include <ptp/fixed.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/path_generator.hpp>
-#include <ptp/position_loop.hpp>
+#include <ptp/axis/path_generator.hpp>
+#include <ptp/core/fixed.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
 #include <ptp/sim/linear_stage.hpp>
-#include <ptp/sliding_mode.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -4,12 +4,12 @@
 // then carries none of the double code. `constinit` guarantees nothing of it runs at start-up,
 // and a set the block rejects is a compile error, never an unconfigured block.
 // expect: configured at compile time: ready.*the same commands as set_params at run time: yes
-#include <ptp/compile_time.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/sliding_mode.hpp>
+#include <ptp/core/compile_time.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/paper1/fir_increment.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
 
 #include <cstdio>
 

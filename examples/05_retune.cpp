@@ -4,13 +4,13 @@
 // interrupt takes it at a sample boundary and adopts it whole, in O(size) with no double math.
 // The blocks' state is kept: here the sliding-mode term's previous error, so the command does not jump.
 // expect: an unconfigured set: not_ready.*adopted at sample 60: kp 3.28 -> 4.10 U/count.*final error
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/mailbox.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/path_generator.hpp>
-#include <ptp/position_loop.hpp>
+#include <ptp/axis/path_generator.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
+#include <ptp/runtime/mailbox.hpp>
 #include <ptp/sim/linear_stage.hpp>
-#include <ptp/sliding_mode.hpp>
 
 #include <cmath>
 #include <cstdio>

@@ -5,8 +5,8 @@
 // table number). On the host, `ptp_tune decode` turns a capture into CSV; here its decoder runs
 // on the bytes directly, with one byte lost in transit: only that record is lost, and it is counted.
 // expect: pushed 64, dropped 0.*decoded table 1: t_s,e_counts,u \(63 rows\), 1 damaged, 1 missing
-#include <ptp/log_frame.hpp>
-#include <ptp/log_ring.hpp>
+#include <ptp/runtime/log_frame.hpp>
+#include <ptp/runtime/log_ring.hpp>
 
 #include <array>
 #include <cstdint>

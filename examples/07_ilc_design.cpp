@@ -7,8 +7,8 @@
 // best misses the targets (twice the mass), a learning filter fitted to the FRF meets them.
 // expect: choose_ilc: ok: k/Kp [0-9.]+, tau [0-9]+ ms, band [0-9]+ Hz.*mass x2: warn_targets_missed.*filter:
 // ok
+#include <ptp/axis/reference.hpp>
 #include <ptp/design/ilc_design.hpp>
-#include <ptp/reference.hpp>
 #include <ptp/sim/frf.hpp>
 
 #include <array>

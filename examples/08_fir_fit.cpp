@@ -5,13 +5,13 @@
 // role eq. 16 plays for a FIR on positions); P + that FIR then runs the move with no learning.
 // expect: P only: max error [0-9]+ um.*P \+ ILC, cycle 15: max error [0-9.]+ um.*P \+ FIR: max error [0-9.]+
 // um
+#include <ptp/axis/path_generator.hpp>
 #include <ptp/design/fir_fit.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/ilc.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/path_generator.hpp>
-#include <ptp/position_loop.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/paper1/fir_increment.hpp>
+#include <ptp/paper1/ilc.hpp>
+#include <ptp/paper1/p_control.hpp>
 #include <ptp/sim/linear_stage.hpp>
 
 #include <algorithm>

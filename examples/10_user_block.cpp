@@ -5,10 +5,10 @@
 // and acceleration feedforward, u = k_v d(k) + k_a (d(k) - d(k-1)) on the reference's increments,
 // added to P on the stage of 02 (2 mm in 100 ms, within the drive's force): most of P's lag goes.
 // expect: P only: max error [0-9]+ um.*P \+ RateFeedforward: max error [0-9.]+ um
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/path_generator.hpp>
-#include <ptp/position_loop.hpp>
+#include <ptp/axis/path_generator.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/paper1/p_control.hpp>
 #include <ptp/sim/linear_stage.hpp>
 
 #include <algorithm>

@@ -6,9 +6,9 @@
 // (ptp_tune frf reads them); here from paper 1's simulated stage. `11_measure_frf LOG.csv` also
 // writes the log for ptp_tune frf.
 // expect: [0-9]+ of [0-9]+ points trusted.*10 Hz: .* dB, .* deg from the model
+#include <ptp/axis/position.hpp>
 #include <ptp/design/frf_estimate.hpp>
-#include <ptp/excitation.hpp>
-#include <ptp/position.hpp>
+#include <ptp/machine/excitation.hpp>
 #include <ptp/sim/frf.hpp>
 #include <ptp/sim/linear_stage.hpp>
 

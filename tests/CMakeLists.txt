@@ -181,6 +181,10 @@ add_test(NAME header_umbrella_complete
          COMMAND ${CMAKE_COMMAND} -DINCLUDE=${PROJECT_SOURCE_DIR}/include "-DHEADERS=${PTP_PUBLIC_HEADERS}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/umbrella.cmake)
 
+# ... the folders are layers: a header includes only its own folder or those before it ...
+add_test(NAME header_layers COMMAND ${CMAKE_COMMAND} -DINCLUDE=${PROJECT_SOURCE_DIR}/include
+                                    -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
+
 # ... and with an older standard, every header stops at the one #error of ptp/version.hpp.
 add_test(NAME header_cxx17_clear_error
          COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DINCLUDE=${PROJECT_SOURCE_DIR}/include

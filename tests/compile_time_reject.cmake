@@ -1,12 +1,12 @@
 # SPDX-License-Identifier: MIT
 # ctest: a block configured at compile time with parameters it rejects does not compile, and
-# the error names the reason (ptp/compile_time.hpp); the same code with valid parameters
+# the error names the reason (ptp/core/compile_time.hpp); the same code with valid parameters
 # compiles (so the failure is the rejection, not the snippet).
 # Inputs: CXX, INCLUDE (include/), WORK (scratch directory).
 cmake_minimum_required(VERSION 3.25)
 file(MAKE_DIRECTORY ${WORK})
 foreach(kp 4.6 -4.6)
-  file(WRITE ${WORK}/tu.cpp "#include <ptp/compile_time.hpp>\n#include <ptp/pi_freeze.hpp>\n"
+  file(WRITE ${WORK}/tu.cpp "#include <ptp/core/compile_time.hpp>\n#include <ptp/paper2/pi_freeze.hpp>\n"
              "constinit ptp::PiFreeze<float> g = ptp::make_configured<ptp::PiFreeze<float>>(\n"
              "    {.kp = ${kp}, .ki_per_s = 3278.0, .output_limit = 6.0, .sample_rate_hz = 5000.0});\n"
              "int main() { return g.ready() ? 0 : 1; }\n")

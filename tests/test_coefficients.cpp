@@ -3,24 +3,24 @@
 // staged set equals set_params on the live block where set_params keeps the state, keeps the state
 // where set_params would lose it, is bumpless where the block allows, and refuses a set no
 // configured block produced. For float, double and Q15.16.
-#include <ptp/coefficients.hpp>
-#include <ptp/conditional_notch.hpp>
-#include <ptp/fir.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/friction_feedforward.hpp>
-#include <ptp/ilc.hpp>
-#include <ptp/jump_gate.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/mailbox.hpp>
-#include <ptp/nct_table.hpp>
-#include <ptp/nctf_controller.hpp>
-#include <ptp/one_pole_tail.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/position_rate.hpp>
-#include <ptp/ripple_feedforward.hpp>
-#include <ptp/sensor_guard.hpp>
-#include <ptp/sliding_mode.hpp>
+#include <ptp/axis/position_rate.hpp>
+#include <ptp/core/coefficients.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/machine/sensor_guard.hpp>
+#include <ptp/paper1/fir.hpp>
+#include <ptp/paper1/fir_increment.hpp>
+#include <ptp/paper1/friction_feedforward.hpp>
+#include <ptp/paper1/ilc.hpp>
+#include <ptp/paper1/one_pole_tail.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/ripple_feedforward.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
+#include <ptp/paper2/conditional_notch.hpp>
+#include <ptp/paper2/jump_gate.hpp>
+#include <ptp/paper2/nct_table.hpp>
+#include <ptp/paper2/nctf_controller.hpp>
+#include <ptp/runtime/mailbox.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: MIT
-// Blocks configured at compile time (constinit, ptp/compile_time.hpp): the same coefficients
+// Blocks configured at compile time (constinit, ptp/core/compile_time.hpp): the same coefficients
 // and the same steps as blocks configured at run time, for Q15.16 and float; the constexpr math
 // against <cmath>.
-#include <ptp/compile_time.hpp>
+#include <ptp/core/compile_time.hpp>
 #include <ptp/detail/cx_math.hpp>
-#include <ptp/fir.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/nctf_controller.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/sliding_mode.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/paper1/fir.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
+#include <ptp/paper2/nctf_controller.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 // One composer for both papers: PositionLoop builds CM-NCTF and PI-D as it builds P + FIR + SMC,
 // and a block the user writes (here a disturbance observer) composes with them at no extra cost.
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/nctf_controller.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/pid_anti_windup.hpp>
-#include <ptp/position_loop.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper2/nctf_controller.hpp>
+#include <ptp/paper2/pid_anti_windup.hpp>
 #include <ptp/sim/ball_screw.hpp>
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // EncoderCounter: a 16-bit and a 32-bit hardware counter extended without loss over many wraps,
 // against the true 64-bit count, from any start.
-#include <ptp/encoder_counter.hpp>
+#include <ptp/axis/encoder_counter.hpp>
 
 #include <gtest/gtest.h>
 

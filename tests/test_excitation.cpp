@@ -3,7 +3,7 @@
 // balance, the multisine's flat lines and empty other bins, the chirp's exponential frequency and
 // its waveform against the double evaluation), the amplitude that is never exceeded, repeats,
 // stop() and the refused parameters. For float, double and Q15.16.
-#include <ptp/excitation.hpp>
+#include <ptp/machine/excitation.hpp>
 
 #include <gtest/gtest.h>
 

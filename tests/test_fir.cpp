@@ -2,8 +2,8 @@
 // Fir: eq. 13 against hand-computed values, for float, double and Q15.16; the window relative
 // to the current reference (the same output at any place of the travel); what a FIR without
 // eq. 16 does; the narrow register.
-#include <ptp/fir.hpp>
-#include <ptp/lookahead_queue.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/paper1/fir.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // FirIncrement: against hand-computed values, for float, double and Q15.16; its equivalence with
 // eq. 13 on positions; the same output at any place of the travel.
-#include <ptp/fir.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/lookahead_queue.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/paper1/fir.hpp>
+#include <ptp/paper1/fir_increment.hpp>
 
 #include <gtest/gtest.h>
 

@@ -3,11 +3,11 @@
 //
 // The reference implements each documented rule from its mathematical definition
 // (floor division of exact rationals), not by re-running the implementation's shifts.
-#include <ptp/fir.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/fixed.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/scalar.hpp>
+#include <ptp/core/fixed.hpp>
+#include <ptp/core/scalar.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/paper1/fir.hpp>
+#include <ptp/paper1/fir_increment.hpp>
 
 #include <gtest/gtest.h>
 

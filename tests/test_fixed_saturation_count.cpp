@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // ptp::fixed with PTP_FIXED_COUNT_SATURATION (this test binary defines it for every source): each
 // operation that saturates, or meets a NaN, counts once; exact operations do not.
-#include <ptp/fixed.hpp>
-#include <ptp/scalar.hpp>
+#include <ptp/core/fixed.hpp>
+#include <ptp/core/scalar.hpp>
 
 #include <gtest/gtest.h>
 

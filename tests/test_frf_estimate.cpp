@@ -4,7 +4,7 @@
 // model (sim/frf.hpp) over 1-500 Hz, paper 2's nut mode from the measured FRF at three stages, and
 // the refusals (bad parameters, NaN, a record too short, a frequency with no excitation).
 #include <ptp/design/frf_estimate.hpp>
-#include <ptp/excitation.hpp>
+#include <ptp/machine/excitation.hpp>
 #include <ptp/sim/frf.hpp>
 #include <ptp/sim/random.hpp>
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 // FrictionFeedforward: hand values, the drive integrator's share in steady motion, the bound
 // that keeps fixed point from wrapping, refused parameters; float, double and Q15.16.
-#include <ptp/fixed.hpp>
-#include <ptp/friction_feedforward.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/position_loop.hpp>
+#include <ptp/core/fixed.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/paper1/friction_feedforward.hpp>
+#include <ptp/paper1/p_control.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // JumpGate: a step's one-sample rate is dropped, continuous motion passes, bad input and bad
 // parameters get a status; for float, double and Q15.16.
-#include <ptp/jump_gate.hpp>
+#include <ptp/paper2/jump_gate.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The log recorder (ptp/log_ring.hpp), the frames (ptp/log_frame.hpp) and the host decoder
+// The log recorder (ptp/runtime/log_ring.hpp), the frames (ptp/runtime/log_frame.hpp) and the host decoder
 // (examples/tune/log_decode.hpp): records in, the same records out, and a lost, flipped or merged
 // byte costs exactly the frames it touched.
-#include <ptp/log_frame.hpp>
-#include <ptp/log_ring.hpp>
+#include <ptp/runtime/log_frame.hpp>
+#include <ptp/runtime/log_ring.hpp>
 
 #include <gtest/gtest.h>
 

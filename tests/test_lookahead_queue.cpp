@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // LookaheadQueue: increments, positions and errors against hand-computed values, for float,
 // double and Q15.16; the same numbers at any place of the travel; saturation reported.
-#include <ptp/lookahead_queue.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
 
 #include <gtest/gtest.h>
 

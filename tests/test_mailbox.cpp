@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Mailbox (interrupt-safe hand-over of a coefficient set) and the bumpless adopt() of PiFreeze
 // and PidAntiWindup, for float, double and Q15.16.
-#include <ptp/mailbox.hpp>
-#include <ptp/pi_freeze.hpp>
-#include <ptp/pid_anti_windup.hpp>
+#include <ptp/paper2/pi_freeze.hpp>
+#include <ptp/paper2/pid_anti_windup.hpp>
+#include <ptp/runtime/mailbox.hpp>
 
 #include <gtest/gtest.h>
 

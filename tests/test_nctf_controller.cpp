@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 // NctfController: tests for float, double and Q15.16.
-#include <ptp/conditional_notch.hpp>
 #include <ptp/design/nctf_design.hpp>
-#include <ptp/nct_table.hpp>
-#include <ptp/nctf_controller.hpp>
-#include <ptp/pi_freeze.hpp>
-#include <ptp/pid_anti_windup.hpp>
+#include <ptp/paper2/conditional_notch.hpp>
+#include <ptp/paper2/nct_table.hpp>
+#include <ptp/paper2/nctf_controller.hpp>
+#include <ptp/paper2/pi_freeze.hpp>
+#include <ptp/paper2/pid_anti_windup.hpp>
 
 #include <gtest/gtest.h>
 

@@ -3,8 +3,8 @@
 // (examples/common/param_keys.hpp): names, ranges and the error messages follow the code.
 #include <gtest/gtest.h>
 
-#include <ptp/ilc.hpp>
-#include <ptp/sliding_mode.hpp>
+#include <ptp/paper1/ilc.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
 
 #include <string>
 

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 // The parameter contract: standalone structs that configure every scalar type, field lists that
 // drive validation, and diagnostics that name the block, the field and the element.
-#include <ptp/fir.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/one_pole_tail.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/params.hpp>
-#include <ptp/sliding_mode.hpp>
+#include <ptp/core/params.hpp>
+#include <ptp/paper1/fir.hpp>
+#include <ptp/paper1/fir_increment.hpp>
+#include <ptp/paper1/one_pole_tail.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 // evaluation (reference.hpp) within 0.01 count at every sample of a 1 m move at 1 nm counts, from
 // anywhere on the travel and through the int32 wrap of the count; the holds before and after are
 // exact; plans it cannot step are refused and change nothing.
-#include <ptp/path_generator.hpp>
+#include <ptp/axis/path_generator.hpp>
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // PeriodicGenerator: the sine and the triangle stepped in integer counts equal their double
 // evaluation within 0.01 count on a 0.5 m amplitude at 1 nm counts (a 1 m stroke) over a million
 // samples; the phase never drifts from the sample count; refused plans.
-#include <ptp/periodic_generator.hpp>
+#include <ptp/axis/periodic_generator.hpp>
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // Position, Displacement and CountScale: wrap-safe differences, the conversions from double, and
 // every scalar's conversion of a displacement into the loop's unit (exact where it can be, the
 // saturation reported where it cannot), against hand values and a double reference.
-#include <ptp/position.hpp>
+#include <ptp/axis/position.hpp>
 
 #include <gtest/gtest.h>
 

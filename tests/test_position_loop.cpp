@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: MIT
 // PositionLoop: against hand-computed values, for float, double and Q15.16.
-#include <ptp/fir.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/ilc.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/one_pole_tail.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/sensor_guard.hpp>
-#include <ptp/sliding_mode.hpp>
-#include <ptp/zero_phase_lowpass.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/machine/sensor_guard.hpp>
+#include <ptp/paper1/fir.hpp>
+#include <ptp/paper1/fir_increment.hpp>
+#include <ptp/paper1/ilc.hpp>
+#include <ptp/paper1/one_pole_tail.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
+#include <ptp/paper1/zero_phase_lowpass.hpp>
 
 #include <gtest/gtest.h>
 

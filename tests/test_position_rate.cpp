@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // PositionRate: the velocity from a sensor's counts, formed in integers: the same at the origin
 // and across the wrap, for float, double and Q15.16; a difference T cannot hold is reported.
-#include <ptp/position_rate.hpp>
+#include <ptp/axis/position_rate.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include <ptp/reference.hpp>
+#include <ptp/axis/reference.hpp>
 
 #include <gtest/gtest.h>
 

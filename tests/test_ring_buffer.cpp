@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
+#include <ptp/core/ring_buffer.hpp>
 #include <ptp/detail/mirrored_ring.hpp>
 #include <ptp/detail/shift_line.hpp>
-#include <ptp/ring_buffer.hpp>
 
 #include <gtest/gtest.h>
 

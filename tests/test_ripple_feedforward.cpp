@@ -2,12 +2,12 @@
 // RippleFeedforward and design::RippleFit: hand values, the period's wrap on both sides of the
 // origin, the phase in integer counts (the same table point 1e9 counts away and across the wrap),
 // refused parameters, and a fit that recovers a known ripple; float, double and Q15.16.
+#include <ptp/core/fixed.hpp>
 #include <ptp/design/ripple_fit.hpp>
-#include <ptp/fixed.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/ripple_feedforward.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/ripple_feedforward.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,22 +1,22 @@
 // SPDX-License-Identifier: MIT
 // Robustness: sensor faults, divergence, parameter checks, fixed-point limits (docs/robustness.md).
+#include <ptp/axis/reference.hpp>
 #include <ptp/design/ilc_design.hpp>
-#include <ptp/fir.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/ilc.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/nctf_controller.hpp>
-#include <ptp/one_pole_tail.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/pid_anti_windup.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/reference.hpp>
-#include <ptp/sensor_guard.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/machine/sensor_guard.hpp>
+#include <ptp/paper1/fir.hpp>
+#include <ptp/paper1/fir_increment.hpp>
+#include <ptp/paper1/ilc.hpp>
+#include <ptp/paper1/one_pole_tail.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
+#include <ptp/paper2/nctf_controller.hpp>
+#include <ptp/paper2/pid_anti_windup.hpp>
 #include <ptp/sim/ball_screw.hpp>
 #include <ptp/sim/linear_stage.hpp>
-#include <ptp/sliding_mode.hpp>
 
-#include <ptp/position_rate.hpp>
+#include <ptp/axis/position_rate.hpp>
 
 #include <gtest/gtest.h>
 

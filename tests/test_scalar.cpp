@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-#include <ptp/dot.hpp>
-#include <ptp/scalar.hpp>
+#include <ptp/core/dot.hpp>
+#include <ptp/core/scalar.hpp>
 
 #include <gtest/gtest.h>
 

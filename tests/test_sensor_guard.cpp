@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SensorGuard: readings refused when flagged, outside the travel or jumping, re-armed by readings
 // that agree (docs/robustness.md). The guarded loops are in test_robustness.cpp.
-#include <ptp/sensor_guard.hpp>
+#include <ptp/machine/sensor_guard.hpp>
 
 #include <gtest/gtest.h>
 

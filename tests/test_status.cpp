@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include <ptp/status.hpp>
+#include <ptp/core/status.hpp>
 
 #include <gtest/gtest.h>
 

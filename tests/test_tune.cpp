@@ -18,13 +18,13 @@
 
 #include <sys/wait.h>
 
-#include <ptp/fir_increment.hpp>
-#include <ptp/friction_feedforward.hpp>
-#include <ptp/log_frame.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/one_pole_tail.hpp>
-#include <ptp/reference.hpp>
-#include <ptp/ripple_feedforward.hpp>
+#include <ptp/axis/reference.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/paper1/fir_increment.hpp>
+#include <ptp/paper1/friction_feedforward.hpp>
+#include <ptp/paper1/one_pole_tail.hpp>
+#include <ptp/paper1/ripple_feedforward.hpp>
+#include <ptp/runtime/log_frame.hpp>
 #include <ptp/sim/frf.hpp>
 #include <ptp/sim/random.hpp>
 #include "../examples/common/frf_experiment.hpp"
@@ -443,8 +443,8 @@ TEST(TuneCli, WritesAnIncludableHeader) {
   const fs::path main_cpp = tmp("use_nct.cpp"), exe = tmp("use_nct");
   // and configures the block at compile time the same as at run time
   std::ofstream(main_cpp)
-      << "#include \"" << out.string() << "\"\n#include <ptp/nct_table.hpp>\n"
-      << "#include <ptp/compile_time.hpp>\n"
+      << "#include \"" << out.string() << "\"\n#include <ptp/paper2/nct_table.hpp>\n"
+      << "#include <ptp/core/compile_time.hpp>\n"
       << "constinit auto g = ptp::make_configured<ptp::NctTable<float, 256>>(kNct);\n"
       << "int main() { ptp::NctTable<float, 256> t; if (!ptp::is_ok(t.set_params(kNct)) || "
          "kNotchHz <= 200) return 1;\n"

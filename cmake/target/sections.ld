@@ -18,7 +18,7 @@ SECTIONS
     __init_array_end = .;
   } > FLASH
   _sidata = LOADADDR(.data);
-  /* *(.ramfunc*): functions marked PTP_HOT (ptp/placement.hpp) run from RAM, copied with .data */
+  /* *(.ramfunc*): functions marked PTP_HOT (ptp/core/placement.hpp) run from RAM, copied with .data */
   .data : { . = ALIGN(4); _sdata = .; *(.data*) *(.ramfunc*) . = ALIGN(4); _edata = .; } > RAM AT> FLASH
   .bss (NOLOAD) : { . = ALIGN(4); _sbss = .; *(.bss*) *(COMMON) . = ALIGN(4); _ebss = .; } > RAM
   _estack = ORIGIN(RAM) + LENGTH(RAM);

@@ -5,7 +5,7 @@
 // is not configured.
 #pragma once
 
-#include <ptp/status.hpp>
+#include <ptp/core/status.hpp>
 
 #include <cstdio>
 #include <cstdlib>

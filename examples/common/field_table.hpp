@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// Markdown tables from parameter structs' field lists (ptp/params.hpp): one row per field with its
+// Markdown tables from parameter structs' field lists (ptp/core/params.hpp): one row per field with its
 // unit, valid range, default and meaning. ptp_params prints the blocks' and the plants' references
 // with them, and the demos (`--keys`) their own settings, so no table restates a range by hand.
 #pragma once
 
-#include <ptp/params.hpp>
+#include <ptp/core/params.hpp>
 
 #include <algorithm>
 #include <array>
@@ -93,13 +93,14 @@ void field_rows(std::ostringstream& out, const std::string& prefix = "", const c
   std::apply([&](const auto&... f) { (row(f), ...); }, P::fields());
 }
 
-/// One struct's table: its title (`block` + "Params" + `reference_args`), `reference_note`, and a
-/// row per field of its field list.
+/// One struct's table: its title (`block` + "Params" + `reference_args`), its `summary` (its header
+/// and what it is), its `reference_note`, and a row per field of its field list.
 template <class P>
 void table(std::ostringstream& out) {
   out << "### `" << P::block << "Params";
   if constexpr (requires { P::reference_args; }) out << P::reference_args;
   out << "`\n\n";
+  if constexpr (requires { P::summary; }) out << P::summary << "\n\n";
   if constexpr (requires { P::reference_note; }) out << P::reference_note << "\n\n";
   field_rows<P>(out, "", "field");
   out << "\n";

@@ -7,8 +7,8 @@
 // Host code: the records are std::vector.
 #pragma once
 
-#include <ptp/excitation.hpp>
-#include <ptp/position.hpp>
+#include <ptp/axis/position.hpp>
+#include <ptp/machine/excitation.hpp>
 #include <ptp/sim/ball_screw.hpp>
 #include <ptp/sim/linear_stage.hpp>
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 // The demos' `--set prefix.field=value` keys for a block's parameter struct, taken from the
-// struct's field list (ptp/params.hpp): the same names, units and ranges as the parameter
+// struct's field list (ptp/core/params.hpp): the same names, units and ranges as the parameter
 // reference in docs/blocks.md, so a key cannot drift from the code. Array fields (FIR taps, NCT
 // rates) come from a design step and are not settable one element at a time.
 #pragma once
 
-#include <ptp/params.hpp>
+#include <ptp/core/params.hpp>
 
 #include <string>
 #include <tuple>

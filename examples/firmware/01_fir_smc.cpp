@@ -3,16 +3,16 @@
 // linear-motor stage, both running on the target. float on cores with an FPU (M4F, M7),
 // Q15.16 fixed point on M0+ and M3. The FIR coefficients come from a host tuning session
 // (ILC on the simulated stage, then the least-squares fit: docs/firmware.md).
-#include <ptp/compile_time.hpp>
-#include <ptp/fir.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/one_pole_tail.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/reference.hpp>
+#include <ptp/axis/reference.hpp>
+#include <ptp/core/compile_time.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/paper1/fir.hpp>
+#include <ptp/paper1/fir_increment.hpp>
+#include <ptp/paper1/one_pole_tail.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
 #include <ptp/sim/linear_stage.hpp>
-#include <ptp/sliding_mode.hpp>
 
 #include <array>
 #include <cstdint>
@@ -31,7 +31,7 @@ using Fir = ptp::FirIncrement<T, kN1, kN2>;
 using Loop = ptp::PositionLoop<T, Queue, ptp::PControl<T>, Fir, ptp::OnePoleTail<T>, ptp::SlidingMode<T>>;
 
 // ptp_paper1's fit: the FirIncrement<10, 8> coefficients, then the one-pole tail (pole e^{-50 T})
-// and its gain; P and SMC as in the paper. Configured at compile time (ptp/compile_time.hpp):
+// and its gain; P and SMC as in the paper. Configured at compile time (ptp/core/compile_time.hpp):
 // the image holds the scalar-typed coefficients only.
 constexpr ptp::PControlParams kP{.kp = 200.0 * kCount / kU};
 constexpr Fir::Params kFir{.c = {1.46565749, -3.86086062, 4.26638687, -2.23833202, 0.37266089, 1.24651061,

@@ -3,18 +3,18 @@
 // move on the simulated stage for 8 cycles; the look-ahead FIR (increments, n1 10, n2 8, plus
 // the one-pole tail) is fitted to the learned signal with the allocation-free streaming least
 // squares; then P + FIR + SMC runs moves it was never trained on. float with an FPU, Q15.16 without.
+#include <ptp/axis/path_generator.hpp>
+#include <ptp/axis/reference.hpp>
 #include <ptp/design/fir_fit.hpp>
-#include <ptp/fir.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/ilc.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/one_pole_tail.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/path_generator.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/reference.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/paper1/fir.hpp>
+#include <ptp/paper1/fir_increment.hpp>
+#include <ptp/paper1/ilc.hpp>
+#include <ptp/paper1/one_pole_tail.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
 #include <ptp/sim/linear_stage.hpp>
-#include <ptp/sliding_mode.hpp>
 
 #include <array>
 #include <cmath>

@@ -6,12 +6,12 @@
 // deceleration of an open-loop run. The gains and the notch are ptp_paper2's design. Positions
 // are the sensors' counts (the laser's 1.24 nm, the motor encoder's lead / 2^20): the queue forms
 // the error and the reference rate from them in integers, PositionRate the velocity.
+#include <ptp/axis/position_rate.hpp>
+#include <ptp/axis/reference.hpp>
+#include <ptp/core/placement.hpp>
 #include <ptp/design/nctf_design.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/nctf_controller.hpp>
-#include <ptp/placement.hpp>
-#include <ptp/position_rate.hpp>
-#include <ptp/reference.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/paper2/nctf_controller.hpp>
 #include <ptp/sim/ball_screw.hpp>
 
 #include <array>

@@ -27,17 +27,17 @@
 // Phases: 0.2 s holding position while retuning, 0.3 s of a 1 um triangle while retuning, 20 ms
 // at rest, a 2 mm jerk-limited move (140 ms) and 100 ms to settle, then the table sensor fails
 // (its signal is lost) and the axis must be safe in that same sample.
-#include <ptp/encoder_counter.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/mailbox.hpp>
-#include <ptp/nctf_controller.hpp>
-#include <ptp/path_generator.hpp>
-#include <ptp/periodic_generator.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/position_rate.hpp>
-#include <ptp/reference.hpp>
-#include <ptp/sensor_guard.hpp>
-#include <ptp/status.hpp>
+#include <ptp/axis/encoder_counter.hpp>
+#include <ptp/axis/path_generator.hpp>
+#include <ptp/axis/periodic_generator.hpp>
+#include <ptp/axis/position_rate.hpp>
+#include <ptp/axis/reference.hpp>
+#include <ptp/core/status.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/machine/sensor_guard.hpp>
+#include <ptp/paper2/nctf_controller.hpp>
+#include <ptp/runtime/mailbox.hpp>
 
 #include <array>
 #include <atomic>

@@ -26,16 +26,16 @@
 // fw_board_ilc_designed is this firmware with the ILC that `ptp_tune ilc` designed from an FRF
 // (fw_board_frf's measured one, or the model's) in <build>/tuned/ilc.hpp: 12 cycles, each one
 // reported, and no retune (ctest firmware.board_frf.m4f compares the two designs' cycles).
-#include <ptp/encoder_counter.hpp>
-#include <ptp/ilc.hpp>
-#include <ptp/log_frame.hpp>
-#include <ptp/log_ring.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/mailbox.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/path_generator.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/reference.hpp>
+#include <ptp/axis/encoder_counter.hpp>
+#include <ptp/axis/path_generator.hpp>
+#include <ptp/axis/reference.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/paper1/ilc.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/runtime/log_frame.hpp>
+#include <ptp/runtime/log_ring.hpp>
+#include <ptp/runtime/mailbox.hpp>
 
 #include <array>
 #include <cstdint>

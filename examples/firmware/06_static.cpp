@@ -11,9 +11,9 @@
 //   neither:           the empty image (the same startup, loop and output)
 // The loop steps the controller on inputs made from integers (as an encoder and a DAC give them),
 // so nothing at run time converts from double either: the FIR loop takes ptp::Position counts.
-#include <ptp/compile_time.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/position_loop.hpp>
+#include <ptp/core/compile_time.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
 
 #include <cstdint>
 #include <tuple>

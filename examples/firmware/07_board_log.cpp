@@ -17,9 +17,9 @@
 // On the host: `ptp_tune decode --table 1` -> `ptp_tune nct`, `--table 2` -> `ptp_tune pi`; the
 // headers they write build firmware 2 (fw_board_tuned). ctest firmware.board_log.m4f runs it.
 #include <ptp/design/nctf_design.hpp>
-#include <ptp/log_frame.hpp>
-#include <ptp/log_ring.hpp>
-#include <ptp/nctf_controller.hpp>
+#include <ptp/paper2/nctf_controller.hpp>
+#include <ptp/runtime/log_frame.hpp>
+#include <ptp/runtime/log_ring.hpp>
 
 #include <array>
 #include <atomic>

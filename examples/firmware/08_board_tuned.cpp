@@ -16,9 +16,9 @@
 #include "tuned/nct.hpp"
 #include "tuned/pi.hpp"
 
-#include <ptp/compile_time.hpp>
-#include <ptp/nctf_controller.hpp>
-#include <ptp/reference.hpp>
+#include <ptp/axis/reference.hpp>
+#include <ptp/core/compile_time.hpp>
+#include <ptp/paper2/nctf_controller.hpp>
 
 #include <atomic>
 #include <cmath>
@@ -56,7 +56,7 @@ constexpr ptp::NctfControllerParams<kM> tuned(bool notch) {
   p.use_notch = notch && kNotchHz > 0.0;
   return p;
 }
-// a rejected set is a compile error here (ptp/compile_time.hpp): no design math in the image
+// a rejected set is a compile error here (ptp/core/compile_time.hpp): no design math in the image
 constinit Ctl g_x = ptp::make_configured<Ctl>(tuned(true));
 constinit Ctl g_y = ptp::make_configured<Ctl>(tuned(false));
 

@@ -12,13 +12,13 @@
 // On the host: `ptp_tune decode --table N` -> `ptp_tune frf` (the FRF with its coherence) ->
 // `ptp_tune ilc` (table 1: the design that fw_board_ilc_designed runs) and `ptp_tune nct --frf`
 // (tables 2-4: the notch). ctest firmware.board_frf.m4f runs the whole chain.
-#include <ptp/encoder_counter.hpp>
-#include <ptp/excitation.hpp>
-#include <ptp/log_frame.hpp>
-#include <ptp/log_ring.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/position_loop.hpp>
+#include <ptp/axis/encoder_counter.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/machine/excitation.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/runtime/log_frame.hpp>
+#include <ptp/runtime/log_ring.hpp>
 
 #include <array>
 #include <atomic>

@@ -44,7 +44,7 @@ endfunction()
 
 foreach(ex IN LISTS PTP_FW_EXAMPLES)
   fw_image(${ex} ${core_LD} ${${ex}_SRC})
-  if(ex STREQUAL "fw_cm_nctf")  # its control step runs from RAM (ptp/placement.hpp)
+  if(ex STREQUAL "fw_cm_nctf")  # its control step runs from RAM (ptp/core/placement.hpp)
     target_compile_definitions(${ex} PRIVATE "PTP_HOT_SECTION=\".ramfunc\"")
   endif()
 endforeach()
@@ -124,8 +124,9 @@ add_library(fw_count_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/fw_count_pch.cpp)
 target_include_directories(fw_count_pch PRIVATE ${PTP_ROOT}/include)
 target_compile_options(fw_count_pch PRIVATE ${compile_flags} -fstack-usage)
 target_compile_definitions(fw_count_pch PRIVATE PTP_COUNT=1 $<$<BOOL:${core_FPU}>:PTP_FW_FLOAT=1>)
-target_precompile_headers(fw_count_pch PRIVATE <ptp/position.hpp> <ptp/scalar.hpp> <cstdint> <type_traits>
-                          ${PTP_ROOT}/bench/kernels.hpp ${CMAKE_CURRENT_SOURCE_DIR}/support/platform.hpp)
+target_precompile_headers(fw_count_pch PRIVATE <ptp/axis/position.hpp> <ptp/core/scalar.hpp> <cstdint>
+                          <type_traits> ${PTP_ROOT}/bench/kernels.hpp
+                          ${CMAKE_CURRENT_SOURCE_DIR}/support/platform.hpp)
 foreach(pr IN LISTS PTP_FW_PROBES)
   set(kinds count)
   if(pr IN_LIST PTP_FW_SIZED)

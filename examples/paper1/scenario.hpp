@@ -10,27 +10,27 @@
 // reference comes from a ptp::PathGenerator, and every block sees the same numbers at any place.
 #pragma once
 
+#include <ptp/axis/path_generator.hpp>
+#include <ptp/axis/position.hpp>
+#include <ptp/axis/reference.hpp>
 #include <ptp/design/feedforward_rows.hpp>
 #include <ptp/design/fir_fit.hpp>
 #include <ptp/design/frf_estimate.hpp>
 #include <ptp/design/ilc_design.hpp>
 #include <ptp/design/ripple_fit.hpp>
-#include <ptp/fir.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/friction_feedforward.hpp>
-#include <ptp/ilc.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/one_pole_tail.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/path_generator.hpp>
-#include <ptp/position.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/reference.hpp>
-#include <ptp/ripple_feedforward.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/paper1/fir.hpp>
+#include <ptp/paper1/fir_increment.hpp>
+#include <ptp/paper1/friction_feedforward.hpp>
+#include <ptp/paper1/ilc.hpp>
+#include <ptp/paper1/one_pole_tail.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/ripple_feedforward.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
 #include <ptp/sim/frf.hpp>
 #include <ptp/sim/linear_stage.hpp>
 #include <ptp/sim/metrics.hpp>
-#include <ptp/sliding_mode.hpp>
 
 #include <algorithm>
 #include <array>

@@ -12,17 +12,17 @@
 // enough).
 #pragma once
 
+#include <ptp/axis/path_generator.hpp>
+#include <ptp/axis/periodic_generator.hpp>
+#include <ptp/axis/position.hpp>
+#include <ptp/axis/position_rate.hpp>
+#include <ptp/axis/reference.hpp>
+#include <ptp/core/params.hpp>
 #include <ptp/design/nctf_design.hpp>
-#include <ptp/jump_gate.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/nctf_controller.hpp>
-#include <ptp/params.hpp>
-#include <ptp/path_generator.hpp>
-#include <ptp/periodic_generator.hpp>
-#include <ptp/pid_anti_windup.hpp>
-#include <ptp/position.hpp>
-#include <ptp/position_rate.hpp>
-#include <ptp/reference.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/paper2/jump_gate.hpp>
+#include <ptp/paper2/nctf_controller.hpp>
+#include <ptp/paper2/pid_anti_windup.hpp>
 #include <ptp/sim/ball_screw.hpp>
 #include <ptp/sim/metrics.hpp>
 

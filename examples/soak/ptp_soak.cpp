@@ -13,17 +13,17 @@
 #include "../paper1/scenario.hpp"
 #include "../paper2/scenario.hpp"
 
-#include <ptp/fir.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/nctf_controller.hpp>
-#include <ptp/one_pole_tail.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/reference.hpp>
+#include <ptp/axis/reference.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/paper1/fir.hpp>
+#include <ptp/paper1/fir_increment.hpp>
+#include <ptp/paper1/one_pole_tail.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
+#include <ptp/paper2/nctf_controller.hpp>
 #include <ptp/sim/ball_screw.hpp>
 #include <ptp/sim/linear_stage.hpp>
-#include <ptp/sliding_mode.hpp>
 
 #include <algorithm>
 #include <chrono>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// ptp_tune decode: a captured log stream (ptp/log_frame.hpp frames, e.g. a UART capture) -> one
+// ptp_tune decode: a captured log stream (ptp/runtime/log_frame.hpp frames, e.g. a UART capture) -> one
 // table of it as CSV. A table is the number its frames carry, never its place in the stream.
 #include <cmath>
 #include <cstdint>
@@ -89,7 +89,7 @@ void run(Run& run) {
 const Command& decode_command() {
   static const Command c{
       "decode",
-      "ptp_tune decode: a captured log stream (ptp/log_frame.hpp frames, e.g. from a UART) -> CSV\n"
+      "ptp_tune decode: a captured log stream (ptp/runtime/log_frame.hpp frames, e.g. from a UART) -> CSV\n"
       "  --in FILE     the raw bytes;  --out FILE.csv   the header's columns, one row per record\n"
       "  --table N     the table whose frames carry number N (1..255, one per experiment; 1)\n"
       "  damaged frames (a lost or flipped byte) are skipped and counted on stderr",

@@ -14,9 +14,9 @@ namespace {
 std::string coefficients(const FfResult& r) { return join(r.c); }
 
 void header(const FfResult& r, int n1, int n2, Header& h) {
-  h.line("#include <ptp/fir_increment.hpp>")
-      .line("#include <ptp/friction_feedforward.hpp>")
-      .line("#include <ptp/one_pole_tail.hpp>\n")
+  h.line("#include <ptp/paper1/fir_increment.hpp>")
+      .line("#include <ptp/paper1/friction_feedforward.hpp>")
+      .line("#include <ptp/paper1/one_pole_tail.hpp>\n")
       .line(
           "// our feedforward, fitted together: FirIncrement<T, kFfN1, kFfN2> on the reference's increments,")
       .line(
@@ -37,7 +37,7 @@ void header(const FfResult& r, int n1, int n2, Header& h) {
          ", .rate_band = " + fmt(r.band) + "};");
   if (!r.ripple) return;
   const std::string ga = join(r.ripple_params.accel_gain), gv = join(r.ripple_params.rate_gain);
-  h.line("#include <ptp/ripple_feedforward.hpp>")
+  h.line("#include <ptp/paper1/ripple_feedforward.hpp>")
       .line("// the ripple table: ptp::RippleFeedforward<T, " + std::to_string(kRipplePoints) +
             ", 1> in the loop after the tail (its point 0 at position 0)");
   h.line("inline constexpr ptp::RippleFeedforwardParams<" + std::to_string(kRipplePoints) +

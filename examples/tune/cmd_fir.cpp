@@ -16,12 +16,12 @@ std::string weights(const FirResult& r) { return join(r.w); }
 void header(const FirResult& r, Header& h) {
   const int n1 = r.n1;
   const std::string taps = std::to_string(n1 + static_cast<int>(r.n2)), w = weights(r);
-  h.line("#include <ptp/fir.hpp>\n")
+  h.line("#include <ptp/paper1/fir.hpp>\n")
       .line("// eq. 13 coefficients w_1..w_{n1+n2} after eq. 16 (sum = 0): ptp::FirParams<" + taps +
             ">{.w = kFirW...}");
   h.line("inline constexpr int kFirN1 = " + std::to_string(n1) + ", kFirN2 = " + std::to_string(r.n2) + ";");
   h.line("inline constexpr double kFirW[] = {" + w + "};");
-  h.line("// the block's parameters: set_params(kFir), or at compile time (ptp/compile_time.hpp)")
+  h.line("// the block's parameters: set_params(kFir), or at compile time (ptp/core/compile_time.hpp)")
       .line("//   constinit auto g_fir = ptp::make_configured<ptp::Fir<T, kFirN1, kFirN2>>(kFir);");
   // in Q15: representable, and the narrow register's bound (the test set_params makes)
   double l1 = 0.0;

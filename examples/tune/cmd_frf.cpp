@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// ptp_tune frf: a logged excitation (ptp/excitation.hpp) and the loop's response -> the measured
+// ptp_tune frf: a logged excitation (ptp/machine/excitation.hpp) and the loop's response -> the measured
 // frequency response with its coherence (ptp::design::estimate_frf), as the FRF table that
 // `ptp_tune ilc` and `ptp_tune nct --frf` read, a report and a Bode plot with the coherence.
 #include <ptp/design/frf_estimate.hpp>

@@ -15,9 +15,9 @@ namespace tune {
 namespace {
 
 void header(const NctResult& r, Header& h) {
-  h.line("#include <ptp/nct_table.hpp>\n")
+  h.line("#include <ptp/paper2/nct_table.hpp>\n")
       .line("// Controller units: um, ms, A (docs/paper2.md). Configure at run time with set_params(kNct),")
-      .line("// or at compile time (no design math in the image, ptp/compile_time.hpp):")
+      .line("// or at compile time (no design math in the image, ptp/core/compile_time.hpp):")
       .line("//   constinit auto g_nct = ptp::make_configured<ptp::NctTable<T, " +
             std::to_string(kNctPoints) + ">>(kNct);");
   const std::string rates = join(r.nct.rate);

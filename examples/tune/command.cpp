@@ -2,7 +2,7 @@
 // The shared parts of ptp_tune's subcommands (command.hpp): option reading with its checks.
 #include "command.hpp"
 
-#include <ptp/scalar.hpp>
+#include <ptp/core/scalar.hpp>
 
 #include <cmath>
 #include <cstdio>

@@ -5,7 +5,7 @@
 // header and report; ptp_tune.cpp parses, dispatches and writes.
 #pragma once
 
-#include <ptp/status.hpp>
+#include <ptp/core/status.hpp>
 
 #include <map>
 #include <string>

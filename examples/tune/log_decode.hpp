@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Host side of ptp/log_frame.hpp: split a captured byte stream at the 0x00 delimiters, undo
+// Host side of ptp/runtime/log_frame.hpp: split a captured byte stream at the 0x00 delimiters, undo
 // COBS, check the CRC and the sequence numbers, and collect each table's columns and records. A
 // frame damaged by a lost or flipped byte is rejected and counted; the stream goes on at the next
 // delimiter. Every frame carries its table's number (a board may log several experiments one
@@ -9,7 +9,7 @@
 // `ptp_tune decode`.
 #pragma once
 
-#include <ptp/log_frame.hpp>
+#include <ptp/runtime/log_frame.hpp>
 
 #include <cstdint>
 #include <cstring>

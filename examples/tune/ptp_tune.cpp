@@ -12,8 +12,8 @@
 //   ptp_tune ff  --in cycle.csv --out ff.hpp  [--report R.md] [--also other_speed.csv] [--n1 10] [--n2 8]
 //                [--tail-corner 50] [--period 0.001] [--friction-band 1] [--ridge 1e-6] [--validate
 //                other.csv] [--places at4mm.csv,at8mm.csv,... --ripple-pitch P]
-//   ptp_tune decode --in stream.bin --out log.csv [--table N]   (ptp/log_frame.hpp frames, e.g. a UART
-//   capture)
+//   ptp_tune decode --in stream.bin --out log.csv [--table N]   (ptp/runtime/log_frame.hpp frames, e.g. a
+//   UART capture)
 //
 // --machine FILE (every subcommand): the machine description of docs/machine.md. Its loop.rate_hz
 // is checked against a log's sample period (nct) and is the default --period (ilc); its

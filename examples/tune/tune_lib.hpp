@@ -11,8 +11,8 @@
 #include <ptp/design/ilc_design.hpp>
 #include <ptp/design/nctf_design.hpp>
 #include <ptp/design/ripple_fit.hpp>
-#include <ptp/friction_feedforward.hpp>
-#include <ptp/one_pole_tail.hpp>
+#include <ptp/paper1/friction_feedforward.hpp>
+#include <ptp/paper1/one_pole_tail.hpp>
 
 #include <algorithm>
 #include <array>

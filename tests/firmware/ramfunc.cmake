@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# ctest: the control step of fw_cm_nctf, marked PTP_HOT (ptp/placement.hpp), is linked into the
+# ctest: the control step of fw_cm_nctf, marked PTP_HOT (ptp/core/placement.hpp), is linked into the
 # RAM that the startup copies .data to ([_sdata, _edata): 0x20000000 on AN385/386/500, 0x38000000
 # on AN505), the rest of the code stays in flash, and no ptp block step is left behind in flash
 # (reached from RAM through a long-branch veneer, GNU ld, or thunk, LLD). The example's own test

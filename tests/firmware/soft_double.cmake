@@ -9,7 +9,7 @@ file(MAKE_DIRECTORY ${WORK})
 set(m4f -mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard -mthumb)
 set(m7 -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb)
 function(try name scalar want)  # want: ok or refused; ARGN: the core's flags and defines
-  file(WRITE ${WORK}/${name}.cpp "#include <ptp/pi_freeze.hpp>\n"
+  file(WRITE ${WORK}/${name}.cpp "#include <ptp/paper2/pi_freeze.hpp>\n"
              "int main() {\n  ptp::PiFreeze<${scalar}> pi;\n"
              "  const ptp::Status s = pi.set_params({.kp = 1.0, .ki_per_s = 10.0, .output_limit = 1.0});\n"
              "  return s == ptp::Status::ok ? 0 : 1;\n}\n")

@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <cstring>
 
-#include <ptp/fixed.hpp>
-#include <ptp/scalar.hpp>
+#include <ptp/core/fixed.hpp>
+#include <ptp/core/scalar.hpp>
 
 namespace fuzz {
 

@@ -4,17 +4,17 @@
 // positions anywhere (absurd values, NaN, Inf and the sensor's invalid flag among them), and the
 // reference generators planned from arbitrary descriptions.
 // Properties: no crash, no UB (ASan + UBSan), no NaN out of a loop, no NaN in the ILC memory.
-#include <ptp/fir.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/ilc.hpp>
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/one_pole_tail.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/path_generator.hpp>
-#include <ptp/periodic_generator.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/sensor_guard.hpp>
-#include <ptp/sliding_mode.hpp>
+#include <ptp/axis/path_generator.hpp>
+#include <ptp/axis/periodic_generator.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/machine/sensor_guard.hpp>
+#include <ptp/paper1/fir.hpp>
+#include <ptp/paper1/fir_increment.hpp>
+#include <ptp/paper1/ilc.hpp>
+#include <ptp/paper1/one_pole_tail.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
 
 #include <cmath>
 #include <cstdint>

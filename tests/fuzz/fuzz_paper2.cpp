@@ -2,12 +2,12 @@
 // libFuzzer: arbitrary NCT curves, PI, notch and PI-D parameters and raw position/velocity
 // sequences for the NCTF controllers (both variants), in float, double and Q15.16.
 // Properties: no crash, no UB, no NaN out, no NaN in the integrator.
-#include <ptp/lookahead_queue.hpp>
-#include <ptp/nctf_controller.hpp>
-#include <ptp/pid_anti_windup.hpp>
-#include <ptp/position_loop.hpp>
-#include <ptp/position_rate.hpp>
-#include <ptp/sensor_guard.hpp>
+#include <ptp/axis/position_rate.hpp>
+#include <ptp/loop/lookahead_queue.hpp>
+#include <ptp/loop/position_loop.hpp>
+#include <ptp/machine/sensor_guard.hpp>
+#include <ptp/paper2/nctf_controller.hpp>
+#include <ptp/paper2/pid_anti_windup.hpp>
 
 #include <cmath>
 #include <cstdint>

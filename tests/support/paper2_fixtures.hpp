@@ -2,7 +2,7 @@
 // Small paper 2 parameter sets shared by the block tests.
 #pragma once
 
-#include <ptp/nct_table.hpp>
+#include <ptp/paper2/nct_table.hpp>
 
 namespace ptp::test {
 

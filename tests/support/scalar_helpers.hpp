@@ -2,9 +2,9 @@
 // Helpers for tests written once for float, double and the fixed-point types.
 #pragma once
 
-#include <ptp/position.hpp>
-#include <ptp/scalar.hpp>
-#include <ptp/status.hpp>
+#include <ptp/axis/position.hpp>
+#include <ptp/core/scalar.hpp>
+#include <ptp/core/status.hpp>
 
 #include <gtest/gtest.h>
 

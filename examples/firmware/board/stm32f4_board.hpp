@@ -14,7 +14,7 @@ namespace board {
 void usart_init() noexcept;
 /// Bytes over USART1 (ptp::log frames beside fw::write's text: fw_board_log, fw_board_frf).
 void usart_send(const std::uint8_t* bytes, std::size_t n) noexcept;
-/// USART2, a second channel for binary log frames (ptp/log_frame.hpp) beside USART1's text
+/// USART2, a second channel for binary log frames (ptp/runtime/log_frame.hpp) beside USART1's text
 /// (QEMU: the second -serial).
 void log_usart_init() noexcept;
 void log_send(const std::uint8_t* bytes, std::size_t n) noexcept;

@@ -14,8 +14,8 @@
 // loop overhead cancel exactly when none's count is subtracted. A kernel with verify() is then
 // checked against a plain reference loop on the target (block_verify.cpp; count.cmake fails on
 // a mismatch).
-#include <ptp/position.hpp>
-#include <ptp/scalar.hpp>
+#include <ptp/axis/position.hpp>
+#include <ptp/core/scalar.hpp>
 
 #include <cstdint>
 #include <type_traits>

@@ -5,9 +5,9 @@
 // runs Future samples ahead. The encoder reads `origin` counts at the plant's zero.
 #pragma once
 
-#include <ptp/path_generator.hpp>
-#include <ptp/position.hpp>
-#include <ptp/reference.hpp>
+#include <ptp/axis/path_generator.hpp>
+#include <ptp/axis/position.hpp>
+#include <ptp/axis/reference.hpp>
 #include <ptp/sim/linear_stage.hpp>
 
 #include <cstdint>

@@ -4,7 +4,7 @@
 // control interrupt can keep (no double), printed in nm at the end.
 #pragma once
 
-#include <ptp/position.hpp>
+#include <ptp/axis/position.hpp>
 
 #include <cmath>
 #include <cstdint>

@@ -4,9 +4,9 @@
 // so no heap and the same text on both sides.
 #pragma once
 
-#include <ptp/fixed.hpp>
-#include <ptp/scalar.hpp>
-#include <ptp/status.hpp>
+#include <ptp/core/fixed.hpp>
+#include <ptp/core/scalar.hpp>
+#include <ptp/core/status.hpp>
 
 #include <cstdint>
 

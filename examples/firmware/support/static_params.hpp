@@ -6,12 +6,12 @@
 // the paper 1 FIR of docs/paper1.md (7 taps), SMC as in the paper.
 #pragma once
 
-#include <ptp/fir.hpp>
-#include <ptp/fir_increment.hpp>
-#include <ptp/nctf_controller.hpp>
-#include <ptp/one_pole_tail.hpp>
-#include <ptp/p_control.hpp>
-#include <ptp/sliding_mode.hpp>
+#include <ptp/paper1/fir.hpp>
+#include <ptp/paper1/fir_increment.hpp>
+#include <ptp/paper1/one_pole_tail.hpp>
+#include <ptp/paper1/p_control.hpp>
+#include <ptp/paper1/sliding_mode.hpp>
+#include <ptp/paper2/nctf_controller.hpp>
 
 #include <cstddef>
 

@@ -5,7 +5,7 @@
 #pragma once
 
 #include <ptp/design/nctf_design.hpp>
-#include <ptp/nctf_controller.hpp>
+#include <ptp/paper2/nctf_controller.hpp>
 #include <ptp/sim/ball_screw.hpp>
 
 #include <array>

@@ -15,9 +15,9 @@
 #include <cstddef>
 #include <span>
 
-#include "../friction_feedforward.hpp"
-#include "../one_pole_tail.hpp"
-#include "../status.hpp"
+#include "../core/status.hpp"
+#include "../paper1/friction_feedforward.hpp"
+#include "../paper1/one_pole_tail.hpp"
 
 namespace ptp::design {
 

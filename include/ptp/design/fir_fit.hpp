@@ -20,7 +20,7 @@
 #include <cmath>
 #include <cstddef>
 
-#include "../status.hpp"
+#include "../core/status.hpp"
 
 namespace ptp::design {
 

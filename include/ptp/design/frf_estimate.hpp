@@ -30,7 +30,7 @@
 #include <cstddef>
 #include <span>
 
-#include "../status.hpp"
+#include "../core/status.hpp"
 #include "ilc_design.hpp"
 
 namespace ptp::design {

@@ -23,8 +23,8 @@
 #include <cstddef>
 #include <span>
 
-#include "../ilc.hpp"
-#include "../status.hpp"
+#include "../core/status.hpp"
+#include "../paper1/ilc.hpp"
 
 namespace ptp::design {
 

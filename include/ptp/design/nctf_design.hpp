@@ -21,8 +21,8 @@
 #include <cmath>
 #include <cstddef>
 
-#include "../nct_table.hpp"
-#include "../status.hpp"
+#include "../core/status.hpp"
+#include "../paper2/nct_table.hpp"
 
 namespace ptp::design {
 

@@ -21,8 +21,8 @@
 #include <cmath>
 #include <cstddef>
 
-#include "../ripple_feedforward.hpp"
-#include "../status.hpp"
+#include "../core/status.hpp"
+#include "../paper1/ripple_feedforward.hpp"
 #include "fir_fit.hpp"
 
 namespace ptp::design {

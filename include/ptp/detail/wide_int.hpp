@@ -13,7 +13,7 @@
 
 #include <cstdint>
 
-#include "../fixed.hpp"
+#include "../core/fixed.hpp"
 
 namespace ptp::detail {
 

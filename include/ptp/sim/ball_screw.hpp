@@ -23,8 +23,8 @@
 #include <array>
 #include <cmath>
 
-#include "../params.hpp"
-#include "../status.hpp"
+#include "../core/params.hpp"
+#include "../core/status.hpp"
 #include "delay.hpp"
 #include "disturbance.hpp"
 #include "friction.hpp"

@@ -12,8 +12,8 @@
 #include <cmath>
 #include <cstdint>
 
-#include "../params.hpp"
-#include "../status.hpp"
+#include "../core/params.hpp"
+#include "../core/status.hpp"
 #include "random.hpp"
 
 namespace ptp::sim {

@@ -20,8 +20,8 @@
 #include <cmath>
 #include <cstdint>
 
-#include "../params.hpp"
-#include "../status.hpp"
+#include "../core/params.hpp"
+#include "../core/status.hpp"
 #include "det_math.hpp"
 
 namespace ptp::sim {

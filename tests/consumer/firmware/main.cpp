@@ -3,8 +3,8 @@
 // a SysTick interrupt (the kit's startup has weak handlers: defining SysTick_Handler is all it
 // takes), its text on the board's UART, and a system reset at the end (QEMU -no-reboot exits).
 // Board: QEMU mps2-an386 (CMSDK APB UART0 at 0x40004000).
-#include <ptp/compile_time.hpp>
-#include <ptp/pi_freeze.hpp>
+#include <ptp/core/compile_time.hpp>
+#include <ptp/paper2/pi_freeze.hpp>
 
 #include <cstdint>
 
