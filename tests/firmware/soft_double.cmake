@@ -2,7 +2,8 @@
 # ctest firmware.soft_double: a block in double does not compile for a core without a
 # double-precision FPU (M4F here, also M0+ and M3), and the message names the way out; with
 # PTP_ALLOW_SOFT_DOUBLE it compiles, a float block compiles, and on the M7 (double-precision FPU)
-# a double block compiles.
+# a double block compiles. Including ptp/ptp.hpp (and the plant models) compiles, warning-free, on
+# the M0+ and the M4F: the design helpers' double blocks are instantiated only where called.
 # Inputs: ARM_GXX, INCLUDE, WORK.
 cmake_minimum_required(VERSION 3.25)
 file(MAKE_DIRECTORY ${WORK})
@@ -31,3 +32,18 @@ try(m4f_double double refused ${m4f})
 try(m4f_double_allowed double ok ${m4f} -DPTP_ALLOW_SOFT_DOUBLE)
 try(m4f_float float ok ${m4f})
 try(m7_double double ok ${m7})
+
+# the umbrella header and the plant models, included and not used: nothing in double is instantiated
+set(m0plus -mcpu=cortex-m0plus -mfloat-abi=soft -mthumb)
+foreach(core m0plus m4f)
+  file(WRITE ${WORK}/umbrella_${core}.cpp "#include <ptp/ptp.hpp>\n#include <ptp/sim/ball_screw.hpp>\n"
+             "#include <ptp/sim/linear_stage.hpp>\nint main() { return 0; }\n")
+  execute_process(COMMAND ${ARM_GXX} -std=c++20 -fsyntax-only -fno-exceptions -fno-rtti -Wall -Wextra
+                          -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror ${${core}}
+                          -I${INCLUDE} ${WORK}/umbrella_${core}.cpp
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "ptp/ptp.hpp does not compile for the ${core}:\n${err}")
+  endif()
+  message(STATUS "umbrella_${core}: ok")
+endforeach()

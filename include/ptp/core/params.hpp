@@ -134,11 +134,19 @@ constexpr bool check_field(const P& p, const Field<P, M>& f, ErrorInfo& e) noexc
 }
 }  // namespace detail
 
+namespace detail {
+/// P's field list as a constant: the checks read their ranges from it, folded into the code,
+/// instead of building the list at run time on each set_params (its strings then stay out of the
+/// image but for the names an error reports).
+template <class P>
+inline constexpr auto field_list = P::fields();
+}  // namespace detail
+
 /// Check every field of p against its list; the first failure names its block, field and element.
 template <class P>
 [[nodiscard]] constexpr ErrorInfo check_fields(const P& p) noexcept {
   ErrorInfo e{Status::ok, P::block, "", -1};
-  std::apply([&](const auto&... f) { (void)(detail::check_field(p, f, e) && ...); }, P::fields());
+  std::apply([&](const auto&... f) { (void)(detail::check_field(p, f, e) && ...); }, detail::field_list<P>);
   return e;
 }
 

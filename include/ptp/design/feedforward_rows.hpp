@@ -41,7 +41,11 @@ class FeedforwardRows {
   /// The rows of the cycle `xr` (the reference, one value per sample), the extra columns kept in
   /// `work` (at least work_size values). invalid_parameter for an empty window or more than max_taps
   /// taps, or a pole or band the blocks refuse; out_of_range for an empty cycle or too small a work.
-  /// Nothing is formed then.
+  /// Nothing is formed then. Thread level (the regressors run the blocks in double).
+  /// A template only so that its double blocks are instantiated where it is called, not where the
+  /// header is included: ptp/ptp.hpp compiles on a core without a double FPU (M0+, M3, M4F, M33),
+  /// where calling this needs PTP_ALLOW_SOFT_DOUBLE (scalar.hpp).
+  template <class Real = double>
   Status set(std::span<const double> xr, const FeedforwardColumns& c, std::span<double> work) noexcept {
     ready_ = false;
     if (c.n1 == 0 || c.n1 + c.n2 > FeedforwardColumns::max_taps) return Status::invalid_parameter;
@@ -51,13 +55,13 @@ class FeedforwardRows {
     tail_ = work.first(c.tail ? xr.size() : 0);
     friction_ = work.subspan(tail_.size(), c.friction ? xr.size() : 0);
     if (c.tail) {
-      OnePoleTail<double> t;
+      OnePoleTail<Real> t;
       if (is_error(t.set_params({.pole = c.tail_pole, .gain = 1.0}))) return Status::invalid_parameter;
       for (std::size_t k = 0; k < xr.size(); ++k)
         tail_[k] = t.step_increment(k > 0 ? xr[k] - xr[k - 1] : 0.0);
     }
     if (c.friction) {
-      FrictionFeedforward<double, 1> f;
+      FrictionFeedforward<Real, 1> f;
       if (is_error(f.set_params({.pole = c.tail_pole, .gain = 1.0, .rate_band = c.friction_band})))
         return Status::invalid_parameter;
       const auto lead = static_cast<long>(c.friction_lead);
