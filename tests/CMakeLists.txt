@@ -614,17 +614,17 @@ endif()  # PTP_FIRMWARE_TESTS
 
 # --- docs: the parameter references are what the field lists say ------------------------------
 if(PTP_BUILD_EXAMPLES)
-  add_test(NAME docs.params_reference COMMAND ptp_params --check ${PROJECT_SOURCE_DIR}/docs/blocks.md)
-  # and the plants' reference in docs/simulation.md what theirs say
-  add_test(NAME docs.sim_params_reference
-           COMMAND ptp_params --sim --check ${PROJECT_SOURCE_DIR}/docs/simulation.md)
-  # and the demos' key tables what their settings' field lists say
-  foreach(n 1 2)
-    add_test(NAME docs.paper${n}_keys
-             COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:ptp_paper${n}>;--keys"
-                     -DDOC=${PROJECT_SOURCE_DIR}/docs/paper${n}.md "-DMARKER=ptp_paper${n} --keys"
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/doc_section.cmake)
-  endforeach()
+  # each generated section of a doc is what its command prints now (tests/doc_section.cmake): the
+  # blocks' and the plants' parameter references, and the demos' key tables
+  function(doc_section name doc marker)  # ARGN: the command
+    add_test(NAME docs.${name}
+             COMMAND ${CMAKE_COMMAND} "-DCMD=${ARGN}" -DDOC=${PROJECT_SOURCE_DIR}/docs/${doc}
+                     "-DMARKER=${marker}" -P ${CMAKE_CURRENT_SOURCE_DIR}/doc_section.cmake)
+  endfunction()
+  doc_section(params_reference blocks.md "ptp_params" $<TARGET_FILE:ptp_params>)
+  doc_section(sim_params_reference simulation.md "ptp_params --sim" $<TARGET_FILE:ptp_params> --sim)
+  doc_section(paper1_keys paper1.md "ptp_paper1 --keys" $<TARGET_FILE:ptp_paper1> --keys)
+  doc_section(paper2_keys paper2.md "ptp_paper2 --keys" $<TARGET_FILE:ptp_paper2> --keys)
 endif()
 # every block has the places of docs/blocks.md's "Adding a block" (and its parameter table)
 add_test(NAME docs.adding_a_block

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
-# ctest docs.<name>_keys: the section of DOC between `<!-- MARKER: begin -->` and
-# `<!-- MARKER: end -->` is what CMD prints (a table generated from a field list), so a doc
-# cannot restate a key, range or default that the code no longer has.
+# ctests docs.<name> (the parameter references, the demos' key tables): the section of DOC
+# between `<!-- MARKER: begin -->` and `<!-- MARKER: end -->` is what CMD prints (tables generated
+# from field lists), so a doc cannot restate a key, range or default that the code no longer has.
 # Inputs: CMD (a command, ;-separated), DOC, MARKER.
 cmake_minimum_required(VERSION 3.25)
 execute_process(COMMAND ${CMD} OUTPUT_VARIABLE out RESULT_VARIABLE rc)

@@ -107,19 +107,23 @@ inline bool read_ball_screw(ParamSet& ps, const std::string& prefix, ptp::sim::B
   return true;
 }
 
-/// `prefix.<name>` for each name.
-inline std::vector<std::string> prefixed(const std::string& prefix, const std::vector<std::string>& names) {
-  std::vector<std::string> k;
-  for (const auto& n : names) k.push_back(prefix + "." + n);
+/// The keys after `plant.` of a plant: its own fields' but those in `owned`, then each nested
+/// struct's as `<member>.<field>`.
+template <class P, class... Nested>
+std::vector<std::string> plant_keys(std::vector<std::string> owned, const FieldKeys<Nested>&... nested) {
+  std::vector<std::string> k = FieldKeys<P>("", std::move(owned)).keys();
+  const auto append = [&k](const std::vector<std::string>& more) {
+    k.insert(k.end(), more.begin(), more.end());
+  };
+  (append(nested.keys()), ...);
   return k;
 }
 
 /// The keys read_ball_screw takes (after `plant.`), for --help and the docs.
 inline std::vector<std::string> ball_screw_keys() {
-  std::vector<std::string> k = FieldKeys<ptp::sim::BallScrewParams>("plant", {"period"}).names();
-  for (const auto& n : prefixed("laser", FieldKeys<ptp::sim::SensorParams>("x").names())) k.push_back(n);
-  for (const auto& n : prefixed("disturbance", FieldKeys<ptp::sim::DisturbanceParams>("x").names()))
-    k.push_back(n);
+  std::vector<std::string> k =
+      plant_keys<ptp::sim::BallScrewParams>({"period"}, FieldKeys<ptp::sim::SensorParams>("laser"),
+                                            FieldKeys<ptp::sim::DisturbanceParams>("disturbance"));
   k.emplace_back("coulomb_Nm");
   k.emplace_back("pre_sliding_um");
   return k;
@@ -129,12 +133,9 @@ inline std::vector<std::string> ball_screw_keys() {
 /// `period` (from loop.rate_hz), and its friction's, disturbance's and encoder's as
 /// `friction.<field>`, `disturbance.<field>`, `encoder.<field>` (docs/simulation.md's reference).
 inline std::vector<std::string> linear_stage_keys() {
-  std::vector<std::string> k = FieldKeys<ptp::sim::LinearStageParams>("plant", {"period"}).names();
-  for (const auto& n : prefixed("friction", FieldKeys<ptp::sim::FrictionParams>("x").names())) k.push_back(n);
-  for (const auto& n : prefixed("disturbance", FieldKeys<ptp::sim::DisturbanceParams>("x").names()))
-    k.push_back(n);
-  for (const auto& n : prefixed("encoder", FieldKeys<ptp::sim::SensorParams>("x").names())) k.push_back(n);
-  return k;
+  return plant_keys<ptp::sim::LinearStageParams>({"period"}, FieldKeys<ptp::sim::FrictionParams>("friction"),
+                                                 FieldKeys<ptp::sim::DisturbanceParams>("disturbance"),
+                                                 FieldKeys<ptp::sim::SensorParams>("encoder"));
 }
 
 /// Read paper 1's plant keys into `out` and check it; err names the key of the first field the plant

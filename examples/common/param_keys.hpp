@@ -63,12 +63,6 @@ class FieldKeys {
     std::apply([&](const auto&... f) { (add_key(k, f), ...); }, P::fields());
     return k;
   }
-  /// The same without the prefix: the field names this reader takes.
-  [[nodiscard]] std::vector<std::string> names() const {
-    std::vector<std::string> k = keys();
-    for (auto& n : k) n.erase(0, prefix_.empty() ? 0 : prefix_.size() + 1);
-    return k;
-  }
 
  private:
   template <class M>

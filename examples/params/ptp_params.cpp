@@ -2,13 +2,12 @@
 // ptp_params — print the parameter reference of every block, or of the simulated plants, from the
 // structs' field lists.
 //
-//   ptp_params                  the blocks' tables (docs/blocks.md, between its markers)
-//   ptp_params --sim            the plants' tables (docs/simulation.md, between its markers)
-//   ptp_params [--sim] --check F  exit 1 when the reference in F differs from what the code says
+//   ptp_params        the blocks' tables (docs/blocks.md, between its `ptp_params` markers)
+//   ptp_params --sim  the plants' tables (docs/simulation.md, between its `ptp_params --sim` markers)
 //
 // One field list per parameter struct drives validation, the diagnostics, the demos' --set keys
 // and this reference, so the docs cannot drift from the code: ctests `docs.params_reference` and
-// `docs.sim_params_reference` run --check.
+// `docs.sim_params_reference` compare each section with this output (tests/doc_section.cmake).
 #include <ptp/ptp.hpp>
 #include <ptp/sim/ball_screw.hpp>
 #include <ptp/sim/linear_stage.hpp>
@@ -17,7 +16,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -64,47 +62,14 @@ std::string sim_reference() {
   return out.str();
 }
 
-struct Markers {
-  const char* begin;
-  const char* end;
-};
-constexpr Markers kBlocks{"<!-- ptp_params: begin -->", "<!-- ptp_params: end -->"};
-constexpr Markers kSim{"<!-- ptp_params --sim: begin -->", "<!-- ptp_params --sim: end -->"};
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  int i = 1;
-  const bool sim = argc > 1 && std::string(argv[1]) == "--sim";
-  if (sim) ++i;
-  const std::string ref = sim ? sim_reference() : reference();
-  const Markers mk = sim ? kSim : kBlocks;
-  if (argc == i + 2 && std::string(argv[i]) == "--check") {
-    const char* path = argv[i + 1];
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string doc = ss.str(), begin(mk.begin);
-    const auto b = doc.find(mk.begin), e = doc.find(mk.end);
-    if (b == std::string::npos || e == std::string::npos || e < b) {
-      std::fprintf(stderr, "ptp_params: %s has no %s ... %s section\n", path, mk.begin, mk.end);
-      return 1;
-    }
-    const std::string have = doc.substr(b + begin.size() + 1, e - b - begin.size() - 1);
-    if (have != ref) {
-      std::fprintf(stderr,
-                   "ptp_params: the parameter reference in %s is stale; regenerate it with\n"
-                   "  tools/make_docs.sh (or paste the output of ptp_params%s between the markers)\n",
-                   path, sim ? " --sim" : "");
-      return 1;
-    }
-    std::printf("parameter reference in %s matches the code\n", path);
-    return 0;
-  }
-  if (argc != i) {
-    std::fprintf(stderr, "usage: ptp_params [--sim] [--check FILE]\n");
+  const bool sim = argc == 2 && std::string(argv[1]) == "--sim";
+  if (argc != 1 && !sim) {
+    std::fprintf(stderr, "usage: ptp_params [--sim]\n");
     return 2;
   }
-  std::fputs(ref.c_str(), stdout);
+  std::fputs((sim ? sim_reference() : reference()).c_str(), stdout);
   return 0;
 }
