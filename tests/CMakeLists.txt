@@ -626,14 +626,16 @@ if(PTP_BUILD_EXAMPLES)
   doc_section(paper1_keys paper1.md "ptp_paper1 --keys" $<TARGET_FILE:ptp_paper1> --keys)
   doc_section(paper2_keys paper2.md "ptp_paper2 --keys" $<TARGET_FILE:ptp_paper2> --keys)
 endif()
-# the written docs state each result on one page and open with what they are for (doc_figures.cpp)
-add_executable(ptp_doc_figures doc_figures.cpp)
-target_link_libraries(ptp_doc_figures PRIVATE ptp_strict)
-target_compile_features(ptp_doc_figures PRIVATE cxx_std_20)
+# the written docs state each result on one page, open with what they are for and list every
+# numbered example (doc_checks.cpp)
+add_executable(ptp_doc_checks doc_checks.cpp)
+target_link_libraries(ptp_doc_checks PRIVATE ptp_strict)
+target_compile_features(ptp_doc_checks PRIVATE cxx_std_20)
 add_test(NAME docs.figures_once
-         COMMAND ptp_doc_figures figures ${PROJECT_SOURCE_DIR}
+         COMMAND ptp_doc_checks figures ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_SOURCE_DIR}/doc_figures_allowed.txt)
-add_test(NAME docs.page_purpose COMMAND ptp_doc_figures purpose ${PROJECT_SOURCE_DIR})
+add_test(NAME docs.page_purpose COMMAND ptp_doc_checks purpose ${PROJECT_SOURCE_DIR})
+add_test(NAME docs.examples_listed COMMAND ptp_doc_checks examples ${PROJECT_SOURCE_DIR})
 # every block has the places of docs/blocks.md's "Adding a block" (and its parameter table)
 add_test(NAME docs.adding_a_block
          COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
