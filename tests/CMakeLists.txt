@@ -159,6 +159,30 @@ if(PTP_BUILD_EXAMPLES)
   set_tests_properties(paper1.offsets PROPERTIES PASS_REGULAR_EXPRESSION "the origin's result, bit for bit")
   add_test(NAME paper2.offsets COMMAND ${p2} --offsets)
   set_tests_properties(paper2.offsets PROPERTIES PASS_REGULAR_EXPRESSION "the origin's currents, bit for bit")
+  # the demo output the docs show is what the demos print now (tests/doc_output.cmake; SKIPPED
+  # with another compiler than the one that generated it)
+  function(demo_output name doc marker)  # ARGN: the command [THEN a second command]
+    list(FIND ARGN THEN then)
+    set(cmd ${ARGN})
+    set(cmd2 "")
+    if(NOT then EQUAL -1)
+      list(SUBLIST ARGN 0 ${then} cmd)
+      math(EXPR after "${then} + 1")
+      list(SUBLIST ARGN ${after} -1 cmd2)
+    endif()
+    add_test(NAME ${name}
+             COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" "-DCMD2=${cmd2}" -DDOC=${PROJECT_SOURCE_DIR}/docs/${doc}
+                     "-DMARKER=${marker}" -DGENERATED_BY=${PROJECT_SOURCE_DIR}/docs/paper1_results.md
+                     -DCOMPILER_ID=${CMAKE_CXX_COMPILER_ID} -DCOMPILER_VERSION=${CMAKE_CXX_COMPILER_VERSION}
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${name}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/doc_output.cmake)
+    set_tests_properties(${name} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  endfunction()
+  demo_output(paper1.results_page paper1_results.md "" ${p1})
+  demo_output(paper2.results_page paper2_results.md "" ${p2})
+  demo_output(paper1.sweep_table paper1.md ptp_sweep1 ${p1} --sweep)
+  demo_output(paper2.sweep_table paper2.md ptp_sweep ${p2} --sweep)
+  demo_output(paper1.offsets_table blocks.md ptp_offsets ${p1} --offsets THEN ${p2} --offsets)
 endif()
 
 # --- every public header compiles on its own (included twice) with the strict embedded flags ---
