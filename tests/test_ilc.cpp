@@ -88,6 +88,44 @@ TYPED_TEST(IlcTest, IlcUpdateByHand) {
   EXPECT_EQ(ilc.feedforward(0), T{});
 }
 
+// The learning window: only the first window_samples samples learn; beyond them v^ keeps what it
+// has (here the preload), cycle after cycle. Refused beyond the capacity, carried by adopt().
+TYPED_TEST(IlcTest, OnlyTheWindowLearns) {
+  using T = TypeParam;
+  ptp::Ilc<T, 5, 1> ilc;
+  EXPECT_EQ(ilc.set_params({.k = 0.5, .sample_rate_hz = 1000.0, .window_samples = 6}),
+            ptp::Status::out_of_range);
+  EXPECT_STREQ(ilc.last_error().field, "window_samples");
+  ASSERT_EQ(ilc.set_params({.k = 0.5, .tau_samples = 1, .sample_rate_hz = 1000.0, .window_samples = 3}),
+            ptp::Status::ok);  // no band filter: the update is exact
+  const std::array<double, 5> v0{0.0, 0.0, 0.0, 0.25, -0.5};
+  ASSERT_EQ(ilc.preload(v0), ptp::Status::ok);
+  for (int c = 1; c <= 2; ++c) {
+    ilc.begin_cycle();
+    for (double e : {1.0, 2.0, 3.0, 4.0, 5.0}) (void)ilc.step(t<T>(e));
+    ASSERT_EQ(ilc.end_cycle(), ptp::Status::ok);
+    // v^(t) += 0.5 e(t + 1) for t < 3: 1, 1.5, 2 per cycle; t = 3, 4 keep the preload
+    const double want[] = {1.0 * c, 1.5 * c, 2.0 * c, 0.25, -0.5};
+    for (std::size_t i = 0; i < 5; ++i)
+      EXPECT_NEAR(d(ilc.feedforward(i)), want[i], tol<T>(4)) << c << " " << i;
+  }
+  // the window is part of the learning law adopt() hands over; 0 learns the whole cycle (eq. 4)
+  ptp::Ilc<T, 5, 1> whole;
+  ASSERT_EQ(whole.set_params({.k = 0.5, .tau_samples = 1, .sample_rate_hz = 1000.0}), ptp::Status::ok);
+  ASSERT_EQ(whole.adopt(ilc.coefficients()), ptp::Status::ok);
+  whole.begin_cycle();
+  for (double e : {1.0, 2.0, 3.0, 4.0, 5.0}) (void)whole.step(t<T>(e));
+  ASSERT_EQ(whole.end_cycle(), ptp::Status::ok);
+  EXPECT_NEAR(d(whole.feedforward(2)), 2.0, tol<T>(4));
+  EXPECT_EQ(whole.feedforward(3), T{});
+  ASSERT_EQ(whole.set_params({.k = 0.5, .tau_samples = 1, .sample_rate_hz = 1000.0, .window_samples = 0}),
+            ptp::Status::ok);
+  whole.begin_cycle();
+  for (double e : {1.0, 2.0, 3.0, 4.0, 5.0}) (void)whole.step(t<T>(e));
+  ASSERT_EQ(whole.end_cycle(), ptp::Status::ok);
+  EXPECT_NEAR(d(whole.feedforward(3)), 2.5, tol<T>(4));  // 0.5 e(4)
+}
+
 TYPED_TEST(IlcTest, PreloadIsAWarmStartBetweenCycles) {
   using T = TypeParam;
   ptp::Ilc<T, 5, 1> ilc;

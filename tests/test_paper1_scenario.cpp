@@ -124,7 +124,9 @@ TEST(Paper1IlcDesign, FromAMeasuredFrfAsFromTheModel) {
 // The harder stages' table of --sweep (harder_one, the model's FRF), as docs/paper1.md states it:
 // the nominal stage keeps cycle 7 cold / 2 warm with eq. 4; the learning filter brings mass x2 and
 // kv x0.5 to the targets by cycle 10 both ways; lowpass x0.5's unstable P loop is run at the Kp
-// of a 6 dB margin (76 1/s), where the warm start meets them and a cold start does not in 12.
+// of a 6 dB margin (76 1/s), where the designed ILC meets them by cycle 10 cold and warm with the
+// procedure's learning window (learn_after 40 ms), and a cold start does not in 12 without it
+// (the ILC then learns the rest's stick-slip, and the axis slips out of the band at the cycle's end).
 TEST(Paper1IlcDesign, TheHarderStagesTable) {
   paper1::Setup s;
   s.seeds = 1;
@@ -144,7 +146,13 @@ TEST(Paper1IlcDesign, TheHarderStagesTable) {
   EXPECT_NEAR(lp.gain_margin, 2.0, 0.05);
   EXPECT_GT(lp.filter_warm, 0);
   EXPECT_LE(lp.filter_warm, 10);
-  EXPECT_FALSE(lp.met());  // docs/paper1.md says it is not met: this fails when that changes
+  EXPECT_GT(lp.filter.window_samples, 0u);
+  EXPECT_TRUE(lp.met()) << "filter cold " << lp.filter_cold << ", warm " << lp.filter_warm;
+  paper1::Setup whole = s;
+  whole.ilc_learn_after_s = 0.0;  // the whole cycle learns (the paper's)
+  const auto lp_whole = harder_one(whole, {"lowpass x0.5", 1, 1, 0.5});
+  EXPECT_EQ(lp_whole.filter.window_samples, 0u);
+  EXPECT_FALSE(lp_whole.met()) << "cold " << lp_whole.filter_cold;
 }
 
 TEST(Paper1IlcDesign, ALearningFilterLearnsTheHarderStages) {
@@ -297,10 +305,13 @@ TEST(Paper1Ilc, TheWarmStartIsWhatTheModelLearns) {
     std::array<double, kIlcCapacity> v0{};
     s.ilc_warm_cycles = 40;
     ASSERT_EQ(ilc_warm_start(s, v0), ptp::Status::ok);
+    // the learned signal is the learning window's samples; the warm start is 0 beyond them
+    ASSERT_EQ(learned.vhat_units.size(), s.ilc_window());
     double diff = 0.0, peak = 0.0;
     for (std::size_t k = 0; k < s.cycle(); ++k) {
-      diff = std::max(diff, std::fabs(v0[k] - learned.vhat_units[k]));
-      peak = std::max(peak, std::fabs(learned.vhat_units[k]));
+      const double v = k < learned.vhat_units.size() ? learned.vhat_units[k] : 0.0;
+      diff = std::max(diff, std::fabs(v0[k] - v));
+      peak = std::max(peak, std::fabs(v));
     }
     std::printf("mass x%.1f: the model's v^ against the simulated linear stage's: %.1f U of %.0f U\n", mass,
                 diff, peak);
@@ -346,15 +357,17 @@ TEST(Paper1Check, AdaptsTheSmcWhenACaseFails) {
 // The wider layers of the check: with the amplitude and the layer both four times the nominal
 // (the same in-layer gain), the saturated term pushes harder against the force ripple of the
 // stair (case 3b) than the nominal SMC or the doubled one, on the nominal stage.
-// The nominal stage with 2 seeds, the ILC designed from its FRF and learned, and our FIR fitted.
+// The nominal stage with 2 seeds, the ILC designed from its FRF and learned (with the procedure's
+// learning window unless learn_after_s says otherwise), and our FIR fitted.
 struct Designed {
   paper1::Setup s;
   IlcResult<double> ilc;
   FirFit fit;
 };
-Designed designed_nominal() {
+Designed designed_nominal(double learn_after_s = paper1::Setup{}.ilc_learn_after_s) {
   Designed r;
   r.s.seeds = 2;
+  r.s.ilc_learn_after_s = learn_after_s;
   const auto c = design_ilc(r.s, stage_frf(r.s.plant));
   EXPECT_EQ(c.status, ptp::Status::ok);
   apply(r.s, c);
@@ -365,7 +378,9 @@ Designed designed_nominal() {
 }
 
 TEST(Paper1Check, AWiderLayerPushesAgainstTheRipple) {
-  const Designed d = designed_nominal();  // named members: Clang 14 cannot capture structured bindings
+  // the ILC learning the whole cycle: its FIR leaves the stair's ripple to the SMC (with the
+  // window the FIR leaves about as much, 17.5 um, which either layer leaves alike)
+  const Designed d = designed_nominal(0.0);  // named members: Clang 14 cannot capture structured bindings
   const paper1::Setup& s = d.s;
   const FirFit& fit = d.fit;
   ASSERT_EQ(fit.status, ptp::Status::ok);
@@ -545,7 +560,10 @@ TEST(Paper1LoopRate, TheProcedureAtTwoKilohertz) {
   EXPECT_GT(met, 0);
   EXPECT_LE(met, 10);
 
-  ASSERT_EQ(ilc.xr_counts.size(), s.cycle());
+  // the learned signal is the learning window's (the same time as at 1 kHz: twice the samples)
+  ASSERT_GT(s.ilc_window(), 0u);
+  EXPECT_EQ(s.ilc_window(), s.samples(s.pre_roll_s + s.duration + 0.003) + s.samples(s.ilc_learn_after_s));
+  ASSERT_EQ(ilc.xr_counts.size(), s.ilc_window());
   const auto fit = fit_ours_fir(s, ilc);
   ASSERT_EQ(fit.status, ptp::Status::ok);
   EXPECT_EQ(fit.coeffs.size(), s.fir_n1 + s.fir_n2 + 2);  // the FIR's, the tail's, the friction gain

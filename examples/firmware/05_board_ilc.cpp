@@ -61,16 +61,17 @@ struct IlcDesign {
   double k;
   std::uint32_t tau_samples;
   double band_hz;
+  std::uint32_t window_samples;  // the learning window (0: the whole cycle)
 };
 #if defined(PTP_BOARD_ILC_DESIGNED)
 constexpr std::uint32_t kCycles = 12, kRetuneCycle = 0;  // no retune: the design's loop throughout
-constexpr IlcDesign kDesign{kIlcK, static_cast<std::uint32_t>(kIlcTauSamples), kIlcBandHz};
+constexpr IlcDesign kDesign{kIlcK, static_cast<std::uint32_t>(kIlcTauSamples), kIlcBandHz, kIlcWindowSamples};
 constexpr unsigned kSections = kIlcSections;
 static_assert(kIlcCycleSamples == kCycle, "tuned/ilc.hpp: designed for another cycle");
 #else
 constexpr std::uint32_t kCycles = 8;
-constexpr std::uint32_t kRetuneCycle = 5;    // as fw_learn_run: P x1.25 from cycle 5 on
-constexpr IlcDesign kDesign{kKp, 5, 150.0};  // fw_learn_run's design
+constexpr std::uint32_t kRetuneCycle = 5;       // as fw_learn_run: P x1.25 from cycle 5 on
+constexpr IlcDesign kDesign{kKp, 5, 150.0, 0};  // fw_learn_run's design
 constexpr unsigned kSections = 1;
 #endif
 // the encoder's count at the stage's zero: 2000 counts below 2^31, so the 2 mm move (4000 counts)
@@ -165,7 +166,8 @@ int main() {
                                           .tau_samples = kDesign.tau_samples,
                                           .cycle_samples = kCycle,
                                           .cutoff_hz = kDesign.band_hz,
-                                          .sample_rate_hz = 1000.0}),
+                                          .sample_rate_hz = 1000.0,
+                                          .window_samples = kDesign.window_samples}),
                 "ILC");
   }
   board::control_timer_start(1000);  // 1 kHz

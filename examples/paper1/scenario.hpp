@@ -79,6 +79,14 @@ struct Setup {
   // the learning filter design::choose_ilc may fit where eq. 4 cannot meet the targets: 1, eq. 4
   // only (the paper's law); up to kLearningTaps taps (IlcParams::learning_shape)
   std::size_t ilc_learning_taps{1};
+  // the designed ILC's learning window (IlcSearchParams::learn_after_s): it learns the move and
+  // this long after it settles (3 ms after its end); beyond, the P loop holds the axis and v^ is
+  // kept. 0: the whole cycle (the paper's). Three time constants of the drive's integral corner (1 / kvi = 20
+  // ms: its tail decayed to 5 %). ilc_windowed: the ILC runs with it (a design from choose_ilc: apply); the
+  // demo's own gains
+  // ("ours") learn the whole cycle, as the paper's
+  double ilc_learn_after_s{0.060};
+  bool ilc_windowed{false};
   int ilc_cycles{40};
   double pre_roll_s{0.020};  // before the move starts (>= max(n2, tau) samples)
   double cycle_s{0.160};     // the ILC cycle: pre-roll + move + rest
@@ -137,6 +145,13 @@ struct Setup {
   /// The pre-roll and the ILC cycle in samples at this loop period.
   [[nodiscard]] std::size_t pre_roll() const { return samples(pre_roll_s); }
   [[nodiscard]] std::size_t cycle() const { return samples(cycle_s); }
+  /// The learning window of the move learned now (IlcParams::window_samples): choose_ilc's for
+  /// the base move (settle_from + learn_after), the same for any other move the setup learns.
+  [[nodiscard]] std::uint32_t ilc_window() const {
+    if (!ilc_windowed || !(ilc_learn_after_s > 0.0)) return 0;
+    const double w = static_cast<double>(samples(pre_roll_s + duration + 0.003) + samples(ilc_learn_after_s));
+    return w < static_cast<double>(cycle()) ? static_cast<std::uint32_t>(w) : 0u;
+  }
   /// A new loop period t, with the per-sample settings keeping their meaning in time. The SMC's
   /// surface s = de + lambda e differences once per sample, so the same lambda in 1/s is
   /// lambda t / T per sample, and s (hence the layer delta) scales by the same factor; the ILC's
@@ -239,6 +254,9 @@ IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep, doub
   ptp::IlcParams ip = s.ilc;
   ip.k = s.ilc_k_ratio * s.kp_units();
   ip.sample_rate_hz = 1.0 / s.period_s();
+  // a designed ILC: the procedure's window for the move learned now; the demo's own gains: the
+  // ilc.window_samples given (0, the whole cycle, unless set)
+  if (s.ilc_windowed) ip.window_samples = s.ilc_window();
   const std::size_t n = s.cycle();
   ip.cycle_samples = static_cast<std::uint32_t>(n);
   ptp_examples::configure(loop.template block<1>(), ip);
@@ -282,10 +300,11 @@ IlcResult<T> run_ilc_sections(const Setup& s, const std::vector<int>& keep, doub
       tr.u_smc.push_back(0.0);
       plant.step(ptp::to_double(u) * kU);
     }
-    if (c == s.ilc_cycles) {
+    if (c == s.ilc_cycles) {  // the learned signal: the samples that learn (the window, if any)
       r.xr_counts.clear();
       r.vhat_units.clear();
-      for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t learned = ip.window_samples != 0 ? std::min<std::size_t>(n, ip.window_samples) : n;
+      for (std::size_t k = 0; k < learned; ++k) {
         r.xr_counts.push_back(tr.xr[k] / kCount);
         r.vhat_units.push_back(tr.u_ff[k]);
       }
@@ -384,6 +403,7 @@ inline ptp::design::IlcChoice design_ilc(const Setup& s, const std::vector<ptp::
   sp.move_tolerance = 20e-6 / kCount;
   sp.settle_tolerance = 5e-6 / kCount;
   sp.learning_taps = s.ilc_learning_taps;
+  sp.learn_after_s = s.ilc_learn_after_s;
   const std::size_t settle_from = s.samples(s.pre_roll_s + s.duration + 0.003);
   return ptp::design::choose_ilc(std::span<const ptp::design::FrfPoint>(frf), s.kp_units(), T, r,
                                  std::min(settle_from, n - 1), sp, n);
@@ -400,7 +420,8 @@ inline ptp::Status ilc_warm_start(const Setup& s, std::array<double, kIlcCapacit
                                 .k_ratio = s.ilc_k_ratio,
                                 .tau_samples = s.ilc.tau_samples,
                                 .cutoff_hz = s.ilc.cutoff_hz,
-                                .sections = s.ilc_sections};
+                                .sections = s.ilc_sections,
+                                .window_samples = s.ilc_windowed ? s.ilc_window() : s.ilc.window_samples};
   for (std::size_t i = 0; i < s.ilc.learning_shape.size(); ++i)  // the learning filter, if any
     if (s.ilc.learning_shape[i] != 0.0) design.taps = i + 1;
   if (s.ilc.learning_shape[design.taps - 1] != 0.0) design.shape = s.ilc.learning_shape;
@@ -415,6 +436,7 @@ inline void apply(Setup& s, const ptp::design::IlcChoice& c) {
   s.ilc_sections = c.sections;
   s.ilc.learning_shape = {};  // eq. 4
   if (c.taps > 1) s.ilc.learning_shape = c.shape;
+  s.ilc_windowed = c.window_samples > 0;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -75,6 +75,7 @@ struct DemoKeys {
   int warm_cycles{static_cast<int>(kDefaults.ilc_warm_cycles)};
   int learning_taps{static_cast<int>(kDefaults.ilc_learning_taps)};
   double measured_frf_s{kDefaults.measured_frf_s};
+  double learn_after_ms{kDefaults.ilc_learn_after_s * 1e3};
   double cycle_ms{kDefaults.cycle_s * 1e3};
   double ridge{kDefaults.fir_ridge};
   double tail_corner{kDefaults.tail_corner};
@@ -118,6 +119,12 @@ struct DemoKeys {
               "does")
             .at_least(0)
             .at_most(600),
+        field("ilc.learn_after_ms", &K::learn_after_ms, "ms",
+              "the designed ILC's learning window: it learns the move and this long after it settles (3 ms "
+              "after its end), the P loop alone holds the rest (IlcParams::window_samples); 0: the whole "
+              "cycle, the paper's. 60: three time constants of the drive's integral corner")
+            .at_least(0)
+            .at_most(1e5),
         field("ilc.cycle_ms", &K::cycle_ms, "ms",
               "the ILC cycle: pre-roll, move and rest (at most 640 samples)")
             .greater_than(0)
@@ -167,6 +174,7 @@ struct DemoKeys {
     k.warm_cycles = static_cast<int>(s.ilc_warm_cycles);
     k.learning_taps = static_cast<int>(s.ilc_learning_taps);
     k.measured_frf_s = s.measured_frf_s;
+    k.learn_after_ms = s.ilc_learn_after_s * 1e3;
     k.cycle_ms = s.cycle_s * 1e3;
     k.ridge = s.fir_ridge;
     k.tail_corner = s.tail_corner;
@@ -190,6 +198,7 @@ struct DemoKeys {
     s.ilc_warm_cycles = static_cast<unsigned>(warm_cycles);
     s.ilc_learning_taps = static_cast<std::size_t>(learning_taps);
     s.measured_frf_s = measured_frf_s;
+    s.ilc_learn_after_s = learn_after_ms * 1e-3;
     s.cycle_s = cycle_ms * 1e-3;
     s.fir_ridge = ridge;
     s.tail_corner = tail_corner;

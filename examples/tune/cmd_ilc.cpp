@@ -54,7 +54,9 @@ void header(const IlcResult& r, const IlcMove& mv, Header& h) {
       .line("inline constexpr unsigned kIlcSections = " + std::to_string(c.sections) +
             ";  // the band's sections: ptp::Ilc<T, N, kIlcSections>")
       .line("inline constexpr unsigned kIlcCycleSamples = " + std::to_string(r.cycle_samples) +
-            ";  // IlcParams::cycle_samples, with N >= it");
+            ";  // IlcParams::cycle_samples, with N >= it")
+      .line("inline constexpr unsigned kIlcWindowSamples = " + std::to_string(c.window_samples) +
+            ";  // IlcParams::window_samples: the samples that learn (0: the whole cycle)");
   if (c.taps > 1)
     h.line("// the learning filter (a model-inverse FIR fitted to the FRF, alpha " + fmt(c.alpha) +
            "): copy into IlcParams::learning_shape\n// (the rest 0), with ptp::Ilc<T, N, kIlcSections, "
@@ -86,6 +88,12 @@ std::string report(const IlcResult& r, const IlcMove& mv) {
          ", after 10 cycles " + fmt(c.move_max) + " during the move and " + fmt(c.settle_max) +
          " from 3 ms after it (" + std::to_string(c.candidates) +
          " designs within the bound). The prediction is linear: check " + "the cycles on the machine.\n\n";
+    s += c.window_samples > 0
+             ? "Learning window: the first " + std::to_string(c.window_samples) +
+                   " samples of the cycle learn (kIlcWindowSamples: the move and " + fmt(mv.learn_after_s) +
+                   " s after it settles); beyond, the P loop holds the axis and v^ is kept (the prediction "
+                   "above is the whole cycle's).\n\n"
+             : "Learning window: the whole cycle.\n\n";
     if (!r.warm.empty())
       s += "Warm start: what the design learns in " + std::to_string(mv.warm_cycles) +
            " cycles on the FRF's model is in kIlcWarmStart (Ilc::preload); the machine then learns "
@@ -125,6 +133,7 @@ void run(Run& run) {
     mv.settle_tolerance = o.num("settle-tol", 0);
     mv.warm_cycles = static_cast<unsigned>(o.whole("warm-cycles", 40, 0, 1000));
     mv.learning_taps = static_cast<std::size_t>(o.whole("learning-taps", 1, 1, 16));
+    mv.learn_after_s = o.ranged("learn-after-s", 0.060, 0.0, 1.0);
   }
   const double period = o.ranged("period", 1e-3, 1e-6, 1.0);
   // a measured FRF (ptp_tune frf) says which points to trust: the others are left out here
@@ -248,9 +257,12 @@ const Command& ilc_command() {
       "out\n"
       "  --learning-taps M (1)  where eq. 4's best misses the targets, try learning filters of up to M "
       "taps\n"
-      "                (a model-inverse FIR fitted to the FRF; header kIlcLearningShape)",
+      "                (a model-inverse FIR fitted to the FRF; header kIlcLearningShape)\n"
+      "  --learn-after-s T (0.06)  the learning window kIlcWindowSamples: learn the move and T s after\n"
+      "                it settles (3 ms after its end; about 3 / the drive's velocity-integral corner);\n"
+      "                beyond, the P loop holds the axis and nothing is learned. 0: the whole cycle",
       {"kp", "period", "max-tau", "move", "move-s", "pre-roll-s", "pre-roll", "cycle-s", "move-tol",
-       "settle-tol", "warm-cycles", "coherence", "learning-taps"},
+       "settle-tol", "warm-cycles", "coherence", "learning-taps", "learn-after-s"},
       {"freq_hz", "magnitude", "phase_rad"},
       run};
   return c;

@@ -219,6 +219,10 @@ struct IlcMove {
   double move_tolerance{0}, settle_tolerance{0};
   unsigned warm_cycles{40};      ///< the warm start: what this many cycles learn on the FRF (0: none)
   std::size_t learning_taps{1};  ///< the learning filter's taps tried where eq. 4 misses (1: eq. 4 only)
+  /// the learning window: learn the move and this long after it settles (IlcSearchParams::
+  /// learn_after_s; 0 = the whole cycle). 60 ms: three time constants of paper 1's drive integral
+  /// corner, as ptp_paper1's procedure (ilc.learn_after_ms)
+  double learn_after_s{0.060};
 };
 /// The longest cycle ptp_tune designs for, in samples (choose_ilc's work arrays).
 inline constexpr std::size_t kTuneIlcCapacity = 1024;
@@ -242,6 +246,7 @@ inline void choose_for_move(const std::vector<ptp::design::FrfPoint>& frf, doubl
   sp.move_tolerance = mv.move_tolerance > 0 ? mv.move_tolerance : 0.01 * std::fabs(mv.distance);
   sp.settle_tolerance = mv.settle_tolerance > 0 ? mv.settle_tolerance : 0.0025 * std::fabs(mv.distance);
   sp.learning_taps = mv.learning_taps;
+  sp.learn_after_s = mv.learn_after_s;
   const auto settle_from =
       static_cast<std::size_t>(std::lround((mv.pre_roll_s + mv.duration_s + 0.003) / period_s));
   if (!(mv.duration_s > 0) || !(mv.distance != 0) || !(mv.pre_roll_s >= 0) || !(mv.cycle_s >= 0)) {

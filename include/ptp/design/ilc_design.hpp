@@ -163,13 +163,21 @@ struct IlcSearchParams {
   /// The learning filter's largest tap count (the Ilc's LearningTaps); 1: eq. 4 only. Filters of
   /// 2, 4, 8 ... up to this many taps are tried when eq. 4's best misses the targets.
   std::size_t learning_taps{1};
+  /// The learning window (IlcChoice::window_samples, IlcParams::window_samples): learn from the
+  /// cycle's start to this long after settle_from; 0 = the whole cycle (the paper's law). For a
+  /// point-to-point move, the drive's tail after it (paper 1: three time constants of the drive's
+  /// integral corner, 3 / kvi = 60 ms, the tail decayed to 5 %): beyond it the P loop holds the
+  /// axis and the error is friction's stick, which does not repeat. Not part of the prediction:
+  /// that is the whole cycle's.
+  double learn_after_s{0.0};
 
   [[nodiscard]] constexpr Status validate() const noexcept {
     const bool ok = k_ratio_min > 0.0 && k_ratio_max >= k_ratio_min && k_steps >= 1 && cutoff_min_hz > 0.0 &&
                     cutoff_max_hz >= cutoff_min_hz && cutoff_steps >= 1 && min_sections >= 1 &&
                     max_sections >= min_sections && max_sections <= 4 && cycles >= 1 && max_factor >= 1.0 &&
                     move_tolerance > 0.0 && settle_tolerance > 0.0 && tau_max_s >= 0.0 && tau_max_s <= 1.0 &&
-                    learning_taps >= 1 && learning_taps <= IlcParams::max_learning_taps;
+                    learning_taps >= 1 && learning_taps <= IlcParams::max_learning_taps &&
+                    learn_after_s >= 0.0 && learn_after_s <= 1e3;
     return ok ? Status::ok : Status::invalid_parameter;
   }
 };
@@ -203,6 +211,9 @@ struct IlcChoice {
   /// (status inconsistent), since the linear prediction assumes a stable loop.
   double gain_margin{INFINITY};
   double gain_margin_hz{0.0};  ///< where
+  /// IlcParams::window_samples: settle_from plus IlcSearchParams::learn_after_s, 0 (the whole
+  /// cycle) when that is 0 or reaches the cycle's end.
+  std::size_t window_samples{0};
 };
 
 /// A loop's gain margin and where it is.
@@ -524,6 +535,10 @@ template <std::size_t N>
     }
   }
   if (best.status == Status::ok && best.score > 1.0) best.status = Status::warn_targets_missed;
+  if (sp.learn_after_s > 0.0) {
+    const double w = static_cast<double>(settle_from) + std::round(sp.learn_after_s / period_s);
+    best.window_samples = w < static_cast<double>(n) ? static_cast<std::size_t>(w) : 0;
+  }
   return best;
 }
 
@@ -534,7 +549,8 @@ template <std::size_t N>
 /// learns only what the model misses (friction, ripple, the FRF's own error). out: the first
 /// cycle_samples samples, in the command's unit. invalid_parameter as choose_ilc, or for a
 /// design that is not ok; diverging (out all 0) when the design grows on the model: |F|^cycles
-/// beyond 2 at a bin of the cycle (a warm start would carry that growth to the machine).
+/// beyond 2 at a bin of the cycle (a warm start would carry that growth to the machine). With a
+/// learning window (design.window_samples), out is 0 beyond it, as the Ilc's v^ from a cold start.
 template <std::size_t N>
 [[nodiscard]] Status ilc_model_learned(std::span<const FrfPoint> frf, double kp, double period_s,
                                        const std::array<double, N>& r, const IlcChoice& design,
@@ -556,7 +572,9 @@ template <std::size_t N>
   // at DC G -> infinity (an integrator): (1 + Kp G) / G -> Kp, and e_c(0) = 0 from the first cycle on
   v[0] = cycles > 0 ? kp * m.e0[0] : C{};
   for (std::size_t b = 1; b <= n; ++b) v[b] = (m.e0[b] - v[b]) * (1.0 + kp * m.g[b]) / m.g[b];
-  for (std::size_t t = 0; t < n; ++t) out[t] = m.at(v, t);
+  // an Ilc with a learning window never learns beyond it: nor does its warm start
+  const std::size_t learned = design.window_samples != 0 ? std::min(n, design.window_samples) : n;
+  for (std::size_t t = 0; t < learned; ++t) out[t] = m.at(v, t);
   for (std::size_t t = 0; t < n; ++t)
     if (!std::isfinite(out[t])) return Status::not_finite;
   return Status::ok;

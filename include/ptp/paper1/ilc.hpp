@@ -36,6 +36,13 @@
 // design::choose_ilc fits the shape to the inverse of the loop's FRF (a model-inverse learning
 // filter: Bristow, Tharayil and Alleyne 2006), where one look-ahead cannot match the loop's phase
 // over the whole band. A shape of all zeros is eq. 4 itself, bit for bit.
+//
+// A learning window (`window_samples`, an extension): only the cycle's first window_samples
+// samples learn; beyond them v^ keeps what it has. For a point-to-point cycle, the window ends
+// after the move and the drive's tail: in the rest the P loop holds the axis, and the error there
+// is friction's stick, which does not repeat from cycle to cycle, so learning it only integrates
+// it (on paper 1's stage with a slow drive filter it made the axis slip out of the settling band at
+// the cycle's end: docs/paper1.md, "On your machine"). 0: the whole cycle, the paper's law.
 #pragma once
 
 #include "../version.hpp"  // first: stops a pre-C++20 build with one clear error
@@ -76,6 +83,9 @@ struct IlcParams {
   /// is k sum_i learning_shape[i] e(t + tau - i) with i <= tau. All 0: eq. 4, k e(t + tau).
   static constexpr std::size_t max_learning_taps = 16;
   std::array<double, max_learning_taps> learning_shape{};
+  /// Samples from the cycle's start that learn; v^ beyond them is kept (but for the band's smoothing
+  /// of the window's edge). 0, or a window at or beyond the cycle's length: the whole cycle (eq. 4).
+  std::uint32_t window_samples{0};
 
   static constexpr const char* block = "Ilc";
 
@@ -83,7 +93,8 @@ struct IlcParams {
       "`ptp/paper1/ilc.hpp`: A-type iterative learning control with look-ahead tau (paper 1, eqs. 3-4).";
   static constexpr const char* reference_note =  // docs/blocks.md, under the table's title
       "`tau_samples` must also be below the cycle length N of `Ilc<T, N>` (`out_of_range`); `learning_shape` "
-      "must not sum below 0 (its DC gain: `inconsistent`).";
+      "must not sum below 0 (its DC gain: `inconsistent`); `window_samples` must not exceed N "
+      "(`out_of_range`).";
   static constexpr auto fields() noexcept {
     return std::tuple{
         field("k", &IlcParams::k, "cmd/pos", "learning gain k (eq. 4)")
@@ -101,7 +112,9 @@ struct IlcParams {
         field("learning_shape", &IlcParams::learning_shape, "",
               "learning filter k sum_i shape[i] e(t + tau - i), i <= tau; all 0 = eq. 4")
             .at_least(-max_coefficient)
-            .at_most(max_coefficient)};
+            .at_most(max_coefficient),
+        field("window_samples", &IlcParams::window_samples, "samples",
+              "samples from the cycle's start that learn (v^ beyond is kept); 0 = the whole cycle")};
   }
   [[nodiscard]] constexpr ErrorInfo check() const noexcept {
     const ErrorInfo e = check_fields(*this);
@@ -170,6 +183,7 @@ class Ilc {
     std::uint8_t divergence_cycles{3};                ///< the divergence guard
     bool periodic{false};                             ///< periodic extension at the ends
     [[no_unique_address]] LearningFilter learning{};  ///< the learning filter (LearningTaps > 1)
+    std::uint32_t window{0};                          ///< the learning window; 0 = the whole cycle
   };
   using Coefficients = CoefficientSet<Values>;
   /// ilc::Background learns in the main loop, so its law is adopted there: PositionLoop::adopt()
@@ -187,6 +201,8 @@ class Ilc {
     if (is_ok(e.status) && p.cycle_samples > N)
       e = field_error<Params>(Status::out_of_range, "cycle_samples");
     if (is_ok(e.status) && p.tau_samples >= N) e = field_error<Params>(Status::out_of_range, "tau_samples");
+    if (is_ok(e.status) && p.window_samples > N)
+      e = field_error<Params>(Status::out_of_range, "window_samples");
     if (is_ok(e.status)) e = check_representable<T, Params>(std::array<Converted, 1>{{{"k", p.k}}});
     std::size_t taps = 0;  // the highest nonzero tap + 1 (0: eq. 4)
     for (std::size_t i = 0; i < Params::max_learning_taps; ++i)
@@ -210,6 +226,7 @@ class Ilc {
     }
     periodic_ = p.periodic;
     divergence_cycles_ = p.divergence_cycles;
+    window_ = p.window_samples;
     filter_ = f;
     const std::uint32_t len = p.cycle_samples == 0 ? static_cast<std::uint32_t>(N) : p.cycle_samples;
     if constexpr (background) {
@@ -228,7 +245,7 @@ class Ilc {
   /// This block's learning law, for a live block's adopt() (not valid until set_params succeeded).
   [[nodiscard]] Coefficients coefficients() const noexcept {
     return detail::stamp(Values{filter_, k_, tau_, load(next_len_, std::memory_order_relaxed),
-                                divergence_cycles_, periodic_, learning_},
+                                divergence_cycles_, periodic_, learning_, window_},
                          ready_);
   }
   /// Switch to the learning law `c` (O(FilterSections)), keeping the memory: the learned v^, the
@@ -247,6 +264,7 @@ class Ilc {
     learning_ = k.learning;
     periodic_ = k.periodic;
     divergence_cycles_ = k.divergence_cycles;
+    window_ = k.window;
     if constexpr (background) {
       store(next_len_, k.cycle_samples, std::memory_order_relaxed);
     } else {
@@ -469,6 +487,7 @@ class Ilc {
       if (growing_ >= divergence_cycles_) frozen_ = true;
     }
     if (frozen_) return report(Status::diverging, "Ilc::end_cycle");  // learning frozen, v^ kept as it is
+    const std::size_t learned = learn_end(len);                       // the learning window's samples, or all
     // k e(t + tau), in place in the error ring: ascending t reads t + tau >= t before writing t
     if (periodic_) {
       // e(t + tau) with wrap: the cycle rotated left by tau, in place, by three reversals
@@ -492,7 +511,7 @@ class Ilc {
       }
     } else {
       const T e_end = err_.from_oldest(len - 1);  // at rest after a point-to-point move
-      for (std::size_t t = 0; t < len; ++t) {
+      for (std::size_t t = 0; t < learned; ++t) {
         if (learning_taps_in_use() == 0) {
           const T e_ahead = t + tau_ < len ? err_.from_oldest(t + tau_) : e_end;
           err_.ref_from_oldest(t) = k_ * e_ahead;
@@ -506,6 +525,8 @@ class Ilc {
         }
       }
     }
+    // the learning window: no update beyond it (before the band, which smooths the edge)
+    for (std::size_t t = learned; t < len; ++t) err_.ref_from_oldest(t) = T{};
     filter_.apply([this](std::size_t i) -> T& { return err_.ref_from_oldest(i); }, len);
     for (std::size_t t = 0; t < len; ++t) out.ref_from_oldest(t) = from.from_oldest(t) + err_.from_oldest(t);
     const T hold = out.from_oldest(len - 1);  // a longer cycle later continues from here
@@ -520,6 +541,11 @@ class Ilc {
   ZeroPhaseLowpass<T, FilterSections> filter_{};
   T k_{};
   std::size_t tau_{0};
+  std::uint32_t window_{0};  ///< IlcParams::window_samples
+  /// The samples of a cycle of len that learn: the window's, or all of them.
+  [[nodiscard]] constexpr std::size_t learn_end(std::size_t len) const noexcept {
+    return window_ != 0 && window_ < len ? window_ : len;
+  }
   [[no_unique_address]] LearningFilter learning_{};
   /// The learning filter's taps in use; 0: eq. 4 (k e(t + tau)).
   [[nodiscard]] constexpr std::size_t learning_taps_in_use() const noexcept {
