@@ -159,8 +159,8 @@ if(PTP_BUILD_EXAMPLES)
   set_tests_properties(paper1.offsets PROPERTIES PASS_REGULAR_EXPRESSION "the origin's result, bit for bit")
   add_test(NAME paper2.offsets COMMAND ${p2} --offsets)
   set_tests_properties(paper2.offsets PROPERTIES PASS_REGULAR_EXPRESSION "the origin's currents, bit for bit")
-  # the demo output the docs show is what the demos print now (tests/doc_output.cmake; SKIPPED
-  # with another compiler than the one that generated it)
+  # the demo output the docs show is what the demos print now (tests/doc_section.cmake, DEMO;
+  # SKIPPED with another compiler than the one that generated it)
   function(demo_output name doc marker)  # ARGN: the command [THEN a second command]
     list(FIND ARGN THEN then)
     set(cmd ${ARGN})
@@ -171,11 +171,12 @@ if(PTP_BUILD_EXAMPLES)
       list(SUBLIST ARGN ${after} -1 cmd2)
     endif()
     add_test(NAME ${name}
-             COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" "-DCMD2=${cmd2}" -DDOC=${PROJECT_SOURCE_DIR}/docs/${doc}
+             COMMAND ${CMAKE_COMMAND} -DDEMO=1 "-DCMD=${cmd}" "-DCMD2=${cmd2}"
+                     -DDOC=${PROJECT_SOURCE_DIR}/docs/${doc}
                      "-DMARKER=${marker}" -DGENERATED_BY=${PROJECT_SOURCE_DIR}/docs/paper1_results.md
                      -DCOMPILER_ID=${CMAKE_CXX_COMPILER_ID} -DCOMPILER_VERSION=${CMAKE_CXX_COMPILER_VERSION}
                      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${name}
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/doc_output.cmake)
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/doc_section.cmake)
     set_tests_properties(${name} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
   endfunction()
   demo_output(paper1.results_page paper1_results.md "" ${p1})

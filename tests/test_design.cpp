@@ -75,6 +75,17 @@ TEST(Lookahead, Remark8) {
   EXPECT_EQ(check_lookahead(3, 4), ptp::Status::inconsistent);
 }
 
+// The learning window: learning stops learn_after_s after the move settles, in whole samples at
+// any loop rate; 0, or a window that reaches the cycle's end, learns the whole cycle.
+TEST(IlcDesign, TheLearningWindow) {
+  using ptp::design::ilc_window_samples;
+  EXPECT_EQ(ilc_window_samples(38, 0.060, 1e-3, 160), 98u);
+  EXPECT_EQ(ilc_window_samples(76, 0.060, 0.5e-3, 320), 196u);  // the same time at 2 kHz
+  EXPECT_EQ(ilc_window_samples(38, 0.0, 1e-3, 160), 0u);        // the paper's: the whole cycle
+  EXPECT_EQ(ilc_window_samples(38, 0.122, 1e-3, 160), 0u);      // reaches the cycle's end
+  EXPECT_EQ(ilc_window_samples(38, 0.121, 1e-3, 160), 159u);
+}
+
 TEST(IlcDesign, Eq9IsTheExactFactorCondition) {
   std::mt19937 g(5);
   std::uniform_real_distribution<double> mag(0.001, 2.0), ph(-3.1, 3.1), f(1, 400), k(1, 400), tau(0, 0.008);

@@ -4,7 +4,7 @@
 # the parameter references in docs/blocks.md and docs/simulation.md, bench/recorded_inputs.hpp.
 #   tools/make_docs.sh            (from the repository root; needs python3-matplotlib)
 # ctests check that the committed output is the code's: docs.* (the references and key tables),
-# paper<n>.results_page, paper<n>.sweep_table and paper1.offsets_table (tests/doc_output.cmake).
+# paper<n>.results_page, paper<n>.sweep_table and paper1.offsets_table (tests/doc_section.cmake).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake --preset gcc-release > /dev/null

@@ -81,10 +81,10 @@ struct Setup {
   std::size_t ilc_learning_taps{1};
   // the designed ILC's learning window (IlcSearchParams::learn_after_s): it learns the move and
   // this long after it settles (3 ms after its end); beyond, the P loop holds the axis and v^ is
-  // kept. 0: the whole cycle (the paper's). Three time constants of the drive's integral corner (1 / kvi = 20
-  // ms: its tail decayed to 5 %). ilc_windowed: the ILC runs with it (a design from choose_ilc: apply); the
-  // demo's own gains
-  // ("ours") learn the whole cycle, as the paper's
+  // kept. 0: the whole cycle (the paper's). 60 ms: three time constants of the drive's integral
+  // corner (1 / kvi = 20 ms, its tail decayed to 5 %). ilc_windowed: the ILC runs with it (a
+  // design from choose_ilc, apply()); the demo's own gains ("ours") learn the whole cycle
+  // (ilc.window_samples unless set), as the paper's
   double ilc_learn_after_s{0.060};
   bool ilc_windowed{false};
   int ilc_cycles{40};
@@ -145,12 +145,12 @@ struct Setup {
   /// The pre-roll and the ILC cycle in samples at this loop period.
   [[nodiscard]] std::size_t pre_roll() const { return samples(pre_roll_s); }
   [[nodiscard]] std::size_t cycle() const { return samples(cycle_s); }
-  /// The learning window of the move learned now (IlcParams::window_samples): choose_ilc's for
-  /// the base move (settle_from + learn_after), the same for any other move the setup learns.
+  /// The learning window of the move learned now (IlcParams::window_samples): choose_ilc's rule
+  /// (design::ilc_window_samples) for this move, so the base move's is the design's.
   [[nodiscard]] std::uint32_t ilc_window() const {
-    if (!ilc_windowed || !(ilc_learn_after_s > 0.0)) return 0;
-    const double w = static_cast<double>(samples(pre_roll_s + duration + 0.003) + samples(ilc_learn_after_s));
-    return w < static_cast<double>(cycle()) ? static_cast<std::uint32_t>(w) : 0u;
+    if (!ilc_windowed) return 0;
+    return static_cast<std::uint32_t>(ptp::design::ilc_window_samples(
+        samples(pre_roll_s + duration + 0.003), ilc_learn_after_s, period_s(), cycle()));
   }
   /// A new loop period t, with the per-sample settings keeping their meaning in time. The SMC's
   /// surface s = de + lambda e differences once per sample, so the same lambda in 1/s is

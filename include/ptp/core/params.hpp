@@ -132,9 +132,7 @@ constexpr bool check_field(const P& p, const Field<P, M>& f, ErrorInfo& e) noexc
     return true;
   }
 }
-}  // namespace detail
 
-namespace detail {
 /// P's field list as a constant: the checks read their ranges from it, folded into the code,
 /// instead of building the list at run time on each set_params (its strings then stay out of the
 /// image but for the names an error reports).

@@ -211,10 +211,19 @@ struct IlcChoice {
   /// (status inconsistent), since the linear prediction assumes a stable loop.
   double gain_margin{INFINITY};
   double gain_margin_hz{0.0};  ///< where
-  /// IlcParams::window_samples: settle_from plus IlcSearchParams::learn_after_s, 0 (the whole
-  /// cycle) when that is 0 or reaches the cycle's end.
+  /// IlcParams::window_samples: ilc_window_samples(settle_from, IlcSearchParams::learn_after_s).
   std::size_t window_samples{0};
 };
+
+/// The learning window (IlcParams::window_samples) of a cycle of cycle_samples whose move settles
+/// at sample settle_from: learning stops learn_after_s after it. 0 (the whole cycle) when
+/// learn_after_s is 0 or the window reaches the cycle's end.
+[[nodiscard]] inline std::size_t ilc_window_samples(std::size_t settle_from, double learn_after_s,
+                                                    double period_s, std::size_t cycle_samples) noexcept {
+  if (!(learn_after_s > 0.0) || !(period_s > 0.0)) return 0;
+  const double w = static_cast<double>(settle_from) + std::round(learn_after_s / period_s);
+  return w < static_cast<double>(cycle_samples) ? static_cast<std::size_t>(w) : 0;
+}
 
 /// A loop's gain margin and where it is.
 struct GainMargin {
@@ -535,10 +544,7 @@ template <std::size_t N>
     }
   }
   if (best.status == Status::ok && best.score > 1.0) best.status = Status::warn_targets_missed;
-  if (sp.learn_after_s > 0.0) {
-    const double w = static_cast<double>(settle_from) + std::round(sp.learn_after_s / period_s);
-    best.window_samples = w < static_cast<double>(n) ? static_cast<std::size_t>(w) : 0;
-  }
+  best.window_samples = ilc_window_samples(settle_from, sp.learn_after_s, period_s, n);
   return best;
 }
 
