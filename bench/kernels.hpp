@@ -779,8 +779,10 @@ struct k_cm_nctf_loop : Kernel<T, In2> {
   static constexpr auto regimes = nctf_regimes;
   using Nctf = ptp::NctfController<T, 256, ptp::nctf::ContinuousMotion>;
   using Q = ptp::LookaheadQueue<T, 2, 0, ptp::Units::scaled>;
-  ptp::PositionLoop<T, Q, Nctf> b;
+  // the queue before the loop and its 1 KB table: its words stay within a VLDR's reach (1020 B)
+  // of the one base address (docs/firmware.md, "Placing objects")
   Q q;
+  ptp::PositionLoop<T, Q, Nctf> b;
   ptp::Status setup() {
     return ptp::worst(ptp::worst(configure_block<&p2_nctf>(b.template get<Nctf>()),
                                  b.set_params({.rate_scale = rec::p2_pi.sample_rate_hz * 1e-3})),  // per ms

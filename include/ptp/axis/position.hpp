@@ -201,19 +201,35 @@ struct ScaleFactor {
 /// with one rounding, then added. On an Arm single-precision FPU one VMOV moves both words and
 /// VCVT takes lo as an unsigned Q0.32 directly: four instructions where GCC and Clang emit six
 /// (they never merge the 2^-32 into the conversion). Bit for bit the portable expression.
+/// VMOV to two single registers takes a consecutive pair, which an asm operand cannot ask for, so
+/// the pair is named: s14/s15 (Pair 7) or s12/s13 (Pair 6). Two conversions in one step (the
+/// push's increment and the error) take different pairs, or GCC copies one pair away to free it.
+#if defined(PTP_BLOCK_MOVES)  // (a host build, clang-tidy's too, never sees the macro)
+#define PTP_DETAIL_Q32_TO_FLOAT(SA, SB)                                            \
+  register float a __asm__(SA);                                                    \
+  register float b __asm__(SB);                                                    \
+  __asm__("vmov %0, %1, %2, %3\n\tvcvt.f32.s32 %0, %0\n\tvcvt.f32.u32 %1, %1, #32" \
+          : "=&t"(a), "=&t"(b)                                                     \
+          : "r"(hi), "r"(lo));                                                     \
+  return a + b
+#endif
+template <int Pair = 7>
 [[nodiscard]] constexpr float q32_32_to_float(std::int32_t hi, std::uint32_t lo) noexcept {
+  static_assert(Pair == 6 || Pair == 7, "ptp::detail::q32_32_to_float: the pair s12/s13 or s14/s15");
 #if defined(PTP_BLOCK_MOVES)
   if (!std::is_constant_evaluated()) {
-    register float a __asm__("s14");  // VMOV to two single registers takes a consecutive pair
-    register float b __asm__("s15");
-    __asm__("vmov %0, %1, %2, %3\n\tvcvt.f32.s32 %0, %0\n\tvcvt.f32.u32 %1, %1, #32"
-            : "=&t"(a), "=&t"(b)
-            : "r"(hi), "r"(lo));
-    return a + b;
+    if constexpr (Pair == 7) {
+      PTP_DETAIL_Q32_TO_FLOAT("s14", "s15");
+    } else {
+      PTP_DETAIL_Q32_TO_FLOAT("s12", "s13");
+    }
   }
 #endif
   return static_cast<float>(hi) + static_cast<float>(lo) * 0x1p-32f;
 }
+#if defined(PTP_BLOCK_MOVES)
+#undef PTP_DETAIL_Q32_TO_FLOAT
+#endif
 /// a 2^-e rounded half up, e in [0, 62].
 [[nodiscard]] constexpr std::int64_t round_shift(std::int64_t a, int e) noexcept {
   return e == 0 ? a : (a >> e) + ((a >> (e - 1)) & 1);
@@ -306,7 +322,9 @@ class CountScale {
     return U == Units::counts ? Params{} : Params{.units_per_count = units_per_count_};
   }
 
-  /// d in the loop's position unit. Interrupt.
+  /// d in the loop's position unit. Interrupt. Pair: the float registers of the conversion on an
+  /// FPU (detail::q32_32_to_float; two conversions in one step take different pairs).
+  template <int Pair = 7>
   [[nodiscard]] PTP_CLANG_INLINE constexpr T to_units(Displacement d, bool& saturated) const noexcept {
     const std::int64_t r = d.raw();
     if constexpr (!scalar_traits<T>::is_fixed) {
@@ -316,7 +334,7 @@ class CountScale {
       const auto lo = static_cast<std::uint32_t>(static_cast<std::uint64_t>(r));
       T v{};
       if constexpr (std::is_same_v<T, float>)
-        v = detail::q32_32_to_float(hi, lo);
+        v = detail::q32_32_to_float<Pair>(hi, lo);
       else
         v = static_cast<T>(hi) + static_cast<T>(lo) * static_cast<T>(0x1p-32);
       if constexpr (U == Units::counts)

@@ -29,12 +29,22 @@ namespace ptp::detail {
 inline constexpr std::size_t vfp_block = 7;
 
 // The register lists as literals (an asm template cannot be built at compile time in C++20).
-#define PTP_DETAIL_VLD2(LW, LX)                                                                       \
-  __asm__("vldmia %[w]!, " LW "\n\tvldmia %[x]!, " LX                                                 \
-          : "=t"(a0), "=t"(a1), "=t"(a2), "=t"(a3), "=t"(a4), "=t"(a5), "=t"(a6), "=t"(b0), "=t"(b1), \
-            "=t"(b2), "=t"(b3), "=t"(b4), "=t"(b5), "=t"(b6), [w] "+r"(w), [x] "+r"(x)                \
-          : "m"(*static_cast<const float(*)[K]>(static_cast<const void*>(w))),                        \
-            "m"(*static_cast<const float(*)[K]>(static_cast<const void*>(x))))
+// (the last block does not advance the pointers: the caller's base register then needs no copy)
+#define PTP_DETAIL_VLD2(LW, LX)                                                                            \
+  do {                                                                                                     \
+    if constexpr (Last)                                                                                    \
+      __asm__("vldmia %[w], " LW "\n\tvldmia %[x], " LX                                                    \
+              : "=t"(a0), "=t"(a1), "=t"(a2), "=t"(a3), "=t"(a4), "=t"(a5), "=t"(a6), "=t"(b0), "=t"(b1),  \
+                "=t"(b2), "=t"(b3), "=t"(b4), "=t"(b5), "=t"(b6)                                           \
+              : [w] "r"(w), [x] "r"(x), "m"(*static_cast<const float(*)[K]>(static_cast<const void*>(w))), \
+                "m"(*static_cast<const float(*)[K]>(static_cast<const void*>(x))));                        \
+    else                                                                                                   \
+      __asm__("vldmia %[w]!, " LW "\n\tvldmia %[x]!, " LX                                                  \
+              : "=t"(a0), "=t"(a1), "=t"(a2), "=t"(a3), "=t"(a4), "=t"(a5), "=t"(a6), "=t"(b0), "=t"(b1),  \
+                "=t"(b2), "=t"(b3), "=t"(b4), "=t"(b5), "=t"(b6), [w] "+r"(w), [x] "+r"(x)                 \
+              : "m"(*static_cast<const float(*)[K]>(static_cast<const void*>(w))),                         \
+                "m"(*static_cast<const float(*)[K]>(static_cast<const void*>(x))));                        \
+  } while (false)
 
 /// The block's products in tap order (constant indices: a and b stay registers).
 template <bool First, std::size_t... I>
@@ -50,9 +60,10 @@ PTP_CLANG_INLINE inline void block_sum(const std::array<float, vfp_block>& a,
 }
 
 /// acc (+)= sum of the products of w[0, K) and x[0, K) in tap order (the first block starts from
-/// its first product, as the portable dot does); two loads, and both pointers advance by K.
-/// Registers a block does not load are declared written all the same (and never read).
-template <std::size_t K, bool First>
+/// its first product, as the portable dot does); two loads, and both pointers advance by K (but
+/// for the Last block). Registers a block does not load are declared written all the same (and
+/// never read).
+template <std::size_t K, bool First, bool Last>
 PTP_CLANG_INLINE inline void dot_block(const float*& w, const float*& x, float& acc) noexcept {
   static_assert(K >= 1 && K <= vfp_block, "ptp::detail::dot_block: 1 to 7 taps");
   register float a0 __asm__("s0"), a1 __asm__("s1"), a2 __asm__("s2"), a3 __asm__("s3"), a4 __asm__("s4"),
@@ -81,7 +92,9 @@ PTP_CLANG_INLINE inline void dot_block(const float*& w, const float*& x, float& 
 template <std::size_t N, std::size_t... B>
 PTP_CLANG_INLINE inline void dot_all_blocks(const float* w, const float* x, float& acc,
                                             std::index_sequence<B...>) noexcept {
-  (dot_block<(N - B * vfp_block < vfp_block ? N - B * vfp_block : vfp_block), B == 0>(w, x, acc), ...);
+  constexpr std::size_t last = (N + vfp_block - 1) / vfp_block - 1;
+  (dot_block<(N - B * vfp_block < vfp_block ? N - B * vfp_block : vfp_block), B == 0, B == last>(w, x, acc),
+   ...);
 }
 /// sum_{i < N} w[i] x[i] in tap order, loaded in blocks of 7 taps.
 template <std::size_t N>
@@ -211,46 +224,59 @@ PTP_CLANG_INLINE inline void vfp_shift_push_long(std::array<float, N>* a, float 
   (*a)[N - 1] = v;
 }
 // a[i] = a[i + 1] for i < N, a[N] = the 64-bit word (lo, hi): the words go through d0..dN, the
-// new one in d(N + 1), all at one address (the VSHIFT pattern on 64-bit elements)
-#define PTP_DETAIL_DPUSH(MOV, LL, LS, ...)                                     \
-  __asm__(MOV "\n\tvldmia %[p], " LL "\n\tvstmia %[p], " LS                    \
-          : "+m"(*a)                                                           \
-          : [p] "r"(static_cast<void*>(a->data())), [lo] "r"(lo), [hi] "r"(hi) \
-          : __VA_ARGS__)
+// new one in d(N + 1), all at one address (the VSHIFT pattern on 64-bit elements); with Old, the
+// old a[N] leaves dN for the caller (the reference's increment needs it)
+#define PTP_DETAIL_DPUSH(NEW, LL, OLD, LS, ...)                                                \
+  do {                                                                                         \
+    if constexpr (Old)                                                                         \
+      __asm__("vmov " NEW ", %[lo], %[hi]\n\tvldmia %[p], " LL "\n\tvmov %[olo], %[ohi], " OLD \
+              "\n\tvstmia %[p], " LS                                                           \
+              : "+m"(*a), [olo] "=&r"(olo), [ohi] "=&r"(ohi)                                   \
+              : [p] "r"(static_cast<void*>(a->data())), [lo] "r"(lo), [hi] "r"(hi)             \
+              : __VA_ARGS__);                                                                  \
+    else                                                                                       \
+      __asm__("vmov " NEW ", %[lo], %[hi]\n\tvldmia %[p], " LL "\n\tvstmia %[p], " LS          \
+              : "+m"(*a)                                                                       \
+              : [p] "r"(static_cast<void*>(a->data())), [lo] "r"(lo), [hi] "r"(hi)             \
+              : __VA_ARGS__);                                                                  \
+  } while (false)
 /// The push of a line of N + 1 64-bit elements (LookaheadQueue's positions, oldest first): every
-/// element moves down by one and the newest, lo + 2^32 hi, is stored last: three instructions
-/// (VMOV, VLDM, VSTM at one address) where the compiler emits an LDRD and an STRD per element. For
-/// N of 7 and 8 the registers reach d8/d9, which the caller must save (one VPUSH/VPOP, shared with
-/// a step that saves d8 already: P + FirIncrement<10,8> + tail + SMC, 111.2 to 109.2 on M4F with
-/// GCC against two addresses and an STRD).
-template <class T, std::size_t M>
-PTP_CLANG_INLINE inline void vfp_push_u64(std::array<T, M>* a, std::uint32_t lo, std::uint32_t hi) noexcept {
+/// element moves down by one and the newest, lo + 2^32 hi, is stored last. Three instructions
+/// (VMOV, VLDM, VSTM at one address) where the compiler emits an LDRD and an STRD per element;
+/// with Old a fourth, a VMOV of the newest before out of the registers the move loaded (it
+/// returns it: the caller needs no second load), else it returns 0. For N of 7 and 8 the
+/// registers reach d8/d9, which the caller must save (one VPUSH/VPOP, shared with a step that
+/// saves d8 already: P + FirIncrement<10,8> + tail + SMC, 111.2 to 109.2 on M4F with GCC against
+/// two addresses and an STRD).
+template <bool Old, class T, std::size_t M>
+[[nodiscard]] PTP_CLANG_INLINE inline std::uint64_t vfp_push_u64(std::array<T, M>* a, std::uint32_t lo,
+                                                                 std::uint32_t hi) noexcept {
   constexpr std::size_t N = M - 1;
   static_assert(sizeof(T) == 8 && N >= 1 && N <= 8, "ptp::detail::vfp_push_u64: 2 to 9 64-bit elements");
+  std::uint32_t olo = 0, ohi = 0;
   if constexpr (N == 1)
-    PTP_DETAIL_DPUSH("vmov s4, s5, %[lo], %[hi]", "{d0-d1}", "{d1-d2}", "s0", "s1", "s2", "s3", "s4", "s5");
+    PTP_DETAIL_DPUSH("s4, s5", "{d0-d1}", "d1", "{d1-d2}", "s0", "s1", "s2", "s3", "s4", "s5");
   else if constexpr (N == 2)
-    PTP_DETAIL_DPUSH("vmov s6, s7, %[lo], %[hi]", "{d0-d2}", "{d1-d3}", "s0", "s1", "s2", "s3", "s4", "s5",
-                     "s6", "s7");
+    PTP_DETAIL_DPUSH("s6, s7", "{d0-d2}", "d2", "{d1-d3}", "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7");
   else if constexpr (N == 3)
-    PTP_DETAIL_DPUSH("vmov s8, s9, %[lo], %[hi]", "{d0-d3}", "{d1-d4}", "s0", "s1", "s2", "s3", "s4", "s5",
-                     "s6", "s7", "s8", "s9");
+    PTP_DETAIL_DPUSH("s8, s9", "{d0-d3}", "d3", "{d1-d4}", "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7",
+                     "s8", "s9");
   else if constexpr (N == 4)
-    PTP_DETAIL_DPUSH("vmov s10, s11, %[lo], %[hi]", "{d0-d4}", "{d1-d5}", "s0", "s1", "s2", "s3", "s4", "s5",
-                     "s6", "s7", "s8", "s9", "s10", "s11");
+    PTP_DETAIL_DPUSH("s10, s11", "{d0-d4}", "d4", "{d1-d5}", "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7",
+                     "s8", "s9", "s10", "s11");
   else if constexpr (N == 5)
-    PTP_DETAIL_DPUSH("vmov s12, s13, %[lo], %[hi]", "{d0-d5}", "{d1-d6}", "s0", "s1", "s2", "s3", "s4", "s5",
-                     "s6", "s7", "s8", "s9", "s10", "s11", "s12", "s13");
+    PTP_DETAIL_DPUSH("s12, s13", "{d0-d5}", "d5", "{d1-d6}", "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7",
+                     "s8", "s9", "s10", "s11", "s12", "s13");
   else if constexpr (N == 6)
-    PTP_DETAIL_DPUSH("vmov s14, s15, %[lo], %[hi]", "{d0-d6}", "{d1-d7}", "s0", "s1", "s2", "s3", "s4", "s5",
-                     "s6", "s7", "s8", "s9", "s10", "s11", "s12", "s13", "s14", "s15");
+    PTP_DETAIL_DPUSH("s14, s15", "{d0-d6}", "d6", "{d1-d7}", "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7",
+                     "s8", "s9", "s10", "s11", "s12", "s13", "s14", "s15");
   else if constexpr (N == 7)
-    PTP_DETAIL_DPUSH("vmov s16, s17, %[lo], %[hi]", "{d0-d7}", "{d1-d8}", "s0", "s1", "s2", "s3", "s4", "s5",
-                     "s6", "s7", "s8", "s9", "s10", "s11", "s12", "s13", "s14", "s15", "s16", "s17");
+    PTP_DETAIL_DPUSH("s16, s17", "{d0-d7}", "d7", "{d1-d8}", "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7",
+                     "s8", "s9", "s10", "s11", "s12", "s13", "s14", "s15", "s16", "s17");
   else
-    PTP_DETAIL_DPUSH("vmov s18, s19, %[lo], %[hi]", "{d0-d8}", "{d1-d9}", "s0", "s1", "s2", "s3", "s4", "s5",
-                     "s6", "s7", "s8", "s9", "s10", "s11", "s12", "s13", "s14", "s15", "s16", "s17", "s18",
-                     "s19");
+    PTP_DETAIL_DPUSH("s18, s19", "{d0-d8}", "d8", "{d1-d9}", "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7",
+                     "s8", "s9", "s10", "s11", "s12", "s13", "s14", "s15", "s16", "s17", "s18", "s19");
+  return (static_cast<std::uint64_t>(ohi) << 32) | olo;
 }
 #undef PTP_DETAIL_DPUSH
 

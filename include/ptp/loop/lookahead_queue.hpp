@@ -83,9 +83,9 @@ class LookaheadQueue {
   /// cannot hold the increment (stored saturated, reported).
   PTP_CLANG_INLINE constexpr Status push(Position x_ahead) noexcept {
     bool sat = false;
-    const Position before = newest();  // loaded before the positions move
-    store(x_ahead);
-    if constexpr (increment_count > 0) inc_.push(scale_.to_units(x_ahead - before, sat));
+    const Position before = store_returning_newest(x_ahead);
+    // the increment's conversion in other float registers than the error's (position.hpp)
+    if constexpr (increment_count > 0) inc_.push(scale_.template to_units<6>(x_ahead - before, sat));
     if (sat) [[unlikely]]
       return detail::report_saturated(saturations_, "LookaheadQueue::push", "increment");
     return Status::ok;
@@ -161,8 +161,8 @@ class LookaheadQueue {
       if constexpr (Future > 0) {
 #if defined(PTP_BLOCK_MOVES)
         if (!std::is_constant_evaluated()) {
-          detail::vfp_push_u64(&pos_, static_cast<std::uint32_t>(x.raw()),
-                               static_cast<std::uint32_t>(x.raw() >> 32));
+          (void)detail::vfp_push_u64<false>(&pos_, static_cast<std::uint32_t>(x.raw()),
+                                            static_cast<std::uint32_t>(x.raw() >> 32));
           return;
         }
 #endif
@@ -171,6 +171,23 @@ class LookaheadQueue {
       }
       pos_[Future] = x;
     }
+  }
+  // store(x), returning the newest before it (loaded before the positions move). With GCC 12 on
+  // an FPU with block moves and a look-ahead of 1 to 6, it comes out of the registers the move
+  // loads (detail::vfp_push_u64<true>): one VMOV for two loads (P + Fir<3,4> + SMC 62.4 -> 60.4 on
+  // M4F). Not from 7 (the line reaches d8: GCC then copies a pair away, ours 109.2 -> 111.2) nor
+  // with Clang 14 (one more instruction in each kernel it serves).
+  constexpr Position store_returning_newest(Position x) noexcept {
+#if defined(PTP_BLOCK_MOVES) && !defined(__clang__)
+    if constexpr (shifted && Future > 0 && Future <= 6) {
+      if (!std::is_constant_evaluated())
+        return Position::from_raw(detail::vfp_push_u64<true>(&pos_, static_cast<std::uint32_t>(x.raw()),
+                                                             static_cast<std::uint32_t>(x.raw() >> 32)));
+    }
+#endif
+    const Position before = newest();
+    store(x);
+    return before;
   }
   using Line =
       std::conditional_t<increment_count == 0, detail::NoIncrements,

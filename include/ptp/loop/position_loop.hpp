@@ -77,6 +77,20 @@ requires requires { typename B::Coefficients; }
 struct block_coefficients<B> {
   using type = typename B::Coefficients;
 };
+// the loop's own words: where it keeps them (PositionLoop::words_first)
+template <class T>
+struct LoopWords {
+  T rate_scale{one<T>()};
+  T u{};
+  std::uint32_t saturations{0};
+  bool faulted{false};
+};
+template <class T, bool Here>
+struct MaybeLoopWords {
+  LoopWords<T> w{};
+};
+template <class T>
+struct MaybeLoopWords<T, false> {};
 }  // namespace detail
 
 template <Scalar T, class Q, class... Blocks>
@@ -101,7 +115,7 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
     if (is_ok(e.status))
       e = check_representable<T, Params>(std::array<Converted, 1>{{{"rate_scale", p.rate_scale}}});
     if (is_error(e.status)) return diag_.reject(e);
-    rate_scale_ = from_double<T>(p.rate_scale);
+    w().rate_scale = from_double<T>(p.rate_scale);
     diag_.accept();
     return e.status;
   }
@@ -116,7 +130,7 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
   /// Thread level (a copy of every block's set; O(size)).
   [[nodiscard]] constexpr Coefficients coefficients() const noexcept {
     Values v;
-    v.rate_scale = rate_scale_;
+    v.rate_scale = w().rate_scale;
     fill_sets(v.blocks, std::index_sequence_for<Blocks...>{});
     return detail::stamp(v, ready());
   }
@@ -128,7 +142,7 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
   /// Status::not_ready for a set that no ready loop produced (nothing changes). Interrupt.
   constexpr Status adopt(const Coefficients& c) noexcept {
     if (!c.valid()) return report(Status::not_ready, "PositionLoop::adopt");
-    rate_scale_ = c.data().rate_scale;
+    w().rate_scale = c.data().rate_scale;
     adopt_all(c.data().blocks, std::index_sequence_for<Blocks...>{});
     return Status::ok;
   }
@@ -142,24 +156,24 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
     LoopInput<T, Q> in;
     bool saturated = false;
     in.error = queue.error(x_meas, saturated);
-    if constexpr (Q::past >= 2) in.ref_rate = queue.increment(0) * rate_scale_;
+    if constexpr (Q::past >= 2) in.ref_rate = queue.increment(0) * w().rate_scale;
     in.velocity = velocity;
-    in.u_prev = u_;
+    in.u_prev = w().u;
     in.queue = &queue;
     if (saturated) [[unlikely]]
-      (void)detail::report_saturated(saturations_, "PositionLoop::step", "error");
-    u_ = sum_of_steps(in, std::index_sequence_for<Blocks...>{});
-    return u_;
+      (void)detail::report_saturated(w().saturations, "PositionLoop::step", "error");
+    w().u = sum_of_steps(in, std::index_sequence_for<Blocks...>{});
+    return w().u;
   }
   constexpr void reset() noexcept {
     std::apply([](auto&... b) { (b.reset(), ...); }, blocks_);
-    faulted_ = false;
-    u_ = T{};
+    w().faulted = false;
+    w().u = T{};
   }
   /// Samples whose error T could not hold (saturated and reported).
-  [[nodiscard]] constexpr std::uint32_t saturations() const noexcept { return saturations_; }
+  [[nodiscard]] constexpr std::uint32_t saturations() const noexcept { return w().saturations; }
   /// The command of the last step.
-  [[nodiscard]] T output() const noexcept { return u_; }
+  [[nodiscard]] T output() const noexcept { return w().u; }
 
   /// A sample from a sensor reading checked by `guard` first (a reading the sensor flags as
   /// invalid, a jump, a position outside the travel). On a fault no block is stepped — every
@@ -174,21 +188,21 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
       if (status != nullptr) *status = s;
       return fault_step(safe);
     }
-    if (faulted_) {
+    if (w().faulted) {
       resync();
-      faulted_ = false;
+      w().faulted = false;
     }
-    const std::uint32_t before = saturations_;
+    const std::uint32_t before = w().saturations;
     const T u = step(queue, x, velocity);
-    if (status != nullptr) *status = saturations_ != before ? Status::out_of_range : Status::ok;
+    if (status != nullptr) *status = w().saturations != before ? Status::out_of_range : Status::ok;
     return u;
   }
   /// A sample without a usable measurement: no block is stepped (the time-indexed ones, the ILC,
   /// advance), the axis gets `safe`, and the next step resyncs the differencing blocks.
   T fault_step(T safe = T{}) noexcept {
-    faulted_ = true;
+    w().faulted = true;
     std::apply([](auto&... b) { (fault_one(b), ...); }, blocks_);
-    u_ = safe;  // what the axis got: the next sample's u_prev
+    w().u = safe;  // what the axis got: the next sample's u_prev
     return safe;
   }
   /// Let differencing blocks restart their differences (blocks without resync() are untouched).
@@ -271,12 +285,27 @@ requires(LoopBlock<Blocks, T, Q>&&...) class PositionLoop {
     if constexpr (requires { b.on_sensor_fault(); }) b.on_sensor_fault();
   }
 
+  // The loop's own words follow the blocks, unless the blocks are big (an NCT table): then they
+  // come first, within a VLDR's reach (1020 B) of the loop's address (CM-NCTF in its loop on
+  // M4F: 98.4 -> 96.4). Always first would move small blocks' words out of the M0+'s shorter
+  // reach (ours: 1230.1 -> 1241.5).
+  static constexpr bool words_first = sizeof(std::tuple<Blocks...>) > 512;
+  [[no_unique_address]] detail::MaybeLoopWords<T, words_first> head_{};
   std::tuple<Blocks...> blocks_{};
-  T rate_scale_{one<T>()};
-  T u_{};
-  std::uint32_t saturations_{0};
-  bool faulted_{false};
+  [[no_unique_address]] detail::MaybeLoopWords<T, !words_first> tail_{};
   ParamDiagnostics diag_{};
+  constexpr detail::LoopWords<T>& w() noexcept {
+    if constexpr (words_first)
+      return head_.w;
+    else
+      return tail_.w;
+  }
+  constexpr const detail::LoopWords<T>& w() const noexcept {
+    if constexpr (words_first)
+      return head_.w;
+    else
+      return tail_.w;
+  }
 };
 
 }  // namespace ptp
